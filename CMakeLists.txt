@@ -1,0 +1,65 @@
+cmake_minimum_required(VERSION 3.22)
+project(tethys VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(TETHYS_BUILD_TESTS "Build the tests" ON)
+option(TETHYS_BUILD_BENCH "Build the benchmarks" OFF)
+option(TETHYS_BUILD_APP "Build the tethys command-line program" OFF)
+set(TETHYS_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+
+if(TETHYS_SANITIZE)
+  add_compile_options(-fsanitize=${TETHYS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${TETHYS_SANITIZE})
+endif()
+
+find_package(Eigen3 3.4 CONFIG REQUIRED)
+find_package(SUNDIALS 6 CONFIG REQUIRED)
+find_package(yaml-cpp CONFIG REQUIRED)
+find_package(nlohmann_json 3 CONFIG REQUIRED)
+
+add_library(tethys
+  src/model/profile.cpp
+  src/model/compile.cpp
+  src/model/initial_state.cpp
+  src/mechanics/modal_integrals.cpp
+  src/mechanics/orbit.cpp
+  src/mechanics/gravity.cpp
+  src/mechanics/link_rigid.cpp
+  src/mechanics/link_tether.cpp
+  src/chain/dynamics.cpp
+  src/chain/invariants.cpp
+)
+add_library(tethys::tethys ALIAS tethys)
+target_include_directories(tethys PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_compile_options(tethys PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(tethys PUBLIC Eigen3::Eigen
+  PRIVATE SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
+          SUNDIALS::sunmatrixdense_shared yaml-cpp nlohmann_json::nlohmann_json)
+target_compile_definitions(tethys PUBLIC TETHYS_VERSION="${PROJECT_VERSION}")
+
+if(TETHYS_BUILD_APP)
+  find_package(CLI11 CONFIG REQUIRED)
+  add_executable(tethys_app apps/tethys/main.cpp)
+  set_target_properties(tethys_app PROPERTIES OUTPUT_NAME tethys)
+  target_link_libraries(tethys_app PRIVATE tethys::tethys CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_compile_definitions(tethys_app PRIVATE TETHYS_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+endif()
+
+if(TETHYS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+include(GNUInstallDirs)
+install(TARGETS tethys EXPORT tethysTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/tethys DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT tethysTargets NAMESPACE tethys:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tethys)

@@ -1,0 +1,57 @@
+// Modal integrals of one tether, computed once per model (DESIGN.md point 7).
+//
+// The admissible functions of eqs. (3)-(4) depend on x only through xi = x/l:
+//   U_j(xi) = xi^(2j-1)               (longitudinal, j = 1..n_x)
+//   V_j(xi) = sqrt(2) sin(j pi xi)    (in-plane and out-of-plane, j = 1..n_t)
+// Every field along the tether that enters the equations of motion (position g, material
+// velocity gdot, acceleration bias, force density) is a linear combination of the basis
+//   {1, xi, U_j, (1-xi) U_j', (1-xi)^2 U_j'', V_j, (1-xi) V_j', (1-xi)^2 V_j''}
+// with state-dependent coefficients, so all integrals over the tether reduce to the Gram matrix
+// G_ab = int_0^1 B_a B_b dxi of this basis. The strain energy of eqs. (18)-(19) is a quartic in
+// delta whose coefficients are the tensors A2, A3, A4 of the mode-shape derivatives.
+#pragma once
+
+#include <vector>
+
+#include "tethys/types.hpp"
+
+namespace tethys {
+
+struct ModalIntegrals {
+  int nx = 0, ny = 0, nz = 0;  // modes per direction
+  int nt = 0;                  // max(ny, nz): transverse shapes in the basis
+  int nb = 0;                  // basis size, 2 + 3 nx + 3 nt
+  MatX gram;                   // G (nb x nb)
+  VecX mean;                   // int_0^1 B_a dxi (nb)
+  MatX a2;                     // int U_j' U_k' dxi (nx x nx)
+  std::vector<double> a3;      // int U_j' V_k' V_m' dxi, index (j*nt + k)*nt + m
+  std::vector<double> a4;      // int V_j' V_k' V_m' V_n' dxi, index ((j*nt + k)*nt + m)*nt + n
+
+  // Basis indices.
+  static constexpr int kOne = 0, kXi = 1;
+  int u(int j) const { return 2 + j; }
+  int ud(int j) const { return 2 + nx + j; }
+  int udd(int j) const { return 2 + 2 * nx + j; }
+  int v(int j) const { return 2 + 3 * nx + j; }
+  int vd(int j) const { return 2 + 3 * nx + nt + j; }
+  int vdd(int j) const { return 2 + 3 * nx + 2 * nt + j; }
+  int nf() const { return nx + ny + nz; }
+
+  double a3at(int j, int k, int m) const { return a3[(j * nt + k) * nt + m]; }
+  double a4at(int j, int k, int m, int n) const { return a4[((j * nt + k) * nt + m) * nt + n]; }
+};
+
+/// Builds the integrals by Gauss-Legendre quadrature in xi with enough nodes to be exact for the
+/// polynomial part and accurate to rounding for the trigonometric part.
+ModalIntegrals computeModalIntegrals(int nx, int ny, int nz);
+
+/// Mode shapes and their xi-derivatives at one point (for outputs, not the hot path).
+double shapeU(int j, double xi);   // U_{j+1}
+double shapeUd(int j, double xi);  // dU/dxi
+double shapeV(int j, double xi);   // V_{j+1}
+double shapeVd(int j, double xi);  // dV/dxi
+
+/// Gauss-Legendre nodes and weights on [0, 1].
+void gaussLegendre01(int n, std::vector<double>& nodes, std::vector<double>& weights);
+
+}  // namespace tethys

@@ -1,0 +1,78 @@
+// The compiled model: immutable, validated, SI units, modal integrals precomputed. One Model
+// can serve many workspaces (threads, sweeps). Built from a SystemSpec by compile().
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "tethys/modal_integrals.hpp"
+#include "tethys/orbit.hpp"
+#include "tethys/profile.hpp"
+#include "tethys/spec.hpp"
+#include "tethys/types.hpp"
+
+namespace tethys {
+
+struct RigidModel {
+  double mass = 0.0;           // [kg] at t = 0
+  Vec3 first_moment_B;         // [kg m] S = m c about the frame origin, body axes, t = 0
+  Mat3 inertia_origin_B;       // [kg m^2] about the frame origin, body axes, t = 0
+  // The rigid body that holds the deployer of the next tether carries the stowed tether as a
+  // point mass at the attachment point (DESIGN.md point 6): m(t) = m(0) - rho (l(t) - l(0)).
+  int deploys_tether = -1;     // index of the tether it deploys, or -1
+  Vec3 stow_point_B = Vec3::Zero();  // [m] where the stowed tether sits (attachment at t = 0)
+};
+
+struct TetherModel {
+  double ea = 0.0;        // [N]
+  double density = 0.0;   // [kg/m]
+  double damping = 0.0;   // [-] eta_d
+  bool tension_only = false;
+  Profile length = Profile::constant(1.0);  // [m]
+  double length0 = 0.0;                     // [m] l(0)
+  double tip_mass = 0.0;  // [kg] mass of the body at the tip (0 for a free end); sets omega_i
+  ModalIntegrals modal;
+};
+
+struct LinkModel {
+  std::string name;
+  LinkKind kind = LinkKind::kRigid;
+  RigidModel rigid;
+  TetherModel tether;
+  VectorProfile attachment;  // [m] origin of this link in the parent's frame (eq. 26 d_i)
+  LinkInitial initial;       // initial conditions relative to the local orbital frame
+  int nv = 0;                // link velocity size, Ddot included: 6 (rigid) or 5 + nf (tether)
+  int pos_offset = 0;        // first position index of this link in the state
+  int vel_offset = 0;        // first velocity index (after all positions) of this link's
+                             // free velocities (Ddot excluded unless link 0 is free)
+  int npos = 0, nvel = 0;    // sizes of this link's slice of the state
+  bool isTether() const { return kind == LinkKind::kTether; }
+};
+
+struct Model {
+  std::string name;
+  std::vector<LinkModel> links;
+  FirstLinkMode first_link = FirstLinkMode::kPinned;
+  KeplerOrbit orbit;   // reference orbit in the simulation frame P (pinned link 0, or the CM)
+  Mat3 eci_from_P;     // rotation from the simulation frame P to the Earth-centred inertial frame
+  int npos = 0, nvel = 0;
+  int stateSize() const { return npos + nvel; }
+  int numLinks() const { return static_cast<int>(links.size()); }
+  bool pinned() const { return first_link == FirstLinkMode::kPinned; }
+  /// Breakpoints of all prescribed profiles (the integrator stops at each).
+  std::vector<double> breakpoints() const;
+};
+
+/// Validates the spec and compiles it. Throws tethys::SpecError with the link name and key.
+Model compile(const SystemSpec& spec);
+
+/// The state at t = 0 from the links' initial conditions (relative to the local orbital frame
+/// of the reference orbit at t = 0), with longitudinal modes at static equilibrium where asked.
+VecX initialState(const Model& model);
+
+/// First longitudinal natural frequency used in the Rayleigh damping of eq. (20) [rad/s]:
+/// a spring EA/l between a fixed root and the tip mass plus one third of the tether mass
+/// (Rayleigh-Ritz with the linear mode U_1 = xi); pi/2 sqrt(EA/rho)/l for a free end.
+double tetherDampingFrequency(const TetherModel& tether, double length);
+
+}  // namespace tethys

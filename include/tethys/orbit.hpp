@@ -1,0 +1,43 @@
+// Keplerian reference orbit, propagated in closed form in the simulation frame P.
+// P is inertial, centred at Earth: x along the initial position, z along the orbit normal.
+#pragma once
+
+#include "tethys/types.hpp"
+
+namespace tethys {
+
+struct OrbitState {
+  Vec3 r, v, a;   // [m], [m/s], [m/s^2] in P
+  double true_anomaly = 0.0;  // [rad]
+};
+
+class KeplerOrbit {
+ public:
+  KeplerOrbit() = default;
+  KeplerOrbit(double mu, double semi_major_axis, double eccentricity, double true_anomaly0);
+  OrbitState at(double t) const;
+  double meanMotion() const { return n_; }   // [rad/s]
+  double period() const { return 2.0 * kPi / n_; }  // [s]
+  double mu() const { return mu_; }
+  double semiMajorAxis() const { return a_; }
+  double eccentricity() const { return e_; }
+  double trueAnomaly0() const { return nu0_; }
+
+ private:
+  double mu_ = 0.0, a_ = 0.0, e_ = 0.0, nu0_ = 0.0, n_ = 0.0, M0_ = 0.0;
+};
+
+/// Position and velocity in the Earth-centred inertial frame from classical elements.
+void keplerToCartesian(double mu, double a, double e, double inc, double raan, double argp,
+                       double nu, Vec3& r_eci, Vec3& v_eci);
+
+/// Rotation matrices.
+Mat3 rotX(double a);
+Mat3 rotY(double a);
+Mat3 rotZ(double a);
+/// T = Rz(pitch) Ry(roll) Rx(yaw): the 3-2-1 sequence of eq. (7) (with the (1,2) entry corrected).
+Mat3 rotation321(double pitch, double roll, double yaw);
+/// Inverse of rotation321; roll in [-90, 90] deg, pitch and yaw in (-180, 180].
+Vec3 angles321(const Mat3& T);
+
+}  // namespace tethys

@@ -1,0 +1,65 @@
+// Prescribed functions of time: tether lengths l(t) and attachment offsets d(t).
+// They are evaluated with their first two derivatives, never integrated (DESIGN.md point 4).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "tethys/types.hpp"
+
+namespace tethys {
+
+/// Value and first two time derivatives of a prescribed scalar.
+struct ProfileSample {
+  double value = 0.0;  // [unit]
+  double rate = 0.0;   // [unit/s]
+  double accel = 0.0;  // [unit/s^2]
+};
+
+/// A scalar function of time.
+///   constant:    value
+///   linear:      from -> to at a uniform rate over [start, start + duration], held outside
+///   exponential: from * exp(c (t - start)), c = ln(to/from)/duration, held outside
+///   smooth:      from + (to - from) s(tau), s = 10 tau^3 - 15 tau^4 + 6 tau^5 (zero rate and
+///                acceleration at both ends), held outside
+///   sinusoidal:  mean + amplitude sin(2 pi frequency (t - start) + phase)
+///   table:       clamped cubic spline through (time, value) with zero end slopes (C2 inside the
+///                table, held constant outside it)
+class Profile {
+ public:
+  enum class Kind { kConstant, kLinear, kExponential, kSmooth, kSinusoidal, kTable };
+
+  static Profile constant(double value);
+  static Profile linear(double from, double to, double duration, double start = 0.0);
+  static Profile exponential(double from, double to, double duration, double start = 0.0);
+  static Profile smooth(double from, double to, double duration, double start = 0.0);
+  static Profile sinusoidal(double mean, double amplitude, double frequency_hz, double phase_rad,
+                            double start = 0.0);
+  /// Throws std::invalid_argument unless times are strictly increasing and sizes match (>= 2).
+  static Profile table(std::vector<double> times, std::vector<double> values);
+
+  ProfileSample operator()(double t) const;
+  Kind kind() const { return kind_; }
+  bool isConstant() const { return kind_ == Kind::kConstant; }
+  /// Times where a derivative is discontinuous; the integrator stops there.
+  std::vector<double> breakpoints() const;
+  /// Smallest and largest value taken for t >= start of simulation (exact for these kinds).
+  double minValue() const;
+  double maxValue() const;
+
+ private:
+  Kind kind_ = Kind::kConstant;
+  double a_ = 0.0, b_ = 0.0, duration_ = 0.0, start_ = 0.0, freq_ = 0.0, phase_ = 0.0;
+  std::vector<double> t_, y_, m_;  // table knots, values, second derivatives of the spline
+};
+
+/// A vector function of time, one Profile per component (expressed in the parent link's frame).
+struct VectorProfile {
+  Profile x = Profile::constant(0.0), y = Profile::constant(0.0), z = Profile::constant(0.0);
+  static VectorProfile constant(const Vec3& v);
+  void evaluate(double t, Vec3& value, Vec3& rate, Vec3& accel) const;
+  bool isConstant() const { return x.isConstant() && y.isConstant() && z.isConstant(); }
+  std::vector<double> breakpoints() const;
+};
+
+}  // namespace tethys

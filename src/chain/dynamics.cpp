@@ -1,0 +1,249 @@
+// The order-N pipeline. Links are free bodies; the chain enters only through the joint forces
+// (multipliers) lambda_k, found from a block-tridiagonal system (eqs. 49-52; DESIGN.md point 2).
+#include <cmath>
+
+#include "../mechanics/links.hpp"
+#include "tethys/dynamics.hpp"
+
+namespace tethys {
+
+Workspace::Workspace(const Model& model) : links(model.links.size()), loads(model.links.size()) {
+  for (size_t k = 0; k < model.links.size(); ++k) {
+    const LinkModel& lm = model.links[k];
+    LinkCache& c = links[k];
+    const int nv = lm.nv;
+    c.v = VecX::Zero(nv);
+    c.M = MatX::Zero(nv, nv);
+    c.llt = Eigen::LLT<MatX>(nv);
+    c.h = VecX::Zero(nv);
+    c.B = MatX::Zero(3, nv);
+    c.u = VecX::Zero(nv);
+    c.Y = MatX::Zero(nv, 3);
+    c.Z = MatX::Zero(nv, 3);
+    c.vdot = VecX::Zero(nv);
+    c.S_B.setZero();
+    c.Sdot_B.setZero();
+    c.J_B.setZero();
+    c.Jdot_B.setZero();
+    c.Pi_B.setZero();
+    c.schur.setZero();
+    c.off.setZero();
+    if (lm.isTether()) {
+      const ModalIntegrals& mi = lm.tether.modal;
+      TetherCache& tc = c.tether;
+      const int nf = mi.nf(), nb = mi.nb, nt = mi.nt;
+      tc.delta = VecX::Zero(nf);
+      tc.deltadot = VecX::Zero(nf);
+      tc.Cg = MatX::Zero(3, nb);
+      tc.Cgd = MatX::Zero(3, nb);
+      tc.Cgdd = MatX::Zero(3, nb);
+      tc.Cf = MatX::Zero(3, nb);
+      tc.GCgT = MatX::Zero(nb, 3);
+      tc.GCfT = MatX::Zero(nb, 3);
+      tc.fmodal = VecX::Zero(nf);
+      tc.strain_grad = VecX::Zero(nf);
+      tc.damping_force = VecX::Zero(nf);
+      tc.work_t1 = VecX::Zero(nt);
+      tc.work_t2 = VecX::Zero(nt);
+      tc.work_t3 = VecX::Zero(nt);
+      tc.work_t4 = VecX::Zero(nt);
+      tc.E.setZero();
+      tc.omegadot_bias_B.setZero();
+    }
+  }
+}
+
+void computePositions(const Model& model, Workspace& ws, double t, const double* y) {
+  ws.t = t;
+  const int n = model.numLinks();
+  if (model.pinned()) ws.orbit_state = model.orbit.at(t);
+  for (int k = 0; k < n; ++k) {
+    const LinkModel& lm = model.links[k];
+    LinkCache& c = ws.links[k];
+    const double* pos = y + lm.pos_offset;
+    if (k == 0) {
+      if (model.pinned()) {
+        c.D = ws.orbit_state.r;
+      } else {
+        c.D = Vec3(pos[0], pos[1], pos[2]);
+        pos += 3;
+      }
+    } else {
+      const LinkCache& parent = ws.links[k - 1];
+      c.D.noalias() = parent.D + parent.T * parent.p_B;  // eq. (26)
+    }
+    if (lm.isTether()) {
+      const ProfileSample ls = lm.tether.length(t);
+      c.tether.l = ls.value;
+      c.tether.ldot = ls.rate;
+      c.tether.lddot = ls.accel;
+      detail::tetherPositionFields(lm.tether, c, pos);
+    } else {
+      const Quat q(pos[0], pos[1], pos[2], pos[3]);
+      c.T = q.normalized().toRotationMatrix();
+      detail::rigidMassProperties(model, k, ws, c);
+      if (k + 1 < n) {
+        // Attachment of the next link on this body, eq. (26) d_{k+1}(t), body axes.
+        model.links[k + 1].attachment.evaluate(t, c.p_B, c.pdot_B, c.pddot_presc_B);
+      } else {
+        c.p_B.setZero();
+        c.pdot_B.setZero();
+        c.pddot_presc_B.setZero();
+      }
+    }
+  }
+}
+
+void computeVelocities(const Model& model, Workspace& ws, const double* y) {
+  const double* vel = y + model.npos;
+  const int n = model.numLinks();
+  for (int k = 0; k < n; ++k) {
+    const LinkModel& lm = model.links[k];
+    LinkCache& c = ws.links[k];
+    const double* v = vel + lm.vel_offset;
+    if (k == 0) {
+      if (model.pinned()) {
+        c.Ddot = ws.orbit_state.v;
+      } else {
+        c.Ddot = Vec3(v[0], v[1], v[2]);
+        v += 3;
+      }
+    } else {
+      // Eq. (34): velocity of the joint = velocity of the parent's attachment point.
+      const LinkCache& parent = ws.links[k - 1];
+      c.Ddot.noalias() = parent.Ddot + parent.T * (parent.omega_B.cross(parent.p_B) + parent.pdot_B);
+    }
+    c.v.head<3>() = c.Ddot;
+    if (lm.isTether()) {
+      detail::tetherVelocityFields(lm.tether, c, v);
+      for (int i = 0; i < lm.nv - 3; ++i) c.v[3 + i] = v[i];
+    } else {
+      c.omega_B = Vec3(v[0], v[1], v[2]);
+      c.v.tail<3>() = c.omega_B;
+    }
+  }
+}
+
+void computeLinkTerms(const Model& model, Workspace& ws) {
+  const int n = model.numLinks();
+  if (ws.load_function) {
+    for (auto& l : ws.loads) l.clear();
+    ws.load_function(ws.t, model, ws, ws.loads);
+  }
+  for (int k = 0; k < n; ++k) {
+    LinkCache& c = ws.links[k];
+    if (model.links[k].isTether())
+      detail::tetherLinkTerms(model, k, c, ws.loads[k]);
+    else
+      detail::rigidLinkTerms(model, k, c, ws.loads[k]);
+    // Acceleration bias of the joint at this link's root: D_k'' = B_{k-1} v_{k-1}' + gamma_k.
+    if (k == 0) {
+      c.gamma = model.pinned() ? ws.orbit_state.a : Vec3::Zero();
+    } else {
+      const LinkCache& p = ws.links[k - 1];
+      const Vec3 wdot_bias = model.links[k - 1].isTether() ? p.tether.omegadot_bias_B : Vec3::Zero();
+      const Vec3& w = p.omega_B;
+      c.gamma.noalias() = p.T * (wdot_bias.cross(p.p_B) + w.cross(w.cross(p.p_B)) + 2.0 * w.cross(p.pdot_B) + p.pddot_presc_B);
+    }
+  }
+}
+
+void solveChain(const Model& model, Workspace& ws) {
+  const int n = model.numLinks();
+  for (int k = 0; k < n; ++k) {
+    LinkCache& c = ws.links[k];
+    c.llt.compute(c.M);
+    c.u = c.h;
+    c.llt.solveInPlace(c.u);
+    c.Y.setZero();
+    c.Y.topRows<3>().setIdentity();
+    c.llt.solveInPlace(c.Y);
+    c.Z = c.B.transpose();
+    c.llt.solveInPlace(c.Z);
+    c.lambda.setZero();
+  }
+  const int first = model.pinned() ? 0 : 1;
+  if (first < n) {
+    // Block-tridiagonal system P^T M^-1 P lambda = rhs in the joint forces (eq. 51), solved by a
+    // block Cholesky (Thomas) sweep: forward elimination, then back substitution.
+    for (int k = first; k < n; ++k) {
+      LinkCache& c = ws.links[k];
+      Mat3 diag = c.Y.topRows<3>();
+      c.rhs = c.gamma - c.u.head<3>();
+      if (k >= 1) {
+        const LinkCache& p = ws.links[k - 1];
+        diag.noalias() += p.B * p.Z;
+        c.rhs.noalias() += p.B * p.u;
+      }
+      if (k + 1 < n) c.off = -c.Z.topRows<3>();  // couples joint k with joint k + 1
+      if (k > first) {
+        const LinkCache& p = ws.links[k - 1];
+        const Mat3 X = p.schur_llt.solve(p.off);  // S_{k-1}^-1 off_{k-1}
+        diag.noalias() -= p.off.transpose() * X;
+        c.rhs.noalias() -= X.transpose() * p.rhs;
+      }
+      c.schur = diag;
+      c.schur_llt.compute(c.schur);
+    }
+    for (int k = n - 1; k >= first; --k) {
+      LinkCache& c = ws.links[k];
+      Vec3 r = c.rhs;
+      if (k + 1 < n) r.noalias() -= c.off * ws.links[k + 1].lambda;
+      c.lambda = c.schur_llt.solve(r);
+    }
+  }
+  for (int k = 0; k < n; ++k) {
+    LinkCache& c = ws.links[k];
+    c.vdot = c.u;
+    c.vdot.noalias() += c.Y * c.lambda;
+    if (k + 1 < n) c.vdot.noalias() -= c.Z * ws.links[k + 1].lambda;
+  }
+}
+
+bool evaluateDerivative(const Model& model, Workspace& ws, double t, const double* y, double* ydot) {
+  computePositions(model, ws, t, y);
+  computeVelocities(model, ws, y);
+  computeLinkTerms(model, ws);
+  solveChain(model, ws);
+  const double* vel = y + model.npos;
+  double* veldot = ydot + model.npos;
+  bool finite = true;
+  for (int k = 0; k < model.numLinks(); ++k) {
+    const LinkModel& lm = model.links[k];
+    const LinkCache& c = ws.links[k];
+    const double* pos = y + lm.pos_offset;
+    const double* v = vel + lm.vel_offset;
+    double* pd = ydot + lm.pos_offset;
+    double* vd = veldot + lm.vel_offset;
+    if (k == 0 && !model.pinned()) {
+      for (int i = 0; i < 3; ++i) {
+        pd[i] = v[i];
+        vd[i] = c.vdot[i];
+      }
+      pos += 3;
+      pd += 3;
+      v += 3;
+      vd += 3;
+    }
+    if (lm.isTether()) {
+      for (int i = 0; i < lm.nv - 3; ++i) {
+        pd[i] = v[i];
+        vd[i] = c.vdot[3 + i];
+      }
+    } else {
+      // Quaternion kinematics qdot = 1/2 q (x) (0, omega_B).
+      const double qw = pos[0], qx = pos[1], qy = pos[2], qz = pos[3];
+      const double wx = v[0], wy = v[1], wz = v[2];
+      pd[0] = 0.5 * (-qx * wx - qy * wy - qz * wz);
+      pd[1] = 0.5 * (qw * wx + qy * wz - qz * wy);
+      pd[2] = 0.5 * (qw * wy + qz * wx - qx * wz);
+      pd[3] = 0.5 * (qw * wz + qx * wy - qy * wx);
+      for (int i = 0; i < 3; ++i) vd[i] = c.vdot[3 + i];
+    }
+  }
+  for (int i = 0; i < model.stateSize(); ++i)
+    if (!std::isfinite(ydot[i])) finite = false;
+  return finite;
+}
+
+}  // namespace tethys

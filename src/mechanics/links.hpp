@@ -1,0 +1,27 @@
+// Per-link terms (private to the library): the decoupled link of eqs. (10)-(21), with the
+// link's own coordinates (D_i, attitude, delta_i) and l_i prescribed.
+#pragma once
+
+#include "tethys/dynamics.hpp"
+
+namespace tethys::detail {
+
+// Rigid link: mass properties at t (deployer carries the stowed tether), mass matrix in
+// (Ddot [P], omega [body]), generalized forces h, and B of the next joint.
+void rigidMassProperties(const Model& model, int k, const Workspace& ws, LinkCache& c);
+void rigidLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& loads);
+
+// Tether link: fields in the modal basis, mass matrix in (Ddot [P], alphadot, betadot,
+// deltadot), generalized forces, B of the tip joint.
+void tetherPositionFields(const TetherModel& tm, LinkCache& c, const double* angles_and_delta);
+void tetherVelocityFields(const TetherModel& tm, LinkCache& c, const double* rates);
+void tetherLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& loads);
+
+/// Strain energy of eq. (19) [J] (polynomial form; no slack model).
+double tetherStrainEnergy(const TetherModel& tm, const TetherCache& tc);
+/// Rayleigh dissipation function W of eq. (20) [W], strain rate at fixed length.
+double tetherDissipation(const TetherModel& tm, const TetherCache& tc);
+/// Axial strain of eq. (18) at xi (outputs).
+double tetherStrainAt(const TetherModel& tm, const TetherCache& tc, double xi);
+
+}  // namespace tethys::detail

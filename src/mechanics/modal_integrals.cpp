@@ -1,0 +1,105 @@
+#include "tethys/modal_integrals.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tethys {
+
+void gaussLegendre01(int n, std::vector<double>& nodes, std::vector<double>& weights) {
+  nodes.assign(n, 0.0);
+  weights.assign(n, 0.0);
+  for (int i = 0; i < n; ++i) {
+    double x = std::cos(kPi * (i + 0.75) / (n + 0.5));  // initial guess of root i
+    for (int it = 0; it < 100; ++it) {
+      double p0 = 1.0, p1 = x;  // Legendre recurrence
+      for (int k = 2; k <= n; ++k) {
+        const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+      }
+      const double dp = n * (x * p1 - p0) / (x * x - 1.0);
+      const double dx = p1 / dp;
+      x -= dx;
+      if (std::abs(dx) < 1e-16) {
+        p0 = 1.0;
+        p1 = x;
+        for (int k = 2; k <= n; ++k) {
+          const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
+          p0 = p1;
+          p1 = p2;
+        }
+        const double dpf = n * (x * p1 - p0) / (x * x - 1.0);
+        nodes[i] = 0.5 * (1.0 - x);
+        weights[i] = 1.0 / ((1.0 - x * x) * dpf * dpf);  // 2/((1-x^2)P'^2) times 1/2
+        break;
+      }
+    }
+  }
+}
+
+double shapeU(int j, double xi) { return std::pow(xi, 2 * j + 1); }
+double shapeUd(int j, double xi) { return (2 * j + 1) * std::pow(xi, 2 * j); }
+static double shapeUdd(int j, double xi) {
+  return j == 0 ? 0.0 : (2.0 * j + 1.0) * (2.0 * j) * std::pow(xi, 2 * j - 1);
+}
+double shapeV(int j, double xi) { return std::sqrt(2.0) * std::sin((j + 1) * kPi * xi); }
+double shapeVd(int j, double xi) {
+  return std::sqrt(2.0) * (j + 1) * kPi * std::cos((j + 1) * kPi * xi);
+}
+static double shapeVdd(int j, double xi) {
+  const double w = (j + 1) * kPi;
+  return -std::sqrt(2.0) * w * w * std::sin(w * xi);
+}
+
+ModalIntegrals computeModalIntegrals(int nx, int ny, int nz) {
+  ModalIntegrals mi;
+  mi.nx = nx;
+  mi.ny = ny;
+  mi.nz = nz;
+  mi.nt = std::max(ny, nz);
+  mi.nb = 2 + 3 * nx + 3 * mi.nt;
+  const int nt = mi.nt;
+  // Polynomial degree of the integrands is at most 4 (2 nx - 1); the trigonometric ones have
+  // frequencies up to 4 nt pi. 40 + 8 max(nx, nt) nodes integrate both to rounding error.
+  const int nq = 40 + 8 * std::max(nx, nt);
+  std::vector<double> xs, ws;
+  gaussLegendre01(nq, xs, ws);
+
+  mi.gram = MatX::Zero(mi.nb, mi.nb);
+  mi.mean = VecX::Zero(mi.nb);
+  mi.a2 = MatX::Zero(nx, nx);
+  mi.a3.assign(static_cast<size_t>(nx) * nt * nt, 0.0);
+  mi.a4.assign(static_cast<size_t>(nt) * nt * nt * nt, 0.0);
+  VecX b(mi.nb), ud(nx), vd(nt);
+  for (int q = 0; q < nq; ++q) {
+    const double xi = xs[q], w = ws[q], om = 1.0 - xi;
+    b(ModalIntegrals::kOne) = 1.0;
+    b(ModalIntegrals::kXi) = xi;
+    for (int j = 0; j < nx; ++j) {
+      b(mi.u(j)) = shapeU(j, xi);
+      b(mi.ud(j)) = om * shapeUd(j, xi);
+      b(mi.udd(j)) = om * om * shapeUdd(j, xi);
+      ud(j) = shapeUd(j, xi);
+    }
+    for (int j = 0; j < nt; ++j) {
+      b(mi.v(j)) = shapeV(j, xi);
+      b(mi.vd(j)) = om * shapeVd(j, xi);
+      b(mi.vdd(j)) = om * om * shapeVdd(j, xi);
+      vd(j) = shapeVd(j, xi);
+    }
+    mi.gram.noalias() += w * b * b.transpose();
+    mi.mean += w * b;
+    mi.a2.noalias() += w * ud * ud.transpose();
+    for (int j = 0; j < nx; ++j)
+      for (int k = 0; k < nt; ++k)
+        for (int m = 0; m < nt; ++m) mi.a3[(j * nt + k) * nt + m] += w * ud(j) * vd(k) * vd(m);
+    for (int j = 0; j < nt; ++j)
+      for (int k = 0; k < nt; ++k)
+        for (int m = 0; m < nt; ++m)
+          for (int n = 0; n < nt; ++n)
+            mi.a4[((j * nt + k) * nt + m) * nt + n] += w * vd(j) * vd(k) * vd(m) * vd(n);
+  }
+  return mi;
+}
+
+}  // namespace tethys

@@ -1,0 +1,188 @@
+// ScenarioSpec -> Model: validation (errors name the key by its dotted path, as `--set` and the
+// YAML reader address it), units, state layout and the modal integrals.
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "tethys/errors.hpp"
+#include "tethys/model.hpp"
+
+namespace tethys {
+
+namespace {
+
+std::string linkKey(const LinkSpec& l, const std::string& rest) { return "links." + l.name + "." + rest; }
+
+void validateRigid(const LinkSpec& l) {
+  const RigidSpec& r = l.rigid;
+  if (!(r.mass > 0.0) || !std::isfinite(r.mass)) throw SpecError(linkKey(l, "rigid.mass_kg"), "mass must be positive");
+  const Mat3& I = r.inertia_cm;
+  if (!I.allFinite()) throw SpecError(linkKey(l, "rigid.inertia_kgm2"), "inertia must be finite");
+  if ((I - I.transpose()).norm() > 1e-12 * I.norm())
+    throw SpecError(linkKey(l, "rigid.inertia_kgm2"), "inertia tensor must be symmetric");
+  Eigen::SelfAdjointEigenSolver<Mat3> es(I);
+  const Vec3 p = es.eigenvalues();
+  if (!(p.minCoeff() > 0.0))
+    throw SpecError(linkKey(l, "rigid.inertia_kgm2"), "inertia tensor must be positive definite");
+  const double tol = 1e-12 * p.maxCoeff();
+  if (p[0] + p[1] < p[2] - tol || p[0] + p[2] < p[1] - tol || p[1] + p[2] < p[0] - tol)
+    throw SpecError(linkKey(l, "rigid.inertia_kgm2"),
+                    "principal moments violate the triangle inequality (no real body has them)");
+  if (!r.center_of_mass.allFinite()) throw SpecError(linkKey(l, "rigid.center_of_mass_m"), "must be finite");
+}
+
+void validateTether(const LinkSpec& l) {
+  const TetherSpec& t = l.tether;
+  if (!(t.ea > 0.0)) throw SpecError(linkKey(l, "tether.ea_n"), "axial stiffness EA must be positive");
+  if (!(t.density > 0.0)) throw SpecError(linkKey(l, "tether.density_kg_per_m"), "density must be positive");
+  if (!(t.damping >= 0.0)) throw SpecError(linkKey(l, "tether.damping"), "damping must not be negative");
+  if (t.n_longitudinal < 0) throw SpecError(linkKey(l, "tether.modes.longitudinal"), "mode count must not be negative");
+  if (t.n_in_plane < 0) throw SpecError(linkKey(l, "tether.modes.in_plane"), "mode count must not be negative");
+  if (t.n_out_of_plane < 0) throw SpecError(linkKey(l, "tether.modes.out_of_plane"), "mode count must not be negative");
+  if (!(t.length.minValue() > 0.0)) throw SpecError(linkKey(l, "tether.length"), "length must stay positive");
+  if (t.tension_only)
+    throw SpecError(linkKey(l, "tether.tension_only"), "the tension-only slack model is not available yet");
+  auto checkCount = [&](const std::vector<double>& v, int n, const char* key) {
+    if (!v.empty() && static_cast<int>(v.size()) != n)
+      throw SpecError(linkKey(l, std::string("initial.") + key),
+                      "needs one value per mode (" + std::to_string(n) + "), got " + std::to_string(v.size()));
+  };
+  checkCount(l.initial.longitudinal, t.n_longitudinal, "longitudinal_m");
+  checkCount(l.initial.in_plane, t.n_in_plane, "in_plane_m");
+  checkCount(l.initial.out_of_plane, t.n_out_of_plane, "out_of_plane_m");
+  checkCount(l.initial.longitudinal_rate, t.n_longitudinal, "longitudinal_rate_m_s");
+  checkCount(l.initial.in_plane_rate, t.n_in_plane, "in_plane_rate_m_s");
+  checkCount(l.initial.out_of_plane_rate, t.n_out_of_plane, "out_of_plane_rate_m_s");
+  if (l.initial.yaw != 0.0)
+    throw SpecError(linkKey(l, "initial.yaw_deg"),
+                    "a tether has no yaw coordinate (its spin is a gauge); give yaw_rate_deg_s for a whirl");
+}
+
+}  // namespace
+
+double tetherDampingFrequency(const TetherModel& t, double length) {
+  if (t.tip_mass > 0.0) return std::sqrt(t.ea / (length * (t.tip_mass + t.density * length / 3.0)));
+  return 0.5 * kPi * std::sqrt(t.ea / t.density) / length;
+}
+
+std::vector<double> Model::breakpoints() const {
+  std::vector<double> all;
+  for (const LinkModel& l : links) {
+    for (double b : l.attachment.breakpoints()) all.push_back(b);
+    if (l.isTether())
+      for (double b : l.tether.length.breakpoints()) all.push_back(b);
+  }
+  std::sort(all.begin(), all.end());
+  all.erase(std::unique(all.begin(), all.end()), all.end());
+  return all;
+}
+
+Model compile(const SystemSpec& spec) {
+  if (spec.links.empty()) throw SpecError("links", "the chain needs at least one link");
+  std::set<std::string> names;
+  for (size_t k = 0; k < spec.links.size(); ++k) {
+    const LinkSpec& l = spec.links[k];
+    if (l.name.empty()) throw SpecError("links[" + std::to_string(k) + "].name", "every link needs a name");
+    if (!names.insert(l.name).second) throw SpecError("links." + l.name, "link name used twice");
+    const LinkKind expected = (k % 2 == 0) ? LinkKind::kRigid : LinkKind::kTether;
+    if (l.kind != expected)
+      throw SpecError("links." + l.name,
+                      k == 0 ? "the first link must be a rigid body"
+                             : std::string("links alternate rigid body, tether, rigid body, ...: this one must be a ") +
+                                   (expected == LinkKind::kRigid ? "rigid body" : "tether"));
+    if (l.kind == LinkKind::kRigid)
+      validateRigid(l);
+    else
+      validateTether(l);
+    if (k == 0 && !(l.attachment.isConstant() && l.attachment.x.minValue() == 0.0 &&
+                    l.attachment.y.minValue() == 0.0 && l.attachment.z.minValue() == 0.0))
+      throw SpecError(linkKey(l, "attachment"), "the first link has no parent to attach to");
+    if (k > 0 && spec.links[k - 1].kind == LinkKind::kTether) {
+      const VectorProfile& a = l.attachment;
+      if (!a.isConstant() || a.x.minValue() != 0.0 || a.y.minValue() != 0.0 || a.z.minValue() != 0.0)
+        throw SpecError(linkKey(l, "attachment.offset_m"),
+                        "a body hangs from the tether tip (offset 0); put the lever arm in its "
+                        "rigid.center_of_mass_m instead");
+    }
+  }
+  const OrbitSpec& o = spec.orbit;
+  if (!(o.semi_major_axis > kEarthRadius * 0.5)) throw SpecError("orbit.semi_major_axis_km", "orbit is too small");
+  if (!(o.eccentricity >= 0.0 && o.eccentricity < 1.0)) throw SpecError("orbit.eccentricity", "must be in [0, 1)");
+  if (o.semi_major_axis * (1.0 - o.eccentricity) < kEarthRadius)
+    throw SpecError("orbit", "perigee is below Earth's surface");
+
+  Model model;
+  model.name = spec.name;
+  model.first_link = o.first_link;
+  model.orbit = KeplerOrbit(o.mu, o.semi_major_axis, o.eccentricity, o.true_anomaly);
+  Vec3 r_eci, v_eci;
+  keplerToCartesian(o.mu, o.semi_major_axis, o.eccentricity, o.inclination, o.raan, o.arg_perigee,
+                    o.true_anomaly, r_eci, v_eci);
+  const Vec3 ex = r_eci.normalized(), ez = r_eci.cross(v_eci).normalized();
+  model.eci_from_P.col(0) = ex;
+  model.eci_from_P.col(1) = ez.cross(ex);
+  model.eci_from_P.col(2) = ez;
+
+  int pos = 0, vel = 0;
+  const int n = static_cast<int>(spec.links.size());
+  for (int k = 0; k < n; ++k) {
+    const LinkSpec& ls = spec.links[k];
+    LinkModel lm;
+    lm.name = ls.name;
+    lm.kind = ls.kind;
+    lm.attachment = ls.attachment;
+    lm.initial = ls.initial;
+    lm.pos_offset = pos;
+    lm.vel_offset = vel;
+    const int dvec = (k == 0 && !model.pinned()) ? 3 : 0;
+    if (ls.kind == LinkKind::kRigid) {
+      const RigidSpec& r = ls.rigid;
+      lm.rigid.mass = r.mass;
+      lm.rigid.first_moment_B = r.mass * r.center_of_mass;
+      const Vec3& c = r.center_of_mass;
+      lm.rigid.inertia_origin_B = r.inertia_cm + r.mass * (c.squaredNorm() * Mat3::Identity() - c * c.transpose());
+      lm.nv = 6;
+      lm.npos = dvec + 4;
+      lm.nvel = dvec + 3;
+    } else {
+      const TetherSpec& t = ls.tether;
+      TetherModel& tm = lm.tether;
+      tm.ea = t.ea;
+      tm.density = t.density;
+      tm.damping = t.damping;
+      tm.tension_only = t.tension_only;
+      tm.length = t.length;
+      tm.length0 = t.length(0.0).value;
+      tm.modal = computeModalIntegrals(t.n_longitudinal, t.n_in_plane, t.n_out_of_plane);
+      if (k + 1 < n) tm.tip_mass = spec.links[k + 1].rigid.mass;
+      const int nf = tm.modal.nf();
+      lm.nv = 5 + nf;
+      lm.npos = 2 + nf;
+      lm.nvel = 2 + nf;
+    }
+    pos += lm.npos;
+    vel += lm.nvel;
+    model.links.push_back(lm);
+  }
+  // Deployers: a tether whose length varies is reeled from the rigid body above it, which
+  // carries the stowed tether (DESIGN.md point 6).
+  for (int k = 1; k < n; k += 2) {
+    const TetherModel& tm = model.links[k].tether;
+    if (tm.length.isConstant()) continue;
+    RigidModel& body = model.links[k - 1].rigid;
+    Vec3 p, pd, pdd;
+    model.links[k].attachment.evaluate(0.0, p, pd, pdd);
+    body.deploys_tether = k;
+    body.stow_point_B = p;
+    const double m_min = body.mass - tm.density * (tm.length.maxValue() - tm.length0);
+    if (!(m_min > 0.0))
+      throw SpecError(linkKey(spec.links[k - 1], "rigid.mass_kg"),
+                      "the deployer must hold the stowed tether: its mass would become " + std::to_string(m_min) + " kg");
+  }
+  model.npos = pos;
+  model.nvel = vel;
+  return model;
+}
+
+}  // namespace tethys

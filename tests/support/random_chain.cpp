@@ -1,0 +1,99 @@
+#include "random_chain.hpp"
+
+#include <Eigen/Geometry>
+
+namespace tethys::testing {
+
+static double uniform(std::mt19937& rng, double a, double b) {
+  return std::uniform_real_distribution<double>(a, b)(rng);
+}
+
+Mat3 randomInertia(std::mt19937& rng, double scale) {
+  // Principal moments from positive "second moments" sx, sy, sz: I1 = sy + sz etc. always obey
+  // the triangle inequality.
+  const double sx = uniform(rng, 0.1, 1.0), sy = uniform(rng, 0.1, 1.0), sz = uniform(rng, 0.1, 1.0);
+  const Vec3 principal(sy + sz, sx + sz, sx + sy);
+  const Quat q = Quat::UnitRandom();
+  const Mat3 R = q.toRotationMatrix();
+  return scale * R * principal.asDiagonal() * R.transpose();
+}
+
+SystemSpec randomChain(std::mt19937& rng, const RandomChainOptions& opt) {
+  SystemSpec s;
+  s.name = "random";
+  s.orbit.first_link = opt.pinned ? FirstLinkMode::kPinned : FirstLinkMode::kFree;
+  s.orbit.semi_major_axis = kEarthRadius + 400e3;
+  s.orbit.eccentricity = 0.05;
+  for (int k = 0; k < opt.links; ++k) {
+    LinkSpec l;
+    l.name = "link" + std::to_string(k);
+    if (k % 2 == 0) {
+      l.kind = LinkKind::kRigid;
+      l.rigid.mass = uniform(rng, 50.0, 2000.0);
+      l.rigid.inertia_cm = randomInertia(rng, l.rigid.mass * uniform(rng, 0.5, 5.0));
+      l.rigid.center_of_mass = Vec3(uniform(rng, -2, 2), uniform(rng, -2, 2), uniform(rng, -2, 2));
+      if (k > 0) l.attachment = VectorProfile::constant(Vec3::Zero());
+    } else {
+      l.kind = LinkKind::kTether;
+      TetherSpec& t = l.tether;
+      t.ea = uniform(rng, 1e4, 1e5);
+      t.density = uniform(rng, 0.005, 0.05);
+      t.damping = uniform(rng, 0.0, 0.02);
+      std::uniform_int_distribution<int> modes(0, opt.max_modes);
+      t.n_longitudinal = modes(rng);
+      t.n_in_plane = modes(rng);
+      t.n_out_of_plane = modes(rng);
+      const double l0 = uniform(rng, 50.0, 500.0);
+      t.length = opt.time_varying ? Profile::smooth(l0, l0 * uniform(rng, 1.5, 3.0), 1000.0)
+                                  : Profile::constant(l0);
+      const Vec3 d(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1));
+      if (opt.time_varying) {
+        l.attachment.x = Profile::sinusoidal(d.x(), 0.3, 0.01, 0.2);
+        l.attachment.y = Profile::sinusoidal(d.y(), 0.2, 0.02, 1.0);
+        l.attachment.z = Profile::constant(d.z());
+      } else {
+        l.attachment = VectorProfile::constant(d);
+      }
+    }
+    s.links.push_back(l);
+  }
+  return s;
+}
+
+VecX randomState(const Model& model, std::mt19937& rng) {
+  VecX y = VecX::Zero(model.stateSize());
+  const OrbitState o = model.orbit.at(0.0);
+  for (int k = 0; k < model.numLinks(); ++k) {
+    const LinkModel& lm = model.links[k];
+    double* p = y.data() + lm.pos_offset;
+    double* v = y.data() + model.npos + lm.vel_offset;
+    if (k == 0 && !model.pinned()) {
+      for (int i = 0; i < 3; ++i) {
+        p[i] = o.r[i] + uniform(rng, -10, 10);
+        v[i] = o.v[i] + uniform(rng, -1, 1);
+      }
+      p += 3;
+      v += 3;
+    }
+    if (lm.isTether()) {
+      p[0] = uniform(rng, -kPi, kPi);
+      p[1] = uniform(rng, -1.0, 1.0);
+      v[0] = uniform(rng, -0.01, 0.01);
+      v[1] = uniform(rng, -0.01, 0.01);
+      for (int i = 2; i < lm.npos; ++i) {
+        p[i] = uniform(rng, -2.0, 2.0);
+        v[i] = uniform(rng, -0.1, 0.1);
+      }
+    } else {
+      const Quat q = Quat::UnitRandom();
+      p[0] = q.w();
+      p[1] = q.x();
+      p[2] = q.y();
+      p[3] = q.z();
+      for (int i = 0; i < 3; ++i) v[i] = uniform(rng, -0.05, 0.05);
+    }
+  }
+  return y;
+}
+
+}  // namespace tethys::testing

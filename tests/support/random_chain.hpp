@@ -1,0 +1,23 @@
+// Random chains and states for consistency tests (deterministic seeds).
+#pragma once
+
+#include <random>
+
+#include "tethys/model.hpp"
+
+namespace tethys::testing {
+
+struct RandomChainOptions {
+  int links = 3;
+  bool pinned = false;
+  bool time_varying = true;  // deploying tethers and sinusoidal offsets
+  int max_modes = 3;
+};
+
+SystemSpec randomChain(std::mt19937& rng, const RandomChainOptions& opt);
+/// A random state near a circular orbit (positions from the orbit, random attitudes, modes, rates).
+VecX randomState(const Model& model, std::mt19937& rng);
+/// Random symmetric positive-definite inertia with products, satisfying the triangle inequality.
+Mat3 randomInertia(std::mt19937& rng, double scale);
+
+}  // namespace tethys::testing
