@@ -34,6 +34,8 @@ add_library(tethys
   src/mechanics/link_tether.cpp
   src/chain/dynamics.cpp
   src/chain/invariants.cpp
+  src/chain/outputs.cpp
+  src/integrate/simulate.cpp
 )
 add_library(tethys::tethys ALIAS tethys)
 target_include_directories(tethys PUBLIC

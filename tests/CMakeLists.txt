@@ -1,11 +1,13 @@
 find_package(GTest CONFIG REQUIRED)
 
-add_library(tethys_test_support STATIC support/dense_reference.cpp support/random_chain.cpp)
+add_library(tethys_test_support STATIC support/dense_reference.cpp support/random_chain.cpp
+  support/paper_systems.cpp)
 target_link_libraries(tethys_test_support PUBLIC tethys::tethys)
 
 set(TETHYS_UNIT_TESTS
   chain_solve_test
   mass_matrix_test
+  conservation_test
 )
 foreach(t ${TETHYS_UNIT_TESTS})
   add_executable(${t} unit/${t}.cpp)

@@ -44,7 +44,8 @@ struct LinkModel {
   int nv = 0;                // link velocity size, Ddot included: 6 (rigid) or 5 + nf (tether)
   int pos_offset = 0;        // first position index of this link in the state
   int vel_offset = 0;        // first velocity index (after all positions) of this link's
-                             // free velocities (Ddot excluded unless link 0 is free)
+                             // free velocities (Ddot excluded unless link 0 is free; then the
+                             // state holds D - r_ref(t) and Ddot - v_ref(t), Encke's form)
   int npos = 0, nvel = 0;    // sizes of this link's slice of the state
   bool isTether() const { return kind == LinkKind::kTether; }
 };

@@ -56,7 +56,9 @@ Workspace::Workspace(const Model& model) : links(model.links.size()), loads(mode
 void computePositions(const Model& model, Workspace& ws, double t, const double* y) {
   ws.t = t;
   const int n = model.numLinks();
-  if (model.pinned()) ws.orbit_state = model.orbit.at(t);
+  // The reference Kepler orbit: the pinned link follows it; a free first link is integrated as
+  // its deviation from it (Encke), so that rounding in a 7000 km position does not accumulate.
+  ws.orbit_state = model.orbit.at(t);
   for (int k = 0; k < n; ++k) {
     const LinkModel& lm = model.links[k];
     LinkCache& c = ws.links[k];
@@ -65,7 +67,7 @@ void computePositions(const Model& model, Workspace& ws, double t, const double*
       if (model.pinned()) {
         c.D = ws.orbit_state.r;
       } else {
-        c.D = Vec3(pos[0], pos[1], pos[2]);
+        c.D = ws.orbit_state.r + Vec3(pos[0], pos[1], pos[2]);
         pos += 3;
       }
     } else {
@@ -105,7 +107,7 @@ void computeVelocities(const Model& model, Workspace& ws, const double* y) {
       if (model.pinned()) {
         c.Ddot = ws.orbit_state.v;
       } else {
-        c.Ddot = Vec3(v[0], v[1], v[2]);
+        c.Ddot = ws.orbit_state.v + Vec3(v[0], v[1], v[2]);
         v += 3;
       }
     } else {
@@ -218,7 +220,7 @@ bool evaluateDerivative(const Model& model, Workspace& ws, double t, const doubl
     if (k == 0 && !model.pinned()) {
       for (int i = 0; i < 3; ++i) {
         pd[i] = v[i];
-        vd[i] = c.vdot[i];
+        vd[i] = c.vdot[i] - ws.orbit_state.a[i];  // Encke: deviation from the reference orbit
       }
       pos += 3;
       pd += 3;

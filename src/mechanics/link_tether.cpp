@@ -271,7 +271,9 @@ void tetherLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& l
   c.h.noalias() += c.B.transpose() * loads.force;  // tip force
 }
 
-double tetherStrainEnergy(const TetherModel& tm, const TetherCache& tc) {
+double tetherStrainEnergy(const TetherModel& tm, const TetherCache& tc) { return tetherStrainEnergyParts(tm, tc).sum(); }
+
+Vec3 tetherStrainEnergyParts(const TetherModel& tm, const TetherCache& tc) {
   const ModalIntegrals& mi = tm.modal;
   // V_e is a sum of terms homogeneous of degree 2, 3, 4 in delta: evaluate each from its own
   // contraction (outputs only; allocation allowed here).
@@ -296,7 +298,7 @@ double tetherStrainEnergy(const TetherModel& tm, const TetherCache& tc) {
   contractA4(mi, s, s, s, mi.nt, 1.0, q.data());
   double c4 = s.dot(q);
   const double e4 = (b4 + 2.0 * b2c2 + c4) / (4.0 * l * l * l);
-  return 0.5 * EA * (e2 + e3 + e4);
+  return 0.5 * EA * Vec3(e2, e3, e4);
 }
 
 double tetherDissipation(const TetherModel& tm, const TetherCache& tc) {

@@ -19,6 +19,8 @@ void tetherLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& l
 
 /// Strain energy of eq. (19) [J] (polynomial form; no slack model).
 double tetherStrainEnergy(const TetherModel& tm, const TetherCache& tc);
+/// The parts of V_e of degree 2, 3 and 4 in delta; they scale with l as l^-1, l^-2, l^-3.
+Vec3 tetherStrainEnergyParts(const TetherModel& tm, const TetherCache& tc);
 /// Rayleigh dissipation function W of eq. (20) [W], strain rate at fixed length.
 double tetherDissipation(const TetherModel& tm, const TetherCache& tc);
 /// Axial strain of eq. (18) at xi (outputs).

@@ -22,18 +22,20 @@ Vec3 bodyRates321(double b, double c, double ad, double bd, double cd) {
 
 void placeFirstLink(const Model& model, VecX& y) {
   if (model.pinned()) return;
+  // The first link's state is its deviation from the reference orbit (Encke): put the centre
+  // of mass on the reference orbit.
   const OrbitState o = model.orbit.at(0.0);
   Workspace ws(model);
   for (int i = 0; i < 3; ++i) {
-    y[i] = o.r[i];
-    y[model.npos + i] = o.v[i];
+    y[i] = 0.0;
+    y[model.npos + i] = 0.0;
   }
   computePositions(model, ws, 0.0, y.data());
   computeVelocities(model, ws, y.data());
   const Invariants inv = computeInvariants(model, ws);
   for (int i = 0; i < 3; ++i) {
-    y[i] -= inv.r_cm[i] - o.r[i];
-    y[model.npos + i] -= inv.v_cm[i] - o.v[i];
+    y[i] = -(inv.r_cm[i] - o.r[i]);
+    y[model.npos + i] = -(inv.v_cm[i] - o.v[i]);
   }
 }
 

@@ -62,15 +62,14 @@ SystemSpec randomChain(std::mt19937& rng, const RandomChainOptions& opt) {
 
 VecX randomState(const Model& model, std::mt19937& rng) {
   VecX y = VecX::Zero(model.stateSize());
-  const OrbitState o = model.orbit.at(0.0);
   for (int k = 0; k < model.numLinks(); ++k) {
     const LinkModel& lm = model.links[k];
     double* p = y.data() + lm.pos_offset;
     double* v = y.data() + model.npos + lm.vel_offset;
     if (k == 0 && !model.pinned()) {
       for (int i = 0; i < 3; ++i) {
-        p[i] = o.r[i] + uniform(rng, -10, 10);
-        v[i] = o.v[i] + uniform(rng, -1, 1);
+        p[i] = uniform(rng, -10, 10);  // deviation from the reference orbit (Encke)
+        v[i] = uniform(rng, -1, 1);
       }
       p += 3;
       v += 3;

@@ -1,0 +1,37 @@
+// Time integration with SUNDIALS ARKODE: explicit adaptive Runge-Kutta (ERKStep) by default,
+// diagonally implicit (ARKStep with a dense Newton solver) for stiff cases. Output at a fixed
+// interval from the integrator's dense output; the run stops at profile breakpoints and at any
+// failure, keeping everything computed up to then.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "tethys/dynamics.hpp"
+#include "tethys/spec.hpp"
+
+namespace tethys {
+
+struct SimulationResult {
+  bool ok = true;
+  std::string error;       // empty when ok
+  double t_end = 0.0;      // [s] last time reached
+  long steps = 0, rhs_evaluations = 0, failed_steps = 0;
+  double wall_time = 0.0;  // [s]
+};
+
+struct SimulationCallbacks {
+  /// Called at t = 0 and at every output time with the interpolated state. Return false to stop.
+  std::function<bool(double t, const double* y)> output;
+  /// Called after every internal step (progress reporting). Optional.
+  std::function<void(double t)> step;
+};
+
+SimulationResult simulate(const Model& model, const SimulationSpec& sim, const VecX& y0,
+                          const SimulationCallbacks& callbacks, const LoadFunction& loads = {});
+
+/// Checks that stop a run (besides integrator failures): returns an empty string if the state
+/// is admissible, or the reason (a tether frame close to its roll singularity, a non-finite state).
+std::string stateProblem(const Model& model, const double* y);
+
+}  // namespace tethys

@@ -1,0 +1,215 @@
+#include "tethys/simulate.hpp"
+
+#include <arkode/arkode_arkstep.h>
+#include <arkode/arkode_erkstep.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
+namespace tethys {
+
+namespace {
+
+// |roll| of a tether frame beyond which the run stops: its pitch-roll angles are singular at
+// 90 deg (the tether along the orbit normal of P).
+constexpr double kTetherRollLimit = 85.0 * kDegToRad;
+
+struct RhsData {
+  const Model* model;
+  Workspace* ws;
+};
+
+int rhs(realtype t, N_Vector y, N_Vector ydot, void* user) {
+  auto* d = static_cast<RhsData*>(user);
+  const bool finite = evaluateDerivative(*d->model, *d->ws, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  return finite ? 0 : 1;  // recoverable: the integrator retries with a smaller step
+}
+
+void silentErrors(int, const char*, const char*, char*, void*) {}
+
+// One interface over ERKStep and ARKStep.
+class Stepper {
+ public:
+  virtual ~Stepper() = default;
+  virtual int evolve(double tout, N_Vector y, double* t) = 0;
+  virtual int dky(double t, N_Vector out) = 0;
+  virtual int reset(double t, N_Vector y) = 0;
+  virtual int stopTime(double t) = 0;
+  virtual void stats(SimulationResult& r) = 0;
+};
+
+class ExplicitStepper : public Stepper {
+ public:
+  ExplicitStepper(SUNContext ctx, N_Vector y, RhsData* data, const SimulationSpec& s) {
+    mem_ = ERKStepCreate(rhs, 0.0, y, ctx);
+    ERKStepSetUserData(mem_, data);
+    ERKStepSStolerances(mem_, s.rtol, s.atol);
+    ERKStepSetTableNum(mem_, s.method == IntegratorMethod::kExplicitHigh ? ARKODE_VERNER_8_5_6
+                                                                        : ARKODE_DORMAND_PRINCE_7_4_5);
+    ERKStepSetMaxNumSteps(mem_, s.max_steps);
+    ERKStepSetErrHandlerFn(mem_, silentErrors, nullptr);
+  }
+  ~ExplicitStepper() override { ERKStepFree(&mem_); }
+  int evolve(double tout, N_Vector y, double* t) override { return ERKStepEvolve(mem_, tout, y, t, ARK_ONE_STEP); }
+  int dky(double t, N_Vector out) override { return ERKStepGetDky(mem_, t, 0, out); }
+  int reset(double t, N_Vector y) override { return ERKStepReset(mem_, t, y); }
+  int stopTime(double t) override { return ERKStepSetStopTime(mem_, t); }
+  void stats(SimulationResult& r) override {
+    long v = 0;
+    ERKStepGetNumSteps(mem_, &v);
+    r.steps += v;
+    ERKStepGetNumRhsEvals(mem_, &v);
+    r.rhs_evaluations += v;
+    ERKStepGetNumErrTestFails(mem_, &v);
+    r.failed_steps += v;
+  }
+
+ private:
+  void* mem_ = nullptr;
+};
+
+class ImplicitStepper : public Stepper {
+ public:
+  ImplicitStepper(SUNContext ctx, N_Vector y, RhsData* data, const SimulationSpec& s) {
+    mem_ = ARKStepCreate(nullptr, rhs, 0.0, y, ctx);
+    ARKStepSetUserData(mem_, data);
+    ARKStepSStolerances(mem_, s.rtol, s.atol);
+    const sunindextype n = N_VGetLength(y);
+    A_ = SUNDenseMatrix(n, n, ctx);
+    ls_ = SUNLinSol_Dense(y, A_, ctx);
+    ARKStepSetLinearSolver(mem_, ls_, A_);  // Jacobian by internal difference quotients
+    ARKStepSetOrder(mem_, 4);
+    ARKStepSetMaxNumSteps(mem_, s.max_steps);
+    ARKStepSetErrHandlerFn(mem_, silentErrors, nullptr);
+  }
+  ~ImplicitStepper() override {
+    ARKStepFree(&mem_);
+    SUNLinSolFree(ls_);
+    SUNMatDestroy(A_);
+  }
+  int evolve(double tout, N_Vector y, double* t) override { return ARKStepEvolve(mem_, tout, y, t, ARK_ONE_STEP); }
+  int dky(double t, N_Vector out) override { return ARKStepGetDky(mem_, t, 0, out); }
+  int reset(double t, N_Vector y) override { return ARKStepReset(mem_, t, y); }
+  int stopTime(double t) override { return ARKStepSetStopTime(mem_, t); }
+  void stats(SimulationResult& r) override {
+    long v = 0, w = 0;
+    ARKStepGetNumSteps(mem_, &v);
+    r.steps += v;
+    ARKStepGetNumRhsEvals(mem_, &w, &v);
+    r.rhs_evaluations += v + w;
+    ARKStepGetNumErrTestFails(mem_, &v);
+    r.failed_steps += v;
+  }
+
+ private:
+  void* mem_ = nullptr;
+  SUNMatrix A_ = nullptr;
+  SUNLinearSolver ls_ = nullptr;
+};
+
+}  // namespace
+
+std::string stateProblem(const Model& model, const double* y) {
+  for (int i = 0; i < model.stateSize(); ++i)
+    if (!std::isfinite(y[i])) return "the state is not finite (index " + std::to_string(i) + ")";
+  for (const LinkModel& lm : model.links) {
+    if (!lm.isTether()) continue;
+    const double roll = y[lm.pos_offset + 1];
+    const double wrapped = std::remainder(roll, 2.0 * kPi);
+    if (std::abs(std::cos(wrapped)) < std::cos(kTetherRollLimit)) {
+      std::ostringstream s;
+      s << "tether '" << lm.name << "' frame reached roll " << wrapped * kRadToDeg
+        << " deg relative to the initial orbit plane: its pitch-roll angles are singular at 90 deg";
+      return s.str();
+    }
+  }
+  return {};
+}
+
+SimulationResult simulate(const Model& model, const SimulationSpec& sim, const VecX& y0,
+                          const SimulationCallbacks& cb, const LoadFunction& loads) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  SimulationResult result;
+  SUNContext ctx = nullptr;
+  SUNContext_Create(nullptr, &ctx);
+  const int n = model.stateSize();
+  N_Vector y = N_VNew_Serial(n, ctx), yout = N_VNew_Serial(n, ctx);
+  std::copy(y0.data(), y0.data() + n, N_VGetArrayPointer(y));
+  Workspace ws(model);
+  ws.load_function = loads;
+  RhsData data{&model, &ws};
+  {
+    std::unique_ptr<Stepper> stepper;
+    if (sim.method == IntegratorMethod::kImplicit)
+      stepper = std::make_unique<ImplicitStepper>(ctx, y, &data, sim);
+    else
+      stepper = std::make_unique<ExplicitStepper>(ctx, y, &data, sim);
+
+    const double t_end = sim.duration, dt_out = sim.output_interval;
+    std::vector<double> stops;
+    for (double b : model.breakpoints())
+      if (b > 0.0 && b < t_end) stops.push_back(b);
+    stops.push_back(t_end);
+    size_t next_stop = 0;
+    stepper->stopTime(stops[0]);
+    long k_out = 0;
+    double t = 0.0;
+    bool keep_going = !cb.output || cb.output(0.0, N_VGetArrayPointer(y));
+    k_out = 1;
+    result.error = stateProblem(model, N_VGetArrayPointer(y));
+    if (!result.error.empty()) keep_going = false;
+    while (keep_going && t < t_end) {
+      const int flag = stepper->evolve(stops[next_stop], y, &t);
+      if (flag < 0) {
+        std::ostringstream s;
+        s << "integrator failed at t = " << t << " s (ARKODE flag " << flag << ")";
+        result.error = s.str();
+        break;
+      }
+      const std::string problem = stateProblem(model, N_VGetArrayPointer(y));
+      // Outputs up to the end of this step from the dense output.
+      while (keep_going && k_out * dt_out <= t * (1.0 + 1e-14)) {
+        const double to = std::min(k_out * dt_out, t_end);
+        stepper->dky(std::min(to, t), yout);
+        if (cb.output && !cb.output(to, N_VGetArrayPointer(yout))) keep_going = false;
+        ++k_out;
+      }
+      if (cb.step) cb.step(t);
+      if (!problem.empty()) {
+        std::ostringstream s;
+        s << "stopped at t = " << t << " s: " << problem;
+        result.error = s.str();
+        break;
+      }
+      if (flag == ARK_TSTOP_RETURN && next_stop + 1 < stops.size()) {
+        // A prescribed profile has a derivative jump here: restart the integrator.
+        ++next_stop;
+        stepper->stats(result);
+        stepper->reset(t, y);
+        stepper->stopTime(stops[next_stop]);
+      }
+    }
+    // Final output at t_end if the interval does not divide the duration.
+    if (result.error.empty() && keep_going && t >= t_end && (k_out - 1) * dt_out < t_end * (1.0 - 1e-14)) {
+      if (cb.output) cb.output(t_end, N_VGetArrayPointer(y));
+    }
+    stepper->stats(result);
+    result.t_end = t;
+  }
+  result.ok = result.error.empty();
+  N_VDestroy(y);
+  N_VDestroy(yout);
+  SUNContext_Free(&ctx);
+  result.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return result;
+}
+
+}  // namespace tethys

@@ -1,0 +1,15 @@
+// The paper's systems built in C++ (parameters from the paper's "Results and Discussion"; see
+// DESIGN.md "Parameters of the paper's cases").
+#pragma once
+
+#include "tethys/spec.hpp"
+
+namespace tethys::testing {
+
+/// Three-body STSS: 90 t station, tether (EA 61645 N, 4.9 kg/km, 0.5 % damping), 500 kg
+/// subsatellite, 289 km circular orbit.
+SystemSpec stss3(double length_m, int modes, FirstLinkMode mode);
+/// Two equal 200 kg bodies with a 3 kg/km tether (BICEPS / OEDIPUS).
+SystemSpec biceps(double length_m, int modes, FirstLinkMode mode);
+
+}  // namespace tethys::testing

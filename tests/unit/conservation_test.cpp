@@ -1,0 +1,90 @@
+// Invariants over one orbit at tight tolerance, damping off, constant lengths and offsets
+// (DESIGN.md point 8). Drift is measured against the energy and angular momentum of the motion
+// relative to the centre of mass, since the orbital totals would hide errors.
+// Floor: the total energy (2.7e12 J) is evaluated to a few ulps, about 3e-3 J, whatever the
+// tolerance; the relative-motion energy of the paper's 20 km station case is 1.4e5 J, so the
+// floor is 2e-8 of it (measured drift at rtol 1e-10 ... 1e-12: 2e-8 ... 7e-8). With a 2 km tether
+// (E_rel 1.3e3 J) the same floor is 2e-6, which is why the test uses the paper's length.
+#include <gtest/gtest.h>
+
+#include "../support/paper_systems.hpp"
+#include "tethys/invariants.hpp"
+#include "tethys/simulate.hpp"
+
+namespace tethys {
+namespace {
+
+struct Drift {
+  double energy = 0, angmom = 0, jacobi = 0;
+};
+
+Drift runOneOrbit(SystemSpec spec, double eccentricity) {
+  spec.orbit.eccentricity = eccentricity;
+  spec.orbit.semi_major_axis = kEarthRadius + 289e3 + (eccentricity > 0 ? 300e3 : 0.0);
+  for (auto& l : spec.links) {
+    if (l.kind == LinkKind::kTether) l.tether.damping = 0.0;
+    l.initial.pitch = 2 * kDegToRad;
+    l.initial.roll = 1 * kDegToRad;
+  }
+  spec.links[1].initial.longitudinal = {0.05};
+  spec.links[1].initial.in_plane = {0.5};
+  spec.links[1].initial.out_of_plane = {0.5};
+  const Model model = compile(spec);
+  const VecX y0 = initialState(model);
+  SimulationSpec sim;
+  sim.duration = model.orbit.period();
+  sim.output_interval = sim.duration / 200;
+  sim.rtol = 1e-11;
+  sim.atol = 1e-11;
+  Workspace ws(model);
+  double E0 = 0, Erel0 = 0, J0 = 0;
+  Vec3 H0, Hrel0;
+  Drift d;
+  const double n = model.orbit.meanMotion();
+  SimulationCallbacks cb;
+  bool first = true;
+  cb.output = [&](double t, const double* y) {
+    computePositions(model, ws, t, y);
+    computeVelocities(model, ws, y);
+    const Invariants inv = computeInvariants(model, ws);
+    const double J = inv.energy() - n * inv.angular_momentum.z();
+    if (first) {
+      E0 = inv.energy();
+      H0 = inv.angular_momentum;
+      Erel0 = std::abs(inv.energyRelative(model.orbit.mu()));
+      Hrel0 = inv.angularMomentumRelative();
+      J0 = J;
+      first = false;
+    }
+    d.energy = std::max(d.energy, std::abs(inv.energy() - E0) / Erel0);
+    d.angmom = std::max(d.angmom, (inv.angular_momentum - H0).norm() / Hrel0.norm());
+    d.jacobi = std::max(d.jacobi, std::abs(J - J0) / Erel0);
+    return true;
+  };
+  const SimulationResult r = simulate(model, sim, y0, cb);
+  EXPECT_TRUE(r.ok) << r.error;
+  return d;
+}
+
+TEST(Conservation, FreePlatformCircularOrbit) {
+  const Drift d = runOneOrbit(testing::stss3(20000.0, 1, FirstLinkMode::kFree), 0.0);
+  std::printf("free circular: energy drift %.3e, angular momentum drift %.3e\n", d.energy, d.angmom);
+  EXPECT_LE(d.energy, 1e-6);
+  EXPECT_LE(d.angmom, 1e-6);
+}
+
+TEST(Conservation, FreePlatformEllipticOrbit) {
+  const Drift d = runOneOrbit(testing::stss3(20000.0, 1, FirstLinkMode::kFree), 0.02);
+  std::printf("free elliptic: energy drift %.3e, angular momentum drift %.3e\n", d.energy, d.angmom);
+  EXPECT_LE(d.energy, 1e-6);
+  EXPECT_LE(d.angmom, 1e-6);
+}
+
+TEST(Conservation, PinnedPlatformJacobiIntegral) {
+  const Drift d = runOneOrbit(testing::stss3(20000.0, 1, FirstLinkMode::kPinned), 0.0);
+  std::printf("pinned circular: Jacobi integral drift %.3e\n", d.jacobi);
+  EXPECT_LE(d.jacobi, 1e-6);
+}
+
+}  // namespace
+}  // namespace tethys
