@@ -10,7 +10,7 @@ endif()
 
 option(TETHYS_BUILD_TESTS "Build the tests" ON)
 option(TETHYS_BUILD_BENCH "Build the benchmarks" OFF)
-option(TETHYS_BUILD_APP "Build the tethys command-line program" OFF)
+option(TETHYS_BUILD_APP "Build the tethys command-line program" ON)
 set(TETHYS_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 
 if(TETHYS_SANITIZE)
@@ -36,6 +36,8 @@ add_library(tethys
   src/chain/invariants.cpp
   src/chain/outputs.cpp
   src/integrate/simulate.cpp
+  src/io/scenario_yaml.cpp
+  src/io/results_writer.cpp
 )
 add_library(tethys::tethys ALIAS tethys)
 target_include_directories(tethys PUBLIC

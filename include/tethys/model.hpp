@@ -71,6 +71,11 @@ Model compile(const SystemSpec& spec);
 /// of the reference orbit at t = 0), with longitudinal modes at static equilibrium where asked.
 VecX initialState(const Model& model);
 
+struct Workspace;
+/// Inverse dynamics with all free accelerations zero: the generalized forces (one per free
+/// velocity, state order) that would hold every coordinate in its present motion. O(N).
+void holdingForces(const Model& model, Workspace& ws, double t, const double* y, VecX& holding);
+
 /// First longitudinal natural frequency used in the Rayleigh damping of eq. (20) [rad/s]:
 /// a spring EA/l between a fixed root and the tip mass plus one third of the tether mass
 /// (Rayleigh-Ritz with the linear mode U_1 = xi); pi/2 sqrt(EA/rho)/l for a free end.

@@ -41,6 +41,37 @@ void placeFirstLink(const Model& model, VecX& y) {
 
 }  // namespace
 
+void holdingForces(const Model& model, Workspace& ws, double t, const double* y, VecX& holding) {
+  computePositions(model, ws, t, y);
+  computeVelocities(model, ws, y);
+  computeLinkTerms(model, ws);
+  const int n = model.numLinks();
+  // Link accelerations with every free acceleration zero: only the joint biases remain.
+  for (int k = 0; k < n; ++k) {
+    LinkCache& c = ws.links[k];
+    c.vdot.setZero();
+    if (k == 0) {
+      c.vdot.head<3>() = ws.orbit_state.a;  // pinned orbit, or a free link held on the reference
+    } else {
+      const LinkCache& p = ws.links[k - 1];
+      c.vdot.head<3>() = c.gamma;
+      c.vdot.head<3>().noalias() += p.B * p.vdot;
+    }
+  }
+  // Backward sweep: joint forces from the D rows, holding forces in the other rows.
+  for (int k = n - 1; k >= 0; --k) {
+    LinkCache& c = ws.links[k];
+    VecX res = c.M * c.vdot - c.h;
+    if (k + 1 < n) res += c.B.transpose() * ws.links[k + 1].lambda;
+    const bool joint = k > 0 || model.pinned();
+    c.lambda = joint ? Vec3(res.head<3>()) : Vec3::Zero();
+    res.head<3>() -= c.lambda;
+    const LinkModel& lm = model.links[k];
+    const int skip = (k == 0 && !model.pinned()) ? 0 : 3;
+    for (int i = skip; i < lm.nv; ++i) holding[lm.vel_offset + i - skip] = res[i];
+  }
+}
+
 VecX initialState(const Model& model) {
   VecX y = VecX::Zero(model.stateSize());
   const OrbitState o = model.orbit.at(0.0);
@@ -93,33 +124,31 @@ VecX initialState(const Model& model) {
   }
   placeFirstLink(model, y);
   if (!eq_index.empty()) {
-    // Newton on the longitudinal accelerations: find delta_x with delta_x'' = 0 (the static
-    // stretch under the gravity-gradient tension), the rest of the state as given.
+    // Partial static equilibrium: the stretch at which the longitudinal equations balance while
+    // every other coordinate is held in its present motion (all free accelerations zero). The
+    // holding forces come from an O(N) inverse-dynamics sweep; Newton on the longitudinal rows.
     const int ne = static_cast<int>(eq_index.size());
-    Workspace ws(model);
-    VecX ydot(model.stateSize());
-    // Velocity index of a position index: positions and velocities of a tether share layout.
     std::vector<int> vel_index(ne);
-    for (int i = 0; i < ne; ++i) {
-      for (const LinkModel& lm : model.links) {
+    for (int i = 0; i < ne; ++i)
+      for (const LinkModel& lm : model.links)
         if (eq_index[i] >= lm.pos_offset && eq_index[i] < lm.pos_offset + lm.npos)
-          vel_index[i] = model.npos + lm.vel_offset + (eq_index[i] - lm.pos_offset);
-      }
-    }
-    auto accel = [&](const VecX& state, VecX& r) {
-      evaluateDerivative(model, ws, 0.0, state.data(), ydot.data());
-      for (int i = 0; i < ne; ++i) r[i] = ydot[vel_index[i]];
+          vel_index[i] = lm.vel_offset + (eq_index[i] - lm.pos_offset);
+    Workspace ws(model);
+    VecX holding(model.nvel);
+    auto residual = [&](const VecX& state, VecX& r) {
+      holdingForces(model, ws, 0.0, state.data(), holding);
+      for (int i = 0; i < ne; ++i) r[i] = holding[vel_index[i]];
     };
     VecX r(ne), r2(ne);
     MatX Jac(ne, ne);
-    for (int iter = 0; iter < 20; ++iter) {
-      accel(y, r);
+    for (int iter = 0; iter < 30; ++iter) {
+      residual(y, r);
       for (int j = 0; j < ne; ++j) {
         const double h = 1e-6 * std::max(1e-3, std::abs(y[eq_index[j]]));
         VecX yp = y;
         yp[eq_index[j]] += h;
         placeFirstLink(model, yp);
-        accel(yp, r2);
+        residual(yp, r2);
         Jac.col(j) = (r2 - r) / h;
       }
       const VecX step = Jac.fullPivLu().solve(-r);
@@ -127,8 +156,8 @@ VecX initialState(const Model& model) {
       placeFirstLink(model, y);
       double scale = 0.0;
       for (int j = 0; j < ne; ++j) scale = std::max(scale, std::abs(y[eq_index[j]]));
-      if (step.cwiseAbs().maxCoeff() <= 1e-12 * std::max(scale, 1e-9)) break;
-      if (iter == 19) throw SpecError("initial.longitudinal_m", "static equilibrium stretch did not converge");
+      if (step.cwiseAbs().maxCoeff() <= 1e-13 * std::max(scale, 1e-9)) break;
+      if (iter == 29) throw SpecError("initial.longitudinal_m", "static equilibrium stretch did not converge");
     }
   }
   return y;

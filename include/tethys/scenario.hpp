@@ -1,0 +1,45 @@
+// Scenario files (YAML): reading, `--set` overrides, and errors that name the file, line,
+// column and key. Every key is documented in docs/scenario.md.
+#pragma once
+
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "tethys/spec.hpp"
+
+namespace tethys {
+
+/// An error in a scenario file or an override: "file:line:column: key: message".
+class ScenarioError : public std::runtime_error {
+ public:
+  ScenarioError(const std::string& location, const std::string& key, const std::string& message);
+  const std::string& location() const { return location_; }
+  const std::string& key() const { return key_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  std::string location_, key_, message_;
+};
+
+struct LoadedScenario {
+  ScenarioSpec spec;
+  std::string source;                              // file name
+  std::map<std::string, std::string> locations;    // dotted key path -> "file:line:column"
+  /// The location of a key path, or of its nearest ancestor that has one.
+  std::string locate(const std::string& key) const;
+};
+
+/// Reads a scenario file and applies overrides "dotted.path=value" (links addressed by name,
+/// e.g. "links.tether.tether.damping=0"). Throws ScenarioError.
+LoadedScenario loadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+/// The same from YAML text (source names it in errors).
+LoadedScenario parseScenario(const std::string& yaml_text, const std::string& source,
+                             const std::vector<std::string>& overrides = {});
+
+/// Reads the scenario and compiles its model; compile errors are reported at the key's location.
+struct Model;
+Model compileScenario(const LoadedScenario& scenario);
+
+}  // namespace tethys
