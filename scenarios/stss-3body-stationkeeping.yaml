@@ -8,7 +8,8 @@
 # pitch and 1 deg roll; delta_x(0) = 14 m, delta_y(0) = delta_z(0) = 1 m; offset d = (1, 1, 1) m.
 # Not in the paper, chosen here:
 #  - the lever arm of the tether on the subsatellite ("fixed at an arbitrary point"): the
-#    subsatellite's centre of mass sits 0.5 m, 0.2 m, 0.1 m from the attachment (body axes);
+#    subsatellite's centre of mass sits 0.5 m beyond the attachment along its x axis (body axes),
+#    a lever for the tension (with a sideways offset the body would swing about a tilted equilibrium);
 #  - delta_y, delta_z are modal coordinates (the mid-length deflection is sqrt(2) delta);
 #  - the platform's orbit is prescribed (pinned), the paper's reading of Lambda in R^3N;
 #  - the time span (4 orbits) and the output interval.
@@ -34,7 +35,7 @@ links:
     rigid:
       mass_kg: 500
       inertia_kgm2: [[200, 0, 0], [0, 400, 0], [0, 0, 400]]
-      center_of_mass_m: [0.5, 0.2, 0.1]
+      center_of_mass_m: [0.5, 0, 0]
     attachment: {offset_m: [0, 0, 0]}
     initial: {pitch_deg: 2, roll_deg: 1}
 simulation:

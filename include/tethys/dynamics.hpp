@@ -26,22 +26,23 @@ struct Workspace;
 /// Called inside every state-derivative evaluation after positions and velocities are known
 /// (read them from the workspace); writes loads. Must not allocate if the hot path is to stay
 /// allocation free.
-using LoadFunction = std::function<void(double t, const Model&, const Workspace&, std::vector<LinkLoads>&)>;
+using LoadFunction =
+    std::function<void(double t, const Model&, const Workspace&, std::vector<LinkLoads>&)>;
 
 /// Position-dependent fields of a tether (body frame), as coefficients over the modal basis.
 struct TetherCache {
-  double l = 0, ldot = 0, lddot = 0;     // [m], [m/s], [m/s^2]
-  double alpha = 0, beta = 0;            // [rad] pitch and roll of the tether frame in P
-  double alphadot = 0, betadot = 0;      // [rad/s]
-  Eigen::Matrix<double, 3, 2> E;         // omega_B = E (alphadot, betadot)
-  Vec3 omegadot_bias_B;                  // Edot thetadot
-  VecX delta, deltadot;                  // modal coordinates [m], rates [m/s]
-  MatX Cg, Cgd, Cgdd, Cf;                // 3 x nb: g, gdot, gddot bias, force per unit mass
-  MatX GCgT, GCfT;                       // nb x 3: G Cg^T, G Cf^T
-  VecX fmodal;                           // nf: generalized forces on delta
-  VecX strain_grad, damping_force;       // nf
-  VecX work_t1, work_t2, work_t3;        // nt scratch
-  VecX work_t4;                          // nt scratch
+  double l = 0, ldot = 0, lddot = 0;  // [m], [m/s], [m/s^2]
+  double alpha = 0, beta = 0;         // [rad] pitch and roll of the tether frame in P
+  double alphadot = 0, betadot = 0;   // [rad/s]
+  Eigen::Matrix<double, 3, 2> E;      // omega_B = E (alphadot, betadot)
+  Vec3 omegadot_bias_B;               // Edot thetadot
+  VecX delta, deltadot;               // modal coordinates [m], rates [m/s]
+  MatX Cg, Cgd, Cgdd, Cf;             // 3 x nb: g, gdot, gddot bias, force per unit mass
+  MatX GCgT, GCfT;                    // nb x 3: G Cg^T, G Cf^T
+  VecX fmodal;                        // nf: generalized forces on delta
+  VecX strain_grad, damping_force;    // nf
+  VecX work_t1, work_t2, work_t3;     // nt scratch
+  VecX work_t4;                       // nt scratch
 };
 
 struct LinkCache {
@@ -50,28 +51,28 @@ struct LinkCache {
   Vec3 D = Vec3::Zero();      // [m] frame origin in P
   Vec3 p_B = Vec3::Zero();    // [m] attachment point of the next joint, this link's frame
   Vec3 pdot_B = Vec3::Zero(), pddot_presc_B = Vec3::Zero();
-  double m = 0;               // [kg] mass at t
-  double mdot = 0;            // [kg/s]
-  Vec3 S_B, Sdot_B;           // [kg m] first moment about the origin
-  Mat3 J_B, Jdot_B;           // [kg m^2] inertia about the origin
-  Mat3 Pi_B;                  // [kg m^2] second moment int r r^T dm about the origin
+  double m = 0;      // [kg] mass at t
+  double mdot = 0;   // [kg/s]
+  Vec3 S_B, Sdot_B;  // [kg m] first moment about the origin
+  Mat3 J_B, Jdot_B;  // [kg m^2] inertia about the origin
+  Mat3 Pi_B;         // [kg m^2] second moment int r r^T dm about the origin
   // velocity stage
   Vec3 Ddot = Vec3::Zero();     // [m/s] in P
   Vec3 omega_B = Vec3::Zero();  // [rad/s] body axes
   VecX v;                       // link velocity, Ddot first
   // link terms
-  MatX M;                       // nv x nv
+  MatX M;  // nv x nv
   Eigen::LLT<MatX> llt;
-  VecX h;                       // generalized forces minus velocity terms
-  MatX B;                       // 3 x nv: velocity of the next joint's attachment point
-  Vec3 gamma = Vec3::Zero();    // acceleration bias of the joint at this link's root
+  VecX h;                     // generalized forces minus velocity terms
+  MatX B;                     // 3 x nv: velocity of the next joint's attachment point
+  Vec3 gamma = Vec3::Zero();  // acceleration bias of the joint at this link's root
   // solve
-  VecX u;                       // M^-1 h
-  MatX Y, Z;                    // M^-1 A^T, M^-1 B^T (nv x 3)
-  Mat3 schur, off;              // block-tridiagonal factor blocks
+  VecX u;           // M^-1 h
+  MatX Y, Z;        // M^-1 A^T, M^-1 B^T (nv x 3)
+  Mat3 schur, off;  // block-tridiagonal factor blocks
   Eigen::LLT<Mat3> schur_llt;
   Vec3 rhs = Vec3::Zero();
-  Vec3 lambda = Vec3::Zero();   // [N] force of joint at the root on this link, P frame
+  Vec3 lambda = Vec3::Zero();  // [N] force of joint at the root on this link, P frame
   VecX vdot;
   TetherCache tether;
 };
@@ -95,6 +96,7 @@ bool evaluateDerivative(const Model& model, Workspace& ws, double t, const doubl
 
 /// Gravity of eq. (17) for a body with mass m, first moment S and second moment Pi (about the
 /// frame origin, P axes) at D: potential [J] and force -dV/dD [N].
-double gravityPotential(double mu, double m, const Vec3& S, const Mat3& Pi, const Vec3& D, Vec3* force);
+double gravityPotential(double mu, double m, const Vec3& S, const Mat3& Pi, const Vec3& D,
+                        Vec3* force);
 
 }  // namespace tethys

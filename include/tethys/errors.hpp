@@ -10,7 +10,9 @@ namespace tethys {
 class SpecError : public std::runtime_error {
  public:
   SpecError(const std::string& where, const std::string& what)
-      : std::runtime_error(where.empty() ? what : where + ": " + what), where_(where), what_(what) {}
+      : std::runtime_error(where.empty() ? what : where + ": " + what),
+        where_(where),
+        what_(what) {}
   const std::string& where() const { return where_; }
   const std::string& message() const { return what_; }
 

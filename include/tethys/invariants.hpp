@@ -6,14 +6,14 @@
 namespace tethys {
 
 struct Invariants {
-  double kinetic = 0.0;          // [J]
-  double gravity = 0.0;          // [J] eq. (17)
-  double strain = 0.0;           // [J] eq. (19)
-  double dissipation = 0.0;      // [W] Rayleigh function W of eq. (20)
+  double kinetic = 0.0;      // [J]
+  double gravity = 0.0;      // [J] eq. (17)
+  double strain = 0.0;       // [J] eq. (19)
+  double dissipation = 0.0;  // [W] Rayleigh function W of eq. (20)
   double energy() const { return kinetic + gravity + strain; }
-  Vec3 momentum = Vec3::Zero();         // [kg m/s] P frame
-  Vec3 angular_momentum = Vec3::Zero(); // [kg m^2/s] about Earth's centre, P frame
-  double mass = 0.0;                    // [kg]
+  Vec3 momentum = Vec3::Zero();                   // [kg m/s] P frame
+  Vec3 angular_momentum = Vec3::Zero();           // [kg m^2/s] about Earth's centre, P frame
+  double mass = 0.0;                              // [kg]
   Vec3 r_cm = Vec3::Zero(), v_cm = Vec3::Zero();  // [m], [m/s] P frame
   /// Energy and angular momentum of the motion relative to the centre of mass.
   double energyRelative(double mu) const;

@@ -14,19 +14,19 @@
 namespace tethys {
 
 struct RigidModel {
-  double mass = 0.0;           // [kg] at t = 0
-  Vec3 first_moment_B;         // [kg m] S = m c about the frame origin, body axes, t = 0
-  Mat3 inertia_origin_B;       // [kg m^2] about the frame origin, body axes, t = 0
+  double mass = 0.0;      // [kg] at t = 0
+  Vec3 first_moment_B;    // [kg m] S = m c about the frame origin, body axes, t = 0
+  Mat3 inertia_origin_B;  // [kg m^2] about the frame origin, body axes, t = 0
   // The rigid body that holds the deployer of the next tether carries the stowed tether as a
   // point mass at the attachment point (DESIGN.md point 6): m(t) = m(0) - rho (l(t) - l(0)).
-  int deploys_tether = -1;     // index of the tether it deploys, or -1
+  int deploys_tether = -1;           // index of the tether it deploys, or -1
   Vec3 stow_point_B = Vec3::Zero();  // [m] where the stowed tether sits (attachment at t = 0)
 };
 
 struct TetherModel {
-  double ea = 0.0;        // [N]
-  double density = 0.0;   // [kg/m]
-  double damping = 0.0;   // [-] eta_d
+  double ea = 0.0;       // [N]
+  double density = 0.0;  // [kg/m]
+  double damping = 0.0;  // [-] eta_d
   bool tension_only = false;
   Profile length = Profile::constant(1.0);  // [m]
   double length0 = 0.0;                     // [m] l(0)
@@ -54,8 +54,8 @@ struct Model {
   std::string name;
   std::vector<LinkModel> links;
   FirstLinkMode first_link = FirstLinkMode::kPinned;
-  KeplerOrbit orbit;   // reference orbit in the simulation frame P (pinned link 0, or the CM)
-  Mat3 eci_from_P;     // rotation from the simulation frame P to the Earth-centred inertial frame
+  KeplerOrbit orbit;  // reference orbit in the simulation frame P (pinned link 0, or the CM)
+  Mat3 eci_from_P;    // rotation from the simulation frame P to the Earth-centred inertial frame
   int npos = 0, nvel = 0;
   int stateSize() const { return npos + nvel; }
   int numLinks() const { return static_cast<int>(links.size()); }

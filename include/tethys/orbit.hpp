@@ -7,7 +7,7 @@
 namespace tethys {
 
 struct OrbitState {
-  Vec3 r, v, a;   // [m], [m/s], [m/s^2] in P
+  Vec3 r, v, a;               // [m], [m/s], [m/s^2] in P
   double true_anomaly = 0.0;  // [rad]
 };
 
@@ -16,7 +16,7 @@ class KeplerOrbit {
   KeplerOrbit() = default;
   KeplerOrbit(double mu, double semi_major_axis, double eccentricity, double true_anomaly0);
   OrbitState at(double t) const;
-  double meanMotion() const { return n_; }   // [rad/s]
+  double meanMotion() const { return n_; }          // [rad/s]
   double period() const { return 2.0 * kPi / n_; }  // [s]
   double mu() const { return mu_; }
   double semiMajorAxis() const { return a_; }

@@ -11,14 +11,14 @@ namespace tethys {
 
 /// Per-tether physical quantities (after evaluateDerivative).
 struct TetherOutputs {
-  double stretch_tip = 0.0;     // [m] u(l)
-  double inplane_mid = 0.0;     // [m] v(l/2)
-  double outplane_mid = 0.0;    // [m] w(l/2)
-  double tension_base = 0.0;    // [N] EA eps(0)
-  double tension_tip = 0.0;     // [N] EA eps(l)
-  double min_strain = 0.0;      // [-] smallest strain on 65 points along the tether
-  double length_force = 0.0;    // [N] f_l: generalized force the reel applies on l (eq. for l)
-  double reel_power = 0.0;      // [W] f_l ldot
+  double stretch_tip = 0.0;   // [m] u(l)
+  double inplane_mid = 0.0;   // [m] v(l/2)
+  double outplane_mid = 0.0;  // [m] w(l/2)
+  double tension_base = 0.0;  // [N] EA eps(0)
+  double tension_tip = 0.0;   // [N] EA eps(l)
+  double min_strain = 0.0;    // [-] smallest strain on 65 points along the tether
+  double length_force = 0.0;  // [N] f_l: generalized force the reel applies on l (eq. for l)
+  double reel_power = 0.0;    // [W] f_l ldot
 };
 
 TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k);
@@ -36,7 +36,8 @@ class OutputTable {
   explicit OutputTable(const Model& model);
   const std::vector<std::string>& columns() const { return columns_; }
   /// Evaluates the state (the workspace is overwritten) and fills one row.
-  void row(const Model& model, Workspace& ws, double t, const double* y, std::vector<double>& out) const;
+  void row(const Model& model, Workspace& ws, double t, const double* y,
+           std::vector<double>& out) const;
   int index(const std::string& name) const;
 
  private:

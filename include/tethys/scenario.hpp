@@ -25,15 +25,16 @@ class ScenarioError : public std::runtime_error {
 
 struct LoadedScenario {
   ScenarioSpec spec;
-  std::string source;                              // file name
-  std::map<std::string, std::string> locations;    // dotted key path -> "file:line:column"
+  std::string source;                            // file name
+  std::map<std::string, std::string> locations;  // dotted key path -> "file:line:column"
   /// The location of a key path, or of its nearest ancestor that has one.
   std::string locate(const std::string& key) const;
 };
 
 /// Reads a scenario file and applies overrides "dotted.path=value" (links addressed by name,
 /// e.g. "links.tether.tether.damping=0"). Throws ScenarioError.
-LoadedScenario loadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+LoadedScenario loadScenario(const std::string& path,
+                            const std::vector<std::string>& overrides = {});
 /// The same from YAML text (source names it in errors).
 LoadedScenario parseScenario(const std::string& yaml_text, const std::string& source,
                              const std::vector<std::string>& overrides = {});

@@ -14,8 +14,8 @@ namespace tethys {
 
 struct SimulationResult {
   bool ok = true;
-  std::string error;       // empty when ok
-  double t_end = 0.0;      // [s] last time reached
+  std::string error;   // empty when ok
+  double t_end = 0.0;  // [s] last time reached
   long steps = 0, rhs_evaluations = 0, failed_steps = 0;
   double wall_time = 0.0;  // [s]
 };

@@ -13,26 +13,26 @@ namespace tethys {
 enum class LinkKind { kRigid, kTether };
 
 struct RigidSpec {
-  double mass = 0.0;                       // [kg] (for a deployer: including the stowed tether)
-  Mat3 inertia_cm = Mat3::Zero();          // [kg m^2] about the centre of mass, body axes
-  Vec3 center_of_mass = Vec3::Zero();      // [m] from the frame origin (the joint), body axes
+  double mass = 0.0;                   // [kg] (for a deployer: including the stowed tether)
+  Mat3 inertia_cm = Mat3::Zero();      // [kg m^2] about the centre of mass, body axes
+  Vec3 center_of_mass = Vec3::Zero();  // [m] from the frame origin (the joint), body axes
 };
 
 struct TetherSpec {
-  double ea = 0.0;        // [N] axial stiffness E A
-  double density = 0.0;   // [kg/m] linear density rho
-  double damping = 0.0;   // [-] structural damping coefficient eta_d of eq. (20)
+  double ea = 0.0;       // [N] axial stiffness E A
+  double density = 0.0;  // [kg/m] linear density rho
+  double damping = 0.0;  // [-] structural damping coefficient eta_d of eq. (20)
   int n_longitudinal = 1, n_in_plane = 1, n_out_of_plane = 1;  // modes per direction (>= 0)
-  Profile length = Profile::constant(1.0);                      // [m] l(t)
+  Profile length = Profile::constant(1.0);                     // [m] l(t)
   bool tension_only = false;  // no compressive strain energy (slack tether model)
 };
 
 /// Initial conditions of one link, relative to the local orbital frame (x local vertical,
 /// y along-track, z orbit normal) as the paper gives them.
 struct LinkInitial {
-  double pitch = 0.0, roll = 0.0, yaw = 0.0;                 // [rad] 3-2-1 angles
-  double pitch_rate = 0.0, roll_rate = 0.0, yaw_rate = 0.0;  // [rad/s] angle rates
-  std::vector<double> longitudinal, in_plane, out_of_plane;  // [m] modal coordinates
+  double pitch = 0.0, roll = 0.0, yaw = 0.0;                                // [rad] 3-2-1 angles
+  double pitch_rate = 0.0, roll_rate = 0.0, yaw_rate = 0.0;                 // [rad/s] angle rates
+  std::vector<double> longitudinal, in_plane, out_of_plane;                 // [m] modal coordinates
   std::vector<double> longitudinal_rate, in_plane_rate, out_of_plane_rate;  // [m/s]
   bool longitudinal_equilibrium = false;  // solve the static stretch instead
 };
@@ -54,7 +54,7 @@ struct OrbitSpec {
   double semi_major_axis = kEarthRadius + 289e3;  // [m]
   double eccentricity = 0.0;
   double inclination = 0.0, raan = 0.0, arg_perigee = 0.0, true_anomaly = 0.0;  // [rad]
-  double mu = kEarthMu;                                                      // [m^3/s^2]
+  double mu = kEarthMu;                                                         // [m^3/s^2]
   FirstLinkMode first_link = FirstLinkMode::kPinned;
 };
 

@@ -15,8 +15,8 @@ using Quat = Eigen::Quaterniond;
 inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kDegToRad = kPi / 180.0;
 inline constexpr double kRadToDeg = 180.0 / kPi;
-inline constexpr double kEarthMu = 3.986004418e14;      // [m^3/s^2]
-inline constexpr double kEarthRadius = 6378137.0;       // [m] equatorial radius (WGS-84)
+inline constexpr double kEarthMu = 3.986004418e14;  // [m^3/s^2]
+inline constexpr double kEarthRadius = 6378137.0;   // [m] equatorial radius (WGS-84)
 
 /// Skew-symmetric cross-product matrix: skew(a) * b == a.cross(b).
 inline Mat3 skew(const Vec3& a) {

@@ -113,7 +113,8 @@ void computeVelocities(const Model& model, Workspace& ws, const double* y) {
     } else {
       // Eq. (34): velocity of the joint = velocity of the parent's attachment point.
       const LinkCache& parent = ws.links[k - 1];
-      c.Ddot.noalias() = parent.Ddot + parent.T * (parent.omega_B.cross(parent.p_B) + parent.pdot_B);
+      c.Ddot.noalias() =
+          parent.Ddot + parent.T * (parent.omega_B.cross(parent.p_B) + parent.pdot_B);
     }
     c.v.head<3>() = c.Ddot;
     if (lm.isTether()) {
@@ -143,9 +144,11 @@ void computeLinkTerms(const Model& model, Workspace& ws) {
       c.gamma = model.pinned() ? ws.orbit_state.a : Vec3::Zero();
     } else {
       const LinkCache& p = ws.links[k - 1];
-      const Vec3 wdot_bias = model.links[k - 1].isTether() ? p.tether.omegadot_bias_B : Vec3::Zero();
+      const Vec3 wdot_bias =
+          model.links[k - 1].isTether() ? p.tether.omegadot_bias_B : Vec3::Zero();
       const Vec3& w = p.omega_B;
-      c.gamma.noalias() = p.T * (wdot_bias.cross(p.p_B) + w.cross(w.cross(p.p_B)) + 2.0 * w.cross(p.pdot_B) + p.pddot_presc_B);
+      c.gamma.noalias() = p.T * (wdot_bias.cross(p.p_B) + w.cross(w.cross(p.p_B)) +
+                                 2.0 * w.cross(p.pdot_B) + p.pddot_presc_B);
     }
   }
 }
@@ -202,7 +205,8 @@ void solveChain(const Model& model, Workspace& ws) {
   }
 }
 
-bool evaluateDerivative(const Model& model, Workspace& ws, double t, const double* y, double* ydot) {
+bool evaluateDerivative(const Model& model, Workspace& ws, double t, const double* y,
+                        double* ydot) {
   computePositions(model, ws, t, y);
   computeVelocities(model, ws, y);
   computeLinkTerms(model, ws);

@@ -34,7 +34,8 @@ Invariants computeInvariants(const Model& model, const Workspace& ws) {
     } else {
       const Vec3 v_B = T.transpose() * c.Ddot;
       const Vec3& w = c.omega_B;
-      inv.kinetic += 0.5 * c.m * c.Ddot.squaredNorm() + v_B.dot(w.cross(c.S_B)) + 0.5 * w.dot(c.J_B * w);
+      inv.kinetic +=
+          0.5 * c.m * c.Ddot.squaredNorm() + v_B.dot(w.cross(c.S_B)) + 0.5 * w.dot(c.J_B * w);
       P = c.m * c.Ddot + T * w.cross(c.S_B);
       H = c.D.cross(P) + T * (c.S_B.cross(v_B) + c.J_B * w);
     }

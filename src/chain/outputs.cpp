@@ -12,7 +12,9 @@ namespace tethys {
 namespace {
 
 // sum_rows int A_r B_r dxi for coefficient fields A, B (3 x nb).
-double fieldDot(const ModalIntegrals& mi, const MatX& A, const MatX& B) { return (A * mi.gram * B.transpose()).trace(); }
+double fieldDot(const ModalIntegrals& mi, const MatX& A, const MatX& B) {
+  return (A * mi.gram * B.transpose()).trace();
+}
 
 }  // namespace
 
@@ -30,7 +32,8 @@ TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k) {
   o.tension_base = tm.ea * detail::tetherStrainAt(tm, tc, 0.0);
   o.tension_tip = tm.ea * detail::tetherStrainAt(tm, tc, 1.0);
   o.min_strain = 1e300;
-  for (int i = 0; i <= 64; ++i) o.min_strain = std::min(o.min_strain, detail::tetherStrainAt(tm, tc, i / 64.0));
+  for (int i = 0; i <= 64; ++i)
+    o.min_strain = std::min(o.min_strain, detail::tetherStrainAt(tm, tc, i / 64.0));
 
   // The l equation (l treated as a coordinate with a multiplier f_l), evaluated after the solve:
   //   f_l = d/dt dK/dldot - dK/dl + dV/dl - Q_l.
@@ -57,7 +60,8 @@ TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k) {
   for (int j = 0; j < nz; ++j) slope0.z() += shapeVd(j, 0.0) * tc.delta[nx + ny + j];
   const Vec3 s0 = T * (Vec3::UnitX() + slope0 / l);
   const Vec3 Rdot0 = c.Ddot + ld * s0;
-  double fl = m * fieldDot(mi, Cacc, Cs) + rho * ld * Rdot0.dot(s0) - 0.5 * rho * Rdot0.squaredNorm();
+  double fl =
+      m * fieldDot(mi, Cacc, Cs) + rho * ld * Rdot0.dot(s0) - 0.5 * rho * Rdot0.squaredNorm();
   // Gravity: the label form dV_t/dl = rho v(root) + int rho grad v . T s dx.
   const double mu = model.orbit.mu();
   const Vec3 d_B = T.transpose() * c.D;
@@ -130,16 +134,17 @@ OutputTable::OutputTable(const Model& model) {
       for (int j = 0; j < mi.nx; ++j) c.push_back(n + ".long" + std::to_string(j + 1) + "_m");
       for (int j = 0; j < mi.ny; ++j) c.push_back(n + ".inplane" + std::to_string(j + 1) + "_m");
       for (int j = 0; j < mi.nz; ++j) c.push_back(n + ".outplane" + std::to_string(j + 1) + "_m");
-      for (const char* s : {".stretch_tip_m", ".inplane_mid_m", ".outplane_mid_m", ".tension_base_n",
-                            ".tension_tip_n", ".reel_force_n", ".slack"})
+      for (const char* s : {".stretch_tip_m", ".inplane_mid_m", ".outplane_mid_m",
+                            ".tension_base_n", ".tension_tip_n", ".reel_force_n", ".slack"})
         c.push_back(n + s);
     }
     if (k > 0 || model.pinned())
-      for (const char* s : {".joint_force_x_n", ".joint_force_y_n", ".joint_force_z_n"}) c.push_back(n + s);
+      for (const char* s : {".joint_force_x_n", ".joint_force_y_n", ".joint_force_z_n"})
+        c.push_back(n + s);
   }
-  for (const char* s : {"energy_j", "angmom_x", "angmom_y", "angmom_z", "energy_rel_j", "angmom_rel",
-                        "jacobi_j", "power_prescribed_w", "dissipation_w", "mass_kg", "orbit_radius_m",
-                        "true_anomaly_deg"})
+  for (const char* s :
+       {"energy_j", "angmom_x", "angmom_y", "angmom_z", "energy_rel_j", "angmom_rel", "jacobi_j",
+        "power_prescribed_w", "dissipation_w", "mass_kg", "orbit_radius_m", "true_anomaly_deg"})
     c.push_back(s);
 }
 
@@ -148,7 +153,8 @@ int OutputTable::index(const std::string& name) const {
   return it == columns_.end() ? -1 : static_cast<int>(it - columns_.begin());
 }
 
-void OutputTable::row(const Model& model, Workspace& ws, double t, const double* y, std::vector<double>& out) const {
+void OutputTable::row(const Model& model, Workspace& ws, double t, const double* y,
+                      std::vector<double>& out) const {
   std::vector<double> ydot(model.stateSize());
   evaluateDerivative(model, ws, t, y, ydot.data());
   const Invariants inv = computeInvariants(model, ws);

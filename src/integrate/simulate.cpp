@@ -29,7 +29,8 @@ struct RhsData {
 
 int rhs(realtype t, N_Vector y, N_Vector ydot, void* user) {
   auto* d = static_cast<RhsData*>(user);
-  const bool finite = evaluateDerivative(*d->model, *d->ws, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  const bool finite =
+      evaluateDerivative(*d->model, *d->ws, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
   return finite ? 0 : 1;  // recoverable: the integrator retries with a smaller step
 }
 
@@ -52,13 +53,16 @@ class ExplicitStepper : public Stepper {
     mem_ = ERKStepCreate(rhs, 0.0, y, ctx);
     ERKStepSetUserData(mem_, data);
     ERKStepSStolerances(mem_, s.rtol, s.atol);
-    ERKStepSetTableNum(mem_, s.method == IntegratorMethod::kExplicitHigh ? ARKODE_VERNER_8_5_6
-                                                                        : ARKODE_DORMAND_PRINCE_7_4_5);
+    ERKStepSetTableNum(mem_, s.method == IntegratorMethod::kExplicitHigh
+                                 ? ARKODE_VERNER_8_5_6
+                                 : ARKODE_DORMAND_PRINCE_7_4_5);
     ERKStepSetMaxNumSteps(mem_, s.max_steps);
     ERKStepSetErrHandlerFn(mem_, silentErrors, nullptr);
   }
   ~ExplicitStepper() override { ERKStepFree(&mem_); }
-  int evolve(double tout, N_Vector y, double* t) override { return ERKStepEvolve(mem_, tout, y, t, ARK_ONE_STEP); }
+  int evolve(double tout, N_Vector y, double* t) override {
+    return ERKStepEvolve(mem_, tout, y, t, ARK_ONE_STEP);
+  }
   int dky(double t, N_Vector out) override { return ERKStepGetDky(mem_, t, 0, out); }
   int reset(double t, N_Vector y) override { return ERKStepReset(mem_, t, y); }
   int stopTime(double t) override { return ERKStepSetStopTime(mem_, t); }
@@ -95,7 +99,9 @@ class ImplicitStepper : public Stepper {
     SUNLinSolFree(ls_);
     SUNMatDestroy(A_);
   }
-  int evolve(double tout, N_Vector y, double* t) override { return ARKStepEvolve(mem_, tout, y, t, ARK_ONE_STEP); }
+  int evolve(double tout, N_Vector y, double* t) override {
+    return ARKStepEvolve(mem_, tout, y, t, ARK_ONE_STEP);
+  }
   int dky(double t, N_Vector out) override { return ARKStepGetDky(mem_, t, 0, out); }
   int reset(double t, N_Vector y) override { return ARKStepReset(mem_, t, y); }
   int stopTime(double t) override { return ARKStepSetStopTime(mem_, t); }
@@ -198,7 +204,8 @@ SimulationResult simulate(const Model& model, const SimulationSpec& sim, const V
       }
     }
     // Final output at t_end if the interval does not divide the duration.
-    if (result.error.empty() && keep_going && t >= t_end && (k_out - 1) * dt_out < t_end * (1.0 - 1e-14)) {
+    if (result.error.empty() && keep_going && t >= t_end &&
+        (k_out - 1) * dt_out < t_end * (1.0 - 1e-14)) {
       if (cb.output) cb.output(t_end, N_VGetArrayPointer(y));
     }
     stepper->stats(result);
@@ -208,7 +215,8 @@ SimulationResult simulate(const Model& model, const SimulationSpec& sim, const V
   N_VDestroy(y);
   N_VDestroy(yout);
   SUNContext_Free(&ctx);
-  result.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  result.wall_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return result;
 }
 

@@ -10,7 +10,8 @@ namespace tethys {
 
 namespace fs = std::filesystem;
 
-RunStatistics::RunStatistics(const Model& model, const std::vector<std::string>& cols) : pinned_(model.pinned()) {
+RunStatistics::RunStatistics(const Model& model, const std::vector<std::string>& cols)
+    : pinned_(model.pinned()) {
   auto idx = [&](const std::string& n) {
     const auto it = std::find(cols.begin(), cols.end(), n);
     return it == cols.end() ? -1 : static_cast<int>(it - cols.begin());
@@ -27,9 +28,11 @@ RunStatistics::RunStatistics(const Model& model, const std::vector<std::string>&
     i_tension_.push_back(idx(l.name + ".tension_tip_n"));
   }
   slack_prev_.assign(i_slack_.size(), 0.0);
-  energy_measure = pinned_ ? "Jacobi integral E - n H_z (conserved on a circular orbit)" : "total energy";
-  angmom_measure = pinned_ ? "angular momentum about Earth's centre (not conserved: the orbit is prescribed)"
-                           : "angular momentum about Earth's centre";
+  energy_measure =
+      pinned_ ? "Jacobi integral E - n H_z (conserved on a circular orbit)" : "total energy";
+  angmom_measure =
+      pinned_ ? "angular momentum about Earth's centre (not conserved: the orbit is prescribed)"
+              : "angular momentum about Earth's centre";
 }
 
 void RunStatistics::add(const std::vector<double>& row) {

@@ -12,9 +12,12 @@
 
 namespace tethys {
 
-ScenarioError::ScenarioError(const std::string& location, const std::string& key, const std::string& message)
+ScenarioError::ScenarioError(const std::string& location, const std::string& key,
+                             const std::string& message)
     : std::runtime_error(location + ": " + (key.empty() ? "" : "'" + key + "': ") + message),
-      location_(location), key_(key), message_(message) {}
+      location_(location),
+      key_(key),
+      message_(message) {}
 
 std::string LoadedScenario::locate(const std::string& key) const {
   std::string k = key;
@@ -35,7 +38,8 @@ size_t editDistance(const std::string& a, const std::string& b) {
   for (size_t i = 1; i <= a.size(); ++i) {
     cur[0] = i;
     for (size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      cur[j] =
+          std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
     std::swap(prev, cur);
   }
   return prev[b.size()];
@@ -51,13 +55,15 @@ class Reader {
     if (m.line < 0) return source_;
     return source_ + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
   }
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& key, const std::string& msg) const {
+  [[noreturn]] void fail(const YAML::Node& n, const std::string& key,
+                         const std::string& msg) const {
     throw ScenarioError(where(n), key, msg);
   }
   void record(const std::string& key, const YAML::Node& n) { out_.locations[key] = where(n); }
 
   // Checks that a mapping has only allowed keys, suggesting the closest one otherwise.
-  void allowKeys(const YAML::Node& map, const std::string& path, const std::vector<std::string>& allowed) {
+  void allowKeys(const YAML::Node& map, const std::string& path,
+                 const std::vector<std::string>& allowed) {
     if (!map.IsMap()) fail(map, path, "expected a mapping (key: value lines)");
     record(path, map);
     for (const auto& kv : map) {
@@ -100,7 +106,8 @@ class Reader {
       fail(n, key, "expected a number, got '" + n.Scalar() + "'");
     }
   }
-  double number(const YAML::Node& map, const std::string& path, const std::string& key, double fallback) {
+  double number(const YAML::Node& map, const std::string& path, const std::string& key,
+                double fallback) {
     const YAML::Node n = optional(map, path, key);
     return n ? number(n, join(path, key)) : fallback;
   }
@@ -135,7 +142,8 @@ class Reader {
     return Vec3(v[0], v[1], v[2]);
   }
   Mat3 mat3(const YAML::Node& n, const std::string& key) {
-    if (!n.IsSequence() || n.size() != 3) fail(n, key, "expected a 3x3 matrix [[..], [..], [..]] or three principal moments");
+    if (!n.IsSequence() || n.size() != 3)
+      fail(n, key, "expected a 3x3 matrix [[..], [..], [..]] or three principal moments");
     Mat3 m;
     if (n[0].IsScalar()) {  // diagonal
       m = vec3(n, key).asDiagonal();
@@ -144,7 +152,9 @@ class Reader {
     for (int i = 0; i < 3; ++i) m.row(i) = vec3(n[i], key).transpose();
     return m;
   }
-  static std::string join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
+  static std::string join(const std::string& a, const std::string& b) {
+    return a.empty() ? b : a + "." + b;
+  }
 
  private:
   std::string source_;
@@ -153,7 +163,9 @@ class Reader {
 
 Profile readLengthProfile(Reader& r, const YAML::Node& n, const std::string& path) {
   if (n.IsScalar()) return Profile::constant(r.number(n, path));
-  r.allowKeys(n, path, {"profile", "length_m", "from_m", "to_m", "duration_s", "start_s", "times_s", "lengths_m"});
+  r.allowKeys(
+      n, path,
+      {"profile", "length_m", "from_m", "to_m", "duration_s", "start_s", "times_s", "lengths_m"});
   const std::string kind = n["profile"] ? r.text(n["profile"], path + ".profile") : "constant";
   try {
     if (kind == "constant") return Profile::constant(r.requiredNumber(n, path, "length_m"));
@@ -176,7 +188,9 @@ Profile readLengthProfile(Reader& r, const YAML::Node& n, const std::string& pat
 }
 
 VectorProfile readAttachment(Reader& r, const YAML::Node& n, const std::string& path) {
-  r.allowKeys(n, path, {"profile", "offset_m", "mean_m", "amplitude_m", "frequency_hz", "phase_deg", "times_s", "offsets_m"});
+  r.allowKeys(n, path,
+              {"profile", "offset_m", "mean_m", "amplitude_m", "frequency_hz", "phase_deg",
+               "times_s", "offsets_m"});
   const std::string kind = n["profile"] ? r.text(n["profile"], path + ".profile") : "constant";
   if (kind == "constant") {
     const YAML::Node o = r.optional(n, path, "offset_m");
@@ -215,13 +229,15 @@ VectorProfile readAttachment(Reader& r, const YAML::Node& n, const std::string& 
       r.fail(n, path, e.what());
     }
   }
-  r.fail(n["profile"], path + ".profile", "unknown offset profile '" + kind + "' (constant, sinusoidal, table)");
+  r.fail(n["profile"], path + ".profile",
+         "unknown offset profile '" + kind + "' (constant, sinusoidal, table)");
 }
 
 void readInitial(Reader& r, const YAML::Node& n, const std::string& path, LinkInitial& ic) {
-  r.allowKeys(n, path, {"pitch_deg", "roll_deg", "yaw_deg", "pitch_rate_deg_s", "roll_rate_deg_s", "yaw_rate_deg_s",
-                        "longitudinal_m", "in_plane_m", "out_of_plane_m", "longitudinal_rate_m_s",
-                        "in_plane_rate_m_s", "out_of_plane_rate_m_s"});
+  r.allowKeys(n, path,
+              {"pitch_deg", "roll_deg", "yaw_deg", "pitch_rate_deg_s", "roll_rate_deg_s",
+               "yaw_rate_deg_s", "longitudinal_m", "in_plane_m", "out_of_plane_m",
+               "longitudinal_rate_m_s", "in_plane_rate_m_s", "out_of_plane_rate_m_s"});
   ic.pitch = r.number(n, path, "pitch_deg", 0.0) * kDegToRad;
   ic.roll = r.number(n, path, "roll_deg", 0.0) * kDegToRad;
   ic.yaw = r.number(n, path, "yaw_deg", 0.0) * kDegToRad;
@@ -232,7 +248,8 @@ void readInitial(Reader& r, const YAML::Node& n, const std::string& path, LinkIn
     const YAML::Node m = r.optional(n, path, key);
     if (m) v = r.list(m, path + "." + key);
   };
-  if (const YAML::Node lm = r.optional(n, path, "longitudinal_m"); lm && lm.IsScalar() && lm.Scalar() == "equilibrium")
+  if (const YAML::Node lm = r.optional(n, path, "longitudinal_m");
+      lm && lm.IsScalar() && lm.Scalar() == "equilibrium")
     ic.longitudinal_equilibrium = true;
   else
     modes("longitudinal_m", ic.longitudinal);
@@ -245,23 +262,28 @@ void readInitial(Reader& r, const YAML::Node& n, const std::string& path, LinkIn
 
 LinkSpec readLink(Reader& r, const YAML::Node& n, size_t index, std::set<std::string>& names) {
   LinkSpec l;
-  if (!n.IsMap()) r.fail(n, "links", "each link is a mapping with a name and 'rigid:' or 'tether:'");
+  if (!n.IsMap())
+    r.fail(n, "links", "each link is a mapping with a name and 'rigid:' or 'tether:'");
   const YAML::Node name = n["name"];
   if (!name) r.fail(n, "links[" + std::to_string(index) + "]", "missing required key 'name'");
   l.name = r.text(name, "links[" + std::to_string(index) + "].name");
-  if (l.name.find('.') != std::string::npos || l.name.find('=') != std::string::npos || l.name.empty())
-    r.fail(name, "links[" + std::to_string(index) + "].name", "a link name must not be empty or contain '.' or '='");
+  if (l.name.find('.') != std::string::npos || l.name.find('=') != std::string::npos ||
+      l.name.empty())
+    r.fail(name, "links[" + std::to_string(index) + "].name",
+           "a link name must not be empty or contain '.' or '='");
   if (!names.insert(l.name).second) r.fail(name, "links." + l.name, "link name used twice");
   const std::string path = "links." + l.name;
   r.allowKeys(n, path, {"name", "rigid", "tether", "attachment", "initial"});
-  if (n["rigid"] && n["tether"]) r.fail(n, path, "a link is either 'rigid:' or 'tether:', not both");
+  if (n["rigid"] && n["tether"])
+    r.fail(n, path, "a link is either 'rigid:' or 'tether:', not both");
   if (const YAML::Node rg = r.optional(n, path, "rigid")) {
     l.kind = LinkKind::kRigid;
     const std::string p = path + ".rigid";
     r.allowKeys(rg, p, {"mass_kg", "inertia_kgm2", "center_of_mass_m"});
     l.rigid.mass = r.requiredNumber(rg, p, "mass_kg");
     l.rigid.inertia_cm = r.mat3(r.required(rg, p, "inertia_kgm2"), p + ".inertia_kgm2");
-    if (const YAML::Node c = r.optional(rg, p, "center_of_mass_m")) l.rigid.center_of_mass = r.vec3(c, p + ".center_of_mass_m");
+    if (const YAML::Node c = r.optional(rg, p, "center_of_mass_m"))
+      l.rigid.center_of_mass = r.vec3(c, p + ".center_of_mass_m");
   } else if (const YAML::Node tt = r.optional(n, path, "tether")) {
     l.kind = LinkKind::kTether;
     const std::string p = path + ".tether";
@@ -272,31 +294,38 @@ LinkSpec readLink(Reader& r, const YAML::Node& n, size_t index, std::set<std::st
     if (const YAML::Node m = r.optional(tt, p, "modes")) {
       r.allowKeys(m, p + ".modes", {"longitudinal", "in_plane", "out_of_plane"});
       auto count = [&](const char* key, int& dst) {
-        if (const YAML::Node c = r.optional(m, p + ".modes", key)) dst = r.integer(c, p + ".modes." + key);
+        if (const YAML::Node c = r.optional(m, p + ".modes", key))
+          dst = r.integer(c, p + ".modes." + key);
       };
       count("longitudinal", l.tether.n_longitudinal);
       count("in_plane", l.tether.n_in_plane);
       count("out_of_plane", l.tether.n_out_of_plane);
     }
     l.tether.length = readLengthProfile(r, r.required(tt, p, "length"), p + ".length");
-    if (const YAML::Node to = r.optional(tt, p, "tension_only")) l.tether.tension_only = r.boolean(to, p + ".tension_only");
+    if (const YAML::Node to = r.optional(tt, p, "tension_only"))
+      l.tether.tension_only = r.boolean(to, p + ".tension_only");
   } else {
     r.fail(n, path, "missing 'rigid:' or 'tether:' (what kind of link is it?)");
   }
-  if (const YAML::Node a = r.optional(n, path, "attachment")) l.attachment = readAttachment(r, a, path + ".attachment");
-  if (const YAML::Node ic = r.optional(n, path, "initial")) readInitial(r, ic, path + ".initial", l.initial);
+  if (const YAML::Node a = r.optional(n, path, "attachment"))
+    l.attachment = readAttachment(r, a, path + ".attachment");
+  if (const YAML::Node ic = r.optional(n, path, "initial"))
+    readInitial(r, ic, path + ".initial", l.initial);
   return l;
 }
 
 OrbitSpec readOrbit(Reader& r, const YAML::Node& n) {
   OrbitSpec o;
-  r.allowKeys(n, "orbit", {"altitude_km", "semi_major_axis_km", "eccentricity", "inclination_deg", "raan_deg",
-                           "arg_perigee_deg", "true_anomaly_deg", "first_link", "mu_m3_s2"});
+  r.allowKeys(n, "orbit",
+              {"altitude_km", "semi_major_axis_km", "eccentricity", "inclination_deg", "raan_deg",
+               "arg_perigee_deg", "true_anomaly_deg", "first_link", "mu_m3_s2"});
   if (n["altitude_km"] && n["semi_major_axis_km"])
     r.fail(n, "orbit", "give either altitude_km (circular) or semi_major_axis_km, not both");
   if (const YAML::Node a = r.optional(n, "orbit", "altitude_km")) {
     o.semi_major_axis = kEarthRadius + 1e3 * r.number(a, "orbit.altitude_km");
-    if (n["eccentricity"]) r.fail(n["eccentricity"], "orbit.eccentricity", "altitude_km describes a circular orbit; use semi_major_axis_km with an eccentricity");
+    if (n["eccentricity"])
+      r.fail(n["eccentricity"], "orbit.eccentricity",
+             "altitude_km describes a circular orbit; use semi_major_axis_km with an eccentricity");
     r.record("orbit.semi_major_axis_km", a);
   } else {
     o.semi_major_axis = 1e3 * r.requiredNumber(n, "orbit", "semi_major_axis_km");
@@ -321,8 +350,10 @@ OrbitSpec readOrbit(Reader& r, const YAML::Node& n) {
 
 SimulationSpec readSimulation(Reader& r, const YAML::Node& n, const OrbitSpec& orbit) {
   SimulationSpec s;
-  r.allowKeys(n, "simulation", {"duration_s", "duration_orbits", "output_interval_s", "integrator"});
-  if (n["duration_s"] && n["duration_orbits"]) r.fail(n, "simulation", "give duration_s or duration_orbits, not both");
+  r.allowKeys(n, "simulation",
+              {"duration_s", "duration_orbits", "output_interval_s", "integrator"});
+  if (n["duration_s"] && n["duration_orbits"])
+    r.fail(n, "simulation", "give duration_s or duration_orbits, not both");
   const double period = 2.0 * kPi * std::sqrt(std::pow(orbit.semi_major_axis, 3) / orbit.mu);
   // (yaml-cpp's Node::operator= assigns values, it does not rebind: keep one node per key.)
   const YAML::Node orbits = r.optional(n, "simulation", "duration_orbits");
@@ -337,9 +368,11 @@ SimulationSpec readSimulation(Reader& r, const YAML::Node& n, const OrbitSpec& o
   } else {
     r.fail(n, "simulation", "missing required key 'duration_s' or 'duration_orbits'");
   }
-  if (!(s.duration > 0.0)) r.fail(dnode, "simulation.duration", "the end time must be after the start (duration > 0)");
+  if (!(s.duration > 0.0))
+    r.fail(dnode, "simulation.duration", "the end time must be after the start (duration > 0)");
   s.output_interval = r.number(n, "simulation", "output_interval_s", 10.0);
-  if (!(s.output_interval > 0.0)) r.fail(n["output_interval_s"], "simulation.output_interval_s", "must be positive");
+  if (!(s.output_interval > 0.0))
+    r.fail(n["output_interval_s"], "simulation.output_interval_s", "must be positive");
   if (const YAML::Node ig = r.optional(n, "simulation", "integrator")) {
     r.allowKeys(ig, "simulation.integrator", {"method", "rtol", "atol", "max_steps"});
     if (const YAML::Node m = r.optional(ig, "simulation.integrator", "method")) {
@@ -351,12 +384,15 @@ SimulationSpec readSimulation(Reader& r, const YAML::Node& n, const OrbitSpec& o
       else if (v == "implicit")
         s.method = IntegratorMethod::kImplicit;
       else
-        r.fail(m, "simulation.integrator.method", "expected explicit, explicit8 or implicit, got '" + v + "'");
+        r.fail(m, "simulation.integrator.method",
+               "expected explicit, explicit8 or implicit, got '" + v + "'");
     }
     s.rtol = r.number(ig, "simulation.integrator", "rtol", s.rtol);
     s.atol = r.number(ig, "simulation.integrator", "atol", s.atol);
-    if (!(s.rtol > 0.0 && s.rtol < 1.0)) r.fail(ig["rtol"], "simulation.integrator.rtol", "tolerance must be in (0, 1)");
-    if (!(s.atol > 0.0 && s.atol < 1.0)) r.fail(ig["atol"], "simulation.integrator.atol", "tolerance must be in (0, 1)");
+    if (!(s.rtol > 0.0 && s.rtol < 1.0))
+      r.fail(ig["rtol"], "simulation.integrator.rtol", "tolerance must be in (0, 1)");
+    if (!(s.atol > 0.0 && s.atol < 1.0))
+      r.fail(ig["atol"], "simulation.integrator.atol", "tolerance must be in (0, 1)");
     if (const YAML::Node ms = r.optional(ig, "simulation.integrator", "max_steps")) {
       s.max_steps = r.integer(ms, "simulation.integrator.max_steps");
       if (s.max_steps <= 0) r.fail(ms, "simulation.integrator.max_steps", "must be positive");
@@ -369,7 +405,8 @@ SimulationSpec readSimulation(Reader& r, const YAML::Node& n, const OrbitSpec& o
 void applyOverride(YAML::Node& root, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw ScenarioError("--set " + assignment, "", "expected PATH=VALUE, e.g. simulation.duration_s=600");
+    throw ScenarioError("--set " + assignment, "",
+                        "expected PATH=VALUE, e.g. simulation.duration_s=600");
   const std::string path = assignment.substr(0, eq), value = assignment.substr(eq + 1);
   std::vector<std::string> parts;
   std::stringstream ss(path);
@@ -386,7 +423,9 @@ void applyOverride(YAML::Node& root, const std::string& assignment) {
         if (e.IsMap() && e["name"] && e["name"].Scalar() == key) found.reset(e);
         if (e.IsMap() && e["name"]) names += (names.empty() ? "" : ", ") + e["name"].Scalar();
       }
-      if (!found) throw ScenarioError("--set " + assignment, path, "unknown link '" + key + "' (links are: " + names + ")");
+      if (!found)
+        throw ScenarioError("--set " + assignment, path,
+                            "unknown link '" + key + "' (links are: " + names + ")");
       cur.reset(found);
       continue;
     }
@@ -395,7 +434,8 @@ void applyOverride(YAML::Node& root, const std::string& assignment) {
       try {
         v = YAML::Load(value);
       } catch (const YAML::Exception& e) {
-        throw ScenarioError("--set " + assignment, path, std::string("cannot read the value: ") + e.what());
+        throw ScenarioError("--set " + assignment, path,
+                            std::string("cannot read the value: ") + e.what());
       }
       cur[key] = v;
       return;
@@ -408,15 +448,19 @@ void applyOverride(YAML::Node& root, const std::string& assignment) {
 
 }  // namespace
 
-LoadedScenario parseScenario(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
+LoadedScenario parseScenario(const std::string& text, const std::string& source,
+                             const std::vector<std::string>& overrides) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw ScenarioError(source + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1), "",
-                        "YAML syntax error: " + e.msg);
+    throw ScenarioError(
+        source + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1),
+        "", "YAML syntax error: " + e.msg);
   }
-  if (!root.IsMap()) throw ScenarioError(source, "", "a scenario file is a mapping with orbit, links and simulation");
+  if (!root.IsMap())
+    throw ScenarioError(source, "",
+                        "a scenario file is a mapping with orbit, links and simulation");
   for (const auto& o : overrides) applyOverride(root, o);
   LoadedScenario out;
   out.source = source;
@@ -426,9 +470,11 @@ LoadedScenario parseScenario(const std::string& text, const std::string& source,
   spec.system.name = root["name"] ? r.text(root["name"], "name") : "scenario";
   spec.system.orbit = readOrbit(r, r.required(root, "", "orbit"));
   const YAML::Node links = r.required(root, "", "links");
-  if (!links.IsSequence() || links.size() == 0) r.fail(links, "links", "expected a list of links (- name: ...)");
+  if (!links.IsSequence() || links.size() == 0)
+    r.fail(links, "links", "expected a list of links (- name: ...)");
   std::set<std::string> names;
-  for (size_t i = 0; i < links.size(); ++i) spec.system.links.push_back(readLink(r, links[i], i, names));
+  for (size_t i = 0; i < links.size(); ++i)
+    spec.system.links.push_back(readLink(r, links[i], i, names));
   spec.simulation = readSimulation(r, r.required(root, "", "simulation"), spec.system.orbit);
   return out;
 }

@@ -5,7 +5,8 @@ namespace tethys {
 // Eq. (17): V = -mu m/D + mu D.S/D^3 + mu/(2 D^3) [tr Pi - 3 D^T Pi D / D^2], the expansion of
 // -mu int dm/|D + r| to second order in |r|/D, with S = int r dm and Pi = int r r^T dm.
 // The force is the exact gradient of this truncated potential, so energy is conserved.
-double gravityPotential(double mu, double m, const Vec3& S, const Mat3& Pi, const Vec3& D, Vec3* force) {
+double gravityPotential(double mu, double m, const Vec3& S, const Mat3& Pi, const Vec3& D,
+                        Vec3* force) {
   const double d2 = D.squaredNorm(), d = std::sqrt(d2);
   const double id3 = 1.0 / (d2 * d), id5 = id3 / d2, id7 = id5 / d2;
   const double DS = D.dot(S), trPi = Pi.trace();

@@ -51,7 +51,8 @@ void rigidLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& lo
   const Vec3 tau_g = -mu * id3 * c.S_B.cross(d_B) + 3.0 * mu * id5 * (c.Pi_B * d_B).cross(d_B);
   // Generalized forces minus velocity terms (Lagrange with time-varying m, S, J).
   const Vec3 v_B = T.transpose() * c.Ddot;
-  c.h.head<3>() = Fg + loads.force - T * (w.cross(w.cross(c.S_B)) + w.cross(c.Sdot_B)) - c.mdot * c.Ddot;
+  c.h.head<3>() =
+      Fg + loads.force - T * (w.cross(w.cross(c.S_B)) + w.cross(c.Sdot_B)) - c.mdot * c.Ddot;
   c.h.segment<3>(3) = tau_g + loads.torque_B + loads.point_B.cross(T.transpose() * loads.force) -
                       w.cross(c.J_B * w) - c.Jdot_B * w - c.Sdot_B.cross(v_B);
   // Next joint: velocity of the attachment point = Ddot + T (omega x p) + T pdot.

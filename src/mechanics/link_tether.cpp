@@ -14,7 +14,8 @@ namespace tethys::detail {
 namespace {
 
 // out[j] = sum_{k,m} A3[j,k,m] r1[k] r2[m]      (int U_j' b1 b2 dxi)
-void contractA3x(const ModalIntegrals& mi, const VecX& r1, int n1, const VecX& r2, int n2, double scale, double* out) {
+void contractA3x(const ModalIntegrals& mi, const VecX& r1, int n1, const VecX& r2, int n2,
+                 double scale, double* out) {
   for (int j = 0; j < mi.nx; ++j) {
     double s = 0.0;
     for (int k = 0; k < n1; ++k)
@@ -23,7 +24,8 @@ void contractA3x(const ModalIntegrals& mi, const VecX& r1, int n1, const VecX& r
   }
 }
 // out[k] = sum_{j,m} A3[j,k,m] p[j] r[m]        (int a b V_k' dxi)
-void contractA3t(const ModalIntegrals& mi, const double* p, const VecX& r, int nr, int nout, double scale, double* out) {
+void contractA3t(const ModalIntegrals& mi, const double* p, const VecX& r, int nr, int nout,
+                 double scale, double* out) {
   for (int k = 0; k < nout; ++k) {
     double s = 0.0;
     for (int j = 0; j < mi.nx; ++j)
@@ -32,7 +34,8 @@ void contractA3t(const ModalIntegrals& mi, const double* p, const VecX& r, int n
   }
 }
 // out[k] = sum A4[k,m,n,q] r1[m] r2[n] r3[q]
-void contractA4(const ModalIntegrals& mi, const VecX& r1, const VecX& r2, const VecX& r3, int nout, double scale, double* out) {
+void contractA4(const ModalIntegrals& mi, const VecX& r1, const VecX& r2, const VecX& r3, int nout,
+                double scale, double* out) {
   const int nt = mi.nt;
   for (int k = 0; k < nout; ++k) {
     double s = 0.0;
@@ -183,7 +186,8 @@ void tetherVelocityFields(const TetherModel& tm, LinkCache& c, const double* rat
   for (int j = 0; j < mi.ny; ++j)
     fill(1, j, mi.v(j), mi.vd(j), mi.vdd(j), tc.delta[mi.nx + j], tc.deltadot[mi.nx + j]);
   for (int j = 0; j < mi.nz; ++j)
-    fill(2, j, mi.v(j), mi.vd(j), mi.vdd(j), tc.delta[mi.nx + mi.ny + j], tc.deltadot[mi.nx + mi.ny + j]);
+    fill(2, j, mi.v(j), mi.vd(j), mi.vdd(j), tc.delta[mi.nx + mi.ny + j],
+         tc.deltadot[mi.nx + mi.ny + j]);
   c.pdot_B << ld + tip_rate, 0.0, 0.0;
 }
 
@@ -271,7 +275,9 @@ void tetherLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& l
   c.h.noalias() += c.B.transpose() * loads.force;  // tip force
 }
 
-double tetherStrainEnergy(const TetherModel& tm, const TetherCache& tc) { return tetherStrainEnergyParts(tm, tc).sum(); }
+double tetherStrainEnergy(const TetherModel& tm, const TetherCache& tc) {
+  return tetherStrainEnergyParts(tm, tc).sum();
+}
 
 Vec3 tetherStrainEnergyParts(const TetherModel& tm, const TetherCache& tc) {
   const ModalIntegrals& mi = tm.modal;

@@ -37,12 +37,18 @@ void gaussLegendre01(int n, std::vector<double>& nodes, std::vector<double>& wei
   }
 }
 
-double shapeU(int j, double xi) { return std::pow(xi, 2 * j + 1); }
-double shapeUd(int j, double xi) { return (2 * j + 1) * std::pow(xi, 2 * j); }
+double shapeU(int j, double xi) {
+  return std::pow(xi, 2 * j + 1);
+}
+double shapeUd(int j, double xi) {
+  return (2 * j + 1) * std::pow(xi, 2 * j);
+}
 static double shapeUdd(int j, double xi) {
   return j == 0 ? 0.0 : (2.0 * j + 1.0) * (2.0 * j) * std::pow(xi, 2 * j - 1);
 }
-double shapeV(int j, double xi) { return std::sqrt(2.0) * std::sin((j + 1) * kPi * xi); }
+double shapeV(int j, double xi) {
+  return std::sqrt(2.0) * std::sin((j + 1) * kPi * xi);
+}
 double shapeVd(int j, double xi) {
   return std::sqrt(2.0) * (j + 1) * kPi * std::cos((j + 1) * kPi * xi);
 }

@@ -32,13 +32,15 @@ Vec3 angles321(const Mat3& T) {
 }
 
 static double trueFromEccentric(double E, double e) {
-  return 2.0 * std::atan2(std::sqrt(1.0 + e) * std::sin(0.5 * E), std::sqrt(1.0 - e) * std::cos(0.5 * E));
+  return 2.0 *
+         std::atan2(std::sqrt(1.0 + e) * std::sin(0.5 * E), std::sqrt(1.0 - e) * std::cos(0.5 * E));
 }
 
 KeplerOrbit::KeplerOrbit(double mu, double a, double e, double nu0)
     : mu_(mu), a_(a), e_(e), nu0_(nu0) {
   n_ = std::sqrt(mu / (a * a * a));
-  const double E0 = 2.0 * std::atan2(std::sqrt(1.0 - e) * std::sin(0.5 * nu0), std::sqrt(1.0 + e) * std::cos(0.5 * nu0));
+  const double E0 = 2.0 * std::atan2(std::sqrt(1.0 - e) * std::sin(0.5 * nu0),
+                                     std::sqrt(1.0 + e) * std::cos(0.5 * nu0));
   M0_ = E0 - e * std::sin(E0);
 }
 

@@ -12,11 +12,14 @@ namespace tethys {
 
 namespace {
 
-std::string linkKey(const LinkSpec& l, const std::string& rest) { return "links." + l.name + "." + rest; }
+std::string linkKey(const LinkSpec& l, const std::string& rest) {
+  return "links." + l.name + "." + rest;
+}
 
 void validateRigid(const LinkSpec& l) {
   const RigidSpec& r = l.rigid;
-  if (!(r.mass > 0.0) || !std::isfinite(r.mass)) throw SpecError(linkKey(l, "rigid.mass_kg"), "mass must be positive");
+  if (!(r.mass > 0.0) || !std::isfinite(r.mass))
+    throw SpecError(linkKey(l, "rigid.mass_kg"), "mass must be positive");
   const Mat3& I = r.inertia_cm;
   if (!I.allFinite()) throw SpecError(linkKey(l, "rigid.inertia_kgm2"), "inertia must be finite");
   if ((I - I.transpose()).norm() > 1e-12 * I.norm())
@@ -29,24 +32,34 @@ void validateRigid(const LinkSpec& l) {
   if (p[0] + p[1] < p[2] - tol || p[0] + p[2] < p[1] - tol || p[1] + p[2] < p[0] - tol)
     throw SpecError(linkKey(l, "rigid.inertia_kgm2"),
                     "principal moments violate the triangle inequality (no real body has them)");
-  if (!r.center_of_mass.allFinite()) throw SpecError(linkKey(l, "rigid.center_of_mass_m"), "must be finite");
+  if (!r.center_of_mass.allFinite())
+    throw SpecError(linkKey(l, "rigid.center_of_mass_m"), "must be finite");
 }
 
 void validateTether(const LinkSpec& l) {
   const TetherSpec& t = l.tether;
-  if (!(t.ea > 0.0)) throw SpecError(linkKey(l, "tether.ea_n"), "axial stiffness EA must be positive");
-  if (!(t.density > 0.0)) throw SpecError(linkKey(l, "tether.density_kg_per_m"), "density must be positive");
-  if (!(t.damping >= 0.0)) throw SpecError(linkKey(l, "tether.damping"), "damping must not be negative");
-  if (t.n_longitudinal < 0) throw SpecError(linkKey(l, "tether.modes.longitudinal"), "mode count must not be negative");
-  if (t.n_in_plane < 0) throw SpecError(linkKey(l, "tether.modes.in_plane"), "mode count must not be negative");
-  if (t.n_out_of_plane < 0) throw SpecError(linkKey(l, "tether.modes.out_of_plane"), "mode count must not be negative");
-  if (!(t.length.minValue() > 0.0)) throw SpecError(linkKey(l, "tether.length"), "length must stay positive");
+  if (!(t.ea > 0.0))
+    throw SpecError(linkKey(l, "tether.ea_n"), "axial stiffness EA must be positive");
+  if (!(t.density > 0.0))
+    throw SpecError(linkKey(l, "tether.density_kg_per_m"), "density must be positive");
+  if (!(t.damping >= 0.0))
+    throw SpecError(linkKey(l, "tether.damping"), "damping must not be negative");
+  if (t.n_longitudinal < 0)
+    throw SpecError(linkKey(l, "tether.modes.longitudinal"), "mode count must not be negative");
+  if (t.n_in_plane < 0)
+    throw SpecError(linkKey(l, "tether.modes.in_plane"), "mode count must not be negative");
+  if (t.n_out_of_plane < 0)
+    throw SpecError(linkKey(l, "tether.modes.out_of_plane"), "mode count must not be negative");
+  if (!(t.length.minValue() > 0.0))
+    throw SpecError(linkKey(l, "tether.length"), "length must stay positive");
   if (t.tension_only)
-    throw SpecError(linkKey(l, "tether.tension_only"), "the tension-only slack model is not available yet");
+    throw SpecError(linkKey(l, "tether.tension_only"),
+                    "the tension-only slack model is not available yet");
   auto checkCount = [&](const std::vector<double>& v, int n, const char* key) {
     if (!v.empty() && static_cast<int>(v.size()) != n)
-      throw SpecError(linkKey(l, std::string("initial.") + key),
-                      "needs one value per mode (" + std::to_string(n) + "), got " + std::to_string(v.size()));
+      throw SpecError(
+          linkKey(l, std::string("initial.") + key),
+          "needs one value per mode (" + std::to_string(n) + "), got " + std::to_string(v.size()));
   };
   checkCount(l.initial.longitudinal, t.n_longitudinal, "longitudinal_m");
   checkCount(l.initial.in_plane, t.n_in_plane, "in_plane_m");
@@ -55,8 +68,9 @@ void validateTether(const LinkSpec& l) {
   checkCount(l.initial.in_plane_rate, t.n_in_plane, "in_plane_rate_m_s");
   checkCount(l.initial.out_of_plane_rate, t.n_out_of_plane, "out_of_plane_rate_m_s");
   if (l.initial.yaw != 0.0)
-    throw SpecError(linkKey(l, "initial.yaw_deg"),
-                    "a tether has no yaw coordinate (its spin is a gauge); give yaw_rate_deg_s for a whirl");
+    throw SpecError(
+        linkKey(l, "initial.yaw_deg"),
+        "a tether has no yaw coordinate (its spin is a gauge); give yaw_rate_deg_s for a whirl");
 }
 
 }  // namespace
@@ -83,14 +97,17 @@ Model compile(const SystemSpec& spec) {
   std::set<std::string> names;
   for (size_t k = 0; k < spec.links.size(); ++k) {
     const LinkSpec& l = spec.links[k];
-    if (l.name.empty()) throw SpecError("links[" + std::to_string(k) + "].name", "every link needs a name");
+    if (l.name.empty())
+      throw SpecError("links[" + std::to_string(k) + "].name", "every link needs a name");
     if (!names.insert(l.name).second) throw SpecError("links." + l.name, "link name used twice");
     const LinkKind expected = (k % 2 == 0) ? LinkKind::kRigid : LinkKind::kTether;
     if (l.kind != expected)
-      throw SpecError("links." + l.name,
-                      k == 0 ? "the first link must be a rigid body"
-                             : std::string("links alternate rigid body, tether, rigid body, ...: this one must be a ") +
-                                   (expected == LinkKind::kRigid ? "rigid body" : "tether"));
+      throw SpecError(
+          "links." + l.name,
+          k == 0 ? "the first link must be a rigid body"
+                 : std::string(
+                       "links alternate rigid body, tether, rigid body, ...: this one must be a ") +
+                       (expected == LinkKind::kRigid ? "rigid body" : "tether"));
     if (l.kind == LinkKind::kRigid)
       validateRigid(l);
     else
@@ -100,15 +117,18 @@ Model compile(const SystemSpec& spec) {
       throw SpecError(linkKey(l, "attachment"), "the first link has no parent to attach to");
     if (k > 0 && spec.links[k - 1].kind == LinkKind::kTether) {
       const VectorProfile& a = l.attachment;
-      if (!a.isConstant() || a.x.minValue() != 0.0 || a.y.minValue() != 0.0 || a.z.minValue() != 0.0)
+      if (!a.isConstant() || a.x.minValue() != 0.0 || a.y.minValue() != 0.0 ||
+          a.z.minValue() != 0.0)
         throw SpecError(linkKey(l, "attachment.offset_m"),
                         "a body hangs from the tether tip (offset 0); put the lever arm in its "
                         "rigid.center_of_mass_m instead");
     }
   }
   const OrbitSpec& o = spec.orbit;
-  if (!(o.semi_major_axis > kEarthRadius * 0.5)) throw SpecError("orbit.semi_major_axis_km", "orbit is too small");
-  if (!(o.eccentricity >= 0.0 && o.eccentricity < 1.0)) throw SpecError("orbit.eccentricity", "must be in [0, 1)");
+  if (!(o.semi_major_axis > kEarthRadius * 0.5))
+    throw SpecError("orbit.semi_major_axis_km", "orbit is too small");
+  if (!(o.eccentricity >= 0.0 && o.eccentricity < 1.0))
+    throw SpecError("orbit.eccentricity", "must be in [0, 1)");
   if (o.semi_major_axis * (1.0 - o.eccentricity) < kEarthRadius)
     throw SpecError("orbit", "perigee is below Earth's surface");
 
@@ -141,7 +161,8 @@ Model compile(const SystemSpec& spec) {
       lm.rigid.mass = r.mass;
       lm.rigid.first_moment_B = r.mass * r.center_of_mass;
       const Vec3& c = r.center_of_mass;
-      lm.rigid.inertia_origin_B = r.inertia_cm + r.mass * (c.squaredNorm() * Mat3::Identity() - c * c.transpose());
+      lm.rigid.inertia_origin_B =
+          r.inertia_cm + r.mass * (c.squaredNorm() * Mat3::Identity() - c * c.transpose());
       lm.nv = 6;
       lm.npos = dvec + 4;
       lm.nvel = dvec + 3;
@@ -178,7 +199,8 @@ Model compile(const SystemSpec& spec) {
     const double m_min = body.mass - tm.density * (tm.length.maxValue() - tm.length0);
     if (!(m_min > 0.0))
       throw SpecError(linkKey(spec.links[k - 1], "rigid.mass_kg"),
-                      "the deployer must hold the stowed tether: its mass would become " + std::to_string(m_min) + " kg");
+                      "the deployer must hold the stowed tether: its mass would become " +
+                          std::to_string(m_min) + " kg");
   }
   model.npos = pos;
   model.nvel = vel;

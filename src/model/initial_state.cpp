@@ -92,7 +92,8 @@ VecX initialState(const Model& model) {
       pos[1] = ic.roll;
       vel[0] = ic.pitch_rate + orbit_rate;
       vel[1] = ic.roll_rate;
-      auto put = [&](const std::vector<double>& v, const std::vector<double>& vd, int offset, int n) {
+      auto put = [&](const std::vector<double>& v, const std::vector<double>& vd, int offset,
+                     int n) {
         for (int j = 0; j < n; ++j) {
           if (!v.empty()) pos[2 + offset + j] = v[j];
           if (!vd.empty()) vel[2 + offset + j] = vd[j];
@@ -109,7 +110,8 @@ VecX initialState(const Model& model) {
         vel[2 + mi.nx + mi.ny + j] += spin * dy;
       }
       if (ic.longitudinal_equilibrium)
-        for (int j = 0; j < mi.nx; ++j) eq_index.push_back(static_cast<int>(pos - y.data()) + 2 + j);
+        for (int j = 0; j < mi.nx; ++j)
+          eq_index.push_back(static_cast<int>(pos - y.data()) + 2 + j);
     } else {
       const Mat3 T = rotation321(ic.pitch, ic.roll, ic.yaw);
       const Quat q(T);
@@ -157,7 +159,8 @@ VecX initialState(const Model& model) {
       double scale = 0.0;
       for (int j = 0; j < ne; ++j) scale = std::max(scale, std::abs(y[eq_index[j]]));
       if (step.cwiseAbs().maxCoeff() <= 1e-13 * std::max(scale, 1e-9)) break;
-      if (iter == 29) throw SpecError("initial.longitudinal_m", "static equilibrium stretch did not converge");
+      if (iter == 29)
+        throw SpecError("initial.longitudinal_m", "static equilibrium stretch did not converge");
     }
   }
   return y;

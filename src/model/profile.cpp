@@ -151,10 +151,12 @@ ProfileSample Profile::operator()(double t) const {
         s.value = y_.back();
         return s;
       }
-      const size_t i = static_cast<size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1;
+      const size_t i =
+          static_cast<size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1;
       const double h = t_[i + 1] - t_[i];
       const double A = (t_[i + 1] - t) / h, B = (t - t_[i]) / h;
-      s.value = A * y_[i] + B * y_[i + 1] + ((A * A * A - A) * m_[i] + (B * B * B - B) * m_[i + 1]) * h * h / 6.0;
+      s.value = A * y_[i] + B * y_[i + 1] +
+                ((A * A * A - A) * m_[i] + (B * B * B - B) * m_[i + 1]) * h * h / 6.0;
       s.rate = (y_[i + 1] - y_[i]) / h - (3.0 * A * A - 1.0) / 6.0 * h * m_[i] +
                (3.0 * B * B - 1.0) / 6.0 * h * m_[i + 1];
       s.accel = A * m_[i] + B * m_[i + 1];
@@ -187,7 +189,8 @@ double Profile::minValue() const {
       // Sample densely: the spline can overshoot its knots.
       double lo = y_.front();
       for (size_t i = 0; i + 1 < t_.size(); ++i)
-        for (int k = 0; k <= 64; ++k) lo = std::min(lo, (*this)(t_[i] + (t_[i + 1] - t_[i]) * k / 64.0).value);
+        for (int k = 0; k <= 64; ++k)
+          lo = std::min(lo, (*this)(t_[i] + (t_[i + 1] - t_[i]) * k / 64.0).value);
       return lo;
     }
     default:
@@ -204,7 +207,8 @@ double Profile::maxValue() const {
     case Kind::kTable: {
       double hi = y_.front();
       for (size_t i = 0; i + 1 < t_.size(); ++i)
-        for (int k = 0; k <= 64; ++k) hi = std::max(hi, (*this)(t_[i] + (t_[i + 1] - t_[i]) * k / 64.0).value);
+        for (int k = 0; k <= 64; ++k)
+          hi = std::max(hi, (*this)(t_[i] + (t_[i + 1] - t_[i]) * k / 64.0).value);
       return hi;
     }
     default:

@@ -7,12 +7,12 @@
 namespace tethys::testing {
 
 struct DenseSystem {
-  MatX J;      // d v_t / d v: stacked link velocities from the free velocities
-  VecX c;      // acceleration bias of the stacked link velocities
-  MatX Mt;     // block-diagonal decoupled mass matrix
-  VecX ht;     // stacked h
-  MatX M;      // coupled mass matrix J^T M_t J (nvel x nvel)
-  VecX F;      // J^T (h - M_t c)
+  MatX J;   // d v_t / d v: stacked link velocities from the free velocities
+  VecX c;   // acceleration bias of the stacked link velocities
+  MatX Mt;  // block-diagonal decoupled mass matrix
+  VecX ht;  // stacked h
+  MatX M;   // coupled mass matrix J^T M_t J (nvel x nvel)
+  VecX F;   // J^T (h - M_t c)
 };
 
 /// Requires computeLinkTerms to have run on ws.

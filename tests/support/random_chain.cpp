@@ -11,7 +11,8 @@ static double uniform(std::mt19937& rng, double a, double b) {
 Mat3 randomInertia(std::mt19937& rng, double scale) {
   // Principal moments from positive "second moments" sx, sy, sz: I1 = sy + sz etc. always obey
   // the triangle inequality.
-  const double sx = uniform(rng, 0.1, 1.0), sy = uniform(rng, 0.1, 1.0), sz = uniform(rng, 0.1, 1.0);
+  const double sx = uniform(rng, 0.1, 1.0), sy = uniform(rng, 0.1, 1.0),
+               sz = uniform(rng, 0.1, 1.0);
   const Vec3 principal(sy + sz, sx + sz, sx + sy);
   const Quat q = Quat::UnitRandom();
   const Mat3 R = q.toRotationMatrix();

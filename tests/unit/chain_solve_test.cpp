@@ -49,9 +49,15 @@ void checkAgainstDense(bool pinned, bool time_varying, unsigned seed) {
   }
 }
 
-TEST(ChainSolve, MatchesDenseFreePlatformTimeVarying) { checkAgainstDense(false, true, 1); }
-TEST(ChainSolve, MatchesDensePinnedTimeVarying) { checkAgainstDense(true, true, 2); }
-TEST(ChainSolve, MatchesDenseConstantGeometry) { checkAgainstDense(false, false, 3); }
+TEST(ChainSolve, MatchesDenseFreePlatformTimeVarying) {
+  checkAgainstDense(false, true, 1);
+}
+TEST(ChainSolve, MatchesDensePinnedTimeVarying) {
+  checkAgainstDense(true, true, 2);
+}
+TEST(ChainSolve, MatchesDenseConstantGeometry) {
+  checkAgainstDense(false, false, 3);
+}
 
 // A chain of 1001 links evaluates and agrees with the dense solve on its first links' scale.
 TEST(ChainSolve, LongChainIsFinite) {

@@ -68,14 +68,16 @@ Drift runOneOrbit(SystemSpec spec, double eccentricity) {
 
 TEST(Conservation, FreePlatformCircularOrbit) {
   const Drift d = runOneOrbit(testing::stss3(20000.0, 1, FirstLinkMode::kFree), 0.0);
-  std::printf("free circular: energy drift %.3e, angular momentum drift %.3e\n", d.energy, d.angmom);
+  std::printf("free circular: energy drift %.3e, angular momentum drift %.3e\n", d.energy,
+              d.angmom);
   EXPECT_LE(d.energy, 1e-6);
   EXPECT_LE(d.angmom, 1e-6);
 }
 
 TEST(Conservation, FreePlatformEllipticOrbit) {
   const Drift d = runOneOrbit(testing::stss3(20000.0, 1, FirstLinkMode::kFree), 0.02);
-  std::printf("free elliptic: energy drift %.3e, angular momentum drift %.3e\n", d.energy, d.angmom);
+  std::printf("free elliptic: energy drift %.3e, angular momentum drift %.3e\n", d.energy,
+              d.angmom);
   EXPECT_LE(d.energy, 1e-6);
   EXPECT_LE(d.angmom, 1e-6);
 }

@@ -30,7 +30,8 @@ Geometry place(const Model& model, const VecX& y, double t) {
     const double* p = y.data() + lm.pos_offset + ((k == 0 && !model.pinned()) ? 3 : 0);
     Mat3 T;
     if (lm.isTether())
-      T = (Eigen::AngleAxisd(p[0], Vec3::UnitZ()) * Eigen::AngleAxisd(p[1], Vec3::UnitY())).toRotationMatrix();
+      T = (Eigen::AngleAxisd(p[0], Vec3::UnitZ()) * Eigen::AngleAxisd(p[1], Vec3::UnitY()))
+              .toRotationMatrix();
     else
       T = Quat(p[0], p[1], p[2], p[3]).normalized().toRotationMatrix();
     g.T.push_back(T);
@@ -82,8 +83,8 @@ VecX positionRates(const Model& model, const VecX& y, const VecX& v) {
 // Position (relative to link 0's origin) of every material point at time t + s, for points
 // labelled at time t: tethers by xi at t (the label x - l is constant in time), rigid bodies
 // by the centre of mass and the stowed-tether point.
-std::vector<Vec3> materialPoints(const Model& model, const VecX& y0, const VecX& yd, double t, double s,
-                                 const std::vector<double>& xs) {
+std::vector<Vec3> materialPoints(const Model& model, const VecX& y0, const VecX& yd, double t,
+                                 double s, const std::vector<double>& xs) {
   const VecX y = y0 + s * yd;
   const Geometry g = place(model, y, t + s);
   std::vector<Vec3> pts;
@@ -116,7 +117,8 @@ double kineticEnergy(const Model& model, const VecX& y, const VecX& v, double t)
   const VecX yd = positionRates(model, y, v);
   const double h = 1e-3;
   auto velocities = [&](double hh) {
-    const auto a = materialPoints(model, y, yd, t, hh, xs), b = materialPoints(model, y, yd, t, -hh, xs);
+    const auto a = materialPoints(model, y, yd, t, hh, xs),
+               b = materialPoints(model, y, yd, t, -hh, xs);
     std::vector<Vec3> out(a.size());
     for (size_t i = 0; i < a.size(); ++i) out[i] = (a[i] - b[i]) / (2 * hh);
     return out;
@@ -138,7 +140,8 @@ double kineticEnergy(const Model& model, const VecX& y, const VecX& v, double t)
       const int w = lm.vel_offset + ((k == 0 && !model.pinned()) ? 3 : 0);
       const Vec3 omega(v[w], v[w + 1], v[w + 2]);
       const Vec3 c = rm.first_moment_B / rm.mass;
-      const Mat3 Icm = rm.inertia_origin_B - rm.mass * (c.squaredNorm() * Mat3::Identity() - c * c.transpose());
+      const Mat3 Icm =
+          rm.inertia_origin_B - rm.mass * (c.squaredNorm() * Mat3::Identity() - c * c.transpose());
       K += 0.5 * rm.mass * vel(idx++).squaredNorm() + 0.5 * omega.dot(Icm * omega);
       // The stowed tether leaves the deployer: a point mass -rho (l - l0) at the stow point.
       double dm = 0.0;
@@ -183,14 +186,19 @@ void checkMassMatrix(bool pinned, unsigned seed) {
         }
         const double scale = std::sqrt(M(i, i) * M(j, j));
         EXPECT_LE(std::abs(Mij - M(i, j)) / scale, 1e-7)
-            << "M(" << i << "," << j << ") = " << M(i, j) << " vs " << Mij << ", links " << model.numLinks();
+            << "M(" << i << "," << j << ") = " << M(i, j) << " vs " << Mij << ", links "
+            << model.numLinks();
       }
     }
   }
 }
 
-TEST(MassMatrix, MatchesKineticEnergyFreePlatform) { checkMassMatrix(false, 11); }
-TEST(MassMatrix, MatchesKineticEnergyPinnedPlatform) { checkMassMatrix(true, 12); }
+TEST(MassMatrix, MatchesKineticEnergyFreePlatform) {
+  checkMassMatrix(false, 11);
+}
+TEST(MassMatrix, MatchesKineticEnergyPinnedPlatform) {
+  checkMassMatrix(true, 12);
+}
 
 }  // namespace
 }  // namespace tethys

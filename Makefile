@@ -1,0 +1,49 @@
+# tethys: the two commands of the README, and the longer jobs.
+#   make run       install what is missing, build (Release, build/), run the default scenario,
+#                  write out/stss-3body-stationkeeping/ with the time series, summary and figures
+#   make test      build and run every test (ctest), the format check, and the unit tests again
+#                  with -fsanitize=address,undefined (build-asan/)
+#   make validate  the long validation runs and docs/validation.md (not part of make test)
+#   make bench     Google Benchmark, Release (not part of make test)
+JOBS ?= 2
+SCENARIO ?= scenarios/stss-3body-stationkeeping.yaml
+OUT ?= out/stss-3body-stationkeeping
+CMAKE_FLAGS ?=
+
+.PHONY: run test deps build build-asan validate bench clean format
+
+deps:
+	@bash scripts/install_deps.sh
+
+build: deps
+	cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+	cmake --build build -j$(JOBS)
+
+run: build
+	./build/tethys run $(SCENARIO) -o $(OUT)
+	./build/tethys plot $(OUT)
+	@echo "tethys: results in $(OUT)/ (timeseries.csv, summary.json, attitude.png, vibration.png, tension.png, invariants.png)"
+
+build-asan: deps
+	cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DTETHYS_SANITIZE=address,undefined \
+	  -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" $(CMAKE_FLAGS)
+	cmake --build build-asan -j$(JOBS)
+
+test: build build-asan
+	ctest --test-dir build --output-on-failure -j$(JOBS)
+	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --test-dir build-asan --output-on-failure -j$(JOBS) -L unit
+
+validate: build
+	bash scripts/validate.sh
+
+bench: deps
+	cmake -S . -B build-bench -G Ninja -DCMAKE_BUILD_TYPE=Release -DTETHYS_BUILD_BENCH=ON -DTETHYS_BUILD_TESTS=OFF
+	cmake --build build-bench -j$(JOBS)
+	./build-bench/bench/tethys_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+
+format:
+	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
+
+clean:
+	rm -rf build build-asan build-bench

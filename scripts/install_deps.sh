@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Installs the Debian packages tethys needs, if any is missing (run as root on Debian 12).
+set -euo pipefail
+packages=(build-essential cmake ninja-build pkg-config libeigen3-dev libsundials-dev libyaml-cpp-dev
+          libcli11-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev clang-format
+          python3-matplotlib python3-numpy)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+echo "tethys: installing missing Debian packages: ${missing[*]}"
+if [ "$(id -u)" -ne 0 ]; then
+  if command -v sudo >/dev/null; then SUDO=sudo; else
+    echo "tethys: run as root (or install them yourself): apt-get install ${missing[*]}" >&2; exit 1; fi
+else
+  SUDO=
+fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

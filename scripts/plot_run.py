@@ -1,0 +1,169 @@
+#!/usr/bin/env python3
+"""Figures of one tethys run: attitude.png, vibration.png, tension.png, invariants.png.
+
+Usage: plot_run.py RUN_DIR   (RUN_DIR holds timeseries.csv and summary.json from `tethys run`)
+Laid out like the paper's figures: "a) Attitude response" (pitch and roll of every link against
+orbits) and "b) Vibration response" (longitudinal, in-plane and out-of-plane deflections).
+"""
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def load(run_dir):
+    path = os.path.join(run_dir, "timeseries.csv")
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    cols = {name: data[:, i] for i, name in enumerate(header)}
+    summary = {}
+    spath = os.path.join(run_dir, "summary.json")
+    if os.path.exists(spath):
+        with open(spath) as f:
+            summary = json.load(f)
+    return header, cols, summary
+
+
+def links(header):
+    names = []
+    for h in header:
+        if h.endswith(".pitch_deg"):
+            names.append(h[: -len(".pitch_deg")])
+    tethers = [n for n in names if n + ".length_m" in header]
+    return names, tethers
+
+
+def title(fig, summary, what):
+    name = summary.get("name", "")
+    scen = summary.get("scenario", "")
+    status = "" if summary.get("ok", True) else "  (run stopped early: " + str(summary.get("error")) + ")"
+    fig.suptitle(f"{name}: {what}\n{scen}{status}", fontsize=10)
+
+
+def attitude(run_dir, header, c, summary):
+    names, tethers = links(header)
+    x = c["orbits"]
+    fig, axes = plt.subplots(len(names), 2, figsize=(10, 1.9 * len(names) + 1.2), sharex=True, squeeze=False)
+    for i, n in enumerate(names):
+        kind = "tether" if n in tethers else "rigid"
+        for j, (q, label) in enumerate([("pitch", r"pitch $\alpha$"), ("roll", r"roll $\beta$")]):
+            ax = axes[i][j]
+            ax.plot(x, c[f"{n}.{q}_deg"], lw=0.8, color="C0" if kind == "rigid" else "C1")
+            ax.set_ylabel(f"{n}\n{label} [deg]", fontsize=8)
+            ax.grid(alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("time [orbits]")
+    title(fig, summary, "a) Attitude response (relative to the local orbital frame)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "attitude.png"), dpi=120)
+    plt.close(fig)
+
+
+def vibration(run_dir, header, c, summary):
+    _, tethers = links(header)
+    if not tethers:
+        return
+    x = c["orbits"]
+    rows = [("stretch_tip_m", r"longitudinal $u(l)$ [m]"), ("inplane_mid_m", r"in-plane $v(l/2)$ [m]"),
+            ("outplane_mid_m", r"out-of-plane $w(l/2)$ [m]")]
+    fig, axes = plt.subplots(3, len(tethers), figsize=(5 * len(tethers) + 1, 7), sharex=True, squeeze=False)
+    for j, n in enumerate(tethers):
+        for i, (q, label) in enumerate(rows):
+            ax = axes[i][j]
+            ax.plot(x, c[f"{n}.{q}"], lw=0.6)
+            ax.set_ylabel(label, fontsize=8)
+            ax.grid(alpha=0.3)
+            if i == 0:
+                ax.set_title(n, fontsize=9)
+        axes[-1][j].set_xlabel("time [orbits]")
+    title(fig, summary, "b) Vibration response (physical deflections)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "vibration.png"), dpi=120)
+    plt.close(fig)
+
+
+def tension(run_dir, header, c, summary):
+    _, tethers = links(header)
+    if not tethers:
+        return
+    x = c["orbits"]
+    fig, axes = plt.subplots(2, len(tethers), figsize=(5 * len(tethers) + 1, 5.5), sharex=True, squeeze=False)
+    for j, n in enumerate(tethers):
+        ax = axes[0][j]
+        ax.plot(x, c[f"{n}.tension_base_n"], lw=0.6, label="at the root (EA eps(0))")
+        ax.plot(x, c[f"{n}.tension_tip_n"], lw=0.6, label="at the tip (EA eps(l))")
+        slack = c[f"{n}.slack"] > 0.5
+        if slack.any():
+            ax.plot(x[slack], np.zeros(slack.sum()), "r.", ms=2, label="slack somewhere")
+        ax.axhline(0.0, color="k", lw=0.5)
+        ax.set_ylabel("tension [N]")
+        ax.set_title(n, fontsize=9)
+        ax.legend(fontsize=7)
+        ax.grid(alpha=0.3)
+        ax = axes[1][j]
+        ax.plot(x, c[f"{n}.reel_force_n"], lw=0.6, color="C2")
+        ax.set_ylabel("reel force [N]")
+        ax2 = ax.twinx()
+        ax2.plot(x, c[f"{n}.length_m"] / 1e3, lw=1.0, color="C3", ls="--")
+        ax2.set_ylabel("length [km] (dashed)", color="C3")
+        ax.grid(alpha=0.3)
+        ax.set_xlabel("time [orbits]")
+    title(fig, summary, "Tether tension, reel force and length")
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "tension.png"), dpi=120)
+    plt.close(fig)
+
+
+def invariants(run_dir, header, c, summary):
+    x = c["orbits"]
+    pinned = summary.get("first_link", "pinned") == "pinned"
+    erel0 = abs(c["energy_rel_j"][0])
+    hrel0 = c["angmom_rel"][0]
+    fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    e = c["jacobi_j"] if pinned else c["energy_j"]
+    label = "Jacobi integral E - n H_z" if pinned else "total energy E"
+    axes[0].plot(x, (e - e[0]) / erel0, lw=0.8, label=label)
+    if "power_prescribed_w" in c:
+        t = c["time_s"]
+        balance = c["power_prescribed_w"] - 2.0 * c["dissipation_w"]
+        work = np.concatenate([[0.0], np.cumsum(0.5 * (balance[1:] + balance[:-1]) * np.diff(t))])
+        if np.max(np.abs(work)) > 0 and not pinned:
+            axes[0].plot(x, work / erel0, lw=0.8, ls="--", label="work of prescribed motions - 2 int W dt")
+    axes[0].set_ylabel("change / |E_rel(0)| [-]")
+    axes[0].legend(fontsize=8)
+    axes[0].grid(alpha=0.3)
+    h = np.stack([c["angmom_x"], c["angmom_y"], c["angmom_z"]], axis=1)
+    axes[1].plot(x, np.linalg.norm(h - h[0], axis=1) / hrel0, lw=0.8)
+    axes[1].set_ylabel("|H - H(0)| / |H_rel(0)| [-]")
+    axes[1].set_xlabel("time [orbits]")
+    axes[1].grid(alpha=0.3)
+    if pinned:
+        axes[1].set_title("angular momentum about Earth's centre (not conserved: the first link's orbit is prescribed)",
+                          fontsize=8)
+    title(fig, summary, "Invariants, relative to the energy / angular momentum of the motion about the centre of mass")
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "invariants.png"), dpi=120)
+    plt.close(fig)
+
+
+def main():
+    if len(sys.argv) != 2:
+        print(__doc__)
+        return 2
+    run_dir = sys.argv[1]
+    header, c, summary = load(run_dir)
+    for fn in (attitude, vibration, tension, invariants):
+        fn(run_dir, header, c, summary)
+    print("figures: " + ", ".join(os.path.join(run_dir, f) for f in
+                                  ("attitude.png", "vibration.png", "tension.png", "invariants.png")))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
