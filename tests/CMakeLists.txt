@@ -1,13 +1,15 @@
 find_package(GTest CONFIG REQUIRED)
 
 add_library(tethys_test_support STATIC support/dense_reference.cpp support/random_chain.cpp
-  support/paper_systems.cpp)
+  support/paper_systems.cpp
+  support/run_series.cpp)
 target_link_libraries(tethys_test_support PUBLIC tethys::tethys)
 
 set(TETHYS_UNIT_TESTS
   chain_solve_test
   mass_matrix_test
   conservation_test
+  frequencies_test
 )
 foreach(t ${TETHYS_UNIT_TESTS})
   add_executable(${t} unit/${t}.cpp)
@@ -15,6 +17,21 @@ foreach(t ${TETHYS_UNIT_TESTS})
   add_test(NAME ${t} COMMAND ${t})
   set_tests_properties(${t} PROPERTIES LABELS unit)
 endforeach()
+
+# The hot path under Eigen's malloc check: the library's sources compiled again with
+# EIGEN_RUNTIME_NO_MALLOC into the test.
+get_target_property(TETHYS_SOURCES tethys SOURCES)
+list(TRANSFORM TETHYS_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
+add_executable(no_malloc_test unit/no_malloc_test.cpp support/random_chain.cpp ${TETHYS_SOURCES})
+target_include_directories(no_malloc_test PRIVATE ${PROJECT_SOURCE_DIR}/include)
+target_compile_definitions(no_malloc_test PRIVATE EIGEN_RUNTIME_NO_MALLOC TETHYS_VERSION="test")
+# eigen_assert must stay active (Release defines NDEBUG).
+target_compile_options(no_malloc_test PRIVATE -UNDEBUG)
+target_link_libraries(no_malloc_test PRIVATE Eigen3::Eigen GTest::gtest_main SUNDIALS::arkode_shared
+  SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared yaml-cpp
+  nlohmann_json::nlohmann_json)
+add_test(NAME no_malloc_test COMMAND no_malloc_test)
+set_tests_properties(no_malloc_test PROPERTIES LABELS unit)
 
 # Formatting is enforced: every tracked C++ file must be clang-format clean.
 find_program(CLANG_FORMAT_EXE NAMES clang-format clang-format-14)

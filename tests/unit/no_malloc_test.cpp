@@ -1,0 +1,58 @@
+// The state-derivative evaluation allocates no memory once the workspace exists. This
+// executable compiles the library's sources with EIGEN_RUNTIME_NO_MALLOC (Eigen asserts on any
+// heap allocation while it is disallowed) and also counts every global operator new.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "../support/random_chain.hpp"
+#include "tethys/dynamics.hpp"
+
+static std::atomic<long> g_allocations{0};
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+
+namespace tethys {
+namespace {
+
+void expectNoAllocation(bool pinned, int links, int modes, unsigned seed) {
+  std::mt19937 rng(seed);
+  testing::RandomChainOptions opt;
+  opt.links = links;
+  opt.pinned = pinned;
+  opt.max_modes = modes;
+  const Model model = compile(testing::randomChain(rng, opt));
+  const VecX y = testing::randomState(model, rng);
+  Workspace ws(model);
+  VecX ydot(model.stateSize());
+  evaluateDerivative(model, ws, 1.0, y.data(), ydot.data());  // warm up
+  const long before = g_allocations.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int i = 0; i < 3; ++i) evaluateDerivative(model, ws, 2.0 + i, y.data(), ydot.data());
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(g_allocations.load() - before, 0) << links << " links, pinned " << pinned;
+}
+
+TEST(NoMalloc, FreeChainsWithModes) {
+  for (int n : {1, 2, 3, 5, 9}) expectNoAllocation(false, n, 3, 10 + n);
+}
+TEST(NoMalloc, PinnedChainsWithModes) {
+  for (int n : {1, 3, 7}) expectNoAllocation(true, n, 2, 20 + n);
+}
+TEST(NoMalloc, RigidRodTethers) {
+  expectNoAllocation(false, 5, 0, 31);
+}
+
+}  // namespace
+}  // namespace tethys
