@@ -126,7 +126,7 @@ def invariants(run_dir, header, c, summary):
     erel0 = abs(c["energy_rel_j"][0])
     hrel0 = c["angmom_rel"][0]
     fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
-    e = c["jacobi_j"] if pinned else c["energy_j"]
+    e = c["jacobi_dev_j"] if pinned else c["energy_dev_j"]
     label = "Jacobi integral E - n H_z" if pinned else "total energy E"
     axes[0].plot(x, (e - e[0]) / erel0, lw=0.8, label=label)
     if "power_prescribed_w" in c:
@@ -138,7 +138,7 @@ def invariants(run_dir, header, c, summary):
     axes[0].set_ylabel("change / |E_rel(0)| [-]")
     axes[0].legend(fontsize=8)
     axes[0].grid(alpha=0.3)
-    h = np.stack([c["angmom_x"], c["angmom_y"], c["angmom_z"]], axis=1)
+    h = np.stack([c["angmom_dev_x"], c["angmom_dev_y"], c["angmom_dev_z"]], axis=1)
     axes[1].plot(x, np.linalg.norm(h - h[0], axis=1) / hrel0, lw=0.8)
     axes[1].set_ylabel("|H - H(0)| / |H_rel(0)| [-]")
     axes[1].set_xlabel("time [orbits]")

@@ -10,6 +10,7 @@ set(TETHYS_UNIT_TESTS
   mass_matrix_test
   conservation_test
   frequencies_test
+  deployment_test
 )
 foreach(t ${TETHYS_UNIT_TESTS})
   add_executable(${t} unit/${t}.cpp)

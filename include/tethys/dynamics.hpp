@@ -31,24 +31,26 @@ using LoadFunction =
 
 /// Position-dependent fields of a tether (body frame), as coefficients over the modal basis.
 struct TetherCache {
-  double l = 0, ldot = 0, lddot = 0;  // [m], [m/s], [m/s^2]
-  double alpha = 0, beta = 0;         // [rad] pitch and roll of the tether frame in P
-  double alphadot = 0, betadot = 0;   // [rad/s]
-  Eigen::Matrix<double, 3, 2> E;      // omega_B = E (alphadot, betadot)
-  Vec3 omegadot_bias_B;               // Edot thetadot
-  VecX delta, deltadot;               // modal coordinates [m], rates [m/s]
-  MatX Cg, Cgd, Cgdd, Cf;             // 3 x nb: g, gdot, gddot bias, force per unit mass
-  MatX GCgT, GCfT;                    // nb x 3: G Cg^T, G Cf^T
-  VecX fmodal;                        // nf: generalized forces on delta
-  VecX strain_grad, damping_force;    // nf
-  VecX work_t1, work_t2, work_t3;     // nt scratch
-  VecX work_t4;                       // nt scratch
+  double l = 0, ldot = 0, lddot = 0;     // [m], [m/s], [m/s^2]
+  double alpha = 0, beta = 0;            // [rad] pitch and roll of the tether frame in P
+  double alphadot = 0, betadot = 0;      // [rad/s]
+  Eigen::Matrix<double, 3, 2> E;         // omega_B = E (alphadot, betadot)
+  Vec3 omegadot_bias_B;                  // Edot thetadot
+  VecX delta, deltadot;                  // modal coordinates [m], rates [m/s]
+  MatX Cg, Cgd, Cgdd, Cf;                // 3 x nb: g, gdot, gddot bias, force per unit mass
+  MatX GCgT, GCfT;                       // nb x 3: G Cg^T, G Cf^T
+  VecX fmodal;                           // nf: generalized forces on delta
+  VecX strain_grad, damping_force;       // nf
+  VecX work_t1, work_t2, work_t3;        // nt scratch
+  VecX work_t4;                          // nt scratch
+  VecX q_a, q_b, q_c, q_ad, q_bd, q_cd;  // nq scratch (tension-only model)
 };
 
 struct LinkCache {
   // position stage
   Mat3 T = Mat3::Identity();  // body -> P
   Vec3 D = Vec3::Zero();      // [m] frame origin in P
+  Vec3 D_rel = Vec3::Zero();  // [m] D minus the reference orbit position (kept to full precision)
   Vec3 p_B = Vec3::Zero();    // [m] attachment point of the next joint, this link's frame
   Vec3 pdot_B = Vec3::Zero(), pddot_presc_B = Vec3::Zero();
   double m = 0;      // [kg] mass at t
@@ -57,9 +59,10 @@ struct LinkCache {
   Mat3 J_B, Jdot_B;  // [kg m^2] inertia about the origin
   Mat3 Pi_B;         // [kg m^2] second moment int r r^T dm about the origin
   // velocity stage
-  Vec3 Ddot = Vec3::Zero();     // [m/s] in P
-  Vec3 omega_B = Vec3::Zero();  // [rad/s] body axes
-  VecX v;                       // link velocity, Ddot first
+  Vec3 Ddot = Vec3::Zero();      // [m/s] in P
+  Vec3 Ddot_rel = Vec3::Zero();  // [m/s] Ddot minus the reference orbit velocity
+  Vec3 omega_B = Vec3::Zero();   // [rad/s] body axes
+  VecX v;                        // link velocity, Ddot first
   // link terms
   MatX M;  // nv x nv
   Eigen::LLT<MatX> llt;

@@ -11,10 +11,16 @@ struct Invariants {
   double strain = 0.0;       // [J] eq. (19)
   double dissipation = 0.0;  // [W] Rayleigh function W of eq. (20)
   double energy() const { return kinetic + gravity + strain; }
-  Vec3 momentum = Vec3::Zero();                   // [kg m/s] P frame
-  Vec3 angular_momentum = Vec3::Zero();           // [kg m^2/s] about Earth's centre, P frame
-  double mass = 0.0;                              // [kg]
-  Vec3 r_cm = Vec3::Zero(), v_cm = Vec3::Zero();  // [m], [m/s] P frame
+  Vec3 momentum = Vec3::Zero();          // [kg m/s] P frame
+  Vec3 angular_momentum = Vec3::Zero();  // [kg m^2/s] about Earth's centre, P frame
+  double mass = 0.0;                     // [kg]
+  /// E - m eps_ref and H - m h_ref, with eps_ref = v^2/2 - mu/r and h_ref = r x v of the reference
+  /// Kepler orbit (constants of it): the same information as E and H, computed from positions
+  /// and velocities relative to the reference orbit, so they keep their digits (E itself is
+  /// 2.7e12 J for the station and known only to ~3e-3 J). Use them to measure drift.
+  double energy_deviation = 0.0;                   // [J]
+  Vec3 angular_momentum_deviation = Vec3::Zero();  // [kg m^2/s]
+  Vec3 r_cm = Vec3::Zero(), v_cm = Vec3::Zero();   // [m], [m/s] P frame
   /// Energy and angular momentum of the motion relative to the centre of mass.
   double energyRelative(double mu) const;
   Vec3 angularMomentumRelative() const { return angular_momentum - mass * r_cm.cross(v_cm); }

@@ -26,6 +26,12 @@ struct ModalIntegrals {
   MatX a2;                     // int U_j' U_k' dxi (nx x nx)
   std::vector<double> a3;      // int U_j' V_k' V_m' dxi, index (j*nt + k)*nt + m
   std::vector<double> a4;      // int V_j' V_k' V_m' V_n' dxi, index ((j*nt + k)*nt + m)*nt + n
+  // Gauss nodes with the mode-shape derivatives there: the tension-only (slack) model needs
+  // max(eps, 0) pointwise, which is not a polynomial (the one quadrature in the hot path).
+  VecX quad_weight;       // nq
+  MatX quad_ud, quad_vd;  // nq x nx, nq x nt: U_j'(xi_q), V_j'(xi_q)
+  // Strain probe points for the slack check, xi = i / 32 (i = 0..32).
+  MatX probe_ud, probe_vd;  // 33 x nx, 33 x nt
 
   // Basis indices.
   static constexpr int kOne = 0, kXi = 1;

@@ -30,8 +30,10 @@ struct SimulationCallbacks {
 SimulationResult simulate(const Model& model, const SimulationSpec& sim, const VecX& y0,
                           const SimulationCallbacks& callbacks, const LoadFunction& loads = {});
 
-/// Checks that stop a run (besides integrator failures): returns an empty string if the state
-/// is admissible, or the reason (a tether frame close to its roll singularity, a non-finite state).
-std::string stateProblem(const Model& model, const double* y);
+/// Checks that stop a run (besides integrator failures), after every step: returns an empty
+/// string if the state is admissible, or the reason: a non-finite state, a tether frame close to
+/// its roll singularity (|roll| > 85 deg), or a slack tether (strain <= 0 at one of 33 points)
+/// that has no tension-only model.
+std::string stateProblem(const Model& model, double t, const double* y);
 
 }  // namespace tethys

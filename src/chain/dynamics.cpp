@@ -47,6 +47,8 @@ Workspace::Workspace(const Model& model) : links(model.links.size()), loads(mode
       tc.work_t2 = VecX::Zero(nt);
       tc.work_t3 = VecX::Zero(nt);
       tc.work_t4 = VecX::Zero(nt);
+      const int nq = static_cast<int>(mi.quad_weight.size());
+      for (VecX* v : {&tc.q_a, &tc.q_b, &tc.q_c, &tc.q_ad, &tc.q_bd, &tc.q_cd}) *v = VecX::Zero(nq);
       tc.E.setZero();
       tc.omegadot_bias_B.setZero();
     }
@@ -63,17 +65,15 @@ void computePositions(const Model& model, Workspace& ws, double t, const double*
     const LinkModel& lm = model.links[k];
     LinkCache& c = ws.links[k];
     const double* pos = y + lm.pos_offset;
+    // Positions are chained relative to the reference orbit (no 7000 km terms in the sums).
     if (k == 0) {
-      if (model.pinned()) {
-        c.D = ws.orbit_state.r;
-      } else {
-        c.D = ws.orbit_state.r + Vec3(pos[0], pos[1], pos[2]);
-        pos += 3;
-      }
+      c.D_rel = model.pinned() ? Vec3::Zero() : Vec3(pos[0], pos[1], pos[2]);
+      if (!model.pinned()) pos += 3;
     } else {
       const LinkCache& parent = ws.links[k - 1];
-      c.D.noalias() = parent.D + parent.T * parent.p_B;  // eq. (26)
+      c.D_rel.noalias() = parent.D_rel + parent.T * parent.p_B;  // eq. (26)
     }
+    c.D = ws.orbit_state.r + c.D_rel;
     if (lm.isTether()) {
       const ProfileSample ls = lm.tether.length(t);
       c.tether.l = ls.value;
@@ -104,18 +104,15 @@ void computeVelocities(const Model& model, Workspace& ws, const double* y) {
     LinkCache& c = ws.links[k];
     const double* v = vel + lm.vel_offset;
     if (k == 0) {
-      if (model.pinned()) {
-        c.Ddot = ws.orbit_state.v;
-      } else {
-        c.Ddot = ws.orbit_state.v + Vec3(v[0], v[1], v[2]);
-        v += 3;
-      }
+      c.Ddot_rel = model.pinned() ? Vec3::Zero() : Vec3(v[0], v[1], v[2]);
+      if (!model.pinned()) v += 3;
     } else {
       // Eq. (34): velocity of the joint = velocity of the parent's attachment point.
       const LinkCache& parent = ws.links[k - 1];
-      c.Ddot.noalias() =
-          parent.Ddot + parent.T * (parent.omega_B.cross(parent.p_B) + parent.pdot_B);
+      c.Ddot_rel.noalias() =
+          parent.Ddot_rel + parent.T * (parent.omega_B.cross(parent.p_B) + parent.pdot_B);
     }
+    c.Ddot = ws.orbit_state.v + c.Ddot_rel;
     c.v.head<3>() = c.Ddot;
     if (lm.isTether()) {
       detail::tetherVelocityFields(lm.tether, c, v);

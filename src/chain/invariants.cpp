@@ -1,3 +1,6 @@
+// Energies and momenta. Every link's contribution is split into the reference-orbit part (mass
+// times the orbit's specific energy and angular momentum) and the part of the motion relative
+// to the reference orbit, which is computed from relative positions and velocities only.
 #include "tethys/invariants.hpp"
 
 #include "../mechanics/links.hpp"
@@ -8,45 +11,69 @@ double Invariants::energyRelative(double mu) const {
   return energy() - (0.5 * mass * v_cm.squaredNorm() - mu * mass / r_cm.norm());
 }
 
+namespace {
+
+// 1/|r + d| - 1/|r| without cancellation.
+double inverseDistanceChange(const Vec3& r, const Vec3& d) {
+  const double a = r.norm(), b = (r + d).norm();
+  return -(2.0 * r.dot(d) + d.squaredNorm()) / (a * b * (a + b));
+}
+
+}  // namespace
+
 Invariants computeInvariants(const Model& model, const Workspace& ws) {
   Invariants inv;
   const double mu = model.orbit.mu();
-  Vec3 first_moment = Vec3::Zero();
+  const Vec3& r_ref = ws.orbit_state.r;
+  const Vec3& v_ref = ws.orbit_state.v;
+  Vec3 first_moment_rel = Vec3::Zero(), momentum_rel = Vec3::Zero();
   for (int k = 0; k < model.numLinks(); ++k) {
     const LinkModel& lm = model.links[k];
     const LinkCache& c = ws.links[k];
     const Mat3& T = c.T;
-    Vec3 P, H;
+    // Relative to the reference orbit (primes): momentum P', kinetic energy K' and angular
+    // momentum H' (about the reference point) of the velocities minus v_ref.
+    Vec3 Pp, Hp;
+    double Kp;
     if (lm.isTether()) {
       const TetherCache& tc = c.tether;
       const ModalIntegrals& mi = lm.tether.modal;
-      // Material velocity in the tether frame: T^T Ddot + omega x g + gdot.
+      // Material velocity in the tether frame: T^T Ddot' + omega x g + gdot.
       MatX Cv = skew(c.omega_B) * tc.Cg + tc.Cgd;
-      Cv.col(ModalIntegrals::kOne) += T.transpose() * c.Ddot;
+      Cv.col(ModalIntegrals::kOne) += T.transpose() * c.Ddot_rel;
       const MatX GCvT = mi.gram * Cv.transpose();
-      inv.kinetic += 0.5 * c.m * (Cv * GCvT).trace();
-      P = c.m * (T * (Cv * mi.mean));
+      Kp = 0.5 * c.m * (Cv * GCvT).trace();
+      Pp = c.m * (T * (Cv * mi.mean));
       const Mat3 X = tc.Cg * GCvT;  // int g v^T
       const Vec3 gxv(X(1, 2) - X(2, 1), X(2, 0) - X(0, 2), X(0, 1) - X(1, 0));
-      H = c.D.cross(P) + T * (c.m * gxv);
+      Hp = c.D_rel.cross(Pp) + T * (c.m * gxv);
       inv.strain += detail::tetherStrainEnergy(lm.tether, tc);
       inv.dissipation += detail::tetherDissipation(lm.tether, tc);
     } else {
-      const Vec3 v_B = T.transpose() * c.Ddot;
+      const Vec3 v_B = T.transpose() * c.Ddot_rel;
       const Vec3& w = c.omega_B;
-      inv.kinetic +=
-          0.5 * c.m * c.Ddot.squaredNorm() + v_B.dot(w.cross(c.S_B)) + 0.5 * w.dot(c.J_B * w);
-      P = c.m * c.Ddot + T * w.cross(c.S_B);
-      H = c.D.cross(P) + T * (c.S_B.cross(v_B) + c.J_B * w);
+      Kp = 0.5 * c.m * c.Ddot_rel.squaredNorm() + v_B.dot(w.cross(c.S_B)) + 0.5 * w.dot(c.J_B * w);
+      Pp = c.m * c.Ddot_rel + T * w.cross(c.S_B);
+      Hp = c.D_rel.cross(Pp) + T * (c.S_B.cross(v_B) + c.J_B * w);
     }
-    inv.gravity += gravityPotential(mu, c.m, T * c.S_B, T * c.Pi_B * T.transpose(), c.D, nullptr);
-    inv.momentum += P;
-    inv.angular_momentum += H;
+    const Vec3 Sp = c.m * c.D_rel + T * c.S_B;  // first moment about the reference point
+    const double V = gravityPotential(mu, c.m, T * c.S_B, T * c.Pi_B * T.transpose(), c.D, nullptr);
+    // V = -mu m / |D| + (moment terms); the point part relative to -mu m / |r_ref| exactly.
+    const double V_moments = V + mu * c.m / c.D.norm();
+    const double V_point_dev = -mu * c.m * inverseDistanceChange(r_ref, c.D_rel);
+    inv.gravity += V;
+    inv.kinetic += 0.5 * c.m * v_ref.squaredNorm() + v_ref.dot(Pp) + Kp;
+    inv.energy_deviation += v_ref.dot(Pp) + Kp + V_point_dev + V_moments;
+    inv.angular_momentum_deviation += r_ref.cross(Pp) + Sp.cross(v_ref) + Hp;
     inv.mass += c.m;
-    first_moment += c.m * c.D + T * c.S_B;
+    first_moment_rel += Sp;
+    momentum_rel += Pp;
   }
-  inv.r_cm = first_moment / inv.mass;
-  inv.v_cm = inv.momentum / inv.mass;
+  inv.energy_deviation += inv.strain;
+  inv.angular_momentum = inv.mass * r_ref.cross(v_ref) + inv.angular_momentum_deviation;
+  inv.momentum = inv.mass * v_ref + momentum_rel;
+  inv.r_cm = r_ref + first_moment_rel / inv.mass;
+  inv.v_cm = v_ref + momentum_rel / inv.mass;
   return inv;
 }
 

@@ -71,8 +71,17 @@ TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k) {
   Cgrad.col(ModalIntegrals::kOne) += mu * id3 * d_B;
   fl += rho * (-mu / dn) + m * fieldDot(mi, Cgrad, Cs);
   // Strain energy: V_e = V2 + V3 + V4 with V_n of degree n in delta scaling as l^-(n-1).
-  const Vec3 Ve = detail::tetherStrainEnergyParts(tm, tc);
-  fl -= (Ve[0] + 2.0 * Ve[1] + 3.0 * Ve[2]) / l;
+  if (!tm.tension_only) {
+    const Vec3 Ve = detail::tetherStrainEnergyParts(tm, tc);
+    fl -= (Ve[0] + 2.0 * Ve[1] + 3.0 * Ve[2]) / l;
+  } else {  // dV_e/dl at fixed delta of the quadrature form, by a central difference
+    TetherCache probe = tc;
+    const double h = 1e-6 * l;
+    probe.l = l + h;
+    const double Vp = detail::tetherStrainEnergy(tm, probe);
+    probe.l = l - h;
+    fl += (Vp - detail::tetherStrainEnergy(tm, probe)) / (2.0 * h);
+  }
   // The deployer body loses the stowed point mass: -dK_p/dl + dV_p/dl.
   if (k > 0 && model.links[k - 1].rigid.deploys_tether == k) {
     const LinkCache& p = ws.links[k - 1];
@@ -143,7 +152,8 @@ OutputTable::OutputTable(const Model& model) {
         c.push_back(n + s);
   }
   for (const char* s :
-       {"energy_j", "angmom_x", "angmom_y", "angmom_z", "energy_rel_j", "angmom_rel", "jacobi_j",
+       {"energy_j", "angmom_x", "angmom_y", "angmom_z", "energy_rel_j", "angmom_rel",
+        "energy_dev_j", "angmom_dev_x", "angmom_dev_y", "angmom_dev_z", "jacobi_dev_j",
         "power_prescribed_w", "dissipation_w", "mass_kg", "orbit_radius_m", "true_anomaly_deg"})
     c.push_back(s);
 }
@@ -197,7 +207,12 @@ void OutputTable::row(const Model& model, Workspace& ws, double t, const double*
   out.push_back(H_eci.z());
   out.push_back(inv.energyRelative(model.orbit.mu()));
   out.push_back(inv.angularMomentumRelative().norm());
-  out.push_back(inv.energy() - n * inv.angular_momentum.z());
+  const Vec3 Hdev_eci = model.eci_from_P * inv.angular_momentum_deviation;
+  out.push_back(inv.energy_deviation);
+  out.push_back(Hdev_eci.x());
+  out.push_back(Hdev_eci.y());
+  out.push_back(Hdev_eci.z());
+  out.push_back(inv.energy_deviation - n * inv.angular_momentum_deviation.z());
   out.push_back(prescribedPower(model, ws));
   out.push_back(inv.dissipation);
   out.push_back(inv.mass);

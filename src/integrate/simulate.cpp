@@ -123,11 +123,31 @@ class ImplicitStepper : public Stepper {
 
 }  // namespace
 
-std::string stateProblem(const Model& model, const double* y) {
+std::string stateProblem(const Model& model, double t, const double* y) {
   for (int i = 0; i < model.stateSize(); ++i)
     if (!std::isfinite(y[i])) return "the state is not finite (index " + std::to_string(i) + ")";
   for (const LinkModel& lm : model.links) {
     if (!lm.isTether()) continue;
+    const ModalIntegrals& mi = lm.tether.modal;
+    if (!lm.tether.tension_only && mi.nf() > 0) {
+      // Eq. (18) assumes a taut tether: stop where the strain is not positive somewhere.
+      const double l = lm.tether.length(t).value;
+      const double* d = y + lm.pos_offset + 2;
+      for (int i = 0; i < mi.probe_ud.rows(); ++i) {
+        double a = 0.0, b = 0.0, c = 0.0;
+        for (int j = 0; j < mi.nx; ++j) a += mi.probe_ud(i, j) * d[j];
+        for (int j = 0; j < mi.ny; ++j) b += mi.probe_vd(i, j) * d[mi.nx + j];
+        for (int j = 0; j < mi.nz; ++j) c += mi.probe_vd(i, j) * d[mi.nx + mi.ny + j];
+        const double eps = a / l + 0.5 * (b * b + c * c) / (l * l);
+        if (eps <= 0.0) {
+          std::ostringstream s;
+          s << "tether '" << lm.name << "' went slack (strain " << eps << " at x/l = " << i / 32.0
+            << "): eq. (18) assumes a taut tether; set tension_only: true on it to simulate slack "
+               "episodes";
+          return s.str();
+        }
+      }
+    }
     const double roll = y[lm.pos_offset + 1];
     const double wrapped = std::remainder(roll, 2.0 * kPi);
     if (std::abs(std::cos(wrapped)) < std::cos(kTetherRollLimit)) {
@@ -170,7 +190,7 @@ SimulationResult simulate(const Model& model, const SimulationSpec& sim, const V
     double t = 0.0;
     bool keep_going = !cb.output || cb.output(0.0, N_VGetArrayPointer(y));
     k_out = 1;
-    result.error = stateProblem(model, N_VGetArrayPointer(y));
+    result.error = stateProblem(model, 0.0, N_VGetArrayPointer(y));
     if (!result.error.empty()) keep_going = false;
     while (keep_going && t < t_end) {
       const int flag = stepper->evolve(stops[next_stop], y, &t);
@@ -180,7 +200,7 @@ SimulationResult simulate(const Model& model, const SimulationSpec& sim, const V
         result.error = s.str();
         break;
       }
-      const std::string problem = stateProblem(model, N_VGetArrayPointer(y));
+      const std::string problem = stateProblem(model, t, N_VGetArrayPointer(y));
       // Outputs up to the end of this step from the dense output.
       while (keep_going && k_out * dt_out <= t * (1.0 + 1e-14)) {
         const double to = std::min(k_out * dt_out, t_end);

@@ -16,9 +16,9 @@ RunStatistics::RunStatistics(const Model& model, const std::vector<std::string>&
     const auto it = std::find(cols.begin(), cols.end(), n);
     return it == cols.end() ? -1 : static_cast<int>(it - cols.begin());
   };
-  i_energy_ = idx("energy_j");
-  i_jacobi_ = idx("jacobi_j");
-  i_hx_ = idx("angmom_x");
+  i_energy_ = idx("energy_dev_j");
+  i_jacobi_ = idx("jacobi_dev_j");
+  i_hx_ = idx("angmom_dev_x");
   i_erel_ = idx("energy_rel_j");
   i_hrel_ = idx("angmom_rel");
   for (const LinkModel& l : model.links) {

@@ -118,6 +118,63 @@ void dampingForce(const TetherModel& tm, TetherCache& tc, VecX& q) {
   }
 }
 
+// Strain of eq. (18) at the Gauss nodes: a/l + (b^2 + c^2)/(2 l^2), from delta (or its rates).
+void nodeFields(const ModalIntegrals& mi, const VecX& d, VecX& a, VecX& b, VecX& c) {
+  a.noalias() = mi.quad_ud * d.head(mi.nx);
+  b.noalias() = mi.quad_vd.leftCols(mi.ny) * d.segment(mi.nx, mi.ny);
+  c.noalias() = mi.quad_vd.leftCols(mi.nz) * d.tail(mi.nz);
+}
+
+// Tension-only tether: V_e = EA/2 int max(eps, 0)^2 dx (C^1, so energy stays consistent) by
+// Gauss quadrature; gradient into grad. Returns V_e.
+double strainTensionOnly(const TetherModel& tm, TetherCache& tc, VecX* grad) {
+  const ModalIntegrals& mi = tm.modal;
+  const double l = tc.l, EA = tm.ea;
+  nodeFields(mi, tc.delta, tc.q_a, tc.q_b, tc.q_c);
+  double V = 0.0;
+  if (grad) grad->setZero();
+  for (int q = 0; q < tc.q_a.size(); ++q) {
+    const double b = tc.q_b[q], c = tc.q_c[q];
+    const double eps = tc.q_a[q] / l + 0.5 * (b * b + c * c) / (l * l);
+    if (eps <= 0.0) continue;
+    const double w = mi.quad_weight[q];
+    V += 0.5 * EA * l * w * eps * eps;
+    if (!grad) continue;
+    for (int j = 0; j < mi.nx; ++j) (*grad)[j] += EA * w * eps * mi.quad_ud(q, j);
+    for (int j = 0; j < mi.ny; ++j) (*grad)[mi.nx + j] += EA / l * w * eps * b * mi.quad_vd(q, j);
+    for (int j = 0; j < mi.nz; ++j)
+      (*grad)[mi.nx + mi.ny + j] += EA / l * w * eps * c * mi.quad_vd(q, j);
+  }
+  return V;
+}
+
+// Tension-only damping: W = c/2 int_{eps > 0} eps_dot^2 dx; Q_d = -dW/d(deltadot). Returns W.
+double dampingTensionOnly(const TetherModel& tm, TetherCache& tc, VecX* q_out) {
+  const ModalIntegrals& mi = tm.modal;
+  if (q_out) q_out->setZero();
+  if (tm.damping == 0.0 || mi.nf() == 0) return 0.0;
+  const double l = tc.l;
+  const double cdamp = tm.ea * tm.damping / tetherDampingFrequency(tm, l);
+  nodeFields(mi, tc.delta, tc.q_a, tc.q_b, tc.q_c);
+  nodeFields(mi, tc.deltadot, tc.q_ad, tc.q_bd, tc.q_cd);
+  double W = 0.0;
+  for (int q = 0; q < tc.q_a.size(); ++q) {
+    const double b = tc.q_b[q], c = tc.q_c[q];
+    const double eps = tc.q_a[q] / l + 0.5 * (b * b + c * c) / (l * l);
+    if (eps <= 0.0) continue;
+    const double w = mi.quad_weight[q];
+    const double epsdot = tc.q_ad[q] / l + (b * tc.q_bd[q] + c * tc.q_cd[q]) / (l * l);
+    W += 0.5 * cdamp * l * w * epsdot * epsdot;
+    if (!q_out) continue;
+    for (int j = 0; j < mi.nx; ++j) (*q_out)[j] -= cdamp * w * epsdot * mi.quad_ud(q, j);
+    for (int j = 0; j < mi.ny; ++j)
+      (*q_out)[mi.nx + j] -= cdamp / l * w * epsdot * b * mi.quad_vd(q, j);
+    for (int j = 0; j < mi.nz; ++j)
+      (*q_out)[mi.nx + mi.ny + j] -= cdamp / l * w * epsdot * c * mi.quad_vd(q, j);
+  }
+  return W;
+}
+
 }  // namespace
 
 void tetherPositionFields(const TetherModel& tm, LinkCache& c, const double* pos) {
@@ -260,8 +317,13 @@ void tetherLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& l
   const Vec3 Rdot0 = c.Ddot + tc.ldot * T * (Vec3::UnitX() + slope0 / tc.l);
   c.h.head<3>() = m * (T * inertial_mean) + tc.l * loads.distributed + Fg - c.mdot * Rdot0;
   c.h.segment<2>(3) = m * tc.E.transpose() * gxf;
-  strainGradient(tm, tc, tc.strain_grad);
-  dampingForce(tm, tc, tc.damping_force);
+  if (tm.tension_only) {
+    strainTensionOnly(tm, tc, &tc.strain_grad);
+    dampingTensionOnly(tm, tc, &tc.damping_force);
+  } else {
+    strainGradient(tm, tc, tc.strain_grad);
+    dampingForce(tm, tc, tc.damping_force);
+  }
   for (int j = 0; j < nx; ++j) tc.fmodal[j] = m * tc.GCfT(mi.u(j), 0);
   for (int j = 0; j < ny; ++j) tc.fmodal[nx + j] = m * tc.GCfT(mi.v(j), 1);
   for (int j = 0; j < nz; ++j) tc.fmodal[nx + ny + j] = m * tc.GCfT(mi.v(j), 2);
@@ -310,6 +372,7 @@ Vec3 tetherStrainEnergyParts(const TetherModel& tm, const TetherCache& tc) {
 double tetherDissipation(const TetherModel& tm, const TetherCache& tc) {
   if (tm.damping == 0.0) return 0.0;
   TetherCache copy = tc;
+  if (tm.tension_only) return dampingTensionOnly(tm, copy, nullptr);
   VecX q(tm.modal.nf());
   dampingForce(tm, copy, q);
   return -0.5 * q.dot(tc.deltadot);  // W is quadratic in deltadot: Q_d . deltadot = -2 W

@@ -77,6 +77,15 @@ ModalIntegrals computeModalIntegrals(int nx, int ny, int nz) {
   mi.a3.assign(static_cast<size_t>(nx) * nt * nt, 0.0);
   mi.a4.assign(static_cast<size_t>(nt) * nt * nt * nt, 0.0);
   VecX b(mi.nb), ud(nx), vd(nt);
+  mi.quad_weight = VecX::Zero(nq);
+  mi.quad_ud = MatX::Zero(nq, nx);
+  mi.quad_vd = MatX::Zero(nq, nt);
+  mi.probe_ud = MatX::Zero(33, nx);
+  mi.probe_vd = MatX::Zero(33, nt);
+  for (int i = 0; i <= 32; ++i) {
+    for (int j = 0; j < nx; ++j) mi.probe_ud(i, j) = shapeUd(j, i / 32.0);
+    for (int j = 0; j < nt; ++j) mi.probe_vd(i, j) = shapeVd(j, i / 32.0);
+  }
   for (int q = 0; q < nq; ++q) {
     const double xi = xs[q], w = ws[q], om = 1.0 - xi;
     b(ModalIntegrals::kOne) = 1.0;
@@ -93,6 +102,9 @@ ModalIntegrals computeModalIntegrals(int nx, int ny, int nz) {
       b(mi.vdd(j)) = om * om * shapeVdd(j, xi);
       vd(j) = shapeVd(j, xi);
     }
+    mi.quad_weight[q] = w;
+    mi.quad_ud.row(q) = ud.transpose();
+    mi.quad_vd.row(q) = vd.transpose();
     mi.gram.noalias() += w * b * b.transpose();
     mi.mean += w * b;
     mi.a2.noalias() += w * ud * ud.transpose();

@@ -52,9 +52,6 @@ void validateTether(const LinkSpec& l) {
     throw SpecError(linkKey(l, "tether.modes.out_of_plane"), "mode count must not be negative");
   if (!(t.length.minValue() > 0.0))
     throw SpecError(linkKey(l, "tether.length"), "length must stay positive");
-  if (t.tension_only)
-    throw SpecError(linkKey(l, "tether.tension_only"),
-                    "the tension-only slack model is not available yet");
   auto checkCount = [&](const std::vector<double>& v, int n, const char* key) {
     if (!v.empty() && static_cast<int>(v.size()) != n)
       throw SpecError(

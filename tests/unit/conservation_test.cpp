@@ -1,10 +1,9 @@
 // Invariants over one orbit at tight tolerance, damping off, constant lengths and offsets
 // (DESIGN.md point 8). Drift is measured against the energy and angular momentum of the motion
 // relative to the centre of mass, since the orbital totals would hide errors.
-// Floor: the total energy (2.7e12 J) is evaluated to a few ulps, about 3e-3 J, whatever the
-// tolerance; the relative-motion energy of the paper's 20 km station case is 1.4e5 J, so the
-// floor is 2e-8 of it (measured drift at rtol 1e-10 ... 1e-12: 2e-8 ... 7e-8). With a 2 km tether
-// (E_rel 1.3e3 J) the same floor is 2e-6, which is why the test uses the paper's length.
+// E and H are measured by their deviations from the reference orbit's (Invariants::
+// energy_deviation): the totals (2.7e12 J, 4.7e15 kg m^2/s) are known only to a few ulps.
+// The mass is constant here, so the deviations change exactly as E and H do.
 #include <gtest/gtest.h>
 
 #include "../support/paper_systems.hpp"
@@ -47,17 +46,17 @@ Drift runOneOrbit(SystemSpec spec, double eccentricity) {
     computePositions(model, ws, t, y);
     computeVelocities(model, ws, y);
     const Invariants inv = computeInvariants(model, ws);
-    const double J = inv.energy() - n * inv.angular_momentum.z();
+    const double J = inv.energy_deviation - n * inv.angular_momentum_deviation.z();
     if (first) {
-      E0 = inv.energy();
-      H0 = inv.angular_momentum;
+      E0 = inv.energy_deviation;
+      H0 = inv.angular_momentum_deviation;
       Erel0 = std::abs(inv.energyRelative(model.orbit.mu()));
       Hrel0 = inv.angularMomentumRelative();
       J0 = J;
       first = false;
     }
-    d.energy = std::max(d.energy, std::abs(inv.energy() - E0) / Erel0);
-    d.angmom = std::max(d.angmom, (inv.angular_momentum - H0).norm() / Hrel0.norm());
+    d.energy = std::max(d.energy, std::abs(inv.energy_deviation - E0) / Erel0);
+    d.angmom = std::max(d.angmom, (inv.angular_momentum_deviation - H0).norm() / Hrel0.norm());
     d.jacobi = std::max(d.jacobi, std::abs(J - J0) / Erel0);
     return true;
   };

@@ -1,0 +1,100 @@
+// Deployment and retrieval with a free platform (DESIGN.md points 6 and 8): total mass constant
+// (the deployer carries the stowed tether), angular momentum about Earth's centre conserved
+// (rotation symmetry holds for the time-dependent Lagrangian too), and the energy balance
+//   dE/dt = P_prescribed - 2 W
+// power of the reel forces and offset drives (from the multipliers and the l equation),
+// integrated along the run.
+#include <gtest/gtest.h>
+
+#include "../support/paper_systems.hpp"
+#include "../support/run_series.hpp"
+#include "tethys/invariants.hpp"
+
+namespace tethys {
+namespace {
+
+struct Balance {
+  double mass_change = 0, angmom_drift = 0, balance_error = 0, work_scale = 0;
+};
+
+// Runs a deployment or retrieval with fine output. The energy balance is checked integrated:
+// E(t) - E(0) = int_0^t (P - 2 W) dt by Simpson's rule over the output (P and W resolved to
+// (dt omega)^4 / 180 ~ 1e-7 at dt = 0.5 s for the fastest mode, 8 s period at 500 m).
+Balance deploy(double l0, double l1, double duration, bool damping, bool offset_drive) {
+  SystemSpec s = testing::stss3(l0, 1, FirstLinkMode::kFree);
+  s.links[1].tether.length = Profile::smooth(l0, l1, duration);
+  if (!damping) s.links[1].tether.damping = 0.0;
+  if (offset_drive) {
+    s.links[1].attachment.y = Profile::sinusoidal(1.0, 0.5, 1.0 / 300.0, 0.0);
+    s.links[1].attachment.z = Profile::sinusoidal(1.0, 0.3, 1.0 / 500.0, 0.5);
+  }
+  s.links[1].initial.longitudinal_equilibrium = true;
+  s.links[1].initial.pitch = 2 * kDegToRad;
+  s.links[1].initial.in_plane = {0.2};
+  const Model model = compile(s);
+  const VecX y0 = initialState(model);
+  SimulationSpec sim;
+  sim.duration = duration;
+  sim.output_interval = 0.5;
+  sim.rtol = 1e-11;
+  sim.atol = 1e-11;
+  Workspace ws(model);
+  VecX ydot(model.stateSize());
+  Balance b;
+  double m0 = 0, H0rel = 0, E0 = 0;
+  Vec3 H0;
+  std::vector<double> power, energy;
+  SimulationCallbacks cb;
+  cb.output = [&](double t, const double* y) {
+    evaluateDerivative(model, ws, t, y, ydot.data());
+    const Invariants inv = computeInvariants(model, ws);
+    if (power.empty()) {
+      m0 = inv.mass;
+      H0 = inv.angular_momentum_deviation;
+      H0rel = inv.angularMomentumRelative().norm();
+      E0 = inv.energy_deviation;
+    }
+    b.mass_change = std::max(b.mass_change, std::abs(inv.mass - m0) / m0);
+    // With the mass constant, the deviations from the reference orbit change as E and H do.
+    b.angmom_drift = std::max(b.angmom_drift, (inv.angular_momentum_deviation - H0).norm() / H0rel);
+    power.push_back(prescribedPower(model, ws) - 2.0 * inv.dissipation);
+    energy.push_back(inv.energy_deviation - E0);
+    return true;
+  };
+  const SimulationResult r = simulate(model, sim, y0, cb);
+  EXPECT_TRUE(r.ok) << r.error;
+  double work = 0.0, scale = 0.0;
+  const double h = sim.output_interval;
+  for (size_t i = 2; i < power.size(); i += 2) {
+    work += h / 3.0 * (power[i - 2] + 4.0 * power[i - 1] + power[i]);
+    scale += h / 3.0 * (std::abs(power[i - 2]) + 4.0 * std::abs(power[i - 1]) + std::abs(power[i]));
+    b.balance_error = std::max(b.balance_error, std::abs(energy[i] - work));
+  }
+  b.work_scale = scale;
+  return b;
+}
+
+TEST(Deployment, FreePlatformDeploymentConservesMassAndAngularMomentum) {
+  const Balance b = deploy(500.0, 5000.0, 3000.0, true, false);
+  std::printf(
+      "deployment: mass change %.2e, angular momentum drift %.2e, energy balance error %.3e J "
+      "(work %.3e J)\n",
+      b.mass_change, b.angmom_drift, b.balance_error, b.work_scale);
+  EXPECT_LE(b.mass_change, 1e-14);
+  EXPECT_LE(b.angmom_drift, 1e-6);
+  EXPECT_LE(b.balance_error, 1e-6 * b.work_scale);
+}
+
+TEST(Deployment, FreePlatformRetrievalWithOffsetDrive) {
+  const Balance b = deploy(5000.0, 1000.0, 3000.0, false, true);
+  std::printf(
+      "retrieval: mass change %.2e, angular momentum drift %.2e, energy balance error %.3e J (work "
+      "%.3e J)\n",
+      b.mass_change, b.angmom_drift, b.balance_error, b.work_scale);
+  EXPECT_LE(b.mass_change, 1e-14);
+  EXPECT_LE(b.angmom_drift, 1e-6);
+  EXPECT_LE(b.balance_error, 1e-6 * b.work_scale);
+}
+
+}  // namespace
+}  // namespace tethys
