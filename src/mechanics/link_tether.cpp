@@ -338,6 +338,10 @@ void tetherLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& l
 }
 
 double tetherStrainEnergy(const TetherModel& tm, const TetherCache& tc) {
+  if (tm.tension_only) {
+    TetherCache scratch = tc;
+    return strainTensionOnly(tm, scratch, nullptr);
+  }
   return tetherStrainEnergyParts(tm, tc).sum();
 }
 

@@ -25,7 +25,8 @@ Drift runOneOrbit(SystemSpec spec, double eccentricity) {
     l.initial.pitch = 2 * kDegToRad;
     l.initial.roll = 1 * kDegToRad;
   }
-  spec.links[1].initial.longitudinal = {0.05};
+  spec.links[1].initial.longitudinal_equilibrium = true;
+  spec.links[1].initial.longitudinal_rate = {0.05};
   spec.links[1].initial.in_plane = {0.5};
   spec.links[1].initial.out_of_plane = {0.5};
   const Model model = compile(spec);
