@@ -11,13 +11,26 @@ set(TETHYS_UNIT_TESTS
   conservation_test
   frequencies_test
   deployment_test
+  scenario_test
 )
 foreach(t ${TETHYS_UNIT_TESTS})
   add_executable(${t} unit/${t}.cpp)
   target_link_libraries(${t} PRIVATE tethys_test_support GTest::gtest_main)
   add_test(NAME ${t} COMMAND ${t})
   set_tests_properties(${t} PROPERTIES LABELS unit)
+  target_compile_definitions(${t} PRIVATE TETHYS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+
+# The command-line program, run as a user would.
+if(TETHYS_BUILD_APP)
+  add_executable(cli_test unit/cli_test.cpp)
+  target_link_libraries(cli_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_compile_definitions(cli_test PRIVATE TETHYS_EXE="$<TARGET_FILE:tethys_app>"
+                                              TETHYS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(cli_test tethys_app)
+  add_test(NAME cli_test COMMAND cli_test)
+  set_tests_properties(cli_test PROPERTIES LABELS cli)
+endif()
 
 # The hot path under Eigen's malloc check: the library's sources compiled again with
 # EIGEN_RUNTIME_NO_MALLOC into the test.

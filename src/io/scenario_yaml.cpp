@@ -417,13 +417,17 @@ void applyOverride(YAML::Node& root, const std::string& assignment) {
     const std::string& key = parts[i];
     if (key.empty()) throw ScenarioError("--set " + assignment, path, "empty key in the path");
     if (cur.IsSequence()) {
-      YAML::Node found;
+      YAML::Node found;  // (a default Node is a valid null node: track success separately)
+      bool matched = false;
       std::string names;
       for (auto e : cur) {
-        if (e.IsMap() && e["name"] && e["name"].Scalar() == key) found.reset(e);
+        if (e.IsMap() && e["name"] && e["name"].Scalar() == key) {
+          found.reset(e);
+          matched = true;
+        }
         if (e.IsMap() && e["name"]) names += (names.empty() ? "" : ", ") + e["name"].Scalar();
       }
-      if (!found)
+      if (!matched)
         throw ScenarioError("--set " + assignment, path,
                             "unknown link '" + key + "' (links are: " + names + ")");
       cur.reset(found);
@@ -436,6 +440,15 @@ void applyOverride(YAML::Node& root, const std::string& assignment) {
       } catch (const YAML::Exception& e) {
         throw ScenarioError("--set " + assignment, path,
                             std::string("cannot read the value: ") + e.what());
+      }
+      // An override replaces the key's alternatives (duration_s replaces duration_orbits, ...).
+      static const std::vector<std::pair<std::string, std::string>> exclusive = {
+          {"duration_s", "duration_orbits"},
+          {"altitude_km", "semi_major_axis_km"},
+          {"rigid", "tether"}};
+      for (const auto& [a, b] : exclusive) {
+        if (key == a && cur[b]) cur.remove(b);
+        if (key == b && cur[a]) cur.remove(a);
       }
       cur[key] = v;
       return;

@@ -1,0 +1,157 @@
+// Scenario files: every shipped scenario reads and compiles; bad input gets an error naming the
+// file, line, column and key.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "tethys/model.hpp"
+#include "tethys/scenario.hpp"
+
+namespace tethys {
+namespace {
+
+const std::string kGood = R"(name: t
+orbit: {altitude_km: 289, first_link: pinned}
+links:
+  - name: station
+    rigid:
+      mass_kg: 90000
+      inertia_kgm2: [[1091430, -8135, 328108], [-8135, 8646050, 27116], [328108, 27116, 8286760]]
+  - name: tether
+    tether:
+      ea_n: 61645
+      density_kg_per_m: 0.0049
+      modes: {longitudinal: 1, in_plane: 1, out_of_plane: 1}
+      length: {profile: constant, length_m: 20000}
+    attachment: {offset_m: [1, 1, 1]}
+  - name: sub
+    rigid: {mass_kg: 500, inertia_kgm2: [200, 400, 400]}
+simulation:
+  duration_s: 100
+  integrator: {rtol: 1.0e-9, atol: 1.0e-9}
+)";
+
+// Replaces the first occurrence of `from` in the good scenario.
+std::string edit(const std::string& from, const std::string& to) {
+  std::string s = kGood;
+  const auto p = s.find(from);
+  EXPECT_NE(p, std::string::npos) << from;
+  return s.replace(p, from.size(), to);
+}
+
+// Parses and compiles; returns the error text ("" if none).
+std::string errorOf(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    const LoadedScenario sc = parseScenario(text, "case.yaml", sets);
+    compileScenario(sc);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scenario, ShippedScenariosCompile) {
+  const std::filesystem::path dir = std::filesystem::path(TETHYS_SOURCE_DIR) / "scenarios";
+  int n = 0;
+  for (const auto& f : std::filesystem::directory_iterator(dir)) {
+    if (f.path().extension() != ".yaml") continue;
+    const LoadedScenario sc = loadScenario(f.path().string());
+    const Model m = compileScenario(sc);
+    const VecX y0 = initialState(m);
+    EXPECT_TRUE(y0.allFinite()) << f.path();
+    EXPECT_EQ(m.name, f.path().stem().string()) << "a scenario's name matches its file name";
+    ++n;
+  }
+  EXPECT_EQ(n, 6);
+}
+
+TEST(Scenario, GoodScenarioHasNoError) {
+  EXPECT_EQ(errorOf(kGood), "");
+}
+
+TEST(Scenario, UnknownKeySuggestsTheClosest) {
+  const std::string e = errorOf(edit("ea_n: 61645", "ea_N: 61645"));
+  EXPECT_NE(e.find("case.yaml:10:7"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key 'ea_N'"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'ea_n'"), std::string::npos) << e;
+}
+
+TEST(Scenario, MissingRequiredKey) {
+  const std::string e = errorOf(edit("      density_kg_per_m: 0.0049\n", ""));
+  EXPECT_NE(e.find("missing required key 'density_kg_per_m'"), std::string::npos) << e;
+  EXPECT_NE(e.find("case.yaml:10:"), std::string::npos) << e;
+}
+
+TEST(Scenario, WrongType) {
+  const std::string e = errorOf(edit("mass_kg: 90000", "mass_kg: heavy"));
+  EXPECT_NE(e.find("case.yaml:6:16"), std::string::npos) << e;
+  EXPECT_NE(e.find("expected a number, got 'heavy'"), std::string::npos) << e;
+  EXPECT_NE(e.find("links.station.rigid.mass_kg"), std::string::npos) << e;
+}
+
+TEST(Scenario, ValuesOutOfRangeNameTheirKeyAndLine) {
+  struct Case {
+    std::string from, to, key, line;
+  };
+  const std::vector<Case> cases = {
+      {"mass_kg: 90000", "mass_kg: -1", "links.station.rigid.mass_kg", "case.yaml:6:"},
+      {"ea_n: 61645", "ea_n: 0", "links.tether.tether.ea_n", "case.yaml:10:"},
+      {"density_kg_per_m: 0.0049", "density_kg_per_m: -2", "links.tether.tether.density_kg_per_m",
+       "case.yaml:11:"},
+      {"length_m: 20000", "length_m: 0", "links.tether.tether.length", "case.yaml:13:"},
+      {"[200, 400, 400]", "[200, 400, 700]", "links.sub.rigid.inertia_kgm2",
+       "case.yaml:16:"},  // triangle
+      {"[-8135, 8646050, 27116]", "[-8000, 8646050, 27116]", "links.station.rigid.inertia_kgm2",
+       "case.yaml:7:"},
+      {"[200, 400, 400]", "[200, -400, 400]", "links.sub.rigid.inertia_kgm2", "case.yaml:16:"},
+      {"longitudinal: 1,", "longitudinal: -1,", "links.tether.tether.modes.longitudinal",
+       "case.yaml:12:"},
+      {"rtol: 1.0e-9", "rtol: 2", "simulation.integrator.rtol", "case.yaml:19:"},
+      {"duration_s: 100", "duration_s: 0", "simulation.duration", "case.yaml:18:"},
+  };
+  for (const Case& c : cases) {
+    const std::string e = errorOf(edit(c.from, c.to));
+    EXPECT_NE(e.find(c.key), std::string::npos) << c.to << ": " << e;
+    EXPECT_NE(e.find(c.line), std::string::npos) << c.to << ": " << e;
+  }
+}
+
+TEST(Scenario, TableMustIncreaseInTime) {
+  const std::string e =
+      errorOf(edit("{profile: constant, length_m: 20000}",
+                   "{profile: table, times_s: [0, 10, 5], lengths_m: [200, 300, 400]}"));
+  EXPECT_NE(e.find("strictly increasing"), std::string::npos) << e;
+  EXPECT_NE(e.find("case.yaml:13:"), std::string::npos) << e;
+}
+
+TEST(Scenario, ChainShapeIsChecked) {
+  const std::string e = errorOf(
+      edit("  - name: tether\n    tether:",
+           "  - name: tether\n    rigid: {mass_kg: 1, inertia_kgm2: [1, 1, 1]}\n    tether:"));
+  EXPECT_NE(e.find("either 'rigid:' or 'tether:'"), std::string::npos) << e;
+}
+
+TEST(Scenario, SetOverridesByLinkName) {
+  const LoadedScenario sc =
+      parseScenario(kGood, "case.yaml",
+                    {"links.tether.tether.damping=0.01", "simulation.duration_s=600",
+                     "links.sub.rigid.center_of_mass_m=[0.5, 0, 0]"});
+  EXPECT_DOUBLE_EQ(sc.spec.system.links[1].tether.damping, 0.01);
+  EXPECT_DOUBLE_EQ(sc.spec.simulation.duration, 600.0);
+  EXPECT_DOUBLE_EQ(sc.spec.system.links[2].rigid.center_of_mass.x(), 0.5);
+}
+
+TEST(Scenario, SetUnknownLinkIsAnError) {
+  const std::string e = errorOf(kGood, {"links.tehter.tether.damping=0"});
+  EXPECT_NE(e.find("unknown link 'tehter'"), std::string::npos) << e;
+  EXPECT_NE(e.find("station, tether, sub"), std::string::npos) << e;
+}
+
+TEST(Scenario, SyntaxErrorHasALine) {
+  const std::string e = errorOf("orbit: {altitude_km: 289\nlinks: [");
+  EXPECT_NE(e.find("YAML syntax error"), std::string::npos) << e;
+  EXPECT_NE(e.find("case.yaml:"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace tethys
