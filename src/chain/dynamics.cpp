@@ -14,7 +14,9 @@ Workspace::Workspace(const Model& model) : links(model.links.size()), loads(mode
     const int nv = lm.nv;
     c.v = VecX::Zero(nv);
     c.M = MatX::Zero(nv, nv);
-    c.llt = Eigen::LLT<MatX>(nv);
+    // Size the factorizations once (LLT(n) leaves its status uninitialised: compute instead).
+    c.llt.compute(MatX::Identity(nv, nv));
+    c.schur_llt.compute(Mat3::Identity());
     c.h = VecX::Zero(nv);
     c.B = MatX::Zero(3, nv);
     c.u = VecX::Zero(nv);
