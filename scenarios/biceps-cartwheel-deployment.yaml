@@ -11,7 +11,10 @@
 #  - the first body moves freely (its orbit coupled to the system: the two bodies are equal) and
 #    carries the stowed tether;
 #  - a uniform deployment rate (linear profile, 0.183 m/s) and one mode per direction;
-#  - the second body is attached at its centre of mass; the time span (1.5 orbits).
+#  - the second body is attached at its centre of mass; the time span (1.5 orbits);
+#  - the tether is tension-only (`tension_only: true`): with the paper's initial conditions its
+#    mid-span strain reaches zero after about 6 minutes (the paper warns that cartwheeling can
+#    leave the tether slack), and a taut-only model would stop there.
 name: biceps-cartwheel-deployment
 orbit: {altitude_km: 289, first_link: free}
 links:
@@ -25,6 +28,7 @@ links:
       ea_n: 61645
       density_kg_per_m: 0.003
       damping: 0.005
+      tension_only: true
       modes: {longitudinal: 1, in_plane: 1, out_of_plane: 1}
       length: {profile: linear, from_m: 10, to_m: 1000, duration_s: 5417.76}   # one orbit
     attachment: {offset_m: [0.78, 0, 0]}

@@ -10,8 +10,11 @@
 #  - the tether's spin is a whirl of its transverse modes (its spin angle is a gauge, see
 #    docs/theory.md): yaw_rate_deg_s on the tether sets deltadot_y = -Omega delta_z,
 #    deltadot_z = Omega delta_y;
-#  - delta_x(0) = 1.2e-3 m is used as given (it is not the static stretch, 0.25e-3 m here, so the
-#    longitudinal mode starts oscillating); the time span (1 orbit) and output interval.
+#  - delta_x(0) = 1.2e-3 m is used as given. It is not the static stretch (8.7e-3 m here, from
+#    `tethys check`), so the longitudinal mode swings about the equilibrium and the strain at
+#    mid-span reaches zero after 32 s: the tether is tension-only (`tension_only: true`) so that
+#    the run goes on through the slack episodes instead of stopping there;
+#  - the time span (1 orbit) and the output interval.
 name: oedipus-spin
 orbit: {altitude_km: 289, first_link: free}
 links:
@@ -25,6 +28,7 @@ links:
       ea_n: 61645
       density_kg_per_m: 0.003
       damping: 0.005
+      tension_only: true
       modes: {longitudinal: 1, in_plane: 1, out_of_plane: 1}
       length: 1000
     attachment: {offset_m: [0.78, 0, 0]}

@@ -54,7 +54,10 @@ def attitude(run_dir, header, c, summary):
         kind = "tether" if n in tethers else "rigid"
         for j, (q, label) in enumerate([("pitch", r"pitch $\alpha$"), ("roll", r"roll $\beta$")]):
             ax = axes[i][j]
-            ax.plot(x, c[f"{n}.{q}_deg"], lw=0.8, color="C0" if kind == "rigid" else "C1")
+            angle = c[f"{n}.{q}_deg"]
+            if q == "pitch":  # continuous through +-180 deg (the CSV keeps 3-2-1 angles)
+                angle = np.degrees(np.unwrap(np.radians(angle)))
+            ax.plot(x, angle, lw=0.8, color="C0" if kind == "rigid" else "C1")
             ax.set_ylabel(f"{n}\n{label} [deg]", fontsize=8)
             ax.grid(alpha=0.3)
     for ax in axes[-1]:

@@ -12,6 +12,7 @@ set(TETHYS_UNIT_TESTS
   frequencies_test
   deployment_test
   scenario_test
+  regression_test
 )
 foreach(t ${TETHYS_UNIT_TESTS})
   add_executable(${t} unit/${t}.cpp)
