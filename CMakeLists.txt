@@ -62,6 +62,10 @@ if(TETHYS_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+if(TETHYS_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
 include(GNUInstallDirs)
 install(TARGETS tethys EXPORT tethysTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -1,0 +1,3 @@
+find_package(benchmark CONFIG REQUIRED)
+add_executable(tethys_bench bench_dynamics.cpp ../tests/support/dense_reference.cpp ../tests/support/random_chain.cpp)
+target_link_libraries(tethys_bench PRIVATE tethys::tethys benchmark::benchmark)

@@ -1,0 +1,75 @@
+// Cost of one state-derivative evaluation against the number of links (order N), and of the
+// dense alternative (assemble M = J^T M_t J and F, solve with Eigen's LLT), on the same states.
+// Chains alternate rigid bodies and tethers; one or three modes per direction.
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Cholesky>
+
+#include "../tests/support/dense_reference.hpp"
+#include "../tests/support/random_chain.hpp"
+#include "tethys/dynamics.hpp"
+
+namespace {
+
+using namespace tethys;
+
+Model chain(int links, int modes) {
+  std::mt19937 rng(42);
+  testing::RandomChainOptions opt;
+  opt.links = links;
+  opt.max_modes = 0;
+  SystemSpec s = testing::randomChain(rng, opt);
+  for (auto& l : s.links)
+    if (l.kind == LinkKind::kTether)
+      l.tether.n_longitudinal = l.tether.n_in_plane = l.tether.n_out_of_plane = modes;
+  return compile(s);
+}
+
+void BM_Derivative(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0)), modes = static_cast<int>(state.range(1));
+  const Model model = chain(n, modes);
+  std::mt19937 rng(7);
+  const VecX y = testing::randomState(model, rng);
+  Workspace ws(model);
+  VecX ydot(model.stateSize());
+  for (auto _ : state) {
+    evaluateDerivative(model, ws, 10.0, y.data(), ydot.data());
+    benchmark::DoNotOptimize(ydot.data());
+  }
+  state.counters["links"] = n;
+  state.counters["ns_per_link"] =
+      benchmark::Counter(static_cast<double>(n) * state.iterations(),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void BM_DenseSolve(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0)), modes = static_cast<int>(state.range(1));
+  const Model model = chain(n, modes);
+  std::mt19937 rng(7);
+  const VecX y = testing::randomState(model, rng);
+  Workspace ws(model);
+  VecX ydot(model.stateSize());
+  for (auto _ : state) {
+    // The same link terms, then the assembled coupled system and a dense Cholesky solve.
+    computePositions(model, ws, 10.0, y.data());
+    computeVelocities(model, ws, y.data());
+    computeLinkTerms(model, ws);
+    const testing::DenseSystem d = testing::assembleDense(model, ws);
+    VecX qdd = d.M.llt().solve(d.F);
+    benchmark::DoNotOptimize(qdd.data());
+  }
+  state.counters["links"] = n;
+}
+
+void sizes(benchmark::internal::Benchmark* b, int max_links) {
+  for (int modes : {1, 3})
+    for (int n : {3, 5, 11, 31, 101, 301, 1001})
+      if (n <= max_links) b->Args({n, modes});
+}
+
+BENCHMARK(BM_Derivative)->Apply([](auto* b) { sizes(b, 1001); }) -> Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DenseSolve)->Apply([](auto* b) { sizes(b, 301); }) -> Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
