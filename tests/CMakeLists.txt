@@ -13,6 +13,9 @@ set(TETHYS_UNIT_TESTS
   deployment_test
   scenario_test
   regression_test
+  attitude_test
+  loads_test
+  integrator_test
 )
 foreach(t ${TETHYS_UNIT_TESTS})
   add_executable(${t} unit/${t}.cpp)

@@ -101,5 +101,7 @@ bool evaluateDerivative(const Model& model, Workspace& ws, double t, const doubl
 /// frame origin, P axes) at D: potential [J] and force -dV/dD [N].
 double gravityPotential(double mu, double m, const Vec3& S, const Mat3& Pi, const Vec3& D,
                         Vec3* force);
+/// The part of eq. (17) beyond the point mass, V + mu m / |D|, computed without cancellation.
+double gravityMomentPotential(double mu, const Vec3& S, const Mat3& Pi, const Vec3& D);
 
 }  // namespace tethys

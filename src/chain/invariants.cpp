@@ -57,9 +57,11 @@ Invariants computeInvariants(const Model& model, const Workspace& ws) {
       Hp = c.D_rel.cross(Pp) + T * (c.S_B.cross(v_B) + c.J_B * w);
     }
     const Vec3 Sp = c.m * c.D_rel + T * c.S_B;  // first moment about the reference point
-    const double V = gravityPotential(mu, c.m, T * c.S_B, T * c.Pi_B * T.transpose(), c.D, nullptr);
+    const Vec3 S_P = T * c.S_B;
+    const Mat3 Pi_P = T * c.Pi_B * T.transpose();
+    const double V = gravityPotential(mu, c.m, S_P, Pi_P, c.D, nullptr);
     // V = -mu m / |D| + (moment terms); the point part relative to -mu m / |r_ref| exactly.
-    const double V_moments = V + mu * c.m / c.D.norm();
+    const double V_moments = gravityMomentPotential(mu, S_P, Pi_P, c.D);
     const double V_point_dev = -mu * c.m * inverseDistanceChange(r_ref, c.D_rel);
     inv.gravity += V;
     inv.kinetic += 0.5 * c.m * v_ref.squaredNorm() + v_ref.dot(Pp) + Kp;

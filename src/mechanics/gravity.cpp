@@ -20,4 +20,9 @@ double gravityPotential(double mu, double m, const Vec3& S, const Mat3& Pi, cons
   return -mu * m / d + mu * DS * id3 + 0.5 * mu * trPi * id3 - 1.5 * mu * DPiD * id5;
 }
 
+double gravityMomentPotential(double mu, const Vec3& S, const Mat3& Pi, const Vec3& D) {
+  const double d2 = D.squaredNorm(), d = std::sqrt(d2), id3 = 1.0 / (d2 * d), id5 = id3 / d2;
+  return mu * D.dot(S) * id3 + 0.5 * mu * Pi.trace() * id3 - 1.5 * mu * D.dot(Pi * D) * id5;
+}
+
 }  // namespace tethys
