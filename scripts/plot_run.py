@@ -125,20 +125,23 @@ def tension(run_dir, header, c, summary):
 
 def invariants(run_dir, header, c, summary):
     x = c["orbits"]
+    t = c["time_s"]
     pinned = summary.get("first_link", "pinned") == "pinned"
     erel0 = abs(c["energy_rel_j"][0])
     hrel0 = c["angmom_rel"][0]
-    fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
     e = c["jacobi_dev_j"] if pinned else c["energy_dev_j"]
     label = "Jacobi integral E - n H_z" if pinned else "total energy E"
-    axes[0].plot(x, (e - e[0]) / erel0, lw=0.8, label=label)
-    if "power_prescribed_w" in c:
-        t = c["time_s"]
-        balance = c["power_prescribed_w"] - 2.0 * c["dissipation_w"]
-        work = np.concatenate([[0.0], np.cumsum(0.5 * (balance[1:] + balance[:-1]) * np.diff(t))])
-        if np.max(np.abs(work)) > 0 and not pinned:
-            axes[0].plot(x, work / erel0, lw=0.8, ls="--", label="work of prescribed motions - 2 int W dt")
-    axes[0].set_ylabel("change / |E_rel(0)| [-]")
+    balance = c["power_prescribed_w"] - 2.0 * c["dissipation_w"]
+    work = np.concatenate([[0.0], np.cumsum(0.5 * (balance[1:] + balance[:-1]) * np.diff(t))])
+    conservative = np.max(np.abs(balance)) == 0.0
+    fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    if conservative:
+        axes[0].plot(x, (e - e[0]) / erel0, lw=0.8, label=label)
+        axes[0].set_ylabel("change / |E_rel(0)| [-]")
+    else:
+        axes[0].plot(x, e - e[0], lw=1.2, label=f"change of the {label}")
+        axes[0].plot(x, work, lw=0.8, ls="--", label="work of reels and offset drives - 2 int W dt (trapezoid)")
+        axes[0].set_ylabel("energy [J]")
     axes[0].legend(fontsize=8)
     axes[0].grid(alpha=0.3)
     h = np.stack([c["angmom_dev_x"], c["angmom_dev_y"], c["angmom_dev_z"]], axis=1)
@@ -149,7 +152,7 @@ def invariants(run_dir, header, c, summary):
     if pinned:
         axes[1].set_title("angular momentum about Earth's centre (not conserved: the first link's orbit is prescribed)",
                           fontsize=8)
-    title(fig, summary, "Invariants, relative to the energy / angular momentum of the motion about the centre of mass")
+    title(fig, summary, "Invariants (drift relative to the motion about the centre of mass) and the energy balance")
     fig.tight_layout()
     fig.savefig(os.path.join(run_dir, "invariants.png"), dpi=120)
     plt.close(fig)

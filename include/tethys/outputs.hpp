@@ -23,8 +23,9 @@ struct TetherOutputs {
 
 TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k);
 
-/// Power of all prescribed motions [W]: reels (f_l ldot), offsets (joint force . T ddot) and a
-/// pinned first link (lambda_0 . Ddot_0).
+/// Power of the prescribed relative motions [W]: reels (f_l ldot) and offset drives (joint force
+/// . T ddot). Then dE/dt = P - 2 W with a free first link, and d(E - n H_z)/dt = P - 2 W with a
+/// first link pinned to a circular orbit (its constraint does no work in the rotating frame).
 double prescribedPower(const Model& model, const Workspace& ws);
 
 /// Local orbital frame (columns x radial, y along-track, z orbit normal, in P) used for the

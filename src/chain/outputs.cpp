@@ -105,7 +105,6 @@ double prescribedPower(const Model& model, const Workspace& ws) {
   for (int k = 0; k < model.numLinks(); ++k) {
     const LinkCache& c = ws.links[k];
     if (model.links[k].isTether()) P += tetherOutputs(model, ws, k).reel_power;
-    if (k == 0 && model.pinned()) P += c.lambda.dot(c.Ddot);
     if (k > 0 && !model.links[k - 1].isTether()) {
       const LinkCache& p = ws.links[k - 1];
       P += c.lambda.dot(p.T * p.pdot_B);  // offset drive: joint force times relative velocity
