@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# make validate: runs the validation cases with build/tethys and regenerates docs/validation.md
+# and its figures in docs/validation/. Not part of make test (a few minutes on 2 cores).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+T=build/tethys
+W=build/validation
+rm -rf "$W"
+mkdir -p "$W" docs/validation
+run() {  # name scenario [--set ...]
+  local name=$1 scenario=$2
+  shift 2
+  echo "validate: $name"
+  set +e
+  $T run "$scenario" -o "$W/$name" --quiet "$@"
+  local rc=$?
+  set -e
+  if [ $rc -ne 0 ] && [ $rc -ne 3 ]; then echo "validate: $name failed ($rc)"; exit 1; fi
+  $T plot "$W/$name" > /dev/null
+}
+# The paper's figures.
+for s in stss-3body-stationkeeping stss-3body-deployment stss-5body-deployment biceps-cartwheel-deployment \
+         oedipus-spin stss-3body-retrieval; do
+  run "$s" "scenarios/$s.yaml"
+done
+run oedipus-nospin scenarios/oedipus-spin.yaml --set links.satellite1.initial.yaw_rate_deg_s=0 \
+  --set links.tether.initial.yaw_rate_deg_s=0 --set links.satellite2.initial.yaw_rate_deg_s=0
+# Conservation over 100 orbits: the station case without damping.
+run conservation-100-orbits scenarios/stss-3body-stationkeeping.yaml --set links.tether.tether.damping=0 \
+  --set simulation.duration_orbits=100 --set simulation.output_interval_s=60 \
+  --set simulation.integrator.rtol=1e-11 --set simulation.integrator.atol=1e-11
+# Small oscillations: libration (2 km rigid rod), longitudinal and transverse at 200 m, 1 km, 20 km.
+run libration scenarios/stss-3body-stationkeeping.yaml --set links.tether.tether.modes.longitudinal=0 \
+  --set links.tether.tether.modes.in_plane=0 --set links.tether.tether.modes.out_of_plane=0 \
+  --set links.tether.tether.length.length_m=2000 --set links.tether.attachment.offset_m=[0,0,0] \
+  --set links.subsatellite.rigid.center_of_mass_m=[0,0,0] --set links.subsatellite.rigid.inertia_kgm2=[1,1,1] \
+  --set "links.tether.initial={pitch_deg: 1, roll_deg: 0.5}" --set "links.station.initial={}" \
+  --set "links.subsatellite.initial={}" --set simulation.duration_orbits=6 --set simulation.output_interval_s=20
+for L in 200 1000 20000; do
+  run "modes-$L" scenarios/stss-3body-stationkeeping.yaml --set links.tether.tether.damping=0 \
+    --set links.tether.tether.length.length_m=$L --set links.tether.attachment.offset_m=[0,0,0] \
+    --set links.subsatellite.rigid.center_of_mass_m=[0,0,0] \
+    --set "links.tether.initial={longitudinal_m: equilibrium, longitudinal_rate_m_s: [0.0001], in_plane_m: [0.01], out_of_plane_m: [0.01]}" \
+    --set "links.station.initial={}" --set "links.subsatellite.initial={}" \
+    --set simulation.duration_s=$((L < 5000 ? 1200 : 6000)) --set simulation.output_interval_s=$((L < 5000 ? 1 : 2))
+done
+/usr/bin/python3 scripts/validation_report.py "$W" docs
+echo "validate: docs/validation.md and docs/validation/ regenerated"
