@@ -25,13 +25,29 @@ Model chain(int links, int modes) {
   return compile(s);
 }
 
+// A chain of range(0) links with range(1) modes per direction, at a random state.
+struct Setup {
+  explicit Setup(const benchmark::State& state)
+      : n(static_cast<int>(state.range(0))),
+        model(chain(n, static_cast<int>(state.range(1)))),
+        ws(model) {
+    std::mt19937 rng(7);
+    y = testing::randomState(model, rng);
+    ydot = VecX::Zero(model.stateSize());
+  }
+  int n;
+  Model model;
+  Workspace ws;
+  VecX y, ydot;
+};
+
 void BM_Derivative(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0)), modes = static_cast<int>(state.range(1));
-  const Model model = chain(n, modes);
-  std::mt19937 rng(7);
-  const VecX y = testing::randomState(model, rng);
-  Workspace ws(model);
-  VecX ydot(model.stateSize());
+  Setup b(state);
+  const int n = b.n;
+  const Model& model = b.model;
+  Workspace& ws = b.ws;
+  const VecX& y = b.y;
+  VecX& ydot = b.ydot;
   for (auto _ : state) {
     evaluateDerivative(model, ws, 10.0, y.data(), ydot.data());
     benchmark::DoNotOptimize(ydot.data());
@@ -43,12 +59,11 @@ void BM_Derivative(benchmark::State& state) {
 }
 
 void BM_DenseSolve(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0)), modes = static_cast<int>(state.range(1));
-  const Model model = chain(n, modes);
-  std::mt19937 rng(7);
-  const VecX y = testing::randomState(model, rng);
-  Workspace ws(model);
-  VecX ydot(model.stateSize());
+  Setup b(state);
+  const int n = b.n;
+  const Model& model = b.model;
+  Workspace& ws = b.ws;
+  const VecX& y = b.y;
   for (auto _ : state) {
     // The same link terms, then the assembled coupled system and a dense Cholesky solve.
     computePositions(model, ws, 10.0, y.data());

@@ -94,6 +94,23 @@ int plotCommand(const std::string& dir) {
   return std::system(cmd.c_str()) == 0 ? 0 : 1;
 }
 
+// Reads, compiles and builds the initial state; on bad input prints the located error and
+// returns false (the caller exits 2, having written nothing).
+bool prepare(const std::string& path, const std::vector<std::string>& sets, LoadedScenario& sc,
+             Model& model, VecX& y0) {
+  try {
+    sc = loadScenario(path, sets);
+    model = compileScenario(sc);
+    y0 = initialState(model);
+    return true;
+  } catch (const ScenarioError& e) {
+    std::cerr << "tethys: " << e.what() << "\n";
+  } catch (const SpecError& e) {
+    std::cerr << "tethys: " << path << ": " << e.what() << "\n";
+  }
+  return false;
+}
+
 nlohmann::json summaryJson(const Model& model, const SimulationResult& r, const RunStatistics& st,
                            const std::string& scenario) {
   nlohmann::json j;
@@ -129,17 +146,7 @@ int runCommand(const std::string& scenario_path, std::string out_dir,
   LoadedScenario sc;
   Model model;
   VecX y0;
-  try {
-    sc = loadScenario(scenario_path, sets);
-    model = compileScenario(sc);
-    y0 = initialState(model);
-  } catch (const ScenarioError& e) {
-    std::cerr << "tethys: " << e.what() << "\n";
-    return 2;
-  } catch (const SpecError& e) {
-    std::cerr << "tethys: " << scenario_path << ": " << e.what() << "\n";
-    return 2;
-  }
+  if (!prepare(scenario_path, sets, sc, model, y0)) return 2;
   if (out_dir.empty()) out_dir = "out/" + model.name;
   const OutputTable table(model);
   RunWriter writer(out_dir, table.columns());
@@ -178,17 +185,8 @@ int runCommand(const std::string& scenario_path, std::string out_dir,
 int checkCommand(const std::string& scenario_path, const std::vector<std::string>& sets) {
   LoadedScenario sc;
   Model model;
-  try {
-    sc = loadScenario(scenario_path, sets);
-    model = compileScenario(sc);
-    initialState(model);
-  } catch (const ScenarioError& e) {
-    std::cerr << "tethys: " << e.what() << "\n";
-    return 2;
-  } catch (const SpecError& e) {
-    std::cerr << "tethys: " << scenario_path << ": " << e.what() << "\n";
-    return 2;
-  }
+  VecX y0;
+  if (!prepare(scenario_path, sets, sc, model, y0)) return 2;
   const double n = model.orbit.meanMotion(), P = model.orbit.period();
   std::printf("scenario %s: %s\n", model.name.c_str(), scenario_path.c_str());
   std::printf("orbit: a = %.3f km, e = %.4f, period %.1f s (%.2f min), first link %s\n",
