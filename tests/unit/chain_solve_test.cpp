@@ -24,6 +24,7 @@ VecX stackedAccelerations(const Model& model, const Workspace& ws) {
 
 void checkAgainstDense(bool pinned, bool time_varying, unsigned seed) {
   std::mt19937 rng(seed);
+  double worst = 0.0;
   for (int trial = 0; trial < 30; ++trial) {
     testing::RandomChainOptions opt;
     opt.links = 1 + static_cast<int>(rng() % 9);
@@ -42,11 +43,13 @@ void checkAgainstDense(bool pinned, bool time_varying, unsigned seed) {
     for (int k = 0; k < model.numLinks(); ++k) {
       const int nv = model.links[k].nv;
       const double scale = dense.segment(r, nv).norm() + 1e-300;
-      EXPECT_LE((order_n.segment(r, nv) - dense.segment(r, nv)).norm() / scale, 1e-9)
-          << "links " << model.numLinks() << " link " << k << " trial " << trial;
+      const double rel = (order_n.segment(r, nv) - dense.segment(r, nv)).norm() / scale;
+      worst = std::max(worst, rel);
+      EXPECT_LE(rel, 1e-9) << "links " << model.numLinks() << " link " << k << " trial " << trial;
       r += nv;
     }
   }
+  std::printf("largest relative difference, order-N vs dense, over 30 chains: %.2e\n", worst);
 }
 
 TEST(ChainSolve, MatchesDenseFreePlatformTimeVarying) {

@@ -157,6 +157,7 @@ double kineticEnergy(const Model& model, const VecX& y, const VecX& v, double t)
 
 void checkMassMatrix(bool pinned, unsigned seed) {
   std::mt19937 rng(seed);
+  double worst = 0.0;
   for (int trial = 0; trial < 6; ++trial) {
     testing::RandomChainOptions opt;
     opt.links = 1 + static_cast<int>(rng() % 5);
@@ -185,12 +186,15 @@ void checkMassMatrix(bool pinned, unsigned seed) {
           Mij = Kij - Ki[i] - Ki[j] + K0;
         }
         const double scale = std::sqrt(M(i, i) * M(j, j));
+        worst = std::max(worst, std::abs(Mij - M(i, j)) / scale);
         EXPECT_LE(std::abs(Mij - M(i, j)) / scale, 1e-7)
             << "M(" << i << "," << j << ") = " << M(i, j) << " vs " << Mij << ", links "
             << model.numLinks();
       }
     }
   }
+  std::printf("largest |M_ij - M_ij(kinetic energy)| / sqrt(M_ii M_jj) over 6 chains: %.2e\n",
+              worst);
 }
 
 TEST(MassMatrix, MatchesKineticEnergyFreePlatform) {
