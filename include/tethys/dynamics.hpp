@@ -70,8 +70,7 @@ struct LinkCache {
   MatX B;                     // 3 x nv: velocity of the next joint's attachment point
   Vec3 gamma = Vec3::Zero();  // acceleration bias of the joint at this link's root
   // solve
-  VecX u;           // M^-1 h
-  MatX Y, Z;        // M^-1 A^T, M^-1 B^T (nv x 3)
+  MatX solved;      // nv x 7: M^-1 [A^T, B^T, h] = [Y, Z, u]
   Mat3 schur, off;  // block-tridiagonal factor blocks
   Eigen::LLT<Mat3> schur_llt;
   Vec3 rhs = Vec3::Zero();

@@ -22,8 +22,10 @@ struct Invariants {
   Vec3 angular_momentum_deviation = Vec3::Zero();  // [kg m^2/s]
   Vec3 r_cm = Vec3::Zero(), v_cm = Vec3::Zero();   // [m], [m/s] P frame
   /// Energy and angular momentum of the motion relative to the centre of mass.
-  double energyRelative(double mu) const;
-  Vec3 angularMomentumRelative() const { return angular_momentum - mass * r_cm.cross(v_cm); }
+  double energy_relative = 0.0;                   // [J]
+  Vec3 angular_momentum_relative = Vec3::Zero();  // [kg m^2/s]
+  double energyRelative(double /*mu*/) const { return energy_relative; }
+  Vec3 angularMomentumRelative() const { return angular_momentum_relative; }
 };
 
 Invariants computeInvariants(const Model& model, const Workspace& ws);

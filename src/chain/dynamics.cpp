@@ -19,9 +19,7 @@ Workspace::Workspace(const Model& model) : links(model.links.size()), loads(mode
     c.schur_llt.compute(Mat3::Identity());
     c.h = VecX::Zero(nv);
     c.B = MatX::Zero(3, nv);
-    c.u = VecX::Zero(nv);
-    c.Y = MatX::Zero(nv, 3);
-    c.Z = MatX::Zero(nv, 3);
+    c.solved = MatX::Zero(nv, 7);
     c.vdot = VecX::Zero(nv);
     c.S_B.setZero();
     c.Sdot_B.setZero();
@@ -157,13 +155,13 @@ void solveChain(const Model& model, Workspace& ws) {
   for (int k = 0; k < n; ++k) {
     LinkCache& c = ws.links[k];
     c.llt.compute(c.M);
-    c.u = c.h;
-    c.llt.solveInPlace(c.u);
-    c.Y.setZero();
-    c.Y.topRows<3>().setIdentity();
-    c.llt.solveInPlace(c.Y);
-    c.Z = c.B.transpose();
-    c.llt.solveInPlace(c.Z);
+    // One solve for all seven right-hand sides [A^T, B^T, h] (the solver's per-call overhead
+    // dominates at these sizes).
+    c.solved.leftCols<3>().setZero();
+    c.solved.topLeftCorner<3, 3>().setIdentity();
+    c.solved.middleCols<3>(3) = c.B.transpose();
+    c.solved.col(6) = c.h;
+    c.llt.solveInPlace(c.solved);  // now [Y, Z, u]
     c.lambda.setZero();
   }
   const int first = model.pinned() ? 0 : 1;
@@ -172,14 +170,16 @@ void solveChain(const Model& model, Workspace& ws) {
     // block Cholesky (Thomas) sweep: forward elimination, then back substitution.
     for (int k = first; k < n; ++k) {
       LinkCache& c = ws.links[k];
-      Mat3 diag = c.Y.topRows<3>();
-      c.rhs = c.gamma - c.u.head<3>();
+      Mat3 diag = c.solved.topLeftCorner<3, 3>();    // A Y
+      c.rhs = c.gamma - c.solved.block<3, 1>(0, 6);  // gamma - A u
       if (k >= 1) {
         const LinkCache& p = ws.links[k - 1];
-        diag.noalias() += p.B * p.Z;
-        c.rhs.noalias() += p.B * p.u;
+        Eigen::Matrix<double, 3, 4> BZu;
+        BZu.noalias() = p.B * p.solved.rightCols<4>();  // B_{k-1} [Z_{k-1}, u_{k-1}]
+        diag += BZu.leftCols<3>();
+        c.rhs += BZu.col(3);
       }
-      if (k + 1 < n) c.off = -c.Z.topRows<3>();  // couples joint k with joint k + 1
+      if (k + 1 < n) c.off = -c.solved.block<3, 3>(0, 3);  // -A Z: couples joint k with k + 1
       if (k > first) {
         const LinkCache& p = ws.links[k - 1];
         const Mat3 X = p.schur_llt.solve(p.off);  // S_{k-1}^-1 off_{k-1}
@@ -198,9 +198,11 @@ void solveChain(const Model& model, Workspace& ws) {
   }
   for (int k = 0; k < n; ++k) {
     LinkCache& c = ws.links[k];
-    c.vdot = c.u;
-    c.vdot.noalias() += c.Y * c.lambda;
-    if (k + 1 < n) c.vdot.noalias() -= c.Z * ws.links[k + 1].lambda;
+    // vdot = u + Y lambda_k - Z lambda_{k+1}, one product over [Y, Z, u].
+    Eigen::Matrix<double, 7, 1> coef;
+    const Vec3 next = k + 1 < n ? Vec3(-ws.links[k + 1].lambda) : Vec3::Zero();
+    coef << c.lambda, next, 1.0;
+    c.vdot.noalias() = c.solved * coef;
   }
 }
 

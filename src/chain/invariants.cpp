@@ -7,10 +7,6 @@
 
 namespace tethys {
 
-double Invariants::energyRelative(double mu) const {
-  return energy() - (0.5 * mass * v_cm.squaredNorm() - mu * mass / r_cm.norm());
-}
-
 namespace {
 
 // 1/|r + d| - 1/|r| without cancellation.
@@ -76,6 +72,14 @@ Invariants computeInvariants(const Model& model, const Workspace& ws) {
   inv.momentum = inv.mass * v_ref + momentum_rel;
   inv.r_cm = r_ref + first_moment_rel / inv.mass;
   inv.v_cm = v_ref + momentum_rel / inv.mass;
+  // Motion relative to the centre of mass, from the deviations (no 1e12-sized differences):
+  // E_rel = E - (M v_cm^2 / 2 - mu M / r_cm), H_rel = H - M r_cm x v_cm.
+  const Vec3 dr = first_moment_rel / inv.mass, dv = momentum_rel / inv.mass;
+  const double M = inv.mass;
+  inv.energy_relative = inv.energy_deviation - (M * v_ref.dot(dv) + 0.5 * M * dv.squaredNorm() -
+                                                mu * M * inverseDistanceChange(r_ref, dr));
+  inv.angular_momentum_relative =
+      inv.angular_momentum_deviation - M * (r_ref.cross(dv) + dr.cross(v_ref) + dr.cross(dv));
   return inv;
 }
 

@@ -334,7 +334,7 @@ void tetherLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& l
   c.B.leftCols<3>().setIdentity();
   c.B.block<3, 2>(0, 3).noalias() = -T * skew(c.p_B) * tc.E;
   for (int j = 0; j < nx; ++j) c.B.col(5 + j) = T.col(0);
-  c.h.noalias() += c.B.transpose() * loads.force;  // tip force
+  if (!loads.force.isZero(0.0)) c.h.noalias() += c.B.transpose() * loads.force;  // tip force
 }
 
 double tetherStrainEnergy(const TetherModel& tm, const TetherCache& tc) {
