@@ -44,5 +44,20 @@ for L in 200 1000 20000; do
     --set "links.station.initial={}" --set "links.subsatellite.initial={}" \
     --set simulation.duration_s=$((L < 5000 ? 1200 : 6000)) --set simulation.output_interval_s=$((L < 5000 ? 1 : 2))
 done
+# Convergence: modes per direction (Figs. 5 and 7) and integrator tolerance (Fig. 5).
+zeros() { local k=$1 v=$2; local out="[$v"; for ((i = 1; i < k; i++)); do out="$out, 0"; done; echo "$out]"; }
+for m in 1 2 3 5; do
+  run "fig5-modes-$m" scenarios/stss-3body-stationkeeping.yaml \
+    --set "links.tether.tether.modes={longitudinal: $m, in_plane: $m, out_of_plane: $m}" \
+    --set "links.tether.initial={pitch_deg: 2, roll_deg: 1, longitudinal_m: equilibrium, in_plane_m: $(zeros $m 1), out_of_plane_m: $(zeros $m 1)}"
+  run "fig7-modes-$m" scenarios/stss-5body-deployment.yaml \
+    --set "links.tether1.tether.modes={longitudinal: $m, in_plane: $m, out_of_plane: $m}" \
+    --set "links.tether2.tether.modes={longitudinal: $m, in_plane: $m, out_of_plane: $m}"
+done
+for tol in 1e-7 1e-11; do
+  run "fig5-rtol-$tol" scenarios/stss-3body-stationkeeping.yaml --set simulation.integrator.rtol=$tol \
+    --set simulation.integrator.atol=$tol \
+    --set "links.tether.initial={pitch_deg: 2, roll_deg: 1, longitudinal_m: equilibrium, in_plane_m: [1], out_of_plane_m: [1]}"
+done
 /usr/bin/python3 scripts/validation_report.py "$W" docs
 echo "validate: docs/validation.md and docs/validation/ regenerated"

@@ -251,9 +251,54 @@ def main():
       f"of the relative-motion energy ({abs(c['energy_rel_j'][0]):.3e} J). Run stopped early: "
       f"{'no' if s['ok'] else s['error']}.\n")
 
+    w("## Convergence with the number of modes and the tolerance\n")
+    w("Largest difference over the run from the finest case (5 modes per direction; rtol 1e-11),")
+    w("with the wall time. Fig. 5 starts here at the static stretch (the other initial conditions as")
+    w("in the caption), so that every mode count starts from the same state.\n")
+
+    def conv(prefix, cases, ref, cols):
+        rc, _ = load(os.path.join(runs, prefix + ref))
+        w("| case | " + " | ".join(f"max diff {c} " for c in cols) + " | steps | wall [s] |")
+        w("| --- | " + " | ".join("---" for _ in cols) + " | --- | --- |")
+        for case in cases:
+            cc, ss = load(os.path.join(runs, prefix + case))
+            k = min(len(cc["time_s"]), len(rc["time_s"]))
+            diffs = [np.abs(cc[c][:k] - rc[c][:k]).max() for c in cols]
+            w(f"| {prefix}{case} | " + " | ".join(f"{d:.3g}" for d in diffs) + f" | {ss['steps']} | {ss['wall_time_s']:.2f} |")
+        w("")
+
+    conv("fig5-modes-", ["1", "2", "3", "5"], "5",
+         ["station.pitch_deg", "tether.pitch_deg", "tether.stretch_tip_m", "tether.inplane_mid_m"])
+    conv("fig7-modes-", ["1", "2", "3", "5"], "5",
+         ["station.roll_deg", "tether1.pitch_deg", "tether2.pitch_deg", "tether1.stretch_tip_m"])
+    conv("fig5-rtol-", ["1e-7", "1e-11"], "1e-11",
+         ["station.pitch_deg", "tether.pitch_deg", "tether.stretch_tip_m", "tether.inplane_mid_m"])
+    def mdiff(case, col, ref="fig5-modes-5"):
+        cc, _ = load(os.path.join(runs, case))
+        rr, _ = load(os.path.join(runs, ref))
+        k = min(len(cc[col]), len(rr[col]))
+        return np.abs(cc[col][:k] - rr[col][:k]).max()
+
+    def wall(case):
+        return load(os.path.join(runs, case))[1]["wall_time_s"]
+
+    amp = np.abs(load(os.path.join(runs, "fig5-modes-5"))[0]["tether.inplane_mid_m"]).max()
+    w("Recommendation, from the tables:")
+    w(f"- Librations and the bodies' attitude: one mode per direction is enough (tether pitch within "
+      f"{mdiff('fig5-modes-1', 'tether.pitch_deg'):.2g} deg of the 5-mode run, the station's pitch within "
+      f"{mdiff('fig5-modes-1', 'station.pitch_deg'):.2g} deg, and {mdiff('fig5-modes-2', 'station.pitch_deg'):.2g} "
+      "deg with two).")
+    w(f"- The transverse vibration itself needs at least two: with one, the mid-span in-plane deflection "
+      f"is off by {mdiff('fig5-modes-1', 'tether.inplane_mid_m'):.2g} m (of a {amp:.2g} m amplitude); two modes "
+      f"bring it to {mdiff('fig5-modes-2', 'tether.inplane_mid_m'):.2g} m, three to "
+      f"{mdiff('fig5-modes-3', 'tether.inplane_mid_m'):.2g} m.")
+    w(f"- Cost, Fig. 5: {wall('fig5-modes-2') / wall('fig5-modes-1'):.1f}x the one-mode wall time with two modes, "
+      f"{wall('fig5-modes-3') / wall('fig5-modes-1'):.1f}x with three, {wall('fig5-modes-5') / wall('fig5-modes-1'):.1f}x "
+      "with five (higher modes are stiffer).")
+    w(f"- The default tolerance (rtol 1e-9) is ample: rtol 1e-7 stays within "
+      f"{mdiff('fig5-rtol-1e-7', 'station.pitch_deg', 'fig5-rtol-1e-11'):.2g} deg of rtol 1e-11.\n")
+
     w("## Not yet in this report\n")
-    w("- Convergence with 1, 2, 3 and 5 modes per direction and with the integrator tolerance "
-      "(Figs. 5 and 7), and a recommendation of the number of modes.")
     w("- The independent cross-check against a lumped point-mass chain in Cartesian coordinates.")
     w("- A side-by-side overlay with the paper's curves (the OCR text has no figure data).")
     with open(os.path.join(docs, "validation.md"), "w") as f:

@@ -143,6 +143,7 @@ VecX initialState(const Model& model) {
     };
     VecX r(ne), r2(ne);
     MatX Jac(ne, ne);
+    double r0 = 0.0;
     for (int iter = 0; iter < 30; ++iter) {
       residual(y, r);
       for (int j = 0; j < ne; ++j) {
@@ -158,7 +159,12 @@ VecX initialState(const Model& model) {
       placeFirstLink(model, y);
       double scale = 0.0;
       for (int j = 0; j < ne; ++j) scale = std::max(scale, std::abs(y[eq_index[j]]));
-      if (step.cwiseAbs().maxCoeff() <= 1e-13 * std::max(scale, 1e-9)) break;
+      // Converged when the step is negligible or the residual has reached rounding (with many,
+      // nearly collinear longitudinal shapes the step then wanders at 1e-15 m).
+      if (iter == 0) r0 = r.cwiseAbs().maxCoeff();
+      if (step.cwiseAbs().maxCoeff() <= 1e-11 * std::max(scale, 1e-9) ||
+          r.cwiseAbs().maxCoeff() <= 1e-13 * r0)
+        break;
       if (iter == 29)
         throw SpecError("initial.longitudinal_m", "static equilibrium stretch did not converge");
     }
