@@ -227,23 +227,22 @@ void tetherVelocityFields(const TetherModel& tm, LinkCache& c, const double* rat
   tc.Cgd(0, ModalIntegrals::kOne) = ld;
   tc.Cgdd(0, ModalIntegrals::kOne) = ldd;
   double tip_rate = 0.0;
-  auto fill = [&](int row, int j, int iv, int ivd, int ivdd, double d, double dd) {
+  auto fill = [&](int row, int iv, int ivd, int ivdd, double d, double dd) {
     tc.Cgd(row, iv) = dd;
     tc.Cgd(row, ivd) = rl * d;
     // gddot bias = lddot s + (ldot/l)^2 [(1-xi)^2 Phi'' - 2 (1-xi) Phi'] delta
     //              + 2 (ldot/l) (1-xi) Phi' deltadot
     tc.Cgdd(row, ivd) = al * d - 2.0 * rl2 * d + 2.0 * rl * dd;
     tc.Cgdd(row, ivdd) = rl2 * d;
-    (void)j;
   };
   for (int j = 0; j < mi.nx; ++j) {
-    fill(0, j, mi.u(j), mi.ud(j), mi.udd(j), tc.delta[j], tc.deltadot[j]);
+    fill(0, mi.u(j), mi.ud(j), mi.udd(j), tc.delta[j], tc.deltadot[j]);
     tip_rate += tc.deltadot[j];
   }
   for (int j = 0; j < mi.ny; ++j)
-    fill(1, j, mi.v(j), mi.vd(j), mi.vdd(j), tc.delta[mi.nx + j], tc.deltadot[mi.nx + j]);
+    fill(1, mi.v(j), mi.vd(j), mi.vdd(j), tc.delta[mi.nx + j], tc.deltadot[mi.nx + j]);
   for (int j = 0; j < mi.nz; ++j)
-    fill(2, j, mi.v(j), mi.vd(j), mi.vdd(j), tc.delta[mi.nx + mi.ny + j],
+    fill(2, mi.v(j), mi.vd(j), mi.vdd(j), tc.delta[mi.nx + mi.ny + j],
          tc.deltadot[mi.nx + mi.ny + j]);
   c.pdot_B << ld + tip_rate, 0.0, 0.0;
 }
