@@ -59,5 +59,7 @@ for tol in 1e-7 1e-11; do
     --set simulation.integrator.atol=$tol \
     --set "links.tether.initial={pitch_deg: 2, roll_deg: 1, longitudinal_m: equilibrium, in_plane_m: [1], out_of_plane_m: [1]}"
 done
+# Independent cross-check (a lumped point-mass chain in Cartesian coordinates, tests only).
+build/tests/cross_check_test | grep "cross-check" > "$W/cross_check.txt"
 /usr/bin/python3 scripts/validation_report.py "$W" docs
 echo "validate: docs/validation.md and docs/validation/ regenerated"

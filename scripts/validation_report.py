@@ -298,8 +298,15 @@ def main():
     w(f"- The default tolerance (rtol 1e-9) is ample: rtol 1e-7 stays within "
       f"{mdiff('fig5-rtol-1e-7', 'station.pitch_deg', 'fig5-rtol-1e-11'):.2g} deg of rtol 1e-11.\n")
 
+    w("## Independent cross-check\n")
+    w("`tests/unit/cross_check_test.cpp`: the station case with a rigid tether (2 km, point-like end")
+    w("bodies) against a lumped point-mass chain written for the test only: Cartesian coordinates, the")
+    w("platform point on the Kepler orbit, 12 tether beads joined by stiff springs, exact point gravity,")
+    w("integrated separately with ARKODE. The two differ in the gravity model (eq. 17 is second order in")
+    w("l/R = 3e-4) and in the chain's discretization and stretch. Result (tether pitch and roll, one orbit):\n")
+    with open(os.path.join(runs, "cross_check.txt")) as f:
+        w("    " + f.read().strip() + "\n")
     w("## Not yet in this report\n")
-    w("- The independent cross-check against a lumped point-mass chain in Cartesian coordinates.")
     w("- A side-by-side overlay with the paper's curves (the OCR text has no figure data).")
     with open(os.path.join(docs, "validation.md"), "w") as f:
         f.write("\n".join(out) + "\n")

@@ -16,10 +16,12 @@ set(TETHYS_UNIT_TESTS
   attitude_test
   loads_test
   integrator_test
+  cross_check_test
 )
 foreach(t ${TETHYS_UNIT_TESTS})
   add_executable(${t} unit/${t}.cpp)
-  target_link_libraries(${t} PRIVATE tethys_test_support GTest::gtest_main)
+  target_link_libraries(${t} PRIVATE tethys_test_support GTest::gtest_main SUNDIALS::arkode_shared
+                                     SUNDIALS::nvecserial_shared)
   add_test(NAME ${t} COMMAND ${t})
   set_tests_properties(${t} PROPERTIES LABELS unit)
   target_compile_definitions(${t} PRIVATE TETHYS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
