@@ -213,6 +213,14 @@ def main():
     figs("stss-3body-retrieval")
 
     # Analytic checks
+    c, s = load(os.path.join(runs, "biceps-cartwheel-deployment"))
+    h = np.stack([c["angmom_dev_x"], c["angmom_dev_y"], c["angmom_dev_z"]], axis=1)
+    w("Angular momentum about Earth's centre during the cartwheeling deployment (free first body, the")
+    w(f"stowed tether carried by it): largest change {np.linalg.norm(h - h[0], axis=1).max():.3e} kg m^2/s, "
+      f"{s['angmom_drift_rel']:.2e} of the relative angular momentum ({c['angmom_rel'][0]:.4g} kg m^2/s) at rtol "
+      "1e-9 through a slack episode; the total mass stays "
+      f"{c['mass_kg'].min():.6f} .. {c['mass_kg'].max():.6f} kg.\n")
+
     w("## Analytic checks from simulation output\n")
     c, s = load(os.path.join(runs, "libration"))
     t = c["time_s"]
@@ -250,6 +258,15 @@ def main():
       f"integral changes by at most {np.abs(e - e[0]).max():.3e} J, {np.abs(e - e[0]).max() / abs(c['energy_rel_j'][0]):.2e} "
       f"of the relative-motion energy ({abs(c['energy_rel_j'][0]):.3e} J). Run stopped early: "
       f"{'no' if s['ok'] else s['error']}.\n")
+
+    c, s = load(os.path.join(runs, "conservation-100-orbits-free"))
+    e = c["energy_dev_j"]
+    h = np.stack([c["angmom_dev_x"], c["angmom_dev_y"], c["angmom_dev_z"]], axis=1)
+    w(f"The same with a free platform (orbit coupled), {s['wall_time_s']:.1f} s of wall time: total energy "
+      f"changes by at most {np.abs(e - e[0]).max():.3e} J ({np.abs(e - e[0]).max() / abs(c['energy_rel_j'][0]):.2e} of "
+      f"the relative-motion energy), angular momentum about Earth's centre by "
+      f"{np.linalg.norm(h - h[0], axis=1).max():.3e} kg m^2/s ({s['angmom_drift_rel']:.2e} of the relative "
+      "angular momentum).\n")
 
     w("## Convergence with the number of modes and the tolerance\n")
     w("Largest difference over the run from the finest case (5 modes per direction; rtol 1e-11),")

@@ -85,13 +85,23 @@ struct Workspace {
   std::vector<LinkLoads> loads;
   LoadFunction load_function;  // optional
   double t = 0.0;              // [s] time of the last computePositions
-  OrbitState orbit_state;      // pinned first link: its orbit at t
+  bool left_limit = false;     // prescribed profiles at t as limits from before t
+  /// End of the current integration segment [s]: at t >= segment_end the prescribed profiles are
+  /// evaluated as limits from before (the step that lands on a breakpoint must not see the jump).
+  double segment_end = 1e300;
+  OrbitState orbit_state;  // pinned first link: its orbit at t
 };
 
 void computePositions(const Model& model, Workspace& ws, double t, const double* y);
 void computeVelocities(const Model& model, Workspace& ws, const double* y);
 void computeLinkTerms(const Model& model, Workspace& ws);
 void solveChain(const Model& model, Workspace& ws);
+
+/// Velocity jump at a time where prescribed length rates jump (the ends of a linear or
+/// exponential deployment): the reel's impulse acts on the lengths only, so the generalized
+/// momenta of the free coordinates are continuous, M dv = -(dp/dldot) dldot, solved by the same
+/// O(N) sweep as the accelerations. Updates the velocities in y; returns true if anything jumped.
+bool applyRateJumps(const Model& model, Workspace& ws, double t, double* y);
 
 /// The whole pipeline: y -> ydot. Returns false if the state is not finite.
 bool evaluateDerivative(const Model& model, Workspace& ws, double t, const double* y, double* ydot);

@@ -38,9 +38,14 @@ class Profile {
   /// Throws std::invalid_argument unless times are strictly increasing and sizes match (>= 2).
   static Profile table(std::vector<double> times, std::vector<double> values);
 
-  ProfileSample operator()(double t) const;
+  /// Value and derivatives at t. At a breakpoint the derivatives jump: `left_limit` asks for the
+  /// limit from before t (an integration segment that ends at t), otherwise the limit from after.
+  ProfileSample operator()(double t, bool left_limit = false) const;
   Kind kind() const { return kind_; }
   bool isConstant() const { return kind_ == Kind::kConstant; }
+  /// Jump of the rate at t: rate(t+) - rate(t-) (nonzero at the ends of linear and exponential
+  /// profiles).
+  double rateJump(double t) const;
   /// Times where a derivative is discontinuous; the integrator stops there.
   std::vector<double> breakpoints() const;
   /// Smallest and largest value taken for t >= start of simulation (exact for these kinds).
@@ -57,7 +62,7 @@ class Profile {
 struct VectorProfile {
   Profile x = Profile::constant(0.0), y = Profile::constant(0.0), z = Profile::constant(0.0);
   static VectorProfile constant(const Vec3& v);
-  void evaluate(double t, Vec3& value, Vec3& rate, Vec3& accel) const;
+  void evaluate(double t, Vec3& value, Vec3& rate, Vec3& accel, bool left_limit = false) const;
   bool isConstant() const { return x.isConstant() && y.isConstant() && z.isConstant(); }
   std::vector<double> breakpoints() const;
 };

@@ -1,5 +1,6 @@
 // The order-N pipeline. Links are free bodies; the chain enters only through the joint forces
 // (multipliers) lambda_k, found from a block-tridiagonal system (eqs. 49-52; DESIGN.md point 2).
+#include <algorithm>
 #include <cmath>
 
 #include "../mechanics/links.hpp"
@@ -57,6 +58,7 @@ Workspace::Workspace(const Model& model) : links(model.links.size()), loads(mode
 
 void computePositions(const Model& model, Workspace& ws, double t, const double* y) {
   ws.t = t;
+  ws.left_limit = t >= ws.segment_end - 1e-12 * std::max(1.0, std::abs(ws.segment_end));
   const int n = model.numLinks();
   // The reference Kepler orbit: the pinned link follows it; a free first link is integrated as
   // its deviation from it (Encke), so that rounding in a 7000 km position does not accumulate.
@@ -75,7 +77,7 @@ void computePositions(const Model& model, Workspace& ws, double t, const double*
     }
     c.D = ws.orbit_state.r + c.D_rel;
     if (lm.isTether()) {
-      const ProfileSample ls = lm.tether.length(t);
+      const ProfileSample ls = lm.tether.length(t, ws.left_limit);
       c.tether.l = ls.value;
       c.tether.ldot = ls.rate;
       c.tether.lddot = ls.accel;
@@ -86,7 +88,7 @@ void computePositions(const Model& model, Workspace& ws, double t, const double*
       detail::rigidMassProperties(model, k, ws, c);
       if (k + 1 < n) {
         // Attachment of the next link on this body, eq. (26) d_{k+1}(t), body axes.
-        model.links[k + 1].attachment.evaluate(t, c.p_B, c.pdot_B, c.pddot_presc_B);
+        model.links[k + 1].attachment.evaluate(t, c.p_B, c.pdot_B, c.pddot_presc_B, ws.left_limit);
       } else {
         c.p_B.setZero();
         c.pdot_B.setZero();
@@ -204,6 +206,62 @@ void solveChain(const Model& model, Workspace& ws) {
     coef << c.lambda, next, 1.0;
     c.vdot.noalias() = c.solved * coef;
   }
+}
+
+bool applyRateJumps(const Model& model, Workspace& ws, double t, double* y) {
+  const int n = model.numLinks();
+  bool any = false;
+  for (const LinkModel& lm : model.links)
+    if (lm.isTether() && lm.tether.length.rateJump(t) != 0.0) any = true;
+  if (!any) return false;
+  // The state before the jump: the profiles as limits from before t.
+  const double segment_end = ws.segment_end;
+  ws.segment_end = t;
+  computePositions(model, ws, t, y);
+  computeVelocities(model, ws, y);
+  computeLinkTerms(model, ws);  // M and B (h and gamma are replaced below)
+  for (int k = 0; k < n; ++k) {
+    const LinkModel& lm = model.links[k];
+    LinkCache& c = ws.links[k];
+    c.h.setZero();
+    c.gamma.setZero();
+    if (k > 0 && model.links[k - 1].isTether()) {  // the tip moves with ldot: T i dldot
+      const LinkCache& p = ws.links[k - 1];
+      c.gamma = p.T.col(0) * model.links[k - 1].tether.length.rateJump(t);
+    }
+    if (!lm.isTether()) continue;
+    const double dl = lm.tether.length.rateJump(t);
+    if (dl == 0.0) continue;
+    // The link's momentum changes by m int (dR/dq)^T T s dxi dldot at fixed velocities.
+    const ModalIntegrals& mi = lm.tether.modal;
+    const TetherCache& tc = c.tether;
+    const int nx = mi.nx, ny = mi.ny, nz = mi.nz;
+    MatX Cs = MatX::Zero(3, mi.nb);
+    Cs(0, ModalIntegrals::kOne) = 1.0;
+    for (int j = 0; j < nx; ++j) Cs(0, mi.ud(j)) = tc.delta[j] / tc.l;
+    for (int j = 0; j < ny; ++j) Cs(1, mi.vd(j)) = tc.delta[nx + j] / tc.l;
+    for (int j = 0; j < nz; ++j) Cs(2, mi.vd(j)) = tc.delta[nx + ny + j] / tc.l;
+    const MatX GCsT = mi.gram * Cs.transpose();
+    const Mat3 X = tc.Cg * GCsT;  // int g s^T
+    const Vec3 gxs(X(1, 2) - X(2, 1), X(2, 0) - X(0, 2), X(0, 1) - X(1, 0));
+    c.h.head<3>() = -c.m * dl * (c.T * (Cs * mi.mean));
+    c.h.segment<2>(3) = -c.m * dl * (tc.E.transpose() * gxs);
+    for (int j = 0; j < nx; ++j) c.h[5 + j] = -c.m * dl * GCsT(mi.u(j), 0);
+    for (int j = 0; j < ny; ++j) c.h[5 + nx + j] = -c.m * dl * GCsT(mi.v(j), 1);
+    for (int j = 0; j < nz; ++j) c.h[5 + nx + ny + j] = -c.m * dl * GCsT(mi.v(j), 2);
+  }
+  solveChain(model, ws);  // vdot now holds the velocity jumps
+  ws.segment_end = segment_end;
+  double* vel = y + model.npos;
+  for (int k = 0; k < n; ++k) {
+    const LinkModel& lm = model.links[k];
+    const VecX& dv = ws.links[k].vdot;
+    double* v = vel + lm.vel_offset;
+    int from = 3;
+    if (k == 0 && !model.pinned()) from = 0;  // a free first link's Ddot is a state
+    for (int i = from; i < lm.nv; ++i) v[i - from] += dv[i];
+  }
+  return true;
 }
 
 bool evaluateDerivative(const Model& model, Workspace& ws, double t, const double* y,

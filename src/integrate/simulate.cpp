@@ -64,7 +64,9 @@ class ExplicitStepper : public Stepper {
     return ERKStepEvolve(mem_, tout, y, t, ARK_ONE_STEP);
   }
   int dky(double t, N_Vector out) override { return ERKStepGetDky(mem_, t, 0, out); }
-  int reset(double t, N_Vector y) override { return ERKStepReset(mem_, t, y); }
+  // A full re-initialization: ERKStepReset would reuse the last stage (FSAL) of the step before
+  // the breakpoint, computed from the state before a velocity jump.
+  int reset(double t, N_Vector y) override { return ERKStepReInit(mem_, rhs, t, y); }
   int stopTime(double t) override { return ERKStepSetStopTime(mem_, t); }
   void stats(SimulationResult& r) override {
     long v = 0;
@@ -103,7 +105,7 @@ class ImplicitStepper : public Stepper {
     return ARKStepEvolve(mem_, tout, y, t, ARK_ONE_STEP);
   }
   int dky(double t, N_Vector out) override { return ARKStepGetDky(mem_, t, 0, out); }
-  int reset(double t, N_Vector y) override { return ARKStepReset(mem_, t, y); }
+  int reset(double t, N_Vector y) override { return ARKStepReInit(mem_, nullptr, rhs, t, y); }
   int stopTime(double t) override { return ARKStepSetStopTime(mem_, t); }
   void stats(SimulationResult& r) override {
     long v = 0, w = 0;
@@ -186,6 +188,7 @@ SimulationResult simulate(const Model& model, const SimulationSpec& sim, const V
     stops.push_back(t_end);
     size_t next_stop = 0;
     stepper->stopTime(stops[0]);
+    ws.segment_end = stops[0];
     long k_out = 0;
     double t = 0.0;
     bool keep_going = !cb.output || cb.output(0.0, N_VGetArrayPointer(y));
@@ -201,8 +204,11 @@ SimulationResult simulate(const Model& model, const SimulationSpec& sim, const V
         break;
       }
       const std::string problem = stateProblem(model, t, N_VGetArrayPointer(y));
-      // Outputs up to the end of this step from the dense output.
-      while (keep_going && k_out * dt_out <= t * (1.0 + 1e-14)) {
+      // Outputs up to the end of this step from the dense output; an output exactly at a
+      // breakpoint is written after the restart (after any velocity jump there).
+      const bool at_stop = flag == ARK_TSTOP_RETURN && next_stop + 1 < stops.size();
+      while (keep_going &&
+             (at_stop ? k_out * dt_out < t * (1.0 - 1e-14) : k_out * dt_out <= t * (1.0 + 1e-14))) {
         const double to = std::min(k_out * dt_out, t_end);
         stepper->dky(std::min(to, t), yout);
         if (cb.output && !cb.output(to, N_VGetArrayPointer(yout))) keep_going = false;
@@ -218,7 +224,9 @@ SimulationResult simulate(const Model& model, const SimulationSpec& sim, const V
       if (flag == ARK_TSTOP_RETURN && next_stop + 1 < stops.size()) {
         // A prescribed profile has a derivative jump here: restart the integrator.
         ++next_stop;
+        applyRateJumps(model, ws, t, N_VGetArrayPointer(y));  // an impulsive reel start or stop
         stepper->stats(result);
+        ws.segment_end = stops[next_stop];
         stepper->reset(t, y);
         stepper->stopTime(stops[next_stop]);
       }

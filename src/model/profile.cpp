@@ -97,7 +97,7 @@ Profile Profile::table(std::vector<double> times, std::vector<double> values) {
   return p;
 }
 
-ProfileSample Profile::operator()(double t) const {
+ProfileSample Profile::operator()(double t, bool left_limit) const {
   ProfileSample s;
   switch (kind_) {
     case Kind::kConstant:
@@ -106,12 +106,15 @@ ProfileSample Profile::operator()(double t) const {
     case Kind::kLinear:
     case Kind::kExponential:
     case Kind::kSmooth: {
-      const double tau = (t - start_) / duration_;
-      if (tau <= 0.0) {
+      // Compare with the breakpoint times themselves (with a rounding tolerance): an integrator
+      // landing on a breakpoint may be an ulp away from it.
+      const double end = start_ + duration_, eps = 1e-12 * std::max(1.0, std::abs(end));
+      const double tau = std::clamp((t - start_) / duration_, 0.0, 1.0);
+      if (left_limit ? t <= start_ + eps : t < start_ - eps) {  // held before the start
         s.value = a_;
         return s;
       }
-      if (tau >= 1.0) {
+      if (left_limit ? t > end + eps : t >= end - eps) {  // held after the end
         s.value = b_;
         return s;
       }
@@ -143,11 +146,11 @@ ProfileSample Profile::operator()(double t) const {
       return s;
     }
     case Kind::kTable: {
-      if (t <= t_.front()) {
+      if (left_limit ? t <= t_.front() : t < t_.front()) {
         s.value = y_.front();
         return s;
       }
-      if (t >= t_.back()) {
+      if (left_limit ? t > t_.back() : t >= t_.back()) {
         s.value = y_.back();
         return s;
       }
@@ -164,6 +167,15 @@ ProfileSample Profile::operator()(double t) const {
     }
   }
   return s;
+}
+
+double Profile::rateJump(double t) const {
+  if (kind_ != Kind::kLinear && kind_ != Kind::kExponential) return 0.0;
+  const double end = start_ + duration_;
+  const double scale = 1e-12 * std::max(1.0, std::abs(end));
+  if (std::abs(t - start_) <= scale) return (*this)(start_, false).rate;
+  if (std::abs(t - end) <= scale) return -(*this)(end, true).rate;
+  return 0.0;
 }
 
 std::vector<double> Profile::breakpoints() const {
@@ -224,8 +236,9 @@ VectorProfile VectorProfile::constant(const Vec3& v) {
   return p;
 }
 
-void VectorProfile::evaluate(double t, Vec3& value, Vec3& rate, Vec3& accel) const {
-  const ProfileSample sx = x(t), sy = y(t), sz = z(t);
+void VectorProfile::evaluate(double t, Vec3& value, Vec3& rate, Vec3& accel,
+                             bool left_limit) const {
+  const ProfileSample sx = x(t, left_limit), sy = y(t, left_limit), sz = z(t, left_limit);
   value << sx.value, sy.value, sz.value;
   rate << sx.rate, sy.rate, sz.rate;
   accel << sx.accel, sy.accel, sz.accel;

@@ -24,10 +24,11 @@ struct Balance {
 // (dt omega)^4 / 180 ~ 1e-7 at dt = 0.5 s for the fastest mode, 8 s period at 500 m).
 Balance deploy(double l0, double l1, double duration, bool damping, bool offset_drive,
                bool tension_only, double rtol = 1e-11, double output_interval = 0.5,
-               double sim_duration = 1e300) {
+               double sim_duration = 1e300, bool linear = false) {
   SystemSpec s = testing::stss3(l0, 1, FirstLinkMode::kFree);
   s.links[1].tether.tension_only = tension_only;
-  s.links[1].tether.length = Profile::smooth(l0, l1, duration);
+  s.links[1].tether.length =
+      linear ? Profile::linear(l0, l1, duration) : Profile::smooth(l0, l1, duration);
   if (!damping) s.links[1].tether.damping = 0.0;
   if (offset_drive) {
     s.links[1].attachment.y = Profile::sinusoidal(1.0, 0.5, 1.0 / 300.0, 0.0);
@@ -40,7 +41,7 @@ Balance deploy(double l0, double l1, double duration, bool damping, bool offset_
   const VecX y0 = initialState(model);
   SimulationSpec sim;
   sim.output_interval = output_interval;
-  sim.duration = std::min(duration, sim_duration);
+  sim.duration = sim_duration < 1e299 ? sim_duration : duration;
   sim.rtol = rtol;
   sim.atol = rtol;
   Workspace ws(model);
@@ -101,6 +102,18 @@ TEST(Deployment, FreePlatformDeploymentThroughSlackConservesMassAndAngularMoment
   // (the polynomial-energy bug this test caught gave a residual of 2e5 J).
   EXPECT_LE(b.balance_error, 1e-4 * b.work_scale);
   EXPECT_GT(b.slack_outputs, 0) << "the case is meant to go slack";
+}
+
+// A linear deployment starts and stops the reel impulsively. The reel's impulse acts on l only,
+// so the free coordinates' momenta are continuous across the stop (applyRateJumps): angular
+// momentum holds across it (before this, H jumped by 1e-1 of H_rel in the BICEPS scenario). The
+// sudden stop makes the tether recoil and go slack, hence the tension-only model.
+TEST(Deployment, LinearDeploymentConservesAngularMomentumAcrossTheStop) {
+  const Balance b = deploy(1000.0, 3000.0, 2000.0, false, false, true, 1e-11, 0.5, 2600.0, true);
+  std::printf("linear deployment and stop: mass change %.2e, angular momentum drift %.2e\n",
+              b.mass_change, b.angmom_drift);
+  EXPECT_LE(b.mass_change, 1e-14);
+  EXPECT_LE(b.angmom_drift, 1e-6);
 }
 
 TEST(Deployment, FreePlatformRetrievalWithOffsetDrive) {
