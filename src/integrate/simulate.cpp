@@ -54,7 +54,7 @@ class ExplicitStepper : public Stepper {
     ERKStepSetUserData(mem_, data);
     ERKStepSStolerances(mem_, s.rtol, s.atol);
     ERKStepSetTableNum(mem_, s.method == IntegratorMethod::kExplicitHigh
-                                 ? ARKODE_VERNER_8_5_6
+                                 ? ARKODE_FEHLBERG_13_7_8
                                  : ARKODE_DORMAND_PRINCE_7_4_5);
     ERKStepSetMaxNumSteps(mem_, s.max_steps);
     ERKStepSetErrHandlerFn(mem_, silentErrors, nullptr);

@@ -1,5 +1,6 @@
-// The integrator choices agree: explicit (Dormand-Prince), explicit8 (Verner) and implicit (ARK
-// DIRK with a dense Newton solver) on the first 300 s of the Fig. 5 station-keeping case.
+// The integrator choices agree: explicit (Dormand-Prince 5(4)), explicit8 (Fehlberg 7(8)) and
+// implicit (ARK DIRK with a dense Newton solver) on the first 300 s of the Fig. 5 station-keeping
+// case.
 #include <gtest/gtest.h>
 
 #include "../support/paper_systems.hpp"
