@@ -236,14 +236,11 @@ bool applyRateJumps(const Model& model, Workspace& ws, double t, double* y) {
     const ModalIntegrals& mi = lm.tether.modal;
     const TetherCache& tc = c.tether;
     const int nx = mi.nx, ny = mi.ny, nz = mi.nz;
-    MatX Cs = MatX::Zero(3, mi.nb);
-    Cs(0, ModalIntegrals::kOne) = 1.0;
-    for (int j = 0; j < nx; ++j) Cs(0, mi.ud(j)) = tc.delta[j] / tc.l;
-    for (int j = 0; j < ny; ++j) Cs(1, mi.vd(j)) = tc.delta[nx + j] / tc.l;
-    for (int j = 0; j < nz; ++j) Cs(2, mi.vd(j)) = tc.delta[nx + ny + j] / tc.l;
+    MatX Cs;
+    detail::materialLengthField(mi, tc, Cs);
     const MatX GCsT = mi.gram * Cs.transpose();
     const Mat3 X = tc.Cg * GCsT;  // int g s^T
-    const Vec3 gxs(X(1, 2) - X(2, 1), X(2, 0) - X(0, 2), X(0, 1) - X(1, 0));
+    const Vec3 gxs = detail::crossOfOuter(X);
     c.h.head<3>() = -c.m * dl * (c.T * (Cs * mi.mean));
     c.h.segment<2>(3) = -c.m * dl * (tc.E.transpose() * gxs);
     for (int j = 0; j < nx; ++j) c.h[5 + j] = -c.m * dl * GCsT(mi.u(j), 0);

@@ -41,7 +41,7 @@ Invariants computeInvariants(const Model& model, const Workspace& ws) {
       Kp = 0.5 * c.m * (Cv * GCvT).trace();
       Pp = c.m * (T * (Cv * mi.mean));
       const Mat3 X = tc.Cg * GCvT;  // int g v^T
-      const Vec3 gxv(X(1, 2) - X(2, 1), X(2, 0) - X(0, 2), X(0, 1) - X(1, 0));
+      const Vec3 gxv = detail::crossOfOuter(X);
       Hp = c.D_rel.cross(Pp) + T * (c.m * gxv);
       inv.strain += detail::tetherStrainEnergy(lm.tether, tc);
       inv.dissipation += detail::tetherDissipation(lm.tether, tc);

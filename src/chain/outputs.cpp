@@ -40,11 +40,8 @@ TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k) {
   const double rho = tm.density, l = tc.l, ld = tc.ldot, m = c.m;
   const Mat3& T = c.T;
   // s(xi) = i + (1 - xi) Phi' delta / l: d R / d l at a fixed material point.
-  MatX Cs = MatX::Zero(3, mi.nb);
-  Cs(0, ModalIntegrals::kOne) = 1.0;
-  for (int j = 0; j < nx; ++j) Cs(0, mi.ud(j)) = tc.delta[j] / l;
-  for (int j = 0; j < ny; ++j) Cs(1, mi.vd(j)) = tc.delta[nx + j] / l;
-  for (int j = 0; j < nz; ++j) Cs(2, mi.vd(j)) = tc.delta[nx + ny + j] / l;
+  MatX Cs;
+  detail::materialLengthField(mi, tc, Cs);
   // Material acceleration (body frame) with the solved accelerations.
   const Vec3 Dddot_B = T.transpose() * c.vdot.head<3>();
   const Vec3 wdot = tc.E * c.vdot.segment<2>(3) + tc.omegadot_bias_B;
@@ -54,11 +51,7 @@ TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k) {
   for (int j = 0; j < nx; ++j) Cacc(0, mi.u(j)) += c.vdot[5 + j];
   for (int j = 0; j < ny; ++j) Cacc(1, mi.v(j)) += c.vdot[5 + nx + j];
   for (int j = 0; j < nz; ++j) Cacc(2, mi.v(j)) += c.vdot[5 + nx + ny + j];
-  Vec3 slope0 = Vec3::Zero();
-  if (nx > 0) slope0.x() = tc.delta[0];
-  for (int j = 0; j < ny; ++j) slope0.y() += shapeVd(j, 0.0) * tc.delta[nx + j];
-  for (int j = 0; j < nz; ++j) slope0.z() += shapeVd(j, 0.0) * tc.delta[nx + ny + j];
-  const Vec3 s0 = T * (Vec3::UnitX() + slope0 / l);
+  const Vec3 s0 = T * (Vec3::UnitX() + detail::rootSlope(mi, tc.delta) / l);
   const Vec3 Rdot0 = c.Ddot + ld * s0;
   double fl =
       m * fieldDot(mi, Cacc, Cs) + rho * ld * Rdot0.dot(s0) - 0.5 * rho * Rdot0.squaredNorm();

@@ -177,6 +177,22 @@ double dampingTensionOnly(const TetherModel& tm, TetherCache& tc, VecX* q_out) {
 
 }  // namespace
 
+Vec3 rootSlope(const ModalIntegrals& mi, const VecX& delta) {
+  Vec3 slope = Vec3::Zero();  // probe row 0 is xi = 0
+  for (int j = 0; j < mi.nx; ++j) slope.x() += mi.probe_ud(0, j) * delta[j];
+  for (int j = 0; j < mi.ny; ++j) slope.y() += mi.probe_vd(0, j) * delta[mi.nx + j];
+  for (int j = 0; j < mi.nz; ++j) slope.z() += mi.probe_vd(0, j) * delta[mi.nx + mi.ny + j];
+  return slope;
+}
+
+void materialLengthField(const ModalIntegrals& mi, const TetherCache& tc, MatX& Cs) {
+  Cs.setZero(3, mi.nb);
+  Cs(0, ModalIntegrals::kOne) = 1.0;
+  for (int j = 0; j < mi.nx; ++j) Cs(0, mi.ud(j)) = tc.delta[j] / tc.l;
+  for (int j = 0; j < mi.ny; ++j) Cs(1, mi.vd(j)) = tc.delta[mi.nx + j] / tc.l;
+  for (int j = 0; j < mi.nz; ++j) Cs(2, mi.vd(j)) = tc.delta[mi.nx + mi.ny + j] / tc.l;
+}
+
 void tetherPositionFields(const TetherModel& tm, LinkCache& c, const double* pos) {
   const ModalIntegrals& mi = tm.modal;
   TetherCache& tc = c.tether;
@@ -272,7 +288,7 @@ void tetherLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& l
   tc.Cf.col(ModalIntegrals::kOne) += dist_B - mu * id3 * d_B;
   tc.GCfT.noalias() = mi.gram * tc.Cf.transpose();
   const Mat3 X = tc.Cg * tc.GCfT;  // int g f^T dxi
-  const Vec3 gxf(X(1, 2) - X(2, 1), X(2, 0) - X(0, 2), X(0, 1) - X(1, 0));
+  const Vec3 gxf = crossOfOuter(X);
 
   // Mass matrix in (Ddot, alphadot, betadot, deltadot).
   const int nf = mi.nf();
@@ -309,11 +325,7 @@ void tetherLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& l
   gravityPotential(mu, m, T * c.S_B, T * c.Pi_B * T.transpose(), c.D, &Fg);
   // Mass entering at the root carries the root's material velocity (boundary term of
   // d/dt dK/dqdot over a growing domain): Rdot(0) = Ddot + ldot T (i + Phi'(0) delta / l).
-  Vec3 slope0(0.0, 0.0, 0.0);
-  if (nx > 0) slope0.x() = tc.delta[0];  // U_1'(0) = 1, U_j'(0) = 0 for j > 1
-  for (int j = 0; j < ny; ++j) slope0.y() += shapeVd(j, 0.0) * tc.delta[nx + j];
-  for (int j = 0; j < nz; ++j) slope0.z() += shapeVd(j, 0.0) * tc.delta[nx + ny + j];
-  const Vec3 Rdot0 = c.Ddot + tc.ldot * T * (Vec3::UnitX() + slope0 / tc.l);
+  const Vec3 Rdot0 = c.Ddot + tc.ldot * T * (Vec3::UnitX() + rootSlope(mi, tc.delta) / tc.l);
   c.h.head<3>() = m * (T * inertial_mean) + tc.l * loads.distributed + Fg - c.mdot * Rdot0;
   c.h.segment<2>(3) = m * tc.E.transpose() * gxf;
   if (tm.tension_only) {

@@ -17,6 +17,15 @@ void tetherPositionFields(const TetherModel& tm, LinkCache& c, const double* ang
 void tetherVelocityFields(const TetherModel& tm, LinkCache& c, const double* rates);
 void tetherLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& loads);
 
+/// int g f^T dxi -> int g x f dxi: the axial vector of X - X^T.
+inline Vec3 crossOfOuter(const Mat3& X) {
+  return Vec3(X(1, 2) - X(2, 1), X(2, 0) - X(0, 2), X(0, 1) - X(1, 0));
+}
+/// Phi'(0) delta: the tether's slope at the root (xi-derivatives, from the precomputed probes).
+Vec3 rootSlope(const ModalIntegrals& mi, const VecX& delta);
+/// Coefficients of s(xi) = i + (1 - xi) Phi'(xi) delta / l = dR/dl at a material point (eq. 8).
+void materialLengthField(const ModalIntegrals& mi, const TetherCache& tc, MatX& Cs);
+
 /// Strain energy of eq. (19) [J] (polynomial form; no slack model).
 double tetherStrainEnergy(const TetherModel& tm, const TetherCache& tc);
 /// The parts of V_e of degree 2, 3 and 4 in delta; they scale with l as l^-1, l^-2, l^-3.
