@@ -10,6 +10,7 @@
 #include <Eigen/Cholesky>
 
 #include "tethys/model.hpp"
+#include "tethys/small_cholesky.hpp"
 
 namespace tethys {
 
@@ -70,9 +71,13 @@ struct LinkCache {
   MatX B;                     // 3 x nv: velocity of the next joint's attachment point
   Vec3 gamma = Vec3::Zero();  // acceleration bias of the joint at this link's root
   // solve
-  MatX solved;      // nv x 7: M^-1 [A^T, B^T, h] = [Y, Z, u]
-  Mat3 schur, off;  // block-tridiagonal factor blocks
-  Eigen::LLT<Mat3> schur_llt;
+  /// nv x 8, row-major: M^-1 [A^T, B^T, h, 0] = [Y, Z, u, 0] (the zero column pads the rows to
+  /// whole vector registers).
+  Eigen::Matrix<double, Eigen::Dynamic, 8, Eigen::RowMajor> solved;
+  Mat3 BZ;                        // B M^-1 B^T
+  Vec3 Bu = Vec3::Zero();         // B M^-1 h
+  Mat3 off;                       // block-tridiagonal system: coupling of joints k and k + 1
+  SmallCholesky<3> schur_factor;  // its eliminated diagonal block
   Vec3 rhs = Vec3::Zero();
   Vec3 lambda = Vec3::Zero();  // [N] force of joint at the root on this link, P frame
   VecX vdot;

@@ -2,6 +2,7 @@
 // (multipliers) lambda_k, found from a block-tridiagonal system (eqs. 49-52; DESIGN.md point 2).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "../mechanics/links.hpp"
 #include "tethys/dynamics.hpp"
@@ -17,17 +18,16 @@ Workspace::Workspace(const Model& model) : links(model.links.size()), loads(mode
     c.M = MatX::Zero(nv, nv);
     // Size the factorizations once (LLT(n) leaves its status uninitialised: compute instead).
     c.llt.compute(MatX::Identity(nv, nv));
-    c.schur_llt.compute(Mat3::Identity());
     c.h = VecX::Zero(nv);
     c.B = MatX::Zero(3, nv);
-    c.solved = MatX::Zero(nv, 7);
+    c.solved.setZero(nv, 8);
+    c.BZ.setZero();
     c.vdot = VecX::Zero(nv);
     c.S_B.setZero();
     c.Sdot_B.setZero();
     c.J_B.setZero();
     c.Jdot_B.setZero();
     c.Pi_B.setZero();
-    c.schur.setZero();
     c.off.setZero();
     if (lm.isTether()) {
       const ModalIntegrals& mi = lm.tether.modal;
@@ -152,59 +152,126 @@ void computeLinkTerms(const Model& model, Workspace& ws) {
   }
 }
 
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Fills c.solved with [A^T, B^T, h, 0], A = [I 0] (the joint at the root acts on Ddot).
+void loadLinkRhs(LinkCache& c) {
+  const int nv = static_cast<int>(c.h.size());
+  for (int i = 0; i < nv; ++i) {
+    double* row = c.solved.row(i).data();
+    for (int j = 0; j < 3; ++j) row[j] = i == j ? 1.0 : 0.0;
+    for (int j = 0; j < 3; ++j) row[3 + j] = c.B(j, i);
+    row[6] = c.h[i];
+    row[7] = 0.0;
+  }
+}
+
+// [Y, Z, u] = M^-1 [A^T, B^T, h] and the products B Z, B u that the sweep needs, with the link's
+// size known at compile time (small_cholesky.hpp).
+template <int NV>
+void solveLinkFixed(LinkCache& c) {
+  SmallCholesky<NV> factor;
+  if (!factor.factor(c.M.data())) {
+    c.solved.setConstant(kNaN);  // not positive definite: caught as a non-finite derivative
+    c.BZ.setConstant(kNaN);
+    return;
+  }
+  loadLinkRhs(c);
+  factor.template solveInPlace<8>(c.solved.data());
+  const Eigen::Map<const Eigen::Matrix<double, NV, 8, Eigen::RowMajor>> X(c.solved.data());
+  const Eigen::Map<const Eigen::Matrix<double, 3, NV>> B(c.B.data());
+  const Eigen::Matrix<double, 3, 4> BZu = B * X.template middleCols<4>(3);
+  c.BZ = BZu.leftCols<3>();
+  c.Bu = BZu.col(3);
+}
+
+void solveLinkDynamic(LinkCache& c) {
+  c.llt.compute(c.M);
+  if (c.llt.info() != Eigen::Success) {
+    c.solved.setConstant(kNaN);
+    c.BZ.setConstant(kNaN);
+    return;
+  }
+  loadLinkRhs(c);
+  c.llt.solveInPlace(c.solved);
+  Eigen::Matrix<double, 3, 4> BZu;
+  BZu.noalias() = c.B * c.solved.middleCols<4>(3);
+  c.BZ = BZu.leftCols<3>();
+  c.Bu = BZu.col(3);
+}
+
+// The sizes of the shipped link types: a rigid body (6), and a tether with 1, 2 or 3 modes per
+// direction (5 + 3 n); other sizes take Eigen's dynamic-size solver.
+void solveLink(LinkCache& c) {
+  switch (c.M.rows()) {
+    case 6:
+      return solveLinkFixed<6>(c);
+    case 8:
+      return solveLinkFixed<8>(c);
+    case 11:
+      return solveLinkFixed<11>(c);
+    case 14:
+      return solveLinkFixed<14>(c);
+    default:
+      return solveLinkDynamic(c);
+  }
+}
+
+Vec3 solve3(const SmallCholesky<3>& f, const Vec3& b) {
+  Vec3 x = b;
+  f.solveInPlace<1>(x.data());
+  return x;
+}
+
+}  // namespace
+
 void solveChain(const Model& model, Workspace& ws) {
   const int n = model.numLinks();
   for (int k = 0; k < n; ++k) {
     LinkCache& c = ws.links[k];
-    c.llt.compute(c.M);
-    // One solve for all seven right-hand sides [A^T, B^T, h] (the solver's per-call overhead
-    // dominates at these sizes).
-    c.solved.leftCols<3>().setZero();
-    c.solved.topLeftCorner<3, 3>().setIdentity();
-    c.solved.middleCols<3>(3) = c.B.transpose();
-    c.solved.col(6) = c.h;
-    c.llt.solveInPlace(c.solved);  // now [Y, Z, u]
+    solveLink(c);  // c.solved = [Y, Z, u, 0], c.BZ, c.Bu
     c.lambda.setZero();
   }
   const int first = model.pinned() ? 0 : 1;
   if (first < n) {
     // Block-tridiagonal system P^T M^-1 P lambda = rhs in the joint forces (eq. 51), solved by a
     // block Cholesky (Thomas) sweep: forward elimination, then back substitution.
+    bool definite = true;
     for (int k = first; k < n; ++k) {
       LinkCache& c = ws.links[k];
       Mat3 diag = c.solved.topLeftCorner<3, 3>();    // A Y
       c.rhs = c.gamma - c.solved.block<3, 1>(0, 6);  // gamma - A u
       if (k >= 1) {
         const LinkCache& p = ws.links[k - 1];
-        Eigen::Matrix<double, 3, 4> BZu;
-        BZu.noalias() = p.B * p.solved.rightCols<4>();  // B_{k-1} [Z_{k-1}, u_{k-1}]
-        diag += BZu.leftCols<3>();
-        c.rhs += BZu.col(3);
+        diag += p.BZ;  // B_{k-1} Z_{k-1}
+        c.rhs += p.Bu;
       }
       if (k + 1 < n) c.off = -c.solved.block<3, 3>(0, 3);  // -A Z: couples joint k with k + 1
       if (k > first) {
         const LinkCache& p = ws.links[k - 1];
-        const Mat3 X = p.schur_llt.solve(p.off);  // S_{k-1}^-1 off_{k-1}
+        Eigen::Matrix<double, 3, 3, Eigen::RowMajor> X = p.off;
+        p.schur_factor.solveInPlace<3>(X.data());  // S_{k-1}^-1 off_{k-1}
         diag.noalias() -= p.off.transpose() * X;
         c.rhs.noalias() -= X.transpose() * p.rhs;
       }
-      c.schur = diag;
-      c.schur_llt.compute(c.schur);
+      definite = c.schur_factor.factor(diag.data()) && definite;
     }
     for (int k = n - 1; k >= first; --k) {
       LinkCache& c = ws.links[k];
       Vec3 r = c.rhs;
       if (k + 1 < n) r.noalias() -= c.off * ws.links[k + 1].lambda;
-      c.lambda = c.schur_llt.solve(r);
+      c.lambda = definite ? solve3(c.schur_factor, r) : Vec3::Constant(kNaN);
     }
   }
   for (int k = 0; k < n; ++k) {
     LinkCache& c = ws.links[k];
-    // vdot = u + Y lambda_k - Z lambda_{k+1}, one product over [Y, Z, u].
-    Eigen::Matrix<double, 7, 1> coef;
+    // vdot = u + Y lambda_k - Z lambda_{k+1}: one dot product per row of [Y, Z, u, 0].
+    Eigen::Matrix<double, 8, 1> coef;
     const Vec3 next = k + 1 < n ? Vec3(-ws.links[k + 1].lambda) : Vec3::Zero();
-    coef << c.lambda, next, 1.0;
-    c.vdot.noalias() = c.solved * coef;
+    coef << c.lambda, next, 1.0, 0.0;
+    for (int i = 0; i < c.vdot.size(); ++i) c.vdot[i] = c.solved.row(i).dot(coef.transpose());
   }
 }
 

@@ -1,0 +1,37 @@
+// A driver for profilers (valgrind --tool=callgrind / cachegrind, perf): repeats the
+// state-derivative evaluation of the benchmark's chain, with nothing else in the run worth
+// counting. Usage: tethys_profile [links = 101] [modes = 1] [evaluations = 2000]
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+
+#include "../tests/support/random_chain.hpp"
+#include "tethys/dynamics.hpp"
+
+int main(int argc, char** argv) {
+  using namespace tethys;
+  const int links = argc > 1 ? std::atoi(argv[1]) : 101;
+  const int modes = argc > 2 ? std::atoi(argv[2]) : 1;
+  const int evaluations = argc > 3 ? std::atoi(argv[3]) : 2000;
+  std::mt19937 rng(42);
+  testing::RandomChainOptions opt;
+  opt.links = links;
+  opt.max_modes = 0;
+  SystemSpec spec = testing::randomChain(rng, opt);
+  for (auto& l : spec.links)
+    if (l.kind == LinkKind::kTether)
+      l.tether.n_longitudinal = l.tether.n_in_plane = l.tether.n_out_of_plane = modes;
+  const Model model = compile(spec);
+  Workspace ws(model);
+  std::mt19937 state_rng(7);
+  const VecX y = testing::randomState(model, state_rng);
+  VecX ydot = VecX::Zero(model.stateSize());
+  double checksum = 0.0;
+  for (int i = 0; i < evaluations; ++i) {
+    evaluateDerivative(model, ws, 10.0, y.data(), ydot.data());
+    checksum += ydot[model.stateSize() - 1];
+  }
+  std::printf("%d links, %d modes/dir, %d evaluations, checksum %.6e\n", links, modes,
+              evaluations, checksum);
+  return 0;
+}
