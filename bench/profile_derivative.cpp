@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
     evaluateDerivative(model, ws, 10.0, y.data(), ydot.data());
     checksum += ydot[model.stateSize() - 1];
   }
-  std::printf("%d links, %d modes/dir, %d evaluations, checksum %.6e\n", links, modes,
-              evaluations, checksum);
+  std::printf("%d links, %d modes/dir, %d evaluations, checksum %.6e\n", links, modes, evaluations,
+              checksum);
   return 0;
 }

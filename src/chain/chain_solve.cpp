@@ -1,0 +1,191 @@
+// The joint forces of the chain (eqs. 49-52): per-link solves with the link's mass matrix, then
+// a block-tridiagonal (Thomas) sweep in the 3 x 3 joint forces, and the momentum-conserving
+// velocity jump at an impulsive change of a reel rate.
+#include <limits>
+
+#include "../mechanics/links.hpp"
+#include "passes.hpp"
+
+namespace tethys {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Fills c.solved with [A^T, B^T, h, 0], A = [I 0] (the joint at the root acts on Ddot).
+void loadLinkRhs(LinkCache& c) {
+  const int nv = static_cast<int>(c.h.size());
+  for (int i = 0; i < nv; ++i) {
+    double* row = c.solved.row(i).data();
+    for (int j = 0; j < 3; ++j) row[j] = i == j ? 1.0 : 0.0;
+    for (int j = 0; j < 3; ++j) row[3 + j] = c.B(j, i);
+    row[6] = c.h[i];
+    row[7] = 0.0;
+  }
+}
+
+// [Y, Z, u] = M^-1 [A^T, B^T, h] and the products B Z, B u that the sweep needs, with the link's
+// size known at compile time (small_cholesky.hpp).
+template <int NV>
+void solveLinkFixed(LinkCache& c) {
+  SmallCholesky<NV> factor;
+  if (!factor.factor(c.M.data())) {
+    c.solved.setConstant(kNaN);  // not positive definite: caught as a non-finite derivative
+    c.BZ.setConstant(kNaN);
+    return;
+  }
+  loadLinkRhs(c);
+  factor.template solveInPlace<8>(c.solved.data());
+  const Eigen::Map<const Eigen::Matrix<double, NV, 8, Eigen::RowMajor>> X(c.solved.data());
+  const Eigen::Map<const Eigen::Matrix<double, 3, NV>> B(c.B.data());
+  const Eigen::Matrix<double, 3, 4> BZu = B * X.template middleCols<4>(3);
+  c.BZ = BZu.leftCols<3>();
+  c.Bu = BZu.col(3);
+}
+
+void solveLinkDynamic(LinkCache& c) {
+  c.llt.compute(c.M);
+  if (c.llt.info() != Eigen::Success) {
+    c.solved.setConstant(kNaN);
+    c.BZ.setConstant(kNaN);
+    return;
+  }
+  loadLinkRhs(c);
+  c.llt.solveInPlace(c.solved);
+  Eigen::Matrix<double, 3, 4> BZu;
+  BZu.noalias() = c.B * c.solved.middleCols<4>(3);
+  c.BZ = BZu.leftCols<3>();
+  c.Bu = BZu.col(3);
+}
+
+// The sizes of the shipped link types: a rigid body (6), and a tether with 1, 2 or 3 modes per
+// direction (5 + 3 n); other sizes take Eigen's dynamic-size solver.
+void solveLink(LinkCache& c) {
+  switch (c.M.rows()) {
+    case 6:
+      return solveLinkFixed<6>(c);
+    case 8:
+      return solveLinkFixed<8>(c);
+    case 11:
+      return solveLinkFixed<11>(c);
+    case 14:
+      return solveLinkFixed<14>(c);
+    default:
+      return solveLinkDynamic(c);
+  }
+}
+
+}  // namespace
+
+namespace detail {
+
+bool eliminateJoint(const Model& model, Workspace& ws, int k) {
+  const int n = model.numLinks();
+  const int first = model.pinned() ? 0 : 1;  // a free first link has no joint at its root
+  LinkCache& c = ws.links[k];
+  solveLink(c);  // c.solved = [Y, Z, u, 0], c.BZ, c.Bu
+  if (k < first) return true;
+  // Block-tridiagonal system P^T M^-1 P lambda = rhs in the joint forces (eq. 51), solved by a
+  // block Cholesky (Thomas) sweep: this is the forward elimination of joint k.
+  Mat3 diag = c.solved.topLeftCorner<3, 3>();    // A Y
+  c.rhs = c.gamma - c.solved.block<3, 1>(0, 6);  // gamma - A u
+  if (k >= 1) {
+    const LinkCache& p = ws.links[k - 1];
+    diag += p.BZ;  // B_{k-1} Z_{k-1}
+    c.rhs += p.Bu;
+  }
+  if (k + 1 < n) c.off = -c.solved.block<3, 3>(0, 3);  // -A Z: couples joint k with k + 1
+  if (k > first) {
+    const LinkCache& p = ws.links[k - 1];
+    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> X = p.off;
+    p.schur_factor.solveInPlace<3>(X.data());  // S_{k-1}^-1 off_{k-1}
+    diag.noalias() -= p.off.transpose() * X;
+    c.rhs.noalias() -= X.transpose() * p.rhs;
+  }
+  return c.schur_factor.factor(diag.data());
+}
+
+void substituteJoint(const Model& model, Workspace& ws, int k, bool definite) {
+  const int n = model.numLinks();
+  const int first = model.pinned() ? 0 : 1;
+  LinkCache& c = ws.links[k];
+  const Vec3 next = k + 1 < n ? ws.links[k + 1].lambda : Vec3::Zero();
+  if (k < first) {
+    c.lambda.setZero();
+  } else if (!definite) {
+    c.lambda.setConstant(kNaN);
+  } else {
+    Vec3 r = c.rhs;
+    if (k + 1 < n) r.noalias() -= c.off * next;
+    c.schur_factor.solveInPlace<1>(r.data());
+    c.lambda = r;
+  }
+  // vdot = u + Y lambda_k - Z lambda_{k+1}: one dot product per row of [Y, Z, u, 0].
+  Eigen::Matrix<double, 8, 1> coef;
+  coef << c.lambda, -next, 1.0, 0.0;
+  for (int i = 0; i < c.vdot.size(); ++i) c.vdot[i] = c.solved.row(i).dot(coef.transpose());
+}
+
+}  // namespace detail
+
+void solveChain(const Model& model, Workspace& ws) {
+  const int n = model.numLinks();
+  bool definite = true;
+  for (int k = 0; k < n; ++k) definite = detail::eliminateJoint(model, ws, k) && definite;
+  for (int k = n - 1; k >= 0; --k) detail::substituteJoint(model, ws, k, definite);
+}
+
+bool applyRateJumps(const Model& model, Workspace& ws, double t, double* y) {
+  const int n = model.numLinks();
+  bool any = false;
+  for (const LinkModel& lm : model.links)
+    if (lm.isTether() && lm.tether.length.rateJump(t) != 0.0) any = true;
+  if (!any) return false;
+  // The state before the jump: the profiles as limits from before t.
+  const double segment_end = ws.segment_end;
+  ws.segment_end = t;
+  computePositions(model, ws, t, y);
+  computeVelocities(model, ws, y);
+  computeLinkTerms(model, ws);  // M and B (h and gamma are replaced below)
+  for (int k = 0; k < n; ++k) {
+    const LinkModel& lm = model.links[k];
+    LinkCache& c = ws.links[k];
+    c.h.setZero();
+    c.gamma.setZero();
+    if (k > 0 && model.links[k - 1].isTether()) {  // the tip moves with ldot: T i dldot
+      const LinkCache& p = ws.links[k - 1];
+      c.gamma = p.T.col(0) * model.links[k - 1].tether.length.rateJump(t);
+    }
+    if (!lm.isTether()) continue;
+    const double dl = lm.tether.length.rateJump(t);
+    if (dl == 0.0) continue;
+    // The link's momentum changes by m int (dR/dq)^T T s dxi dldot at fixed velocities.
+    const ModalIntegrals& mi = lm.tether.modal;
+    const TetherCache& tc = c.tether;
+    const int nx = mi.nx, ny = mi.ny, nz = mi.nz;
+    MatX Cs;
+    detail::materialLengthField(mi, tc, Cs);
+    const MatX GCsT = mi.gram * Cs.transpose();
+    const Mat3 X = tc.Cg * GCsT;  // int g s^T
+    const Vec3 gxs = detail::crossOfOuter(X);
+    c.h.head<3>() = -c.m * dl * (c.T * (Cs * mi.mean));
+    c.h.segment<2>(3) = -c.m * dl * (tc.E.transpose() * gxs);
+    for (int j = 0; j < nx; ++j) c.h[5 + j] = -c.m * dl * GCsT(mi.u(j), 0);
+    for (int j = 0; j < ny; ++j) c.h[5 + nx + j] = -c.m * dl * GCsT(mi.v(j), 1);
+    for (int j = 0; j < nz; ++j) c.h[5 + nx + ny + j] = -c.m * dl * GCsT(mi.v(j), 2);
+  }
+  solveChain(model, ws);  // vdot now holds the velocity jumps
+  ws.segment_end = segment_end;
+  double* vel = y + model.npos;
+  for (int k = 0; k < n; ++k) {
+    const LinkModel& lm = model.links[k];
+    const VecX& dv = ws.links[k].vdot;
+    double* v = vel + lm.vel_offset;
+    int from = 3;
+    if (k == 0 && !model.pinned()) from = 0;  // a free first link's Ddot is a state
+    for (int i = from; i < lm.nv; ++i) v[i - from] += dv[i];
+  }
+  return true;
+}
+
+}  // namespace tethys

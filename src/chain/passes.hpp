@@ -1,0 +1,29 @@
+// The per-link steps of the order-N pipeline (private to the library). The public stages of
+// dynamics.hpp run each step over the whole chain; evaluateDerivative fuses them into one
+// outward pass (kinematics, link terms, per-link solve, elimination of the joint at the root)
+// and one inward pass (joint force, accelerations), so each link's data is touched while it is
+// in cache. Each step of link k reads only link k and its parent k - 1 (outward) or link k + 1
+// (inward).
+#pragma once
+
+#include "tethys/dynamics.hpp"
+
+namespace tethys::detail {
+
+/// Time, one-sided profile flag and the reference orbit at t, for the steps below.
+void beginEvaluation(const Model& model, Workspace& ws, double t);
+void linkPositions(const Model& model, Workspace& ws, int k, const double* y);
+void linkVelocities(const Model& model, Workspace& ws, int k, const double* y);
+/// Calls the user's load function, if any (after all kinematics, before any link terms).
+void applyLoadFunction(const Model& model, Workspace& ws);
+void linkTerms(const Model& model, Workspace& ws, int k);
+
+/// Outward step of the joint-force solve: link k's [Y, Z, u] = M^-1 [A^T, B^T, h], then the
+/// elimination of joint k (at link k's root) from the block-tridiagonal system (eq. 51).
+/// Returns false if a factor is not positive definite.
+bool eliminateJoint(const Model& model, Workspace& ws, int k);
+/// Inward step: joint force lambda_k (given lambda_{k+1}), then link k's accelerations.
+/// definite = every eliminateJoint returned true (otherwise the results are NaN).
+void substituteJoint(const Model& model, Workspace& ws, int k, bool definite);
+
+}  // namespace tethys::detail
