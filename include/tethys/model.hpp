@@ -2,6 +2,7 @@
 // can serve many workspaces (threads, sweeps). Built from a SystemSpec by compile().
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -31,7 +32,10 @@ struct TetherModel {
   Profile length = Profile::constant(1.0);  // [m]
   double length0 = 0.0;                     // [m] l(0)
   double tip_mass = 0.0;  // [kg] mass of the body at the tip (0 for a free end); sets omega_i
-  ModalIntegrals modal;
+  /// Modal integrals, shared by every tether of the model with the same mode counts (they depend
+  /// on nothing else), so that a long chain reads one copy.
+  std::shared_ptr<const ModalIntegrals> modal_integrals;
+  const ModalIntegrals& modal() const { return *modal_integrals; }
 };
 
 struct LinkModel {

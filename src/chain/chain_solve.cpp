@@ -1,6 +1,7 @@
 // The joint forces of the chain (eqs. 49-52): per-link solves with the link's mass matrix, then
 // a block-tridiagonal (Thomas) sweep in the 3 x 3 joint forces, and the momentum-conserving
 // velocity jump at an impulsive change of a reel rate.
+#include <cassert>
 #include <limits>
 
 #include "../mechanics/links.hpp"
@@ -25,19 +26,41 @@ void loadLinkRhs(LinkCache& c) {
 }
 
 // [Y, Z, u] = M^-1 [A^T, B^T, h] and the products B Z, B u that the sweep needs, with the link's
-// size known at compile time (small_cholesky.hpp).
+// size known at compile time (small_cholesky.hpp). Both link types have M = [m I, C; C^T, M_qq]
+// in (Ddot, attitude and modal rates): Ddot is eliminated in closed form and only the Schur
+// complement S = M_qq - C^T C / m (3 x 3 for a rigid body, (2 + nf) square for a tether) is
+// factored. For a right-hand side [R1; R2]: X2 = S^-1 (R2 - C^T R1 / m), X1 = (R1 - C X2) / m.
 template <int NV>
 void solveLinkFixed(LinkCache& c) {
-  SmallCholesky<NV> factor;
-  if (!factor.factor(c.M.data())) {
+  constexpr int NQ = NV - 3;
+  using RowsQ = Eigen::Matrix<double, NQ, 8, Eigen::RowMajor>;
+  using Rows3 = Eigen::Matrix<double, 3, 8, Eigen::RowMajor>;
+  const Eigen::Map<const Eigen::Matrix<double, NV, NV>> M(c.M.data());
+  const Eigen::Map<const Eigen::Matrix<double, 3, NV>> B(c.B.data());
+  const Eigen::Map<const Eigen::Matrix<double, NV, 1>> h(c.h.data());
+  const double inv_m = 1.0 / M(0, 0);
+  assert((Mat3(M.template topLeftCorner<3, 3>()) - M(0, 0) * Mat3::Identity()).isZero(0.0));
+  const Eigen::Matrix<double, 3, NQ> C = M.template topRightCorner<3, NQ>();
+  const Eigen::Matrix<double, NQ, NQ> S =
+      M.template bottomRightCorner<NQ, NQ>() - inv_m * C.transpose() * C;
+  SmallCholesky<NQ> factor;
+  if (!(M(0, 0) > 0.0) || !factor.factor(S.data())) {
     c.solved.setConstant(kNaN);  // not positive definite: caught as a non-finite derivative
     c.BZ.setConstant(kNaN);
     return;
   }
-  loadLinkRhs(c);
-  factor.template solveInPlace<8>(c.solved.data());
-  const Eigen::Map<const Eigen::Matrix<double, NV, 8, Eigen::RowMajor>> X(c.solved.data());
-  const Eigen::Map<const Eigen::Matrix<double, 3, NV>> B(c.B.data());
+  Rows3 R1;  // rows of [A^T, B^T, h, 0] for Ddot
+  R1 << Mat3::Identity(), B.template leftCols<3>().transpose(), h.template head<3>(), Vec3::Zero();
+  RowsQ X2;  // rows for the other coordinates, then the solution there
+  X2.template leftCols<3>().setZero();
+  X2.template middleCols<3>(3) = B.template rightCols<NQ>().transpose();
+  X2.col(6) = h.template tail<NQ>();
+  X2.col(7).setZero();
+  X2.noalias() -= inv_m * C.transpose() * R1;
+  factor.template solveInPlace<8>(X2.data());
+  Eigen::Map<Eigen::Matrix<double, NV, 8, Eigen::RowMajor>> X(c.solved.data());
+  X.template topRows<3>() = inv_m * (R1 - C * X2);
+  X.template bottomRows<NQ>() = X2;
   const Eigen::Matrix<double, 3, 4> BZu = B * X.template middleCols<4>(3);
   c.BZ = BZu.leftCols<3>();
   c.Bu = BZu.col(3);
@@ -160,7 +183,7 @@ bool applyRateJumps(const Model& model, Workspace& ws, double t, double* y) {
     const double dl = lm.tether.length.rateJump(t);
     if (dl == 0.0) continue;
     // The link's momentum changes by m int (dR/dq)^T T s dxi dldot at fixed velocities.
-    const ModalIntegrals& mi = lm.tether.modal;
+    const ModalIntegrals& mi = lm.tether.modal();
     const TetherCache& tc = c.tether;
     const int nx = mi.nx, ny = mi.ny, nz = mi.nz;
     MatX Cs;

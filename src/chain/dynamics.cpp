@@ -31,7 +31,7 @@ Workspace::Workspace(const Model& model) : links(model.links.size()), loads(mode
     c.Pi_B.setZero();
     c.off.setZero();
     if (lm.isTether()) {
-      const ModalIntegrals& mi = lm.tether.modal;
+      const ModalIntegrals& mi = lm.tether.modal();
       TetherCache& tc = c.tether;
       const int nf = mi.nf(), nb = mi.nb, nt = mi.nt;
       tc.delta = VecX::Zero(nf);

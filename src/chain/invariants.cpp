@@ -33,7 +33,7 @@ Invariants computeInvariants(const Model& model, const Workspace& ws) {
     double Kp;
     if (lm.isTether()) {
       const TetherCache& tc = c.tether;
-      const ModalIntegrals& mi = lm.tether.modal;
+      const ModalIntegrals& mi = lm.tether.modal();
       // Material velocity in the tether frame: T^T Ddot' + omega x g + gdot.
       MatX Cv = skew(c.omega_B) * tc.Cg + tc.Cgd;
       Cv.col(ModalIntegrals::kOne) += T.transpose() * c.Ddot_rel;

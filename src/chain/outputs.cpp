@@ -21,7 +21,7 @@ double fieldDot(const ModalIntegrals& mi, const MatX& A, const MatX& B) {
 TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k) {
   const LinkModel& lm = model.links[k];
   const TetherModel& tm = lm.tether;
-  const ModalIntegrals& mi = tm.modal;
+  const ModalIntegrals& mi = tm.modal();
   const LinkCache& c = ws.links[k];
   const TetherCache& tc = c.tether;
   const int nx = mi.nx, ny = mi.ny, nz = mi.nz;
@@ -130,7 +130,7 @@ OutputTable::OutputTable(const Model& model) {
     if (!lm.isTether()) {
       c.push_back(n + ".yaw_deg");
     } else {
-      const ModalIntegrals& mi = lm.tether.modal;
+      const ModalIntegrals& mi = lm.tether.modal();
       c.push_back(n + ".length_m");
       for (int j = 0; j < mi.nx; ++j) c.push_back(n + ".long" + std::to_string(j + 1) + "_m");
       for (int j = 0; j < mi.ny; ++j) c.push_back(n + ".inplane" + std::to_string(j + 1) + "_m");
@@ -175,7 +175,7 @@ void OutputTable::row(const Model& model, Workspace& ws, double t, const double*
     } else {
       const TetherOutputs to = tetherOutputs(model, ws, k);
       out.push_back(c.tether.l);
-      for (int i = 0; i < lm.tether.modal.nf(); ++i) out.push_back(c.tether.delta[i]);
+      for (int i = 0; i < lm.tether.modal().nf(); ++i) out.push_back(c.tether.delta[i]);
       out.push_back(to.stretch_tip);
       out.push_back(to.inplane_mid);
       out.push_back(to.outplane_mid);

@@ -130,7 +130,7 @@ std::string stateProblem(const Model& model, double t, const double* y) {
     if (!std::isfinite(y[i])) return "the state is not finite (index " + std::to_string(i) + ")";
   for (const LinkModel& lm : model.links) {
     if (!lm.isTether()) continue;
-    const ModalIntegrals& mi = lm.tether.modal;
+    const ModalIntegrals& mi = lm.tether.modal();
     if (!lm.tether.tension_only && mi.nf() > 0) {
       // Eq. (18) assumes a taut tether: stop where the strain is not positive somewhere.
       const double l = lm.tether.length(t).value;

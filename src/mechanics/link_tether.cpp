@@ -61,7 +61,7 @@ void transverse(const ModalIntegrals& mi, const VecX& delta, VecX& y, VecX& z) {
 
 // d/d(delta) of V_e (eq. 19) with eps = a/l + (b^2 + c^2)/(2 l^2), into grad (nf).
 void strainGradient(const TetherModel& tm, TetherCache& tc, VecX& grad) {
-  const ModalIntegrals& mi = tm.modal;
+  const ModalIntegrals& mi = tm.modal();
   const double l = tc.l, EA = tm.ea;
   grad.setZero();
   VecX& r = tc.work_t1;
@@ -88,7 +88,7 @@ void strainGradient(const TetherModel& tm, TetherCache& tc, VecX& grad) {
 
 // Q_d = -dW/d(deltadot), W = EA eta/(2 omega) int eps_dot^2 dx with eps_dot at fixed l.
 void dampingForce(const TetherModel& tm, TetherCache& tc, VecX& q) {
-  const ModalIntegrals& mi = tm.modal;
+  const ModalIntegrals& mi = tm.modal();
   q.setZero();
   if (tm.damping == 0.0 || mi.nf() == 0) return;
   const double l = tc.l;
@@ -128,7 +128,7 @@ void nodeFields(const ModalIntegrals& mi, const VecX& d, VecX& a, VecX& b, VecX&
 // Tension-only tether: V_e = EA/2 int max(eps, 0)^2 dx (C^1, so energy stays consistent) by
 // Gauss quadrature; gradient into grad. Returns V_e.
 double strainTensionOnly(const TetherModel& tm, TetherCache& tc, VecX* grad) {
-  const ModalIntegrals& mi = tm.modal;
+  const ModalIntegrals& mi = tm.modal();
   const double l = tc.l, EA = tm.ea;
   nodeFields(mi, tc.delta, tc.q_a, tc.q_b, tc.q_c);
   double V = 0.0;
@@ -150,7 +150,7 @@ double strainTensionOnly(const TetherModel& tm, TetherCache& tc, VecX* grad) {
 
 // Tension-only damping: W = c/2 int_{eps > 0} eps_dot^2 dx; Q_d = -dW/d(deltadot). Returns W.
 double dampingTensionOnly(const TetherModel& tm, TetherCache& tc, VecX* q_out) {
-  const ModalIntegrals& mi = tm.modal;
+  const ModalIntegrals& mi = tm.modal();
   if (q_out) q_out->setZero();
   if (tm.damping == 0.0 || mi.nf() == 0) return 0.0;
   const double l = tc.l;
@@ -194,7 +194,7 @@ void materialLengthField(const ModalIntegrals& mi, const TetherCache& tc, MatX& 
 }
 
 void tetherPositionFields(const TetherModel& tm, LinkCache& c, const double* pos) {
-  const ModalIntegrals& mi = tm.modal;
+  const ModalIntegrals& mi = tm.modal();
   TetherCache& tc = c.tether;
   tc.alpha = pos[0];
   tc.beta = pos[1];
@@ -226,7 +226,7 @@ void tetherPositionFields(const TetherModel& tm, LinkCache& c, const double* pos
 }
 
 void tetherVelocityFields(const TetherModel& tm, LinkCache& c, const double* rates) {
-  const ModalIntegrals& mi = tm.modal;
+  const ModalIntegrals& mi = tm.modal();
   TetherCache& tc = c.tether;
   tc.alphadot = rates[0];
   tc.betadot = rates[1];
@@ -265,7 +265,7 @@ void tetherVelocityFields(const TetherModel& tm, LinkCache& c, const double* rat
 
 void tetherLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& loads) {
   const TetherModel& tm = model.links[k].tether;
-  const ModalIntegrals& mi = tm.modal;
+  const ModalIntegrals& mi = tm.modal();
   TetherCache& tc = c.tether;
   const double mu = model.orbit.mu();
   const int nx = mi.nx, ny = mi.ny, nz = mi.nz;
@@ -357,7 +357,7 @@ double tetherStrainEnergy(const TetherModel& tm, const TetherCache& tc) {
 }
 
 Vec3 tetherStrainEnergyParts(const TetherModel& tm, const TetherCache& tc) {
-  const ModalIntegrals& mi = tm.modal;
+  const ModalIntegrals& mi = tm.modal();
   // V_e is a sum of terms homogeneous of degree 2, 3, 4 in delta: evaluate each from its own
   // contraction (outputs only; allocation allowed here).
   const double l = tc.l, EA = tm.ea;
@@ -388,13 +388,13 @@ double tetherDissipation(const TetherModel& tm, const TetherCache& tc) {
   if (tm.damping == 0.0) return 0.0;
   TetherCache copy = tc;
   if (tm.tension_only) return dampingTensionOnly(tm, copy, nullptr);
-  VecX q(tm.modal.nf());
+  VecX q(tm.modal().nf());
   dampingForce(tm, copy, q);
   return -0.5 * q.dot(tc.deltadot);  // W is quadratic in deltadot: Q_d . deltadot = -2 W
 }
 
 double tetherStrainAt(const TetherModel& tm, const TetherCache& tc, double xi) {
-  const ModalIntegrals& mi = tm.modal;
+  const ModalIntegrals& mi = tm.modal();
   double a = 0.0, b = 0.0, c = 0.0;
   for (int j = 0; j < mi.nx; ++j) a += shapeUd(j, xi) * tc.delta[j];
   for (int j = 0; j < mi.ny; ++j) b += shapeVd(j, xi) * tc.delta[mi.nx + j];

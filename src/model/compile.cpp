@@ -2,7 +2,10 @@
 // YAML reader address it), units, state layout and the modal integrals.
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
+#include <memory>
 #include <set>
 
 #include "tethys/errors.hpp"
@@ -143,6 +146,7 @@ Model compile(const SystemSpec& spec) {
 
   int pos = 0, vel = 0;
   const int n = static_cast<int>(spec.links.size());
+  std::map<std::array<int, 3>, std::shared_ptr<const ModalIntegrals>> modal_by_modes;
   for (int k = 0; k < n; ++k) {
     const LinkSpec& ls = spec.links[k];
     LinkModel lm;
@@ -172,9 +176,14 @@ Model compile(const SystemSpec& spec) {
       tm.tension_only = t.tension_only;
       tm.length = t.length;
       tm.length0 = t.length(0.0).value;
-      tm.modal = computeModalIntegrals(t.n_longitudinal, t.n_in_plane, t.n_out_of_plane);
+      const std::array<int, 3> modes{t.n_longitudinal, t.n_in_plane, t.n_out_of_plane};
+      auto& shared = modal_by_modes[modes];
+      if (!shared)
+        shared = std::make_shared<const ModalIntegrals>(
+            computeModalIntegrals(modes[0], modes[1], modes[2]));
+      tm.modal_integrals = shared;
       if (k + 1 < n) tm.tip_mass = spec.links[k + 1].rigid.mass;
-      const int nf = tm.modal.nf();
+      const int nf = tm.modal().nf();
       lm.nv = 5 + nf;
       lm.npos = 2 + nf;
       lm.nvel = 2 + nf;

@@ -87,7 +87,7 @@ VecX initialState(const Model& model) {
       vel += 3;
     }
     if (lm.isTether()) {
-      const ModalIntegrals& mi = lm.tether.modal;
+      const ModalIntegrals& mi = lm.tether.modal();
       pos[0] = ic.pitch;
       pos[1] = ic.roll;
       vel[0] = ic.pitch_rate + orbit_rate;

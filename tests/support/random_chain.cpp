@@ -44,6 +44,7 @@ SystemSpec randomChain(std::mt19937& rng, const RandomChainOptions& opt) {
       t.n_longitudinal = modes(rng);
       t.n_in_plane = modes(rng);
       t.n_out_of_plane = modes(rng);
+      if (opt.modes_each > 0) t.n_longitudinal = t.n_in_plane = t.n_out_of_plane = opt.modes_each;
       const double l0 = uniform(rng, 50.0, 500.0);
       t.length = opt.time_varying ? Profile::smooth(l0, l0 * uniform(rng, 1.5, 3.0), 1000.0)
                                   : Profile::constant(l0);

@@ -12,6 +12,9 @@ struct RandomChainOptions {
   bool pinned = false;
   bool time_varying = true;  // deploying tethers and sinusoidal offsets
   int max_modes = 3;
+  /// If > 0, every tether has exactly this many modes in each direction (instead of a random
+  /// count up to max_modes per direction).
+  int modes_each = 0;
 };
 
 SystemSpec randomChain(std::mt19937& rng, const RandomChainOptions& opt);

@@ -3,6 +3,8 @@
 // terms, so this checks the factorization, the multipliers and the joint kinematics.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include "../support/dense_reference.hpp"
 #include "../support/random_chain.hpp"
 #include "tethys/dynamics.hpp"
@@ -22,7 +24,7 @@ VecX stackedAccelerations(const Model& model, const Workspace& ws) {
   return a;
 }
 
-void checkAgainstDense(bool pinned, bool time_varying, unsigned seed) {
+void checkAgainstDense(bool pinned, bool time_varying, unsigned seed, int modes_each = 0) {
   std::mt19937 rng(seed);
   double worst = 0.0;
   for (int trial = 0; trial < 30; ++trial) {
@@ -30,6 +32,7 @@ void checkAgainstDense(bool pinned, bool time_varying, unsigned seed) {
     opt.links = 1 + static_cast<int>(rng() % 9);
     opt.pinned = pinned;
     opt.time_varying = time_varying;
+    opt.modes_each = modes_each;
     const Model model = compile(testing::randomChain(rng, opt));
     const VecX y = testing::randomState(model, rng);
     Workspace ws(model);
@@ -38,6 +41,16 @@ void checkAgainstDense(bool pinned, bool time_varying, unsigned seed) {
     ASSERT_TRUE(evaluateDerivative(model, ws, t, y.data(), ydot.data()));
     const VecX order_n = stackedAccelerations(model, ws);
     const VecX dense = testing::denseLinkAccelerations(model, ws);
+    // Up to 3 modes per direction the link mass matrices have condition numbers up to about
+    // 2e8 and the bound is 1e-9. With 4 the monomial longitudinal shapes xi, xi^3, xi^5, xi^7
+    // are nearly dependent and cond(M) reaches 4e9; a Cholesky solve's forward error is of
+    // order cond(M) eps, so there the bound is that.
+    double tolerance = 1e-9;
+    if (modes_each >= 4)
+      for (int k = 0; k < model.numLinks(); ++k) {
+        const VecX ev = Eigen::SelfAdjointEigenSolver<MatX>(ws.links[k].M).eigenvalues();
+        tolerance = std::max(tolerance, ev.maxCoeff() / ev.minCoeff() * 1.1e-16);
+      }
     // Compare each link's block relative to its own scale (blocks mix m/s^2 and rad/s^2).
     int r = 0;
     for (int k = 0; k < model.numLinks(); ++k) {
@@ -45,7 +58,8 @@ void checkAgainstDense(bool pinned, bool time_varying, unsigned seed) {
       const double scale = dense.segment(r, nv).norm() + 1e-300;
       const double rel = (order_n.segment(r, nv) - dense.segment(r, nv)).norm() / scale;
       worst = std::max(worst, rel);
-      EXPECT_LE(rel, 1e-9) << "links " << model.numLinks() << " link " << k << " trial " << trial;
+      EXPECT_LE(rel, tolerance) << "links " << model.numLinks() << " link " << k << " trial "
+                                << trial;
       r += nv;
     }
   }
@@ -60,6 +74,15 @@ TEST(ChainSolve, MatchesDensePinnedTimeVarying) {
 }
 TEST(ChainSolve, MatchesDenseConstantGeometry) {
   checkAgainstDense(false, false, 3);
+}
+
+// Equal mode counts give the link sizes with compile-time solvers (nv = 8, 11, 14 for 1, 2, 3
+// modes per direction; rigid bodies 6); 4 modes (nv = 17) takes the dynamic-size solver.
+TEST(ChainSolve, MatchesDenseFixedSizeSolvers) {
+  for (int modes = 1; modes <= 4; ++modes) {
+    checkAgainstDense(false, true, 10 + modes, modes);
+    checkAgainstDense(true, true, 20 + modes, modes);
+  }
 }
 
 // A chain of 1001 links evaluates and agrees with the dense solve on its first links' scale.

@@ -39,7 +39,7 @@ Geometry place(const Model& model, const VecX& y, double t) {
     if (k + 1 < model.numLinks()) {
       Vec3 att;
       if (lm.isTether()) {
-        const ModalIntegrals& mi = lm.tether.modal;
+        const ModalIntegrals& mi = lm.tether.modal();
         const double l = lm.tether.length(t).value;
         att = Vec3(l, 0, 0);
         for (int j = 0; j < mi.nx; ++j) att.x() += shapeU(j, 1.0) * p[2 + j];
@@ -92,7 +92,7 @@ std::vector<Vec3> materialPoints(const Model& model, const VecX& y0, const VecX&
     const LinkModel& lm = model.links[k];
     const double* p = y.data() + lm.pos_offset + ((k == 0 && !model.pinned()) ? 3 : 0);
     if (lm.isTether()) {
-      const ModalIntegrals& mi = lm.tether.modal;
+      const ModalIntegrals& mi = lm.tether.modal();
       const double l0 = lm.tether.length(t).value, l1 = lm.tether.length(t + s).value;
       for (double xi0 : xs) {
         const double xi = (xi0 * l0 + (l1 - l0)) / l1;
