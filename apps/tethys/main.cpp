@@ -203,7 +203,7 @@ int checkCommand(const std::string& scenario_path, const std::vector<std::string
     std::string coords;
     if (k == 0 && !model.pinned()) coords += "position (3), ";
     if (l.isTether()) {
-      const auto& mi = l.tether.modal;
+      const auto& mi = l.tether.modal();
       coords += "pitch, roll, " + std::to_string(mi.nx) + " longitudinal + " +
                 std::to_string(mi.ny) + " in-plane + " + std::to_string(mi.nz) +
                 " out-of-plane modes; length " +
@@ -248,11 +248,11 @@ int checkCommand(const std::string& scenario_path, const std::vector<std::string
     std::printf(
         "tether %s: l = %.1f m, static equilibrium stretch %.6g m (tension %.4g N at the root)\n",
         l.name.c_str(), l0, to.stretch_tip, to.tension_base);
-    if (l.tether.modal.nx > 0)
+    if (l.tether.modal().nx > 0)
       scales.push_back(
           {2 * kPi / std::sqrt(l.tether.ea / (l0 * mred)), l.name + " first longitudinal mode"});
     const double T = std::max(to.tension_base, 1e-12);
-    if (l.tether.modal.ny + l.tether.modal.nz > 0)
+    if (l.tether.modal().ny + l.tether.modal().nz > 0)
       scales.push_back({2 * l0 / std::sqrt(T / rho), l.name + " first transverse (string) mode"});
   }
   std::sort(scales.begin(), scales.end());

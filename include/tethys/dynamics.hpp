@@ -38,8 +38,8 @@ struct TetherCache {
   Eigen::Matrix<double, 3, 2> E;         // omega_B = E (alphadot, betadot)
   Vec3 omegadot_bias_B;                  // Edot thetadot
   VecX delta, deltadot;                  // modal coordinates [m], rates [m/s]
-  MatX Cg, Cgd, Cgdd, Cf;                // 3 x nb: g, gdot, gddot bias, force per unit mass
-  MatX GCgT, GCfT;                       // nb x 3: G Cg^T, G Cf^T
+  Mat3X Cg, Cgd, Cgdd, Cf;               // 3 x nb: g, gdot, gddot bias, force per unit mass
+  MatX3 GCgT, GCfT;                      // nb x 3: G Cg^T, G Cf^T
   VecX fmodal;                           // nf: generalized forces on delta
   VecX strain_grad, damping_force;       // nf
   VecX work_t1, work_t2, work_t3;        // nt scratch
@@ -68,7 +68,7 @@ struct LinkCache {
   MatX M;  // nv x nv
   Eigen::LLT<MatX> llt;
   VecX h;                     // generalized forces minus velocity terms
-  MatX B;                     // 3 x nv: velocity of the next joint's attachment point
+  Mat3X B;                    // 3 x nv: velocity of the next joint's attachment point
   Vec3 gamma = Vec3::Zero();  // acceleration bias of the joint at this link's root
   // solve
   /// nv x 8, row-major: M^-1 [A^T, B^T, h, 0] = [Y, Z, u, 0] (the zero column pads the rows to

@@ -10,6 +10,8 @@ using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 using VecX = Eigen::VectorXd;
 using MatX = Eigen::MatrixXd;
+using Mat3X = Eigen::Matrix<double, 3, Eigen::Dynamic>;  // fields over a basis, per row of x y z
+using MatX3 = Eigen::Matrix<double, Eigen::Dynamic, 3>;
 using Quat = Eigen::Quaterniond;
 
 inline constexpr double kPi = 3.14159265358979323846;

@@ -186,7 +186,7 @@ bool applyRateJumps(const Model& model, Workspace& ws, double t, double* y) {
     const ModalIntegrals& mi = lm.tether.modal();
     const TetherCache& tc = c.tether;
     const int nx = mi.nx, ny = mi.ny, nz = mi.nz;
-    MatX Cs;
+    Mat3X Cs;
     detail::materialLengthField(mi, tc, Cs);
     const MatX GCsT = mi.gram * Cs.transpose();
     const Mat3 X = tc.Cg * GCsT;  // int g s^T

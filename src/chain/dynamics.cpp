@@ -20,7 +20,7 @@ Workspace::Workspace(const Model& model) : links(model.links.size()), loads(mode
     // Size the factorizations once (LLT(n) leaves its status uninitialised: compute instead).
     c.llt.compute(MatX::Identity(nv, nv));
     c.h = VecX::Zero(nv);
-    c.B = MatX::Zero(3, nv);
+    c.B = Mat3X::Zero(3, nv);
     c.solved.setZero(nv, 8);
     c.BZ.setZero();
     c.vdot = VecX::Zero(nv);
@@ -36,12 +36,12 @@ Workspace::Workspace(const Model& model) : links(model.links.size()), loads(mode
       const int nf = mi.nf(), nb = mi.nb, nt = mi.nt;
       tc.delta = VecX::Zero(nf);
       tc.deltadot = VecX::Zero(nf);
-      tc.Cg = MatX::Zero(3, nb);
-      tc.Cgd = MatX::Zero(3, nb);
-      tc.Cgdd = MatX::Zero(3, nb);
-      tc.Cf = MatX::Zero(3, nb);
-      tc.GCgT = MatX::Zero(nb, 3);
-      tc.GCfT = MatX::Zero(nb, 3);
+      tc.Cg = Mat3X::Zero(3, nb);
+      tc.Cgd = Mat3X::Zero(3, nb);
+      tc.Cgdd = Mat3X::Zero(3, nb);
+      tc.Cf = Mat3X::Zero(3, nb);
+      tc.GCgT = MatX3::Zero(nb, 3);
+      tc.GCfT = MatX3::Zero(nb, 3);
       tc.fmodal = VecX::Zero(nf);
       tc.strain_grad = VecX::Zero(nf);
       tc.damping_force = VecX::Zero(nf);

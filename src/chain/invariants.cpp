@@ -35,7 +35,7 @@ Invariants computeInvariants(const Model& model, const Workspace& ws) {
       const TetherCache& tc = c.tether;
       const ModalIntegrals& mi = lm.tether.modal();
       // Material velocity in the tether frame: T^T Ddot' + omega x g + gdot.
-      MatX Cv = skew(c.omega_B) * tc.Cg + tc.Cgd;
+      Mat3X Cv = skew(c.omega_B) * tc.Cg + tc.Cgd;
       Cv.col(ModalIntegrals::kOne) += T.transpose() * c.Ddot_rel;
       const MatX GCvT = mi.gram * Cv.transpose();
       Kp = 0.5 * c.m * (Cv * GCvT).trace();

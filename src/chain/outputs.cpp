@@ -12,7 +12,7 @@ namespace tethys {
 namespace {
 
 // sum_rows int A_r B_r dxi for coefficient fields A, B (3 x nb).
-double fieldDot(const ModalIntegrals& mi, const MatX& A, const MatX& B) {
+double fieldDot(const ModalIntegrals& mi, const Mat3X& A, const Mat3X& B) {
   return (A * mi.gram * B.transpose()).trace();
 }
 
@@ -40,13 +40,13 @@ TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k) {
   const double rho = tm.density, l = tc.l, ld = tc.ldot, m = c.m;
   const Mat3& T = c.T;
   // s(xi) = i + (1 - xi) Phi' delta / l: d R / d l at a fixed material point.
-  MatX Cs;
+  Mat3X Cs;
   detail::materialLengthField(mi, tc, Cs);
   // Material acceleration (body frame) with the solved accelerations.
   const Vec3 Dddot_B = T.transpose() * c.vdot.head<3>();
   const Vec3 wdot = tc.E * c.vdot.segment<2>(3) + tc.omegadot_bias_B;
   const Mat3 Wx = skew(c.omega_B);
-  MatX Cacc = (skew(wdot) + Wx * Wx) * tc.Cg + 2.0 * Wx * tc.Cgd + tc.Cgdd;
+  Mat3X Cacc = (skew(wdot) + Wx * Wx) * tc.Cg + 2.0 * Wx * tc.Cgd + tc.Cgdd;
   Cacc.col(ModalIntegrals::kOne) += Dddot_B;
   for (int j = 0; j < nx; ++j) Cacc(0, mi.u(j)) += c.vdot[5 + j];
   for (int j = 0; j < ny; ++j) Cacc(1, mi.v(j)) += c.vdot[5 + nx + j];
@@ -60,7 +60,7 @@ TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k) {
   const Vec3 d_B = T.transpose() * c.D;
   const double dn = d_B.norm(), id3 = 1.0 / (dn * dn * dn);
   const Vec3 dhat = d_B / dn;
-  MatX Cgrad = mu * id3 * (Mat3::Identity() - 3.0 * dhat * dhat.transpose()) * tc.Cg;
+  Mat3X Cgrad = mu * id3 * (Mat3::Identity() - 3.0 * dhat * dhat.transpose()) * tc.Cg;
   Cgrad.col(ModalIntegrals::kOne) += mu * id3 * d_B;
   fl += rho * (-mu / dn) + m * fieldDot(mi, Cgrad, Cs);
   // Strain energy: V_e = V2 + V3 + V4 with V_n of degree n in delta scaling as l^-(n-1).

@@ -185,7 +185,7 @@ Vec3 rootSlope(const ModalIntegrals& mi, const VecX& delta) {
   return slope;
 }
 
-void materialLengthField(const ModalIntegrals& mi, const TetherCache& tc, MatX& Cs) {
+void materialLengthField(const ModalIntegrals& mi, const TetherCache& tc, Mat3X& Cs) {
   Cs.setZero(3, mi.nb);
   Cs(0, ModalIntegrals::kOne) = 1.0;
   for (int j = 0; j < mi.nx; ++j) Cs(0, mi.ud(j)) = tc.delta[j] / tc.l;
@@ -274,16 +274,19 @@ void tetherLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& l
   const double m = c.m;
   // Acceleration bias of the material points (body frame):
   //   a_b = (Edot thetadot) x g + w x (w x g) + 2 w x gdot + gddot_bias.
+  //   Gravity per unit mass, -dv/dr of eq. (17)'s integrand: -mu/D^3 [d + g - 3 (dhat.g) dhat].
+  // f = -a_b + gravity = -(K g + 2 w x gdot + gddot_bias) + uniform terms, one product each.
   const Mat3 Wx = skew(w);
-  tc.Cf.noalias() = -(skew(tc.omegadot_bias_B) + Wx * Wx) * tc.Cg;
-  tc.Cf.noalias() -= 2.0 * Wx * tc.Cgd;
-  tc.Cf -= tc.Cgdd;
-  const Vec3 inertial_mean = tc.Cf * mi.mean;  // -int a_b dxi
-  // Gravity per unit mass, -dv/dr of eq. (17)'s integrand: -mu/D^3 [d + g - 3 (dhat.g) dhat].
   const Vec3 d_B = T.transpose() * c.D;
   const double d2 = d_B.squaredNorm(), id3 = 1.0 / (d2 * std::sqrt(d2));
   const Vec3 dhat = d_B / std::sqrt(d2);
-  tc.Cf.noalias() -= mu * id3 * (Mat3::Identity() - 3.0 * dhat * dhat.transpose()) * tc.Cg;
+  const Mat3 gravity_gradient = mu * id3 * (Mat3::Identity() - 3.0 * dhat * dhat.transpose());
+  const Mat3 K_inertial = skew(tc.omegadot_bias_B) + Wx * Wx;
+  tc.Cf.noalias() = -(K_inertial + gravity_gradient) * tc.Cg;
+  tc.Cf.noalias() -= (2.0 * Wx) * tc.Cgd;
+  tc.Cf -= tc.Cgdd;
+  // -int a_b dxi (for the Ddot equation): the mean of the inertial part alone.
+  const Vec3 inertial_mean = tc.Cf * mi.mean + gravity_gradient * (tc.Cg * mi.mean);
   const Vec3 dist_B = T.transpose() * loads.distributed / tm.density;  // uniform load per mass
   tc.Cf.col(ModalIntegrals::kOne) += dist_B - mu * id3 * d_B;
   tc.GCfT.noalias() = mi.gram * tc.Cf.transpose();

@@ -24,7 +24,7 @@ inline Vec3 crossOfOuter(const Mat3& X) {
 /// Phi'(0) delta: the tether's slope at the root (xi-derivatives, from the precomputed probes).
 Vec3 rootSlope(const ModalIntegrals& mi, const VecX& delta);
 /// Coefficients of s(xi) = i + (1 - xi) Phi'(xi) delta / l = dR/dl at a material point (eq. 8).
-void materialLengthField(const ModalIntegrals& mi, const TetherCache& tc, MatX& Cs);
+void materialLengthField(const ModalIntegrals& mi, const TetherCache& tc, Mat3X& Cs);
 
 /// Strain energy of eq. (19) [J] (polynomial form; no slack model).
 double tetherStrainEnergy(const TetherModel& tm, const TetherCache& tc);
