@@ -12,8 +12,10 @@ namespace tethys {
 
 template <int N>
 struct SmallCholesky {
-  double L[N][N] = {};      // lower factor, L[i][j] for j <= i
-  double inv_diag[N] = {};  // 1 / L[i][i]
+  // Left uninitialised: factor writes them before any read (zeroing them on every construction
+  // was a measurable part of the per-link cost).
+  double L[N][N];      // lower factor, L[i][j] for j <= i
+  double inv_diag[N];  // 1 / L[i][i]
 
   /// Factors M (N x N, column-major; only the lower triangle is read). Returns false if M is not
   /// numerically positive definite.

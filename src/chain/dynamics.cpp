@@ -30,6 +30,8 @@ Workspace::Workspace(const Model& model) : links(model.links.size()), loads(mode
     c.Jdot_B.setZero();
     c.Pi_B.setZero();
     c.off.setZero();
+    const Mat3 identity = Mat3::Identity();
+    c.schur_factor.factor(identity.data());  // defined contents from the start
     if (lm.isTether()) {
       const ModalIntegrals& mi = lm.tether.modal();
       TetherCache& tc = c.tether;

@@ -57,6 +57,7 @@ class ExplicitStepper : public Stepper {
                                  ? ARKODE_FEHLBERG_13_7_8
                                  : ARKODE_DORMAND_PRINCE_7_4_5);
     ERKStepSetMaxNumSteps(mem_, s.max_steps);
+    ERKStepSetMaxErrTestFails(mem_, 50);
     ERKStepSetErrHandlerFn(mem_, silentErrors, nullptr);
   }
   ~ExplicitStepper() override { ERKStepFree(&mem_); }

@@ -119,10 +119,15 @@ void dampingForce(const TetherModel& tm, TetherCache& tc, VecX& q) {
 }
 
 // Strain of eq. (18) at the Gauss nodes: a/l + (b^2 + c^2)/(2 l^2), from delta (or its rates).
+// (Column by column: with one to a few modes a general matrix-vector product costs more in its
+// call than in its arithmetic.)
 void nodeFields(const ModalIntegrals& mi, const VecX& d, VecX& a, VecX& b, VecX& c) {
-  a.noalias() = mi.quad_ud * d.head(mi.nx);
-  b.noalias() = mi.quad_vd.leftCols(mi.ny) * d.segment(mi.nx, mi.ny);
-  c.noalias() = mi.quad_vd.leftCols(mi.nz) * d.tail(mi.nz);
+  a.setZero();
+  b.setZero();
+  c.setZero();
+  for (int j = 0; j < mi.nx; ++j) a += d[j] * mi.quad_ud.col(j);
+  for (int j = 0; j < mi.ny; ++j) b += d[mi.nx + j] * mi.quad_vd.col(j);
+  for (int j = 0; j < mi.nz; ++j) c += d[mi.nx + mi.ny + j] * mi.quad_vd.col(j);
 }
 
 // Tension-only tether: V_e = EA/2 int max(eps, 0)^2 dx (C^1, so energy stays consistent) by
@@ -149,13 +154,15 @@ double strainTensionOnly(const TetherModel& tm, TetherCache& tc, VecX* grad) {
 }
 
 // Tension-only damping: W = c/2 int_{eps > 0} eps_dot^2 dx; Q_d = -dW/d(deltadot). Returns W.
-double dampingTensionOnly(const TetherModel& tm, TetherCache& tc, VecX* q_out) {
+// strain_nodes_ready: tc.q_a, q_b, q_c already hold delta's node fields (strainTensionOnly ran).
+double dampingTensionOnly(const TetherModel& tm, TetherCache& tc, VecX* q_out,
+                          bool strain_nodes_ready = false) {
   const ModalIntegrals& mi = tm.modal();
   if (q_out) q_out->setZero();
   if (tm.damping == 0.0 || mi.nf() == 0) return 0.0;
   const double l = tc.l;
   const double cdamp = tm.ea * tm.damping / tetherDampingFrequency(tm, l);
-  nodeFields(mi, tc.delta, tc.q_a, tc.q_b, tc.q_c);
+  if (!strain_nodes_ready) nodeFields(mi, tc.delta, tc.q_a, tc.q_b, tc.q_c);
   nodeFields(mi, tc.deltadot, tc.q_ad, tc.q_bd, tc.q_cd);
   double W = 0.0;
   for (int q = 0; q < tc.q_a.size(); ++q) {
@@ -333,7 +340,7 @@ void tetherLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& l
   c.h.segment<2>(3) = m * tc.E.transpose() * gxf;
   if (tm.tension_only) {
     strainTensionOnly(tm, tc, &tc.strain_grad);
-    dampingTensionOnly(tm, tc, &tc.damping_force);
+    dampingTensionOnly(tm, tc, &tc.damping_force, /*strain_nodes_ready=*/true);
   } else {
     strainGradient(tm, tc, tc.strain_grad);
     dampingForce(tm, tc, tc.damping_force);
