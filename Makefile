@@ -4,8 +4,11 @@
 #   make test      build and run every test (ctest), the format check, and the unit tests again
 #                  with -fsanitize=address,undefined (build-asan/)
 #   make validate  the long validation runs and docs/validation.md (not part of make test)
-#   make bench     Google Benchmark, Release (not part of make test)
+#   make bench     Google Benchmark, Release (not part of make test): the cost table and log-log plot
+#                  (docs/performance/cost_vs_links.*), then every scenario end to end
+#                  (docs/performance/scenarios.md); about 15 min
 JOBS ?= 2
+BENCH_REPS ?= 30
 SCENARIO ?= scenarios/stss-3body-stationkeeping.yaml
 OUT ?= out/stss-3body-stationkeeping
 CMAKE_FLAGS ?=
@@ -40,7 +43,11 @@ validate: build
 bench: deps
 	cmake -S . -B build-bench -G Ninja -DCMAKE_BUILD_TYPE=Release -DTETHYS_BUILD_BENCH=ON -DTETHYS_BUILD_TESTS=OFF
 	cmake --build build-bench -j$(JOBS)
-	./build-bench/bench/tethys_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+	./build-bench/bench/tethys_bench --benchmark_repetitions=$(BENCH_REPS) --benchmark_min_time=0.05 \
+	  --benchmark_enable_random_interleaving=true \
+	  --benchmark_report_aggregates_only=true --benchmark_out=build-bench/bench.json --benchmark_out_format=json
+	/usr/bin/python3 scripts/bench_report.py build-bench/bench.json
+	/usr/bin/python3 scripts/bench_scenarios.py build-bench/tethys 5
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

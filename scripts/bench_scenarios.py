@@ -36,7 +36,11 @@ for method in methods:
                 s = json.load(f)
             walls.append(s["wall_time_s"])
         wall = statistics.median(walls)
-        status = "completed" if s["ok"] else "stopped: " + str(s["error"]).split(".")[0]
+        if s["ok"]:
+            status = "completed"
+        else:  # e.g. "stopped at t = 17129.4 s: tether 'tether' went slack (strain ...": keep the event
+            event = str(s["error"]).split(": ", 1)[-1].split(" (")[0]
+            status = f"stopped at t = {s['t_end_s']:.0f} s: {event}"
         rows.append((name, method, s["dof"], s["t_end_s"], wall, min(walls), max(walls),
                      s["rhs_evaluations"], s["steps"], s["t_end_s"] / wall, status))
 
