@@ -72,3 +72,13 @@ install(TARGETS tethys EXPORT tethysTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/tethys DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT tethysTargets NAMESPACE tethys:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tethys)
+# find_package(tethys CONFIG) for programs that embed the library (examples/embed).
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/tethysConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/tethysConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tethys)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tethysConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tethysConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/tethysConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tethys)

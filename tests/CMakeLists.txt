@@ -53,11 +53,18 @@ target_link_libraries(no_malloc_test PRIVATE Eigen3::Eigen GTest::gtest_main SUN
 add_test(NAME no_malloc_test COMMAND no_malloc_test)
 set_tests_properties(no_malloc_test PROPERTIES LABELS unit)
 
+# The installed package (find_package(tethys CONFIG)) used by a separate project, examples/embed.
+add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+  -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${PROJECT_BINARY_DIR}/install_consumer
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.cmake)
+set_tests_properties(install_consumer PROPERTIES LABELS install)
+
 # Formatting is enforced: every tracked C++ file must be clang-format clean.
 find_program(CLANG_FORMAT_EXE NAMES clang-format clang-format-14)
 if(CLANG_FORMAT_EXE)
   file(GLOB_RECURSE TETHYS_FORMAT_FILES ${PROJECT_SOURCE_DIR}/src/*.cpp ${PROJECT_SOURCE_DIR}/src/*.hpp
        ${PROJECT_SOURCE_DIR}/include/*.hpp ${PROJECT_SOURCE_DIR}/apps/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.cpp
-       ${PROJECT_SOURCE_DIR}/tests/*.hpp ${PROJECT_SOURCE_DIR}/bench/*.cpp)
+       ${PROJECT_SOURCE_DIR}/tests/*.hpp ${PROJECT_SOURCE_DIR}/bench/*.cpp
+       ${PROJECT_SOURCE_DIR}/examples/*.cpp)
   add_test(NAME format_check COMMAND ${CLANG_FORMAT_EXE} --dry-run --Werror ${TETHYS_FORMAT_FILES})
 endif()
