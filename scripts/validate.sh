@@ -62,6 +62,11 @@ for tol in 1e-7 1e-11; do
     --set simulation.integrator.atol=$tol \
     --set "links.tether.initial={pitch_deg: 2, roll_deg: 1, longitudinal_m: equilibrium, in_plane_m: [1], out_of_plane_m: [1]}"
 done
+# BICEPS (slack episodes) against the tolerance: angular momentum drift and the slack count.
+for tol in 1e-10 1e-11 1e-12; do
+  run "biceps-rtol-$tol" scenarios/biceps-cartwheel-deployment.yaml --set simulation.integrator.rtol=$tol \
+    --set simulation.integrator.atol=$tol
+done
 # Independent cross-check (a lumped point-mass chain in Cartesian coordinates, tests only).
 build/tests/cross_check_test | grep "cross-check" > "$W/cross_check.txt"
 /usr/bin/python3 scripts/validation_report.py "$W" docs

@@ -175,7 +175,8 @@ def main():
     w(f"\nThe tether pitch stops increasing at {stop:.2f} orbits (max {a.max():.0f} deg) and then librates about "
       f"180 deg: the paper's \"the system eventually stops rotating and simply oscillates about its new "
       f"equilibrium\". Slack events in the run: {s['slack_events']} (the tether is tension-only; the paper warns "
-      f"that cartwheeling can leave it slack).\n")
+      f"that cartwheeling can leave it slack; the count depends on the tolerance, see the angular momentum "
+      f"check below).\n")
     figs("biceps-cartwheel-deployment")
 
     # Fig. 9
@@ -220,6 +221,20 @@ def main():
       f"{s['angmom_drift_rel']:.2e} of the relative angular momentum ({c['angmom_rel'][0]:.4g} kg m^2/s) at rtol "
       "1e-9 through a slack episode; the total mass stays "
       f"{c['mass_kg'].min():.6f} .. {c['mass_kg'].max():.6f} kg.\n")
+    w("The same run at tighter tolerances. The drift is integration error and falls with the tolerance.")
+    w("The tether is slack from 375 s to 610 s, and from about 5400 s to the end, interrupted by brief")
+    w("re-tensionings that last about one 5 s output sample. The time spent slack converges. The number")
+    w("of slack events (each re-tensioning seen at an output starts a new one) does not: whether a brief")
+    w("snap falls on an output sample depends on the trajectory's last digits.\n")
+    w("| rtol = atol | angular momentum drift (relative) | output samples slack | slack events | steps | wall [s] |")
+    w("| --- | --- | --- | --- | --- | --- |")
+    for tol, d in (("1e-9", "biceps-cartwheel-deployment"), ("1e-10", "biceps-rtol-1e-10"),
+                   ("1e-11", "biceps-rtol-1e-11"), ("1e-12", "biceps-rtol-1e-12")):
+        cb, sb = load(os.path.join(runs, d))
+        slack = cb["tether.slack"]
+        w(f"| {tol} | {sb['angmom_drift_rel']:.2e} | {int((slack > 0.5).sum())} of {len(slack)} | "
+          f"{sb['slack_events']} | {sb['steps']} | {sb['wall_time_s']:.2f} |")
+    w("")
 
     w("## Analytic checks from simulation output\n")
     c, s = load(os.path.join(runs, "libration"))
