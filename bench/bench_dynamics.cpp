@@ -14,15 +14,7 @@ namespace {
 using namespace tethys;
 
 Model chain(int links, int modes) {
-  std::mt19937 rng(42);
-  testing::RandomChainOptions opt;
-  opt.links = links;
-  opt.max_modes = 0;
-  SystemSpec s = testing::randomChain(rng, opt);
-  for (auto& l : s.links)
-    if (l.kind == LinkKind::kTether)
-      l.tether.n_longitudinal = l.tether.n_in_plane = l.tether.n_out_of_plane = modes;
-  return compile(s);
+  return compile(testing::benchmarkChain(links, modes));
 }
 
 // A chain of range(0) links with range(1) modes per direction, at a random state.

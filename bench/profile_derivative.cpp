@@ -13,15 +13,7 @@ int main(int argc, char** argv) {
   const int links = argc > 1 ? std::atoi(argv[1]) : 101;
   const int modes = argc > 2 ? std::atoi(argv[2]) : 1;
   const int evaluations = argc > 3 ? std::atoi(argv[3]) : 2000;
-  std::mt19937 rng(42);
-  testing::RandomChainOptions opt;
-  opt.links = links;
-  opt.max_modes = 0;
-  SystemSpec spec = testing::randomChain(rng, opt);
-  for (auto& l : spec.links)
-    if (l.kind == LinkKind::kTether)
-      l.tether.n_longitudinal = l.tether.n_in_plane = l.tether.n_out_of_plane = modes;
-  const Model model = compile(spec);
+  const Model model = compile(testing::benchmarkChain(links, modes));
   Workspace ws(model);
   std::mt19937 state_rng(7);
   const VecX y = testing::randomState(model, state_rng);

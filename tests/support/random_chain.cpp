@@ -62,6 +62,15 @@ SystemSpec randomChain(std::mt19937& rng, const RandomChainOptions& opt) {
   return s;
 }
 
+SystemSpec benchmarkChain(int links, int modes) {
+  std::mt19937 rng(42);
+  RandomChainOptions opt;
+  opt.links = links;
+  opt.max_modes = 0;
+  opt.modes_each = modes;
+  return randomChain(rng, opt);
+}
+
 VecX randomState(const Model& model, std::mt19937& rng) {
   VecX y = VecX::Zero(model.stateSize());
   for (int k = 0; k < model.numLinks(); ++k) {

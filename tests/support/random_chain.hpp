@@ -18,6 +18,8 @@ struct RandomChainOptions {
 };
 
 SystemSpec randomChain(std::mt19937& rng, const RandomChainOptions& opt);
+/// The benchmarks' chain: `links` links (seed 42), every tether with `modes` modes per direction.
+SystemSpec benchmarkChain(int links, int modes);
 /// A random state near a circular orbit (positions from the orbit, random attitudes, modes, rates).
 VecX randomState(const Model& model, std::mt19937& rng);
 /// Random symmetric positive-definite inertia with products, satisfying the triangle inequality.
