@@ -81,8 +81,8 @@ void solveLinkDynamic(LinkCache& c) {
   c.Bu = BZu.col(3);
 }
 
-// The sizes of the shipped link types: a rigid body (6), and a tether with 1, 2 or 3 modes per
-// direction (5 + 3 n); other sizes take Eigen's dynamic-size solver.
+// The sizes of the shipped link types (hasFixedSizeSolver); other sizes take Eigen's dynamic-size
+// solver.
 void solveLink(LinkCache& c) {
   switch (c.M.rows()) {
     case 6:
@@ -94,6 +94,7 @@ void solveLink(LinkCache& c) {
     case 14:
       return solveLinkFixed<14>(c);
     default:
+      assert(!detail::hasFixedSizeSolver(static_cast<int>(c.M.rows())));
       return solveLinkDynamic(c);
   }
 }

@@ -17,8 +17,9 @@ Workspace::Workspace(const Model& model) : links(model.links.size()), loads(mode
     const int nv = lm.nv;
     c.v = VecX::Zero(nv);
     c.M = MatX::Zero(nv, nv);
-    // Size the factorizations once (LLT(n) leaves its status uninitialised: compute instead).
-    c.llt.compute(MatX::Identity(nv, nv));
+    // Size the dynamic factorization once where it is used (LLT(n) leaves its status
+    // uninitialised: compute instead).
+    if (!detail::hasFixedSizeSolver(nv)) c.llt.compute(MatX::Identity(nv, nv));
     c.h = VecX::Zero(nv);
     c.B = Mat3X::Zero(3, nv);
     c.solved.setZero(nv, 8);
@@ -52,7 +53,11 @@ Workspace::Workspace(const Model& model) : links(model.links.size()), loads(mode
       tc.work_t3 = VecX::Zero(nt);
       tc.work_t4 = VecX::Zero(nt);
       const int nq = static_cast<int>(mi.quad_weight.size());
-      for (VecX* v : {&tc.q_a, &tc.q_b, &tc.q_c, &tc.q_ad, &tc.q_bd, &tc.q_cd}) *v = VecX::Zero(nq);
+      // Quadrature scratch only where it is used, so that the data an evaluation touches stays
+      // close together in memory.
+      if (lm.tether.tension_only)
+        for (VecX* v : {&tc.q_a, &tc.q_b, &tc.q_c, &tc.q_ad, &tc.q_bd, &tc.q_cd})
+          *v = VecX::Zero(nq);
       tc.E.setZero();
       tc.omegadot_bias_B.setZero();
     }

@@ -18,6 +18,12 @@ void linkVelocities(const Model& model, Workspace& ws, int k, const double* y);
 void applyLoadFunction(const Model& model, Workspace& ws);
 void linkTerms(const Model& model, Workspace& ws, int k);
 
+/// Link sizes whose per-link solve has compile-time dimensions (chain_solve.cpp): rigid bodies
+/// (6) and tethers with 1, 2 or 3 modes in every direction (8, 11, 14).
+constexpr bool hasFixedSizeSolver(int nv) {
+  return nv == 6 || nv == 8 || nv == 11 || nv == 14;
+}
+
 /// Outward step of the joint-force solve: link k's [Y, Z, u] = M^-1 [A^T, B^T, h], then the
 /// elimination of joint k (at link k's root) from the block-tridiagonal system (eq. 51).
 /// Returns false if a factor is not positive definite.
