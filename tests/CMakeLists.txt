@@ -17,6 +17,7 @@ set(TETHYS_UNIT_TESTS
   loads_test
   integrator_test
   cross_check_test
+  small_cholesky_test
 )
 foreach(t ${TETHYS_UNIT_TESTS})
   add_executable(${t} unit/${t}.cpp)

@@ -1,0 +1,84 @@
+// SmallCholesky<N> (the per-link and joint-block solver of the hot path) against Eigen's LLT on
+// random symmetric positive-definite matrices, including badly conditioned ones like the links'
+// mass matrices, and its refusal of matrices that are not positive definite.
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "tethys/small_cholesky.hpp"
+
+namespace tethys {
+namespace {
+
+// A random SPD matrix with eigenvalues spread over `decades` decades: Q diag(10^-k) Q^T.
+template <int N>
+Eigen::Matrix<double, N, N> randomSpd(std::mt19937& rng, double decades) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::Matrix<double, N, N> A;
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) A(i, j) = u(rng);
+  const Eigen::Matrix<double, N, N> Q =
+      Eigen::HouseholderQR<Eigen::Matrix<double, N, N>>(A).householderQ();
+  Eigen::Matrix<double, N, 1> d;
+  for (int i = 0; i < N; ++i) d[i] = std::pow(10.0, -decades * i / std::max(N - 1, 1));
+  return Q * d.asDiagonal() * Q.transpose();
+}
+
+template <int N, int R>
+void checkAgainstEigen(double decades, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double worst = 0.0;
+  for (int trial = 0; trial < 50; ++trial) {
+    const Eigen::Matrix<double, N, N> M = randomSpd<N>(rng, decades);
+    Eigen::Matrix<double, N, R, (R == 1 ? Eigen::ColMajor : Eigen::RowMajor)> X;
+    for (int i = 0; i < N; ++i)
+      for (int r = 0; r < R; ++r) X(i, r) = u(rng);
+    const Eigen::Matrix<double, N, R> expected = M.llt().solve(Eigen::Matrix<double, N, R>(X));
+    SmallCholesky<N> f;
+    ASSERT_TRUE(f.factor(M.data()));
+    f.template solveInPlace<R>(X.data());
+    // Both are backward stable: their difference is bounded by about cond(M) eps.
+    const double rel = (Eigen::Matrix<double, N, R>(X) - expected).norm() / expected.norm();
+    worst = std::max(worst, rel);
+    EXPECT_LE(rel, 10.0 * std::pow(10.0, decades) * 2.2e-16) << "N " << N << " R " << R;
+  }
+  std::printf("N = %d, R = %d, cond 1e%.0f: largest relative difference from Eigen %.2e\n", N, R,
+              decades, worst);
+}
+
+TEST(SmallCholesky, MatchesEigenWellConditioned) {
+  checkAgainstEigen<3, 1>(1.0, 1);
+  checkAgainstEigen<3, 3>(1.0, 2);
+  checkAgainstEigen<5, 8>(2.0, 3);
+  checkAgainstEigen<8, 8>(2.0, 4);
+  checkAgainstEigen<11, 8>(2.0, 5);
+}
+
+// The links' Schur complements reach condition numbers near 1e8 (chain_solve_test).
+TEST(SmallCholesky, MatchesEigenIllConditioned) {
+  checkAgainstEigen<5, 8>(8.0, 6);
+  checkAgainstEigen<11, 8>(8.0, 7);
+}
+
+TEST(SmallCholesky, RefusesIndefiniteAndSingular) {
+  std::mt19937 rng(8);
+  Eigen::Matrix<double, 5, 5> M = randomSpd<5>(rng, 1.0);
+  SmallCholesky<5> f;
+  EXPECT_TRUE(f.factor(M.data()));
+  Eigen::Matrix<double, 5, 5> indefinite = M;
+  indefinite(4, 4) = -1.0;  // a negative diagonal entry: not positive definite
+  EXPECT_FALSE(f.factor(indefinite.data()));
+  const Eigen::Matrix<double, 5, 5> singular = Eigen::Matrix<double, 5, 5>::Zero();
+  EXPECT_FALSE(f.factor(singular.data()));
+  Eigen::Matrix<double, 5, 5> nan = M;
+  nan(2, 2) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(f.factor(nan.data()));
+}
+
+}  // namespace
+}  // namespace tethys
