@@ -44,6 +44,7 @@ struct TetherCache {
   VecX strain_grad, damping_force;       // nf
   VecX work_t1, work_t2, work_t3;        // nt scratch
   VecX work_t4;                          // nt scratch
+  MatX work_tt1, work_tt2;               // nt x nt scratch
   VecX q_a, q_b, q_c, q_ad, q_bd, q_cd;  // nq scratch (tension-only model)
 };
 

@@ -42,7 +42,7 @@ void solveLinkFixed(LinkCache& c) {
   assert((Mat3(M.template topLeftCorner<3, 3>()) - M(0, 0) * Mat3::Identity()).isZero(0.0));
   const Eigen::Matrix<double, 3, NQ> C = M.template topRightCorner<3, NQ>();
   const Eigen::Matrix<double, NQ, NQ> S =
-      M.template bottomRightCorner<NQ, NQ>() - inv_m * C.transpose() * C;
+      M.template bottomRightCorner<NQ, NQ>() - inv_m * C.transpose().lazyProduct(C);
   SmallCholesky<NQ> factor;
   if (!(M(0, 0) > 0.0) || !factor.factor(S.data())) {
     c.solved.setConstant(kNaN);  // not positive definite: caught as a non-finite derivative
@@ -56,12 +56,14 @@ void solveLinkFixed(LinkCache& c) {
   X2.template middleCols<3>(3) = B.template rightCols<NQ>().transpose();
   X2.col(6) = h.template tail<NQ>();
   X2.col(7).setZero();
-  X2.noalias() -= inv_m * C.transpose() * R1;
+  X2.noalias() -= inv_m * C.transpose().lazyProduct(R1);
   factor.template solveInPlace<8>(X2.data());
   Eigen::Map<Eigen::Matrix<double, NV, 8, Eigen::RowMajor>> X(c.solved.data());
-  X.template topRows<3>() = inv_m * (R1 - C * X2);
+  X.template topRows<3>() = inv_m * (R1 - C.lazyProduct(X2));
   X.template bottomRows<NQ>() = X2;
-  const Eigen::Matrix<double, 3, 4> BZu = B * X.template middleCols<4>(3);
+  // (Coefficient-based products throughout: at these compile-time sizes Eigen would otherwise
+  // choose its blocked GEMM once the dimensions sum past 20.)
+  const Eigen::Matrix<double, 3, 4> BZu = B.lazyProduct(X.template middleCols<4>(3));
   c.BZ = BZu.leftCols<3>();
   c.Bu = BZu.col(3);
 }

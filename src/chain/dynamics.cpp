@@ -52,6 +52,8 @@ Workspace::Workspace(const Model& model) : links(model.links.size()), loads(mode
       tc.work_t2 = VecX::Zero(nt);
       tc.work_t3 = VecX::Zero(nt);
       tc.work_t4 = VecX::Zero(nt);
+      tc.work_tt1 = MatX::Zero(nt, nt);
+      tc.work_tt2 = MatX::Zero(nt, nt);
       const int nq = static_cast<int>(mi.quad_weight.size());
       // Quadrature scratch only where it is used, so that the data an evaluation touches stays
       // close together in memory.

@@ -51,6 +51,31 @@ void contractA4(const ModalIntegrals& mi, const VecX& r1, const VecX& r2, const 
   }
 }
 
+// The quartic terms of the transverse strain energy come in pairs that share their first two
+// indices: sum A4[k,m,n,q] (a_m b_n + c_m d_n) e_q. Contracting A4 once with the nt x nt matrix
+// P = a b^T + c d^T gives Q (nt x nt, Q[k][q] = sum_mn A4[k,m,n,q] P[m][n]), from which each
+// output direction is one product Q e: nt^4 + 2 nt^2 operations instead of 4 nt^4.
+void pairA4(const ModalIntegrals& mi, const VecX& a, const VecX& b, const VecX& c, const VecX& d,
+            MatX& P, MatX& Q) {
+  const int nt = mi.nt;
+  P.noalias() = a * b.transpose();
+  P.noalias() += c * d.transpose();
+  Q.setZero();
+  const double* A4 = mi.a4.data();
+  for (int k = 0; k < nt; ++k)
+    for (int m = 0; m < nt; ++m)
+      for (int n = 0; n < nt; ++n) {
+        const double p = P(m, n);
+        if (p == 0.0) continue;
+        const double* row = A4 + ((k * nt + m) * nt + n) * nt;
+        for (int q = 0; q < nt; ++q) Q(k, q) += row[q] * p;
+      }
+}
+// out[k] += scale * sum_q Q[k][q] e[q] for k < nout.
+void applyPair(const MatX& Q, const VecX& e, int nout, double scale, double* out) {
+  for (int k = 0; k < nout; ++k) out[k] += scale * Q.row(k).dot(e);
+}
+
 // Split delta (x, y, z blocks) into zero-padded vectors of length nt for the transverse parts.
 void transverse(const ModalIntegrals& mi, const VecX& delta, VecX& y, VecX& z) {
   y.setZero();
@@ -74,15 +99,14 @@ void strainGradient(const TetherModel& tm, TetherCache& tc, VecX& grad) {
   for (int j = 0; j < mi.nx; ++j) gx[j] = EA / l * mi.a2.row(j).dot(tc.delta.head(mi.nx));
   contractA3x(mi, r, mi.nt, r, mi.nt, EA / (2 * l * l), gx);
   contractA3x(mi, s, mi.nt, s, mi.nt, EA / (2 * l * l), gx);
+  if (mi.ny + mi.nz > 0) pairA4(mi, r, r, s, s, tc.work_tt1, tc.work_tt2);  // P = r r^T + s s^T
   if (mi.ny > 0) {
     contractA3t(mi, p, r, mi.nt, mi.ny, EA / (l * l), gy);
-    contractA4(mi, r, r, r, mi.ny, EA / (2 * l * l * l), gy);
-    contractA4(mi, s, s, r, mi.ny, EA / (2 * l * l * l), gy);
+    applyPair(tc.work_tt2, r, mi.ny, EA / (2 * l * l * l), gy);  // A4(r,r,r) + A4(s,s,r)
   }
   if (mi.nz > 0) {
     contractA3t(mi, p, s, mi.nt, mi.nz, EA / (l * l), gz);
-    contractA4(mi, r, r, s, mi.nz, EA / (2 * l * l * l), gz);
-    contractA4(mi, s, s, s, mi.nz, EA / (2 * l * l * l), gz);
+    applyPair(tc.work_tt2, s, mi.nz, EA / (2 * l * l * l), gz);  // A4(r,r,s) + A4(s,s,s)
   }
 }
 
@@ -106,15 +130,14 @@ void dampingForce(const TetherModel& tm, TetherCache& tc, VecX& q) {
   for (int j = 0; j < mi.nx; ++j) qx[j] = -c / l * mi.a2.row(j).dot(tc.deltadot.head(mi.nx));
   contractA3x(mi, r, mi.nt, rd, mi.nt, -c / (l * l), qx);
   contractA3x(mi, s, mi.nt, sd, mi.nt, -c / (l * l), qx);
+  if (mi.ny + mi.nz > 0) pairA4(mi, r, rd, s, sd, tc.work_tt1, tc.work_tt2);  // r rd^T + s sd^T
   if (mi.ny > 0) {
     contractA3t(mi, pd, r, mi.nt, mi.ny, -c / (l * l), qy);
-    contractA4(mi, r, rd, r, mi.ny, -c / (l * l * l), qy);
-    contractA4(mi, s, sd, r, mi.ny, -c / (l * l * l), qy);
+    applyPair(tc.work_tt2, r, mi.ny, -c / (l * l * l), qy);  // A4(r,rd,r) + A4(s,sd,r)
   }
   if (mi.nz > 0) {
     contractA3t(mi, pd, s, mi.nt, mi.nz, -c / (l * l), qz);
-    contractA4(mi, r, rd, s, mi.nz, -c / (l * l * l), qz);
-    contractA4(mi, s, sd, s, mi.nz, -c / (l * l * l), qz);
+    applyPair(tc.work_tt2, s, mi.nz, -c / (l * l * l), qz);  // A4(r,rd,s) + A4(s,sd,s)
   }
 }
 
@@ -221,11 +244,11 @@ void tetherPositionFields(const TetherModel& tm, LinkCache& c, const double* pos
   }
   for (int j = 0; j < mi.ny; ++j) tc.Cg(1, mi.v(j)) = tc.delta[mi.nx + j];
   for (int j = 0; j < mi.nz; ++j) tc.Cg(2, mi.v(j)) = tc.delta[mi.nx + mi.ny + j];
-  tc.GCgT.noalias() = mi.gram * tc.Cg.transpose();
+  gramProduct(mi.gram, tc.Cg, tc.GCgT);
   c.m = tm.density * tc.l;
   c.mdot = tm.density * tc.ldot;
   c.S_B.noalias() = c.m * (tc.Cg * mi.mean);
-  c.Pi_B.noalias() = c.m * (tc.Cg * tc.GCgT);
+  c.Pi_B.noalias() = c.m * fieldOuter(tc.Cg, tc.GCgT);
   c.J_B = c.Pi_B.trace() * Mat3::Identity() - c.Pi_B;
   // Tip: V_j(1) = 0, so only the longitudinal modes move it.
   c.p_B << tc.l + tip_stretch, 0.0, 0.0;
@@ -296,8 +319,8 @@ void tetherLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& l
   const Vec3 inertial_mean = tc.Cf * mi.mean + gravity_gradient * (tc.Cg * mi.mean);
   const Vec3 dist_B = T.transpose() * loads.distributed / tm.density;  // uniform load per mass
   tc.Cf.col(ModalIntegrals::kOne) += dist_B - mu * id3 * d_B;
-  tc.GCfT.noalias() = mi.gram * tc.Cf.transpose();
-  const Mat3 X = tc.Cg * tc.GCfT;  // int g f^T dxi
+  gramProduct(mi.gram, tc.Cf, tc.GCfT);
+  const Mat3 X = fieldOuter(tc.Cg, tc.GCfT);  // int g f^T dxi
   const Vec3 gxf = crossOfOuter(X);
 
   // Mass matrix in (Ddot, alphadot, betadot, deltadot).

@@ -21,6 +21,32 @@ void tetherLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& l
 inline Vec3 crossOfOuter(const Mat3& X) {
   return Vec3(X(1, 2) - X(2, 1), X(2, 0) - X(0, 2), X(0, 1) - X(1, 0));
 }
+/// out = G C^T (nb x 3) for a field C (3 x nb) over the basis and the Gram matrix G: the integrals
+/// int B_a c dxi. Written as axpys over G's columns (contiguous, vectorized): Eigen's product
+/// takes its blocked GEMM path for bases beyond a few functions, whose packing costs more than
+/// the arithmetic at 3 columns.
+inline void gramProduct(const MatX& G, const Mat3X& C, MatX3& out) {
+  const int nb = static_cast<int>(G.rows());
+  double* o0 = out.col(0).data();
+  double* o1 = out.col(1).data();
+  double* o2 = out.col(2).data();
+  for (int i = 0; i < nb; ++i) o0[i] = o1[i] = o2[i] = 0.0;
+  for (int b = 0; b < nb; ++b) {
+    const double* g = G.col(b).data();
+    const double c0 = C(0, b), c1 = C(1, b), c2 = C(2, b);
+    for (int i = 0; i < nb; ++i) {
+      o0[i] += c0 * g[i];
+      o1[i] += c1 * g[i];
+      o2[i] += c2 * g[i];
+    }
+  }
+}
+/// A (G B^T) for fields A, B (3 x nb) with GBt = G B^T from gramProduct: int a b^T dxi (3 x 3).
+inline Mat3 fieldOuter(const Mat3X& A, const MatX3& GBt) {
+  Mat3 X = Mat3::Zero();
+  for (int b = 0; b < A.cols(); ++b) X.noalias() += A.col(b) * GBt.row(b);
+  return X;
+}
 /// Phi'(0) delta: the tether's slope at the root (xi-derivatives, from the precomputed probes).
 Vec3 rootSlope(const ModalIntegrals& mi, const VecX& delta);
 /// Coefficients of s(xi) = i + (1 - xi) Phi'(xi) delta / l = dR/dl at a material point (eq. 8).

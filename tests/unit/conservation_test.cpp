@@ -17,7 +17,7 @@ struct Drift {
   double energy = 0, angmom = 0, jacobi = 0;
 };
 
-Drift runOneOrbit(SystemSpec spec, double eccentricity) {
+Drift runOneOrbit(SystemSpec spec, double eccentricity, double transverse_m = 0.5) {
   spec.orbit.eccentricity = eccentricity;
   spec.orbit.semi_major_axis = kEarthRadius + 289e3 + (eccentricity > 0 ? 300e3 : 0.0);
   for (auto& l : spec.links) {
@@ -26,9 +26,11 @@ Drift runOneOrbit(SystemSpec spec, double eccentricity) {
     l.initial.roll = 1 * kDegToRad;
   }
   spec.links[1].initial.longitudinal_equilibrium = true;
-  spec.links[1].initial.longitudinal_rate = {0.05};
-  spec.links[1].initial.in_plane = {0.5};
-  spec.links[1].initial.out_of_plane = {0.5};
+  spec.links[1].initial.longitudinal_rate.assign(spec.links[1].tether.n_longitudinal, 0.0);
+  spec.links[1].initial.longitudinal_rate[0] = 0.05;
+  // All transverse modes excited (with several modes the quartic strain terms couple them).
+  spec.links[1].initial.in_plane.assign(spec.links[1].tether.n_in_plane, transverse_m);
+  spec.links[1].initial.out_of_plane.assign(spec.links[1].tether.n_out_of_plane, transverse_m);
   const Model model = compile(spec);
   const VecX y0 = initialState(model);
   SimulationSpec sim;
@@ -86,6 +88,17 @@ TEST(Conservation, PinnedPlatformJacobiIntegral) {
   const Drift d = runOneOrbit(testing::stss3(20000.0, 1, FirstLinkMode::kPinned), 0.0);
   std::printf("pinned circular: Jacobi integral drift %.3e\n", d.jacobi);
   EXPECT_LE(d.jacobi, 1e-6);
+}
+
+// Three modes per direction, with 20 m transverse amplitudes so that the cubic and quartic
+// couplings between modes (the A3 and A4 contractions of the strain gradient) carry weight: the
+// gradient must be that of the strain energy the invariant uses. Measured: 2.8e-12 (the
+// integration error at rtol 1e-11). Dropping one of the two quartic pairs from the gradient
+// raises it to 3.7e-4; the bound is 1e-9.
+TEST(Conservation, PinnedPlatformJacobiIntegralThreeModes) {
+  const Drift d = runOneOrbit(testing::stss3(20000.0, 3, FirstLinkMode::kPinned), 0.0, 20.0);
+  std::printf("pinned circular, 3 modes per direction: Jacobi integral drift %.3e\n", d.jacobi);
+  EXPECT_LE(d.jacobi, 1e-9);
 }
 
 }  // namespace
