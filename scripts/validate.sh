@@ -29,6 +29,9 @@ run oedipus-nospin scenarios/oedipus-spin.yaml --set links.satellite1.initial.ya
 run conservation-100-orbits scenarios/stss-3body-stationkeeping.yaml --set links.tether.tether.damping=0 \
   --set simulation.duration_orbits=100 --set simulation.output_interval_s=60 \
   --set simulation.integrator.rtol=1e-11 --set simulation.integrator.atol=1e-11
+run conservation-100-orbits-rtol-1e-12 scenarios/stss-3body-stationkeeping.yaml --set links.tether.tether.damping=0 \
+  --set simulation.duration_orbits=100 --set simulation.output_interval_s=60 \
+  --set simulation.integrator.rtol=1e-12 --set simulation.integrator.atol=1e-12
 run conservation-100-orbits-free scenarios/stss-3body-stationkeeping.yaml --set links.tether.tether.damping=0 \
   --set orbit.first_link=free --set simulation.duration_orbits=100 --set simulation.output_interval_s=60 \
   --set simulation.integrator.rtol=1e-11 --set simulation.integrator.atol=1e-11

@@ -283,6 +283,23 @@ def main():
       f"{np.linalg.norm(h - h[0], axis=1).max():.3e} kg m^2/s ({s['angmom_drift_rel']:.2e} of the relative "
       "angular momentum).\n")
 
+    # The same pinned run at rtol 1e-12: without damping the station's attitude motion is chaotic.
+    c11, _ = load(os.path.join(runs, "conservation-100-orbits"))
+    c12, s12 = load(os.path.join(runs, "conservation-100-orbits-rtol-1e-12"))
+    rows = []
+    for k in (1, 10, 30, 100):
+        i11 = int(np.argmin(np.abs(c11["orbits"] - k)))
+        i12 = int(np.argmin(np.abs(c12["orbits"] - k)))
+        rows.append((k, abs(c11["station.pitch_deg"][i11] - c12["station.pitch_deg"][i12])))
+    e12 = c12["jacobi_dev_j"]
+    w("The pinned run again at rtol = atol = 1e-12: the undamped station attitude motion is chaotic, so")
+    w("the two runs part ways while each conserves the Jacobi integral (at 1e-12: "
+      f"{np.abs(e12 - e12[0]).max() / abs(c12['energy_rel_j'][0]):.2e}, {s12['steps']} steps). Station pitch, "
+      "difference between the two tolerances: " + ", ".join(f"{d:.2g} deg after {k} orbit{'s' if k > 1 else ''}"
+                                                             for k, d in rows) + ".")
+    w("Step counts and drift figures of 100-orbit runs therefore change with any rounding-level change to the")
+    w("code; finite-time answers are compared over 4 orbits (the convergence table below).\n")
+
     w("## Convergence with the number of modes and the tolerance\n")
     w("Largest difference over the run from the finest case (5 modes per direction; rtol 1e-11),")
     w("with the wall time. Fig. 5 starts here at the static stretch (the other initial conditions as")
