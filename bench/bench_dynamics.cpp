@@ -35,18 +35,13 @@ struct Setup {
 
 void BM_Derivative(benchmark::State& state) {
   Setup b(state);
-  const int n = b.n;
-  const Model& model = b.model;
-  Workspace& ws = b.ws;
-  const VecX& y = b.y;
-  VecX& ydot = b.ydot;
   for (auto _ : state) {
-    evaluateDerivative(model, ws, 10.0, y.data(), ydot.data());
-    benchmark::DoNotOptimize(ydot.data());
+    evaluateDerivative(b.model, b.ws, 10.0, b.y.data(), b.ydot.data());
+    benchmark::DoNotOptimize(b.ydot.data());
   }
-  state.counters["links"] = n;
+  state.counters["links"] = b.n;
   state.counters["ns_per_link"] =
-      benchmark::Counter(static_cast<double>(n) * state.iterations(),
+      benchmark::Counter(static_cast<double>(b.n) * state.iterations(),
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 

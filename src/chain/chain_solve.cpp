@@ -13,6 +13,18 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// The first joint of the chain: joint 0 prescribes a pinned first link's motion; a free first
+// link has no joint at its root.
+int firstJoint(const Model& model) {
+  return model.pinned() ? 0 : 1;
+}
+
+// What the sweep needs of link k besides [Y, Z, u]: B Z and B u, from BZu = B [Z, u].
+void storeSweepProducts(LinkCache& c, const Eigen::Matrix<double, 3, 4>& BZu) {
+  c.BZ = BZu.leftCols<3>();
+  c.Bu = BZu.col(3);
+}
+
 // Fills c.solved with [A^T, B^T, h, 0], A = [I 0] (the joint at the root acts on Ddot).
 void loadLinkRhs(LinkCache& c) {
   const int nv = static_cast<int>(c.h.size());
@@ -63,9 +75,7 @@ void solveLinkFixed(LinkCache& c) {
   X.template bottomRows<NQ>() = X2;
   // (Coefficient-based products throughout: at these compile-time sizes Eigen would otherwise
   // choose its blocked GEMM once the dimensions sum past 20.)
-  const Eigen::Matrix<double, 3, 4> BZu = B.lazyProduct(X.template middleCols<4>(3));
-  c.BZ = BZu.leftCols<3>();
-  c.Bu = BZu.col(3);
+  storeSweepProducts(c, B.lazyProduct(X.template middleCols<4>(3)));
 }
 
 void solveLinkDynamic(LinkCache& c) {
@@ -79,8 +89,7 @@ void solveLinkDynamic(LinkCache& c) {
   c.llt.solveInPlace(c.solved);
   Eigen::Matrix<double, 3, 4> BZu;
   BZu.noalias() = c.B * c.solved.middleCols<4>(3);
-  c.BZ = BZu.leftCols<3>();
-  c.Bu = BZu.col(3);
+  storeSweepProducts(c, BZu);
 }
 
 // The sizes of the shipped link types (hasFixedSizeSolver); other sizes take Eigen's dynamic-size
@@ -107,7 +116,7 @@ namespace detail {
 
 bool eliminateJoint(const Model& model, Workspace& ws, int k) {
   const int n = model.numLinks();
-  const int first = model.pinned() ? 0 : 1;  // a free first link has no joint at its root
+  const int first = firstJoint(model);
   LinkCache& c = ws.links[k];
   solveLink(c);  // c.solved = [Y, Z, u, 0], c.BZ, c.Bu
   if (k < first) return true;
@@ -133,7 +142,7 @@ bool eliminateJoint(const Model& model, Workspace& ws, int k) {
 
 void substituteJoint(const Model& model, Workspace& ws, int k, bool definite) {
   const int n = model.numLinks();
-  const int first = model.pinned() ? 0 : 1;
+  const int first = firstJoint(model);
   LinkCache& c = ws.links[k];
   const Vec3 next = k + 1 < n ? ws.links[k + 1].lambda : Vec3::Zero();
   if (k < first) {
@@ -188,17 +197,14 @@ bool applyRateJumps(const Model& model, Workspace& ws, double t, double* y) {
     // The link's momentum changes by m int (dR/dq)^T T s dxi dldot at fixed velocities.
     const ModalIntegrals& mi = lm.tether.modal();
     const TetherCache& tc = c.tether;
-    const int nx = mi.nx, ny = mi.ny, nz = mi.nz;
     Mat3X Cs;
     detail::materialLengthField(mi, tc, Cs);
-    const MatX GCsT = mi.gram * Cs.transpose();
-    const Mat3 X = tc.Cg * GCsT;  // int g s^T
-    const Vec3 gxs = detail::crossOfOuter(X);
+    MatX3 GCsT(mi.nb, 3);
+    detail::gramProduct(mi.gram, Cs, GCsT);
+    const Vec3 gxs = detail::crossOfOuter(detail::fieldOuter(tc.Cg, GCsT));  // int g x s
     c.h.head<3>() = -c.m * dl * (c.T * (Cs * mi.mean));
     c.h.segment<2>(3) = -c.m * dl * (tc.E.transpose() * gxs);
-    for (int j = 0; j < nx; ++j) c.h[5 + j] = -c.m * dl * GCsT(mi.u(j), 0);
-    for (int j = 0; j < ny; ++j) c.h[5 + nx + j] = -c.m * dl * GCsT(mi.v(j), 1);
-    for (int j = 0; j < nz; ++j) c.h[5 + nx + ny + j] = -c.m * dl * GCsT(mi.v(j), 2);
+    detail::modalForces(mi, GCsT, -c.m * dl, c.h.data() + 5);
   }
   solveChain(model, ws);  // vdot now holds the velocity jumps
   ws.segment_end = segment_end;

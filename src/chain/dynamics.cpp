@@ -225,24 +225,22 @@ bool evaluateDerivative(const Model& model, Workspace& ws, double t, const doubl
   detail::beginEvaluation(model, ws, t);
   bool definite = true;
   // Outward pass. User loads see the whole chain's kinematics, so with a load function the
-  // kinematics run as a pass of their own; the arithmetic is the same either way.
-  if (ws.load_function) {
+  // kinematics run as a pass of their own first; the arithmetic is the same either way.
+  const bool kinematics_first = static_cast<bool>(ws.load_function);
+  if (kinematics_first) {
     for (int k = 0; k < n; ++k) {
       detail::linkPositions(model, ws, k, y);
       detail::linkVelocities(model, ws, k, y);
     }
     detail::applyLoadFunction(model, ws);
-    for (int k = 0; k < n; ++k) {
-      detail::linkTerms(model, ws, k);
-      definite = detail::eliminateJoint(model, ws, k) && definite;
-    }
-  } else {
-    for (int k = 0; k < n; ++k) {
+  }
+  for (int k = 0; k < n; ++k) {
+    if (!kinematics_first) {
       detail::linkPositions(model, ws, k, y);
       detail::linkVelocities(model, ws, k, y);
-      detail::linkTerms(model, ws, k);
-      definite = detail::eliminateJoint(model, ws, k) && definite;
     }
+    detail::linkTerms(model, ws, k);
+    definite = detail::eliminateJoint(model, ws, k) && definite;
   }
   // Inward pass.
   for (int k = n - 1; k >= 0; --k) {

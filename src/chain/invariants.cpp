@@ -37,11 +37,11 @@ Invariants computeInvariants(const Model& model, const Workspace& ws) {
       // Material velocity in the tether frame: T^T Ddot' + omega x g + gdot.
       Mat3X Cv = skew(c.omega_B) * tc.Cg + tc.Cgd;
       Cv.col(ModalIntegrals::kOne) += T.transpose() * c.Ddot_rel;
-      const MatX GCvT = mi.gram * Cv.transpose();
-      Kp = 0.5 * c.m * (Cv * GCvT).trace();
+      MatX3 GCvT(mi.nb, 3);
+      detail::gramProduct(mi.gram, Cv, GCvT);
+      Kp = 0.5 * c.m * detail::fieldOuter(Cv, GCvT).trace();
       Pp = c.m * (T * (Cv * mi.mean));
-      const Mat3 X = tc.Cg * GCvT;  // int g v^T
-      const Vec3 gxv = detail::crossOfOuter(X);
+      const Vec3 gxv = detail::crossOfOuter(detail::fieldOuter(tc.Cg, GCvT));  // int g x v
       Hp = c.D_rel.cross(Pp) + T * (c.m * gxv);
       inv.strain += detail::tetherStrainEnergy(lm.tether, tc);
       inv.dissipation += detail::tetherDissipation(lm.tether, tc);

@@ -13,7 +13,9 @@ namespace {
 
 // sum_rows int A_r B_r dxi for coefficient fields A, B (3 x nb).
 double fieldDot(const ModalIntegrals& mi, const Mat3X& A, const Mat3X& B) {
-  return (A * mi.gram * B.transpose()).trace();
+  MatX3 GBt(mi.nb, 3);
+  detail::gramProduct(mi.gram, B, GBt);
+  return detail::fieldOuter(A, GBt).trace();
 }
 
 }  // namespace

@@ -316,7 +316,7 @@ void tetherLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& l
   tc.Cf.noalias() -= (2.0 * Wx) * tc.Cgd;
   tc.Cf -= tc.Cgdd;
   // -int a_b dxi (for the Ddot equation): the mean of the inertial part alone.
-  const Vec3 inertial_mean = tc.Cf * mi.mean + gravity_gradient * (tc.Cg * mi.mean);
+  const Vec3 inertial_mean = tc.Cf * mi.mean + gravity_gradient * (c.S_B / m);  // S = m int g
   const Vec3 dist_B = T.transpose() * loads.distributed / tm.density;  // uniform load per mass
   tc.Cf.col(ModalIntegrals::kOne) += dist_B - mu * id3 * d_B;
   gramProduct(mi.gram, tc.Cf, tc.GCfT);
@@ -368,9 +368,7 @@ void tetherLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& l
     strainGradient(tm, tc, tc.strain_grad);
     dampingForce(tm, tc, tc.damping_force);
   }
-  for (int j = 0; j < nx; ++j) tc.fmodal[j] = m * tc.GCfT(mi.u(j), 0);
-  for (int j = 0; j < ny; ++j) tc.fmodal[nx + j] = m * tc.GCfT(mi.v(j), 1);
-  for (int j = 0; j < nz; ++j) tc.fmodal[nx + ny + j] = m * tc.GCfT(mi.v(j), 2);
+  modalForces(mi, tc.GCfT, m, tc.fmodal.data());
   c.h.tail(nf) = tc.fmodal - tc.strain_grad + tc.damping_force;
 
   // Tip joint: velocity = Ddot + T (omega x p) + T Phi(1) deltadot + ldot T i.

@@ -47,6 +47,13 @@ inline Mat3 fieldOuter(const Mat3X& A, const MatX3& GBt) {
   for (int b = 0; b < A.cols(); ++b) X.noalias() += A.col(b) * GBt.row(b);
   return X;
 }
+/// The generalized forces on the modal coordinates of a field per unit mass f with GFt = G f^T:
+/// out_j = scale int Phi_j . f dxi (U_j against f_x, V_j against f_y and f_z), nf entries.
+inline void modalForces(const ModalIntegrals& mi, const MatX3& GFt, double scale, double* out) {
+  for (int j = 0; j < mi.nx; ++j) out[j] = scale * GFt(mi.u(j), 0);
+  for (int j = 0; j < mi.ny; ++j) out[mi.nx + j] = scale * GFt(mi.v(j), 1);
+  for (int j = 0; j < mi.nz; ++j) out[mi.nx + mi.ny + j] = scale * GFt(mi.v(j), 2);
+}
 /// Phi'(0) delta: the tether's slope at the root (xi-derivatives, from the precomputed probes).
 Vec3 rootSlope(const ModalIntegrals& mi, const VecX& delta);
 /// Coefficients of s(xi) = i + (1 - xi) Phi'(xi) delta / l = dR/dl at a material point (eq. 8).
