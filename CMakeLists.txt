@@ -33,6 +33,7 @@ add_library(tethys
   src/mechanics/gravity.cpp
   src/mechanics/link_rigid.cpp
   src/mechanics/link_tether.cpp
+  src/mechanics/tether_strain.cpp
   src/chain/dynamics.cpp
   src/chain/chain_solve.cpp
   src/chain/invariants.cpp

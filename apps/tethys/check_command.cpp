@@ -29,7 +29,7 @@ int checkCommand(const std::string& scenario_path, const std::vector<std::string
     masses.push_back(m);
     total += m;
     std::string coords;
-    if (k == 0 && !model.pinned()) coords += "position (3), ";
+    if (l.layout.hasRootState()) coords += "position (3), ";
     if (l.isTether()) {
       const auto& mi = l.tether.modal();
       coords += "pitch, roll, " + std::to_string(mi.nx) + " longitudinal + " +

@@ -33,8 +33,15 @@ struct ModalIntegrals {
   // max(eps, 0) pointwise, which is not a polynomial (the one quadrature in the hot path).
   VecX quad_weight;       // nq
   MatX quad_ud, quad_vd;  // nq x nx, nq x nt: U_j'(xi_q), V_j'(xi_q)
-  // Strain probe points for the slack check, xi = i / 32 (i = 0..32).
-  MatX probe_ud, probe_vd;  // 33 x nx, 33 x nt
+  // Probe points along the tether, xi_i = i / kProbeIntervals (both ends included): the one set
+  // on which the slack stop, the outputs' minimum strain and the end tangents are evaluated.
+  static constexpr int kProbeIntervals = 64;
+  MatX probe_ud, probe_vd;  // numProbes() x nx, numProbes() x nt: U_j'(xi_i), V_j'(xi_i)
+  int numProbes() const { return kProbeIntervals + 1; }
+  static double probeXi(int i) { return static_cast<double>(i) / kProbeIntervals; }
+  /// Phi'(xi_i) delta: the xi-slope (a, b, c) of the deflection at probe i, delta in modeX/Y/Z
+  /// order.
+  Vec3 probeSlope(int i, const double* delta) const;
 
   // Basis indices.
   static constexpr int kOne = 0, kXi = 1;
@@ -45,6 +52,11 @@ struct ModalIntegrals {
   int vd(int j) const { return 2 + 3 * nx + nt + j; }
   int vdd(int j) const { return 2 + 3 * nx + 2 * nt + j; }
   int nf() const { return nx + ny + nz; }
+  // Modal coordinates: the index in delta of the j-th longitudinal (x), in-plane (y) and
+  // out-of-plane (z) mode (j from 0). The one place that knows delta's order.
+  int modeX(int j) const { return j; }
+  int modeY(int j) const { return nx + j; }
+  int modeZ(int j) const { return nx + ny + j; }
 
   double a3at(int j, int k, int m) const { return a3[(j * nt + k) * nt + m]; }
   double a4at(int j, int k, int m, int n) const { return a4[((j * nt + k) * nt + m) * nt + n]; }

@@ -10,6 +10,7 @@
 #include "tethys/orbit.hpp"
 #include "tethys/profile.hpp"
 #include "tethys/spec.hpp"
+#include "tethys/state_layout.hpp"
 #include "tethys/types.hpp"
 
 namespace tethys {
@@ -45,12 +46,8 @@ struct LinkModel {
   TetherModel tether;
   VectorProfile attachment;  // [m] origin of this link in the parent's frame (eq. 26 d_i)
   LinkInitial initial;       // initial conditions relative to the local orbital frame
-  int nv = 0;                // link velocity size, Ddot included: 6 (rigid) or 5 + nf (tether)
-  int pos_offset = 0;        // first position index of this link in the state
-  int vel_offset = 0;        // first velocity index (after all positions) of this link's
-                             // free velocities (Ddot excluded unless link 0 is free; then the
-                             // state holds D - r_ref(t) and Ddot - v_ref(t), Encke's form)
-  int npos = 0, nvel = 0;    // sizes of this link's slice of the state
+  LinkLayout layout;         // where its coordinates sit in the state (state_layout.hpp)
+  int nv() const { return layout.nv; }  // link velocity size, Ddot included
   bool isTether() const { return kind == LinkKind::kTether; }
 };
 
@@ -60,7 +57,7 @@ struct Model {
   FirstLinkMode first_link = FirstLinkMode::kPinned;
   KeplerOrbit orbit;  // reference orbit in the simulation frame P (pinned link 0, or the CM)
   Mat3 eci_from_P;    // rotation from the simulation frame P to the Earth-centred inertial frame
-  int npos = 0, nvel = 0;
+  int npos = 0, nvel = 0;  // positions and velocities in the state (velocities start at npos)
   int stateSize() const { return npos + nvel; }
   int numLinks() const { return static_cast<int>(links.size()); }
   bool pinned() const { return first_link == FirstLinkMode::kPinned; }
@@ -70,6 +67,10 @@ struct Model {
 
 /// Validates the spec and compiles it. Throws tethys::SpecError with the link name and key.
 Model compile(const SystemSpec& spec);
+
+/// Assigns every link's slices of the state (theory.md 4.1) and the model's sizes; compile()
+/// calls it once the links are built.
+void layOutState(Model& model);
 
 /// The state at t = 0 from the links' initial conditions (relative to the local orbital frame
 /// of the reference orbit at t = 0), with longitudinal modes at static equilibrium where asked.

@@ -16,7 +16,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // The first joint of the chain: joint 0 prescribes a pinned first link's motion; a free first
 // link has no joint at its root.
 int firstJoint(const Model& model) {
-  return model.pinned() ? 0 : 1;
+  return model.links[0].layout.hasRootState() ? 1 : 0;
 }
 
 // What the sweep needs of link k besides [Y, Z, u]: B Z and B u, from BZu = B [Z, u].
@@ -207,18 +207,16 @@ bool applyRateJumps(const Model& model, Workspace& ws, double t, double* y) {
     const Vec3 gxs = detail::crossOfOuter(detail::fieldOuter(tc.Cg, GCsT));  // int g x s
     c.h.head<3>() = -c.m * dl * (c.T * (Cs * mi.mean));
     c.h.segment<2>(3) = -c.m * dl * (tc.E.transpose() * gxs);
-    detail::modalForces(mi, GCsT, -c.m * dl, c.h.data() + 5);
+    detail::modalForces(mi, GCsT, -c.m * dl, c.h.data() + detail::kTetherModalVelocity);
   }
   solveChain(model, ws);  // vdot now holds the velocity jumps
   ws.segment_end = segment_end;
-  double* vel = y + model.npos;
   for (int k = 0; k < n; ++k) {
-    const LinkModel& lm = model.links[k];
+    const LinkLayout& L = model.links[k].layout;
     const VecX& dv = ws.links[k].vdot;
-    double* v = vel + lm.vel_offset;
-    int from = 3;
-    if (k == 0 && !model.pinned()) from = 0;  // a free first link's Ddot is a state
-    for (int i = from; i < lm.nv; ++i) v[i - from] += dv[i];
+    double* v = L.velocities.of(y);
+    const int first = L.firstStateVelocity();  // a free first link's Ddot is a state
+    for (int i = first; i < L.nv; ++i) v[i - first] += dv[i];
   }
   return true;
 }

@@ -14,7 +14,7 @@ Workspace::Workspace(const Model& model) : links(model.links.size()), loads(mode
   for (size_t k = 0; k < model.links.size(); ++k) {
     const LinkModel& lm = model.links[k];
     LinkCache& c = links[k];
-    const int nv = lm.nv;
+    const int nv = lm.nv();
     c.v = VecX::Zero(nv);
     c.M = MatX::Zero(nv, nv);
     // Size the dynamic factorization once where it is used (LLT(n) leaves its status
@@ -80,12 +80,11 @@ void linkPositions(const Model& model, Workspace& ws, int k, const double* y) {
   const int n = model.numLinks();
   const double t = ws.t;
   const LinkModel& lm = model.links[k];
+  const LinkLayout& L = lm.layout;
   LinkCache& c = ws.links[k];
-  const double* pos = y + lm.pos_offset;
   // Positions are chained relative to the reference orbit (no 7000 km terms in the sums).
   if (k == 0) {
-    c.D_rel = model.pinned() ? Vec3::Zero() : Vec3(pos[0], pos[1], pos[2]);
-    if (!model.pinned()) pos += 3;
+    c.D_rel = L.hasRootState() ? Vec3(Vec3::Map(L.root_position.of(y))) : Vec3::Zero();
   } else {
     const LinkCache& parent = ws.links[k - 1];
     c.D_rel.noalias() = parent.D_rel + parent.T * parent.p_B;  // eq. (26)
@@ -96,9 +95,10 @@ void linkPositions(const Model& model, Workspace& ws, int k, const double* y) {
     c.tether.l = ls.value;
     c.tether.ldot = ls.rate;
     c.tether.lddot = ls.accel;
-    tetherPositionFields(lm.tether, c, pos);
+    tetherPositionFields(lm.tether, c, L.coordinates().of(y));
   } else {
-    const Quat q(pos[0], pos[1], pos[2], pos[3]);
+    const double* q_wxyz = L.attitude.of(y);
+    const Quat q(q_wxyz[0], q_wxyz[1], q_wxyz[2], q_wxyz[3]);
     c.T = q.normalized().toRotationMatrix();
     rigidMassProperties(model, k, ws, c);
     if (k + 1 < n) {
@@ -113,13 +113,11 @@ void linkPositions(const Model& model, Workspace& ws, int k, const double* y) {
 }
 
 void linkVelocities(const Model& model, Workspace& ws, int k, const double* y) {
-  const double* vel = y + model.npos;
   const LinkModel& lm = model.links[k];
+  const LinkLayout& L = lm.layout;
   LinkCache& c = ws.links[k];
-  const double* v = vel + lm.vel_offset;
   if (k == 0) {
-    c.Ddot_rel = model.pinned() ? Vec3::Zero() : Vec3(v[0], v[1], v[2]);
-    if (!model.pinned()) v += 3;
+    c.Ddot_rel = L.hasRootState() ? Vec3(Vec3::Map(L.root_velocity.of(y))) : Vec3::Zero();
   } else {
     // Eq. (34): velocity of the joint = velocity of the parent's attachment point.
     const LinkCache& parent = ws.links[k - 1];
@@ -128,13 +126,13 @@ void linkVelocities(const Model& model, Workspace& ws, int k, const double* y) {
   }
   c.Ddot = ws.orbit_state.v + c.Ddot_rel;
   c.v.head<3>() = c.Ddot;
-  if (lm.isTether()) {
-    tetherVelocityFields(lm.tether, c, v);
-    for (int i = 0; i < lm.nv - 3; ++i) c.v[3 + i] = v[i];
-  } else {
-    c.omega_B = Vec3(v[0], v[1], v[2]);
-    c.v.tail<3>() = c.omega_B;
-  }
+  const StateSlice rates = L.rates();
+  const double* r = rates.of(y);
+  for (int i = 0; i < rates.size; ++i) c.v[3 + i] = r[i];
+  if (lm.isTether())
+    tetherVelocityFields(lm.tether, c, r);
+  else
+    c.omega_B = Vec3(r[0], r[1], r[2]);
 }
 
 void applyLoadFunction(const Model& model, Workspace& ws) {
@@ -151,7 +149,8 @@ void linkTerms(const Model& model, Workspace& ws, int k) {
     rigidLinkTerms(model, k, c, ws.loads[k]);
   // Acceleration bias of the joint at this link's root: D_k'' = B_{k-1} v_{k-1}' + gamma_k.
   if (k == 0) {
-    c.gamma = model.pinned() ? ws.orbit_state.a : Vec3::Zero();
+    // A pinned first link's root follows the reference orbit; a free one has no joint.
+    c.gamma = model.links[0].layout.hasRootState() ? Vec3::Zero() : ws.orbit_state.a;
   } else {
     const LinkCache& p = ws.links[k - 1];
     const Vec3 wdot_bias = model.links[k - 1].isTether() ? p.tether.omegadot_bias_B : Vec3::Zero();
@@ -182,38 +181,35 @@ namespace {
 // Link k's part of ydot from its state and its accelerations c.vdot.
 void writeLinkDerivative(const Model& model, const Workspace& ws, int k, const double* y,
                          double* ydot) {
-  const double* vel = y + model.npos;
-  double* veldot = ydot + model.npos;
   const LinkModel& lm = model.links[k];
+  const LinkLayout& L = lm.layout;
   const LinkCache& c = ws.links[k];
-  const double* pos = y + lm.pos_offset;
-  const double* v = vel + lm.vel_offset;
-  double* pd = ydot + lm.pos_offset;
-  double* vd = veldot + lm.vel_offset;
-  if (k == 0 && !model.pinned()) {
+  if (L.hasRootState()) {
+    const double* v = L.root_velocity.of(y);
+    double* pd = L.root_position.of(ydot);
+    double* vd = L.root_velocity.of(ydot);
     for (int i = 0; i < 3; ++i) {
       pd[i] = v[i];
       vd[i] = c.vdot[i] - ws.orbit_state.a[i];  // Encke: deviation from the reference orbit
     }
-    pos += 3;
-    pd += 3;
-    v += 3;
-    vd += 3;
   }
+  const StateSlice rates = L.rates();
+  double* rd = rates.of(ydot);
+  for (int i = 0; i < rates.size; ++i) rd[i] = c.vdot[3 + i];
+  double* pd = L.coordinates().of(ydot);
   if (lm.isTether()) {
-    for (int i = 0; i < lm.nv - 3; ++i) {
-      pd[i] = v[i];
-      vd[i] = c.vdot[3 + i];
-    }
+    const double* r = rates.of(y);
+    for (int i = 0; i < rates.size; ++i) pd[i] = r[i];
   } else {
     // Quaternion kinematics qdot = 1/2 q (x) (0, omega_B).
-    const double qw = pos[0], qx = pos[1], qy = pos[2], qz = pos[3];
-    const double wx = v[0], wy = v[1], wz = v[2];
+    const double* q = L.attitude.of(y);
+    const double* w = L.angular_rate.of(y);
+    const double qw = q[0], qx = q[1], qy = q[2], qz = q[3];
+    const double wx = w[0], wy = w[1], wz = w[2];
     pd[0] = 0.5 * (-qx * wx - qy * wy - qz * wz);
     pd[1] = 0.5 * (qw * wx + qy * wz - qz * wy);
     pd[2] = 0.5 * (qw * wy + qz * wx - qx * wz);
     pd[3] = 0.5 * (qw * wz + qx * wy - qy * wx);
-    for (int i = 0; i < 3; ++i) vd[i] = c.vdot[3 + i];
   }
 }
 

@@ -43,14 +43,13 @@ TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k) {
   const TetherCache& tc = c.tether;
   const int nx = mi.nx, ny = mi.ny, nz = mi.nz;
   TetherOutputs o;
-  for (int j = 0; j < nx; ++j) o.stretch_tip += shapeU(j, 1.0) * tc.delta[j];
-  for (int j = 0; j < ny; ++j) o.inplane_mid += shapeV(j, 0.5) * tc.delta[nx + j];
-  for (int j = 0; j < nz; ++j) o.outplane_mid += shapeV(j, 0.5) * tc.delta[nx + ny + j];
-  o.strain_tension_base = tm.ea * detail::tetherStrainAt(tm, tc, 0.0);
-  o.strain_tension_tip = tm.ea * detail::tetherStrainAt(tm, tc, 1.0);
-  o.min_strain = 1e300;
-  for (int i = 0; i <= 64; ++i)
-    o.min_strain = std::min(o.min_strain, detail::tetherStrainAt(tm, tc, i / 64.0));
+  for (int j = 0; j < nx; ++j) o.stretch_tip += shapeU(j, 1.0) * tc.delta[mi.modeX(j)];
+  for (int j = 0; j < ny; ++j) o.inplane_mid += shapeV(j, 0.5) * tc.delta[mi.modeY(j)];
+  for (int j = 0; j < nz; ++j) o.outplane_mid += shapeV(j, 0.5) * tc.delta[mi.modeZ(j)];
+  const double* delta = tc.delta.data();
+  o.strain_tension_base = tm.ea * detail::probeStrain(mi, delta, tc.l, 0);
+  o.strain_tension_tip = tm.ea * detail::probeStrain(mi, delta, tc.l, mi.numProbes() - 1);
+  o.min_strain = detail::minProbeStrain(mi, delta, tc.l, nullptr);
   // End forces from the joint forces (docs/theory.md 4.3, T 19-T 21): what load cells at the
   // deployer exit and at the tip body would read. Tangents at the ends, P axes.
   // s0 = T (i + Phi'(0) delta / l) and Rdot(0) = Ddot + ldot s0, the velocity of the material
@@ -77,9 +76,10 @@ TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k) {
   const Mat3 Wx = skew(c.omega_B);
   Mat3X Cacc = (skew(wdot) + Wx * Wx) * tc.Cg + 2.0 * Wx * tc.Cgd + tc.Cgdd;
   Cacc.col(ModalIntegrals::kOne) += Dddot_B;
-  for (int j = 0; j < nx; ++j) Cacc(0, mi.u(j)) += c.vdot[5 + j];
-  for (int j = 0; j < ny; ++j) Cacc(1, mi.v(j)) += c.vdot[5 + nx + j];
-  for (int j = 0; j < nz; ++j) Cacc(2, mi.v(j)) += c.vdot[5 + nx + ny + j];
+  const double* deltaddot = c.vdot.data() + detail::kTetherModalVelocity;
+  for (int j = 0; j < nx; ++j) Cacc(0, mi.u(j)) += deltaddot[mi.modeX(j)];
+  for (int j = 0; j < ny; ++j) Cacc(1, mi.v(j)) += deltaddot[mi.modeY(j)];
+  for (int j = 0; j < nz; ++j) Cacc(2, mi.v(j)) += deltaddot[mi.modeZ(j)];
   double fl =
       m * fieldDot(mi, Cacc, Cs) + rho * ld * Rdot0.dot(s0) - 0.5 * rho * Rdot0.squaredNorm();
   // Gravity: the label form dV_t/dl = rho v(root) + int rho grad v . T s dx.
@@ -173,7 +173,7 @@ OutputTable::OutputTable(const Model& model) {
                             ".tension_base_n", ".tension_tip_n", ".reel_force_n", ".slack"})
         c.push_back(n + s);
     }
-    if (k > 0 || model.pinned())
+    if (!lm.layout.hasRootState())  // a joint at its root
       for (const char* s : {".joint_force_x_n", ".joint_force_y_n", ".joint_force_z_n"})
         c.push_back(n + s);
   }
@@ -218,7 +218,7 @@ void OutputTable::row(const Model& model, Workspace& ws, double t, const double*
       out.push_back(to.reel_force);
       out.push_back(isSlack(lm.tether, to) ? 1.0 : 0.0);
     }
-    if (k > 0 || model.pinned()) {
+    if (!lm.layout.hasRootState()) {                            // a joint at its root
       const Vec3 f = L.transpose() * jointForce(model, ws, k);  // on this link, orbital axes
       out.push_back(f.x());
       out.push_back(f.y());

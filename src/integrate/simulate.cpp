@@ -14,6 +14,8 @@
 #include <memory>
 #include <sstream>
 
+#include "../mechanics/links.hpp"
+
 namespace tethys {
 
 namespace {
@@ -135,23 +137,18 @@ std::string stateProblem(const Model& model, double t, const double* y) {
     if (!lm.tether.tension_only && mi.nf() > 0) {
       // Eq. (18) assumes a taut tether: stop where the strain is not positive somewhere.
       const double l = lm.tether.length(t).value;
-      const double* d = y + lm.pos_offset + 2;
-      for (int i = 0; i < mi.probe_ud.rows(); ++i) {
-        double a = 0.0, b = 0.0, c = 0.0;
-        for (int j = 0; j < mi.nx; ++j) a += mi.probe_ud(i, j) * d[j];
-        for (int j = 0; j < mi.ny; ++j) b += mi.probe_vd(i, j) * d[mi.nx + j];
-        for (int j = 0; j < mi.nz; ++j) c += mi.probe_vd(i, j) * d[mi.nx + mi.ny + j];
-        const double eps = a / l + 0.5 * (b * b + c * c) / (l * l);
-        if (eps <= 0.0) {
-          std::ostringstream s;
-          s << "tether '" << lm.name << "' went slack (strain " << eps << " at x/l = " << i / 32.0
-            << "): eq. (18) assumes a taut tether; set tension_only: true on it to simulate slack "
-               "episodes";
-          return s.str();
-        }
+      int at = 0;
+      const double eps = detail::minProbeStrain(mi, lm.layout.modal.of(y), l, &at);
+      if (eps <= 0.0) {
+        std::ostringstream s;
+        s << "tether '" << lm.name << "' went slack (strain " << eps
+          << " at x/l = " << ModalIntegrals::probeXi(at)
+          << "): eq. (18) assumes a taut tether; set tension_only: true on it to simulate slack "
+             "episodes";
+        return s.str();
       }
     }
-    const double roll = y[lm.pos_offset + 1];
+    const double roll = lm.layout.attitude.of(y)[1];
     const double wrapped = std::remainder(roll, 2.0 * kPi);
     if (std::abs(std::cos(wrapped)) < std::cos(kTetherRollLimit)) {
       std::ostringstream s;

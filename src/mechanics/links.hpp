@@ -11,6 +11,9 @@ namespace tethys::detail {
 void rigidMassProperties(const Model& model, int k, const Workspace& ws, LinkCache& c);
 void rigidLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& loads);
 
+// A tether's link velocity is v = (Ddot [P], alphadot, betadot, deltadot): deltadot from here.
+constexpr int kTetherModalVelocity = 5;
+
 // Tether link: fields in the modal basis, mass matrix in (Ddot [P], alphadot, betadot,
 // deltadot), generalized forces, B of the tip joint.
 void tetherPositionFields(const TetherModel& tm, LinkCache& c, const double* angles_and_delta);
@@ -50,17 +53,33 @@ inline Mat3 fieldOuter(const Mat3X& A, const MatX3& GBt) {
 /// The generalized forces on the modal coordinates of a field per unit mass f with GFt = G f^T:
 /// out_j = scale int Phi_j . f dxi (U_j against f_x, V_j against f_y and f_z), nf entries.
 inline void modalForces(const ModalIntegrals& mi, const MatX3& GFt, double scale, double* out) {
-  for (int j = 0; j < mi.nx; ++j) out[j] = scale * GFt(mi.u(j), 0);
-  for (int j = 0; j < mi.ny; ++j) out[mi.nx + j] = scale * GFt(mi.v(j), 1);
-  for (int j = 0; j < mi.nz; ++j) out[mi.nx + mi.ny + j] = scale * GFt(mi.v(j), 2);
+  for (int j = 0; j < mi.nx; ++j) out[mi.modeX(j)] = scale * GFt(mi.u(j), 0);
+  for (int j = 0; j < mi.ny; ++j) out[mi.modeY(j)] = scale * GFt(mi.v(j), 1);
+  for (int j = 0; j < mi.nz; ++j) out[mi.modeZ(j)] = scale * GFt(mi.v(j), 2);
 }
-/// Phi'(0) delta: the tether's slope at the root (xi-derivatives, from the precomputed probes).
-Vec3 rootSlope(const ModalIntegrals& mi, const VecX& delta);
 /// s = i + Phi'(xi) delta / l at the root (end 0) or the tip (end 1), tether axes: dR/dx there,
 /// the tangent (not normalised).
 Vec3 endTangent(const ModalIntegrals& mi, const TetherCache& tc, int end);
 /// Coefficients of s(xi) = i + (1 - xi) Phi'(xi) delta / l = dR/dl at a material point (eq. 8).
 void materialLengthField(const ModalIntegrals& mi, const TetherCache& tc, Mat3X& Cs);
+
+/// Axial strain of eq. (18) at one point from the xi-slope (a, b, c) = Phi'(xi) delta there:
+/// eps = a/l + (b^2 + c^2)/(2 l^2). The one place eq. (18) is written.
+inline double axialStrain(double a, double b, double c, double l) {
+  return a / l + 0.5 * (b * b + c * c) / (l * l);
+}
+/// Its rate at fixed length, from the slope (b, c) and the slope rates (ad, bd, cd).
+inline double axialStrainRate(double b, double c, double ad, double bd, double cd, double l) {
+  return ad / l + (b * bd + c * cd) / (l * l);
+}
+/// Eq. (18) at probe i of the one probe set (ModalIntegrals::probeXi).
+double probeStrain(const ModalIntegrals& mi, const double* delta, double l, int i);
+/// The smallest strain over the probe set; the probe where it is goes to *where if given.
+double minProbeStrain(const ModalIntegrals& mi, const double* delta, double l, int* where);
+
+/// The elastic generalized forces on delta: tc.strain_grad = dV_e/ddelta (eq. 19) and
+/// tc.damping_force = -dW/ddeltadot (eqs. 20-21), taut or tension-only (theory.md 4.4).
+void tetherElasticForces(const TetherModel& tm, TetherCache& tc);
 
 /// Strain energy of eq. (19) [J] (polynomial form; no slack model).
 double tetherStrainEnergy(const TetherModel& tm, const TetherCache& tc);
@@ -68,7 +87,5 @@ double tetherStrainEnergy(const TetherModel& tm, const TetherCache& tc);
 Vec3 tetherStrainEnergyParts(const TetherModel& tm, const TetherCache& tc);
 /// Rayleigh dissipation function W of eq. (20) [W], strain rate at fixed length.
 double tetherDissipation(const TetherModel& tm, const TetherCache& tc);
-/// Axial strain of eq. (18) at xi (outputs).
-double tetherStrainAt(const TetherModel& tm, const TetherCache& tc, double xi);
 
 }  // namespace tethys::detail

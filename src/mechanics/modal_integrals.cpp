@@ -104,11 +104,11 @@ ModalIntegrals computeModalIntegrals(int nx, int ny, int nz) {
   mi.quad_weight = VecX::Zero(nq);
   mi.quad_ud = MatX::Zero(nq, nx);
   mi.quad_vd = MatX::Zero(nq, nt);
-  mi.probe_ud = MatX::Zero(33, nx);
-  mi.probe_vd = MatX::Zero(33, nt);
-  for (int i = 0; i <= 32; ++i) {
-    for (int j = 0; j < nx; ++j) mi.probe_ud(i, j) = shapeUd(j, i / 32.0);
-    for (int j = 0; j < nt; ++j) mi.probe_vd(i, j) = shapeVd(j, i / 32.0);
+  mi.probe_ud = MatX::Zero(mi.numProbes(), nx);
+  mi.probe_vd = MatX::Zero(mi.numProbes(), nt);
+  for (int i = 0; i < mi.numProbes(); ++i) {
+    for (int j = 0; j < nx; ++j) mi.probe_ud(i, j) = shapeUd(j, mi.probeXi(i));
+    for (int j = 0; j < nt; ++j) mi.probe_vd(i, j) = shapeVd(j, mi.probeXi(i));
   }
   for (int q = 0; q < nq; ++q) {
     const double xi = xs[q], w = ws[q], om = 1.0 - xi;
@@ -143,6 +143,14 @@ ModalIntegrals computeModalIntegrals(int nx, int ny, int nz) {
             mi.a4[((j * nt + k) * nt + m) * nt + n] += w * vd(j) * vd(k) * vd(m) * vd(n);
   }
   return mi;
+}
+
+Vec3 ModalIntegrals::probeSlope(int i, const double* delta) const {
+  Vec3 slope = Vec3::Zero();
+  for (int j = 0; j < nx; ++j) slope.x() += probe_ud(i, j) * delta[modeX(j)];
+  for (int j = 0; j < ny; ++j) slope.y() += probe_vd(i, j) * delta[modeY(j)];
+  for (int j = 0; j < nz; ++j) slope.z() += probe_vd(i, j) * delta[modeZ(j)];
+  return slope;
 }
 
 }  // namespace tethys

@@ -101,6 +101,37 @@ void validateTether(const LinkSpec& l) {
 
 }  // namespace
 
+void layOutState(Model& model) {
+  // Positions of every link first, then velocities, link by link in chain order (theory.md 4.1).
+  int next = 0;
+  auto take = [&next](int size) {
+    const StateSlice s{next, size};
+    next += size;
+    return s;
+  };
+  for (int k = 0; k < model.numLinks(); ++k) {
+    LinkModel& lm = model.links[k];
+    LinkLayout& L = lm.layout;
+    const int nf = lm.isTether() ? lm.tether.modal().nf() : 0;
+    const int start = next;
+    L.root_position = take(k == 0 && !model.pinned() ? 3 : 0);
+    L.attitude = take(lm.isTether() ? 2 : 4);
+    L.modal = take(nf);
+    L.positions = {start, next - start};
+    L.nv = lm.isTether() ? 5 + nf : 6;
+  }
+  model.npos = next;
+  for (int k = 0; k < model.numLinks(); ++k) {
+    LinkLayout& L = model.links[k].layout;
+    const int start = next;
+    L.root_velocity = take(L.root_position.size);
+    L.angular_rate = take(L.attitude.size == 4 ? 3 : 2);
+    L.modal_rate = take(L.modal.size);
+    L.velocities = {start, next - start};
+  }
+  model.nvel = next - model.npos;
+}
+
 double tetherDampingFrequency(const TetherModel& t, double length) {
   if (t.tip_mass > 0.0) return std::sqrt(t.ea / (length * (t.tip_mass + t.density * length / 3.0)));
   return 0.5 * kPi * std::sqrt(t.ea / t.density) / length;
@@ -184,7 +215,6 @@ Model compile(const SystemSpec& spec) {
   model.eci_from_P.col(1) = ez.cross(ex);
   model.eci_from_P.col(2) = ez;
 
-  int pos = 0, vel = 0;
   const int n = static_cast<int>(spec.links.size());
   std::map<std::array<int, 3>, std::shared_ptr<const ModalIntegrals>> modal_by_modes;
   for (int k = 0; k < n; ++k) {
@@ -194,9 +224,6 @@ Model compile(const SystemSpec& spec) {
     lm.kind = ls.kind;
     lm.attachment = ls.attachment;
     lm.initial = ls.initial;
-    lm.pos_offset = pos;
-    lm.vel_offset = vel;
-    const int dvec = (k == 0 && !model.pinned()) ? 3 : 0;
     if (ls.kind == LinkKind::kRigid) {
       const RigidSpec& r = ls.rigid;
       lm.rigid.mass = r.mass;
@@ -204,9 +231,6 @@ Model compile(const SystemSpec& spec) {
       const Vec3& c = r.center_of_mass;
       lm.rigid.inertia_origin_B =
           r.inertia_cm + r.mass * (c.squaredNorm() * Mat3::Identity() - c * c.transpose());
-      lm.nv = 6;
-      lm.npos = dvec + 4;
-      lm.nvel = dvec + 3;
     } else {
       const TetherSpec& t = ls.tether;
       TetherModel& tm = lm.tether;
@@ -223,13 +247,7 @@ Model compile(const SystemSpec& spec) {
             computeModalIntegrals(modes[0], modes[1], modes[2]));
       tm.modal_integrals = shared;
       if (k + 1 < n) tm.tip_mass = spec.links[k + 1].rigid.mass;
-      const int nf = tm.modal().nf();
-      lm.nv = 5 + nf;
-      lm.npos = 2 + nf;
-      lm.nvel = 2 + nf;
     }
-    pos += lm.npos;
-    vel += lm.nvel;
     model.links.push_back(lm);
   }
   // Deployers: a tether whose length varies is reeled from the rigid body above it, which
@@ -248,8 +266,7 @@ Model compile(const SystemSpec& spec) {
                       "the deployer must hold the stowed tether: its mass would become " +
                           std::to_string(m_min) + " kg");
   }
-  model.npos = pos;
-  model.nvel = vel;
+  layOutState(model);
   return model;
 }
 

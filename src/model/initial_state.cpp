@@ -21,22 +21,19 @@ Vec3 bodyRates321(double b, double c, double ad, double bd, double cd) {
 }
 
 void placeFirstLink(const Model& model, VecX& y) {
-  if (model.pinned()) return;
+  const LinkLayout& L = model.links[0].layout;
+  if (!L.hasRootState()) return;
   // The first link's state is its deviation from the reference orbit (Encke): put the centre
   // of mass on the reference orbit.
   const OrbitState o = model.orbit.at(0.0);
   Workspace ws(model);
-  for (int i = 0; i < 3; ++i) {
-    y[i] = 0.0;
-    y[model.npos + i] = 0.0;
-  }
+  Vec3::Map(L.root_position.of(y.data())).setZero();
+  Vec3::Map(L.root_velocity.of(y.data())).setZero();
   computePositions(model, ws, 0.0, y.data());
   computeVelocities(model, ws, y.data());
   const Invariants inv = computeInvariants(model, ws);
-  for (int i = 0; i < 3; ++i) {
-    y[i] = -(inv.r_cm[i] - o.r[i]);
-    y[model.npos + i] = -(inv.v_cm[i] - o.v[i]);
-  }
+  Vec3::Map(L.root_position.of(y.data())) = -(inv.r_cm - o.r);
+  Vec3::Map(L.root_velocity.of(y.data())) = -(inv.v_cm - o.v);
 }
 
 // One inverse-dynamics sweep with every free acceleration zero except link 0's translation,
@@ -61,13 +58,14 @@ Vec3 holdingSweep(const Model& model, Workspace& ws, const Vec3& a0, VecX& holdi
     LinkCache& c = ws.links[k];
     VecX res = c.M * c.vdot - c.h;
     if (k + 1 < n) res += c.B.transpose() * ws.links[k + 1].lambda;
-    const bool joint = k > 0 || model.pinned();
+    const LinkLayout& L = model.links[k].layout;
+    const bool joint = !L.hasRootState();  // a free first link has no joint at its root
     c.lambda = joint ? Vec3(res.head<3>()) : Vec3::Zero();
     res.head<3>() -= c.lambda;
     if (k == 0) link0_force = res.head<3>();
-    const LinkModel& lm = model.links[k];
-    const int skip = (k == 0 && !model.pinned()) ? 0 : 3;
-    for (int i = skip; i < lm.nv; ++i) holding[lm.vel_offset + i - skip] = res[i];
+    const int first = L.firstStateVelocity();
+    for (int i = first; i < L.nv; ++i)
+      holding[L.velocities.start - model.npos + i - first] = res[i];
   }
   return link0_force;
 }
@@ -81,7 +79,7 @@ void holdingForces(const Model& model, Workspace& ws, double t, const double* y,
   // A pinned first link follows the reference orbit (its joint supplies the holding force).
   const Vec3 a_ref = ws.orbit_state.a;
   const Vec3 f0 = holdingSweep(model, ws, a_ref, holding);
-  if (model.pinned()) return;
+  if (!model.links[0].layout.hasRootState()) return;
   // A free system is held relative to its centre of mass: the whole chain translates with the
   // acceleration a0 at which no force is needed on link 0's position. Shifting every link's
   // translational acceleration by da changes that force by (total mass) da, exactly (the
@@ -103,11 +101,14 @@ void solveLongitudinalEquilibrium(const Model& model, const std::vector<int>& eq
   Model taut = model;
   for (LinkModel& lm : taut.links) lm.tether.tension_only = false;
   const int ne = static_cast<int>(eq_index.size());
+  // A modal coordinate's rate sits at the same place in the link's modal_rate slice.
   std::vector<int> vel_index(ne);
   for (int i = 0; i < ne; ++i)
-    for (const LinkModel& lm : taut.links)
-      if (eq_index[i] >= lm.pos_offset && eq_index[i] < lm.pos_offset + lm.npos)
-        vel_index[i] = lm.vel_offset + (eq_index[i] - lm.pos_offset);
+    for (const LinkModel& lm : taut.links) {
+      const LinkLayout& L = lm.layout;
+      if (eq_index[i] >= L.modal.start && eq_index[i] < L.modal.end())
+        vel_index[i] = L.modal_rate.start + (eq_index[i] - L.modal.start) - taut.npos;
+    }
   Workspace ws(taut);
   VecX holding(taut.nvel);
   auto residual = [&](const VecX& state, VecX& r) {
@@ -158,48 +159,47 @@ VecX initialState(const Model& model) {
   for (int k = 0; k < model.numLinks(); ++k) {
     const LinkModel& lm = model.links[k];
     const LinkInitial& ic = lm.initial;
-    double* pos = y.data() + lm.pos_offset;
-    double* vel = y.data() + model.npos + lm.vel_offset;
-    if (k == 0 && !model.pinned()) {
-      pos += 3;
-      vel += 3;
-    }
+    const LinkLayout& L = lm.layout;
     if (lm.isTether()) {
       const ModalIntegrals& mi = lm.tether.modal();
-      pos[0] = ic.pitch;
-      pos[1] = ic.roll;
-      vel[0] = ic.pitch_rate + orbit_rate;
-      vel[1] = ic.roll_rate;
-      auto put = [&](const std::vector<double>& v, const std::vector<double>& vd, int offset,
-                     int n) {
+      double* angles = L.attitude.of(y.data());
+      double* angle_rates = L.angular_rate.of(y.data());
+      double* delta = L.modal.of(y.data());
+      double* deltadot = L.modal_rate.of(y.data());
+      angles[0] = ic.pitch;
+      angles[1] = ic.roll;
+      angle_rates[0] = ic.pitch_rate + orbit_rate;
+      angle_rates[1] = ic.roll_rate;
+      auto put = [&](const std::vector<double>& v, const std::vector<double>& vd, int n,
+                     int (ModalIntegrals::*index)(int) const) {
         for (int j = 0; j < n; ++j) {
-          if (!v.empty()) pos[2 + offset + j] = v[j];
-          if (!vd.empty()) vel[2 + offset + j] = vd[j];
+          if (!v.empty()) delta[(mi.*index)(j)] = v[j];
+          if (!vd.empty()) deltadot[(mi.*index)(j)] = vd[j];
         }
       };
-      put(ic.longitudinal, ic.longitudinal_rate, 0, mi.nx);
-      put(ic.in_plane, ic.in_plane_rate, mi.nx, mi.ny);
-      put(ic.out_of_plane, ic.out_of_plane_rate, mi.nx + mi.ny, mi.nz);
+      put(ic.longitudinal, ic.longitudinal_rate, mi.nx, &ModalIntegrals::modeX);
+      put(ic.in_plane, ic.in_plane_rate, mi.ny, &ModalIntegrals::modeY);
+      put(ic.out_of_plane, ic.out_of_plane_rate, mi.nz, &ModalIntegrals::modeZ);
       // Spin about the tether line is a whirl of the transverse modes (docs/theory.md 3.3).
       const double spin = ic.yaw_rate;
       for (int j = 0; j < std::min(mi.ny, mi.nz); ++j) {
-        const double dy = pos[2 + mi.nx + j], dz = pos[2 + mi.nx + mi.ny + j];
-        vel[2 + mi.nx + j] += -spin * dz;
-        vel[2 + mi.nx + mi.ny + j] += spin * dy;
+        const double dy = delta[mi.modeY(j)], dz = delta[mi.modeZ(j)];
+        deltadot[mi.modeY(j)] += -spin * dz;
+        deltadot[mi.modeZ(j)] += spin * dy;
       }
       if (ic.longitudinal_equilibrium)
-        for (int j = 0; j < mi.nx; ++j)
-          eq_index.push_back(static_cast<int>(pos - y.data()) + 2 + j);
+        for (int j = 0; j < mi.nx; ++j) eq_index.push_back(L.modal.start + mi.modeX(j));
     } else {
       const Mat3 T = rotation321(ic.pitch, ic.roll, ic.yaw);
       const Quat q(T);
-      pos[0] = q.w();
-      pos[1] = q.x();
-      pos[2] = q.y();
-      pos[3] = q.z();
+      double* q_wxyz = L.attitude.of(y.data());
+      q_wxyz[0] = q.w();
+      q_wxyz[1] = q.x();
+      q_wxyz[2] = q.y();
+      q_wxyz[3] = q.z();
       const Vec3 w = T.transpose() * Vec3(0, 0, orbit_rate) +
                      bodyRates321(ic.roll, ic.yaw, ic.pitch_rate, ic.roll_rate, ic.yaw_rate);
-      for (int i = 0; i < 3; ++i) vel[i] = w[i];
+      Vec3::Map(L.angular_rate.of(y.data())) = w;
     }
   }
   placeFirstLink(model, y);

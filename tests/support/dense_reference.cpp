@@ -7,7 +7,7 @@ namespace tethys::testing {
 DenseSystem assembleDense(const Model& model, const Workspace& ws) {
   const int n = model.numLinks();
   std::vector<int> row(n + 1, 0);
-  for (int k = 0; k < n; ++k) row[k + 1] = row[k] + model.links[k].nv;
+  for (int k = 0; k < n; ++k) row[k + 1] = row[k] + model.links[k].nv();
   const int nt = row[n], nq = model.nvel;
   DenseSystem d;
   d.J = MatX::Zero(nt, nq);
@@ -17,12 +17,12 @@ DenseSystem assembleDense(const Model& model, const Workspace& ws) {
   for (int k = 0; k < n; ++k) {
     const LinkModel& lm = model.links[k];
     const LinkCache& lc = ws.links[k];
-    const int r = row[k], nv = lm.nv;
+    const int r = row[k], nv = lm.nv();
     d.Mt.block(r, r, nv, nv) = lc.M;
     d.ht.segment(r, nv) = lc.h;
     // Free velocities of this link (all but Ddot, except a free first link).
-    int col = lm.vel_offset;
-    if (k == 0 && !model.pinned()) {
+    const int col = lm.layout.velocities.start - model.npos;
+    if (lm.layout.hasRootState()) {
       d.J.block(r, col, 6, 6).setIdentity();
     } else {
       d.J.block(r + 3, col, nv - 3, nv - 3).setIdentity();
@@ -31,8 +31,8 @@ DenseSystem assembleDense(const Model& model, const Workspace& ws) {
       } else {
         const LinkCache& p = ws.links[k - 1];
         const int rp = row[k - 1];
-        d.J.block(r, 0, 3, nq) = p.B * d.J.block(rp, 0, model.links[k - 1].nv, nq);
-        d.c.segment<3>(r) = p.B * d.c.segment(rp, model.links[k - 1].nv) + lc.gamma;
+        d.J.block(r, 0, 3, nq) = p.B * d.J.block(rp, 0, model.links[k - 1].nv(), nq);
+        d.c.segment<3>(r) = p.B * d.c.segment(rp, model.links[k - 1].nv()) + lc.gamma;
       }
     }
   }

@@ -78,22 +78,21 @@ VecX randomState(const Model& model, std::mt19937& rng) {
   VecX y = VecX::Zero(model.stateSize());
   for (int k = 0; k < model.numLinks(); ++k) {
     const LinkModel& lm = model.links[k];
-    double* p = y.data() + lm.pos_offset;
-    double* v = y.data() + model.npos + lm.vel_offset;
-    if (k == 0 && !model.pinned()) {
-      for (int i = 0; i < 3; ++i) {
-        p[i] = uniform(rng, -10, 10);  // deviation from the reference orbit (Encke)
-        v[i] = uniform(rng, -1, 1);
-      }
-      p += 3;
-      v += 3;
+    const LinkLayout& L = lm.layout;
+    double* p_root = L.root_position.of(y.data());
+    double* v_root = L.root_velocity.of(y.data());
+    for (int i = 0; i < L.root_position.size; ++i) {
+      p_root[i] = uniform(rng, -10, 10);  // deviation from the reference orbit (Encke)
+      v_root[i] = uniform(rng, -1, 1);
     }
+    double* p = L.coordinates().of(y.data());
+    double* v = L.rates().of(y.data());
     if (lm.isTether()) {
       p[0] = uniform(rng, -kPi, kPi);
       p[1] = uniform(rng, -1.0, 1.0);
       v[0] = uniform(rng, -0.01, 0.01);
       v[1] = uniform(rng, -0.01, 0.01);
-      for (int i = 2; i < lm.npos; ++i) {
+      for (int i = 2; i < L.coordinates().size; ++i) {
         p[i] = uniform(rng, -2.0, 2.0);
         v[i] = uniform(rng, -0.1, 0.1);
       }

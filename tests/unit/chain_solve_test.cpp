@@ -14,12 +14,12 @@ namespace {
 
 VecX stackedAccelerations(const Model& model, const Workspace& ws) {
   int n = 0;
-  for (const auto& l : model.links) n += l.nv;
+  for (const auto& l : model.links) n += l.nv();
   VecX a(n);
   int r = 0;
   for (int k = 0; k < model.numLinks(); ++k) {
-    a.segment(r, model.links[k].nv) = ws.links[k].vdot;
-    r += model.links[k].nv;
+    a.segment(r, model.links[k].nv()) = ws.links[k].vdot;
+    r += model.links[k].nv();
   }
   return a;
 }
@@ -54,7 +54,7 @@ void checkAgainstDense(bool pinned, bool time_varying, unsigned seed, int modes_
     // Compare each link's block relative to its own scale (blocks mix m/s^2 and rad/s^2).
     int r = 0;
     for (int k = 0; k < model.numLinks(); ++k) {
-      const int nv = model.links[k].nv;
+      const int nv = model.links[k].nv();
       const double scale = dense.segment(r, nv).norm() + 1e-300;
       const double rel = (order_n.segment(r, nv) - dense.segment(r, nv)).norm() / scale;
       worst = std::max(worst, rel);

@@ -124,7 +124,7 @@ TEST(Equilibrium, StationStretchAt200mAnd20km) {
     s.links[1].initial.longitudinal_equilibrium = true;
     const Model model = compile(s);
     const VecX y = initialState(model);
-    const double delta = y[model.links[1].pos_offset + 2];
+    const double delta = y[model.links[1].layout.modal.start];
     const double n2 = std::pow(model.orbit.meanMotion(), 2), EA = 61645.0, rho = 4.9e-3, m2 = 500.0;
     const double R = model.orbit.semiMajorAxis(), mu = model.orbit.mu();
     double ritz = 0.0;
@@ -165,7 +165,7 @@ TEST(Equilibrium, FreeDumbbellRelativeToItsCentreOfMass) {
     for (auto& link : s.links) link.initial.pitch_rate = spin_deg_s * kDegToRad;
     const Model model = compile(s);
     const VecX y = initialState(model);
-    const double delta = y[model.links[1].pos_offset + 2];
+    const double delta = y[model.links[1].layout.modal.start];
     const double n = model.orbit.meanMotion(), W = n + spin_deg_s * kDegToRad;
     const double EA = 61645.0, rho = 3.0e-3, m = 200.0;
     const double closed = (W * W + 2 * n * n) * l * (m / 2 + rho * l / 12) * l / EA;

@@ -27,7 +27,7 @@ Geometry place(const Model& model, const VecX& y, double t) {
   Vec3 D = Vec3::Zero();
   for (int k = 0; k < model.numLinks(); ++k) {
     const LinkModel& lm = model.links[k];
-    const double* p = y.data() + lm.pos_offset + ((k == 0 && !model.pinned()) ? 3 : 0);
+    const double* p = lm.layout.coordinates().of(y.data());
     Mat3 T;
     if (lm.isTether())
       T = (Eigen::AngleAxisd(p[0], Vec3::UnitZ()) * Eigen::AngleAxisd(p[1], Vec3::UnitY()))
@@ -59,15 +59,13 @@ Geometry place(const Model& model, const VecX& y, double t) {
 VecX positionRates(const Model& model, const VecX& y, const VecX& v) {
   VecX yd = VecX::Zero(model.stateSize());
   for (int k = 0; k < model.numLinks(); ++k) {
-    const LinkModel& lm = model.links[k];
-    int p = lm.pos_offset, w = lm.vel_offset;
-    if (k == 0 && !model.pinned()) {
-      for (int i = 0; i < 3; ++i) yd[i] = v[i];
-      p += 3;
-      w += 3;
-    }
-    if (lm.isTether()) {
-      for (int i = 0; i < lm.npos; ++i) yd[p + i] = v[w + i];
+    const LinkLayout& L = model.links[k].layout;
+    // v holds the state's velocities: index = state index - npos.
+    for (int i = 0; i < L.root_position.size; ++i)
+      yd[L.root_position.start + i] = v[L.root_velocity.start - model.npos + i];
+    const int p = L.coordinates().start, w = L.rates().start - model.npos;
+    if (model.links[k].isTether()) {
+      for (int i = 0; i < L.coordinates().size; ++i) yd[p + i] = v[w + i];
     } else {
       const Quat q(y[p], y[p + 1], y[p + 2], y[p + 3]);
       const Quat qd = q * Quat(0.0, v[w], v[w + 1], v[w + 2]);
@@ -90,7 +88,7 @@ std::vector<Vec3> materialPoints(const Model& model, const VecX& y0, const VecX&
   std::vector<Vec3> pts;
   for (int k = 0; k < model.numLinks(); ++k) {
     const LinkModel& lm = model.links[k];
-    const double* p = y.data() + lm.pos_offset + ((k == 0 && !model.pinned()) ? 3 : 0);
+    const double* p = lm.layout.coordinates().of(y.data());
     if (lm.isTether()) {
       const ModalIntegrals& mi = lm.tether.modal();
       const double l0 = lm.tether.length(t).value, l1 = lm.tether.length(t + s).value;
@@ -126,7 +124,9 @@ double kineticEnergy(const Model& model, const VecX& y, const VecX& v, double t)
   const auto v1 = velocities(h), v2 = velocities(h / 2);
   // A pinned first link's orbital velocity is prescribed: it enters only the linear and constant
   // terms of K, which the polarization identity removes, so leave it out to avoid cancellation.
-  const Vec3 D0dot = model.pinned() ? Vec3::Zero() : Vec3(v[0], v[1], v[2]);
+  const LinkLayout& L0 = model.links[0].layout;
+  const Vec3 D0dot =
+      L0.hasRootState() ? Vec3(v.segment<3>(L0.root_velocity.start - model.npos)) : Vec3::Zero();
   double K = 0.0;
   size_t idx = 0;
   for (int k = 0; k < model.numLinks(); ++k) {
@@ -137,7 +137,7 @@ double kineticEnergy(const Model& model, const VecX& y, const VecX& v, double t)
       for (size_t q = 0; q < xs.size(); ++q) K += 0.5 * rho * l * ws[q] * vel(idx++).squaredNorm();
     } else {
       const RigidModel& rm = lm.rigid;
-      const int w = lm.vel_offset + ((k == 0 && !model.pinned()) ? 3 : 0);
+      const int w = lm.layout.angular_rate.start - model.npos;
       const Vec3 omega(v[w], v[w + 1], v[w + 2]);
       const Vec3 c = rm.first_moment_B / rm.mass;
       const Mat3 Icm =

@@ -86,7 +86,7 @@ TEST(MemorySafety, NonFiniteStateGivesNonFiniteDerivative) {
     const Model model = compile(testing::stss3(1000.0, modes, FirstLinkMode::kPinned));
     Workspace ws(model);
     VecX y = initialState(model), ydot(model.stateSize());
-    y[model.links[1].pos_offset] = std::numeric_limits<double>::quiet_NaN();
+    y[model.links[1].layout.attitude.start] = std::numeric_limits<double>::quiet_NaN();
     EXPECT_FALSE(evaluateDerivative(model, ws, 0.0, y.data(), ydot.data())) << modes;
   }
 }

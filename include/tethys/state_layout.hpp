@@ -1,0 +1,48 @@
+// Where each link's coordinates sit in the state vector (docs/theory.md 4.1, "State layout").
+//
+// y = [all positions; all velocities]. Each link owns one contiguous run of positions and one of
+// velocities; within them its coordinates have names (in the spirit of MuJoCo's *_adr/*_num and
+// Pinocchio's idx_q/nq). Everything that reads or writes the state goes through these slices, so
+// a new state (a controlled reel length, an offset) is one change in compile's layout step.
+#pragma once
+
+namespace tethys {
+
+/// A contiguous range of the state vector: indices [start, start + size), absolute in y.
+struct StateSlice {
+  int start = 0;
+  int size = 0;
+  bool empty() const { return size == 0; }
+  int end() const { return start + size; }
+  double* of(double* y) const { return y + start; }
+  const double* of(const double* y) const { return y + start; }
+};
+
+struct LinkLayout {
+  /// Link 0 of a free chain only (Encke's form): its origin's deviation from the reference orbit,
+  /// D - r_ref(t) [m] and Ddot - v_ref(t) [m/s], P axes. Empty for every other link (their
+  /// origin follows from the parent's: eqs. 26 and 34).
+  StateSlice root_position, root_velocity;
+  /// Rigid: the quaternion (w, x, y, z) of body -> P. Tether: pitch and roll (alpha, beta) [rad]
+  /// of the tether frame, T = Rz(alpha) Ry(beta).
+  StateSlice attitude;
+  /// Rigid: omega in body axes [rad/s]. Tether: (alphadot, betadot) [rad/s].
+  StateSlice angular_rate;
+  /// Tether: the modal coordinates delta [m] (longitudinal, then in-plane, then out-of-plane;
+  /// ModalIntegrals::modeX/Y/Z index them) and their rates [m/s]. Empty for a rigid link.
+  StateSlice modal, modal_rate;
+  /// The link's whole runs (the slices above, in this order).
+  StateSlice positions, velocities;
+  /// Size of the link velocity v = (Ddot, rates): 6 (rigid) or 5 + nf (tether).
+  int nv = 0;
+
+  bool hasRootState() const { return !root_position.empty(); }
+  /// The link velocity's entries held in the state are v[firstStateVelocity() .. nv): Ddot is a
+  /// state only for a free first link.
+  int firstStateVelocity() const { return hasRootState() ? 0 : 3; }
+  /// The link's own coordinates (attitude, then modal) and their rates, contiguous.
+  StateSlice coordinates() const { return {attitude.start, attitude.size + modal.size}; }
+  StateSlice rates() const { return {angular_rate.start, angular_rate.size + modal_rate.size}; }
+};
+
+}  // namespace tethys

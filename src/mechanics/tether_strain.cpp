@@ -1,0 +1,272 @@
+// The tether's elastic terms: the strain energy of eqs. (18)-(19), the structural damping of
+// eqs. (20)-(21) and their generalized forces on the modal coordinates, for the polynomial
+// (taut) model by contractions of the precomputed tensors A2, A3, A4 and for the tension-only
+// model by quadrature (docs/theory.md 3.2, 3.4, 4.4).
+#include <cmath>
+#include <limits>
+
+#include "links.hpp"
+
+namespace tethys::detail {
+
+namespace {
+
+// out[j] = sum_{k,m} A3[j,k,m] r1[k] r2[m]      (int U_j' b1 b2 dxi)
+void contractA3x(const ModalIntegrals& mi, const VecX& r1, int n1, const VecX& r2, int n2,
+                 double scale, double* out) {
+  for (int j = 0; j < mi.nx; ++j) {
+    double s = 0.0;
+    for (int k = 0; k < n1; ++k)
+      for (int m = 0; m < n2; ++m) s += mi.a3at(j, k, m) * r1[k] * r2[m];
+    out[j] += scale * s;
+  }
+}
+// out[k] = sum_{j,m} A3[j,k,m] p[j] r[m]        (int a b V_k' dxi)
+void contractA3t(const ModalIntegrals& mi, const double* p, const VecX& r, int nr, int nout,
+                 double scale, double* out) {
+  for (int k = 0; k < nout; ++k) {
+    double s = 0.0;
+    for (int j = 0; j < mi.nx; ++j)
+      for (int m = 0; m < nr; ++m) s += mi.a3at(j, k, m) * p[j] * r[m];
+    out[k] += scale * s;
+  }
+}
+// out[k] = sum A4[k,m,n,q] r1[m] r2[n] r3[q]
+void contractA4(const ModalIntegrals& mi, const VecX& r1, const VecX& r2, const VecX& r3, int nout,
+                double scale, double* out) {
+  const int nt = mi.nt;
+  for (int k = 0; k < nout; ++k) {
+    double s = 0.0;
+    for (int m = 0; m < nt; ++m) {
+      if (r1[m] == 0.0) continue;
+      for (int n = 0; n < nt; ++n) {
+        const double rr = r1[m] * r2[n];
+        if (rr == 0.0) continue;
+        for (int q = 0; q < nt; ++q) s += mi.a4at(k, m, n, q) * rr * r3[q];
+      }
+    }
+    out[k] += scale * s;
+  }
+}
+
+// The quartic terms of the transverse strain energy come in pairs that share their first two
+// indices: sum A4[k,m,n,q] (a_m b_n + c_m d_n) e_q. Contracting A4 once with the nt x nt matrix
+// P = a b^T + c d^T gives Q (nt x nt, Q[k][q] = sum_mn A4[k,m,n,q] P[m][n]), from which each
+// output direction is one product Q e: nt^4 + 2 nt^2 operations instead of 4 nt^4.
+void pairA4(const ModalIntegrals& mi, const VecX& a, const VecX& b, const VecX& c, const VecX& d,
+            MatX& P, MatX& Q) {
+  const int nt = mi.nt;
+  P.noalias() = a * b.transpose();
+  P.noalias() += c * d.transpose();
+  Q.setZero();
+  const double* A4 = mi.a4.data();
+  for (int k = 0; k < nt; ++k)
+    for (int m = 0; m < nt; ++m)
+      for (int n = 0; n < nt; ++n) {
+        const double p = P(m, n);
+        if (p == 0.0) continue;
+        const double* row = A4 + ((k * nt + m) * nt + n) * nt;
+        for (int q = 0; q < nt; ++q) Q(k, q) += row[q] * p;
+      }
+}
+// out[k] += scale * sum_q Q[k][q] e[q] for k < nout.
+void applyPair(const MatX& Q, const VecX& e, int nout, double scale, double* out) {
+  for (int k = 0; k < nout; ++k) out[k] += scale * Q.row(k).dot(e);
+}
+
+// Split delta (x, y, z blocks) into zero-padded vectors of length nt for the transverse parts.
+void transverse(const ModalIntegrals& mi, const VecX& delta, VecX& y, VecX& z) {
+  y.setZero();
+  z.setZero();
+  for (int j = 0; j < mi.ny; ++j) y[j] = delta[mi.modeY(j)];
+  for (int j = 0; j < mi.nz; ++j) z[j] = delta[mi.modeZ(j)];
+}
+
+// The one contraction skeleton of the quartic strain energy's derivatives (eq. 19). For the
+// x-part u of one vector and the transverse parts (r, s) of delta and (r2, s2) of a second
+// vector (delta again for the strain gradient, deltadot for the damping force):
+//   out_x = k[0] A2 u + k[1] (A3(., r, r2) + A3(., s, s2))
+//   out_y = k[2] A3(u, ., r) + k[3] A4(., r r2^T + s s2^T) r,   out_z likewise with s.
+// The scales k are what distinguish the two uses (strainGradient, dampingForce).
+void quarticGradient(const ModalIntegrals& mi, const VecX& whole, const VecX& r, const VecX& s,
+                     const VecX& r2, const VecX& s2, const double k[4], TetherCache& tc,
+                     VecX& out) {
+  out.setZero();
+  const double* u = whole.data();
+  double* ox = out.data();
+  double* oy = out.data() + mi.modeY(0);
+  double* oz = out.data() + mi.modeZ(0);
+  for (int j = 0; j < mi.nx; ++j) ox[j] = k[0] * mi.a2.row(j).dot(whole.head(mi.nx));
+  contractA3x(mi, r, mi.nt, r2, mi.nt, k[1], ox);
+  contractA3x(mi, s, mi.nt, s2, mi.nt, k[1], ox);
+  if (mi.ny + mi.nz > 0) pairA4(mi, r, r2, s, s2, tc.work_tt1, tc.work_tt2);
+  if (mi.ny > 0) {
+    contractA3t(mi, u, r, mi.nt, mi.ny, k[2], oy);
+    applyPair(tc.work_tt2, r, mi.ny, k[3], oy);
+  }
+  if (mi.nz > 0) {
+    contractA3t(mi, u, s, mi.nt, mi.nz, k[2], oz);
+    applyPair(tc.work_tt2, s, mi.nz, k[3], oz);
+  }
+}
+
+// d/d(delta) of V_e (eq. 19) with eps = a/l + (b^2 + c^2)/(2 l^2), into grad (nf).
+void strainGradient(const TetherModel& tm, TetherCache& tc, VecX& grad) {
+  const ModalIntegrals& mi = tm.modal();
+  const double l = tc.l, EA = tm.ea;
+  transverse(mi, tc.delta, tc.work_t1, tc.work_t2);
+  const double k[4] = {EA / l, EA / (2 * l * l), EA / (l * l), EA / (2 * l * l * l)};
+  quarticGradient(mi, tc.delta, tc.work_t1, tc.work_t2, tc.work_t1, tc.work_t2, k, tc, grad);
+}
+
+// Q_d = -dW/d(deltadot), W = EA eta/(2 omega) int eps_dot^2 dx with eps_dot at fixed l.
+void dampingForce(const TetherModel& tm, TetherCache& tc, VecX& q) {
+  const ModalIntegrals& mi = tm.modal();
+  q.setZero();
+  if (tm.damping == 0.0 || mi.nf() == 0) return;
+  const double l = tc.l;
+  const double c = tm.ea * tm.damping / tetherDampingFrequency(tm, l);
+  transverse(mi, tc.delta, tc.work_t1, tc.work_t2);
+  transverse(mi, tc.deltadot, tc.work_t3, tc.work_t4);
+  const double k[4] = {-c / l, -c / (l * l), -c / (l * l), -c / (l * l * l)};
+  quarticGradient(mi, tc.deltadot, tc.work_t1, tc.work_t2, tc.work_t3, tc.work_t4, k, tc, q);
+}
+
+// Strain of eq. (18) at the Gauss nodes: a/l + (b^2 + c^2)/(2 l^2), from delta (or its rates).
+// (Column by column: with one to a few modes a general matrix-vector product costs more in its
+// call than in its arithmetic.)
+void nodeFields(const ModalIntegrals& mi, const VecX& d, VecX& a, VecX& b, VecX& c) {
+  a.setZero();
+  b.setZero();
+  c.setZero();
+  for (int j = 0; j < mi.nx; ++j) a += d[j] * mi.quad_ud.col(j);
+  for (int j = 0; j < mi.ny; ++j) b += d[mi.modeY(j)] * mi.quad_vd.col(j);
+  for (int j = 0; j < mi.nz; ++j) c += d[mi.modeZ(j)] * mi.quad_vd.col(j);
+}
+
+// Tension-only tether: V_e = EA/2 int max(eps, 0)^2 dx (C^1, so energy stays consistent) by
+// Gauss quadrature; gradient into grad. Returns V_e.
+double strainTensionOnly(const TetherModel& tm, TetherCache& tc, VecX* grad) {
+  const ModalIntegrals& mi = tm.modal();
+  const double l = tc.l, EA = tm.ea;
+  nodeFields(mi, tc.delta, tc.q_a, tc.q_b, tc.q_c);
+  double V = 0.0;
+  if (grad) grad->setZero();
+  for (int q = 0; q < tc.q_a.size(); ++q) {
+    const double b = tc.q_b[q], c = tc.q_c[q];
+    const double eps = axialStrain(tc.q_a[q], b, c, l);
+    if (eps <= 0.0) continue;
+    const double w = mi.quad_weight[q];
+    V += 0.5 * EA * l * w * eps * eps;
+    if (!grad) continue;
+    for (int j = 0; j < mi.nx; ++j) (*grad)[mi.modeX(j)] += EA * w * eps * mi.quad_ud(q, j);
+    for (int j = 0; j < mi.ny; ++j) (*grad)[mi.modeY(j)] += EA / l * w * eps * b * mi.quad_vd(q, j);
+    for (int j = 0; j < mi.nz; ++j) (*grad)[mi.modeZ(j)] += EA / l * w * eps * c * mi.quad_vd(q, j);
+  }
+  return V;
+}
+
+// Tension-only damping: W = c/2 int_{eps > 0} eps_dot^2 dx; Q_d = -dW/d(deltadot). Returns W.
+// strain_nodes_ready: tc.q_a, q_b, q_c already hold delta's node fields (strainTensionOnly ran).
+double dampingTensionOnly(const TetherModel& tm, TetherCache& tc, VecX* q_out,
+                          bool strain_nodes_ready = false) {
+  const ModalIntegrals& mi = tm.modal();
+  if (q_out) q_out->setZero();
+  if (tm.damping == 0.0 || mi.nf() == 0) return 0.0;
+  const double l = tc.l;
+  const double cdamp = tm.ea * tm.damping / tetherDampingFrequency(tm, l);
+  if (!strain_nodes_ready) nodeFields(mi, tc.delta, tc.q_a, tc.q_b, tc.q_c);
+  nodeFields(mi, tc.deltadot, tc.q_ad, tc.q_bd, tc.q_cd);
+  double W = 0.0;
+  for (int q = 0; q < tc.q_a.size(); ++q) {
+    const double b = tc.q_b[q], c = tc.q_c[q];
+    const double eps = axialStrain(tc.q_a[q], b, c, l);
+    if (eps <= 0.0) continue;
+    const double w = mi.quad_weight[q];
+    const double epsdot = axialStrainRate(b, c, tc.q_ad[q], tc.q_bd[q], tc.q_cd[q], l);
+    W += 0.5 * cdamp * l * w * epsdot * epsdot;
+    if (!q_out) continue;
+    for (int j = 0; j < mi.nx; ++j) (*q_out)[mi.modeX(j)] -= cdamp * w * epsdot * mi.quad_ud(q, j);
+    for (int j = 0; j < mi.ny; ++j)
+      (*q_out)[mi.modeY(j)] -= cdamp / l * w * epsdot * b * mi.quad_vd(q, j);
+    for (int j = 0; j < mi.nz; ++j)
+      (*q_out)[mi.modeZ(j)] -= cdamp / l * w * epsdot * c * mi.quad_vd(q, j);
+  }
+  return W;
+}
+
+}  // namespace
+
+void tetherElasticForces(const TetherModel& tm, TetherCache& tc) {
+  if (tm.tension_only) {
+    strainTensionOnly(tm, tc, &tc.strain_grad);
+    dampingTensionOnly(tm, tc, &tc.damping_force, /*strain_nodes_ready=*/true);
+  } else {
+    strainGradient(tm, tc, tc.strain_grad);
+    dampingForce(tm, tc, tc.damping_force);
+  }
+}
+
+double tetherStrainEnergy(const TetherModel& tm, const TetherCache& tc) {
+  if (tm.tension_only) {
+    TetherCache scratch = tc;
+    return strainTensionOnly(tm, scratch, nullptr);
+  }
+  return tetherStrainEnergyParts(tm, tc).sum();
+}
+
+Vec3 tetherStrainEnergyParts(const TetherModel& tm, const TetherCache& tc) {
+  const ModalIntegrals& mi = tm.modal();
+  // V_e is a sum of terms homogeneous of degree 2, 3, 4 in delta: evaluate each from its own
+  // contraction (outputs only; allocation allowed here).
+  const double l = tc.l, EA = tm.ea;
+  VecX r(mi.nt), s(mi.nt);
+  transverse(mi, tc.delta, r, s);
+  const VecX px = tc.delta.head(mi.nx);
+  double e2 = px.dot(mi.a2 * px) / l;
+  VecX t3(mi.nx);
+  t3.setZero();
+  contractA3x(mi, r, mi.nt, r, mi.nt, 1.0, t3.data());
+  contractA3x(mi, s, mi.nt, s, mi.nt, 1.0, t3.data());
+  const double e3 = px.dot(t3) / (l * l);
+  VecX q(mi.nt);
+  q.setZero();
+  contractA4(mi, r, r, r, mi.nt, 1.0, q.data());
+  double b4 = r.dot(q);
+  q.setZero();
+  contractA4(mi, r, r, s, mi.nt, 1.0, q.data());
+  double b2c2 = s.dot(q);
+  q.setZero();
+  contractA4(mi, s, s, s, mi.nt, 1.0, q.data());
+  double c4 = s.dot(q);
+  const double e4 = (b4 + 2.0 * b2c2 + c4) / (4.0 * l * l * l);
+  return 0.5 * EA * Vec3(e2, e3, e4);
+}
+
+double tetherDissipation(const TetherModel& tm, const TetherCache& tc) {
+  if (tm.damping == 0.0) return 0.0;
+  TetherCache copy = tc;
+  if (tm.tension_only) return dampingTensionOnly(tm, copy, nullptr);
+  VecX q(tm.modal().nf());
+  dampingForce(tm, copy, q);
+  return -0.5 * q.dot(tc.deltadot);  // W is quadratic in deltadot: Q_d . deltadot = -2 W
+}
+
+double probeStrain(const ModalIntegrals& mi, const double* delta, double l, int i) {
+  const Vec3 slope = mi.probeSlope(i, delta);
+  return axialStrain(slope.x(), slope.y(), slope.z(), l);
+}
+
+double minProbeStrain(const ModalIntegrals& mi, const double* delta, double l, int* where) {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < mi.numProbes(); ++i) {
+    const double eps = probeStrain(mi, delta, l, i);
+    if (eps < lowest) {
+      lowest = eps;
+      if (where) *where = i;
+    }
+  }
+  return lowest;
+}
+
+}  // namespace tethys::detail
