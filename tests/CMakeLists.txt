@@ -7,6 +7,7 @@ target_link_libraries(tethys_test_support PUBLIC tethys::tethys GTest::gtest)
 
 set(TETHYS_UNIT_TESTS
   chain_solve_test
+  gravity_test
   mass_matrix_test
   conservation_test
   frequencies_test
@@ -31,6 +32,8 @@ foreach(t ${TETHYS_UNIT_TESTS})
   if(t STREQUAL "fuzz_replay_test")
     target_sources(${t} PRIVATE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_input.cpp)
   endif()
+  # Leaf tests of private parts (the gravity routine) include them from src/.
+  target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${t} PRIVATE tethys_test_support GTest::gtest_main SUNDIALS::arkode_shared
                                      SUNDIALS::nvecserial_shared)
   add_test(NAME ${t} COMMAND ${t})

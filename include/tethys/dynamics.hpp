@@ -112,11 +112,4 @@ bool applyRateJumps(const Model& model, Workspace& ws, double t, double* y);
 /// The whole pipeline: y -> ydot. Returns false if the state is not finite.
 bool evaluateDerivative(const Model& model, Workspace& ws, double t, const double* y, double* ydot);
 
-/// Gravity of eq. (17) for a body with mass m, first moment S and second moment Pi (about the
-/// frame origin, P axes) at D: potential [J] and force -dV/dD [N].
-double gravityPotential(double mu, double m, const Vec3& S, const Mat3& Pi, const Vec3& D,
-                        Vec3* force);
-/// The part of eq. (17) beyond the point mass, V + mu m / |D|, computed without cancellation.
-double gravityMomentPotential(double mu, const Vec3& S, const Mat3& Pi, const Vec3& D);
-
 }  // namespace tethys

@@ -3,6 +3,7 @@
 // to the reference orbit, which is computed from relative positions and velocities only.
 #include "tethys/invariants.hpp"
 
+#include "../mechanics/gravity.hpp"
 #include "../mechanics/links.hpp"
 
 namespace tethys {
@@ -54,11 +55,10 @@ Invariants computeInvariants(const Model& model, const Workspace& ws) {
       Hp = c.D_rel.cross(Pp) + T * (c.S_B.cross(v_B) + c.J_B * w);
     }
     const Vec3 Sp = c.m * c.D_rel + T * c.S_B;  // first moment about the reference point
-    const Vec3 S_P = T * c.S_B;
-    const Mat3 Pi_P = T * c.Pi_B * T.transpose();
-    const double V = gravityPotential(mu, c.m, S_P, Pi_P, c.D, nullptr);
+    const Vec3 d_B = T.transpose() * c.D;
+    const double V = detail::bodyGravity(mu, c.m, c.S_B, c.Pi_B, T, c.D).potential;
     // V = -mu m / |D| + (moment terms); the point part relative to -mu m / |r_ref| exactly.
-    const double V_moments = gravityMomentPotential(mu, S_P, Pi_P, c.D);
+    const double V_moments = detail::gravityMomentPotential(mu, c.S_B, c.Pi_B, d_B);
     const double V_point_dev = -mu * c.m * inverseDistanceChange(r_ref, c.D_rel);
     inv.gravity += V;
     inv.kinetic += 0.5 * c.m * v_ref.squaredNorm() + v_ref.dot(Pp) + Kp;

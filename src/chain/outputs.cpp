@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "../mechanics/gravity.hpp"
 #include "../mechanics/links.hpp"
 #include "tethys/orbit.hpp"
 
@@ -84,12 +85,10 @@ TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k) {
       m * fieldDot(mi, Cacc, Cs) + rho * ld * Rdot0.dot(s0) - 0.5 * rho * Rdot0.squaredNorm();
   // Gravity: the label form dV_t/dl = rho v(root) + int rho grad v . T s dx.
   const double mu = model.orbit.mu();
-  const Vec3 d_B = T.transpose() * c.D;
-  const double dn = d_B.norm(), id3 = 1.0 / (dn * dn * dn);
-  const Vec3 dhat = d_B / dn;
-  Mat3X Cgrad = mu * id3 * (Mat3::Identity() - 3.0 * dhat * dhat.transpose()) * tc.Cg;
-  Cgrad.col(ModalIntegrals::kOne) += mu * id3 * d_B;
-  fl += rho * (-mu / dn) + m * fieldDot(mi, Cgrad, Cs);
+  const detail::GravityField field = detail::pointMassField(mu, T.transpose() * c.D);
+  Mat3X Cgrad = field.hessian * tc.Cg;
+  Cgrad.col(ModalIntegrals::kOne) += field.gradient;
+  fl += rho * field.potential + m * fieldDot(mi, Cgrad, Cs);
   // Strain energy: V_e = V2 + V3 + V4 with V_n of degree n in delta scaling as l^-(n-1).
   if (!tm.tension_only) {
     const Vec3 Ve = detail::tetherStrainEnergyParts(tm, tc);
@@ -107,9 +106,8 @@ TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k) {
     const LinkCache& p = ws.links[k - 1];
     const Vec3& ps = model.links[k - 1].rigid.stow_point_B;
     const Vec3 vs = p.Ddot + p.T * p.omega_B.cross(ps);
-    const Vec3 rs = p.T * ps;
     fl += 0.5 * rho * vs.squaredNorm();
-    fl -= rho * gravityPotential(mu, 1.0, rs, rs * rs.transpose(), p.D, nullptr);
+    fl -= rho * detail::bodyGravity(mu, 1.0, ps, ps * ps.transpose(), p.T, p.D).potential;
   }
   // Loads and the joint force of the body at the tip (it acts at the tip, dR_tip/dl = T i).
   const LinkLoads& ld_ext = ws.loads[k];

@@ -3,6 +3,7 @@
 // with S and J about the frame origin (the joint). See docs/theory.md, section "Rigid links".
 #include <cmath>
 
+#include "gravity.hpp"
 #include "links.hpp"
 
 namespace tethys::detail {
@@ -43,18 +44,16 @@ void rigidLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& lo
   c.M.block<3, 3>(0, 3) = -TSx;
   c.M.block<3, 3>(3, 0) = -TSx.transpose();
   c.M.block<3, 3>(3, 3) = c.J_B;
-  // Gravity, eq. (17), and its torque about the origin (gradient of the same potential).
-  Vec3 Fg;
-  gravityPotential(mu, c.m, T * c.S_B, T * c.Pi_B * T.transpose(), c.D, &Fg);
-  const Vec3 d_B = T.transpose() * c.D;
-  const double d2 = d_B.squaredNorm(), d = std::sqrt(d2), id3 = 1.0 / (d2 * d), id5 = id3 / d2;
-  const Vec3 tau_g = -mu * id3 * c.S_B.cross(d_B) + 3.0 * mu * id5 * (c.Pi_B * d_B).cross(d_B);
+  // Gravity, eq. (17) (T 9): force on the origin (P) and torque about it (body axes).
+  const BodyGravity g = bodyGravity(mu, c.m, c.S_B, c.Pi_B, T, c.D);
+  const Vec3& Fg = g.force;
   // Generalized forces minus velocity terms (Lagrange with time-varying m, S, J).
   const Vec3 v_B = T.transpose() * c.Ddot;
   c.h.head<3>() =
       Fg + loads.force - T * (w.cross(w.cross(c.S_B)) + w.cross(c.Sdot_B)) - c.mdot * c.Ddot;
-  c.h.segment<3>(3) = tau_g + loads.torque_B + loads.point_B.cross(T.transpose() * loads.force) -
-                      w.cross(c.J_B * w) - c.Jdot_B * w - c.Sdot_B.cross(v_B);
+  c.h.segment<3>(3) = g.torque_B + loads.torque_B +
+                      loads.point_B.cross(T.transpose() * loads.force) - w.cross(c.J_B * w) -
+                      c.Jdot_B * w - c.Sdot_B.cross(v_B);
   // Next joint: velocity of the attachment point = Ddot + T (omega x p) + T pdot.
   c.B.leftCols<3>().setIdentity();
   c.B.rightCols<3>() = -T * skew(c.p_B);

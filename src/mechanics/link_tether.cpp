@@ -6,6 +6,7 @@
 // so the integrals are products with the precomputed Gram matrix (no quadrature here).
 #include <cmath>
 
+#include "gravity.hpp"
 #include "links.hpp"
 #include "tethys/orbit.hpp"
 
@@ -108,9 +109,8 @@ void tetherLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& l
   // f = -a_b + gravity = -(K g + 2 w x gdot + gddot_bias) + uniform terms, one product each.
   const Mat3 Wx = skew(w);
   const Vec3 d_B = T.transpose() * c.D;
-  const double d2 = d_B.squaredNorm(), id3 = 1.0 / (d2 * std::sqrt(d2));
-  const Vec3 dhat = d_B / std::sqrt(d2);
-  const Mat3 gravity_gradient = mu * id3 * (Mat3::Identity() - 3.0 * dhat * dhat.transpose());
+  const GravityField field = pointMassField(mu, d_B);
+  const Mat3& gravity_gradient = field.hessian;
   const Mat3 K_inertial = skew(tc.omegadot_bias_B) + Wx * Wx;
   tc.Cf.noalias() = -(K_inertial + gravity_gradient) * tc.Cg;
   tc.Cf.noalias() -= (2.0 * Wx) * tc.Cgd;
@@ -118,7 +118,7 @@ void tetherLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& l
   // -int a_b dxi (for the Ddot equation): the mean of the inertial part alone.
   const Vec3 inertial_mean = tc.Cf * mi.mean + gravity_gradient * (c.S_B / m);  // S = m int g
   const Vec3 dist_B = T.transpose() * loads.distributed / tm.density;  // uniform load per mass
-  tc.Cf.col(ModalIntegrals::kOne) += dist_B - mu * id3 * d_B;
+  tc.Cf.col(ModalIntegrals::kOne) += dist_B - field.gradient;
   gramProduct(mi.gram, tc.Cf, tc.GCfT);
   const Mat3 X = fieldOuter(tc.Cg, tc.GCfT);  // int g f^T dxi
   const Vec3 gxf = crossOfOuter(X);
@@ -157,8 +157,7 @@ void tetherLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& l
   c.M.block(kTetherModalVelocity, 3, nf, 2) = c.M.block(3, kTetherModalVelocity, 2, nf).transpose();
 
   // Generalized forces minus velocity terms.
-  Vec3 Fg;
-  gravityPotential(mu, m, T * c.S_B, T * c.Pi_B * T.transpose(), c.D, &Fg);
+  const Vec3 Fg = bodyGravity(mu, m, c.S_B, c.Pi_B, T, c.D).force;  // T 9
   // Mass entering at the root carries the root's material velocity (boundary term of
   // d/dt dK/dqdot over a growing domain): Rdot(0) = Ddot + ldot T (i + Phi'(0) delta / l).
   const Vec3 Rdot0 = c.Ddot + tc.ldot * T * endTangent(mi, tc, 0);
