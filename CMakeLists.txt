@@ -25,7 +25,7 @@ find_package(yaml-cpp CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 
 add_library(tethys
-  src/model/profile.cpp
+  src/profile/profile.cpp
   src/model/compile.cpp
   src/model/initial_state.cpp
   src/mechanics/modal_integrals.cpp
@@ -38,6 +38,7 @@ add_library(tethys
   src/chain/chain_solve.cpp
   src/chain/invariants.cpp
   src/chain/outputs.cpp
+  src/integrate/events.cpp
   src/integrate/simulate.cpp
   src/io/scenario_yaml.cpp
   src/io/results_writer.cpp

@@ -86,30 +86,28 @@ struct LinkCache {
 };
 
 struct Workspace {
-  explicit Workspace(const Model& model);
+  /// loads: the user's load function, called in every evaluation (optional).
+  explicit Workspace(const Model& model, LoadFunction loads = {});
   std::vector<LinkCache> links;
   std::vector<LinkLoads> loads;
-  LoadFunction load_function;  // optional
-  double t = 0.0;              // [s] time of the last computePositions
-  bool left_limit = false;     // prescribed profiles at t as limits from before t
-  /// End of the current integration segment [s]: at t >= segment_end the prescribed profiles are
-  /// evaluated as limits from before (the step that lands on a breakpoint must not see the jump).
-  double segment_end = 1e300;
-  OrbitState orbit_state;  // pinned first link: its orbit at t
+  LoadFunction load_function;
+  // Set by every evaluation from its arguments (read by the stages after computePositions):
+  double t = 0.0;                          // [s]
+  ProfileSide side = ProfileSide::kAfter;  // the prescribed profiles' side at t (profile.hpp)
+  OrbitState orbit_state;                  // the reference orbit at t
 };
 
-void computePositions(const Model& model, Workspace& ws, double t, const double* y);
+/// `side` picks the one-sided limit of the prescribed lengths and offsets where t is one of
+/// their breakpoints (Model::breakpoints()); elsewhere it changes nothing.
+void computePositions(const Model& model, Workspace& ws, double t, const double* y,
+                      ProfileSide side = ProfileSide::kAfter);
 void computeVelocities(const Model& model, Workspace& ws, const double* y);
 void computeLinkTerms(const Model& model, Workspace& ws);
 void solveChain(const Model& model, Workspace& ws);
 
-/// Velocity jump at a time where prescribed length rates jump (the ends of a linear or
-/// exponential deployment): the reel's impulse acts on the lengths only, so the generalized
-/// momenta of the free coordinates are continuous, M dv = -(dp/dldot) dldot, solved by the same
-/// O(N) sweep as the accelerations. Updates the velocities in y; returns true if anything jumped.
-bool applyRateJumps(const Model& model, Workspace& ws, double t, double* y);
-
-/// The whole pipeline: y -> ydot. Returns false if the state is not finite.
-bool evaluateDerivative(const Model& model, Workspace& ws, double t, const double* y, double* ydot);
+/// The whole pipeline: y -> ydot (side as for computePositions). Returns false if the state is
+/// not finite.
+bool evaluateDerivative(const Model& model, Workspace& ws, double t, const double* y, double* ydot,
+                        ProfileSide side = ProfileSide::kAfter);
 
 }  // namespace tethys

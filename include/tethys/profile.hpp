@@ -18,6 +18,14 @@ inline double breakpointTolerance(double b) {
   return 1e-12 * std::max(1.0, std::abs(b));
 }
 
+/// Which one-sided limit a profile gives at a breakpoint, where its derivatives jump. An
+/// integration segment that ends at a breakpoint is evaluated from before it; every other
+/// caller (outputs, the next segment, a library user) gets the limit from after it.
+enum class ProfileSide {
+  kAfter,   // the limit from after t (the default)
+  kBefore,  // the limit from before t
+};
+
 /// Value and first two time derivatives of a prescribed scalar.
 struct ProfileSample {
   double value = 0.0;  // [unit]
@@ -47,9 +55,9 @@ class Profile {
   /// Throws std::invalid_argument unless times are strictly increasing and sizes match (>= 2).
   static Profile table(std::vector<double> times, std::vector<double> values);
 
-  /// Value and derivatives at t. At a breakpoint the derivatives jump: `left_limit` asks for the
-  /// limit from before t (an integration segment that ends at t), otherwise the limit from after.
-  ProfileSample operator()(double t, bool left_limit = false) const;
+  /// Value and derivatives at t. At a breakpoint (within breakpointTolerance) the derivatives
+  /// jump: `side` says which one-sided limit to return.
+  ProfileSample operator()(double t, ProfileSide side = ProfileSide::kAfter) const;
   Kind kind() const { return kind_; }
   bool isConstant() const { return kind_ == Kind::kConstant; }
   /// [Hz] of a sinusoid; 0 for every other kind.
@@ -73,7 +81,8 @@ class Profile {
 struct VectorProfile {
   Profile x = Profile::constant(0.0), y = Profile::constant(0.0), z = Profile::constant(0.0);
   static VectorProfile constant(const Vec3& v);
-  void evaluate(double t, Vec3& value, Vec3& rate, Vec3& accel, bool left_limit = false) const;
+  void evaluate(double t, Vec3& value, Vec3& rate, Vec3& accel,
+                ProfileSide side = ProfileSide::kAfter) const;
   bool isConstant() const { return x.isConstant() && y.isConstant() && z.isConstant(); }
   std::vector<double> breakpoints() const;
 };

@@ -1,6 +1,5 @@
 // The joint forces of the chain (eqs. 49-52): per-link solves with the link's mass matrix, then
-// a block-tridiagonal (Thomas) sweep in the 3 x 3 joint forces, and the momentum-conserving
-// velocity jump at an impulsive change of a reel rate.
+// a block-tridiagonal (Thomas) sweep in the 3 x 3 joint forces.
 #include <cassert>
 #include <limits>
 
@@ -171,54 +170,6 @@ void solveChain(const Model& model, Workspace& ws) {
   bool definite = true;
   for (int k = 0; k < n; ++k) definite = detail::eliminateJoint(model, ws, k) && definite;
   for (int k = n - 1; k >= 0; --k) detail::substituteJoint(model, ws, k, definite);
-}
-
-bool applyRateJumps(const Model& model, Workspace& ws, double t, double* y) {
-  const int n = model.numLinks();
-  bool any = false;
-  for (const LinkModel& lm : model.links)
-    if (lm.isTether() && lm.tether.length.rateJump(t) != 0.0) any = true;
-  if (!any) return false;
-  // The state before the jump: the profiles as limits from before t.
-  const double segment_end = ws.segment_end;
-  ws.segment_end = t;
-  computePositions(model, ws, t, y);
-  computeVelocities(model, ws, y);
-  computeLinkTerms(model, ws);  // M and B (h and gamma are replaced below)
-  for (int k = 0; k < n; ++k) {
-    const LinkModel& lm = model.links[k];
-    LinkCache& c = ws.links[k];
-    c.h.setZero();
-    c.gamma.setZero();
-    if (k > 0 && model.links[k - 1].isTether()) {  // the tip moves with ldot: T i dldot
-      const LinkCache& p = ws.links[k - 1];
-      c.gamma = p.T.col(0) * model.links[k - 1].tether.length.rateJump(t);
-    }
-    if (!lm.isTether()) continue;
-    const double dl = lm.tether.length.rateJump(t);
-    if (dl == 0.0) continue;
-    // The link's momentum changes by m int (dR/dq)^T T s dxi dldot at fixed velocities.
-    const ModalIntegrals& mi = lm.tether.modal();
-    const TetherCache& tc = c.tether;
-    Mat3X Cs;
-    detail::materialLengthField(mi, tc, Cs);
-    MatX3 GCsT(mi.nb, 3);
-    detail::gramProduct(mi.gram, Cs, GCsT);
-    const Vec3 gxs = detail::crossOfOuter(detail::fieldOuter(tc.Cg, GCsT));  // int g x s
-    c.h.head<3>() = -c.m * dl * (c.T * (Cs * mi.mean));
-    c.h.segment<2>(3) = -c.m * dl * (tc.E.transpose() * gxs);
-    detail::modalForces(mi, GCsT, -c.m * dl, c.h.data() + detail::kTetherModalVelocity);
-  }
-  solveChain(model, ws);  // vdot now holds the velocity jumps
-  ws.segment_end = segment_end;
-  for (int k = 0; k < n; ++k) {
-    const LinkLayout& L = model.links[k].layout;
-    const VecX& dv = ws.links[k].vdot;
-    double* v = L.velocities.of(y);
-    const int first = L.firstStateVelocity();  // a free first link's Ddot is a state
-    for (int i = first; i < L.nv; ++i) v[i - first] += dv[i];
-  }
-  return true;
 }
 
 }  // namespace tethys

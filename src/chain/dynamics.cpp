@@ -3,6 +3,7 @@
 // enters only through the joint forces lambda_k (chain_solve.cpp; docs/theory.md 4.2).
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "../mechanics/links.hpp"
 #include "passes.hpp"
@@ -10,7 +11,8 @@
 
 namespace tethys {
 
-Workspace::Workspace(const Model& model) : links(model.links.size()), loads(model.links.size()) {
+Workspace::Workspace(const Model& model, LoadFunction load_fn)
+    : links(model.links.size()), loads(model.links.size()), load_function(std::move(load_fn)) {
   for (size_t k = 0; k < model.links.size(); ++k) {
     const LinkModel& lm = model.links[k];
     LinkCache& c = links[k];
@@ -68,9 +70,9 @@ Workspace::Workspace(const Model& model) : links(model.links.size()), loads(mode
 
 namespace detail {
 
-void beginEvaluation(const Model& model, Workspace& ws, double t) {
+void beginEvaluation(const Model& model, Workspace& ws, double t, ProfileSide side) {
   ws.t = t;
-  ws.left_limit = t >= ws.segment_end - breakpointTolerance(ws.segment_end);
+  ws.side = side;
   // The reference Kepler orbit: the pinned link follows it; a free first link is integrated as
   // its deviation from it (Encke), so that rounding in a 7000 km position does not accumulate.
   ws.orbit_state = model.orbit.at(t);
@@ -91,7 +93,7 @@ void linkPositions(const Model& model, Workspace& ws, int k, const double* y) {
   }
   c.D = ws.orbit_state.r + c.D_rel;
   if (lm.isTether()) {
-    const ProfileSample ls = lm.tether.length(t, ws.left_limit);
+    const ProfileSample ls = lm.tether.length(t, ws.side);
     c.tether.l = ls.value;
     c.tether.ldot = ls.rate;
     c.tether.lddot = ls.accel;
@@ -103,7 +105,7 @@ void linkPositions(const Model& model, Workspace& ws, int k, const double* y) {
     rigidMassProperties(model, k, ws, c);
     if (k + 1 < n) {
       // Attachment of the next link on this body, eq. (26) d_{k+1}(t), body axes.
-      model.links[k + 1].attachment.evaluate(t, c.p_B, c.pdot_B, c.pddot_presc_B, ws.left_limit);
+      model.links[k + 1].attachment.evaluate(t, c.p_B, c.pdot_B, c.pddot_presc_B, ws.side);
     } else {
       c.p_B.setZero();
       c.pdot_B.setZero();
@@ -162,8 +164,9 @@ void linkTerms(const Model& model, Workspace& ws, int k) {
 
 }  // namespace detail
 
-void computePositions(const Model& model, Workspace& ws, double t, const double* y) {
-  detail::beginEvaluation(model, ws, t);
+void computePositions(const Model& model, Workspace& ws, double t, const double* y,
+                      ProfileSide side) {
+  detail::beginEvaluation(model, ws, t, side);
   for (int k = 0; k < model.numLinks(); ++k) detail::linkPositions(model, ws, k, y);
 }
 
@@ -215,10 +218,10 @@ void writeLinkDerivative(const Model& model, const Workspace& ws, int k, const d
 
 }  // namespace
 
-bool evaluateDerivative(const Model& model, Workspace& ws, double t, const double* y,
-                        double* ydot) {
+bool evaluateDerivative(const Model& model, Workspace& ws, double t, const double* y, double* ydot,
+                        ProfileSide side) {
   const int n = model.numLinks();
-  detail::beginEvaluation(model, ws, t);
+  detail::beginEvaluation(model, ws, t, side);
   bool definite = true;
   // Outward pass. User loads see the whole chain's kinematics, so with a load function the
   // kinematics run as a pass of their own first; the arithmetic is the same either way.

@@ -10,8 +10,8 @@
 
 namespace tethys::detail {
 
-/// Time, one-sided profile flag and the reference orbit at t, for the steps below.
-void beginEvaluation(const Model& model, Workspace& ws, double t);
+/// Time, profile side and the reference orbit at t, for the steps below.
+void beginEvaluation(const Model& model, Workspace& ws, double t, ProfileSide side);
 void linkPositions(const Model& model, Workspace& ws, int k, const double* y);
 void linkVelocities(const Model& model, Workspace& ws, int k, const double* y);
 /// Calls the user's load function, if any (after all kinematics, before any link terms).

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "../mechanics/links.hpp"
+#include "events.hpp"
 
 namespace tethys {
 
@@ -27,12 +28,18 @@ constexpr double kTetherRollLimit = 85.0 * kDegToRad;
 struct RhsData {
   const Model* model;
   Workspace* ws;
+  /// End of the current integration segment [s]: the step that lands on a breakpoint must not
+  /// see the jump there, so from segment_end on the profiles are limits from before it.
+  double segment_end = 0.0;
 };
 
 int rhs(realtype t, N_Vector y, N_Vector ydot, void* user) {
   auto* d = static_cast<RhsData*>(user);
-  const bool finite =
-      evaluateDerivative(*d->model, *d->ws, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  const ProfileSide side = t >= d->segment_end - breakpointTolerance(d->segment_end)
+                               ? ProfileSide::kBefore
+                               : ProfileSide::kAfter;
+  const bool finite = evaluateDerivative(*d->model, *d->ws, t, N_VGetArrayPointer(y),
+                                         N_VGetArrayPointer(ydot), side);
   return finite ? 0 : 1;  // recoverable: the integrator retries with a smaller step
 }
 
@@ -169,8 +176,7 @@ SimulationResult simulate(const Model& model, const SimulationSpec& sim, const V
   const int n = model.stateSize();
   N_Vector y = N_VNew_Serial(n, ctx), yout = N_VNew_Serial(n, ctx);
   std::copy(y0.data(), y0.data() + n, N_VGetArrayPointer(y));
-  Workspace ws(model);
-  ws.load_function = loads;
+  Workspace ws(model, loads);
   RhsData data{&model, &ws};
   {
     std::unique_ptr<Stepper> stepper;
@@ -186,7 +192,7 @@ SimulationResult simulate(const Model& model, const SimulationSpec& sim, const V
     stops.push_back(t_end);
     size_t next_stop = 0;
     stepper->stopTime(stops[0]);
-    ws.segment_end = stops[0];
+    data.segment_end = stops[0];
     long k_out = 0;
     double t = 0.0;
     // Every output goes through here, so the result knows what its outputs cover.
@@ -227,9 +233,9 @@ SimulationResult simulate(const Model& model, const SimulationSpec& sim, const V
       if (flag == ARK_TSTOP_RETURN && next_stop + 1 < stops.size()) {
         // A prescribed profile has a derivative jump here: restart the integrator.
         ++next_stop;
-        applyRateJumps(model, ws, t, N_VGetArrayPointer(y));  // an impulsive reel start or stop
+        detail::applyRateJumps(model, ws, t, N_VGetArrayPointer(y));  // a reel's start or stop
         stepper->stats(result);
-        ws.segment_end = stops[next_stop];
+        data.segment_end = stops[next_stop];
         stepper->reset(t, y);
         stepper->stopTime(stops[next_stop]);
       }

@@ -19,7 +19,7 @@ void rigidMassProperties(const Model& model, int k, const Workspace& ws, LinkCac
   if (rm.deploys_tether >= 0) {
     // The stowed tether is a point mass at the deployer: m(t) = m(0) - rho (l(t) - l(0)).
     const TetherModel& tm = model.links[rm.deploys_tether].tether;
-    const ProfileSample ls = tm.length(ws.t, ws.left_limit);
+    const ProfileSample ls = tm.length(ws.t, ws.side);
     const double dm = -tm.density * (ls.value - tm.length0), dmdot = -tm.density * ls.rate;
     const Vec3& p = rm.stow_point_B;
     const Mat3 Jp = p.squaredNorm() * Mat3::Identity() - p * p.transpose();

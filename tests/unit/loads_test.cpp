@@ -31,8 +31,7 @@ TEST(Loads, ForcesChangeMomentumByTheirImpulse) {
   sim.duration = 200.0;
   sim.output_interval = 200.0;
   sim.rtol = sim.atol = 1e-11;
-  Workspace ws(model);
-  ws.load_function = loads;
+  Workspace ws(model, loads);
   std::vector<Vec3> momentum;
   SimulationCallbacks cb;
   cb.output = [&](double t, const double* y) {

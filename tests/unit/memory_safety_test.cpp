@@ -28,14 +28,14 @@ TEST(MemorySafety, TableProfileAtItsKnotsFromBothSides) {
   // Clamped spline through (0, 100), (100, 200), (200, 300) with zero end slopes.
   const Profile p = Profile::table({0.0, 100.0, 200.0}, {100.0, 200.0, 300.0});
   for (double t : {0.0, 100.0, 200.0}) {
-    const ProfileSample left = p(t, true), right = p(t, false);
+    const ProfileSample left = p(t, ProfileSide::kBefore), right = p(t, ProfileSide::kAfter);
     EXPECT_NEAR(left.value, 100.0 + t, 1e-9) << t;  // a spline interpolates its knots
     EXPECT_NEAR(right.value, 100.0 + t, 1e-9) << t;
   }
   // From the left at the end the last segment's end slope (zero, clamped); after it, held.
-  EXPECT_NEAR(p(200.0, true).rate, 0.0, 1e-12);
-  EXPECT_EQ(p(200.0, false).rate, 0.0);
-  EXPECT_EQ(p(250.0, true).value, 300.0);
+  EXPECT_NEAR(p(200.0, ProfileSide::kBefore).rate, 0.0, 1e-12);
+  EXPECT_EQ(p(200.0, ProfileSide::kAfter).rate, 0.0);
+  EXPECT_EQ(p(250.0, ProfileSide::kBefore).value, 300.0);
 }
 
 TEST(MemorySafety, TableLengthRunsThroughItsLastKnot) {

@@ -37,10 +37,10 @@ TEST(Profile, LinearIsHeldOutsideAndJumpsAtItsEnds) {
   EXPECT_DOUBLE_EQ(p(60.0).value, 200.0);
   EXPECT_DOUBLE_EQ(p(60.0).rate, 2.0);
   EXPECT_EQ(p(200.0).value, 300.0);
-  EXPECT_EQ(p(10.0, true).rate, 0.0);  // from before the start: held
-  EXPECT_DOUBLE_EQ(p(10.0, false).rate, 2.0);
-  EXPECT_DOUBLE_EQ(p(110.0, true).rate, 2.0);  // from before the end: still reeling
-  EXPECT_EQ(p(110.0, false).rate, 0.0);
+  EXPECT_EQ(p(10.0, ProfileSide::kBefore).rate, 0.0);  // from before the start: held
+  EXPECT_DOUBLE_EQ(p(10.0, ProfileSide::kAfter).rate, 2.0);
+  EXPECT_DOUBLE_EQ(p(110.0, ProfileSide::kBefore).rate, 2.0);  // from before the end: still reeling
+  EXPECT_EQ(p(110.0, ProfileSide::kAfter).rate, 0.0);
   EXPECT_DOUBLE_EQ(p.rateJump(10.0), 2.0);
   EXPECT_DOUBLE_EQ(p.rateJump(110.0), -2.0);
   EXPECT_EQ(p.rateJump(50.0), 0.0);
@@ -55,8 +55,8 @@ TEST(Profile, ExponentialSmoothSinusoidalDerivatives) {
   const Profile s = Profile::smooth(100.0, 300.0, 100.0);
   EXPECT_NEAR(s(50.0).value, 200.0, 1e-12);  // s(1/2) = 1/2
   for (double t : {0.0, 100.0}) {            // zero rate and acceleration at both ends
-    EXPECT_NEAR(s(t, false).rate, 0.0, 1e-12);
-    EXPECT_NEAR(s(t, true).accel, 0.0, 1e-12);
+    EXPECT_NEAR(s(t, ProfileSide::kAfter).rate, 0.0, 1e-12);
+    EXPECT_NEAR(s(t, ProfileSide::kBefore).accel, 0.0, 1e-12);
   }
   const Profile w = Profile::sinusoidal(1.0, 0.5, 0.01, 0.3);
   EXPECT_DOUBLE_EQ(w.minValue(), 0.5);
@@ -67,7 +67,8 @@ TEST(Profile, ExponentialSmoothSinusoidalDerivatives) {
     expectConsistentDerivatives(w, t, 1.0);
   }
   for (double t : {17.0, 61.0, 93.0}) expectConsistentDerivatives(s, t, 300.0);
-  EXPECT_EQ(e.rateJump(0.0), e(0.0, false).rate);  // an exponential reel starts impulsively
+  EXPECT_EQ(e.rateJump(0.0),
+            e(0.0, ProfileSide::kAfter).rate);  // an exponential reel starts impulsively
 }
 
 // A clamped cubic spline: through its knots, zero slope at the ends, continuous second
@@ -77,11 +78,11 @@ TEST(Profile, TableIsAClampedC2Spline) {
   const std::vector<double> y = {200.0, 260.0, 250.0, 400.0, 410.0};
   const Profile p = Profile::table(t, y);
   for (size_t i = 0; i < t.size(); ++i) {
-    EXPECT_NEAR(p(t[i], true).value, y[i], 1e-9);
-    EXPECT_NEAR(p(t[i], false).value, y[i], 1e-9);
+    EXPECT_NEAR(p(t[i], ProfileSide::kBefore).value, y[i], 1e-9);
+    EXPECT_NEAR(p(t[i], ProfileSide::kAfter).value, y[i], 1e-9);
   }
-  EXPECT_NEAR(p(0.0, false).rate, 0.0, 1e-12);
-  EXPECT_NEAR(p(200.0, true).rate, 0.0, 1e-12);
+  EXPECT_NEAR(p(0.0, ProfileSide::kAfter).rate, 0.0, 1e-12);
+  EXPECT_NEAR(p(200.0, ProfileSide::kBefore).rate, 0.0, 1e-12);
   for (size_t i = 1; i + 1 < t.size(); ++i) {
     EXPECT_NEAR(p(t[i] - 1e-9).accel, p(t[i] + 1e-9).accel, 1e-6) << t[i];
     EXPECT_NEAR(p(t[i] - 1e-9).rate, p(t[i] + 1e-9).rate, 1e-6) << t[i];

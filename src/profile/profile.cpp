@@ -99,7 +99,8 @@ Profile Profile::table(std::vector<double> times, std::vector<double> values) {
   return p;
 }
 
-ProfileSample Profile::operator()(double t, bool left_limit) const {
+ProfileSample Profile::operator()(double t, ProfileSide side) const {
+  const bool left_limit = side == ProfileSide::kBefore;
   ProfileSample s;
   switch (kind_) {
     case Kind::kConstant:
@@ -179,8 +180,8 @@ double Profile::rateJump(double t) const {
   if (kind_ != Kind::kLinear && kind_ != Kind::kExponential) return 0.0;
   const double end = start_ + duration_;
   const double scale = breakpointTolerance(end);
-  if (std::abs(t - start_) <= scale) return (*this)(start_, false).rate;
-  if (std::abs(t - end) <= scale) return -(*this)(end, true).rate;
+  if (std::abs(t - start_) <= scale) return (*this)(start_, ProfileSide::kAfter).rate;
+  if (std::abs(t - end) <= scale) return -(*this)(end, ProfileSide::kBefore).rate;
   return 0.0;
 }
 
@@ -243,8 +244,8 @@ VectorProfile VectorProfile::constant(const Vec3& v) {
 }
 
 void VectorProfile::evaluate(double t, Vec3& value, Vec3& rate, Vec3& accel,
-                             bool left_limit) const {
-  const ProfileSample sx = x(t, left_limit), sy = y(t, left_limit), sz = z(t, left_limit);
+                             ProfileSide side) const {
+  const ProfileSample sx = x(t, side), sy = y(t, side), sz = z(t, side);
   value << sx.value, sy.value, sz.value;
   rate << sx.rate, sy.rate, sz.rate;
   accel << sx.accel, sy.accel, sz.accel;

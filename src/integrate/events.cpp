@@ -1,0 +1,53 @@
+// Velocity jumps at the breakpoints of the prescribed lengths (events.hpp).
+#include "events.hpp"
+
+#include "../mechanics/links.hpp"
+
+namespace tethys::detail {
+
+bool applyRateJumps(const Model& model, Workspace& ws, double t, double* y) {
+  const int n = model.numLinks();
+  bool any = false;
+  for (const LinkModel& lm : model.links)
+    if (lm.isTether() && lm.tether.length.rateJump(t) != 0.0) any = true;
+  if (!any) return false;
+  // The state before the jump: the profiles as limits from before t.
+  computePositions(model, ws, t, y, ProfileSide::kBefore);
+  computeVelocities(model, ws, y);
+  computeLinkTerms(model, ws);  // M and B (h and gamma are replaced below)
+  for (int k = 0; k < n; ++k) {
+    const LinkModel& lm = model.links[k];
+    LinkCache& c = ws.links[k];
+    c.h.setZero();
+    c.gamma.setZero();
+    if (k > 0 && model.links[k - 1].isTether()) {  // the tip moves with ldot: T i dldot
+      const LinkCache& p = ws.links[k - 1];
+      c.gamma = p.T.col(0) * model.links[k - 1].tether.length.rateJump(t);
+    }
+    if (!lm.isTether()) continue;
+    const double dl = lm.tether.length.rateJump(t);
+    if (dl == 0.0) continue;
+    // The link's momentum changes by m int (dR/dq)^T T s dxi dldot at fixed velocities.
+    const ModalIntegrals& mi = lm.tether.modal();
+    const TetherCache& tc = c.tether;
+    Mat3X Cs;
+    materialLengthField(mi, tc, Cs);
+    MatX3 GCsT(mi.nb, 3);
+    gramProduct(mi.gram, Cs, GCsT);
+    const Vec3 gxs = crossOfOuter(fieldOuter(tc.Cg, GCsT));  // int g x s
+    c.h.head<3>() = -c.m * dl * (c.T * (Cs * mi.mean));
+    c.h.segment<2>(3) = -c.m * dl * (tc.E.transpose() * gxs);
+    modalForces(mi, GCsT, -c.m * dl, c.h.data() + kTetherModalVelocity);
+  }
+  solveChain(model, ws);  // vdot now holds the velocity jumps
+  for (int k = 0; k < n; ++k) {
+    const LinkLayout& L = model.links[k].layout;
+    const VecX& dv = ws.links[k].vdot;
+    double* v = L.velocities.of(y);
+    const int first = L.firstStateVelocity();  // a free first link's Ddot is a state
+    for (int i = first; i < L.nv; ++i) v[i - first] += dv[i];
+  }
+  return true;
+}
+
+}  // namespace tethys::detail
