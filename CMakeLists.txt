@@ -26,6 +26,7 @@ find_package(nlohmann_json 3 CONFIG REQUIRED)
 
 add_library(tethys
   src/profile/profile.cpp
+  src/model/validate.cpp
   src/model/compile.cpp
   src/model/initial_state.cpp
   src/mechanics/modal_integrals.cpp

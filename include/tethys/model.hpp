@@ -67,6 +67,8 @@ struct Model {
 
 /// Validates the spec and compiles it. Throws tethys::SpecError with the link name and key.
 Model compile(const SystemSpec& spec);
+/// The validation compile() starts with (throws tethys::SpecError).
+void validateSpec(const SystemSpec& spec);
 
 /// Assigns every link's slices of the state (theory.md 4.1) and the model's sizes; compile()
 /// calls it once the links are built.

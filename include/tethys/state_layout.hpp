@@ -1,4 +1,4 @@
-// Where each link's coordinates sit in the state vector (docs/theory.md 4.1, "State layout").
+// Where each link's coordinates sit in the state vector (docs/theory.md 1).
 //
 // y = [all positions; all velocities]. Each link owns one contiguous run of positions and one of
 // velocities; within them its coordinates have names (in the spirit of MuJoCo's *_adr/*_num and

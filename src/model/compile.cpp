@@ -1,108 +1,86 @@
-// ScenarioSpec -> Model: validation (errors name the key by its dotted path, as `--set` and the
-// YAML reader address it), units, state layout and the modal integrals.
-#include <Eigen/Eigenvalues>
+// SystemSpec -> Model: validation (validate.cpp), then units, frames, the links with their
+// shared modal integrals, the deployers and the state layout.
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
 #include <memory>
-#include <set>
-#include <sstream>
+#include <string>
 
 #include "tethys/errors.hpp"
-#include "tethys/limits.hpp"
 #include "tethys/model.hpp"
 
 namespace tethys {
 
 namespace {
 
-std::string linkKey(const LinkSpec& l, const std::string& rest) {
-  return "links." + l.name + "." + rest;
+RigidModel buildRigid(const RigidSpec& r) {
+  RigidModel rm;
+  rm.mass = r.mass;
+  rm.first_moment_B = r.mass * r.center_of_mass;
+  const Vec3& c = r.center_of_mass;
+  rm.inertia_origin_B =
+      r.inertia_cm + r.mass * (c.squaredNorm() * Mat3::Identity() - c * c.transpose());
+  return rm;
 }
 
-// Refuses v unless lo < v <= hi (open below: every bounded quantity must be positive).
-void requireRange(double v, double lo, double hi, const std::string& key, const char* what) {
-  if (!(v > lo && v <= hi)) {
-    std::ostringstream msg;
-    msg << what << " must be in (" << lo << ", " << hi << "], got " << v;
-    throw SpecError(key, msg.str());
+// Modal integrals depend on the mode counts only: one copy per distinct count.
+using ModalCache = std::map<std::array<int, 3>, std::shared_ptr<const ModalIntegrals>>;
+
+TetherModel buildTether(const TetherSpec& t, double tip_mass, ModalCache& modal_by_modes) {
+  TetherModel tm;
+  tm.ea = t.ea;
+  tm.density = t.density;
+  tm.damping = t.damping;
+  tm.tension_only = t.tension_only;
+  tm.length = t.length;
+  tm.length0 = t.length(0.0).value;
+  tm.tip_mass = tip_mass;
+  const std::array<int, 3> modes{t.n_longitudinal, t.n_in_plane, t.n_out_of_plane};
+  auto& shared = modal_by_modes[modes];
+  if (!shared)
+    shared =
+        std::make_shared<const ModalIntegrals>(computeModalIntegrals(modes[0], modes[1], modes[2]));
+  tm.modal_integrals = shared;
+  return tm;
+}
+
+// P: x along the reference orbit's position at t = 0, z along its normal (theory.md 1).
+Mat3 eciFromP(const OrbitSpec& o) {
+  Vec3 r_eci, v_eci;
+  keplerToCartesian(o.mu, o.semi_major_axis, o.eccentricity, o.inclination, o.raan, o.arg_perigee,
+                    o.true_anomaly, r_eci, v_eci);
+  const Vec3 ex = r_eci.normalized(), ez = r_eci.cross(v_eci).normalized();
+  Mat3 R;
+  R.col(0) = ex;
+  R.col(1) = ez.cross(ex);
+  R.col(2) = ez;
+  return R;
+}
+
+// Deployers: a tether whose length varies is reeled from the rigid body above it, which
+// carries the stowed tether (docs/theory.md section 5).
+void attachDeployers(const SystemSpec& spec, Model& model) {
+  for (int k = 1; k < model.numLinks(); k += 2) {
+    const TetherModel& tm = model.links[k].tether;
+    if (tm.length.isConstant()) continue;
+    RigidModel& body = model.links[k - 1].rigid;
+    Vec3 p, pd, pdd;
+    model.links[k].attachment.evaluate(0.0, p, pd, pdd);
+    body.deploys_tether = k;
+    body.stow_point_B = p;
+    const double m_min = body.mass - tm.density * (tm.length.maxValue() - tm.length0);
+    if (!(m_min > 0.0))
+      throw SpecError("links." + spec.links[k - 1].name + ".rigid.mass_kg",
+                      "the deployer must hold the stowed tether: its mass would become " +
+                          std::to_string(m_min) + " kg");
   }
-}
-
-void requireBounded(const Vec3& v, double bound, const std::string& key) {
-  if (!v.allFinite() || v.cwiseAbs().maxCoeff() > bound) {
-    std::ostringstream msg;
-    msg << "must be finite and at most " << bound << " m in each component";
-    throw SpecError(key, msg.str());
-  }
-}
-
-void validateRigid(const LinkSpec& l) {
-  const RigidSpec& r = l.rigid;
-  requireRange(r.mass, 0.0, limits::kMaxMass, linkKey(l, "rigid.mass_kg"), "mass");
-  const Mat3& I = r.inertia_cm;
-  if (!I.allFinite() || I.cwiseAbs().maxCoeff() > limits::kMaxInertia)
-    throw SpecError(linkKey(l, "rigid.inertia_kgm2"),
-                    "inertia must be finite and at most 1e18 kg m^2");
-  if ((I - I.transpose()).norm() > 1e-12 * I.norm())
-    throw SpecError(linkKey(l, "rigid.inertia_kgm2"), "inertia tensor must be symmetric");
-  Eigen::SelfAdjointEigenSolver<Mat3> es(I);
-  const Vec3 p = es.eigenvalues();
-  if (!(p.minCoeff() > 0.0))
-    throw SpecError(linkKey(l, "rigid.inertia_kgm2"), "inertia tensor must be positive definite");
-  const double tol = 1e-12 * p.maxCoeff();
-  if (p[0] + p[1] < p[2] - tol || p[0] + p[2] < p[1] - tol || p[1] + p[2] < p[0] - tol)
-    throw SpecError(linkKey(l, "rigid.inertia_kgm2"),
-                    "principal moments violate the triangle inequality (no real body has them)");
-  requireBounded(r.center_of_mass, limits::kMaxLengthScale, linkKey(l, "rigid.center_of_mass_m"));
-}
-
-void validateTether(const LinkSpec& l) {
-  const TetherSpec& t = l.tether;
-  requireRange(t.ea, 0.0, limits::kMaxStiffness, linkKey(l, "tether.ea_n"), "axial stiffness EA");
-  requireRange(t.density, 0.0, limits::kMaxDensity, linkKey(l, "tether.density_kg_per_m"),
-               "density");
-  if (!(t.damping >= 0.0 && t.damping <= limits::kMaxDamping))
-    throw SpecError(linkKey(l, "tether.damping"), "damping must be in [0, 10]");
-  for (const auto& [count, key] :
-       {std::pair{t.n_longitudinal, "longitudinal"}, std::pair{t.n_in_plane, "in_plane"},
-        std::pair{t.n_out_of_plane, "out_of_plane"}})
-    if (count < 0 || count > limits::kMaxModes)
-      throw SpecError(linkKey(l, std::string("tether.modes.") + key),
-                      "mode count must be in [0, " + std::to_string(limits::kMaxModes) + "], got " +
-                          std::to_string(count));
-  if (t.n_longitudinal == 0 && t.n_in_plane + t.n_out_of_plane > 0)
-    throw SpecError(linkKey(l, "tether.modes.longitudinal"),
-                    "transverse modes need at least one longitudinal mode: a tether's transverse "
-                    "stiffness comes from its tension, which without longitudinal modes is a "
-                    "constraint force that the assumed modes do not carry (docs/theory.md 3.2)");
-  if (!(t.length.minValue() > 0.0))
-    throw SpecError(linkKey(l, "tether.length"), "length must stay positive");
-  if (!(t.length.maxValue() <= limits::kMaxLengthScale))
-    throw SpecError(linkKey(l, "tether.length"), "length must stay at most 1e8 m");
-  auto checkCount = [&](const std::vector<double>& v, int n, const char* key) {
-    if (!v.empty() && static_cast<int>(v.size()) != n)
-      throw SpecError(
-          linkKey(l, std::string("initial.") + key),
-          "needs one value per mode (" + std::to_string(n) + "), got " + std::to_string(v.size()));
-  };
-  checkCount(l.initial.longitudinal, t.n_longitudinal, "longitudinal_m");
-  checkCount(l.initial.in_plane, t.n_in_plane, "in_plane_m");
-  checkCount(l.initial.out_of_plane, t.n_out_of_plane, "out_of_plane_m");
-  checkCount(l.initial.longitudinal_rate, t.n_longitudinal, "longitudinal_rate_m_s");
-  checkCount(l.initial.in_plane_rate, t.n_in_plane, "in_plane_rate_m_s");
-  checkCount(l.initial.out_of_plane_rate, t.n_out_of_plane, "out_of_plane_rate_m_s");
-  if (l.initial.yaw != 0.0)
-    throw SpecError(
-        linkKey(l, "initial.yaw_deg"),
-        "a tether has no yaw coordinate (its spin is a gauge); give yaw_rate_deg_s for a whirl");
 }
 
 }  // namespace
 
 void layOutState(Model& model) {
-  // Positions of every link first, then velocities, link by link in chain order (theory.md 4.1).
+  // Positions of every link first, then velocities, link by link in chain order (theory.md 1).
   int next = 0;
   auto take = [&next](int size) {
     const StateSlice s{next, size};
@@ -150,73 +128,15 @@ std::vector<double> Model::breakpoints() const {
 }
 
 Model compile(const SystemSpec& spec) {
-  if (spec.links.empty()) throw SpecError("links", "the chain needs at least one link");
-  if (spec.links.size() > static_cast<size_t>(limits::kMaxLinks))
-    throw SpecError("links", "a chain has at most " + std::to_string(limits::kMaxLinks) + " links");
-  std::set<std::string> names;
-  for (size_t k = 0; k < spec.links.size(); ++k) {
-    const LinkSpec& l = spec.links[k];
-    if (l.name.empty())
-      throw SpecError("links[" + std::to_string(k) + "].name", "every link needs a name");
-    if (!names.insert(l.name).second) throw SpecError("links." + l.name, "link name used twice");
-    const LinkKind expected = (k % 2 == 0) ? LinkKind::kRigid : LinkKind::kTether;
-    if (l.kind != expected)
-      throw SpecError(
-          "links." + l.name,
-          k == 0 ? "the first link must be a rigid body"
-                 : std::string(
-                       "links alternate rigid body, tether, rigid body, ...: this one must be a ") +
-                       (expected == LinkKind::kRigid ? "rigid body" : "tether"));
-    if (l.kind == LinkKind::kRigid)
-      validateRigid(l);
-    else
-      validateTether(l);
-    if (k == 0 && !(l.attachment.isConstant() && l.attachment.x.minValue() == 0.0 &&
-                    l.attachment.y.minValue() == 0.0 && l.attachment.z.minValue() == 0.0))
-      throw SpecError(linkKey(l, "attachment"), "the first link has no parent to attach to");
-    for (const Profile* p : {&l.attachment.x, &l.attachment.y, &l.attachment.z})
-      if (!(std::abs(p->minValue()) <= limits::kMaxLengthScale &&
-            std::abs(p->maxValue()) <= limits::kMaxLengthScale))
-        throw SpecError(linkKey(l, "attachment"), "offsets must be finite, at most 1e8 m");
-    if (k > 0 && spec.links[k - 1].kind == LinkKind::kTether) {
-      const VectorProfile& a = l.attachment;
-      if (!a.isConstant() || a.x.minValue() != 0.0 || a.y.minValue() != 0.0 ||
-          a.z.minValue() != 0.0)
-        throw SpecError(linkKey(l, "attachment.offset_m"),
-                        "a body hangs from the tether tip (offset 0); put the lever arm in its "
-                        "rigid.center_of_mass_m instead");
-    }
-  }
+  validateSpec(spec);
   const OrbitSpec& o = spec.orbit;
-  requireRange(o.mu, 0.0, limits::kMaxMu, "orbit.mu_m3_s2", "the gravitational parameter");
-  if (!(o.semi_major_axis > kEarthRadius * 0.5))
-    throw SpecError("orbit.semi_major_axis_km", "orbit is too small");
-  if (!(o.semi_major_axis <= limits::kMaxSemiMajorAxis))
-    throw SpecError("orbit.semi_major_axis_km", "the semi-major axis must be at most 1e9 km");
-  for (const auto& [angle, key] :
-       {std::pair{o.inclination, "orbit.inclination_deg"}, std::pair{o.raan, "orbit.raan_deg"},
-        std::pair{o.arg_perigee, "orbit.arg_perigee_deg"},
-        std::pair{o.true_anomaly, "orbit.true_anomaly_deg"}})
-    if (!(std::abs(angle) <= 4 * kPi)) throw SpecError(key, "must be in [-720, 720] deg");
-  if (!(o.eccentricity >= 0.0 && o.eccentricity < 1.0))
-    throw SpecError("orbit.eccentricity", "must be in [0, 1)");
-  if (o.semi_major_axis * (1.0 - o.eccentricity) < kEarthRadius)
-    throw SpecError("orbit", "perigee is below Earth's surface");
-
   Model model;
   model.name = spec.name;
   model.first_link = o.first_link;
   model.orbit = KeplerOrbit(o.mu, o.semi_major_axis, o.eccentricity, o.true_anomaly);
-  Vec3 r_eci, v_eci;
-  keplerToCartesian(o.mu, o.semi_major_axis, o.eccentricity, o.inclination, o.raan, o.arg_perigee,
-                    o.true_anomaly, r_eci, v_eci);
-  const Vec3 ex = r_eci.normalized(), ez = r_eci.cross(v_eci).normalized();
-  model.eci_from_P.col(0) = ex;
-  model.eci_from_P.col(1) = ez.cross(ex);
-  model.eci_from_P.col(2) = ez;
-
+  model.eci_from_P = eciFromP(o);
   const int n = static_cast<int>(spec.links.size());
-  std::map<std::array<int, 3>, std::shared_ptr<const ModalIntegrals>> modal_by_modes;
+  ModalCache modal_by_modes;
   for (int k = 0; k < n; ++k) {
     const LinkSpec& ls = spec.links[k];
     LinkModel lm;
@@ -225,47 +145,14 @@ Model compile(const SystemSpec& spec) {
     lm.attachment = ls.attachment;
     lm.initial = ls.initial;
     if (ls.kind == LinkKind::kRigid) {
-      const RigidSpec& r = ls.rigid;
-      lm.rigid.mass = r.mass;
-      lm.rigid.first_moment_B = r.mass * r.center_of_mass;
-      const Vec3& c = r.center_of_mass;
-      lm.rigid.inertia_origin_B =
-          r.inertia_cm + r.mass * (c.squaredNorm() * Mat3::Identity() - c * c.transpose());
+      lm.rigid = buildRigid(ls.rigid);
     } else {
-      const TetherSpec& t = ls.tether;
-      TetherModel& tm = lm.tether;
-      tm.ea = t.ea;
-      tm.density = t.density;
-      tm.damping = t.damping;
-      tm.tension_only = t.tension_only;
-      tm.length = t.length;
-      tm.length0 = t.length(0.0).value;
-      const std::array<int, 3> modes{t.n_longitudinal, t.n_in_plane, t.n_out_of_plane};
-      auto& shared = modal_by_modes[modes];
-      if (!shared)
-        shared = std::make_shared<const ModalIntegrals>(
-            computeModalIntegrals(modes[0], modes[1], modes[2]));
-      tm.modal_integrals = shared;
-      if (k + 1 < n) tm.tip_mass = spec.links[k + 1].rigid.mass;
+      const double tip_mass = k + 1 < n ? spec.links[k + 1].rigid.mass : 0.0;
+      lm.tether = buildTether(ls.tether, tip_mass, modal_by_modes);
     }
-    model.links.push_back(lm);
+    model.links.push_back(std::move(lm));
   }
-  // Deployers: a tether whose length varies is reeled from the rigid body above it, which
-  // carries the stowed tether (docs/theory.md section 5).
-  for (int k = 1; k < n; k += 2) {
-    const TetherModel& tm = model.links[k].tether;
-    if (tm.length.isConstant()) continue;
-    RigidModel& body = model.links[k - 1].rigid;
-    Vec3 p, pd, pdd;
-    model.links[k].attachment.evaluate(0.0, p, pd, pdd);
-    body.deploys_tether = k;
-    body.stow_point_B = p;
-    const double m_min = body.mass - tm.density * (tm.length.maxValue() - tm.length0);
-    if (!(m_min > 0.0))
-      throw SpecError(linkKey(spec.links[k - 1], "rigid.mass_kg"),
-                      "the deployer must hold the stowed tether: its mass would become " +
-                          std::to_string(m_min) + " kg");
-  }
+  attachDeployers(spec, model);
   layOutState(model);
   return model;
 }

@@ -1,0 +1,162 @@
+// Validation of a SystemSpec before it is compiled: every refusal names the key by its dotted
+// path, as `--set` and the YAML reader address it (tethys::SpecError).
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "tethys/errors.hpp"
+#include "tethys/limits.hpp"
+#include "tethys/model.hpp"
+
+namespace tethys {
+
+namespace {
+
+std::string linkKey(const LinkSpec& l, const std::string& rest) {
+  return "links." + l.name + "." + rest;
+}
+
+// Refuses v unless lo < v <= hi (open below: every bounded quantity must be positive).
+void requireRange(double v, double lo, double hi, const std::string& key, const char* what) {
+  if (!(v > lo && v <= hi)) {
+    std::ostringstream msg;
+    msg << what << " must be in (" << lo << ", " << hi << "], got " << v;
+    throw SpecError(key, msg.str());
+  }
+}
+
+void requireBounded(const Vec3& v, double bound, const std::string& key) {
+  if (!v.allFinite() || v.cwiseAbs().maxCoeff() > bound) {
+    std::ostringstream msg;
+    msg << "must be finite and at most " << bound << " m in each component";
+    throw SpecError(key, msg.str());
+  }
+}
+
+void validateRigid(const LinkSpec& l) {
+  const RigidSpec& r = l.rigid;
+  requireRange(r.mass, 0.0, limits::kMaxMass, linkKey(l, "rigid.mass_kg"), "mass");
+  const Mat3& I = r.inertia_cm;
+  if (!I.allFinite() || I.cwiseAbs().maxCoeff() > limits::kMaxInertia)
+    throw SpecError(linkKey(l, "rigid.inertia_kgm2"),
+                    "inertia must be finite and at most 1e18 kg m^2");
+  if ((I - I.transpose()).norm() > 1e-12 * I.norm())
+    throw SpecError(linkKey(l, "rigid.inertia_kgm2"), "inertia tensor must be symmetric");
+  Eigen::SelfAdjointEigenSolver<Mat3> es(I);
+  const Vec3 p = es.eigenvalues();
+  if (!(p.minCoeff() > 0.0))
+    throw SpecError(linkKey(l, "rigid.inertia_kgm2"), "inertia tensor must be positive definite");
+  const double tol = 1e-12 * p.maxCoeff();
+  if (p[0] + p[1] < p[2] - tol || p[0] + p[2] < p[1] - tol || p[1] + p[2] < p[0] - tol)
+    throw SpecError(linkKey(l, "rigid.inertia_kgm2"),
+                    "principal moments violate the triangle inequality (no real body has them)");
+  requireBounded(r.center_of_mass, limits::kMaxLengthScale, linkKey(l, "rigid.center_of_mass_m"));
+}
+
+void validateTether(const LinkSpec& l) {
+  const TetherSpec& t = l.tether;
+  requireRange(t.ea, 0.0, limits::kMaxStiffness, linkKey(l, "tether.ea_n"), "axial stiffness EA");
+  requireRange(t.density, 0.0, limits::kMaxDensity, linkKey(l, "tether.density_kg_per_m"),
+               "density");
+  if (!(t.damping >= 0.0 && t.damping <= limits::kMaxDamping))
+    throw SpecError(linkKey(l, "tether.damping"), "damping must be in [0, 10]");
+  for (const auto& [count, key] :
+       {std::pair{t.n_longitudinal, "longitudinal"}, std::pair{t.n_in_plane, "in_plane"},
+        std::pair{t.n_out_of_plane, "out_of_plane"}})
+    if (count < 0 || count > limits::kMaxModes)
+      throw SpecError(linkKey(l, std::string("tether.modes.") + key),
+                      "mode count must be in [0, " + std::to_string(limits::kMaxModes) + "], got " +
+                          std::to_string(count));
+  if (t.n_longitudinal == 0 && t.n_in_plane + t.n_out_of_plane > 0)
+    throw SpecError(linkKey(l, "tether.modes.longitudinal"),
+                    "transverse modes need at least one longitudinal mode: a tether's transverse "
+                    "stiffness comes from its tension, which without longitudinal modes is a "
+                    "constraint force that the assumed modes do not carry (docs/theory.md 3.2)");
+  if (!(t.length.minValue() > 0.0))
+    throw SpecError(linkKey(l, "tether.length"), "length must stay positive");
+  if (!(t.length.maxValue() <= limits::kMaxLengthScale))
+    throw SpecError(linkKey(l, "tether.length"), "length must stay at most 1e8 m");
+  auto checkCount = [&](const std::vector<double>& v, int n, const char* key) {
+    if (!v.empty() && static_cast<int>(v.size()) != n)
+      throw SpecError(
+          linkKey(l, std::string("initial.") + key),
+          "needs one value per mode (" + std::to_string(n) + "), got " + std::to_string(v.size()));
+  };
+  checkCount(l.initial.longitudinal, t.n_longitudinal, "longitudinal_m");
+  checkCount(l.initial.in_plane, t.n_in_plane, "in_plane_m");
+  checkCount(l.initial.out_of_plane, t.n_out_of_plane, "out_of_plane_m");
+  checkCount(l.initial.longitudinal_rate, t.n_longitudinal, "longitudinal_rate_m_s");
+  checkCount(l.initial.in_plane_rate, t.n_in_plane, "in_plane_rate_m_s");
+  checkCount(l.initial.out_of_plane_rate, t.n_out_of_plane, "out_of_plane_rate_m_s");
+  if (l.initial.yaw != 0.0)
+    throw SpecError(
+        linkKey(l, "initial.yaw_deg"),
+        "a tether has no yaw coordinate (its spin is a gauge); give yaw_rate_deg_s for a whirl");
+}
+
+void validateChain(const SystemSpec& spec) {
+  if (spec.links.empty()) throw SpecError("links", "the chain needs at least one link");
+  if (spec.links.size() > static_cast<size_t>(limits::kMaxLinks))
+    throw SpecError("links", "a chain has at most " + std::to_string(limits::kMaxLinks) + " links");
+  std::set<std::string> names;
+  for (size_t k = 0; k < spec.links.size(); ++k) {
+    const LinkSpec& l = spec.links[k];
+    if (l.name.empty())
+      throw SpecError("links[" + std::to_string(k) + "].name", "every link needs a name");
+    if (!names.insert(l.name).second) throw SpecError("links." + l.name, "link name used twice");
+    const LinkKind expected = (k % 2 == 0) ? LinkKind::kRigid : LinkKind::kTether;
+    if (l.kind != expected)
+      throw SpecError(
+          "links." + l.name,
+          k == 0 ? "the first link must be a rigid body"
+                 : std::string(
+                       "links alternate rigid body, tether, rigid body, ...: this one must be a ") +
+                       (expected == LinkKind::kRigid ? "rigid body" : "tether"));
+    if (l.kind == LinkKind::kRigid)
+      validateRigid(l);
+    else
+      validateTether(l);
+    if (k == 0 && !(l.attachment.isConstant() && l.attachment.x.minValue() == 0.0 &&
+                    l.attachment.y.minValue() == 0.0 && l.attachment.z.minValue() == 0.0))
+      throw SpecError(linkKey(l, "attachment"), "the first link has no parent to attach to");
+    for (const Profile* p : {&l.attachment.x, &l.attachment.y, &l.attachment.z})
+      if (!(std::abs(p->minValue()) <= limits::kMaxLengthScale &&
+            std::abs(p->maxValue()) <= limits::kMaxLengthScale))
+        throw SpecError(linkKey(l, "attachment"), "offsets must be finite, at most 1e8 m");
+    if (k > 0 && spec.links[k - 1].kind == LinkKind::kTether) {
+      const VectorProfile& a = l.attachment;
+      if (!a.isConstant() || a.x.minValue() != 0.0 || a.y.minValue() != 0.0 ||
+          a.z.minValue() != 0.0)
+        throw SpecError(linkKey(l, "attachment.offset_m"),
+                        "a body hangs from the tether tip (offset 0); put the lever arm in its "
+                        "rigid.center_of_mass_m instead");
+    }
+  }
+}
+
+void validateOrbit(const OrbitSpec& o) {
+  requireRange(o.mu, 0.0, limits::kMaxMu, "orbit.mu_m3_s2", "the gravitational parameter");
+  if (!(o.semi_major_axis > kEarthRadius * 0.5))
+    throw SpecError("orbit.semi_major_axis_km", "orbit is too small");
+  if (!(o.semi_major_axis <= limits::kMaxSemiMajorAxis))
+    throw SpecError("orbit.semi_major_axis_km", "the semi-major axis must be at most 1e9 km");
+  for (const auto& [angle, key] :
+       {std::pair{o.inclination, "orbit.inclination_deg"}, std::pair{o.raan, "orbit.raan_deg"},
+        std::pair{o.arg_perigee, "orbit.arg_perigee_deg"},
+        std::pair{o.true_anomaly, "orbit.true_anomaly_deg"}})
+    if (!(std::abs(angle) <= 4 * kPi)) throw SpecError(key, "must be in [-720, 720] deg");
+  if (!(o.eccentricity >= 0.0 && o.eccentricity < 1.0))
+    throw SpecError("orbit.eccentricity", "must be in [0, 1)");
+  if (o.semi_major_axis * (1.0 - o.eccentricity) < kEarthRadius)
+    throw SpecError("orbit", "perigee is below Earth's surface");
+}
+
+}  // namespace
+
+void validateSpec(const SystemSpec& spec) {
+  validateChain(spec);
+  validateOrbit(spec.orbit);
+}
+
+}  // namespace tethys
