@@ -29,6 +29,8 @@ add_library(tethys
   src/model/validate.cpp
   src/model/compile.cpp
   src/model/initial_state.cpp
+  src/model/holding_forces.cpp
+  src/model/equilibrium.cpp
   src/mechanics/modal_integrals.cpp
   src/mechanics/orbit.cpp
   src/mechanics/gravity.cpp
