@@ -41,6 +41,8 @@ add_library(tethys
   src/chain/chain_solve.cpp
   src/chain/invariants.cpp
   src/chain/outputs.cpp
+  src/chain/output_table.cpp
+  src/chain/length_equation.cpp
   src/integrate/events.cpp
   src/integrate/simulate.cpp
   src/io/scenario_yaml.cpp

@@ -1,6 +1,7 @@
 // Derived quantities at an output time: named columns with units (see docs/scenario.md).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,8 @@ struct TetherOutputs {
 };
 
 TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k);
+/// f_l of tether k's l equation (T 15), after evaluateDerivative (length_equation.cpp).
+double lengthForce(const Model& model, const Workspace& ws, int k);
 /// Slack: strain not positive somewhere (65 points), or for an inextensible tether (no
 /// longitudinal mode) an end force that is not a pull.
 bool isSlack(const TetherModel& tether, const TetherOutputs& outputs);
@@ -43,23 +46,38 @@ Vec3 stowedVelocity(const Model& model, const Workspace& ws, int k);
 /// Power of the prescribed relative motions [W]: reels (f_l ldot) and offset drives (joint force
 /// . T ddot). Then dE/dt = P - 2 W with a free first link, and d(E - n H_z)/dt = P - 2 W with a
 /// first link pinned to a circular orbit (its constraint does no work in the rotating frame).
-double prescribedPower(const Model& model, const Workspace& ws);
+/// tethers: the per-link tetherOutputs if the caller has them (else they are computed).
+double prescribedPower(const Model& model, const Workspace& ws,
+                       const std::vector<TetherOutputs>* tethers = nullptr);
 
 /// Local orbital frame (columns x radial, y along-track, z orbit normal, in P) used for the
 /// angles: the pinned link's orbit, or the centre of mass's osculating orbit.
 Mat3 localOrbitalFrame(const Model& model, const Workspace& ws, const Invariants& inv);
 
+/// The columns of timeseries.csv (docs/scenario.md): one list of {name, unit, getter}.
 class OutputTable {
  public:
   explicit OutputTable(const Model& model);
-  const std::vector<std::string>& columns() const { return columns_; }
+  const std::vector<std::string>& columns() const { return names_; }
+  const std::string& unit(int column) const { return columns_[column].unit; }
   /// Evaluates the state (the workspace is overwritten) and fills one row.
   void row(const Model& model, Workspace& ws, double t, const double* y,
            std::vector<double>& out) const;
   int index(const std::string& name) const;
 
+  struct Row;  // what the getters read (output_table.cpp)
+
  private:
-  std::vector<std::string> columns_;
+  using Getter = std::function<double(const Row&)>;
+  struct Column {
+    std::string name, unit;
+    Getter get;
+  };
+  void add(std::string name, std::string unit, Getter get);
+  void addLinkColumns(const Model& model, int k);
+  void addSystemColumns();
+  std::vector<std::string> names_;
+  std::vector<Column> columns_;
 };
 
 }  // namespace tethys

@@ -1,0 +1,138 @@
+// The output table (docs/scenario.md, "Outputs"): one list of columns, each a name, its unit and
+// the getter that computes it from a row's context, so that names, units and values cannot
+// disagree.
+#include <algorithm>
+#include <cmath>
+
+#include "tethys/orbit.hpp"
+#include "tethys/outputs.hpp"
+
+namespace tethys {
+
+/// What every getter of one row reads, computed once per row.
+struct OutputTable::Row {
+  const Model& model;
+  const Workspace& ws;
+  double t;
+  Invariants inv;
+  Mat3 L;                              // local orbital frame (columns in P)
+  std::vector<Vec3> angles_deg;        // per link: 3-2-1 angles relative to L
+  std::vector<TetherOutputs> tethers;  // per link (rigid links: unused)
+  std::vector<Vec3> joint_force_L;     // per link: jointForce in orbital axes [N]
+  Vec3 H_eci, Hdev_eci;                // angular momentum and its deviation, ECI axes
+};
+
+namespace {
+
+using Row = OutputTable::Row;
+
+}  // namespace
+
+void OutputTable::add(std::string name, std::string unit, Getter get) {
+  names_.push_back(std::move(name));
+  columns_.push_back({names_.back(), std::move(unit), std::move(get)});
+}
+
+void OutputTable::addLinkColumns(const Model& model, int k) {
+  const LinkModel& lm = model.links[k];
+  const std::string& n = lm.name;
+  add(n + ".pitch_deg", "deg", [k](const Row& r) { return r.angles_deg[k][0]; });
+  add(n + ".roll_deg", "deg", [k](const Row& r) { return r.angles_deg[k][1]; });
+  if (!lm.isTether()) {
+    add(n + ".yaw_deg", "deg", [k](const Row& r) { return r.angles_deg[k][2]; });
+  } else {
+    const ModalIntegrals& mi = lm.tether.modal();
+    add(n + ".length_m", "m", [k](const Row& r) { return r.ws.links[k].tether.l; });
+    auto modal = [&](const char* what, int count, int (ModalIntegrals::*index)(int) const) {
+      for (int j = 0; j < count; ++j) {
+        const int i = (mi.*index)(j);
+        add(n + "." + what + std::to_string(j + 1) + "_m", "m",
+            [k, i](const Row& r) { return r.ws.links[k].tether.delta[i]; });
+      }
+    };
+    modal("long", mi.nx, &ModalIntegrals::modeX);
+    modal("inplane", mi.ny, &ModalIntegrals::modeY);
+    modal("outplane", mi.nz, &ModalIntegrals::modeZ);
+    auto tether = [&](const char* suffix, const char* unit, double TetherOutputs::*field) {
+      add(n + suffix, unit, [k, field](const Row& r) { return r.tethers[k].*field; });
+    };
+    tether(".stretch_tip_m", "m", &TetherOutputs::stretch_tip);
+    tether(".inplane_mid_m", "m", &TetherOutputs::inplane_mid);
+    tether(".outplane_mid_m", "m", &TetherOutputs::outplane_mid);
+    tether(".tension_base_n", "N", &TetherOutputs::tension_base);
+    tether(".tension_tip_n", "N", &TetherOutputs::tension_tip);
+    tether(".reel_force_n", "N", &TetherOutputs::reel_force);
+    add(n + ".slack", "0/1",
+        [k](const Row& r) { return isSlack(r.model.links[k].tether, r.tethers[k]) ? 1.0 : 0.0; });
+  }
+  if (!lm.layout.hasRootState()) {  // a joint at its root
+    const char* axes[] = {".joint_force_x_n", ".joint_force_y_n", ".joint_force_z_n"};
+    for (int i = 0; i < 3; ++i)
+      add(n + axes[i], "N", [k, i](const Row& r) { return r.joint_force_L[k][i]; });
+  }
+}
+
+void OutputTable::addSystemColumns() {
+  add("energy_j", "J", [](const Row& r) { return r.inv.energy(); });
+  add("angmom_x", "kg m^2/s", [](const Row& r) { return r.H_eci.x(); });
+  add("angmom_y", "kg m^2/s", [](const Row& r) { return r.H_eci.y(); });
+  add("angmom_z", "kg m^2/s", [](const Row& r) { return r.H_eci.z(); });
+  add("energy_rel_j", "J", [](const Row& r) { return r.inv.energy_relative; });
+  add("kinetic_rel_j", "J", [](const Row& r) { return r.inv.kinetic_relative; });
+  add("angmom_rel", "kg m^2/s",
+      [](const Row& r) { return r.inv.angular_momentum_relative.norm(); });
+  add("energy_dev_j", "J", [](const Row& r) { return r.inv.energy_deviation; });
+  add("angmom_dev_x", "kg m^2/s", [](const Row& r) { return r.Hdev_eci.x(); });
+  add("angmom_dev_y", "kg m^2/s", [](const Row& r) { return r.Hdev_eci.y(); });
+  add("angmom_dev_z", "kg m^2/s", [](const Row& r) { return r.Hdev_eci.z(); });
+  add("jacobi_dev_j", "J", [](const Row& r) {
+    const double n = r.model.orbit.meanMotion();
+    return r.inv.energy_deviation - n * r.inv.angular_momentum_deviation.z();
+  });
+  add("power_prescribed_w", "W",
+      [](const Row& r) { return prescribedPower(r.model, r.ws, &r.tethers); });
+  add("dissipation_w", "W", [](const Row& r) { return r.inv.dissipation; });
+  add("mass_kg", "kg", [](const Row& r) { return r.inv.mass; });
+  add("orbit_radius_m", "m", [](const Row& r) { return r.inv.r_cm.norm(); });
+  add("true_anomaly_deg", "deg", [](const Row& r) {
+    double nu = std::atan2(r.inv.r_cm.y(), r.inv.r_cm.x()) + r.model.orbit.trueAnomaly0();
+    nu = std::fmod(nu, 2 * kPi);
+    if (nu < 0) nu += 2 * kPi;
+    return nu * kRadToDeg;
+  });
+}
+
+OutputTable::OutputTable(const Model& model) {
+  add("time_s", "s", [](const Row& r) { return r.t; });
+  add("orbits", "-", [](const Row& r) { return r.t / r.model.orbit.period(); });
+  for (int k = 0; k < model.numLinks(); ++k) addLinkColumns(model, k);
+  addSystemColumns();
+}
+
+int OutputTable::index(const std::string& name) const {
+  const auto it = std::find(names_.begin(), names_.end(), name);
+  return it == names_.end() ? -1 : static_cast<int>(it - names_.begin());
+}
+
+void OutputTable::row(const Model& model, Workspace& ws, double t, const double* y,
+                      std::vector<double>& out) const {
+  std::vector<double> ydot(model.stateSize());
+  evaluateDerivative(model, ws, t, y, ydot.data());
+  Row r{model, ws, t, computeInvariants(model, ws), Mat3::Identity(), {}, {}, {}, {}, {}};
+  r.L = localOrbitalFrame(model, ws, r.inv);
+  const int n = model.numLinks();
+  r.angles_deg.resize(n);
+  r.tethers.resize(n);
+  r.joint_force_L.resize(n);
+  for (int k = 0; k < n; ++k) {
+    r.angles_deg[k] = angles321(r.L.transpose() * ws.links[k].T) * kRadToDeg;
+    if (model.links[k].isTether()) r.tethers[k] = tetherOutputs(model, ws, k);
+    r.joint_force_L[k] = r.L.transpose() * jointForce(model, ws, k);  // on this link
+  }
+  r.H_eci = model.eci_from_P * r.inv.angular_momentum;
+  r.Hdev_eci = model.eci_from_P * r.inv.angular_momentum_deviation;
+  out.clear();
+  for (const Column& c : columns_) out.push_back(c.get(r));
+}
+
+}  // namespace tethys
