@@ -3,6 +3,8 @@ find_package(GTest CONFIG REQUIRED)
 add_library(tethys_test_support STATIC support/dense_reference.cpp support/random_chain.cpp
   support/paper_systems.cpp
   support/run_series.cpp support/scenario_text.cpp)
+# White-box tests read the pipeline's private caches (src/chain/workspace.hpp).
+target_include_directories(tethys_test_support PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tethys_test_support PUBLIC tethys::tethys GTest::gtest)
 
 set(TETHYS_UNIT_TESTS
@@ -32,8 +34,6 @@ foreach(t ${TETHYS_UNIT_TESTS})
   if(t STREQUAL "fuzz_replay_test")
     target_sources(${t} PRIVATE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_input.cpp)
   endif()
-  # Leaf tests of private parts (the gravity routine) include them from src/.
-  target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${t} PRIVATE tethys_test_support GTest::gtest_main SUNDIALS::arkode_shared
                                      SUNDIALS::nvecserial_shared)
   add_test(NAME ${t} COMMAND ${t})

@@ -19,11 +19,12 @@ namespace {
 // Velocity of the last link's origin relative to the first's, in the rotating orbital frame of
 // the reference orbit (expressed in P) [m/s]. Positions and velocities must be current.
 tethys::Vec3 relativeVelocityInOrbitFrame(const tethys::Workspace& ws) {
-  const tethys::LinkCache& sub = ws.links.back();
-  const tethys::LinkCache& station = ws.links.front();
-  const tethys::OrbitState& o = ws.orbit_state;
+  const tethys::LinkView sub = ws.link(ws.model->numLinks() - 1);
+  const tethys::LinkView station = ws.link(0);
+  const tethys::OrbitState& o = ws.referenceOrbit();
   const tethys::Vec3 w_orbit = o.r.cross(o.v) / o.r.squaredNorm();  // [rad/s]
-  return (sub.Ddot_rel - station.Ddot_rel) - w_orbit.cross(sub.D_rel - station.D_rel);
+  return (sub.velocity_rel - station.velocity_rel) -
+         w_orbit.cross(sub.origin_rel - station.origin_rel);
 }
 
 struct Run {

@@ -3,6 +3,9 @@
 // enters only through the joint forces lambda_k (chain_solve.cpp; docs/theory.md 4.2).
 #include <algorithm>
 #include <cmath>
+#include <new>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "../mechanics/links.hpp"
@@ -12,7 +15,10 @@
 namespace tethys {
 
 Workspace::Workspace(const Model& model, LoadFunction load_fn)
-    : links(model.links.size()), loads(model.links.size()), load_function(std::move(load_fn)) {
+    : model(&model),
+      links(model.links.size()),
+      loads(model.links.size()),
+      load_function(std::move(load_fn)) {
   for (size_t k = 0; k < model.links.size(); ++k) {
     const LinkModel& lm = model.links[k];
     LinkCache& c = links[k];
@@ -27,12 +33,6 @@ Workspace::Workspace(const Model& model, LoadFunction load_fn)
     c.solved.setZero(nv, 8);
     c.BZ.setZero();
     c.vdot = VecX::Zero(nv);
-    c.S_B.setZero();
-    c.Sdot_B.setZero();
-    c.J_B.setZero();
-    c.Jdot_B.setZero();
-    c.Pi_B.setZero();
-    c.off.setZero();
     const Mat3 identity = Mat3::Identity();
     c.schur_factor.factor(identity.data());  // defined contents from the start
     if (lm.isTether()) {
@@ -68,6 +68,49 @@ Workspace::Workspace(const Model& model, LoadFunction load_fn)
   }
 }
 
+Workspace::~Workspace() = default;
+Workspace::Workspace(Workspace&&) noexcept = default;
+Workspace& Workspace::operator=(Workspace&&) noexcept = default;
+
+LinkView Workspace::link(int k) const {
+  const LinkCache& c = links.at(k);
+  LinkView v;
+  v.model = &model->links[k];
+  v.attitude = c.T;
+  v.origin = c.D;
+  v.origin_rel = c.D_rel;
+  v.velocity = c.Ddot;
+  v.velocity_rel = c.Ddot_rel;
+  v.angular_velocity_B = c.omega_B;
+  v.mass = c.m;
+  if (v.model->isTether()) {
+    const TetherCache& tc = c.tether;
+    v.length = tc.l;
+    v.length_rate = tc.ldot;
+    v.length_accel = tc.lddot;
+    new (&v.modal) Eigen::Map<const VecX>(tc.delta.data(), tc.delta.size());
+    new (&v.modal_rate) Eigen::Map<const VecX>(tc.deltadot.data(), tc.deltadot.size());
+  }
+  return v;
+}
+
+LinkView Workspace::link(std::string_view name) const {
+  for (int k = 0; k < model->numLinks(); ++k)
+    if (model->links[k].name == name) return link(k);
+  throw std::out_of_range("no link named '" + std::string(name) + "'");
+}
+
+double LinkView::strainTensionAt(double xi) const {
+  if (!model || !model->isTether()) return 0.0;
+  const TetherModel& tm = model->tether;
+  const ModalIntegrals& mi = tm.modal();
+  double a = 0.0, b = 0.0, c = 0.0;  // the slope Phi'(xi) delta
+  for (int j = 0; j < mi.nx; ++j) a += shapeUd(j, xi) * modal[mi.modeX(j)];
+  for (int j = 0; j < mi.ny; ++j) b += shapeVd(j, xi) * modal[mi.modeY(j)];
+  for (int j = 0; j < mi.nz; ++j) c += shapeVd(j, xi) * modal[mi.modeZ(j)];
+  return tm.ea * detail::axialStrain(a, b, c, length);
+}
+
 namespace detail {
 
 void beginEvaluation(const Model& model, Workspace& ws, double t, ProfileSide side) {
@@ -97,12 +140,16 @@ void linkPositions(const Model& model, Workspace& ws, int k, const double* y) {
     c.tether.l = ls.value;
     c.tether.ldot = ls.rate;
     c.tether.lddot = ls.accel;
-    tetherPositionFields(lm.tether, c, L.coordinates().of(y));
+    tetherPositionFields(lm.tether, L.coordinates().of(y), c, c.tether);
   } else {
     const double* q_wxyz = L.attitude.of(y);
     const Quat q(q_wxyz[0], q_wxyz[1], q_wxyz[2], q_wxyz[3]);
     c.T = q.normalized().toRotationMatrix();
-    rigidMassProperties(model, k, ws, c);
+    const RigidModel& rm = lm.rigid;
+    const TetherModel* deployed =
+        rm.deploys_tether >= 0 ? &model.links[rm.deploys_tether].tether : nullptr;
+    const ProfileSample deployed_length = deployed ? deployed->length(t, ws.side) : ProfileSample{};
+    static_cast<MassProperties&>(c) = rigidMassProperties(rm, deployed, deployed_length);
     if (k + 1 < n) {
       // Attachment of the next link on this body, eq. (26) d_{k+1}(t), body axes.
       model.links[k + 1].attachment.evaluate(t, c.p_B, c.pdot_B, c.pddot_presc_B, ws.side);
@@ -132,7 +179,7 @@ void linkVelocities(const Model& model, Workspace& ws, int k, const double* y) {
   const double* r = rates.of(y);
   for (int i = 0; i < rates.size; ++i) c.v[3 + i] = r[i];
   if (lm.isTether())
-    tetherVelocityFields(lm.tether, c, r);
+    tetherVelocityFields(lm.tether, r, c, c.tether);
   else
     c.omega_B = Vec3(r[0], r[1], r[2]);
 }
@@ -145,10 +192,11 @@ void applyLoadFunction(const Model& model, Workspace& ws) {
 
 void linkTerms(const Model& model, Workspace& ws, int k) {
   LinkCache& c = ws.links[k];
+  const double mu = model.orbit.mu();
   if (model.links[k].isTether())
-    tetherLinkTerms(model, k, c, ws.loads[k]);
+    tetherLinkTerms(model.links[k].tether, mu, c, c.tether, ws.loads[k], c);
   else
-    rigidLinkTerms(model, k, c, ws.loads[k]);
+    rigidLinkTerms(mu, c, ws.loads[k], c);
   // Acceleration bias of the joint at this link's root: D_k'' = B_{k-1} v_{k-1}' + gamma_k.
   if (k == 0) {
     // A pinned first link's root follows the reference orbit; a free one has no joint.

@@ -2,6 +2,7 @@
 // times the orbit's specific energy and angular momentum) and the part of the motion relative
 // to the reference orbit, which is computed from relative positions and velocities only.
 #include "tethys/invariants.hpp"
+#include "workspace.hpp"
 
 #include "../mechanics/gravity.hpp"
 #include "../mechanics/links.hpp"

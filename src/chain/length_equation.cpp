@@ -4,6 +4,7 @@
 #include "../mechanics/gravity.hpp"
 #include "../mechanics/links.hpp"
 #include "tethys/outputs.hpp"
+#include "workspace.hpp"
 
 namespace tethys {
 

@@ -6,6 +6,7 @@
 
 #include "tethys/orbit.hpp"
 #include "tethys/outputs.hpp"
+#include "workspace.hpp"
 
 namespace tethys {
 

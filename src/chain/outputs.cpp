@@ -1,5 +1,6 @@
 // Output quantities, computed only at output times (allocation allowed here).
 #include "tethys/outputs.hpp"
+#include "workspace.hpp"
 
 #include <algorithm>
 #include <cmath>

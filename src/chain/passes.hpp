@@ -7,6 +7,7 @@
 #pragma once
 
 #include "tethys/dynamics.hpp"
+#include "workspace.hpp"
 
 namespace tethys::detail {
 

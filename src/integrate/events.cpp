@@ -1,5 +1,6 @@
 // Velocity jumps at the breakpoints of the prescribed lengths (events.hpp).
 #include "events.hpp"
+#include "../chain/workspace.hpp"
 
 #include "../mechanics/links.hpp"
 

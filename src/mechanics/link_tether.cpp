@@ -25,16 +25,16 @@ void materialLengthField(const ModalIntegrals& mi, const TetherCache& tc, Mat3X&
   for (int j = 0; j < mi.nz; ++j) Cs(2, mi.vd(j)) = tc.delta[mi.modeZ(j)] / tc.l;
 }
 
-void tetherPositionFields(const TetherModel& tm, LinkCache& c, const double* pos) {
+void tetherPositionFields(const TetherModel& tm, const double* pos, LinkKinematics& kin,
+                          TetherCache& tc) {
   const ModalIntegrals& mi = tm.modal();
-  TetherCache& tc = c.tether;
   tc.alpha = pos[0];
   tc.beta = pos[1];
   const int nf = mi.nf();
   for (int i = 0; i < nf; ++i) tc.delta[i] = pos[2 + i];
   const double sa = std::sin(tc.alpha), ca = std::cos(tc.alpha);
   const double sb = std::sin(tc.beta), cb = std::cos(tc.beta);
-  c.T << ca * cb, -sa, ca * sb, sa * cb, ca, sa * sb, -sb, 0.0, cb;  // Rz(alpha) Ry(beta)
+  kin.T << ca * cb, -sa, ca * sb, sa * cb, ca, sa * sb, -sb, 0.0, cb;  // Rz(alpha) Ry(beta)
   tc.E << -sb, 0.0, 0.0, 1.0, cb, 0.0;
   // g = l xi i + Phi delta.
   tc.Cg.setZero();
@@ -47,24 +47,24 @@ void tetherPositionFields(const TetherModel& tm, LinkCache& c, const double* pos
   for (int j = 0; j < mi.ny; ++j) tc.Cg(1, mi.v(j)) = tc.delta[mi.modeY(j)];
   for (int j = 0; j < mi.nz; ++j) tc.Cg(2, mi.v(j)) = tc.delta[mi.modeZ(j)];
   gramProduct(mi.gram, tc.Cg, tc.GCgT);
-  c.m = tm.density * tc.l;
-  c.mdot = tm.density * tc.ldot;
-  c.S_B.noalias() = c.m * (tc.Cg * mi.mean);
-  c.Pi_B.noalias() = c.m * fieldOuter(tc.Cg, tc.GCgT);
-  c.J_B = c.Pi_B.trace() * Mat3::Identity() - c.Pi_B;
+  kin.m = tm.density * tc.l;
+  kin.mdot = tm.density * tc.ldot;
+  kin.S_B.noalias() = kin.m * (tc.Cg * mi.mean);
+  kin.Pi_B.noalias() = kin.m * fieldOuter(tc.Cg, tc.GCgT);
+  kin.J_B = kin.Pi_B.trace() * Mat3::Identity() - kin.Pi_B;
   // Tip: V_j(1) = 0, so only the longitudinal modes move it.
-  c.p_B << tc.l + tip_stretch, 0.0, 0.0;
-  c.pddot_presc_B << tc.lddot, 0.0, 0.0;
+  kin.p_B << tc.l + tip_stretch, 0.0, 0.0;
+  kin.pddot_presc_B << tc.lddot, 0.0, 0.0;
 }
 
-void tetherVelocityFields(const TetherModel& tm, LinkCache& c, const double* rates) {
+void tetherVelocityFields(const TetherModel& tm, const double* rates, LinkKinematics& kin,
+                          TetherCache& tc) {
   const ModalIntegrals& mi = tm.modal();
-  TetherCache& tc = c.tether;
   tc.alphadot = rates[0];
   tc.betadot = rates[1];
   const int nf = mi.nf();
   for (int i = 0; i < nf; ++i) tc.deltadot[i] = rates[2 + i];
-  c.omega_B = tc.E * Eigen::Vector2d(tc.alphadot, tc.betadot);
+  kin.omega_B = tc.E * Eigen::Vector2d(tc.alphadot, tc.betadot);
   const double sb = std::sin(tc.beta), cb = std::cos(tc.beta);
   tc.omegadot_bias_B << -cb * tc.alphadot * tc.betadot, 0.0, -sb * tc.alphadot * tc.betadot;
   const double l = tc.l, ld = tc.ldot, ldd = tc.lddot;
@@ -91,24 +91,22 @@ void tetherVelocityFields(const TetherModel& tm, LinkCache& c, const double* rat
     fill(1, mi.v(j), mi.vd(j), mi.vdd(j), tc.delta[mi.modeY(j)], tc.deltadot[mi.modeY(j)]);
   for (int j = 0; j < mi.nz; ++j)
     fill(2, mi.v(j), mi.vd(j), mi.vdd(j), tc.delta[mi.modeZ(j)], tc.deltadot[mi.modeZ(j)]);
-  c.pdot_B << ld + tip_rate, 0.0, 0.0;
+  kin.pdot_B << ld + tip_rate, 0.0, 0.0;
 }
 
-void tetherLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& loads) {
-  const TetherModel& tm = model.links[k].tether;
+void tetherLinkTerms(const TetherModel& tm, double mu, const LinkKinematics& kin, TetherCache& tc,
+                     const LinkLoads& loads, LinkTerms& out) {
   const ModalIntegrals& mi = tm.modal();
-  TetherCache& tc = c.tether;
-  const double mu = model.orbit.mu();
   const int nx = mi.nx, ny = mi.ny, nz = mi.nz;
-  const Mat3& T = c.T;
-  const Vec3& w = c.omega_B;
-  const double m = c.m;
+  const Mat3& T = kin.T;
+  const Vec3& w = kin.omega_B;
+  const double m = kin.m;
   // Acceleration bias of the material points (body frame):
   //   a_b = (Edot thetadot) x g + w x (w x g) + 2 w x gdot + gddot_bias.
   //   Gravity per unit mass, -dv/dr of eq. (17)'s integrand: -mu/D^3 [d + g - 3 (dhat.g) dhat].
   // f = -a_b + gravity = -(K g + 2 w x gdot + gddot_bias) + uniform terms, one product each.
   const Mat3 Wx = skew(w);
-  const Vec3 d_B = T.transpose() * c.D;
+  const Vec3 d_B = T.transpose() * kin.D;
   const GravityField field = pointMassField(mu, d_B);
   const Mat3& gravity_gradient = field.hessian;
   const Mat3 K_inertial = skew(tc.omegadot_bias_B) + Wx * Wx;
@@ -116,7 +114,7 @@ void tetherLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& l
   tc.Cf.noalias() -= (2.0 * Wx) * tc.Cgd;
   tc.Cf -= tc.Cgdd;
   // -int a_b dxi (for the Ddot equation): the mean of the inertial part alone.
-  const Vec3 inertial_mean = tc.Cf * mi.mean + gravity_gradient * (c.S_B / m);  // S = m int g
+  const Vec3 inertial_mean = tc.Cf * mi.mean + gravity_gradient * (kin.S_B / m);  // S = m int g
   const Vec3 dist_B = T.transpose() * loads.distributed / tm.density;  // uniform load per mass
   tc.Cf.col(ModalIntegrals::kOne) += dist_B - field.gradient;
   gramProduct(mi.gram, tc.Cf, tc.GCfT);
@@ -125,54 +123,55 @@ void tetherLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& l
 
   // Mass matrix in (Ddot, alphadot, betadot, deltadot).
   const int nf = mi.nf();
-  c.M.setZero();
-  c.M.topLeftCorner<3, 3>() = m * Mat3::Identity();
-  c.M.block<3, 2>(0, 3).noalias() = -T * skew(c.S_B) * tc.E;
-  c.M.block<2, 2>(3, 3).noalias() = tc.E.transpose() * c.J_B * tc.E;
+  out.M.setZero();
+  out.M.topLeftCorner<3, 3>() = m * Mat3::Identity();
+  out.M.block<3, 2>(0, 3).noalias() = -T * skew(kin.S_B) * tc.E;
+  out.M.block<2, 2>(3, 3).noalias() = tc.E.transpose() * kin.J_B * tc.E;
   for (int j = 0; j < nx; ++j) {
     const int col = kTetherModalVelocity + mi.modeX(j);
     const Vec3 gU = tc.GCgT.row(mi.u(j)).transpose();  // int g U_j dxi
-    c.M.block<3, 1>(0, col) = m * mi.mean[mi.u(j)] * T.col(0);
-    c.M.block<2, 1>(3, col) = m * tc.E.transpose() * Vec3(0.0, gU.z(), -gU.y());
+    out.M.block<3, 1>(0, col) = m * mi.mean[mi.u(j)] * T.col(0);
+    out.M.block<2, 1>(3, col) = m * tc.E.transpose() * Vec3(0.0, gU.z(), -gU.y());
     for (int i = 0; i < nx; ++i)
-      c.M(kTetherModalVelocity + mi.modeX(i), col) = m * mi.gram(mi.u(i), mi.u(j));
+      out.M(kTetherModalVelocity + mi.modeX(i), col) = m * mi.gram(mi.u(i), mi.u(j));
   }
   for (int j = 0; j < ny; ++j) {
     const int col = kTetherModalVelocity + mi.modeY(j);
     const Vec3 gV = tc.GCgT.row(mi.v(j)).transpose();
-    c.M.block<3, 1>(0, col) = m * mi.mean[mi.v(j)] * T.col(1);
-    c.M.block<2, 1>(3, col) = m * tc.E.transpose() * Vec3(-gV.z(), 0.0, gV.x());
+    out.M.block<3, 1>(0, col) = m * mi.mean[mi.v(j)] * T.col(1);
+    out.M.block<2, 1>(3, col) = m * tc.E.transpose() * Vec3(-gV.z(), 0.0, gV.x());
     for (int i = 0; i < ny; ++i)
-      c.M(kTetherModalVelocity + mi.modeY(i), col) = m * mi.gram(mi.v(i), mi.v(j));
+      out.M(kTetherModalVelocity + mi.modeY(i), col) = m * mi.gram(mi.v(i), mi.v(j));
   }
   for (int j = 0; j < nz; ++j) {
     const int col = kTetherModalVelocity + mi.modeZ(j);
     const Vec3 gV = tc.GCgT.row(mi.v(j)).transpose();
-    c.M.block<3, 1>(0, col) = m * mi.mean[mi.v(j)] * T.col(2);
-    c.M.block<2, 1>(3, col) = m * tc.E.transpose() * Vec3(gV.y(), -gV.x(), 0.0);
+    out.M.block<3, 1>(0, col) = m * mi.mean[mi.v(j)] * T.col(2);
+    out.M.block<2, 1>(3, col) = m * tc.E.transpose() * Vec3(gV.y(), -gV.x(), 0.0);
     for (int i = 0; i < nz; ++i)
-      c.M(kTetherModalVelocity + mi.modeZ(i), col) = m * mi.gram(mi.v(i), mi.v(j));
+      out.M(kTetherModalVelocity + mi.modeZ(i), col) = m * mi.gram(mi.v(i), mi.v(j));
   }
-  c.M.bottomLeftCorner(nf + 2, 3) = c.M.topRightCorner(3, nf + 2).transpose();
-  c.M.block(kTetherModalVelocity, 3, nf, 2) = c.M.block(3, kTetherModalVelocity, 2, nf).transpose();
+  out.M.bottomLeftCorner(nf + 2, 3) = out.M.topRightCorner(3, nf + 2).transpose();
+  out.M.block(kTetherModalVelocity, 3, nf, 2) =
+      out.M.block(3, kTetherModalVelocity, 2, nf).transpose();
 
   // Generalized forces minus velocity terms.
-  const Vec3 Fg = bodyGravity(mu, m, c.S_B, c.Pi_B, T, c.D).force;  // T 9
+  const Vec3 Fg = bodyGravity(mu, m, kin.S_B, kin.Pi_B, T, kin.D).force;  // T 9
   // Mass entering at the root carries the root's material velocity (boundary term of
   // d/dt dK/dqdot over a growing domain): Rdot(0) = Ddot + ldot T (i + Phi'(0) delta / l).
-  const Vec3 Rdot0 = c.Ddot + tc.ldot * T * endTangent(mi, tc, 0);
-  c.h.head<3>() = m * (T * inertial_mean) + tc.l * loads.distributed + Fg - c.mdot * Rdot0;
-  c.h.segment<2>(3) = m * tc.E.transpose() * gxf;
+  const Vec3 Rdot0 = kin.Ddot + tc.ldot * T * endTangent(mi, tc, 0);
+  out.h.head<3>() = m * (T * inertial_mean) + tc.l * loads.distributed + Fg - kin.mdot * Rdot0;
+  out.h.segment<2>(3) = m * tc.E.transpose() * gxf;
   tetherElasticForces(tm, tc);
   modalForces(mi, tc.GCfT, m, tc.fmodal.data());
-  c.h.tail(nf) = tc.fmodal - tc.strain_grad + tc.damping_force;
+  out.h.tail(nf) = tc.fmodal - tc.strain_grad + tc.damping_force;
 
   // Tip joint: velocity = Ddot + T (omega x p) + T Phi(1) deltadot + ldot T i.
-  c.B.setZero();
-  c.B.leftCols<3>().setIdentity();
-  c.B.block<3, 2>(0, 3).noalias() = -T * skew(c.p_B) * tc.E;
-  for (int j = 0; j < nx; ++j) c.B.col(kTetherModalVelocity + mi.modeX(j)) = T.col(0);
-  if (!loads.force.isZero(0.0)) c.h.noalias() += c.B.transpose() * loads.force;  // tip force
+  out.B.setZero();
+  out.B.leftCols<3>().setIdentity();
+  out.B.block<3, 2>(0, 3).noalias() = -T * skew(kin.p_B) * tc.E;
+  for (int j = 0; j < nx; ++j) out.B.col(kTetherModalVelocity + mi.modeX(j)) = T.col(0);
+  if (!loads.force.isZero(0.0)) out.h.noalias() += out.B.transpose() * loads.force;  // tip force
 }
 
 }  // namespace tethys::detail

@@ -2,23 +2,29 @@
 // link's own coordinates (D_i, attitude, delta_i) and l_i prescribed.
 #pragma once
 
-#include "tethys/dynamics.hpp"
+#include "link_state.hpp"
 
 namespace tethys::detail {
 
-// Rigid link: mass properties at t (deployer carries the stowed tether), mass matrix in
-// (Ddot [P], omega [body]), generalized forces h, and B of the next joint.
-void rigidMassProperties(const Model& model, int k, const Workspace& ws, LinkCache& c);
-void rigidLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& loads);
+// Rigid link: mass properties at t (a deployer carries the stowed tether of the tether it pays
+// out, `deployed`, whose length is sampled at t), and the link terms in (Ddot [P], omega [body])
+// with B of the next joint.
+MassProperties rigidMassProperties(const RigidModel& rm, const TetherModel* deployed,
+                                   const ProfileSample& deployed_length);
+void rigidLinkTerms(double mu, const LinkKinematics& kin, const LinkLoads& loads, LinkTerms& out);
 
 // A tether's link velocity is v = (Ddot [P], alphadot, betadot, deltadot): deltadot from here.
 constexpr int kTetherModalVelocity = 5;
 
-// Tether link: fields in the modal basis, mass matrix in (Ddot [P], alphadot, betadot,
-// deltadot), generalized forces, B of the tip joint.
-void tetherPositionFields(const TetherModel& tm, LinkCache& c, const double* angles_and_delta);
-void tetherVelocityFields(const TetherModel& tm, LinkCache& c, const double* rates);
-void tetherLinkTerms(const Model& model, int k, LinkCache& c, const LinkLoads& loads);
+// Tether link: fields in the modal basis from its coordinates (angles, then delta) and rates
+// (tc.l, ldot, lddot already set from its length profile), then the link terms in (Ddot [P],
+// alphadot, betadot, deltadot) with B of the tip joint.
+void tetherPositionFields(const TetherModel& tm, const double* coordinates, LinkKinematics& kin,
+                          TetherCache& tc);
+void tetherVelocityFields(const TetherModel& tm, const double* rates, LinkKinematics& kin,
+                          TetherCache& tc);
+void tetherLinkTerms(const TetherModel& tm, double mu, const LinkKinematics& kin, TetherCache& tc,
+                     const LinkLoads& loads, LinkTerms& out);
 
 /// int g f^T dxi -> int g x f dxi: the axial vector of X - X^T.
 inline Vec3 crossOfOuter(const Mat3& X) {

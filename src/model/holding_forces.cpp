@@ -1,5 +1,6 @@
 // Inverse dynamics (docs/theory.md 6, T 18): the generalized forces that hold every coordinate
 // in its present motion, by one outward and one inward sweep over the chain. O(N).
+#include "../chain/workspace.hpp"
 #include "tethys/dynamics.hpp"
 #include "tethys/model.hpp"
 

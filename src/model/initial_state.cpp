@@ -3,6 +3,7 @@
 // reference orbit, and optionally the longitudinal modes at static equilibrium.
 #include <cmath>
 
+#include "../chain/workspace.hpp"
 #include "initial_state.hpp"
 #include "tethys/dynamics.hpp"
 #include "tethys/invariants.hpp"

@@ -2,6 +2,7 @@
 // (paper eqs. 44-46 with J = R^v), solved densely. Never used in the production path.
 #pragma once
 
+#include "chain/workspace.hpp"
 #include "tethys/dynamics.hpp"
 
 namespace tethys::testing {

@@ -40,12 +40,12 @@ TEST(Attitude, TumblingBodyPassesRollNinetyDegrees) {
     const Invariants inv = computeInvariants(model, ws);
     if (first) E0 = inv.energy_deviation, Erel0 = std::abs(inv.energy_relative);
     drift = std::max(drift, std::abs(inv.energy_deviation - E0) / Erel0);
-    const double* q = y + 3;  // after the free link's position deviation
+    const double* q = model.links[0].layout.attitude.of(y);
     max_qnorm_error =
         std::max(max_qnorm_error,
                  std::abs(std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]) - 1));
     const Mat3 L = localOrbitalFrame(model, ws, inv);
-    const Vec3 a = angles321(L.transpose() * ws.links[0].T) * kRadToDeg;
+    const Vec3 a = angles321(L.transpose() * ws.link(0).attitude) * kRadToDeg;
     EXPECT_LE(std::abs(a[1]), 90.0);  // 3-2-1 roll stays in [-90, 90]
     roll_max = std::max(roll_max, a[1]);
     if (!first && std::abs(a[0] - prev_pitch) > 150.0) ++pitch_jumps;  // pitch and yaw flip by 180

@@ -5,6 +5,7 @@
 
 #include "../support/paper_systems.hpp"
 #include "tethys/invariants.hpp"
+#include "tethys/outputs.hpp"
 #include "tethys/simulate.hpp"
 
 namespace tethys {
@@ -49,6 +50,41 @@ TEST(Loads, ForcesChangeMomentumByTheirImpulse) {
   std::printf("impulse %.9f %.9f %.9f, momentum change %.9f %.9f %.9f\n", expected.x(),
               expected.y(), expected.z(), got.x(), got.y(), got.z());
   EXPECT_LE((got - expected).norm(), 1e-8 * expected.norm());
+}
+
+// What a load function reads (Workspace::link): the view by name is the view by index, its
+// kinematics agree with independent evaluations of the same quantities (the mass with the
+// invariants, the length with its profile, the tip body's origin with the tether's tip, eq. 26),
+// and the strain tension at the ends is the one the outputs report.
+TEST(Loads, LinkViewShowsTheEvaluatedChain) {
+  const Model model = compile(testing::biceps(1000.0, 2, FirstLinkMode::kFree));
+  Workspace ws(model);
+  VecX y = initialState(model), ydot(model.stateSize());
+  y[model.links[1].layout.modal.start] += 0.05;  // a stretched tether [m]
+  ASSERT_TRUE(evaluateDerivative(model, ws, 30.0, y.data(), ydot.data()));
+  const LinkView tether = ws.link("tether"), by_index = ws.link(1);
+  EXPECT_EQ(tether.model, by_index.model);
+  EXPECT_EQ(tether.model->name, "tether");
+  EXPECT_EQ(ws.time(), 30.0);
+  EXPECT_DOUBLE_EQ(tether.length, model.links[1].tether.length(30.0).value);
+  ASSERT_EQ(tether.modal.size(), model.links[1].tether.modal().nf());
+  EXPECT_EQ(tether.modal[0], y[model.links[1].layout.modal.start]);
+  EXPECT_EQ(tether.modal_rate[0], y[model.links[1].layout.modal_rate.start]);
+  // Total mass from the views against the invariants; the tip body hangs at the tether's tip.
+  const Invariants inv = computeInvariants(model, ws);
+  double mass = 0.0;
+  for (int k = 0; k < model.numLinks(); ++k) mass += ws.link(k).mass;
+  EXPECT_NEAR(mass, inv.mass, 1e-12 * inv.mass);
+  const Vec3 tip_B(tether.length + tetherOutputs(model, ws, 1).stretch_tip, 0.0, 0.0);
+  EXPECT_LT((ws.link(2).origin_rel - (tether.origin_rel + tether.attitude * tip_B)).norm(), 1e-9);
+  const TetherOutputs o = tetherOutputs(model, ws, 1);
+  EXPECT_NEAR(tether.strainTensionAt(0.0), o.strain_tension_base,
+              1e-12 * std::abs(o.strain_tension_base));
+  EXPECT_NEAR(tether.strainTensionAt(1.0), o.strain_tension_tip,
+              1e-12 * std::abs(o.strain_tension_tip));
+  EXPECT_GT(o.strain_tension_base, 0.0);
+  EXPECT_THROW(ws.link("no such link"), std::out_of_range);
+  EXPECT_EQ(ws.link(0).strainTensionAt(0.5), 0.0);  // a rigid body has no strain
 }
 
 }  // namespace

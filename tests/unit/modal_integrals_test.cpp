@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "../support/paper_systems.hpp"
+#include "chain/workspace.hpp"
 #include "tethys/dynamics.hpp"
 #include "tethys/limits.hpp"
 #include "tethys/outputs.hpp"

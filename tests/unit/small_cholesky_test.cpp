@@ -9,7 +9,7 @@
 #include <limits>
 #include <random>
 
-#include "tethys/small_cholesky.hpp"
+#include "chain/small_cholesky.hpp"
 
 namespace tethys {
 namespace {

@@ -7,6 +7,7 @@
 
 #include "../support/paper_systems.hpp"
 #include "../support/run_series.hpp"
+#include "chain/workspace.hpp"
 #include "tethys/outputs.hpp"
 
 namespace tethys {

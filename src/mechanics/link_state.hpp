@@ -1,0 +1,57 @@
+// The per-link state of one evaluation (private to the library): what the kinematics give a
+// link, the tether's fields over the modal basis, and the link's terms of eqs. (10)-(21), in the
+// decoupled form that the chain solve consumes (docs/theory.md 2, 4.2).
+#pragma once
+
+#include "tethys/dynamics.hpp"
+
+namespace tethys::detail {
+
+/// Mass properties at t about the link's origin, body axes.
+struct MassProperties {
+  double m = 0;                                    // [kg] mass at t
+  double mdot = 0;                                 // [kg/s]
+  Vec3 S_B = Vec3::Zero(), Sdot_B = Vec3::Zero();  // [kg m] first moment
+  Mat3 J_B = Mat3::Zero(), Jdot_B = Mat3::Zero();  // [kg m^2] inertia
+  Mat3 Pi_B = Mat3::Zero();                        // [kg m^2] second moment int r r^T dm
+};
+
+/// Position and velocity stages of one link.
+struct LinkKinematics : MassProperties {
+  Mat3 T = Mat3::Identity();  // body -> P
+  Vec3 D = Vec3::Zero();      // [m] frame origin in P
+  Vec3 D_rel = Vec3::Zero();  // [m] D minus the reference orbit position (kept to full precision)
+  Vec3 p_B = Vec3::Zero();    // [m] attachment point of the next joint, this link's frame
+  Vec3 pdot_B = Vec3::Zero(), pddot_presc_B = Vec3::Zero();
+  Vec3 Ddot = Vec3::Zero();      // [m/s] in P
+  Vec3 Ddot_rel = Vec3::Zero();  // [m/s] Ddot minus the reference orbit velocity
+  Vec3 omega_B = Vec3::Zero();   // [rad/s] body axes
+  VecX v;                        // link velocity, Ddot first
+};
+
+/// Position-dependent fields of a tether (body frame), as coefficients over the modal basis.
+struct TetherCache {
+  double l = 0, ldot = 0, lddot = 0;     // [m], [m/s], [m/s^2]
+  double alpha = 0, beta = 0;            // [rad] pitch and roll of the tether frame in P
+  double alphadot = 0, betadot = 0;      // [rad/s]
+  Eigen::Matrix<double, 3, 2> E;         // omega_B = E (alphadot, betadot)
+  Vec3 omegadot_bias_B;                  // Edot thetadot
+  VecX delta, deltadot;                  // modal coordinates [m], rates [m/s]
+  Mat3X Cg, Cgd, Cgdd, Cf;               // 3 x nb: g, gdot, gddot bias, force per unit mass
+  MatX3 GCgT, GCfT;                      // nb x 3: G Cg^T, G Cf^T
+  VecX fmodal;                           // nf: generalized forces on delta
+  VecX strain_grad, damping_force;       // nf
+  VecX work_t1, work_t2, work_t3;        // nt scratch
+  VecX work_t4;                          // nt scratch
+  MatX work_tt1, work_tt2;               // nt x nt scratch
+  VecX q_a, q_b, q_c, q_ad, q_bd, q_cd;  // nq scratch (tension-only model)
+};
+
+/// The decoupled link's equations M vdot = h (+ joint forces through A and B), eq. (13).
+struct LinkTerms {
+  MatX M;   // nv x nv mass matrix
+  VecX h;   // generalized forces minus velocity terms
+  Mat3X B;  // 3 x nv: velocity of the next joint's attachment point, B v
+};
+
+}  // namespace tethys::detail
