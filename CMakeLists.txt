@@ -46,7 +46,7 @@ add_library(tethys
   src/integrate/events.cpp
   src/integrate/simulate.cpp
   src/io/scenario_yaml.cpp
-  src/io/results_writer.cpp
+  src/version.cpp
 )
 add_library(tethys::tethys ALIAS tethys)
 target_include_directories(tethys PUBLIC
@@ -56,14 +56,21 @@ target_compile_options(tethys PRIVATE -Wall -Wextra -Wno-unused-parameter)
 target_link_libraries(tethys PUBLIC Eigen3::Eigen
   PRIVATE SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
           SUNDIALS::sunmatrixdense_shared yaml-cpp nlohmann_json::nlohmann_json)
-target_compile_definitions(tethys PUBLIC TETHYS_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(tethys PRIVATE TETHYS_VERSION="${PROJECT_VERSION}")
+
+# The command line's run bookkeeping (results files, run statistics): not part of the installed
+# library.
+add_library(tethys_run_io STATIC src/io/results_writer.cpp)
+target_include_directories(tethys_run_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/io)
+target_compile_options(tethys_run_io PRIVATE -Wall -Wextra -Wno-unused-parameter)
+target_link_libraries(tethys_run_io PUBLIC tethys::tethys PRIVATE nlohmann_json::nlohmann_json)
 
 if(TETHYS_BUILD_APP)
   find_package(CLI11 CONFIG REQUIRED)
   add_executable(tethys_app apps/tethys/main.cpp apps/tethys/run_command.cpp
     apps/tethys/check_command.cpp apps/tethys/plot_command.cpp apps/tethys/prepare.cpp)
   set_target_properties(tethys_app PROPERTIES OUTPUT_NAME tethys)
-  target_link_libraries(tethys_app PRIVATE tethys::tethys CLI11::CLI11 nlohmann_json::nlohmann_json)
+  target_link_libraries(tethys_app PRIVATE tethys::tethys tethys_run_io CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_definitions(tethys_app PRIVATE TETHYS_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 endif()
 

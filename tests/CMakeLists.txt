@@ -5,7 +5,7 @@ add_library(tethys_test_support STATIC support/dense_reference.cpp support/rando
   support/run_series.cpp support/scenario_text.cpp)
 # White-box tests read the pipeline's private caches (src/chain/workspace.hpp).
 target_include_directories(tethys_test_support PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(tethys_test_support PUBLIC tethys::tethys GTest::gtest)
+target_link_libraries(tethys_test_support PUBLIC tethys::tethys tethys_run_io GTest::gtest)
 
 set(TETHYS_UNIT_TESTS
   chain_solve_test

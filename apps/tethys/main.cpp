@@ -5,12 +5,13 @@
 
 #include "commands.hpp"
 #include "tethys/scenario.hpp"
+#include "tethys/version.hpp"
 
 using namespace tethys;
 
 int main(int argc, char** argv) {
   CLI::App app{"tethys: order-N simulator of multibody tethered satellite systems"};
-  app.set_version_flag("--version", std::string("tethys ") + TETHYS_VERSION);
+  app.set_version_flag("--version", std::string("tethys ") + tethys::version());
   app.require_subcommand(1);
   std::string scenario, out_dir, plot_dir;
   std::vector<std::string> sets;

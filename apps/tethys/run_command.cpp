@@ -11,9 +11,10 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "run_results.hpp"
 #include "tethys/outputs.hpp"
-#include "tethys/results.hpp"
 #include "tethys/simulate.hpp"
+#include "tethys/version.hpp"
 
 namespace tethys::app {
 
@@ -106,7 +107,7 @@ nlohmann::json summaryJson(const Model& model, const SimulationResult& r, const 
   j["dof"] = model.nvel;
   j["state_size"] = model.stateSize();
   j["orbit_period_s"] = model.orbit.period();
-  j["version"] = TETHYS_VERSION;
+  j["version"] = version();
   return j;
 }
 

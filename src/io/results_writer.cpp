@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "tethys/results.hpp"
+#include "run_results.hpp"
 
 namespace tethys {
 

@@ -6,8 +6,8 @@
 #include <gtest/gtest.h>
 
 #include "../support/paper_systems.hpp"
+#include "run_results.hpp"
 #include "tethys/outputs.hpp"
-#include "tethys/results.hpp"
 #include "tethys/simulate.hpp"
 
 namespace tethys {
