@@ -31,6 +31,7 @@ add_library(tethys
   src/model/initial_state.cpp
   src/model/holding_forces.cpp
   src/model/equilibrium.cpp
+  src/model/time_scales.cpp
   src/mechanics/modal_integrals.cpp
   src/mechanics/orbit.cpp
   src/mechanics/gravity.cpp

@@ -5,6 +5,7 @@
 
 #include "../support/paper_systems.hpp"
 #include "../support/run_series.hpp"
+#include "tethys/time_scales.hpp"
 
 namespace tethys {
 namespace {
@@ -178,6 +179,43 @@ TEST(Equilibrium, FreeDumbbellRelativeToItsCentreOfMass) {
     EXPECT_NEAR(delta / closed, 1.0, 1e-3);
     EXPECT_LT(swing, (spin_deg_s == 0.0 ? 1e-4 : 3e-3) * delta);
   }
+}
+
+// The estimates `tethys check` prints (staticEstimates) are the closed forms they claim:
+// pitch sqrt(3) n and roll 2 n libration, the reduced-mass spring of the first longitudinal mode
+// with a third of the tether (the same Rayleigh estimate the FirstLongitudinalMode test checks
+// against a run), and the string mode at the equilibrium's root tension.
+TEST(Frequencies, CheckEstimatesAreTheirClosedForms) {
+  SystemSpec s = testing::stss3(2000.0, 1, FirstLinkMode::kPinned);
+  const StaticEstimates est = staticEstimates(s);
+  ASSERT_TRUE(est.equilibrium_error.empty()) << est.equilibrium_error;
+  const Model model = compile(s);
+  const double n = model.orbit.meanMotion();
+  auto period = [&](const std::string& what) {
+    for (const TimeScale& t : est.scales)
+      if (t.what == what) return t.period;
+    ADD_FAILURE() << "no time scale '" << what << "'";
+    return 0.0;
+  };
+  EXPECT_DOUBLE_EQ(period("orbit"), model.orbit.period());
+  EXPECT_NEAR(period("in-plane libration (pitch)") * std::sqrt(3.0) * n, 2 * kPi, 1e-12);
+  EXPECT_NEAR(period("out-of-plane libration (roll)") * 2 * n, 2 * kPi, 1e-12);
+  const double l = 2000.0, rho = 4.9e-3, EA = 61645.0, m_station = 90000.0, m_sub = 500.0;
+  const double m_r = m_station * m_sub / (m_station + m_sub) + rho * l / 3.0;
+  EXPECT_NEAR(period("tether first longitudinal mode"), 2 * kPi * std::sqrt(l * m_r / EA),
+              1e-12 * period("tether first longitudinal mode"));
+  ASSERT_EQ(est.tethers.size(), 1u);
+  const TetherEquilibrium& t = est.tethers[0];
+  EXPECT_GT(t.tension_base, 0.0);
+  EXPECT_NEAR(period("tether first transverse (string) mode"),
+              2 * l / std::sqrt(t.tension_base / rho), 1e-12 * l);
+  // The equilibrium is the one initialState solves for (T 18).
+  s.links[1].initial.longitudinal_equilibrium = true;
+  const Model meq = compile(s);
+  const VecX y = initialState(meq);
+  EXPECT_NEAR(t.stretch_tip, y[meq.links[1].layout.modal.start], 1e-12);  // U_1(1) = 1
+  for (size_t i = 1; i < est.scales.size(); ++i)
+    EXPECT_LE(est.scales[i - 1].period, est.scales[i].period);
 }
 
 }  // namespace

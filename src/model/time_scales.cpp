@@ -1,0 +1,82 @@
+// Static equilibrium and natural time scales for `tethys check` (time_scales.hpp).
+#include "tethys/time_scales.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "tethys/errors.hpp"
+#include "tethys/outputs.hpp"
+
+namespace tethys {
+
+namespace {
+
+// Mass of each link at t = 0 [kg] (a tether: rho l(0)).
+std::vector<double> linkMasses(const Model& model) {
+  std::vector<double> m;
+  for (const LinkModel& l : model.links)
+    m.push_back(l.isTether() ? l.tether.density * l.tether.length0 : l.rigid.mass);
+  return m;
+}
+
+// The tether's longitudinal and string-mode periods from its equilibrium.
+void tetherScales(const Model& model, int k, const std::vector<double>& masses,
+                  const TetherOutputs& eq, std::vector<TimeScale>& scales) {
+  const LinkModel& l = model.links[k];
+  double above = 0.0, below = 0.0;
+  for (int j = 0; j < model.numLinks(); ++j)
+    if (j != k) (j < k ? above : below) += masses[j];
+  const double l0 = l.tether.length0, rho = l.tether.density;
+  const double mred = (below > 0 ? above * below / (above + below) : 0.0) + rho * l0 / 3;
+  const ModalIntegrals& mi = l.tether.modal();
+  if (mi.nx > 0)
+    scales.push_back(
+        {2 * kPi / std::sqrt(l.tether.ea / (l0 * mred)), l.name + " first longitudinal mode"});
+  const double T = std::max(eq.tension_base, 1e-12);
+  if (mi.ny + mi.nz > 0)
+    scales.push_back({2 * l0 / std::sqrt(T / rho), l.name + " first transverse (string) mode"});
+}
+
+}  // namespace
+
+StaticEstimates staticEstimates(const SystemSpec& spec) {
+  SystemSpec eq = spec;
+  for (auto& l : eq.links)
+    if (l.kind == LinkKind::kTether && l.tether.n_longitudinal > 0)
+      l.initial.longitudinal_equilibrium = true;
+  const Model model = compile(eq);
+  StaticEstimates out;
+  VecX y;
+  try {
+    y = initialState(model);
+  } catch (const SpecError& e) {
+    out.equilibrium_error = e.message();
+    return out;
+  }
+  Workspace ws(model);
+  VecX ydot(model.stateSize());
+  evaluateDerivative(model, ws, 0.0, y.data(), ydot.data());
+  const double n = model.orbit.meanMotion();
+  out.scales = {{model.orbit.period(), "orbit"},
+                {2 * kPi / (std::sqrt(3.0) * n), "in-plane libration (pitch)"},
+                {2 * kPi / (2 * n), "out-of-plane libration (roll)"}};
+  const std::vector<double> masses = linkMasses(model);
+  for (int k = 0; k < model.numLinks(); ++k) {
+    const LinkModel& l = model.links[k];
+    if (!l.isTether()) {
+      const Mat3& I = spec.links[k].rigid.inertia_cm;
+      const double r = 3 * (I(1, 1) - I(0, 0)) / I(2, 2);
+      if (r > 0)
+        out.scales.push_back({2 * kPi / (n * std::sqrt(r)), l.name + " pitch (free body)"});
+      continue;
+    }
+    const TetherOutputs to = tetherOutputs(model, ws, k);
+    out.tethers.push_back({l.name, l.tether.length0, to.stretch_tip, to.tension_base});
+    tetherScales(model, k, masses, to, out.scales);
+  }
+  std::sort(out.scales.begin(), out.scales.end(),
+            [](const TimeScale& a, const TimeScale& b) { return a.period < b.period; });
+  return out;
+}
+
+}  // namespace tethys
