@@ -46,6 +46,7 @@ add_library(tethys
   src/chain/length_equation.cpp
   src/integrate/events.cpp
   src/integrate/simulate.cpp
+  src/integrate/steppers.cpp
   src/io/scenario_yaml.cpp
   src/version.cpp
 )

@@ -1,0 +1,134 @@
+// The ARKODE steppers behind simulate() (private to the library): ERKStep (explicit) and
+// ARKStep (implicit, dense Newton) behind one interface. Every SUNDIALS call that can fail is
+// checked; a failure while setting up throws SundialsError, which simulate() reports.
+#pragma once
+
+#include <arkode/arkode_arkstep.h>
+#include <arkode/arkode_erkstep.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <stdexcept>
+#include <string>
+
+#include "tethys/simulate.hpp"
+
+namespace tethys::detail {
+
+struct SundialsError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Throws SundialsError naming the call unless flag is a success (>= 0).
+inline void check(int flag, const char* call) {
+  if (flag < 0)
+    throw SundialsError(std::string(call) + " failed (flag " + std::to_string(flag) + ")");
+}
+
+/// The right-hand side ARKODE calls, and what it needs.
+struct RhsData {
+  const Model* model;
+  Workspace* ws;
+  /// End of the current integration segment [s]: the step that lands on a breakpoint must not
+  /// see the jump there, so from segment_end on the profiles are limits from before it.
+  double segment_end = 0.0;
+};
+int rhs(realtype t, N_Vector y, N_Vector ydot, void* user);
+void silentErrors(int, const char*, const char*, char*, void*);
+
+// One interface over ERKStep and ARKStep.
+class Stepper {
+ public:
+  virtual ~Stepper() = default;
+  virtual int evolve(double tout, N_Vector y, double* t) = 0;
+  virtual int dky(double t, N_Vector out) = 0;
+  virtual int reset(double t, N_Vector y) = 0;
+  virtual int stopTime(double t) = 0;
+  virtual void stats(SimulationResult& r) = 0;
+};
+
+class ExplicitStepper : public Stepper {
+ public:
+  ExplicitStepper(SUNContext ctx, N_Vector y, RhsData* data, const SimulationSpec& s) {
+    mem_ = ERKStepCreate(rhs, 0.0, y, ctx);
+    if (!mem_) throw SundialsError("ERKStepCreate failed (out of memory)");
+    check(ERKStepSetUserData(mem_, data), "ERKStepSetUserData");
+    check(ERKStepSStolerances(mem_, s.rtol, s.atol), "ERKStepSStolerances");
+    check(ERKStepSetTableNum(mem_, s.method == IntegratorMethod::kExplicitHigh
+                                       ? ARKODE_FEHLBERG_13_7_8
+                                       : ARKODE_DORMAND_PRINCE_7_4_5),
+          "ERKStepSetTableNum");
+    check(ERKStepSetMaxNumSteps(mem_, s.max_steps), "ERKStepSetMaxNumSteps");
+    check(ERKStepSetMaxErrTestFails(mem_, 50), "ERKStepSetMaxErrTestFails");
+    check(ERKStepSetErrHandlerFn(mem_, silentErrors, nullptr), "ERKStepSetErrHandlerFn");
+  }
+  ~ExplicitStepper() override { ERKStepFree(&mem_); }
+  int evolve(double tout, N_Vector y, double* t) override {
+    return ERKStepEvolve(mem_, tout, y, t, ARK_ONE_STEP);
+  }
+  int dky(double t, N_Vector out) override { return ERKStepGetDky(mem_, t, 0, out); }
+  // A full re-initialization: ERKStepReset would reuse the last stage (FSAL) of the step before
+  // the breakpoint, computed from the state before a velocity jump.
+  int reset(double t, N_Vector y) override { return ERKStepReInit(mem_, rhs, t, y); }
+  int stopTime(double t) override { return ERKStepSetStopTime(mem_, t); }
+  void stats(SimulationResult& r) override {
+    long v = 0;
+    ERKStepGetNumSteps(mem_, &v);
+    r.steps += v;
+    ERKStepGetNumRhsEvals(mem_, &v);
+    r.rhs_evaluations += v;
+    ERKStepGetNumErrTestFails(mem_, &v);
+    r.failed_steps += v;
+  }
+
+ private:
+  void* mem_ = nullptr;
+};
+
+class ImplicitStepper : public Stepper {
+ public:
+  ImplicitStepper(SUNContext ctx, N_Vector y, RhsData* data, const SimulationSpec& s) {
+    mem_ = ARKStepCreate(nullptr, rhs, 0.0, y, ctx);
+    if (!mem_) throw SundialsError("ARKStepCreate failed (out of memory)");
+    check(ARKStepSetUserData(mem_, data), "ARKStepSetUserData");
+    check(ARKStepSStolerances(mem_, s.rtol, s.atol), "ARKStepSStolerances");
+    const sunindextype n = N_VGetLength(y);
+    A_ = SUNDenseMatrix(n, n, ctx);
+    ls_ = A_ ? SUNLinSol_Dense(y, A_, ctx) : nullptr;
+    if (!A_ || !ls_) throw SundialsError("the dense linear solver could not be created");
+    // Jacobian by internal difference quotients.
+    check(ARKStepSetLinearSolver(mem_, ls_, A_), "ARKStepSetLinearSolver");
+    check(ARKStepSetOrder(mem_, 4), "ARKStepSetOrder");
+    check(ARKStepSetMaxNumSteps(mem_, s.max_steps), "ARKStepSetMaxNumSteps");
+    check(ARKStepSetErrHandlerFn(mem_, silentErrors, nullptr), "ARKStepSetErrHandlerFn");
+  }
+  ~ImplicitStepper() override {
+    ARKStepFree(&mem_);
+    SUNLinSolFree(ls_);
+    SUNMatDestroy(A_);
+  }
+  int evolve(double tout, N_Vector y, double* t) override {
+    return ARKStepEvolve(mem_, tout, y, t, ARK_ONE_STEP);
+  }
+  int dky(double t, N_Vector out) override { return ARKStepGetDky(mem_, t, 0, out); }
+  int reset(double t, N_Vector y) override { return ARKStepReInit(mem_, nullptr, rhs, t, y); }
+  int stopTime(double t) override { return ARKStepSetStopTime(mem_, t); }
+  void stats(SimulationResult& r) override {
+    long v = 0, w = 0;
+    ARKStepGetNumSteps(mem_, &v);
+    r.steps += v;
+    ARKStepGetNumRhsEvals(mem_, &w, &v);
+    r.rhs_evaluations += v + w;
+    ARKStepGetNumErrTestFails(mem_, &v);
+    r.failed_steps += v;
+  }
+
+ private:
+  void* mem_ = nullptr;
+  SUNMatrix A_ = nullptr;
+  SUNLinearSolver ls_ = nullptr;
+};
+
+}  // namespace tethys::detail
