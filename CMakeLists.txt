@@ -48,6 +48,9 @@ add_library(tethys
   src/integrate/simulate.cpp
   src/integrate/steppers.cpp
   src/io/scenario_yaml.cpp
+  src/io/yaml_reader.cpp
+  src/io/scenario_sections.cpp
+  src/io/overrides.cpp
   src/version.cpp
 )
 add_library(tethys::tethys ALIAS tethys)

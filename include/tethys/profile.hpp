@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tethys/types.hpp"
@@ -72,6 +73,7 @@ class Profile {
   double maxValue() const;
 
  private:
+  std::pair<double, double> sampledRange() const;  // a table's (min, max), sampled
   Kind kind_ = Kind::kConstant;
   double a_ = 0.0, b_ = 0.0, duration_ = 0.0, start_ = 0.0, freq_ = 0.0, phase_ = 0.0;
   std::vector<double> t_, y_, m_;  // table knots, values, second derivatives of the spline

@@ -198,20 +198,26 @@ std::vector<double> Profile::breakpoints() const {
   }
 }
 
+std::pair<double, double> Profile::sampledRange() const {
+  // A table's spline can overshoot its knots: sample every interval densely.
+  double lo = y_.front(), hi = y_.front();
+  for (size_t i = 0; i + 1 < t_.size(); ++i)
+    for (int k = 0; k <= 64; ++k) {
+      const double v = (*this)(t_[i] + (t_[i + 1] - t_[i]) * k / 64.0).value;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  return {lo, hi};
+}
+
 double Profile::minValue() const {
   switch (kind_) {
     case Kind::kConstant:
       return a_;
     case Kind::kSinusoidal:
       return a_ - std::abs(b_);
-    case Kind::kTable: {
-      // Sample densely: the spline can overshoot its knots.
-      double lo = y_.front();
-      for (size_t i = 0; i + 1 < t_.size(); ++i)
-        for (int k = 0; k <= 64; ++k)
-          lo = std::min(lo, (*this)(t_[i] + (t_[i + 1] - t_[i]) * k / 64.0).value);
-      return lo;
-    }
+    case Kind::kTable:
+      return sampledRange().first;
     default:
       return std::min(a_, b_);
   }
@@ -223,13 +229,8 @@ double Profile::maxValue() const {
       return a_;
     case Kind::kSinusoidal:
       return a_ + std::abs(b_);
-    case Kind::kTable: {
-      double hi = y_.front();
-      for (size_t i = 0; i + 1 < t_.size(); ++i)
-        for (int k = 0; k <= 64; ++k)
-          hi = std::max(hi, (*this)(t_[i] + (t_[i + 1] - t_[i]) * k / 64.0).value);
-      return hi;
-    }
+    case Kind::kTable:
+      return sampledRange().second;
     default:
       return std::max(a_, b_);
   }
