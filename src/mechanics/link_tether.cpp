@@ -94,10 +94,15 @@ void tetherVelocityFields(const TetherModel& tm, const double* rates, LinkKinema
   kin.pdot_B << ld + tip_rate, 0.0, 0.0;
 }
 
-void tetherLinkTerms(const TetherModel& tm, double mu, const LinkKinematics& kin, TetherCache& tc,
-                     const LinkLoads& loads, LinkTerms& out) {
+namespace {
+
+// The force per unit mass f along the tether (T 8) as coefficients over the basis (tc.Cf, and
+// tc.GCfT = G Cf^T): the inertial bias, the gravity field about the origin and the uniform
+// distributed load. Returns -int a_b dxi, the mean of the inertial part alone (the first row
+// of T 8 takes gravity as F_g instead); *gxf = int g x f dxi.
+Vec3 forceField(const TetherModel& tm, double mu, const LinkKinematics& kin, TetherCache& tc,
+                const LinkLoads& loads, Vec3* gxf) {
   const ModalIntegrals& mi = tm.modal();
-  const int nx = mi.nx, ny = mi.ny, nz = mi.nz;
   const Mat3& T = kin.T;
   const Vec3& w = kin.omega_B;
   const double m = kin.m;
@@ -119,42 +124,69 @@ void tetherLinkTerms(const TetherModel& tm, double mu, const LinkKinematics& kin
   tc.Cf.col(ModalIntegrals::kOne) += dist_B - field.gradient;
   gramProduct(mi.gram, tc.Cf, tc.GCfT);
   const Mat3 X = fieldOuter(tc.Cg, tc.GCfT);  // int g f^T dxi
-  const Vec3 gxf = crossOfOuter(X);
+  *gxf = crossOfOuter(X);
+  return inertial_mean;
+}
 
-  // Mass matrix in (Ddot, alphadot, betadot, deltadot).
+// The tether's mass matrix in (Ddot, alphadot, betadot, deltadot), T 8.
+void tetherMassMatrix(const ModalIntegrals& mi, const LinkKinematics& kin, const TetherCache& tc,
+                      MatX& M) {
+  const int nx = mi.nx, ny = mi.ny, nz = mi.nz;
+  const Mat3& T = kin.T;
+  const double m = kin.m;
   const int nf = mi.nf();
-  out.M.setZero();
-  out.M.topLeftCorner<3, 3>() = m * Mat3::Identity();
-  out.M.block<3, 2>(0, 3).noalias() = -T * skew(kin.S_B) * tc.E;
-  out.M.block<2, 2>(3, 3).noalias() = tc.E.transpose() * kin.J_B * tc.E;
+  M.setZero();
+  M.topLeftCorner<3, 3>() = m * Mat3::Identity();
+  M.block<3, 2>(0, 3).noalias() = -T * skew(kin.S_B) * tc.E;
+  M.block<2, 2>(3, 3).noalias() = tc.E.transpose() * kin.J_B * tc.E;
   for (int j = 0; j < nx; ++j) {
     const int col = kTetherModalVelocity + mi.modeX(j);
     const Vec3 gU = tc.GCgT.row(mi.u(j)).transpose();  // int g U_j dxi
-    out.M.block<3, 1>(0, col) = m * mi.mean[mi.u(j)] * T.col(0);
-    out.M.block<2, 1>(3, col) = m * tc.E.transpose() * Vec3(0.0, gU.z(), -gU.y());
+    M.block<3, 1>(0, col) = m * mi.mean[mi.u(j)] * T.col(0);
+    M.block<2, 1>(3, col) = m * tc.E.transpose() * Vec3(0.0, gU.z(), -gU.y());
     for (int i = 0; i < nx; ++i)
-      out.M(kTetherModalVelocity + mi.modeX(i), col) = m * mi.gram(mi.u(i), mi.u(j));
+      M(kTetherModalVelocity + mi.modeX(i), col) = m * mi.gram(mi.u(i), mi.u(j));
   }
   for (int j = 0; j < ny; ++j) {
     const int col = kTetherModalVelocity + mi.modeY(j);
     const Vec3 gV = tc.GCgT.row(mi.v(j)).transpose();
-    out.M.block<3, 1>(0, col) = m * mi.mean[mi.v(j)] * T.col(1);
-    out.M.block<2, 1>(3, col) = m * tc.E.transpose() * Vec3(-gV.z(), 0.0, gV.x());
+    M.block<3, 1>(0, col) = m * mi.mean[mi.v(j)] * T.col(1);
+    M.block<2, 1>(3, col) = m * tc.E.transpose() * Vec3(-gV.z(), 0.0, gV.x());
     for (int i = 0; i < ny; ++i)
-      out.M(kTetherModalVelocity + mi.modeY(i), col) = m * mi.gram(mi.v(i), mi.v(j));
+      M(kTetherModalVelocity + mi.modeY(i), col) = m * mi.gram(mi.v(i), mi.v(j));
   }
   for (int j = 0; j < nz; ++j) {
     const int col = kTetherModalVelocity + mi.modeZ(j);
     const Vec3 gV = tc.GCgT.row(mi.v(j)).transpose();
-    out.M.block<3, 1>(0, col) = m * mi.mean[mi.v(j)] * T.col(2);
-    out.M.block<2, 1>(3, col) = m * tc.E.transpose() * Vec3(gV.y(), -gV.x(), 0.0);
+    M.block<3, 1>(0, col) = m * mi.mean[mi.v(j)] * T.col(2);
+    M.block<2, 1>(3, col) = m * tc.E.transpose() * Vec3(gV.y(), -gV.x(), 0.0);
     for (int i = 0; i < nz; ++i)
-      out.M(kTetherModalVelocity + mi.modeZ(i), col) = m * mi.gram(mi.v(i), mi.v(j));
+      M(kTetherModalVelocity + mi.modeZ(i), col) = m * mi.gram(mi.v(i), mi.v(j));
   }
-  out.M.bottomLeftCorner(nf + 2, 3) = out.M.topRightCorner(3, nf + 2).transpose();
-  out.M.block(kTetherModalVelocity, 3, nf, 2) =
-      out.M.block(3, kTetherModalVelocity, 2, nf).transpose();
+  M.bottomLeftCorner(nf + 2, 3) = M.topRightCorner(3, nf + 2).transpose();
+  M.block(kTetherModalVelocity, 3, nf, 2) = M.block(3, kTetherModalVelocity, 2, nf).transpose();
+}
 
+// The tip joint: its velocity is B v = Ddot + T (omega x p) + T Phi(1) deltadot (+ ldot T i).
+void tipJointJacobian(const ModalIntegrals& mi, const LinkKinematics& kin, const TetherCache& tc,
+                      Mat3X& B) {
+  const Mat3& T = kin.T;
+  B.setZero();
+  B.leftCols<3>().setIdentity();
+  B.block<3, 2>(0, 3).noalias() = -T * skew(kin.p_B) * tc.E;
+  for (int j = 0; j < mi.nx; ++j) B.col(kTetherModalVelocity + mi.modeX(j)) = T.col(0);
+}
+
+}  // namespace
+
+void tetherLinkTerms(const TetherModel& tm, double mu, const LinkKinematics& kin, TetherCache& tc,
+                     const LinkLoads& loads, LinkTerms& out) {
+  const ModalIntegrals& mi = tm.modal();
+  const Mat3& T = kin.T;
+  const double m = kin.m;
+  Vec3 gxf;
+  const Vec3 inertial_mean = forceField(tm, mu, kin, tc, loads, &gxf);
+  tetherMassMatrix(mi, kin, tc, out.M);
   // Generalized forces minus velocity terms.
   const Vec3 Fg = bodyGravity(mu, m, kin.S_B, kin.Pi_B, T, kin.D).force;  // T 9
   // Mass entering at the root carries the root's material velocity (boundary term of
@@ -164,13 +196,9 @@ void tetherLinkTerms(const TetherModel& tm, double mu, const LinkKinematics& kin
   out.h.segment<2>(3) = m * tc.E.transpose() * gxf;
   tetherElasticForces(tm, tc);
   modalForces(mi, tc.GCfT, m, tc.fmodal.data());
-  out.h.tail(nf) = tc.fmodal - tc.strain_grad + tc.damping_force;
+  out.h.tail(mi.nf()) = tc.fmodal - tc.strain_grad + tc.damping_force;
 
-  // Tip joint: velocity = Ddot + T (omega x p) + T Phi(1) deltadot + ldot T i.
-  out.B.setZero();
-  out.B.leftCols<3>().setIdentity();
-  out.B.block<3, 2>(0, 3).noalias() = -T * skew(kin.p_B) * tc.E;
-  for (int j = 0; j < nx; ++j) out.B.col(kTetherModalVelocity + mi.modeX(j)) = T.col(0);
+  tipJointJacobian(mi, kin, tc, out.B);
   if (!loads.force.isZero(0.0)) out.h.noalias() += out.B.transpose() * loads.force;  // tip force
 }
 
