@@ -73,7 +73,9 @@ class Profile {
   double maxValue() const;
 
  private:
-  std::pair<double, double> sampledRange() const;  // a table's (min, max), sampled
+  std::pair<double, double> sampledRange() const;         // a table's (min, max), sampled
+  ProfileSample ramp(double t, bool left_limit) const;    // linear, exponential, smooth
+  ProfileSample spline(double t, bool left_limit) const;  // table
   Kind kind_ = Kind::kConstant;
   double a_ = 0.0, b_ = 0.0, duration_ = 0.0, start_ = 0.0, freq_ = 0.0, phase_ = 0.0;
   std::vector<double> t_, y_, m_;  // table knots, values, second derivatives of the spline

@@ -99,6 +99,66 @@ Profile Profile::table(std::vector<double> times, std::vector<double> values) {
   return p;
 }
 
+ProfileSample Profile::ramp(double t, bool left_limit) const {
+  ProfileSample s;
+  // Compare with the breakpoint times themselves (with a rounding tolerance): an integrator
+  // landing on a breakpoint may be an ulp away from it.
+  const double end = start_ + duration_, eps = breakpointTolerance(end);
+  const double tau = std::clamp((t - start_) / duration_, 0.0, 1.0);
+  if (left_limit ? t <= start_ + eps : t < start_ - eps) {  // held before the start
+    s.value = a_;
+    return s;
+  }
+  if (left_limit ? t > end + eps : t >= end - eps) {  // held after the end
+    s.value = b_;
+    return s;
+  }
+  if (kind_ == Kind::kLinear) {
+    s.value = a_ + (b_ - a_) * tau;
+    s.rate = (b_ - a_) / duration_;
+  } else if (kind_ == Kind::kExponential) {
+    const double c = std::log(b_ / a_) / duration_;
+    s.value = a_ * std::exp(c * (t - start_));
+    s.rate = c * s.value;
+    s.accel = c * s.rate;
+  } else {
+    const double tau2 = tau * tau;
+    const double shape = tau2 * tau * (10.0 - 15.0 * tau + 6.0 * tau2);
+    const double dshape = 30.0 * tau2 * (1.0 - 2.0 * tau + tau2);
+    const double ddshape = 60.0 * tau * (1.0 - 3.0 * tau + 2.0 * tau2);
+    s.value = a_ + (b_ - a_) * shape;
+    s.rate = (b_ - a_) * dshape / duration_;
+    s.accel = (b_ - a_) * ddshape / (duration_ * duration_);
+  }
+  return s;
+}
+
+ProfileSample Profile::spline(double t, bool left_limit) const {
+  ProfileSample s;
+  if (left_limit ? t <= t_.front() : t < t_.front()) {
+    s.value = y_.front();
+    return s;
+  }
+  if (left_limit ? t > t_.back() : t >= t_.back()) {
+    s.value = y_.back();
+    return s;
+  }
+  // Segment [t_i, t_i+1] holding t. From the left at the last knot (t == t_.back()) that is
+  // the last segment, not one past it.
+  const size_t last_segment = t_.size() - 2;
+  const size_t i =
+      std::min(last_segment,
+               static_cast<size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1);
+  const double h = t_[i + 1] - t_[i];
+  const double A = (t_[i + 1] - t) / h, B = (t - t_[i]) / h;
+  s.value = A * y_[i] + B * y_[i + 1] +
+            ((A * A * A - A) * m_[i] + (B * B * B - B) * m_[i + 1]) * h * h / 6.0;
+  s.rate = (y_[i + 1] - y_[i]) / h - (3.0 * A * A - 1.0) / 6.0 * h * m_[i] +
+           (3.0 * B * B - 1.0) / 6.0 * h * m_[i + 1];
+  s.accel = A * m_[i] + B * m_[i + 1];
+  return s;
+}
+
 ProfileSample Profile::operator()(double t, ProfileSide side) const {
   const bool left_limit = side == ProfileSide::kBefore;
   ProfileSample s;
@@ -108,38 +168,8 @@ ProfileSample Profile::operator()(double t, ProfileSide side) const {
       return s;
     case Kind::kLinear:
     case Kind::kExponential:
-    case Kind::kSmooth: {
-      // Compare with the breakpoint times themselves (with a rounding tolerance): an integrator
-      // landing on a breakpoint may be an ulp away from it.
-      const double end = start_ + duration_, eps = breakpointTolerance(end);
-      const double tau = std::clamp((t - start_) / duration_, 0.0, 1.0);
-      if (left_limit ? t <= start_ + eps : t < start_ - eps) {  // held before the start
-        s.value = a_;
-        return s;
-      }
-      if (left_limit ? t > end + eps : t >= end - eps) {  // held after the end
-        s.value = b_;
-        return s;
-      }
-      if (kind_ == Kind::kLinear) {
-        s.value = a_ + (b_ - a_) * tau;
-        s.rate = (b_ - a_) / duration_;
-      } else if (kind_ == Kind::kExponential) {
-        const double c = std::log(b_ / a_) / duration_;
-        s.value = a_ * std::exp(c * (t - start_));
-        s.rate = c * s.value;
-        s.accel = c * s.rate;
-      } else {
-        const double tau2 = tau * tau;
-        const double shape = tau2 * tau * (10.0 - 15.0 * tau + 6.0 * tau2);
-        const double dshape = 30.0 * tau2 * (1.0 - 2.0 * tau + tau2);
-        const double ddshape = 60.0 * tau * (1.0 - 3.0 * tau + 2.0 * tau2);
-        s.value = a_ + (b_ - a_) * shape;
-        s.rate = (b_ - a_) * dshape / duration_;
-        s.accel = (b_ - a_) * ddshape / (duration_ * duration_);
-      }
-      return s;
-    }
+    case Kind::kSmooth:
+      return ramp(t, left_limit);
     case Kind::kSinusoidal: {
       const double w = 2.0 * kPi * freq_;
       const double arg = w * (t - start_) + phase_;
@@ -148,30 +178,8 @@ ProfileSample Profile::operator()(double t, ProfileSide side) const {
       s.accel = -b_ * w * w * std::sin(arg);
       return s;
     }
-    case Kind::kTable: {
-      if (left_limit ? t <= t_.front() : t < t_.front()) {
-        s.value = y_.front();
-        return s;
-      }
-      if (left_limit ? t > t_.back() : t >= t_.back()) {
-        s.value = y_.back();
-        return s;
-      }
-      // Segment [t_i, t_i+1] holding t. From the left at the last knot (t == t_.back()) that is
-      // the last segment, not one past it.
-      const size_t last_segment = t_.size() - 2;
-      const size_t i =
-          std::min(last_segment,
-                   static_cast<size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1);
-      const double h = t_[i + 1] - t_[i];
-      const double A = (t_[i + 1] - t) / h, B = (t - t_[i]) / h;
-      s.value = A * y_[i] + B * y_[i + 1] +
-                ((A * A * A - A) * m_[i] + (B * B * B - B) * m_[i + 1]) * h * h / 6.0;
-      s.rate = (y_[i + 1] - y_[i]) / h - (3.0 * A * A - 1.0) / 6.0 * h * m_[i] +
-               (3.0 * B * B - 1.0) / 6.0 * h * m_[i + 1];
-      s.accel = A * m_[i] + B * m_[i + 1];
-      return s;
-    }
+    case Kind::kTable:
+      return spline(t, left_limit);
   }
   return s;
 }
