@@ -17,6 +17,39 @@ double inverseDistanceChange(const Vec3& r, const Vec3& d) {
   return -(2.0 * r.dot(d) + d.squaredNorm()) / (a * b * (a + b));
 }
 
+// Relative to the reference orbit (primes): momentum P', kinetic energy K' and angular momentum
+// H' (about the reference point) of link k's velocities minus v_ref.
+struct RelativeMotion {
+  Vec3 momentum, angular_momentum;
+  double kinetic = 0.0;
+};
+
+RelativeMotion relativeMotion(const LinkModel& lm, const LinkCache& c) {
+  RelativeMotion r;
+  const Mat3& T = c.T;
+  if (lm.isTether()) {
+    const TetherCache& tc = c.tether;
+    const ModalIntegrals& mi = lm.tether.modal();
+    // Material velocity in the tether frame: T^T Ddot' + omega x g + gdot.
+    Mat3X Cv = skew(c.omega_B) * tc.Cg + tc.Cgd;
+    Cv.col(ModalIntegrals::kOne) += T.transpose() * c.Ddot_rel;
+    MatX3 GCvT(mi.nb, 3);
+    detail::gramProduct(mi.gram, Cv, GCvT);
+    r.kinetic = 0.5 * c.m * detail::fieldOuter(Cv, GCvT).trace();
+    r.momentum = c.m * (T * (Cv * mi.mean));
+    const Vec3 gxv = detail::crossOfOuter(detail::fieldOuter(tc.Cg, GCvT));  // int g x v
+    r.angular_momentum = c.D_rel.cross(r.momentum) + T * (c.m * gxv);
+  } else {
+    const Vec3 v_B = T.transpose() * c.Ddot_rel;
+    const Vec3& w = c.omega_B;
+    r.kinetic =
+        0.5 * c.m * c.Ddot_rel.squaredNorm() + v_B.dot(w.cross(c.S_B)) + 0.5 * w.dot(c.J_B * w);
+    r.momentum = c.m * c.Ddot_rel + T * w.cross(c.S_B);
+    r.angular_momentum = c.D_rel.cross(r.momentum) + T * (c.S_B.cross(v_B) + c.J_B * w);
+  }
+  return r;
+}
+
 }  // namespace
 
 Invariants computeInvariants(const Model& model, const Workspace& ws) {
@@ -30,30 +63,12 @@ Invariants computeInvariants(const Model& model, const Workspace& ws) {
     const LinkModel& lm = model.links[k];
     const LinkCache& c = ws.links[k];
     const Mat3& T = c.T;
-    // Relative to the reference orbit (primes): momentum P', kinetic energy K' and angular
-    // momentum H' (about the reference point) of the velocities minus v_ref.
-    Vec3 Pp, Hp;
-    double Kp;
+    const RelativeMotion rel = relativeMotion(lm, c);
+    const Vec3 &Pp = rel.momentum, &Hp = rel.angular_momentum;
+    const double Kp = rel.kinetic;
     if (lm.isTether()) {
-      const TetherCache& tc = c.tether;
-      const ModalIntegrals& mi = lm.tether.modal();
-      // Material velocity in the tether frame: T^T Ddot' + omega x g + gdot.
-      Mat3X Cv = skew(c.omega_B) * tc.Cg + tc.Cgd;
-      Cv.col(ModalIntegrals::kOne) += T.transpose() * c.Ddot_rel;
-      MatX3 GCvT(mi.nb, 3);
-      detail::gramProduct(mi.gram, Cv, GCvT);
-      Kp = 0.5 * c.m * detail::fieldOuter(Cv, GCvT).trace();
-      Pp = c.m * (T * (Cv * mi.mean));
-      const Vec3 gxv = detail::crossOfOuter(detail::fieldOuter(tc.Cg, GCvT));  // int g x v
-      Hp = c.D_rel.cross(Pp) + T * (c.m * gxv);
-      inv.strain += detail::tetherStrainEnergy(lm.tether, tc);
-      inv.dissipation += detail::tetherDissipation(lm.tether, tc);
-    } else {
-      const Vec3 v_B = T.transpose() * c.Ddot_rel;
-      const Vec3& w = c.omega_B;
-      Kp = 0.5 * c.m * c.Ddot_rel.squaredNorm() + v_B.dot(w.cross(c.S_B)) + 0.5 * w.dot(c.J_B * w);
-      Pp = c.m * c.Ddot_rel + T * w.cross(c.S_B);
-      Hp = c.D_rel.cross(Pp) + T * (c.S_B.cross(v_B) + c.J_B * w);
+      inv.strain += detail::tetherStrainEnergy(lm.tether, c.tether);
+      inv.dissipation += detail::tetherDissipation(lm.tether, c.tether);
     }
     const Vec3 Sp = c.m * c.D_rel + T * c.S_B;  // first moment about the reference point
     const Vec3 d_B = T.transpose() * c.D;
