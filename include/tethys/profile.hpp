@@ -53,7 +53,9 @@ class Profile {
   static Profile smooth(double from, double to, double duration, double start = 0.0);
   static Profile sinusoidal(double mean, double amplitude, double frequency_hz, double phase_rad,
                             double start = 0.0);
-  /// Throws std::invalid_argument unless times are strictly increasing and sizes match (>= 2).
+  /// Throws SpecError (without a key: the caller knows it) unless times are strictly increasing
+  /// and sizes match (>= 2). The other factories throw it for a non-positive duration, an
+  /// exponential between values not both positive, and a negative or non-finite frequency.
   static Profile table(std::vector<double> times, std::vector<double> values);
 
   /// Value and derivatives at t. At a breakpoint (within breakpointTolerance) the derivatives

@@ -30,8 +30,8 @@ Profile readLengthProfile(Reader& r, const YAML::Node& n, const std::string& pat
     if (kind == "linear") return Profile::linear(from, to, duration, start);
     if (kind == "exponential") return Profile::exponential(from, to, duration, start);
     if (kind == "smooth") return Profile::smooth(from, to, duration, start);
-  } catch (const std::invalid_argument& e) {
-    r.fail(n, path, e.what());
+  } catch (const SpecError& e) {  // the profile's own check, located at its key
+    r.fail(n, path, e.message());
   }
   r.fail(n["profile"], path + ".profile",
          "unknown length profile '" + kind + "' (constant, linear, exponential, smooth, table)");
@@ -76,8 +76,8 @@ VectorProfile readAttachment(Reader& r, const YAML::Node& n, const std::string& 
       p.y = Profile::table(t, y);
       p.z = Profile::table(t, z);
       return p;
-    } catch (const std::invalid_argument& e) {
-      r.fail(n, path, e.what());
+    } catch (const SpecError& e) {  // the profile's own check, located at its key
+      r.fail(n, path, e.message());
     }
   }
   r.fail(n["profile"], path + ".profile",

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
+#include "tethys/errors.hpp"
 
 namespace tethys {
 
@@ -14,7 +14,7 @@ Profile Profile::constant(double value) {
 }
 
 static void requirePositiveDuration(double duration) {
-  if (!(duration > 0.0)) throw std::invalid_argument("profile duration must be positive");
+  if (!(duration > 0.0)) throw SpecError("", "profile duration must be positive");
 }
 
 Profile Profile::linear(double from, double to, double duration, double start) {
@@ -31,7 +31,7 @@ Profile Profile::linear(double from, double to, double duration, double start) {
 Profile Profile::exponential(double from, double to, double duration, double start) {
   requirePositiveDuration(duration);
   if (!(from > 0.0 && to > 0.0))
-    throw std::invalid_argument("exponential profile needs positive from and to values");
+    throw SpecError("", "exponential profile needs positive from and to values");
   Profile p = linear(from, to, duration, start);
   p.kind_ = Kind::kExponential;
   return p;
@@ -46,7 +46,7 @@ Profile Profile::smooth(double from, double to, double duration, double start) {
 Profile Profile::sinusoidal(double mean, double amplitude, double frequency_hz, double phase_rad,
                             double start) {
   if (!(frequency_hz >= 0.0 && std::isfinite(frequency_hz)))
-    throw std::invalid_argument("a sinusoid's frequency must be finite and not negative");
+    throw SpecError("", "a sinusoid's frequency must be finite and not negative");
   Profile p;
   p.kind_ = Kind::kSinusoidal;
   p.a_ = mean;
@@ -59,10 +59,9 @@ Profile Profile::sinusoidal(double mean, double amplitude, double frequency_hz, 
 
 Profile Profile::table(std::vector<double> times, std::vector<double> values) {
   if (times.size() != values.size() || times.size() < 2)
-    throw std::invalid_argument("a table needs at least two (time, value) rows");
+    throw SpecError("", "a table needs at least two (time, value) rows");
   for (size_t i = 1; i < times.size(); ++i)
-    if (!(times[i] > times[i - 1]))
-      throw std::invalid_argument("table times must be strictly increasing");
+    if (!(times[i] > times[i - 1])) throw SpecError("", "table times must be strictly increasing");
   Profile p;
   p.kind_ = Kind::kTable;
   p.t_ = std::move(times);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "tethys/errors.hpp"
 #include "tethys/orbit.hpp"
 #include "tethys/profile.hpp"
 
@@ -95,12 +96,12 @@ TEST(Profile, TableIsAClampedC2Spline) {
 }
 
 TEST(Profile, RefusesArgumentsItCannotRepresent) {
-  EXPECT_THROW(Profile::table({0.0, 10.0, 5.0}, {1.0, 2.0, 3.0}), std::invalid_argument);
-  EXPECT_THROW(Profile::table({0.0}, {1.0}), std::invalid_argument);
-  EXPECT_THROW(Profile::table({0.0, 1.0}, {1.0}), std::invalid_argument);
-  EXPECT_THROW(Profile::linear(1.0, 2.0, 0.0), std::invalid_argument);
-  EXPECT_THROW(Profile::exponential(0.0, 2.0, 10.0), std::invalid_argument);
-  EXPECT_THROW(Profile::sinusoidal(0.0, 1.0, -1.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(Profile::table({0.0, 10.0, 5.0}, {1.0, 2.0, 3.0}), SpecError);
+  EXPECT_THROW(Profile::table({0.0}, {1.0}), SpecError);
+  EXPECT_THROW(Profile::table({0.0, 1.0}, {1.0}), SpecError);
+  EXPECT_THROW(Profile::linear(1.0, 2.0, 0.0), SpecError);
+  EXPECT_THROW(Profile::exponential(0.0, 2.0, 10.0), SpecError);
+  EXPECT_THROW(Profile::sinusoidal(0.0, 1.0, -1.0, 0.0), SpecError);
 }
 
 // The orbit's integrals: energy -mu / (2 a), angular momentum sqrt(mu a (1 - e^2)), period
