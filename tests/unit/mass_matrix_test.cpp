@@ -41,10 +41,11 @@ Geometry place(const Model& model, const VecX& y, double t) {
       if (lm.isTether()) {
         const ModalIntegrals& mi = lm.tether.modal();
         const double l = lm.tether.length(t).value;
+        const double* d = lm.layout.modal.of(y.data());
         att = Vec3(l, 0, 0);
-        for (int j = 0; j < mi.nx; ++j) att.x() += shapeU(j, 1.0) * p[2 + j];
-        for (int j = 0; j < mi.ny; ++j) att.y() += shapeV(j, 1.0) * p[2 + mi.nx + j];
-        for (int j = 0; j < mi.nz; ++j) att.z() += shapeV(j, 1.0) * p[2 + mi.nx + mi.ny + j];
+        for (int j = 0; j < mi.nx; ++j) att.x() += shapeU(j, 1.0) * d[mi.modeX(j)];
+        for (int j = 0; j < mi.ny; ++j) att.y() += shapeV(j, 1.0) * d[mi.modeY(j)];
+        for (int j = 0; j < mi.nz; ++j) att.z() += shapeV(j, 1.0) * d[mi.modeZ(j)];
       } else {
         const VectorProfile& a = model.links[k + 1].attachment;
         att = Vec3(a.x(t).value, a.y(t).value, a.z(t).value);
@@ -88,16 +89,16 @@ std::vector<Vec3> materialPoints(const Model& model, const VecX& y0, const VecX&
   std::vector<Vec3> pts;
   for (int k = 0; k < model.numLinks(); ++k) {
     const LinkModel& lm = model.links[k];
-    const double* p = lm.layout.coordinates().of(y.data());
     if (lm.isTether()) {
       const ModalIntegrals& mi = lm.tether.modal();
       const double l0 = lm.tether.length(t).value, l1 = lm.tether.length(t + s).value;
       for (double xi0 : xs) {
         const double xi = (xi0 * l0 + (l1 - l0)) / l1;
+        const double* d = lm.layout.modal.of(y.data());
         Vec3 gpt(xi * l1, 0, 0);
-        for (int j = 0; j < mi.nx; ++j) gpt.x() += shapeU(j, xi) * p[2 + j];
-        for (int j = 0; j < mi.ny; ++j) gpt.y() += shapeV(j, xi) * p[2 + mi.nx + j];
-        for (int j = 0; j < mi.nz; ++j) gpt.z() += shapeV(j, xi) * p[2 + mi.nx + mi.ny + j];
+        for (int j = 0; j < mi.nx; ++j) gpt.x() += shapeU(j, xi) * d[mi.modeX(j)];
+        for (int j = 0; j < mi.ny; ++j) gpt.y() += shapeV(j, xi) * d[mi.modeY(j)];
+        for (int j = 0; j < mi.nz; ++j) gpt.z() += shapeV(j, xi) * d[mi.modeZ(j)];
         pts.push_back(g.D[k] + g.T[k] * gpt);
       }
     } else {
