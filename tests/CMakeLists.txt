@@ -10,6 +10,7 @@ target_link_libraries(tethys_test_support PUBLIC tethys::tethys tethys_run_io GT
 set(TETHYS_UNIT_TESTS
   chain_solve_test
   gravity_test
+  reel_control_test
   mass_matrix_test
   conservation_test
   frequencies_test
@@ -56,7 +57,8 @@ endif()
 # EIGEN_RUNTIME_NO_MALLOC into the test.
 get_target_property(TETHYS_SOURCES tethys SOURCES)
 list(TRANSFORM TETHYS_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
-add_executable(no_malloc_test unit/no_malloc_test.cpp support/random_chain.cpp ${TETHYS_SOURCES})
+add_executable(no_malloc_test unit/no_malloc_test.cpp support/random_chain.cpp support/paper_systems.cpp
+  ${TETHYS_SOURCES})
 target_include_directories(no_malloc_test PRIVATE ${PROJECT_SOURCE_DIR}/include)
 target_compile_definitions(no_malloc_test PRIVATE EIGEN_RUNTIME_NO_MALLOC TETHYS_VERSION="test")
 # eigen_assert must stay active (Release defines NDEBUG).

@@ -41,11 +41,25 @@ struct LinkView {
   double mass = 0.0;                       // [kg] at t (a deployer loses the tether it pays out)
   // A tether (zero or empty for a rigid body):
   double length = 0.0, length_rate = 0.0, length_accel = 0.0;  // [m], [m/s], [m/s^2]
+  double reel_command = 0.0;  // [m/s] a reel under rate control: ldot_cmd after its limits
   /// Modal coordinates delta [m] and their rates [m/s], in ModalIntegrals::modeX/Y/Z order.
   Eigen::Map<const VecX> modal{nullptr, 0}, modal_rate{nullptr, 0};
   /// EA eps(xi) [N]: the axial force of the assumed modes at x = xi l (eq. 18), xi in [0, 1].
   double strainTensionAt(double xi) const;
 };
+
+/// Commands to the controlled actuators of one link, written by a ControlFunction.
+struct ActuatorCommand {
+  double reel_rate = 0.0;  // [m/s] ldot_cmd of a tether whose reel is under rate control
+};
+
+/// A control law: called in every evaluation after positions and velocities are known (read
+/// them with Workspace::link), before any link's terms; writes the commands, one per link. Each
+/// reel's command is its present rate before the call, so a reel the law leaves alone (or every
+/// reel, without a law: the initial state's equilibrium, for one) keeps its rate, lddot = 0.
+/// Must not allocate if the hot path is to stay allocation free.
+using ControlFunction =
+    std::function<void(double t, const Model&, const Workspace&, std::vector<ActuatorCommand>&)>;
 
 namespace detail {
 struct LinkCache;  // the per-link caches of the pipeline (private: src/chain/workspace.hpp)
@@ -54,8 +68,9 @@ struct LinkCache;  // the per-link caches of the pipeline (private: src/chain/wo
 /// Everything an evaluation writes: one per thread, for one model (which must outlive it).
 /// Nothing is allocated after construction.
 struct Workspace {
-  /// loads: the user's load function, called in every evaluation (optional).
-  explicit Workspace(const Model& model, LoadFunction loads = {});
+  /// loads: the user's load function; control: the control law of the model's controlled
+  /// actuators. Both are called in every evaluation (both optional).
+  explicit Workspace(const Model& model, LoadFunction loads = {}, ControlFunction control = {});
   ~Workspace();
   Workspace(Workspace&&) noexcept;
   Workspace& operator=(Workspace&&) noexcept;
@@ -72,6 +87,9 @@ struct Workspace {
   std::vector<detail::LinkCache> links;
   std::vector<LinkLoads> loads;
   LoadFunction load_function;
+  std::vector<ActuatorCommand> commands;  // per link, as of the last evaluation
+  ControlFunction control_function;
+  bool has_controlled_reels = false;  // the model has a reel under rate control
   // Set by every evaluation from its arguments (read by the stages after computePositions):
   double t = 0.0;                          // [s]
   ProfileSide side = ProfileSide::kAfter;  // the prescribed profiles' side at t (profile.hpp)

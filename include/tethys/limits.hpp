@@ -25,5 +25,9 @@ inline constexpr double kMaxMu = 1e21;             // [m^3/s^2] (the Sun: 1.3e20
 inline constexpr double kMaxSemiMajorAxis = 1e12;  // [m]
 inline constexpr double kMaxDuration = 1e10;       // [s] (317 years)
 inline constexpr double kMinTolerance = 1e-15;     // rtol, atol: below rounding is meaningless
+// A controlled reel (theory.md 5.1): bounds of what is meaningful, far beyond any deployer.
+inline constexpr double kMaxReelRate = 1e3;   // [m/s]
+inline constexpr double kMaxReelAccel = 1e2;  // [m/s^2]
+inline constexpr double kMaxReelTime = 1e6;   // [s] servo time constant
 
 }  // namespace tethys::limits

@@ -30,8 +30,11 @@ struct SimulationCallbacks {
   std::function<bool(double t)> step;
 };
 
+/// loads: the user's loads; control: the control law of the model's controlled actuators
+/// (dynamics.hpp). An OutputTable row evaluated for this run needs a Workspace with the same two.
 SimulationResult simulate(const Model& model, const SimulationSpec& sim, const VecX& y0,
-                          const SimulationCallbacks& callbacks, const LoadFunction& loads = {});
+                          const SimulationCallbacks& callbacks, const LoadFunction& loads = {},
+                          const ControlFunction& control = {});
 
 /// Checks that stop a run (besides integrator failures), after every step: returns an empty
 /// string if the state is admissible, or the reason: a non-finite state, a tether frame close to

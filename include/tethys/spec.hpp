@@ -18,13 +18,35 @@ struct RigidSpec {
   Vec3 center_of_mass = Vec3::Zero();  // [m] from the frame origin (the joint), body axes
 };
 
+/// How a tether's length is set (docs/theory.md 5.1).
+enum class ReelMode {
+  kPrescribed,  // l(t) is the `length` profile, a function of time
+  kRate,        // l and ldot are states; the reel follows a commanded rate (ControlFunction)
+                // through a first-order servo, lddot = (ldot_cmd - ldot) / tau
+};
+
+/// A reel under rate control: its servo and the limits a real deployer has.
+struct ReelSpec {
+  ReelMode mode = ReelMode::kPrescribed;
+  double servo_time_constant = 1.0;  // [s] tau (> 0)
+  double max_rate = 10.0;            // [m/s] |ldot_cmd| is clipped to it
+  double max_accel = 1.0;            // [m/s^2] |lddot| is clipped to it
+  double initial_rate = 0.0;         // [m/s] ldot(0)
+  /// [m] Longest length the reel can pay out (l(0) plus the tether on the spool); the deployer
+  /// holds rho (max_length - l(0)) of stowed tether, and the run stops if l leaves
+  /// [min_length, max_length].
+  double max_length = 0.0;
+  double min_length = 1.0;  // [m]
+};
+
 struct TetherSpec {
   double ea = 0.0;       // [N] axial stiffness E A
   double density = 0.0;  // [kg/m] linear density rho
   double damping = 0.0;  // [-] structural damping coefficient eta_d of eq. (20)
   int n_longitudinal = 1, n_in_plane = 1, n_out_of_plane = 1;  // modes per direction (>= 0)
-  Profile length = Profile::constant(1.0);                     // [m] l(t)
+  Profile length = Profile::constant(1.0);                     // [m] l(t) (rate control: l(0))
   bool tension_only = false;  // no compressive strain energy (slack tether model)
+  ReelSpec reel;              // prescribed length (default) or a controlled reel
 };
 
 /// Initial conditions of one link, relative to the local orbital frame (x local vertical,

@@ -1,9 +1,10 @@
 // Where each link's coordinates sit in the state vector (docs/theory.md 1).
 //
-// y = [all positions; all velocities]. Each link owns one contiguous run of positions and one of
-// velocities; within them its coordinates have names (in the spirit of MuJoCo's *_adr/*_num and
-// Pinocchio's idx_q/nq). Everything that reads or writes the state goes through these slices, so
-// a new state (a controlled reel length, an offset) is one change in compile's layout step.
+// y = [all positions; all velocities; actuator states]. Each link owns one contiguous run of
+// positions and one of velocities; within them its coordinates have names (in the spirit of
+// MuJoCo's *_adr/*_num and Pinocchio's idx_q/nq). Everything that reads or writes the state goes
+// through these slices, so a new state (a controlled reel length, an offset) is one change in
+// compile's layout step.
 #pragma once
 
 namespace tethys {
@@ -33,6 +34,9 @@ struct LinkLayout {
   StateSlice modal, modal_rate;
   /// The link's whole runs (the slices above, in this order).
   StateSlice positions, velocities;
+  /// A tether whose reel is under rate control: its length l [m] and rate ldot [m/s], in the
+  /// actuator block that follows all velocities. Empty for every other link.
+  StateSlice reel_length, reel_rate;
   /// Size of the link velocity v = (Ddot, rates): 6 (rigid) or 5 + nf (tether).
   int nv = 0;
 

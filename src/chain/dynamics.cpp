@@ -14,11 +14,15 @@
 
 namespace tethys {
 
-Workspace::Workspace(const Model& model, LoadFunction load_fn)
+Workspace::Workspace(const Model& model, LoadFunction load_fn, ControlFunction control_fn)
     : model(&model),
       links(model.links.size()),
       loads(model.links.size()),
-      load_function(std::move(load_fn)) {
+      load_function(std::move(load_fn)),
+      commands(model.links.size()),
+      control_function(std::move(control_fn)) {
+  for (const LinkModel& lm : model.links)
+    if (lm.isTether() && lm.tether.rateControlled()) has_controlled_reels = true;
   for (size_t k = 0; k < model.links.size(); ++k) {
     const LinkModel& lm = model.links[k];
     LinkCache& c = links[k];
@@ -88,6 +92,7 @@ LinkView Workspace::link(int k) const {
     v.length = tc.l;
     v.length_rate = tc.ldot;
     v.length_accel = tc.lddot;
+    v.reel_command = tc.reel_command;
     new (&v.modal) Eigen::Map<const VecX>(tc.delta.data(), tc.delta.size());
     new (&v.modal_rate) Eigen::Map<const VecX>(tc.deltadot.data(), tc.deltadot.size());
   }
@@ -136,7 +141,7 @@ void linkPositions(const Model& model, Workspace& ws, int k, const double* y) {
   }
   c.D = ws.orbit_state.r + c.D_rel;
   if (lm.isTether()) {
-    const ProfileSample ls = lm.tether.length(t, ws.side);
+    const ProfileSample ls = tetherLength(lm, t, y, ws.side);
     c.tether.l = ls.value;
     c.tether.ldot = ls.rate;
     c.tether.lddot = ls.accel;
@@ -148,7 +153,8 @@ void linkPositions(const Model& model, Workspace& ws, int k, const double* y) {
     const RigidModel& rm = lm.rigid;
     const TetherModel* deployed =
         rm.deploys_tether >= 0 ? &model.links[rm.deploys_tether].tether : nullptr;
-    const ProfileSample deployed_length = deployed ? deployed->length(t, ws.side) : ProfileSample{};
+    const ProfileSample deployed_length =
+        deployed ? tetherLength(model.links[rm.deploys_tether], t, y, ws.side) : ProfileSample{};
     static_cast<MassProperties&>(c) = rigidMassProperties(rm, deployed, deployed_length);
     if (k + 1 < n) {
       // Attachment of the next link on this body, eq. (26) d_{k+1}(t), body axes.
@@ -182,6 +188,28 @@ void linkVelocities(const Model& model, Workspace& ws, int k, const double* y) {
     tetherVelocityFields(lm.tether, r, c, c.tether);
   else
     c.omega_B = Vec3(r[0], r[1], r[2]);
+}
+
+void applyControl(const Model& model, Workspace& ws) {
+  if (!ws.has_controlled_reels) return;
+  // Before the law: every reel holds its present rate (a law that leaves a reel alone, or no
+  // law at all, gives lddot = 0).
+  for (int k = 0; k < model.numLinks(); ++k)
+    ws.commands[k].reel_rate = model.links[k].isTether() ? ws.links[k].tether.ldot : 0.0;
+  if (ws.control_function) ws.control_function(ws.t, model, ws, ws.commands);
+  for (int k = 0; k < model.numLinks(); ++k) {
+    const LinkModel& lm = model.links[k];
+    if (!lm.isTether() || !lm.tether.rateControlled()) continue;
+    // The reel's servo (theory.md 5.1): the command clipped to the largest rate, the
+    // acceleration (ldot_cmd - ldot) / tau clipped to the largest acceleration.
+    const ReelSpec& reel = lm.tether.reel;
+    LinkCache& c = ws.links[k];
+    const double cmd = std::clamp(ws.commands[k].reel_rate, -reel.max_rate, reel.max_rate);
+    const double lddot = std::clamp((cmd - c.tether.ldot) / reel.servo_time_constant,
+                                    -reel.max_accel, reel.max_accel);
+    c.tether.reel_command = cmd;
+    tetherReelAcceleration(lm.tether, lddot, c, c.tether);
+  }
 }
 
 void applyLoadFunction(const Model& model, Workspace& ws) {
@@ -223,6 +251,7 @@ void computeVelocities(const Model& model, Workspace& ws, const double* y) {
 }
 
 void computeLinkTerms(const Model& model, Workspace& ws) {
+  detail::applyControl(model, ws);
   detail::applyLoadFunction(model, ws);
   for (int k = 0; k < model.numLinks(); ++k) detail::linkTerms(model, ws, k);
 }
@@ -243,6 +272,10 @@ void writeLinkDerivative(const Model& model, const Workspace& ws, int k, const d
       pd[i] = v[i];
       vd[i] = c.vdot[i] - ws.orbit_state.a[i];  // Encke: deviation from the reference orbit
     }
+  }
+  if (!L.reel_length.empty()) {  // a reel under rate control
+    *L.reel_length.of(ydot) = c.tether.ldot;
+    *L.reel_rate.of(ydot) = c.tether.lddot;
   }
   const StateSlice rates = L.rates();
   double* rd = rates.of(ydot);
@@ -273,12 +306,14 @@ bool evaluateDerivative(const Model& model, Workspace& ws, double t, const doubl
   bool definite = true;
   // Outward pass. User loads see the whole chain's kinematics, so with a load function the
   // kinematics run as a pass of their own first; the arithmetic is the same either way.
-  const bool kinematics_first = static_cast<bool>(ws.load_function);
+  // So do the controlled reels: their acceleration is set by the control law.
+  const bool kinematics_first = static_cast<bool>(ws.load_function) || ws.has_controlled_reels;
   if (kinematics_first) {
     for (int k = 0; k < n; ++k) {
       detail::linkPositions(model, ws, k, y);
       detail::linkVelocities(model, ws, k, y);
     }
+    detail::applyControl(model, ws);
     detail::applyLoadFunction(model, ws);
   }
   for (int k = 0; k < n; ++k) {

@@ -15,6 +15,9 @@ namespace tethys::detail {
 void beginEvaluation(const Model& model, Workspace& ws, double t, ProfileSide side);
 void linkPositions(const Model& model, Workspace& ws, int k, const double* y);
 void linkVelocities(const Model& model, Workspace& ws, int k, const double* y);
+/// Calls the control law and applies its reel commands through the servo (theory.md 5.1),
+/// if the model has controlled reels (after all kinematics, before any link terms).
+void applyControl(const Model& model, Workspace& ws);
 /// Calls the user's load function, if any (after all kinematics, before any link terms).
 void applyLoadFunction(const Model& model, Workspace& ws);
 void linkTerms(const Model& model, Workspace& ws, int k);

@@ -27,10 +27,20 @@ std::string stateProblem(const Model& model, double t, const double* y) {
     if (!std::isfinite(y[i])) return "the state is not finite (index " + std::to_string(i) + ")";
   for (const LinkModel& lm : model.links) {
     if (!lm.isTether()) continue;
+    if (lm.tether.rateControlled()) {
+      const double l = tetherLength(lm, t, y).value;
+      const ReelSpec& reel = lm.tether.reel;
+      if (!(l >= reel.min_length && l <= reel.max_length)) {
+        std::ostringstream s;
+        s << "tether '" << lm.name << "' reached length " << l << " m, outside its reel's range ["
+          << reel.min_length << ", " << reel.max_length << "] m";
+        return s.str();
+      }
+    }
     const ModalIntegrals& mi = lm.tether.modal();
     if (!lm.tether.tension_only && mi.nf() > 0) {
       // Eq. (18) assumes a taut tether: stop where the strain is not positive somewhere.
-      const double l = lm.tether.length(t).value;
+      const double l = tetherLength(lm, t, y).value;
       int at = 0;
       const double eps = detail::minProbeStrain(mi, lm.layout.modal.of(y), l, &at);
       if (eps <= 0.0) {
@@ -63,11 +73,12 @@ using detail::check;
 class Run {
  public:
   Run(const Model& model, const SimulationSpec& sim, const SimulationCallbacks& cb,
-      const LoadFunction& loads, SUNContext ctx, N_Vector y, N_Vector yout)
+      const LoadFunction& loads, const ControlFunction& control, SUNContext ctx, N_Vector y,
+      N_Vector yout)
       : model_(model),
         sim_(sim),
         cb_(cb),
-        ws_(model, loads),
+        ws_(model, loads, control),
         data_{&model, &ws_},
         y_(y),
         yout_(yout) {
@@ -184,7 +195,8 @@ class Run {
 }  // namespace
 
 SimulationResult simulate(const Model& model, const SimulationSpec& sim, const VecX& y0,
-                          const SimulationCallbacks& cb, const LoadFunction& loads) {
+                          const SimulationCallbacks& cb, const LoadFunction& loads,
+                          const ControlFunction& control) {
   const auto wall0 = std::chrono::steady_clock::now();
   SimulationResult result;
   SUNContext ctx = nullptr;
@@ -196,7 +208,7 @@ SimulationResult simulate(const Model& model, const SimulationSpec& sim, const V
     yout = N_VNew_Serial(n, ctx);
     if (!y || !yout) throw detail::SundialsError("N_VNew_Serial failed (out of memory)");
     std::copy(y0.data(), y0.data() + n, N_VGetArrayPointer(y));
-    Run run(model, sim, cb, loads, ctx, y, yout);
+    Run run(model, sim, cb, loads, control, ctx, y, yout);
     result = run.run();
   } catch (const detail::SundialsError& e) {
     result.ok = false;

@@ -32,6 +32,7 @@ struct LinkKinematics : MassProperties {
 /// Position-dependent fields of a tether (body frame), as coefficients over the modal basis.
 struct TetherCache {
   double l = 0, ldot = 0, lddot = 0;     // [m], [m/s], [m/s^2]
+  double reel_command = 0;               // [m/s] a controlled reel's ldot_cmd after clipping
   double alpha = 0, beta = 0;            // [rad] pitch and roll of the tether frame in P
   double alphadot = 0, betadot = 0;      // [rad/s]
   Eigen::Matrix<double, 3, 2> E;         // omega_B = E (alphadot, betadot)

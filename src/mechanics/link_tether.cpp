@@ -94,6 +94,19 @@ void tetherVelocityFields(const TetherModel& tm, const double* rates, LinkKinema
   kin.pdot_B << ld + tip_rate, 0.0, 0.0;
 }
 
+void tetherReelAcceleration(const TetherModel& tm, double lddot, LinkKinematics& kin,
+                            TetherCache& tc) {
+  const ModalIntegrals& mi = tm.modal();
+  tc.lddot = lddot;
+  kin.pddot_presc_B.x() = lddot;
+  // gddot bias (T 4): lddot s = lddot (i + (1 - xi) Phi' delta / l).
+  const double al = lddot / tc.l;
+  tc.Cgdd(0, ModalIntegrals::kOne) += lddot;
+  for (int j = 0; j < mi.nx; ++j) tc.Cgdd(0, mi.ud(j)) += al * tc.delta[mi.modeX(j)];
+  for (int j = 0; j < mi.ny; ++j) tc.Cgdd(1, mi.vd(j)) += al * tc.delta[mi.modeY(j)];
+  for (int j = 0; j < mi.nz; ++j) tc.Cgdd(2, mi.vd(j)) += al * tc.delta[mi.modeZ(j)];
+}
+
 namespace {
 
 // The force per unit mass f along the tether (T 8) as coefficients over the basis (tc.Cf, and

@@ -25,6 +25,11 @@ void tetherVelocityFields(const TetherModel& tm, const double* rates, LinkKinema
                           TetherCache& tc);
 void tetherLinkTerms(const TetherModel& tm, double mu, const LinkKinematics& kin, TetherCache& tc,
                      const LinkLoads& loads, LinkTerms& out);
+/// A reel under rate control: its acceleration lddot, known once the control law has run, and
+/// the terms of T 4 and of the tip's prescribed acceleration that are linear in it (the fields
+/// were computed with lddot = 0).
+void tetherReelAcceleration(const TetherModel& tm, double lddot, LinkKinematics& kin,
+                            TetherCache& tc);
 
 /// int g f^T dxi -> int g x f dxi: the axial vector of X - X^T.
 inline Vec3 crossOfOuter(const Mat3& X) {

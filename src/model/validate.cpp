@@ -54,6 +54,31 @@ void validateRigid(const LinkSpec& l) {
   requireBounded(r.center_of_mass, limits::kMaxLengthScale, linkKey(l, "rigid.center_of_mass_m"));
 }
 
+// A reel under rate control (theory.md 5.1): the servo and limits are positive and consistent.
+void validateReel(const LinkSpec& l) {
+  const TetherSpec& t = l.tether;
+  const ReelSpec& r = t.reel;
+  if (r.mode == ReelMode::kPrescribed) return;
+  if (!t.length.isConstant())
+    throw SpecError(linkKey(l, "tether.length"),
+                    "a reel under rate control starts from a constant length_m (its l(0))");
+  const double l0 = t.length(0.0).value;
+  requireRange(r.servo_time_constant, 0.0, limits::kMaxReelTime,
+               linkKey(l, "tether.reel.servo_time_constant_s"), "the servo time constant");
+  requireRange(r.max_rate, 0.0, limits::kMaxReelRate, linkKey(l, "tether.reel.max_rate_m_s"),
+               "the largest reel rate");
+  requireRange(r.max_accel, 0.0, limits::kMaxReelAccel, linkKey(l, "tether.reel.max_accel_m_s2"),
+               "the largest reel acceleration");
+  if (!(std::abs(r.initial_rate) <= r.max_rate))
+    throw SpecError(linkKey(l, "tether.reel.initial_rate_m_s"),
+                    "the initial rate must be within the largest rate");
+  requireRange(r.min_length, 0.0, l0, linkKey(l, "tether.reel.min_length_m"),
+               "the shortest length (at most l(0))");
+  if (!(r.max_length >= l0 && r.max_length <= limits::kMaxLengthScale))
+    throw SpecError(linkKey(l, "tether.reel.max_length_m"),
+                    "the longest length must be at least l(0) and at most 1e8 m");
+}
+
 void validateTether(const LinkSpec& l) {
   const TetherSpec& t = l.tether;
   requireRange(t.ea, 0.0, limits::kMaxStiffness, linkKey(l, "tether.ea_n"), "axial stiffness EA");
@@ -77,6 +102,7 @@ void validateTether(const LinkSpec& l) {
     throw SpecError(linkKey(l, "tether.length"), "length must stay positive");
   if (!(t.length.maxValue() <= limits::kMaxLengthScale))
     throw SpecError(linkKey(l, "tether.length"), "length must stay at most 1e8 m");
+  validateReel(l);
   auto checkCount = [&](const std::vector<double>& v, int n, const char* key) {
     if (!v.empty() && static_cast<int>(v.size()) != n)
       throw SpecError(

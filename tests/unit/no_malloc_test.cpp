@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "../support/paper_systems.hpp"
 #include "../support/random_chain.hpp"
 #include "tethys/dynamics.hpp"
 
@@ -52,6 +53,28 @@ TEST(NoMalloc, PinnedChainsWithModes) {
 }
 TEST(NoMalloc, RigidRodTethers) {
   expectNoAllocation(false, 5, 0, 31);
+}
+// A reel under rate control with a law that reads the chain through Workspace::link.
+TEST(NoMalloc, ControlledReel) {
+  SystemSpec s = testing::stss3(1000.0, 2, FirstLinkMode::kFree);
+  s.links[1].tether.reel.mode = ReelMode::kRate;
+  s.links[1].tether.reel.max_length = 2000.0;
+  s.links[1].tether.reel.initial_rate = -0.5;
+  const Model model = compile(s);
+  const ControlFunction law = [](double, const Model&, const Workspace& ws,
+                                 std::vector<ActuatorCommand>& c) {
+    const LinkView tether = ws.link("tether");
+    c[1].reel_rate = -1e-3 * tether.length + 0.1 * tether.modal[0];
+  };
+  Workspace ws(model, {}, law);
+  const VecX y = initialState(model);
+  VecX ydot(model.stateSize());
+  evaluateDerivative(model, ws, 1.0, y.data(), ydot.data());  // warm up
+  const long before = g_allocations.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int i = 0; i < 3; ++i) evaluateDerivative(model, ws, 2.0 + i, y.data(), ydot.data());
+  Eigen::internal::set_is_malloc_allowed(true);
+  EXPECT_EQ(g_allocations.load() - before, 0);
 }
 
 }  // namespace

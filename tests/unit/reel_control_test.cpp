@@ -1,0 +1,207 @@
+// A reel under rate control (docs/theory.md 5.1): l and ldot are states, the control law sets the
+// commanded rate, a first-order servo with limits turns it into lddot. Checked against the
+// prescribed-length model it must reproduce, the servo's closed-form response, and the
+// invariants: mass and angular momentum conserved with a free platform, and the energy balance
+// dE/dt = f_l ldot - 2 W closed by the reel's power from the l equation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../support/paper_systems.hpp"
+#include "tethys/errors.hpp"
+#include "tethys/invariants.hpp"
+#include "tethys/outputs.hpp"
+#include "tethys/simulate.hpp"
+
+namespace tethys {
+namespace {
+
+// The station with a 1 km tether reeled from it under rate control.
+SystemSpec controlledStation(double initial_rate, FirstLinkMode mode) {
+  SystemSpec s = testing::stss3(1000.0, 1, mode);
+  ReelSpec& reel = s.links[1].tether.reel;
+  reel.mode = ReelMode::kRate;
+  reel.initial_rate = initial_rate;
+  reel.max_length = 3000.0;
+  reel.min_length = 100.0;
+  reel.servo_time_constant = 20.0;
+  reel.max_rate = 5.0;
+  reel.max_accel = 1.0;
+  s.links[1].initial.longitudinal_equilibrium = true;  // taut from the start
+  return s;
+}
+
+ControlFunction constantRate(double rate) {
+  return [rate](double, const Model&, const Workspace&, std::vector<ActuatorCommand>& c) {
+    c[1].reel_rate = rate;
+  };
+}
+
+// With the command equal to its rate, the reel does not accelerate: the state derivative is the
+// prescribed linear deployment's at the same l and ldot, to rounding.
+TEST(ReelControl, ConstantCommandIsTheLinearProfile) {
+  SystemSpec prescribed = testing::stss3(1000.0, 2, FirstLinkMode::kPinned);
+  prescribed.links[1].tether.length = Profile::linear(1000.0, 1600.0, 600.0);  // 1 m/s
+  SystemSpec controlled = controlledStation(1.0, FirstLinkMode::kPinned);
+  controlled.links[1].tether.n_longitudinal = controlled.links[1].tether.n_in_plane =
+      controlled.links[1].tether.n_out_of_plane = 2;
+  const Model mp = compile(prescribed), mc = compile(controlled);
+  ASSERT_EQ(mc.stateSize(), mp.stateSize() + 2);
+  VecX yp = initialState(mp);
+  yp[mp.links[1].layout.modal.start] = 0.3;  // stretched, swinging
+  yp[mp.links[1].layout.modal_rate.start + 1] = 0.02;
+  VecX yc = VecX::Zero(mc.stateSize());
+  yc.head(mp.stateSize()) = yp;
+  const double t = 100.0;  // l = 1100 m, ldot = 1 m/s
+  *mc.links[1].layout.reel_length.of(yc.data()) = 1100.0;
+  *mc.links[1].layout.reel_rate.of(yc.data()) = 1.0;
+  Workspace wp(mp), wc(mc, {}, constantRate(1.0));
+  VecX dp(mp.stateSize()), dc(mc.stateSize());
+  ASSERT_TRUE(evaluateDerivative(mp, wp, t, yp.data(), dp.data()));
+  ASSERT_TRUE(evaluateDerivative(mc, wc, t, yc.data(), dc.data()));
+  for (int i = 0; i < mp.stateSize(); ++i)
+    EXPECT_NEAR(dc[i], dp[i], 1e-12 * (std::abs(dp[i]) + 1e-9)) << "state index " << i;
+  EXPECT_EQ(*mc.links[1].layout.reel_length.of(dc.data()), 1.0);  // l' = ldot
+  EXPECT_EQ(*mc.links[1].layout.reel_rate.of(dc.data()), 0.0);    // ldot' = 0
+  // The deployer carries the same stowed tether: the same mass at the same length.
+  EXPECT_DOUBLE_EQ(wc.link(0).mass, wp.link(0).mass);
+  EXPECT_DOUBLE_EQ(wc.link(1).reel_command, 1.0);
+}
+
+// The servo lddot = (ldot_cmd - ldot) / tau has the closed-form step response
+//   ldot = c (1 - e^(-t/tau)),  l = l0 + c (t - tau (1 - e^(-t/tau))),
+// and with the acceleration limit a the ramp ldot = -a t, l = l0 - a t^2 / 2. The reel pulls in
+// gently (c = -2 cm/s): m_sub |c| / tau = 0.5 N stays below the 2 N gravity-gradient tension, so
+// the tether's longitudinal ringing (18 s period) does not slacken it.
+TEST(ReelControl, ServoFollowsItsClosedForm) {
+  for (const bool limited : {false, true}) {
+    SystemSpec s = controlledStation(0.0, FirstLinkMode::kPinned);
+    if (limited) s.links[1].tether.reel.max_accel = 1.5e-4;  // below |c| / tau = 1e-3
+    const Model model = compile(s);
+    const double c = -0.02, tau = 20.0, l0 = 1000.0;
+    SimulationSpec sim;
+    sim.duration = 100.0;
+    sim.output_interval = 25.0;
+    sim.rtol = sim.atol = 1e-11;
+    SimulationCallbacks cb;
+    int checked = 0;
+    cb.output = [&](double t, const double* y) {
+      const double l = *model.links[1].layout.reel_length.of(y);
+      const double ld = *model.links[1].layout.reel_rate.of(y);
+      double l_exact, ld_exact;
+      if (limited) {
+        const double a = 1.5e-4;
+        ld_exact = -a * t;  // still ramping at 100 s: a t = 0.015 < |c|
+        l_exact = l0 - 0.5 * a * t * t;
+      } else {
+        ld_exact = c * (1.0 - std::exp(-t / tau));
+        l_exact = l0 + c * (t - tau * (1.0 - std::exp(-t / tau)));
+      }
+      EXPECT_NEAR(ld, ld_exact, 1e-9) << t;
+      EXPECT_NEAR(l, l_exact, 1e-8) << t;
+      ++checked;
+      return true;
+    };
+    const SimulationResult r = simulate(model, sim, initialState(model), cb, {}, constantRate(c));
+    ASSERT_TRUE(r.ok) << r.error;
+    EXPECT_EQ(checked, 5);
+  }
+}
+
+// A Kissel-type exponential retrieval, ldot_cmd = -c l (a user law), with a free platform: mass
+// and angular momentum are conserved and the energy changes by the reel's work, int f_l ldot dt
+// (Simpson over 1 s outputs; the fastest mode's period is 8 s at 1 km, so the quadrature error is
+// about (omega dt)^4 / 180 = 1e-3 of the oscillating part of the power).
+TEST(ReelControl, ExponentialRetrievalConservesMassMomentumAndBalancesEnergy) {
+  SystemSpec s = controlledStation(-1.0, FirstLinkMode::kFree);  // the law's rate at 1 km
+  s.links[1].tether.damping = 0.0;
+  s.links[1].initial.longitudinal_equilibrium = true;
+  s.links[1].initial.pitch = 2 * kDegToRad;
+  const Model model = compile(s);
+  const ControlFunction law = [](double, const Model&, const Workspace& ws,
+                                 std::vector<ActuatorCommand>& c) {
+    c[1].reel_rate = -1e-3 * ws.link(1).length;  // [m/s]: -1 m/s at 1 km
+  };
+  SimulationSpec sim;
+  sim.duration = 600.0;
+  sim.output_interval = 1.0;
+  sim.rtol = sim.atol = 1e-11;
+  Workspace ws(model, {}, law);
+  VecX ydot(model.stateSize());
+  std::vector<double> power, energy;
+  double m0 = 0.0, H0rel = 0.0, mass_change = 0.0, angmom_drift = 0.0, l_end = 0.0;
+  Vec3 H0;
+  SimulationCallbacks cb;
+  cb.output = [&](double t, const double* y) {
+    evaluateDerivative(model, ws, t, y, ydot.data());
+    const Invariants inv = computeInvariants(model, ws);
+    if (power.empty()) {
+      m0 = inv.mass;
+      H0 = inv.angular_momentum_deviation;
+      H0rel = inv.angular_momentum_relative.norm();
+    }
+    mass_change = std::max(mass_change, std::abs(inv.mass - m0) / m0);
+    angmom_drift = std::max(angmom_drift, (inv.angular_momentum_deviation - H0).norm() / H0rel);
+    power.push_back(prescribedPower(model, ws) - 2.0 * inv.dissipation);
+    energy.push_back(inv.energy_deviation);
+    l_end = ws.link(1).length;
+    return true;
+  };
+  const SimulationResult r = simulate(model, sim, initialState(model), cb, {}, law);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_LT(l_end, 600.0);  // it retrieved: 1000 e^(-0.6) = 549 m, less the servo's lag
+  EXPECT_LT(mass_change, 1e-14);
+  EXPECT_LT(angmom_drift, 1e-7);
+  double work = 0.0, scale = 0.0, worst = 0.0;
+  for (size_t i = 2; i < power.size(); i += 2) {
+    work += (power[i - 2] + 4.0 * power[i - 1] + power[i]) / 3.0;
+    scale += (std::abs(power[i - 2]) + 4.0 * std::abs(power[i - 1]) + std::abs(power[i])) / 3.0;
+    worst = std::max(worst, std::abs(energy[i] - energy[0] - work));
+  }
+  std::printf("reel work %.6g J (scale %.4g J), energy balance residual %.3g J\n", work, scale,
+              worst);
+  EXPECT_GT(std::abs(work), 1.0);
+  EXPECT_LT(worst, 1e-6 * scale);  // measured 1e-7
+}
+
+// The run stops where the reel reaches the end of its range with the reason.
+TEST(ReelControl, StopsAtTheEndOfTheReel) {
+  SystemSpec s = controlledStation(-5.0, FirstLinkMode::kPinned);
+  s.links[1].tether.reel.min_length = 900.0;
+  const Model model = compile(s);
+  SimulationSpec sim;
+  sim.duration = 100.0;
+  sim.output_interval = 10.0;
+  const SimulationResult r = simulate(model, sim, initialState(model), {}, {}, constantRate(-5.0));
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("outside its reel's range"), std::string::npos) << r.error;
+  EXPECT_NEAR(r.t_end, 20.0, 1.0);  // 100 m at 5 m/s
+}
+
+TEST(ReelControl, RefusesInconsistentReels) {
+  auto error = [](auto edit) {
+    SystemSpec s = controlledStation(0.0, FirstLinkMode::kPinned);
+    edit(s.links[1].tether);
+    try {
+      compile(s);
+    } catch (const SpecError& e) {
+      return e.where();
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(error([](TetherSpec& t) { t.length = Profile::linear(1000, 2000, 100); }),
+            "links.tether.tether.length");
+  EXPECT_EQ(error([](TetherSpec& t) { t.reel.servo_time_constant = 0.0; }),
+            "links.tether.tether.reel.servo_time_constant_s");
+  EXPECT_EQ(error([](TetherSpec& t) { t.reel.max_length = 500.0; }),
+            "links.tether.tether.reel.max_length_m");
+  EXPECT_EQ(error([](TetherSpec& t) { t.reel.min_length = 2000.0; }),
+            "links.tether.tether.reel.min_length_m");
+  EXPECT_EQ(error([](TetherSpec& t) { t.reel.initial_rate = 6.0; }),
+            "links.tether.tether.reel.initial_rate_m_s");
+  EXPECT_EQ(error([](TetherSpec& t) { t.reel.max_length = 5e7; }),  // the station cannot hold it
+            "links.station.rigid.mass_kg");
+}
+
+}  // namespace
+}  // namespace tethys
