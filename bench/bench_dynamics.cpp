@@ -63,6 +63,42 @@ void BM_DenseSolve(benchmark::State& state) {
   state.counters["links"] = n;
 }
 
+// The cost of a reel under rate control against a prescribed reel of the same motion: every
+// tether reels at 0.1 m/s, prescribed as a linear profile (range(1) = 0) or under rate control
+// with a law that reads each tether's length through Workspace::link (range(1) = 1).
+void BM_Reel(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const bool controlled = state.range(1) == 1;
+  SystemSpec spec = testing::benchmarkChain(n, 1);
+  for (LinkSpec& l : spec.links) {
+    if (l.kind != LinkKind::kTether) continue;
+    const double l0 = l.tether.length(0.0).value;
+    if (!controlled) {
+      l.tether.length = Profile::linear(l0, l0 + 1.0, 10.0);  // 0.1 m/s
+      continue;
+    }
+    l.tether.length = Profile::constant(l0);
+    l.tether.reel.mode = ReelMode::kRate;
+    l.tether.reel.initial_rate = 0.1;
+    l.tether.reel.max_length = l0 + 1.0;
+    l.tether.reel.min_length = 0.5 * l0;
+  }
+  const Model model = compile(spec);
+  const ControlFunction law = [](double, const Model& m, const Workspace& ws,
+                                 std::vector<ActuatorCommand>& c) {
+    for (int k = 1; k < m.numLinks(); k += 2) c[k].reel_rate = 0.1 + 1e-6 * ws.link(k).length;
+  };
+  Workspace ws(model, {}, controlled ? law : ControlFunction());
+  std::mt19937 rng(7);
+  const VecX y = testing::randomState(model, rng);
+  VecX ydot(model.stateSize());
+  for (auto _ : state) {
+    evaluateDerivative(model, ws, 5.0, y.data(), ydot.data());
+    benchmark::DoNotOptimize(ydot.data());
+  }
+  state.counters["links"] = n;
+}
+
 void sizes(benchmark::internal::Benchmark* b, int max_links) {
   for (int modes : {1, 3})
     for (int n : {3, 5, 11, 31, 101, 301, 1001})
@@ -71,6 +107,7 @@ void sizes(benchmark::internal::Benchmark* b, int max_links) {
 
 BENCHMARK(BM_Derivative)->Apply([](auto* b) { sizes(b, 1001); }) -> Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DenseSolve)->Apply([](auto* b) { sizes(b, 301); }) -> Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Reel)->ArgsProduct({{11, 101}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -85,6 +85,10 @@ VecX randomState(const Model& model, std::mt19937& rng) {
       p_root[i] = uniform(rng, -10, 10);  // deviation from the reference orbit (Encke)
       v_root[i] = uniform(rng, -1, 1);
     }
+    if (!L.reel_length.empty()) {  // a reel under rate control: at l(0), its initial rate
+      *L.reel_length.of(y.data()) = lm.tether.length0;
+      *L.reel_rate.of(y.data()) = lm.tether.reel.initial_rate;
+    }
     double* p = L.coordinates().of(y.data());
     double* v = L.rates().of(y.data());
     if (lm.isTether()) {
