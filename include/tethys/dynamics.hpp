@@ -90,6 +90,7 @@ struct Workspace {
   std::vector<ActuatorCommand> commands;  // per link, as of the last evaluation
   ControlFunction control_function;
   bool has_controlled_reels = false;  // the model has a reel under rate control
+  int bad_command_link = -1;  // the link whose command was not finite in the last evaluation
   // Set by every evaluation from its arguments (read by the stages after computePositions):
   double t = 0.0;                          // [s]
   ProfileSide side = ProfileSide::kAfter;  // the prescribed profiles' side at t (profile.hpp)

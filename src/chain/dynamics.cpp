@@ -197,6 +197,7 @@ void applyControl(const Model& model, Workspace& ws) {
   for (int k = 0; k < model.numLinks(); ++k)
     ws.commands[k].reel_rate = model.links[k].isTether() ? ws.links[k].tether.ldot : 0.0;
   if (ws.control_function) ws.control_function(ws.t, model, ws, ws.commands);
+  ws.bad_command_link = -1;
   for (int k = 0; k < model.numLinks(); ++k) {
     const LinkModel& lm = model.links[k];
     if (!lm.isTether() || !lm.tether.rateControlled()) continue;
@@ -204,6 +205,9 @@ void applyControl(const Model& model, Workspace& ws) {
     // acceleration (ldot_cmd - ldot) / tau clipped to the largest acceleration.
     const ReelSpec& reel = lm.tether.reel;
     LinkCache& c = ws.links[k];
+    // A command that is not finite makes the derivative so (the integrator then fails); the
+    // run names the law as the cause.
+    if (!std::isfinite(ws.commands[k].reel_rate)) ws.bad_command_link = k;
     const double cmd = std::clamp(ws.commands[k].reel_rate, -reel.max_rate, reel.max_rate);
     const double lddot = std::clamp((cmd - c.tether.ldot) / reel.servo_time_constant,
                                     -reel.max_accel, reel.max_accel);

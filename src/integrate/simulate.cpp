@@ -124,6 +124,9 @@ class Run {
     if (flag < 0) {
       std::ostringstream s;
       s << "integrator failed at t = " << t_ << " s (ARKODE flag " << flag << ")";
+      if (ws_.bad_command_link >= 0)
+        s << ": the control law's reel rate command for '"
+          << model_.links[ws_.bad_command_link].name << "' is not finite";
       result_.error = s.str();
       return false;
     }

@@ -178,6 +178,23 @@ TEST(ReelControl, StopsAtTheEndOfTheReel) {
   EXPECT_NEAR(r.t_end, 20.0, 1.0);  // 100 m at 5 m/s
 }
 
+// A law that returns a non-finite command stops the run, and the error names the law's reel.
+TEST(ReelControl, NonFiniteCommandIsNamed) {
+  const Model model = compile(controlledStation(0.0, FirstLinkMode::kPinned));
+  SimulationSpec sim;
+  sim.duration = 100.0;
+  sim.output_interval = 10.0;
+  const ControlFunction law = [](double t, const Model&, const Workspace&,
+                                 std::vector<ActuatorCommand>& c) {
+    c[1].reel_rate = t > 30.0 ? std::nan("") : -0.01;
+  };
+  const SimulationResult r = simulate(model, sim, initialState(model), {}, {}, law);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("reel rate command for 'tether' is not finite"), std::string::npos)
+      << r.error;
+  EXPECT_NEAR(r.t_end, 30.0, 1.0);
+}
+
 TEST(ReelControl, RefusesInconsistentReels) {
   auto error = [](auto edit) {
     SystemSpec s = controlledStation(0.0, FirstLinkMode::kPinned);
