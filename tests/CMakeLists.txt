@@ -2,7 +2,7 @@ find_package(GTest CONFIG REQUIRED)
 
 add_library(tethys_test_support STATIC support/dense_reference.cpp support/random_chain.cpp
   support/paper_systems.cpp
-  support/run_series.cpp support/scenario_text.cpp)
+  support/run_series.cpp support/scenario_text.cpp support/invariant_record.cpp)
 # White-box tests read the pipeline's private caches (src/chain/workspace.hpp).
 target_include_directories(tethys_test_support PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tethys_test_support PUBLIC tethys::tethys tethys_run_io GTest::gtest)

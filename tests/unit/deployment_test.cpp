@@ -6,6 +6,7 @@
 // integrated along the run.
 #include <gtest/gtest.h>
 
+#include "../support/invariant_record.hpp"
 #include "../support/paper_systems.hpp"
 #include "../support/run_series.hpp"
 #include "tethys/invariants.hpp"
@@ -45,41 +46,24 @@ Balance deploy(double l0, double l1, double duration, bool damping, bool offset_
   sim.rtol = rtol;
   sim.atol = rtol;
   Workspace ws(model);
-  VecX ydot(model.stateSize());
+  testing::InvariantRecord rec;
   Balance b;
-  double m0 = 0, H0rel = 0, E0 = 0;
-  Vec3 H0;
-  std::vector<double> power, energy;
   int slack_outputs = 0;
   SimulationCallbacks cb;
   cb.output = [&](double t, const double* y) {
-    evaluateDerivative(model, ws, t, y, ydot.data());
-    const Invariants inv = computeInvariants(model, ws);
-    if (power.empty()) {
-      m0 = inv.mass;
-      H0 = inv.angular_momentum_deviation;
-      H0rel = inv.angular_momentum_relative.norm();
-      E0 = inv.energy_deviation;
-      b.energy_rel0 = std::abs(inv.energy_relative);
-    }
-    b.mass_change = std::max(b.mass_change, std::abs(inv.mass - m0) / m0);
-    // With the mass constant, the deviations from the reference orbit change as E and H do.
-    b.angmom_drift = std::max(b.angmom_drift, (inv.angular_momentum_deviation - H0).norm() / H0rel);
-    power.push_back(prescribedPower(model, ws) - 2.0 * inv.dissipation);
+    rec.add(model, ws, t, y);
     if (tetherOutputs(model, ws, 1).min_strain <= 0.0) ++slack_outputs;
-    energy.push_back(inv.energy_deviation - E0);
     return true;
   };
   const SimulationResult r = simulate(model, sim, y0, cb);
   EXPECT_TRUE(r.ok) << r.error;
   b.slack_outputs = slack_outputs;
-  double work = 0.0, scale = 0.0;
-  const double h = sim.output_interval;
-  for (size_t i = 2; i < power.size(); i += 2) {
-    work += h / 3.0 * (power[i - 2] + 4.0 * power[i - 1] + power[i]);
-    scale += h / 3.0 * (std::abs(power[i - 2]) + 4.0 * std::abs(power[i - 1]) + std::abs(power[i]));
-    b.balance_error = std::max(b.balance_error, std::abs(energy[i] - work));
-  }
+  b.mass_change = rec.mass_change;
+  b.angmom_drift = rec.angmom_drift;
+  b.energy_rel0 = rec.energy_rel0;
+  const testing::InvariantRecord::Balance bal = rec.balance(sim.output_interval);
+  b.balance_error = bal.residual;
+  const double scale = bal.scale;
   b.work_scale = scale + b.energy_rel0;  // work done plus the relative-motion energy
   return b;
 }

@@ -27,6 +27,17 @@ void operator delete(void* p, std::size_t) noexcept {
 namespace tethys {
 namespace {
 
+// Allocations of three evaluations after a warm-up one.
+long allocationsOfEvaluations(const Model& model, Workspace& ws, const VecX& y) {
+  VecX ydot(model.stateSize());
+  evaluateDerivative(model, ws, 1.0, y.data(), ydot.data());  // warm up
+  const long before = g_allocations.load();
+  Eigen::internal::set_is_malloc_allowed(false);
+  for (int i = 0; i < 3; ++i) evaluateDerivative(model, ws, 2.0 + i, y.data(), ydot.data());
+  Eigen::internal::set_is_malloc_allowed(true);
+  return g_allocations.load() - before;
+}
+
 void expectNoAllocation(bool pinned, int links, int modes, unsigned seed) {
   std::mt19937 rng(seed);
   testing::RandomChainOptions opt;
@@ -36,13 +47,7 @@ void expectNoAllocation(bool pinned, int links, int modes, unsigned seed) {
   const Model model = compile(testing::randomChain(rng, opt));
   const VecX y = testing::randomState(model, rng);
   Workspace ws(model);
-  VecX ydot(model.stateSize());
-  evaluateDerivative(model, ws, 1.0, y.data(), ydot.data());  // warm up
-  const long before = g_allocations.load();
-  Eigen::internal::set_is_malloc_allowed(false);
-  for (int i = 0; i < 3; ++i) evaluateDerivative(model, ws, 2.0 + i, y.data(), ydot.data());
-  Eigen::internal::set_is_malloc_allowed(true);
-  EXPECT_EQ(g_allocations.load() - before, 0) << links << " links, pinned " << pinned;
+  EXPECT_EQ(allocationsOfEvaluations(model, ws, y), 0) << links << " links, pinned " << pinned;
 }
 
 TEST(NoMalloc, FreeChainsWithModes) {
@@ -67,14 +72,7 @@ TEST(NoMalloc, ControlledReel) {
     c[1].reel_rate = -1e-3 * tether.length + 0.1 * tether.modal[0];
   };
   Workspace ws(model, {}, law);
-  const VecX y = initialState(model);
-  VecX ydot(model.stateSize());
-  evaluateDerivative(model, ws, 1.0, y.data(), ydot.data());  // warm up
-  const long before = g_allocations.load();
-  Eigen::internal::set_is_malloc_allowed(false);
-  for (int i = 0; i < 3; ++i) evaluateDerivative(model, ws, 2.0 + i, y.data(), ydot.data());
-  Eigen::internal::set_is_malloc_allowed(true);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(allocationsOfEvaluations(model, ws, initialState(model)), 0);
 }
 
 }  // namespace

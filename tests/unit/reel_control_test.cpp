@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "../support/invariant_record.hpp"
 #include "../support/paper_systems.hpp"
 #include "tethys/errors.hpp"
 #include "tethys/invariants.hpp"
@@ -127,37 +128,21 @@ TEST(ReelControl, ExponentialRetrievalConservesMassMomentumAndBalancesEnergy) {
   sim.output_interval = 1.0;
   sim.rtol = sim.atol = 1e-11;
   Workspace ws(model, {}, law);
-  VecX ydot(model.stateSize());
-  std::vector<double> power, energy;
-  double m0 = 0.0, H0rel = 0.0, mass_change = 0.0, angmom_drift = 0.0, l_end = 0.0;
-  Vec3 H0;
+  testing::InvariantRecord rec;
+  double l_end = 0.0;
   SimulationCallbacks cb;
   cb.output = [&](double t, const double* y) {
-    evaluateDerivative(model, ws, t, y, ydot.data());
-    const Invariants inv = computeInvariants(model, ws);
-    if (power.empty()) {
-      m0 = inv.mass;
-      H0 = inv.angular_momentum_deviation;
-      H0rel = inv.angular_momentum_relative.norm();
-    }
-    mass_change = std::max(mass_change, std::abs(inv.mass - m0) / m0);
-    angmom_drift = std::max(angmom_drift, (inv.angular_momentum_deviation - H0).norm() / H0rel);
-    power.push_back(prescribedPower(model, ws) - 2.0 * inv.dissipation);
-    energy.push_back(inv.energy_deviation);
+    rec.add(model, ws, t, y);
     l_end = ws.link(1).length;
     return true;
   };
   const SimulationResult r = simulate(model, sim, initialState(model), cb, {}, law);
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_LT(l_end, 600.0);  // it retrieved: 1000 e^(-0.6) = 549 m, less the servo's lag
-  EXPECT_LT(mass_change, 1e-14);
-  EXPECT_LT(angmom_drift, 1e-7);
-  double work = 0.0, scale = 0.0, worst = 0.0;
-  for (size_t i = 2; i < power.size(); i += 2) {
-    work += (power[i - 2] + 4.0 * power[i - 1] + power[i]) / 3.0;
-    scale += (std::abs(power[i - 2]) + 4.0 * std::abs(power[i - 1]) + std::abs(power[i])) / 3.0;
-    worst = std::max(worst, std::abs(energy[i] - energy[0] - work));
-  }
+  EXPECT_LT(rec.mass_change, 1e-14);
+  EXPECT_LT(rec.angmom_drift, 1e-7);
+  const testing::InvariantRecord::Balance b = rec.balance(sim.output_interval);
+  const double work = b.work, scale = b.scale, worst = b.residual;
   std::printf("reel work %.6g J (scale %.4g J), energy balance residual %.3g J\n", work, scale,
               worst);
   EXPECT_GT(std::abs(work), 1.0);

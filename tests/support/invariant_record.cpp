@@ -1,0 +1,39 @@
+#include "invariant_record.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "tethys/outputs.hpp"
+
+namespace tethys::testing {
+
+void InvariantRecord::add(const Model& model, Workspace& ws, double t, const double* y) {
+  ydot_.resize(model.stateSize());
+  evaluateDerivative(model, ws, t, y, ydot_.data());
+  const Invariants inv = computeInvariants(model, ws);
+  if (power.empty()) {
+    m0_ = inv.mass;
+    H0_ = inv.angular_momentum_deviation;
+    H0rel_ = inv.angular_momentum_relative.norm();
+    E0_ = inv.energy_deviation;
+    energy_rel0 = std::abs(inv.energy_relative);
+  }
+  mass_change = std::max(mass_change, std::abs(inv.mass - m0_) / m0_);
+  // With the mass constant, the deviations from the reference orbit change as E and H do.
+  angmom_drift = std::max(angmom_drift, (inv.angular_momentum_deviation - H0_).norm() / H0rel_);
+  power.push_back(prescribedPower(model, ws) - 2.0 * inv.dissipation);
+  energy.push_back(inv.energy_deviation - E0_);
+}
+
+InvariantRecord::Balance InvariantRecord::balance(double h) const {
+  Balance b;
+  for (size_t i = 2; i < power.size(); i += 2) {
+    b.work += h / 3.0 * (power[i - 2] + 4.0 * power[i - 1] + power[i]);
+    b.scale +=
+        h / 3.0 * (std::abs(power[i - 2]) + 4.0 * std::abs(power[i - 1]) + std::abs(power[i]));
+    b.residual = std::max(b.residual, std::abs(energy[i] - b.work));
+  }
+  return b;
+}
+
+}  // namespace tethys::testing
