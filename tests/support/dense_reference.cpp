@@ -1,13 +1,30 @@
 #include "dense_reference.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <cmath>
+
+#include "mechanics/links.hpp"
+#include "tethys/outputs.hpp"
 
 namespace tethys::testing {
 
+namespace {
+
+using MatL = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+using VecL = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
+
+std::vector<int> linkRows(const Model& model) {
+  std::vector<int> row(model.numLinks() + 1, 0);
+  for (int k = 0; k < model.numLinks(); ++k) row[k + 1] = row[k] + model.links[k].nv();
+  return row;
+}
+
+}  // namespace
+
 DenseSystem assembleDense(const Model& model, const Workspace& ws) {
   const int n = model.numLinks();
-  std::vector<int> row(n + 1, 0);
-  for (int k = 0; k < n; ++k) row[k + 1] = row[k] + model.links[k].nv();
+  const std::vector<int> row = linkRows(model);
   const int nt = row[n], nq = model.nvel;
   DenseSystem d;
   d.J = MatX::Zero(nt, nq);
@@ -46,14 +63,91 @@ VecX denseLinkAccelerations(const Model& model, const Workspace& ws) {
   // The coupled M mixes platform masses, tether inertias ~ m l^2 and modal masses: its
   // condition number reaches 1e10, so the reference is solved in extended precision (with one
   // step of iterative refinement) to stay well below the 1e-9 the test asks of the order-N solve.
-  using MatL = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
-  using VecL = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
   const MatL M = d.M.cast<long double>();
   const VecL F = d.F.cast<long double>();
   const Eigen::LDLT<MatL> ldlt(M);
   VecL qdd = ldlt.solve(F);
   qdd += ldlt.solve(F - M * qdd);
   return d.J * qdd.cast<double>() + d.c;
+}
+
+DenseReelSolution denseReelSolve(const Model& model, Workspace& ws) {
+  const DenseSystem d = assembleDense(model, ws);
+  const std::vector<int> row = linkRows(model);
+  const int n = model.numLinks(), nt = row[n], nq = model.nvel;
+  const int m = static_cast<int>(ws.tension_reels.size());
+  // G: the unit tip acceleration of each reel's tether carried down the chain as the joint
+  // biases are (D_r'' = B_{r-1} v_{r-1}' + ...); E: each reel's h per unit lddot; a: the
+  // coefficients of f_l in its own link's accelerations (f_l is affine in them), b its
+  // coefficient of lddot, f0 its value at zero accelerations, all without the joint force at
+  // the tip, which G^T (M_t v' - h) supplies.
+  MatX G = MatX::Zero(nt, m), E = MatX::Zero(nt, m), A = MatX::Zero(nt, m);
+  VecX f0(m), b(m), rhs_l(m);
+  for (int i = 0; i < m; ++i) {
+    const int k = ws.tension_reels[i];
+    detail::LinkCache& c = ws.links[k];
+    if (k + 1 < n) {
+      G.block(row[k + 1], i, 3, 1) = c.T.col(0);
+      for (int r = k + 2; r < n; ++r)
+        G.block(row[r], i, 3, 1) =
+            ws.links[r - 1].B * G.block(row[r - 1], i, row[r] - row[r - 1], 1);
+      ws.links[k + 1].lambda.setZero();
+    }
+    E.block(row[k], i, c.extra_rhs.size(), 1) = c.extra_rhs;
+    // f_l is affine in the accelerations: its coefficients from central differences of a step
+    // large enough that f_l's value at rest (dominated by rho v_g, ~1e5 N) does not round them.
+    const int nv = model.links[k].nv();
+    const double step = 1e6;
+    const detail::LinkCache rest = c;
+    c.vdot.setZero();
+    f0[i] = lengthForce(model, ws, k);
+    auto at = [&](int j, double value) {
+      c.vdot.setZero();
+      c.vdot[j] = value;
+      return lengthForce(model, ws, k);
+    };
+    for (int j = 0; j < nv; ++j) A(row[k] + j, i) = (at(j, step) - at(j, -step)) / (2.0 * step);
+    c.vdot.setZero();
+    detail::addReelAcceleration(model.links[k].tether, step, c, c.tether);
+    const double up = lengthForce(model, ws, k);
+    c = rest;
+    c.vdot.setZero();
+    detail::addReelAcceleration(model.links[k].tether, -step, c, c.tether);
+    b[i] = (up - lengthForce(model, ws, k)) / (2.0 * step);
+    c = rest;
+    // The reel's own forces (T 23): the brake, the spool's friction and inertia.
+    const ReelSpec& reel = model.links[k].tether.reel;
+    const double ldot = c.tether.ldot;
+    rhs_l[i] = -(c.tether.reel_force_command + reel.viscous * ldot +
+                 reel.coulomb * std::tanh(ldot / reel.coulomb_speed));
+    b[i] += reel.spool_mass;
+  }
+  // Assembled in extended precision: the reel rows cancel the tip bodies' masses (hundreds of
+  // kg) down to the tether's share (a few kg, the Schur complement).
+  const MatL J = d.J.cast<long double>(), Mt = d.Mt.cast<long double>();
+  const MatL GL = G.cast<long double>(), EL = E.cast<long double>(), AL = A.cast<long double>();
+  const VecL cL = d.c.cast<long double>(), hL = d.ht.cast<long double>();
+  MatL AugL(nq + m, nq + m);
+  VecL rhsL(nq + m);
+  AugL.topLeftCorner(nq, nq) = J.transpose() * Mt * J;
+  AugL.topRightCorner(nq, m) = J.transpose() * (Mt * GL - EL);
+  AugL.bottomLeftCorner(m, nq) = (GL.transpose() * Mt + AL.transpose()) * J;
+  AugL.bottomRightCorner(m, m) =
+      GL.transpose() * Mt * GL + AL.transpose() * GL - GL.transpose() * EL;
+  AugL.bottomRightCorner(m, m).diagonal() += b.cast<long double>();
+  rhsL.head(nq) = J.transpose() * (hL - Mt * cL);
+  rhsL.tail(m) =
+      (rhs_l - f0).cast<long double>() - GL.transpose() * (Mt * cL - hL) - AL.transpose() * cL;
+  DenseReelSolution out;
+  out.asymmetry = static_cast<double>((AugL - AugL.transpose()).cwiseAbs().maxCoeff() /
+                                      AugL.cwiseAbs().maxCoeff());
+  const Eigen::FullPivLU<MatL> lu(AugL);
+  VecL x = lu.solve(rhsL);
+  x += lu.solve(rhsL - AugL * x);
+  const VecX xd = x.cast<double>();
+  out.reel_accelerations = xd.tail(m);
+  out.link_accelerations = d.J * xd.head(nq) + G * xd.tail(m) + d.c;
+  return out;
 }
 
 }  // namespace tethys::testing

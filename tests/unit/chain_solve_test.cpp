@@ -85,6 +85,90 @@ TEST(ChainSolve, MatchesDenseFixedSizeSolvers) {
   }
 }
 
+// The tension reels' solve (superposition over the chain's factors, theory.md 5.2) against the
+// dense system with the reels' lengths as coordinates (testing::denseReelSolve): random chains,
+// free and pinned, with a random mix of tension, rate and prescribed tethers, brakes, spools and
+// friction. Both take f_l from lengthForce (T 15); the dense one assembles the whole augmented
+// system and solves it, the order-N one the m x m reel system from the chain's responses.
+TEST(ChainSolve, MatchesDenseWithFreeLengths) {
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double worst = 0.0, worst_asymmetry = 0.0;
+  int reels_seen = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    testing::RandomChainOptions opt;
+    opt.links = 2 + static_cast<int>(rng() % 8);
+    opt.pinned = trial % 2 == 1;
+    SystemSpec spec = testing::randomChain(rng, opt);
+    bool any = false;
+    for (LinkSpec& l : spec.links) {
+      if (l.kind != LinkKind::kTether) continue;
+      const double pick = unit(rng);
+      if (pick > 0.75 && any) continue;  // stays prescribed
+      const double l0 = l.tether.length(0.0).value;
+      l.tether.length = Profile::constant(l0);
+      ReelSpec& reel = l.tether.reel;
+      reel.max_length = 2.0 * l0;
+      reel.min_length = 0.5 * l0;
+      reel.initial_rate = 2.0 * unit(rng) - 1.0;
+      if (pick > 0.6 && any) {
+        reel.mode = ReelMode::kRate;
+        continue;
+      }
+      any = true;
+      reel.mode = ReelMode::kTension;
+      reel.min_tension = 50.0 * unit(rng);  // the default command (0 N) is clipped up to it
+      reel.spool_mass = 20.0 * unit(rng);
+      reel.viscous = 5.0 * unit(rng);
+      reel.coulomb = 2.0 * unit(rng);
+    }
+    if (!any) continue;  // no tether in this chain
+    const Model model = compile(spec);
+    const VecX y = testing::randomState(model, rng);
+    const double t = 57.0;
+    Workspace ws(model);
+    VecX ydot(model.stateSize());
+    ASSERT_TRUE(evaluateDerivative(model, ws, t, y.data(), ydot.data()));
+    const VecX order_n = stackedAccelerations(model, ws);
+    const VecX order_n_reels = ws.reel_solution;
+    // The dense reference from the link terms with every tension reel at lddot = 0.
+    Workspace wd(model);
+    computePositions(model, wd, t, y.data());
+    computeVelocities(model, wd, y.data());
+    computeLinkTerms(model, wd);
+    const testing::DenseReelSolution dense = testing::denseReelSolve(model, wd);
+    // The augmented mass matrix is symmetric (it is the kinetic energy's Hessian with ldot among
+    // the velocities, MassMatrix.ReelInertiaIsTheKineticEnergysSchurComplement): its l rows,
+    // built from f_l, mirror its columns, built from the links' h per unit lddot.
+    EXPECT_LT(dense.asymmetry, 1e-13) << "trial " << trial;
+    worst_asymmetry = std::max(worst_asymmetry, dense.asymmetry);
+    int r = 0;
+    for (int k = 0; k < model.numLinks(); ++k) {
+      const int nv = model.links[k].nv();
+      const double scale = dense.link_accelerations.segment(r, nv).norm() + 1e-300;
+      const double rel =
+          (order_n.segment(r, nv) - dense.link_accelerations.segment(r, nv)).norm() / scale;
+      worst = std::max(worst, rel);
+      EXPECT_LE(rel, 1e-9) << "links " << model.numLinks() << " link " << k << " trial " << trial;
+      r += nv;
+    }
+    const int m = static_cast<int>(ws.tension_reels.size());
+    reels_seen += m;
+    for (int i = 0; i < m; ++i) {
+      const double rel = std::abs(order_n_reels[i] - dense.reel_accelerations[i]) /
+                         (std::abs(dense.reel_accelerations[i]) + 1e-300);
+      worst = std::max(worst, rel);
+      EXPECT_LE(rel, 1e-9) << "reel " << i << " trial " << trial << ": " << order_n_reels[i]
+                           << " vs " << dense.reel_accelerations[i];
+    }
+  }
+  EXPECT_GT(reels_seen, 30);
+  std::printf(
+      "free lengths (%d tension reels): largest relative difference, order-N vs dense, "
+      "%.2e; largest asymmetry of the augmented mass matrix %.2e\n",
+      reels_seen, worst, worst_asymmetry);
+}
+
 // A chain of 1001 links evaluates and agrees with the dense solve on its first links' scale.
 TEST(ChainSolve, LongChainIsFinite) {
   std::mt19937 rng(7);
