@@ -111,23 +111,7 @@ void BM_Reel(benchmark::State& state) {
 void BM_OneReel(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const int mode = static_cast<int>(state.range(1));
-  SystemSpec spec = testing::benchmarkChain(n, 1);
-  TetherSpec& t = spec.links[1].tether;
-  const double l0 = t.length(0.0).value;
-  if (mode == 0) {
-    t.length = Profile::linear(l0, l0 + 1.0, 10.0);  // 0.1 m/s
-  } else {
-    t.length = Profile::constant(l0);
-    t.reel.mode = mode == 1 ? ReelMode::kRate : ReelMode::kTension;
-    t.reel.initial_rate = 0.1;
-    t.reel.max_length = l0 + 1.0;
-    t.reel.min_length = 0.5 * l0;
-    if (mode == 2) {
-      t.reel.law.kind = ReelLawKind::kLinearTension;
-      t.reel.law.linear_tension = {Profile::constant(l0), 0.0, 4.0, 3.0, 1.0};
-    }
-  }
-  const Model model = compile(spec);
+  const Model model = compile(testing::oneReelChain(n, mode));
   Workspace ws(model);
   timeEvaluations(state, model, ws);
   state.counters["links"] = n;

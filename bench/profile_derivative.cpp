@@ -1,6 +1,8 @@
 // A driver for profilers (valgrind --tool=callgrind / cachegrind, perf): repeats the
 // state-derivative evaluation of the benchmark's chain, with nothing else in the run worth
-// counting. Usage: tethys_profile [links = 101] [modes = 1] [evaluations = 2000]
+// counting. Usage: tethys_profile [links = 101] [modes = 1] [evaluations = 2000] [reel = -1]
+// reel >= 0 profiles the one-reel chain of BM_OneReel instead (testing::oneReelChain; modes = 1):
+// 0 prescribed, 1 rate control, 2 tension control.
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -13,7 +15,9 @@ int main(int argc, char** argv) {
   const int links = argc > 1 ? std::atoi(argv[1]) : 101;
   const int modes = argc > 2 ? std::atoi(argv[2]) : 1;
   const int evaluations = argc > 3 ? std::atoi(argv[3]) : 2000;
-  const Model model = compile(testing::benchmarkChain(links, modes));
+  const int reel = argc > 4 ? std::atoi(argv[4]) : -1;
+  const Model model = compile(reel >= 0 ? testing::oneReelChain(links, reel)
+                                        : testing::benchmarkChain(links, modes));
   Workspace ws(model);
   std::mt19937 state_rng(7);
   const VecX y = testing::randomState(model, state_rng);

@@ -185,7 +185,7 @@ void solveTensionReels(const Model& model, Workspace& ws) {
   for (int p = 0; p < m; ++p) chainResponse(model, ws, ws.tension_reels[p], p);
   for (int i = 0; i < m; ++i) {
     const int k = ws.tension_reels[i];
-    ws.reel_force0[i] = lengthForce(model, ws, k);
+    ws.reel_force0[i] = lengthForceOnLengthField(model, ws, k);  // s from the link terms
     for (int p = 0; p < m; ++p) {
       const Vec3 dlambda_tip =
           k + 1 < n ? Vec3(ws.links[k + 1].lambda_response.col(p)) : Vec3::Zero();
@@ -213,8 +213,13 @@ void solveTensionReels(const Model& model, Workspace& ws) {
   // Superpose, and leave each reel's fields (and h) at its solved lddot.
   for (int k = 0; k < n; ++k) {
     LinkCache& c = ws.links[k];
-    c.vdot.noalias() += c.vdot_response * ws.reel_solution;
-    c.lambda.noalias() += c.lambda_response * ws.reel_solution;
+    if (m == 1) {  // (one reel, the usual mission: no general matrix-vector product)
+      c.vdot.noalias() += ws.reel_solution[0] * c.vdot_response.col(0);
+      c.lambda.noalias() += ws.reel_solution[0] * c.lambda_response.col(0);
+    } else {
+      c.vdot.noalias() += c.vdot_response * ws.reel_solution;
+      c.lambda.noalias() += c.lambda_response * ws.reel_solution;
+    }
   }
   for (int i = 0; i < m; ++i) {
     const int k = ws.tension_reels[i];

@@ -88,7 +88,7 @@ Workspace::Workspace(const Model& model, LoadFunction load_fn, ControlFunction c
       tc.E.setZero();
       tc.omegadot_bias_B.setZero();
       detail::LengthScratch& ls = tc.length_scratch;
-      for (Mat3X* f : {&ls.Cs, &ls.Cacc, &ls.Cgrad}) *f = Mat3X::Zero(3, nb);
+      for (Mat3X* f : {&ls.Cs, &ls.Cacc}) *f = Mat3X::Zero(3, nb);
       ls.GBt = MatX3::Zero(nb, 3);
       for (VecX* v : {&ls.t1, &ls.t2, &ls.q}) *v = VecX::Zero(nt);
       ls.x = VecX::Zero(mi.nx);

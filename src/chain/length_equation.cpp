@@ -1,6 +1,7 @@
 // The l equation of a tether (docs/theory.md 4.3, T 15): the generalized force f_l that holds
 // its length to the prescribed l(t), l treated as a coordinate with a multiplier, evaluated after
-// the solve (the link's accelerations and the joint forces are known).
+// the solve from the link terms of the same evaluation (the link's force field and strain
+// energy) and the solved accelerations and joint forces.
 #include "length_equation.hpp"
 #include "../mechanics/gravity.hpp"
 #include "../mechanics/links.hpp"
@@ -38,63 +39,69 @@ namespace detail {
 
 double lengthForceResponse(const Model& model, const Workspace& ws, int k, const double* dvdot,
                            const Vec3& dlambda_tip, double dlddot) {
-  const ModalIntegrals& mi = model.links[k].tether.modal();
   const LinkCache& c = ws.links[k];
-  LengthScratch& s = c.tether.length_scratch;  // Cs and G Cs^T as lengthForce left them
-  accelerationField(mi, c, dvdot, s.Cacc);
-  s.Cacc += dlddot * s.Cs;  // the gddot bias of T 4 is linear in lddot: lddot s
-  double df = c.m * fieldDot(s.Cacc, s.GBt);
+  const LengthScratch& s = c.tether.length_scratch;  // s and G s^T of tetherLengthColumn
+  const int nv = model.links[k].nv();
+  // The mass matrix is symmetric in (v, l)
+  // (MassMatrix.ReelInertiaIsTheKineticEnergysSchurComplement,
+  // ChainSolve.MatchesDenseWithFreeLengths): f_l's coefficients of the link accelerations are
+  // minus the link's h per unit lddot, m int (dR/dv)^T T s dxi (T 32). Its lddot coefficient is
+  // m int s . s dxi (the gddot bias of T 4 is lddot s).
+  double df = dlddot * c.m * fieldDot(s.Cs, s.GBt);
+  for (int i = 0; i < nv; ++i) df -= c.extra_rhs[i] * dvdot[i];
   if (k + 1 < model.numLinks()) df += dlambda_tip.dot(c.T.col(0));
   return df;
 }
 
-}  // namespace detail
-
-double lengthForce(const Model& model, const Workspace& ws, int k) {
+double lengthForceOnLengthField(const Model& model, const Workspace& ws, int k) {
   const TetherModel& tm = model.links[k].tether;
   const ModalIntegrals& mi = tm.modal();
   const LinkCache& c = ws.links[k];
   const TetherCache& tc = c.tether;
-  detail::LengthScratch& s = tc.length_scratch;  // (allocation free: the tension-mode solve)
+  LengthScratch& s = tc.length_scratch;
   // s0 = T (i + Phi'(0) delta / l) and Rdot(0) = Ddot + ldot s0, the velocity of the material
   // entering at the root.
-  const Vec3 s0 = c.T * detail::endTangent(mi, tc, 0);
+  const Vec3 s0 = c.T * endTangent(mi, tc, 0);
   const Vec3 Rdot0 = c.Ddot + tc.ldot * s0;
-  // f_l = d/dt dK/dldot - dK/dl + dV/dl - Q_l.
-  const double rho = tm.density, l = tc.l, ld = tc.ldot, m = c.m;
-  const Mat3& T = c.T;
-  // s(xi) = i + (1 - xi) Phi' delta / l: d R / d l at a fixed material point.
-  detail::materialLengthField(mi, tc, s.Cs);
-  detail::gramProduct(mi.gram, s.Cs, s.GBt);  // int B s^T dxi
-  // Material acceleration (body frame) with the solved accelerations, and its bias.
+  // f_l = d/dt dK/dldot - dK/dl + dV/dl - Q_l (T 15). The field part, m int (a - f) . s dxi, takes
+  // the force per unit mass f of the link terms (T 8: the inertial bias, gravity as the label
+  // form dV_t/dl = rho v(root) + int rho grad v . T s dx, the distributed load) and the material
+  // acceleration linear in the solved accelerations; f was built at tc.force_field_lddot, and
+  // a reel's lddot solved since adds (lddot - that) s to the bias.
+  const double rho = tm.density, ld = tc.ldot, m = c.m;
+  // (The field is formed before its product with s: its terms at gravity's scale cancel there.)
   accelerationField(mi, c, c.vdot.data(), s.Cacc);
-  const Mat3 Wx = skew(c.omega_B);
-  s.Cacc.noalias() += (skew(tc.omegadot_bias_B) + Wx * Wx) * tc.Cg;
-  s.Cacc.noalias() += 2.0 * Wx * tc.Cgd;
-  s.Cacc += tc.Cgdd;
+  s.Cacc -= tc.Cf;
+  s.Cacc += (tc.lddot - tc.force_field_lddot) * s.Cs;
   double fl =
       m * fieldDot(s.Cacc, s.GBt) + rho * ld * Rdot0.dot(s0) - 0.5 * rho * Rdot0.squaredNorm();
-  // Gravity: the label form dV_t/dl = rho v(root) + int rho grad v . T s dx.
   const double mu = model.orbit.mu();
-  const detail::GravityField field = detail::pointMassField(mu, T.transpose() * c.D);
-  s.Cgrad.noalias() = field.hessian * tc.Cg;
-  s.Cgrad.col(ModalIntegrals::kOne) += field.gradient;
-  fl += rho * field.potential + m * fieldDot(s.Cgrad, s.GBt);
+  fl += rho * pointMassField(mu, c.T.transpose() * c.D).potential;
   // Strain energy at fixed delta (V_n of degree n in delta scales as l^-(n-1)).
-  fl += detail::strainEnergyLengthDerivative(tm, tc);
+  fl += strainEnergyLengthDerivative(tm, tc);
   // The deployer body loses the stowed point mass: -dK_p/dl + dV_p/dl.
   if (k > 0 && model.links[k - 1].rigid.deploys_tether == k) {
     const LinkCache& p = ws.links[k - 1];
     const Vec3& ps = model.links[k - 1].rigid.stow_point_B;
     const Vec3 vs = p.Ddot + p.T * p.omega_B.cross(ps);
     fl += 0.5 * rho * vs.squaredNorm();
-    fl -= rho * detail::pointMassField(mu, p.D + p.T * ps).potential;  // v_g at the stow point
+    fl -= rho * pointMassField(mu, p.D + p.T * ps).potential;  // v_g at the stow point
   }
-  // Loads and the joint force of the body at the tip (it acts at the tip, dR_tip/dl = T i).
-  const LinkLoads& ld_ext = ws.loads[k];
-  fl -= l * ld_ext.distributed.dot(T * (s.Cs * mi.mean)) + ld_ext.force.dot(T.col(0));
-  if (k + 1 < model.numLinks()) fl += ws.links[k + 1].lambda.dot(T.col(0));
+  // The load and the joint force of the body at the tip (they act at the tip, dR_tip/dl = T i).
+  fl -= ws.loads[k].force.dot(c.T.col(0));
+  if (k + 1 < model.numLinks()) fl += ws.links[k + 1].lambda.dot(c.T.col(0));
   return fl;
+}
+
+}  // namespace detail
+
+double lengthForce(const Model& model, const Workspace& ws, int k) {
+  const ModalIntegrals& mi = model.links[k].tether.modal();
+  const detail::TetherCache& tc = ws.links[k].tether;
+  detail::LengthScratch& s = tc.length_scratch;  // (allocation free)
+  // s(xi) = i + (1 - xi) Phi' delta / l: d R / d l at a fixed material point, and int B s^T dxi.
+  detail::materialLengthField(mi, tc, s.Cs, s.GBt);
+  return detail::lengthForceOnLengthField(model, ws, k);
 }
 
 }  // namespace tethys

@@ -32,11 +32,11 @@ struct LinkKinematics : MassProperties {
 /// Scratch of the l equation (T 15, length_equation.cpp), which outputs and the tension-mode
 /// reel solve evaluate after the chain solve: not part of the state of an evaluation.
 struct LengthScratch {
-  Mat3X Cs, Cacc, Cgrad;  // 3 x nb: s = dR/dl at a material point, acceleration, gravity
-  MatX3 GBt;              // nb x 3
-  VecX t1, t2, q;         // nt
-  VecX x;                 // nx
-  VecX qa, qb, qc;        // nq (tension-only model)
+  Mat3X Cs, Cacc;   // 3 x nb: s = dR/dl at a material point, acceleration minus force
+  MatX3 GBt;        // nb x 3
+  VecX t1, t2, q;   // nt
+  VecX x;           // nx
+  VecX qa, qb, qc;  // nq (tension-only model)
 };
 
 /// Position-dependent fields of a tether (body frame), as coefficients over the modal basis.
@@ -50,6 +50,8 @@ struct TetherCache {
   Vec3 omegadot_bias_B;                  // Edot thetadot
   VecX delta, deltadot;                  // modal coordinates [m], rates [m/s]
   Mat3X Cg, Cgd, Cgdd, Cf;               // 3 x nb: g, gdot, gddot bias, force per unit mass
+  double force_field_lddot = 0;          // [m/s^2] the lddot that Cf was built with
+  Vec3 strain_energy_by_degree;          // [J] V_2, V_3, V_4 of the taut model (eq. 19)
   MatX3 GCgT, GCfT;                      // nb x 3: G Cg^T, G Cf^T
   VecX fmodal;                           // nf: generalized forces on delta
   VecX strain_grad, damping_force;       // nf

@@ -17,12 +17,19 @@ Vec3 endTangent(const ModalIntegrals& mi, const TetherCache& tc, int end) {
   return Vec3::UnitX() + mi.probeSlope(probe, tc.delta.data()) / tc.l;
 }
 
-void materialLengthField(const ModalIntegrals& mi, const TetherCache& tc, Mat3X& Cs) {
+void materialLengthField(const ModalIntegrals& mi, const TetherCache& tc, Mat3X& Cs, MatX3& GCsT) {
   Cs.setZero(3, mi.nb);
   Cs(0, ModalIntegrals::kOne) = 1.0;
   for (int j = 0; j < mi.nx; ++j) Cs(0, mi.ud(j)) = tc.delta[mi.modeX(j)] / tc.l;
   for (int j = 0; j < mi.ny; ++j) Cs(1, mi.vd(j)) = tc.delta[mi.modeY(j)] / tc.l;
   for (int j = 0; j < mi.nz; ++j) Cs(2, mi.vd(j)) = tc.delta[mi.modeZ(j)] / tc.l;
+  // G Cs^T column by column over the nonzero coefficients (G symmetric).
+  GCsT.col(0) = mi.gram.col(ModalIntegrals::kOne);
+  GCsT.col(1).setZero();
+  GCsT.col(2).setZero();
+  for (int j = 0; j < mi.nx; ++j) GCsT.col(0) += Cs(0, mi.ud(j)) * mi.gram.col(mi.ud(j));
+  for (int j = 0; j < mi.ny; ++j) GCsT.col(1) += Cs(1, mi.vd(j)) * mi.gram.col(mi.vd(j));
+  for (int j = 0; j < mi.nz; ++j) GCsT.col(2) += Cs(2, mi.vd(j)) * mi.gram.col(mi.vd(j));
 }
 
 void tetherPositionFields(const TetherModel& tm, const double* pos, LinkKinematics& kin,
@@ -110,11 +117,12 @@ void addReelAcceleration(const TetherModel& tm, double dlddot, LinkKinematics& k
 void tetherLengthColumn(const ModalIntegrals& mi, const LinkKinematics& kin, const TetherCache& tc,
                         double scale, double* h) {
   LengthScratch& s = tc.length_scratch;
-  materialLengthField(mi, tc, s.Cs);
-  gramProduct(mi.gram, s.Cs, s.GBt);                        // int B s^T dxi
-  const Vec3 gxs = crossOfOuter(fieldOuter(tc.Cg, s.GBt));  // int g x s dxi
+  materialLengthField(mi, tc, s.Cs, s.GBt);  // s and int B s^T dxi
+  Vec3 gxs = Vec3::Zero();                   // int g x s dxi
+  for (int b = 0; b < mi.nb; ++b) gxs += tc.Cg.col(b).cross(Vec3(s.GBt.row(b).transpose()));
   const double f = -kin.m * scale;
-  Vec3::Map(h) = f * (kin.T * (s.Cs * mi.mean));
+  // int s dxi is the row of the constant basis function B_1 = 1.
+  Vec3::Map(h) = f * (kin.T * s.GBt.row(ModalIntegrals::kOne).transpose());
   Eigen::Vector2d::Map(h + 3) = f * (tc.E.transpose() * gxs);
   modalForces(mi, s.GBt, f, h + kTetherModalVelocity);
 }
@@ -148,6 +156,7 @@ Vec3 forceField(const TetherModel& tm, double mu, const LinkKinematics& kin, Tet
   const Vec3 dist_B = T.transpose() * loads.distributed / tm.density;  // uniform load per mass
   tc.Cf.col(ModalIntegrals::kOne) += dist_B - field.gradient;
   gramProduct(mi.gram, tc.Cf, tc.GCfT);
+  tc.force_field_lddot = tc.lddot;
   const Mat3 X = fieldOuter(tc.Cg, tc.GCfT);  // int g f^T dxi
   *gxf = crossOfOuter(X);
   return inertial_mean;

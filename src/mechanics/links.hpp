@@ -76,8 +76,9 @@ inline void modalForces(const ModalIntegrals& mi, const MatX3& GFt, double scale
 /// s = i + Phi'(xi) delta / l at the root (end 0) or the tip (end 1), tether axes: dR/dx there,
 /// the tangent (not normalised).
 Vec3 endTangent(const ModalIntegrals& mi, const TetherCache& tc, int end);
-/// Coefficients of s(xi) = i + (1 - xi) Phi'(xi) delta / l = dR/dl at a material point (eq. 8).
-void materialLengthField(const ModalIntegrals& mi, const TetherCache& tc, Mat3X& Cs);
+/// Coefficients of s(xi) = i + (1 - xi) Phi'(xi) delta / l = dR/dl at a material point (eq. 8),
+/// and GCsT = G Cs^T (int B s^T dxi; from s's few nonzero coefficients, not a full gramProduct).
+void materialLengthField(const ModalIntegrals& mi, const TetherCache& tc, Mat3X& Cs, MatX3& GCsT);
 
 /// Axial strain of eq. (18) at one point from the xi-slope (a, b, c) = Phi'(xi) delta there:
 /// eps = a/l + (b^2 + c^2)/(2 l^2). The one place eq. (18) is written.
@@ -94,14 +95,17 @@ double probeStrain(const ModalIntegrals& mi, const double* delta, double l, int 
 double minProbeStrain(const ModalIntegrals& mi, const double* delta, double l, int* where);
 
 /// The elastic generalized forces on delta: tc.strain_grad = dV_e/ddelta (eq. 19) and
-/// tc.damping_force = -dW/ddeltadot (eqs. 20-21), taut or tension-only (theory.md 4.4).
+/// tc.damping_force = -dW/ddeltadot (eqs. 20-21), taut or tension-only (theory.md 4.4); for the
+/// taut model also tc.strain_energy_by_degree.
 void tetherElasticForces(const TetherModel& tm, TetherCache& tc);
 
 /// Strain energy of eq. (19) [J] (polynomial form; no slack model).
 double tetherStrainEnergy(const TetherModel& tm, const TetherCache& tc);
 /// The parts of V_e of degree 2, 3 and 4 in delta; they scale with l as l^-1, l^-2, l^-3.
 Vec3 tetherStrainEnergyParts(const TetherModel& tm, const TetherCache& tc);
-/// dV_e/dl at fixed delta [N] (the strain term of T 15), allocation free (tc.length_scratch).
+/// dV_e/dl at fixed delta [N] (the strain term of T 15), allocation free: the taut model's from
+/// tc.strain_energy_by_degree (tetherElasticForces must have run on this state), the
+/// tension-only model's by quadrature (in tc.length_scratch).
 double strainEnergyLengthDerivative(const TetherModel& tm, const TetherCache& tc);
 /// Rayleigh dissipation function W of eq. (20) [W], strain rate at fixed length.
 double tetherDissipation(const TetherModel& tm, const TetherCache& tc);

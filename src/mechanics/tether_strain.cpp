@@ -88,26 +88,42 @@ void transverse(const ModalIntegrals& mi, const VecX& delta, VecX& y, VecX& z) {
 //   out_x = k[0] A2 u + k[1] (A3(., r, r2) + A3(., s, s2))
 //   out_y = k[2] A3(u, ., r) + k[3] A4(., r r2^T + s s2^T) r,   out_z likewise with s.
 // The scales k are what distinguish the two uses (strainGradient, dampingForce).
+// If degree_dots is given, it receives whole . (each part of out): for the strain gradient
+// (whole = delta) the parts of degree 1, 2 and 3 in delta, i.e. 2 V_2, 3 V_3 and 4 V_4 (Euler's
+// theorem for the homogeneous terms of V_e).
 void quarticGradient(const ModalIntegrals& mi, const VecX& whole, const VecX& r, const VecX& s,
-                     const VecX& r2, const VecX& s2, const double k[4], TetherCache& tc,
-                     VecX& out) {
+                     const VecX& r2, const VecX& s2, const double k[4], TetherCache& tc, VecX& out,
+                     Vec3* degree_dots = nullptr) {
   out.setZero();
   const double* u = whole.data();
   double* ox = out.data();
   double* oy = out.data() + mi.modeY(0);
   double* oz = out.data() + mi.modeZ(0);
+  auto dot = [](const double* a, const double* b, int n) {
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) sum += a[i] * b[i];
+    return sum;
+  };
+  Vec3 dots = Vec3::Zero();
   for (int j = 0; j < mi.nx; ++j) ox[j] = k[0] * mi.a2.row(j).dot(whole.head(mi.nx));
+  if (degree_dots) dots[0] = dot(u, ox, mi.nx);
   contractA3x(mi, r, mi.nt, r2, mi.nt, k[1], ox);
   contractA3x(mi, s, mi.nt, s2, mi.nt, k[1], ox);
+  if (degree_dots) dots[1] = dot(u, ox, mi.nx) - dots[0];
   if (mi.ny + mi.nz > 0) pairA4(mi, r, r2, s, s2, tc.work_tt1, tc.work_tt2);
-  if (mi.ny > 0) {
-    contractA3t(mi, u, r, mi.nt, mi.ny, k[2], oy);
-    applyPair(tc.work_tt2, r, mi.ny, k[3], oy);
+  // The y and z parts: A3 (degree 2) then A4 (degree 3); u's entries there are r and s.
+  for (const auto& [n_dir, o, v] : {std::tuple{mi.ny, oy, &r}, std::tuple{mi.nz, oz, &s}}) {
+    if (n_dir == 0) continue;
+    contractA3t(mi, u, *v, mi.nt, n_dir, k[2], o);
+    const double cubic = degree_dots ? dot(u + (o - ox), o, n_dir) : 0.0;
+    applyPair(tc.work_tt2, *v, n_dir, k[3], o);
+    if (degree_dots) {
+      const double all = dot(u + (o - ox), o, n_dir);
+      dots[1] += cubic;
+      dots[2] += all - cubic;
+    }
   }
-  if (mi.nz > 0) {
-    contractA3t(mi, u, s, mi.nt, mi.nz, k[2], oz);
-    applyPair(tc.work_tt2, s, mi.nz, k[3], oz);
-  }
+  if (degree_dots) *degree_dots = dots;
 }
 
 // d/d(delta) of V_e (eq. 19) with eps = a/l + (b^2 + c^2)/(2 l^2), into grad (nf).
@@ -116,7 +132,9 @@ void strainGradient(const TetherModel& tm, TetherCache& tc, VecX& grad) {
   const double l = tc.l, EA = tm.ea;
   transverse(mi, tc.delta, tc.work_t1, tc.work_t2);
   const double k[4] = {EA / l, EA / (2 * l * l), EA / (l * l), EA / (2 * l * l * l)};
-  quarticGradient(mi, tc.delta, tc.work_t1, tc.work_t2, tc.work_t1, tc.work_t2, k, tc, grad);
+  Vec3 dots;
+  quarticGradient(mi, tc.delta, tc.work_t1, tc.work_t2, tc.work_t1, tc.work_t2, k, tc, grad, &dots);
+  tc.strain_energy_by_degree = Vec3(dots[0] / 2.0, dots[1] / 3.0, dots[2] / 4.0);
 }
 
 // Q_d = -dW/d(deltadot), W = EA eta/(2 omega) int eps_dot^2 dx with eps_dot at fixed l.
@@ -262,26 +280,10 @@ double strainEnergyLengthDerivative(const TetherModel& tm, const TetherCache& tc
     }
     return dV;
   }
-  // V_e = V2 + V3 + V4, V_n of degree n in delta and scaling as l^-(n-1) (as in
-  // tetherStrainEnergyParts, here in the scratch buffers).
-  transverse(mi, tc.delta, s.t1, s.t2);
-  const auto px = tc.delta.head(mi.nx);
-  double quadratic = 0.0;  // px . a2 px, without a temporary
-  for (int j = 0; j < mi.nx; ++j) quadratic += px[j] * mi.a2.col(j).dot(px);
-  const double V2 = 0.5 * EA * quadratic / l;
-  s.x.setZero();
-  contractA3x(mi, s.t1, mi.nt, s.t1, mi.nt, 1.0, s.x.data());
-  contractA3x(mi, s.t2, mi.nt, s.t2, mi.nt, 1.0, s.x.data());
-  const double V3 = 0.5 * EA * px.dot(s.x) / (l * l);
-  double quartic = 0.0;
-  for (const auto& [u, w] :
-       {std::pair{&s.t1, &s.t1}, std::pair{&s.t1, &s.t2}, std::pair{&s.t2, &s.t2}}) {
-    s.q.setZero();
-    contractA4(mi, *u, *u, *w, mi.nt, 1.0, s.q.data());
-    quartic += (u == w ? 1.0 : 2.0) * w->dot(s.q);
-  }
-  const double V4 = 0.5 * EA * quartic / (4.0 * l * l * l);
-  return -(V2 + 2.0 * V3 + 3.0 * V4) / l;
+  // V_e = V_2 + V_3 + V_4, V_n of degree n in delta and scaling as l^-(n-1); the strain
+  // gradient of the link terms left each V_n (from Euler's theorem, quarticGradient).
+  const Vec3& V = tc.strain_energy_by_degree;
+  return -(V[0] + 2.0 * V[1] + 3.0 * V[2]) / l;
 }
 
 double tetherDissipation(const TetherModel& tm, const TetherCache& tc) {

@@ -11,18 +11,22 @@ void InvariantRecord::add(const Model& model, Workspace& ws, double t, const dou
   ydot_.resize(model.stateSize());
   evaluateDerivative(model, ws, t, y, ydot_.data());
   const Invariants inv = computeInvariants(model, ws);
+  // A first link pinned to a circular orbit: the Jacobi integral E - n H_z takes E's place (the
+  // constraint's work cancels in it).
+  const double jacobi_term =
+      model.pinned() ? model.orbit.meanMotion() * inv.angular_momentum_deviation.z() : 0.0;
   if (power.empty()) {
     m0_ = inv.mass;
     H0_ = inv.angular_momentum_deviation;
     H0rel_ = inv.angular_momentum_relative.norm();
-    E0_ = inv.energy_deviation;
+    E0_ = inv.energy_deviation - jacobi_term;
     energy_rel0 = std::abs(inv.energy_relative);
   }
   mass_change = std::max(mass_change, std::abs(inv.mass - m0_) / m0_);
   // With the mass constant, the deviations from the reference orbit change as E and H do.
   angmom_drift = std::max(angmom_drift, (inv.angular_momentum_deviation - H0_).norm() / H0rel_);
   power.push_back(prescribedPower(model, ws) - 2.0 * inv.dissipation);
-  energy.push_back(inv.energy_deviation - E0_);
+  energy.push_back(inv.energy_deviation - jacobi_term - E0_);
 }
 
 InvariantRecord::Balance InvariantRecord::balance(double h) const {

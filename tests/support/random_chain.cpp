@@ -74,6 +74,26 @@ SystemSpec benchmarkChain(int links, int modes) {
   return randomChain(rng, opt);
 }
 
+SystemSpec oneReelChain(int links, int reel_mode) {
+  SystemSpec spec = benchmarkChain(links, 1);
+  TetherSpec& t = spec.links[1].tether;
+  const double l0 = t.length(0.0).value;
+  if (reel_mode == 0) {
+    t.length = Profile::linear(l0, l0 + 1.0, 10.0);  // 0.1 m/s
+    return spec;
+  }
+  t.length = Profile::constant(l0);
+  t.reel.mode = reel_mode == 1 ? ReelMode::kRate : ReelMode::kTension;
+  t.reel.initial_rate = 0.1;
+  t.reel.max_length = l0 + 1.0;
+  t.reel.min_length = 0.5 * l0;
+  if (reel_mode == 2) {
+    t.reel.law.kind = ReelLawKind::kLinearTension;
+    t.reel.law.linear_tension = {Profile::constant(l0), 0.0, 4.0, 3.0, 1.0};
+  }
+  return spec;
+}
+
 VecX randomState(const Model& model, std::mt19937& rng) {
   VecX y = VecX::Zero(model.stateSize());
   for (int k = 0; k < model.numLinks(); ++k) {

@@ -20,6 +20,10 @@ struct RandomChainOptions {
 SystemSpec randomChain(std::mt19937& rng, const RandomChainOptions& opt);
 /// The benchmarks' chain: `links` links (seed 42), every tether with `modes` modes per direction.
 SystemSpec benchmarkChain(int links, int modes);
+/// The one-reel benchmark: benchmarkChain(links, 1) whose first tether pays out at 0.1 m/s,
+/// prescribed (reel_mode 0), under rate control (1) or under tension control with the linear
+/// tension law (2). The other tethers stay prescribed.
+SystemSpec oneReelChain(int links, int reel_mode);
 /// A random state near a circular orbit (positions from the orbit, random attitudes, modes, rates).
 VecX randomState(const Model& model, std::mt19937& rng);
 /// Random symmetric positive-definite inertia with products, satisfying the triangle inequality.

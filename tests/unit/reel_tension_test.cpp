@@ -375,63 +375,97 @@ TEST(ReelTension, TensionLawDeploymentConservesAndBalancesEnergy) {
   EXPECT_LT(b.residual, 1e-6 * b.scale);
 }
 
-// The energy balance to 1e-9 of the reel's work, tension and rate mode, on a system whose
-// energy evaluation's own floor (a few 1e-18 of the total energy m v_orbit^2 / 2: 1e-5 J for
-// the 90 t station, a few 1e-8 J for BICEPS's 400 kg) is far below the work: BICEPS (two 200 kg
-// bodies, 1 km of 3 kg/km tether, free) deploying under the tension law towards 1.5 km for
-// 5000 s and under the exponential rate law for 2500 s. Simpson over 0.02 s outputs (the
-// l-stretch mode's period is about 4 s), rtol 1e-12. The floor is measured here too: the same
-// system at constant length over the same time, whose energy is conserved; the residual may
-// exceed 1e-9 of the work by no more than it.
+// The energy balance to 1e-9 of the work of every controlled drive: the tension reel, the rate
+// reel and the attachment drive, each on BICEPS (two 200 kg bodies, 1 km of 3 kg/km tether)
+// pinned to its circular orbit, whose balance is that of the Jacobi integral E - n H_z. The
+// reels deploy under the tension law towards 1.5 km for 5000 s and under the exponential rate
+// law for 2500 s; the drive damps a 6 deg pitch and 4 deg roll for 2500 s, on a platform whose
+// inertia (x 1e6) holds its attitude against the moved attachment. Simpson over 0.02 s outputs
+// (the l-stretch mode's period is about 4 s), rtol 1e-12. The floor is measured too: the same
+// system with its drive held, whose Jacobi integral is conserved; it must lie an order of
+// magnitude below 1e-9 of the work, or the bound would be the floor's. (With a free first link
+// the floor is 30 times higher, 9e-8 J, the random walk of the rounding of the system's velocity
+// relative to the reference orbit, times m v_orbit: the free-link tests above bound the balance
+// against the work's scale.)
 TEST(ReelTension, EnergyBalanceClosesToE9OfTheWork) {
-  for (const ReelMode mode : {ReelMode::kTension, ReelMode::kRate}) {
-    SystemSpec s = testing::biceps(1000.0, 1, FirstLinkMode::kFree);
+  enum class Drive { kTension, kRate, kOffset };
+  for (const Drive drive : {Drive::kTension, Drive::kRate, Drive::kOffset}) {
+    SystemSpec s = testing::biceps(1000.0, 1, FirstLinkMode::kPinned);
     s.links[1].tether.damping = 0.0;
     s.links[1].tether.length = Profile::constant(1000.0);
     s.links[1].initial.longitudinal_equilibrium = true;
     for (LinkSpec& l : s.links) l.initial.pitch = 2.0 * kDegToRad;
     ReelSpec& reel = s.links[1].tether.reel;
-    reel.mode = mode;
     reel.initial_rate = 0.5;
     reel.max_length = 3000.0;
     reel.min_length = 100.0;
-    if (mode == ReelMode::kTension) {
+    SimulationSpec sim;
+    sim.duration = 2500.0;
+    sim.output_interval = 0.02;
+    sim.rtol = sim.atol = 1e-12;
+    const char* name = "";
+    if (drive == Drive::kTension) {
+      name = "tension reel";
+      reel.mode = ReelMode::kTension;
       reel.spool_mass = 20.0;
       reel.viscous = 2.0;
       reel.law.kind = ReelLawKind::kLinearTension;
       reel.law.linear_tension.commanded_length = Profile::constant(1500.0);
       reel.law.linear_tension.length_gain = 4.0;
       reel.law.linear_tension.rate_gain = 3.0;
-    } else {
+      sim.duration = 5000.0;
+    } else if (drive == Drive::kRate) {
+      name = "rate reel";
+      reel.mode = ReelMode::kRate;
       reel.servo_time_constant = 20.0;
       reel.max_rate = 5.0;
       reel.max_accel = 0.01;
       reel.law.kind = ReelLawKind::kExponentialRate;
       reel.law.exponential = {-0.1, 3000.0, 0.5, 1.0};  // deploys towards 3 km
+    } else {
+      name = "attachment drive";
+      s.links[0].rigid.inertia_cm *= 1e6;
+      s.links[1].initial.pitch = 6.0 * kDegToRad;
+      s.links[1].initial.roll = 4.0 * kDegToRad;
+      OffsetControlSpec& oc = s.links[1].offset_control;
+      oc.enabled = true;
+      oc.servo_time_constant = 20.0;
+      oc.max_rate = 0.1;
+      oc.max_accel = 1e-3;
+      oc.stroke = Vec3(150.0, 20.0, 20.0);
+      oc.law.kind = OffsetLawKind::kLibrationPD;
+      oc.law.libration.pitch_rate_gain = 2000.0;
+      oc.law.libration.roll_rate_gain = 2000.0;
     }
-    SimulationSpec sim;
-    sim.duration = mode == ReelMode::kTension ? 5000.0 : 2500.0;
-    sim.output_interval = 0.02;
-    sim.rtol = sim.atol = 1e-12;
+    // The drive's law along the tether: the attachment moves out 150 m against the tension (the
+    // libration law keeps the across-track commands).
+    const ControlFunction stroke = [](double, const Model&, const Workspace&,
+                                      std::vector<ActuatorCommand>& commands) {
+      commands[1].offset_B.x() += 150.0;
+    };
     auto run = [&](const SystemSpec& spec, testing::InvariantRecord& rec) {
-      const SimulationResult r = testing::recordRun(compile(spec), sim, rec);
+      const Model model = compile(spec);
+      EXPECT_EQ(energyCheck(model), EnergyCheck::kJacobiBalance);
+      const bool drive_on = model.links[1].controlledOffset();
+      const SimulationResult r =
+          testing::recordRun(model, sim, rec, drive_on ? stroke : ControlFunction());
       EXPECT_TRUE(r.ok) << r.error;
       return rec.balance(sim.output_interval);
     };
-    testing::InvariantRecord rec, fixed_rec;
+    testing::InvariantRecord rec, held_rec;
     const testing::InvariantRecord::Balance b = run(s, rec);
-    SystemSpec fixed = s;
-    fixed.links[1].tether.reel = ReelSpec();  // the constant length: energy conserved
-    const double floor = run(fixed, fixed_rec).residual;
+    SystemSpec held = s;
+    held.links[1].tether.reel = ReelSpec();  // the drive held: the Jacobi integral is conserved
+    held.links[1].offset_control = OffsetControlSpec();
+    held.links[1].tether.damping = 1e-300;  // (so that the check stays the balance)
+    const double floor = run(held, held_rec).residual;
     std::printf(
-        "%s: reel work %.6g J, balance residual %.3g J (%.2e of the work); the energy's "
-        "floor at constant length %.3g J; angular momentum %.2e\n",
-        mode == ReelMode::kTension ? "tension" : "rate", b.work, b.residual,
-        b.residual / std::abs(b.work), floor, rec.angmom_drift);
-    EXPECT_GT(std::abs(b.work), 50.0);
-    EXPECT_LT(b.residual, 1e-9 * std::abs(b.work) + floor);
-    EXPECT_LT(rec.mass_change, 1e-14);
-    EXPECT_LT(rec.angmom_drift, 1e-8);
+        "%s: work %.6g J, balance residual %.3g J (%.2e of the work); the floor with the drive "
+        "held %.3g J\n",
+        name, b.work, b.residual, b.residual / std::abs(b.work), floor);
+    EXPECT_LT(floor, 0.1 * 1e-9 * std::abs(b.work)) << name;
+    EXPECT_LT(b.residual, 1e-9 * std::abs(b.work)) << name;
+    EXPECT_LT(rec.mass_change, 1e-14) << name;
   }
 }
 
