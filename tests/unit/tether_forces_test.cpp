@@ -6,8 +6,10 @@
 #include <cmath>
 
 #include "../support/paper_systems.hpp"
+#include "../support/random_chain.hpp"
 #include "../support/run_series.hpp"
 #include "chain/workspace.hpp"
+#include "mechanics/links.hpp"
 #include "tethys/outputs.hpp"
 
 namespace tethys {
@@ -18,6 +20,52 @@ TetherOutputs outputsAt(const Model& model, double t, const VecX& y, Workspace& 
   VecX ydot(model.stateSize());
   evaluateDerivative(model, ws, t, y.data(), ydot.data());
   return tetherOutputs(model, ws, 1);
+}
+
+// The strain term of the l equation, dV_e/dl at fixed delta (T 15), which the taut model takes
+// from the strain gradient's V_n by Euler's theorem and the tension-only model by quadrature,
+// against a central difference of the strain energy itself (tetherStrainEnergy, evaluated from its
+// own contractions) in l: random tethers with 1 to 3 modes per direction, deflections large
+// enough (1e-3 l along, 2e-2 l across) that the cubic and quartic terms count.
+TEST(TetherForces, StrainLengthDerivativeIsTheEnergysSlope) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  double worst = 0.0;
+  for (int trial = 0; trial < 12; ++trial) {
+    testing::RandomChainOptions opt;
+    opt.links = 3;
+    opt.modes_each = 1 + trial % 3;
+    opt.time_varying = false;
+    SystemSpec spec = testing::randomChain(rng, opt);
+    spec.links[1].tether.tension_only = trial >= 6;
+    const Model model = compile(spec);
+    VecX y = testing::randomState(model, rng);
+    const LinkModel& lm = model.links[1];
+    const ModalIntegrals& mi = lm.tether.modal();
+    const double l = lm.tether.length0;
+    double* delta = lm.layout.coordinates().of(y.data()) + 2;
+    for (int j = 0; j < mi.nx; ++j) delta[mi.modeX(j)] = 1e-3 * l * unit(rng);
+    for (int j = 0; j < mi.ny; ++j) delta[mi.modeY(j)] = 2e-2 * l * unit(rng);
+    for (int j = 0; j < mi.nz; ++j) delta[mi.modeZ(j)] = 2e-2 * l * unit(rng);
+    Workspace ws(model);
+    VecX ydot(model.stateSize());
+    ASSERT_TRUE(evaluateDerivative(model, ws, 0.0, y.data(), ydot.data()));
+    const detail::TetherCache& tc = ws.links[1].tether;
+    const double dVdl = detail::strainEnergyLengthDerivative(lm.tether, tc);
+    const double h = 1e-4 * l;
+    detail::TetherCache shifted = tc;
+    shifted.l = l + h;
+    const double up = detail::tetherStrainEnergy(lm.tether, shifted);
+    shifted.l = l - h;
+    const double down = detail::tetherStrainEnergy(lm.tether, shifted);
+    const double slope = (up - down) / (2.0 * h);
+    // The difference's error: h^2/6 of the third derivative, V ~ l^-(n-1) gives ~ 1e-8 of dV/dl.
+    const double rel = std::abs(dVdl - slope) / std::abs(slope);
+    worst = std::max(worst, rel);
+    EXPECT_LT(rel, 1e-6) << "trial " << trial << (spec.links[1].tether.tension_only ? " slack" : "")
+                         << ": " << dVdl << " vs " << slope << " N";
+  }
+  std::printf("largest relative difference of dV_e/dl from the energy's slope: %.2e\n", worst);
 }
 
 // Static: a tether hanging in the gravity gradient below a pinned platform (2 km, along the local
