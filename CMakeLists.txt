@@ -34,6 +34,8 @@ add_library(tethys
   src/model/time_scales.cpp
   src/mechanics/modal_integrals.cpp
   src/mechanics/orbit.cpp
+  src/environment/earth.cpp
+  src/environment/environment_forces.cpp
   src/mechanics/gravity.cpp
   src/mechanics/link_rigid.cpp
   src/mechanics/link_tether.cpp
@@ -51,6 +53,7 @@ add_library(tethys
   src/io/scenario_yaml.cpp
   src/io/yaml_reader.cpp
   src/io/scenario_sections.cpp
+  src/io/scenario_environment.cpp
   src/io/overrides.cpp
   src/version.cpp
 )

@@ -33,6 +33,13 @@ struct ModalIntegrals {
   // max(eps, 0) pointwise, which is not a polynomial (the one quadrature in the hot path).
   VecX quad_weight;       // nq
   MatX quad_ud, quad_vd;  // nq x nx, nq x nt: U_j'(xi_q), V_j'(xi_q)
+  // The environment's Gauss nodes (theory.md 11.3, T 35): the distributed forces of gravity's
+  // zonal terms, drag and the Lorentz force are integrated over them (few: they are evaluated
+  // at every node in every evaluation).
+  VecX env_xi, env_weight;  // ne
+  MatX env_u, env_v;        // ne x nx, ne x nt: U_j(xi_e), V_j(xi_e)
+  MatX env_ud, env_vd;      // ne x nx, ne x nt: U_j'(xi_e), V_j'(xi_e)
+  int numEnvironmentNodes() const { return static_cast<int>(env_xi.size()); }
   // Probe points along the tether, xi_i = i / kProbeIntervals (both ends included): the one set
   // on which the slack stop, the outputs' minimum strain and the end tangents are evaluated.
   static constexpr int kProbeIntervals = 64;
@@ -64,7 +71,10 @@ struct ModalIntegrals {
 
 /// Builds the integrals by Gauss-Legendre quadrature in xi with enough nodes to be exact for the
 /// polynomial part and accurate to rounding for the trigonometric part.
-ModalIntegrals computeModalIntegrals(int nx, int ny, int nz);
+/// environment_nodes: the number of environment nodes (0 picks 6 + 2 max(nx, nt), exact for
+/// a mode shape times a field cubic along the tether, and near rounding for the smooth fields
+/// of the environment over a tether much shorter than their scales).
+ModalIntegrals computeModalIntegrals(int nx, int ny, int nz, int environment_nodes = 0);
 
 /// Mode shapes and their xi-derivatives at one point (for outputs, not the hot path).
 double shapeU(int j, double xi);   // U_{j+1}

@@ -64,8 +64,9 @@ struct Model {
   FirstLinkMode first_link = FirstLinkMode::kPinned;
   KeplerOrbit orbit;  // reference orbit in the simulation frame P (pinned link 0, or the CM)
   Mat3 eci_from_P;    // rotation from the simulation frame P to the Earth-centred inertial frame
-  int npos = 0, nvel = 0;  // positions and velocities in the state (velocities start at npos)
-  int nact = 0;            // actuator states after them (controlled reels: l, ldot)
+  EnvironmentModel environment;  // the Earth's orientation and fields (theory.md 11)
+  int npos = 0, nvel = 0;        // positions and velocities in the state (velocities start at npos)
+  int nact = 0;                  // actuator states after them (controlled reels: l, ldot)
   int stateSize() const { return npos + nvel + nact; }
   int numLinks() const { return static_cast<int>(links.size()); }
   bool pinned() const { return first_link == FirstLinkMode::kPinned; }

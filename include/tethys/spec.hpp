@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "tethys/environment.hpp"
 #include "tethys/profile.hpp"
 #include "tethys/types.hpp"
 
@@ -164,6 +165,7 @@ struct OrbitSpec {
 struct SystemSpec {
   std::string name = "system";
   OrbitSpec orbit;
+  EnvironmentSpec environment;  // off unless enabled (docs/theory.md 11)
   std::vector<LinkSpec> links;
 };
 

@@ -236,6 +236,10 @@ void linkTerms(const Model& model, Workspace& ws, int k) {
   } else {
     rigidLinkTerms(mu, c, ws.loads[k], c);
   }
+  if (model.environment.enabled)  // the environment's forces (theory.md 11.3)
+    c.environment = lm.isTether()
+                        ? tetherEnvironment(model.environment, ws.t, lm.tether, c, c.tether, c)
+                        : rigidEnvironment(model.environment, ws.t, lm.rigid, c, c);
   // Acceleration bias of the joint at this link's root: D_k'' = B_{k-1} v_{k-1}' + gamma_k.
   if (k == 0) {
     // A pinned first link's root follows the reference orbit; a free one has no joint.

@@ -76,9 +76,9 @@ Invariants computeInvariants(const Model& model, const Workspace& ws) {
     // V = -mu m / |D| + (moment terms); the point part relative to -mu m / |r_ref| exactly.
     const double V_moments = detail::gravityMomentPotential(mu, c.S_B, c.Pi_B, d_B);
     const double V_point_dev = -mu * c.m * inverseDistanceChange(r_ref, c.D_rel);
-    inv.gravity += V;
+    inv.gravity += V + c.environment.potential;  // (the zonal harmonics, T 33)
     inv.kinetic += 0.5 * c.m * v_ref.squaredNorm() + v_ref.dot(Pp) + Kp;
-    inv.energy_deviation += v_ref.dot(Pp) + Kp + V_point_dev + V_moments;
+    inv.energy_deviation += v_ref.dot(Pp) + Kp + V_point_dev + V_moments + c.environment.potential;
     kinetic_rel_ref += Kp;
     inv.angular_momentum_deviation += r_ref.cross(Pp) + Sp.cross(v_ref) + Hp;
     inv.mass += c.m;
@@ -103,7 +103,10 @@ Invariants computeInvariants(const Model& model, const Workspace& ws) {
 }
 
 EnergyCheck energyCheck(const Model& model) {
-  if (model.pinned() && model.orbit.eccentricity() > 0.0) return EnergyCheck::kNone;
+  // A pinned first link follows the Kepler orbit: its constraint does work if the orbit is
+  // elliptic or the field is not the point mass's.
+  if (model.pinned() && (model.orbit.eccentricity() > 0.0 || model.environment.hasZonal()))
+    return EnergyCheck::kNone;
   bool work = false;  // reels, offset drives or damping do work
   for (const LinkModel& l : model.links) {
     if (!l.attachment.isConstant() || l.controlledOffset()) work = true;
@@ -130,8 +133,8 @@ const char* describe(EnergyCheck check) {
              "the work of reels, offset drives and damping integrated by the trapezoid rule over "
              "the output rows (so limited by the output interval)";
     case EnergyCheck::kNone:
-      return "none applies: the first link is pinned to an elliptic orbit, whose constraint does "
-             "work on the system";
+      return "none applies: the first link is pinned to the Kepler orbit, and its constraint does "
+             "work on the system (the orbit is elliptic, or the zonal harmonics act)";
   }
   return "";
 }

@@ -79,6 +79,7 @@ double lengthForceOnLengthField(const Model& model, const Workspace& ws, int k) 
   fl += rho * pointMassField(mu, c.T.transpose() * c.D).potential;
   // Strain energy at fixed delta (V_n of degree n in delta scales as l^-(n-1)).
   fl += strainEnergyLengthDerivative(tm, tc);
+  fl += c.environment.length_force;  // the environment's share (T 36), from the link terms
   // The deployer body loses the stowed point mass: -dK_p/dl + dV_p/dl.
   if (k > 0 && model.links[k - 1].rigid.deploys_tether == k) {
     const LinkCache& p = ws.links[k - 1];
@@ -86,6 +87,7 @@ double lengthForceOnLengthField(const Model& model, const Workspace& ws, int k) 
     const Vec3 vs = p.Ddot + p.T * p.omega_B.cross(ps);
     fl += 0.5 * rho * vs.squaredNorm();
     fl -= rho * pointMassField(mu, p.D + p.T * ps).potential;  // v_g at the stow point
+    fl -= rho * p.environment.stow_potential;                  // and the zonal terms' (T 36)
   }
   // The load and the joint force of the body at the tip (they act at the tip, dR_tip/dl = T i).
   fl -= ws.loads[k].force.dot(c.T.col(0));

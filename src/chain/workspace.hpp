@@ -4,6 +4,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "../environment/environment_forces.hpp"
 #include "../mechanics/link_state.hpp"
 #include "small_cholesky.hpp"
 
@@ -36,6 +37,7 @@ struct JointSolve {
 struct LinkCache : LinkKinematics, LinkTerms, JointSolve {
   TetherCache tether;
   Vec3 offset_command_B = Vec3::Zero();  // [m] a controlled attachment's d_cmd (parent's axes)
+  LinkEnvironment environment;           // what the environment's forces left (theory.md 11.3)
 };
 
 }  // namespace detail

@@ -86,8 +86,10 @@ class Run {
       stepper_ = std::make_unique<detail::ImplicitStepper>(ctx, y, &data_, sim);
     else
       stepper_ = std::make_unique<detail::ExplicitStepper>(ctx, y, &data_, sim);
-    for (double b : model.breakpoints())
+    for (double b : model.breakpoints()) {
       if (b > 0.0 && b < sim.duration) stops_.push_back(b);
+      if (b == sim.duration) end_is_breakpoint_ = true;
+    }
     stops_.push_back(sim.duration);
     data_.segment_end = stops_[0];
     check(stepper_->stopTime(stops_[0]), "SetStopTime");
@@ -136,7 +138,9 @@ class Run {
       return false;
     }
     const std::string problem = stateProblem(model_, t_, N_VGetArrayPointer(y_));
-    const bool at_breakpoint = flag == ARK_TSTOP_RETURN && next_stop_ + 1 < stops_.size();
+    // (A run that ends on a breakpoint ends after its jump, as its last output says.)
+    const bool last_stop = next_stop_ + 1 == stops_.size();
+    const bool at_breakpoint = flag == ARK_TSTOP_RETURN && (!last_stop || end_is_breakpoint_);
     if (!outputsUpTo(at_breakpoint)) return false;
     if (cb_.step && !cb_.step(t_)) keep_going_ = false;
     if (!problem.empty()) {
@@ -144,6 +148,10 @@ class Run {
       s << "stopped at t = " << t_ << " s: " << problem;
       result_.error = s.str();
       return false;
+    }
+    if (at_breakpoint && last_stop) {
+      detail::applyRateJumps(model_, ws_, t_, N_VGetArrayPointer(y_));
+      return true;
     }
     if (at_breakpoint) return restart();
     return true;
@@ -194,6 +202,7 @@ class Run {
   std::unique_ptr<detail::Stepper> stepper_;
   std::vector<double> stops_;
   size_t next_stop_ = 0;
+  bool end_is_breakpoint_ = false;  // a profile's breakpoint at t = duration
   long k_out_ = 1;  // the next output is k_out_ * output_interval (t = 0 is output 0)
   double t_ = 0.0;
   bool keep_going_ = true;

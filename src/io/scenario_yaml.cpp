@@ -24,6 +24,7 @@ namespace tethys {
 using detail::applyOverride;
 using detail::isSafeName;
 using detail::OverrideValue;
+using detail::readEnvironment;
 using detail::Reader;
 using detail::readLink;
 using detail::readOrbit;
@@ -72,7 +73,7 @@ LoadedScenario parseScenario(const std::string& text, const std::string& source,
   LoadedScenario out;
   out.source = source;
   Reader r(source, out, set_values);
-  r.allowKeys(root, "", {"name", "description", "orbit", "links", "simulation"});
+  r.allowKeys(root, "", {"name", "description", "orbit", "environment", "links", "simulation"});
   ScenarioSpec& spec = out.spec;
   if (const YAML::Node name = r.optional(root, "", "name")) {
     spec.system.name = r.text(name, "name");
@@ -84,6 +85,8 @@ LoadedScenario parseScenario(const std::string& text, const std::string& source,
     spec.system.name = "scenario";
   }
   spec.system.orbit = readOrbit(r, r.required(root, "", "orbit"));
+  if (const YAML::Node env = r.optional(root, "", "environment"))
+    spec.system.environment = readEnvironment(r, env);
   const YAML::Node links = r.required(root, "", "links");
   if (!links.IsSequence() || links.size() == 0)
     r.fail(links, "links", "expected a list of links (- name: ...)");

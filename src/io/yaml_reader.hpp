@@ -162,6 +162,7 @@ bool isSafeName(const std::string& s, bool allow_dot);
 OrbitSpec readOrbit(Reader& r, const YAML::Node& n);
 LinkSpec readLink(Reader& r, const YAML::Node& n, size_t index, std::set<std::string>& names);
 SimulationSpec readSimulation(Reader& r, const YAML::Node& n, const OrbitSpec& orbit);
+EnvironmentSpec readEnvironment(Reader& r, const YAML::Node& n);  // scenario_environment.cpp
 
 /// "a.b.c=value" applied to root (links addressed by name); returns the value's node.
 OverrideValue applyOverride(YAML::Node& root, const std::string& assignment);

@@ -14,6 +14,35 @@ GravityField pointMassField(double mu, const Vec3& r) {
   return f;
 }
 
+ZonalField zonalField(const EnvironmentModel& env, const Vec3& r) {
+  ZonalField f;
+  if (!env.hasZonal()) return f;
+  const double rn = r.norm(), inv_r = 1.0 / rn;
+  const Vec3 rhat = r * inv_r;
+  const double s = rhat.dot(env.pole_P);  // sine of the geocentric latitude
+  // Legendre P_n(s) and P_n'(s) by their recurrences (no division by cos(lat): the poles are
+  // regular): (n + 1) P_n+1 = (2n + 1) s P_n - n P_n-1 and P_n+1' = P_n-1' + (2n + 1) P_n.
+  double P[5] = {1.0, s, 0.0, 0.0, 0.0}, dP[5] = {0.0, 1.0, 0.0, 0.0, 0.0};
+  for (int n = 1; n < env.zonal_degree; ++n) {
+    P[n + 1] = ((2 * n + 1) * s * P[n] - n * P[n - 1]) / (n + 1);
+    dP[n + 1] = dP[n - 1] + (2 * n + 1) * P[n];
+  }
+  // grad [r^-(n+1) P_n(s)] = r^-(n+2) [-((n + 1) P_n + s P_n') rhat + P_n' k] (T 33).
+  double radial = 0.0, polar = 0.0;
+  double ratio = env.mu * inv_r;  // mu/r (R/r)^n, built up from n = 0
+  const double R_over_r = env.zonal_radius * inv_r;
+  ratio *= R_over_r;  // n = 1
+  for (int n = 2; n <= env.zonal_degree; ++n) {
+    ratio *= R_over_r;
+    const double c = kEgm96J[n] * ratio;  // mu J_n R^n / r^(n+1)
+    f.potential += c * P[n];
+    radial += c * ((n + 1) * P[n] + s * dP[n]);
+    polar += c * dP[n];
+  }
+  f.acceleration = inv_r * (radial * rhat - polar * env.pole_P);
+  return f;
+}
+
 // T 9: V = -mu m/D + mu D.S/D^3 + mu/(2 D^3) [tr Pi - 3 D^T Pi D / D^2], the expansion of
 // -mu int dm/|D + x| to second order in |x|/D, with S = int x dm and Pi = int x x^T dm.
 BodyGravity bodyGravity(double mu, double m, const Vec3& S_B, const Mat3& Pi_B, const Mat3& T,

@@ -3,9 +3,19 @@
 // quantity is in the frame of the position given (body axes in the hot path, P axes elsewhere).
 #pragma once
 
+#include "tethys/environment.hpp"
 #include "tethys/types.hpp"
 
 namespace tethys::detail {
+
+/// The zonal harmonics' part of the Earth's field at r (P axes), per unit mass (T 33):
+/// potential phi_J = mu sum_n J_n R^n r^-(n+1) P_n(sin lat) [J/kg] (the total is
+/// -mu/r + phi_J) and acceleration -grad phi_J [m/s^2]. Zero without zonal terms.
+struct ZonalField {
+  double potential = 0.0;
+  Vec3 acceleration = Vec3::Zero();
+};
+ZonalField zonalField(const EnvironmentModel& env, const Vec3& r_P);
 
 /// The field at a point r: potential per unit mass phi = -mu/|r| [J/kg], its gradient
 /// grad phi = mu r/|r|^3 [m/s^2] (gravity is -grad phi), and the Hessian

@@ -79,7 +79,7 @@ static double shapeVdd(int j, double xi) {
   return -std::sqrt(2.0) * w * w * std::sin(w * xi);
 }
 
-ModalIntegrals computeModalIntegrals(int nx, int ny, int nz) {
+ModalIntegrals computeModalIntegrals(int nx, int ny, int nz, int environment_nodes) {
   ModalIntegrals mi;
   mi.nx = nx;
   mi.ny = ny;
@@ -104,6 +104,25 @@ ModalIntegrals computeModalIntegrals(int nx, int ny, int nz) {
   mi.quad_weight = VecX::Zero(nq);
   mi.quad_ud = MatX::Zero(nq, nx);
   mi.quad_vd = MatX::Zero(nq, nt);
+  const int ne = environment_nodes > 0 ? environment_nodes : 6 + 2 * std::max(nx, nt);
+  std::vector<double> env_x, env_w;
+  gaussLegendre01(ne, env_x, env_w);
+  mi.env_xi = Eigen::Map<const VecX>(env_x.data(), ne);
+  mi.env_weight = Eigen::Map<const VecX>(env_w.data(), ne);
+  mi.env_u = MatX::Zero(ne, nx);
+  mi.env_ud = MatX::Zero(ne, nx);
+  mi.env_v = MatX::Zero(ne, nt);
+  mi.env_vd = MatX::Zero(ne, nt);
+  for (int e = 0; e < ne; ++e) {
+    for (int j = 0; j < nx; ++j) {
+      mi.env_u(e, j) = shapeU(j, env_x[e]);
+      mi.env_ud(e, j) = shapeUd(j, env_x[e]);
+    }
+    for (int j = 0; j < nt; ++j) {
+      mi.env_v(e, j) = shapeV(j, env_x[e]);
+      mi.env_vd(e, j) = shapeVd(j, env_x[e]);
+    }
+  }
   mi.probe_ud = MatX::Zero(mi.numProbes(), nx);
   mi.probe_vd = MatX::Zero(mi.numProbes(), nt);
   for (int i = 0; i < mi.numProbes(); ++i) {

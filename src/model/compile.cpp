@@ -27,7 +27,8 @@ RigidModel buildRigid(const RigidSpec& r) {
 // Modal integrals depend on the mode counts only: one copy per distinct count.
 using ModalCache = std::map<std::array<int, 3>, std::shared_ptr<const ModalIntegrals>>;
 
-TetherModel buildTether(const TetherSpec& t, double tip_mass, ModalCache& modal_by_modes) {
+TetherModel buildTether(const TetherSpec& t, double tip_mass, int environment_nodes,
+                        ModalCache& modal_by_modes) {
   TetherModel tm;
   tm.ea = t.ea;
   tm.density = t.density;
@@ -42,8 +43,8 @@ TetherModel buildTether(const TetherSpec& t, double tip_mass, ModalCache& modal_
   const std::array<int, 3> modes{t.n_longitudinal, t.n_in_plane, t.n_out_of_plane};
   auto& shared = modal_by_modes[modes];
   if (!shared)
-    shared =
-        std::make_shared<const ModalIntegrals>(computeModalIntegrals(modes[0], modes[1], modes[2]));
+    shared = std::make_shared<const ModalIntegrals>(
+        computeModalIntegrals(modes[0], modes[1], modes[2], environment_nodes));
   tm.modal_integrals = shared;
   return tm;
 }
@@ -59,6 +60,20 @@ Mat3 eciFromP(const OrbitSpec& o) {
   R.col(1) = ez.cross(ex);
   R.col(2) = ez;
   return R;
+}
+
+// The environment (theory.md 11.1): the epoch's sidereal angle, the Earth's pole in P.
+EnvironmentModel buildEnvironment(const EnvironmentSpec& e, const OrbitSpec& o,
+                                  const Mat3& eci_from_P) {
+  EnvironmentModel env;
+  env.enabled = e.enabled;
+  env.mu = o.mu;
+  if (!e.enabled) return env;
+  parseEpoch(e.epoch, env.epoch_jd);  // (validated)
+  env.gmst0 = greenwichMeanSiderealAngle(env.epoch_jd);
+  env.pole_P = eci_from_P.transpose() * Vec3::UnitZ();
+  env.zonal_degree = e.gravity == GravityModel::kZonal ? e.zonal_degree : 0;
+  return env;
 }
 
 // Deployers: a tether whose length varies is reeled from the rigid body above it, which
@@ -167,6 +182,7 @@ Model compile(const SystemSpec& spec) {
   model.first_link = o.first_link;
   model.orbit = KeplerOrbit(o.mu, o.semi_major_axis, o.eccentricity, o.true_anomaly);
   model.eci_from_P = eciFromP(o);
+  model.environment = buildEnvironment(spec.environment, o, model.eci_from_P);
   const int n = static_cast<int>(spec.links.size());
   ModalCache modal_by_modes;
   for (int k = 0; k < n; ++k) {
@@ -181,7 +197,7 @@ Model compile(const SystemSpec& spec) {
       lm.rigid = buildRigid(ls.rigid);
     } else {
       const double tip_mass = k + 1 < n ? spec.links[k + 1].rigid.mass : 0.0;
-      lm.tether = buildTether(ls.tether, tip_mass, modal_by_modes);
+      lm.tether = buildTether(ls.tether, tip_mass, spec.environment.tether_nodes, modal_by_modes);
     }
     model.links.push_back(std::move(lm));
   }

@@ -303,11 +303,29 @@ void validateOrbit(const OrbitSpec& o) {
     throw SpecError("orbit", "perigee is below Earth's surface");
 }
 
+void validateEnvironment(const EnvironmentSpec& e) {
+  if (!e.enabled) return;
+  double jd = 0.0;
+  if (!parseEpoch(e.epoch, jd))
+    throw SpecError("environment.epoch",
+                    "must be a UTC date and time YYYY-MM-DDThh:mm:ss[.fff]Z between 1900 and "
+                    "2100, got '" +
+                        e.epoch + "'");
+  if (e.gravity == GravityModel::kZonal && !(e.zonal_degree >= 2 && e.zonal_degree <= 4))
+    throw SpecError("environment.gravity.degree",
+                    "the zonal model has the degrees 2, 3 or 4 (J2 to J4), got " +
+                        std::to_string(e.zonal_degree));
+  if (!(e.tether_nodes == 0 || (e.tether_nodes >= 2 && e.tether_nodes <= 64)))
+    throw SpecError("environment.tether_nodes",
+                    "must be 0 (automatic) or 2 to 64, got " + std::to_string(e.tether_nodes));
+}
+
 }  // namespace
 
 void validateSpec(const SystemSpec& spec) {
   validateChain(spec);
   validateOrbit(spec.orbit);
+  validateEnvironment(spec.environment);
 }
 
 }  // namespace tethys

@@ -100,6 +100,16 @@ TEST(Deployment, LinearDeploymentConservesAngularMomentumAcrossTheStop) {
   EXPECT_LE(b.angmom_drift, 1e-6);
 }
 
+// A run that ends on the stop: its last output is written after the stop's jump, like an
+// output at any breakpoint (before, the state before the jump was evaluated with the profile
+// after it: H "jumped" by 2.4e3 of H_rel in that row here, and on BICEPS the energy by 3e4 J).
+TEST(Deployment, RunEndingAtTheStopEndsAfterItsJump) {
+  const Balance b = deploy(1000.0, 3000.0, 2000.0, false, false, true, 1e-11, 0.5, 2000.0, true);
+  std::printf("linear deployment ending at its stop: angular momentum drift %.2e\n",
+              b.angmom_drift);
+  EXPECT_LE(b.angmom_drift, 1e-6);
+}
+
 TEST(Deployment, FreePlatformRetrievalWithOffsetDrive) {
   const Balance b = deploy(5000.0, 1000.0, 3000.0, false, true, false);
   std::printf(

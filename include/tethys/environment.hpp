@@ -1,0 +1,77 @@
+// The space environment (docs/theory.md 11): the Earth's orientation from an epoch, and the
+// fields that act on every body and along every tether. Everything is off by default: a scenario
+// without an `environment:` section sees the point-mass Earth of the paper and nothing else.
+#pragma once
+
+#include <string>
+
+#include "tethys/types.hpp"
+
+namespace tethys {
+
+enum class GravityModel {
+  kPointMass,  // mu / r (the paper's eq. 17)
+  kZonal,      // plus the zonal harmonics J_2 .. J_degree of EGM96 (T 33)
+};
+
+struct EnvironmentSpec {
+  bool enabled = false;  // an `environment:` section was given
+  /// UTC epoch of t = 0, ISO 8601 "YYYY-MM-DDThh:mm:ss[.fff]Z" (the J2000 epoch by default).
+  std::string epoch = "2000-01-01T12:00:00Z";
+  GravityModel gravity = GravityModel::kPointMass;
+  int zonal_degree = 2;  // 2, 3 or 4 (kZonal)
+  /// Gauss-Legendre nodes along each tether for the distributed environment forces (T 35);
+  /// 0 picks 6 + 2 max(modes per direction).
+  int tether_nodes = 0;
+};
+
+/// EGM96 (Lemoine et al., "The Development of the Joint NASA GSFC and NIMA Geopotential Model
+/// EGM96", NASA/TP-1998-206861): the reference radius and the unnormalized zonal coefficients
+/// J_n = -sqrt(2n + 1) Cbar_n0 from its normalized Cbar_20, Cbar_30, Cbar_40.
+inline constexpr double kEgm96Radius = 6378136.3;  // [m]
+inline constexpr double kEgm96J[5] = {0.0, 0.0, 1.082626683553e-3, -2.532656485330e-6,
+                                      -1.619621591367e-6};
+/// The Earth's rotation rate (IERS Conventions 2010, the nominal value) [rad/s].
+inline constexpr double kEarthRotationRate = 7.292115e-5;
+/// WGS-84 ellipsoid: equatorial radius kEarthRadius (types.hpp) and flattening.
+inline constexpr double kWgs84Flattening = 1.0 / 298.257223563;
+
+/// The compiled environment: the Earth's pole and rotation in the simulation frame P, the
+/// zonal coefficients in use.
+struct EnvironmentModel {
+  bool enabled = false;
+  double epoch_jd = 2451545.0;  // [d] Julian date (UTC) of t = 0
+  double gmst0 = 0.0;           // [rad] Greenwich mean sidereal angle at t = 0
+  Vec3 pole_P = Vec3::UnitZ();  // the Earth's rotation axis in P (ECI z, Model::eci_from_P)
+  int zonal_degree = 0;         // 0: point mass only; else J_2 .. J_zonal_degree
+  double zonal_radius = kEgm96Radius;
+  double mu = kEarthMu;
+  bool hasZonal() const { return zonal_degree >= 2; }
+  /// [rad] the Greenwich sidereal angle at t [s]: the Earth-fixed frame is Rz(angle)^T ECI.
+  double siderealAngle(double t) const { return gmst0 + kEarthRotationRate * t; }
+  /// Rotation from P to the Earth-fixed frame at t, given P's orientation in ECI.
+  Mat3 ecefFromP(const Mat3& eci_from_P, double t) const;
+};
+
+/// Parses an ISO 8601 UTC epoch (the form of EnvironmentSpec::epoch) into a Julian date; false
+/// if it does not parse or names no real date (years 1900-2100).
+bool parseEpoch(const std::string& text, double& julian_date);
+/// Greenwich mean sidereal angle [rad] at a Julian date (UT1, taken as UTC), IAU 1982 (T 34).
+double greenwichMeanSiderealAngle(double julian_date);
+
+/// Geodetic latitude, longitude [rad] and height [m] above the WGS-84 ellipsoid of an
+/// Earth-fixed position [m].
+struct Geodetic {
+  double latitude = 0.0, longitude = 0.0, altitude = 0.0;
+};
+Geodetic geodeticFromEcef(const Vec3& r_ecef);
+
+/// Osculating classical elements of a Kepler orbit from a position and velocity (any inertial
+/// frame; the angles are relative to its z axis and x axis).
+struct OrbitalElements {
+  double semi_major_axis = 0.0, eccentricity = 0.0;                             // [m], [-]
+  double inclination = 0.0, raan = 0.0, arg_perigee = 0.0, true_anomaly = 0.0;  // [rad]
+};
+OrbitalElements elementsFromCartesian(double mu, const Vec3& r, const Vec3& v);
+
+}  // namespace tethys
