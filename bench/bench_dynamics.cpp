@@ -117,6 +117,22 @@ void BM_OneReel(benchmark::State& state) {
   state.counters["links"] = n;
 }
 
+// The environment's cost (theory.md 11): the 3-body benchmark chain (1 mode per direction)
+// bare (range(0) = 0) and with the zonal harmonics J2-J4 (1), an inclined orbit.
+void BM_Environment(benchmark::State& state) {
+  SystemSpec spec = testing::benchmarkChain(static_cast<int>(state.range(1)), 1);
+  spec.orbit.inclination = 0.9;
+  if (state.range(0) >= 1) {
+    spec.environment.enabled = true;
+    spec.environment.gravity = GravityModel::kZonal;
+    spec.environment.zonal_degree = 4;
+  }
+  const Model model = compile(spec);
+  Workspace ws(model);
+  timeEvaluations(state, model, ws);
+  state.counters["links"] = static_cast<double>(state.range(1));
+}
+
 void sizes(benchmark::internal::Benchmark* b, int max_links) {
   for (int modes : {1, 3})
     for (int n : {3, 5, 11, 31, 101, 301, 1001})
@@ -127,6 +143,7 @@ BENCHMARK(BM_Derivative)->Apply([](auto* b) { sizes(b, 1001); }) -> Unit(benchma
 BENCHMARK(BM_DenseSolve)->Apply([](auto* b) { sizes(b, 301); }) -> Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Reel)->ArgsProduct({{11, 101}, {0, 1}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_OneReel)->ArgsProduct({{3, 11, 101}, {0, 1, 2}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Environment)->ArgsProduct({{0, 1}, {3, 101}})->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -21,7 +21,7 @@ struct EnvironmentSpec {
   GravityModel gravity = GravityModel::kPointMass;
   int zonal_degree = 2;  // 2, 3 or 4 (kZonal)
   /// Gauss-Legendre nodes along each tether for the distributed environment forces (T 35);
-  /// 0 picks 6 + 2 max(modes per direction).
+  /// 0 picks 4 + 2 max(modes per direction).
   int tether_nodes = 0;
 };
 

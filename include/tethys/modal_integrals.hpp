@@ -71,8 +71,8 @@ struct ModalIntegrals {
 
 /// Builds the integrals by Gauss-Legendre quadrature in xi with enough nodes to be exact for the
 /// polynomial part and accurate to rounding for the trigonometric part.
-/// environment_nodes: the number of environment nodes (0 picks 6 + 2 max(nx, nt), exact for
-/// a mode shape times a field cubic along the tether, and near rounding for the smooth fields
+/// environment_nodes: the number of environment nodes (0 picks 4 + 2 max(nx, nt): exact for
+/// polynomial integrands of degree 7 + 4 max(nx, nt), and near rounding for the smooth fields
 /// of the environment over a tether much shorter than their scales).
 ModalIntegrals computeModalIntegrals(int nx, int ny, int nz, int environment_nodes = 0);
 

@@ -76,6 +76,7 @@ class OutputTable {
   void add(std::string name, std::string unit, Getter get);
   void addLinkColumns(const Model& model, int k);
   void addSystemColumns();
+  void addEnvironmentColumns();
   std::vector<std::string> names_;
   std::vector<Column> columns_;
 };

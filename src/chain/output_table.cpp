@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "tethys/environment.hpp"
 #include "tethys/orbit.hpp"
 #include "tethys/outputs.hpp"
 #include "workspace.hpp"
@@ -21,6 +22,8 @@ struct OutputTable::Row {
   std::vector<TetherOutputs> tethers;  // per link (rigid links: unused)
   std::vector<Vec3> joint_force_L;     // per link: jointForce in orbital axes [N]
   Vec3 H_eci, Hdev_eci;                // angular momentum and its deviation, ECI axes
+  Geodetic cm_geodetic;                // the centre of mass over the ellipsoid (environment on)
+  OrbitalElements cm_elements;         // its osculating orbit in ECI (environment on)
 };
 
 namespace {
@@ -127,11 +130,28 @@ void OutputTable::addSystemColumns() {
   });
 }
 
+// With an environment (theory.md 11.1): where the centre of mass is over the Earth, and its
+// osculating orbit.
+void OutputTable::addEnvironmentColumns() {
+  add("cm_latitude_deg", "deg", [](const Row& r) { return r.cm_geodetic.latitude * kRadToDeg; });
+  add("cm_longitude_deg", "deg", [](const Row& r) { return r.cm_geodetic.longitude * kRadToDeg; });
+  add("cm_altitude_m", "m", [](const Row& r) { return r.cm_geodetic.altitude; });
+  add("osc_semi_major_axis_m", "m", [](const Row& r) { return r.cm_elements.semi_major_axis; });
+  add("osc_eccentricity", "-", [](const Row& r) { return r.cm_elements.eccentricity; });
+  auto angle = [&](const char* name, double OrbitalElements::*field) {
+    add(name, "deg", [field](const Row& r) { return r.cm_elements.*field * kRadToDeg; });
+  };
+  angle("osc_inclination_deg", &OrbitalElements::inclination);
+  angle("osc_raan_deg", &OrbitalElements::raan);
+  angle("osc_arg_perigee_deg", &OrbitalElements::arg_perigee);
+}
+
 OutputTable::OutputTable(const Model& model) {
   add("time_s", "s", [](const Row& r) { return r.t; });
   add("orbits", "-", [](const Row& r) { return r.t / r.model.orbit.period(); });
   for (int k = 0; k < model.numLinks(); ++k) addLinkColumns(model, k);
   addSystemColumns();
+  if (model.environment.enabled) addEnvironmentColumns();
 }
 
 int OutputTable::index(const std::string& name) const {
@@ -143,7 +163,7 @@ void OutputTable::row(const Model& model, Workspace& ws, double t, const double*
                       std::vector<double>& out) const {
   std::vector<double> ydot(model.stateSize());
   evaluateDerivative(model, ws, t, y, ydot.data());
-  Row r{model, ws, t, computeInvariants(model, ws), Mat3::Identity(), {}, {}, {}, {}, {}};
+  Row r{model, ws, t, computeInvariants(model, ws), Mat3::Identity(), {}, {}, {}, {}, {}, {}, {}};
   r.L = localOrbitalFrame(model, ws, r.inv);
   const int n = model.numLinks();
   r.angles_deg.resize(n);
@@ -156,6 +176,11 @@ void OutputTable::row(const Model& model, Workspace& ws, double t, const double*
   }
   r.H_eci = model.eci_from_P * r.inv.angular_momentum;
   r.Hdev_eci = model.eci_from_P * r.inv.angular_momentum_deviation;
+  if (model.environment.enabled) {
+    r.cm_geodetic = geodeticFromEcef(model.environment.ecefFromP(model.eci_from_P, t) * r.inv.r_cm);
+    r.cm_elements = elementsFromCartesian(model.orbit.mu(), model.eci_from_P * r.inv.r_cm,
+                                          model.eci_from_P * r.inv.v_cm);
+  }
   out.clear();
   for (const Column& c : columns_) out.push_back(c.get(r));
 }

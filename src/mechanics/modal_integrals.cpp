@@ -104,7 +104,7 @@ ModalIntegrals computeModalIntegrals(int nx, int ny, int nz, int environment_nod
   mi.quad_weight = VecX::Zero(nq);
   mi.quad_ud = MatX::Zero(nq, nx);
   mi.quad_vd = MatX::Zero(nq, nt);
-  const int ne = environment_nodes > 0 ? environment_nodes : 6 + 2 * std::max(nx, nt);
+  const int ne = environment_nodes > 0 ? environment_nodes : 4 + 2 * std::max(nx, nt);
   std::vector<double> env_x, env_w;
   gaussLegendre01(ne, env_x, env_w);
   mi.env_xi = Eigen::Map<const VecX>(env_x.data(), ne);

@@ -259,6 +259,56 @@ TEST(InputRefusal, OffsetControlIsRefusedWithItsLocation) {
   expectRefused(cases);
 }
 
+// The environment section's refusals (docs/scenario.md, "environment"), inserted after the orbit
+// (line 2, so the section starts on line 3).
+TEST(InputRefusal, EnvironmentIsRefusedWithItsLocation) {
+  const std::string orbit = "orbit: {altitude_km: 289, first_link: pinned}\n";
+  auto with = [&](const std::string& block) { return edit(orbit, orbit + block); };
+  const std::string good =
+      "environment:\n  epoch: 2026-03-20T12:00:00Z\n  gravity: {model: zonal, degree: 4}\n";
+  EXPECT_EQ(errorOf(with(good)), "");
+  EXPECT_EQ(errorOf(with("environment:\n")), "");  // empty: the epoch's Earth, point mass
+  const std::vector<Case> cases = {
+      {"epoch that does not parse",
+       with(replaceOnce(good, "2026-03-20T12:00:00Z", "20 March 2026")),
+       {},
+       "UTC date and time",
+       "case.yaml:4:"},
+      {"impossible date",
+       with(replaceOnce(good, "2026-03-20", "2026-02-30")),
+       {},
+       "UTC date and time",
+       "case.yaml:4:"},
+      {"epoch without its zone",
+       with(good),
+       {"environment.epoch=2026-03-20T12:00:00"},
+       "UTC date and time",
+       "--set environment.epoch=2026-03-20T12:00:00"},
+      {"degree 5",
+       with(replaceOnce(good, "degree: 4", "degree: 5")),
+       {},
+       "2, 3 or 4",
+       "case.yaml:5:"},
+      {"fractional degree",
+       with(replaceOnce(good, "degree: 4", "degree: 2.5")),
+       {},
+       "whole number",
+       "case.yaml:5:"},
+      {"unknown gravity model",
+       with(replaceOnce(good, "zonal", "egm2008")),
+       {},
+       "point_mass or zonal",
+       "case.yaml:5:"},
+      {"unknown key",
+       with(good + "  atmosfere: {}\n"),
+       {},
+       "unknown key 'atmosfere'",
+       "case.yaml:6:"},
+      {"one node", with(good + "  tether_nodes: 1\n"), {}, "2 to 64", "case.yaml:6:"},
+  };
+  expectRefused(cases);
+}
+
 TEST(InputRefusal, TheGoodScenarioAndItsLimitsAreAccepted) {
   EXPECT_EQ(errorOf(kGood), "");
   // Document markers that belong to the one document.

@@ -38,13 +38,20 @@ long allocationsOfEvaluations(const Model& model, Workspace& ws, const VecX& y) 
   return g_allocations.load() - before;
 }
 
-void expectNoAllocation(bool pinned, int links, int modes, unsigned seed) {
+void expectNoAllocation(bool pinned, int links, int modes, unsigned seed,
+                        bool environment = false) {
   std::mt19937 rng(seed);
   testing::RandomChainOptions opt;
   opt.links = links;
   opt.pinned = pinned;
   opt.max_modes = modes;
-  const Model model = compile(testing::randomChain(rng, opt));
+  SystemSpec spec = testing::randomChain(rng, opt);
+  if (environment) {  // every environment model on (theory.md 11)
+    spec.environment.enabled = true;
+    spec.environment.gravity = GravityModel::kZonal;
+    spec.environment.zonal_degree = 4;
+  }
+  const Model model = compile(spec);
   const VecX y = testing::randomState(model, rng);
   Workspace ws(model);
   EXPECT_EQ(allocationsOfEvaluations(model, ws, y), 0) << links << " links, pinned " << pinned;
@@ -58,6 +65,9 @@ TEST(NoMalloc, PinnedChainsWithModes) {
 }
 TEST(NoMalloc, RigidRodTethers) {
   expectNoAllocation(false, 5, 0, 31);
+}
+TEST(NoMalloc, EnvironmentOn) {
+  for (int n : {1, 3, 6}) expectNoAllocation(false, n, 3, 40 + n, true);
 }
 // A reel under rate control with a law that reads the chain through Workspace::link.
 TEST(NoMalloc, ControlledReel) {
