@@ -35,6 +35,7 @@ add_library(tethys
   src/mechanics/modal_integrals.cpp
   src/mechanics/orbit.cpp
   src/environment/earth.cpp
+  src/environment/atmosphere.cpp
   src/environment/environment_forces.cpp
   src/mechanics/gravity.cpp
   src/mechanics/link_rigid.cpp

@@ -122,6 +122,7 @@ struct Workspace {
   double t = 0.0;                          // [s]
   ProfileSide side = ProfileSide::kAfter;  // the prescribed profiles' side at t (profile.hpp)
   OrbitState orbit_state;                  // the reference orbit at t
+  EnvironmentInstant environment;          // the environment at t (with an environment)
 };
 
 /// `side` picks the one-sided limit of the prescribed lengths and offsets where t is one of

@@ -14,12 +14,30 @@ enum class GravityModel {
   kZonal,      // plus the zonal harmonics J_2 .. J_degree of EGM96 (T 33)
 };
 
+enum class AtmosphereModel {
+  kNone,
+  kExponential,     // rho0 exp(-(h - h0) / H), the user's rho0, h0, H
+  kTable,           // piecewise exponential (Vallado, table 8-4: CIRA-72 and US 1976), 0-1000 km
+  kHarrisPriester,  // Harris-Priester with the diurnal bulge, mean solar activity, 100-1000 km
+};
+
+/// The atmosphere (theory.md 11.4). It co-rotates with the Earth.
+struct AtmosphereSpec {
+  AtmosphereModel model = AtmosphereModel::kNone;
+  double reference_density = 0.0;   // [kg/m^3] rho0 (exponential)
+  double reference_altitude = 0.0;  // [m] h0 (exponential)
+  double scale_height = 0.0;        // [m] H (exponential)
+  double bulge_exponent = 2.0;      // n of cos^n(psi/2) (Harris-Priester: 2 low, 6 polar orbits)
+  bool corotating = true;           // the air turns with the Earth (false: at rest in ECI)
+};
+
 struct EnvironmentSpec {
   bool enabled = false;  // an `environment:` section was given
   /// UTC epoch of t = 0, ISO 8601 "YYYY-MM-DDThh:mm:ss[.fff]Z" (the J2000 epoch by default).
   std::string epoch = "2000-01-01T12:00:00Z";
   GravityModel gravity = GravityModel::kPointMass;
   int zonal_degree = 2;  // 2, 3 or 4 (kZonal)
+  AtmosphereSpec atmosphere;
   /// Gauss-Legendre nodes along each tether for the distributed environment forces (T 35);
   /// 0 picks 4 + 2 max(modes per direction).
   int tether_nodes = 0;
@@ -46,18 +64,37 @@ struct EnvironmentModel {
   int zonal_degree = 0;         // 0: point mass only; else J_2 .. J_zonal_degree
   double zonal_radius = kEgm96Radius;
   double mu = kEarthMu;
+  AtmosphereSpec atmosphere;
   bool hasZonal() const { return zonal_degree >= 2; }
+  bool hasAtmosphere() const { return atmosphere.model != AtmosphereModel::kNone; }
+  /// Any force beyond the point mass's (the energy checks: theory.md 11.3).
+  bool hasForces() const { return hasZonal() || hasAtmosphere(); }
   /// [rad] the Greenwich sidereal angle at t [s]: the Earth-fixed frame is Rz(angle)^T ECI.
   double siderealAngle(double t) const { return gmst0 + kEarthRotationRate * t; }
   /// Rotation from P to the Earth-fixed frame at t, given P's orientation in ECI.
   Mat3 ecefFromP(const Mat3& eci_from_P, double t) const;
 };
 
+/// What the environment is at one evaluation's time (the per-link forces read it).
+struct EnvironmentInstant {
+  double t = 0.0;                     // [s]
+  Vec3 bulge_apex_P = Vec3::UnitX();  // Harris-Priester's diurnal bulge (theory.md 11.4)
+};
+/// The instant at t (the Sun from the epoch, for Harris-Priester).
+EnvironmentInstant environmentAt(const EnvironmentModel& env, const Mat3& eci_from_P, double t);
+
 /// Parses an ISO 8601 UTC epoch (the form of EnvironmentSpec::epoch) into a Julian date; false
 /// if it does not parse or names no real date (years 1900-2100).
 bool parseEpoch(const std::string& text, double& julian_date);
 /// Greenwich mean sidereal angle [rad] at a Julian date (UT1, taken as UTC), IAU 1982 (T 34).
 double greenwichMeanSiderealAngle(double julian_date);
+
+/// The Sun's direction in ECI at a Julian date (low-precision ephemeris, theory.md 11.4, T 38).
+Vec3 sunDirectionEci(double julian_date);
+
+/// The atmosphere's density [kg/m^3] at height h [m] above the ellipsoid; for Harris-Priester
+/// also cos^2(psi/2) of the angle psi from the diurnal bulge's apex (T 37, T 38).
+double atmosphereDensity(const AtmosphereSpec& atmosphere, double height, double cos2_half_psi);
 
 /// Geodetic latitude, longitude [rad] and height [m] above the WGS-84 ellipsoid of an
 /// Earth-fixed position [m].

@@ -39,6 +39,7 @@ struct ModalIntegrals {
   VecX env_xi, env_weight;  // ne
   MatX env_u, env_v;        // ne x nx, ne x nt: U_j(xi_e), V_j(xi_e)
   MatX env_ud, env_vd;      // ne x nx, ne x nt: U_j'(xi_e), V_j'(xi_e)
+  MatX env_basis;           // ne x nb: the basis functions B_b(xi_e) (fields' values there)
   int numEnvironmentNodes() const { return static_cast<int>(env_xi.size()); }
   // Probe points along the tether, xi_i = i / kProbeIntervals (both ends included): the one set
   // on which the slack stop, the outputs' minimum strain and the end tangents are evaluated.

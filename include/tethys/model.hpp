@@ -23,6 +23,7 @@ struct RigidModel {
   // point mass at the attachment point (docs/theory.md section 5): m(t) = m(0) - rho (l(t) - l(0)).
   int deploys_tether = -1;           // index of the tether it deploys, or -1
   Vec3 stow_point_B = Vec3::Zero();  // [m] where the stowed tether sits (attachment at t = 0)
+  double drag_area_cd = 0.0;         // [m^2] Cd A (theory.md 11.4)
 };
 
 struct TetherModel {
@@ -38,6 +39,7 @@ struct TetherModel {
   bool controlledReel() const { return reel.mode != ReelMode::kPrescribed; }
   double law_mass = 0.0;  // [kg] the linear tension law's reference mass (T 24), resolved
   double tip_mass = 0.0;  // [kg] mass of the body at the tip (0 for a free end); sets omega_i
+  double drag_diameter_cd = 0.0;  // [m] Cd d (theory.md 11.4)
   /// Modal integrals, shared by every tether of the model with the same mode counts (they depend
   /// on nothing else), so that a long chain reads one copy.
   std::shared_ptr<const ModalIntegrals> modal_integrals;

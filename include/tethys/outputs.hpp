@@ -49,6 +49,9 @@ Vec3 stowedVelocity(const Model& model, const Workspace& ws, int k);
 /// tethers: the per-link tetherOutputs if the caller has them (else they are computed).
 double prescribedPower(const Model& model, const Workspace& ws,
                        const std::vector<TetherOutputs>* tethers = nullptr);
+/// Power of the environment's forces that are not conservative (drag, theory.md 11.4) [W]; the
+/// energy balance counts it with prescribedPower.
+double environmentPower(const Workspace& ws);
 
 /// Local orbital frame (columns x radial, y along-track, z orbit normal, in P) used for the
 /// angles: the pinned link's orbit, or the centre of mass's osculating orbit.

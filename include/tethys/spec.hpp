@@ -14,9 +14,10 @@ namespace tethys {
 enum class LinkKind { kRigid, kTether };
 
 struct RigidSpec {
-  double mass = 0.0;                   // [kg] (for a deployer: including the stowed tether)
-  Mat3 inertia_cm = Mat3::Zero();      // [kg m^2] about the centre of mass, body axes
-  Vec3 center_of_mass = Vec3::Zero();  // [m] from the frame origin (the joint), body axes
+  double mass = 0.0;                      // [kg] (for a deployer: including the stowed tether)
+  Mat3 inertia_cm = Mat3::Zero();         // [kg m^2] about the centre of mass, body axes
+  Vec3 center_of_mass = Vec3::Zero();     // [m] from the frame origin (the joint), body axes
+  double drag_cd = 0.0, drag_area = 0.0;  // [-], [m^2] drag at the centre of mass (theory.md 11.4)
 };
 
 /// How a tether's length is set (docs/theory.md 5.1, 5.2).
@@ -92,8 +93,9 @@ struct TetherSpec {
   double damping = 0.0;  // [-] structural damping coefficient eta_d of eq. (20)
   int n_longitudinal = 1, n_in_plane = 1, n_out_of_plane = 1;  // modes per direction (>= 0)
   Profile length = Profile::constant(1.0);                     // [m] l(t) (a reel: l(0))
-  bool tension_only = false;  // no compressive strain energy (slack tether model)
-  ReelSpec reel;              // prescribed length (default) or a controlled reel
+  bool tension_only = false;                  // no compressive strain energy (slack tether model)
+  ReelSpec reel;                              // prescribed length (default) or a controlled reel
+  double drag_cd = 0.0, drag_diameter = 0.0;  // [-], [m] drag of the normal wind (theory.md 11.4)
 };
 
 /// The built-in offset laws (docs/theory.md 5.4).

@@ -151,6 +151,8 @@ void beginEvaluation(const Model& model, Workspace& ws, double t, ProfileSide si
   // The reference Kepler orbit: the pinned link follows it; a free first link is integrated as
   // its deviation from it (Encke), so that rounding in a 7000 km position does not accumulate.
   ws.orbit_state = model.orbit.at(t);
+  if (model.environment.enabled)
+    ws.environment = environmentAt(model.environment, model.eci_from_P, t);
 }
 
 void linkPositions(const Model& model, Workspace& ws, int k, const double* y) {
@@ -237,9 +239,10 @@ void linkTerms(const Model& model, Workspace& ws, int k) {
     rigidLinkTerms(mu, c, ws.loads[k], c);
   }
   if (model.environment.enabled)  // the environment's forces (theory.md 11.3)
-    c.environment = lm.isTether()
-                        ? tetherEnvironment(model.environment, ws.t, lm.tether, c, c.tether, c)
-                        : rigidEnvironment(model.environment, ws.t, lm.rigid, c, c);
+    c.environment =
+        lm.isTether()
+            ? tetherEnvironment(model.environment, ws.environment, lm.tether, c, c.tether, c)
+            : rigidEnvironment(model.environment, ws.environment, lm.rigid, c, c);
   // Acceleration bias of the joint at this link's root: D_k'' = B_{k-1} v_{k-1}' + gamma_k.
   if (k == 0) {
     // A pinned first link's root follows the reference orbit; a free one has no joint.

@@ -105,9 +105,9 @@ Invariants computeInvariants(const Model& model, const Workspace& ws) {
 EnergyCheck energyCheck(const Model& model) {
   // A pinned first link follows the Kepler orbit: its constraint does work if the orbit is
   // elliptic or the field is not the point mass's.
-  if (model.pinned() && (model.orbit.eccentricity() > 0.0 || model.environment.hasZonal()))
+  if (model.pinned() && (model.orbit.eccentricity() > 0.0 || model.environment.hasForces()))
     return EnergyCheck::kNone;
-  bool work = false;  // reels, offset drives or damping do work
+  bool work = model.environment.hasAtmosphere();  // drag, reels, offset drives or damping work
   for (const LinkModel& l : model.links) {
     if (!l.attachment.isConstant() || l.controlledOffset()) work = true;
     if (l.isTether() &&
@@ -125,8 +125,9 @@ const char* describe(EnergyCheck check) {
     case EnergyCheck::kJacobi:
       return "Jacobi integral E - n H_z (conserved: first link pinned to a circular orbit)";
     case EnergyCheck::kEnergyBalance:
-      return "energy balance E(t) - E(0) - int (P - 2 W) dt, the work of reels, offset drives and "
-             "damping integrated by the trapezoid rule over the output rows (so limited by the "
+      return "energy balance E(t) - E(0) - int (P - 2 W) dt, the work of reels, offset drives, "
+             "drag and damping integrated by the trapezoid rule over the output rows (so limited "
+             "by the "
              "output interval)";
     case EnergyCheck::kJacobiBalance:
       return "balance of the Jacobi integral (E - n H_z)(t) - (E - n H_z)(0) - int (P - 2 W) dt, "
@@ -134,7 +135,7 @@ const char* describe(EnergyCheck check) {
              "the output rows (so limited by the output interval)";
     case EnergyCheck::kNone:
       return "none applies: the first link is pinned to the Kepler orbit, and its constraint does "
-             "work on the system (the orbit is elliptic, or the zonal harmonics act)";
+             "work on the system (the orbit is elliptic, or the environment's forces act)";
   }
   return "";
 }

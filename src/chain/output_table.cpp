@@ -133,6 +133,7 @@ void OutputTable::addSystemColumns() {
 // With an environment (theory.md 11.1): where the centre of mass is over the Earth, and its
 // osculating orbit.
 void OutputTable::addEnvironmentColumns() {
+  add("power_environment_w", "W", [](const Row& r) { return environmentPower(r.ws); });
   add("cm_latitude_deg", "deg", [](const Row& r) { return r.cm_geodetic.latitude * kRadToDeg; });
   add("cm_longitude_deg", "deg", [](const Row& r) { return r.cm_geodetic.longitude * kRadToDeg; });
   add("cm_altitude_m", "m", [](const Row& r) { return r.cm_geodetic.altitude; });

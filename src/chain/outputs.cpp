@@ -80,6 +80,12 @@ double prescribedPower(const Model& model, const Workspace& ws,
   return P;
 }
 
+double environmentPower(const Workspace& ws) {
+  double P = 0.0;
+  for (const LinkCache& c : ws.links) P += c.environment.power;
+  return P;
+}
+
 Mat3 localOrbitalFrame(const Model& model, const Workspace& ws, const Invariants& inv) {
   Vec3 r = inv.r_cm, v = inv.v_cm;
   if (model.pinned()) {

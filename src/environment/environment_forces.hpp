@@ -12,6 +12,7 @@ namespace tethys::detail {
 struct LinkEnvironment {
   double potential = 0.0;     // [J] of the conservative forces (the zonal harmonics, T 33)
   double length_force = 0.0;  // [N] a tether's part of f_l (T 15): rho phi_J(root) - Q_l (T 36)
+  double power = 0.0;         // [W] of the forces that are not conservative (drag)
   /// [J/kg] a deployer's: d(m phi_J(c))/dm for mass leaving at the stow point, c the centre of
   /// mass (the deploying tether's f_l gains -rho times it, T 36).
   double stow_potential = 0.0;
@@ -19,11 +20,12 @@ struct LinkEnvironment {
 
 /// A rigid link: the zonal acceleration at its centre of mass (T 33), as a force on the origin
 /// (P) and its torque about it (body axes).
-LinkEnvironment rigidEnvironment(const EnvironmentModel& env, double t, const RigidModel& rm,
-                                 const LinkKinematics& kin, LinkTerms& out);
+LinkEnvironment rigidEnvironment(const EnvironmentModel& env, const EnvironmentInstant& now,
+                                 const RigidModel& rm, const LinkKinematics& kin, LinkTerms& out);
 /// A tether: the force per unit length along it at the environment nodes (T 35), projected on
 /// (Ddot, alphadot, betadot, deltadot).
-LinkEnvironment tetherEnvironment(const EnvironmentModel& env, double t, const TetherModel& tm,
-                                  const LinkKinematics& kin, const TetherCache& tc, LinkTerms& out);
+LinkEnvironment tetherEnvironment(const EnvironmentModel& env, const EnvironmentInstant& now,
+                                  const TetherModel& tm, const LinkKinematics& kin,
+                                  const TetherCache& tc, LinkTerms& out);
 
 }  // namespace tethys::detail

@@ -31,6 +31,8 @@ RunStatistics::RunStatistics(const Model& model, const std::vector<std::string>&
   i_krel_ = idx("kinetic_rel_j");
   i_hrel_ = idx("angmom_rel");
   i_power_ = idx("power_prescribed_w");
+  const auto env = std::find(cols.begin(), cols.end(), "power_environment_w");
+  i_env_power_ = env == cols.end() ? -1 : static_cast<int>(env - cols.begin());
   i_dissipation_ = idx("dissipation_w");
   i_mass_ = idx("mass_kg");
   for (const LinkModel& l : model.links) {
@@ -48,7 +50,8 @@ void RunStatistics::add(const std::vector<double>& row) {
   const bool balance =
       energy_check == EnergyCheck::kEnergyBalance || energy_check == EnergyCheck::kJacobiBalance;
   const double e = jacobi ? row[i_jacobi_] : row[i_energy_];
-  const double t = row[i_time_], p = row[i_power_] - 2.0 * row[i_dissipation_];
+  const double t = row[i_time_], p = row[i_power_] + (i_env_power_ >= 0 ? row[i_env_power_] : 0.0) -
+                                     2.0 * row[i_dissipation_];
   if (first_) {
     e0_ = e;
     scale0_ = energyScale(row[i_krel_], row[i_erel_]);

@@ -33,8 +33,8 @@ struct RunStatistics {
   int slack_events = 0;
 
  private:
-  int i_time_, i_energy_, i_jacobi_, i_hx_, i_erel_, i_krel_, i_hrel_, i_power_, i_dissipation_,
-      i_mass_;
+  int i_time_, i_energy_, i_jacobi_, i_hx_, i_erel_, i_krel_, i_hrel_, i_power_, i_env_power_,
+      i_dissipation_, i_mass_;
   double orbit_specific_energy_;  // [J/kg] -mu / (2 a)
   std::vector<int> i_slack_, i_tension_;
   std::vector<double> slack_prev_;

@@ -8,7 +8,7 @@ EnvironmentSpec readEnvironment(Reader& r, const YAML::Node& n) {
   EnvironmentSpec e;
   e.enabled = true;
   if (n.IsNull()) return e;  // `environment:` alone: the epoch's Earth, point-mass gravity
-  r.allowKeys(n, "environment", {"epoch", "gravity", "tether_nodes"});
+  r.allowKeys(n, "environment", {"epoch", "gravity", "atmosphere", "tether_nodes"});
   if (const YAML::Node epoch = r.optional(n, "environment", "epoch"))
     e.epoch = r.text(epoch, "environment.epoch");
   if (const YAML::Node g = r.optional(n, "environment", "gravity")) {
@@ -24,6 +24,39 @@ EnvironmentSpec readEnvironment(Reader& r, const YAML::Node& n) {
     }
     if (const YAML::Node d = r.optional(g, "environment.gravity", "degree"))
       e.zonal_degree = r.integer(d, "environment.gravity.degree");
+  }
+  if (const YAML::Node a = r.optional(n, "environment", "atmosphere")) {
+    const std::string p = "environment.atmosphere";
+    r.allowKeys(a, p,
+                {"model", "density_kg_m3", "altitude_km", "scale_height_km", "bulge_exponent",
+                 "corotating"});
+    const std::string v = r.text(r.required(a, p, "model"), p + ".model");
+    AtmosphereSpec& at = e.atmosphere;
+    if (v == "exponential") {
+      at.model = AtmosphereModel::kExponential;
+      at.reference_density = r.requiredNumber(a, p, "density_kg_m3");
+      at.reference_altitude = 1e3 * r.requiredNumber(a, p, "altitude_km");
+      at.scale_height = 1e3 * r.requiredNumber(a, p, "scale_height_km");
+    } else if (v == "table") {
+      at.model = AtmosphereModel::kTable;
+    } else if (v == "harris_priester") {
+      at.model = AtmosphereModel::kHarrisPriester;
+      at.bulge_exponent = r.number(a, p, "bulge_exponent", 2.0);
+    } else if (v == "none") {
+      at.model = AtmosphereModel::kNone;
+    } else {
+      r.fail(a["model"], p + ".model",
+             "expected exponential, table, harris_priester or none, got '" + v + "'");
+    }
+    if (const YAML::Node c = r.optional(a, p, "corotating"))
+      at.corotating = r.boolean(c, p + ".corotating");
+    const bool exponential = at.model == AtmosphereModel::kExponential;
+    for (const char* key : {"density_kg_m3", "altitude_km", "scale_height_km"})
+      if (!exponential && a[key])
+        r.fail(a[key], p + "." + key, "only the exponential model takes " + std::string(key));
+    if (at.model != AtmosphereModel::kHarrisPriester && a["bulge_exponent"])
+      r.fail(a["bulge_exponent"], p + ".bulge_exponent",
+             "only the harris_priester model has a diurnal bulge");
   }
   if (const YAML::Node t = r.optional(n, "environment", "tether_nodes"))
     e.tether_nodes = r.integer(t, "environment.tether_nodes");

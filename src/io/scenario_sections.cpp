@@ -232,16 +232,22 @@ LinkSpec readLink(Reader& r, const YAML::Node& n, size_t index, std::set<std::st
   if (const YAML::Node rg = r.optional(n, path, "rigid")) {
     l.kind = LinkKind::kRigid;
     const std::string p = path + ".rigid";
-    r.allowKeys(rg, p, {"mass_kg", "inertia_kgm2", "center_of_mass_m"});
+    r.allowKeys(rg, p, {"mass_kg", "inertia_kgm2", "center_of_mass_m", "drag"});
     l.rigid.mass = r.requiredNumber(rg, p, "mass_kg");
     l.rigid.inertia_cm = r.mat3(r.required(rg, p, "inertia_kgm2"), p + ".inertia_kgm2");
     if (const YAML::Node c = r.optional(rg, p, "center_of_mass_m"))
       l.rigid.center_of_mass = r.vec3(c, p + ".center_of_mass_m");
+    if (const YAML::Node d = r.optional(rg, p, "drag")) {  // (theory.md 11.4)
+      r.allowKeys(d, p + ".drag", {"cd", "area_m2"});
+      l.rigid.drag_cd = r.requiredNumber(d, p + ".drag", "cd");
+      l.rigid.drag_area = r.requiredNumber(d, p + ".drag", "area_m2");
+    }
   } else if (const YAML::Node tt = r.optional(n, path, "tether")) {
     l.kind = LinkKind::kTether;
     const std::string p = path + ".tether";
-    r.allowKeys(tt, p,
-                {"ea_n", "density_kg_per_m", "damping", "modes", "length", "tension_only", "reel"});
+    r.allowKeys(
+        tt, p,
+        {"ea_n", "density_kg_per_m", "damping", "modes", "length", "tension_only", "reel", "drag"});
     l.tether.ea = r.requiredNumber(tt, p, "ea_n");
     l.tether.density = r.requiredNumber(tt, p, "density_kg_per_m");
     l.tether.damping = r.number(tt, p, "damping", 0.0);
@@ -260,6 +266,11 @@ LinkSpec readLink(Reader& r, const YAML::Node& n, size_t index, std::set<std::st
       l.tether.tension_only = r.boolean(to, p + ".tension_only");
     if (const YAML::Node reel = r.optional(tt, p, "reel"))
       l.tether.reel = readReel(r, reel, p + ".reel");
+    if (const YAML::Node d = r.optional(tt, p, "drag")) {  // (theory.md 11.4)
+      r.allowKeys(d, p + ".drag", {"cd", "diameter_m"});
+      l.tether.drag_cd = r.requiredNumber(d, p + ".drag", "cd");
+      l.tether.drag_diameter = r.requiredNumber(d, p + ".drag", "diameter_m");
+    }
   } else {
     r.fail(n, path, "missing 'rigid:' or 'tether:' (what kind of link is it?)");
   }

@@ -129,22 +129,32 @@ ModalIntegrals computeModalIntegrals(int nx, int ny, int nz, int environment_nod
     for (int j = 0; j < nx; ++j) mi.probe_ud(i, j) = shapeUd(j, mi.probeXi(i));
     for (int j = 0; j < nt; ++j) mi.probe_vd(i, j) = shapeVd(j, mi.probeXi(i));
   }
-  for (int q = 0; q < nq; ++q) {
-    const double xi = xs[q], w = ws[q], om = 1.0 - xi;
-    b(ModalIntegrals::kOne) = 1.0;
-    b(ModalIntegrals::kXi) = xi;
+  // The basis functions at xi (the order of ModalIntegrals' basis indices).
+  auto basisAt = [&](double xi, VecX& out) {
+    const double om = 1.0 - xi;
+    out(ModalIntegrals::kOne) = 1.0;
+    out(ModalIntegrals::kXi) = xi;
     for (int j = 0; j < nx; ++j) {
-      b(mi.u(j)) = shapeU(j, xi);
-      b(mi.ud(j)) = om * shapeUd(j, xi);
-      b(mi.udd(j)) = om * om * shapeUdd(j, xi);
-      ud(j) = shapeUd(j, xi);
+      out(mi.u(j)) = shapeU(j, xi);
+      out(mi.ud(j)) = om * shapeUd(j, xi);
+      out(mi.udd(j)) = om * om * shapeUdd(j, xi);
     }
     for (int j = 0; j < nt; ++j) {
-      b(mi.v(j)) = shapeV(j, xi);
-      b(mi.vd(j)) = om * shapeVd(j, xi);
-      b(mi.vdd(j)) = om * om * shapeVdd(j, xi);
-      vd(j) = shapeVd(j, xi);
+      out(mi.v(j)) = shapeV(j, xi);
+      out(mi.vd(j)) = om * shapeVd(j, xi);
+      out(mi.vdd(j)) = om * om * shapeVdd(j, xi);
     }
+  };
+  mi.env_basis = MatX::Zero(ne, mi.nb);
+  for (int e = 0; e < ne; ++e) {
+    basisAt(env_x[e], b);
+    mi.env_basis.row(e) = b.transpose();
+  }
+  for (int q = 0; q < nq; ++q) {
+    const double xi = xs[q], w = ws[q];
+    basisAt(xi, b);
+    for (int j = 0; j < nx; ++j) ud(j) = shapeUd(j, xi);
+    for (int j = 0; j < nt; ++j) vd(j) = shapeVd(j, xi);
     mi.quad_weight[q] = w;
     // (A row of a matrix without columns would be an offset from its null data pointer.)
     if (nx > 0) mi.quad_ud.row(q) = ud.transpose();

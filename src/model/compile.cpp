@@ -21,6 +21,7 @@ RigidModel buildRigid(const RigidSpec& r) {
   const Vec3& c = r.center_of_mass;
   rm.inertia_origin_B =
       r.inertia_cm + r.mass * (c.squaredNorm() * Mat3::Identity() - c * c.transpose());
+  rm.drag_area_cd = r.drag_cd * r.drag_area;
   return rm;
 }
 
@@ -37,6 +38,7 @@ TetherModel buildTether(const TetherSpec& t, double tip_mass, int environment_no
   tm.length = t.length;
   tm.length0 = t.length(0.0).value;
   tm.tip_mass = tip_mass;
+  tm.drag_diameter_cd = t.drag_cd * t.drag_diameter;
   tm.reel = t.reel;
   const double law_mass = t.reel.law.linear_tension.mass;
   tm.law_mass = law_mass > 0.0 ? law_mass : tip_mass;  // T 24: the body at the tip by default
@@ -73,6 +75,7 @@ EnvironmentModel buildEnvironment(const EnvironmentSpec& e, const OrbitSpec& o,
   env.gmst0 = greenwichMeanSiderealAngle(env.epoch_jd);
   env.pole_P = eci_from_P.transpose() * Vec3::UnitZ();
   env.zonal_degree = e.gravity == GravityModel::kZonal ? e.zonal_degree : 0;
+  env.atmosphere = e.atmosphere;
   return env;
 }
 

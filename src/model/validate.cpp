@@ -34,8 +34,21 @@ void requireBounded(const Vec3& v, double bound, const std::string& key) {
   }
 }
 
+// A drag coefficient and its area or diameter (theory.md 11.4): finite, not negative.
+void requireDrag(double cd, double size, double bound, const std::string& size_key,
+                 const LinkSpec& l, const char* kind) {
+  if (!(cd >= 0.0 && cd <= 10.0))
+    throw SpecError(linkKey(l, std::string(kind) + ".drag.cd"), "must be in [0, 10]");
+  if (!(size >= 0.0 && size <= bound)) {
+    std::ostringstream msg;
+    msg << "must be in [0, " << bound << "], got " << size;
+    throw SpecError(linkKey(l, std::string(kind) + ".drag." + size_key), msg.str());
+  }
+}
+
 void validateRigid(const LinkSpec& l) {
   const RigidSpec& r = l.rigid;
+  requireDrag(r.drag_cd, r.drag_area, 1e6, "area_m2", l, "rigid");
   requireRange(r.mass, 0.0, limits::kMaxMass, linkKey(l, "rigid.mass_kg"), "mass");
   const Mat3& I = r.inertia_cm;
   if (!I.allFinite() || I.cwiseAbs().maxCoeff() > limits::kMaxInertia)
@@ -169,6 +182,7 @@ void validateReel(const LinkSpec& l) {
 
 void validateTether(const LinkSpec& l) {
   const TetherSpec& t = l.tether;
+  requireDrag(t.drag_cd, t.drag_diameter, 10.0, "diameter_m", l, "tether");
   requireRange(t.ea, 0.0, limits::kMaxStiffness, linkKey(l, "tether.ea_n"), "axial stiffness EA");
   requireRange(t.density, 0.0, limits::kMaxDensity, linkKey(l, "tether.density_kg_per_m"),
                "density");
@@ -315,6 +329,19 @@ void validateEnvironment(const EnvironmentSpec& e) {
     throw SpecError("environment.gravity.degree",
                     "the zonal model has the degrees 2, 3 or 4 (J2 to J4), got " +
                         std::to_string(e.zonal_degree));
+  const AtmosphereSpec& a = e.atmosphere;
+  if (a.model == AtmosphereModel::kExponential) {
+    requireRange(a.reference_density, 0.0, 1e3, "environment.atmosphere.density_kg_m3",
+                 "the reference density [kg/m^3]");
+    requireRange(a.scale_height, 0.0, 1e7, "environment.atmosphere.scale_height_km",
+                 "the scale height [m]");
+    if (!(std::abs(a.reference_altitude) <= 1e8))
+      throw SpecError("environment.atmosphere.altitude_km", "must be finite, at most 1e5 km");
+  }
+  if (a.model == AtmosphereModel::kHarrisPriester &&
+      !(a.bulge_exponent >= 2.0 && a.bulge_exponent <= 6.0))
+    throw SpecError("environment.atmosphere.bulge_exponent",
+                    "must be in [2, 6] (2 for low inclinations, 6 for polar orbits)");
   if (!(e.tether_nodes == 0 || (e.tether_nodes >= 2 && e.tether_nodes <= 64)))
     throw SpecError("environment.tether_nodes",
                     "must be 0 (automatic) or 2 to 64, got " + std::to_string(e.tether_nodes));

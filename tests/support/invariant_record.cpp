@@ -25,13 +25,15 @@ void InvariantRecord::add(const Model& model, Workspace& ws, double t, const dou
   mass_change = std::max(mass_change, std::abs(inv.mass - m0_) / m0_);
   // With the mass constant, the deviations from the reference orbit change as E and H do.
   angmom_drift = std::max(angmom_drift, (inv.angular_momentum_deviation - H0_).norm() / H0rel_);
-  power.push_back(prescribedPower(model, ws) - 2.0 * inv.dissipation);
+  time.push_back(t);
+  power.push_back(prescribedPower(model, ws) + environmentPower(ws) - 2.0 * inv.dissipation);
   energy.push_back(inv.energy_deviation - jacobi_term - E0_);
 }
 
 InvariantRecord::Balance InvariantRecord::balance(double h) const {
   Balance b;
   for (size_t i = 2; i < power.size(); i += 2) {
+    if (std::abs(time[i] - static_cast<double>(i) * h) > 1e-9 * h * static_cast<double>(i)) break;
     b.work += h / 3.0 * (power[i - 2] + 4.0 * power[i - 1] + power[i]);
     b.scale +=
         h / 3.0 * (std::abs(power[i - 2]) + 4.0 * std::abs(power[i - 1]) + std::abs(power[i]));

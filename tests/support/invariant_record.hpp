@@ -19,10 +19,12 @@ struct InvariantRecord {
   double angmom_drift = 0.0;  // largest |H - H0| / |H_rel(0)|
   double energy_rel0 = 0.0;   // |energy of the motion relative to the centre of mass| at t = 0
   std::vector<double> power, energy;  // P - 2 W [W], E - E0 [J] at each output
+  std::vector<double> time;           // [s] of each output
   struct Balance {
     double residual = 0.0, work = 0.0, scale = 0.0;  // [J]
   };
-  /// Largest |E - E0 - int (P - 2 W) dt| over the even outputs, h the output interval [s].
+  /// Largest |E - E0 - int (P - 2 W) dt| over the even outputs, h the output interval [s]
+  /// (over the outputs on the grid t = i h: a last output at a duration between two is left out).
   Balance balance(double h) const;
 
  private:

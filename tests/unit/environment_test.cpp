@@ -175,8 +175,8 @@ TEST(Environment, TetherForcesAreTheGradientOfTheirPotential) {
       computeVelocities(model, ws, state.data());
       detail::LinkCache& c = ws.links[1];
       c.h.setZero();
-      const detail::LinkEnvironment e =
-          detail::tetherEnvironment(model.environment, 0.0, lm.tether, c, c.tether, c);
+      const detail::LinkEnvironment e = detail::tetherEnvironment(
+          model.environment, EnvironmentInstant(), lm.tether, c, c.tether, c);
       if (h) *h = c.h;
       return e.potential;
     };
@@ -323,6 +323,160 @@ TEST(Environment, ZonalGravityAlongTethersConservesEnergy) {
       EXPECT_LT(b.residual, 1e-8 * (high - low));
     }
   }
+}
+
+// A lone body's drag (T 39) in an exponential atmosphere of 2.418e-11 kg/m^3 at 300 km with a
+// 53.628 km scale height (Vallado's table 8-4 there), on a circular equatorial orbit at 300 km,
+// Cd A / m = 0.022 m^2/kg: the semi-major axis decays at the rate of the orbit-averaged
+// equations, da/dt = -rho (Cd A / m) sqrt(mu a) (King-Hele; Vallado eq. 9-49 with e = 0), fitted
+// over 4 orbits against the formula at the mean semi-major axis of the fit (within 1 %). In the
+// co-rotating atmosphere the wind is omega_E r along-track, and the rate is (1 - omega_E r /
+// v)^2 times that (the drag is quadratic in the relative speed): 0.8779 at 300 km.
+TEST(Environment, DragDecaysALoneBodyAtTheOrbitAveragedRate) {
+  double rates[2] = {0.0, 0.0};
+  for (const bool corotating : {false, true}) {
+    SystemSpec spec;
+    spec.name = "lone";
+    spec.orbit.semi_major_axis = kEarthRadius + 300e3;
+    spec.orbit.first_link = FirstLinkMode::kFree;
+    spec.environment.enabled = true;
+    AtmosphereSpec& a = spec.environment.atmosphere;
+    a.model = AtmosphereModel::kExponential;
+    a.reference_density = 2.418e-11;
+    a.reference_altitude = 300e3;
+    a.scale_height = 53.628e3;
+    a.corotating = corotating;
+    LinkSpec body;
+    body.name = "body";
+    body.kind = LinkKind::kRigid;
+    body.rigid.mass = 100.0;
+    body.rigid.inertia_cm = Vec3(10.0, 12.0, 14.0).asDiagonal();
+    body.rigid.drag_cd = 2.2;
+    body.rigid.drag_area = 1.0;
+    spec.links.push_back(body);
+    const Model model = compile(spec);
+    EXPECT_EQ(energyCheck(model), EnergyCheck::kEnergyBalance);
+    SimulationSpec sim;
+    sim.duration = 4.0 * model.orbit.period();
+    sim.output_interval = 30.0;
+    sim.rtol = sim.atol = 1e-11;
+    Workspace ws(model);
+    std::vector<double> t, sma;
+    SimulationCallbacks cb;
+    cb.output = [&](double time, const double* y) {
+      VecX ydot(model.stateSize());
+      evaluateDerivative(model, ws, time, y, ydot.data());
+      const Invariants inv = computeInvariants(model, ws);
+      t.push_back(time);
+      sma.push_back(elementsFromCartesian(model.orbit.mu(), inv.r_cm, inv.v_cm).semi_major_axis);
+      return true;
+    };
+    ASSERT_TRUE(simulate(model, sim, initialState(model), cb).ok);
+    double st = 0, sa = 0, stt = 0, sta = 0;
+    const double n = static_cast<double>(t.size());
+    for (size_t i = 0; i < t.size(); ++i) {
+      st += t[i], sa += sma[i], stt += t[i] * t[i], sta += t[i] * sma[i];
+    }
+    const double slope = (n * sta - st * sa) / (n * stt - st * st), a_mean = sa / n;
+    const double rho = a.reference_density *
+                       std::exp(-(a_mean - kEarthRadius - a.reference_altitude) / a.scale_height);
+    double expected = -rho * 0.022 * std::sqrt(kEarthMu * a_mean);
+    const double v = std::sqrt(kEarthMu / a_mean);
+    const double factor = std::pow(1.0 - kEarthRotationRate * a_mean / v, 2);
+    if (corotating) expected *= factor;
+    std::printf("%s: da/dt %.6g m/s (orbit-averaged formula %.6g), factor %.4f\n",
+                corotating ? "co-rotating" : "at rest", slope, expected, factor);
+    EXPECT_NEAR(slope, expected, 0.01 * std::abs(expected));
+    rates[corotating ? 1 : 0] = slope;
+  }
+  EXPECT_LT(rates[1], 0.0);
+}
+
+// The drag along a straight tether hanging along the local vertical below a pinned platform
+// (no modes: a rigid rod turning with the orbital frame; equatorial orbit, the atmosphere at
+// rest, exponential): each point moves along-track at (r0 + x) n, normal to the tether, so
+// f(x) = -1/2 rho0 e^(-(h(x) - h0)/H) Cd d n^2 (r0 + x)^2 along-track, and its resultant and
+// moment about the root are the closed forms sum_k c_k I_k with I_k = int_0^l x^k e^(-x/H) dx
+// (integrated by parts). The quadrature of T 35 (four nodes) against them, within 1e-6.
+TEST(Environment, TetherDragMatchesItsClosedFormIntegrals) {
+  SystemSpec spec = testing::stss3(20000.0, 0, FirstLinkMode::kPinned);
+  spec.links[1].attachment = VectorProfile::constant(Vec3::Zero());
+  spec.links[1].tether.drag_cd = 2.2;
+  spec.links[1].tether.drag_diameter = 2e-3;
+  for (LinkSpec& l : spec.links) l.initial = LinkInitial();
+  spec.environment.enabled = true;
+  AtmosphereSpec& a = spec.environment.atmosphere;
+  a.model = AtmosphereModel::kExponential;
+  a.reference_density = 2.418e-11;
+  a.reference_altitude = 300e3;
+  a.scale_height = 53.628e3;
+  a.corotating = false;
+  const Model model = compile(spec);
+  const VecX y = initialState(model);
+  Workspace ws(model);
+  computePositions(model, ws, 0.0, y.data());
+  computeVelocities(model, ws, y.data());
+  detail::LinkCache& c = ws.links[1];
+  c.h.setZero();
+  detail::tetherEnvironment(model.environment, ws.environment, model.links[1].tether, c, c.tether,
+                            c);
+  // Closed forms (P axes: x radial, y along-track at t = 0).
+  const double r0 = ws.links[1].D.norm(), n = model.orbit.meanMotion(), l = 20000.0;
+  const double H = a.scale_height, E = std::exp(-l / H);
+  const double I0 = H * (1 - E), I1 = H * H * (1 - E) - H * l * E;
+  const double I2 = 2 * std::pow(H, 3) * (1 - E) - E * (H * l * l + 2 * H * H * l);
+  const double I3 = 6 * std::pow(H, 4) * (1 - E) -
+                    E * (H * std::pow(l, 3) + 3 * H * H * l * l + 6 * std::pow(H, 3) * l);
+  const double rho_root = a.reference_density * std::exp(-(r0 - kEarthRadius - 300e3) / H);
+  const double k = -0.5 * rho_root * 2.2 * 2e-3 * n * n;
+  const double force = k * (r0 * r0 * I0 + 2 * r0 * I1 + I2);
+  const double moment = k * (r0 * r0 * I1 + 2 * r0 * I2 + I3);
+  std::printf("drag %.10g N (closed form %.10g), moment about the root %.10g N m (%.10g)\n", c.h[1],
+              force, c.h[3], moment);
+  EXPECT_NEAR(c.h[1], force, 1e-6 * std::abs(force));
+  EXPECT_NEAR(c.h[3], moment, 1e-6 * std::abs(moment));
+  EXPECT_LT(std::abs(c.h[0]) + std::abs(c.h[2]), 1e-9 * std::abs(force));
+}
+
+// The energy balance with drag (T 39, T 40) on every body and along the tether, the zonal terms
+// and the Harris-Priester atmosphere at 289 km (51.6 deg, the bulge's apex from the epoch's Sun):
+// BICEPS with a free first link over one orbit. dE/dt = P_drag with P_drag = sum f . Rdot at the
+// nodes and at the bodies' centres of mass, the power of exactly the generalized forces of
+// T 35 (the material velocity is dR/dv v + T s ldot): the residual (Simpson over 0.5 s) is a
+// few 1e-9 of the drag's work.
+TEST(Environment, DragBalancesTheEnergy) {
+  SystemSpec s = testing::biceps(2000.0, 1, FirstLinkMode::kFree);
+  s.links[1].tether.damping = 0.0;
+  for (LinkSpec& l : s.links) l.initial.pitch = 10.0 * kDegToRad;
+  s.links[1].initial.longitudinal_equilibrium = true;
+  for (int k : {0, 2}) {
+    s.links[k].rigid.drag_cd = 2.2;
+    s.links[k].rigid.drag_area = 2.0;
+  }
+  s.links[1].tether.drag_cd = 2.2;
+  s.links[1].tether.drag_diameter = 2e-3;
+  s.orbit.semi_major_axis = kEarthRadius + 289e3;
+  s.orbit.inclination = 51.6 * kDegToRad;
+  s.environment.enabled = true;
+  s.environment.epoch = "2026-06-21T06:00:00Z";
+  s.environment.gravity = GravityModel::kZonal;
+  s.environment.zonal_degree = 2;
+  s.environment.atmosphere.model = AtmosphereModel::kHarrisPriester;
+  const Model model = compile(s);
+  EXPECT_EQ(energyCheck(model), EnergyCheck::kEnergyBalance);
+  SimulationSpec sim;
+  sim.duration = 5400.0;  // (a whole number of output intervals: Simpson pairs them)
+  sim.output_interval = 0.5;
+  sim.rtol = sim.atol = 1e-11;
+  testing::InvariantRecord rec;
+  const SimulationResult r = testing::recordRun(model, sim, rec);
+  ASSERT_TRUE(r.ok) << r.error;
+  const testing::InvariantRecord::Balance b = rec.balance(sim.output_interval);
+  std::printf("drag work %.6g J (scale %.6g J), energy residual %.3g J (%.2e of the work)\n",
+              b.work, b.scale, b.residual, b.residual / std::abs(b.work));
+  EXPECT_LT(b.work, -100.0);  // drag takes energy out
+  EXPECT_LT(b.residual, 1e-8 * std::abs(b.work));
+  EXPECT_LT(rec.mass_change, 1e-14);
 }
 
 }  // namespace
