@@ -117,8 +117,9 @@ void BM_OneReel(benchmark::State& state) {
   state.counters["links"] = n;
 }
 
-// The environment's cost (theory.md 11): the 3-body benchmark chain (1 mode per direction)
-// bare (range(0) = 0) and with the zonal harmonics J2-J4 (1), an inclined orbit.
+// The environment's cost (theory.md 11): the benchmark chain (1 mode per direction) bare
+// (range(0) = 0), with the zonal harmonics J2-J4 (1), and with those and drag on every link in
+// the Harris-Priester atmosphere (2); an inclined orbit.
 void BM_Environment(benchmark::State& state) {
   SystemSpec spec = testing::benchmarkChain(static_cast<int>(state.range(1)), 1);
   spec.orbit.inclination = 0.9;
@@ -126,6 +127,14 @@ void BM_Environment(benchmark::State& state) {
     spec.environment.enabled = true;
     spec.environment.gravity = GravityModel::kZonal;
     spec.environment.zonal_degree = 4;
+  }
+  if (state.range(0) >= 2) {
+    spec.environment.atmosphere.model = AtmosphereModel::kHarrisPriester;
+    for (LinkSpec& l : spec.links) {
+      l.rigid.drag_cd = l.tether.drag_cd = 2.2;
+      l.rigid.drag_area = 2.0;
+      l.tether.drag_diameter = 1e-3;
+    }
   }
   const Model model = compile(spec);
   Workspace ws(model);
@@ -143,7 +152,7 @@ BENCHMARK(BM_Derivative)->Apply([](auto* b) { sizes(b, 1001); }) -> Unit(benchma
 BENCHMARK(BM_DenseSolve)->Apply([](auto* b) { sizes(b, 301); }) -> Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Reel)->ArgsProduct({{11, 101}, {0, 1}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_OneReel)->ArgsProduct({{3, 11, 101}, {0, 1, 2}})->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Environment)->ArgsProduct({{0, 1}, {3, 101}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Environment)->ArgsProduct({{0, 1, 2}, {3, 101}})->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
