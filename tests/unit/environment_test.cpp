@@ -21,6 +21,18 @@
 namespace tethys {
 namespace {
 
+// An exponential atmosphere with Vallado's values at 300 km (table 8-4): 2.418e-11 kg/m^3 and a
+// 53.628 km scale height.
+AtmosphereSpec atmosphereAt300km(bool corotating) {
+  AtmosphereSpec a;
+  a.model = AtmosphereModel::kExponential;
+  a.reference_density = 2.418e-11;
+  a.reference_altitude = 300e3;
+  a.scale_height = 53.628e3;
+  a.corotating = corotating;
+  return a;
+}
+
 EnvironmentModel zonalEarth(int degree, const Vec3& pole = Vec3::UnitZ()) {
   EnvironmentModel env;
   env.enabled = true;
@@ -201,23 +213,14 @@ TEST(Environment, TetherForcesAreTheGradientOfTheirPotential) {
 // 1e-3 rad, would otherwise dominate), within 1 % for two inclinations.
 TEST(Environment, J2TurnsTheNodeAndThePerigeeAtTheSecularRates) {
   for (const double inc_deg : {28.5, 97.0}) {
-    SystemSpec spec;
-    spec.name = "lone";
-    spec.orbit.semi_major_axis = kEarthRadius + 700e3;
+    SystemSpec spec = testing::loneBody(700e3);
     spec.orbit.eccentricity = 0.02;
     spec.orbit.inclination = inc_deg * kDegToRad;
     spec.orbit.raan = 0.5;
     spec.orbit.arg_perigee = 1.0;
-    spec.orbit.first_link = FirstLinkMode::kFree;
     spec.environment.enabled = true;
     spec.environment.gravity = GravityModel::kZonal;
     spec.environment.zonal_degree = 2;
-    LinkSpec body;
-    body.name = "body";
-    body.kind = LinkKind::kRigid;
-    body.rigid.mass = 100.0;
-    body.rigid.inertia_cm = Vec3(10.0, 12.0, 14.0).asDiagonal();
-    spec.links.push_back(body);
     const Model model = compile(spec);
     SimulationSpec sim;
     sim.duration = 86400.0;
@@ -335,25 +338,12 @@ TEST(Environment, ZonalGravityAlongTethersConservesEnergy) {
 TEST(Environment, DragDecaysALoneBodyAtTheOrbitAveragedRate) {
   double rates[2] = {0.0, 0.0};
   for (const bool corotating : {false, true}) {
-    SystemSpec spec;
-    spec.name = "lone";
-    spec.orbit.semi_major_axis = kEarthRadius + 300e3;
-    spec.orbit.first_link = FirstLinkMode::kFree;
+    SystemSpec spec = testing::loneBody(300e3);
     spec.environment.enabled = true;
-    AtmosphereSpec& a = spec.environment.atmosphere;
-    a.model = AtmosphereModel::kExponential;
-    a.reference_density = 2.418e-11;
-    a.reference_altitude = 300e3;
-    a.scale_height = 53.628e3;
-    a.corotating = corotating;
-    LinkSpec body;
-    body.name = "body";
-    body.kind = LinkKind::kRigid;
-    body.rigid.mass = 100.0;
-    body.rigid.inertia_cm = Vec3(10.0, 12.0, 14.0).asDiagonal();
-    body.rigid.drag_cd = 2.2;
-    body.rigid.drag_area = 1.0;
-    spec.links.push_back(body);
+    spec.environment.atmosphere = atmosphereAt300km(corotating);
+    const AtmosphereSpec& a = spec.environment.atmosphere;
+    spec.links[0].rigid.drag_cd = 2.2;
+    spec.links[0].rigid.drag_area = 10.0;  // Cd A / m = 0.022 m^2/kg (1000 kg)
     const Model model = compile(spec);
     EXPECT_EQ(energyCheck(model), EnergyCheck::kEnergyBalance);
     SimulationSpec sim;
@@ -405,12 +395,8 @@ TEST(Environment, TetherDragMatchesItsClosedFormIntegrals) {
   spec.links[1].tether.drag_diameter = 2e-3;
   for (LinkSpec& l : spec.links) l.initial = LinkInitial();
   spec.environment.enabled = true;
-  AtmosphereSpec& a = spec.environment.atmosphere;
-  a.model = AtmosphereModel::kExponential;
-  a.reference_density = 2.418e-11;
-  a.reference_altitude = 300e3;
-  a.scale_height = 53.628e3;
-  a.corotating = false;
+  spec.environment.atmosphere = atmosphereAt300km(false);
+  const AtmosphereSpec& a = spec.environment.atmosphere;
   const Model model = compile(spec);
   const VecX y = initialState(model);
   Workspace ws(model);
