@@ -77,7 +77,6 @@ struct EnvironmentModel {
 
 /// What the environment is at one evaluation's time (the per-link forces read it).
 struct EnvironmentInstant {
-  double t = 0.0;                     // [s]
   Vec3 bulge_apex_P = Vec3::UnitX();  // Harris-Priester's diurnal bulge (theory.md 11.4)
 };
 /// The instant at t (the Sun from the epoch, for Harris-Priester).

@@ -213,12 +213,10 @@ void solveTensionReels(const Model& model, Workspace& ws) {
   // Superpose, and leave each reel's fields (and h) at its solved lddot.
   for (int k = 0; k < n; ++k) {
     LinkCache& c = ws.links[k];
-    if (m == 1) {  // (one reel, the usual mission: no general matrix-vector product)
-      c.vdot.noalias() += ws.reel_solution[0] * c.vdot_response.col(0);
-      c.lambda.noalias() += ws.reel_solution[0] * c.lambda_response.col(0);
-    } else {
-      c.vdot.noalias() += c.vdot_response * ws.reel_solution;
-      c.lambda.noalias() += c.lambda_response * ws.reel_solution;
+    // (Column by column: m is a few, where a general matrix-vector product costs more.)
+    for (int p = 0; p < m; ++p) {
+      c.vdot.noalias() += ws.reel_solution[p] * c.vdot_response.col(p);
+      c.lambda.noalias() += ws.reel_solution[p] * c.lambda_response.col(p);
     }
   }
   for (int i = 0; i < m; ++i) {

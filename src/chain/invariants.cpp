@@ -127,8 +127,7 @@ const char* describe(EnergyCheck check) {
     case EnergyCheck::kEnergyBalance:
       return "energy balance E(t) - E(0) - int (P - 2 W) dt, the work of reels, offset drives, "
              "drag and damping integrated by the trapezoid rule over the output rows (so limited "
-             "by the "
-             "output interval)";
+             "by the output interval)";
     case EnergyCheck::kJacobiBalance:
       return "balance of the Jacobi integral (E - n H_z)(t) - (E - n H_z)(0) - int (P - 2 W) dt, "
              "the work of reels, offset drives and damping integrated by the trapezoid rule over "

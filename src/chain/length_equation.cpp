@@ -47,7 +47,7 @@ double lengthForceResponse(const Model& model, const Workspace& ws, int k, const
   // ChainSolve.MatchesDenseWithFreeLengths): f_l's coefficients of the link accelerations are
   // minus the link's h per unit lddot, m int (dR/dv)^T T s dxi (T 32). Its lddot coefficient is
   // m int s . s dxi (the gddot bias of T 4 is lddot s).
-  double df = dlddot * c.m * fieldDot(s.Cs, s.GBt);
+  double df = dlddot != 0.0 ? dlddot * c.m * fieldDot(s.Cs, s.GBt) : 0.0;
   for (int i = 0; i < nv; ++i) df -= c.extra_rhs[i] * dvdot[i];
   if (k + 1 < model.numLinks()) df += dlambda_tip.dot(c.T.col(0));
   return df;

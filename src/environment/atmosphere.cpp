@@ -50,11 +50,10 @@ constexpr double kHpMax[] = {
     1.779e-01, 1.452e-01, 1.190e-01, 9.776e-02, 8.059e-02, 5.741e-02, 4.210e-02, 3.130e-02,
     2.360e-02, 1.810e-02};
 
-// The band of a table of increasing heights that holds h (the first below the lowest, the last
-// above the highest).
-int band(const double* heights, int n, double h) {
+// The last of n increasing heights at or below h, at most `last` (the first below the lowest).
+int levelBelow(const double* heights, int n, double h, int last) {
   const int i = static_cast<int>(std::upper_bound(heights, heights + n, h) - heights) - 1;
-  return std::clamp(i, 0, n - 2);
+  return std::clamp(i, 0, last);
 }
 
 // Exponential interpolation between the band's ends of table `rho` (T 37).
@@ -74,15 +73,13 @@ double atmosphereDensity(const AtmosphereSpec& a, double height, double cos2_hal
       return a.reference_density * std::exp(-(height - a.reference_altitude) / a.scale_height);
     case AtmosphereModel::kTable: {
       constexpr int n = static_cast<int>(std::size(kTableBase));
-      const int i = std::clamp(
-          static_cast<int>(std::upper_bound(kTableBase, kTableBase + n, h_km) - kTableBase) - 1, 0,
-          n - 1);
+      const int i = levelBelow(kTableBase, n, h_km, n - 1);  // (the last band goes on up)
       return kTableDensity[i] * std::exp(-(h_km - kTableBase[i]) / kTableScaleHeight[i]);
     }
     case AtmosphereModel::kHarrisPriester: {
       constexpr int n = static_cast<int>(std::size(kHpHeight));
-      if (h_km > kHpHeight[n - 1]) return 0.0;  // the model's upper limit (1000 km)
-      const int i = band(kHpHeight, n, h_km);   // (extrapolated below 100 km)
+      if (h_km > kHpHeight[n - 1]) return 0.0;              // the model's upper limit (1000 km)
+      const int i = levelBelow(kHpHeight, n, h_km, n - 2);  // (extrapolated below 100 km)
       const double rho_min = betweenLevels(kHpHeight, kHpMin, i, h_km);
       const double rho_max = betweenLevels(kHpHeight, kHpMax, i, h_km);
       const double c = std::max(cos2_half_psi, 0.0);
@@ -94,7 +91,6 @@ double atmosphereDensity(const AtmosphereSpec& a, double height, double cos2_hal
 
 EnvironmentInstant environmentAt(const EnvironmentModel& env, const Mat3& eci_from_P, double t) {
   EnvironmentInstant now;
-  now.t = t;
   if (env.atmosphere.model == AtmosphereModel::kHarrisPriester) {
     // The bulge's apex lags the Sun by 30 deg in right ascension (Montenbruck and Gill 3.5.2).
     const double lag = 30.0 * kPi / 180.0;
@@ -111,10 +107,9 @@ Vec3 sunDirectionEci(double julian_date) {
   // precision Sun, about 0.1 deg): mean anomaly, ecliptic longitude, the obliquity of J2000.
   const double T = (julian_date - 2451545.0) / 36525.0;
   const double deg = kPi / 180.0;
-  const double M = (357.5256 + 35999.049 * T) * deg;
-  const double lambda = (282.9400 + (357.5256 + 35999.049 * T) +
-                         (6892.0 * std::sin(M) + 72.0 * std::sin(2 * M)) / 3600.0) *
-                        deg;
+  const double M_deg = 357.5256 + 35999.049 * T, M = M_deg * deg;
+  const double lambda =
+      (282.9400 + M_deg + (6892.0 * std::sin(M) + 72.0 * std::sin(2 * M)) / 3600.0) * deg;
   const double eps = 23.43929111 * deg;
   return Vec3(std::cos(lambda), std::sin(lambda) * std::cos(eps), std::sin(lambda) * std::sin(eps));
 }

@@ -13,15 +13,10 @@ EnvironmentSpec readEnvironment(Reader& r, const YAML::Node& n) {
     e.epoch = r.text(epoch, "environment.epoch");
   if (const YAML::Node g = r.optional(n, "environment", "gravity")) {
     r.allowKeys(g, "environment.gravity", {"model", "degree"});
-    if (const YAML::Node m = r.optional(g, "environment.gravity", "model")) {
-      const std::string v = r.text(m, "environment.gravity.model");
-      if (v == "point_mass")
-        e.gravity = GravityModel::kPointMass;
-      else if (v == "zonal")
-        e.gravity = GravityModel::kZonal;
-      else
-        r.fail(m, "environment.gravity.model", "expected point_mass or zonal, got '" + v + "'");
-    }
+    if (const YAML::Node m = r.optional(g, "environment.gravity", "model"))
+      e.gravity = r.choice<GravityModel>(
+          m, "environment.gravity.model",
+          {{"point_mass", GravityModel::kPointMass}, {"zonal", GravityModel::kZonal}});
     if (const YAML::Node d = r.optional(g, "environment.gravity", "degree"))
       e.zonal_degree = r.integer(d, "environment.gravity.degree");
   }
@@ -30,27 +25,22 @@ EnvironmentSpec readEnvironment(Reader& r, const YAML::Node& n) {
     r.allowKeys(a, p,
                 {"model", "density_kg_m3", "altitude_km", "scale_height_km", "bulge_exponent",
                  "corotating"});
-    const std::string v = r.text(r.required(a, p, "model"), p + ".model");
     AtmosphereSpec& at = e.atmosphere;
-    if (v == "exponential") {
-      at.model = AtmosphereModel::kExponential;
+    at.model = r.choice<AtmosphereModel>(r.required(a, p, "model"), p + ".model",
+                                         {{"exponential", AtmosphereModel::kExponential},
+                                          {"table", AtmosphereModel::kTable},
+                                          {"harris_priester", AtmosphereModel::kHarrisPriester},
+                                          {"none", AtmosphereModel::kNone}});
+    const bool exponential = at.model == AtmosphereModel::kExponential;
+    if (exponential) {
       at.reference_density = r.requiredNumber(a, p, "density_kg_m3");
       at.reference_altitude = 1e3 * r.requiredNumber(a, p, "altitude_km");
       at.scale_height = 1e3 * r.requiredNumber(a, p, "scale_height_km");
-    } else if (v == "table") {
-      at.model = AtmosphereModel::kTable;
-    } else if (v == "harris_priester") {
-      at.model = AtmosphereModel::kHarrisPriester;
-      at.bulge_exponent = r.number(a, p, "bulge_exponent", 2.0);
-    } else if (v == "none") {
-      at.model = AtmosphereModel::kNone;
-    } else {
-      r.fail(a["model"], p + ".model",
-             "expected exponential, table, harris_priester or none, got '" + v + "'");
     }
+    if (at.model == AtmosphereModel::kHarrisPriester)
+      at.bulge_exponent = r.number(a, p, "bulge_exponent", 2.0);
     if (const YAML::Node c = r.optional(a, p, "corotating"))
       at.corotating = r.boolean(c, p + ".corotating");
-    const bool exponential = at.model == AtmosphereModel::kExponential;
     for (const char* key : {"density_kg_m3", "altitude_km", "scale_height_km"})
       if (!exponential && a[key])
         r.fail(a[key], p + "." + key, "only the exponential model takes " + std::string(key));

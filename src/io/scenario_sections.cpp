@@ -306,15 +306,10 @@ OrbitSpec readOrbit(Reader& r, const YAML::Node& n) {
   o.arg_perigee = r.number(n, "orbit", "arg_perigee_deg", 0.0) * kDegToRad;
   o.true_anomaly = r.number(n, "orbit", "true_anomaly_deg", 0.0) * kDegToRad;
   o.mu = r.number(n, "orbit", "mu_m3_s2", kEarthMu);
-  if (const YAML::Node f = r.optional(n, "orbit", "first_link")) {
-    const std::string v = r.text(f, "orbit.first_link");
-    if (v == "pinned")
-      o.first_link = FirstLinkMode::kPinned;
-    else if (v == "free")
-      o.first_link = FirstLinkMode::kFree;
-    else
-      r.fail(f, "orbit.first_link", "expected 'pinned' or 'free', got '" + v + "'");
-  }
+  if (const YAML::Node f = r.optional(n, "orbit", "first_link"))
+    o.first_link = r.choice<FirstLinkMode>(
+        f, "orbit.first_link",
+        {{"pinned", FirstLinkMode::kPinned}, {"free", FirstLinkMode::kFree}});
   return o;
 }
 
@@ -354,18 +349,11 @@ SimulationSpec readSimulation(Reader& r, const YAML::Node& n, const OrbitSpec& o
   }
   if (const YAML::Node ig = r.optional(n, "simulation", "integrator")) {
     r.allowKeys(ig, "simulation.integrator", {"method", "rtol", "atol", "max_steps"});
-    if (const YAML::Node m = r.optional(ig, "simulation.integrator", "method")) {
-      const std::string v = r.text(m, "simulation.integrator.method");
-      if (v == "explicit")
-        s.method = IntegratorMethod::kExplicit;
-      else if (v == "explicit8")
-        s.method = IntegratorMethod::kExplicitHigh;
-      else if (v == "implicit")
-        s.method = IntegratorMethod::kImplicit;
-      else
-        r.fail(m, "simulation.integrator.method",
-               "expected explicit, explicit8 or implicit, got '" + v + "'");
-    }
+    if (const YAML::Node m = r.optional(ig, "simulation.integrator", "method"))
+      s.method = r.choice<IntegratorMethod>(m, "simulation.integrator.method",
+                                            {{"explicit", IntegratorMethod::kExplicit},
+                                             {"explicit8", IntegratorMethod::kExplicitHigh},
+                                             {"implicit", IntegratorMethod::kImplicit}});
     s.rtol = r.number(ig, "simulation.integrator", "rtol", s.rtol);
     s.atol = r.number(ig, "simulation.integrator", "atol", s.atol);
     if (!(s.rtol >= limits::kMinTolerance && s.rtol < 1.0))

@@ -115,6 +115,20 @@ class Reader {
     if (!n.IsScalar()) fail(n, key, "expected a text value");
     return n.Scalar();
   }
+  /// The value of the option that n names, refused (listing the names) if it names none.
+  template <class Value>
+  Value choice(const YAML::Node& n, const std::string& key,
+               std::initializer_list<std::pair<const char*, Value>> options) {
+    const std::string v = text(n, key);
+    std::string names;
+    size_t i = 0;
+    for (const auto& [name, value] : options) {
+      if (v == name) return value;
+      names += (i == 0 ? "" : i + 1 == options.size() ? " or " : ", ") + std::string(name);
+      ++i;
+    }
+    fail(n, key, "expected " + names + ", got '" + v + "'");
+  }
   bool boolean(const YAML::Node& n, const std::string& key) {
     if (!n.IsScalar() || n.Tag() == "!") fail(n, key, "expected true or false (unquoted)");
     try {

@@ -65,6 +65,14 @@ SystemSpec randomChain(std::mt19937& rng, const RandomChainOptions& opt) {
   return s;
 }
 
+SystemSpec constantChain(std::mt19937& rng, int links, int modes) {
+  RandomChainOptions opt;
+  opt.links = links;
+  opt.modes_each = modes;
+  opt.time_varying = false;
+  return randomChain(rng, opt);
+}
+
 SystemSpec benchmarkChain(int links, int modes) {
   std::mt19937 rng(42);
   RandomChainOptions opt;

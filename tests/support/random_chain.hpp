@@ -18,6 +18,9 @@ struct RandomChainOptions {
 };
 
 SystemSpec randomChain(std::mt19937& rng, const RandomChainOptions& opt);
+/// A random chain of `links` links with constant lengths and offsets and exactly `modes` modes
+/// per direction in every tether.
+SystemSpec constantChain(std::mt19937& rng, int links, int modes);
 /// The benchmarks' chain: `links` links (seed 42), every tether with `modes` modes per direction.
 SystemSpec benchmarkChain(int links, int modes);
 /// The one-reel benchmark: benchmarkChain(links, 1) whose first tether pays out at 0.1 m/s,

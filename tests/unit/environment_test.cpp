@@ -163,11 +163,7 @@ TEST(Environment, TetherForcesAreTheGradientOfTheirPotential) {
   std::mt19937 rng(12);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int trial = 0; trial < 9; ++trial) {
-    testing::RandomChainOptions opt;
-    opt.links = 3;
-    opt.modes_each = 1 + trial % 3;
-    opt.time_varying = false;
-    SystemSpec spec = testing::randomChain(rng, opt);
+    SystemSpec spec = testing::constantChain(rng, 3, 1 + trial % 3);
     spec.environment.enabled = true;
     spec.environment.gravity = GravityModel::kZonal;
     spec.environment.zonal_degree = 4;

@@ -32,11 +32,7 @@ TEST(TetherForces, StrainLengthDerivativeIsTheEnergysSlope) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   double worst = 0.0;
   for (int trial = 0; trial < 12; ++trial) {
-    testing::RandomChainOptions opt;
-    opt.links = 3;
-    opt.modes_each = 1 + trial % 3;
-    opt.time_varying = false;
-    SystemSpec spec = testing::randomChain(rng, opt);
+    SystemSpec spec = testing::constantChain(rng, 3, 1 + trial % 3);
     spec.links[1].tether.tension_only = trial >= 6;
     const Model model = compile(spec);
     VecX y = testing::randomState(model, rng);
