@@ -41,6 +41,8 @@ set(TETHYS_LIBRARY_SOURCES
   src/model/equilibrium.cpp
   src/model/time_scales.cpp
   src/model/linearization.cpp
+  src/model/relative_motion.cpp
+  src/model/relative_equilibrium.cpp
   src/mechanics/modal_integrals.cpp
   src/mechanics/orbit.cpp
   src/environment/earth.cpp
@@ -100,7 +102,8 @@ if(TETHYS_BUILD_APP)
   find_package(CLI11 CONFIG REQUIRED)
   add_executable(tethys_app apps/tethys/main.cpp apps/tethys/run_command.cpp
     apps/tethys/check_command.cpp apps/tethys/plot_command.cpp apps/tethys/prepare.cpp
-    apps/tethys/modes_command.cpp)
+    apps/tethys/modes_command.cpp
+    apps/tethys/equilibria_command.cpp)
   set_target_properties(tethys_app PROPERTIES OUTPUT_NAME tethys)
   target_link_libraries(tethys_app PRIVATE tethys::tethys tethys_run_io CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_definitions(tethys_app PRIVATE TETHYS_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -9,6 +9,7 @@ target_link_libraries(tethys_test_support PUBLIC tethys::tethys tethys_run_io GT
 
 set(TETHYS_UNIT_TESTS
   modes_test
+  equilibrium_test
   chain_solve_test
   environment_test
   electrodynamics_test

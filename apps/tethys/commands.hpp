@@ -34,6 +34,8 @@ int checkCommand(const std::string& scenario, const std::vector<std::string>& se
 int plotCommand(const std::string& dir);
 int modesCommand(const std::string& scenario, const std::string& out_dir,
                  const std::vector<std::string>& sets);
+int equilibriaCommand(const std::string& scenario, const std::string& out_dir,
+                      const std::vector<std::string>& sets, int starts, unsigned long long seed);
 
 /// Installs SIGINT and SIGTERM handlers that only record the signal (async-signal-safe).
 void installStopHandlers();

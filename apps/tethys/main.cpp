@@ -1,4 +1,5 @@
-// tethys: the command-line program. `tethys run`, `tethys check`, `tethys modes`, `tethys plot`
+// tethys: the command-line program. `tethys run`, `tethys check`, `tethys modes`,
+// `tethys equilibria`, `tethys plot`
 // (one file each; exit codes in commands.hpp).
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -38,6 +39,18 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   modes->add_option("-o,--output", out_dir, "also write DIR/modes.json");
   modes->add_option("--set", sets, "override a scenario value: PATH=VALUE");
+  int starts = 200;
+  unsigned long long seed = 1;
+  auto* equilibria = app.add_subcommand(
+      "equilibria", "find the relative equilibria of a scenario's system and their stability");
+  equilibria->add_option("scenario", scenario, "scenario file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  equilibria->add_option("-o,--output", out_dir, "also write DIR/equilibria.json");
+  equilibria->add_option("--set", sets, "override a scenario value: PATH=VALUE");
+  equilibria->add_option("--starts", starts, "random starts besides the scenario's (default 200)")
+      ->check(CLI::Range(0, 100000));
+  equilibria->add_option("--seed", seed, "seed of the random starts (default 1)");
   auto* plot = app.add_subcommand(
       "plot", "write the figures of a run (attitude, vibration, tension, invariants) into DIR");
   plot->add_option("dir", plot_dir, "run output directory")->required();
@@ -52,6 +65,7 @@ int main(int argc, char** argv) {
     if (*check) return app::checkCommand(scenario, sets);
     if (*plot) return app::plotCommand(plot_dir);
     if (*modes) return app::modesCommand(scenario, out_dir, sets);
+    if (*equilibria) return app::equilibriaCommand(scenario, out_dir, sets, starts, seed);
   } catch (const ScenarioError& e) {
     std::cerr << "tethys: " << e.what() << "\n";
     return app::kExitBadInput;

@@ -74,8 +74,7 @@ int modesCommand(const std::string& scenario_path, const std::string& out_dir,
     const double period = m.frequency > 0.0 ? 2.0 * kPi / m.frequency : INFINITY;
     std::printf("%4zu %14.6e %10.6f %12.2f %11.3e %12.3e  %s\n", i + 1, m.frequency,
                 m.frequency / n, period, m.damping_ratio, m.growth_rate, where.c_str());
-    // (growing beyond the differences' noise, about 1e-9 of |lambda|)
-    if (m.growth_rate > 1e-8 * std::max(n, std::abs(m.eigenvalue))) ++unstable;
+    if (isGrowing(m, n)) ++unstable;
     nlohmann::json j;
     j["eigenvalue"] = {m.eigenvalue.real(), m.eigenvalue.imag()};
     j["frequency_rad_s"] = m.frequency;

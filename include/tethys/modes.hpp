@@ -52,4 +52,70 @@ struct Mode {
 /// The modes of a linearization, sorted by frequency (then by growth rate).
 std::vector<Mode> naturalModes(const Linearization& lin);
 
+/// A mode grows: Re lambda above the differences' noise (about 1e-9 of |lambda|, T 52) by a
+/// factor 10; n [rad/s] is the orbit's mean motion (the scale of a zero eigenvalue).
+bool isGrowing(const Mode& mode, double n);
+
+/// Settings of the relative-equilibrium search (docs/theory.md 12.4).
+struct EquilibriumOptions {
+  /// Per link: its configuration is solved (the others are held as given, with their rates).
+  /// Empty: every link.
+  std::vector<bool> solve_links;
+  int max_iterations = 50;
+  /// Converged when every solved coordinate's acceleration relative to L is below this times
+  /// n^2 and the coordinate's size (a radian, or 1e-3 of a tether's length for a mode), or when
+  /// Newton's step is below 1e-10 of every size (the residual is then rounding: measured up to
+  /// 2e-10 on Fig. 5's system) (T 54).
+  double tolerance = 1e-9;
+};
+
+/// The result of Newton's iteration from one start (T 53-T 55).
+struct Equilibrium {
+  bool converged = false;
+  VecX y;                 // the last iterate: the solved links at rest relative to L
+  double residual = 0.0;  // the largest scaled acceleration of a solved coordinate (T 54)
+  std::string worst;      // that coordinate's name
+  int iterations = 0;
+  /// Directions in which the holding forces do not change (the Jacobian's rank deficiency at
+  /// the last iterate: an axisymmetric body's spin angle, a free chain's place along track).
+  int neutral_directions = 0;
+  std::string message;  // why it did not converge (empty when it did)
+};
+
+/// Newton's iteration on the accelerations of the solved coordinates relative to L, from
+/// `start` at time t (T 53-T 55). Throws std::invalid_argument for a start of the wrong size,
+/// not finite, or options that make no sense.
+Equilibrium findEquilibrium(const Model& model, double t, const VecX& start,
+                            const EquilibriumOptions& options = {});
+
+/// An equilibrium found from several starts, with its stability.
+struct DistinctEquilibrium {
+  Equilibrium equilibrium;
+  int starts = 0;                // how many starts converged to it
+  int unstable_modes = 0;        // growing modes of its linearization (isGrowing)
+  double max_growth_rate = 0.0;  // [1/s] the largest Re lambda
+};
+struct EquilibriumSearch {
+  std::vector<DistinctEquilibrium> distinct;  // in the order first found
+  int not_converged = 0;                      // starts that did not converge
+  Equilibrium best_failure;                   // the one of them with the smallest residual
+};
+
+/// findEquilibrium from every start; converged results whose configurations differ by less
+/// than 1e-6 of each coordinate's size are one equilibrium (T 55).
+EquilibriumSearch findEquilibria(const Model& model, double t, const std::vector<VecX>& starts,
+                                 const EquilibriumOptions& options = {});
+
+/// `count` starts about y: the solved links' bodies at attitudes uniform on SO(3) (Shoemake),
+/// their tethers at pitch uniform in (-180, 180] deg and roll in (-90, 90) deg, everything else
+/// as in y; reproducible from the seed on every platform.
+std::vector<VecX> randomStarts(const Model& model, double t, const VecX& y, int count,
+                               unsigned long long seed, const EquilibriumOptions& options = {});
+
+/// The configuration of y relative to L at t, by the linearization's coordinate names: a body's
+/// 3-2-1 pitch, roll, yaw relative to L [rad], a tether's pitch and roll [rad] and modal
+/// coordinates [m], a free root's position in L [m].
+std::vector<std::pair<std::string, double>> configurationInOrbitalFrame(const Model& model,
+                                                                        double t, const VecX& y);
+
 }  // namespace tethys

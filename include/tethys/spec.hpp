@@ -156,6 +156,9 @@ struct LinkInitial {
   std::vector<double> longitudinal, in_plane, out_of_plane;                 // [m] modal coordinates
   std::vector<double> longitudinal_rate, in_plane_rate, out_of_plane_rate;  // [m/s]
   bool longitudinal_equilibrium = false;  // solve the static stretch instead
+  /// Solve this link's configuration for a relative equilibrium in the orbital frame, starting
+  /// from the values above (docs/theory.md 12.4); the link starts at rest relative to L.
+  bool equilibrium = false;
 };
 
 struct LinkSpec {

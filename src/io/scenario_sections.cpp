@@ -186,10 +186,19 @@ VectorProfile readAttachment(Reader& r, const YAML::Node& n, const std::string& 
 }
 
 void readInitial(Reader& r, const YAML::Node& n, const std::string& path, LinkInitial& ic) {
-  r.allowKeys(n, path,
-              {"pitch_deg", "roll_deg", "yaw_deg", "pitch_rate_deg_s", "roll_rate_deg_s",
-               "yaw_rate_deg_s", "longitudinal_m", "in_plane_m", "out_of_plane_m",
-               "longitudinal_rate_m_s", "in_plane_rate_m_s", "out_of_plane_rate_m_s"});
+  if (n.IsScalar()) {  // `initial: equilibrium`: solved from the orbital frame's axes
+    if (n.Scalar() != "equilibrium")
+      r.fail(n, path, "expected a mapping of initial values, or 'equilibrium'");
+    ic.equilibrium = true;
+    return;
+  }
+  r.allowKeys(
+      n, path,
+      {"pitch_deg", "roll_deg", "yaw_deg", "pitch_rate_deg_s", "roll_rate_deg_s", "yaw_rate_deg_s",
+       "longitudinal_m", "in_plane_m", "out_of_plane_m", "longitudinal_rate_m_s",
+       "in_plane_rate_m_s", "out_of_plane_rate_m_s", "equilibrium"});
+  if (const YAML::Node eq = r.optional(n, path, "equilibrium"))
+    ic.equilibrium = r.boolean(eq, path + ".equilibrium");
   ic.pitch = r.number(n, path, "pitch_deg", 0.0) * kDegToRad;
   ic.roll = r.number(n, path, "roll_deg", 0.0) * kDegToRad;
   ic.yaw = r.number(n, path, "yaw_deg", 0.0) * kDegToRad;

@@ -74,7 +74,8 @@ LoadedScenario parseScenario(const std::string& text, const std::string& source,
   LoadedScenario out;
   out.source = source;
   Reader r(source, out, set_values);
-  r.allowKeys(root, "", {"name", "description", "orbit", "environment", "links", "simulation"});
+  r.allowKeys(root, "",
+              {"name", "description", "orbit", "environment", "links", "simulation", "initial"});
   ScenarioSpec& spec = out.spec;
   if (const YAML::Node name = r.optional(root, "", "name")) {
     spec.system.name = r.text(name, "name");
@@ -94,6 +95,11 @@ LoadedScenario parseScenario(const std::string& text, const std::string& source,
   std::set<std::string> names;
   for (size_t i = 0; i < links.size(); ++i)
     spec.system.links.push_back(readLink(r, links[i], i, names));
+  if (const YAML::Node ic = r.optional(root, "", "initial")) {  // every link (theory.md 12.4)
+    if (!ic.IsScalar() || ic.Scalar() != "equilibrium")
+      r.fail(ic, "initial", "expected 'equilibrium' (the whole system at a relative equilibrium)");
+    for (LinkSpec& l : spec.system.links) l.initial.equilibrium = true;
+  }
   spec.simulation = readSimulation(r, r.required(root, "", "simulation"), spec.system.orbit);
   return out;
 }

@@ -2,12 +2,15 @@
 // link placed so that the system's centre of mass (free) or the first link (pinned) is on the
 // reference orbit, and optionally the longitudinal modes at static equilibrium.
 #include <cmath>
+#include <cstdio>
 
 #include "../chain/workspace.hpp"
 #include "initial_state.hpp"
 #include "tethys/dynamics.hpp"
+#include "tethys/errors.hpp"
 #include "tethys/invariants.hpp"
 #include "tethys/model.hpp"
+#include "tethys/modes.hpp"
 #include "tethys/orbit.hpp"
 
 namespace tethys {
@@ -73,6 +76,36 @@ void initialRigid(const LinkModel& lm, double orbit_rate, double* y) {
   Vec3::Map(L.angular_rate.of(y)) = w;
 }
 
+// The links that ask for it put at a relative equilibrium from their initial values (T 53-T 55);
+// a search that does not converge refuses the scenario at the key that asked, with the residual.
+void solveRelativeEquilibrium(const Model& model, VecX& y) {
+  EquilibriumOptions options;
+  bool any = false, all = true;
+  for (const LinkModel& lm : model.links) {
+    options.solve_links.push_back(lm.initial.equilibrium);
+    any = any || lm.initial.equilibrium;
+    all = all && lm.initial.equilibrium;
+  }
+  if (!any) return;
+  const Equilibrium e = findEquilibrium(model, 0.0, y, options);
+  if (!e.converged) {
+    std::string key = "initial";
+    if (!all)
+      for (const LinkModel& lm : model.links)
+        if (lm.initial.equilibrium) {
+          key = "links." + lm.name + ".initial";
+          break;
+        }
+    char detail[160];
+    std::snprintf(detail, sizeof detail, "residual %.3g n^2 at %s after %d iteration(s)",
+                  e.residual, e.worst.c_str(), e.iterations);
+    throw SpecError(key, std::string("no relative equilibrium from these initial values (") +
+                             detail + "): " + e.message +
+                             "; start nearer one, or list them with `tethys equilibria`");
+  }
+  y = e.y;
+}
+
 }  // namespace
 
 void detail::placeFirstLink(const Model& model, VecX& y) {
@@ -115,6 +148,7 @@ VecX initialState(const Model& model) {
   }
   detail::placeFirstLink(model, y);
   if (!eq_index.empty()) detail::solveLongitudinalEquilibrium(model, eq_index, y);
+  solveRelativeEquilibrium(model, y);
   return y;
 }
 
