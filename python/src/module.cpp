@@ -167,6 +167,47 @@ py::dict linearization(CompiledModel& m, double t, const py::handle& y) {
   return d;
 }
 
+// The relative equilibria from y and `starts` random starts (docs/theory.md 12.4), as Python
+// data: what `tethys equilibria` prints.
+py::dict equilibria(CompiledModel& m, double t, const py::handle& y, int starts,
+                    unsigned long long seed) {
+  const py::array_t<double> state = stateArgument(m, y, "equilibria: y");
+  if (starts < 0 || starts > 100000)
+    throw std::invalid_argument("equilibria: starts must be 0 to 100000");
+  const VecX y0 = Eigen::Map<const VecX>(state.data(), m.model.stateSize());
+  std::vector<VecX> all = {y0};
+  for (VecX& s : randomStarts(m.model, t, y0, starts, seed)) all.push_back(std::move(s));
+  EquilibriumSearch search;
+  {
+    const py::gil_scoped_release release;
+    search = findEquilibria(m.model, t, all);
+  }
+  py::list list;
+  for (const DistinctEquilibrium& d : search.distinct) {
+    py::dict e;
+    py::dict config;
+    for (const auto& [name, value] : configurationInOrbitalFrame(m.model, t, d.equilibrium.y))
+      config[py::str(name)] = value;
+    e["configuration"] = config;  // [rad] angles, [m] lengths
+    py::array_t<double> ya(d.equilibrium.y.size());
+    std::memcpy(ya.mutable_data(), d.equilibrium.y.data(), sizeof(double) * d.equilibrium.y.size());
+    e["y"] = ya;
+    e["starts"] = d.starts;
+    e["residual"] = d.equilibrium.residual;
+    e["worst"] = d.equilibrium.worst;
+    e["iterations"] = d.equilibrium.iterations;
+    e["neutral_directions"] = d.equilibrium.neutral_directions;
+    e["unstable_modes"] = d.unstable_modes;
+    e["max_growth_rate_1_s"] = d.max_growth_rate;
+    list.append(e);
+  }
+  py::dict out;
+  out["equilibria"] = list;
+  out["starts"] = all.size();
+  out["not_converged"] = search.not_converged;
+  return out;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -237,7 +278,9 @@ PYBIND11_MODULE(_core, m) {
       .def("derivative", &derivative, py::arg("t"), py::arg("y"), py::arg("out") = py::none())
       .def("output_row", &outputRow, py::arg("t"), py::arg("y"))
       .def("check", &checkReport)
-      .def("linearize", &linearization, py::arg("t"), py::arg("y"));
+      .def("linearize", &linearization, py::arg("t"), py::arg("y"))
+      .def("equilibria", &equilibria, py::arg("t"), py::arg("y"), py::arg("starts"),
+           py::arg("seed"));
   bindSimulate(m);
 }
 

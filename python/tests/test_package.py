@@ -251,3 +251,29 @@ def test_modes_are_the_cli_s():
     assert max(abs(r) for r in lin["rates"][lin["nq"]:]) > 0  # (not an equilibrium)
     with pytest.raises(ValueError, match="vector of 24 numbers"):
         model.modes(0.0, [0.0])
+
+
+def test_equilibria_are_the_cli_s():
+    """Model.equilibria against `tethys equilibria`: Fig. 5's stable equilibrium with the
+    tether up (station pitch 43.36 deg; the C++ equilibrium_test checks the closed forms), the
+    equilibrium states at rest in the orbital frame, and refused arguments."""
+    model = tethys.load(STATIONKEEPING).compile()
+    found = model.equilibria(starts=200, seed=1)
+    assert found["starts"] == 201
+    assert len(found["equilibria"]) + found["not_converged"] <= 201
+    stable_up = [
+        e for e in found["equilibria"]
+        if e["unstable_modes"] == 0 and abs(e["configuration"]["tether.pitch"]) < 1e-3
+    ]
+    assert len(stable_up) == 1
+    assert abs(math.degrees(stable_up[0]["configuration"]["station.pitch"]) - 43.360) < 0.001
+    lin = model.modes(0.0, stable_up[0]["y"])
+    n2 = (2 * math.pi / model.orbit_period_s) ** 2
+    assert max(abs(r) for r in lin["rates"][lin["nq"]:]) < 1e-6 * n2
+    for bad in (-1, 100001):
+        with pytest.raises(ValueError, match="starts must be 0 to 100000"):
+            model.equilibria(starts=bad)
+    with pytest.raises(TypeError):
+        model.equilibria(starts=2.5)
+    with pytest.raises(ValueError, match="seed"):
+        model.equilibria(seed=-1)

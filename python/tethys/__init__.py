@@ -206,6 +206,21 @@ class Model:
         state = self.initial_state() if y is None else y
         return self._core.linearize(float(t), state)
 
+    def equilibria(self, starts: int = 200, seed: int = 1, t: float = 0.0,
+                   y: Optional[Sequence[float]] = None) -> dict:
+        """The relative equilibria in the local orbital frame found from y (default: the
+        initial state) and ``starts`` random starts (docs/theory.md 12.4; what ``tethys
+        equilibria`` prints): {"equilibria": [{"configuration": {coordinate: value, angles in
+        rad, lengths in m}, "y": the state there, "starts", "residual", "worst", "iterations",
+        "neutral_directions", "unstable_modes", "max_growth_rate_1_s"}] in the order found,
+        "starts", "not_converged"}."""
+        if isinstance(starts, bool) or not isinstance(starts, int):
+            raise TypeError("starts must be an int")
+        if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0 or seed >= 2**64:
+            raise ValueError("seed must be an int in [0, 2**64)")
+        state = self.initial_state() if y is None else y
+        return self._core.equilibria(float(t), state, starts, seed)
+
     def check(self) -> dict:
         """What ``tethys check`` prints, as a dict: orbit, links with their masses and
         coordinates, degrees of freedom, static equilibrium and time-scale estimates, and the

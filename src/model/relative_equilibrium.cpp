@@ -64,9 +64,15 @@ struct Problem {
   }
 
   // The scaled accelerations of the unknowns at y (at rest in L): zddot_i / (n^2 s_i).
+  // Not finite where the derivative is not (a coordinate singularity).
   VecX residual(const VecX& y, const VecX& z) const {
-    const VecX zdot = detail::relativeRate(model, ws, rl, F, t, y, z);
     VecX r(unknown.size());
+    VecX zdot;
+    try {
+      zdot = detail::relativeRate(model, ws, rl, F, t, y, z);
+    } catch (const std::invalid_argument&) {
+      return r.setConstant(NAN);
+    }
     for (size_t j = 0; j < unknown.size(); ++j)
       r[j] = zdot[rl.nq + unknown[j]] / (n2 * rl.scale[unknown[j]]);
     return r;
@@ -160,6 +166,12 @@ Equilibrium findEquilibrium(const Model& model, double t, const VecX& start,
     ++e.iterations;
     // Newton's step, least squares with the minimum norm where the Jacobian is singular (T 54).
     const MatX J = p.jacobian(e.y);
+    if (!J.allFinite()) {
+      e.message =
+          "the holding forces are not finite beside this configuration (a coordinate "
+          "singularity: a tether along the orbit normal has no pitch)";
+      return e;
+    }
     Eigen::CompleteOrthogonalDecomposition<MatX> cod(J);
     cod.setThreshold(kNeutralThreshold);
     e.neutral_directions = static_cast<int>(J.cols()) - static_cast<int>(cod.rank());

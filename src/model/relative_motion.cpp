@@ -167,7 +167,7 @@ VecX relativeRate(const Model& model, Workspace& ws, const RelativeLayout& rl,
   const VecX y = stateAt(model, rl, F, y0, z);
   VecX f(y.size());
   if (!evaluateDerivative(model, ws, t, y.data(), f.data()))
-    throw std::invalid_argument("linearize: the state is not finite");
+    throw std::invalid_argument("the state derivative is not finite at this state");
   const int nq = rl.nq;
   VecX zdot = VecX::Zero(z.size());
   const Mat3 Lt = F.L.transpose();

@@ -60,4 +60,17 @@ SystemSpec loneBody(double altitude_m) {
   return s;
 }
 
+SystemSpec lightTetherPendulum(double length_m) {
+  SystemSpec s = stss3(length_m, 0, FirstLinkMode::kPinned);
+  s.links[0].rigid.center_of_mass.setZero();
+  s.links[0].rigid.inertia_cm = Vec3(1e6, 1e6, 1e6).asDiagonal();
+  s.links[1].tether.density = 1e-6;
+  s.links[1].tether.damping = 0.0;
+  s.links[1].attachment = VectorProfile::constant(Vec3::Zero());
+  s.links[2].rigid.center_of_mass.setZero();
+  s.links[2].rigid.inertia_cm = Vec3(1, 1, 1).asDiagonal();
+  for (LinkSpec& l : s.links) l.initial = LinkInitial();
+  return s;
+}
+
 }  // namespace tethys::testing

@@ -198,6 +198,34 @@ TEST(Cli, ModesPrintsTheTableAndWritesModesJson) {
   EXPECT_FALSE(fs::exists(d / "bad"));
 }
 
+// `tethys equilibria`: the table with the stable equilibrium first, equilibria.json, and the
+// printed --set arguments start a run there; no equilibrium from a singular start: exit 3 and
+// nothing written.
+TEST(Cli, EquilibriaListsThemAndARunStartsThere) {
+  const fs::path d = freshDir("equilibria");
+  const std::string fig5 = (kScenarios / "stss-3body-stationkeeping.yaml").string();
+  const Invocation r = sh("equilibria " + fig5 + " -o " + d.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("#1 is stable"), std::string::npos) << r.out;
+  std::ifstream in(d / "equilibria.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  ASSERT_GT(j["equilibria"].size(), 3u);
+  const nlohmann::json& first = j["equilibria"][0];
+  EXPECT_TRUE(first["stable"].get<bool>());
+  std::string sets;
+  for (const auto& s : first["run_with"]) sets += " --set " + s.get<std::string>();
+  const Invocation run = sh("run " + fig5 + " --quiet -o " + (d / "run").string() + sets +
+                            " --set simulation.duration_orbits=0.1");
+  EXPECT_EQ(run.code, 0) << run.out;
+  const Invocation none =
+      sh("equilibria " + fig5 + " --starts 0 --set links.tether.initial.roll_deg=90 -o " +
+         (d / "none").string());
+  EXPECT_EQ(none.code, 3) << none.out;
+  EXPECT_NE(none.out.find("no equilibrium found"), std::string::npos) << none.out;
+  EXPECT_FALSE(fs::exists(d / "none"));
+  EXPECT_EQ(sh("equilibria " + fig5 + " --starts -1").code, 2);
+}
+
 TEST(Cli, PlotWritesTheFigures) {
   const fs::path d = freshDir("plot");
   ASSERT_EQ(sh("run " + (kScenarios / "stss-3body-deployment.yaml").string() + " -o " + d.string() +

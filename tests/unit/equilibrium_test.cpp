@@ -1,11 +1,16 @@
-// Relative equilibria in the local orbital frame (docs/theory.md 12.4).
+// Relative equilibria in the local orbital frame (docs/theory.md 12.4) against closed forms: a
+// rigid body's principal alignments and their stability, the light tether pendulum's four
+// in-plane equilibria, and Fig. 5's station: a run started at a stable equilibrium stays, one
+// started beside an unstable one leaves it at the linearization's growth rate.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 
 #include "../support/paper_systems.hpp"
+#include "../support/run_series.hpp"
 #include "tethys/modes.hpp"
+#include "tethys/orbit.hpp"
 #include "tethys/scenario.hpp"
 
 namespace tethys {
@@ -13,59 +18,207 @@ namespace {
 
 namespace fs = std::filesystem;
 
-Model fig5(const std::vector<std::string>& sets = {}) {
-  const fs::path file =
-      fs::path(TETHYS_SOURCE_DIR) / "scenarios" / "stss-3body-stationkeeping.yaml";
-  return compileScenario(loadScenario(file.string(), sets));
+double valueOf(const std::vector<std::pair<std::string, double>>& config, const std::string& n) {
+  for (const auto& [name, v] : config)
+    if (name == n) return v;
+  ADD_FAILURE() << "no coordinate " << n;
+  return NAN;
 }
 
-TEST(Equilibrium, Explore) {
-  const Model model = fig5();
+std::vector<VecX> startsFor(const Model& model, int count) {
   const VecX y0 = initialState(model);
   std::vector<VecX> starts = {y0};
-  for (VecX& s : randomStarts(model, 0.0, y0, 400, 1)) starts.push_back(s);
-  const EquilibriumSearch s = findEquilibria(model, 0.0, starts);
-  std::printf("distinct %zu, failed %d (best %.3g %s: %s)\n", s.distinct.size(), s.not_converged,
-              s.best_failure.residual, s.best_failure.worst.c_str(),
-              s.best_failure.message.c_str());
-  for (const DistinctEquilibrium& d : s.distinct) {
-    std::printf(
-        "from %d starts, residual %.2e after %d iterations, neutral %d, unstable %d "
-        "(max growth %.3e):",
-        d.starts, d.equilibrium.residual, d.equilibrium.iterations,
-        d.equilibrium.neutral_directions, d.unstable_modes, d.max_growth_rate);
-    for (const auto& [name, v] : configurationInOrbitalFrame(model, 0.0, d.equilibrium.y))
-      std::printf(" %s %.4f", name.c_str(),
-                  name.find("pitch") != std::string::npos ||
-                          name.find("roll") != std::string::npos ||
-                          name.find("yaw") != std::string::npos
-                      ? v / kDegToRad
-                      : v);
-    std::printf("\n");
-    const Linearization lin = linearize(model, 0.0, d.equilibrium.y);
-    for (const Mode& m : naturalModes(lin))
-      if (isGrowing(m, model.orbit.meanMotion()))
-        std::printf("   lambda/n = %.4e %+.4ei  dominant %s\n",
-                    m.eigenvalue.real() / model.orbit.meanMotion(),
-                    m.eigenvalue.imag() / model.orbit.meanMotion(),
-                    lin.participantName(m.dominant).c_str());
+  for (VecX& s : randomStarts(model, 0.0, y0, count, 7)) starts.push_back(std::move(s));
+  return starts;
+}
+
+// A pinned body with Fig. 5's station inertia (products included). Torque-free in L requires
+// the orbit normal (the body turns about it at n: omega x I omega = 0) and the local vertical
+// (the gravity-gradient torque 3 n^2 rhat x I rhat = 0) to be principal axes: the 24
+// rotations that put the principal axes on L's axes. Each is stable exactly where the
+// linearized Euler equations say (theory.md 12.3, in L's axes x radial, y track, z normal):
+// pitch Iy > Ix, and the roll-yaw quartic a s^4 + b s^2 + c with a, b, c > 0, b^2 > 4 a c.
+TEST(Equilibrium, RigidBodyEquilibriaAreThePrincipalAlignments) {
+  SystemSpec s = testing::loneBody(289e3);
+  s.orbit.first_link = FirstLinkMode::kPinned;
+  s.links[0].rigid.inertia_cm << 1091430, -8135, 328108, -8135, 8646050, 27116, 328108, 27116,
+      8286760;
+  const Model model = compile(s);
+  const Mat3 I = s.links[0].rigid.inertia_cm;
+  const EquilibriumSearch found = findEquilibria(model, 0.0, startsFor(model, 400));
+  EXPECT_EQ(found.distinct.size(), 24u);
+  int stable = 0;
+  for (const DistinctEquilibrium& d : found.distinct) {
+    const auto config = configurationInOrbitalFrame(model, 0.0, d.equilibrium.y);
+    const Mat3 R = rotation321(valueOf(config, "body.pitch"), valueOf(config, "body.roll"),
+                               valueOf(config, "body.yaw"));  // body axes in L
+    const Mat3 IL = R * I * R.transpose();
+    const double off = std::max({std::abs(IL(0, 1)), std::abs(IL(0, 2)), std::abs(IL(1, 2))});
+    EXPECT_LT(off / IL.norm(), 1e-9) << "not a principal alignment";
+    EXPECT_EQ(d.equilibrium.neutral_directions, 0);
+    const double Ix = IL(0, 0), Iy = IL(1, 1), Iz = IL(2, 2);
+    const double a = Ix * Iy, b = 4 * Ix * (Iz - Ix) + Iy * (Iz - Iy) + std::pow(Ix + Iy - Iz, 2),
+                 c = 4 * (Iz - Iy) * (Iz - Ix);
+    const bool closed_form_stable = Iy > Ix && b > 0 && c > 0 && b * b > 4 * a * c;
+    EXPECT_EQ(d.unstable_modes == 0, closed_form_stable)
+        << "Ix, Iy, Iz = " << Ix << ", " << Iy << ", " << Iz;
+    stable += closed_form_stable;
+  }
+  // (this inertia: the largest moment along the normal and the smallest along the vertical,
+  // with the axes' four signs)
+  EXPECT_EQ(stable, 4);
+}
+
+// The light pendulum of modes_test: in the orbiting frame the tip moves on a sphere of radius l
+// about the orbit point r0 in the potential U = -mu / rho - n^2 rho^2 / 2 (in plane, rho the
+// tip's distance from the Earth's centre, rho^2 = r0^2 + l^2 + 2 r0 l cos(theta)). dU/dtheta =
+// (mu / rho^2 - n^2 rho) drho/dtheta vanishes at theta = 0, 180 deg and where rho = r0:
+// cos(theta) = -l / (2 r0), just beyond +-90 deg. There U'' = -3 n^2 l^2 sin^2(theta), so the
+// in-plane motion grows at sqrt(3) n sin(theta) (the Coriolis force is along the tether).
+TEST(Equilibrium, TetherPendulumHasItsFourInPlaneEquilibria) {
+  const double l = 1000.0;
+  const Model model = compile(testing::lightTetherPendulum(l));
+  const double n = model.orbit.meanMotion(), r0 = model.orbit.semiMajorAxis();
+  const double beyond = std::acos(-l / (2.0 * r0));  // [rad] 90.0042 deg
+  const EquilibriumSearch found = findEquilibria(model, 0.0, startsFor(model, 60));
+  struct Expected {
+    double pitch;
+    bool stable;
+    bool seen = false;
+  };
+  Expected expected[4] = {{0.0, true}, {kPi, true}, {beyond, false}, {-beyond, false}};
+  for (const DistinctEquilibrium& d : found.distinct) {
+    const auto config = configurationInOrbitalFrame(model, 0.0, d.equilibrium.y);
+    const double pitch = valueOf(config, "tether.pitch"), roll = valueOf(config, "tether.roll");
+    EXPECT_EQ(d.equilibrium.neutral_directions, 6);  // (both spheres' attitudes)
+    if (std::abs(roll) > 1e-6) continue;             // (out of the plane: near roll +-90 deg)
+    bool matched = false;
+    for (Expected& e : expected)
+      if (std::abs(std::remainder(pitch - e.pitch, 2 * kPi)) < 1e-8) {
+        matched = e.seen = true;
+        EXPECT_EQ(d.unstable_modes == 0, e.stable) << "pitch " << pitch / kDegToRad;
+        if (!e.stable)
+          EXPECT_NEAR(d.max_growth_rate / (std::sqrt(3.0) * n * std::sin(beyond)), 1.0, 1e-6);
+      }
+    EXPECT_TRUE(matched) << "an in-plane equilibrium at pitch " << pitch / kDegToRad << " deg";
+  }
+  for (const Expected& e : expected) EXPECT_TRUE(e.seen) << e.pitch / kDegToRad;
+}
+
+fs::path fig5File() {
+  return fs::path(TETHYS_SOURCE_DIR) / "scenarios" / "stss-3body-stationkeeping.yaml";
+}
+
+// Fig. 5's station (the paper: "a new platform equilibrium"): `initial: equilibrium` from
+// start angles near the stable equilibrium that `tethys equilibria` lists first with the tether
+// up (station pitch 43.36, roll 3.12, yaw 131.58 deg): no growing mode, and a run of one orbit
+// started there stays there (the integrator's error excites the subsatellite's stiff pitch,
+// measured 1.4e-4 deg, and moves the station by 1e-10 deg).
+TEST(Equilibrium, Fig5StableEquilibriumHoldsInARun) {
+  const LoadedScenario sc = loadScenario(
+      fig5File().string(), {"initial=equilibrium", "links.station.initial.pitch_deg=45",
+                            "links.station.initial.roll_deg=3", "links.station.initial.yaw_deg=130",
+                            "simulation.duration_orbits=1", "simulation.output_interval_s=60"});
+  const Model model = compileScenario(sc);
+  const VecX y0 = scenarioInitialState(sc, model);
+  const double n = model.orbit.meanMotion();
+  for (const Mode& m : naturalModes(linearize(model, 0.0, y0))) EXPECT_FALSE(isGrowing(m, n));
+  const auto config = configurationInOrbitalFrame(model, 0.0, y0);
+  EXPECT_NEAR(valueOf(config, "station.pitch") / kDegToRad, 43.36, 0.01);
+  const testing::Series run = testing::runSeries(model, y0, sc.spec.simulation);
+  for (const char* c : {"station.pitch_deg", "station.roll_deg", "station.yaw_deg",
+                        "tether.pitch_deg", "tether.roll_deg", "subsatellite.pitch_deg"}) {
+    const std::vector<double>& v = run[c];
+    double worst = 0.0;
+    for (double x : v) worst = std::max(worst, std::abs(x - v.front()));
+    std::printf("%s: %.9f deg, largest change over an orbit %.2e deg\n", c, v.front(), worst);
+    EXPECT_LT(worst, std::string(c).rfind("subsatellite", 0) == 0 ? 1e-3 : 1e-7) << c;
   }
 }
 
-}  // namespace
-}  // namespace tethys
-namespace tethys {
-namespace {
-TEST(Equilibrium, ExploreFailures) {
-  const Model model = fig5();
+// Beside the unstable equilibrium that the scenario's own start converges to (station pitch
+// -4.30, roll 39.57, yaw 38.94 deg; one real eigenvalue pair +-0.788 n), a 1e-7 rad nudge grows
+// in the nonlinear run at the linearization's rate: the slope of log|deviation| between 6 and 10
+// e-folds (the neutral oscillations the nudge also starts are then below e^-6 of it, and the
+// deviation, 2e-3 rad at most, is still small) matches Re lambda within 1 %.
+TEST(Equilibrium, Fig5UnstableEquilibriumIsLeftAtItsGrowthRate) {
+  const LoadedScenario sc = loadScenario(
+      fig5File().string(),
+      {"initial=equilibrium", "simulation.duration_orbits=2.2", "simulation.output_interval_s=20"});
+  const Model model = compileScenario(sc);
+  VecX y0 = scenarioInitialState(sc, model);
+  double growth = 0.0;
+  int growing = 0;
+  for (const Mode& m : naturalModes(linearize(model, 0.0, y0)))
+    if (isGrowing(m, model.orbit.meanMotion())) growth = std::max(growth, m.growth_rate), ++growing;
+  ASSERT_EQ(growing, 1);
+  EXPECT_NEAR(growth / model.orbit.meanMotion(), 0.788, 0.001);
+  const VecX y_eq = y0;
+  const double* q = model.links[0].layout.attitude.of(y0.data());
+  const Quat nudged = Quat(q[0], q[1], q[2], q[3]) * Quat(Eigen::AngleAxisd(1e-7, Vec3::UnitY()));
+  double* qy = model.links[0].layout.attitude.of(y0.data());
+  qy[0] = nudged.w(), qy[1] = nudged.x(), qy[2] = nudged.y(), qy[3] = nudged.z();
+  const testing::Series run = testing::runSeries(model, y0, sc.spec.simulation);
+  const std::vector<double>& t = run["time_s"];
+  std::vector<double> dev;  // the station's angles' distance from the equilibrium [deg]
+  for (size_t i = 0; i < t.size(); ++i)
+    dev.push_back(std::hypot(run["station.pitch_deg"][i] - run["station.pitch_deg"][0],
+                             run["station.roll_deg"][i] - run["station.roll_deg"][0],
+                             run["station.yaw_deg"][i] - run["station.yaw_deg"][0]));
+  // Least-squares slope of log(dev) over t in [4, 8] / growth.
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int m = 0;
+  for (size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= 6.0 / growth && t[i] <= 10.0 / growth && dev[i] > 0) {
+      const double x = t[i], yv = std::log(dev[i]);
+      sx += x, sy += yv, sxx += x * x, sxy += x * yv, ++m;
+    }
+  ASSERT_GT(m, 10);
+  const double slope = (m * sxy - sx * sy) / (m * sxx - sx * sx);
+  std::printf("growth: linearization %.6e 1/s, nonlinear run %.6e 1/s (ratio %.5f)\n", growth,
+              slope, slope / growth);
+  EXPECT_NEAR(slope / growth, 1.0, 0.01);
+}
+
+// A start that does not converge says so, with its residual, and a scenario that asks for an
+// equilibrium it cannot reach is refused at the key that asked.
+TEST(Equilibrium, NonConvergingStartsSaySo) {
+  const Model model = compile(testing::lightTetherPendulum(1000.0));
   const VecX y0 = initialState(model);
-  int k = 0;
-  for (VecX& s : randomStarts(model, 0.0, y0, 400, 1)) {
-    const Equilibrium e = findEquilibrium(model, 0.0, s);
-    if (!e.converged && k++ < 40)
-      std::printf("fail: %.2e %s it %d: %s\n", e.residual, e.worst.c_str(), e.iterations,
-                  e.message.substr(0, 30).c_str());
+  EquilibriumOptions few;
+  few.max_iterations = 1;
+  VecX start = y0;
+  start[model.links[1].layout.attitude.start] = 1.0;  // pitch 57 deg: more than one step away
+  const Equilibrium e = findEquilibrium(model, 0.0, start, few);
+  EXPECT_FALSE(e.converged);
+  EXPECT_GT(e.residual, few.tolerance);
+  EXPECT_EQ(e.worst, "tether.pitch_rate");
+  EXPECT_NE(e.message.find("no convergence in 1 iterations"), std::string::npos) << e.message;
+  EXPECT_THROW(findEquilibrium(model, 0.0, y0.head(3)), std::invalid_argument);
+  EquilibriumOptions bad;
+  bad.solve_links = {true};
+  EXPECT_THROW(findEquilibrium(model, 0.0, y0, bad), std::invalid_argument);
+  bad.solve_links.clear();
+  bad.tolerance = NAN;
+  EXPECT_THROW(findEquilibrium(model, 0.0, y0, bad), std::invalid_argument);
+  // The tether along the orbit normal (roll 90 deg): its pitch is not defined there, and the
+  // scenario is refused with the residual at links.tether.initial.
+  try {
+    const LoadedScenario sc =
+        loadScenario(fig5File().string(),
+                     {"links.tether.initial.equilibrium=true", "links.tether.initial.roll_deg=90",
+                      "links.tether.initial.pitch_deg=0"});
+    const Model m = compileScenario(sc);
+    const VecX y = scenarioInitialState(sc, m);
+    ADD_FAILURE() << "accepted";
+  } catch (const ScenarioError& err) {
+    const std::string what = err.what();
+    std::printf("refused: %s\n", what.c_str());
+    EXPECT_NE(what.find("stss-3body-stationkeeping.yaml:"), std::string::npos) << what;
+    EXPECT_NE(what.find("no relative equilibrium"), std::string::npos) << what;
+    EXPECT_NE(what.find("residual"), std::string::npos) << what;
   }
 }
+
 }  // namespace
 }  // namespace tethys

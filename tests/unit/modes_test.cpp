@@ -98,18 +98,7 @@ TEST(Modes, FreeBodyOrbitsInHillsFrameAtTheMeanMotion) {
 //   pitch: w_p^2 = n^2 (r0 / l) (1 - (r0 / (r0 + l))^3)   (3 n^2 (1 - 2 l / r0 + ...))
 //   roll:  w_r^2 = n^2 + w_p^2                            (4 n^2 (...))
 TEST(Modes, TetherPendulumMatchesTheExactPotential) {
-  SystemSpec s = testing::stss3(1000.0, 0, FirstLinkMode::kPinned);
-  s.links[0].rigid.center_of_mass.setZero();
-  s.links[0].rigid.inertia_cm = Vec3(1e6, 1e6, 1e6).asDiagonal();
-  s.links[1].tether.density = 1e-6;
-  s.links[1].tether.damping = 0.0;
-  s.links[1].attachment = VectorProfile::constant(Vec3::Zero());
-  s.links[1].initial = LinkInitial();
-  s.links[2].rigid.center_of_mass.setZero();
-  s.links[2].rigid.inertia_cm = Vec3(1, 1, 1).asDiagonal();
-  s.links[2].initial = LinkInitial();
-  s.links[0].initial = LinkInitial();
-  const Model model = compile(s);
+  const Model model = compile(testing::lightTetherPendulum(1000.0));
   const double n = model.orbit.meanMotion(), r0 = model.orbit.semiMajorAxis(), l = 1000.0;
   const Linearization lin = linearize(model, 0.0, initialState(model));
   const std::vector<Mode> modes = naturalModes(lin);
