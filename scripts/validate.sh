@@ -23,6 +23,15 @@ for s in stss-3body-stationkeeping stss-3body-deployment stss-5body-deployment b
          oedipus-spin stss-3body-retrieval; do
   run "$s" "scenarios/$s.yaml"
 done
+# Fig. 5's relative equilibria (docs/theory.md 12.4) and a run started at the first (stable) one.
+$T equilibria scenarios/stss-3body-stationkeeping.yaml -o "$W/fig5-equilibria" > "$W/fig5-equilibria.txt"
+# (the first stable one with the tether up, above the station)
+mapfile -t EQ_SETS < <(/usr/bin/python3 -c 'import json, sys
+eq = json.load(open(sys.argv[1]))["equilibria"]
+up = [e for e in eq if e["stable"] and abs(e["configuration"]["tether.pitch_deg"]) < 90]
+for s in up[0]["run_with"]:
+    print("--set"); print(s)' "$W/fig5-equilibria/equilibria.json")
+run fig5-at-equilibrium scenarios/stss-3body-stationkeeping.yaml "${EQ_SETS[@]}"
 # Controlled reels and attachments (docs/theory.md 5.1-5.4), a small sweep of the retrieval law's
 # gains, and the libration without the attachment drive.
 for s in stss-3body-controlled-retrieval stss-3body-tension-deployment offset-control-libration; do

@@ -132,6 +132,35 @@ def environment_scenarios(runs, figdir, w):
     w("![edt-deorbit environment](validation/edt-deorbit-environment.png)\n")
 
 
+def fig5_equilibria(runs):
+    """The table row of Fig. 5's relative equilibria (tethys equilibria) and the run started at
+    the first stable one with the tether up (the one validate.sh runs): its tilt (the station's smallest-inertia axis from the local
+    vertical) and how far the run moves."""
+    import yaml
+    with open(os.path.join(runs, "fig5-equilibria", "equilibria.json")) as f:
+        eq = json.load(f)
+    up = [e for e in eq["equilibria"] if e["stable"] and abs(e["configuration"]["tether.pitch_deg"]) < 90]
+    cfg = up[0]["configuration"]
+    stable = sum(e["stable"] for e in eq["equilibria"])
+    with open("scenarios/stss-3body-stationkeeping.yaml") as f:
+        inertia = np.array(yaml.safe_load(f)["links"][0]["rigid"]["inertia_kgm2"], float)
+    p, r, y = (math.radians(cfg[f"station.{a}_deg"]) for a in ("pitch", "roll", "yaw"))
+    Rz = np.array([[math.cos(p), -math.sin(p), 0], [math.sin(p), math.cos(p), 0], [0, 0, 1]])
+    Ry = np.array([[math.cos(r), 0, math.sin(r)], [0, 1, 0], [-math.sin(r), 0, math.cos(r)]])
+    Rx = np.array([[1, 0, 0], [0, math.cos(y), -math.sin(y)], [0, math.sin(y), math.cos(y)]])
+    axis = (Rz @ Ry @ Rx) @ np.linalg.eigh(inertia)[1][:, 0]  # smallest moment's axis in L
+    tilt = math.degrees(math.acos(abs(axis[0])))
+    c, _ = load(os.path.join(runs, "fig5-at-equilibrium"))
+    moved = max(np.ptp(c[f"station.{a}_deg"]) for a in ("pitch", "roll", "yaw"))
+    return (f"| (the same, by `tethys equilibria`: Newton from {eq['starts']} starts) | "
+            f"{len(eq['equilibria'])} distinct equilibria, {stable} stable; the stable one with the "
+            f"tether up has the station at pitch {cfg['station.pitch_deg']:.2f}, roll "
+            f"{cfg['station.roll_deg']:.2f}, yaw {cfg['station.yaw_deg']:.2f} deg: its smallest-inertia "
+            f"axis {tilt:.1f} deg from the local vertical, held there by the tether's pull at the "
+            f"(1, 1, 1) m offset; a 4-orbit run started there moves the station by {moved:.1e} deg | "
+            f"{'agrees' if abs(tilt - 30) < 5 else 'differs: a stable equilibrium exists, tilted by %.0f deg, not about 30' % tilt} |")
+
+
 def main():
     runs, docs = sys.argv[1], sys.argv[2]
     figdir = os.path.join(docs, "validation")
@@ -168,6 +197,7 @@ def main():
     w(f"| a new platform equilibrium near +-30 deg | mean over the last orbit: pitch {pm:.1f}, roll {rm:.1f} deg "
       f"(still swinging +-{np.ptp(c['station.pitch_deg'][last]) / 2:.0f} deg) | "
       f"{'partly: the station has not settled in 4 orbits' if abs(abs(pm) - 30) > 10 else 'agrees'} |")
+    w(fig5_equilibria(runs))
     ta = np.abs(c["tether.pitch_deg"]).max()
     tp = period(t, c["tether.pitch_deg"])
     w(f"| the tether libration is unaffected by the platform and subsatellite | pitch amplitude {ta:.2f} deg "
