@@ -37,6 +37,8 @@ constexpr double kNeutralTilt = 1e-3;
 // delta of A splits a double zero (a neutral direction) into +-sqrt(delta), and the columns'
 // 1e-10 n^2 gives 1e-5 n (T 55).
 constexpr double kNeutralEigenvalue = 1e-4;
+// The Newton step's numerical rank: singular values below this of the largest are rounding.
+constexpr double kRankThreshold = 1e-13;
 // Two equilibria are one when no coordinate differs by more than this of its size (T 55).
 constexpr double kSameConfiguration = 1e-6;
 
@@ -172,9 +174,10 @@ Equilibrium findEquilibrium(const Model& model, double t, const VecX& start,
           "singularity: a tether along the orbit normal has no pitch)";
       return e;
     }
+    // (rank to the rounding only: the stiffnesses span many decades, 1e9 n^2 for a second
+    // longitudinal mode beside n^2 for an attitude, and a coarser cut drops real directions)
     Eigen::CompleteOrthogonalDecomposition<MatX> cod(J);
-    cod.setThreshold(kNeutralThreshold);
-    e.neutral_directions = static_cast<int>(J.cols()) - static_cast<int>(cod.rank());
+    cod.setThreshold(kRankThreshold);
     VecX u = cod.solve(-r);
     // Converged as well when the full step is below the coordinates' resolution and the linear
     // model accounts for the residual: what is left is the holding forces' rounding (T 54).

@@ -5,7 +5,13 @@
 
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
+#include <random>
+
 #include "../support/paper_systems.hpp"
+#include "../support/random_chain.hpp"
+#include "model/relative_motion.hpp"
+#include "tethys/dynamics.hpp"
 #include "tethys/modes.hpp"
 
 namespace tethys {
@@ -114,6 +120,60 @@ TEST(Modes, TetherPendulumMatchesTheExactPotential) {
   EXPECT_GT(pitch.participation[pitch.dominant], 0.5);
   for (const Mode* m : {&pitch, &roll})
     EXPECT_LT(std::abs(m->eigenvalue.real()), 1e-8 * std::abs(m->eigenvalue));
+}
+
+// A conservative chain (Fig. 5's system, 1 mode per direction, no damping) at a relative
+// equilibrium: the linearized motion is Hamiltonian (gyroscopic in the rotating frame), so its
+// spectrum is symmetric about the imaginary axis: -conj(lambda) is an eigenvalue with lambda,
+// measured to 1e-8 of max(|lambda|, n) (1.8e-9). And A's central differences (T 51, error
+// O(h^2)) against a fourth-order difference with the same steps (error O(h^4)): they differ by
+// the rounding of the derivative, about 1e-10 of a column's entries on this system (the
+// residual floor of theory.md 12.4), over the step 6e-6: 1.7e-5 of each column's largest entry
+// (or 1e-6 of A's largest); measured 5.6e-6, the truncation (h^2 ~ 4e-11) far below.
+TEST(Modes, ConservativeSpectrumIsSymmetricAndTheJacobianMatchesAFourthOrderDifference) {
+  SystemSpec s = testing::stss3(20000.0, 1, FirstLinkMode::kPinned);
+  s.links[1].tether.damping = 0.0;
+  const Model model = compile(s);
+  const double n = model.orbit.meanMotion();
+  const Equilibrium e = findEquilibrium(model, 0.0, initialState(model));
+  ASSERT_TRUE(e.converged) << e.message << " " << e.residual << " " << e.worst << " "
+                           << e.iterations;
+  const Linearization lin = linearize(model, 0.0, e.y);
+  const Eigen::VectorXcd lambda = Eigen::EigenSolver<MatX>(lin.A).eigenvalues();
+  double worst = 0.0;
+  for (Eigen::Index i = 0; i < lambda.size(); ++i) {
+    double nearest = INFINITY;
+    for (Eigen::Index j = 0; j < lambda.size(); ++j)
+      nearest = std::min(nearest, std::abs(lambda[j] + std::conj(lambda[i])));
+    worst = std::max(worst, nearest / std::max(std::abs(lambda[i]), n));
+  }
+  std::printf("%zd eigenvalues, largest |lambda| %.3g n; spectrum symmetric to %.2e\n",
+              lambda.size(), lambda.cwiseAbs().maxCoeff() / n, worst);
+  EXPECT_LT(worst, 1e-8);
+  // The fourth-order difference of each column through the same relative coordinates.
+  Workspace ws(model);
+  computePositions(model, ws, 0.0, e.y.data());
+  const detail::OrbitalFrame F = detail::orbitalFrameAt(ws.orbit_state);
+  const detail::RelativeLayout rl = detail::relativeLayout(model, e.y, n);
+  const int nz = static_cast<int>(lin.A.cols());
+  double column_error = 0.0;
+  // (a column of a nearly neutral direction is all differences' noise: measured against 1e-6
+  // of A's largest entry instead)
+  const double floor = 1e-6 * lin.A.cwiseAbs().maxCoeff();
+  for (int i = 0; i < nz; ++i) {
+    const double h = 6e-6 * rl.scale[i];
+    VecX z = VecX::Zero(nz);
+    const auto at = [&](double step) {
+      z[i] = step;
+      return detail::relativeRate(model, ws, rl, F, 0.0, e.y, z);
+    };
+    const VecX col = (8.0 * (at(h) - at(-h)) - (at(2 * h) - at(-2 * h))) / (12.0 * h);
+    column_error = std::max(column_error, (col - lin.A.col(i)).cwiseAbs().maxCoeff() /
+                                              std::max(col.cwiseAbs().maxCoeff(), floor));
+  }
+  std::printf("central against fourth-order differences: %.2e of each column's largest entry\n",
+              column_error);
+  EXPECT_LT(column_error, 1.7e-5);
 }
 
 TEST(Modes, BadStatesAreRefused) {
