@@ -64,8 +64,8 @@ struct EquilibriumOptions {
   int max_iterations = 50;
   /// Converged when every solved coordinate's acceleration relative to L is below this times
   /// n^2 and the coordinate's size (a radian, or 1e-3 of a tether's length for a mode), or when
-  /// Newton's step is below 1e-10 of every size (the residual is then rounding: measured up to
-  /// 2e-10 on Fig. 5's system) (T 54).
+  /// Newton's step is below 1e-9 of every size (the residual is then rounding: measured up to
+  /// 2e-10 on Fig. 5's system, 1.3e-8 on a stiff random chain) (T 54).
   double tolerance = 1e-9;
 };
 

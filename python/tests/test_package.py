@@ -265,8 +265,9 @@ def test_equilibria_are_the_cli_s():
         e for e in found["equilibria"]
         if e["unstable_modes"] == 0 and abs(e["configuration"]["tether.pitch"]) < 1e-3
     ]
-    assert len(stable_up) == 1
-    assert abs(math.degrees(stable_up[0]["configuration"]["station.pitch"]) - 43.360) < 0.001
+    assert stable_up  # (and its mirror image, station pitch -43.36 deg, where found)
+    for e in stable_up:
+        assert abs(abs(math.degrees(e["configuration"]["station.pitch"])) - 43.360) < 0.001
     lin = model.modes(0.0, stable_up[0]["y"])
     n2 = (2 * math.pi / model.orbit_period_s) ** 2
     assert max(abs(r) for r in lin["rates"][lin["nq"]:]) < 1e-6 * n2

@@ -19,13 +19,19 @@ using detail::RelativeLayout;
 namespace {
 
 // Newton's settings (T 54). The Jacobian's columns are central differences with the
-// linearization's steps (T 52); a step is at most half a coordinate's size (half a radian), and
-// is halved until the residual's norm falls.
+// linearization's steps (T 52); a step is at most half a coordinate's size (half a radian).
 constexpr double kDifferenceFraction = 6e-6;
 constexpr double kLargestStep = 0.5;
-// The coordinates' resolution: a step below this (of each coordinate's size) is rounding.
-constexpr double kStepTolerance = 1e-10;
-constexpr int kLineSearchHalvings = 30;
+// Levenberg-Marquardt's damping mu (relative to each column's squared norm) after Newton's step
+// fails: its first value, raised 4 times at each failure, and where it gives up (the step is
+// then 1e-10 of Newton's: no step lowers |r|).
+constexpr double kFirstDamping = 1e-6, kLargestDamping = 1e10;
+constexpr int kNewtonHalvings = 30;
+// Newton's step's numerical rank: singular values below this of the largest are rounding.
+constexpr double kRankThreshold = 1e-13;
+// The coordinates' resolution: a Newton step below this (of each coordinate's size) is the
+// residual's rounding (measured: 2.6e-10 on a stiff random chain, T 54).
+constexpr double kStepTolerance = 1e-9;
 // A direction whose holding forces change by less than this (relative to the largest) is
 // neutral: rounding, not stiffness (the columns carry about 1e-10 of noise).
 constexpr double kNeutralThreshold = 1e-8;
@@ -37,8 +43,6 @@ constexpr double kNeutralTilt = 1e-3;
 // delta of A splits a double zero (a neutral direction) into +-sqrt(delta), and the columns'
 // 1e-10 n^2 gives 1e-5 n (T 55).
 constexpr double kNeutralEigenvalue = 1e-4;
-// The Newton step's numerical rank: singular values below this of the largest are rounding.
-constexpr double kRankThreshold = 1e-13;
 // Two equilibria are one when no coordinate differs by more than this of its size (T 55).
 constexpr double kSameConfiguration = 1e-6;
 
@@ -53,7 +57,9 @@ struct Problem {
   double n2;                 // n^2 [1/s^2]
   mutable Workspace ws;
 
-  Problem(const Model& m, double time, const VecX& y, const std::vector<bool>& solve)
+  // The solved links' configuration coordinates, or only their longitudinal modes.
+  Problem(const Model& m, double time, const VecX& y, const std::vector<bool>& solve,
+          bool longitudinal_only = false)
       : model(m), t(time), ws(m) {
     computePositions(model, ws, t, y.data());  // (the reference orbit at t)
     F = detail::orbitalFrameAt(ws.orbit_state);
@@ -62,7 +68,9 @@ struct Problem {
     rl = detail::relativeLayout(model, y, n);
     links = solve.empty() ? std::vector<bool>(model.numLinks(), true) : solve;
     for (int i = 0; i < rl.nq; ++i)
-      if (links[rl.link[i]]) unknown.push_back(i);
+      if (links[rl.link[i]] &&
+          (!longitudinal_only || rl.names[i].find(".long") != std::string::npos))
+        unknown.push_back(i);
   }
 
   // The scaled accelerations of the unknowns at y (at rest in L): zddot_i / (n^2 s_i).
@@ -144,69 +152,105 @@ bool isGrowing(const Mode& mode, double n) {
          mode.growth_rate > 1e-8 * std::max(n, std::abs(mode.eigenvalue));
 }
 
-Equilibrium findEquilibrium(const Model& model, double t, const VecX& start,
-                            const EquilibriumOptions& options) {
-  check(model, start, options);
-  const Problem p(model, t, start, options.solve_links);
-  Equilibrium e;
-  e.y = detail::atRestInOrbitalFrame(model, p.F, start, p.links);
+namespace {
+
+// Newton's iteration from y (at rest) on the problem's unknowns; e.iterations counts on.
+void iterate(const Problem& p, const EquilibriumOptions& options, Equilibrium& e) {
+  e.converged = false;
+  e.message.clear();
   VecX r = p.residual(e.y, VecX::Zero(2 * p.rl.nq + p.rl.na));
+  const int last = e.iterations + options.max_iterations;
   for (;;) {
     e.residual = largest(p, r, e.worst);
     if (!std::isfinite(e.residual)) {
       e.message = "the holding forces are not finite at this configuration";
-      return e;
+      return;
     }
     if (e.residual <= options.tolerance) {
       e.converged = true;
       break;
     }
-    if (e.iterations == options.max_iterations) {
+    if (e.iterations == last) {
       e.message = "no convergence in " + std::to_string(options.max_iterations) + " iterations";
-      return e;
+      return;
     }
     ++e.iterations;
-    // Newton's step, least squares with the minimum norm where the Jacobian is singular (T 54).
+    // Newton's step u = -J^+ r (least squares, rank to the rounding), at most half a size per
+    // coordinate, halved up to 30 times until it lowers |r|_2; if none does, Levenberg-Marquardt's:
+    // the least squares of [J; sqrt(mu) D] u = [-r; 0] with D the column norms of J (Marquardt's
+    // scaling, each coordinate damped by its own stiffness) and mu raised from 1e-6 until a step
+    // lowers |r|_2: a direction J hardly sees (a string's transverse modes before the tether is
+    // stretched) then gets no large step (T 54).
     const MatX J = p.jacobian(e.y);
     if (!J.allFinite()) {
       e.message =
           "the holding forces are not finite beside this configuration (a coordinate "
           "singularity: a tether along the orbit normal has no pitch)";
-      return e;
+      return;
     }
-    // (rank to the rounding only: the stiffnesses span many decades, 1e9 n^2 for a second
-    // longitudinal mode beside n^2 for an attitude, and a coarser cut drops real directions)
+    const int m = static_cast<int>(J.cols());
+    VecX D = J.colwise().norm().transpose();
+    for (int j = 0; j < m; ++j)
+      if (!(D[j] > 0.0)) D[j] = 1.0;  // (a column of zeros: a neutral direction)
+    const double norm0 = r.norm();
     Eigen::CompleteOrthogonalDecomposition<MatX> cod(J);
     cod.setThreshold(kRankThreshold);
-    VecX u = cod.solve(-r);
-    // Converged as well when the full step is below the coordinates' resolution and the linear
+    const VecX newton = cod.solve(-r);
+    // Converged as well when Newton's step is below the coordinates' resolution and the linear
     // model accounts for the residual: what is left is the holding forces' rounding (T 54).
-    if (u.cwiseAbs().maxCoeff() <= kStepTolerance && (r + J * u).norm() <= 0.1 * r.norm()) {
+    if (newton.cwiseAbs().maxCoeff() <= kStepTolerance && (r + J * newton).norm() <= 0.1 * norm0) {
       e.converged = true;
       break;
     }
-    const double big = u.cwiseAbs().maxCoeff();
-    if (big > kLargestStep) u *= kLargestStep / big;
-    const double norm0 = r.norm();
     bool accepted = false;
-    for (int halving = 0; halving <= kLineSearchHalvings && !accepted; ++halving) {
+    double damping = 0.0;
+    int halvings = 0;  // of Newton's step
+    while (!accepted) {
+      VecX u = newton;
+      if (damping > 0.0) {
+        MatX augmented(2 * m, m);
+        augmented << J, (std::sqrt(damping) * D).asDiagonal().toDenseMatrix();
+        VecX rhs = VecX::Zero(2 * m);
+        rhs.head(m) = -r;
+        u = augmented.colPivHouseholderQr().solve(rhs);
+      }
+      const double big = u.cwiseAbs().maxCoeff();
+      if (big > kLargestStep) u *= kLargestStep / big;
+      if (damping == 0.0) u *= std::ldexp(1.0, -halvings);
       const VecX y_try = p.moved(e.y, u);
       const VecX r_try = p.residual(y_try, VecX::Zero(2 * p.rl.nq + p.rl.na));
       if (r_try.allFinite() && r_try.norm() < norm0) {
         e.y = y_try;
         r = r_try;
         accepted = true;
+      } else if (damping == 0.0 && halvings < kNewtonHalvings) {
+        ++halvings;
+      } else if ((damping = damping == 0.0 ? kFirstDamping : 4.0 * damping) > kLargestDamping) {
+        e.message =
+            "no step lowers the residual (a minimum of the residual that is not an "
+            "equilibrium, or the residual's rounding)";
+        return;
       }
-      u *= 0.5;
-    }
-    if (!accepted) {
-      e.residual = largest(p, r, e.worst);
-      e.message =
-          "no step along Newton's direction lowers the residual (a minimum of the "
-          "residual that is not an equilibrium, or the residual's rounding)";
-      return e;
     }
   }
+}
+
+}  // namespace
+
+Equilibrium findEquilibrium(const Model& model, double t, const VecX& start,
+                            const EquilibriumOptions& options) {
+  check(model, start, options);
+  const Problem p(model, t, start, options.solve_links);
+  Equilibrium e;
+  e.y = detail::atRestInOrbitalFrame(model, p.F, start, p.links);
+  // First the longitudinal modes alone (T 54): far from its stretch a tether's tension couples
+  // every attitude it pulls on with a stiffness of EA/l times the lever squared, so nonlinearly
+  // that Newton's step on everything at once need not lower the residual. Then everything,
+  // from wherever the first phase got to.
+  const Problem stretch(model, t, start, options.solve_links, true);
+  if (!stretch.unknown.empty()) iterate(stretch, options, e);
+  iterate(p, options, e);
+  if (!e.converged) return e;
   // The neutral directions at the solution (the last Jacobian is one step old).
   e.neutral_directions = static_cast<int>(neutralBasis(p, e.y).cols());
   return e;

@@ -6,8 +6,10 @@
 
 #include <cmath>
 #include <filesystem>
+#include <random>
 
 #include "../support/paper_systems.hpp"
+#include "../support/random_chain.hpp"
 #include "../support/run_series.hpp"
 #include "tethys/modes.hpp"
 #include "tethys/orbit.hpp"
@@ -103,6 +105,26 @@ TEST(Equilibrium, TetherPendulumHasItsFourInPlaneEquilibria) {
     EXPECT_TRUE(matched) << "an in-plane equilibrium at pitch " << pitch / kDegToRad << " deg";
   }
   for (const Expected& e : expected) EXPECT_TRUE(e.seen) << e.pitch / kDegToRad;
+}
+
+// A random 5-link chain (bodies with products of inertia and centres of mass 2 m off their
+// joints, tethers of 50-500 m with 2 modes per direction) from everything along the local
+// vertical and unstretched: its stiffnesses span 1e9 (a short tether's second longitudinal mode
+// against an attitude), and only the longitudinal phase first (T 54) lets Newton converge.
+TEST(Equilibrium, StiffRandomChainConverges) {
+  std::mt19937 rng(11);
+  SystemSpec s = testing::constantChain(rng, 5, 2);
+  s.orbit.first_link = FirstLinkMode::kPinned;
+  s.orbit.eccentricity = 0.0;  // (on an elliptic orbit nothing is at rest in L)
+  for (LinkSpec& l : s.links) l.initial = LinkInitial();
+  const Model model = compile(s);
+  const Equilibrium e = findEquilibrium(model, 0.0, initialState(model));
+  std::printf("%d iterations, residual %.2e (%s)\n", e.iterations, e.residual, e.worst.c_str());
+  EXPECT_TRUE(e.converged) << e.message;
+  const Linearization lin = linearize(model, 0.0, e.y);
+  const double n = model.orbit.meanMotion();
+  for (int i = lin.nq; i < 2 * lin.nq; ++i)  // (accelerations relative to L: per rad or m)
+    EXPECT_LT(std::abs(lin.rates[i]), 1e-6 * n * n) << lin.names[i];
 }
 
 fs::path fig5File() {

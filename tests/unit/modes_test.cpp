@@ -122,7 +122,7 @@ TEST(Modes, TetherPendulumMatchesTheExactPotential) {
     EXPECT_LT(std::abs(m->eigenvalue.real()), 1e-8 * std::abs(m->eigenvalue));
 }
 
-// A conservative chain (Fig. 5's system, 1 mode per direction, no damping) at a relative
+// A conservative chain (Fig. 5's system, 2 modes per direction, no damping) at a relative
 // equilibrium: the linearized motion is Hamiltonian (gyroscopic in the rotating frame), so its
 // spectrum is symmetric about the imaginary axis: -conj(lambda) is an eigenvalue with lambda,
 // measured to 1e-8 of max(|lambda|, n) (1.8e-9). And A's central differences (T 51, error
@@ -131,7 +131,7 @@ TEST(Modes, TetherPendulumMatchesTheExactPotential) {
 // residual floor of theory.md 12.4), over the step 6e-6: 1.7e-5 of each column's largest entry
 // (or 1e-6 of A's largest); measured 5.6e-6, the truncation (h^2 ~ 4e-11) far below.
 TEST(Modes, ConservativeSpectrumIsSymmetricAndTheJacobianMatchesAFourthOrderDifference) {
-  SystemSpec s = testing::stss3(20000.0, 1, FirstLinkMode::kPinned);
+  SystemSpec s = testing::stss3(20000.0, 2, FirstLinkMode::kPinned);
   s.links[1].tether.damping = 0.0;
   const Model model = compile(s);
   const double n = model.orbit.meanMotion();
