@@ -103,7 +103,8 @@ if(TETHYS_BUILD_APP)
   add_executable(tethys_app apps/tethys/main.cpp apps/tethys/run_command.cpp
     apps/tethys/check_command.cpp apps/tethys/plot_command.cpp apps/tethys/prepare.cpp
     apps/tethys/modes_command.cpp
-    apps/tethys/equilibria_command.cpp)
+    apps/tethys/equilibria_command.cpp
+    apps/tethys/modes_sweep.cpp)
   set_target_properties(tethys_app PROPERTIES OUTPUT_NAME tethys)
   target_link_libraries(tethys_app PRIVATE tethys::tethys tethys_run_io CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_definitions(tethys_app PRIVATE TETHYS_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

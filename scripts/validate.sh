@@ -32,6 +32,9 @@ up = [e for e in eq if e["stable"] and abs(e["configuration"]["tether.pitch_deg"
 for s in up[0]["run_with"]:
     print("--set"); print(s)' "$W/fig5-equilibria/equilibria.json")
 run fig5-at-equilibrium scenarios/stss-3body-stationkeeping.yaml "${EQ_SETS[@]}"
+# Fig. 6's frequencies against the frozen tether length.
+$T modes scenarios/stss-3body-deployment.yaml --length-sweep tether:200:20000:30 \
+  -o "$W/fig6-sweep" > "$W/fig6-sweep.txt"
 # Controlled reels and attachments (docs/theory.md 5.1-5.4), a small sweep of the retrieval law's
 # gains, and the libration without the attachment drive.
 for s in stss-3body-controlled-retrieval stss-3body-tension-deployment offset-control-libration; do

@@ -161,6 +161,27 @@ def fig5_equilibria(runs):
             f"{'agrees' if abs(tilt - 30) < 5 else 'differs: a stable equilibrium exists, tilted by %.0f deg, not about 30' % tilt} |")
 
 
+def fig6_frequencies(runs, figdir, w):
+    """Fig. 6's tether frozen at 30 lengths (tethys modes --length-sweep): the figure, and the
+    first longitudinal frequency against the spring of the linear mode."""
+    import csv
+    path = os.path.join(runs, "fig6-sweep", "modes_vs_length.csv")
+    with open(path) as f:
+        rows = [r for r in csv.DictReader(f) if r["dominant"] == "tether.long1"]
+    worst = max(abs(float(r["frequency_rad_s"]) / math.sqrt(
+        61645.0 / (float(r["length_m"]) * (500.0 + 0.0049 * float(r["length_m"]) / 3.0))) - 1.0)
+        for r in rows)
+    shutil.copy(os.path.join(runs, "fig6-sweep", "frequencies_vs_length.png"),
+                os.path.join(figdir, "stss-3body-deployment-frequencies.png"))
+    w("Natural frequencies against the frozen tether length (`tethys modes --length-sweep "
+      "tether:200:20000:30`, each length at its relative equilibrium, docs/theory.md 12.4): the "
+      f"first longitudinal mode within {worst:.1e} of the spring sqrt(EA / (l (m_tip + rho l / 3))) "
+      f"at all {len(rows)} lengths (the gravity gradient's stiffening); the transverse string modes "
+      "fall as l^-1/2 (tension ~ 3 n^2 l m_tip), the subsatellite's rotation under the tension rises as "
+      "l^1/2, the libration stays at 1.73 n (pitch) and 2.00 n (roll).\n")
+    w("![stss-3body-deployment frequencies](validation/stss-3body-deployment-frequencies.png)\n")
+
+
 def main():
     runs, docs = sys.argv[1], sys.argv[2]
     figdir = os.path.join(docs, "validation")
@@ -247,6 +268,7 @@ def main():
     w(f"| total mass conserved (the station carries the stowed tether) | {c['mass_kg'].min():.3f} .. "
       f"{c['mass_kg'].max():.3f} kg | agrees |\n")
     figs("stss-3body-deployment")
+    fig6_frequencies(runs, figdir, w)
 
     # Fig. 7
     c, s = load(os.path.join(runs, "stss-5body-deployment"))

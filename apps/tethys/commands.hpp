@@ -33,9 +33,16 @@ int runCommand(const std::string& scenario, std::string out_dir,
 int checkCommand(const std::string& scenario, const std::vector<std::string>& sets);
 int plotCommand(const std::string& dir);
 int modesCommand(const std::string& scenario, const std::string& out_dir,
-                 const std::vector<std::string>& sets);
+                 const std::vector<std::string>& sets, bool figure);
+int modesSweepCommand(const std::string& scenario, const std::string& out_dir,
+                      const std::vector<std::string>& sets, const std::string& sweep, bool figure);
 int equilibriaCommand(const std::string& scenario, const std::string& out_dir,
                       const std::vector<std::string>& sets, int starts, unsigned long long seed);
+
+/// Runs scripts/<script_name> (a figure script) on dir with a Python that has matplotlib, its
+/// output shown; kExitOk, or kExitInternal with the reason on stderr (no such Python or script,
+/// or the script failed). `command` names the subcommand in the message.
+int drawFigures(const std::string& command, const std::string& script_name, const std::string& dir);
 
 /// Installs SIGINT and SIGTERM handlers that only record the signal (async-signal-safe).
 void installStopHandlers();

@@ -37,8 +37,15 @@ int main(int argc, char** argv) {
   modes->add_option("scenario", scenario, "scenario file (YAML)")
       ->required()
       ->check(CLI::ExistingFile);
-  modes->add_option("-o,--output", out_dir, "also write DIR/modes.json");
+  modes->add_option("-o,--output", out_dir, "also write DIR/modes.json and DIR/modes.png");
   modes->add_option("--set", sets, "override a scenario value: PATH=VALUE");
+  std::string length_sweep;
+  modes->add_option("--length-sweep", length_sweep,
+                    "LINK:FROM_M:TO_M:COUNT: the modes with that tether frozen at COUNT lengths, "
+                    "each at its relative equilibrium (DIR/modes_vs_length.csv and "
+                    "frequencies_vs_length.png)");
+  bool no_figure = false;
+  modes->add_flag("--no-figure", no_figure, "write no figure");
   int starts = 200;
   unsigned long long seed = 1;
   auto* equilibria = app.add_subcommand(
@@ -64,7 +71,9 @@ int main(int argc, char** argv) {
     if (*run) return app::runCommand(scenario, out_dir, sets, quiet);
     if (*check) return app::checkCommand(scenario, sets);
     if (*plot) return app::plotCommand(plot_dir);
-    if (*modes) return app::modesCommand(scenario, out_dir, sets);
+    if (*modes && !length_sweep.empty())
+      return app::modesSweepCommand(scenario, out_dir, sets, length_sweep, !no_figure);
+    if (*modes) return app::modesCommand(scenario, out_dir, sets, !no_figure);
     if (*equilibria) return app::equilibriaCommand(scenario, out_dir, sets, starts, seed);
   } catch (const ScenarioError& e) {
     std::cerr << "tethys: " << e.what() << "\n";

@@ -1,5 +1,6 @@
 // `tethys modes SCENARIO [-o DIR]`: the system linearized at its initial state in the local
-// orbital frame (docs/theory.md 12), its natural modes as a table, and DIR/modes.json.
+// orbital frame (docs/theory.md 12), its natural modes as a table, DIR/modes.json and
+// DIR/modes.png (scripts/plot_modes.py: the lowest modes' shapes).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -36,7 +37,7 @@ std::vector<std::pair<std::string, double>> mainCoordinates(const Linearization&
 }  // namespace
 
 int modesCommand(const std::string& scenario_path, const std::string& out_dir,
-                 const std::vector<std::string>& sets) {
+                 const std::vector<std::string>& sets, bool figure) {
   Prepared p;
   if (!prepare(scenario_path, sets, p)) return kExitBadInput;
   const Model& model = p.model;
@@ -102,7 +103,8 @@ int modesCommand(const std::string& scenario_path, const std::string& out_dir,
   doc["t_s"] = lin.t;
   doc["mean_motion_rad_s"] = n;
   std::vector<std::string> coordinates(lin.names.begin(), lin.names.begin() + lin.nq);
-  doc["coordinates"] = coordinates;  // the order of each shape's entries
+  doc["coordinates"] = coordinates;                     // the order of each shape's entries
+  doc["coordinate_angle_length_m"] = lin.angle_length;  // (dividing by it makes each an angle)
   doc["modes"] = jmodes;
   doc["unstable_modes"] = unstable;
   doc["relative_equilibrium"] = equilibrium;
@@ -115,6 +117,7 @@ int modesCommand(const std::string& scenario_path, const std::string& out_dir,
     return kExitWriteFailed;
   }
   std::printf("modes: %s/modes.json\n", out_dir.c_str());
+  if (figure && drawFigures("modes", "plot_modes.py", out_dir) != kExitOk) return kExitInternal;
   return kExitOk;
 }
 

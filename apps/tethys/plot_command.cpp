@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -51,34 +52,42 @@ std::string findPython() {
   return {};
 }
 
-std::string plotScript() {
-  if (const char* env = std::getenv("TETHYS_PLOT_SCRIPT")) return env;
+// scripts/<name> beside the program (installed or built) or in the source tree; the run
+// figures' script may be replaced by TETHYS_PLOT_SCRIPT.
+std::string figureScript(const std::string& name) {
+  if (const char* env = std::getenv("TETHYS_PLOT_SCRIPT"); env && name == "plot_run.py") return env;
   const fs::path exe = fs::read_symlink("/proc/self/exe");
-  for (const fs::path& p : {exe.parent_path() / "../share/tethys/plot_run.py",
-                            exe.parent_path() / "../scripts/plot_run.py",
-                            fs::path(TETHYS_SOURCE_DIR) / "scripts/plot_run.py"})
+  for (const fs::path& p :
+       {exe.parent_path() / "../share/tethys" / name, exe.parent_path() / "../scripts" / name,
+        fs::path(TETHYS_SOURCE_DIR) / "scripts" / name})
     if (fs::exists(p)) return fs::weakly_canonical(p).string();
   return {};
 }
 
 }  // namespace
 
+int drawFigures(const std::string& command, const std::string& script_name,
+                const std::string& dir) {
+  const std::string py = findPython(), script = figureScript(script_name);
+  if (py.empty()) {
+    std::cerr << "tethys " << command
+              << ": no Python with matplotlib found (apt-get install python3-matplotlib)\n";
+    return kExitInternal;
+  }
+  if (script.empty()) {
+    std::cerr << "tethys " << command << ": cannot find " << script_name << "\n";
+    return kExitInternal;
+  }
+  std::fflush(stdout);  // (our lines before the script's)
+  return spawnAndWait({py, script, dir}, false) == 0 ? kExitOk : kExitInternal;
+}
+
 int plotCommand(const std::string& dir) {
   if (!fs::exists(fs::path(dir) / "timeseries.csv")) {
     std::cerr << "tethys plot: " << dir << " has no timeseries.csv (run `tethys run` first)\n";
     return kExitBadInput;
   }
-  const std::string py = findPython(), script = plotScript();
-  if (py.empty()) {
-    std::cerr << "tethys plot: no Python with matplotlib found (apt-get install "
-                 "python3-matplotlib)\n";
-    return kExitInternal;
-  }
-  if (script.empty()) {
-    std::cerr << "tethys plot: cannot find plot_run.py (set TETHYS_PLOT_SCRIPT)\n";
-    return kExitInternal;
-  }
-  return spawnAndWait({py, script, dir}, false) == 0 ? kExitOk : kExitInternal;
+  return drawFigures("plot", "plot_run.py", dir);
 }
 
 }  // namespace tethys::app

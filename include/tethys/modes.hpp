@@ -29,6 +29,10 @@ struct Linearization {
   /// zdot at z = 0: zero at a relative equilibrium (its configuration rates and accelerations
   /// say how far the state is from one).
   VecX rates;
+  /// Per configuration coordinate, the length [m] that makes it an angle: 1 for an angle, the
+  /// tether's length at t for a modal coordinate, the orbit's radius for a free root's position
+  /// (a mode shape divided by it compares its coordinates in one unit).
+  std::vector<double> angle_length;
 };
 
 /// Linearizes the model's state derivative at (t, y). Throws std::invalid_argument if y is not

@@ -32,6 +32,13 @@ Linearization linearize(const Model& model, double t, const VecX& y) {
   lin.na = rl.na;
   lin.names = rl.names;
   lin.link = rl.link;
+  for (int i = 0; i < rl.nq; ++i) {
+    const LinkModel& lm = model.links[rl.link[i]];
+    lin.angle_length.push_back(rl.angle[i] ? 1.0
+                               : lm.isTether() && rl.names[i].find(".hill_") == std::string::npos
+                                   ? tetherLength(lm, t, y.data()).value
+                                   : ws.orbit_state.r.norm());
+  }
   lin.A.resize(nz, nz);
   // Central differences, each step a fixed fraction of its coordinate's size: the cube root of
   // the rounding unit balances truncation (h^2) against cancellation (eps / h) (T 52).

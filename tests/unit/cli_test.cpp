@@ -192,6 +192,7 @@ TEST(Cli, ModesPrintsTheTableAndWritesModesJson) {
     }
   EXPECT_TRUE(pitch);
   EXPECT_FALSE(fs::exists(d / "modes.json.partial"));
+  EXPECT_GT(fs::file_size(d / "modes.png"), 10000u);  // (scripts/plot_modes.py)
   const Invocation bad = sh("modes " + (kScenarios / "stss-3body-stationkeeping.yaml").string() +
                             " --set links.tether.tether.ea_n=-1 -o " + (d / "bad").string());
   EXPECT_EQ(bad.code, 2) << bad.out;
@@ -224,6 +225,46 @@ TEST(Cli, EquilibriaListsThemAndARunStartsThere) {
   EXPECT_NE(none.out.find("no equilibrium found"), std::string::npos) << none.out;
   EXPECT_FALSE(fs::exists(d / "none"));
   EXPECT_EQ(sh("equilibria " + fig5 + " --starts -1").code, 2);
+}
+
+// `tethys modes --length-sweep`: Fig. 6's tether frozen at 200, 2000 and 20000 m, each at its
+// relative equilibrium. The first longitudinal mode against the spring of the linear mode
+// U_1 = xi (Rayleigh-Ritz): w^2 = EA / (l (m_tip + rho l / 3)) with the station pinned, to
+// 0.1 % (measured 2e-6, 8e-6, 1.2e-4: the gravity gradient's stiffening, below 1.5 (n / w)^2 =
+// 3.5e-4 at 20 km); its damping
+// ratio half the structural damping 0.005 (eq. 20 at the mode's own frequency); the CSV and
+// the figure written; refused sweeps.
+TEST(Cli, ModesLengthSweepMatchesTheLongitudinalSpring) {
+  const fs::path d = freshDir("modes-sweep");
+  const std::string fig6 = (kScenarios / "stss-3body-deployment.yaml").string();
+  const Invocation r = sh("modes " + fig6 + " --length-sweep tether:200:20000:3 -o " + d.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(d / "modes_vs_length.csv");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line,
+            "link,length_m,mode,frequency_rad_s,frequency_over_n,growth_rate_1_s,"
+            "damping_ratio,dominant");
+  int checked = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    ASSERT_EQ(f.size(), 8u) << line;
+    if (f[7] != "tether.long1") continue;
+    const double l = std::stod(f[1]), w = std::stod(f[3]);
+    const double spring = std::sqrt(61645.0 / (l * (500.0 + 0.0049 * l / 3.0)));
+    std::printf("l = %.0f m: longitudinal %.9f rad/s, spring %.9f (ratio %.6f), damping %.6f\n", l,
+                w, spring, w / spring, std::stod(f[6]));
+    EXPECT_NEAR(w / spring, 1.0, 1e-3) << line;
+    EXPECT_NEAR(std::stod(f[6]), 0.0025, 1e-5) << line;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 3);
+  EXPECT_GT(fs::file_size(d / "frequencies_vs_length.png"), 10000u);
+  for (const char* bad : {"tether:20000:200:3", "tether:200:20000:1", "station:200:2000:3",
+                          "tether:200:2e4", "tether:2x:2000:3"})
+    EXPECT_EQ(sh("modes " + fig6 + " --length-sweep " + bad).code, 2) << bad;
 }
 
 TEST(Cli, PlotWritesTheFigures) {
