@@ -8,6 +8,7 @@
 #include "../tests/support/dense_reference.hpp"
 #include "../tests/support/random_chain.hpp"
 #include "tethys/dynamics.hpp"
+#include "tethys/modes.hpp"
 
 namespace {
 
@@ -130,6 +131,24 @@ void BM_Environment(benchmark::State& state) {
   state.counters["links"] = static_cast<double>(state.range(1));
 }
 
+// The linearization (theory.md 12.2) of the benchmark chain with range(0) links and one mode per
+// direction at a random state: 2 order-N evaluations per column of A, so a column should cost
+// O(N) and the whole A O(N^2). Counters: the columns and the time per column and link.
+void BM_Linearize(benchmark::State& state) {
+  Setup b(state);
+  int columns = 0;
+  for (auto _ : state) {
+    const Linearization lin = linearize(b.model, 10.0, b.y);
+    columns = static_cast<int>(lin.A.cols());
+    benchmark::DoNotOptimize(lin.A.data());
+  }
+  state.counters["links"] = b.n;
+  state.counters["columns"] = columns;
+  state.counters["ns_per_column_link"] =
+      benchmark::Counter(static_cast<double>(b.n) * columns * state.iterations(),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 void sizes(benchmark::internal::Benchmark* b, int max_links) {
   for (int modes : {1, 3})
     for (int n : {3, 5, 11, 31, 101, 301, 1001})
@@ -141,6 +160,7 @@ BENCHMARK(BM_DenseSolve)->Apply([](auto* b) { sizes(b, 301); }) -> Unit(benchmar
 BENCHMARK(BM_Reel)->ArgsProduct({{11, 101}, {0, 1}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_OneReel)->ArgsProduct({{3, 11, 101}, {0, 1, 2}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Environment)->ArgsProduct({{0, 1, 2, 3, 4}, {3, 101}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Linearize)->ArgsProduct({{11, 31, 101}, {1}})->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

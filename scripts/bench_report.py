@@ -75,6 +75,21 @@ for m in modes_list:
         summary.append(f"  Order-N is faster than the dense solve from N = {n} on "
                        f"({get('BM_DenseSolve', n, m) / get('BM_Derivative', n, m):.1f}x there); "
                        f"at N = 101 by {get('BM_DenseSolve', 101, m) / get('BM_Derivative', 101, m):,.0f}x.")
+# The linearization (BM_Linearize/N/1): per column of A against one derivative evaluation.
+lin_sizes = [n for n in sizes if get("BM_Linearize", n, 1) and get("BM_Derivative", n, 1)]
+if lin_sizes:
+    cols = {b["run_name"].split("/")[1]: b["columns"] for b in data["benchmarks"]
+            if b["run_name"].startswith("BM_Linearize/") and "columns" in b}
+    parts = []
+    for n in lin_sizes:
+        per_column = get("BM_Linearize", n, 1) / cols[str(n)]
+        parts.append(f"N = {n}: {cols[str(n)]:.0f} columns, {per_column:.3g} us per column = "
+                     f"{per_column / get('BM_Derivative', n, 1):.2f} derivative evaluations")
+    a, b = lin_sizes[0], lin_sizes[-1]
+    slope = math.log(get("BM_Linearize", b, 1) / get("BM_Linearize", a, 1)) / math.log(b / a)
+    summary.append("- Linearization (theory.md 12.2, 1 mode per direction): " + "; ".join(parts)
+                   + f". The whole A: log-log slope {slope:.2f} from N = {a} to {b} (O(N) columns "
+                   "of O(N) each).")
 nrep = max(reps.values())
 machine = (f"{ctx['host_name']}, {ctx['num_cpus']} cores at {ctx['mhz_per_cpu']} MHz, caches "
            + ", ".join(f"L{c['level']}{c['type'][0]} {c['size'] // 1024} KiB" for c in ctx["caches"])

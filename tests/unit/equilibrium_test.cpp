@@ -5,12 +5,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 #include <filesystem>
 #include <random>
 
 #include "../support/paper_systems.hpp"
 #include "../support/random_chain.hpp"
 #include "../support/run_series.hpp"
+#include "model/relative_motion.hpp"
+#include "tethys/dynamics.hpp"
 #include "tethys/modes.hpp"
 #include "tethys/orbit.hpp"
 #include "tethys/scenario.hpp"
@@ -39,7 +42,8 @@ std::vector<VecX> startsFor(const Model& model, int count) {
 // (the gravity-gradient torque 3 n^2 rhat x I rhat = 0) to be principal axes: the 24
 // rotations that put the principal axes on L's axes. Each is stable exactly where the
 // linearized Euler equations say (theory.md 12.3, in L's axes x radial, y track, z normal):
-// pitch Iy > Ix, and the roll-yaw quartic a s^4 + b s^2 + c with a, b, c > 0, b^2 > 4 a c.
+// pitch Iy > Ix, and the roll-yaw quartic a s^4 + b s^2 + c with a, b, c > 0, b^2 > 4 a c;
+// where not, it grows at the rate those equations give, to 1e-9 (measured 3e-11).
 TEST(Equilibrium, RigidBodyEquilibriaAreThePrincipalAlignments) {
   SystemSpec s = testing::loneBody(289e3);
   s.orbit.first_link = FirstLinkMode::kPinned;
@@ -50,6 +54,7 @@ TEST(Equilibrium, RigidBodyEquilibriaAreThePrincipalAlignments) {
   const EquilibriumSearch found = findEquilibria(model, 0.0, startsFor(model, 400));
   EXPECT_EQ(found.distinct.size(), 24u);
   int stable = 0;
+  double worst_growth = 0.0;
   for (const DistinctEquilibrium& d : found.distinct) {
     const auto config = configurationInOrbitalFrame(model, 0.0, d.equilibrium.y);
     const Mat3 R = rotation321(valueOf(config, "body.pitch"), valueOf(config, "body.roll"),
@@ -64,11 +69,25 @@ TEST(Equilibrium, RigidBodyEquilibriaAreThePrincipalAlignments) {
     const bool closed_form_stable = Iy > Ix && b > 0 && c > 0 && b * b > 4 * a * c;
     EXPECT_EQ(d.unstable_modes == 0, closed_form_stable)
         << "Ix, Iy, Iz = " << Ix << ", " << Iy << ", " << Iz;
+    // The growth rate: pitch lambda^2 = 3 n^2 (Ix - Iy) / Iz; roll-yaw s^2 = lambda^2 / n^2 the
+    // roots of a s^4 + b s^2 + c, growing at max Re sqrt(s^2).
+    const double n = model.orbit.meanMotion();
+    double growth = Iy < Ix ? n * std::sqrt(3.0 * (Ix - Iy) / Iz) : 0.0;
+    const std::complex<double> disc = std::sqrt(std::complex<double>(b * b - 4 * a * c));
+    for (const std::complex<double> s2 : {(-b + disc) / (2 * a), (-b - disc) / (2 * a)})
+      growth = std::max(growth, n * std::abs(std::sqrt(s2).real()));
+    if (!closed_form_stable) {
+      EXPECT_NEAR(d.max_growth_rate / growth, 1.0, 1e-9)
+          << "Ix, Iy, Iz = " << Ix << ", " << Iy << ", " << Iz;
+      worst_growth = std::max(worst_growth, std::abs(d.max_growth_rate / growth - 1.0));
+    }
     stable += closed_form_stable;
   }
   // (this inertia: the largest moment along the normal and the smallest along the vertical,
   // with the axes' four signs)
   EXPECT_EQ(stable, 4);
+  std::printf("growth rates of the 20 unstable alignments: within %.1e of the closed forms\n",
+              worst_growth);
 }
 
 // The light pendulum of modes_test: in the orbiting frame the tip moves on a sphere of radius l
@@ -155,6 +174,51 @@ TEST(Equilibrium, Fig5StableEquilibriumHoldsInARun) {
     for (double x : v) worst = std::max(worst, std::abs(x - v.front()));
     std::printf("%s: %.9f deg, largest change over an orbit %.2e deg\n", c, v.front(), worst);
     EXPECT_LT(worst, std::string(c).rfind("subsatellite", 0) == 0 ? 1e-3 : 1e-7) << c;
+  }
+}
+
+// The linearization's frequencies against tethys's own nonlinear runs: Fig. 5's system without
+// damping at its stable equilibrium, started in one mode (the real part of its eigenvector,
+// amplitude 1e-4 of its largest entry, so that no other mode is excited), oscillates at that
+// mode's frequency: the period of its main coordinate over about 10 cycles (upward crossings,
+// interpolated) within 1e-4 for the tether's pitch libration (1.726 n), its in-plane string
+// mode (12.9 n) and its longitudinal mode (65.6 n).
+TEST(Equilibrium, LinearizedFrequenciesMatchTheNonlinearRun) {
+  const LoadedScenario sc = loadScenario(
+      fig5File().string(), {"initial=equilibrium", "links.station.initial.pitch_deg=45",
+                            "links.station.initial.roll_deg=3", "links.station.initial.yaw_deg=130",
+                            "links.tether.tether.damping=0"});
+  const Model model = compileScenario(sc);
+  const VecX y_eq = scenarioInitialState(sc, model);
+  const double n = model.orbit.meanMotion();
+  const Linearization lin = linearize(model, 0.0, y_eq);
+  const std::vector<Mode> modes = naturalModes(lin);
+  Workspace ws(model);
+  computePositions(model, ws, 0.0, y_eq.data());
+  const detail::OrbitalFrame F = detail::orbitalFrameAt(ws.orbit_state);
+  const detail::RelativeLayout rl = detail::relativeLayout(model, y_eq, n);
+  struct Case {
+    const char* coordinate;  // the mode's main coordinate (Linearization::participantName)
+    const char* column;      // its output column
+  };
+  for (const Case& c :
+       {Case{"tether.pitch", "tether.pitch_deg"}, Case{"tether.inplane1", "tether.inplane1_m"},
+        Case{"tether.long1", "tether.long1_m"}}) {
+    const Mode* mode = nullptr;
+    for (const Mode& m : modes)
+      if (m.frequency > 0.0 && lin.participantName(m.dominant) == c.coordinate) mode = &m;
+    ASSERT_NE(mode, nullptr) << c.coordinate;
+    const VecX z = 1e-4 * mode->shape.real();
+    const VecX y0 = detail::stateAt(model, rl, F, y_eq, z);
+    SimulationSpec sim = sc.spec.simulation;
+    const double period = 2.0 * kPi / mode->frequency;
+    sim.duration = 10.5 * period;
+    sim.output_interval = period / 200.0;
+    const testing::Series run = testing::runSeries(model, y0, sim);
+    const double measured = testing::meanPeriod(run["time_s"], run[c.column]);
+    std::printf("%s: linearized %.6f n (period %.3f s), nonlinear run %.3f s (ratio %.2e)\n",
+                c.coordinate, mode->frequency / n, period, measured, measured / period - 1.0);
+    EXPECT_NEAR(measured / period, 1.0, 1e-4) << c.coordinate;
   }
 }
 
