@@ -52,9 +52,10 @@ struct Problem {
   double t;
   OrbitalFrame F;
   RelativeLayout rl;
-  std::vector<bool> links;   // solved links
-  std::vector<int> unknown;  // configuration entries of z that are solved
-  double n2;                 // n^2 [1/s^2]
+  std::vector<bool> links;    // solved links
+  std::vector<int> unknown;   // configuration entries of z that are solved (columns)
+  std::vector<int> equation;  // configuration entries whose accelerations must vanish (rows)
+  double n2;                  // n^2 [1/s^2]
   mutable Workspace ws;
 
   // The solved links' configuration coordinates, or only their longitudinal modes.
@@ -69,29 +70,34 @@ struct Problem {
     links = solve.empty() ? std::vector<bool>(model.numLinks(), true) : solve;
     for (int i = 0; i < rl.nq; ++i)
       if (links[rl.link[i]] &&
-          (!longitudinal_only || rl.names[i].find(".long") != std::string::npos))
-        unknown.push_back(i);
+          (!longitudinal_only || rl.names[i].find(".long") != std::string::npos)) {
+        equation.push_back(i);
+        // A free chain's place along track is held (T 54): on the circular reference orbit
+        // moving it, with every attitude turned by the same angle, changes nothing.
+        if (rl.names[i].size() < 7 || rl.names[i].compare(rl.names[i].size() - 7, 7, ".hill_y"))
+          unknown.push_back(i);
+      }
   }
 
   // The scaled accelerations of the unknowns at y (at rest in L): zddot_i / (n^2 s_i).
   // Not finite where the derivative is not (a coordinate singularity).
   VecX residual(const VecX& y, const VecX& z) const {
-    VecX r(unknown.size());
+    VecX r(equation.size());
     VecX zdot;
     try {
       zdot = detail::relativeRate(model, ws, rl, F, t, y, z);
     } catch (const std::invalid_argument&) {
       return r.setConstant(NAN);
     }
-    for (size_t j = 0; j < unknown.size(); ++j)
-      r[j] = zdot[rl.nq + unknown[j]] / (n2 * rl.scale[unknown[j]]);
+    for (size_t j = 0; j < equation.size(); ++j)
+      r[j] = zdot[rl.nq + equation[j]] / (n2 * rl.scale[equation[j]]);
     return r;
   }
 
   // The Jacobian of the scaled residual in the scaled unknowns u_j = z_j / s_j.
   MatX jacobian(const VecX& y) const {
     const int m = static_cast<int>(unknown.size());
-    MatX J(m, m);
+    MatX J(static_cast<int>(equation.size()), m);
     VecX z = VecX::Zero(2 * rl.nq + rl.na);
     for (int j = 0; j < m; ++j) {
       const double h = kDifferenceFraction * rl.scale[unknown[j]];
@@ -141,7 +147,7 @@ double largest(const Problem& p, const VecX& r, std::string& name) {
   if (r.size() == 0) return 0.0;
   Eigen::Index worst = 0;
   const double v = r.cwiseAbs().maxCoeff(&worst);
-  name = p.rl.names[p.rl.nq + p.unknown[worst]];
+  name = p.rl.names[p.rl.nq + p.equation[worst]];
   return v;
 }
 
@@ -208,10 +214,11 @@ void iterate(const Problem& p, const EquilibriumOptions& options, Equilibrium& e
     while (!accepted) {
       VecX u = newton;
       if (damping > 0.0) {
-        MatX augmented(2 * m, m);
+        const int rows = static_cast<int>(J.rows());
+        MatX augmented(rows + m, m);
         augmented << J, (std::sqrt(damping) * D).asDiagonal().toDenseMatrix();
-        VecX rhs = VecX::Zero(2 * m);
-        rhs.head(m) = -r;
+        VecX rhs = VecX::Zero(rows + m);
+        rhs.head(rows) = -r;
         u = augmented.colPivHouseholderQr().solve(rhs);
       }
       const double big = u.cwiseAbs().maxCoeff();

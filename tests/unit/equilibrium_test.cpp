@@ -14,6 +14,7 @@
 #include "../support/run_series.hpp"
 #include "model/relative_motion.hpp"
 #include "tethys/dynamics.hpp"
+#include "tethys/invariants.hpp"
 #include "tethys/modes.hpp"
 #include "tethys/orbit.hpp"
 #include "tethys/scenario.hpp"
@@ -175,6 +176,44 @@ TEST(Equilibrium, Fig5StableEquilibriumHoldsInARun) {
     std::printf("%s: %.9f deg, largest change over an orbit %.2e deg\n", c, v.front(), worst);
     EXPECT_LT(worst, std::string(c).rfind("subsatellite", 0) == 0 ? 1e-3 : 1e-7) << c;
   }
+}
+
+// Fig. 5's system with a free first link: its place along track is held (the circular orbit's
+// neutral direction, T 54), and at rest in L the whole system must turn at the reference rate n:
+// the centre of mass sits above the reference radius a by I_d / (m a), I_d = sum m_i d_i^2 the
+// radial moment of the masses about it (from sum m_i n^2 r_i = sum mu m_i / r_i^2 to first
+// order in d / a: 0.33 m here), matched to 1 % (the closed form's dumbbell along the vertical
+// ignores the 1 m offsets and the bodies' sizes).
+TEST(Equilibrium, FreeChainCentreOfMassSitsAboveTheOrbit) {
+  const LoadedScenario sc =
+      loadScenario(fig5File().string(), {"orbit.first_link=free", "initial=equilibrium"});
+  const Model model = compileScenario(sc);
+  const VecX y = scenarioInitialState(sc, model);
+  Workspace ws(model);
+  computePositions(model, ws, 0.0, y.data());
+  computeVelocities(model, ws, y.data());
+  const Invariants inv = computeInvariants(model, ws);
+  const OrbitState o = model.orbit.at(0.0);
+  const Vec3 radial = o.r.normalized();
+  const double above = radial.dot(inv.r_cm) - o.r.norm();  // [m]
+  // The dumbbell along the vertical: station M at 0, tether rho over [0, l], tip m at l + stretch.
+  const auto config = configurationInOrbitalFrame(model, 0.0, y);
+  const double M = 90000.0, m = 500.0, rho = 0.0049, l = 20000.0;
+  const double tip = l + valueOf(config, "tether.long1") + 0.5;  // (+ the tip's lever)
+  const double total = M + m + rho * l;
+  const double x_cm = (rho * l * l / 2.0 + m * tip) / total;
+  const double I_d = M * x_cm * x_cm + rho * (std::pow(l - x_cm, 3) + std::pow(x_cm, 3)) / 3.0 +
+                     m * (tip - x_cm) * (tip - x_cm);
+  const double expected = I_d / (total * o.r.norm());
+  std::printf(
+      "centre of mass %.4f m above the reference orbit (closed form %.4f m); along track "
+      "held at %.3f m\n",
+      above, expected, valueOf(config, "station.hill_y"));
+  EXPECT_NEAR(above / expected, 1.0, 0.01);
+  const Linearization lin = linearize(model, 0.0, y);
+  for (int i = lin.nq; i < 2 * lin.nq; ++i)  // (every acceleration, along track too)
+    EXPECT_LT(std::abs(lin.rates[i]), 1e-6 * model.orbit.meanMotion() * model.orbit.meanMotion())
+        << lin.names[i];
 }
 
 // The linearization's frequencies against tethys's own nonlinear runs: Fig. 5's system without
