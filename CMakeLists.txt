@@ -89,7 +89,8 @@ function(tethys_library suffix)
             SUNDIALS::sunmatrixdense_shared yaml-cpp nlohmann_json::nlohmann_json)
   target_compile_definitions(tethys${suffix} PRIVATE TETHYS_VERSION="${PROJECT_VERSION}")
   add_library(tethys_run_io${suffix} STATIC ${PROJECT_SOURCE_DIR}/src/io/results_writer.cpp
-              ${PROJECT_SOURCE_DIR}/src/io/run_summary.cpp)
+              ${PROJECT_SOURCE_DIR}/src/io/run_summary.cpp
+              ${PROJECT_SOURCE_DIR}/src/io/equilibria_json.cpp)
   target_include_directories(tethys_run_io${suffix} PUBLIC ${PROJECT_SOURCE_DIR}/src/io)
   target_compile_options(tethys_run_io${suffix} PRIVATE -Wall -Wextra -Wno-unused-parameter)
   target_link_libraries(tethys_run_io${suffix} PUBLIC tethys${suffix}

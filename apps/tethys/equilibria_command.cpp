@@ -5,32 +5,21 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
-#include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "run_results.hpp"
 #include "tethys/modes.hpp"
-#include "tethys/version.hpp"
 
 namespace tethys::app {
 
 namespace {
-
-bool isAngle(const std::string& name) {
-  for (const char* a : {".pitch", ".roll", ".yaw"}) {
-    const std::string s(a);
-    if (name.size() > s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0)
-      return true;
-  }
-  return false;
-}
 
 // The configuration as "name value" pairs, angles in degrees and lengths in metres.
 std::string describe(const std::vector<std::pair<std::string, double>>& config) {
   std::string out;
   for (const auto& [name, value] : config) {
     char item[128];
-    if (isAngle(name))
+    if (isAngleCoordinate(name))
       std::snprintf(item, sizeof item, "%s %.4f deg", name.c_str(), value / kDegToRad);
     else
       std::snprintf(item, sizeof item, "%s %.4g m", name.c_str(), value);
@@ -38,21 +27,6 @@ std::string describe(const std::vector<std::pair<std::string, double>>& config) 
     out += item;
   }
   return out;
-}
-
-// The --set arguments that start `tethys run` at this equilibrium: its angles as the initial
-// values and `initial=equilibrium`, which solves the rest again from them.
-std::vector<std::string> runSets(const std::vector<std::pair<std::string, double>>& config) {
-  std::vector<std::string> sets = {"initial=equilibrium"};
-  for (const auto& [name, value] : config) {
-    if (!isAngle(name)) continue;
-    const size_t dot = name.rfind('.');
-    char item[192];
-    std::snprintf(item, sizeof item, "links.%s.initial.%s_deg=%.12g", name.substr(0, dot).c_str(),
-                  name.substr(dot + 1).c_str(), value / kDegToRad);
-    sets.emplace_back(item);
-  }
-  return sets;
 }
 
 }  // namespace
@@ -66,7 +40,6 @@ int equilibriaCommand(const std::string& scenario_path, const std::string& out_d
   Prepared p;
   if (!prepare(scenario_path, sets, p)) return kExitBadInput;
   const Model& model = p.model;
-  const double n = model.orbit.meanMotion();
   std::vector<VecX> all = {p.y0};
   for (VecX& s : randomStarts(model, 0.0, p.y0, starts, seed)) all.push_back(std::move(s));
   const EquilibriumSearch search = findEquilibria(model, 0.0, all);
@@ -85,59 +58,28 @@ int equilibriaCommand(const std::string& scenario_path, const std::string& out_d
         b.residual, b.worst.c_str(), b.iterations, b.message.c_str());
     return kExitStopped;  // (nothing written)
   }
-  // Stable first, then by the number of growing modes, then by how often found.
-  std::vector<size_t> order(search.distinct.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-    const DistinctEquilibrium &da = search.distinct[a], &db = search.distinct[b];
-    if (da.unstable_modes != db.unstable_modes) return da.unstable_modes < db.unstable_modes;
-    return da.starts > db.starts;
-  });
-  nlohmann::json list = nlohmann::json::array();
+  const std::vector<size_t> order = equilibriumOrder(search);
   std::printf("%4s %7s %10s %9s %14s %10s  %s\n", "#", "starts", "residual", "unstable",
               "growth [1/s]", "e-fold [s]", "configuration");
   for (size_t rank = 0; rank < order.size(); ++rank) {
     const DistinctEquilibrium& d = search.distinct[order[rank]];
-    const auto config = configurationInOrbitalFrame(model, 0.0, d.equilibrium.y);
     const double efold = d.unstable_modes ? 1.0 / d.max_growth_rate : INFINITY;
     std::printf("%4zu %7d %10.2e %9d %14.3e %10.4g  %s\n", rank + 1, d.starts,
                 d.equilibrium.residual, d.unstable_modes, d.max_growth_rate, efold,
-                describe(config).c_str());
-    nlohmann::json j;
-    nlohmann::json c = nlohmann::json::object();
-    for (const auto& [name, value] : config)
-      c[isAngle(name) ? name + "_deg" : name + "_m"] = isAngle(name) ? value / kDegToRad : value;
-    j["configuration"] = c;
-    j["starts"] = d.starts;
-    j["residual_over_n2"] = d.equilibrium.residual;
-    j["largest_residual_coordinate"] = d.equilibrium.worst;
-    j["iterations"] = d.equilibrium.iterations;
-    j["neutral_directions"] = d.equilibrium.neutral_directions;
-    j["unstable_modes"] = d.unstable_modes;
-    j["stable"] = d.unstable_modes == 0;
-    j["max_growth_rate_1_s"] = d.max_growth_rate;
-    j["run_with"] = runSets(config);
-    list.push_back(j);
+                describe(configurationInOrbitalFrame(model, 0.0, d.equilibrium.y)).c_str());
   }
   const DistinctEquilibrium& first = search.distinct[order[0]];
   std::printf("%s; start a run at #1 with:\n  tethys run %s",
               first.unstable_modes ? "none is stable" : "#1 is stable", scenario_path.c_str());
-  for (const std::string& s : runSets(configurationInOrbitalFrame(model, 0.0, first.equilibrium.y)))
+  for (const std::string& s :
+       equilibriumRunSets(configurationInOrbitalFrame(model, 0.0, first.equilibrium.y)))
     std::printf(" --set %s", s.c_str());
   std::printf("\n");
   if (out_dir.empty()) return kExitOk;
-  nlohmann::json doc;
-  doc["scenario"] = scenario_path;
-  doc["name"] = model.name;
-  doc["version"] = version();
-  doc["t_s"] = 0.0;
-  doc["mean_motion_rad_s"] = n;
-  doc["starts"] = all.size();
-  doc["seed"] = seed;
-  doc["not_converged"] = search.not_converged;
-  doc["equilibria"] = list;
+  const std::string doc =
+      equilibriaJson(model, 0.0, search, scenario_path, static_cast<int>(all.size()), seed);
   try {
-    writeFileAtomically(out_dir, "equilibria.json", doc.dump(2) + "\n");
+    writeFileAtomically(out_dir, "equilibria.json", doc);
   } catch (const WriteError& e) {
     std::cerr << "tethys equilibria: " << e.what() << "\n";
     return kExitWriteFailed;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bindings.hpp"
+#include "run_results.hpp"
 #include "tethys/modes.hpp"
 #include "tethys/time_scales.hpp"
 #include "tethys/version.hpp"
@@ -182,29 +183,17 @@ py::dict equilibria(CompiledModel& m, double t, const py::handle& y, int starts,
     const py::gil_scoped_release release;
     search = findEquilibria(m.model, t, all);
   }
-  py::list list;
-  for (const DistinctEquilibrium& d : search.distinct) {
-    py::dict e;
-    py::dict config;
-    for (const auto& [name, value] : configurationInOrbitalFrame(m.model, t, d.equilibrium.y))
-      config[py::str(name)] = value;
-    e["configuration"] = config;  // [rad] angles, [m] lengths
-    py::array_t<double> ya(d.equilibrium.y.size());
-    std::memcpy(ya.mutable_data(), d.equilibrium.y.data(), sizeof(double) * d.equilibrium.y.size());
-    e["y"] = ya;
-    e["starts"] = d.starts;
-    e["residual"] = d.equilibrium.residual;
-    e["worst"] = d.equilibrium.worst;
-    e["iterations"] = d.equilibrium.iterations;
-    e["neutral_directions"] = d.equilibrium.neutral_directions;
-    e["unstable_modes"] = d.unstable_modes;
-    e["max_growth_rate_1_s"] = d.max_growth_rate;
-    list.append(e);
+  // The document equilibria.json holds (one serialization), with each equilibrium's state.
+  py::dict out = py::module_::import("json").attr("loads")(
+      equilibriaJson(m.model, t, search, m.scenario.source, static_cast<int>(all.size()), seed));
+  const std::vector<size_t> order = equilibriumOrder(search);
+  py::list list = out["equilibria"];
+  for (size_t k = 0; k < order.size(); ++k) {
+    const VecX& ye = search.distinct[order[k]].equilibrium.y;
+    py::array_t<double> ya(ye.size());
+    std::memcpy(ya.mutable_data(), ye.data(), sizeof(double) * ye.size());
+    list[k]["y"] = ya;
   }
-  py::dict out;
-  out["equilibria"] = list;
-  out["starts"] = all.size();
-  out["not_converged"] = search.not_converged;
   return out;
 }
 

@@ -263,11 +263,13 @@ def test_equilibria_are_the_cli_s():
     assert len(found["equilibria"]) + found["not_converged"] <= 201
     stable_up = [
         e for e in found["equilibria"]
-        if e["unstable_modes"] == 0 and abs(e["configuration"]["tether.pitch"]) < 1e-3
+        if e["stable"] and abs(e["configuration"]["tether.pitch_deg"]) < 1e-3
     ]
     assert stable_up  # (and its mirror image, station pitch -43.36 deg, where found)
     for e in stable_up:
-        assert abs(abs(math.degrees(e["configuration"]["station.pitch"])) - 43.360) < 0.001
+        assert abs(abs(e["configuration"]["station.pitch_deg"]) - 43.360) < 0.001
+    assert found["equilibria"][0]["stable"]  # (stable first, as the CLI lists them)
+    assert found["equilibria"][0]["run_with"][0] == "initial=equilibrium"
     lin = model.modes(0.0, stable_up[0]["y"])
     n2 = (2 * math.pi / model.orbit_period_s) ** 2
     assert max(abs(r) for r in lin["rates"][lin["nq"]:]) < 1e-6 * n2

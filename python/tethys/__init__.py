@@ -209,11 +209,13 @@ class Model:
     def equilibria(self, starts: int = 200, seed: int = 1, t: float = 0.0,
                    y: Optional[Sequence[float]] = None) -> dict:
         """The relative equilibria in the local orbital frame found from y (default: the
-        initial state) and ``starts`` random starts (docs/theory.md 12.4; what ``tethys
-        equilibria`` prints): {"equilibria": [{"configuration": {coordinate: value, angles in
-        rad, lengths in m}, "y": the state there, "starts", "residual", "worst", "iterations",
-        "neutral_directions", "unstable_modes", "max_growth_rate_1_s"}] in the order found,
-        "starts", "not_converged"}."""
+        initial state) and ``starts`` random starts (docs/theory.md 12.4): the document
+        ``tethys equilibria -o`` writes to equilibria.json, {"equilibria": [{"configuration":
+        {"station.pitch_deg": ..., "tether.long1_m": ...}, "starts", "residual_over_n2",
+        "largest_residual_coordinate", "iterations", "neutral_directions", "unstable_modes",
+        "stable", "max_growth_rate_1_s", "run_with": the --set arguments of a run there}],
+        stable first, "starts", "seed", "not_converged", ...}, each equilibrium with "y", its
+        state (numpy)."""
         if isinstance(starts, bool) or not isinstance(starts, int):
             raise TypeError("starts must be an int")
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0 or seed >= 2**64:

@@ -11,6 +11,7 @@
 
 #include "tethys/invariants.hpp"
 #include "tethys/model.hpp"
+#include "tethys/modes.hpp"
 #include "tethys/simulate.hpp"
 
 namespace tethys {
@@ -49,6 +50,21 @@ struct RunStatistics {
 std::string runSummaryJson(const Model& model, const SimulationResult& result,
                            const RunStatistics& stats, const std::string& scenario,
                            const char* interrupted_by);
+
+/// A coordinate of configurationInOrbitalFrame that is an angle (.pitch, .roll, .yaw).
+bool isAngleCoordinate(const std::string& name);
+/// The distinct equilibria's order in reports: stable first, then by the number of growing
+/// modes, then by how many starts found each.
+std::vector<size_t> equilibriumOrder(const EquilibriumSearch& search);
+/// The --set arguments that start `tethys run` at an equilibrium of this configuration: its
+/// angles as the initial values and `initial=equilibrium`, which solves the rest again.
+std::vector<std::string> equilibriumRunSets(
+    const std::vector<std::pair<std::string, double>>& config);
+/// equilibria.json (docs/theory.md 12.4): the search's distinct equilibria in equilibriumOrder
+/// (configuration in deg and m, residual, stability, run_with), indented; `starts` counts them
+/// all (the scenario's own and the random ones).
+std::string equilibriaJson(const Model& model, double t, const EquilibriumSearch& search,
+                           const std::string& scenario, int starts, unsigned long long seed);
 
 /// A write, flush, sync, rename or close of a run's files that failed (a full disk, a read-only
 /// or removed directory, a quota): the run cannot be trusted to be on disk.
