@@ -159,6 +159,10 @@ struct LinkInitial {
   /// Solve this link's configuration for a relative equilibrium in the orbital frame, starting
   /// from the values above (docs/theory.md 12.4); the link starts at rest relative to L.
   bool equilibrium = false;
+  /// A rigid body's attitude starts from its principal axes along the orbital frame's (the
+  /// smallest moment along the local vertical, the largest along the orbit normal: the
+  /// gravity-gradient-stable alignment), turned by the 3-2-1 angles above (theory.md 12.4).
+  bool principal_axes = false;
 };
 
 struct LinkSpec {

@@ -196,9 +196,11 @@ void readInitial(Reader& r, const YAML::Node& n, const std::string& path, LinkIn
       n, path,
       {"pitch_deg", "roll_deg", "yaw_deg", "pitch_rate_deg_s", "roll_rate_deg_s", "yaw_rate_deg_s",
        "longitudinal_m", "in_plane_m", "out_of_plane_m", "longitudinal_rate_m_s",
-       "in_plane_rate_m_s", "out_of_plane_rate_m_s", "equilibrium"});
+       "in_plane_rate_m_s", "out_of_plane_rate_m_s", "equilibrium", "principal_axes"});
   if (const YAML::Node eq = r.optional(n, path, "equilibrium"))
     ic.equilibrium = r.boolean(eq, path + ".equilibrium");
+  if (const YAML::Node pa = r.optional(n, path, "principal_axes"))
+    ic.principal_axes = r.boolean(pa, path + ".principal_axes");
   ic.pitch = r.number(n, path, "pitch_deg", 0.0) * kDegToRad;
   ic.roll = r.number(n, path, "roll_deg", 0.0) * kDegToRad;
   ic.yaw = r.number(n, path, "yaw_deg", 0.0) * kDegToRad;

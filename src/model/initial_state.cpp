@@ -1,6 +1,7 @@
 // Initial state: attitudes and rates relative to the local orbital frame at t = 0, the first
 // link placed so that the system's centre of mass (free) or the first link (pinned) is on the
 // reference orbit, and optionally the longitudinal modes at static equilibrium.
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
 
@@ -64,7 +65,20 @@ void initialTether(const LinkModel& lm, double orbit_rate, double* y) {
 void initialRigid(const LinkModel& lm, double orbit_rate, double* y) {
   const LinkInitial& ic = lm.initial;
   const LinkLayout& L = lm.layout;
-  const Mat3 T = rotation321(ic.pitch, ic.roll, ic.yaw);
+  Mat3 T = rotation321(ic.pitch, ic.roll, ic.yaw);
+  if (ic.principal_axes) {
+    // Body axes to L that put the principal axes about the centre of mass (ascending moments)
+    // on L's x, y, z (theory.md 12.4): V's columns are those axes in body axes, so V^T, made
+    // proper (det +1). I_cm = I_origin - m (|c|^2 1 - c c^T), c = S / m.
+    const RigidModel& rb = lm.rigid;
+    const Vec3 c = rb.first_moment_B / rb.mass;
+    const Mat3 I_cm =
+        rb.inertia_origin_B - rb.mass * (c.squaredNorm() * Mat3::Identity() - c * c.transpose());
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(I_cm);
+    Mat3 V = eig.eigenvectors();
+    if (V.determinant() < 0.0) V.col(1) = -V.col(1);
+    T = T * V.transpose();
+  }
   const Quat q(T);
   double* q_wxyz = L.attitude.of(y);
   q_wxyz[0] = q.w();

@@ -233,6 +233,9 @@ void validateTether(const LinkSpec& l) {
   checkCount(l.initial.longitudinal_rate, t.n_longitudinal, "longitudinal_rate_m_s");
   checkCount(l.initial.in_plane_rate, t.n_in_plane, "in_plane_rate_m_s");
   checkCount(l.initial.out_of_plane_rate, t.n_out_of_plane, "out_of_plane_rate_m_s");
+  if (l.initial.principal_axes)
+    throw SpecError(linkKey(l, "initial.principal_axes"),
+                    "a tether has no principal axes (only a rigid body's attitude starts there)");
   if (l.initial.yaw != 0.0)
     throw SpecError(
         linkKey(l, "initial.yaw_deg"),

@@ -14,6 +14,7 @@
 #include "../support/run_series.hpp"
 #include "model/relative_motion.hpp"
 #include "tethys/dynamics.hpp"
+#include "tethys/errors.hpp"
 #include "tethys/invariants.hpp"
 #include "tethys/modes.hpp"
 #include "tethys/orbit.hpp"
@@ -89,6 +90,42 @@ TEST(Equilibrium, RigidBodyEquilibriaAreThePrincipalAlignments) {
   EXPECT_EQ(stable, 4);
   std::printf("growth rates of the 20 unstable alignments: within %.1e of the closed forms\n",
               worst_growth);
+}
+
+// `initial: {principal_axes: true}` starts the same body, free, with its centre of mass off its
+// frame's origin, at the stable alignment: in L its
+// inertia is diagonal (to the eigen-solver's rounding) with ascending moments along x, y, z, it
+// is already an equilibrium, and none of its modes grows; refused on a tether. Newton moves the
+// attitude by 4e-8 rad: gravity is expanded to second order about the frame's origin (T 9),
+// 0.37 m from the centre of mass, which differs from the expansion about it by O(|c| / r) =
+// 5.6e-8 of the gravity-gradient torque; the bound is 1e-7.
+TEST(Equilibrium, PrincipalAxesStartIsTheStableAlignment) {
+  SystemSpec s = testing::loneBody(289e3);  // (free: it turns about its centre of mass)
+  s.links[0].rigid.inertia_cm << 1091430, -8135, 328108, -8135, 8646050, 27116, 328108, 27116,
+      8286760;
+  s.links[0].rigid.center_of_mass = Vec3(0.3, -0.2, 0.1);  // (principal about the centre of mass)
+  s.links[0].initial = LinkInitial();
+  s.links[0].initial.principal_axes = true;
+  const Model model = compile(s);
+  const VecX y = initialState(model);
+  const auto config = configurationInOrbitalFrame(model, 0.0, y);
+  const Mat3 R = rotation321(valueOf(config, "body.pitch"), valueOf(config, "body.roll"),
+                             valueOf(config, "body.yaw"));
+  const Mat3 IL = R * s.links[0].rigid.inertia_cm * R.transpose();
+  EXPECT_LT(std::max({std::abs(IL(0, 1)), std::abs(IL(0, 2)), std::abs(IL(1, 2))}) / IL.norm(),
+            1e-12);
+  EXPECT_LT(IL(0, 0), IL(1, 1));
+  EXPECT_LT(IL(1, 1), IL(2, 2));
+  const Equilibrium e = findEquilibrium(model, 0.0, y);
+  EXPECT_TRUE(e.converged);
+  const auto solved = configurationInOrbitalFrame(model, 0.0, e.y);
+  for (const char* c : {"body.pitch", "body.roll", "body.yaw"})  // (already one)
+    EXPECT_NEAR(valueOf(solved, c), valueOf(config, c), 1e-7) << c;
+  for (const Mode& m : naturalModes(linearize(model, 0.0, y)))
+    EXPECT_FALSE(isGrowing(m, model.orbit.meanMotion()));
+  SystemSpec bad = testing::lightTetherPendulum(1000.0);
+  bad.links[1].initial.principal_axes = true;
+  EXPECT_THROW(compile(bad), SpecError);
 }
 
 // The light pendulum of modes_test: in the orbiting frame the tip moves on a sphere of radius l
