@@ -132,7 +132,7 @@ void BM_Environment(benchmark::State& state) {
 }
 
 // The linearization (theory.md 12.2) of the benchmark chain with range(0) links and one mode per
-// direction at a random state: 2 order-N evaluations per column of A, so a column should cost
+// direction at a random state: 4 order-N evaluations per column of A (T 51), so a column costs
 // O(N) and the whole A O(N^2). Counters: the columns and the time per column and link.
 void BM_Linearize(benchmark::State& state) {
   Setup b(state);

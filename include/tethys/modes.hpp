@@ -15,7 +15,7 @@
 
 namespace tethys {
 
-/// A = d zdot / d z at z = 0 (the given state), by central differences (T 49).
+/// A = d zdot / d z at z = 0 (the given state), by fourth-order central differences (T 51).
 struct Linearization {
   double t = 0.0;  // [s]
   /// z = [configuration (nq); their rates (nq); actuator states (na)]: the configuration

@@ -40,19 +40,22 @@ Linearization linearize(const Model& model, double t, const VecX& y) {
                                    : ws.orbit_state.r.norm());
   }
   lin.A.resize(nz, nz);
-  // Central differences, each step a fixed fraction of its coordinate's size: the cube root of
-  // the rounding unit balances truncation (h^2) against cancellation (eps / h) (T 52).
-  const double fraction = 6e-6;
+  // Fourth-order central differences, each step a fixed fraction of its coordinate's size: the
+  // derivative's rounding is about 1e-10 of an entry (large cancellations, not the rounding
+  // unit), so the error h^4 + 1e-10 / h is smallest near h = 1e-2; 3e-3 keeps the closed forms'
+  // truncation below 1e-10 (T 51, T 52).
+  const double fraction = 3e-3;
   VecX z = VecX::Zero(nz);
   lin.rates = relativeRate(model, ws, rl, F, t, y, z);
+  const auto at = [&](int i, double step) {
+    z[i] = step;
+    const VecX r = relativeRate(model, ws, rl, F, t, y, z);
+    z[i] = 0.0;
+    return r;
+  };
   for (int i = 0; i < nz; ++i) {
     const double h = fraction * rl.scale[i];
-    z[i] = h;
-    const VecX up = relativeRate(model, ws, rl, F, t, y, z);
-    z[i] = -h;
-    const VecX down = relativeRate(model, ws, rl, F, t, y, z);
-    z[i] = 0.0;
-    lin.A.col(i) = (up - down) / (2.0 * h);
+    lin.A.col(i) = (8.0 * (at(i, h) - at(i, -h)) - (at(i, 2.0 * h) - at(i, -2.0 * h))) / (12.0 * h);
   }
   return lin;
 }

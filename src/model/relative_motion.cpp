@@ -161,7 +161,7 @@ VecX stateAt(const Model& model, const RelativeLayout& rl, const OrbitalFrame& F
   return y;
 }
 
-// zdot at z (T 51): the derivative at y = stateAt(z) in the relative coordinates.
+// zdot at z (T 50): the derivative at y = stateAt(z) in the relative coordinates.
 VecX relativeRate(const Model& model, Workspace& ws, const RelativeLayout& rl,
                   const OrbitalFrame& F, double t, const VecX& y0, const VecX& z) {
   const VecX y = stateAt(model, rl, F, y0, z);
@@ -203,7 +203,7 @@ VecX relativeRate(const Model& model, Workspace& ws, const RelativeLayout& rl,
     const Vec3 omega(L.angular_rate.of(y.data())), omega_dot(L.angular_rate.of(f.data()));
     const Vec3 w_B = T.transpose() * F.w;
     const Vec3 omega_rel = omega - w_B;
-    const Mat3 S = skew(z.segment<3>(q));  // J_r^-1(theta) to second order (T 51)
+    const Mat3 S = skew(z.segment<3>(q));  // J_r^-1(theta) to second order (T 50)
     zdot.segment<3>(q) = (Mat3::Identity() + 0.5 * S + S * S / 12.0) * omega_rel;
     zdot.segment<3>(nq + q) = omega_dot + omega.cross(w_B) - T.transpose() * F.w_dot;
   }

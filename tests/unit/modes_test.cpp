@@ -122,23 +122,13 @@ TEST(Modes, TetherPendulumMatchesTheExactPotential) {
     EXPECT_LT(std::abs(m->eigenvalue.real()), 1e-8 * std::abs(m->eigenvalue));
 }
 
-// A conservative chain (Fig. 5's system, 2 modes per direction, no damping) at a relative
-// equilibrium: the linearized motion is Hamiltonian (gyroscopic in the rotating frame), so its
-// spectrum is symmetric about the imaginary axis: -conj(lambda) is an eigenvalue with lambda,
-// measured to 1e-8 of max(|lambda|, n) (1.8e-9). And A's central differences (T 51, error
-// O(h^2)) against a fourth-order difference with the same steps (error O(h^4)): they differ by
-// the rounding of the derivative, about 1e-10 of a column's entries on this system (the
-// residual floor of theory.md 12.4), over the step 6e-6: 1.7e-5 of each column's largest entry
-// (or 1e-6 of A's largest); measured 5.6e-6, the truncation (h^2 ~ 4e-11) far below.
-TEST(Modes, ConservativeSpectrumIsSymmetricAndTheJacobianMatchesAFourthOrderDifference) {
-  SystemSpec s = testing::stss3(20000.0, 2, FirstLinkMode::kPinned);
-  s.links[1].tether.damping = 0.0;
-  const Model model = compile(s);
-  const double n = model.orbit.meanMotion();
-  const Equilibrium e = findEquilibrium(model, 0.0, initialState(model));
-  ASSERT_TRUE(e.converged) << e.message << " " << e.residual << " " << e.worst << " "
-                           << e.iterations;
-  const Linearization lin = linearize(model, 0.0, e.y);
+// A conservative chain at a relative equilibrium: the linearized motion is Hamiltonian
+// (gyroscopic in the rotating frame), so its spectrum is symmetric about the imaginary axis:
+// -conj(lambda) is an eigenvalue with lambda. Measured against max(|lambda|, n): Fig. 5's
+// system with 2 modes per direction, no damping, to 1.5e-10 (bound 1e-9); a stiff random 5-link
+// chain (2 modes per direction, stiffnesses 1e9 apart) to 1.9e-8 (bound 5e-8: the differences'
+// noise over that spread; central differences with 6e-6 steps gave 7.3e-6).
+double spectrumAsymmetry(const Linearization& lin, double n) {
   const Eigen::VectorXcd lambda = Eigen::EigenSolver<MatX>(lin.A).eigenvalues();
   double worst = 0.0;
   for (Eigen::Index i = 0; i < lambda.size(); ++i) {
@@ -147,19 +137,52 @@ TEST(Modes, ConservativeSpectrumIsSymmetricAndTheJacobianMatchesAFourthOrderDiff
       nearest = std::min(nearest, std::abs(lambda[j] + std::conj(lambda[i])));
     worst = std::max(worst, nearest / std::max(std::abs(lambda[i]), n));
   }
-  std::printf("%zd eigenvalues, largest |lambda| %.3g n; spectrum symmetric to %.2e\n",
-              lambda.size(), lambda.cwiseAbs().maxCoeff() / n, worst);
-  EXPECT_LT(worst, 1e-8);
-  // The fourth-order difference of each column through the same relative coordinates.
+  return worst;
+}
+
+TEST(Modes, ConservativeSpectrumIsSymmetric) {
+  SystemSpec fig5 = testing::stss3(20000.0, 2, FirstLinkMode::kPinned);
+  fig5.links[1].tether.damping = 0.0;
+  std::mt19937 rng(11);
+  SystemSpec chain = testing::constantChain(rng, 5, 2);
+  chain.orbit.first_link = FirstLinkMode::kPinned;
+  chain.orbit.eccentricity = 0.0;  // (on an elliptic orbit nothing is at rest in L)
+  for (LinkSpec& l : chain.links) {
+    l.tether.damping = 0.0;
+    l.initial = LinkInitial();
+  }
+  for (const auto& [spec, bound] : {std::pair{fig5, 1e-9}, std::pair{chain, 5e-8}}) {
+    const Model model = compile(spec);
+    const Equilibrium e = findEquilibrium(model, 0.0, initialState(model));
+    ASSERT_TRUE(e.converged) << e.message;
+    const Linearization lin = linearize(model, 0.0, e.y);
+    const double worst = spectrumAsymmetry(lin, model.orbit.meanMotion());
+    std::printf("%s: %zd eigenvalues, spectrum symmetric to %.2e\n", spec.name.c_str(),
+                lin.A.rows(), worst);
+    EXPECT_LT(worst, bound) << spec.name;
+  }
+}
+
+// A's fourth-order differences (T 51, steps 3e-3 of each size) against central differences
+// with steps of 6e-6, through the same relative coordinates, on Fig. 5's system: they agree to
+// the central differences' noise, the derivative's rounding (about 1e-10 of an entry, the
+// residual floor of theory.md 12.4) over 6e-6: 1.7e-5 of each column's largest entry (or 1e-6
+// of A's largest), measured 9.4e-6; the truncation of either is far below.
+TEST(Modes, JacobianAgreesWithSmallStepCentralDifferences) {
+  SystemSpec s = testing::stss3(20000.0, 2, FirstLinkMode::kPinned);
+  s.links[1].tether.damping = 0.0;
+  const Model model = compile(s);
+  const double n = model.orbit.meanMotion();
+  const Equilibrium e = findEquilibrium(model, 0.0, initialState(model));
+  ASSERT_TRUE(e.converged) << e.message;
+  const Linearization lin = linearize(model, 0.0, e.y);
   Workspace ws(model);
   computePositions(model, ws, 0.0, e.y.data());
   const detail::OrbitalFrame F = detail::orbitalFrameAt(ws.orbit_state);
   const detail::RelativeLayout rl = detail::relativeLayout(model, e.y, n);
   const int nz = static_cast<int>(lin.A.cols());
+  const double floor = 1e-6 * lin.A.cwiseAbs().maxCoeff();  // (a nearly neutral column is noise)
   double column_error = 0.0;
-  // (a column of a nearly neutral direction is all differences' noise: measured against 1e-6
-  // of A's largest entry instead)
-  const double floor = 1e-6 * lin.A.cwiseAbs().maxCoeff();
   for (int i = 0; i < nz; ++i) {
     const double h = 6e-6 * rl.scale[i];
     VecX z = VecX::Zero(nz);
@@ -167,11 +190,11 @@ TEST(Modes, ConservativeSpectrumIsSymmetricAndTheJacobianMatchesAFourthOrderDiff
       z[i] = step;
       return detail::relativeRate(model, ws, rl, F, 0.0, e.y, z);
     };
-    const VecX col = (8.0 * (at(h) - at(-h)) - (at(2 * h) - at(-2 * h))) / (12.0 * h);
+    const VecX col = (at(h) - at(-h)) / (2.0 * h);
     column_error = std::max(column_error, (col - lin.A.col(i)).cwiseAbs().maxCoeff() /
                                               std::max(col.cwiseAbs().maxCoeff(), floor));
   }
-  std::printf("central against fourth-order differences: %.2e of each column's largest entry\n",
+  std::printf("fourth-order (3e-3) against central (6e-6) differences: %.2e of a column\n",
               column_error);
   EXPECT_LT(column_error, 1.7e-5);
 }
