@@ -65,7 +65,7 @@ struct EquilibriumOptions {
   /// Per link: its configuration is solved (the others are held as given, with their rates).
   /// Empty: every link.
   std::vector<bool> solve_links;
-  int max_iterations = 50;
+  int max_iterations = 100;  // per phase (the longitudinal modes, then everything; T 54)
   /// Converged when every solved coordinate's acceleration relative to L is below this times
   /// n^2 and the coordinate's size (a radian, or 1e-3 of a tether's length for a mode), or when
   /// Newton's step is below 1e-9 of every size (the residual is then rounding: measured up to

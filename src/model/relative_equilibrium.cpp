@@ -160,7 +160,47 @@ bool isGrowing(const Mode& mode, double n) {
 
 namespace {
 
-// Newton's iteration from y (at rest) on the problem's unknowns; e.iterations counts on.
+// A step from e.y that lowers |r|_2 (T 54): Newton's (at most half a size per coordinate),
+// halved up to 30 times; if none does, Levenberg-Marquardt's, the least squares of
+// [J; sqrt(mu) D] u = [-r; 0] with D the column norms of J (Marquardt's scaling: each
+// coordinate damped by its own stiffness) and mu raised from 1e-6 until one does: a direction J
+// hardly sees (a string's transverse modes before its tether is stretched) then gets no large
+// step. Moves e.y and r there, or returns false.
+bool lowerResidual(const Problem& p, const MatX& J, const VecX& newton, Equilibrium& e, VecX& r) {
+  const int rows = static_cast<int>(J.rows()), m = static_cast<int>(J.cols());
+  VecX D = J.colwise().norm().transpose();
+  for (int j = 0; j < m; ++j)
+    if (!(D[j] > 0.0)) D[j] = 1.0;  // (a column of zeros: a neutral direction)
+  const double norm0 = r.norm();
+  double damping = 0.0;
+  int halvings = 0;  // of Newton's step
+  for (;;) {
+    VecX u = newton;
+    if (damping > 0.0) {
+      MatX augmented(rows + m, m);
+      augmented << J, (std::sqrt(damping) * D).asDiagonal().toDenseMatrix();
+      VecX rhs = VecX::Zero(rows + m);
+      rhs.head(rows) = -r;
+      u = augmented.colPivHouseholderQr().solve(rhs);
+    }
+    const double big = u.cwiseAbs().maxCoeff();
+    if (big > kLargestStep) u *= kLargestStep / big;
+    if (damping == 0.0) u *= std::ldexp(1.0, -halvings);
+    const VecX y_try = p.moved(e.y, u);
+    const VecX r_try = p.residual(y_try, VecX::Zero(2 * p.rl.nq + p.rl.na));
+    if (r_try.allFinite() && r_try.norm() < norm0) {
+      e.y = y_try;
+      r = r_try;
+      return true;
+    }
+    if (damping == 0.0 && halvings < kNewtonHalvings)
+      ++halvings;
+    else if ((damping = damping == 0.0 ? kFirstDamping : 4.0 * damping) > kLargestDamping)
+      return false;
+  }
+}
+
+// Newton's iteration from e.y (at rest) on the problem's unknowns; e.iterations counts on.
 void iterate(const Problem& p, const EquilibriumOptions& options, Equilibrium& e) {
   e.converged = false;
   e.message.clear();
@@ -174,19 +214,13 @@ void iterate(const Problem& p, const EquilibriumOptions& options, Equilibrium& e
     }
     if (e.residual <= options.tolerance) {
       e.converged = true;
-      break;
+      return;
     }
     if (e.iterations == last) {
       e.message = "no convergence in " + std::to_string(options.max_iterations) + " iterations";
       return;
     }
     ++e.iterations;
-    // Newton's step u = -J^+ r (least squares, rank to the rounding), at most half a size per
-    // coordinate, halved up to 30 times until it lowers |r|_2; if none does, Levenberg-Marquardt's:
-    // the least squares of [J; sqrt(mu) D] u = [-r; 0] with D the column norms of J (Marquardt's
-    // scaling, each coordinate damped by its own stiffness) and mu raised from 1e-6 until a step
-    // lowers |r|_2: a direction J hardly sees (a string's transverse modes before the tether is
-    // stretched) then gets no large step (T 54).
     const MatX J = p.jacobian(e.y);
     if (!J.allFinite()) {
       e.message =
@@ -194,50 +228,22 @@ void iterate(const Problem& p, const EquilibriumOptions& options, Equilibrium& e
           "singularity: a tether along the orbit normal has no pitch)";
       return;
     }
-    const int m = static_cast<int>(J.cols());
-    VecX D = J.colwise().norm().transpose();
-    for (int j = 0; j < m; ++j)
-      if (!(D[j] > 0.0)) D[j] = 1.0;  // (a column of zeros: a neutral direction)
-    const double norm0 = r.norm();
+    // Newton's step u = -J^+ r (least squares, rank to the rounding). Converged as well when it
+    // is below the coordinates' resolution and the linear model accounts for the residual: what
+    // is left is the holding forces' rounding (T 54).
     Eigen::CompleteOrthogonalDecomposition<MatX> cod(J);
     cod.setThreshold(kRankThreshold);
     const VecX newton = cod.solve(-r);
-    // Converged as well when Newton's step is below the coordinates' resolution and the linear
-    // model accounts for the residual: what is left is the holding forces' rounding (T 54).
-    if (newton.cwiseAbs().maxCoeff() <= kStepTolerance && (r + J * newton).norm() <= 0.1 * norm0) {
+    if (newton.cwiseAbs().maxCoeff() <= kStepTolerance &&
+        (r + J * newton).norm() <= 0.1 * r.norm()) {
       e.converged = true;
-      break;
+      return;
     }
-    bool accepted = false;
-    double damping = 0.0;
-    int halvings = 0;  // of Newton's step
-    while (!accepted) {
-      VecX u = newton;
-      if (damping > 0.0) {
-        const int rows = static_cast<int>(J.rows());
-        MatX augmented(rows + m, m);
-        augmented << J, (std::sqrt(damping) * D).asDiagonal().toDenseMatrix();
-        VecX rhs = VecX::Zero(rows + m);
-        rhs.head(rows) = -r;
-        u = augmented.colPivHouseholderQr().solve(rhs);
-      }
-      const double big = u.cwiseAbs().maxCoeff();
-      if (big > kLargestStep) u *= kLargestStep / big;
-      if (damping == 0.0) u *= std::ldexp(1.0, -halvings);
-      const VecX y_try = p.moved(e.y, u);
-      const VecX r_try = p.residual(y_try, VecX::Zero(2 * p.rl.nq + p.rl.na));
-      if (r_try.allFinite() && r_try.norm() < norm0) {
-        e.y = y_try;
-        r = r_try;
-        accepted = true;
-      } else if (damping == 0.0 && halvings < kNewtonHalvings) {
-        ++halvings;
-      } else if ((damping = damping == 0.0 ? kFirstDamping : 4.0 * damping) > kLargestDamping) {
-        e.message =
-            "no step lowers the residual (a minimum of the residual that is not an "
-            "equilibrium, or the residual's rounding)";
-        return;
-      }
+    if (!lowerResidual(p, J, newton, e, r)) {
+      e.message =
+          "no step lowers the residual (a minimum of the residual that is not an equilibrium, "
+          "or the residual's rounding)";
+      return;
     }
   }
 }
