@@ -18,8 +18,9 @@ using detail::RelativeLayout;
 
 namespace {
 
-// Newton's settings (T 54). The Jacobian's columns are central differences with the
-// linearization's steps (T 52); a step is at most half a coordinate's size (half a radian).
+// Newton's settings (T 54). The Jacobian's columns are central differences with steps of 6e-6
+// of T 52's sizes (Newton needs no more accuracy; the linearization takes fourth-order ones,
+// T 51); a step is at most half a coordinate's size (half a radian).
 constexpr double kDifferenceFraction = 6e-6;
 constexpr double kLargestStep = 0.5;
 // Levenberg-Marquardt's damping mu (relative to each column's squared norm) after Newton's step
