@@ -247,10 +247,13 @@ TEST(Equilibrium, FreeChainCentreOfMassSitsAboveTheOrbit) {
       "held at %.3f m\n",
       above, expected, valueOf(config, "station.hill_y"));
   EXPECT_NEAR(above / expected, 1.0, 0.01);
+  // Every acceleration relative to L within the convergence tolerance, 1e-9 n^2 times the
+  // coordinate's size (T 53, T 54), along track too, which is held and not solved for.
   const Linearization lin = linearize(model, 0.0, y);
-  for (int i = lin.nq; i < 2 * lin.nq; ++i)  // (every acceleration, along track too)
-    EXPECT_LT(std::abs(lin.rates[i]), 1e-6 * model.orbit.meanMotion() * model.orbit.meanMotion())
-        << lin.names[i];
+  const double n = model.orbit.meanMotion();
+  const detail::RelativeLayout rl = detail::relativeLayout(model, y, n);
+  for (int i = 0; i < lin.nq; ++i)
+    EXPECT_LT(std::abs(lin.rates[lin.nq + i]), 1e-9 * n * n * rl.scale[i]) << lin.names[i];
 }
 
 // The linearization's frequencies against tethys's own nonlinear runs: Fig. 5's system without
