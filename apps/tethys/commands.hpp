@@ -39,6 +39,11 @@ int modesSweepCommand(const std::string& scenario, const std::string& out_dir,
 int equilibriaCommand(const std::string& scenario, const std::string& out_dir,
                       const std::vector<std::string>& sets, int starts, unsigned long long seed);
 
+/// Writes dir/name atomically (writeFileAtomically) and says so as "command: dir/name";
+/// kExitOk, or kExitWriteFailed with the reason on stderr.
+int writeOutput(const std::string& command, const std::string& dir, const std::string& name,
+                const std::string& text);
+
 /// Runs scripts/<script_name> (a figure script) on dir with a Python that has matplotlib, its
 /// output shown; kExitOk, or kExitInternal with the reason on stderr (no such Python or script,
 /// or the script failed). `command` names the subcommand in the message.

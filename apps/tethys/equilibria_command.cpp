@@ -78,14 +78,7 @@ int equilibriaCommand(const std::string& scenario_path, const std::string& out_d
   if (out_dir.empty()) return kExitOk;
   const std::string doc =
       equilibriaJson(model, 0.0, search, scenario_path, static_cast<int>(all.size()), seed);
-  try {
-    writeFileAtomically(out_dir, "equilibria.json", doc);
-  } catch (const WriteError& e) {
-    std::cerr << "tethys equilibria: " << e.what() << "\n";
-    return kExitWriteFailed;
-  }
-  std::printf("equilibria: %s/equilibria.json\n", out_dir.c_str());
-  return kExitOk;
+  return writeOutput("equilibria", out_dir, "equilibria.json", doc);
 }
 
 }  // namespace tethys::app

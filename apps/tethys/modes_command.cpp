@@ -110,13 +110,7 @@ int modesCommand(const std::string& scenario_path, const std::string& out_dir,
   doc["relative_equilibrium"] = equilibrium;
   doc["largest_relative_acceleration"] = {{"coordinate", lin.names[lin.nq + worst]},
                                           {"value_over_n2", accel / (n * n)}};
-  try {
-    writeFileAtomically(out_dir, "modes.json", doc.dump(2) + "\n");
-  } catch (const WriteError& e) {
-    std::cerr << "tethys modes: " << e.what() << "\n";
-    return kExitWriteFailed;
-  }
-  std::printf("modes: %s/modes.json\n", out_dir.c_str());
+  if (const int rc = writeOutput("modes", out_dir, "modes.json", doc.dump(2) + "\n")) return rc;
   if (figure && drawFigures("modes", "plot_modes.py", out_dir) != kExitOk) return kExitInternal;
   return kExitOk;
 }

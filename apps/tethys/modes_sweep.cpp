@@ -66,6 +66,7 @@ int modesSweepCommand(const std::string& scenario_path, const std::string& out_d
     std::cerr << "tethys modes: --length-sweep " << sweep_text << ": " << why << "\n";
     return kExitBadInput;
   }
+  std::string name;
   {  // The link must be a tether of the scenario with a prescribed length.
     Prepared base;
     if (!prepare(scenario_path, sets, base)) return kExitBadInput;
@@ -77,12 +78,12 @@ int modesSweepCommand(const std::string& scenario_path, const std::string& out_d
                 << "' is not a tether of the scenario with a prescribed length\n";
       return kExitBadInput;
     }
+    name = base.model.name;
   }
   std::printf(
       "scenario %s: %s, natural modes with %s frozen at %d lengths from %g to %g m, each "
       "at its relative equilibrium (theory.md 12.4)\n",
-      scenario_path.c_str(), scenario_path.c_str(), sweep.link.c_str(), sweep.count, sweep.from,
-      sweep.to);
+      name.c_str(), scenario_path.c_str(), sweep.link.c_str(), sweep.count, sweep.from, sweep.to);
   std::string csv =
       "link,length_m,mode,frequency_rad_s,frequency_over_n,growth_rate_1_s,"
       "damping_ratio,dominant\n";
@@ -131,13 +132,7 @@ int modesSweepCommand(const std::string& scenario_path, const std::string& out_d
     std::printf("%d of %d lengths without an equilibrium (rows marked in the CSV)\n", failed,
                 sweep.count);
   if (out_dir.empty()) return failed ? kExitStopped : kExitOk;
-  try {
-    writeFileAtomically(out_dir, "modes_vs_length.csv", csv);
-  } catch (const WriteError& e) {
-    std::cerr << "tethys modes: " << e.what() << "\n";
-    return kExitWriteFailed;
-  }
-  std::printf("modes: %s/modes_vs_length.csv\n", out_dir.c_str());
+  if (const int rc = writeOutput("modes", out_dir, "modes_vs_length.csv", csv)) return rc;
   if (figure && drawFigures("modes", "plot_modes.py", out_dir) != kExitOk) return kExitInternal;
   return failed ? kExitStopped : kExitOk;
 }

@@ -33,11 +33,12 @@ Linearization linearize(const Model& model, double t, const VecX& y) {
   lin.names = rl.names;
   lin.link = rl.link;
   for (int i = 0; i < rl.nq; ++i) {
-    const LinkModel& lm = model.links[rl.link[i]];
-    lin.angle_length.push_back(rl.angle[i] ? 1.0
-                               : lm.isTether() && rl.names[i].find(".hill_") == std::string::npos
-                                   ? tetherLength(lm, t, y.data()).value
-                                   : ws.orbit_state.r.norm());
+    using C = detail::RelativeCoordinate;
+    const C kind = rl.kind[i];
+    lin.angle_length.push_back(kind == C::kAngle ? 1.0
+                               : kind == C::kRootPosition || kind == C::kRootAlongTrack
+                                   ? ws.orbit_state.r.norm()
+                                   : tetherLength(model.links[rl.link[i]], t, y.data()).value);
   }
   lin.A.resize(nz, nz);
   // Fourth-order central differences, each step a fixed fraction of its coordinate's size: the

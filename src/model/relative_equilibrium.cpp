@@ -4,6 +4,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <random>
 #include <stdexcept>
 
@@ -69,14 +70,13 @@ struct Problem {
     n2 = n * n;
     rl = detail::relativeLayout(model, y, n);
     links = solve.empty() ? std::vector<bool>(model.numLinks(), true) : solve;
+    using C = detail::RelativeCoordinate;
     for (int i = 0; i < rl.nq; ++i)
-      if (links[rl.link[i]] &&
-          (!longitudinal_only || rl.names[i].find(".long") != std::string::npos)) {
+      if (links[rl.link[i]] && (!longitudinal_only || rl.kind[i] == C::kLongitudinal)) {
         equation.push_back(i);
         // A free chain's place along track is held (T 54): on the circular reference orbit
         // moving it, with every attitude turned by the same angle, changes nothing.
-        if (rl.names[i].size() < 7 || rl.names[i].compare(rl.names[i].size() - 7, 7, ".hill_y"))
-          unknown.push_back(i);
+        if (rl.kind[i] != C::kRootAlongTrack) unknown.push_back(i);
       }
   }
 
@@ -251,8 +251,12 @@ void iterate(const Problem& p, const EquilibriumOptions& options, Equilibrium& e
 
 }  // namespace
 
-Equilibrium findEquilibrium(const Model& model, double t, const VecX& start,
-                            const EquilibriumOptions& options) {
+namespace {
+
+// findEquilibrium's work. At a solution, `at` receives the problem laid out there (its frame
+// and coordinate sizes) and `neutral` the neutral basis in its scaled unknowns (T 55).
+Equilibrium solve(const Model& model, double t, const VecX& start,
+                  const EquilibriumOptions& options, std::unique_ptr<Problem>& at, MatX& neutral) {
   check(model, start, options);
   const Problem p(model, t, start, options.solve_links);
   Equilibrium e;
@@ -265,18 +269,34 @@ Equilibrium findEquilibrium(const Model& model, double t, const VecX& start,
   if (!stretch.unknown.empty()) iterate(stretch, options, e);
   iterate(p, options, e);
   if (!e.converged) return e;
-  // The neutral directions at the solution (the last Jacobian is one step old).
-  e.neutral_directions = static_cast<int>(neutralBasis(p, e.y).cols());
+  // The neutral directions at the solution (the last Jacobian is one step old), in the sizes
+  // of the solution's layout.
+  at = std::make_unique<Problem>(model, t, e.y, options.solve_links);
+  neutral = neutralBasis(*at, e.y);
+  e.neutral_directions = static_cast<int>(neutral.cols());
   return e;
+}
+
+}  // namespace
+
+Equilibrium findEquilibrium(const Model& model, double t, const VecX& start,
+                            const EquilibriumOptions& options) {
+  std::unique_ptr<Problem> at;
+  MatX neutral;
+  return solve(model, t, start, options, at, neutral);
 }
 
 EquilibriumSearch findEquilibria(const Model& model, double t, const std::vector<VecX>& starts,
                                  const EquilibriumOptions& options) {
   EquilibriumSearch s;
-  std::vector<MatX> neutral;  // per distinct equilibrium: its neutral directions
+  // Per distinct equilibrium: its neutral directions, and its frame and layout (a Problem).
+  std::vector<MatX> neutral;
+  std::vector<std::unique_ptr<Problem>> at;
   const double n = model.orbit.meanMotion();
   for (const VecX& start : starts) {
-    Equilibrium e = findEquilibrium(model, t, start, options);
+    std::unique_ptr<Problem> here;
+    MatX basis;
+    Equilibrium e = solve(model, t, start, options, here, basis);
     if (!e.converged) {
       if (s.not_converged++ == 0 || e.residual < s.best_failure.residual)
         s.best_failure = std::move(e);
@@ -287,7 +307,7 @@ EquilibriumSearch findEquilibria(const Model& model, double t, const std::vector
     // connect a family of equilibria) are taken out.
     bool known = false;
     for (size_t i = 0; i < s.distinct.size() && !known; ++i) {
-      const Problem p(model, t, s.distinct[i].equilibrium.y, options.solve_links);
+      const Problem& p = *at[i];
       VecX dz = detail::configurationOffset(model, p.rl, p.F, s.distinct[i].equilibrium.y, e.y);
       for (int c = 0; c < p.rl.nq; ++c) dz[c] /= p.rl.scale[c];
       VecX du(p.unknown.size());
@@ -310,7 +330,8 @@ EquilibriumSearch findEquilibria(const Model& model, double t, const std::vector
       d.max_growth_rate = std::max(d.max_growth_rate, m.growth_rate);
       if (isGrowing(m, n)) ++d.unstable_modes;
     }
-    neutral.push_back(neutralBasis(Problem(model, t, e.y, options.solve_links), e.y));
+    neutral.push_back(std::move(basis));
+    at.push_back(std::move(here));
     d.equilibrium = std::move(e);
     s.distinct.push_back(std::move(d));
   }

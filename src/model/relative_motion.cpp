@@ -20,6 +20,13 @@ Mat3 skew(const Vec3& v) {
   return m;
 }
 
+// A modal coordinate's name and kind.
+RelativeCoordinate modalKind(const ModalIntegrals& mi, int i) {
+  for (int j = 0; j < mi.nx; ++j)
+    if (mi.modeX(j) == i) return RelativeCoordinate::kLongitudinal;
+  return RelativeCoordinate::kTransverse;
+}
+
 std::string modalName(const ModalIntegrals& mi, int i) {
   for (int j = 0; j < mi.nx; ++j)
     if (mi.modeX(j) == i) return "long" + std::to_string(j + 1);
@@ -47,31 +54,34 @@ RelativeLayout relativeLayout(const Model& model, const VecX& y, double n) {
   std::vector<std::string> qn, an;
   std::vector<int> ql, al;
   std::vector<double> qs, as;
-  std::vector<bool> qa;
+  std::vector<RelativeCoordinate> qk;
   for (int k = 0; k < model.numLinks(); ++k) {
     const LinkModel& lm = model.links[k];
     const LinkLayout& L = lm.layout;
     r.q_start.push_back(static_cast<int>(qn.size()));
-    const auto add = [&](const std::string& what, double scale, bool angle) {
+    const auto add = [&](const std::string& what, double scale, RelativeCoordinate kind) {
       qn.push_back(lm.name + "." + what);
       ql.push_back(k);
       qs.push_back(scale);
-      qa.push_back(angle);
+      qk.push_back(kind);
     };
+    using C = RelativeCoordinate;
     // (the root's position is the orbit's radius plus the deviation: a step of a metre keeps
     // the rounding of that sum, 1e-9 m, a 1e-9 part of it; T 52)
     if (L.hasRootState())
       for (const char* c : {"hill_x", "hill_y", "hill_z"})
-        add(c, 0.03 * model.orbit.semiMajorAxis(), false);
+        add(c, 0.03 * model.orbit.semiMajorAxis(),
+            c[5] == 'y' ? C::kRootAlongTrack : C::kRootPosition);
     if (lm.isTether()) {
-      add("pitch", 1.0, true);
-      add("roll", 1.0, true);
+      add("pitch", 1.0, C::kAngle);
+      add("roll", 1.0, C::kAngle);
       const ModalIntegrals& mi = lm.tether.modal();
       const double* delta = L.modal.of(y.data());
       for (int i = 0; i < mi.nf(); ++i)
-        add(modalName(mi, i), std::max(std::abs(delta[i]), 1e-3 * lm.tether.length0), false);
+        add(modalName(mi, i), std::max(std::abs(delta[i]), 1e-3 * lm.tether.length0),
+            modalKind(mi, i));
     } else {
-      for (const char* c : {"rot_x", "rot_y", "rot_z"}) add(c, 1.0, true);
+      for (const char* c : {"rot_x", "rot_y", "rot_z"}) add(c, 1.0, C::kAngle);
     }
     const auto act = [&](const StateSlice& s, const std::string& what, double scale) {
       for (int i = 0; i < s.size; ++i) {
@@ -92,7 +102,7 @@ RelativeLayout relativeLayout(const Model& model, const VecX& y, double n) {
     act(L.offset_rate, "offset_rate", n);
   }
   r.nq = static_cast<int>(qn.size());
-  r.angle = qa;
+  r.kind = qk;
   r.na = static_cast<int>(an.size());
   for (int i = 0; i < r.nq; ++i) {
     r.names.push_back(qn[i]);

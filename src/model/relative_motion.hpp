@@ -21,6 +21,15 @@ struct OrbitalFrame {
 };
 OrbitalFrame orbitalFrameAt(const OrbitState& o);
 
+/// What a configuration coordinate of z is.
+enum class RelativeCoordinate {
+  kRootPosition,    // a free first link's position in L, radial or normal [m]
+  kRootAlongTrack,  // its position along track [m] (neutral on the circular orbit)
+  kAngle,           // a body's rotation or a tether's pitch or roll [rad]
+  kLongitudinal,    // a tether's longitudinal modal coordinate [m]
+  kTransverse,      // a tether's in-plane or out-of-plane modal coordinate [m]
+};
+
 /// Where each link's relative coordinates sit in z = [configuration (nq); rates (nq); actuators
 /// (na)], their names and sizes.
 struct RelativeLayout {
@@ -29,8 +38,8 @@ struct RelativeLayout {
   int nq = 0, na = 0;
   std::vector<std::string> names;
   std::vector<int> link;
-  std::vector<double> scale;  // per entry of z: its characteristic size (T 52)
-  std::vector<bool> angle;    // per configuration coordinate: an angle [rad] (else a length [m])
+  std::vector<double> scale;             // per entry of z: its characteristic size (T 52)
+  std::vector<RelativeCoordinate> kind;  // per configuration coordinate
 };
 /// The layout at the state y (a mode's size is the larger of its coordinate in y and 1e-3 l);
 /// n [rad/s] scales the rates.

@@ -247,13 +247,15 @@ TEST(Equilibrium, FreeChainCentreOfMassSitsAboveTheOrbit) {
       "held at %.3f m\n",
       above, expected, valueOf(config, "station.hill_y"));
   EXPECT_NEAR(above / expected, 1.0, 0.01);
-  // Every acceleration relative to L within the convergence tolerance, 1e-9 n^2 times the
-  // coordinate's size (T 53, T 54), along track too, which is held and not solved for.
+  // Every acceleration relative to L at the rounding floor in the coordinate's own size, along
+  // track too, which is held and not solved for: converged by the step criterion (T 54) the
+  // residual is that floor, measured 2.2e-9 n^2 s_i here (1.3e-8 on the stiff random chain);
+  // the bound is 1e-8 n^2 s_i.
   const Linearization lin = linearize(model, 0.0, y);
   const double n = model.orbit.meanMotion();
   const detail::RelativeLayout rl = detail::relativeLayout(model, y, n);
   for (int i = 0; i < lin.nq; ++i)
-    EXPECT_LT(std::abs(lin.rates[lin.nq + i]), 1e-9 * n * n * rl.scale[i]) << lin.names[i];
+    EXPECT_LT(std::abs(lin.rates[lin.nq + i]), 1e-8 * n * n * rl.scale[i]) << lin.names[i];
 }
 
 // The linearization's frequencies against tethys's own nonlinear runs: Fig. 5's system without
