@@ -59,6 +59,7 @@ set(TETHYS_LIBRARY_SOURCES
   src/chain/actuators.cpp
   src/chain/invariants.cpp
   src/chain/outputs.cpp
+  src/chain/geometry.cpp
   src/chain/reference_orbit.cpp
   src/chain/output_table.cpp
   src/chain/length_equation.cpp
@@ -90,7 +91,8 @@ function(tethys_library suffix)
   target_compile_definitions(tethys${suffix} PRIVATE TETHYS_VERSION="${PROJECT_VERSION}")
   add_library(tethys_run_io${suffix} STATIC ${PROJECT_SOURCE_DIR}/src/io/results_writer.cpp
               ${PROJECT_SOURCE_DIR}/src/io/run_summary.cpp
-              ${PROJECT_SOURCE_DIR}/src/io/equilibria_json.cpp)
+              ${PROJECT_SOURCE_DIR}/src/io/equilibria_json.cpp
+              ${PROJECT_SOURCE_DIR}/src/io/geometry_file.cpp)
   target_include_directories(tethys_run_io${suffix} PUBLIC ${PROJECT_SOURCE_DIR}/src/io)
   target_compile_options(tethys_run_io${suffix} PRIVATE -Wall -Wextra -Wno-unused-parameter)
   target_link_libraries(tethys_run_io${suffix} PUBLIC tethys${suffix}

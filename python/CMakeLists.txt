@@ -24,7 +24,7 @@ target_link_libraries(tethys_core PRIVATE tethys_pic tethys_run_io_pic nlohmann_
 target_compile_options(tethys_core PRIVATE -Wall -Wextra -Wno-unused-parameter)
 
 # The pure-Python modules, and the run figures' script (one source: scripts/plot_run.py).
-set(_py_sources __init__.py sweep.py)
+set(_py_sources __init__.py sweep.py geometry.py)
 set(_py_outputs)
 foreach(f ${_py_sources})
   add_custom_command(OUTPUT ${TETHYS_PYTHON_DIR}/${f}

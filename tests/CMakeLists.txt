@@ -8,6 +8,7 @@ target_include_directories(tethys_test_support PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tethys_test_support PUBLIC tethys::tethys tethys_run_io GTest::gtest)
 
 set(TETHYS_UNIT_TESTS
+  geometry_test
   modes_test
   equilibrium_test
   chain_solve_test

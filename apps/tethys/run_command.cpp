@@ -85,7 +85,7 @@ int runCommand(const std::string& scenario_path, std::string out_dir,
   const OutputTable table(model);
   RunStatistics stats(model, table.columns());
   try {
-    RunWriter writer(out_dir, table.columns());
+    RunWriter writer(out_dir, table.columns(), model, p.scenario.spec.simulation, scenario_path);
     Workspace ws(model);
     std::vector<double> row;
     const SimulationSpec& sim = p.scenario.spec.simulation;
@@ -94,6 +94,7 @@ int runCommand(const std::string& scenario_path, std::string out_dir,
     cb.output = [&](double t, const double* y) {
       table.row(model, ws, t, y, row);
       writer.row(row);  // throws WriteError: the run ends, its files stay .partial
+      writer.geometry(ws, t);
       stats.add(row);
       return true;
     };
@@ -118,7 +119,8 @@ int runCommand(const std::string& scenario_path, std::string out_dir,
                   : "completed",
           r.t_last_output, r.t_last_output / model.orbit.period(), r.wall_time,
           r.wall_time > 0 ? r.t_last_output / r.wall_time : 0.0, r.steps);
-      std::printf("outputs: %s/timeseries.csv, %s/summary.json\n", out_dir.c_str(),
+      std::printf("outputs: %s/timeseries.csv, %s%s/summary.json\n", out_dir.c_str(),
+                  sim.geometry_points > 0 ? (out_dir + "/geometry.bin, ").c_str() : "",
                   out_dir.c_str());
     }
     if (!r.ok) {

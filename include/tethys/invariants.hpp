@@ -23,6 +23,8 @@ struct Invariants {
   double energy_deviation = 0.0;                   // [J]
   Vec3 angular_momentum_deviation = Vec3::Zero();  // [kg m^2/s]
   Vec3 r_cm = Vec3::Zero(), v_cm = Vec3::Zero();   // [m], [m/s] P frame
+  /// [m] r_cm less the reference orbit's position, P axes, to full precision (not r_cm - r_ref).
+  Vec3 r_cm_rel = Vec3::Zero();
   /// Energy and angular momentum of the motion relative to the centre of mass.
   double energy_relative = 0.0;                   // [J]
   Vec3 angular_momentum_relative = Vec3::Zero();  // [kg m^2/s]

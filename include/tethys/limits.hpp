@@ -10,6 +10,8 @@ inline constexpr int kMaxLinks = 10001;  // links in a chain (the benchmarks go 
 /// (docs/validation.md, mode convergence); the quartic strain tensor has n^4 entries.
 inline constexpr int kMaxModes = 10;
 inline constexpr long kMaxOutputRows = 10'000'000;  // duration / output interval
+/// [bytes] the geometry file (docs/scenario.md, "Geometry"): records x record size
+inline constexpr long kMaxGeometryBytes = 4L << 30;
 inline constexpr long kMaxSteps = 10'000'000'000;   // integrator.max_steps
 /// Steps an explicit integrator needs per cycle of a prescribed sinusoid at least; a sinusoidal
 /// offset with frequency f over the duration needs f * duration * this many steps.

@@ -50,6 +50,11 @@ struct ModalIntegrals {
   /// Phi'(xi_i) delta: the xi-slope (a, b, c) of the deflection at probe i, delta in modeX/Y/Z
   /// order.
   Vec3 probeSlope(int i, const double* delta) const;
+  /// The same slope at any xi in [0, 1], from the shape functions (outputs, not the hot path).
+  Vec3 slopeAt(double xi, const double* delta) const;
+  /// The basis functions B_b(xi) (nb, in the order of the basis indices below): a field with
+  /// coefficients C (3 x nb) is C B(xi) there, e.g. the material point g(xi) = Cg B(xi).
+  void basisAt(double xi, VecX& out) const;
 
   // Basis indices.
   static constexpr int kOne = 0, kXi = 1;

@@ -199,6 +199,10 @@ enum class IntegratorMethod { kExplicit, kExplicitHigh, kImplicit };
 struct SimulationSpec {
   double duration = 0.0;          // [s]
   double output_interval = 10.0;  // [s]
+  /// The geometry file (docs/scenario.md, "Geometry"): points along each tether (0: no file),
+  /// and a record every geometry_stride output times.
+  int geometry_points = 17;
+  long geometry_stride = 1;
   IntegratorMethod method = IntegratorMethod::kExplicit;
   double rtol = 1e-9, atol = 1e-9;
   long max_steps = 50'000'000;

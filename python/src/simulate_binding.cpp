@@ -177,7 +177,8 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
   const ControlFunction control_fn = pythonControl(control, state);
   std::unique_ptr<RunWriter> writer;
   if (!out_dir.is_none())
-    writer = std::make_unique<RunWriter>(out_dir.cast<std::string>(), table.columns());
+    writer = std::make_unique<RunWriter>(out_dir.cast<std::string>(), table.columns(), model, sim,
+                                         scenario_label);
   RunStatistics stats(model, table.columns());
   std::vector<double> data, row;
   SimulationResult r;
@@ -188,7 +189,10 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
     SimulationCallbacks cb;
     cb.output = [&](double t, const double* y) {
       table.row(model, ws, t, y, row);
-      if (writer) writer->row(row);
+      if (writer) {
+        writer->row(row);
+        writer->geometry(ws, t);
+      }
       stats.add(row);
       data.insert(data.end(), row.begin(), row.end());
       return !state.failed();

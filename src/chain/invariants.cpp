@@ -93,6 +93,7 @@ Invariants computeInvariants(const Model& model, const Workspace& ws) {
   // Motion relative to the centre of mass, from the deviations (no 1e12-sized differences):
   // E_rel = E - (M v_cm^2 / 2 - mu M / r_cm), H_rel = H - M r_cm x v_cm.
   const Vec3 dr = first_moment_rel / inv.mass, dv = momentum_rel / inv.mass;
+  inv.r_cm_rel = dr;
   const double M = inv.mass;
   inv.energy_relative = inv.energy_deviation - (M * v_ref.dot(dv) + 0.5 * M * dv.squaredNorm() -
                                                 mu * M * inverseDistanceChange(r_ref, dr));

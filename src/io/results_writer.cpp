@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "geometry_file.hpp"
 #include "run_results.hpp"
 
 namespace tethys {
@@ -103,28 +104,59 @@ void renameChecked(const fs::path& from, const fs::path& to) {
 
 }  // namespace
 
-RunWriter::RunWriter(const std::string& dir, const std::vector<std::string>& columns) : dir_(dir) {
+namespace {
+
+std::FILE* openChecked(const fs::path& file) {
+  std::FILE* f = std::fopen(file.c_str(), "wb");
+  if (!f) throw WriteError(reason("write", file));
+  return f;
+}
+
+void writeChecked(std::FILE* f, const void* data, size_t bytes, const fs::path& file) {
+  if (std::fwrite(data, 1, bytes, f) != bytes) throw WriteError(reason("write", file));
+}
+
+}  // namespace
+
+RunWriter::RunWriter(const std::string& dir, const std::vector<std::string>& columns,
+                     const Model& model, const SimulationSpec& sim, const std::string& scenario)
+    : dir_(dir), model_(model), stride_(sim.geometry_stride) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw WriteError("cannot create the output directory " + dir + ": " + ec.message());
   // Nothing of an earlier run may stay beside this one's results.
-  std::vector<std::string> stale = {"timeseries.csv", "summary.json", "summary.json.partial"};
+  std::vector<std::string> stale = kRunFiles;
   stale.insert(stale.end(), kFigureFiles.begin(), kFigureFiles.end());
   for (const std::string& f : stale) {
     fs::remove(fs::path(dir) / f, ec);
     if (ec) throw WriteError("cannot remove " + (fs::path(dir) / f).string() + ": " + ec.message());
   }
   const fs::path file = fs::path(dir) / "timeseries.csv.partial";
-  csv_ = std::fopen(file.c_str(), "w");
-  if (!csv_) throw WriteError(reason("write", file));
+  csv_ = openChecked(file);
   std::string header;
   for (size_t i = 0; i < columns.size(); ++i) header += (i ? "," : "") + columns[i];
   header += '\n';
-  if (std::fputs(header.c_str(), csv_) < 0) throw WriteError(reason("write", file));
+  writeChecked(csv_, header.data(), header.size(), file);
+  if (sim.geometry_points > 0) {
+    layout_ = std::make_unique<GeometryLayout>(model, sim.geometry_points);
+    record_.resize(layout_->recordSize());
+    const fs::path gfile = fs::path(dir) / "geometry.bin.partial";
+    geometry_ = openChecked(gfile);
+    const std::string preamble = geometryPreamble(model, *layout_, scenario);
+    writeChecked(geometry_, preamble.data(), preamble.size(), gfile);
+  }
 }
 
 RunWriter::~RunWriter() {
-  if (csv_) std::fclose(csv_);  // not finished: the .partial file says so
+  if (csv_) std::fclose(csv_);  // not finished: the .partial files say so
+  if (geometry_) std::fclose(geometry_);
+}
+
+void RunWriter::geometry(const Workspace& ws, double t) {
+  if (!geometry_ || outputs_++ % stride_ != 0) return;
+  layout_->record(model_, ws, t, record_.data());
+  writeChecked(geometry_, record_.data(), record_.size() * sizeof(double),
+               fs::path(dir_) / "geometry.bin.partial");
 }
 
 void RunWriter::row(const std::vector<double>& v) {
@@ -159,9 +191,13 @@ void RunWriter::finish(const std::string& summary_json) {
   std::FILE* csv = csv_;
   csv_ = nullptr;
   closeChecked(csv, dir / "timeseries.csv.partial");
+  std::FILE* geometry = geometry_;
+  geometry_ = nullptr;
+  if (geometry) closeChecked(geometry, dir / "geometry.bin.partial");
   const fs::path tmp = dir / "summary.json.partial";
   writeFileChecked(tmp.string(), summary_json + "\n");
   renameChecked(dir / "timeseries.csv.partial", dir / "timeseries.csv");
+  if (geometry) renameChecked(dir / "geometry.bin.partial", dir / "geometry.bin");
   renameChecked(tmp, dir / "summary.json");
 }
 

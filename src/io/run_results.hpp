@@ -5,10 +5,12 @@
 #pragma once
 
 #include <cstdio>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "tethys/geometry.hpp"
 #include "tethys/invariants.hpp"
 #include "tethys/model.hpp"
 #include "tethys/modes.hpp"
@@ -84,23 +86,39 @@ void writeFileAtomically(const std::string& dir, const std::string& name, const 
 inline const std::vector<std::string> kFigureFiles = {"attitude.png", "vibration.png",
                                                       "tension.png", "invariants.png"};
 
-/// Writes DIR/timeseries.csv and DIR/summary.json. Every write is checked (WriteError). Rows go
-/// to timeseries.csv.partial; finish() writes summary.json.partial, syncs both, and only then
-/// renames them, the time series first: a file with its final name is complete.
+/// The files a run writes, and the `tethys view` page made from them: a new run removes them all
+/// first, so that nothing of an earlier run sits beside its results.
+inline const std::vector<std::string> kRunFiles = {
+    "timeseries.csv", "timeseries.csv.partial", "summary.json", "summary.json.partial",
+    "geometry.bin",   "geometry.bin.partial",   "view.html"};
+
+/// Writes DIR/timeseries.csv, DIR/geometry.bin (unless sim.geometry_points is 0) and
+/// DIR/summary.json. Every write is checked (WriteError). Rows go to timeseries.csv.partial and
+/// geometry.bin.partial; finish() writes summary.json.partial, syncs them all, and only then
+/// renames them, the summary last: a file with its final name is complete.
 class RunWriter {
  public:
-  RunWriter(const std::string& dir, const std::vector<std::string>& columns);
+  RunWriter(const std::string& dir, const std::vector<std::string>& columns, const Model& model,
+            const SimulationSpec& sim, const std::string& scenario);
   ~RunWriter();
   RunWriter(const RunWriter&) = delete;
   RunWriter& operator=(const RunWriter&) = delete;
   void row(const std::vector<double>& values);
-  /// Closes the time series and writes summary.json.
+  /// After row() at an output time: the geometry of the state ws was evaluated at, at every
+  /// sim.geometry_stride-th output time from the first.
+  void geometry(const Workspace& ws, double t);
+  /// Closes the time series and the geometry and writes summary.json.
   void finish(const std::string& summary_json);
   const std::string& dir() const { return dir_; }
 
  private:
   std::string dir_;
   std::FILE* csv_ = nullptr;
+  std::FILE* geometry_ = nullptr;
+  const Model& model_;
+  std::unique_ptr<GeometryLayout> layout_;
+  long stride_ = 1, outputs_ = 0;
+  std::vector<double> record_;
 };
 
 }  // namespace tethys

@@ -326,11 +326,53 @@ OrbitSpec readOrbit(Reader& r, const YAML::Node& n) {
   return o;
 }
 
-SimulationSpec readSimulation(Reader& r, const YAML::Node& n, const OrbitSpec& orbit) {
+namespace {
+
+// The geometry file's points per tether and spacing (docs/scenario.md, "Geometry"), refused if
+// it would exceed limits::kMaxGeometryBytes.
+void readGeometryOutput(Reader& r, const YAML::Node& n, const SystemSpec& system,
+                        SimulationSpec& s) {
+  if (const YAML::Node p = r.optional(n, "simulation", "geometry_points")) {
+    const double v = r.number(p, "simulation.geometry_points");
+    if (!(v == 0.0 || (v >= 2.0 && v <= 65.0 && v == std::floor(v))))
+      r.fail(p, "simulation.geometry_points",
+             "must be a whole number from 2 to 65 (points along each tether), or 0 for no "
+             "geometry file");
+    s.geometry_points = static_cast<int>(v);
+  }
+  const YAML::Node gi = r.optional(n, "simulation", "geometry_interval_s");
+  if (gi) {
+    const double v = r.number(gi, "simulation.geometry_interval_s");
+    const double ratio = v / s.output_interval;
+    if (!(ratio >= 1.0 && ratio <= static_cast<double>(limits::kMaxOutputRows) &&
+          std::abs(ratio - std::round(ratio)) <= 1e-9 * ratio))
+      r.fail(gi, "simulation.geometry_interval_s",
+             "must be a whole multiple of output_interval_s (the geometry is recorded at output "
+             "times)");
+    s.geometry_stride = static_cast<long>(std::round(ratio));
+  }
+  if (s.geometry_points == 0) return;
+  long bodies = 0, tethers = 0;
+  for (const LinkSpec& l : system.links) ++(l.kind == LinkKind::kTether ? tethers : bodies);
+  const double record_bytes = 8.0 * (14 + 14 * bodies + tethers * (4 * s.geometry_points + 2));
+  const double records = std::floor(s.duration / s.output_interval / s.geometry_stride) + 1;
+  if (records * record_bytes > static_cast<double>(limits::kMaxGeometryBytes)) {
+    std::ostringstream msg;
+    msg << "the geometry file would take " << records * record_bytes / (1 << 30) << " GiB; at most "
+        << limits::kMaxGeometryBytes / (1 << 30)
+        << " (raise geometry_interval_s, lower geometry_points, or 0 for none)";
+    r.fail(gi ? gi : n, "simulation.geometry_interval_s", msg.str());
+  }
+}
+
+}  // namespace
+
+SimulationSpec readSimulation(Reader& r, const YAML::Node& n, const SystemSpec& system) {
   SimulationSpec s;
-  r.allowKeys(
-      n, "simulation",
-      {"duration_s", "duration_orbits", "output_interval_s", "integrator", "rebase_distance_m"});
+  const OrbitSpec& orbit = system.orbit;
+  r.allowKeys(n, "simulation",
+              {"duration_s", "duration_orbits", "output_interval_s", "integrator",
+               "rebase_distance_m", "geometry_points", "geometry_interval_s"});
   if (n["duration_s"] && n["duration_orbits"])
     r.fail(n, "simulation", "give duration_s or duration_orbits, not both");
   const double period = 2.0 * kPi * std::sqrt(std::pow(orbit.semi_major_axis, 3) / orbit.mu);
@@ -361,6 +403,7 @@ SimulationSpec readSimulation(Reader& r, const YAML::Node& n, const OrbitSpec& o
     r.fail(n["output_interval_s"] ? n["output_interval_s"] : dnode, "simulation.output_interval_s",
            msg.str());
   }
+  readGeometryOutput(r, n, system, s);
   // A free first link's reference orbit (theory.md 11.6): 0 never re-bases it.
   if (const YAML::Node rb = r.optional(n, "simulation", "rebase_distance_m")) {
     s.rebase_distance = r.number(rb, "simulation.rebase_distance_m");

@@ -100,7 +100,7 @@ LoadedScenario parseScenario(const std::string& text, const std::string& source,
       r.fail(ic, "initial", "expected 'equilibrium' (the whole system at a relative equilibrium)");
     for (LinkSpec& l : spec.system.links) l.initial.equilibrium = true;
   }
-  spec.simulation = readSimulation(r, r.required(root, "", "simulation"), spec.system.orbit);
+  spec.simulation = readSimulation(r, r.required(root, "", "simulation"), spec.system);
   return out;
 }
 

@@ -129,30 +129,15 @@ ModalIntegrals computeModalIntegrals(int nx, int ny, int nz, int environment_nod
     for (int j = 0; j < nx; ++j) mi.probe_ud(i, j) = shapeUd(j, mi.probeXi(i));
     for (int j = 0; j < nt; ++j) mi.probe_vd(i, j) = shapeVd(j, mi.probeXi(i));
   }
-  // The basis functions at xi (the order of ModalIntegrals' basis indices).
-  auto basisAt = [&](double xi, VecX& out) {
-    const double om = 1.0 - xi;
-    out(ModalIntegrals::kOne) = 1.0;
-    out(ModalIntegrals::kXi) = xi;
-    for (int j = 0; j < nx; ++j) {
-      out(mi.u(j)) = shapeU(j, xi);
-      out(mi.ud(j)) = om * shapeUd(j, xi);
-      out(mi.udd(j)) = om * om * shapeUdd(j, xi);
-    }
-    for (int j = 0; j < nt; ++j) {
-      out(mi.v(j)) = shapeV(j, xi);
-      out(mi.vd(j)) = om * shapeVd(j, xi);
-      out(mi.vdd(j)) = om * om * shapeVdd(j, xi);
-    }
-  };
+
   mi.env_basis = MatX::Zero(ne, mi.nb);
   for (int e = 0; e < ne; ++e) {
-    basisAt(env_x[e], b);
+    mi.basisAt(env_x[e], b);
     mi.env_basis.row(e) = b.transpose();
   }
   for (int q = 0; q < nq; ++q) {
     const double xi = xs[q], w = ws[q];
-    basisAt(xi, b);
+    mi.basisAt(xi, b);
     for (int j = 0; j < nx; ++j) ud(j) = shapeUd(j, xi);
     for (int j = 0; j < nt; ++j) vd(j) = shapeVd(j, xi);
     mi.quad_weight[q] = w;
@@ -172,6 +157,31 @@ ModalIntegrals computeModalIntegrals(int nx, int ny, int nz, int environment_nod
             mi.a4[((j * nt + k) * nt + m) * nt + n] += w * vd(j) * vd(k) * vd(m) * vd(n);
   }
   return mi;
+}
+
+void ModalIntegrals::basisAt(double xi, VecX& out) const {
+  const double om = 1.0 - xi;
+  out.resize(nb);
+  out(kOne) = 1.0;
+  out(kXi) = xi;
+  for (int j = 0; j < nx; ++j) {
+    out(u(j)) = shapeU(j, xi);
+    out(ud(j)) = om * shapeUd(j, xi);
+    out(udd(j)) = om * om * shapeUdd(j, xi);
+  }
+  for (int j = 0; j < nt; ++j) {
+    out(v(j)) = shapeV(j, xi);
+    out(vd(j)) = om * shapeVd(j, xi);
+    out(vdd(j)) = om * om * shapeVdd(j, xi);
+  }
+}
+
+Vec3 ModalIntegrals::slopeAt(double xi, const double* delta) const {
+  Vec3 slope = Vec3::Zero();
+  for (int j = 0; j < nx; ++j) slope.x() += shapeUd(j, xi) * delta[modeX(j)];
+  for (int j = 0; j < ny; ++j) slope.y() += shapeVd(j, xi) * delta[modeY(j)];
+  for (int j = 0; j < nz; ++j) slope.z() += shapeVd(j, xi) * delta[modeZ(j)];
+  return slope;
 }
 
 Vec3 ModalIntegrals::probeSlope(int i, const double* delta) const {
