@@ -103,11 +103,34 @@ add_library(tethys::tethys ALIAS tethys)
 
 if(TETHYS_BUILD_APP)
   find_package(CLI11 CONFIG REQUIRED)
+  # The viewer page of `tethys view` (viewer/): three.js from npm (viewer/package-lock.json,
+  # installed by scripts/install_deps.sh) bundled by esbuild into one script, embedded in the
+  # program with the page template (viewer/embed.mjs). Nothing is fetched at build or view time.
+  find_program(TETHYS_NODE node REQUIRED)
+  set(_viewer ${PROJECT_SOURCE_DIR}/viewer)
+  set(_esbuild ${_viewer}/node_modules/.bin/esbuild)
+  if(NOT EXISTS ${_esbuild} OR NOT EXISTS ${_viewer}/node_modules/three/package.json)
+    message(FATAL_ERROR "viewer/node_modules is missing: run scripts/install_deps.sh "
+                        "(npm ci in viewer/, from its package-lock.json)")
+  endif()
+  file(GLOB _viewer_sources CONFIGURE_DEPENDS ${_viewer}/src/*)
+  set(_bundle ${CMAKE_BINARY_DIR}/viewer/viewer.js)
+  set(_assets ${CMAKE_BINARY_DIR}/viewer/viewer_assets.cpp)
+  add_custom_command(OUTPUT ${_bundle}
+    COMMAND ${_esbuild} ${_viewer}/src/main.js --bundle --format=iife --minify
+            --target=es2020 --log-level=warning --outfile=${_bundle}
+    DEPENDS ${_viewer_sources} ${_viewer}/package-lock.json
+    WORKING_DIRECTORY ${_viewer} COMMENT "Bundling the viewer (three.js, esbuild)")
+  add_custom_command(OUTPUT ${_assets}
+    COMMAND ${TETHYS_NODE} ${_viewer}/embed.mjs ${_viewer}/src/page.html ${_bundle} ${_assets}
+    DEPENDS ${_bundle} ${_viewer}/src/page.html ${_viewer}/embed.mjs
+    COMMENT "Embedding the viewer page")
   add_executable(tethys_app apps/tethys/main.cpp apps/tethys/run_command.cpp
     apps/tethys/check_command.cpp apps/tethys/plot_command.cpp apps/tethys/prepare.cpp
     apps/tethys/modes_command.cpp
     apps/tethys/equilibria_command.cpp
-    apps/tethys/modes_sweep.cpp)
+    apps/tethys/modes_sweep.cpp
+    apps/tethys/view_command.cpp ${_assets})
   set_target_properties(tethys_app PROPERTIES OUTPUT_NAME tethys)
   target_link_libraries(tethys_app PRIVATE tethys::tethys tethys_run_io CLI11::CLI11 nlohmann_json::nlohmann_json)
   target_compile_definitions(tethys_app PRIVATE TETHYS_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

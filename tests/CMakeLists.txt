@@ -124,3 +124,17 @@ if(CLANG_FORMAT_EXE)
        ${PROJECT_SOURCE_DIR}/python/src/*.cpp ${PROJECT_SOURCE_DIR}/python/src/*.hpp)
   add_test(NAME format_check COMMAND ${CLANG_FORMAT_EXE} --dry-run --Werror ${TETHYS_FORMAT_FILES})
 endif()
+
+# The viewer in a real browser (tests/viewer: Debian's chromium and chromedriver, selenium; the
+# package's geometry reader). The frame-rate check runs alone: the rate is the machine's.
+if(TETHYS_BUILD_APP AND TETHYS_BUILD_PYTHON)
+  set(_viewer_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${CMAKE_CURRENT_SOURCE_DIR}/viewer"
+      "TETHYS_BUILD_DIR=${CMAKE_BINARY_DIR}" "TETHYS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  add_test(NAME viewer COMMAND ${TETHYS_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+           ${CMAKE_CURRENT_SOURCE_DIR}/viewer -k "not 1001")
+  add_test(NAME viewer_frame_rate COMMAND ${TETHYS_PYTHON_EXECUTABLE} -m pytest -q -s
+           -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/viewer -k 1001)
+  set_tests_properties(viewer viewer_frame_rate PROPERTIES LABELS viewer
+                       ENVIRONMENT "${_viewer_env}" TIMEOUT 900)
+  set_tests_properties(viewer_frame_rate PROPERTIES RUN_SERIAL TRUE)
+endif()

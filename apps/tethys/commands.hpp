@@ -32,6 +32,8 @@ int runCommand(const std::string& scenario, std::string out_dir,
                const std::vector<std::string>& sets, bool quiet);
 int checkCommand(const std::string& scenario, const std::vector<std::string>& sets);
 int plotCommand(const std::string& dir);
+/// `tethys view DIR`: DIR/view.html from DIR/geometry.bin, at most max_frames frames.
+int viewCommand(const std::string& dir, long max_frames);
 int modesCommand(const std::string& scenario, const std::string& out_dir,
                  const std::vector<std::string>& sets, bool figure);
 int modesSweepCommand(const std::string& scenario, const std::string& out_dir,

@@ -1,5 +1,5 @@
 // tethys: the command-line program. `tethys run`, `tethys check`, `tethys modes`,
-// `tethys equilibria`, `tethys plot`
+// `tethys equilibria`, `tethys plot`, `tethys view`
 // (one file each; exit codes in commands.hpp).
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -61,6 +61,14 @@ int main(int argc, char** argv) {
   auto* plot = app.add_subcommand(
       "plot", "write the figures of a run (attitude, vibration, tension, invariants) into DIR");
   plot->add_option("dir", plot_dir, "run output directory")->required();
+  auto* view = app.add_subcommand(
+      "view", "write DIR/view.html: the run in 3-D in a browser (one offline page)");
+  std::string view_dir;
+  long max_frames = 2000;
+  view->add_option("dir", view_dir, "run output directory (with geometry.bin)")->required();
+  view->add_option("--max-frames", max_frames,
+                   "at most this many frames in the page (every k-th record; default 2000)")
+      ->check(CLI::Range(2L, 1000000L));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -71,6 +79,7 @@ int main(int argc, char** argv) {
     if (*run) return app::runCommand(scenario, out_dir, sets, quiet);
     if (*check) return app::checkCommand(scenario, sets);
     if (*plot) return app::plotCommand(plot_dir);
+    if (*view) return app::viewCommand(view_dir, max_frames);
     if (*modes && !length_sweep.empty())
       return app::modesSweepCommand(scenario, out_dir, sets, length_sweep, !no_figure);
     if (*modes) return app::modesCommand(scenario, out_dir, sets, !no_figure);
