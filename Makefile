@@ -1,8 +1,9 @@
 # tethys: the two commands of the README, and the longer jobs.
 #   make run       install what is missing, build (Release, build/), run the default scenario,
 #                  write out/stss-3body-stationkeeping/ with the time series, summary and figures
-#   make test      build and run every test (ctest), the format check, and the unit tests again
-#                  with -fsanitize=address,undefined (build-asan/)
+#   make test      build and run every test (ctest: the viewer's in headless chromium among them),
+#                  the format check, and the unit tests again with -fsanitize=address,undefined
+#                  (build-asan/)
 #   make validate  the long validation runs and docs/validation.md (not part of make test)
 #   make bench     Google Benchmark, Release (not part of make test): the cost table and log-log plot
 #                  (docs/performance/cost_vs_links.*), then every scenario end to end
@@ -19,7 +20,7 @@ OUT ?= out/stss-3body-stationkeeping
 CMAKE_FLAGS ?=
 FUZZ_SECONDS ?= 300
 
-.PHONY: run test deps build build-asan validate bench fuzz clean format
+.PHONY: run test deps deps-test build build-asan validate bench fuzz clean format
 
 deps:
 	@bash scripts/install_deps.sh
@@ -31,14 +32,18 @@ build: deps
 run: build
 	./build/tethys run $(SCENARIO) -o $(OUT)
 	./build/tethys plot $(OUT)
-	@echo "tethys: results in $(OUT)/ (timeseries.csv, summary.json, attitude.png, vibration.png, tension.png, invariants.png)"
+	./build/tethys view $(OUT)
+	@echo "tethys: results in $(OUT)/ (timeseries.csv, geometry.bin, summary.json, the figures *.png, view.html: open it in a browser)"
 
 build-asan: deps
 	cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DTETHYS_SANITIZE=address,undefined \
 	  -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" $(CMAKE_FLAGS)
 	cmake --build build-asan -j$(JOBS)
 
-test: build build-asan
+deps-test:
+	@bash scripts/install_deps.sh test
+
+test: deps-test build build-asan
 	ctest --test-dir build --output-on-failure -j$(JOBS)
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --test-dir build-asan --output-on-failure -j$(JOBS) -L unit

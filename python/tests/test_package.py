@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import tethys
+import tethys.geometry
 from conftest import SCENARIOS, SOURCE_DIR
 
 STATIONKEEPING = str(SOURCE_DIR / "scenarios" / "stss-3body-stationkeeping.yaml")
@@ -41,6 +42,34 @@ def test_first_300_s_identical_to_the_cli(path, tethys_cli, tmp_path):
     for key in cli_summary.keys() - CLOCK_FIELDS:
         assert py_summary[key] == cli_summary[key], key
     assert result.ok and result.summary["status"] == "completed"
+    # geometry.bin: the same records (the headers differ in the scenario's label only).
+    cli_g, py_g = tethys.geometry.read(cli_dir), tethys.geometry.read(py_dir)
+    assert cli_g.header["fields"] == py_g.header["fields"]
+    for name in cli_g.fields:
+        assert np.array_equal(cli_g[name], py_g[name]), name
+
+
+def test_geometry_is_the_time_series(tmp_path):
+    """geometry.bin's attitudes are the time series' angles (to 1e-12 deg, from the in-memory
+    doubles) and its tether lengths and slack flags the same values."""
+    path = SOURCE_DIR / "scenarios" / "stss-5body-deployment.yaml"
+    result = tethys.simulate(tethys.load(str(path)), duration_s=600, out_dir=tmp_path)
+    g = tethys.geometry.read(tmp_path)
+    ts = result.timeseries
+    assert np.array_equal(g.time_s, ts["time_s"].to_numpy())
+    w, x, y, z = np.moveaxis(g["body_quat"], -1, 0)  # (records, bodies) each
+    r00, r10 = 1 - 2 * (y * y + z * z), 2 * (x * y + w * z)
+    r20, r21, r22 = 2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)
+    angles = {"pitch": np.degrees(np.arctan2(r10, r00)), "roll": np.degrees(np.arcsin(-r20)),
+              "yaw": np.degrees(np.arctan2(r21, r22))}
+    for b, body in enumerate(g.header["bodies"]):
+        for angle, values in angles.items():
+            expected = ts[f"{body['name']}.{angle}_deg"].to_numpy()
+            assert np.abs(values[:, b] - expected).max() < 1e-12, (body["name"], angle)
+    for t, tether in enumerate(g.header["tethers"]):
+        assert np.array_equal(g["tether_length_m"][:, t], ts[f"{tether['name']}.length_m"])
+        assert np.array_equal(g["tether_slack"][:, t], ts[f"{tether['name']}.slack"])
+    assert len(g.header["bodies"]) == 3 and g["tether_points_m"].shape == (len(ts), 2, 17, 3)
 
 
 @pytest.mark.parametrize("path", SCENARIOS, ids=[p.stem for p in SCENARIOS])

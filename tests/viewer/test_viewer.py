@@ -71,13 +71,18 @@ def test_every_shipped_scenario_loads_without_console_errors(browser, tmp_path, 
         == g.time_s[-1]
 
 
-def check_frame_is_drawn_where_the_geometry_says(browser, g, frame):
+def check_frame_is_drawn_where_the_geometry_says(browser, g, frame, record=None):
+    """Page frame `frame` against the geometry's record (the same unless the page shows every
+    k-th record)."""
+    record = frame if record is None else record
     browser.execute_script(f"window.tethysView.setFrame({frame})")
+    assert browser.execute_script("return window.tethysView.times[window.tethysView.frame]") \
+        == g.time_s[record]
     camera = browser.execute_script("return window.tethysView.cameraMatrices()")
     image = screenshot(browser)
     assert image.shape[:2] == (camera["height"], camera["width"])
-    bodies = g["body_position_m"][frame]
-    points = g["tether_points_m"][frame]  # (tethers, points, 3)
+    bodies = g["body_position_m"][record]
+    points = g["tether_points_m"][record]  # (tethers, points, 3)
     n = points.shape[1]
     along = points[:, [n // 4, n // 2, (3 * n) // 4], :].reshape(-1, 3)
     checked = 0
@@ -171,9 +176,10 @@ def test_a_1001_link_chain_plays_at_30_frames_per_second(browser, tmp_path):
     out = make_run(tmp_path, scenario)
     assert open_page(browser, out / "view.html") == []
     assert browser.execute_script("return window.tethysView.tubes") is False
+    seconds = float(os.environ.get("TETHYS_FPS_SECONDS", "4"))  # make validate: 10
     fps = browser.execute_async_script(
         "const done = arguments[arguments.length - 1];"
-        "window.tethysView.measureFps(4).then(done);")
+        f"window.tethysView.measureFps({seconds}).then(done);")
     print(f"1001 links: {fps:.1f} frames per second")
     assert fps >= 30, (f"{fps:.1f} frames per second: below 30 on this machine's software "
                        "renderer (SwiftShader)")
