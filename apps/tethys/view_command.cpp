@@ -184,8 +184,8 @@ Packed pack(const GeometryFile& g, const json& h, long max_frames) {
   m["speeds"] = speeds;
   m["default_speed"] = best;
   m["tube_limit"] = 50;            // more tethers than this are drawn as lines
-  m["body_size_fraction"] = 0.04;  // the largest body drawn at least this part of the extent
-  m["tube_radius_fraction"] = 0.003;
+  m["body_size_fraction"] = 0.05;  // the largest body drawn at least this part of the extent
+  m["tube_radius_fraction"] = 0.005;
   m["autoplay"] = false;
   m["frame_stride"] = stride;
   return p;
@@ -209,7 +209,7 @@ std::string statusOf(const fs::path& dir, const GeometryFile& g, bool partial_fi
                                  : " (results to t = " + json(summary["t_end_s"]).dump() + " s)";
   }
   if (stride > 1)
-    s += "; every " + std::to_string(stride) + "th record shown (" + std::to_string(frames) + ")";
+    s += "; 1 record in " + std::to_string(stride) + " shown (" + std::to_string(frames) + ")";
   return s;
 }
 

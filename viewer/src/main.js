@@ -110,14 +110,11 @@ class Viewer {
     this.bodyMesh = new THREE.InstancedMesh(box, new THREE.MeshLambertMaterial(), Math.max(nb, 1));
     this.bodyMesh.count = nb;
     this.bodyMesh.frustumCulled = false;
-    // Drawn at least a part of the chain's size, but no larger than half the spacing of the
-    // bodies along it (a long chain's boxes would overlap).
     const largest = Math.max(1e-9, ...m.bodies.map((b) => Math.max(...b.box_m)));
-    const drawn = Math.min(m.body_size_fraction * extent, (0.5 * extent) / Math.max(nb - 1, 1));
-    this.bodyScale = Math.max(1, drawn / largest);
+    this.largestBody = largest;
     this.bodySizes = m.bodies.map((b) => {
-      const s = b.box_m.map((x) => Math.max(x, 0.05 * largest));
-      return new THREE.Vector3(s[0], s[1], s[2]).multiplyScalar(this.bodyScale);
+      const s = b.box_m.map((x) => Math.max(x, 0.05 * largest));  // (a point mass: a small box)
+      return new THREE.Vector3(s[0], s[1], s[2]);
     });
     this.boxQuats = m.bodies.map((b) => new THREE.Quaternion(b.box_quat_body[1], b.box_quat_body[2],
                                                                b.box_quat_body[3], b.box_quat_body[0]));
@@ -126,22 +123,22 @@ class Viewer {
     if (this.bodyMesh.instanceColor) this.bodyMesh.instanceColor.needsUpdate = true;
     this.scene.add(this.bodyMesh);
     this.initTethers();
-    // The orbital frame's axes at the centre of mass.
-    const axisLength = 0.15 * extent;
+    // The orbital frame's axes at the centre of mass (unit arrows, scaled with the chain).
     const axes = [[1, 0, 0, 0xe05050, 'radial'], [0, 1, 0, 0x50c050, 'along track'],
                   [0, 0, 1, 0x5080ff, 'orbit normal']];
+    this.axesGroup = new THREE.Group();
     this.axisLabels = [];
     for (const [x, y, z, color, label] of axes) {
       const dir = new THREE.Vector3(x, y, z);
-      this.scene.add(new THREE.ArrowHelper(dir, new THREE.Vector3(), axisLength, color,
-                                           0.08 * axisLength, 0.04 * axisLength));
+      this.axesGroup.add(new THREE.ArrowHelper(dir, new THREE.Vector3(), 1, color, 0.08, 0.04));
       const el = document.createElement('div');
       el.className = 'axis-label';
       el.textContent = label;
       el.style.color = '#' + color.toString(16).padStart(6, '0');
       document.body.appendChild(el);
-      this.axisLabels.push({ el, point: dir.multiplyScalar(axisLength * 1.08) });
+      this.axisLabels.push({ el, point: dir.multiplyScalar(1.08) });
     }
+    this.scene.add(this.axesGroup);
   }
 
   initTethers() {
@@ -177,7 +174,6 @@ class Viewer {
     if (this.tubes) {
       this.tetherObject = new THREE.Mesh(geometry, new THREE.MeshLambertMaterial({
         vertexColors: true, side: THREE.DoubleSide }));
-      this.tubeRadius = m.tube_radius_fraction * m.extent_m;
     } else {
       this.tetherObject = new THREE.LineSegments(geometry, new THREE.LineBasicMaterial({
         vertexColors: true }));
@@ -227,7 +223,14 @@ class Viewer {
 
   initControls() {
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
-    this.controls.addEventListener('change', () => { if (!this.following) this.draw(); });
+    this.controls.addEventListener('change', () => {
+      if (this.following) return;
+      // A zoom by the user while following sets the distance kept from then on.
+      if (this.preset === 'follow')
+        this.followScale = this.camera.position.distanceTo(this.controls.target) /
+                           this.chainBox(this.frame).size;
+      this.draw();
+    });
     const slider = document.getElementById('time');
     slider.max = String(this.count - 1);
     slider.addEventListener('input', () => { this.pause(); this.setFrame(Number(slider.value)); });
@@ -252,8 +255,9 @@ class Viewer {
     });
   }
 
-  // The middle of the chain's bounding box at frame f (orbital axes, from the centre of mass).
-  chainCenter(f) {
+  // The chain's bounding box at frame f (orbital axes, from the centre of mass): its middle and
+  // its diagonal [m].
+  chainBox(f) {
     const m = this.meta, a = this.frames, base = f * this.stride, off = m.offsets;
     const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
     const bound = (o) => {
@@ -264,15 +268,30 @@ class Viewer {
       bound(base + off.tether_root + 3 * t);
       bound(base + off.tether_tip + 3 * t);
     }
-    return new THREE.Vector3((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2);
+    const center = new THREE.Vector3((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2);
+    const size = Math.max(Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]),
+                          1e-3 * m.extent_m, 1e-6);
+    return { center, size };
+  }
+
+  // The drawn sizes at frame f (glyphs, not to scale): the largest body at least a part of the
+  // chain's current size but no more than half the bodies' spacing along it, the tubes' radius a
+  // part of it; the HUD says by how much the bodies are enlarged.
+  glyphSizes(size) {
+    const m = this.meta, nb = m.bodies.length;
+    const drawn = Math.min(m.body_size_fraction * size, (0.5 * size) / Math.max(nb - 1, 1));
+    this.bodyScale = Math.max(1, drawn / this.largestBody);
+    this.tubeRadius = m.tube_radius_fraction * size;
   }
 
   // Camera presets: `follow` keeps the chain's middle in view from above and behind, `normal`
   // looks down the orbit normal (the orbit plane in view), `track` looks along the velocity.
   setCamera(preset) {
-    const d = (0.65 * this.meta.extent_m) / Math.tan((this.camera.fov * Math.PI) / 360);
-    const c = this.camera, target = this.chainCenter(this.frame);
+    const box = this.chainBox(this.frame);
+    const d = (0.65 * box.size) / Math.tan((this.camera.fov * Math.PI) / 360);
+    const c = this.camera, target = box.center;
     this.preset = preset;
+    this.followScale = d / box.size;
     if (preset === 'normal') c.position.set(0, 0, d);
     else if (preset === 'track') c.position.set(0, -d, 0);
     else c.position.set(0.35 * d, -0.7 * d, 0.62 * d);
@@ -284,13 +303,15 @@ class Viewer {
     this.draw();
   }
 
-  // Following: the camera moves with the chain's middle, keeping its offset from it.
+  // Following: the camera moves with the chain's middle, keeping its direction from it and its
+  // distance in proportion to the chain's size (a deploying tether stays in view).
   follow() {
     if (this.preset !== 'follow') return;
-    const target = this.chainCenter(this.frame);
-    const shift = target.clone().sub(this.controls.target);
-    this.camera.position.add(shift);
-    this.controls.target.copy(target);
+    const box = this.chainBox(this.frame);
+    const offset = this.camera.position.clone().sub(this.controls.target);
+    offset.setLength(this.followScale * box.size);
+    this.camera.position.copy(box.center).add(offset);
+    this.controls.target.copy(box.center);
     this.following = true;  // (setFrame draws once)
     this.controls.update();
     this.following = false;
@@ -334,13 +355,16 @@ class Viewer {
     this.frame = f;
     const m = this.meta, a = this.frames, base = f * this.stride, off = m.offsets;
     const mat = new THREE.Matrix4(), q = new THREE.Quaternion(), p = new THREE.Vector3();
-    const cm = new THREE.Vector3();
+    const cm = new THREE.Vector3(), scaled = new THREE.Vector3();
+    const size = this.chainBox(f).size;
+    this.glyphSizes(size);
+    this.axesGroup.scale.setScalar(0.15 * size);
     for (let b = 0; b < m.bodies.length; ++b) {
       const o = base + off.body_position + 3 * b, oq = base + off.body_quat + 4 * b;
       q.set(a[oq + 1], a[oq + 2], a[oq + 3], a[oq]).normalize();
       p.set(a[o], a[o + 1], a[o + 2]);
       const qb = q.clone().multiply(this.boxQuats[b]);
-      mat.compose(p, qb, this.bodySizes[b]);
+      mat.compose(p, qb, scaled.copy(this.bodySizes[b]).multiplyScalar(this.bodyScale));
       this.bodyMesh.setMatrixAt(b, mat);
     }
     this.bodyMesh.instanceMatrix.needsUpdate = true;
@@ -458,7 +482,7 @@ class Viewer {
     ++this.renderedFrames;
     const v = new THREE.Vector3();
     for (const { el, point } of this.axisLabels) {
-      v.copy(point).project(this.camera);
+      v.copy(point).multiplyScalar(this.axesGroup.scale.x).project(this.camera);
       el.style.display = v.z < 1 ? '' : 'none';
       el.style.left = `${((v.x + 1) / 2) * this.width}px`;
       el.style.top = `${((1 - v.y) / 2) * this.height}px`;
