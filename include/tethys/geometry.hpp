@@ -22,7 +22,7 @@ struct GeometryField {
 };
 
 /// A rigid body's display box: the uniform box with the body's mass and principal moments about
-/// its centre of mass at t = 0 (docs/theory.md T 56), and the rotation from the box's axes (its
+/// its centre of mass at t = 0 (docs/theory.md T 57), and the rotation from the box's axes (its
 /// principal axes) to the body's.
 struct BodyBox {
   Vec3 size_m = Vec3::Zero();             // [m] edge lengths along the principal axes

@@ -30,7 +30,7 @@ BodyBox bodyBox(const RigidModel& body) {
   if (axes.determinant() < 0) axes.col(2) = -axes.col(2);
   const Vec3 I = eig.eigenvalues();
   // A uniform box a x b x c: I_1 = m (b^2 + c^2) / 12 and so on, so a^2 = 6 (I_2 + I_3 - I_1) / m
-  // (T 56). A body's moments obey the triangle inequality, so a^2 >= 0 up to rounding.
+  // (T 57). A body's moments obey the triangle inequality, so a^2 >= 0 up to rounding.
   for (int i = 0; i < 3; ++i) {
     const double sq = 6.0 * (I.sum() - 2.0 * I[i]) / m;
     box.size_m[i] = std::sqrt(std::max(sq, 0.0));
@@ -108,7 +108,8 @@ void GeometryLayout::record(const Model& model, const Workspace& ws, double t, d
   putVec(E * inv.r_cm, out + cm_r_);
   putVec(E * inv.v_cm, out + cm_v_);
   putQuat(E * L, out + frame_q_);
-  // A point at D_rel + T x (relative to the reference orbit) from the centre of mass, orbital axes.
+  // A point at D_rel + T x (relative to the reference orbit) from the centre of mass, orbital axes
+  // (docs/theory.md T 56).
   auto fromCm = [&](const LinkCache& c, const Vec3& x_B) {
     return Vec3(L.transpose() * (c.D_rel + c.T * x_B - inv.r_cm_rel));
   };
