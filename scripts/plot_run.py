@@ -4,8 +4,11 @@ control.png when the run has controlled reels or attachments (docs/theory.md 5.1
 environment.png when it has an environment (docs/theory.md 11).
 
 Usage: plot_run.py RUN_DIR   (RUN_DIR holds timeseries.csv and summary.json from `tethys run`)
-Laid out like the paper's figures: "a) Attitude response" (pitch and roll of every link against
-orbits) and "b) Vibration response" (longitudinal, in-plane and out-of-plane deflections).
+Laid out like the paper's figures: "a) Attitude response" (pitch, roll and a body's yaw of every
+link against orbits) and "b) Vibration response" (each direction's modal coordinates, and the
+transverse deflections at l/4, l/2 and 3l/4). Up to 6 links (3 tethers) a panel per link; beyond,
+one panel per quantity with the links overlaid and a legend, so that a 21-link chain's figures
+keep the width of a 3-link one. figures() gives the matplotlib figures without writing them.
 """
 import json
 import os
@@ -41,136 +44,276 @@ def links(header):
     return names, tethers
 
 
+#: More links than this (attitude) or tethers than half of it (vibration, tension): one panel per
+#: quantity with the links overlaid and a legend, instead of a panel per link.
+OVERLAY_LINKS = 6
+FIG_WIDTH = 11.0  # [in] at 120 dpi: 1320 px, whatever the chain
+
+
 def title(fig, summary, what):
     name = summary.get("name", "")
     scen = summary.get("scenario", "")
-    status = "" if summary.get("ok", True) else "  (run stopped early: " + str(summary.get("error")) + ")"
+    status = "" if summary.get("ok", True) else "\n(run stopped early: " + str(summary.get("error")) + ")"
     fig.suptitle(f"{name}: {what}\n{scen}{status}", fontsize=10)
 
 
-def attitude(run_dir, header, c, summary):
+def figure(rows, cols, row_height, sharex=True):
+    """A figure of rows x cols panels, FIG_WIDTH wide, laid out by matplotlib's constrained
+    layout (the title above the panels, not over the first one)."""
+    return plt.subplots(rows, cols, figsize=(FIG_WIDTH, row_height * rows + 1.3), sharex=sharex,
+                        squeeze=False, layout="constrained")
+
+
+def overlay(ax, x, series, names, ylabel, legend):
+    """Several links' series in one panel, coloured along the chain (the same link, the same
+    colour in every panel of the group); the legend, outside on the right, where asked."""
+    cmap = plt.get_cmap("viridis")
+    for k, (y, n) in enumerate(zip(series, names)):
+        ax.plot(x, y, lw=0.7, color=cmap(k / max(len(names) - 1, 1)), label=n)
+    ax.set_ylabel(ylabel, fontsize=8)
+    if legend:
+        ax.legend(fontsize=6, ncol=max(1, (len(names) + 24) // 25), loc="upper left",
+                  bbox_to_anchor=(1.0, 1.0), borderaxespad=0.2)
+
+
+def grid_of(panels, row_height):
+    """A figure for a list of panels: one column up to 4 panels, else two, filled row by row;
+    the unused last one hidden. Returns (fig, axes as a 2-D array, the panels' axes in order)."""
+    cols = 1 if len(panels) <= 4 else 2
+    rows = (len(panels) + cols - 1) // cols
+    fig, axes = figure(rows, cols, row_height)
+    flat = list(axes.flat)
+    for ax in flat[len(panels):]:
+        ax.set_axis_off()
+        # (the panel above it carries the column's time axis)
+        flat[flat.index(ax) - cols].xaxis.set_tick_params(labelbottom=True)
+        flat[flat.index(ax) - cols].set_xlabel("time [orbits]")
+    return fig, axes, flat[:len(panels)]
+
+
+def continuous(angle):
+    """An angle continuous through +-180 deg (the CSV keeps 3-2-1 angles)."""
+    return np.degrees(np.unwrap(np.radians(angle)))
+
+
+ANGLES = [("pitch", r"pitch $\alpha$"), ("roll", r"roll $\beta$"), ("yaw", r"yaw $\gamma$")]
+
+
+def attitude(header, c, summary):
+    """Pitch, roll and (bodies) yaw of every link relative to the local orbital frame."""
     names, tethers = links(header)
+    bodies = [n for n in names if n not in tethers]
     x = c["orbits"]
-    fig, axes = plt.subplots(len(names), 2, figsize=(10, 1.9 * len(names) + 1.2), sharex=True, squeeze=False)
-    for i, n in enumerate(names):
-        kind = "tether" if n in tethers else "rigid"
-        for j, (q, label) in enumerate([("pitch", r"pitch $\alpha$"), ("roll", r"roll $\beta$")]):
-            ax = axes[i][j]
-            angle = c[f"{n}.{q}_deg"]
-            if q == "pitch":  # continuous through +-180 deg (the CSV keeps 3-2-1 angles)
-                angle = np.degrees(np.unwrap(np.radians(angle)))
-            ax.plot(x, angle, lw=0.8, color="C0" if kind == "rigid" else "C1")
-            ax.set_ylabel(f"{n}\n{label} [deg]", fontsize=8)
+    if len(names) > OVERLAY_LINKS:
+        quantities = [(b, q, lab) for b in ("bodies", "tethers") for q, lab in ANGLES
+                      if not (b == "tethers" and q == "yaw")]
+        quantities = [(b, q, lab) for b, q, lab in quantities if (bodies if b == "bodies" else tethers)]
+        fig, axes = figure(len(quantities), 1, 1.9)
+        for i, (ax, (kind, q, lab)) in enumerate(zip(axes[:, 0], quantities)):
+            group = bodies if kind == "bodies" else tethers
+            series = [continuous(c[f"{n}.{q}_deg"]) if q != "roll" else c[f"{n}.{q}_deg"] for n in group]
+            first = i == 0 or quantities[i - 1][0] != kind  # the group's first panel
+            overlay(ax, x, series, group, f"{kind}\n{lab} [deg]", legend=first)
             ax.grid(alpha=0.3)
+    else:
+        fig, axes = figure(len(names), 3, 1.7)
+        for i, n in enumerate(names):
+            for j, (q, lab) in enumerate(ANGLES):
+                ax = axes[i][j]
+                ax.grid(alpha=0.3)
+                if q == "yaw" and n in tethers:  # (docs/theory.md 3.3: a tether's spin is a gauge)
+                    ax.text(0.5, 0.5, "a tether has no yaw\n(its spin is in its transverse modes)",
+                            ha="center", va="center", fontsize=7, transform=ax.transAxes)
+                    ax.set_ylabel(f"{n}\n{lab}", fontsize=8)
+                    ax.set_yticks([])
+                    continue
+                angle = c[f"{n}.{q}_deg"]
+                ax.plot(x, angle if q == "roll" else continuous(angle), lw=0.8,
+                        color="C1" if n in tethers else "C0")
+                ax.set_ylabel(f"{n}\n{lab} [deg]", fontsize=8)
     for ax in axes[-1]:
         ax.set_xlabel("time [orbits]")
     title(fig, summary, "a) Attitude response (relative to the local orbital frame)")
-    fig.tight_layout()
-    fig.savefig(os.path.join(run_dir, "attitude.png"), dpi=120)
-    plt.close(fig)
+    return fig
 
 
-def vibration(run_dir, header, c, summary):
+def modal_columns(header, n, what):
+    """The tether's modal coordinates of one direction, in mode order (long1_m, long2_m, ...)."""
+    cols = []
+    k = 1
+    while f"{n}.{what}{k}_m" in header:
+        cols.append(f"{n}.{what}{k}_m")
+        k += 1
+    return cols
+
+
+DIRECTIONS = [("long", "longitudinal"), ("inplane", "in-plane"), ("outplane", "out-of-plane")]
+POINTS = [("quarter_m", "l/4"), ("mid_m", "l/2"), ("3quarter_m", "3l/4")]
+
+
+def vibration(header, c, summary):
+    """Mode-resolved vibration: each direction's modal coordinates, and the in-plane and
+    out-of-plane deflections at the quarter points and the middle (a second transverse mode,
+    zero at l/2, shows at l/4). None without tethers."""
     _, tethers = links(header)
     if not tethers:
-        return
+        return None
     x = c["orbits"]
-    rows = [("stretch_tip_m", r"longitudinal $u(l)$ [m]"), ("inplane_mid_m", r"in-plane $v(l/2)$ [m]"),
-            ("outplane_mid_m", r"out-of-plane $w(l/2)$ [m]")]
-    fig, axes = plt.subplots(3, len(tethers), figsize=(5 * len(tethers) + 1, 7), sharex=True, squeeze=False)
-    for j, n in enumerate(tethers):
-        for i, (q, label) in enumerate(rows):
-            ax = axes[i][j]
-            ax.plot(x, c[f"{n}.{q}"], lw=0.6)
-            ax.set_ylabel(label, fontsize=8)
+    if len(tethers) > OVERLAY_LINKS // 2:
+        panels = []  # (label, series): modal coordinates by direction (3 modes at most), then points
+        for what, lab in DIRECTIONS:
+            modes = max(len(modal_columns(header, n, what)) for n in tethers)
+            for m in range(min(modes, 3)):  # (further modes: in the time series)
+                panels.append((f"{lab} mode {m + 1} [m]",
+                               [c.get(f"{n}.{what}{m + 1}_m", np.full_like(x, np.nan)) for n in tethers]))
+        for plane, lab in (("inplane", "in-plane v"), ("outplane", "out-of-plane w")):
+            for suffix, at in POINTS:
+                panels.append((f"{lab}({at}) [m]", [c[f"{n}.{plane}_{suffix}"] for n in tethers]))
+        fig, axes, order = grid_of(panels, 1.7)
+        for k, (ax, (lab, series)) in enumerate(zip(order, panels)):
+            overlay(ax, x, series, tethers, lab, legend=k == (1 if len(order) > 4 else 0))
             ax.grid(alpha=0.3)
-            if i == 0:
-                ax.set_title(n, fontsize=9)
-        axes[-1][j].set_xlabel("time [orbits]")
-    title(fig, summary, "b) Vibration response (physical deflections)")
-    fig.tight_layout()
-    fig.savefig(os.path.join(run_dir, "vibration.png"), dpi=120)
-    plt.close(fig)
+    else:
+        fig, axes = figure(5, len(tethers), 1.6)
+        for j, n in enumerate(tethers):
+            for i, (what, lab) in enumerate(DIRECTIONS):
+                ax = axes[i][j]
+                ax.grid(alpha=0.3)
+                cols = modal_columns(header, n, what)
+                for k, col in enumerate(cols):
+                    ax.plot(x, c[col], lw=0.6, label=f"mode {k + 1}")
+                if not cols:
+                    ax.text(0.5, 0.5, f"no {lab} modes", ha="center", va="center", fontsize=7,
+                            transform=ax.transAxes)
+                elif len(cols) > 1:
+                    ax.legend(fontsize=6, ncol=min(len(cols), 5))
+                ax.set_ylabel(f"{lab}\nmodal coordinates [m]", fontsize=8)
+                if i == 0:
+                    ax.set_title(n, fontsize=9)
+            for i, (plane, lab) in enumerate((("inplane", "in-plane v"), ("outplane", "out-of-plane w"))):
+                ax = axes[3 + i][j]
+                for suffix, at in POINTS:
+                    ax.plot(x, c[f"{n}.{plane}_{suffix}"], lw=0.6, label=f"at {at}")
+                ax.legend(fontsize=6, ncol=3)
+                ax.set_ylabel(f"{lab} [m]", fontsize=8)
+                ax.grid(alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("time [orbits]")
+    title(fig, summary, "b) Vibration response (modal coordinates; deflections at l/4, l/2, 3l/4)")
+    return fig
 
 
-def tension(run_dir, header, c, summary):
+def tension(header, c, summary):
+    """Tension at both ends, reel force and length of every tether. None without tethers."""
     _, tethers = links(header)
     if not tethers:
-        return
+        return None
     x = c["orbits"]
-    fig, axes = plt.subplots(2, len(tethers), figsize=(5 * len(tethers) + 1, 5.5), sharex=True, squeeze=False)
-    for j, n in enumerate(tethers):
-        ax = axes[0][j]
-        ax.plot(x, c[f"{n}.tension_base_n"], lw=0.6, label="at the root (attachment, deployer exit)")
-        ax.plot(x, c[f"{n}.tension_tip_n"], lw=0.6, label="at the tip")
-        slack = c[f"{n}.slack"] > 0.5
+    if len(tethers) > OVERLAY_LINKS // 2:
+        fig, axes = figure(4, 1, 2.0)
+        quantities = [("tension_base_n", "tension at the root [N]"), ("tension_tip_n", "tension at the tip [N]"),
+                      ("reel_force_n", "reel force [N]"), ("length_m", "length [m]")]
+        for i, (ax, (q, lab)) in enumerate(zip(axes[:, 0], quantities)):
+            overlay(ax, x, [c[f"{n}.{q}"] for n in tethers], tethers, lab, legend=i == 0)
+            ax.grid(alpha=0.3)
+        slack = np.array([c[f"{n}.slack"] > 0.5 for n in tethers])
         if slack.any():
-            ax.plot(x[slack], np.zeros(slack.sum()), "r.", ms=2, label="slack somewhere")
-        ax.axhline(0.0, color="k", lw=0.5)
-        ax.set_ylabel("tension [N]")
-        ax.set_title(n, fontsize=9)
-        ax.legend(fontsize=7)
-        ax.grid(alpha=0.3)
-        ax = axes[1][j]
-        ax.plot(x, c[f"{n}.reel_force_n"], lw=0.6, color="C2")
-        ax.set_ylabel("reel force [N]")
-        ax2 = ax.twinx()
-        ax2.plot(x, c[f"{n}.length_m"] / 1e3, lw=1.0, color="C3", ls="--")
-        ax2.set_ylabel("length [km] (dashed)", color="C3")
-        ax.grid(alpha=0.3)
+            rows = np.nonzero(slack.any(axis=1))[0]
+            axes[0][0].plot(x[slack.any(axis=0)], np.zeros(slack.any(axis=0).sum()), "r.", ms=2)
+            axes[0][0].set_title("slack somewhere (red): " + ", ".join(tethers[r] for r in rows[:8]),
+                                 fontsize=8)
+        axes[0][0].axhline(0.0, color="k", lw=0.5)
+    else:
+        fig, axes = figure(2, len(tethers), 2.6)
+        for j, n in enumerate(tethers):
+            ax = axes[0][j]
+            ax.plot(x, c[f"{n}.tension_base_n"], lw=0.6, label="at the root (attachment, deployer exit)")
+            ax.plot(x, c[f"{n}.tension_tip_n"], lw=0.6, label="at the tip")
+            slack = c[f"{n}.slack"] > 0.5
+            if slack.any():
+                ax.plot(x[slack], np.zeros(slack.sum()), "r.", ms=2, label="slack somewhere")
+            ax.axhline(0.0, color="k", lw=0.5)
+            ax.set_ylabel("tension [N]")
+            ax.set_title(n, fontsize=9)
+            ax.legend(fontsize=7)
+            ax.grid(alpha=0.3)
+            ax = axes[1][j]
+            ax.plot(x, c[f"{n}.reel_force_n"], lw=0.6, color="C2")
+            ax.set_ylabel("reel force [N]")
+            ax2 = ax.twinx()
+            ax2.plot(x, c[f"{n}.length_m"] / 1e3, lw=1.0, color="C3", ls="--")
+            ax2.set_ylabel("length [km] (dashed)", color="C3")
+            ax.grid(alpha=0.3)
+    for ax in axes[-1]:
         ax.set_xlabel("time [orbits]")
     title(fig, summary, "Tether tension, reel force and length")
-    fig.tight_layout()
-    fig.savefig(os.path.join(run_dir, "tension.png"), dpi=120)
-    plt.close(fig)
+    return fig
 
 
-def invariants(run_dir, header, c, summary):
+def invariants(header, c, summary):
+    """The energy statement that applies (summary.json's energy_drift_measure) and the angular
+    momentum where it is conserved; where nothing is, says so instead of plotting a change."""
     x = c["orbits"]
     t = c["time_s"]
+    measure = summary.get("energy_drift_measure") or ""
     pinned = summary.get("first_link", "pinned") == "pinned"
-    erel0 = abs(c["energy_rel_j"][0])
-    hrel0 = c["angmom_rel"][0]
-    e = c["jacobi_dev_j"] if pinned else c["energy_dev_j"]
-    label = "Jacobi integral E - n H_z" if pinned else "total energy E"
-    balance = c["power_prescribed_w"] - 2.0 * c["dissipation_w"]
-    work = np.concatenate([[0.0], np.cumsum(0.5 * (balance[1:] + balance[:-1]) * np.diff(t))])
-    conservative = np.max(np.abs(balance)) == 0.0
-    fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
-    if conservative:
-        axes[0].plot(x, (e - e[0]) / erel0, lw=0.8, label=label)
-        axes[0].set_ylabel("change / |E_rel(0)| [-]")
+    fig, axes = figure(2, 1, 2.6)
+    ax = axes[0][0]
+    if summary and summary.get("energy_drift_rel") is None:
+        # A first link pinned to an elliptic orbit, or pinned under the environment's forces: the
+        # prescribed motion does work on the system (docs/theory.md 8); no energy statement holds.
+        ax.plot(x, c["energy_rel_j"], lw=0.8, color="C7", label="E_rel, energy relative to the centre of mass")
+        ax.set_title("nothing is conserved (" + measure.replace("none applies: ", "") +
+                     ")\nno drift is measured; the energy is shown as it is", fontsize=8, wrap=True)
+        ax.set_ylabel("energy [J]")
+        ax.legend(fontsize=8)
     else:
-        axes[0].plot(x, e - e[0], lw=1.2, label=f"change of the {label}")
-        axes[0].plot(x, work, lw=0.8, ls="--", label="work of reels and offset drives - 2 int W dt (trapezoid)")
-        axes[0].set_ylabel("energy [J]")
-    axes[0].legend(fontsize=8)
-    axes[0].grid(alpha=0.3)
-    h = np.stack([c["angmom_dev_x"], c["angmom_dev_y"], c["angmom_dev_z"]], axis=1)
-    axes[1].plot(x, np.linalg.norm(h - h[0], axis=1) / hrel0, lw=0.8)
-    axes[1].set_ylabel("|H - H(0)| / |H_rel(0)| [-]")
-    axes[1].set_xlabel("time [orbits]")
-    axes[1].grid(alpha=0.3)
+        erel0 = max(abs(c["energy_rel_j"][0]), 1e-300)
+        e = c["jacobi_dev_j"] if pinned else c["energy_dev_j"]
+        label = "Jacobi integral E - n H_z" if pinned else "total energy E"
+        balance = c["power_prescribed_w"] - 2.0 * c["dissipation_w"]
+        if "power_environment_w" in c:
+            balance = balance + c["power_environment_w"]
+        work = np.concatenate([[0.0], np.cumsum(0.5 * (balance[1:] + balance[:-1]) * np.diff(t))])
+        if np.max(np.abs(balance)) == 0.0:
+            ax.plot(x, (e - e[0]) / erel0, lw=0.8, label=f"change of the {label}")
+            ax.set_ylabel("change / |E_rel(0)| [-]")
+        else:
+            ax.plot(x, e - e[0], lw=1.2, label=f"change of the {label}")
+            ax.plot(x, work, lw=0.8, ls="--",
+                    label="work of reels, drives and the environment - 2 int W dt (trapezoid)")
+            ax.set_ylabel("energy [J]")
+        ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    ax = axes[1][0]
     if pinned:
-        axes[1].set_title("angular momentum about Earth's centre (not conserved: the first link's orbit is prescribed)",
-                          fontsize=8)
-    title(fig, summary, "Invariants (drift relative to the motion about the centre of mass) and the energy balance")
-    fig.tight_layout()
-    fig.savefig(os.path.join(run_dir, "invariants.png"), dpi=120)
-    plt.close(fig)
+        ax.plot(x, c["angmom_rel"], lw=0.8, color="C7", label="|H_rel|, about the centre of mass")
+        ax.set_title("angular momentum not conserved: the first link's orbit is prescribed (it exerts a torque);"
+                     " shown as it is", fontsize=8)
+        ax.set_ylabel("|H_rel| [kg m^2/s]")
+        ax.legend(fontsize=8)
+    else:
+        hrel0 = max(c["angmom_rel"][0], 1e-300)
+        h = np.stack([c["angmom_dev_x"], c["angmom_dev_y"], c["angmom_dev_z"]], axis=1)
+        ax.plot(x, np.linalg.norm(h - h[0], axis=1) / hrel0, lw=0.8)
+        ax.set_ylabel("|H - H(0)| / |H_rel(0)| [-]")
+    ax.set_xlabel("time [orbits]")
+    ax.grid(alpha=0.3)
+    title(fig, summary, "Invariants and the energy balance")
+    return fig
 
 
-def control(run_dir, header, c, summary):
+def control(header, c, summary):
     """Controlled reels (length, rate and its command, or the brake force against the reel force,
     and the reel's power) and controlled attachments (offset and its command, the drive's power).
-    Returns the file name, or None when nothing is controlled."""
+    None when nothing is controlled."""
     reels = [h[: -len(".length_rate_m_s")] for h in header if h.endswith(".length_rate_m_s")]
     offsets = [h[: -len(".offset_power_w")] for h in header if h.endswith(".offset_power_w")]
     panels = [("reel", n) for n in reels] + [("offset", n) for n in offsets]
     if not panels:
         return None
     x = c["orbits"]
-    fig, axes = plt.subplots(3, len(panels), figsize=(5 * len(panels) + 1, 8), sharex=True, squeeze=False)
+    fig, axes = figure(3, len(panels), 2.3)
     for j, (kind, n) in enumerate(panels):
         top, mid, low = axes[0][j], axes[1][j], axes[2][j]
         if kind == "reel":
@@ -211,22 +354,19 @@ def control(run_dir, header, c, summary):
             ax.grid(alpha=0.3)
         low.set_xlabel("time [orbits]")
     title(fig, summary, "Controlled actuators")
-    fig.tight_layout()
-    fig.savefig(os.path.join(run_dir, "control.png"), dpi=120)
-    plt.close(fig)
-    return "control.png"
+    return fig
 
 
-def environment(run_dir, header, c, summary):
+def environment(header, c, summary):
     """The orbit under the environment: the centre of mass's height, its osculating elements, the
-    environment's power, and a current-carrying tether's current, EMF and Lorentz force. Returns
-    the file name, or None without an environment."""
+    environment's power, and a current-carrying tether's current, EMF and Lorentz force. None
+    without an environment."""
     if "cm_altitude_m" not in c:
         return None
     edt = [h[: -len(".current_a")] for h in header if h.endswith(".current_a")]
     rows = 3 if edt else 2
     x = c["orbits"]
-    fig, axes = plt.subplots(rows, 2, figsize=(11, 2.8 * rows + 1), sharex=True, squeeze=False)
+    fig, axes = figure(rows, 2, 2.6)
     ax = axes[0][0]
     ax.plot(x, c["cm_altitude_m"] / 1e3, lw=0.6, color="C0", label="height of the centre of mass")
     a_km = (c["osc_semi_major_axis_m"] - 6378137.0) / 1e3
@@ -266,22 +406,35 @@ def environment(run_dir, header, c, summary):
     for ax in axes[-1]:
         ax.set_xlabel("time [orbits]")
     title(fig, summary, "The orbit in the environment")
-    fig.tight_layout()
-    fig.savefig(os.path.join(run_dir, "environment.png"), dpi=110)
-    plt.close(fig)
-    return "environment.png"
+    return fig
+
+
+#: Every figure a run can have, and what draws it (None: it does not apply to this run).
+FIGURES = [("attitude.png", attitude), ("vibration.png", vibration), ("tension.png", tension),
+           ("invariants.png", invariants), ("control.png", control), ("environment.png", environment)]
+DPI = 120
+
+
+def figures(header, c, summary):
+    """{file name: matplotlib figure} of the figures that apply to the run."""
+    out = {}
+    for name, draw in FIGURES:
+        fig = draw(header, c, summary)
+        if fig is not None:
+            out[name] = fig
+    return out
 
 
 def plot_all(run_dir, header, c, summary):
-    """Writes every figure of the run into run_dir; returns their file names. A figure kind
-    that does not apply (control.png, environment.png) is removed if an earlier run left it."""
-    for fn in (attitude, vibration, tension, invariants):
-        fn(run_dir, header, c, summary)
-    files = ["attitude.png", "vibration.png", "tension.png", "invariants.png"]
-    for fn, name in ((control, "control.png"), (environment, "environment.png")):
-        if fn(run_dir, header, c, summary):
-            files.append(name)
-        elif os.path.exists(os.path.join(run_dir, name)):
+    """Writes every figure of the run into run_dir; returns their file names. A figure that does
+    not apply to this run (no tether: no vibration.png) is removed if an earlier run left it."""
+    files = []
+    for name, fig in figures(header, c, summary).items():
+        fig.savefig(os.path.join(run_dir, name), dpi=DPI)
+        plt.close(fig)
+        files.append(name)
+    for name, _ in FIGURES:
+        if name not in files and os.path.exists(os.path.join(run_dir, name)):
             os.remove(os.path.join(run_dir, name))  # a figure of an earlier run in this folder
     return files
 

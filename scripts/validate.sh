@@ -114,9 +114,9 @@ build/tests/modal_integrals_test --gtest_filter='*Frequency*' | grep "modes:" > 
 # The viewer (tests/viewer) on every run above at full length, in headless chromium, and the
 # 1001-link chain's frame rate over 10 s of playing.
 bash scripts/install_deps.sh test
-PYTHONPATH=build/python:tests/viewer TETHYS_VALIDATION_DIR="$W" TETHYS_BUILD_DIR=build \
+PYTHONPATH=build/python:tests/viewer:tests/support TETHYS_VALIDATION_DIR="$W" TETHYS_BUILD_DIR=build \
   /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/viewer/validate_views.py
-PYTHONPATH=build/python:tests/viewer TETHYS_BUILD_DIR=build TETHYS_FPS_SECONDS=10 \
+PYTHONPATH=build/python:tests/viewer:tests/support TETHYS_BUILD_DIR=build TETHYS_FPS_SECONDS=10 \
   /usr/bin/python3 -m pytest -q -s -p no:cacheprovider tests/viewer/test_viewer.py -k 1001
 /usr/bin/python3 scripts/validation_report.py "$W" docs
 echo "validate: docs/validation.md and docs/validation/ regenerated"

@@ -128,7 +128,7 @@ endif()
 # The viewer in a real browser (tests/viewer: Debian's chromium and chromedriver, selenium; the
 # package's geometry reader). The frame-rate check runs alone: the rate is the machine's.
 if(TETHYS_BUILD_APP AND TETHYS_BUILD_PYTHON)
-  set(_viewer_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${CMAKE_CURRENT_SOURCE_DIR}/viewer"
+  set(_viewer_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python:${CMAKE_CURRENT_SOURCE_DIR}/viewer:${CMAKE_CURRENT_SOURCE_DIR}/support"
       "TETHYS_BUILD_DIR=${CMAKE_BINARY_DIR}" "TETHYS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   add_test(NAME viewer COMMAND ${TETHYS_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
            ${CMAKE_CURRENT_SOURCE_DIR}/viewer -k "not 1001")

@@ -15,6 +15,9 @@ struct TetherOutputs {
   double stretch_tip = 0.0;   // [m] u(l)
   double inplane_mid = 0.0;   // [m] v(l/2)
   double outplane_mid = 0.0;  // [m] w(l/2)
+  /// [m] v and w at the quarter points l/4 and 3l/4 (a second transverse mode is zero at l/2)
+  double inplane_quarter = 0.0, inplane_3quarter = 0.0;
+  double outplane_quarter = 0.0, outplane_3quarter = 0.0;
   /// [N] Tension just outside the deployer exit and at the tip, from the joint forces: what a
   /// load cell there reads (docs/theory.md T 20). At the tip it is the pull on the tip body
   /// along the tether (a free end: the user's tip load along it).

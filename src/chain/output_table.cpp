@@ -63,6 +63,10 @@ void OutputTable::addLinkColumns(const Model& model, int k) {
     tether(".stretch_tip_m", "m", &TetherOutputs::stretch_tip);
     tether(".inplane_mid_m", "m", &TetherOutputs::inplane_mid);
     tether(".outplane_mid_m", "m", &TetherOutputs::outplane_mid);
+    tether(".inplane_quarter_m", "m", &TetherOutputs::inplane_quarter);
+    tether(".inplane_3quarter_m", "m", &TetherOutputs::inplane_3quarter);
+    tether(".outplane_quarter_m", "m", &TetherOutputs::outplane_quarter);
+    tether(".outplane_3quarter_m", "m", &TetherOutputs::outplane_3quarter);
     tether(".tension_base_n", "N", &TetherOutputs::tension_base);
     tether(".tension_tip_n", "N", &TetherOutputs::tension_tip);
     tether(".reel_force_n", "N", &TetherOutputs::reel_force);

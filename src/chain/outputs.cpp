@@ -35,8 +35,15 @@ TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k) {
   const int nx = mi.nx, ny = mi.ny, nz = mi.nz;
   TetherOutputs o;
   for (int j = 0; j < nx; ++j) o.stretch_tip += shapeU(j, 1.0) * tc.delta[mi.modeX(j)];
-  for (int j = 0; j < ny; ++j) o.inplane_mid += shapeV(j, 0.5) * tc.delta[mi.modeY(j)];
-  for (int j = 0; j < nz; ++j) o.outplane_mid += shapeV(j, 0.5) * tc.delta[mi.modeZ(j)];
+  // The transverse deflections (v, w) at xi.
+  auto transverse = [&](double xi, double& v, double& w) {
+    v = w = 0.0;
+    for (int j = 0; j < ny; ++j) v += shapeV(j, xi) * tc.delta[mi.modeY(j)];
+    for (int j = 0; j < nz; ++j) w += shapeV(j, xi) * tc.delta[mi.modeZ(j)];
+  };
+  transverse(0.5, o.inplane_mid, o.outplane_mid);
+  transverse(0.25, o.inplane_quarter, o.outplane_quarter);
+  transverse(0.75, o.inplane_3quarter, o.outplane_3quarter);
   const double* delta = tc.delta.data();
   o.strain_tension_base = tm.ea * detail::probeStrain(mi, delta, tc.l, 0);
   o.strain_tension_tip = tm.ea * detail::probeStrain(mi, delta, tc.l, mi.numProbes() - 1);

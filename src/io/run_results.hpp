@@ -84,7 +84,8 @@ void writeFileAtomically(const std::string& dir, const std::string& name, const 
 /// The figures `tethys plot` writes into a run directory (scripts/plot_run.py); a new run
 /// removes them so that no figure of an earlier run sits beside new data.
 inline const std::vector<std::string> kFigureFiles = {"attitude.png", "vibration.png",
-                                                      "tension.png", "invariants.png"};
+                                                      "tension.png",  "invariants.png",
+                                                      "control.png",  "environment.png"};
 
 /// The files a run writes, and the `tethys view` page made from them: a new run removes them all
 /// first, so that nothing of an earlier run sits beside its results.

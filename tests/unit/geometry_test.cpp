@@ -111,6 +111,17 @@ TEST(Geometry, AgreesWithTheTimeSeriesAndTheClosedFormShapes) {
     const double dx[2] = {col(row, "tether.long1_m"), col(row, "tether.long2_m")};
     const double dy[2] = {col(row, "tether.inplane1_m"), col(row, "tether.inplane2_m")};
     const double dz[2] = {col(row, "tether.outplane1_m"), col(row, "tether.outplane2_m")};
+    // The time series' quarter-point deflections are the same shapes (V_j(1/4), V_j(3/4)).
+    for (const auto& [xi, suffix] : {std::pair{0.25, "quarter_m"}, std::pair{0.75, "3quarter_m"}}) {
+      double v = 0, w = 0;
+      for (int j = 0; j < 2; ++j) {
+        v += std::sqrt(2.0) * std::sin((j + 1) * kPi * xi) * dy[j];
+        w += std::sqrt(2.0) * std::sin((j + 1) * kPi * xi) * dz[j];
+      }
+      worst_point = std::max(
+          {worst_point, std::abs(col(row, std::string("tether.inplane_") + suffix) - v) / l,
+           std::abs(col(row, std::string("tether.outplane_") + suffix) - w) / l});
+    }
     const Vec3 root = vecAt(g + points);
     for (int i = 0; i < layout.tetherPoints(); ++i) {
       const double xi = layout.xi()[i];

@@ -1,5 +1,5 @@
 """A chain of n_links links (bodies and 1 km tethers alternating, as in the benchmarks), as the
-YAML text of a scenario, for the viewer's checks (tests/viewer)."""
+YAML text of a scenario, for the viewer's checks (tests/viewer) and the figures' (python/tests/test_figures.py)."""
 
 
 def chain_yaml(n_links: int, duration_s: float, output_interval_s: float,

@@ -1,0 +1,165 @@
+"""The run figures (scripts/plot_run.py, `tethys plot`, Result.plot) for a 3-link and a 21-link
+chain: each kind has the same width whatever the chain, a bounded height, a label on every
+panel, a time axis under every column, the title clear of the panels, and the 21-link chain's
+links overlaid with a legend naming them all; the invariants figure says so when nothing is
+conserved; a rerun into a folder leaves no figure of the earlier run."""
+import subprocess
+import sys
+
+import matplotlib
+import matplotlib.pyplot
+import pytest
+
+import tethys
+from conftest import SOURCE_DIR
+
+matplotlib.use("Agg")
+sys.path.insert(0, str(SOURCE_DIR / "tests" / "support"))
+from chain_scenario import chain_yaml  # noqa: E402
+from tethys import _plot_run  # noqa: E402
+
+SCENARIOS = SOURCE_DIR / "scenarios"
+
+
+def figures_of(result):
+    header = list(result.timeseries.columns)
+    columns = {n: result.timeseries[n].to_numpy() for n in header}
+    return _plot_run.figures(header, columns, result.summary)
+
+
+@pytest.fixture(autouse=True)
+def close_figures():
+    yield
+    matplotlib.pyplot.close("all")
+
+
+def check_layout(name, fig):
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    width, height = fig.canvas.get_width_height()
+    dpi_scale = _plot_run.DPI / fig.dpi
+    assert round(width * dpi_scale) == round(_plot_run.FIG_WIDTH * _plot_run.DPI), name
+    assert height * dpi_scale <= 2000, f"{name}: {height * dpi_scale:.0f} px tall"
+    title = fig._suptitle.get_window_extent(renderer)
+    shown = [ax for ax in fig.axes if ax.get_visible() and ax.axison]
+    assert shown, name
+    columns = {}
+    for ax in shown:
+        label = ax.get_ylabel()
+        assert label.strip(), f"{name}: a panel without a y label"
+        assert ax.get_tightbbox(renderer).y1 <= title.y0 + 1, f"{name}: the title covers {label!r}"
+        x0 = round(ax.get_position().x0, 3)
+        columns.setdefault(x0, []).append(ax)
+    for x0, axes in columns.items():
+        low = min(round(a.get_position().y0, 3) for a in axes)
+        bottom = [a for a in axes if round(a.get_position().y0, 3) == low]  # (with its twins)
+        assert any(a.get_xlabel() == "time [orbits]" for a in bottom), \
+            f"{name}: no time axis under a column"
+
+
+def legend_names(fig):
+    names = set()
+    for ax in fig.axes:
+        legend = ax.get_legend()
+        if legend is not None:
+            names |= {t.get_text() for t in legend.get_texts()}
+    return names
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    d = tmp_path_factory.mktemp("chains")
+    out = {}
+    for links in (3, 21):
+        path = d / f"chain{links}.yaml"
+        path.write_text(chain_yaml(links, 300, 10))
+        out[links] = tethys.simulate(tethys.load(str(path)))
+    out["control"] = tethys.simulate(tethys.load(str(SCENARIOS / "stss-3body-controlled-retrieval.yaml")),
+                                     duration_s=600)
+    out["environment"] = tethys.simulate(tethys.load(str(SCENARIOS / "stss-3body-drag.yaml")),
+                                         duration_s=600)
+    return out
+
+
+def test_every_figure_kind_for_3_and_21_links(runs):
+    for links in (3, 21):
+        figs = figures_of(runs[links])
+        assert sorted(figs) == ["attitude.png", "invariants.png", "tension.png", "vibration.png"]
+        for name, fig in figs.items():
+            check_layout(f"{links} links, {name}", fig)
+    for kind in ("control", "environment"):
+        figs = figures_of(runs[kind])
+        assert f"{kind}.png" in figs
+        check_layout(kind, figs[f"{kind}.png"])
+
+
+def test_a_long_chain_is_overlaid_with_a_legend(runs):
+    ts = runs[21].timeseries
+    bodies = [c[:-len(".yaw_deg")] for c in ts.columns if c.endswith(".yaw_deg")]
+    tethers = [c[:-len(".length_m")] for c in ts.columns if c.endswith(".length_m")]
+    assert len(bodies) == 11 and len(tethers) == 10
+    figs = figures_of(runs[21])
+    attitude = [ax for ax in figs["attitude.png"].axes if ax.axison]
+    assert len(attitude) == 5  # bodies' pitch, roll, yaw; tethers' pitch, roll
+    assert set(bodies) | set(tethers) <= legend_names(figs["attitude.png"])
+    for name in ("vibration.png", "tension.png"):
+        assert set(tethers) <= legend_names(figs[name]), name
+    # The 3-link chain: a panel per link (3 rows of pitch, roll, yaw), the yaw of a body plotted.
+    small = figures_of(runs[3])["attitude.png"]
+    assert len(small.axes) == 9
+    assert any(ax.get_ylabel().startswith("body0\nyaw") and ax.lines for ax in small.axes)
+
+
+def test_vibration_shows_a_second_mode_zero_at_mid_span():
+    """A tether started in its second in-plane mode only (1 m): at t = 0, V_2 = sqrt(2) sin(2 pi xi)
+    gives v(l/2) = 0 and v(l/4) = -v(3l/4) = sqrt(2) m, which the mid-span alone would not show
+    (the libration then drives the first mode too: v(l/2) grows to 0.13 m in 200 s)."""
+    scenario = tethys.load(str(SCENARIOS / "stss-3body-stationkeeping.yaml"), overrides={
+        "links.tether.tether.modes.in_plane": 2, "links.tether.initial.in_plane_m": [0, 1.0],
+        "links.tether.initial.out_of_plane_m": [0]})
+    result = tethys.simulate(scenario, duration_s=200)
+    ts = result.timeseries
+    assert abs(ts["tether.inplane_mid_m"][0]) < 1e-12
+    assert ts["tether.inplane_quarter_m"][0] == pytest.approx(2 ** 0.5, abs=1e-12)
+    assert ts["tether.inplane_3quarter_m"][0] == pytest.approx(-(2 ** 0.5), abs=1e-12)
+    fig = figures_of(result)["vibration.png"]
+    quarter = [ax for ax in fig.axes if ax.get_ylabel().startswith("in-plane v")][0]
+    assert [line.get_label() for line in quarter.lines] == ["at l/4", "at l/2", "at 3l/4"]
+    assert max(abs(quarter.lines[0].get_ydata())) > 0.5
+
+
+def test_invariants_say_when_nothing_is_conserved():
+    pinned_elliptic = tethys.simulate(tethys.load(
+        str(SCENARIOS / "stss-3body-stationkeeping.yaml"),
+        overrides={"orbit.semi_major_axis_km": 6900,
+                   "orbit.eccentricity": 0.05}), duration_s=300)
+    assert pinned_elliptic.summary["energy_drift_rel"] is None
+    fig = figures_of(pinned_elliptic)["invariants.png"]
+    check_layout("pinned elliptic, invariants.png", fig)
+    energy, momentum = [ax for ax in fig.axes if ax.axison]
+    assert "nothing is conserved" in energy.get_title()
+    assert not any("change" in line.get_label() for line in energy.lines)
+    assert "not conserved" in momentum.get_title()
+    # A free system: the drifts are plotted.
+    free = tethys.simulate(tethys.load(str(SCENARIOS / "stss-3body-stationkeeping.yaml"),
+                                       overrides={"orbit.first_link": "free"}), duration_s=300)
+    energy, momentum = [ax for ax in figures_of(free)["invariants.png"].axes if ax.axison]
+    assert any("change" in line.get_label() for line in energy.lines)
+    assert momentum.get_ylabel().startswith("|H - H(0)|")
+
+
+def test_a_rerun_leaves_no_figure_of_the_earlier_run(tmp_path, tethys_cli):
+    out = tmp_path / "run"
+    controlled = SCENARIOS / "stss-3body-controlled-retrieval.yaml"
+    plain = SCENARIOS / "stss-3body-stationkeeping.yaml"
+    for scenario in (controlled, plain):
+        subprocess.run([tethys_cli, "run", str(scenario), "-o", str(out), "--quiet", "--set",
+                        "simulation.duration_s=200"], check=True)
+        if scenario == controlled:
+            subprocess.run([tethys_cli, "plot", str(out)], check=True, capture_output=True)
+            subprocess.run([tethys_cli, "view", str(out)], check=True, capture_output=True)
+            assert (out / "control.png").exists() and (out / "view.html").exists()
+    assert sorted(p.name for p in out.iterdir()) == ["geometry.bin", "summary.json", "timeseries.csv"]
+    subprocess.run([tethys_cli, "plot", str(out)], check=True, capture_output=True)
+    assert not (out / "control.png").exists()
+    assert (out / "attitude.png").exists()
