@@ -12,6 +12,8 @@ inline constexpr int kMaxModes = 10;
 inline constexpr long kMaxOutputRows = 10'000'000;  // duration / output interval
 /// [bytes] the geometry file (docs/scenario.md, "Geometry"): records x record size
 inline constexpr long kMaxGeometryBytes = 4L << 30;
+/// [bytes] without geometry_interval_s, 1 record in 2^k output times keeps it within this
+inline constexpr long kDefaultGeometryBytes = 1L << 30;
 inline constexpr long kMaxSteps = 10'000'000'000;  // integrator.max_steps
 /// Steps an explicit integrator needs per cycle of a prescribed sinusoid at least; a sinusoidal
 /// offset with frequency f over the duration needs f * duration * this many steps.

@@ -127,6 +127,7 @@ RunWriter::RunWriter(const std::string& dir, const std::vector<std::string>& col
   // Nothing of an earlier run may stay beside this one's results.
   std::vector<std::string> stale = kRunFiles;
   stale.insert(stale.end(), kFigureFiles.begin(), kFigureFiles.end());
+  if (sim.geometry_points == 0) stale.push_back("geometry.bin.partial");
   for (const std::string& f : stale) {
     fs::remove(fs::path(dir) / f, ec);
     if (ec) throw WriteError("cannot remove " + (fs::path(dir) / f).string() + ": " + ec.message());

@@ -88,10 +88,10 @@ inline const std::vector<std::string> kFigureFiles = {"attitude.png", "vibration
                                                       "control.png",  "environment.png"};
 
 /// The files a run writes, and the `tethys view` page made from them: a new run removes them all
-/// first, so that nothing of an earlier run sits beside its results.
+/// first, so that nothing of an earlier run sits beside its results (the .partial files it opens
+/// itself are replaced by opening them; a run without geometry removes geometry.bin.partial).
 inline const std::vector<std::string> kRunFiles = {
-    "timeseries.csv", "timeseries.csv.partial", "summary.json", "summary.json.partial",
-    "geometry.bin",   "geometry.bin.partial",   "view.html"};
+    "timeseries.csv", "summary.json", "summary.json.partial", "geometry.bin", "view.html"};
 
 /// Writes DIR/timeseries.csv, DIR/geometry.bin (unless sim.geometry_points is 0) and
 /// DIR/summary.json. Every write is checked (WriteError). Rows go to timeseries.csv.partial and

@@ -355,13 +355,19 @@ void readGeometryOutput(Reader& r, const YAML::Node& n, const SystemSpec& system
   long bodies = 0, tethers = 0;
   for (const LinkSpec& l : system.links) ++(l.kind == LinkKind::kTether ? tethers : bodies);
   const double record_bytes = 8.0 * (14 + 14 * bodies + tethers * (4 * s.geometry_points + 2));
-  const double records = std::floor(s.duration / s.output_interval / s.geometry_stride) + 1;
-  if (records * record_bytes > static_cast<double>(limits::kMaxGeometryBytes)) {
+  const double rows = std::floor(s.duration / s.output_interval) + 1;
+  auto bytes = [&](long stride) { return (std::floor((rows - 1) / stride) + 1) * record_bytes; };
+  if (!gi) {  // the default: every output time, or every k-th that keeps the file within 1 GiB
+    while (bytes(s.geometry_stride) > static_cast<double>(limits::kDefaultGeometryBytes))
+      s.geometry_stride *= 2;
+    return;
+  }
+  if (bytes(s.geometry_stride) > static_cast<double>(limits::kMaxGeometryBytes)) {
     std::ostringstream msg;
-    msg << "the geometry file would take " << records * record_bytes / (1 << 30) << " GiB; at most "
-        << limits::kMaxGeometryBytes / (1 << 30)
+    msg << "the geometry file would take " << bytes(s.geometry_stride) / (1 << 30)
+        << " GiB; at most " << limits::kMaxGeometryBytes / (1 << 30)
         << " (raise geometry_interval_s, lower geometry_points, or 0 for none)";
-    r.fail(gi ? gi : n, "simulation.geometry_interval_s", msg.str());
+    r.fail(gi, "simulation.geometry_interval_s", msg.str());
   }
 }
 

@@ -279,21 +279,23 @@ TEST(Cli, PlotWritesTheFigures) {
     EXPECT_GT(fs::file_size(d / f), 10000u) << f;
 }
 
-// A full disk (the time series is /dev/full): exit 4, a message, and nothing that looks complete.
-// Two lengths: the rows fail while running (a long run) or only when the file is flushed at the
-// end (a short one, whose rows fit in the buffer).
+// A full disk (the time series, or the geometry, is /dev/full): exit 4, a message, and nothing
+// that looks complete. Two lengths: the rows fail while running (a long run) or only when the
+// file is flushed at the end (a short one, whose rows fit in the buffer).
 TEST(Cli, FullDiskExits4AndLeavesNothingComplete) {
-  for (const char* duration : {"simulation.duration_s=3000", "simulation.duration_s=20"}) {
-    const fs::path d = freshDir("full");
-    fs::create_directories(d);
-    fs::create_symlink("/dev/full", d / "timeseries.csv.partial");
-    const Invocation r = run({"run", (kScenarios / "stss-3body-stationkeeping.yaml").string(), "-o",
-                              d.string(), "--quiet", "--set", duration});
-    EXPECT_EQ(r.code, 4) << r.out;
-    EXPECT_NE(r.out.find("No space left on device"), std::string::npos) << r.out;
-    EXPECT_FALSE(fs::exists(d / "summary.json")) << duration;
-    EXPECT_FALSE(fs::exists(d / "timeseries.csv")) << duration;
-  }
+  for (const char* file : {"timeseries.csv.partial", "geometry.bin.partial"})
+    for (const char* duration : {"simulation.duration_s=3000", "simulation.duration_s=20"}) {
+      const fs::path d = freshDir("full");
+      fs::create_directories(d);
+      fs::create_symlink("/dev/full", d / file);
+      const Invocation r = run({"run", (kScenarios / "stss-3body-stationkeeping.yaml").string(),
+                                "-o", d.string(), "--quiet", "--set", duration});
+      EXPECT_EQ(r.code, 4) << r.out;
+      EXPECT_NE(r.out.find("No space left on device"), std::string::npos) << r.out;
+      EXPECT_FALSE(fs::exists(d / "summary.json")) << duration;
+      EXPECT_FALSE(fs::exists(d / "timeseries.csv")) << duration;
+      EXPECT_FALSE(fs::exists(d / "geometry.bin")) << duration;
+    }
 }
 
 // SIGINT and SIGTERM end the run at the next step: exit 128 + signal, the rows so far renamed

@@ -17,6 +17,7 @@
 #include "run_results.hpp"
 #include "tethys/geometry.hpp"
 #include "tethys/orbit.hpp"
+#include "tethys/scenario.hpp"
 #include "tethys/outputs.hpp"
 #include "tethys/simulate.hpp"
 
@@ -296,12 +297,16 @@ TEST(Geometry, ScenarioKeysAreCheckedBeforeAnyWork) {
   EXPECT_NE(with("  geometry_points: 2.5\n").find("2 to 65"), std::string::npos);
   EXPECT_NE(with("  geometry_interval_s: 15\n").find("whole multiple"), std::string::npos);
   EXPECT_EQ(with("  geometry_interval_s: 40\n"), "");
-  // 1e7 rows (1e8 s at 10 s) of a 3-body record (14 + 28 + 70 doubles at 17 points): 8.3 GiB.
-  const std::string e = errorOf(editGoodScenario("duration_s: 100", "duration_s: 1.0e8"));
+  // 1e7 rows (1e8 s at 10 s) of a 3-body record (14 + 28 + 70 doubles at 17 points): 8.3 GiB
+  // with a record at every output time, refused when asked for; by default 1 in 16 (0.52 GiB).
+  const std::string every = "duration_s: 1.0e8\n  geometry_interval_s: 10";
+  const std::string e = errorOf(editGoodScenario("duration_s: 100", every));
   EXPECT_NE(e.find("8.3"), std::string::npos) << e;
   EXPECT_NE(e.find("GiB"), std::string::npos) << e;
-  EXPECT_EQ(errorOf(editGoodScenario("duration_s: 100", "duration_s: 1.0e8\n  geometry_points: 0")),
-            "");
+  EXPECT_EQ(errorOf(editGoodScenario("duration_s: 100", "duration_s: 1.0e8")), "");
+  const LoadedScenario by_default =
+      parseScenario(editGoodScenario("duration_s: 100", "duration_s: 1.0e8"), "case.yaml");
+  EXPECT_EQ(by_default.spec.simulation.geometry_stride, 16);
 }
 
 }  // namespace
