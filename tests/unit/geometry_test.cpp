@@ -17,8 +17,8 @@
 #include "run_results.hpp"
 #include "tethys/geometry.hpp"
 #include "tethys/orbit.hpp"
-#include "tethys/scenario.hpp"
 #include "tethys/outputs.hpp"
+#include "tethys/scenario.hpp"
 #include "tethys/simulate.hpp"
 
 namespace tethys {
