@@ -170,7 +170,11 @@ Packed pack(const GeometryFile& g, const json& h, long max_frames) {
   // Tension colours from 0 (or the smallest, if some is negative: compression is shown) to the
   // largest over the run.
   m["tension_range"] = {nt ? std::min(0.0, t_min) : 0.0, nt ? std::max(t_max, 1e-12) : 1.0};
-  m["extent_m"] = std::max(extent, 1.0);
+  double largest_body = 0;  // [m] the largest box edge (a lone body's view is sized by it)
+  for (const json& b : h["bodies"])
+    for (double e : b.at("box_m").get<std::vector<double>>())
+      largest_body = std::max(largest_body, e);
+  m["extent_m"] = std::max({extent, 3.0 * largest_body, 1.0});
   m["period_s"] = h.at("orbit").at("period_s");
   m["earth_radius_m"] = h.at("orbit").at("earth_radius_m");
   const double span = p.times.back() - p.times.front();

@@ -54,7 +54,8 @@ def test_geometry_is_the_time_series(tmp_path):
     doubles) and its tether lengths and slack flags the same values."""
     path = SOURCE_DIR / "scenarios" / "stss-5body-deployment.yaml"
     result = tethys.simulate(tethys.load(str(path)), duration_s=600, out_dir=tmp_path)
-    g = tethys.geometry.read(tmp_path)
+    g = result.geometry()
+    assert g.path == str(tmp_path / "geometry.bin")
     ts = result.timeseries
     assert np.array_equal(g.time_s, ts["time_s"].to_numpy())
     w, x, y, z = np.moveaxis(g["body_quat"], -1, 0)  # (records, bodies) each

@@ -260,6 +260,14 @@ class Result:
         files = _plot_run.plot_all(target, header, columns, self.summary)
         return [os.path.join(target, f) for f in files]
 
+    def geometry(self):
+        """The run's geometry.bin (docs/scenario.md "Geometry") as :class:`tethys.geometry.Geometry`;
+        the run must have been written to a directory (``out_dir``)."""
+        from . import geometry
+        if self.out_dir is None:
+            raise ValueError("geometry: the run was not written to a directory (give out_dir)")
+        return geometry.read(self.out_dir)
+
     def __repr__(self) -> str:
         status = self.summary.get("status")
         return (f"tethys.Result({self.summary.get('name')!r}, {status}, "
@@ -277,8 +285,9 @@ def simulate(scenario: Union[Scenario, Model, PathLike], *, overrides: Overrides
 
     overrides, duration_s: applied to the scenario first (as ``--set``; duration_s is
         ``simulation.duration_s``).
-    out_dir: also write timeseries.csv and summary.json there, byte for byte as ``tethys run``
-        does (the directory is created; files of an earlier run there are replaced).
+    out_dir: also write timeseries.csv, geometry.bin and summary.json there, as ``tethys run``
+        does (the directory is created; files of an earlier run there are replaced);
+        ``result.geometry()`` then reads the geometry.
     loads(t, links) -> {link name: {"force_n": [3], "point_B_m": [3], "torque_B_nm": [3],
         "distributed_n_m": [3]}}: the user's loads (P axes unless _B), added to the scenario's.
     control(t, links) -> {link name: {"reel_rate_m_s", "reel_force_n", "offset_B_m",

@@ -99,7 +99,7 @@ def check_frame_is_drawn_where_the_geometry_says(browser, g, frame, record=None)
     assert (np.abs(main - BACKGROUND).max(axis=2) <= 24).mean() > 0.8
 
 
-@pytest.mark.parametrize("links", [3, 21])
+@pytest.mark.parametrize("links", [1, 3, 21])
 def test_first_and_mid_frames_are_drawn_where_the_geometry_says(browser, tmp_path, links):
     if links == 3:
         out = make_run(tmp_path, SCENARIOS[0].parent / "stss-3body-stationkeeping.yaml",

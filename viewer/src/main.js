@@ -269,8 +269,9 @@ class Viewer {
       bound(base + off.tether_tip + 3 * t);
     }
     const center = new THREE.Vector3((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2);
+    // (at least three times the largest body: a lone body, or a chain still folded up)
     const size = Math.max(Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]),
-                          1e-3 * m.extent_m, 1e-6);
+                          3 * this.largestBody, 1e-3 * m.extent_m, 1e-6);
     return { center, size };
   }
 
