@@ -88,13 +88,14 @@ int runCommand(const std::string& scenario_path, std::string out_dir,
     RunWriter writer(out_dir, table.columns(), model, p.scenario.spec.simulation, scenario_path);
     Workspace ws(model);
     std::vector<double> row;
+    OutputState shared;  // (what the row and the geometry record share)
     const SimulationSpec& sim = p.scenario.spec.simulation;
     Progress progress(sim.duration, model.orbit.period(), !quiet && isatty(STDERR_FILENO));
     SimulationCallbacks cb;
     cb.output = [&](double t, const double* y) {
-      table.row(model, ws, t, y, row);
+      table.row(model, ws, t, y, row, &shared);
       writer.row(row);  // throws WriteError: the run ends, its files stay .partial
-      writer.geometry(ws, t);
+      writer.geometry(ws, t, shared);
       stats.add(row);
       return true;
     };

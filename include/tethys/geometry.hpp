@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tethys/dynamics.hpp"
+#include "tethys/outputs.hpp"
 
 namespace tethys {
 
@@ -45,8 +46,10 @@ class GeometryLayout {
   const std::vector<int>& tethers() const { return tethers_; }  // link indices of tethers
 
   /// One record (recordSize() doubles) of the state that `ws` was last evaluated at, at time t:
-  /// evaluateDerivative (or OutputTable::row) must have run on it.
-  void record(const Model& model, const Workspace& ws, double t, double* out) const;
+  /// evaluateDerivative (or OutputTable::row) must have run on it. `state` is that state's
+  /// OutputState (OutputTable::row gives it), or computed here.
+  void record(const Model& model, const Workspace& ws, double t, double* out,
+              const OutputState* state = nullptr) const;
 
  private:
   int add(std::string name, std::string unit, std::vector<int> shape, std::string meaning);

@@ -60,15 +60,26 @@ double environmentPower(const Workspace& ws);
 /// angles: the pinned link's orbit, or the centre of mass's osculating orbit.
 Mat3 localOrbitalFrame(const Model& model, const Workspace& ws, const Invariants& inv);
 
+/// What every output of one state shares, computed once per output time (after
+/// evaluateDerivative): the invariants, the local orbital frame and each tether's outputs (the
+/// time series' row and the geometry record both read it).
+struct OutputState {
+  Invariants inv;
+  Mat3 L = Mat3::Identity();           // localOrbitalFrame (columns in P)
+  std::vector<TetherOutputs> tethers;  // per link (rigid links: unused)
+};
+OutputState outputState(const Model& model, const Workspace& ws);
+
 /// The columns of timeseries.csv (docs/scenario.md): one list of {name, unit, getter}.
 class OutputTable {
  public:
   explicit OutputTable(const Model& model);
   const std::vector<std::string>& columns() const { return names_; }
   const std::string& unit(int column) const { return columns_[column].unit; }
-  /// Evaluates the state (the workspace is overwritten) and fills one row.
-  void row(const Model& model, Workspace& ws, double t, const double* y,
-           std::vector<double>& out) const;
+  /// Evaluates the state (the workspace is overwritten) and fills one row; the shared
+  /// OutputState of the state goes to *state if given (for the geometry record).
+  void row(const Model& model, Workspace& ws, double t, const double* y, std::vector<double>& out,
+           OutputState* state = nullptr) const;
   int index(const std::string& name) const;
 
   struct Row;  // what the getters read (output_table.cpp)

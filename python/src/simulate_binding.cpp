@@ -181,6 +181,7 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
                                          scenario_label);
   RunStatistics stats(model, table.columns());
   std::vector<double> data, row;
+  OutputState shared;  // (what the row and the geometry record share)
   SimulationResult r;
   bool interrupted = false;
   {
@@ -188,10 +189,10 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
     Workspace ws(model, load_fn, control_fn);
     SimulationCallbacks cb;
     cb.output = [&](double t, const double* y) {
-      table.row(model, ws, t, y, row);
+      table.row(model, ws, t, y, row, &shared);
       if (writer) {
         writer->row(row);
-        writer->geometry(ws, t);
+        writer->geometry(ws, t, shared);
       }
       stats.add(row);
       data.insert(data.end(), row.begin(), row.end());

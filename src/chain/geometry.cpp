@@ -99,9 +99,12 @@ void putVec(const Vec3& v, double* out) {
 
 }  // namespace
 
-void GeometryLayout::record(const Model& model, const Workspace& ws, double t, double* out) const {
-  const Invariants inv = computeInvariants(model, ws);
-  const Mat3 L = localOrbitalFrame(model, ws, inv);  // the time series' angles' frame (P)
+void GeometryLayout::record(const Model& model, const Workspace& ws, double t, double* out,
+                            const OutputState* state) const {
+  const OutputState own = state ? OutputState{} : outputState(model, ws);
+  const OutputState& s = state ? *state : own;
+  const Invariants& inv = s.inv;
+  const Mat3& L = s.L;  // the time series' angles' frame (P)
   const Mat3& E = model.eci_from_P;
   const Vec3 r_ref = ws.referenceOrbit().r;
   out[time_] = t;
@@ -129,7 +132,7 @@ void GeometryLayout::record(const Model& model, const Workspace& ws, double t, d
     const ModalIntegrals& mi = tm.modal();
     const LinkCache& c = ws.links[k];
     const TetherCache& tc = c.tether;
-    const TetherOutputs o = tetherOutputs(model, ws, k);
+    const TetherOutputs& o = s.tethers[k];
     for (int i = 0; i < np; ++i) {
       mi.basisAt(xi_[i], basis);
       putVec(fromCm(c, tc.Cg * basis), out + points_ + 3 * (j * np + i));  // g = l xi i + Phi delta

@@ -173,18 +173,16 @@ int OutputTable::index(const std::string& name) const {
 }
 
 void OutputTable::row(const Model& model, Workspace& ws, double t, const double* y,
-                      std::vector<double>& out) const {
+                      std::vector<double>& out, OutputState* state) const {
   std::vector<double> ydot(model.stateSize());
   evaluateDerivative(model, ws, t, y, ydot.data());
-  Row r{model, ws, t, computeInvariants(model, ws), Mat3::Identity(), {}, {}, {}, {}, {}, {}, {}};
-  r.L = localOrbitalFrame(model, ws, r.inv);
+  OutputState shared = outputState(model, ws);
+  Row r{model, ws, t, shared.inv, shared.L, {}, std::move(shared.tethers), {}, {}, {}, {}, {}};
   const int n = model.numLinks();
   r.angles_deg.resize(n);
-  r.tethers.resize(n);
   r.joint_force_L.resize(n);
   for (int k = 0; k < n; ++k) {
     r.angles_deg[k] = angles321(r.L.transpose() * ws.links[k].T) * kRadToDeg;
-    if (model.links[k].isTether()) r.tethers[k] = tetherOutputs(model, ws, k);
     r.joint_force_L[k] = r.L.transpose() * jointForce(model, ws, k);  // on this link
   }
   r.H_eci = model.eci_from_P * r.inv.angular_momentum;
@@ -196,6 +194,7 @@ void OutputTable::row(const Model& model, Workspace& ws, double t, const double*
   }
   out.clear();
   for (const Column& c : columns_) out.push_back(c.get(r));
+  if (state) *state = OutputState{r.inv, r.L, std::move(r.tethers)};
 }
 
 }  // namespace tethys

@@ -93,6 +93,16 @@ double environmentPower(const Workspace& ws) {
   return P;
 }
 
+OutputState outputState(const Model& model, const Workspace& ws) {
+  OutputState s;
+  s.inv = computeInvariants(model, ws);
+  s.L = localOrbitalFrame(model, ws, s.inv);
+  s.tethers.resize(model.numLinks());
+  for (int k = 0; k < model.numLinks(); ++k)
+    if (model.links[k].isTether()) s.tethers[k] = tetherOutputs(model, ws, k);
+  return s;
+}
+
 Mat3 localOrbitalFrame(const Model& model, const Workspace& ws, const Invariants& inv) {
   Vec3 r = inv.r_cm, v = inv.v_cm;
   if (model.pinned()) {

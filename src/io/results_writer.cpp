@@ -153,9 +153,9 @@ RunWriter::~RunWriter() {
   if (geometry_) std::fclose(geometry_);
 }
 
-void RunWriter::geometry(const Workspace& ws, double t) {
+void RunWriter::geometry(const Workspace& ws, double t, const OutputState& state) {
   if (!geometry_ || outputs_++ % stride_ != 0) return;
-  layout_->record(model_, ws, t, record_.data());
+  layout_->record(model_, ws, t, record_.data(), &state);
   writeChecked(geometry_, record_.data(), record_.size() * sizeof(double),
                fs::path(dir_) / "geometry.bin.partial");
 }

@@ -105,9 +105,10 @@ class RunWriter {
   RunWriter(const RunWriter&) = delete;
   RunWriter& operator=(const RunWriter&) = delete;
   void row(const std::vector<double>& values);
-  /// After row() at an output time: the geometry of the state ws was evaluated at, at every
-  /// sim.geometry_stride-th output time from the first.
-  void geometry(const Workspace& ws, double t);
+  /// After row() at an output time: the geometry of the state ws was evaluated at (its
+  /// OutputState from OutputTable::row), at every sim.geometry_stride-th output time from the
+  /// first.
+  void geometry(const Workspace& ws, double t, const OutputState& state);
   /// Closes the time series and the geometry and writes summary.json.
   void finish(const std::string& summary_json);
   const std::string& dir() const { return dir_; }

@@ -223,9 +223,10 @@ TEST(Geometry, TheFileReadsBackAndACutFileKeepsItsCompleteRecords) {
     SimulationCallbacks cb;
     cb.output = [&](double t, const double* y) {
       std::vector<double> row, rec(layout.recordSize());
-      table.row(model, ws, t, y, row);
+      OutputState shared;
+      table.row(model, ws, t, y, row, &shared);
       writer.row(row);
-      writer.geometry(ws, t);
+      writer.geometry(ws, t, shared);
       if (n++ % 3 == 0) {
         layout.record(model, ws, t, rec.data());
         expected.push_back(rec);
