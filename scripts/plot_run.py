@@ -57,6 +57,14 @@ def title(fig, summary, what):
     fig.suptitle(f"{name}: {what}\n{scen}{status}", fontsize=10)
 
 
+def finish(fig, axes, summary, what):
+    """The time axis under the bottom row, and the title."""
+    for ax in axes[-1]:
+        ax.set_xlabel("time [orbits]")
+    title(fig, summary, what)
+    return fig
+
+
 def figure(rows, cols, row_height, sharex=True):
     """A figure of rows x cols panels, FIG_WIDTH wide, laid out by matplotlib's constrained
     layout (the title above the panels, not over the first one)."""
@@ -131,10 +139,7 @@ def attitude(header, c, summary):
                 ax.plot(x, angle if q == "roll" else continuous(angle), lw=0.8,
                         color="C1" if n in tethers else "C0")
                 ax.set_ylabel(f"{n}\n{lab} [deg]", fontsize=8)
-    for ax in axes[-1]:
-        ax.set_xlabel("time [orbits]")
-    title(fig, summary, "a) Attitude response (relative to the local orbital frame)")
-    return fig
+    return finish(fig, axes, summary, "a) Attitude response (relative to the local orbital frame)")
 
 
 def modal_columns(header, n, what):
@@ -197,10 +202,7 @@ def vibration(header, c, summary):
                 ax.legend(fontsize=6, ncol=3)
                 ax.set_ylabel(f"{lab} [m]", fontsize=8)
                 ax.grid(alpha=0.3)
-    for ax in axes[-1]:
-        ax.set_xlabel("time [orbits]")
-    title(fig, summary, "b) Vibration response (modal coordinates; deflections at l/4, l/2, 3l/4)")
-    return fig
+    return finish(fig, axes, summary, "b) Vibration response (modal coordinates; deflections at l/4, l/2, 3l/4)")
 
 
 def tension(header, c, summary):
@@ -244,10 +246,7 @@ def tension(header, c, summary):
             ax2.plot(x, c[f"{n}.length_m"] / 1e3, lw=1.0, color="C3", ls="--")
             ax2.set_ylabel("length [km] (dashed)", color="C3")
             ax.grid(alpha=0.3)
-    for ax in axes[-1]:
-        ax.set_xlabel("time [orbits]")
-    title(fig, summary, "Tether tension, reel force and length")
-    return fig
+    return finish(fig, axes, summary, "Tether tension, reel force and length")
 
 
 def invariants(header, c, summary):
