@@ -25,6 +25,9 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+/// [bytes] of 32-bit frames in a page at most (its text is 4/3 of it): 1001 links get 400 frames.
+constexpr long kViewDataBytes = 64L << 20;
+
 std::string base64(const unsigned char* data, size_t n) {
   static const char kAlphabet[] =
       "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -107,7 +110,9 @@ Packed pack(const GeometryFile& g, const json& h, long max_frames) {
   slot("length", nt);
   slot("cm_eci", 3);
   slot("frame_quat_eci", 4);
-  // Every stride-th record, the last one always (where a run stopped is what a user looks for).
+  // Every stride-th record, the last one always (where a run stopped is what a user looks for):
+  // at most max_frames, and at most kViewDataBytes of frames (a page a browser opens quickly).
+  max_frames = std::clamp(kViewDataBytes / (4L * floats), 2L, max_frames);
   const long stride = std::max(1L, (g.count + max_frames - 1) / max_frames);
   std::vector<long> chosen;
   for (long i = 0; i < g.count; i += stride) chosen.push_back(i);

@@ -183,3 +183,14 @@ def test_a_1001_link_chain_plays_at_30_frames_per_second(browser, tmp_path):
     print(f"1001 links: {fps:.1f} frames per second")
     assert fps >= 30, (f"{fps:.1f} frames per second: below 30 on this machine's software "
                        "renderer (SwiftShader)")
+
+
+def test_max_frames_keeps_every_kth_record_and_the_last(browser, tmp_path):
+    out = make_run(tmp_path, SCENARIOS[0].parent / "stss-3body-stationkeeping.yaml",
+                   "simulation.duration_s=600")  # 61 records
+    run_tethys("view", out, "--max-frames", 5)
+    assert open_page(browser, out / "view.html") == []
+    g = tethys.geometry.read(out)
+    times = browser.execute_script("return Array.from(window.tethysView.times)")
+    assert times == list(g.time_s[::13]) + [g.time_s[-1]]  # stride ceil(61 / 5) = 13
+    assert "1 record in 13 shown (6)" in browser.execute_script("return window.tethysView.meta.status")
