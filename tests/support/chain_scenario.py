@@ -3,7 +3,9 @@ YAML text of a scenario, for the viewer's checks (tests/viewer) and the figures'
 
 
 def chain_yaml(n_links: int, duration_s: float, output_interval_s: float,
-               tether_m: float = 1000.0, ea_n: float = 20000.0, mass_kg: float = 100.0) -> str:
+               tether_m: float = 1000.0, ea_n: float = 20000.0, mass_kg: float = 100.0,
+               modes: int = 1) -> str:
+    """modes per direction; the first mode of each starts deflected, the others at 0."""
     lines = ["name: chain-%d" % n_links,
              "orbit: {altitude_km: 400, first_link: pinned}",
              "links:"]
@@ -18,11 +20,12 @@ def chain_yaml(n_links: int, duration_s: float, output_interval_s: float,
                       "      ea_n: %g" % ea_n,
                       "      density_kg_per_m: 0.005",
                       "      damping: 0.01",
-                      "      modes: {longitudinal: 1, in_plane: 1, out_of_plane: 1}",
+                      "      modes: {longitudinal: %d, in_plane: %d, out_of_plane: %d}" % (modes, modes, modes),
                       "      length: {profile: constant, length_m: %g}" % tether_m,
-                      "    initial: {pitch_deg: %g, roll_deg: 0.5, in_plane_m: [%g],"
-                      " out_of_plane_m: [%g], longitudinal_m: equilibrium}"
-                      % (2.0 + 0.3 * (k % 5), 5e-4 * tether_m * (1 + k % 3), -3e-4 * tether_m)]
+                      "    initial: {pitch_deg: %g, roll_deg: 0.5, in_plane_m: [%g%s],"
+                      " out_of_plane_m: [%g%s], longitudinal_m: equilibrium}"
+                      % (2.0 + 0.3 * (k % 5), 5e-4 * tether_m * (1 + k % 3), ", 0" * (modes - 1),
+                         -3e-4 * tether_m, ", 0" * (modes - 1))]
     lines += ["simulation:",
               "  duration_s: %g" % duration_s,
               "  output_interval_s: %g" % output_interval_s]
