@@ -60,9 +60,7 @@ class Viewer {
     this.playing = false;
     this.exaggeration = 1;
     this.simSpeed = this.meta.default_speed;  // simulated seconds per second
-    this.renderedFrames = 0;
     this.playedFrames = 0;  // frames drawn while playing (measureFps)
-    this.errors = [];
     this.initRenderer();
     this.initScene();
     this.initInset();
@@ -306,9 +304,8 @@ class Viewer {
 
   // Following: the camera moves with the chain's middle, keeping its direction from it and its
   // distance in proportion to the chain's size (a deploying tether stays in view).
-  follow() {
+  follow(box) {
     if (this.preset !== 'follow') return;
-    const box = this.chainBox(this.frame);
     const offset = this.camera.position.clone().sub(this.controls.target);
     offset.setLength(this.followScale * box.size);
     this.camera.position.copy(box.center).add(offset);
@@ -357,7 +354,8 @@ class Viewer {
     const m = this.meta, a = this.frames, base = f * this.stride, off = m.offsets;
     const mat = new THREE.Matrix4(), q = new THREE.Quaternion(), p = new THREE.Vector3();
     const cm = new THREE.Vector3(), scaled = new THREE.Vector3();
-    const size = this.chainBox(f).size;
+    const box = this.chainBox(f);  // (once per frame: the glyphs and the following camera)
+    const size = box.size;
     this.glyphSizes(size);
     this.axesGroup.scale.setScalar(0.15 * size);
     for (let b = 0; b < m.bodies.length; ++b) {
@@ -375,7 +373,7 @@ class Viewer {
     cm.set(a[oc], a[oc + 1], a[oc + 2]).divideScalar(m.earth_radius_m);
     this.insetMarker.position.copy(cm);
     document.getElementById('time').value = String(f);
-    if (this.controls) this.follow();
+    if (this.controls) this.follow(box);
     this.updateHud(base);
     this.draw();
   }
@@ -480,7 +478,6 @@ class Viewer {
     r.render(this.insetScene, this.insetCamera);
     r.setScissorTest(false);
     r.setClearColor(0x000000, 0);
-    ++this.renderedFrames;
     const v = new THREE.Vector3();
     for (const { el, point } of this.axisLabels) {
       v.copy(point).multiplyScalar(this.axesGroup.scale.x).project(this.camera);
