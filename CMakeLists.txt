@@ -56,6 +56,7 @@ set(TETHYS_LIBRARY_SOURCES
   src/mechanics/tether_strain.cpp
   src/chain/dynamics.cpp
   src/chain/chain_solve.cpp
+  src/chain/newton_matrix.cpp
   src/chain/actuators.cpp
   src/chain/invariants.cpp
   src/chain/outputs.cpp

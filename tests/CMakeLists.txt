@@ -37,6 +37,7 @@ set(TETHYS_UNIT_TESTS
   modal_integrals_test
   fuzz_replay_test
   profile_orbit_test
+  newton_matrix_test
 )
 foreach(t ${TETHYS_UNIT_TESTS})
   add_executable(${t} unit/${t}.cpp)

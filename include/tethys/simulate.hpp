@@ -19,6 +19,8 @@ struct SimulationResult {
   double t_end = 0.0;          // [s] last time the integrator reached
   double t_last_output = 0.0;  // [s] time of the last output (what the results cover)
   long steps = 0, rhs_evaluations = 0, failed_steps = 0;
+  /// The implicit method's Newton iterations and Newton matrix set-ups (0 for explicit ones).
+  long newton_iterations = 0, newton_setups = 0;
   long rebases = 0;        // re-basings of the reference orbit (theory.md 11.6)
   double wall_time = 0.0;  // [s]
 };

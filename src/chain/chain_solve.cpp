@@ -126,22 +126,26 @@ bool eliminateJoint(const Model& model, Workspace& ws, int k) {
   if (k < first) return true;
   // Block-tridiagonal system P^T M^-1 P lambda = rhs in the joint forces (eq. 51), solved by a
   // block Cholesky (Thomas) sweep: this is the forward elimination of joint k.
-  Mat3 diag = c.solved.topLeftCorner<3, 3>();    // A Y
-  c.rhs = c.gamma - c.solved.block<3, 1>(0, 6);  // gamma - A u
-  if (k >= 1) {
-    const LinkCache& p = ws.links[k - 1];
-    diag += p.BZ;  // B_{k-1} Z_{k-1}
-    c.rhs += p.Bu;
-  }
+  Mat3 diag = c.solved.topLeftCorner<3, 3>();          // A Y
+  if (k >= 1) diag += ws.links[k - 1].BZ;              // B_{k-1} Z_{k-1}
   if (k + 1 < n) c.off = -c.solved.block<3, 3>(0, 3);  // -A Z: couples joint k with k + 1
   if (k > first) {
     const LinkCache& p = ws.links[k - 1];
-    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> X = p.off;
-    p.schur_factor.solveInPlace<3>(X.data());  // S_{k-1}^-1 off_{k-1}
-    diag.noalias() -= p.off.transpose() * X;
-    c.rhs.noalias() -= X.transpose() * p.rhs;
+    c.coupling = p.off;
+    p.schur_factor.solveInPlace<3>(c.coupling.data());  // S_{k-1}^-1 off_{k-1}
+    diag.noalias() -= p.off.transpose() * c.coupling;
   }
+  eliminateJointRhs(model, ws, k);
   return c.schur_factor.factor(diag.data());
+}
+
+void eliminateJointRhs(const Model& model, Workspace& ws, int k) {
+  const int first = firstJoint(model);
+  LinkCache& c = ws.links[k];
+  if (k < first) return;
+  c.rhs = c.gamma - c.solved.block<3, 1>(0, 6);  // gamma - A u
+  if (k >= 1) c.rhs += ws.links[k - 1].Bu;
+  if (k > first) c.rhs.noalias() -= c.coupling.transpose() * ws.links[k - 1].rhs;
 }
 
 void substituteJoint(const Model& model, Workspace& ws, int k, bool definite) {

@@ -319,15 +319,7 @@ void writeLinkDerivative(const Model& model, const Workspace& ws, int k, const d
     const double* r = rates.of(y);
     for (int i = 0; i < rates.size; ++i) pd[i] = r[i];
   } else {
-    // Quaternion kinematics qdot = 1/2 q (x) (0, omega_B).
-    const double* q = L.attitude.of(y);
-    const double* w = L.angular_rate.of(y);
-    const double qw = q[0], qx = q[1], qy = q[2], qz = q[3];
-    const double wx = w[0], wy = w[1], wz = w[2];
-    pd[0] = 0.5 * (-qx * wx - qy * wy - qz * wz);
-    pd[1] = 0.5 * (qw * wx + qy * wz - qz * wy);
-    pd[2] = 0.5 * (qw * wy + qz * wx - qx * wz);
-    pd[3] = 0.5 * (qw * wz + qx * wy - qy * wx);
+    Eigen::Vector4d::Map(pd) = detail::quaternionRate(L.attitude.of(y), L.angular_rate.of(y));
   }
 }
 

@@ -46,6 +46,10 @@ constexpr bool hasFixedSizeSolver(int nv) {
 /// elimination of joint k (at link k's root) from the block-tridiagonal system (eq. 51).
 /// Returns false if a factor is not positive definite.
 bool eliminateJoint(const Model& model, Workspace& ws, int k);
+/// The right-hand side part of eliminateJoint alone: joint k's eliminated right-hand side from
+/// link k's u (column 6 of c.solved), c.Bu and joint k - 1's, with the factors of the last
+/// eliminateJoint. What a solve with the same link matrices and new right-hand sides redoes.
+void eliminateJointRhs(const Model& model, Workspace& ws, int k);
 /// Inward step: joint force lambda_k (given lambda_{k+1}), then link k's accelerations.
 /// definite = every eliminateJoint returned true (otherwise the results are NaN).
 void substituteJoint(const Model& model, Workspace& ws, int k, bool definite);

@@ -18,9 +18,11 @@ struct JointSolve {
   /// nv x 8, row-major: M^-1 [A^T, B^T, h, 0] = [Y, Z, u, 0] (the zero column pads the rows to
   /// whole vector registers).
   Eigen::Matrix<double, Eigen::Dynamic, 8, Eigen::RowMajor> solved;
-  Mat3 BZ = Mat3::Zero();         // B M^-1 B^T
-  Vec3 Bu = Vec3::Zero();         // B M^-1 h
-  Mat3 off = Mat3::Zero();        // block-tridiagonal system: coupling of joints k and k + 1
+  Mat3 BZ = Mat3::Zero();   // B M^-1 B^T
+  Vec3 Bu = Vec3::Zero();   // B M^-1 h
+  Mat3 off = Mat3::Zero();  // block-tridiagonal system: coupling of joints k and k + 1
+  /// S_{k-1}^-1 off_{k-1}: how the eliminated joint k - 1 enters joint k
+  Eigen::Matrix<double, 3, 3, Eigen::RowMajor> coupling = Eigen::Matrix3d::Zero();
   SmallCholesky<3> schur_factor;  // its eliminated diagonal block
   Vec3 rhs = Vec3::Zero();
   Vec3 lambda = Vec3::Zero();  // [N] force of joint at the root on this link, P frame

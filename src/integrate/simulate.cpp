@@ -75,13 +75,11 @@ class Run {
   Run(const Model& model, const SimulationSpec& sim, const SimulationCallbacks& cb,
       const LoadFunction& loads, const ControlFunction& control, SUNContext ctx, N_Vector y,
       N_Vector yout)
-      : model_(model),
-        sim_(sim),
-        cb_(cb),
-        ws_(model, loads, control),
-        data_{&model, &ws_, 0.0, sim.rtol, sim.atol},
-        y_(y),
-        yout_(yout) {
+      : model_(model), sim_(sim), cb_(cb), ws_(model, loads, control), data_(), y_(y), yout_(yout) {
+    data_.model = &model;
+    data_.ws = &ws_;
+    data_.rtol = sim.rtol;
+    data_.atol = sim.atol;
     if (sim.method == IntegratorMethod::kImplicit)
       stepper_ = std::make_unique<detail::ImplicitStepper>(ctx, y, &data_, sim);
     else

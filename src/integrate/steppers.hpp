@@ -1,17 +1,20 @@
 // The ARKODE steppers behind simulate() (private to the library): ERKStep (explicit) and
-// ARKStep (implicit, dense Newton) behind one interface. Every SUNDIALS call that can fail is
-// checked; a failure while setting up throws SundialsError, which simulate() reports.
+// ARKStep (implicit, Newton iterations in the chain's Newton matrix) behind one interface. Every
+// SUNDIALS call that can fail is checked; a failure while setting up throws SundialsError, which
+// simulate() reports.
 #pragma once
 
 #include <arkode/arkode_arkstep.h>
 #include <arkode/arkode_erkstep.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
 
+#include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
+
+#include "../chain/newton_matrix.hpp"
 
 #include "tethys/simulate.hpp"
 
@@ -29,18 +32,32 @@ inline void check(int flag, const char* call) {
 
 /// The right-hand side ARKODE calls, and what it needs.
 struct RhsData {
-  const Model* model;
-  Workspace* ws;
+  const Model* model = nullptr;
+  Workspace* ws = nullptr;
   /// End of the current integration segment [s]: the step that lands on a breakpoint must not
   /// see the jump there, so from segment_end on the profiles are limits from before it.
   double segment_end = 0.0;
   double rtol = 0.0, atol = 0.0;  // the run's tolerances (for errorWeights)
+  /// The implicit stepper's Newton matrix, a derivative's scratch, the state of the last
+  /// evaluation (a set-up at that state reuses its terms) and the evaluations set-ups made.
+  std::unique_ptr<NewtonMatrix> newton;
+  VecX scratch, last_y;
+  double last_t = 0.0;
+  long setup_evaluations = 0;
 };
 int rhs(realtype t, N_Vector y, N_Vector ydot, void* user);
+/// ARKODE's preconditioner set-up and solve: the chain's Newton matrix (newton_matrix.hpp).
+int newtonSetup(realtype t, N_Vector y, N_Vector fy, booleantype jok, booleantype* jcur,
+                realtype gamma, void* user);
+int newtonSolve(realtype t, N_Vector y, N_Vector fy, N_Vector r, N_Vector z, realtype gamma,
+                realtype delta, int lr, void* user);
 /// The error weights with a reference block in the state (theory.md 11.6): none on the block
 /// (constant between re-basings), and on the n physical entries of the N
 /// sqrt(N / n) / (rtol |y_i| + atol), so that the WRMS norm over all N is the norm over the
 /// physical entries alone: the steps do not depend on the block.
+/// A linear solver that applies the preconditioner alone (x = P^-1 b): ARKODE's Newton
+/// iteration becomes a modified Newton iteration in the chain's Newton matrix.
+SUNLinearSolver newtonMatrixSolver(SUNContext ctx);
 int errorWeights(N_Vector y, N_Vector ewt, void* user);
 void silentErrors(int, const char*, const char*, char*, void*);
 
@@ -105,7 +122,8 @@ class ExplicitStepper : public Stepper {
 
 class ImplicitStepper : public Stepper {
  public:
-  ImplicitStepper(SUNContext ctx, N_Vector y, RhsData* data, const SimulationSpec& s) {
+  ImplicitStepper(SUNContext ctx, N_Vector y, RhsData* data, const SimulationSpec& s)
+      : data_(data) {
     mem_ = ARKStepCreate(nullptr, rhs, 0.0, y, ctx);
     if (!mem_) throw SundialsError("ARKStepCreate failed (out of memory)");
     check(ARKStepSetUserData(mem_, data), "ARKStepSetUserData");
@@ -113,20 +131,29 @@ class ImplicitStepper : public Stepper {
       check(ARKStepWFtolerances(mem_, errorWeights), "ARKStepWFtolerances");
     else
       check(ARKStepSStolerances(mem_, s.rtol, s.atol), "ARKStepSStolerances");
-    const sunindextype n = N_VGetLength(y);
-    A_ = SUNDenseMatrix(n, n, ctx);
-    ls_ = A_ ? SUNLinSol_Dense(y, A_, ctx) : nullptr;
-    if (!A_ || !ls_) throw SundialsError("the dense linear solver could not be created");
-    // Jacobian by internal difference quotients.
-    check(ARKStepSetLinearSolver(mem_, ls_, A_), "ARKStepSetLinearSolver");
-    check(ARKStepSetOrder(mem_, 4), "ARKStepSetOrder");
+    // The Newton iteration's linear solves by the chain's Newton matrix (theory.md 14): a
+    // modified Newton iteration in P, built afresh at the start of every step.
+    data->newton = std::make_unique<NewtonMatrix>(*data->model);
+    data->scratch = VecX::Zero(N_VGetLength(y));
+    data->last_y = VecX::Zero(N_VGetLength(y));
+    ls_ = newtonMatrixSolver(ctx);
+    if (!ls_) throw SundialsError("the Newton matrix's linear solver could not be created");
+    check(ARKStepSetLinearSolver(mem_, ls_, nullptr), "ARKStepSetLinearSolver");
+    check(ARKStepSetPreconditioner(mem_, newtonSetup, newtonSolve), "ARKStepSetPreconditioner");
+    check(ARKStepSetLSetupFrequency(mem_, 1), "ARKStepSetLSetupFrequency");
+    check(ARKStepSetJacEvalFrequency(mem_, 1), "ARKStepSetJacEvalFrequency");
+    // ARK4(3)7L[2]SA's DIRK (Kennedy and Carpenter 2019): order 4, L-stable, stiffly accurate,
+    // an explicit first stage (theory.md 14.4 for the choice).
+    check(ARKStepSetTableNum(mem_, ARKODE_ARK437L2SA_DIRK_7_3_4, ARKODE_ERK_NONE),
+          "ARKStepSetTableNum");
+    check(ARKStepSetPredictorMethod(mem_, 1), "ARKStepSetPredictorMethod");  // dense output
+    check(ARKStepSetDeduceImplicitRhs(mem_, SUNTRUE), "ARKStepSetDeduceImplicitRhs");
     check(ARKStepSetMaxNumSteps(mem_, s.max_steps), "ARKStepSetMaxNumSteps");
     check(ARKStepSetErrHandlerFn(mem_, silentErrors, nullptr), "ARKStepSetErrHandlerFn");
   }
   ~ImplicitStepper() override {
     ARKStepFree(&mem_);
     SUNLinSolFree(ls_);
-    SUNMatDestroy(A_);
   }
   int evolve(double tout, N_Vector y, double* t) override {
     return ARKStepEvolve(mem_, tout, y, t, ARK_ONE_STEP);
@@ -136,6 +163,7 @@ class ImplicitStepper : public Stepper {
     double h = 0.0;
     if (keep_step && ARKStepGetLastStep(mem_, &h) < 0) h = 0.0;
     const int flag = ARKStepSetInitStep(mem_, h);
+    data_->last_t = std::numeric_limits<double>::quiet_NaN();  // the state may have jumped
     return flag < 0 ? flag : ARKStepReInit(mem_, nullptr, rhs, t, y);
   }
   int stopTime(double t) override { return ARKStepSetStopTime(mem_, t); }
@@ -147,11 +175,17 @@ class ImplicitStepper : public Stepper {
     r.rhs_evaluations += v + w;
     ARKStepGetNumErrTestFails(mem_, &v);
     r.failed_steps += v;
+    r.rhs_evaluations += data_->setup_evaluations;
+    data_->setup_evaluations = 0;
+    ARKStepGetNumNonlinSolvIters(mem_, &v);
+    r.newton_iterations += v;
+    ARKStepGetNumLinSolvSetups(mem_, &v);
+    r.newton_setups += v;
   }
 
  private:
   void* mem_ = nullptr;
-  SUNMatrix A_ = nullptr;
+  RhsData* data_ = nullptr;
   SUNLinearSolver ls_ = nullptr;
 };
 

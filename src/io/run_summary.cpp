@@ -26,6 +26,8 @@ std::string runSummaryJson(const Model& model, const SimulationResult& r, const 
   j["steps"] = r.steps;
   j["rhs_evaluations"] = r.rhs_evaluations;
   j["failed_steps"] = r.failed_steps;
+  j["newton_iterations"] = r.newton_iterations;
+  j["newton_setups"] = r.newton_setups;
   j["reference_rebases"] = r.rebases;  // (theory.md 11.6)
   // Drifts only where a statement applies (null otherwise, and the measure says why).
   const bool energy = st.energy_check != EnergyCheck::kNone;

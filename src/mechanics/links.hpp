@@ -13,6 +13,15 @@ MassProperties rigidMassProperties(const RigidModel& rm, const TetherModel* depl
                                    const ProfileSample& deployed_length);
 void rigidLinkTerms(double mu, const LinkKinematics& kin, const LinkLoads& loads, LinkTerms& out);
 
+/// Quaternion kinematics qdot = 1/2 q (x) (0, omega_B), q = (w, x, y, z) body -> P, omega_B
+/// [rad/s] in body axes: linear in omega_B (the Newton matrix's E, theory.md T 60).
+inline Eigen::Vector4d quaternionRate(const double* q, const double* omega_B) {
+  const double qw = q[0], qx = q[1], qy = q[2], qz = q[3];
+  const double wx = omega_B[0], wy = omega_B[1], wz = omega_B[2];
+  return 0.5 * Eigen::Vector4d(-qx * wx - qy * wy - qz * wz, qw * wx + qy * wz - qz * wy,
+                               qw * wy + qz * wx - qx * wz, qw * wz + qx * wy - qy * wx);
+}
+
 // A tether's link velocity is v = (Ddot [P], alphadot, betadot, deltadot): deltadot from here.
 constexpr int kTetherModalVelocity = 5;
 
@@ -109,5 +118,14 @@ Vec3 tetherStrainEnergyParts(const TetherModel& tm, const TetherCache& tc);
 double strainEnergyLengthDerivative(const TetherModel& tm, const TetherCache& tc);
 /// Rayleigh dissipation function W of eq. (20) [W], strain rate at fixed length.
 double tetherDissipation(const TetherModel& tm, const TetherCache& tc);
+
+/// The elastic forces' derivatives on the modal coordinates (theory.md 14.2, T 58), by the
+/// quadrature of the tension-only model for either model: stiffness = d^2 V_e / d delta^2
+/// [N/m], with the strain's curvature term only where eps > 0 (so that it is positive
+/// semi-definite), and damping = -dQ_d / d deltadot [N s/m] at fixed delta and l. nf x nf each.
+struct ElasticJacobian {
+  MatX stiffness, damping;
+};
+ElasticJacobian tetherElasticJacobian(const TetherModel& tm, const VecX& delta, double length);
 
 }  // namespace tethys::detail

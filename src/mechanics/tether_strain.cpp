@@ -2,6 +2,7 @@
 // eqs. (20)-(21) and their generalized forces on the modal coordinates, for the polynomial
 // (taut) model by contractions of the precomputed tensors A2, A3, A4 and for the tension-only
 // model by quadrature (docs/theory.md 3.2, 3.4, 4.4).
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -293,6 +294,37 @@ double tetherDissipation(const TetherModel& tm, const TetherCache& tc) {
   VecX q(tm.modal().nf());
   dampingForce(tm, copy, q);
   return -0.5 * q.dot(tc.deltadot);  // W is quadratic in deltadot: Q_d . deltadot = -2 W
+}
+
+ElasticJacobian tetherElasticJacobian(const TetherModel& tm, const VecX& delta, double l) {
+  const ModalIntegrals& mi = tm.modal();
+  const int nf = mi.nf(), nq = static_cast<int>(mi.quad_weight.size());
+  ElasticJacobian jac{MatX::Zero(nf, nf), MatX::Zero(nf, nf)};
+  if (nf == 0) return jac;
+  VecX a(nq), b(nq), c(nq);
+  nodeFields(mi, delta, a, b, c);
+  // V_e = EA l / 2 int eps^2 dxi (T 58): d eps / d delta = g, d^2 eps / d delta^2 = H with
+  // g = (U_j' / l, b V_j' / l^2, c V_j' / l^2) and H = V_j' V_k' / l^2 on each transverse block.
+  const double c_damp = tm.damping > 0.0 ? tm.ea * tm.damping / tetherDampingFrequency(tm, l) : 0.0;
+  VecX g(nf);
+  for (int q = 0; q < nq; ++q) {
+    const double eps = axialStrain(a[q], b[q], c[q], l);
+    if (tm.tension_only && eps <= 0.0) continue;  // a slack node carries nothing
+    const double w = mi.quad_weight[q];
+    for (int j = 0; j < mi.nx; ++j) g[mi.modeX(j)] = mi.quad_ud(q, j) / l;
+    for (int j = 0; j < mi.ny; ++j) g[mi.modeY(j)] = b[q] * mi.quad_vd(q, j) / (l * l);
+    for (int j = 0; j < mi.nz; ++j) g[mi.modeZ(j)] = c[q] * mi.quad_vd(q, j) / (l * l);
+    jac.stiffness.noalias() += (tm.ea * l * w) * g * g.transpose();
+    jac.damping.noalias() += (c_damp * l * w) * g * g.transpose();
+    const double curvature = tm.ea * w * std::max(eps, 0.0) / l;  // EA l w eps / l^2
+    for (int j = 0; j < mi.ny; ++j)
+      for (int k = 0; k < mi.ny; ++k)
+        jac.stiffness(mi.modeY(j), mi.modeY(k)) += curvature * mi.quad_vd(q, j) * mi.quad_vd(q, k);
+    for (int j = 0; j < mi.nz; ++j)
+      for (int k = 0; k < mi.nz; ++k)
+        jac.stiffness(mi.modeZ(j), mi.modeZ(k)) += curvature * mi.quad_vd(q, j) * mi.quad_vd(q, k);
+  }
+  return jac;
 }
 
 double probeStrain(const ModalIntegrals& mi, const double* delta, double l, int i) {

@@ -1,0 +1,116 @@
+// The Newton matrix of the implicit integrators at order-N cost (docs/theory.md 14): the stiff
+// part of the Jacobian (T 58, T 59) solved by the chain's joint-force sweep (T 60).
+#include "newton_matrix.hpp"
+
+#include <algorithm>
+
+#include "passes.hpp"
+
+namespace tethys::detail {
+
+NewtonMatrix::NewtonMatrix(const Model& model)
+    : model_(model), factors_(model), links_(model.links.size()) {
+  for (int k = 0; k < model.numLinks(); ++k) {
+    const LinkModel& lm = model.links[k];
+    Link& link = links_[k];
+    const int nv = lm.nv();
+    link.mass = MatX::Zero(nv, nv);
+    link.mass_inverse = MatX::Zero(nv, nv);
+    link.velocity = VecX::Zero(nv);
+    link.force = VecX::Zero(nv);
+    LinkCache& f = factors_.links[k];
+    f.h.setZero();
+    f.extra_rhs.setZero();
+  }
+}
+
+void NewtonMatrix::capture(const Workspace& ws) {
+  for (int k = 0; k < model_.numLinks(); ++k) {
+    const LinkModel& lm = model_.links[k];
+    const LinkCache& c = ws.links[k];
+    Link& link = links_[k];
+    link.mass = c.M;
+    factors_.links[k].B = c.B;
+    if (lm.isTether() && lm.tether.modal().nf() > 0)
+      link.elastic = tetherElasticJacobian(lm.tether, c.tether.delta, c.tether.l);
+  }
+}
+
+bool NewtonMatrix::factor(double gamma) {
+  gamma_ = gamma;
+  bool definite = true;
+  for (int k = 0; k < model_.numLinks(); ++k) {
+    Link& link = links_[k];
+    LinkCache& f = factors_.links[k];
+    f.M = link.mass;
+    const int nf = static_cast<int>(link.elastic.stiffness.rows());
+    if (nf > 0)  // T 60: the elastic forces' derivatives join the modal block of M
+      f.M.bottomRightCorner(nf, nf) +=
+          gamma * gamma * link.elastic.stiffness + gamma * link.elastic.damping;
+    f.gamma.setZero();  // the sweep solves for velocities: no acceleration bias
+    definite = eliminateJoint(model_, factors_, k) && definite;
+    f.llt.compute(f.M);
+    if (f.llt.info() != Eigen::Success) {
+      definite = false;
+      continue;
+    }
+    link.mass_inverse.setIdentity();
+    f.llt.solveInPlace(link.mass_inverse);
+  }
+  return definite;
+}
+
+void NewtonMatrix::solve(const double* y, const double* r, double* z) {
+  const int n = model_.numLinks();
+  const double g = gamma_;
+  std::copy(r, r + model_.stateSize(), z);  // the entries P leaves as they are (T 60)
+  // Outward: the chain's link velocities of r's velocities (eq. 34, its part linear in the
+  // rates), their momenta M P r_v less gamma K r_q, and the joints' forward elimination.
+  for (int k = 0; k < n; ++k) {
+    const LinkLayout& L = model_.links[k].layout;
+    Link& link = links_[k];
+    LinkCache& f = factors_.links[k];
+    if (k == 0)
+      link.velocity.head<3>() =
+          L.hasRootState() ? Vec3(Vec3::Map(L.root_velocity.of(r))) : Vec3::Zero();
+    else
+      link.velocity.head<3>().noalias() = factors_.links[k - 1].B * links_[k - 1].velocity;
+    const StateSlice rates = L.rates();
+    link.velocity.tail(rates.size) = Eigen::Map<const VecX>(rates.of(r), rates.size);
+    link.force.noalias() = link.mass * link.velocity;
+    const int nf = static_cast<int>(link.elastic.stiffness.rows());
+    if (nf > 0)
+      link.force.tail(nf).noalias() -=
+          g * link.elastic.stiffness * Eigen::Map<const VecX>(L.modal.of(r), nf);
+    auto u = f.solved.col(6);
+    u.noalias() = link.mass_inverse * link.force;
+    f.Bu.noalias() = f.B * u;
+    eliminateJointRhs(model_, factors_, k);
+  }
+  // Inward: joint forces and the velocities' solution, then the positions' (z_q = r_q + g E z_v).
+  for (int k = n - 1; k >= 0; --k) {
+    substituteJoint(model_, factors_, k, true);
+    const LinkModel& lm = model_.links[k];
+    const LinkLayout& L = lm.layout;
+    const VecX& dv = factors_.links[k].vdot;
+    const StateSlice rates = L.rates();
+    for (int i = 0; i < rates.size; ++i) rates.of(z)[i] = dv[3 + i];
+    if (L.hasRootState())
+      for (int i = 0; i < 3; ++i) {
+        L.root_velocity.of(z)[i] = dv[i];
+        L.root_position.of(z)[i] += g * dv[i];
+      }
+    double* zq = L.coordinates().of(z);
+    const double* zv = rates.of(z);
+    if (lm.isTether()) {
+      for (int i = 0; i < rates.size; ++i) zq[i] += g * zv[i];
+    } else {
+      Eigen::Vector4d::Map(zq) += g * quaternionRate(L.attitude.of(y), zv);
+    }
+    // The actuator states: l' = ldot and d' = ddot, their rates' equations left out of P.
+    if (!L.reel_length.empty()) *L.reel_length.of(z) += g * *L.reel_rate.of(z);
+    for (int i = 0; i < L.offset.size; ++i) L.offset.of(z)[i] += g * L.offset_rate.of(z)[i];
+  }
+}
+
+}  // namespace tethys::detail

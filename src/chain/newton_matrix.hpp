@@ -1,0 +1,44 @@
+// The implicit integrators' Newton matrix I - gamma J, approximated by its stiff part and solved
+// at order-N cost with the chain's own joint-force sweep (docs/theory.md 14, T 58-T 60). Private
+// to the library: the steppers use it as the preconditioner of their Krylov solver.
+#pragma once
+
+#include <vector>
+
+#include "../mechanics/links.hpp"
+#include "workspace.hpp"
+
+namespace tethys::detail {
+
+/// P = I - gamma J_s, J_s the Jacobian of the state derivative with the mass matrix, the link
+/// kinematics and the elastic forces' derivatives (T 58) kept and every other force's
+/// derivative dropped (T 59). P z = r is solved as (M + gamma^2 K + gamma C) z_v = M r_v -
+/// gamma K r_q on the chain's velocities, then z_q = r_q + gamma E z_v (T 60), each in one
+/// outward and one inward pass.
+class NewtonMatrix {
+ public:
+  explicit NewtonMatrix(const Model& model);
+
+  /// Takes the mass matrices, the joint maps B and the elastic Jacobians of an evaluation at the
+  /// state the matrix is built at: ws must have just evaluated the derivative there.
+  void capture(const Workspace& ws);
+  /// Factors P for this gamma [s] from the captured terms. False if a link's M + gamma^2 K +
+  /// gamma C or a joint's eliminated block is not positive definite.
+  bool factor(double gamma);
+  double gamma() const { return gamma_; }  // [s] of the last factor
+  /// z = P^-1 r at the state y (for the quaternions' kinematics). All arrays of the state's size.
+  void solve(const double* y, const double* r, double* z);
+
+ private:
+  struct Link {
+    MatX mass, mass_inverse;  // the captured M, and (M + gamma^2 K + gamma C)^-1 (nv x nv)
+    ElasticJacobian elastic;  // a tether's K and C (nf x nf), empty for a rigid link
+    VecX velocity, force;     // nv scratch: P r_v, and M P r_v - gamma K r_q
+  };
+  const Model& model_;
+  Workspace factors_;  // the chain sweep's factors of M + gamma^2 K + gamma C
+  std::vector<Link> links_;
+  double gamma_ = 0.0;
+};
+
+}  // namespace tethys::detail
