@@ -7,7 +7,8 @@
 #   make validate  the long validation runs and docs/validation.md (not part of make test)
 #   make bench     Google Benchmark, Release (not part of make test): the cost table and log-log plot
 #                  (docs/performance/cost_vs_links.*), then every scenario end to end
-#                  (docs/performance/scenarios.md), the environment's paired ratios, and the
+#                  (docs/performance/scenarios.md), the stiff 21-link chain explicit against
+#                  implicit (docs/performance/stiff.md), the environment's paired ratios, and the
 #                  Python package's overhead and sweep throughput (bench/python_bench.py); about
 #                  20 min
 #   make fuzz      the libFuzzer target over the scenario reader, --set, compile and one state
@@ -59,6 +60,7 @@ bench: deps
 	  --benchmark_report_aggregates_only=true --benchmark_out=build-bench/bench.json --benchmark_out_format=json
 	/usr/bin/python3 scripts/bench_report.py build-bench/bench.json
 	/usr/bin/python3 scripts/bench_scenarios.py build-bench/tethys 5
+	/usr/bin/python3 scripts/bench_stiff.py build-bench/tethys 5
 	/usr/bin/python3 scripts/paired_ratio.py build-bench/bench/tethys_profile
 	PYTHONPATH=build-bench/python /usr/bin/python3 bench/python_bench.py
 

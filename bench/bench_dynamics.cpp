@@ -9,6 +9,7 @@
 #include "../tests/support/random_chain.hpp"
 #include "tethys/dynamics.hpp"
 #include "tethys/modes.hpp"
+#include "tethys/simulate.hpp"
 
 namespace {
 
@@ -149,6 +150,29 @@ void BM_Linearize(benchmark::State& state) {
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+// A run of 10 s from the initial state of the stiff chain (bench/scenarios/chain-21-*.yaml's)
+// with range(0) links and range(1) modes per direction, by
+// the implicit method (range(2) = 1, theory.md 14) or the explicit one (0), at rtol = atol = 1e-6
+// and one output. Counters: the steps and the Newton iterations of a run (the same in every run);
+// the report divides the time by the steps.
+void BM_Step(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const Model model = compile(testing::stiffChain(n, static_cast<int>(state.range(1))));
+  const VecX y0 = initialState(model);
+  SimulationSpec sim;
+  sim.duration = sim.output_interval = 10.0;
+  sim.method = state.range(2) == 1 ? IntegratorMethod::kImplicit : IntegratorMethod::kExplicit;
+  sim.rtol = sim.atol = 1e-6;
+  SimulationResult r;
+  for (auto _ : state) {
+    r = simulate(model, sim, y0, {});
+    if (!r.ok) state.SkipWithError(r.error.c_str());
+  }
+  state.counters["links"] = n;
+  state.counters["steps"] = static_cast<double>(r.steps);
+  state.counters["newton_iterations"] = static_cast<double>(r.newton_iterations);
+}
+
 void sizes(benchmark::internal::Benchmark* b, int max_links) {
   for (int modes : {1, 3})
     for (int n : {3, 5, 11, 31, 101, 301, 1001})
@@ -160,6 +184,7 @@ BENCHMARK(BM_DenseSolve)->Apply([](auto* b) { sizes(b, 301); }) -> Unit(benchmar
 BENCHMARK(BM_Reel)->ArgsProduct({{11, 101}, {0, 1}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_OneReel)->ArgsProduct({{3, 11, 101}, {0, 1, 2}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Environment)->ArgsProduct({{0, 1, 2, 3, 4}, {3, 101}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Step)->ArgsProduct({{11, 31, 101}, {1, 3}, {0, 1}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Linearize)->ArgsProduct({{11, 31, 101}, {1}})->Unit(benchmark::kMicrosecond);
 
 }  // namespace

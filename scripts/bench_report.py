@@ -23,8 +23,13 @@ with open(path) as f:
 ctx = data["context"]
 median = {}  # (kind, links, modes) -> median real time [us]
 reps = {}
+steps = {}  # BM_Step: (links, modes, implicit) -> (median time of a run [us], steps, Newton iterations)
 for b in data["benchmarks"]:
     if b.get("aggregate_name") != "median":
+        continue
+    if b["run_name"].startswith("BM_Step/"):
+        links, modes, implicit = (int(v) for v in b["run_name"].split("/")[1:4])
+        steps[(links, modes, implicit)] = (b["real_time"], b["steps"], b["newton_iterations"])
         continue
     kind, links, modes = b["run_name"].split("/")[:3]
     assert b["time_unit"] == "us", b["time_unit"]
@@ -90,6 +95,21 @@ if lin_sizes:
     summary.append("- Linearization (theory.md 12.2, 1 mode per direction): " + "; ".join(parts)
                    + f". The whole A: log-log slope {slope:.2f} from N = {a} to {b} (O(N) columns "
                    "of O(N) each).")
+# A step of each method (BM_Step: 10 s runs from the initial state at rtol = atol = 1e-6).
+for m in sorted({k[1] for k in steps}):
+    parts = []
+    for implicit, name in ((0, "explicit"), (1, "implicit")):
+        ns = sorted(n for (n, mm, i) in steps if mm == m and i == implicit)
+        if not ns:
+            continue
+        per_step = {n: steps[(n, m, implicit)][0] / steps[(n, m, implicit)][1] for n in ns}
+        desc = ", ".join(f"N = {n}: {per_step[n]:.3g} us ({steps[(n, m, implicit)][1]:.0f} steps"
+                         + (f", {steps[(n, m, implicit)][2] / steps[(n, m, implicit)][1]:.2f} Newton "
+                            "iterations each" if implicit else "") + ")" for n in ns)
+        slope = math.log(per_step[ns[-1]] / per_step[ns[0]]) / math.log(ns[-1] / ns[0])
+        parts.append(f"{name} {desc}; log-log slope of the cost per step from N = {ns[0]} to {ns[-1]}: "
+                     f"{slope:.3f}")
+    summary.append(f"- One step, {m} mode(s) per direction (BM_Step): " + "; ".join(parts) + ".")
 nrep = max(reps.values())
 machine = (f"{ctx['host_name']}, {ctx['num_cpus']} cores at {ctx['mhz_per_cpu']} MHz, caches "
            + ", ".join(f"L{c['level']}{c['type'][0]} {c['size'] // 1024} KiB" for c in ctx["caches"])

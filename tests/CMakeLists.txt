@@ -38,6 +38,7 @@ set(TETHYS_UNIT_TESTS
   fuzz_replay_test
   profile_orbit_test
   newton_matrix_test
+  implicit_damping_test
 )
 foreach(t ${TETHYS_UNIT_TESTS})
   add_executable(${t} unit/${t}.cpp)

@@ -141,6 +141,40 @@ SystemSpec benchmarkChain(int links, int modes) {
   return randomChain(rng, opt);
 }
 
+SystemSpec stiffChain(int links, int modes) {
+  SystemSpec s;
+  s.name = "stiff-chain";
+  s.orbit.semi_major_axis = kEarthRadius + 400e3;
+  s.orbit.first_link = FirstLinkMode::kPinned;
+  for (int k = 0; k < links; ++k) {
+    LinkSpec l;
+    l.initial.roll = 0.5 * kDegToRad;
+    if (k % 2 == 0) {
+      l.name = "body" + std::to_string(k / 2);
+      l.rigid.mass = 100.0;
+      l.rigid.inertia_cm = Vec3(20.0, 30.0, 40.0).asDiagonal();
+      l.initial.pitch = (1.0 + 0.1 * (k % 7)) * kDegToRad;
+    } else {
+      l.name = "tether" + std::to_string(k / 2);
+      l.kind = LinkKind::kTether;
+      TetherSpec& t = l.tether;
+      t.ea = 20000.0;
+      t.density = 0.005;
+      t.damping = 0.01;
+      t.n_longitudinal = t.n_in_plane = t.n_out_of_plane = modes;
+      t.length = Profile::constant(1000.0);
+      l.initial.pitch = (2.0 + 0.3 * (k % 5)) * kDegToRad;
+      l.initial.in_plane.assign(modes, 0.0);
+      l.initial.out_of_plane.assign(modes, 0.0);
+      l.initial.in_plane[0] = 0.5 * (1 + k % 3);  // 5e-4 l (1 + k mod 3) [m]
+      l.initial.out_of_plane[0] = -0.3;           // -3e-4 l [m]
+      l.initial.longitudinal_equilibrium = true;
+    }
+    s.links.push_back(l);
+  }
+  return s;
+}
+
 SystemSpec oneReelChain(int links, int reel_mode) {
   SystemSpec spec = benchmarkChain(links, 1);
   TetherSpec& t = spec.links[1].tether;

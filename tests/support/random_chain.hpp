@@ -23,6 +23,12 @@ SystemSpec randomChain(std::mt19937& rng, const RandomChainOptions& opt);
 SystemSpec constantChain(std::mt19937& rng, int links, int modes);
 /// The benchmarks' chain: `links` links (seed 42), every tether with `modes` modes per direction.
 SystemSpec benchmarkChain(int links, int modes);
+/// The chain of bench/scenarios/chain-21-*.yaml with `links` links (what
+/// tests/support/chain_scenario.py's chain_yaml writes as YAML): pinned at 400 km, bodies of
+/// 100 kg (inertia diag(20, 30, 40) kg m^2) and tethers of 1 km (EA 20 kN, 5 g/m, damping 0.01)
+/// alternating, `modes` modes per direction, each tether at its static stretch with its first
+/// transverse modes deflected, pitch and roll offsets of a few degrees.
+SystemSpec stiffChain(int links, int modes);
 /// The one-reel benchmark: benchmarkChain(links, 1) whose first tether pays out at 0.1 m/s,
 /// prescribed (reel_mode 0), under rate control (1) or under tension control with the linear
 /// tension law (2). The other tethers stay prescribed.

@@ -4,7 +4,9 @@
 
 #include <filesystem>
 
+#include "../support/random_chain.hpp"
 #include "../support/scenario_text.hpp"
+#include "tethys/dynamics.hpp"
 #include "tethys/model.hpp"
 #include "tethys/scenario.hpp"
 
@@ -28,6 +30,28 @@ TEST(Scenario, ShippedScenariosCompile) {
     ++n;
   }
   EXPECT_EQ(n, 11);
+}
+
+// The stiff benchmark's files (bench/scenarios, docs/performance.md 3) are the chain the C++
+// benchmark builds for other lengths (testing::stiffChain): the same initial state and the same
+// derivative there.
+TEST(Scenario, StiffBenchmarkFilesAreTheStiffChain) {
+  for (int modes : {1, 3}) {
+    const std::string file = std::string(TETHYS_SOURCE_DIR) + "/bench/scenarios/chain-21-" +
+                             (modes == 1 ? "1mode" : "3modes") + ".yaml";
+    const LoadedScenario sc = loadScenario(file);
+    const Model from_file = compileScenario(sc);
+    const Model built = compile(testing::stiffChain(21, modes));
+    const VecX y_file = scenarioInitialState(sc, from_file), y_built = initialState(built);
+    ASSERT_EQ(y_file.size(), y_built.size()) << file;
+    EXPECT_LE((y_file - y_built).cwiseAbs().maxCoeff(), 1e-12) << file;
+    Workspace ws_file(from_file), ws_built(built);
+    VecX f_file(y_file.size()), f_built(y_built.size());
+    ASSERT_TRUE(evaluateDerivative(from_file, ws_file, 0.0, y_file.data(), f_file.data()));
+    ASSERT_TRUE(evaluateDerivative(built, ws_built, 0.0, y_file.data(), f_built.data()));
+    EXPECT_LE((f_file - f_built).cwiseAbs().maxCoeff(), 1e-12 * f_file.cwiseAbs().maxCoeff())
+        << file;
+  }
 }
 
 TEST(Scenario, GoodScenarioHasNoError) {
