@@ -18,6 +18,7 @@ NewtonMatrix::NewtonMatrix(const Model& model)
     link.mass_inverse = MatX::Zero(nv, nv);
     link.velocity = VecX::Zero(nv);
     link.force = VecX::Zero(nv);
+    if (lm.isTether()) link.elastic = ElasticJacobian(lm.tether.modal());
     LinkCache& f = factors_.links[k];
     f.h.setZero();
     f.extra_rhs.setZero();
@@ -32,7 +33,7 @@ void NewtonMatrix::capture(const Workspace& ws) {
     link.mass = c.M;
     factors_.links[k].B = c.B;
     if (lm.isTether() && lm.tether.modal().nf() > 0)
-      link.elastic = tetherElasticJacobian(lm.tether, c.tether.delta, c.tether.l);
+      tetherElasticJacobian(lm.tether, c.tether.delta, c.tether.l, link.elastic);
   }
 }
 

@@ -119,13 +119,18 @@ double strainEnergyLengthDerivative(const TetherModel& tm, const TetherCache& tc
 /// Rayleigh dissipation function W of eq. (20) [W], strain rate at fixed length.
 double tetherDissipation(const TetherModel& tm, const TetherCache& tc);
 
-/// The elastic forces' derivatives on the modal coordinates (theory.md 14.2, T 58), by the
+/// The elastic forces' derivatives on the modal coordinates (theory.md 14.1, T 58), by the
 /// quadrature of the tension-only model for either model: stiffness = d^2 V_e / d delta^2
 /// [N/m], with the strain's curvature term only where eps > 0 (so that it is positive
-/// semi-definite), and damping = -dQ_d / d deltadot [N s/m] at fixed delta and l. nf x nf each.
+/// semi-definite), and damping = -dQ_d / d deltadot [N s/m] at fixed delta and l. nf x nf each,
+/// with their scratch (sized by the constructor: tetherElasticJacobian does not allocate).
 struct ElasticJacobian {
+  ElasticJacobian() = default;
+  explicit ElasticJacobian(const ModalIntegrals& mi);
   MatX stiffness, damping;
+  VecX node_a, node_b, node_c, gradient;  // nq, nq, nq, nf scratch
 };
-ElasticJacobian tetherElasticJacobian(const TetherModel& tm, const VecX& delta, double length);
+void tetherElasticJacobian(const TetherModel& tm, const VecX& delta, double length,
+                           ElasticJacobian& out);
 
 }  // namespace tethys::detail

@@ -296,17 +296,27 @@ double tetherDissipation(const TetherModel& tm, const TetherCache& tc) {
   return -0.5 * q.dot(tc.deltadot);  // W is quadratic in deltadot: Q_d . deltadot = -2 W
 }
 
-ElasticJacobian tetherElasticJacobian(const TetherModel& tm, const VecX& delta, double l) {
+ElasticJacobian::ElasticJacobian(const ModalIntegrals& mi)
+    : stiffness(MatX::Zero(mi.nf(), mi.nf())),
+      damping(MatX::Zero(mi.nf(), mi.nf())),
+      node_a(VecX::Zero(mi.quad_weight.size())),
+      node_b(VecX::Zero(mi.quad_weight.size())),
+      node_c(VecX::Zero(mi.quad_weight.size())),
+      gradient(VecX::Zero(mi.nf())) {}
+
+void tetherElasticJacobian(const TetherModel& tm, const VecX& delta, double l,
+                           ElasticJacobian& jac) {
   const ModalIntegrals& mi = tm.modal();
-  const int nf = mi.nf(), nq = static_cast<int>(mi.quad_weight.size());
-  ElasticJacobian jac{MatX::Zero(nf, nf), MatX::Zero(nf, nf)};
-  if (nf == 0) return jac;
-  VecX a(nq), b(nq), c(nq);
-  nodeFields(mi, delta, a, b, c);
+  const int nq = static_cast<int>(mi.quad_weight.size());
+  jac.stiffness.setZero();
+  jac.damping.setZero();
+  if (mi.nf() == 0) return;
+  const VecX &a = jac.node_a, &b = jac.node_b, &c = jac.node_c;
+  nodeFields(mi, delta, jac.node_a, jac.node_b, jac.node_c);
   // V_e = EA l / 2 int eps^2 dxi (T 58): d eps / d delta = g, d^2 eps / d delta^2 = H with
   // g = (U_j' / l, b V_j' / l^2, c V_j' / l^2) and H = V_j' V_k' / l^2 on each transverse block.
   const double c_damp = tm.damping > 0.0 ? tm.ea * tm.damping / tetherDampingFrequency(tm, l) : 0.0;
-  VecX g(nf);
+  VecX& g = jac.gradient;
   for (int q = 0; q < nq; ++q) {
     const double eps = axialStrain(a[q], b[q], c[q], l);
     if (tm.tension_only && eps <= 0.0) continue;  // a slack node carries nothing
@@ -324,7 +334,6 @@ ElasticJacobian tetherElasticJacobian(const TetherModel& tm, const VecX& delta, 
       for (int k = 0; k < mi.nz; ++k)
         jac.stiffness(mi.modeZ(j), mi.modeZ(k)) += curvature * mi.quad_vd(q, j) * mi.quad_vd(q, k);
   }
-  return jac;
 }
 
 double probeStrain(const ModalIntegrals& mi, const double* delta, double l, int i) {

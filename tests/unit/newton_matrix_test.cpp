@@ -51,8 +51,8 @@ MatX denseNewtonMatrix(const Model& model, const Workspace& ws, const VecX& y, d
         Js(L.coordinates().start + i, L.rates().start + i) = 1.0;
       const int nf = lm.tether.modal().nf();
       if (nf == 0) continue;
-      const detail::ElasticJacobian ej =
-          detail::tetherElasticJacobian(lm.tether, ws.links[k].tether.delta, ws.links[k].tether.l);
+      detail::ElasticJacobian ej(lm.tether.modal());
+      detail::tetherElasticJacobian(lm.tether, ws.links[k].tether.delta, ws.links[k].tether.l, ej);
       force.block(L.modal_rate.start - np, L.modal.start, nf, nf) = -ej.stiffness;
       force.block(L.modal_rate.start - np, L.modal_rate.start, nf, nf) = -ej.damping;
     } else {
@@ -98,7 +98,8 @@ TEST(NewtonMatrix, ElasticJacobiansAreTheElasticForcesDerivatives) {
     VecX ydot(model.stateSize());
     ASSERT_TRUE(evaluateDerivative(model, ws, 10.0, y.data(), ydot.data()));
     const detail::TetherCache tc = ws.links[1].tether;
-    const detail::ElasticJacobian ej = detail::tetherElasticJacobian(tm, tc.delta, tc.l);
+    detail::ElasticJacobian ej(tm.modal());
+    detail::tetherElasticJacobian(tm, tc.delta, tc.l, ej);
     // Central differences of the generalized forces the derivative uses (tc.strain_grad, the
     // damping force), over the same state's modal coordinates and rates.
     MatX K_dq(nf, nf), C_dq(nf, nf);

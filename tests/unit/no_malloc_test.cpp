@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "../../src/chain/newton_matrix.hpp"
 #include "../support/paper_systems.hpp"
 #include "../support/random_chain.hpp"
 #include "tethys/dynamics.hpp"
@@ -115,6 +116,36 @@ TEST(NoMalloc, TensionReelsAndBuiltInLaws) {
     const Model model = compile(s);
     Workspace ws(model);
     EXPECT_EQ(allocationsOfEvaluations(model, ws, initialState(model)), 0) << reels << " reels";
+  }
+}
+
+// The implicit method's Newton matrix (theory.md 14): a set-up (capture and factor) and solves,
+// after the one that sized its scratch, allocate nothing either.
+TEST(NoMalloc, NewtonMatrix) {
+  for (const bool tension_only : {false, true}) {
+    std::mt19937 rng(51);
+    testing::RandomChainOptions opt;
+    opt.links = 7;
+    opt.modes_each = 2;
+    SystemSpec spec = testing::randomChain(rng, opt);
+    for (LinkSpec& l : spec.links) l.tether.tension_only = tension_only;
+    const Model model = compile(spec);
+    const VecX y = testing::randomState(model, rng);
+    Workspace ws(model);
+    VecX ydot(model.stateSize()), r = VecX::Ones(model.stateSize()), z(model.stateSize());
+    detail::NewtonMatrix P(model);
+    auto cycle = [&](double gamma) {
+      evaluateDerivative(model, ws, 1.0, y.data(), ydot.data());
+      P.capture(ws);
+      P.factor(gamma);
+      P.solve(y.data(), r.data(), z.data());
+    };
+    cycle(0.1);  // warm up
+    const long before = g_allocations.load();
+    Eigen::internal::set_is_malloc_allowed(false);
+    for (double gamma : {0.2, 1.0, 5.0}) cycle(gamma);
+    Eigen::internal::set_is_malloc_allowed(true);
+    EXPECT_EQ(g_allocations.load() - before, 0) << "tension_only " << tension_only;
   }
 }
 
