@@ -66,6 +66,7 @@ set(TETHYS_LIBRARY_SOURCES
   src/chain/length_equation.cpp
   src/integrate/events.cpp
   src/integrate/simulate.cpp
+  src/integrate/stiffness.cpp
   src/integrate/steppers.cpp
   src/io/scenario_yaml.cpp
   src/io/yaml_reader.cpp

@@ -21,6 +21,10 @@ struct SimulationResult {
   long steps = 0, rhs_evaluations = 0, failed_steps = 0;
   /// The implicit method's Newton iterations and Newton matrix set-ups (0 for explicit ones).
   long newton_iterations = 0, newton_setups = 0;
+  /// `auto` (theory.md 14.5): when it went on with the implicit method [s] (negative: it did
+  /// not), and the chain's fastest elastic frequency at its last check [rad/s] (0: none made).
+  double implicit_from = -1.0;
+  double fastest_elastic_frequency = 0.0;
   long rebases = 0;        // re-basings of the reference orbit (theory.md 11.6)
   double wall_time = 0.0;  // [s]
 };

@@ -194,7 +194,8 @@ struct SystemSpec {
   std::vector<LinkSpec> links;
 };
 
-enum class IntegratorMethod { kExplicit, kExplicitHigh, kImplicit };
+/// kAuto: explicit, switched to implicit once the chain is found stiff (docs/theory.md 14.5).
+enum class IntegratorMethod { kExplicit, kExplicitHigh, kImplicit, kAuto };
 
 struct SimulationSpec {
   double duration = 0.0;          // [s]

@@ -3,6 +3,7 @@
 #include "newton_matrix.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "passes.hpp"
 
@@ -61,16 +62,27 @@ bool NewtonMatrix::factor(double gamma) {
   return definite;
 }
 
+void NewtonMatrix::sweep() {
+  const int n = model_.numLinks();
+  for (int k = 0; k < n; ++k) {
+    LinkCache& f = factors_.links[k];
+    auto u = f.solved.col(6);
+    u.noalias() = links_[k].mass_inverse * links_[k].force;
+    f.Bu.noalias() = f.B * u;
+    eliminateJointRhs(model_, factors_, k);
+  }
+  for (int k = n - 1; k >= 0; --k) substituteJoint(model_, factors_, k, true);
+}
+
 void NewtonMatrix::solve(const double* y, const double* r, double* z) {
   const int n = model_.numLinks();
   const double g = gamma_;
   std::copy(r, r + model_.stateSize(), z);  // the entries P leaves as they are (T 60)
-  // Outward: the chain's link velocities of r's velocities (eq. 34, its part linear in the
-  // rates), their momenta M P r_v less gamma K r_q, and the joints' forward elimination.
+  // The chain's link velocities of r's velocities (eq. 34, its part linear in the rates), and
+  // their momenta M P r_v less gamma K r_q.
   for (int k = 0; k < n; ++k) {
     const LinkLayout& L = model_.links[k].layout;
     Link& link = links_[k];
-    LinkCache& f = factors_.links[k];
     if (k == 0)
       link.velocity.head<3>() =
           L.hasRootState() ? Vec3(Vec3::Map(L.root_velocity.of(r))) : Vec3::Zero();
@@ -83,14 +95,10 @@ void NewtonMatrix::solve(const double* y, const double* r, double* z) {
     if (nf > 0)
       link.force.tail(nf).noalias() -=
           g * link.elastic.stiffness * Eigen::Map<const VecX>(L.modal.of(r), nf);
-    auto u = f.solved.col(6);
-    u.noalias() = link.mass_inverse * link.force;
-    f.Bu.noalias() = f.B * u;
-    eliminateJointRhs(model_, factors_, k);
   }
-  // Inward: joint forces and the velocities' solution, then the positions' (z_q = r_q + g E z_v).
+  sweep();
+  // The velocities' solution, then the positions' (z_q = r_q + g E z_v).
   for (int k = n - 1; k >= 0; --k) {
-    substituteJoint(model_, factors_, k, true);
     const LinkModel& lm = model_.links[k];
     const LinkLayout& L = lm.layout;
     const VecX& dv = factors_.links[k].vdot;
@@ -112,6 +120,42 @@ void NewtonMatrix::solve(const double* y, const double* r, double* z) {
     if (!L.reel_length.empty()) *L.reel_length.of(z) += g * *L.reel_rate.of(z);
     for (int i = 0; i < L.offset.size; ++i) L.offset.of(z)[i] += g * L.offset_rate.of(z)[i];
   }
+}
+
+double NewtonMatrix::fastestElasticFrequency(int iterations) {
+  factor(0.0);
+  // Power iteration on the modal block of M^-1 K (its other rows do not feed back: K acts on
+  // the modal coordinates only), from every modal coordinate at 1.
+  double norm = 0.0, lambda = 0.0;
+  for (Link& link : links_)
+    if (link.elastic.stiffness.rows() > 0) {
+      link.velocity.setZero();
+      link.velocity.tail(link.elastic.stiffness.rows()).setOnes();
+      norm += link.elastic.stiffness.rows();
+    }
+  if (norm == 0.0) return 0.0;
+  norm = std::sqrt(norm);
+  for (int it = 0; it < iterations; ++it) {
+    for (Link& link : links_) {
+      link.force.setZero();
+      const int nf = static_cast<int>(link.elastic.stiffness.rows());
+      if (nf > 0)
+        link.force.tail(nf).noalias() = link.elastic.stiffness * link.velocity.tail(nf) / norm;
+    }
+    sweep();
+    double next = 0.0;
+    for (int k = 0; k < model_.numLinks(); ++k) {
+      Link& link = links_[k];
+      const int nf = static_cast<int>(link.elastic.stiffness.rows());
+      if (nf == 0) continue;
+      link.velocity.tail(nf) = factors_.links[k].vdot.tail(nf);
+      next += link.velocity.tail(nf).squaredNorm();
+    }
+    lambda = std::sqrt(next);  // |M^-1 K w| for |w| = 1
+    norm = lambda;
+    if (!(norm > 0.0)) return 0.0;
+  }
+  return std::sqrt(lambda);
 }
 
 }  // namespace tethys::detail

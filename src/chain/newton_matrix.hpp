@@ -28,8 +28,15 @@ class NewtonMatrix {
   double gamma() const { return gamma_; }  // [s] of the last factor
   /// z = P^-1 r at the state y (for the quaternions' kinematics). All arrays of the state's size.
   void solve(const double* y, const double* r, double* z);
+  /// [rad/s] The fastest frequency of the captured elastic modes: the square root of the largest
+  /// eigenvalue of M^-1 K (T 61), by power iteration with the chain's sweep. 0 without modes.
+  /// Leaves P factored for gamma = 0.
+  double fastestElasticFrequency(int iterations = 60);
 
  private:
+  /// The chain's sweep for the link forces links_[k].force: the solution of (M + gamma^2 K +
+  /// gamma C) x = P^T f in factors_.links[k].vdot (link velocities).
+  void sweep();
   struct Link {
     MatX mass, mass_inverse;  // the captured M, and (M + gamma^2 K + gamma C)^-1 (nv x nv)
     ElasticJacobian elastic;  // a tether's K and C (nf x nf), empty for a rigid link

@@ -11,6 +11,7 @@
 #include "../mechanics/links.hpp"
 #include "events.hpp"
 #include "steppers.hpp"
+#include "stiffness.hpp"
 
 namespace tethys {
 
@@ -84,6 +85,8 @@ class Run {
       stepper_ = std::make_unique<detail::ImplicitStepper>(ctx, y, &data_, sim);
     else
       stepper_ = std::make_unique<detail::ExplicitStepper>(ctx, y, &data_, sim);
+    if (sim.method == IntegratorMethod::kAuto)
+      monitor_ = std::make_unique<detail::StiffnessMonitor>(model);
     for (double b : model.breakpoints()) {
       if (b > 0.0 && b < sim.duration) stops_.push_back(b);
       if (b == sim.duration) end_is_breakpoint_ = true;
@@ -153,7 +156,32 @@ class Run {
       return true;
     }
     if (at_breakpoint && !restart()) return false;
-    return rebaseIfDeviated();
+    return rebaseIfDeviated() && switchIfStiff();
+  }
+
+  // `auto` (theory.md 14.5): from the step at which the explicit steps are found held by the
+  // stability bound of the chain's fastest elastic mode, the implicit method takes over at the
+  // present state.
+  bool switchIfStiff() {
+    if (!monitor_ || result_.implicit_from >= 0.0) return true;
+    const bool stiff = monitor_->stiff(stepper_->lastStep(), ws_, t_, N_VGetArrayPointer(y_));
+    result_.fastest_elastic_frequency = monitor_->fastestFrequency();
+    if (!stiff) return true;
+    stepper_->stats(result_);
+    try {
+      stepper_ = std::make_unique<detail::ImplicitStepper>(ctx_, y_, &data_, sim_, t_);
+    } catch (const detail::SundialsError& e) {
+      result_.error = std::string("switching to the implicit method failed: ") + e.what();
+      return false;
+    }
+    result_.implicit_from = t_;
+    const int stop = stepper_->stopTime(stops_[next_stop_]);
+    if (stop < 0) {
+      result_.error = "switching to the implicit method failed at t = " + std::to_string(t_) +
+                      " s (ARKODE flag " + std::to_string(stop) + ")";
+      return false;
+    }
+    return true;
   }
 
   // A free first link's reference orbit re-based on the centre of mass's osculating orbit once
@@ -220,7 +248,9 @@ class Run {
   Workspace ws_;
   detail::RhsData data_;
   N_Vector y_, yout_;
+  SUNContext ctx_;
   std::unique_ptr<detail::Stepper> stepper_;
+  std::unique_ptr<detail::StiffnessMonitor> monitor_;  // `auto` only
   std::vector<double> stops_;
   size_t next_stop_ = 0;
   bool end_is_breakpoint_ = false;  // a profile's breakpoint at t = duration

@@ -72,12 +72,16 @@ class Stepper {
   virtual int reset(double t, N_Vector y, bool keep_step = false) = 0;
   virtual int stopTime(double t) = 0;
   virtual void stats(SimulationResult& r) = 0;
+  /// [s] The size of the last accepted step (0 before the first).
+  virtual double lastStep() = 0;
 };
 
 class ExplicitStepper : public Stepper {
  public:
-  ExplicitStepper(SUNContext ctx, N_Vector y, RhsData* data, const SimulationSpec& s) {
-    mem_ = ERKStepCreate(rhs, 0.0, y, ctx);
+  /// From (t0, y).
+  ExplicitStepper(SUNContext ctx, N_Vector y, RhsData* data, const SimulationSpec& s,
+                  double t0 = 0.0) {
+    mem_ = ERKStepCreate(rhs, t0, y, ctx);
     if (!mem_) throw SundialsError("ERKStepCreate failed (out of memory)");
     check(ERKStepSetUserData(mem_, data), "ERKStepSetUserData");
     if (data->model->reference.present())
@@ -106,6 +110,10 @@ class ExplicitStepper : public Stepper {
     return flag < 0 ? flag : ERKStepReInit(mem_, rhs, t, y);
   }
   int stopTime(double t) override { return ERKStepSetStopTime(mem_, t); }
+  double lastStep() override {
+    double h = 0.0;
+    return ERKStepGetLastStep(mem_, &h) < 0 ? 0.0 : h;
+  }
   void stats(SimulationResult& r) override {
     long v = 0;
     ERKStepGetNumSteps(mem_, &v);
@@ -122,9 +130,11 @@ class ExplicitStepper : public Stepper {
 
 class ImplicitStepper : public Stepper {
  public:
-  ImplicitStepper(SUNContext ctx, N_Vector y, RhsData* data, const SimulationSpec& s)
+  /// From (t0, y).
+  ImplicitStepper(SUNContext ctx, N_Vector y, RhsData* data, const SimulationSpec& s,
+                  double t0 = 0.0)
       : data_(data) {
-    mem_ = ARKStepCreate(nullptr, rhs, 0.0, y, ctx);
+    mem_ = ARKStepCreate(nullptr, rhs, t0, y, ctx);
     if (!mem_) throw SundialsError("ARKStepCreate failed (out of memory)");
     check(ARKStepSetUserData(mem_, data), "ARKStepSetUserData");
     if (data->model->reference.present())
@@ -167,6 +177,10 @@ class ImplicitStepper : public Stepper {
     return flag < 0 ? flag : ARKStepReInit(mem_, nullptr, rhs, t, y);
   }
   int stopTime(double t) override { return ARKStepSetStopTime(mem_, t); }
+  double lastStep() override {
+    double h = 0.0;
+    return ARKStepGetLastStep(mem_, &h) < 0 ? 0.0 : h;
+  }
   void stats(SimulationResult& r) override {
     long v = 0, w = 0;
     ARKStepGetNumSteps(mem_, &v);

@@ -28,6 +28,10 @@ std::string runSummaryJson(const Model& model, const SimulationResult& r, const 
   j["failed_steps"] = r.failed_steps;
   j["newton_iterations"] = r.newton_iterations;
   j["newton_setups"] = r.newton_setups;
+  // `auto` (theory.md 14.5): when the implicit method took over (null: it did not).
+  j["implicit_from_s"] =
+      r.implicit_from >= 0.0 ? nlohmann::json(r.implicit_from) : nlohmann::json(nullptr);
+  j["fastest_elastic_frequency_rad_s"] = r.fastest_elastic_frequency;
   j["reference_rebases"] = r.rebases;  // (theory.md 11.6)
   // Drifts only where a statement applies (null otherwise, and the measure says why).
   const bool energy = st.energy_check != EnergyCheck::kNone;

@@ -422,7 +422,8 @@ SimulationSpec readSimulation(Reader& r, const YAML::Node& n, const SystemSpec& 
       s.method = r.choice<IntegratorMethod>(m, "simulation.integrator.method",
                                             {{"explicit", IntegratorMethod::kExplicit},
                                              {"explicit8", IntegratorMethod::kExplicitHigh},
-                                             {"implicit", IntegratorMethod::kImplicit}});
+                                             {"implicit", IntegratorMethod::kImplicit},
+                                             {"auto", IntegratorMethod::kAuto}});
     s.rtol = r.number(ig, "simulation.integrator", "rtol", s.rtol);
     s.atol = r.number(ig, "simulation.integrator", "atol", s.atol);
     if (!(s.rtol >= limits::kMinTolerance && s.rtol < 1.0))

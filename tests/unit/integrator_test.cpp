@@ -1,9 +1,11 @@
 // The integrator choices agree: explicit (Dormand-Prince 5(4)), explicit8 (Fehlberg 7(8)) and
-// implicit (ARK DIRK with a dense Newton solver) on the first 300 s of the Fig. 5 station-keeping
-// case.
+// implicit (ARK4(3)7L[2]SA with the chain's Newton matrix, theory.md 14) on the first 300 s of
+// the Fig. 5 station-keeping case; `auto` switches where the explicit steps are held by
+// stability and only there (theory.md 14.5).
 #include <gtest/gtest.h>
 
 #include "../support/paper_systems.hpp"
+#include "../support/random_chain.hpp"
 #include "../support/run_series.hpp"
 
 namespace tethys {
@@ -36,6 +38,47 @@ TEST(Integrator, MethodsAgree) {
       EXPECT_NEAR(runs[k][col].back(), ref, 1e-5 * std::max(1.0, std::abs(ref)))
           << col << " method " << k;
   }
+}
+
+// The stiff chain (bench/scenarios' with 11 links and 3 modes per direction; omega_max 14.2
+// rad/s): at rtol = atol = 1e-6 the explicit steps sit at h omega_max ~ 2.9, held by stability,
+// and `auto` goes on with the implicit method after its 200th step; at 1e-9 they are set by
+// accuracy (h omega_max ~ 0.9) and it stays explicit; and the station-keeping case, whose
+// explicit steps are far from its tether's bound, never switches. Where it switched, the result
+// is the explicit run's to within what the tolerance allows.
+TEST(Integrator, AutoSwitchesWhereTheExplicitStepsAreHeldByStability) {
+  const Model chain = compile(testing::stiffChain(11, 3));
+  const VecX y0 = initialState(chain);
+  auto run = [&](const Model& model, const VecX& y, IntegratorMethod m, double tol, double t) {
+    SimulationSpec sim;
+    sim.duration = t;
+    sim.output_interval = t / 4.0;
+    sim.method = m;
+    sim.rtol = sim.atol = tol;
+    testing::Series s = testing::runSeries(model, y, sim);
+    EXPECT_TRUE(s.result.ok) << s.result.error;
+    return s;
+  };
+  const testing::Series loose = run(chain, y0, IntegratorMethod::kAuto, 1e-6, 200.0);
+  EXPECT_GT(loose.result.implicit_from, 0.0);
+  EXPECT_LT(loose.result.implicit_from, 100.0);
+  EXPECT_NEAR(loose.result.fastest_elastic_frequency, 14.2, 0.2);
+  EXPECT_GT(loose.result.newton_iterations, 0);
+  const testing::Series reference = run(chain, y0, IntegratorMethod::kExplicit, 1e-10, 200.0);
+  for (const char* col : {"tether0.pitch_deg", "body2.roll_deg", "tether2.inplane1_m"})
+    EXPECT_NEAR(loose[col].back(), reference[col].back(),
+                2e-4 * std::max(1.0, std::abs(reference[col].back())))
+        << col;  // measured: 6e-8 deg, 1e-14 deg and 5.9e-5 m
+  const testing::Series tight = run(chain, y0, IntegratorMethod::kAuto, 1e-9, 60.0);
+  EXPECT_LT(tight.result.implicit_from, 0.0);
+  EXPECT_EQ(tight.result.newton_iterations, 0);
+  SystemSpec s = testing::stss3(20000.0, 1, FirstLinkMode::kPinned);
+  s.links[1].initial.longitudinal_equilibrium = true;
+  const Model station = compile(s);
+  const testing::Series steady =
+      run(station, initialState(station), IntegratorMethod::kAuto, 1e-6, 3000.0);
+  EXPECT_LT(steady.result.implicit_from, 0.0);
+  EXPECT_GT(steady.result.fastest_elastic_frequency, 0.0);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include "../support/random_chain.hpp"
 #include "chain/newton_matrix.hpp"
 #include "tethys/dynamics.hpp"
+#include "tethys/modes.hpp"
 
 namespace tethys {
 namespace {
@@ -192,6 +193,29 @@ TEST(NewtonMatrix, ApproximatesTheNewtonMatrixOfAStiffChain) {
     const double rho = Eigen::EigenSolver<MatX>(error).eigenvalues().cwiseAbs().maxCoeff();
     EXPECT_LE(rho, 10.0 * gamma * n_orbit)
         << "gamma " << gamma << " s, gamma |lambda(J)| " << gamma * fastest;
+  }
+}
+
+// T 61: the power iteration's fastest elastic frequency against the fastest natural mode of the
+// whole linearized system (theory.md 12, dense eigenvalues; |lambda|, the undamped frequency): on
+// the stiff chain with 1 and 3 modes per direction the two differ by gravity gradient and
+// inertial coupling, orders of magnitude below the elastic terms at these frequencies (0.85 and
+// 14.2 rad/s). Measured: 0.850624 against 0.850625; 14.170 against 14.230, where 60 iterations
+// stop inside the cluster of the five tethers' third modes; the bound is 1 %.
+TEST(NewtonMatrix, FastestElasticFrequencyIsTheFastestNaturalMode) {
+  for (int modes : {1, 3}) {
+    const Model model = compile(testing::stiffChain(11, modes));
+    const VecX y = initialState(model);
+    Workspace ws(model);
+    VecX ydot(model.stateSize());
+    ASSERT_TRUE(evaluateDerivative(model, ws, 0.0, y.data(), ydot.data()));
+    detail::NewtonMatrix P(model);
+    P.capture(ws);
+    const double fastest = P.fastestElasticFrequency();
+    double reference = 0.0;  // |lambda|: the undamped natural frequency (the fastest modes'
+    for (const Mode& m : naturalModes(linearize(model, 0.0, y)))  // damping ratio is 0.16)
+      reference = std::max(reference, std::abs(m.eigenvalue));
+    EXPECT_NEAR(fastest, reference, 0.01 * reference) << modes << " mode(s) per direction";
   }
 }
 
