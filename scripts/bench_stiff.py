@@ -25,7 +25,8 @@ reps = int(sys.argv[2]) if len(sys.argv) > 2 else 5
 work = "build/bench_stiff"
 SCENARIOS = ["chain-21-3modes", "chain-21-1mode"]
 BASE = ("explicit", 1e-9)
-CONFIGS = [BASE, ("explicit", 1e-6), ("implicit", 1e-5), ("implicit", 3e-6), ("implicit", 1e-6)]
+CONFIGS = [BASE, ("explicit", 1e-6), ("implicit", 1e-5), ("implicit", 3e-6), ("implicit", 1e-6),
+           ("auto", 3e-6), ("auto", 1e-9)]
 TARGET_DEG = 1e-4  # the accuracy target for the libration angles
 
 

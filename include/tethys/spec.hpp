@@ -204,7 +204,7 @@ struct SimulationSpec {
   /// and a record every geometry_stride output times.
   int geometry_points = 17;
   long geometry_stride = 1;
-  IntegratorMethod method = IntegratorMethod::kExplicit;
+  IntegratorMethod method = IntegratorMethod::kAuto;
   double rtol = 1e-9, atol = 1e-9;
   long max_steps = 50'000'000;
   /// [m] A free first link's reference orbit is re-based on the osculating orbit of the

@@ -16,7 +16,7 @@ class StiffnessMonitor {
   static constexpr int kFirst = 200, kInterval = 1000, kWindow = 100;
   /// [-] h omega_max of the bound, Hairer's for Dormand-Prince 5(4), and the share of it at which
   /// the explicit steps count as held by it.
-  static constexpr double kStabilityBound = 3.25, kHeldShare = 0.5;
+  static constexpr double kStabilityBound = 3.25, kHeldShare = 0.8;
 
   explicit StiffnessMonitor(const Model& model) : model_(model) {}
   /// After each accepted explicit step of size h [s] that ended at (t, y): true once the steps

@@ -41,7 +41,7 @@ TEST(Integrator, MethodsAgree) {
 }
 
 // The stiff chain (bench/scenarios' with 11 links and 3 modes per direction; omega_max 14.2
-// rad/s): at rtol = atol = 1e-6 the explicit steps sit at h omega_max ~ 2.9, held by stability,
+// rad/s): at rtol = atol = 1e-6 the explicit steps sit at h omega_max ~ 2.8, held by stability,
 // and `auto` goes on with the implicit method after its 200th step; at 1e-9 they are set by
 // accuracy (h omega_max ~ 0.9) and it stays explicit; and the station-keeping case, whose
 // explicit steps are far from its tether's bound, never switches. Where it switched, the result
