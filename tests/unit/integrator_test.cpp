@@ -40,6 +40,40 @@ TEST(Integrator, MethodsAgree) {
   }
 }
 
+// Events in the implicit method (theory.md 14): a reel that starts and stops paying out (two
+// breakpoints with velocity jumps, the integrator restarted at each) and a tension-only tether
+// that goes slack and taut again. Against explicit8 at 1e-12 over the same run.
+TEST(Integrator, ImplicitAcrossBreakpointsAndSlack) {
+  SystemSpec reel = testing::stss3(2000.0, 1, FirstLinkMode::kPinned);
+  reel.links[1].initial.longitudinal_equilibrium = true;
+  reel.links[1].tether.length = Profile::linear(2000.0, 2006.0, 600.0, 100.0);  // 1 cm/s
+  SystemSpec slack = testing::stss3(1000.0, 1, FirstLinkMode::kFree);
+  slack.links[1].tether.tension_only = true;
+  slack.links[1].initial.longitudinal = {-2e-3};  // starts slack: compressed by 2 mm
+  slack.links[1].initial.in_plane = {0.5};
+  for (const SystemSpec* spec : {&reel, &slack}) {
+    const Model model = compile(*spec);
+    const VecX y0 = initialState(model);
+    std::vector<testing::Series> runs;
+    for (IntegratorMethod m : {IntegratorMethod::kExplicitHigh, IntegratorMethod::kImplicit}) {
+      SimulationSpec sim;
+      sim.duration = 1000.0;
+      sim.output_interval = 250.0;
+      sim.method = m;
+      sim.rtol = sim.atol = m == IntegratorMethod::kExplicitHigh ? 1e-12 : 1e-9;
+      runs.push_back(testing::runSeries(model, y0, sim));
+      ASSERT_TRUE(runs.back().result.ok)
+          << runs.back().result.error << " method " << static_cast<int>(m);
+    }
+    for (const char* col : {"tether.length_m", "tether.pitch_deg", "tether.long1_m",
+                            "tether.inplane1_m", "subsatellite.roll_deg"}) {
+      const double ref = runs[0][col].back();
+      EXPECT_NEAR(runs[1][col].back(), ref, 1e-5 * std::max(1.0, std::abs(ref)))
+          << col << (spec == &reel ? " (reel)" : " (slack)");  // measured: at most 3.9e-6
+    }
+  }
+}
+
 // The stiff chain (bench/scenarios' with 11 links and 3 modes per direction; omega_max 14.2
 // rad/s): at rtol = atol = 1e-6 the explicit steps sit at h omega_max ~ 2.8, held by stability,
 // and `auto` goes on with the implicit method after its 200th step; at 1e-9 they are set by
