@@ -2,8 +2,6 @@
 
 #include <algorithm>
 
-#include "../chain/newton_matrix.hpp"
-
 namespace tethys::detail {
 
 bool StiffnessMonitor::stiff(double h, Workspace& ws, double t, const double* y) {
@@ -14,11 +12,9 @@ bool StiffnessMonitor::stiff(double h, Workspace& ws, double t, const double* y)
   ++count_;
   if (count_ < kFirst || (count_ - kFirst) % kInterval != 0) return false;
   // omega_max at the present state (lengths and tensions change it: a retrieval stiffens).
-  VecX ydot(model_.stateSize());
-  if (!evaluateDerivative(model_, ws, t, y, ydot.data())) return false;
-  NewtonMatrix P(model_);
-  P.capture(ws);
-  omega_max_ = P.fastestElasticFrequency();
+  if (!evaluateDerivative(model_, ws, t, y, ydot_.data())) return false;
+  matrix_.capture(ws);
+  omega_max_ = matrix_.fastestElasticFrequency();
   std::vector<double> sorted = steps_;
   std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
   held_ = sorted[sorted.size() / 2] * omega_max_;

@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "../chain/newton_matrix.hpp"
 #include "tethys/dynamics.hpp"
 
 namespace tethys::detail {
@@ -18,7 +19,8 @@ class StiffnessMonitor {
   /// the explicit steps count as held by it.
   static constexpr double kStabilityBound = 3.25, kHeldShare = 0.8;
 
-  explicit StiffnessMonitor(const Model& model) : model_(model) {}
+  explicit StiffnessMonitor(const Model& model)
+      : model_(model), matrix_(model), ydot_(VecX::Zero(model.stateSize())) {}
   /// After each accepted explicit step of size h [s] that ended at (t, y): true once the steps
   /// are held by the bound (the run should go on with the implicit method). Evaluates the
   /// derivative with ws at the checks.
@@ -29,6 +31,8 @@ class StiffnessMonitor {
 
  private:
   const Model& model_;
+  NewtonMatrix matrix_;        // for omega_max (T 61)
+  VecX ydot_;                  // the check's derivative (scratch)
   std::vector<double> steps_;  // the last kWindow steps [s], a ring
   long count_ = 0;
   double omega_max_ = 0.0, held_ = 0.0;

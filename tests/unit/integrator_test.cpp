@@ -11,6 +11,17 @@
 namespace tethys {
 namespace {
 
+// A run from y0 by method m at rtol = atol = tol.
+testing::Series runWith(const Model& model, const VecX& y0, IntegratorMethod m, double tol,
+                        double duration, double output_interval) {
+  SimulationSpec sim;
+  sim.duration = duration;
+  sim.output_interval = output_interval;
+  sim.method = m;
+  sim.rtol = sim.atol = tol;
+  return testing::runSeries(model, y0, sim);
+}
+
 TEST(Integrator, MethodsAgree) {
   SystemSpec s = testing::stss3(20000.0, 1, FirstLinkMode::kPinned);
   s.links[1].initial.longitudinal_equilibrium = true;
@@ -21,12 +32,8 @@ TEST(Integrator, MethodsAgree) {
   std::vector<testing::Series> runs;
   for (IntegratorMethod m : {IntegratorMethod::kExplicitHigh, IntegratorMethod::kExplicit,
                              IntegratorMethod::kImplicit}) {
-    SimulationSpec sim;
-    sim.duration = 300.0;
-    sim.output_interval = 50.0;
-    sim.method = m;
-    sim.rtol = sim.atol = m == IntegratorMethod::kExplicitHigh ? 1e-12 : 1e-9;
-    runs.push_back(testing::runSeries(model, y0, sim));
+    const double tol = m == IntegratorMethod::kExplicitHigh ? 1e-12 : 1e-9;
+    runs.push_back(runWith(model, y0, m, tol, 300.0, 50.0));
     ASSERT_TRUE(runs.back().result.ok) << runs.back().result.error;
     std::printf("method %d: %ld steps, %ld evaluations\n", static_cast<int>(m),
                 runs.back().result.steps, runs.back().result.rhs_evaluations);
@@ -56,12 +63,8 @@ TEST(Integrator, ImplicitAcrossBreakpointsAndSlack) {
     const VecX y0 = initialState(model);
     std::vector<testing::Series> runs;
     for (IntegratorMethod m : {IntegratorMethod::kExplicitHigh, IntegratorMethod::kImplicit}) {
-      SimulationSpec sim;
-      sim.duration = 1000.0;
-      sim.output_interval = 250.0;
-      sim.method = m;
-      sim.rtol = sim.atol = m == IntegratorMethod::kExplicitHigh ? 1e-12 : 1e-9;
-      runs.push_back(testing::runSeries(model, y0, sim));
+      const double tol = m == IntegratorMethod::kExplicitHigh ? 1e-12 : 1e-9;
+      runs.push_back(runWith(model, y0, m, tol, 1000.0, 250.0));
       ASSERT_TRUE(runs.back().result.ok)
           << runs.back().result.error << " method " << static_cast<int>(m);
     }
@@ -83,13 +86,8 @@ TEST(Integrator, ImplicitAcrossBreakpointsAndSlack) {
 TEST(Integrator, AutoSwitchesWhereTheExplicitStepsAreHeldByStability) {
   const Model chain = compile(testing::stiffChain(11, 3));
   const VecX y0 = initialState(chain);
-  auto run = [&](const Model& model, const VecX& y, IntegratorMethod m, double tol, double t) {
-    SimulationSpec sim;
-    sim.duration = t;
-    sim.output_interval = t / 4.0;
-    sim.method = m;
-    sim.rtol = sim.atol = tol;
-    testing::Series s = testing::runSeries(model, y, sim);
+  auto run = [](const Model& model, const VecX& y, IntegratorMethod m, double tol, double t) {
+    testing::Series s = runWith(model, y, m, tol, t, t / 4.0);
     EXPECT_TRUE(s.result.ok) << s.result.error;
     return s;
   };
