@@ -20,15 +20,45 @@
 
 namespace tethys {
 
-struct ModalIntegrals {
+/// What depends on the numbers of modes alone: the basis indices and the order of the modal
+/// coordinates. The one place that knows both orders. constexpr, so that a layout fixed at compile
+/// time (one mode per direction: the tether kernels' fixed-size path, link_kernels.hpp) folds
+/// into the code that uses it.
+struct ModalLayout {
   int nx = 0, ny = 0, nz = 0;  // modes per direction
   int nt = 0;                  // max(ny, nz): transverse shapes in the basis
   int nb = 0;                  // basis size, 2 + 3 nx + 3 nt
-  MatX gram;                   // G (nb x nb)
-  VecX mean;                   // int_0^1 B_a dxi (nb)
-  MatX a2;                     // int U_j' U_k' dxi (nx x nx)
-  std::vector<double> a3;      // int U_j' V_k' V_m' dxi, index (j*nt + k)*nt + m
-  std::vector<double> a4;      // int V_j' V_k' V_m' V_n' dxi, index ((j*nt + k)*nt + m)*nt + n
+  constexpr ModalLayout() = default;
+  constexpr ModalLayout(int nx_, int ny_, int nz_)
+      : nx(nx_), ny(ny_), nz(nz_), nt(ny_ > nz_ ? ny_ : nz_), nb(2 + 3 * nx_ + 3 * nt) {}
+
+  // Basis indices.
+  static constexpr int kOne = 0, kXi = 1;
+  constexpr int u(int j) const { return 2 + j; }
+  constexpr int ud(int j) const { return 2 + nx + j; }
+  constexpr int udd(int j) const { return 2 + 2 * nx + j; }
+  constexpr int v(int j) const { return 2 + 3 * nx + j; }
+  constexpr int vd(int j) const { return 2 + 3 * nx + nt + j; }
+  constexpr int vdd(int j) const { return 2 + 3 * nx + 2 * nt + j; }
+  constexpr int nf() const { return nx + ny + nz; }
+  // Modal coordinates: the index in delta of the j-th longitudinal (x), in-plane (y) and
+  // out-of-plane (z) mode (j from 0).
+  constexpr int modeX(int j) const { return j; }
+  constexpr int modeY(int j) const { return nx + j; }
+  constexpr int modeZ(int j) const { return nx + ny + j; }
+  // Entries of the strain tensors A3 (nx x nt x nt) and A4 (nt^4), row-major.
+  constexpr int a3Index(int j, int k, int m) const { return (j * nt + k) * nt + m; }
+  constexpr int a4Index(int j, int k, int m, int n) const {
+    return ((j * nt + k) * nt + m) * nt + n;
+  }
+};
+
+struct ModalIntegrals : ModalLayout {
+  MatX gram;               // G (nb x nb)
+  VecX mean;               // int_0^1 B_a dxi (nb)
+  MatX a2;                 // int U_j' U_k' dxi (nx x nx)
+  std::vector<double> a3;  // int U_j' V_k' V_m' dxi, at a3Index(j, k, m)
+  std::vector<double> a4;  // int V_j' V_k' V_m' V_n' dxi, at a4Index(j, k, m, n)
   // Gauss nodes with the mode-shape derivatives there: the tension-only (slack) model needs
   // max(eps, 0) pointwise, which is not a polynomial (the one quadrature in the hot path).
   VecX quad_weight;       // nq
@@ -56,23 +86,8 @@ struct ModalIntegrals {
   /// coefficients C (3 x nb) is C B(xi) there, e.g. the material point g(xi) = Cg B(xi).
   void basisAt(double xi, VecX& out) const;
 
-  // Basis indices.
-  static constexpr int kOne = 0, kXi = 1;
-  int u(int j) const { return 2 + j; }
-  int ud(int j) const { return 2 + nx + j; }
-  int udd(int j) const { return 2 + 2 * nx + j; }
-  int v(int j) const { return 2 + 3 * nx + j; }
-  int vd(int j) const { return 2 + 3 * nx + nt + j; }
-  int vdd(int j) const { return 2 + 3 * nx + 2 * nt + j; }
-  int nf() const { return nx + ny + nz; }
-  // Modal coordinates: the index in delta of the j-th longitudinal (x), in-plane (y) and
-  // out-of-plane (z) mode (j from 0). The one place that knows delta's order.
-  int modeX(int j) const { return j; }
-  int modeY(int j) const { return nx + j; }
-  int modeZ(int j) const { return nx + ny + j; }
-
-  double a3at(int j, int k, int m) const { return a3[(j * nt + k) * nt + m]; }
-  double a4at(int j, int k, int m, int n) const { return a4[((j * nt + k) * nt + m) * nt + n]; }
+  double a3at(int j, int k, int m) const { return a3[a3Index(j, k, m)]; }
+  double a4at(int j, int k, int m, int n) const { return a4[a4Index(j, k, m, n)]; }
 };
 
 /// Builds the integrals by Gauss-Legendre quadrature in xi with enough nodes to be exact for the

@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "gravity.hpp"
-#include "links.hpp"
+#include "tether_shape.hpp"
 #include "tethys/orbit.hpp"
 
 namespace tethys::detail {
@@ -32,73 +32,97 @@ void materialLengthField(const ModalIntegrals& mi, const TetherCache& tc, Mat3X&
   for (int j = 0; j < mi.nz; ++j) GCsT.col(2) += Cs(2, mi.vd(j)) * mi.gram.col(mi.vd(j));
 }
 
-void tetherPositionFields(const TetherModel& tm, const double* pos, LinkKinematics& kin,
-                          TetherCache& tc) {
+namespace {
+
+template <int NX, int NT>
+void positionFields(const TetherModel& tm, const double* pos, LinkKinematics& kin,
+                    TetherCache& tc) {
+  using Shape = TetherShape<NX, NT>;
   const ModalIntegrals& mi = tm.modal();
+  const ModalLayout L = Shape::layout(mi);
+  const int nb = L.nb, nf = L.nf();
   tc.alpha = pos[0];
   tc.beta = pos[1];
-  const int nf = mi.nf();
   for (int i = 0; i < nf; ++i) tc.delta[i] = pos[2 + i];
   const double sa = std::sin(tc.alpha), ca = std::cos(tc.alpha);
   const double sb = std::sin(tc.beta), cb = std::cos(tc.beta);
   kin.T << ca * cb, -sa, ca * sb, sa * cb, ca, sa * sb, -sb, 0.0, cb;  // Rz(alpha) Ry(beta)
   tc.E << -sb, 0.0, 0.0, 1.0, cb, 0.0;
   // g = l xi i + Phi delta.
-  tc.Cg.setZero();
-  tc.Cg(0, ModalIntegrals::kXi) = tc.l;
+  typename Shape::Field Cg(tc.Cg.data(), 3, nb);
+  Cg.setZero();
+  Cg(0, ModalLayout::kXi) = tc.l;
   double tip_stretch = 0.0;
-  for (int j = 0; j < mi.nx; ++j) {
-    tc.Cg(0, mi.u(j)) = tc.delta[mi.modeX(j)];
-    tip_stretch += tc.delta[mi.modeX(j)];  // U_j(1) = 1
+  for (int j = 0; j < L.nx; ++j) {
+    Cg(0, L.u(j)) = tc.delta[L.modeX(j)];
+    tip_stretch += tc.delta[L.modeX(j)];  // U_j(1) = 1
   }
-  for (int j = 0; j < mi.ny; ++j) tc.Cg(1, mi.v(j)) = tc.delta[mi.modeY(j)];
-  for (int j = 0; j < mi.nz; ++j) tc.Cg(2, mi.v(j)) = tc.delta[mi.modeZ(j)];
-  gramProduct(mi.gram, tc.Cg, tc.GCgT);
+  for (int j = 0; j < L.ny; ++j) Cg(1, L.v(j)) = tc.delta[L.modeY(j)];
+  for (int j = 0; j < L.nz; ++j) Cg(2, L.v(j)) = tc.delta[L.modeZ(j)];
+  typename Shape::GramField GCgT(tc.GCgT.data(), nb, 3);
+  gramProduct(typename Shape::Gram(mi.gram.data(), nb, nb), Cg, GCgT);
   kin.m = tm.density * tc.l;
   kin.mdot = tm.density * tc.ldot;
-  kin.S_B.noalias() = kin.m * (tc.Cg * mi.mean);
-  kin.Pi_B.noalias() = kin.m * fieldOuter(tc.Cg, tc.GCgT);
+  kin.S_B.noalias() = kin.m * (Cg * typename Shape::Basis(mi.mean.data(), nb));
+  kin.Pi_B.noalias() = kin.m * fieldOuter(Cg, GCgT);
   kin.J_B = kin.Pi_B.trace() * Mat3::Identity() - kin.Pi_B;
   // Tip: V_j(1) = 0, so only the longitudinal modes move it.
   kin.p_B << tc.l + tip_stretch, 0.0, 0.0;
   kin.pddot_presc_B << tc.lddot, 0.0, 0.0;
 }
 
-void tetherVelocityFields(const TetherModel& tm, const double* rates, LinkKinematics& kin,
-                          TetherCache& tc) {
-  const ModalIntegrals& mi = tm.modal();
+template <int NX, int NT>
+void velocityFields(const TetherModel& tm, const double* rates, LinkKinematics& kin,
+                    TetherCache& tc) {
+  using Shape = TetherShape<NX, NT>;
+  const ModalLayout L = Shape::layout(tm.modal());
+  const int nb = L.nb, nf = L.nf();
   tc.alphadot = rates[0];
   tc.betadot = rates[1];
-  const int nf = mi.nf();
   for (int i = 0; i < nf; ++i) tc.deltadot[i] = rates[2 + i];
   kin.omega_B = tc.E * Eigen::Vector2d(tc.alphadot, tc.betadot);
-  const double sb = std::sin(tc.beta), cb = std::cos(tc.beta);
+  const double sb = -tc.E(0, 0), cb = tc.E(2, 0);  // of the positions' beta
   tc.omegadot_bias_B << -cb * tc.alphadot * tc.betadot, 0.0, -sb * tc.alphadot * tc.betadot;
   const double l = tc.l, ld = tc.ldot, ldd = tc.lddot;
   const double rl = ld / l, rl2 = rl * rl, al = ldd / l;
   // gdot = ldot s + Phi deltadot, s = i + (1 - xi) Phi' delta / l (material derivative).
-  tc.Cgd.setZero();
-  tc.Cgdd.setZero();
-  tc.Cgd(0, ModalIntegrals::kOne) = ld;
-  tc.Cgdd(0, ModalIntegrals::kOne) = ldd;
+  typename Shape::Field Cgd(tc.Cgd.data(), 3, nb), Cgdd(tc.Cgdd.data(), 3, nb);
+  Cgd.setZero();
+  Cgdd.setZero();
+  Cgd(0, ModalLayout::kOne) = ld;
+  Cgdd(0, ModalLayout::kOne) = ldd;
   double tip_rate = 0.0;
   auto fill = [&](int row, int iv, int ivd, int ivdd, double d, double dd) {
-    tc.Cgd(row, iv) = dd;
-    tc.Cgd(row, ivd) = rl * d;
+    Cgd(row, iv) = dd;
+    Cgd(row, ivd) = rl * d;
     // gddot bias = lddot s + (ldot/l)^2 [(1-xi)^2 Phi'' - 2 (1-xi) Phi'] delta
     //              + 2 (ldot/l) (1-xi) Phi' deltadot
-    tc.Cgdd(row, ivd) = al * d - 2.0 * rl2 * d + 2.0 * rl * dd;
-    tc.Cgdd(row, ivdd) = rl2 * d;
+    Cgdd(row, ivd) = al * d - 2.0 * rl2 * d + 2.0 * rl * dd;
+    Cgdd(row, ivdd) = rl2 * d;
   };
-  for (int j = 0; j < mi.nx; ++j) {
-    fill(0, mi.u(j), mi.ud(j), mi.udd(j), tc.delta[mi.modeX(j)], tc.deltadot[mi.modeX(j)]);
-    tip_rate += tc.deltadot[mi.modeX(j)];
+  for (int j = 0; j < L.nx; ++j) {
+    fill(0, L.u(j), L.ud(j), L.udd(j), tc.delta[L.modeX(j)], tc.deltadot[L.modeX(j)]);
+    tip_rate += tc.deltadot[L.modeX(j)];
   }
-  for (int j = 0; j < mi.ny; ++j)
-    fill(1, mi.v(j), mi.vd(j), mi.vdd(j), tc.delta[mi.modeY(j)], tc.deltadot[mi.modeY(j)]);
-  for (int j = 0; j < mi.nz; ++j)
-    fill(2, mi.v(j), mi.vd(j), mi.vdd(j), tc.delta[mi.modeZ(j)], tc.deltadot[mi.modeZ(j)]);
+  for (int j = 0; j < L.ny; ++j)
+    fill(1, L.v(j), L.vd(j), L.vdd(j), tc.delta[L.modeY(j)], tc.deltadot[L.modeY(j)]);
+  for (int j = 0; j < L.nz; ++j)
+    fill(2, L.v(j), L.vd(j), L.vdd(j), tc.delta[L.modeZ(j)], tc.deltadot[L.modeZ(j)]);
   kin.pdot_B << ld + tip_rate, 0.0, 0.0;
+}
+
+}  // namespace
+
+void tetherPositionFields(const TetherModel& tm, const double* coordinates, LinkKinematics& kin,
+                          TetherCache& tc) {
+  dispatchTetherShape(tm.modal(),
+                      [&]<int NX, int NT>() { positionFields<NX, NT>(tm, coordinates, kin, tc); });
+}
+
+void tetherVelocityFields(const TetherModel& tm, const double* rates, LinkKinematics& kin,
+                          TetherCache& tc) {
+  dispatchTetherShape(tm.modal(),
+                      [&]<int NX, int NT>() { velocityFields<NX, NT>(tm, rates, kin, tc); });
 }
 
 void addReelAcceleration(const TetherModel& tm, double dlddot, LinkKinematics& kin,
@@ -133,9 +157,17 @@ namespace {
 // tc.GCfT = G Cf^T): the inertial bias, the gravity field about the origin and the uniform
 // distributed load. Returns -int a_b dxi, the mean of the inertial part alone (the first row
 // of T 8 takes gravity as F_g instead); *gxf = int g x f dxi.
+template <int NX, int NT>
 Vec3 forceField(const TetherModel& tm, double mu, const LinkKinematics& kin, TetherCache& tc,
                 const LinkLoads& loads, Vec3* gxf) {
+  using Shape = TetherShape<NX, NT>;
   const ModalIntegrals& mi = tm.modal();
+  const int nb = Shape::layout(mi).nb;
+  const typename Shape::ConstField Cg(tc.Cg.data(), 3, nb), Cgd(tc.Cgd.data(), 3, nb),
+      Cgdd(tc.Cgdd.data(), 3, nb);
+  typename Shape::Field Cf(tc.Cf.data(), 3, nb);
+  typename Shape::GramField GCfT(tc.GCfT.data(), nb, 3);
+  const typename Shape::Basis mean(mi.mean.data(), nb);
   const Mat3& T = kin.T;
   const Vec3& w = kin.omega_B;
   const double m = kin.m;
@@ -148,92 +180,117 @@ Vec3 forceField(const TetherModel& tm, double mu, const LinkKinematics& kin, Tet
   const GravityField field = pointMassField(mu, d_B);
   const Mat3& gravity_gradient = field.hessian;
   const Mat3 K_inertial = skew(tc.omegadot_bias_B) + Wx * Wx;
-  tc.Cf.noalias() = -(K_inertial + gravity_gradient) * tc.Cg;
-  tc.Cf.noalias() -= (2.0 * Wx) * tc.Cgd;
-  tc.Cf -= tc.Cgdd;
+  const Mat3 K = -(K_inertial + gravity_gradient);
+  const Mat3 W2 = -2.0 * Wx;
+  Cf.noalias() = K.lazyProduct(Cg);
+  Cf.noalias() += W2.lazyProduct(Cgd);
+  Cf -= Cgdd;
   // -int a_b dxi (for the Ddot equation): the mean of the inertial part alone.
-  const Vec3 inertial_mean = tc.Cf * mi.mean + gravity_gradient * (kin.S_B / m);  // S = m int g
-  const Vec3 dist_B = T.transpose() * loads.distributed / tm.density;  // uniform load per mass
-  tc.Cf.col(ModalIntegrals::kOne) += dist_B - field.gradient;
-  gramProduct(mi.gram, tc.Cf, tc.GCfT);
+  const Vec3 inertial_mean = Cf * mean + gravity_gradient * (kin.S_B / m);  // S = m int g
+  const Vec3 dist_B = T.transpose() * loads.distributed / tm.density;       // uniform load per mass
+  Cf.col(ModalLayout::kOne) += dist_B - field.gradient;
+  gramProduct(typename Shape::Gram(mi.gram.data(), nb, nb), Cf, GCfT);
   tc.force_field_lddot = tc.lddot;
-  const Mat3 X = fieldOuter(tc.Cg, tc.GCfT);  // int g f^T dxi
+  const Mat3 X = fieldOuter(Cg, GCfT);  // int g f^T dxi
   *gxf = crossOfOuter(X);
   return inertial_mean;
 }
 
 // The tether's mass matrix in (Ddot, alphadot, betadot, deltadot), T 8.
+template <int NX, int NT>
 void tetherMassMatrix(const ModalIntegrals& mi, const LinkKinematics& kin, const TetherCache& tc,
-                      MatX& M) {
-  const int nx = mi.nx, ny = mi.ny, nz = mi.nz;
+                      MatX& M_out) {
+  using Shape = TetherShape<NX, NT>;
+  const ModalLayout L = Shape::layout(mi);
+  const int nf = L.nf(), nv = kTetherModalVelocity + nf, nb = L.nb;
+  typename Shape::LinkMatrix M(M_out.data(), nv, nv);
+  const Eigen::Map<const Eigen::Matrix<double, Shape::NB, 3>> GCgT(tc.GCgT.data(), nb, 3);
+  const typename Shape::Gram G(mi.gram.data(), nb, nb);
   const Mat3& T = kin.T;
   const double m = kin.m;
-  const int nf = mi.nf();
   M.setZero();
-  M.topLeftCorner<3, 3>() = m * Mat3::Identity();
-  M.block<3, 2>(0, 3).noalias() = -T * skew(kin.S_B) * tc.E;
-  M.block<2, 2>(3, 3).noalias() = tc.E.transpose() * kin.J_B * tc.E;
-  for (int j = 0; j < nx; ++j) {
-    const int col = kTetherModalVelocity + mi.modeX(j);
-    const Vec3 gU = tc.GCgT.row(mi.u(j)).transpose();  // int g U_j dxi
-    M.block<3, 1>(0, col) = m * mi.mean[mi.u(j)] * T.col(0);
-    M.block<2, 1>(3, col) = m * tc.E.transpose() * Vec3(0.0, gU.z(), -gU.y());
-    for (int i = 0; i < nx; ++i)
-      M(kTetherModalVelocity + mi.modeX(i), col) = m * mi.gram(mi.u(i), mi.u(j));
+  M.template topLeftCorner<3, 3>() = m * Mat3::Identity();
+  M.template block<3, 2>(0, 3).noalias() = -T * skew(kin.S_B) * tc.E;
+  M.template block<2, 2>(3, 3).noalias() = tc.E.transpose() * kin.J_B * tc.E;
+  for (int j = 0; j < L.nx; ++j) {
+    const int col = kTetherModalVelocity + L.modeX(j);
+    const Vec3 gU = GCgT.row(L.u(j)).transpose();  // int g U_j dxi
+    M.template block<3, 1>(0, col) = m * mi.mean[L.u(j)] * T.col(0);
+    M.template block<2, 1>(3, col) = m * tc.E.transpose() * Vec3(0.0, gU.z(), -gU.y());
+    for (int i = 0; i < L.nx; ++i)
+      M(kTetherModalVelocity + L.modeX(i), col) = m * G(L.u(i), L.u(j));
   }
-  for (int j = 0; j < ny; ++j) {
-    const int col = kTetherModalVelocity + mi.modeY(j);
-    const Vec3 gV = tc.GCgT.row(mi.v(j)).transpose();
-    M.block<3, 1>(0, col) = m * mi.mean[mi.v(j)] * T.col(1);
-    M.block<2, 1>(3, col) = m * tc.E.transpose() * Vec3(-gV.z(), 0.0, gV.x());
-    for (int i = 0; i < ny; ++i)
-      M(kTetherModalVelocity + mi.modeY(i), col) = m * mi.gram(mi.v(i), mi.v(j));
+  for (int j = 0; j < L.ny; ++j) {
+    const int col = kTetherModalVelocity + L.modeY(j);
+    const Vec3 gV = GCgT.row(L.v(j)).transpose();
+    M.template block<3, 1>(0, col) = m * mi.mean[L.v(j)] * T.col(1);
+    M.template block<2, 1>(3, col) = m * tc.E.transpose() * Vec3(-gV.z(), 0.0, gV.x());
+    for (int i = 0; i < L.ny; ++i)
+      M(kTetherModalVelocity + L.modeY(i), col) = m * G(L.v(i), L.v(j));
   }
-  for (int j = 0; j < nz; ++j) {
-    const int col = kTetherModalVelocity + mi.modeZ(j);
-    const Vec3 gV = tc.GCgT.row(mi.v(j)).transpose();
-    M.block<3, 1>(0, col) = m * mi.mean[mi.v(j)] * T.col(2);
-    M.block<2, 1>(3, col) = m * tc.E.transpose() * Vec3(gV.y(), -gV.x(), 0.0);
-    for (int i = 0; i < nz; ++i)
-      M(kTetherModalVelocity + mi.modeZ(i), col) = m * mi.gram(mi.v(i), mi.v(j));
+  for (int j = 0; j < L.nz; ++j) {
+    const int col = kTetherModalVelocity + L.modeZ(j);
+    const Vec3 gV = GCgT.row(L.v(j)).transpose();
+    M.template block<3, 1>(0, col) = m * mi.mean[L.v(j)] * T.col(2);
+    M.template block<2, 1>(3, col) = m * tc.E.transpose() * Vec3(gV.y(), -gV.x(), 0.0);
+    for (int i = 0; i < L.nz; ++i)
+      M(kTetherModalVelocity + L.modeZ(i), col) = m * G(L.v(i), L.v(j));
   }
   M.bottomLeftCorner(nf + 2, 3) = M.topRightCorner(3, nf + 2).transpose();
   M.block(kTetherModalVelocity, 3, nf, 2) = M.block(3, kTetherModalVelocity, 2, nf).transpose();
 }
 
 // The tip joint: its velocity is B v = Ddot + T (omega x p) + T Phi(1) deltadot (+ ldot T i).
-void tipJointJacobian(const ModalIntegrals& mi, const LinkKinematics& kin, const TetherCache& tc,
-                      Mat3X& B) {
+template <int NX, int NT>
+void tipJointJacobian(const ModalLayout& layout, const LinkKinematics& kin, const TetherCache& tc,
+                      Mat3X& B_out) {
+  using Shape = TetherShape<NX, NT>;
+  const ModalLayout L = Shape::layout(layout);
+  typename Shape::JointJacobian B(B_out.data(), 3, kTetherModalVelocity + L.nf());
   const Mat3& T = kin.T;
   B.setZero();
-  B.leftCols<3>().setIdentity();
-  B.block<3, 2>(0, 3).noalias() = -T * skew(kin.p_B) * tc.E;
-  for (int j = 0; j < mi.nx; ++j) B.col(kTetherModalVelocity + mi.modeX(j)) = T.col(0);
+  B.template leftCols<3>().setIdentity();
+  B.template block<3, 2>(0, 3).noalias() = -T * skew(kin.p_B) * tc.E;
+  for (int j = 0; j < L.nx; ++j) B.col(kTetherModalVelocity + L.modeX(j)) = T.col(0);
+}
+
+template <int NX, int NT>
+void linkTermsOf(const TetherModel& tm, double mu, const LinkKinematics& kin, TetherCache& tc,
+                 const LinkLoads& loads, LinkTerms& out) {
+  using Shape = TetherShape<NX, NT>;
+  const ModalIntegrals& mi = tm.modal();
+  const ModalLayout L = Shape::layout(mi);
+  const int nf = L.nf(), nv = kTetherModalVelocity + nf;
+  const Mat3& T = kin.T;
+  const double m = kin.m;
+  Vec3 gxf;
+  const Vec3 inertial_mean = forceField<NX, NT>(tm, mu, kin, tc, loads, &gxf);
+  tetherMassMatrix<NX, NT>(mi, kin, tc, out.M);
+  // Generalized forces minus velocity terms.
+  const Vec3 Fg = bodyGravity(mu, m, kin.S_B, kin.Pi_B, T, kin.D).force;  // T 9
+  // Mass entering at the root carries the root's material velocity (boundary term of
+  // d/dt dK/dqdot over a growing domain): Rdot(0) = Ddot + ldot T (i + Phi'(0) delta / l).
+  const Vec3 Rdot0 = kin.Ddot + tc.ldot * T * endTangent(mi, tc, 0);
+  typename Shape::LinkVector h(out.h.data(), nv);
+  h.template head<3>() = m * (T * inertial_mean) + tc.l * loads.distributed + Fg - kin.mdot * Rdot0;
+  h.template segment<2>(3) = m * tc.E.transpose() * gxf;
+  tetherElasticForces(tm, tc);
+  modalForces(L, typename Shape::GramField(tc.GCfT.data(), L.nb, 3), m, tc.fmodal.data());
+  h.tail(nf) = typename Shape::ConstModal(tc.fmodal.data(), nf) -
+               typename Shape::ConstModal(tc.strain_grad.data(), nf) +
+               typename Shape::ConstModal(tc.damping_force.data(), nf);
+  tipJointJacobian<NX, NT>(L, kin, tc, out.B);
+  if (!loads.force.isZero(0.0)) {  // tip force
+    h.noalias() += typename Shape::JointJacobian(out.B.data(), 3, nv).transpose() * loads.force;
+  }
 }
 
 }  // namespace
 
 void tetherLinkTerms(const TetherModel& tm, double mu, const LinkKinematics& kin, TetherCache& tc,
                      const LinkLoads& loads, LinkTerms& out) {
-  const ModalIntegrals& mi = tm.modal();
-  const Mat3& T = kin.T;
-  const double m = kin.m;
-  Vec3 gxf;
-  const Vec3 inertial_mean = forceField(tm, mu, kin, tc, loads, &gxf);
-  tetherMassMatrix(mi, kin, tc, out.M);
-  // Generalized forces minus velocity terms.
-  const Vec3 Fg = bodyGravity(mu, m, kin.S_B, kin.Pi_B, T, kin.D).force;  // T 9
-  // Mass entering at the root carries the root's material velocity (boundary term of
-  // d/dt dK/dqdot over a growing domain): Rdot(0) = Ddot + ldot T (i + Phi'(0) delta / l).
-  const Vec3 Rdot0 = kin.Ddot + tc.ldot * T * endTangent(mi, tc, 0);
-  out.h.head<3>() = m * (T * inertial_mean) + tc.l * loads.distributed + Fg - kin.mdot * Rdot0;
-  out.h.segment<2>(3) = m * tc.E.transpose() * gxf;
-  tetherElasticForces(tm, tc);
-  modalForces(mi, tc.GCfT, m, tc.fmodal.data());
-  out.h.tail(mi.nf()) = tc.fmodal - tc.strain_grad + tc.damping_force;
-
-  tipJointJacobian(mi, kin, tc, out.B);
-  if (!loads.force.isZero(0.0)) out.h.noalias() += out.B.transpose() * loads.force;  // tip force
+  dispatchTetherShape(tm.modal(),
+                      [&]<int NX, int NT>() { linkTermsOf<NX, NT>(tm, mu, kin, tc, loads, out); });
 }
 
 }  // namespace tethys::detail

@@ -52,8 +52,9 @@ inline Vec3 crossOfOuter(const Mat3& X) {
 /// out = G C^T (nb x 3) for a field C (3 x nb) over the basis and the Gram matrix G: the integrals
 /// int B_a c dxi. Written as axpys over G's columns (contiguous, vectorized): Eigen's product
 /// takes its blocked GEMM path for bases beyond a few functions, whose packing costs more than
-/// the arithmetic at 3 columns.
-inline void gramProduct(const MatX& G, const Mat3X& C, MatX3& out) {
+/// the arithmetic at 3 columns. Any Eigen matrices or maps (fixed sizes unroll, tether_shape.hpp).
+template <class GramT, class FieldT, class OutT>
+inline void gramProduct(const GramT& G, const FieldT& C, OutT&& out) {
   const int nb = static_cast<int>(G.rows());
   double* o0 = out.col(0).data();
   double* o1 = out.col(1).data();
@@ -70,17 +71,19 @@ inline void gramProduct(const MatX& G, const Mat3X& C, MatX3& out) {
   }
 }
 /// A (G B^T) for fields A, B (3 x nb) with GBt = G B^T from gramProduct: int a b^T dxi (3 x 3).
-inline Mat3 fieldOuter(const Mat3X& A, const MatX3& GBt) {
+template <class FieldT, class GramFieldT>
+inline Mat3 fieldOuter(const FieldT& A, const GramFieldT& GBt) {
   Mat3 X = Mat3::Zero();
   for (int b = 0; b < A.cols(); ++b) X.noalias() += A.col(b) * GBt.row(b);
   return X;
 }
 /// The generalized forces on the modal coordinates of a field per unit mass f with GFt = G f^T:
 /// out_j = scale int Phi_j . f dxi (U_j against f_x, V_j against f_y and f_z), nf entries.
-inline void modalForces(const ModalIntegrals& mi, const MatX3& GFt, double scale, double* out) {
-  for (int j = 0; j < mi.nx; ++j) out[mi.modeX(j)] = scale * GFt(mi.u(j), 0);
-  for (int j = 0; j < mi.ny; ++j) out[mi.modeY(j)] = scale * GFt(mi.v(j), 1);
-  for (int j = 0; j < mi.nz; ++j) out[mi.modeZ(j)] = scale * GFt(mi.v(j), 2);
+template <class GramFieldT>
+inline void modalForces(const ModalLayout& L, const GramFieldT& GFt, double scale, double* out) {
+  for (int j = 0; j < L.nx; ++j) out[L.modeX(j)] = scale * GFt(L.u(j), 0);
+  for (int j = 0; j < L.ny; ++j) out[L.modeY(j)] = scale * GFt(L.v(j), 1);
+  for (int j = 0; j < L.nz; ++j) out[L.modeZ(j)] = scale * GFt(L.v(j), 2);
 }
 /// s = i + Phi'(xi) delta / l at the root (end 0) or the tip (end 1), tether axes: dR/dx there,
 /// the tangent (not normalised).

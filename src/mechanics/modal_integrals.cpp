@@ -81,11 +81,7 @@ static double shapeVdd(int j, double xi) {
 
 ModalIntegrals computeModalIntegrals(int nx, int ny, int nz, int environment_nodes) {
   ModalIntegrals mi;
-  mi.nx = nx;
-  mi.ny = ny;
-  mi.nz = nz;
-  mi.nt = std::max(ny, nz);
-  mi.nb = 2 + 3 * nx + 3 * mi.nt;
+  static_cast<ModalLayout&>(mi) = ModalLayout(nx, ny, nz);
   const int nt = mi.nt;
   // The polynomial integrands have degree at most 2 (2 nx - 1) + 2 (exact with 2 nx + 1 nodes);
   // the trigonometric ones have frequencies up to 4 nt pi. 40 + 8 max(nx, nt) nodes integrate
@@ -149,12 +145,12 @@ ModalIntegrals computeModalIntegrals(int nx, int ny, int nz, int environment_nod
     mi.a2.noalias() += w * ud * ud.transpose();
     for (int j = 0; j < nx; ++j)
       for (int k = 0; k < nt; ++k)
-        for (int m = 0; m < nt; ++m) mi.a3[(j * nt + k) * nt + m] += w * ud(j) * vd(k) * vd(m);
+        for (int m = 0; m < nt; ++m) mi.a3[mi.a3Index(j, k, m)] += w * ud(j) * vd(k) * vd(m);
     for (int j = 0; j < nt; ++j)
       for (int k = 0; k < nt; ++k)
         for (int m = 0; m < nt; ++m)
           for (int n = 0; n < nt; ++n)
-            mi.a4[((j * nt + k) * nt + m) * nt + n] += w * vd(j) * vd(k) * vd(m) * vd(n);
+            mi.a4[mi.a4Index(j, k, m, n)] += w * vd(j) * vd(k) * vd(m) * vd(n);
   }
   return mi;
 }

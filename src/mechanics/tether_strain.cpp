@@ -6,29 +6,35 @@
 #include <cmath>
 #include <limits>
 
-#include "links.hpp"
+#include "tether_shape.hpp"
 
 namespace tethys::detail {
 
 namespace {
 
-// out[j] = sum_{k,m} A3[j,k,m] r1[k] r2[m]      (int U_j' b1 b2 dxi)
-void contractA3x(const ModalIntegrals& mi, const VecX& r1, int n1, const VecX& r2, int n2,
-                 double scale, double* out) {
-  for (int j = 0; j < mi.nx; ++j) {
+// The kernels of the polynomial model are templates on the numbers of modes (tether_shape.hpp):
+// NX = -1 takes the sizes at run time, <1, 1> is the fixed-size path of one mode per direction.
+
+// out[j] += scale sum_{k,m} A3[j,k,m] r1[k] r2[m]      (int U_j' b1 b2 dxi)
+template <int NX, int NT, class V1, class V2>
+void contractA3x(const ModalIntegrals& mi, const V1& r1, const V2& r2, double scale, double* out) {
+  const ModalLayout L = TetherShape<NX, NT>::layout(mi);
+  for (int j = 0; j < L.nx; ++j) {
     double s = 0.0;
-    for (int k = 0; k < n1; ++k)
-      for (int m = 0; m < n2; ++m) s += mi.a3at(j, k, m) * r1[k] * r2[m];
+    for (int k = 0; k < L.nt; ++k)
+      for (int m = 0; m < L.nt; ++m) s += mi.a3[L.a3Index(j, k, m)] * r1[k] * r2[m];
     out[j] += scale * s;
   }
 }
-// out[k] = sum_{j,m} A3[j,k,m] p[j] r[m]        (int a b V_k' dxi)
-void contractA3t(const ModalIntegrals& mi, const double* p, const VecX& r, int nr, int nout,
-                 double scale, double* out) {
+// out[k] += scale sum_{j,m} A3[j,k,m] p[j] r[m]        (int a b V_k' dxi), k < nout
+template <int NX, int NT, class V>
+void contractA3t(const ModalIntegrals& mi, const double* p, const V& r, int nout, double scale,
+                 double* out) {
+  const ModalLayout L = TetherShape<NX, NT>::layout(mi);
   for (int k = 0; k < nout; ++k) {
     double s = 0.0;
-    for (int j = 0; j < mi.nx; ++j)
-      for (int m = 0; m < nr; ++m) s += mi.a3at(j, k, m) * p[j] * r[m];
+    for (int j = 0; j < L.nx; ++j)
+      for (int m = 0; m < L.nt; ++m) s += mi.a3[L.a3Index(j, k, m)] * p[j] * r[m];
     out[k] += scale * s;
   }
 }
@@ -54,33 +60,37 @@ void contractA4(const ModalIntegrals& mi, const VecX& r1, const VecX& r2, const 
 // indices: sum A4[k,m,n,q] (a_m b_n + c_m d_n) e_q. Contracting A4 once with the nt x nt matrix
 // P = a b^T + c d^T gives Q (nt x nt, Q[k][q] = sum_mn A4[k,m,n,q] P[m][n]), from which each
 // output direction is one product Q e: nt^4 + 2 nt^2 operations instead of 4 nt^4.
-void pairA4(const ModalIntegrals& mi, const VecX& a, const VecX& b, const VecX& c, const VecX& d,
-            MatX& P, MatX& Q) {
-  const int nt = mi.nt;
+template <int NX, int NT, class V, class Square>
+void pairA4(const ModalIntegrals& mi, const V& a, const V& b, const V& c, const V& d, Square& P,
+            Square& Q) {
+  const ModalLayout L = TetherShape<NX, NT>::layout(mi);
+  const int nt = L.nt;
   P.noalias() = a * b.transpose();
   P.noalias() += c * d.transpose();
   Q.setZero();
-  const double* A4 = mi.a4.data();
   for (int k = 0; k < nt; ++k)
     for (int m = 0; m < nt; ++m)
       for (int n = 0; n < nt; ++n) {
         const double p = P(m, n);
         if (p == 0.0) continue;
-        const double* row = A4 + ((k * nt + m) * nt + n) * nt;
+        const double* row = mi.a4.data() + L.a4Index(k, m, n, 0);
         for (int q = 0; q < nt; ++q) Q(k, q) += row[q] * p;
       }
 }
 // out[k] += scale * sum_q Q[k][q] e[q] for k < nout.
-void applyPair(const MatX& Q, const VecX& e, int nout, double scale, double* out) {
-  for (int k = 0; k < nout; ++k) out[k] += scale * Q.row(k).dot(e);
+template <class Square, class V>
+void applyPair(const Square& Q, const V& e, int nout, double scale, double* out) {
+  for (int k = 0; k < nout; ++k) out[k] += scale * Q.row(k).dot(e.transpose());
 }
 
 // Split delta (x, y, z blocks) into zero-padded vectors of length nt for the transverse parts.
-void transverse(const ModalIntegrals& mi, const VecX& delta, VecX& y, VecX& z) {
+template <int NX, int NT, class V>
+void transverse(const ModalIntegrals& mi, const double* delta, V& y, V& z) {
+  const ModalLayout L = TetherShape<NX, NT>::layout(mi);
   y.setZero();
   z.setZero();
-  for (int j = 0; j < mi.ny; ++j) y[j] = delta[mi.modeY(j)];
-  for (int j = 0; j < mi.nz; ++j) z[j] = delta[mi.modeZ(j)];
+  for (int j = 0; j < L.ny; ++j) y[j] = delta[L.modeY(j)];
+  for (int j = 0; j < L.nz; ++j) z[j] = delta[L.modeZ(j)];
 }
 
 // The one contraction skeleton of the quartic strain energy's derivatives (eq. 19). For the
@@ -91,33 +101,39 @@ void transverse(const ModalIntegrals& mi, const VecX& delta, VecX& y, VecX& z) {
 // The scales k are what distinguish the two uses (strainGradient, dampingForce).
 // If degree_dots is given, it receives whole . (each part of out): for the strain gradient
 // (whole = delta) the parts of degree 1, 2 and 3 in delta, i.e. 2 V_2, 3 V_3 and 4 V_4 (Euler's
-// theorem for the homogeneous terms of V_e).
-void quarticGradient(const ModalIntegrals& mi, const VecX& whole, const VecX& r, const VecX& s,
-                     const VecX& r2, const VecX& s2, const double k[4], TetherCache& tc, VecX& out,
+// theorem for the homogeneous terms of V_e). P, Q: nt x nt scratch.
+template <int NX, int NT, class V, class Square>
+void quarticGradient(const ModalIntegrals& mi, const double* whole, const V& r, const V& s,
+                     const V& r2, const V& s2, const double k[4], Square& P, Square& Q, double* out,
                      Vec3* degree_dots = nullptr) {
-  out.setZero();
-  const double* u = whole.data();
-  double* ox = out.data();
-  double* oy = out.data() + mi.modeY(0);
-  double* oz = out.data() + mi.modeZ(0);
+  const ModalLayout L = TetherShape<NX, NT>::layout(mi);
+  for (int i = 0; i < L.nf(); ++i) out[i] = 0.0;
+  const double* u = whole;
+  double* ox = out;
+  double* oy = out + L.modeY(0);
+  double* oz = out + L.modeZ(0);
   auto dot = [](const double* a, const double* b, int n) {
     double sum = 0.0;
     for (int i = 0; i < n; ++i) sum += a[i] * b[i];
     return sum;
   };
   Vec3 dots = Vec3::Zero();
-  for (int j = 0; j < mi.nx; ++j) ox[j] = k[0] * mi.a2.row(j).dot(whole.head(mi.nx));
-  if (degree_dots) dots[0] = dot(u, ox, mi.nx);
-  contractA3x(mi, r, mi.nt, r2, mi.nt, k[1], ox);
-  contractA3x(mi, s, mi.nt, s2, mi.nt, k[1], ox);
-  if (degree_dots) dots[1] = dot(u, ox, mi.nx) - dots[0];
-  if (mi.ny + mi.nz > 0) pairA4(mi, r, r2, s, s2, tc.work_tt1, tc.work_tt2);
+  for (int j = 0; j < L.nx; ++j) {
+    double a2u = 0.0;
+    for (int i = 0; i < L.nx; ++i) a2u += mi.a2(j, i) * u[i];
+    ox[j] = k[0] * a2u;
+  }
+  if (degree_dots) dots[0] = dot(u, ox, L.nx);
+  contractA3x<NX, NT>(mi, r, r2, k[1], ox);
+  contractA3x<NX, NT>(mi, s, s2, k[1], ox);
+  if (degree_dots) dots[1] = dot(u, ox, L.nx) - dots[0];
+  if (L.ny + L.nz > 0) pairA4<NX, NT>(mi, r, r2, s, s2, P, Q);
   // The y and z parts: A3 (degree 2) then A4 (degree 3); u's entries there are r and s.
-  for (const auto& [n_dir, o, v] : {std::tuple{mi.ny, oy, &r}, std::tuple{mi.nz, oz, &s}}) {
+  for (const auto& [n_dir, o, v] : {std::tuple{L.ny, oy, &r}, std::tuple{L.nz, oz, &s}}) {
     if (n_dir == 0) continue;
-    contractA3t(mi, u, *v, mi.nt, n_dir, k[2], o);
+    contractA3t<NX, NT>(mi, u, *v, n_dir, k[2], o);
     const double cubic = degree_dots ? dot(u + (o - ox), o, n_dir) : 0.0;
-    applyPair(tc.work_tt2, *v, n_dir, k[3], o);
+    applyPair(Q, *v, n_dir, k[3], o);
     if (degree_dots) {
       const double all = dot(u + (o - ox), o, n_dir);
       dots[1] += cubic;
@@ -128,27 +144,39 @@ void quarticGradient(const ModalIntegrals& mi, const VecX& whole, const VecX& r,
 }
 
 // d/d(delta) of V_e (eq. 19) with eps = a/l + (b^2 + c^2)/(2 l^2), into grad (nf).
-void strainGradient(const TetherModel& tm, TetherCache& tc, VecX& grad) {
+template <int NX, int NT>
+void strainGradient(const TetherModel& tm, TetherCache& tc, double* grad) {
+  using Shape = TetherShape<NX, NT>;
   const ModalIntegrals& mi = tm.modal();
+  const int nt = Shape::layout(mi).nt;
   const double l = tc.l, EA = tm.ea;
-  transverse(mi, tc.delta, tc.work_t1, tc.work_t2);
+  typename Shape::Transverse r(tc.work_t1.data(), nt), s(tc.work_t2.data(), nt);
+  typename Shape::TransverseSquare P(tc.work_tt1.data(), nt, nt), Q(tc.work_tt2.data(), nt, nt);
+  transverse<NX, NT>(mi, tc.delta.data(), r, s);
   const double k[4] = {EA / l, EA / (2 * l * l), EA / (l * l), EA / (2 * l * l * l)};
   Vec3 dots;
-  quarticGradient(mi, tc.delta, tc.work_t1, tc.work_t2, tc.work_t1, tc.work_t2, k, tc, grad, &dots);
+  quarticGradient<NX, NT>(mi, tc.delta.data(), r, s, r, s, k, P, Q, grad, &dots);
   tc.strain_energy_by_degree = Vec3(dots[0] / 2.0, dots[1] / 3.0, dots[2] / 4.0);
 }
 
 // Q_d = -dW/d(deltadot), W = EA eta/(2 omega) int eps_dot^2 dx with eps_dot at fixed l.
-void dampingForce(const TetherModel& tm, TetherCache& tc, VecX& q) {
+template <int NX, int NT>
+void dampingForce(const TetherModel& tm, TetherCache& tc, double* q) {
+  using Shape = TetherShape<NX, NT>;
   const ModalIntegrals& mi = tm.modal();
-  q.setZero();
-  if (tm.damping == 0.0 || mi.nf() == 0) return;
+  const ModalLayout L = Shape::layout(mi);
+  for (int i = 0; i < L.nf(); ++i) q[i] = 0.0;
+  if (tm.damping == 0.0 || L.nf() == 0) return;
+  const int nt = L.nt;
   const double l = tc.l;
   const double c = tm.ea * tm.damping / tetherDampingFrequency(tm, l);
-  transverse(mi, tc.delta, tc.work_t1, tc.work_t2);
-  transverse(mi, tc.deltadot, tc.work_t3, tc.work_t4);
+  typename Shape::Transverse r(tc.work_t1.data(), nt), s(tc.work_t2.data(), nt),
+      rd(tc.work_t3.data(), nt), sd(tc.work_t4.data(), nt);
+  typename Shape::TransverseSquare P(tc.work_tt1.data(), nt, nt), Q(tc.work_tt2.data(), nt, nt);
+  transverse<NX, NT>(mi, tc.delta.data(), r, s);
+  transverse<NX, NT>(mi, tc.deltadot.data(), rd, sd);
   const double k[4] = {-c / l, -c / (l * l), -c / (l * l), -c / (l * l * l)};
-  quarticGradient(mi, tc.deltadot, tc.work_t1, tc.work_t2, tc.work_t3, tc.work_t4, k, tc, q);
+  quarticGradient<NX, NT>(mi, tc.deltadot.data(), r, s, rd, sd, k, P, Q, q);
 }
 
 // Strain of eq. (18) at the Gauss nodes: a/l + (b^2 + c^2)/(2 l^2), from delta (or its rates).
@@ -221,8 +249,10 @@ void tetherElasticForces(const TetherModel& tm, TetherCache& tc) {
     strainTensionOnly(tm, tc, &tc.strain_grad);
     dampingTensionOnly(tm, tc, &tc.damping_force, /*strain_nodes_ready=*/true);
   } else {
-    strainGradient(tm, tc, tc.strain_grad);
-    dampingForce(tm, tc, tc.damping_force);
+    dispatchTetherShape(tm.modal(), [&]<int NX, int NT>() {
+      strainGradient<NX, NT>(tm, tc, tc.strain_grad.data());
+      dampingForce<NX, NT>(tm, tc, tc.damping_force.data());
+    });
   }
 }
 
@@ -240,13 +270,13 @@ Vec3 tetherStrainEnergyParts(const TetherModel& tm, const TetherCache& tc) {
   // contraction (outputs only; allocation allowed here).
   const double l = tc.l, EA = tm.ea;
   VecX r(mi.nt), s(mi.nt);
-  transverse(mi, tc.delta, r, s);
+  transverse<-1, -1>(mi, tc.delta.data(), r, s);
   const VecX px = tc.delta.head(mi.nx);
   double e2 = px.dot(mi.a2 * px) / l;
   VecX t3(mi.nx);
   t3.setZero();
-  contractA3x(mi, r, mi.nt, r, mi.nt, 1.0, t3.data());
-  contractA3x(mi, s, mi.nt, s, mi.nt, 1.0, t3.data());
+  contractA3x<-1, -1>(mi, r, r, 1.0, t3.data());
+  contractA3x<-1, -1>(mi, s, s, 1.0, t3.data());
   const double e3 = px.dot(t3) / (l * l);
   VecX q(mi.nt);
   q.setZero();
@@ -292,7 +322,7 @@ double tetherDissipation(const TetherModel& tm, const TetherCache& tc) {
   TetherCache copy = tc;
   if (tm.tension_only) return dampingTensionOnly(tm, copy, nullptr);
   VecX q(tm.modal().nf());
-  dampingForce(tm, copy, q);
+  dampingForce<-1, -1>(tm, copy, q.data());
   return -0.5 * q.dot(tc.deltadot);  // W is quadratic in deltadot: Q_d . deltadot = -2 W
 }
 
