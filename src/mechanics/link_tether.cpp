@@ -34,6 +34,18 @@ void materialLengthField(const ModalIntegrals& mi, const TetherCache& tc, Mat3X&
 
 namespace {
 
+// int g b^T dxi = Cg (G Cb^T) for a field b with GBt = G Cb^T, over g's nonzero coefficients
+// alone (B_xi and U_j in x, V_j in y and z: positionFields).
+template <class FieldT, class GramFieldT>
+Mat3 positionOuter(const ModalLayout& L, const FieldT& Cg, const GramFieldT& GBt) {
+  Mat3 X = Mat3::Zero();
+  X.row(0) = Cg(0, ModalLayout::kXi) * GBt.row(ModalLayout::kXi);
+  for (int j = 0; j < L.nx; ++j) X.row(0) += Cg(0, L.u(j)) * GBt.row(L.u(j));
+  for (int j = 0; j < L.ny; ++j) X.row(1) += Cg(1, L.v(j)) * GBt.row(L.v(j));
+  for (int j = 0; j < L.nz; ++j) X.row(2) += Cg(2, L.v(j)) * GBt.row(L.v(j));
+  return X;
+}
+
 template <int NX, int NT>
 void positionFields(const TetherModel& tm, const double* pos, LinkKinematics& kin,
                     TetherCache& tc) {
@@ -59,12 +71,31 @@ void positionFields(const TetherModel& tm, const double* pos, LinkKinematics& ki
   }
   for (int j = 0; j < L.ny; ++j) Cg(1, L.v(j)) = tc.delta[L.modeY(j)];
   for (int j = 0; j < L.nz; ++j) Cg(2, L.v(j)) = tc.delta[L.modeZ(j)];
+  // g's coefficients are nonzero on B_xi and U_j (x) and on V_j (y, z) alone: G Cg^T, the first
+  // and the second moment from those columns and rows (not full products over the basis).
+  const typename Shape::Gram G(mi.gram.data(), nb, nb);
+  const typename Shape::Basis mean(mi.mean.data(), nb);
   typename Shape::GramField GCgT(tc.GCgT.data(), nb, 3);
-  gramProduct(typename Shape::Gram(mi.gram.data(), nb, nb), Cg, GCgT);
+  GCgT.col(0) = tc.l * G.col(ModalLayout::kXi);
+  GCgT.col(1).setZero();
+  GCgT.col(2).setZero();
+  Vec3 g_mean(tc.l * mean[ModalLayout::kXi], 0.0, 0.0);  // int g dxi
+  for (int j = 0; j < L.nx; ++j) {
+    GCgT.col(0) += Cg(0, L.u(j)) * G.col(L.u(j));
+    g_mean.x() += Cg(0, L.u(j)) * mean[L.u(j)];
+  }
+  for (int j = 0; j < L.ny; ++j) {
+    GCgT.col(1) += Cg(1, L.v(j)) * G.col(L.v(j));
+    g_mean.y() += Cg(1, L.v(j)) * mean[L.v(j)];
+  }
+  for (int j = 0; j < L.nz; ++j) {
+    GCgT.col(2) += Cg(2, L.v(j)) * G.col(L.v(j));
+    g_mean.z() += Cg(2, L.v(j)) * mean[L.v(j)];
+  }
   kin.m = tm.density * tc.l;
   kin.mdot = tm.density * tc.ldot;
-  kin.S_B.noalias() = kin.m * (Cg * typename Shape::Basis(mi.mean.data(), nb));
-  kin.Pi_B.noalias() = kin.m * fieldOuter(Cg, GCgT);
+  kin.S_B = kin.m * g_mean;
+  kin.Pi_B = kin.m * positionOuter(L, Cg, GCgT);
   kin.J_B = kin.Pi_B.trace() * Mat3::Identity() - kin.Pi_B;
   // Tip: V_j(1) = 0, so only the longitudinal modes move it.
   kin.p_B << tc.l + tip_stretch, 0.0, 0.0;
@@ -85,7 +116,8 @@ void velocityFields(const TetherModel& tm, const double* rates, LinkKinematics& 
   tc.omegadot_bias_B << -cb * tc.alphadot * tc.betadot, 0.0, -sb * tc.alphadot * tc.betadot;
   const double l = tc.l, ld = tc.ldot, ldd = tc.lddot;
   const double rl = ld / l, rl2 = rl * rl, al = ldd / l;
-  // gdot = ldot s + Phi deltadot, s = i + (1 - xi) Phi' delta / l (material derivative).
+  // gdot = ldot s + Phi deltadot, s = i + (1 - xi) Phi' delta / l (material derivative): on
+  // B_1, U_j, (1-xi) U_j', V_j and (1-xi) V_j' alone (forceField takes those columns only).
   typename Shape::Field Cgd(tc.Cgd.data(), 3, nb), Cgdd(tc.Cgdd.data(), 3, nb);
   Cgd.setZero();
   Cgdd.setZero();
@@ -182,16 +214,28 @@ Vec3 forceField(const TetherModel& tm, double mu, const LinkKinematics& kin, Tet
   const Mat3 K_inertial = skew(tc.omegadot_bias_B) + Wx * Wx;
   const Mat3 K = -(K_inertial + gravity_gradient);
   const Mat3 W2 = -2.0 * Wx;
-  Cf.noalias() = K.lazyProduct(Cg);
-  Cf.noalias() += W2.lazyProduct(Cgd);
-  Cf -= Cgdd;
+  // Cf = K Cg + W2 Cgd - Cgdd, column by column where g and gdot have coefficients: g on B_xi,
+  // U_j and V_j; gdot (velocityFields) on B_1, U_j, (1-xi) U_j', V_j and (1-xi) V_j'.
+  const ModalLayout L = Shape::layout(mi);
+  Cf = -Cgdd;
+  Cf.col(ModalLayout::kXi).noalias() += K * Cg.col(ModalLayout::kXi);
+  Cf.col(ModalLayout::kOne).noalias() += W2 * Cgd.col(ModalLayout::kOne);
+  auto both = [&](int b) { Cf.col(b).noalias() += K * Cg.col(b) + W2 * Cgd.col(b); };
+  for (int j = 0; j < L.nx; ++j) {
+    both(L.u(j));
+    Cf.col(L.ud(j)).noalias() += W2 * Cgd.col(L.ud(j));
+  }
+  for (int j = 0; j < L.nt; ++j) {
+    both(L.v(j));
+    Cf.col(L.vd(j)).noalias() += W2 * Cgd.col(L.vd(j));
+  }
   // -int a_b dxi (for the Ddot equation): the mean of the inertial part alone.
   const Vec3 inertial_mean = Cf * mean + gravity_gradient * (kin.S_B / m);  // S = m int g
   const Vec3 dist_B = T.transpose() * loads.distributed / tm.density;       // uniform load per mass
   Cf.col(ModalLayout::kOne) += dist_B - field.gradient;
   gramProduct(typename Shape::Gram(mi.gram.data(), nb, nb), Cf, GCfT);
   tc.force_field_lddot = tc.lddot;
-  const Mat3 X = fieldOuter(Cg, GCfT);  // int g f^T dxi
+  const Mat3 X = positionOuter(L, Cg, GCfT);  // int g f^T dxi
   *gxf = crossOfOuter(X);
   return inertial_mean;
 }

@@ -55,6 +55,18 @@ inline Vec3 crossOfOuter(const Mat3& X) {
 /// the arithmetic at 3 columns. Any Eigen matrices or maps (fixed sizes unroll, tether_shape.hpp).
 template <class GramT, class FieldT, class OutT>
 inline void gramProduct(const GramT& G, const FieldT& C, OutT&& out) {
+  constexpr int NB = GramT::RowsAtCompileTime;
+  if constexpr (NB != Eigen::Dynamic) {
+    // Fixed size: accumulated in a local (in registers: it cannot alias G, C or out).
+    Eigen::Matrix<double, NB, 3> acc = Eigen::Matrix<double, NB, 3>::Zero();
+    for (int b = 0; b < NB; ++b) {
+      acc.col(0) += C(0, b) * G.col(b);
+      acc.col(1) += C(1, b) * G.col(b);
+      acc.col(2) += C(2, b) * G.col(b);
+    }
+    out = acc;
+    return;
+  }
   const int nb = static_cast<int>(G.rows());
   double* o0 = out.col(0).data();
   double* o1 = out.col(1).data();
