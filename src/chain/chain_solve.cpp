@@ -72,14 +72,26 @@ void solveLinkFixed(LinkCache& c) {
   X2.template middleCols<3>(3) = B.template rightCols<NQ>().transpose();
   X2.col(6) = h.template tail<NQ>();
   X2.col(7) = extra.template tail<NQ>();
-  X2.noalias() -= inv_m * C.transpose().lazyProduct(R1);
+  // The products below go row by row over the 8-wide rows (whole vector registers): a
+  // coefficient-based product of these row-major blocks would take strided columns.
+  for (int i = 0; i < NQ; ++i)  // X2 -= C^T R1 / m
+    for (int r = 0; r < 3; ++r) X2.row(i) -= (inv_m * C(r, i)) * R1.row(r);
   factor.template solveInPlace<8>(X2.data());
   Eigen::Map<Eigen::Matrix<double, NV, 8, Eigen::RowMajor>> X(c.solved.data());
-  X.template topRows<3>() = inv_m * (R1 - C.lazyProduct(X2));
+  for (int r = 0; r < 3; ++r) {  // X1 = (R1 - C X2) / m
+    Eigen::Matrix<double, 1, 8> row = R1.row(r);
+    for (int i = 0; i < NQ; ++i) row -= C(r, i) * X2.row(i);
+    X.row(r) = inv_m * row;
+  }
   X.template bottomRows<NQ>() = X2;
-  // (Coefficient-based products throughout: at these compile-time sizes Eigen would otherwise
-  // choose its blocked GEMM once the dimensions sum past 20.)
-  storeSweepProducts(c, B.lazyProduct(X.template middleCols<4>(3)));
+  // B [Z, u] over the rows of X (columns 3-6).
+  Eigen::Matrix<double, 3, 4> BZu;
+  for (int r = 0; r < 3; ++r) {
+    Eigen::Matrix<double, 1, 4> row = Eigen::Matrix<double, 1, 4>::Zero();
+    for (int i = 0; i < NV; ++i) row += B(r, i) * X.row(i).template segment<4>(3);
+    BZu.row(r) = row;
+  }
+  storeSweepProducts(c, BZu);
 }
 
 void solveLinkDynamic(LinkCache& c) {

@@ -35,27 +35,32 @@ struct SmallCholesky {
     return true;
   }
 
-  /// Solves M X = B in place, X = B being N x R and row-major (x[i * R + r]).
+  /// Solves M X = B in place, X = B being N x R and row-major (x[i * R + r]). The work is done
+  /// on a local copy: x could alias the factor as far as the compiler knows, which would keep
+  /// every update scalar (a reload of the factor after each store).
   template <int R>
   void solveInPlace(double* x) const {
+    double w[N][R];
+    for (int i = 0; i < N; ++i)
+      for (int r = 0; r < R; ++r) w[i][r] = x[i * R + r];
     for (int i = 0; i < N; ++i) {  // L W = B
-      double* xi = x + i * R;
       for (int k = 0; k < i; ++k) {
         const double lik = L[i][k];
-        const double* xk = x + k * R;
-        for (int r = 0; r < R; ++r) xi[r] -= lik * xk[r];
+        for (int r = 0; r < R; ++r) w[i][r] -= lik * w[k][r];
       }
-      for (int r = 0; r < R; ++r) xi[r] *= inv_diag[i];
+      const double d = inv_diag[i];
+      for (int r = 0; r < R; ++r) w[i][r] *= d;
     }
     for (int i = N - 1; i >= 0; --i) {  // L^T X = W
-      double* xi = x + i * R;
       for (int k = i + 1; k < N; ++k) {
         const double lki = L[k][i];
-        const double* xk = x + k * R;
-        for (int r = 0; r < R; ++r) xi[r] -= lki * xk[r];
+        for (int r = 0; r < R; ++r) w[i][r] -= lki * w[k][r];
       }
-      for (int r = 0; r < R; ++r) xi[r] *= inv_diag[i];
+      const double d = inv_diag[i];
+      for (int r = 0; r < R; ++r) w[i][r] *= d;
     }
+    for (int i = 0; i < N; ++i)
+      for (int r = 0; r < R; ++r) x[i * R + r] = w[i][r];
   }
 };
 

@@ -72,21 +72,22 @@ ZonalField zonalField(const EnvironmentModel& env, const Vec3& pole, const Vec3&
 // -mu int dm/|D + x| to second order in |x|/D, with S = int x dm and Pi = int x x^T dm.
 BodyGravity bodyGravity(double mu, double m, const Vec3& S_B, const Mat3& Pi_B, const Mat3& T,
                         const Vec3& D) {
-  const Vec3 S = T * S_B;
-  const Mat3 Pi = T * Pi_B * T.transpose();
+  // Every term in body axes (d = T^T D: V is invariant, and grad_D V = T grad_d V), so that
+  // neither S nor Pi is turned into P.
+  const Vec3 d_B = T.transpose() * D;
   const double d2 = D.squaredNorm(), d = std::sqrt(d2);
   const double id3 = 1.0 / (d2 * d), id5 = id3 / d2, id7 = id5 / d2;
-  const double DS = D.dot(S), trPi = Pi.trace();
-  const Vec3 PiD = Pi * D;
-  const double DPiD = D.dot(PiD);
+  const double DS = d_B.dot(S_B), trPi = Pi_B.trace();
+  const Vec3 PiD_B = Pi_B * d_B;
+  const double DPiD = d_B.dot(PiD_B);
   BodyGravity g;
   g.potential = -mu * m / d + mu * DS * id3 + 0.5 * mu * trPi * id3 - 1.5 * mu * DPiD * id5;
-  const Vec3 grad = mu * m * id3 * D + mu * id3 * S - 3.0 * mu * DS * id5 * D -
-                    1.5 * mu * trPi * id5 * D - 3.0 * mu * id5 * PiD + 7.5 * mu * DPiD * id7 * D;
-  g.force = -grad;
+  const Vec3 grad_B =
+      (mu * m * id3 - 3.0 * mu * DS * id5 - 1.5 * mu * trPi * id5 + 7.5 * mu * DPiD * id7) * d_B +
+      mu * id3 * S_B - 3.0 * mu * id5 * PiD_B;
+  g.force = -(T * grad_B);
   // The torque's terms are all small: body axes.
-  const Vec3 d_B = T.transpose() * D;
-  g.torque_B = -mu * id3 * S_B.cross(d_B) + 3.0 * mu * id5 * (Pi_B * d_B).cross(d_B);
+  g.torque_B = -mu * id3 * S_B.cross(d_B) + 3.0 * mu * id5 * PiD_B.cross(d_B);
   return g;
 }
 
