@@ -178,7 +178,11 @@ void linkPositions(const Model& model, Workspace& ws, int k, const double* y) {
   }
   c.D = ws.orbit_state.r + c.D_rel;
   if (lm.isTether()) {
-    const ProfileSample ls = tetherLength(lm, t, y, ws.side);
+    // A tether's deployer is the link before it (attachDeployers), which sampled the length in
+    // this pass already.
+    const bool deployed = k > 0 && model.links[k - 1].rigid.deploys_tether == k;
+    const ProfileSample ls =
+        deployed ? ws.links[k - 1].deployed_length : tetherLength(lm, t, y, ws.side);
     c.tether.l = ls.value;
     c.tether.ldot = ls.rate;
     c.tether.lddot = ls.accel;
@@ -190,9 +194,9 @@ void linkPositions(const Model& model, Workspace& ws, int k, const double* y) {
     const RigidModel& rm = lm.rigid;
     const TetherModel* deployed =
         rm.deploys_tether >= 0 ? &model.links[rm.deploys_tether].tether : nullptr;
-    const ProfileSample deployed_length =
+    c.deployed_length =
         deployed ? tetherLength(model.links[rm.deploys_tether], t, y, ws.side) : ProfileSample{};
-    static_cast<MassProperties&>(c) = rigidMassProperties(rm, deployed, deployed_length);
+    static_cast<MassProperties&>(c) = rigidMassProperties(rm, deployed, c.deployed_length);
     if (k + 1 < n) {
       // Attachment of the next link on this body, eq. (26) d_{k+1}(t), body axes.
       attachmentAt(model.links[k + 1], t, y, ws.side, c.p_B, c.pdot_B, c.pddot_presc_B);

@@ -39,6 +39,7 @@ struct JointSolve {
 struct LinkCache : LinkKinematics, LinkTerms, JointSolve {
   TetherCache tether;
   Vec3 offset_command_B = Vec3::Zero();  // [m] a controlled attachment's d_cmd (parent's axes)
+  ProfileSample deployed_length;         // a deployer: its tether's length sample (positions)
   LinkEnvironment environment;           // what the environment's forces left (theory.md 11.3)
 };
 

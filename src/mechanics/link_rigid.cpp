@@ -1,6 +1,7 @@
 // Rigid link: eqs. (13)-(14) specialised to a rigid body, with quasi-velocities.
 // Velocity v = (Ddot [P], omega [body]); K = 1/2 m |Ddot|^2 + Ddot.T(omega x S) + 1/2 omega.J omega
 // with S and J about the frame origin (the joint). See docs/theory.md, section "Rigid links".
+#include <cassert>
 #include <cmath>
 
 #include "gravity.hpp"
@@ -34,26 +35,29 @@ MassProperties rigidMassProperties(const RigidModel& rm, const TetherModel* depl
 void rigidLinkTerms(double mu, const LinkKinematics& kin, const LinkLoads& loads, LinkTerms& out) {
   const Mat3& T = kin.T;
   const Vec3& w = kin.omega_B;
+  // A rigid link's velocity has 6 entries: views of fixed size on the terms' storage.
+  assert(out.M.rows() == 6 && out.M.cols() == 6 && out.h.size() == 6 && out.B.cols() == 6);
+  Eigen::Map<Eigen::Matrix<double, 6, 6>> M(out.M.data());
+  Eigen::Map<Eigen::Matrix<double, 6, 1>> h(out.h.data());
+  Eigen::Map<Eigen::Matrix<double, 3, 6>> B(out.B.data());
   // Mass matrix.
-  out.M.setZero();
-  out.M.topLeftCorner<3, 3>() = kin.m * Mat3::Identity();
+  M.topLeftCorner<3, 3>() = kin.m * Mat3::Identity();
   const Mat3 TSx = T * skew(kin.S_B);
-  out.M.block<3, 3>(0, 3) = -TSx;
-  out.M.block<3, 3>(3, 0) = -TSx.transpose();
-  out.M.block<3, 3>(3, 3) = kin.J_B;
+  M.block<3, 3>(0, 3) = -TSx;
+  M.block<3, 3>(3, 0) = -TSx.transpose();
+  M.block<3, 3>(3, 3) = kin.J_B;
   // Gravity, eq. (17) (T 9): force on the origin (P) and torque about it (body axes).
   const BodyGravity g = bodyGravity(mu, kin.m, kin.S_B, kin.Pi_B, T, kin.D);
   const Vec3& Fg = g.force;
   // Generalized forces minus velocity terms (Lagrange with time-varying m, S, J).
   const Vec3 v_B = T.transpose() * kin.Ddot;
-  out.h.head<3>() = Fg + loads.force - T * (w.cross(w.cross(kin.S_B)) + w.cross(kin.Sdot_B)) -
-                    kin.mdot * kin.Ddot;
-  out.h.segment<3>(3) = g.torque_B + loads.torque_B +
-                        loads.point_B.cross(T.transpose() * loads.force) - w.cross(kin.J_B * w) -
-                        kin.Jdot_B * w - kin.Sdot_B.cross(v_B);
+  h.head<3>() = Fg + loads.force - T * (w.cross(w.cross(kin.S_B)) + w.cross(kin.Sdot_B)) -
+                kin.mdot * kin.Ddot;
+  h.segment<3>(3) = g.torque_B + loads.torque_B + loads.point_B.cross(T.transpose() * loads.force) -
+                    w.cross(kin.J_B * w) - kin.Jdot_B * w - kin.Sdot_B.cross(v_B);
   // Next joint: velocity of the attachment point = Ddot + T (omega x p) + T pdot.
-  out.B.leftCols<3>().setIdentity();
-  out.B.rightCols<3>() = -T * skew(kin.p_B);
+  B.leftCols<3>().setIdentity();
+  B.rightCols<3>() = -T * skew(kin.p_B);
 }
 
 }  // namespace tethys::detail

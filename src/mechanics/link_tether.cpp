@@ -233,7 +233,13 @@ Vec3 forceField(const TetherModel& tm, double mu, const LinkKinematics& kin, Tet
   const Vec3 inertial_mean = Cf * mean + gravity_gradient * (kin.S_B / m);  // S = m int g
   const Vec3 dist_B = T.transpose() * loads.distributed / tm.density;       // uniform load per mass
   Cf.col(ModalLayout::kOne) += dist_B - field.gradient;
-  gramProduct(typename Shape::Gram(mi.gram.data(), nb, nb), Cf, GCfT);
+  // G Cf^T on the rows that are read (int g f^T dxi and the modal forces take the rows of g's
+  // coefficients, B_xi, U_j and V_j), G being symmetric: row b is Cf G_b.
+  const typename Shape::Gram G(mi.gram.data(), nb, nb);
+  auto gramRow = [&](int b) { GCfT.row(b).noalias() = (Cf * G.col(b)).transpose(); };
+  gramRow(ModalLayout::kXi);
+  for (int j = 0; j < L.nx; ++j) gramRow(L.u(j));
+  for (int j = 0; j < L.nt; ++j) gramRow(L.v(j));
   tc.force_field_lddot = tc.lddot;
   const Mat3 X = positionOuter(L, Cg, GCfT);  // int g f^T dxi
   *gxf = crossOfOuter(X);
