@@ -64,19 +64,21 @@ void solveLinkFixed(LinkCache& c) {
     c.BZ.setConstant(kNaN);
     return;
   }
+  // Both link types have B = [I, B_q] (the next joint moves with Ddot: rigidLinkTerms,
+  // tipJointJacobian) and A = [I, 0], so the Ddot rows of [A^T, B^T, h, 0] are [I, I, h_1, e_1]
+  // and R2 - C^T R1 / m is [-C^T / m, B_q^T - C^T / m, h_2 - C^T h_1 / m, e_2 - C^T e_1 / m].
+  assert(!B.allFinite() || (Mat3(B.template leftCols<3>()) - Mat3::Identity()).isZero(0.0));
   Rows3 R1;  // rows of [A^T, B^T, h, 0] for Ddot
-  R1 << Mat3::Identity(), B.template leftCols<3>().transpose(), h.template head<3>(),
-      extra.template head<3>();
+  R1 << Mat3::Identity(), Mat3::Identity(), h.template head<3>(), extra.template head<3>();
+  const Eigen::Matrix<double, NQ, 3> Ct_m = inv_m * C.transpose();
   RowsQ X2;  // rows for the other coordinates, then the solution there
-  X2.template leftCols<3>().setZero();
-  X2.template middleCols<3>(3) = B.template rightCols<NQ>().transpose();
-  X2.col(6) = h.template tail<NQ>();
-  X2.col(7) = extra.template tail<NQ>();
+  X2.template leftCols<3>() = -Ct_m;
+  X2.template middleCols<3>(3) = B.template rightCols<NQ>().transpose() - Ct_m;
+  X2.col(6) = h.template tail<NQ>() - Ct_m * h.template head<3>();
+  X2.col(7) = extra.template tail<NQ>() - Ct_m * extra.template head<3>();
+  factor.template solveInPlace<8>(X2.data());
   // The products below go row by row over the 8-wide rows (whole vector registers): a
   // coefficient-based product of these row-major blocks would take strided columns.
-  for (int i = 0; i < NQ; ++i)  // X2 -= C^T R1 / m
-    for (int r = 0; r < 3; ++r) X2.row(i) -= (inv_m * C(r, i)) * R1.row(r);
-  factor.template solveInPlace<8>(X2.data());
   Eigen::Map<Eigen::Matrix<double, NV, 8, Eigen::RowMajor>> X(c.solved.data());
   for (int r = 0; r < 3; ++r) {  // X1 = (R1 - C X2) / m
     Eigen::Matrix<double, 1, 8> row = R1.row(r);
@@ -84,11 +86,11 @@ void solveLinkFixed(LinkCache& c) {
     X.row(r) = inv_m * row;
   }
   X.template bottomRows<NQ>() = X2;
-  // B [Z, u] over the rows of X (columns 3-6).
+  // B [Z, u] = [Z, u]_1 + B_q [Z, u]_2 (columns 3-6 of X).
   Eigen::Matrix<double, 3, 4> BZu;
   for (int r = 0; r < 3; ++r) {
-    Eigen::Matrix<double, 1, 4> row = Eigen::Matrix<double, 1, 4>::Zero();
-    for (int i = 0; i < NV; ++i) row += B(r, i) * X.row(i).template segment<4>(3);
+    Eigen::Matrix<double, 1, 4> row = X.row(r).template segment<4>(3);
+    for (int i = 0; i < NQ; ++i) row += B(r, 3 + i) * X2.row(i).template segment<4>(3);
     BZu.row(r) = row;
   }
   storeSweepProducts(c, BZu);

@@ -1,10 +1,18 @@
 // Regression runs of every shipped scenario (first 300 s of simulated time) against stored
 // answers in tests/regression/<scenario>.json: every output column at t = 100, 200, 300 s within
-// 1e-4 of the column's scale (plus 1e-9 absolute), and the integrator's step count within 20 %.
-// Why 1e-4: builds that differ only in rounding (reordered arithmetic, -O1 against -O3, FMA)
-// take different adaptive step sequences, and after 300 s at rtol 1e-9 their outputs differ by
-// up to 5e-6 of a column's scale (measured: OEDIPUS angmom_dev_y, 70.96936 vs 70.96971), while a
-// change of the physics moves them by far more.
+// 1e-4 of the column's scale plus 1e-9 absolute plus twice the run's own integration error, and
+// the integrator's step count within 20 %.
+// Why: builds that differ only in rounding (reordered arithmetic, -O1 against -O3, FMA) take
+// different adaptive step sequences, and their outputs differ by about the integration error at
+// the scenario's tolerance. For most columns that is below 1e-4 of the column's scale (after
+// 300 s at rtol 1e-9: up to 5e-6, OEDIPUS angmom_dev_y, 70.96936 vs 70.96971). For a column
+// whose whole signal is near the absolute tolerance it is not: the controlled retrieval's
+// subsatellite.roll_deg (3e-5 deg at most) is off by 8e-8 to 9e-8 deg at t = 300 s at its
+// rtol = atol = 1e-9 against runs at 1e-11 and 1e-12, and two rounding variants of the same code
+// differed by 7.6e-9 and 1.5e-8 deg, above 1e-4 of that scale (3e-9). So each row's bound also
+// takes the integration error of the run, estimated as the difference between the run and the
+// same run at tolerances 100 times tighter: a change of the physics larger than the integration
+// error still fails.
 // The stored answers were produced by this test itself with TETHYS_UPDATE_REGRESSION=1 on the
 // Release build (see tests/regression/README.md); regenerate them only for an intended change
 // of the physics or the integrator, and say why in the commit.
@@ -28,10 +36,13 @@ namespace {
 constexpr double kDuration = 300.0;  // [s]
 const std::vector<double> kTimes = {100.0, 200.0, 300.0};
 
-nlohmann::json runScenario(const std::string& name) {
+// tolerance_scale multiplies the scenario's rtol and atol.
+nlohmann::json runScenario(const std::string& name, double tolerance_scale = 1.0) {
   const fs::path file = fs::path(TETHYS_SOURCE_DIR) / "scenarios" / (name + ".yaml");
-  const LoadedScenario sc = loadScenario(
+  LoadedScenario sc = loadScenario(
       file.string(), {"simulation.duration_s=300", "simulation.output_interval_s=100"});
+  sc.spec.simulation.rtol *= tolerance_scale;
+  sc.spec.simulation.atol *= tolerance_scale;
   const Model model = compileScenario(sc);
   const OutputTable table(model);
   Workspace ws(model);
@@ -72,13 +83,17 @@ TEST_P(Regression, MatchesStoredAnswer) {
   const double steps = now["steps"].get<double>(), ref_steps = ref["steps"].get<double>();
   EXPECT_NEAR(steps / ref_steps, 1.0, 0.2) << "steps " << steps << " vs stored " << ref_steps;
   ASSERT_EQ(now["rows"].size(), ref["rows"].size());
+  const nlohmann::json tight = runScenario(name, 1e-2);  // the integration error's estimate
+  ASSERT_TRUE(tight["ok"].get<bool>());
+  ASSERT_EQ(tight["rows"].size(), ref["rows"].size());
   for (const auto& [col, _] : ref["rows"][0].items()) {
     double scale = 0.0;
     for (const auto& r : ref["rows"]) scale = std::max(scale, std::abs(r[col].get<double>()));
     for (size_t i = 0; i < ref["rows"].size(); ++i) {
       ASSERT_TRUE(now["rows"][i].contains(col)) << col;
       const double a = now["rows"][i][col].get<double>(), b = ref["rows"][i][col].get<double>();
-      EXPECT_LE(std::abs(a - b), 1e-4 * scale + 1e-9)
+      const double integration_error = std::abs(a - tight["rows"][i][col].get<double>());
+      EXPECT_LE(std::abs(a - b), 1e-4 * scale + 1e-9 + 2.0 * integration_error)
           << name << " " << col << " at t = " << kTimes[i] << ": " << a << " vs stored " << b;
     }
   }
