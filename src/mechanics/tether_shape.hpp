@@ -36,6 +36,21 @@ struct TetherShape {
   using LinkMatrix = Eigen::Map<Eigen::Matrix<double, NV, NV>>;  // nv x nv
   using LinkVector = Eigen::Map<Eigen::Matrix<double, NV, 1>>;
   using JointJacobian = Eigen::Map<Eigen::Matrix<double, 3, NV>>;
+
+  /// Scratch over the transverse shapes (nt, nt x nt): a local with fixed sizes (in registers,
+  /// unaliased), a view of the cache's storage otherwise.
+  static auto transverseScratch(VecX& storage) {
+    if constexpr (kFixed)
+      return Eigen::Matrix<double, NT, 1>();
+    else
+      return Transverse(storage.data(), storage.size());
+  }
+  static auto transverseSquareScratch(MatX& storage) {
+    if constexpr (kFixed)
+      return Eigen::Matrix<double, NT, NT>();
+    else
+      return TransverseSquare(storage.data(), storage.rows(), storage.cols());
+  }
 };
 
 /// Calls f.template operator()<NX, NT>() with the fixed sizes of one mode per direction when the

@@ -129,17 +129,19 @@ void quarticGradient(const ModalIntegrals& mi, const double* whole, const V& r, 
   if (degree_dots) dots[1] = dot(u, ox, L.nx) - dots[0];
   if (L.ny + L.nz > 0) pairA4<NX, NT>(mi, r, r2, s, s2, P, Q);
   // The y and z parts: A3 (degree 2) then A4 (degree 3); u's entries there are r and s.
-  for (const auto& [n_dir, o, v] : {std::tuple{L.ny, oy, &r}, std::tuple{L.nz, oz, &s}}) {
-    if (n_dir == 0) continue;
-    contractA3t<NX, NT>(mi, u, *v, n_dir, k[2], o);
+  auto transversePart = [&](int n_dir, double* o, const V& v) {
+    if (n_dir == 0) return;
+    contractA3t<NX, NT>(mi, u, v, n_dir, k[2], o);
     const double cubic = degree_dots ? dot(u + (o - ox), o, n_dir) : 0.0;
-    applyPair(Q, *v, n_dir, k[3], o);
+    applyPair(Q, v, n_dir, k[3], o);
     if (degree_dots) {
       const double all = dot(u + (o - ox), o, n_dir);
       dots[1] += cubic;
       dots[2] += all - cubic;
     }
-  }
+  };
+  transversePart(L.ny, oy, r);
+  transversePart(L.nz, oz, s);
   if (degree_dots) *degree_dots = dots;
 }
 
@@ -148,10 +150,10 @@ template <int NX, int NT>
 void strainGradient(const TetherModel& tm, TetherCache& tc, double* grad) {
   using Shape = TetherShape<NX, NT>;
   const ModalIntegrals& mi = tm.modal();
-  const int nt = Shape::layout(mi).nt;
   const double l = tc.l, EA = tm.ea;
-  typename Shape::Transverse r(tc.work_t1.data(), nt), s(tc.work_t2.data(), nt);
-  typename Shape::TransverseSquare P(tc.work_tt1.data(), nt, nt), Q(tc.work_tt2.data(), nt, nt);
+  auto r = Shape::transverseScratch(tc.work_t1), s = Shape::transverseScratch(tc.work_t2);
+  auto P = Shape::transverseSquareScratch(tc.work_tt1);
+  auto Q = Shape::transverseSquareScratch(tc.work_tt2);
   transverse<NX, NT>(mi, tc.delta.data(), r, s);
   const double k[4] = {EA / l, EA / (2 * l * l), EA / (l * l), EA / (2 * l * l * l)};
   Vec3 dots;
@@ -167,12 +169,12 @@ void dampingForce(const TetherModel& tm, TetherCache& tc, double* q) {
   const ModalLayout L = Shape::layout(mi);
   for (int i = 0; i < L.nf(); ++i) q[i] = 0.0;
   if (tm.damping == 0.0 || L.nf() == 0) return;
-  const int nt = L.nt;
   const double l = tc.l;
   const double c = tm.ea * tm.damping / tetherDampingFrequency(tm, l);
-  typename Shape::Transverse r(tc.work_t1.data(), nt), s(tc.work_t2.data(), nt),
-      rd(tc.work_t3.data(), nt), sd(tc.work_t4.data(), nt);
-  typename Shape::TransverseSquare P(tc.work_tt1.data(), nt, nt), Q(tc.work_tt2.data(), nt, nt);
+  auto r = Shape::transverseScratch(tc.work_t1), s = Shape::transverseScratch(tc.work_t2);
+  auto rd = Shape::transverseScratch(tc.work_t3), sd = Shape::transverseScratch(tc.work_t4);
+  auto P = Shape::transverseSquareScratch(tc.work_tt1);
+  auto Q = Shape::transverseSquareScratch(tc.work_tt2);
   transverse<NX, NT>(mi, tc.delta.data(), r, s);
   transverse<NX, NT>(mi, tc.deltadot.data(), rd, sd);
   const double k[4] = {-c / l, -c / (l * l), -c / (l * l), -c / (l * l * l)};
