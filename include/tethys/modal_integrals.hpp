@@ -78,8 +78,14 @@ struct ModalIntegrals : ModalLayout {
   int numProbes() const { return kProbeIntervals + 1; }
   static double probeXi(int i) { return static_cast<double>(i) / kProbeIntervals; }
   /// Phi'(xi_i) delta: the xi-slope (a, b, c) of the deflection at probe i, delta in modeX/Y/Z
-  /// order.
-  Vec3 probeSlope(int i, const double* delta) const;
+  /// order (inline: the link terms take it at the root in every evaluation).
+  Vec3 probeSlope(int i, const double* delta) const {
+    Vec3 slope = Vec3::Zero();
+    for (int j = 0; j < nx; ++j) slope.x() += probe_ud(i, j) * delta[modeX(j)];
+    for (int j = 0; j < ny; ++j) slope.y() += probe_vd(i, j) * delta[modeY(j)];
+    for (int j = 0; j < nz; ++j) slope.z() += probe_vd(i, j) * delta[modeZ(j)];
+    return slope;
+  }
   /// The same slope at any xi in [0, 1], from the shape functions (outputs, not the hot path).
   Vec3 slopeAt(double xi, const double* delta) const;
   /// The basis functions B_b(xi) (nb, in the order of the basis indices below): a field with

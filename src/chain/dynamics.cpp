@@ -196,7 +196,7 @@ void linkPositions(const Model& model, Workspace& ws, int k, const double* y) {
         rm.deploys_tether >= 0 ? &model.links[rm.deploys_tether].tether : nullptr;
     c.deployed_length =
         deployed ? tetherLength(model.links[rm.deploys_tether], t, y, ws.side) : ProfileSample{};
-    static_cast<MassProperties&>(c) = rigidMassProperties(rm, deployed, c.deployed_length);
+    rigidMassProperties(rm, deployed, c.deployed_length, c);
     if (k + 1 < n) {
       // Attachment of the next link on this body, eq. (26) d_{k+1}(t), body axes.
       attachmentAt(model.links[k + 1], t, y, ws.side, c.p_B, c.pdot_B, c.pddot_presc_B);

@@ -9,12 +9,14 @@
 
 namespace tethys::detail {
 
-MassProperties rigidMassProperties(const RigidModel& rm, const TetherModel* deployed,
-                                   const ProfileSample& deployed_length) {
-  MassProperties c;
+void rigidMassProperties(const RigidModel& rm, const TetherModel* deployed,
+                         const ProfileSample& deployed_length, MassProperties& c) {
   c.m = rm.mass;
   c.S_B = rm.first_moment_B;
   c.J_B = rm.inertia_origin_B;
+  c.mdot = 0.0;
+  c.Sdot_B.setZero();
+  c.Jdot_B.setZero();
   if (deployed) {
     // The stowed tether is a point mass at the deployer: m(t) = m(0) - rho (l(t) - l(0)).
     const double dm = -deployed->density * (deployed_length.value - deployed->length0);
@@ -29,7 +31,6 @@ MassProperties rigidMassProperties(const RigidModel& rm, const TetherModel* depl
     c.Jdot_B = dmdot * Jp;
   }
   c.Pi_B = 0.5 * c.J_B.trace() * Mat3::Identity() - c.J_B;
-  return c;
 }
 
 void rigidLinkTerms(double mu, const LinkKinematics& kin, const LinkLoads& loads, LinkTerms& out) {

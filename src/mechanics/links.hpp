@@ -9,8 +9,8 @@ namespace tethys::detail {
 // Rigid link: mass properties at t (a deployer carries the stowed tether of the tether it pays
 // out, `deployed`, whose length is sampled at t), and the link terms in (Ddot [P], omega [body])
 // with B of the next joint.
-MassProperties rigidMassProperties(const RigidModel& rm, const TetherModel* deployed,
-                                   const ProfileSample& deployed_length);
+void rigidMassProperties(const RigidModel& rm, const TetherModel* deployed,
+                         const ProfileSample& deployed_length, MassProperties& out);
 void rigidLinkTerms(double mu, const LinkKinematics& kin, const LinkLoads& loads, LinkTerms& out);
 
 /// Quaternion kinematics qdot = 1/2 q (x) (0, omega_B), q = (w, x, y, z) body -> P, omega_B

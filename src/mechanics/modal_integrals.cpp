@@ -180,12 +180,4 @@ Vec3 ModalIntegrals::slopeAt(double xi, const double* delta) const {
   return slope;
 }
 
-Vec3 ModalIntegrals::probeSlope(int i, const double* delta) const {
-  Vec3 slope = Vec3::Zero();
-  for (int j = 0; j < nx; ++j) slope.x() += probe_ud(i, j) * delta[modeX(j)];
-  for (int j = 0; j < ny; ++j) slope.y() += probe_vd(i, j) * delta[modeY(j)];
-  for (int j = 0; j < nz; ++j) slope.z() += probe_vd(i, j) * delta[modeZ(j)];
-  return slope;
-}
-
 }  // namespace tethys
