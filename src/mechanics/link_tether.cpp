@@ -262,30 +262,24 @@ void tetherMassMatrix(const ModalIntegrals& mi, const LinkKinematics& kin, const
   M.template topLeftCorner<3, 3>() = m * Mat3::Identity();
   M.template block<3, 2>(0, 3).noalias() = -T * skew(kin.S_B) * tc.E;
   M.template block<2, 2>(3, 3).noalias() = tc.E.transpose() * kin.J_B * tc.E;
-  for (int j = 0; j < L.nx; ++j) {
-    const int col = kTetherModalVelocity + L.modeX(j);
-    const Vec3 gU = GCgT.row(L.u(j)).transpose();  // int g U_j dxi
-    M.template block<3, 1>(0, col) = m * mi.mean[L.u(j)] * T.col(0);
-    M.template block<2, 1>(3, col) = m * tc.E.transpose() * Vec3(0.0, gU.z(), -gU.y());
-    for (int i = 0; i < L.nx; ++i)
-      M(kTetherModalVelocity + L.modeX(i), col) = m * G(L.u(i), L.u(j));
-  }
-  for (int j = 0; j < L.ny; ++j) {
-    const int col = kTetherModalVelocity + L.modeY(j);
-    const Vec3 gV = GCgT.row(L.v(j)).transpose();
-    M.template block<3, 1>(0, col) = m * mi.mean[L.v(j)] * T.col(1);
-    M.template block<2, 1>(3, col) = m * tc.E.transpose() * Vec3(-gV.z(), 0.0, gV.x());
-    for (int i = 0; i < L.ny; ++i)
-      M(kTetherModalVelocity + L.modeY(i), col) = m * G(L.v(i), L.v(j));
-  }
-  for (int j = 0; j < L.nz; ++j) {
-    const int col = kTetherModalVelocity + L.modeZ(j);
-    const Vec3 gV = GCgT.row(L.v(j)).transpose();
-    M.template block<3, 1>(0, col) = m * mi.mean[L.v(j)] * T.col(2);
-    M.template block<2, 1>(3, col) = m * tc.E.transpose() * Vec3(gV.y(), -gV.x(), 0.0);
-    for (int i = 0; i < L.nz; ++i)
-      M(kTetherModalVelocity + L.modeZ(i), col) = m * G(L.v(i), L.v(j));
-  }
+  // Direction d's modes Phi_j = e_d B_j: their columns couple to Ddot through m T e_d int B_j and
+  // to the angles through m E^T int g x e_d B_j (int g B_j is the row B_j of G Cg^T).
+  auto modalColumns = [&](int count, int d, auto basis, auto mode) {
+    for (int j = 0; j < count; ++j) {
+      const int col = kTetherModalVelocity + mode(j);
+      const Vec3 gB = GCgT.row(basis(j)).transpose();
+      M.template block<3, 1>(0, col) = m * mi.mean[basis(j)] * T.col(d);
+      M.template block<2, 1>(3, col) = m * tc.E.transpose() * gB.cross(Vec3::Unit(d));
+      for (int i = 0; i < count; ++i)
+        M(kTetherModalVelocity + mode(i), col) = m * G(basis(i), basis(j));
+    }
+  };
+  modalColumns(
+      L.nx, 0, [&](int j) { return L.u(j); }, [&](int j) { return L.modeX(j); });
+  modalColumns(
+      L.ny, 1, [&](int j) { return L.v(j); }, [&](int j) { return L.modeY(j); });
+  modalColumns(
+      L.nz, 2, [&](int j) { return L.v(j); }, [&](int j) { return L.modeZ(j); });
   M.bottomLeftCorner(nf + 2, 3) = M.topRightCorner(3, nf + 2).transpose();
   M.block(kTetherModalVelocity, 3, nf, 2) = M.block(3, kTetherModalVelocity, 2, nf).transpose();
 }
