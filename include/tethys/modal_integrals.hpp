@@ -22,8 +22,8 @@ namespace tethys {
 
 /// What depends on the numbers of modes alone: the basis indices and the order of the modal
 /// coordinates. The one place that knows both orders. constexpr, so that a layout fixed at compile
-/// time (one mode per direction: the tether kernels' fixed-size path, link_kernels.hpp) folds
-/// into the code that uses it.
+/// time (one mode per direction: the tether kernels' fixed-size path,
+/// src/mechanics/tether_shape.hpp) folds into the code that uses it.
 struct ModalLayout {
   int nx = 0, ny = 0, nz = 0;  // modes per direction
   int nt = 0;                  // max(ny, nz): transverse shapes in the basis

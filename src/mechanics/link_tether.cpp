@@ -194,7 +194,8 @@ Vec3 forceField(const TetherModel& tm, double mu, const LinkKinematics& kin, Tet
                 const LinkLoads& loads, Vec3* gxf) {
   using Shape = TetherShape<NX, NT>;
   const ModalIntegrals& mi = tm.modal();
-  const int nb = Shape::layout(mi).nb;
+  const ModalLayout L = Shape::layout(mi);
+  const int nb = L.nb;
   const typename Shape::ConstField Cg(tc.Cg.data(), 3, nb), Cgd(tc.Cgd.data(), 3, nb),
       Cgdd(tc.Cgdd.data(), 3, nb);
   typename Shape::Field Cf(tc.Cf.data(), 3, nb);
@@ -216,7 +217,6 @@ Vec3 forceField(const TetherModel& tm, double mu, const LinkKinematics& kin, Tet
   const Mat3 W2 = -2.0 * Wx;
   // Cf = K Cg + W2 Cgd - Cgdd, column by column where g and gdot have coefficients: g on B_xi,
   // U_j and V_j; gdot (velocityFields) on B_1, U_j, (1-xi) U_j', V_j and (1-xi) V_j'.
-  const ModalLayout L = Shape::layout(mi);
   Cf = -Cgdd;
   Cf.col(ModalLayout::kXi).noalias() += K * Cg.col(ModalLayout::kXi);
   Cf.col(ModalLayout::kOne).noalias() += W2 * Cgd.col(ModalLayout::kOne);

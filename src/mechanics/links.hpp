@@ -52,21 +52,8 @@ inline Vec3 crossOfOuter(const Mat3& X) {
 /// out = G C^T (nb x 3) for a field C (3 x nb) over the basis and the Gram matrix G: the integrals
 /// int B_a c dxi. Written as axpys over G's columns (contiguous, vectorized): Eigen's product
 /// takes its blocked GEMM path for bases beyond a few functions, whose packing costs more than
-/// the arithmetic at 3 columns. Any Eigen matrices or maps (fixed sizes unroll, tether_shape.hpp).
-template <class GramT, class FieldT, class OutT>
-inline void gramProduct(const GramT& G, const FieldT& C, OutT&& out) {
-  constexpr int NB = GramT::RowsAtCompileTime;
-  if constexpr (NB != Eigen::Dynamic) {
-    // Fixed size: accumulated in a local (in registers: it cannot alias G, C or out).
-    Eigen::Matrix<double, NB, 3> acc = Eigen::Matrix<double, NB, 3>::Zero();
-    for (int b = 0; b < NB; ++b) {
-      acc.col(0) += C(0, b) * G.col(b);
-      acc.col(1) += C(1, b) * G.col(b);
-      acc.col(2) += C(2, b) * G.col(b);
-    }
-    out = acc;
-    return;
-  }
+/// the arithmetic at 3 columns.
+inline void gramProduct(const MatX& G, const Mat3X& C, MatX3& out) {
   const int nb = static_cast<int>(G.rows());
   double* o0 = out.col(0).data();
   double* o1 = out.col(1).data();
@@ -83,8 +70,7 @@ inline void gramProduct(const GramT& G, const FieldT& C, OutT&& out) {
   }
 }
 /// A (G B^T) for fields A, B (3 x nb) with GBt = G B^T from gramProduct: int a b^T dxi (3 x 3).
-template <class FieldT, class GramFieldT>
-inline Mat3 fieldOuter(const FieldT& A, const GramFieldT& GBt) {
+inline Mat3 fieldOuter(const Mat3X& A, const MatX3& GBt) {
   Mat3 X = Mat3::Zero();
   for (int b = 0; b < A.cols(); ++b) X.noalias() += A.col(b) * GBt.row(b);
   return X;

@@ -29,7 +29,6 @@ struct TetherShape {
   using GramField = Eigen::Map<Eigen::Matrix<double, NB, 3>>;    // G C^T
   using Gram = Eigen::Map<const Eigen::Matrix<double, NB, NB>>;  // G
   using Basis = Eigen::Map<const Eigen::Matrix<double, NB, 1>>;  // int B dxi
-  using Modal = Eigen::Map<Eigen::Matrix<double, NF, 1>>;        // on delta
   using ConstModal = Eigen::Map<const Eigen::Matrix<double, NF, 1>>;
   using Transverse = Eigen::Map<Eigen::Matrix<double, NTR, 1>>;  // over the transverse shapes
   using TransverseSquare = Eigen::Map<Eigen::Matrix<double, NTR, NTR>>;
