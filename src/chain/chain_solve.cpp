@@ -18,114 +18,117 @@ int firstJoint(const Model& model) {
   return model.links[0].layout.hasRootState() ? 1 : 0;
 }
 
-// What the sweep needs of link k besides [Y, Z, u]: B Z and B u, from BZu = B [Z, u].
-void storeSweepProducts(LinkCache& c, const Eigen::Matrix<double, 3, 4>& BZu) {
-  c.BZ = BZu.leftCols<3>();
-  c.Bu = BZu.col(3);
-}
-
-// Fills c.solved with [A^T, B^T, h, 0], A = [I 0] (the joint at the root acts on Ddot).
-void loadLinkRhs(LinkCache& c) {
-  const int nv = static_cast<int>(c.h.size());
-  for (int i = 0; i < nv; ++i) {
-    double* row = c.solved.row(i).data();
-    for (int j = 0; j < 3; ++j) row[j] = i == j ? 1.0 : 0.0;
-    for (int j = 0; j < 3; ++j) row[3 + j] = c.B(j, i);
-    row[6] = c.h[i];
-    row[7] = c.extra_rhs[i];
+// Calls solve with the link's nq = nv - 3 as a compile-time constant for the sizes of the shipped
+// link types (hasFixedSizeSolver), as kRuntimeSize otherwise.
+template <class Solve>
+decltype(auto) withLinkSize(int nq, Solve&& solve) {
+  switch (nq) {
+    case 3:
+      return solve(std::integral_constant<int, 3>{});
+    case 5:
+      return solve(std::integral_constant<int, 5>{});
+    case 8:
+      return solve(std::integral_constant<int, 8>{});
+    case 11:
+      return solve(std::integral_constant<int, 11>{});
+    default:
+      assert(!detail::hasFixedSizeSolver(nq + 3));
+      return solve(std::integral_constant<int, kRuntimeSize>{});
   }
 }
 
-// [Y, Z, u] = M^-1 [A^T, B^T, h] and the products B Z, B u that the sweep needs, with the link's
-// size known at compile time (small_cholesky.hpp). Both link types have M = [m I, C; C^T, M_qq]
-// in (Ddot, attitude and modal rates): Ddot is eliminated in closed form and only the Schur
-// complement S = M_qq - C^T C / m (3 x 3 for a rigid body, (2 + nf) square for a tether) is
-// factored. For a right-hand side [R1; R2]: X2 = S^-1 (R2 - C^T R1 / m), X1 = (R1 - C X2) / m.
-template <int NV>
-void solveLinkFixed(LinkCache& c) {
-  constexpr int NQ = NV - 3;
-  using RowsQ = Eigen::Matrix<double, NQ, 8, Eigen::RowMajor>;
-  using Rows3 = Eigen::Matrix<double, 3, 8, Eigen::RowMajor>;
-  const Eigen::Map<const Eigen::Matrix<double, NV, NV>> M(c.M.data());
-  const Eigen::Map<const Eigen::Matrix<double, 3, NV>> B(c.B.data());
-  const Eigen::Map<const Eigen::Matrix<double, NV, 1>> h(c.h.data());
-  const Eigen::Map<const Eigen::Matrix<double, NV, 1>> extra(c.extra_rhs.data());
-  const double inv_m = 1.0 / M(0, 0);
-  // The translational block is m I by construction (a non-finite state makes it NaN, which the
-  // factorization below reports).
+// Eigen's size for a link-size template argument (kRuntimeSize: Eigen::Dynamic).
+constexpr int eigenSize(int nq, int extra) {
+  return nq == kRuntimeSize ? Eigen::Dynamic : nq + extra;
+}
+
+template <int NQ>
+using ForwardRows = Eigen::Map<Eigen::Matrix<double, eigenSize(NQ, 0), 8, Eigen::RowMajor>>;
+
+// A u and B u from F_Y^T g and F_Z^T g, g being h's column of F (T 14b).
+void storeForceProducts(LinkCache& c, const Eigen::Matrix<double, 6, 1>& FtG) {
+  const Vec3 h1_m = c.inv_mass * c.rhs_top.col(0);
+  c.Au = h1_m + FtG.head<3>();
+  c.Bu = h1_m + FtG.tail<3>();
+}
+
+// Link k's blocks of the joints' system: A M^-1 A^T and A M^-1 B^T.
+struct LinkBlocks {
+  Mat3 AY, AZ;
+};
+
+// The link's solve (T 14a-b): S = M_qq - C^T C / m = L L^T, F = L^-1 (R_2 - C^T R_1 / m) for
+// R = [A^T, B^T, h, e], and from them the products the sweep needs (c.BZ, c.Au, c.Bu, and the
+// blocks returned). Returns false if M is not positive definite.
+template <int NQ>
+bool factorLinkSized(LinkCache& c, LinkBlocks& blocks) {
+  constexpr int NV = eigenSize(NQ, 3), Q = eigenSize(NQ, 0);
+  const int nv = static_cast<int>(c.h.size()), nq = nv - 3;
+  const Eigen::Map<const Eigen::Matrix<double, NV, NV>> M(c.M.data(), nv, nv);
+  const Eigen::Map<const Eigen::Matrix<double, 3, NV>> B(c.B.data(), 3, nv);
+  const Eigen::Map<const Eigen::Matrix<double, NV, 1>> h(c.h.data(), nv);
+  const Eigen::Map<const Eigen::Matrix<double, NV, 1>> e(c.extra_rhs.data(), nv);
+  // The translational block is m I by construction, and both link types have B = [I, B_q] (the
+  // next joint moves with Ddot: rigidLinkTerms, tipJointJacobian) and A = [I, 0], so R_1 =
+  // [I, I, h_1, e_1]. (A non-finite state makes M NaN, which the factorization reports.)
   assert(!M.allFinite() ||
          (Mat3(M.template topLeftCorner<3, 3>()) - M(0, 0) * Mat3::Identity()).isZero(0.0));
-  const Eigen::Matrix<double, 3, NQ> C = M.template topRightCorner<3, NQ>();
-  const Eigen::Matrix<double, NQ, NQ> S =
-      M.template bottomRightCorner<NQ, NQ>() - inv_m * C.transpose().lazyProduct(C);
-  SmallCholesky<NQ> factor;
-  if (!(M(0, 0) > 0.0) || !factor.factor(S.data())) {
-    c.solved.setConstant(kNaN);  // not positive definite: caught as a non-finite derivative
-    c.BZ.setConstant(kNaN);
-    return;
-  }
-  // Both link types have B = [I, B_q] (the next joint moves with Ddot: rigidLinkTerms,
-  // tipJointJacobian) and A = [I, 0], so the Ddot rows of [A^T, B^T, h, 0] are [I, I, h_1, e_1]
-  // and R2 - C^T R1 / m is [-C^T / m, B_q^T - C^T / m, h_2 - C^T h_1 / m, e_2 - C^T e_1 / m].
   assert(!B.allFinite() || (Mat3(B.template leftCols<3>()) - Mat3::Identity()).isZero(0.0));
-  Rows3 R1;  // rows of [A^T, B^T, h, 0] for Ddot
-  R1 << Mat3::Identity(), Mat3::Identity(), h.template head<3>(), extra.template head<3>();
-  const Eigen::Matrix<double, NQ, 3> Ct_m = inv_m * C.transpose();
-  RowsQ X2;  // rows for the other coordinates, then the solution there
-  X2.template leftCols<3>() = -Ct_m;
-  X2.template middleCols<3>(3) = B.template rightCols<NQ>().transpose() - Ct_m;
-  X2.col(6) = h.template tail<NQ>() - Ct_m * h.template head<3>();
-  X2.col(7) = extra.template tail<NQ>() - Ct_m * extra.template head<3>();
-  factor.template solveInPlace<8>(X2.data());
-  // The products below go row by row over the 8-wide rows (whole vector registers): a
-  // coefficient-based product of these row-major blocks would take strided columns.
-  Eigen::Map<Eigen::Matrix<double, NV, 8, Eigen::RowMajor>> X(c.solved.data());
-  for (int r = 0; r < 3; ++r) {  // X1 = (R1 - C X2) / m
-    Eigen::Matrix<double, 1, 8> row = R1.row(r);
-    for (int i = 0; i < NQ; ++i) row -= C(r, i) * X2.row(i);
-    X.row(r) = inv_m * row;
+  if (!(M(0, 0) > 0.0)) return false;
+  c.inv_mass = 1.0 / M(0, 0);
+  Eigen::Map<Eigen::Matrix<double, 3, Q>> C_m(c.C_over_m.data(), 3, nq);
+  C_m = c.inv_mass * M.template topRightCorner<3, Q>(3, nq);
+  // S in a local for a compile-time size, in the cache's scratch otherwise (no allocation).
+  Eigen::Matrix<double, Q, Q> S_local;
+  Eigen::Map<Eigen::Matrix<double, Q, Q>> S(
+      NQ == kRuntimeSize ? c.schur_scratch.data() : S_local.data(), nq, nq);
+  S = M.template bottomRightCorner<Q, Q>(nq, nq) -
+      M.template topRightCorner<3, Q>(3, nq).transpose().lazyProduct(C_m);
+  double* L = c.link_factor.data();
+  if (!cholesky::factor<NQ>(nq, S.data(), L)) return false;
+  ForwardRows<NQ> F(c.forward.data(), nq, 8);
+  F.template leftCols<3>() = -C_m.transpose();
+  F.template middleCols<3>(3) = B.template rightCols<Q>(nq).transpose() - C_m.transpose();
+  F.col(6) = h.template segment<Q>(3, nq) - C_m.transpose().lazyProduct(h.template head<3>());
+  F.col(7) = e.template segment<Q>(3, nq) - C_m.transpose().lazyProduct(e.template head<3>());
+  c.rhs_top << h.template head<3>(), e.template head<3>();
+  cholesky::solveLower<NQ, 8>(nq, L, F.data(), 8);
+  // [A; B] M^-1 [A^T, B^T, h] = R_1^T [I, I, h_1] / m + F_YZ^T F, F_YZ = F's first six columns:
+  // a sum of rank-one terms over F's rows, on the entries used (A's rows: [Y, Z, u], all but
+  // the last column of whole 8-wide rows; B's rows: [Z, u]).
+  Eigen::Matrix<double, 6, 8, Eigen::RowMajor> G = Eigen::Matrix<double, 6, 8>::Zero();
+  for (int i = 0; i < nq; ++i) {
+    const Eigen::Matrix<double, 1, 8> row = F.row(i);
+    for (int a = 0; a < 3; ++a) G.row(a) += row[a] * row;
+    for (int a = 3; a < 6; ++a) G.row(a).segment<4>(3) += row[a] * row.segment<4>(3);
   }
-  X.template bottomRows<NQ>() = X2;
-  // B [Z, u] = [Z, u]_1 + B_q [Z, u]_2 (columns 3-6 of X).
-  Eigen::Matrix<double, 3, 4> BZu;
-  for (int r = 0; r < 3; ++r) {
-    Eigen::Matrix<double, 1, 4> row = X.row(r).template segment<4>(3);
-    for (int i = 0; i < NQ; ++i) row += B(r, 3 + i) * X2.row(i).template segment<4>(3);
-    BZu.row(r) = row;
-  }
-  storeSweepProducts(c, BZu);
+  const Mat3 inv_m_I = c.inv_mass * Mat3::Identity();
+  blocks.AY = inv_m_I + G.block<3, 3>(0, 0);
+  blocks.AZ = inv_m_I + G.block<3, 3>(0, 3);
+  c.BZ = inv_m_I + G.block<3, 3>(3, 3);
+  storeForceProducts(c, G.col(6));
+  return true;
 }
 
-void solveLinkDynamic(LinkCache& c) {
-  c.llt.compute(c.M);
-  if (c.llt.info() != Eigen::Success) {
-    c.solved.setConstant(kNaN);
-    c.BZ.setConstant(kNaN);
-    return;
-  }
-  loadLinkRhs(c);
-  c.llt.solveInPlace(c.solved);
-  Eigen::Matrix<double, 3, 4> BZu;
-  BZu.noalias() = c.B * c.solved.middleCols<4>(3);
-  storeSweepProducts(c, BZu);
+bool factorLink(LinkCache& c, LinkBlocks& blocks) {
+  return withLinkSize(static_cast<int>(c.forward.rows()),
+                      [&](auto nq) { return factorLinkSized<decltype(nq)::value>(c, blocks); });
 }
 
-// The sizes of the shipped link types (hasFixedSizeSolver); other sizes take Eigen's dynamic-size
-// solver.
-void solveLink(LinkCache& c) {
-  switch (c.M.rows()) {
-    case 6:
-      return solveLinkFixed<6>(c);
-    case 8:
-      return solveLinkFixed<8>(c);
-    case 11:
-      return solveLinkFixed<11>(c);
-    case 14:
-      return solveLinkFixed<14>(c);
-    default:
-      assert(!detail::hasFixedSizeSolver(static_cast<int>(c.M.rows())));
-      return solveLinkDynamic(c);
-  }
+// vdot = M^-1 R coef from the link's solve (T 14b): coef = [lambda_k; -lambda_{k+1}; s_h; s_e]
+// gives M^-1 (A^T lambda_k - B^T lambda_{k+1} + s_h h + s_e e). vdot has nv entries.
+void linkAccelerations(const LinkCache& c, const Eigen::Matrix<double, 8, 1>& coef, double* vdot) {
+  withLinkSize(static_cast<int>(c.forward.rows()), [&](auto size) {
+    constexpr int NQ = decltype(size)::value, Q = eigenSize(NQ, 0);
+    const int nq = static_cast<int>(c.forward.rows());
+    const ForwardRows<NQ> F(const_cast<double*>(c.forward.data()), nq, 8);
+    Eigen::Map<Eigen::Matrix<double, Q, 1>> x2(vdot + 3, nq);
+    x2 = F.lazyProduct(coef);  // L^-1 (r_2 - C^T r_1 / m)
+    cholesky::solveUpper<NQ, 1>(nq, c.link_factor.data(), x2.data(), 1);
+    const Eigen::Map<const Eigen::Matrix<double, 3, Q>> C_m(c.C_over_m.data(), 3, nq);
+    const Vec3 r1 = coef.head<3>() + coef.segment<3>(3) + c.rhs_top * coef.tail<2>();
+    Vec3::Map(vdot) = c.inv_mass * r1 - C_m.lazyProduct(x2);
+  });
 }
 
 }  // namespace
@@ -136,13 +139,20 @@ bool eliminateJoint(const Model& model, Workspace& ws, int k) {
   const int n = model.numLinks();
   const int first = firstJoint(model);
   LinkCache& c = ws.links[k];
-  solveLink(c);  // c.solved = [Y, Z, u, 0], c.BZ, c.Bu
+  LinkBlocks blocks;
+  if (!factorLink(c, blocks)) {  // not positive definite: the accelerations come out NaN
+    c.forward.setConstant(kNaN);
+    c.BZ.setConstant(kNaN);
+    c.Bu.setConstant(kNaN);
+    c.Au.setConstant(kNaN);
+    return false;
+  }
   if (k < first) return true;
   // Block-tridiagonal system P^T M^-1 P lambda = rhs in the joint forces (eq. 51), solved by a
   // block Cholesky (Thomas) sweep: this is the forward elimination of joint k.
-  Mat3 diag = c.solved.topLeftCorner<3, 3>();          // A Y
-  if (k >= 1) diag += ws.links[k - 1].BZ;              // B_{k-1} Z_{k-1}
-  if (k + 1 < n) c.off = -c.solved.block<3, 3>(0, 3);  // -A Z: couples joint k with k + 1
+  Mat3 diag = blocks.AY;
+  if (k >= 1) diag += ws.links[k - 1].BZ;  // B_{k-1} Z_{k-1}
+  if (k + 1 < n) c.off = -blocks.AZ;       // couples joint k with k + 1
   if (k > first) {
     const LinkCache& p = ws.links[k - 1];
     c.coupling = p.off;
@@ -153,11 +163,25 @@ bool eliminateJoint(const Model& model, Workspace& ws, int k) {
   return c.schur_factor.factor(diag.data());
 }
 
+void solveLinkForce(LinkCache& c) {
+  withLinkSize(static_cast<int>(c.forward.rows()), [&](auto size) {
+    constexpr int NQ = decltype(size)::value, Q = eigenSize(NQ, 0);
+    const int nq = static_cast<int>(c.forward.rows());
+    const Eigen::Map<const Eigen::Matrix<double, Q, 1>> h2(c.h.data() + 3, nq);
+    const Eigen::Map<const Eigen::Matrix<double, 3, Q>> C_m(c.C_over_m.data(), 3, nq);
+    ForwardRows<NQ> F(c.forward.data(), nq, 8);
+    c.rhs_top.col(0) = c.h.head<3>();
+    F.col(6) = h2 - C_m.transpose().lazyProduct(c.rhs_top.col(0));
+    cholesky::solveLower<NQ, 1>(nq, c.link_factor.data(), F.data() + 6, 8);
+    storeForceProducts(c, F.template leftCols<6>().transpose().lazyProduct(F.col(6)));
+  });
+}
+
 void eliminateJointRhs(const Model& model, Workspace& ws, int k) {
   const int first = firstJoint(model);
   LinkCache& c = ws.links[k];
   if (k < first) return;
-  c.rhs = c.gamma - c.solved.block<3, 1>(0, 6);  // gamma - A u
+  c.rhs = c.gamma - c.Au;
   if (k >= 1) c.rhs += ws.links[k - 1].Bu;
   if (k > first) c.rhs.noalias() -= c.coupling.transpose() * ws.links[k - 1].rhs;
 }
@@ -177,18 +201,22 @@ void substituteJoint(const Model& model, Workspace& ws, int k, bool definite) {
     c.schur_factor.solveInPlace<1>(r.data());
     c.lambda = r;
   }
-  // vdot = u + Y lambda_k - Z lambda_{k+1}: one dot product per row of [Y, Z, u, 0].
+  // vdot = M^-1 (h + A^T lambda_k - B^T lambda_{k+1}) (T 13).
   Eigen::Matrix<double, 8, 1> coef;
   coef << c.lambda, -next, 1.0, 0.0;
-  for (int i = 0; i < c.vdot.size(); ++i) c.vdot[i] = c.solved.row(i).dot(coef.transpose());
+  linkAccelerations(c, coef, c.vdot.data());
 }
 
 void chainResponse(const Model& model, Workspace& ws, int j, int column) {
   const int n = model.numLinks();
   const int first = firstJoint(model);
   LinkCache& reel = ws.links[j];
-  // The link solve of the reel's tether carried M^-1 (its h per unit lddot) in column 7.
-  const auto du = reel.solved.col(7);
+  // du = M^-1 e of the reel's tether (its h per unit lddot), kept in its column of the response
+  // until the backward pass below writes the whole response there.
+  auto du = reel.vdot_response.col(column);
+  Eigen::Matrix<double, 8, 1> unit_e = Eigen::Matrix<double, 8, 1>::Zero();
+  unit_e[7] = 1.0;
+  linkAccelerations(reel, unit_e, du.data());
   // Forward: the joints' right-hand sides change from joint j on (eliminateJoint's sweep with
   // u changed at link j and gamma at joint j + 1: D'' at the tip gains T i lddot).
   for (int k = 0; k < n; ++k) {
@@ -214,10 +242,10 @@ void chainResponse(const Model& model, Workspace& ws, int j, int column) {
       if (k + 1 < n) dl.noalias() -= c.off * next;
       c.schur_factor.solveInPlace<1>(dl.data());
     }
-    auto dv = c.vdot_response.col(column);
-    for (int i = 0; i < dv.size(); ++i)
-      dv[i] = c.solved.row(i).head<3>().dot(dl) - c.solved.row(i).segment<3>(3).dot(next) +
-              (k == j ? du[i] : 0.0);
+    // dvdot = Y dl - Z next (+ du at the reel's tether).
+    Eigen::Matrix<double, 8, 1> coef;
+    coef << dl, -next, 0.0, k == j ? 1.0 : 0.0;
+    linkAccelerations(c, coef, c.vdot_response.col(column).data());
     c.lambda_response.col(column) = dl;
     next = dl;
   }

@@ -46,12 +46,13 @@ Workspace::Workspace(const Model& model, LoadFunction load_fn, ControlFunction c
     const int nv = lm.nv();
     c.v = VecX::Zero(nv);
     c.M = MatX::Zero(nv, nv);
-    // Size the dynamic factorization once where it is used (LLT(n) leaves its status
-    // uninitialised: compute instead).
-    if (!detail::hasFixedSizeSolver(nv)) c.llt.compute(MatX::Identity(nv, nv));
     c.h = VecX::Zero(nv);
     c.B = Mat3X::Zero(3, nv);
-    c.solved.setZero(nv, 8);
+    const int nq = nv - 3;  // the link solve's sizes (chain_solve.cpp)
+    c.link_factor = VecX::Zero(nq * nq);
+    if (!detail::hasFixedSizeSolver(nv)) c.schur_scratch = MatX::Zero(nq, nq);
+    c.C_over_m = Mat3X::Zero(3, nq);
+    c.forward.setZero(nq, 8);
     c.BZ.setZero();
     c.vdot = VecX::Zero(nv);
     c.extra_rhs = VecX::Zero(nv);

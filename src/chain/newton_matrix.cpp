@@ -16,7 +16,6 @@ NewtonMatrix::NewtonMatrix(const Model& model)
     Link& link = links_[k];
     const int nv = lm.nv();
     link.mass = MatX::Zero(nv, nv);
-    link.mass_inverse = MatX::Zero(nv, nv);
     link.velocity = VecX::Zero(nv);
     link.force = VecX::Zero(nv);
     if (lm.isTether()) link.elastic = ElasticJacobian(lm.tether.modal());
@@ -51,13 +50,6 @@ bool NewtonMatrix::factor(double gamma) {
           gamma * gamma * link.elastic.stiffness + gamma * link.elastic.damping;
     f.gamma.setZero();  // the sweep solves for velocities: no acceleration bias
     definite = eliminateJoint(model_, factors_, k) && definite;
-    f.llt.compute(f.M);
-    if (f.llt.info() != Eigen::Success) {
-      definite = false;
-      continue;
-    }
-    link.mass_inverse.setIdentity();
-    f.llt.solveInPlace(link.mass_inverse);
   }
   return definite;
 }
@@ -66,9 +58,8 @@ void NewtonMatrix::sweep() {
   const int n = model_.numLinks();
   for (int k = 0; k < n; ++k) {
     LinkCache& f = factors_.links[k];
-    auto u = f.solved.col(6);
-    u.noalias() = links_[k].mass_inverse * links_[k].force;
-    f.Bu.noalias() = f.B * u;
+    f.h = links_[k].force;
+    solveLinkForce(f);
     eliminateJointRhs(model_, factors_, k);
   }
   for (int k = n - 1; k >= 0; --k) substituteJoint(model_, factors_, k, true);

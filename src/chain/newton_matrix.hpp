@@ -38,7 +38,7 @@ class NewtonMatrix {
   /// gamma C) x = P^T f in factors_.links[k].vdot (link velocities).
   void sweep();
   struct Link {
-    MatX mass, mass_inverse;  // the captured M, and (M + gamma^2 K + gamma C)^-1 (nv x nv)
+    MatX mass;                // the captured M (nv x nv)
     ElasticJacobian elastic;  // a tether's K and C (nf x nf), empty for a rigid link
     VecX velocity, force;     // nv scratch: P r_v, and M P r_v - gamma K r_q
   };

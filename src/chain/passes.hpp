@@ -42,13 +42,17 @@ constexpr bool hasFixedSizeSolver(int nv) {
   return nv == 6 || nv == 8 || nv == 11 || nv == 14;
 }
 
-/// Outward step of the joint-force solve: link k's [Y, Z, u] = M^-1 [A^T, B^T, h], then the
-/// elimination of joint k (at link k's root) from the block-tridiagonal system (eq. 51).
+/// Outward step of the joint-force solve: link k's solve (T 14a-b: its factor and the products
+/// A M^-1 A^T, A M^-1 B^T, B M^-1 B^T, A M^-1 h, B M^-1 h), then the elimination of joint k (at
+/// link k's root) from the block-tridiagonal system (eq. 51).
 /// Returns false if a factor is not positive definite.
 bool eliminateJoint(const Model& model, Workspace& ws, int k);
+/// Link k's part of the solve for a new h (c.h) with the factor of the last eliminateJoint: h's
+/// column of c.forward, c.Au and c.Bu (T 14b). Then eliminateJointRhs, for every link in turn,
+/// and substituteJoint solve the chain with the same matrices and the new right-hand sides.
+void solveLinkForce(LinkCache& c);
 /// The right-hand side part of eliminateJoint alone: joint k's eliminated right-hand side from
-/// link k's u (column 6 of c.solved), c.Bu and joint k - 1's, with the factors of the last
-/// eliminateJoint. What a solve with the same link matrices and new right-hand sides redoes.
+/// link k's c.Au, c.Bu and joint k - 1's, with the factors of the last eliminateJoint.
 void eliminateJointRhs(const Model& model, Workspace& ws, int k);
 /// Inward step: joint force lambda_k (given lambda_{k+1}), then link k's accelerations.
 /// definite = every eliminateJoint returned true (otherwise the results are NaN).

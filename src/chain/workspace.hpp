@@ -2,8 +2,6 @@
 // terms (mechanics/link_state.hpp) with the joint-force solve's own scratch (chain_solve.cpp).
 #pragma once
 
-#include <Eigen/Cholesky>
-
 #include "../environment/environment_forces.hpp"
 #include "../mechanics/link_state.hpp"
 #include "small_cholesky.hpp"
@@ -14,12 +12,19 @@ namespace detail {
 /// The joint-force solve of link k (eqs. 49-52) and the joint at its root.
 struct JointSolve {
   Vec3 gamma = Vec3::Zero();  // acceleration bias of the joint at this link's root
-  Eigen::LLT<MatX> llt;       // M's factor (link sizes without a fixed-size solver)
-  /// nv x 8, row-major: M^-1 [A^T, B^T, h, 0] = [Y, Z, u, 0] (the zero column pads the rows to
-  /// whole vector registers).
-  Eigen::Matrix<double, Eigen::Dynamic, 8, Eigen::RowMajor> solved;
-  Mat3 BZ = Mat3::Zero();   // B M^-1 B^T
-  Vec3 Bu = Vec3::Zero();   // B M^-1 h
+  // The link's solve (docs/theory.md 4.2, T 14a-b), nq = nv - 3: M = [m I, C; C^T, M_qq] and
+  // S = M_qq - C^T C / m = L L^T.
+  VecX link_factor;     // L, nq x nq in the layout of cholesky:: (small_cholesky.hpp)
+  MatX schur_scratch;   // S, for the sizes without a fixed-size solve (empty otherwise)
+  Mat3X C_over_m;       // C / m (3 x nq)
+  double inv_mass = 0;  // 1 / m
+  /// nq x 8, row-major: L^-1 (R_2 - C^T R_1 / m) for the eight right-hand sides
+  /// R = [A^T, B^T, h, e] (T 14b; 8 fill the rows to whole vector registers).
+  Eigen::Matrix<double, Eigen::Dynamic, 8, Eigen::RowMajor> forward;
+  Eigen::Matrix<double, 3, 2> rhs_top = Eigen::Matrix<double, 3, 2>::Zero();  // R_1 of h and e
+  Vec3 Au = Vec3::Zero();                                                     // A M^-1 h
+  Mat3 BZ = Mat3::Zero();                                                     // B M^-1 B^T
+  Vec3 Bu = Vec3::Zero();                                                     // B M^-1 h
   Mat3 off = Mat3::Zero();  // block-tridiagonal system: coupling of joints k and k + 1
   /// S_{k-1}^-1 off_{k-1}: how the eliminated joint k - 1 enters joint k
   Eigen::Matrix<double, 3, 3, Eigen::RowMajor> coupling = Eigen::Matrix3d::Zero();
@@ -27,7 +32,7 @@ struct JointSolve {
   Vec3 rhs = Vec3::Zero();
   Vec3 lambda = Vec3::Zero();  // [N] force of joint at the root on this link, P frame
   VecX vdot;                   // link accelerations
-  /// The right-hand side solved with M alongside [A^T, B^T, h] (in the padding column): a
+  /// e, the right-hand side solved with M alongside [A^T, B^T, h] (in the padding column): a
   /// tension-controlled reel's h per unit lddot (tetherLengthColumn), zero for other links.
   VecX extra_rhs;
   // A model with m tension-controlled reels: the chain's response to each reel's unit lddot.

@@ -1,6 +1,7 @@
-// SmallCholesky<N> (the per-link and joint-block solver of the hot path) against Eigen's LLT on
-// random symmetric positive-definite matrices, including badly conditioned ones like the links'
-// mass matrices, and its refusal of matrices that are not positive definite.
+// SmallCholesky<N> and the cholesky:: kernels (the per-link and joint-block solvers of the hot
+// path, with compile-time and run-time sizes) against Eigen's LLT on random symmetric
+// positive-definite matrices, including badly conditioned ones like the links' mass matrices,
+// and their refusal of matrices that are not positive definite.
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
@@ -8,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "chain/small_cholesky.hpp"
 
@@ -78,6 +80,68 @@ TEST(SmallCholesky, RefusesIndefiniteAndSingular) {
   Eigen::Matrix<double, 5, 5> nan = M;
   nan(2, 2) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(f.factor(nan.data()));
+}
+
+// The kernels one by one, for a size known at compile time (N) and at run time, on a block of R
+// columns inside wider rows (stride 8, as the link solve's right-hand sides): L W = X against
+// Eigen's triangular solve with its factor, then L^T, then both.
+template <int N, int R>
+void checkKernels(int n, double decades, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int size = N == kRuntimeSize ? n : N;
+  Eigen::MatrixXd A(size, size);
+  for (int i = 0; i < size; ++i)
+    for (int j = 0; j < size; ++j) A(i, j) = u(rng);
+  const Eigen::MatrixXd Q = Eigen::HouseholderQR<Eigen::MatrixXd>(A).householderQ();
+  Eigen::VectorXd d(size);
+  for (int i = 0; i < size; ++i) d[i] = std::pow(10.0, -decades * i / std::max(size - 1, 1));
+  const Eigen::MatrixXd M = Q * d.asDiagonal() * Q.transpose();
+  const Eigen::LLT<Eigen::MatrixXd> llt(M);
+  std::vector<double> L(size * size);
+  ASSERT_TRUE(cholesky::factor<N>(size, M.data(), L.data()));
+  constexpr int kStride = 8;
+  Eigen::Matrix<double, Eigen::Dynamic, kStride, Eigen::RowMajor> X(size, kStride);
+  for (int i = 0; i < size; ++i)
+    for (int r = 0; r < kStride; ++r) X(i, r) = u(rng);
+  const Eigen::MatrixXd B = X.middleCols(1, R);
+  const Eigen::MatrixXd lower = llt.matrixL().solve(B);
+  const Eigen::MatrixXd upper = llt.matrixU().solve(B);
+  const Eigen::MatrixXd both = llt.solve(B);
+  const double bound = 10.0 * std::pow(10.0, decades) * 2.2e-16;
+  for (int kernel = 0; kernel < 3; ++kernel) {
+    Eigen::Matrix<double, Eigen::Dynamic, kStride, Eigen::RowMajor> W = X;
+    double* x = W.data() + 1;  // columns 1 .. R of the 8-wide rows
+    const Eigen::MatrixXd* expected = kernel == 0 ? &lower : kernel == 1 ? &upper : &both;
+    if (kernel == 0) cholesky::solveLower<N, R>(size, L.data(), x, kStride);
+    if (kernel == 1) cholesky::solveUpper<N, R>(size, L.data(), x, kStride);
+    if (kernel == 2) cholesky::solve<N, R>(size, L.data(), x, kStride);
+    const Eigen::MatrixXd got = W.middleCols(1, R);
+    EXPECT_LE((got - *expected).norm(), bound * expected->norm())
+        << "N " << N << " n " << size << " R " << R << " kernel " << kernel;
+    // The columns outside the block are left alone.
+    EXPECT_EQ(W.col(0), X.col(0));
+    if (R + 1 < kStride) EXPECT_EQ(W.rightCols(kStride - 1 - R), X.rightCols(kStride - 1 - R));
+  }
+}
+
+TEST(CholeskyKernels, MatchEigenAtCompileTimeAndRunTimeSizes) {
+  checkKernels<5, 7>(5, 2.0, 9);
+  checkKernels<5, 1>(5, 8.0, 10);
+  checkKernels<3, 1>(3, 1.0, 11);
+  checkKernels<kRuntimeSize, 7>(17, 2.0, 12);  // a tether with 5 modes per direction
+  checkKernels<kRuntimeSize, 1>(14, 8.0, 13);
+  checkKernels<kRuntimeSize, 7>(1, 0.0, 14);
+}
+
+TEST(CholeskyKernels, RuntimeSizeRefusesIndefinite) {
+  Eigen::MatrixXd M = Eigen::MatrixXd::Identity(6, 6);
+  std::vector<double> L(36);
+  EXPECT_TRUE(cholesky::factor<kRuntimeSize>(6, M.data(), L.data()));
+  M(5, 5) = 0.0;
+  EXPECT_FALSE(cholesky::factor<kRuntimeSize>(6, M.data(), L.data()));
+  M(5, 5) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(cholesky::factor<kRuntimeSize>(6, M.data(), L.data()));
 }
 
 }  // namespace
