@@ -38,8 +38,9 @@ for b in data["benchmarks"]:
 if not median:
     sys.exit(f"{path}: no median aggregates (run with --benchmark_repetitions >= 2)")
 
-sizes = sorted({k[1] for k in median})
-modes_list = sorted({k[2] for k in median})
+# The table's rows and columns: the derivative's benchmarks (the others have other parameters).
+sizes = sorted({k[1] for k in median if k[0] == "BM_Derivative"})
+modes_list = sorted({k[2] for k in median if k[0] == "BM_Derivative"})
 
 
 def get(kind, n, m):
@@ -84,7 +85,7 @@ for m in modes_list:
 lin_sizes = [n for n in sizes if get("BM_Linearize", n, 1) and get("BM_Derivative", n, 1)]
 if lin_sizes:
     cols = {b["run_name"].split("/")[1]: b["columns"] for b in data["benchmarks"]
-            if b["run_name"].startswith("BM_Linearize/") and "columns" in b}
+            if b["run_name"].startswith("BM_Linearize/") and b.get("aggregate_name") == "median"}
     parts = []
     for n in lin_sizes:
         per_column = get("BM_Linearize", n, 1) / cols[str(n)]
@@ -111,8 +112,9 @@ for m in sorted({k[1] for k in steps}):
                      f"{slope:.3f}")
     summary.append(f"- One step, {m} mode(s) per direction (BM_Step): " + "; ".join(parts) + ".")
 nrep = max(reps.values())
-machine = (f"{ctx['host_name']}, {ctx['num_cpus']} cores at {ctx['mhz_per_cpu']} MHz, caches "
-           + ", ".join(f"L{c['level']}{c['type'][0]} {c['size'] // 1024} KiB" for c in ctx["caches"])
+caches = ", ".join(f"L{c['level']}{c['type'][0]} {c['size'] // 1024} KiB" for c in ctx["caches"])
+machine = (f"{ctx['host_name']}, {ctx['num_cpus']} cores at {ctx['mhz_per_cpu']} MHz, "
+           + (f"caches {caches}" if caches else "caches not reported")
            + f"; {ctx['date'][:10]}")
 text = (f"Medians of {nrep} repetitions (interleaved at random), `make bench` "
         f"(`build-bench/bench/tethys_bench`, results in `{path}`), on {machine}.\n\n"

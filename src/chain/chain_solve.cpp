@@ -94,13 +94,12 @@ bool factorLinkSized(LinkCache& c, LinkBlocks& blocks) {
   c.rhs_top << h.template head<3>(), e.template head<3>();
   cholesky::solveLower<NQ, 8>(nq, L, F.data(), 8);
   // [A; B] M^-1 [A^T, B^T, h] = R_1^T [I, I, h_1] / m + F_YZ^T F, F_YZ = F's first six columns:
-  // a sum of rank-one terms over F's rows, on the entries used (A's rows: [Y, Z, u], all but
-  // the last column of whole 8-wide rows; B's rows: [Z, u]).
+  // a sum of rank-one terms over F's rows, each an update of whole 8-wide rows (measured 1-2 %
+  // faster than updating only the entries used, though more instructions).
   Eigen::Matrix<double, 6, 8, Eigen::RowMajor> G = Eigen::Matrix<double, 6, 8>::Zero();
   for (int i = 0; i < nq; ++i) {
     const Eigen::Matrix<double, 1, 8> row = F.row(i);
-    for (int a = 0; a < 3; ++a) G.row(a) += row[a] * row;
-    for (int a = 3; a < 6; ++a) G.row(a).segment<4>(3) += row[a] * row.segment<4>(3);
+    for (int a = 0; a < 6; ++a) G.row(a) += row[a] * row;
   }
   const Mat3 inv_m_I = c.inv_mass * Mat3::Identity();
   blocks.AY = inv_m_I + G.block<3, 3>(0, 0);
