@@ -173,7 +173,8 @@ def test_a_1001_link_chain_plays_at_30_frames_per_second(browser, tmp_path):
     machine's, and another test's load on the 2 cores would halve it. The rate's bound is a
     timed check, so only the timed run (make validate, TETHYS_FPS_SECONDS=10) holds it; make
     test checks that the page plays (on the EPYC host of 2026-12-21 it measured 27.2 frames per
-    second in a 4 s window, against 36-41 on the Xeon host before)."""
+    second in a 4 s window of one CI run and 36.0 in a later one, 38.5 in the timed run; 36-41
+    on the Xeon host before)."""
     scenario = tmp_path / "chain.yaml"
     scenario.write_text(chain_yaml(1001, 2.0, 0.25, tether_m=10, ea_n=2000, mass_kg=10))
     out = make_run(tmp_path, scenario)
