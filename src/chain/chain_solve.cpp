@@ -2,6 +2,7 @@
 // a block-tridiagonal (Thomas) sweep in the 3 x 3 joint forces.
 #include <cassert>
 #include <limits>
+#include <type_traits>
 
 #include "../mechanics/links.hpp"
 #include "passes.hpp"
