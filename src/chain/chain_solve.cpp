@@ -45,6 +45,17 @@ constexpr int eigenSize(int nq, int extra) {
 
 template <int NQ>
 using ForwardRows = Eigen::Map<Eigen::Matrix<double, eigenSize(NQ, 0), 8, Eigen::RowMajor>>;
+template <int NQ>
+using ConstForwardRows =
+    Eigen::Map<const Eigen::Matrix<double, eigenSize(NQ, 0), 8, Eigen::RowMajor>>;
+
+// A right-hand side's rows below Ddot after the elimination of Ddot (T 14b):
+// v~_2 = v_2 - C^T v_1 / m, into column `out` of F.
+template <int NQ, class CoverM, class Vector, class Column>
+void writeReducedRhs(const CoverM& C_m, const Vector& v, int nq, Column out) {
+  out = v.template segment<eigenSize(NQ, 0)>(3, nq) -
+        C_m.transpose().lazyProduct(v.template head<3>());
+}
 
 // A u and B u from F_Y^T g and F_Z^T g, g being h's column of F (T 14b).
 void storeForceProducts(LinkCache& c, const Eigen::Matrix<double, 6, 1>& FtG) {
@@ -90,8 +101,8 @@ bool factorLinkSized(LinkCache& c, LinkBlocks& blocks) {
   ForwardRows<NQ> F(c.forward.data(), nq, 8);
   F.template leftCols<3>() = -C_m.transpose();
   F.template middleCols<3>(3) = B.template rightCols<Q>(nq).transpose() - C_m.transpose();
-  F.col(6) = h.template segment<Q>(3, nq) - C_m.transpose().lazyProduct(h.template head<3>());
-  F.col(7) = e.template segment<Q>(3, nq) - C_m.transpose().lazyProduct(e.template head<3>());
+  writeReducedRhs<NQ>(C_m, h, nq, F.col(6));
+  writeReducedRhs<NQ>(C_m, e, nq, F.col(7));
   c.rhs_top << h.template head<3>(), e.template head<3>();
   cholesky::solveLower<NQ, 8>(nq, L, F.data(), 8);
   // [A; B] M^-1 [A^T, B^T, h] = R_1^T [I, I, h_1] / m + F_YZ^T F, F_YZ = F's first six columns:
@@ -121,7 +132,7 @@ void linkAccelerations(const LinkCache& c, const Eigen::Matrix<double, 8, 1>& co
   withLinkSize(static_cast<int>(c.forward.rows()), [&](auto size) {
     constexpr int NQ = decltype(size)::value, Q = eigenSize(NQ, 0);
     const int nq = static_cast<int>(c.forward.rows());
-    const ForwardRows<NQ> F(const_cast<double*>(c.forward.data()), nq, 8);
+    const ConstForwardRows<NQ> F(c.forward.data(), nq, 8);
     Eigen::Map<Eigen::Matrix<double, Q, 1>> x2(vdot + 3, nq);
     x2 = F.lazyProduct(coef);  // L^-1 (r_2 - C^T r_1 / m)
     cholesky::solveUpper<NQ, 1>(nq, c.link_factor.data(), x2.data(), 1);
@@ -167,11 +178,11 @@ void solveLinkForce(LinkCache& c) {
   withLinkSize(static_cast<int>(c.forward.rows()), [&](auto size) {
     constexpr int NQ = decltype(size)::value, Q = eigenSize(NQ, 0);
     const int nq = static_cast<int>(c.forward.rows());
-    const Eigen::Map<const Eigen::Matrix<double, Q, 1>> h2(c.h.data() + 3, nq);
+    const Eigen::Map<const Eigen::Matrix<double, eigenSize(NQ, 3), 1>> h(c.h.data(), nq + 3);
     const Eigen::Map<const Eigen::Matrix<double, 3, Q>> C_m(c.C_over_m.data(), 3, nq);
     ForwardRows<NQ> F(c.forward.data(), nq, 8);
-    c.rhs_top.col(0) = c.h.head<3>();
-    F.col(6) = h2 - C_m.transpose().lazyProduct(c.rhs_top.col(0));
+    c.rhs_top.col(0) = h.template head<3>();
+    writeReducedRhs<NQ>(C_m, h, nq, F.col(6));
     cholesky::solveLower<NQ, 1>(nq, c.link_factor.data(), F.data() + 6, 8);
     storeForceProducts(c, F.template leftCols<6>().transpose().lazyProduct(F.col(6)));
   });

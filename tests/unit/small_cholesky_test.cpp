@@ -16,18 +16,21 @@
 namespace tethys {
 namespace {
 
-// A random SPD matrix with eigenvalues spread over `decades` decades: Q diag(10^-k) Q^T.
+// A random SPD matrix of size n with eigenvalues spread over `decades` decades: Q diag(10^-k) Q^T.
+Eigen::MatrixXd randomSpd(std::mt19937& rng, int n, double decades) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::MatrixXd A(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) A(i, j) = u(rng);
+  const Eigen::MatrixXd Q = Eigen::HouseholderQR<Eigen::MatrixXd>(A).householderQ();
+  Eigen::VectorXd d(n);
+  for (int i = 0; i < n; ++i) d[i] = std::pow(10.0, -decades * i / std::max(n - 1, 1));
+  return Q * d.asDiagonal() * Q.transpose();
+}
+
 template <int N>
 Eigen::Matrix<double, N, N> randomSpd(std::mt19937& rng, double decades) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Eigen::Matrix<double, N, N> A;
-  for (int i = 0; i < N; ++i)
-    for (int j = 0; j < N; ++j) A(i, j) = u(rng);
-  const Eigen::Matrix<double, N, N> Q =
-      Eigen::HouseholderQR<Eigen::Matrix<double, N, N>>(A).householderQ();
-  Eigen::Matrix<double, N, 1> d;
-  for (int i = 0; i < N; ++i) d[i] = std::pow(10.0, -decades * i / std::max(N - 1, 1));
-  return Q * d.asDiagonal() * Q.transpose();
+  return randomSpd(rng, N, decades);
 }
 
 template <int N, int R>
@@ -90,13 +93,7 @@ void checkKernels(int n, double decades, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const int size = N == kRuntimeSize ? n : N;
-  Eigen::MatrixXd A(size, size);
-  for (int i = 0; i < size; ++i)
-    for (int j = 0; j < size; ++j) A(i, j) = u(rng);
-  const Eigen::MatrixXd Q = Eigen::HouseholderQR<Eigen::MatrixXd>(A).householderQ();
-  Eigen::VectorXd d(size);
-  for (int i = 0; i < size; ++i) d[i] = std::pow(10.0, -decades * i / std::max(size - 1, 1));
-  const Eigen::MatrixXd M = Q * d.asDiagonal() * Q.transpose();
+  const Eigen::MatrixXd M = randomSpd(rng, size, decades);
   const Eigen::LLT<Eigen::MatrixXd> llt(M);
   std::vector<double> L(size * size);
   ASSERT_TRUE(cholesky::factor<N>(size, M.data(), L.data()));
