@@ -39,6 +39,7 @@ set(TETHYS_UNIT_TESTS
   profile_orbit_test
   newton_matrix_test
   implicit_damping_test
+  pinned_orbit_test
 )
 foreach(t ${TETHYS_UNIT_TESTS})
   add_executable(${t} unit/${t}.cpp)

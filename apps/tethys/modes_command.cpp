@@ -61,6 +61,14 @@ int modesCommand(const std::string& scenario_path, const std::string& out_dir,
         "note: not a relative equilibrium (%s accelerates at %.3g n^2): the modes describe "
         "the motion near this state for times short against that\n",
         lin.names[lin.nq + worst].c_str(), accel / (n * n));
+  for (const std::string& limit : lin.active_limits)
+    std::printf("note: %s: the modes are those of the motion with it held (theory.md 12.3)\n",
+                limit.c_str());
+  for (const std::string& name : lin.steps_across_limits)
+    std::printf(
+        "note: the state is on an actuator limit along %s: the motion has no derivative there, "
+        "and the modes are those of a secant\n",
+        name.c_str());
   std::printf("%4s %14s %10s %12s %11s %12s  %s\n", "#", "freq [rad/s]", "freq / n", "period [s]",
               "damping", "growth [1/s]", "coordinates (participation)");
   nlohmann::json jmodes = nlohmann::json::array();
@@ -108,6 +116,8 @@ int modesCommand(const std::string& scenario_path, const std::string& out_dir,
   doc["modes"] = jmodes;
   doc["unstable_modes"] = unstable;
   doc["relative_equilibrium"] = equilibrium;
+  doc["active_limits"] = lin.active_limits;
+  doc["steps_across_limits"] = lin.steps_across_limits;
   doc["largest_relative_acceleration"] = {{"coordinate", lin.names[lin.nq + worst]},
                                           {"value_over_n2", accel / (n * n)}};
   if (const int rc = writeOutput("modes", out_dir, "modes.json", doc.dump(2) + "\n")) return rc;

@@ -103,8 +103,9 @@ struct Workspace {
   /// evaluation (positions and velocities are there once computePositions/Velocities ran).
   LinkView link(int k) const;
   LinkView link(std::string_view name) const;
-  double time() const { return t; }                                 // [s] of the last evaluation
-  const OrbitState& referenceOrbit() const { return orbit_state; }  // at time()
+  double time() const { return t; }  // [s] of the last evaluation
+  /// At time(): the orbit of the pinned first link's root, or the free chain's reference orbit.
+  const OrbitState& referenceOrbit() const { return orbit_state; }
 
   // The library's own state (its types are private to the library).
   const Model* model;
@@ -125,8 +126,12 @@ struct Workspace {
   // Set by every evaluation from its arguments (read by the stages after computePositions):
   double t = 0.0;                          // [s]
   ProfileSide side = ProfileSide::kAfter;  // the prescribed profiles' side at t (profile.hpp)
-  OrbitState orbit_state;                  // the reference orbit at t
-  EnvironmentInstant environment;          // the environment at t (with an environment)
+  /// The orbit the chain's positions count from at t: the reference orbit (a free first link),
+  /// or the pinned first link's root on its orbit (theory.md 11.7; its acceleration is complete
+  /// once link 0's terms are computed).
+  OrbitState orbit_state;
+  OrbitState reference_state;      // the reference Kepler orbit at t (the Encke deviations' origin)
+  EnvironmentInstant environment;  // the environment at t (with an environment)
   // A free first link's re-based reference orbit (theory.md 11.6), cached by the state's block
   // that defines it, and the block's offsets as of the last evaluation.
   KeplerOrbit reference_orbit;
@@ -138,11 +143,13 @@ struct Workspace {
 /// A free first link's reference orbit (docs/theory.md 11.6) at t = 0: the model's orbit,
 /// written into the state's reference block (initialState does it).
 void writeInitialReference(const Model& model, double* y);
-/// [m] How far the system's centre of mass is from the reference orbit at (t, y) (0 with a
-/// pinned first link). Overwrites ws.
+/// [m] How far the system's centre of mass (a perturbed pinned link's root, theory.md 11.7) is
+/// from the reference orbit at (t, y) (0 with a pinned first link on the Kepler orbit).
+/// Overwrites ws.
 double referenceDeviation(const Model& model, Workspace& ws, double t, const double* y);
-/// Re-bases the reference orbit at (t, y) on the osculating orbit of the centre of mass: the
-/// state's reference block and the first link's deviation change, nothing physical does (to
+/// Re-bases the reference orbit at (t, y) on the osculating orbit of the centre of mass (a
+/// perturbed pinned link's root): the state's reference block and the root's deviation change,
+/// nothing physical does (to
 /// rounding: an ulp of the orbit's radius). The energy and angular momentum deviations keep
 /// counting from the original reference (their offsets are in the block). Overwrites ws.
 void rebaseReferenceOrbit(const Model& model, Workspace& ws, double t, double* y);

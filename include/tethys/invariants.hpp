@@ -25,7 +25,8 @@ struct Invariants {
   Vec3 r_cm = Vec3::Zero(), v_cm = Vec3::Zero();   // [m], [m/s] P frame
   /// [m] r_cm less the reference orbit's position, P axes, to full precision (not r_cm - r_ref).
   Vec3 r_cm_rel = Vec3::Zero();
-  /// Energy and angular momentum of the motion relative to the centre of mass.
+  /// Energy and angular momentum of the motion relative to the centre of mass: E less the
+  /// centre of mass's orbital energy M (v_cm^2 / 2 - mu / r_cm + phi_J(r_cm)) (T 33).
   double energy_relative = 0.0;                   // [J]
   Vec3 angular_momentum_relative = Vec3::Zero();  // [kg m^2/s]
   double kinetic_relative = 0.0;  // [J] kinetic energy of the motion relative to the centre of mass
@@ -51,5 +52,14 @@ enum class EnergyCheck {
 EnergyCheck energyCheck(const Model& model);
 /// What the check measures, in words (summary.json).
 const char* describe(EnergyCheck check);
+
+/// Which part of the angular momentum about Earth's centre a run conserves (docs/theory.md 8).
+enum class AngularMomentumCheck {
+  kFull,   // free first link, point-mass gravity, no drag or Lorentz force: H
+  kAxial,  // free, with the zonal harmonics (axisymmetric about the pole): H . pole
+  kNone,   // pinned (the orbit exerts a torque), or drag or the Lorentz force act
+};
+AngularMomentumCheck angularMomentumCheck(const Model& model);
+const char* describe(AngularMomentumCheck check);
 
 }  // namespace tethys

@@ -71,8 +71,9 @@ struct Model {
   EnvironmentModel environment;  // the Earth's orientation and fields (theory.md 11)
   int npos = 0, nvel = 0;        // positions and velocities in the state (velocities start at npos)
   int nact = 0;                  // actuator states after them (controlled reels: l, ldot)
-  ReferenceLayout reference;     // a free first link's reference orbit, last (theory.md 11.6)
-  int stateSize() const { return npos + nvel + nact + reference.size(); }
+  PinnedOrbitLayout pinned_orbit;  // a perturbed pinned first link's orbit (theory.md 11.7)
+  ReferenceLayout reference;       // the re-based reference orbit, last (theory.md 11.6)
+  int stateSize() const { return npos + nvel + nact + pinned_orbit.size() + reference.size(); }
   int numLinks() const { return static_cast<int>(links.size()); }
   bool pinned() const { return first_link == FirstLinkMode::kPinned; }
   /// Breakpoints of all prescribed profiles (the integrator stops at each).

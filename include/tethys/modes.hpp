@@ -33,6 +33,12 @@ struct Linearization {
   /// tether's length at t for a modal coordinate, the orbit's radius for a free root's position
   /// (a mode shape divided by it compares its coordinates in one unit).
   std::vector<double> angle_length;
+  /// The actuator limits that clip a command at the state (e.g. "tether.reel: acceleration at
+  /// its upper limit"): A is the motion with them held (T 51a); empty when none is active.
+  std::vector<std::string> active_limits;
+  /// The coordinates whose smallest step (1e-6 of the first) still moved a limit's state: the
+  /// state is on a limit, where the motion has no derivative (A's column is a secant there).
+  std::vector<std::string> steps_across_limits;
 };
 
 /// Linearizes the model's state derivative at (t, y). Throws std::invalid_argument if y is not

@@ -18,10 +18,17 @@ struct TetherOutputs {
   /// [m] v and w at the quarter points l/4 and 3l/4 (a second transverse mode is zero at l/2)
   double inplane_quarter = 0.0, inplane_3quarter = 0.0;
   double outplane_quarter = 0.0, outplane_3quarter = 0.0;
-  /// [N] Tension just outside the deployer exit and at the tip, from the joint forces: what a
-  /// load cell there reads (docs/theory.md T 20). At the tip it is the pull on the tip body
-  /// along the tether (a free end: the user's tip load along it).
+  /// [N] The end forces along the tether just outside the deployer exit and at the tip, from the
+  /// joint forces (docs/theory.md T 20): at the tip the pull on the tip body along the tether (a
+  /// free end: the user's tip load along it). They carry the assumed modes' own inertia, and can
+  /// push where a cable cannot (theory.md 4.4).
+  double end_force_base = 0.0, end_force_tip = 0.0;
+  /// [N] What load cells there read: the end forces, and for a tension-only tether the pull
+  /// alone, max(end force, 0) (theory.md 4.4, T 20a).
   double tension_base = 0.0, tension_tip = 0.0;
+  /// [N] A tension-only tether: the push its end forces carry, max(0, -end forces), which a cable
+  /// cannot: the assumed modes' inertia acting through a joint (0 for other tethers).
+  double end_push = 0.0;
   /// [N] EA eps at the ends: the assumed modes' strain, which with few longitudinal modes is
   /// only an average of the tension along the tether (one linear mode: uniform).
   double strain_tension_base = 0.0, strain_tension_tip = 0.0;

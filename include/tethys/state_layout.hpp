@@ -52,10 +52,20 @@ struct LinkLayout {
   StateSlice rates() const { return {angular_rate.start, angular_rate.size + modal_rate.size}; }
 };
 
-/// A free first link's reference orbit (docs/theory.md 11.6), the last block of the state: the
-/// osculating orbit it was last re-based on, and what the re-basings moved from the deviations
-/// of the energy and the angular momentum into the reference. Constant between re-basings (a
-/// zero derivative); present only with a free first link.
+/// The orbit a pinned first link follows when the environment perturbs it (docs/theory.md 11.7):
+/// its root's deviation from the reference orbit, D_0 - r_ref(t) [m] and Ddot_0 - v_ref(t)
+/// [m/s], P axes, integrated under the same environment as the bodies (T 63). After the actuator
+/// block; empty for a free first link and for a pinned one on the Kepler orbit.
+struct PinnedOrbitLayout {
+  StateSlice position, velocity;
+  bool present() const { return !position.empty(); }
+  int size() const { return position.size + velocity.size; }
+};
+
+/// The reference orbit (docs/theory.md 11.6) of a free first link or of a perturbed pinned one,
+/// the last block of the state: the osculating orbit it was last re-based on, and what the
+/// re-basings moved from the deviations of the energy and the angular momentum into the
+/// reference. Constant between re-basings (a zero derivative).
 struct ReferenceLayout {
   StateSlice position, velocity;       // [m], [m/s] r and v at the epoch, P axes (3 each)
   StateSlice epoch;                    // [s] t0 (1)

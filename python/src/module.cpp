@@ -151,11 +151,17 @@ py::dict linearization(CompiledModel& m, double t, const py::handle& y) {
   d["nq"] = lin.nq;
   d["na"] = lin.na;
   d["rates"] = std::vector<double>(lin.rates.data(), lin.rates.data() + lin.rates.size());
+  d["active_limits"] = lin.active_limits;
+  d["steps_across_limits"] = lin.steps_across_limits;
+  const double n_orbit = m.model.orbit.meanMotion();
   py::list list;
   for (const Mode& mode : modes) {
     py::dict e;
     e["eigenvalue"] = mode.eigenvalue;
     e["frequency_rad_s"] = mode.frequency;
+    e["frequency_over_n"] = mode.frequency / n_orbit;  // (as modes.json)
+    e["period_s"] = mode.frequency > 0.0 ? py::object(py::float_(2.0 * kPi / mode.frequency))
+                                         : py::object(py::none());
     e["growth_rate_1_s"] = mode.growth_rate;
     e["damping_ratio"] = mode.damping_ratio;
     e["participation"] = mode.participation;

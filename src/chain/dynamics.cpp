@@ -149,13 +149,30 @@ double LinkView::strainTensionAt(double xi) const {
 
 namespace detail {
 
+namespace {
+
+// [m/s^2] The point mass's gravity at r (P axes), as KeplerOrbit::at forms it.
+Vec3 pointMassAcceleration(double mu, const Vec3& r) {
+  const double rn = r.norm();
+  return -mu / (rn * rn * rn) * r;
+}
+
+}  // namespace
+
 void beginEvaluation(const Model& model, Workspace& ws, double t, ProfileSide side,
                      const double* y) {
   ws.t = t;
   ws.side = side;
   // The reference Kepler orbit: the pinned link follows it; a free first link is integrated as
   // its deviation from it (Encke), so that rounding in a 7000 km position does not accumulate.
-  ws.orbit_state = referenceOrbit(model, ws, y).at(t);
+  ws.reference_state = referenceOrbit(model, ws, y).at(t);
+  ws.orbit_state = ws.reference_state;
+  const PinnedOrbitLayout& pin = model.pinned_orbit;
+  if (pin.present()) {  // a perturbed pinned link's root, by its deviation (theory.md 11.7)
+    ws.orbit_state.r += Vec3::Map(pin.position.of(y));
+    ws.orbit_state.v += Vec3::Map(pin.velocity.of(y));
+    ws.orbit_state.a = pointMassAcceleration(model.orbit.mu(), ws.orbit_state.r);
+  }
   if (model.reference.present()) {
     ws.reference_energy_offset = *model.reference.energy_offset.of(y);
     ws.reference_angular_momentum_offset = Vec3::Map(model.reference.angular_momentum_offset.of(y));
@@ -261,7 +278,11 @@ void linkTerms(const Model& model, Workspace& ws, int k) {
             : rigidEnvironment(model.environment, ws.environment, lm.rigid, c, c);
   // Acceleration bias of the joint at this link's root: D_k'' = B_{k-1} v_{k-1}' + gamma_k.
   if (k == 0) {
-    // A pinned first link's root follows the reference orbit; a free one has no joint.
+    // A pinned first link's root follows its orbit; a free one has no joint. A perturbed orbit
+    // feels what link 0 feels, per unit mass (T 63).
+    if (model.pinned_orbit.present())
+      ws.orbit_state.a =
+          pointMassAcceleration(model.orbit.mu(), ws.orbit_state.r) + c.environment.force / c.m;
     c.gamma = model.links[0].layout.hasRootState() ? Vec3::Zero() : ws.orbit_state.a;
   } else {
     const LinkCache& p = ws.links[k - 1];
@@ -366,6 +387,13 @@ bool evaluateDerivative(const Model& model, Workspace& ws, double t, const doubl
     detail::solveTensionReels(model, ws);
     for (int k = n - 1; k >= 0; --k) writeLinkDerivative(model, ws, k, y, ydot);
   }
+  // A perturbed pinned link's orbit, as its deviation from the reference (T 63).
+  const PinnedOrbitLayout& pin = model.pinned_orbit;
+  if (pin.present())
+    for (int i = 0; i < 3; ++i) {
+      pin.position.of(ydot)[i] = pin.velocity.of(y)[i];
+      pin.velocity.of(ydot)[i] = ws.orbit_state.a[i] - ws.reference_state.a[i];
+    }
   // The reference orbit's block is constant between re-basings (theory.md 11.6).
   const ReferenceLayout& R = model.reference;
   std::fill(ydot + R.position.start, ydot + R.position.start + R.size(), 0.0);

@@ -6,6 +6,7 @@
 
 #include "../mechanics/gravity.hpp"
 #include "../mechanics/links.hpp"
+#include "tethys/environment.hpp"
 
 namespace tethys {
 
@@ -97,6 +98,10 @@ Invariants computeInvariants(const Model& model, const Workspace& ws) {
   const double M = inv.mass;
   inv.energy_relative = inv.energy_deviation - (M * v_ref.dot(dv) + 0.5 * M * dv.squaredNorm() -
                                                 mu * M * inverseDistanceChange(r_ref, dr));
+  // The centre of mass's orbital energy holds its zonal potential too: 1.5e4 J/kg, where a lone
+  // body's relative energy is 1e-7 J/kg (T 33).
+  if (model.environment.hasZonal())
+    inv.energy_relative -= M * detail::zonalField(model.environment, inv.r_cm).potential;
   inv.kinetic_relative = kinetic_rel_ref - 0.5 * momentum_rel.squaredNorm() / M;
   inv.angular_momentum_relative =
       inv.angular_momentum_deviation - M * (r_ref.cross(dv) + dr.cross(v_ref) + dr.cross(dv));
@@ -122,6 +127,33 @@ EnergyCheck energyCheck(const Model& model) {
   }
   if (model.pinned()) return work ? EnergyCheck::kJacobiBalance : EnergyCheck::kJacobi;
   return work ? EnergyCheck::kEnergyBalance : EnergyCheck::kEnergy;
+}
+
+AngularMomentumCheck angularMomentumCheck(const Model& model) {
+  if (model.pinned()) return AngularMomentumCheck::kNone;
+  const EnvironmentModel& env = model.environment;
+  for (const LinkModel& l : model.links) {
+    const bool drag = l.isTether() ? l.tether.drag_diameter_cd > 0.0 : l.rigid.drag_area_cd > 0.0;
+    if (drag && env.hasAtmosphere()) return AngularMomentumCheck::kNone;
+    if (l.isTether() && l.tether.carriesCurrent() && env.hasMagneticField())
+      return AngularMomentumCheck::kNone;
+  }
+  return env.hasZonal() ? AngularMomentumCheck::kAxial : AngularMomentumCheck::kFull;
+}
+
+const char* describe(AngularMomentumCheck check) {
+  switch (check) {
+    case AngularMomentumCheck::kFull:
+      return "angular momentum about Earth's centre (conserved: free first link, point-mass "
+             "gravity, no drag or Lorentz force)";
+    case AngularMomentumCheck::kAxial:
+      return "angular momentum about Earth's axis, H . pole (conserved: free first link, the "
+             "zonal harmonics' field is axisymmetric; its torque turns the rest of H)";
+    case AngularMomentumCheck::kNone:
+      return "none applies: the first link is pinned (its orbit exerts a torque about Earth's "
+             "centre), or drag or the Lorentz force exert one";
+  }
+  return "";
 }
 
 const char* describe(EnergyCheck check) {

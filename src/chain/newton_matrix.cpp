@@ -111,6 +111,9 @@ void NewtonMatrix::solve(const double* y, const double* r, double* z) {
     if (!L.reel_length.empty()) *L.reel_length.of(z) += g * *L.reel_rate.of(z);
     for (int i = 0; i < L.offset.size; ++i) L.offset.of(z)[i] += g * L.offset_rate.of(z)[i];
   }
+  // A perturbed pinned orbit's deviation: r' = v, its rate's equation left out of P (T 63).
+  const PinnedOrbitLayout& pin = model_.pinned_orbit;
+  for (int i = 0; i < pin.position.size; ++i) pin.position.of(z)[i] += g * pin.velocity.of(z)[i];
 }
 
 double NewtonMatrix::fastestElasticFrequency(int iterations) {

@@ -70,6 +70,7 @@ void OutputTable::addLinkColumns(const Model& model, int k) {
     tether(".tension_base_n", "N", &TetherOutputs::tension_base);
     tether(".tension_tip_n", "N", &TetherOutputs::tension_tip);
     tether(".reel_force_n", "N", &TetherOutputs::reel_force);
+    if (lm.tether.tension_only) tether(".end_push_n", "N", &TetherOutputs::end_push);  // (T 20a)
     add(n + ".slack", "0/1",
         [k](const Row& r) { return isSlack(r.model.links[k].tether, r.tethers[k]) ? 1.0 : 0.0; });
     if (lm.tether.rateControlled())  // the reel's servo (theory.md 5.1)

@@ -56,10 +56,14 @@ TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k) {
   const Vec3 Rdot0 = c.Ddot + tc.ldot * s0;
   const Vec3 root_tangent = s0.normalized();
   const Vec3 tip_tangent = (c.T * detail::endTangent(mi, tc, 1)).normalized();
-  o.tension_base = (tm.density * tc.ldot * Rdot0 - c.lambda).dot(root_tangent);
+  o.end_force_base = (tm.density * tc.ldot * Rdot0 - c.lambda).dot(root_tangent);
   o.reel_force = -jointForce(model, ws, k).dot(root_tangent);
-  o.tension_tip = k + 1 < model.numLinks() ? -ws.links[k + 1].lambda.dot(tip_tangent)
-                                           : ws.loads[k].force.dot(tip_tangent);
+  o.end_force_tip = k + 1 < model.numLinks() ? -ws.links[k + 1].lambda.dot(tip_tangent)
+                                             : ws.loads[k].force.dot(tip_tangent);
+  // A cable's load cell reads a pull or nothing (T 20a).
+  o.tension_base = tm.tension_only ? std::max(o.end_force_base, 0.0) : o.end_force_base;
+  o.tension_tip = tm.tension_only ? std::max(o.end_force_tip, 0.0) : o.end_force_tip;
+  if (tm.tension_only) o.end_push = std::max(0.0, -std::min(o.end_force_base, o.end_force_tip));
 
   o.length_force = lengthForce(model, ws, k);
   o.reel_power = o.length_force * tc.ldot;
@@ -68,7 +72,7 @@ TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k) {
 bool isSlack(const TetherModel& tm, const TetherOutputs& o) {
   // An inextensible tether (no longitudinal mode) has no strain: its tension is the constraint
   // force, slack when it would push.
-  if (tm.modal().nx == 0) return !(o.tension_base > 0.0 && o.tension_tip > 0.0);
+  if (tm.modal().nx == 0) return !(o.end_force_base > 0.0 && o.end_force_tip > 0.0);
   return o.min_strain <= 0.0;
 }
 

@@ -2,6 +2,8 @@
 // terms (mechanics/link_state.hpp) with the joint-force solve's own scratch (chain_solve.cpp).
 #pragma once
 
+#include <array>
+
 #include "../environment/environment_forces.hpp"
 #include "../mechanics/link_state.hpp"
 #include "small_cholesky.hpp"
@@ -41,8 +43,26 @@ struct JointSolve {
   Vec3 response_rhs = Vec3::Zero();  // the response's joint right-hand side (forward sweep)
 };
 
+/// Which limits of a link's actuators clip their commands at the last evaluation: -1 at the
+/// lower, +1 at the upper, 0 within (the linearization keeps its steps inside, theory.md 12.3).
+struct ActuatorLimits {
+  signed char reel_rate = 0, reel_accel = 0, reel_force = 0;                  // a controlled reel's
+  std::array<signed char, 3> offset_stroke{}, offset_rate{}, offset_accel{};  // a drive's
+  bool any() const {
+    bool a = reel_rate || reel_accel || reel_force;
+    for (int i = 0; i < 3; ++i) a = a || offset_stroke[i] || offset_rate[i] || offset_accel[i];
+    return a;
+  }
+  bool operator==(const ActuatorLimits&) const = default;
+};
+/// -1 if x < lo, +1 if x > hi, else 0.
+inline signed char clipSide(double x, double lo, double hi) {
+  return x < lo ? -1 : x > hi ? 1 : 0;
+}
+
 struct LinkCache : LinkKinematics, LinkTerms, JointSolve {
   TetherCache tether;
+  ActuatorLimits limits;
   Vec3 offset_command_B = Vec3::Zero();  // [m] a controlled attachment's d_cmd (parent's axes)
   ProfileSample deployed_length;         // a deployer: its tether's length sample (positions)
   LinkEnvironment environment;           // what the environment's forces left (theory.md 11.3)

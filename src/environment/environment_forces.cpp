@@ -87,6 +87,7 @@ LinkEnvironment rigidEnvironment(const EnvironmentModel& env, const EnvironmentI
   }
   out.h.head<3>() += force;
   out.h.segment<3>(3) += c_B.cross(kin.T.transpose() * force);
+  e.force = force;
   // The stowed tether leaves at the stow point p: with V = m phi(c), c = S / m, and dm = -dS/p,
   // dV/dm = phi(c) + grad phi(c) . (p - c) (T 36).
   if (rm.deploys_tether >= 0)
@@ -181,7 +182,8 @@ LinkEnvironment tetherEnvironment(const EnvironmentModel& env, const Environment
     e.power += e.lorentz_power;
     if (ohmic) field.addScaled(per_ampere, e.current, mi.nf());
   }
-  out.h.head<3>() += T * field.force_B;
+  e.force = T * field.force_B;
+  out.h.head<3>() += e.force;
   out.h.segment<2>(3) += tc.E.transpose() * field.moment_B;
   double* modal = out.h.data() + kTetherModalVelocity;
   for (int i = 0; i < mi.nf(); ++i) modal[i] += field.modal[i];

@@ -13,6 +13,7 @@ struct LinkEnvironment {
   double potential = 0.0;     // [J] of the conservative forces (the zonal harmonics, T 33)
   double length_force = 0.0;  // [N] a tether's part of f_l (T 15): rho phi_J(root) - Q_l (T 36)
   double power = 0.0;         // [W] of the forces that are not conservative (drag)
+  Vec3 force = Vec3::Zero();  // [N] their resultant, P axes (a perturbed pinned orbit's, T 63)
   /// [J/kg] a deployer's: d(m phi_J(c))/dm for mass leaving at the stow point, c the centre of
   /// mass (the deploying tether's f_l gains -rho times it, T 36).
   double stow_potential = 0.0;

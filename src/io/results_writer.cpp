@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 
 RunStatistics::RunStatistics(const Model& model, const std::vector<std::string>& cols)
     : energy_check(energyCheck(model)),
-      angmom_conserved(!model.pinned()),
+      angmom_check(angularMomentumCheck(model)),
       orbit_specific_energy_(-0.5 * model.orbit.mu() / model.orbit.semiMajorAxis()) {
   auto idx = [&](const std::string& n) {
     const auto it = std::find(cols.begin(), cols.end(), n);
@@ -41,7 +41,9 @@ RunStatistics::RunStatistics(const Model& model, const std::vector<std::string>&
     i_slack_.push_back(idx(l.name + ".slack"));
     i_tension_.push_back(idx(l.name + ".tension_base_n"));
     i_tension_.push_back(idx(l.name + ".tension_tip_n"));
+    if (l.tether.tension_only) i_push_.push_back(idx(l.name + ".end_push_n"));
   }
+  if (!i_push_.empty()) max_end_push = 0.0;
   slack_prev_.assign(i_slack_.size(), 0.0);
 }
 
@@ -56,7 +58,6 @@ void RunStatistics::add(const std::vector<double>& row) {
   if (first_) {
     e0_ = e;
     scale0_ = energyScale(row[i_krel_], row[i_erel_]);
-    hrel0_ = row[i_hrel_];
     orbital_energy_j = std::abs(row[i_mass_] * orbit_specific_energy_);
     for (int i = 0; i < 3; ++i) h0_[i] = row[i_hx_ + i];
     first_ = false;
@@ -71,11 +72,17 @@ void RunStatistics::add(const std::vector<double>& row) {
     energy_drift_j = std::max(energy_drift_j, std::abs(e - e0_ - work_));
     if (energy_scale_j > 0.0) energy_drift_rel = energy_drift_j / energy_scale_j;
   }
-  double dh2 = 0;
-  for (int i = 0; i < 3; ++i) dh2 += (row[i_hx_ + i] - h0_[i]) * (row[i_hx_ + i] - h0_[i]);
-  if (angmom_conserved && hrel0_ > 0.0)
-    angmom_drift_rel = std::max(angmom_drift_rel, std::sqrt(dh2) / hrel0_);
+  // (ECI axes: z is the Earth's axis)
+  const Vec3 dH(row[i_hx_] - h0_[0], row[i_hx_ + 1] - h0_[1], row[i_hx_ + 2] - h0_[2]);
+  angmom_scale = std::max(angmom_scale, std::abs(row[i_hrel_]));
+  if (angmom_check != AngularMomentumCheck::kNone) {
+    const double change =
+        angmom_check == AngularMomentumCheck::kAxial ? std::abs(dH.z()) : dH.norm();
+    angmom_drift = std::max(angmom_drift, change);
+    if (angmom_scale > 0.0) angmom_drift_rel = angmom_drift / angmom_scale;
+  }
   for (int i : i_tension_) min_tension = std::min(min_tension, row[i]);
+  for (int i : i_push_) max_end_push = std::max(max_end_push, row[i]);
   for (size_t k = 0; k < i_slack_.size(); ++k) {
     const double s = row[i_slack_[k]];
     if (s > 0.5 && slack_prev_[k] < 0.5) ++slack_events;

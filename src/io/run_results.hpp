@@ -20,29 +20,35 @@ namespace tethys {
 
 /// Tracks the quantities of summary.json from the output rows: the drift of the energy statement
 /// that applies (energyCheck) over a scale that is never near zero (energyScale plus
-/// the work done), the drift of the angular momentum where it is conserved, tensions and slack.
+/// the work done), the drift of what the angular momentum conserves (angularMomentumCheck)
+/// over the largest |H_rel| of the run, tensions and slack.
 struct RunStatistics {
   explicit RunStatistics(const Model& model, const std::vector<std::string>& columns);
   void add(const std::vector<double>& row);
   EnergyCheck energy_check;
-  bool angmom_conserved;
+  AngularMomentumCheck angmom_check;
   double energy_drift_rel = 0.0, angmom_drift_rel = 0.0;
+  /// [kg m^2/s] largest |change| of the conserved angular momentum, and the largest |H_rel|
+  /// (the angular momentum about the centre of mass) that angmom_drift_rel divides it by
+  double angmom_drift = 0.0, angmom_scale = 0.0;
   double energy_drift_j = 0.0;  // [J] largest |residual| of the energy statement
   double energy_scale_j = 0.0;  // [J] the scale energy_drift_rel divides by (at the end)
   /// [J] |M v^2/2 - mu M / r| of the reference orbit: the energy whose rounding bounds how well
   /// the relative motion's energy can be followed (about 1e-17 of it per orbit, measured).
   double orbital_energy_j = 0.0;
   double min_tension = 1e300;
+  /// [N] The largest push a tension-only tether's end forces carried (T 20a); -1: none is.
+  double max_end_push = -1.0;
   int slack_events = 0;
 
  private:
   int i_time_, i_energy_, i_jacobi_, i_hx_, i_erel_, i_krel_, i_hrel_, i_power_, i_env_power_,
       i_dissipation_, i_mass_;
   double orbit_specific_energy_;  // [J/kg] -mu / (2 a)
-  std::vector<int> i_slack_, i_tension_;
+  std::vector<int> i_slack_, i_tension_, i_push_;
   std::vector<double> slack_prev_;
   bool first_ = true;
-  double e0_ = 0, scale0_ = 0, hrel0_ = 0;
+  double e0_ = 0, scale0_ = 0;
   double h0_[3] = {0, 0, 0};
   double t_prev_ = 0, p_prev_ = 0, work_ = 0, work_abs_ = 0;  // int (P - 2 W) dt, int |.| dt
 };

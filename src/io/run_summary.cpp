@@ -44,16 +44,17 @@ std::string runSummaryJson(const Model& model, const SimulationResult& r, const 
   j["energy_drift_j"] = energy ? nlohmann::json(st.energy_drift_j) : nlohmann::json(nullptr);
   j["energy_scale_j"] = st.energy_scale_j;
   j["orbital_energy_j"] = st.orbital_energy_j;
-  j["angmom_drift_rel"] =
-      st.angmom_conserved ? nlohmann::json(st.angmom_drift_rel) : nlohmann::json(nullptr);
+  const bool angmom = st.angmom_check != AngularMomentumCheck::kNone;
+  j["angmom_drift_rel"] = angmom ? nlohmann::json(st.angmom_drift_rel) : nlohmann::json(nullptr);
   j["angmom_drift_measure"] =
-      st.angmom_conserved
-          ? "angular momentum about Earth's centre (conserved: free first link), max |change| / "
-            "|angular momentum relative to the centre of mass at t = 0|"
-          : "none applies: the first link's orbit is prescribed, its constraint exerts a torque "
-            "about Earth's centre";
+      std::string(describe(st.angmom_check)) +
+      (angmom ? "; max |change| / max |H_rel| over the run, H_rel the angular momentum about the "
+                "centre of mass"
+              : "");
   j["min_tension_n"] =
       st.min_tension < 1e299 ? nlohmann::json(st.min_tension) : nlohmann::json(nullptr);
+  j["max_end_push_n"] =
+      st.max_end_push >= 0.0 ? nlohmann::json(st.max_end_push) : nlohmann::json(nullptr);
   j["slack_events"] = st.slack_events;
   j["first_link"] = model.pinned() ? "pinned" : "free";
   j["dof"] = model.nvel;

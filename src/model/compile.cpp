@@ -104,6 +104,18 @@ void attachDeployers(const SystemSpec& spec, Model& model) {
   }
 }
 
+// Whether the environment moves a pinned first link's root off the Kepler orbit: its forces on
+// link 0 beyond the point mass's gravity (theory.md 11.7).
+bool environmentPerturbsFirstLink(const Model& model) {
+  const EnvironmentModel& env = model.environment;
+  if (env.hasZonal()) return true;
+  const LinkModel& lm = model.links[0];
+  if (lm.isTether())
+    return (env.hasAtmosphere() && lm.tether.drag_diameter_cd > 0.0) ||
+           (env.hasMagneticField() && lm.tether.carriesCurrent());
+  return env.hasAtmosphere() && lm.rigid.drag_area_cd > 0.0;
+}
+
 }  // namespace
 
 void layOutState(Model& model) {
@@ -146,7 +158,10 @@ void layOutState(Model& model) {
     lm.layout.offset_rate = take(offset);
   }
   model.nact = next - model.npos - model.nvel;
-  if (!model.pinned()) {  // the reference orbit's block (theory.md 11.6)
+  const bool perturbed_pin = model.pinned() && environmentPerturbsFirstLink(model);
+  model.pinned_orbit.position = take(perturbed_pin ? 3 : 0);  // (theory.md 11.7)
+  model.pinned_orbit.velocity = take(perturbed_pin ? 3 : 0);
+  if (!model.pinned() || perturbed_pin) {  // the reference orbit's block (theory.md 11.6)
     ReferenceLayout& R = model.reference;
     R.position = take(3);
     R.velocity = take(3);

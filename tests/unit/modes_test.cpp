@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include <Eigen/Eigenvalues>
 #include <random>
@@ -13,6 +14,7 @@
 #include "model/relative_motion.hpp"
 #include "tethys/dynamics.hpp"
 #include "tethys/modes.hpp"
+#include "tethys/scenario.hpp"
 
 namespace tethys {
 namespace {
@@ -197,6 +199,105 @@ TEST(Modes, JacobianAgreesWithSmallStepCentralDifferences) {
   std::printf("fourth-order (3e-3) against central (6e-6) differences: %.2e of a column\n",
               column_error);
   EXPECT_LT(column_error, 1.7e-5);
+}
+
+// The largest difference of A's columns from central differences with steps of 6e-6 of each
+// size (the reference of JacobianAgreesWithSmallStepCentralDifferences); with `only`, of that
+// column alone, with a step of 1e-6 `width`.
+double columnError(const Model& model, const VecX& y, const Linearization& lin,
+                   const std::string& only = "", double width = 0.0) {
+  const double n = model.orbit.meanMotion();
+  Workspace ws(model);
+  computePositions(model, ws, 0.0, y.data());
+  const detail::OrbitalFrame F = detail::orbitalFrameAt(ws.orbit_state);
+  const detail::RelativeLayout rl = detail::relativeLayout(model, y, n);
+  const int nz = static_cast<int>(lin.A.cols());
+  const double floor = 1e-6 * lin.A.cwiseAbs().maxCoeff();
+  double error = 0.0;
+  for (int i = 0; i < nz; ++i) {
+    if (!only.empty() && rl.names[i] != only) continue;
+    const double h = only.empty() ? 6e-6 * rl.scale[i] : 1e-6 * width;
+    VecX z = VecX::Zero(nz);
+    const auto at = [&](double step) {
+      z[i] = step;
+      return detail::relativeRate(model, ws, rl, F, 0.0, y, z);
+    };
+    const VecX col = (at(h) - at(-h)) / (2.0 * h);
+    const double e =
+        (col - lin.A.col(i)).cwiseAbs().maxCoeff() / std::max(col.cwiseAbs().maxCoeff(), floor);
+
+    error = std::max(error, e);
+  }
+  return error;
+}
+
+std::filesystem::path scenarioFile(const char* name) {
+  return std::filesystem::path(TETHYS_SOURCE_DIR) / "scenarios" / name;
+}
+
+// A tension reel holding 20 km at rest (ldot = 0) with 0.05 N of Coulomb friction smoothed over
+// v_c = 1e-3 m/s: its slope F_c / v_c = 50 N s/m is 25 times the viscous 2 N s/m. Steps of
+// 3e-3 l n (0.07 m/s) took a secant of the tanh, 1/70 of that slope (T 51a); the steps within
+// 1e-2 v_c agree with central differences of 1e-9 m/s along the reel's rate (measured 2e-8).
+TEST(Modes, CoulombFrictionIsDifferentiatedWithinItsSmoothingSpeed) {
+  const LoadedScenario sc = loadScenario(
+      scenarioFile("stss-3body-tension-deployment.yaml").string(),
+      {"links.tether.tether.length.length_m=20000", "links.tether.tether.reel.initial_rate_m_s=0",
+       "links.tether.tether.reel.law.commanded_length=20000"});
+  const Model model = compileScenario(sc);
+  const VecX y = scenarioInitialState(sc, model);
+  const Linearization lin = linearize(model, 0.0, y);
+  EXPECT_TRUE(lin.steps_across_limits.empty());
+  const double e = columnError(model, y, lin, "tether.reel_rate", 1e-3);
+  std::printf("Coulomb friction at rest: A's reel-rate column against small differences %.2e\n", e);
+  EXPECT_LT(e, 1e-6);
+}
+
+// A rate reel retrieving 20 km at its commanded rate (the rate limit raised to 10 m/s), its
+// servo's acceleration (cmd - ldot) / tau within its clip at the state but not 3e-3 of a size
+// away (a reel-rate step of 0.07 m/s over tau = 100 s, a pitch step through k_p l n):
+// the steps stay on the clip's side of the state (T 51a), no limit is reported active, and A
+// agrees with the small differences.
+TEST(Modes, StepsStayOnTheStateSideOfAServoClip) {
+  // The servo's acceleration at the state with the clip out of the way, then the clip 7e-4 m/s^2
+  // beyond it (a reel-rate step of 2h moves it by 1.4e-3 m/s^2).
+  const std::string file = scenarioFile("stss-3body-controlled-retrieval.yaml").string();
+  // The reel's rate is iterated onto its command (ldot += tau lddot), so that the servo's
+  // acceleration at the state is small.
+  double rate = -5.5, a0 = 1.0;
+  std::vector<std::string> sets = {"links.tether.tether.reel.max_rate_m_s=10", "",
+                                   "links.tether.tether.reel.max_accel_m_s2=1"};
+  for (int it = 0; it < 30 && std::abs(a0) > 1e-4; ++it) {
+    sets[1] = "links.tether.tether.reel.initial_rate_m_s=" + std::to_string(rate);
+    const LoadedScenario free_servo = loadScenario(file, sets);
+    const Model model = compileScenario(free_servo);
+    const VecX y = scenarioInitialState(free_servo, model);
+    VecX ydot(model.stateSize());
+    Workspace ws(model);
+    ASSERT_TRUE(evaluateDerivative(model, ws, 0.0, y.data(), ydot.data()));
+    a0 = ydot[model.links[1].layout.reel_rate.start];
+    rate += 100.0 * a0;
+  }
+  ASSERT_LT(std::abs(a0), 1e-4);
+  sets.back() = "links.tether.tether.reel.max_accel_m_s2=" + std::to_string(std::abs(a0) + 7e-4);
+  const LoadedScenario sc = loadScenario(file, sets);
+  const Model model = compileScenario(sc);
+  const VecX y = scenarioInitialState(sc, model);
+  const Linearization lin = linearize(model, 0.0, y);
+  EXPECT_TRUE(lin.active_limits.empty()) << lin.active_limits.front();
+  EXPECT_TRUE(lin.steps_across_limits.empty());
+  const double e = columnError(model, y, lin);
+  std::printf("servo near its clip: A against small differences %.2e of a column\n", e);
+  EXPECT_LT(e, 1.7e-5);
+  // At the scenario's own start the command (5.4 m/s) is clipped to 3 m/s and the servo's
+  // acceleration to 5e-4 m/s^2: both limits hold, and are reported.
+  const LoadedScenario start =
+      loadScenario(scenarioFile("stss-3body-controlled-retrieval.yaml").string());
+  const Model start_model = compileScenario(start);
+  const Linearization held = linearize(start_model, 0.0, scenarioInitialState(start, start_model));
+  ASSERT_EQ(held.active_limits.size(), 2u);
+  EXPECT_EQ(held.active_limits[0], "tether: reel rate command at its lower limit");
+  EXPECT_EQ(held.active_limits[1], "tether: reel acceleration at its lower limit");
 }
 
 TEST(Modes, BadStatesAreRefused) {

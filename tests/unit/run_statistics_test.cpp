@@ -44,7 +44,7 @@ RunStatistics statisticsOf(const SystemSpec& spec, double duration, double dt) {
 TEST(RunStatistics, LoneRigidBodyConservesEnergyToTheRoundingOfItsOrbit) {
   const RunStatistics st = statisticsOf(testing::loneBody(289e3), 5400.0, 60.0);
   EXPECT_EQ(st.energy_check, EnergyCheck::kEnergy);
-  EXPECT_TRUE(st.angmom_conserved);
+  EXPECT_EQ(st.angmom_check, AngularMomentumCheck::kFull);
   std::printf(
       "lone body: energy drift %.3g J (%.3g of the scale %.3g J, %.3g of the orbital "
       "energy), angular momentum drift %.3g\n",
@@ -63,7 +63,8 @@ TEST(RunStatistics, PinnedEllipticOrbitHasNoEnergyInvariant) {
   EXPECT_EQ(energyCheck(compile(s)), EnergyCheck::kNone);
   EXPECT_NE(std::string(describe(EnergyCheck::kNone)).find("elliptic"), std::string::npos);
   const RunStatistics st = statisticsOf(s, 600.0, 10.0);
-  EXPECT_FALSE(st.angmom_conserved);  // the prescribed orbit exerts a torque about Earth
+  // the prescribed orbit exerts a torque about Earth
+  EXPECT_EQ(st.angmom_check, AngularMomentumCheck::kNone);
 }
 
 // The checks that apply to the shipped kinds of run: a pinned circular orbit conserves the
@@ -85,6 +86,68 @@ TEST(RunStatistics, JacobiIntegralAndItsBalanceWithDamping) {
   std::printf("Jacobi drift %.3g; balance residual with damping %.3g\n",
               conservative.energy_drift_rel, damped.energy_drift_rel);
   EXPECT_LT(damped.energy_drift_rel, 1e-3);
+}
+
+// A lone body under J2 (free, 51.6 deg): the zonal field is axisymmetric, so H . pole is
+// conserved while J2's torque turns the rest of H (the orbit's node regresses 5 deg a day: a
+// change of 1e-3 of the orbital H, 4e12 times the body's own H_rel, in one orbit); and the
+// relative energy leaves out the centre of mass's orbital energy with its zonal potential
+// (-1.5e7 J of phi_J for the 1000 kg body, where its relative motion holds 2.7e-4 J), so the
+// energy scale is the relative motion's, 1/2 n^2 I_z ~ 2.4e-4 J, as without J2.
+TEST(RunStatistics, ZonalGravityConservesTheAxialAngularMomentum) {
+  SystemSpec s = testing::loneBody(289e3);
+  s.orbit.inclination = 51.6 * kDegToRad;
+  s.environment.enabled = true;
+  s.environment.gravity = GravityModel::kZonal;
+  s.environment.zonal_degree = 2;
+  const RunStatistics st = statisticsOf(s, 5400.0, 60.0);
+  EXPECT_EQ(st.angmom_check, AngularMomentumCheck::kAxial);
+  EXPECT_EQ(st.energy_check, EnergyCheck::kEnergy);
+  std::printf(
+      "lone body under J2: H . pole drift %.3g of max |H_rel| %.3g kg m^2/s; energy scale %.3g J, "
+      "drift %.3g of it\n",
+      st.angmom_drift_rel, st.angmom_scale, st.energy_scale_j, st.energy_drift_rel);
+  EXPECT_GT(st.angmom_scale, 0.3);  // I_z n = 350 x 1.16e-3
+  // The orbit's rounding, as for the energy: 2e-17 of the orbital H (5e13 kg m^2/s) per orbit
+  // (measured 2.2e-3 of H_rel; the whole H turns by 4e12 H_rel in the orbit).
+  EXPECT_LT(st.angmom_drift_rel, 1e-2);
+  EXPECT_GT(st.energy_scale_j, 1e-4);
+  EXPECT_LT(st.energy_scale_j, 1e-3);
+  EXPECT_LT(st.energy_drift_rel, 1e-2);
+}
+
+// Drag (and the Lorentz force) exert a torque about Earth's centre: no part of H is conserved,
+// and the summary reports none (the shipped drag scenario read 1.38e6).
+TEST(RunStatistics, DragConservesNoAngularMomentum) {
+  SystemSpec s = testing::loneBody(289e3);
+  s.environment.enabled = true;
+  s.environment.atmosphere.model = AtmosphereModel::kExponential;
+  s.environment.atmosphere.reference_density = 2.418e-11;
+  s.environment.atmosphere.reference_altitude = 300e3;
+  s.environment.atmosphere.scale_height = 53.628e3;
+  s.links[0].rigid.drag_cd = 2.2;
+  s.links[0].rigid.drag_area = 10.0;
+  EXPECT_EQ(angularMomentumCheck(compile(s)), AngularMomentumCheck::kNone);
+  s.links[0].rigid.drag_cd = 0.0;  // an atmosphere without a body that declares drag
+  EXPECT_EQ(angularMomentumCheck(compile(s)), AngularMomentumCheck::kFull);
+}
+
+// A deployment from 10 m: H_rel grows by orders of magnitude, so a drift over |H_rel(0)| says
+// little (an outside review read 2.4e-2 where the change was 9e-7 of the final H_rel); over the
+// run's largest |H_rel| it is the integration error. BICEPS free, 10 m -> 1 km in 3000 s,
+// tension-only: |H_rel| 13.6 -> 3053 kg m^2/s, the drift 0.015 kg m^2/s (through the slack
+// snaps, which are no events: theory.md 4.4), 1.1e-3 of |H_rel(0)| and 4.9e-6 of the largest.
+TEST(RunStatistics, AngularMomentumDriftIsOverTheLargestRelativeAngularMomentum) {
+  SystemSpec s = testing::biceps(10.0, 1, FirstLinkMode::kFree);
+  s.links[1].tether.length = Profile::smooth(10.0, 1000.0, 3000.0);
+  s.links[1].tether.tension_only = true;  // (it slackens at 370 s, as Fig. 8's does)
+  s.links[1].initial.longitudinal_equilibrium = true;
+  const RunStatistics st = statisticsOf(s, 3000.0, 10.0);
+  EXPECT_EQ(st.angmom_check, AngularMomentumCheck::kFull);
+  std::printf("deployment: H drift %.3g kg m^2/s, %.3g of max |H_rel| %.4g\n", st.angmom_drift,
+              st.angmom_drift_rel, st.angmom_scale);
+  EXPECT_GT(st.angmom_scale, 1e3);
+  EXPECT_LT(st.angmom_drift_rel, 1e-4);
 }
 
 }  // namespace

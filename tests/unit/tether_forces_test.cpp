@@ -10,7 +10,10 @@
 #include "../support/run_series.hpp"
 #include "chain/workspace.hpp"
 #include "mechanics/links.hpp"
+#include "run_results.hpp"
 #include "tethys/outputs.hpp"
+#include "tethys/scenario.hpp"
+#include "tethys/simulate.hpp"
 
 namespace tethys {
 namespace {
@@ -170,6 +173,67 @@ TEST(TetherForces, DeployingJointForceCarriesNoOrbitalMomentum) {
               coriolis, ws.links[1].lambda.dot(along_track));
   EXPECT_LT(std::abs(f), coriolis);
   EXPECT_NEAR(ws.links[1].lambda.dot(along_track) - f, spurious, 1e-9 * spurious);
+}
+
+// A tension-only tether paying out at 5 m/s from a deployer whose brake grips at once (100 N at
+// t = 0: the tether's material decelerates at 1 m/s^2 while the tip body does not): with one
+// longitudinal mode the tether moves as a whole, and its momentum balance needs a push of 1.7 N
+// at the tip (the joint holds the tether back through the tip body). A cable cannot push: the
+// load cells read the pull alone (T 20a), never below 0, and the push is reported. With two
+// longitudinal modes the tip end is free to lag, and no push remains (measured 0).
+TEST(TetherForces, TensionOnlyEndsReadNoPush) {
+  const std::string yaml = R"(name: brake-grip
+orbit: {altitude_km: 289, first_link: pinned}
+links:
+  - name: station
+    rigid: {mass_kg: 90000, inertia_kgm2: [[1.1e6, 0, 0], [0, 8.6e6, 0], [0, 0, 8.3e6]]}
+  - name: tether
+    tether:
+      ea_n: 61645
+      density_kg_per_m: 0.0049
+      tension_only: true
+      modes: {longitudinal: 1, in_plane: 1, out_of_plane: 1}
+      length: {profile: constant, length_m: 1000}
+      reel: {mode: tension, max_length_m: 25000, min_length_m: 100, initial_rate_m_s: 5,
+             min_tension_n: 100, max_tension_n: 200, spool_mass_kg: 20}
+    initial: {longitudinal_m: equilibrium}
+  - name: subsatellite
+    rigid: {mass_kg: 500, inertia_kgm2: [[200, 0, 0], [0, 400, 0], [0, 0, 400]]}
+simulation: {duration_s: 20, output_interval_s: 0.5}
+)";
+  double push[2] = {0.0, 0.0};
+  for (int modes : {1, 2}) {
+    const LoadedScenario sc = parseScenario(
+        yaml, "brake.yaml", {"links.tether.tether.modes.longitudinal=" + std::to_string(modes)});
+    const Model model = compileScenario(sc);
+    const OutputTable table(model);
+    RunStatistics stats(model, table.columns());
+    Workspace ws(model);
+    std::vector<double> row;
+    double lowest_end_force = 1e300;
+    SimulationCallbacks cb;
+    cb.output = [&](double t, const double* y) {
+      table.row(model, ws, t, y, row);
+      stats.add(row);
+      const TetherOutputs o = tetherOutputs(model, ws, 1);
+      lowest_end_force = std::min({lowest_end_force, o.end_force_base, o.end_force_tip});
+      EXPECT_GE(o.tension_base, 0.0);
+      EXPECT_GE(o.tension_tip, 0.0);
+      EXPECT_DOUBLE_EQ(o.end_push, std::max(0.0, -std::min(o.end_force_base, o.end_force_tip)));
+      return true;
+    };
+    SimulationSpec sim = sc.spec.simulation;
+    const SimulationResult r = simulate(model, sim, scenarioInitialState(sc, model), cb);
+    ASSERT_TRUE(r.ok) << r.error;
+    push[modes - 1] = stats.max_end_push;
+    std::printf(
+        "%d longitudinal mode(s): lowest end force %.4g N, max push %.4g N, min tension %g N\n",
+        modes, lowest_end_force, stats.max_end_push, stats.min_tension);
+    EXPECT_GE(stats.min_tension, 0.0);
+    EXPECT_DOUBLE_EQ(stats.max_end_push, std::max(0.0, -lowest_end_force));
+  }
+  EXPECT_GT(push[0], 1.0);
+  EXPECT_LT(push[1], 0.05 * push[0]);
 }
 
 }  // namespace
