@@ -43,6 +43,7 @@ set(TETHYS_LIBRARY_SOURCES
   src/model/linearization.cpp
   src/model/relative_motion.cpp
   src/model/relative_equilibrium.cpp
+  src/model/equilibrium_recombination.cpp
   src/mechanics/modal_integrals.cpp
   src/mechanics/orbit.cpp
   src/environment/earth.cpp

@@ -28,7 +28,7 @@ $T equilibria scenarios/stss-3body-stationkeeping.yaml -o "$W/fig5-equilibria" >
 # (the first stable one with the tether up, above the station)
 mapfile -t EQ_SETS < <(/usr/bin/python3 -c 'import json, sys
 eq = json.load(open(sys.argv[1]))["equilibria"]
-up = [e for e in eq if e["stable"] and abs(e["configuration"]["tether.pitch_deg"]) < 90]
+up = [e for e in eq if e["taut"] and e["stable"] and abs(e["configuration"]["tether.pitch_deg"]) < 90]
 for s in up[0]["run_with"]:
     print("--set"); print(s)' "$W/fig5-equilibria/equilibria.json")
 run fig5-at-equilibrium scenarios/stss-3body-stationkeeping.yaml "${EQ_SETS[@]}"

@@ -139,9 +139,10 @@ def fig5_equilibria(runs):
     import yaml
     with open(os.path.join(runs, "fig5-equilibria", "equilibria.json")) as f:
         eq = json.load(f)
-    up = [e for e in eq["equilibria"] if e["stable"] and abs(e["configuration"]["tether.pitch_deg"]) < 90]
+    taut = [e for e in eq["equilibria"] if e["taut"]]
+    up = [e for e in taut if e["stable"] and abs(e["configuration"]["tether.pitch_deg"]) < 90]
     cfg = up[0]["configuration"]
-    stable = sum(e["stable"] for e in eq["equilibria"])
+    stable = sum(e["stable"] for e in taut)
     with open("scenarios/stss-3body-stationkeeping.yaml") as f:
         inertia = np.array(yaml.safe_load(f)["links"][0]["rigid"]["inertia_kgm2"], float)
     p, r, y = (math.radians(cfg[f"station.{a}_deg"]) for a in ("pitch", "roll", "yaw"))
@@ -152,8 +153,12 @@ def fig5_equilibria(runs):
     tilt = math.degrees(math.acos(abs(axis[0])))
     c, _ = load(os.path.join(runs, "fig5-at-equilibrium"))
     moved = max(np.ptp(c[f"station.{a}_deg"]) for a in ("pitch", "roll", "yaw"))
-    return (f"| (the same, by `tethys equilibria`: Newton from {eq['starts']} starts) | "
-            f"{len(eq['equilibria'])} distinct equilibria, {stable} stable; the stable one with the "
+    return (f"| (the same, by `tethys equilibria`: Newton from {eq['starts']} starts and "
+            f"{eq['recombined_starts']} recombined ones) | "
+            f"{len(taut)} taut equilibria (8 station attitudes x tether up or down x subsatellite "
+            f"outboard or inboard, as the station's effective potential gives: `Equilibrium."
+            f"Fig5HasThirtyTwoTautEquilibria`; and {len(eq['equilibria']) - len(taut)} with the "
+            f"tether compressed, not a cable's), {stable} of the taut stable; the stable one with the "
             f"tether up has the station at pitch {cfg['station.pitch_deg']:.2f}, roll "
             f"{cfg['station.roll_deg']:.2f}, yaw {cfg['station.yaw_deg']:.2f} deg: its smallest-inertia "
             f"axis {tilt:.1f} deg from the local vertical, held there by the tether's pull at the "

@@ -45,11 +45,13 @@ int equilibriaCommand(const std::string& scenario_path, const std::string& out_d
   const EquilibriumSearch search = findEquilibria(model, 0.0, all);
   std::printf("scenario %s: %s, relative equilibria in the local orbital frame (theory.md 12.4)\n",
               model.name.c_str(), scenario_path.c_str());
+  const int tried = static_cast<int>(all.size()) + search.recombined_starts;
   std::printf(
-      "%zu start(s) (the scenario's initial values and %d random, seed %llu): %zu "
-      "converged to %zu distinct equilibria, %d did not converge\n",
-      all.size(), starts, seed, all.size() - search.not_converged, search.distinct.size(),
-      search.not_converged);
+      "%zu start(s) (the scenario's initial values and %d random, seed %llu) and %d recombining "
+      "the links' configurations of those found (theory.md T 55a): %d converged to %zu distinct "
+      "equilibria, %d with every tether taut; %d did not converge\n",
+      all.size(), starts, seed, search.recombined_starts, tried - search.not_converged,
+      search.distinct.size(), search.taut(), search.not_converged);
   if (search.distinct.empty()) {
     const Equilibrium& b = search.best_failure;
     std::printf(
@@ -63,6 +65,10 @@ int equilibriaCommand(const std::string& scenario_path, const std::string& out_d
               "growth [1/s]", "e-fold [s]", "configuration");
   for (size_t rank = 0; rank < order.size(); ++rank) {
     const DistinctEquilibrium& d = search.distinct[order[rank]];
+    if (!d.taut && (rank == 0 || search.distinct[order[rank - 1]].taut))
+      std::printf(
+          "compressed: a tether pushes along part of its length (equilibria of the model's bar, "
+          "not of a cable; equilibria.json marks them \"taut\": false)\n");
     const double efold = d.unstable_modes ? 1.0 / d.max_growth_rate : INFINITY;
     std::printf("%4zu %7d %10.2e %9d %14.3e %10.4g  %s\n", rank + 1, d.starts,
                 d.equilibrium.residual, d.unstable_modes, d.max_growth_rate, efold,
@@ -70,7 +76,10 @@ int equilibriaCommand(const std::string& scenario_path, const std::string& out_d
   }
   const DistinctEquilibrium& first = search.distinct[order[0]];
   std::printf("%s; start a run at #1 with:\n  tethys run %s",
-              first.unstable_modes ? "none is stable" : "#1 is stable", scenario_path.c_str());
+              !first.taut            ? "none is taut"
+              : first.unstable_modes ? "none is stable"
+                                     : "#1 is stable",
+              scenario_path.c_str());
   for (const std::string& s :
        equilibriumRunSets(configurationInOrbitalFrame(model, 0.0, first.equilibrium.y)))
     std::printf(" --set %s", s.c_str());

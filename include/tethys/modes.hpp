@@ -77,6 +77,8 @@ struct EquilibriumOptions {
   /// Newton's step is below 1e-9 of every size (the residual is then rounding: measured up to
   /// 2e-10 on Fig. 5's system, 1.3e-8 on a stiff random chain) (T 54).
   double tolerance = 1e-9;
+  /// findEquilibria: after the starts, recombine the links' configurations (T 55a).
+  bool recombine = true;
 };
 
 /// The result of Newton's iteration from one start (T 53-T 55).
@@ -104,15 +106,22 @@ struct DistinctEquilibrium {
   int starts = 0;                // how many starts converged to it
   int unstable_modes = 0;        // growing modes of its linearization (isGrowing)
   double max_growth_rate = 0.0;  // [1/s] the largest Re lambda
+  /// Every tether is stretched along its whole length (isSlack false): a cable can hang so. A
+  /// compressed one is an equilibrium of the model's bar, not of a cable (T 55a).
+  bool taut = true;
 };
 struct EquilibriumSearch {
   std::vector<DistinctEquilibrium> distinct;  // in the order first found
   int not_converged = 0;                      // starts that did not converge
   Equilibrium best_failure;                   // the one of them with the smallest residual
+  int recombined_starts = 0;  // starts made by recombining links' configurations (T 55a)
+  int taut() const;           // how many of the distinct equilibria are taut
 };
 
-/// findEquilibrium from every start; converged results whose configurations differ by less
-/// than 1e-6 of each coordinate's size are one equilibrium (T 55).
+/// findEquilibrium from every start, then (options.recombine) from starts that recombine the
+/// links' configurations of the taut equilibria found, until no new combination is left (T 55a);
+/// converged results whose configurations differ by less than 1e-6 of each coordinate's size
+/// are one equilibrium (T 55).
 EquilibriumSearch findEquilibria(const Model& model, double t, const std::vector<VecX>& starts,
                                  const EquilibriumOptions& options = {});
 

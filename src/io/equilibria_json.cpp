@@ -22,6 +22,7 @@ std::vector<size_t> equilibriumOrder(const EquilibriumSearch& search) {
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
     const DistinctEquilibrium &da = search.distinct[a], &db = search.distinct[b];
+    if (da.taut != db.taut) return da.taut;
     if (da.unstable_modes != db.unstable_modes) return da.unstable_modes < db.unstable_modes;
     return da.starts > db.starts;
   });
@@ -61,6 +62,7 @@ std::string equilibriaJson(const Model& model, double t, const EquilibriumSearch
     j["neutral_directions"] = d.equilibrium.neutral_directions;
     j["unstable_modes"] = d.unstable_modes;
     j["stable"] = d.unstable_modes == 0;
+    j["taut"] = d.taut;  // (false: a tether is compressed, not an equilibrium of a cable)
     j["max_growth_rate_1_s"] = d.max_growth_rate;
     j["run_with"] = equilibriumRunSets(config);
     list.push_back(j);
@@ -73,7 +75,9 @@ std::string equilibriaJson(const Model& model, double t, const EquilibriumSearch
   doc["mean_motion_rad_s"] = model.orbit.meanMotion();
   doc["starts"] = starts;
   doc["seed"] = seed;
+  doc["recombined_starts"] = search.recombined_starts;
   doc["not_converged"] = search.not_converged;
+  doc["taut_equilibria"] = search.taut();
   doc["equilibria"] = list;
   return doc.dump(2) + "\n";
 }

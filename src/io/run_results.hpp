@@ -61,8 +61,8 @@ std::string runSummaryJson(const Model& model, const SimulationResult& result,
 
 /// A coordinate of configurationInOrbitalFrame that is an angle (.pitch, .roll, .yaw).
 bool isAngleCoordinate(const std::string& name);
-/// The distinct equilibria's order in reports: stable first, then by the number of growing
-/// modes, then by how many starts found each.
+/// The distinct equilibria's order in reports: taut first, then stable, then by the number of
+/// growing modes, then by how many starts found each.
 std::vector<size_t> equilibriumOrder(const EquilibriumSearch& search);
 /// The --set arguments that start `tethys run` at an equilibrium of this configuration: its
 /// angles as the initial values and `initial=equilibrium`, which solves the rest again.

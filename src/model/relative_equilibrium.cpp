@@ -8,9 +8,11 @@
 #include <random>
 #include <stdexcept>
 
+#include "equilibrium_recombination.hpp"
 #include "relative_motion.hpp"
 #include "tethys/dynamics.hpp"
 #include "tethys/modes.hpp"
+#include "tethys/outputs.hpp"
 
 namespace tethys {
 
@@ -232,8 +234,12 @@ void iterate(const Problem& p, const EquilibriumOptions& options, Equilibrium& e
     // Newton's step u = -J^+ r (least squares, rank to the rounding). Converged as well when it
     // is below the coordinates' resolution and the linear model accounts for the residual: what
     // is left is the holding forces' rounding (T 54).
-    Eigen::CompleteOrthogonalDecomposition<MatX> cod(J);
+    // (The threshold before the factorization: Z is formed for the rank at that time, and a
+    // threshold set after it changes the rank solve() uses, which then reads Z's coefficients
+    // that were never formed.)
+    Eigen::CompleteOrthogonalDecomposition<MatX> cod(J.rows(), J.cols());
     cod.setThreshold(kRankThreshold);
+    cod.compute(J);
     const VecX newton = cod.solve(-r);
     if (newton.cwiseAbs().maxCoeff() <= kStepTolerance &&
         (r + J * newton).norm() <= 0.1 * r.norm()) {
@@ -286,54 +292,90 @@ Equilibrium findEquilibrium(const Model& model, double t, const VecX& start,
   return solve(model, t, start, options, at, neutral);
 }
 
+namespace {
+
+// Every tether stretched along its length at y (isSlack false at every one).
+bool allTaut(const Model& model, double t, const VecX& y) {
+  Workspace ws(model);
+  VecX ydot(model.stateSize());
+  evaluateDerivative(model, ws, t, y.data(), ydot.data());
+  for (int k = 0; k < model.numLinks(); ++k)
+    if (model.links[k].isTether() && isSlack(model.links[k].tether, tetherOutputs(model, ws, k)))
+      return false;
+  return true;
+}
+
+// Newton from one start; a converged result joins the distinct equilibria unless it is one of
+// them (T 55).
+void addEquilibrium(const Model& model, double t, const VecX& start,
+                    const EquilibriumOptions& options, EquilibriumSearch& s,
+                    std::vector<MatX>& neutral, std::vector<std::unique_ptr<Problem>>& at) {
+  const double n = model.orbit.meanMotion();
+  std::unique_ptr<Problem> here;
+  MatX basis;
+  Equilibrium e = solve(model, t, start, options, here, basis);
+  if (!e.converged) {
+    if (s.not_converged++ == 0 || e.residual < s.best_failure.residual)
+      s.best_failure = std::move(e);
+    return;
+  }
+  // The same as a known one if their configurations differ by less than kSameConfiguration
+  // of each coordinate's size once moves along the known one's neutral directions (which
+  // connect a family of equilibria) are taken out.
+  bool known = false;
+  for (size_t i = 0; i < s.distinct.size() && !known; ++i) {
+    const Problem& p = *at[i];
+    VecX dz = detail::configurationOffset(model, p.rl, p.F, s.distinct[i].equilibrium.y, e.y);
+    for (int c = 0; c < p.rl.nq; ++c) dz[c] /= p.rl.scale[c];
+    VecX du(p.unknown.size());
+    for (size_t j = 0; j < p.unknown.size(); ++j) du[j] = dz[p.unknown[j]];
+    const VecX along = neutral[i].transpose() * du;
+    du -= neutral[i] * along;
+    for (size_t j = 0; j < p.unknown.size(); ++j) dz[p.unknown[j]] = du[j];
+    const double moved = along.size() ? along.cwiseAbs().maxCoeff() : 0.0;
+    if (dz.cwiseAbs().maxCoeff() <= kSameConfiguration + kNeutralTilt * moved) {
+      ++s.distinct[i].starts;
+      known = true;
+    }
+  }
+  if (known) return;
+  DistinctEquilibrium d;
+  d.starts = 1;
+  d.taut = allTaut(model, t, e.y);
+  const std::vector<Mode> modes = naturalModes(linearize(model, t, e.y));
+  d.max_growth_rate = modes.empty() ? 0.0 : -INFINITY;
+  for (const Mode& m : modes) {
+    d.max_growth_rate = std::max(d.max_growth_rate, m.growth_rate);
+    if (isGrowing(m, n)) ++d.unstable_modes;
+  }
+  neutral.push_back(std::move(basis));
+  at.push_back(std::move(here));
+  d.equilibrium = std::move(e);
+  s.distinct.push_back(std::move(d));
+}
+}  // namespace
+
+int EquilibriumSearch::taut() const {
+  return static_cast<int>(std::count_if(distinct.begin(), distinct.end(),
+                                        [](const DistinctEquilibrium& d) { return d.taut; }));
+}
+
 EquilibriumSearch findEquilibria(const Model& model, double t, const std::vector<VecX>& starts,
                                  const EquilibriumOptions& options) {
   EquilibriumSearch s;
   // Per distinct equilibrium: its neutral directions, and its frame and layout (a Problem).
   std::vector<MatX> neutral;
   std::vector<std::unique_ptr<Problem>> at;
-  const double n = model.orbit.meanMotion();
-  for (const VecX& start : starts) {
-    std::unique_ptr<Problem> here;
-    MatX basis;
-    Equilibrium e = solve(model, t, start, options, here, basis);
-    if (!e.converged) {
-      if (s.not_converged++ == 0 || e.residual < s.best_failure.residual)
-        s.best_failure = std::move(e);
-      continue;
-    }
-    // The same as a known one if their configurations differ by less than kSameConfiguration
-    // of each coordinate's size once moves along the known one's neutral directions (which
-    // connect a family of equilibria) are taken out.
-    bool known = false;
-    for (size_t i = 0; i < s.distinct.size() && !known; ++i) {
-      const Problem& p = *at[i];
-      VecX dz = detail::configurationOffset(model, p.rl, p.F, s.distinct[i].equilibrium.y, e.y);
-      for (int c = 0; c < p.rl.nq; ++c) dz[c] /= p.rl.scale[c];
-      VecX du(p.unknown.size());
-      for (size_t j = 0; j < p.unknown.size(); ++j) du[j] = dz[p.unknown[j]];
-      const VecX along = neutral[i].transpose() * du;
-      du -= neutral[i] * along;
-      for (size_t j = 0; j < p.unknown.size(); ++j) dz[p.unknown[j]] = du[j];
-      const double moved = along.size() ? along.cwiseAbs().maxCoeff() : 0.0;
-      if (dz.cwiseAbs().maxCoeff() <= kSameConfiguration + kNeutralTilt * moved) {
-        ++s.distinct[i].starts;
-        known = true;
-      }
-    }
-    if (known) continue;
-    DistinctEquilibrium d;
-    d.starts = 1;
-    const std::vector<Mode> modes = naturalModes(linearize(model, t, e.y));
-    d.max_growth_rate = modes.empty() ? 0.0 : -INFINITY;
-    for (const Mode& m : modes) {
-      d.max_growth_rate = std::max(d.max_growth_rate, m.growth_rate);
-      if (isGrowing(m, n)) ++d.unstable_modes;
-    }
-    neutral.push_back(std::move(basis));
-    at.push_back(std::move(here));
-    d.equilibrium = std::move(e);
-    s.distinct.push_back(std::move(d));
+  const auto add = [&](const VecX& start) {
+    addEquilibrium(model, t, start, options, s, neutral, at);
+  };
+  for (const VecX& start : starts) add(start);
+  if (!options.recombine) return s;
+  detail::Recombination recombination(model, t, options.solve_links);
+  for (std::vector<VecX> more = recombination.starts(s); !more.empty();
+       more = recombination.starts(s)) {
+    s.recombined_starts += static_cast<int>(more.size());
+    for (const VecX& start : more) add(start);
   }
   return s;
 }

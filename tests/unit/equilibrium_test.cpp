@@ -4,6 +4,7 @@
 // started beside an unstable one leaves it at the linearization's growth rate.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <filesystem>
@@ -213,6 +214,113 @@ TEST(Equilibrium, Fig5StableEquilibriumHoldsInARun) {
     std::printf("%s: %.9f deg, largest change over an orbit %.2e deg\n", c, v.front(), worst);
     EXPECT_LT(worst, std::string(c).rfind("subsatellite", 0) == 0 ? 1e-3 : 1e-7) << c;
   }
+}
+
+// The critical points of a pinned body's effective potential in L (x radial, z normal), its
+// attitude R (body -> L) turning at n about z and a constant force F = f x pulling at the body
+// point d (its centre of mass at the origin):
+//   U(R) = 3 n^2 / 2 x^T R I R^T x - n^2 / 2 z^T R I R^T z - f x^T R d
+// (the gravity gradient, the rotation's centrifugal term, the force's work): an independent
+// formulation of the body's relative equilibria. Newton's iteration on the gradient (central
+// differences in a body rotation R exp([e])) from 400 attitudes uniform on SO(3); distinct when
+// their rotations differ by more than 1e-4.
+std::vector<Mat3> effectivePotentialEquilibria(const Mat3& I, const Vec3& d, double f, double n) {
+  const Vec3 x = Vec3::UnitX(), z = Vec3::UnitZ();
+  const auto U = [&](const Mat3& R) {
+    const Mat3 IL = R * I * R.transpose();
+    return 1.5 * n * n * x.dot(IL * x) - 0.5 * n * n * z.dot(IL * z) - f * x.dot(R * d);
+  };
+  const auto turn = [](const Vec3& e) {
+    const double a = e.norm();
+    return a > 0.0 ? Mat3(Eigen::AngleAxisd(a, e / a)) : Mat3::Identity();
+  };
+  const auto gradient = [&](const Mat3& R) {
+    Vec3 g;
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 e = 1e-6 * Vec3::Unit(i);
+      g[i] = (U(turn(e) * R) - U(turn(-e) * R)) / 2e-6;
+    }
+    return g;
+  };
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> normal;
+  std::vector<Mat3> found;
+  for (int s = 0; s < 400; ++s) {
+    Mat3 R =
+        Quat(normal(rng), normal(rng), normal(rng), normal(rng)).normalized().toRotationMatrix();
+    bool converged = false;
+    for (int it = 0; it < 60 && !converged; ++it) {
+      Mat3 H;
+      for (int i = 0; i < 3; ++i) {
+        const Vec3 e = 1e-4 * Vec3::Unit(i);
+        H.col(i) = (gradient(turn(e) * R) - gradient(turn(-e) * R)) / 2e-4;
+      }
+      Vec3 step = -(0.5 * (H + H.transpose())).completeOrthogonalDecomposition().solve(gradient(R));
+      if (step.norm() > 0.3) step *= 0.3 / step.norm();
+      R = turn(step) * R;
+      converged = step.norm() < 1e-10;
+    }
+    if (!converged || gradient(R).norm() > 1e-6 * n * n * I.trace()) continue;
+    bool known = false;
+    for (const Mat3& F : found) known = known || (F - R).norm() < 1e-4;
+    if (!known) found.push_back(R);
+  }
+  return found;
+}
+
+// Fig. 5's system has 32 taut relative equilibria, and recombining the links' configurations
+// finds all of them (T 55a; 200 random starts alone found 24): the tether along the local
+// vertical, up or down, the subsatellite along it, outboard or inboard (its centre of mass
+// beyond its attachment or short of it), and the station at each of the 8 critical points of
+// its effective potential under the tether's 44 N pull at its (1, 1, 1) m offset, up or down
+// (8 x 2 x 2; a different set of 8 for each direction). tethys's stations are within 0.16 deg
+// of them (measured): the pull varies by a few tenths of a newton with the configuration (the
+// tidal load along the tether). The other equilibria found have a compressed tether.
+TEST(Equilibrium, Fig5HasThirtyTwoTautEquilibria) {
+  const LoadedScenario sc = loadScenario(fig5File().string());
+  const Model model = compileScenario(sc);
+  const double n = model.orbit.meanMotion();
+  std::vector<VecX> starts = {scenarioInitialState(sc, model)};
+  for (VecX& s : randomStarts(model, 0.0, starts[0], 200, 1)) starts.push_back(std::move(s));
+  EquilibriumOptions no_recombination;
+  no_recombination.recombine = false;
+  const int random_only = findEquilibria(model, 0.0, starts, no_recombination).taut();
+  const EquilibriumSearch search = findEquilibria(model, 0.0, starts);
+  std::printf("taut equilibria: %d from the random starts, %d with %d recombined starts (of %zu)\n",
+              random_only, search.taut(), search.recombined_starts, search.distinct.size());
+  EXPECT_LT(random_only, 32);
+  ASSERT_EQ(search.taut(), 32);
+  const Mat3 I = sc.spec.system.links[0].rigid.inertia_cm;
+  int matched[2][2] = {{0, 0}, {0, 0}};  // [tether up][subsatellite outboard]
+  std::vector<Mat3> stations[2] = {effectivePotentialEquilibria(I, Vec3(1, 1, 1), -44.0, n),
+                                   effectivePotentialEquilibria(I, Vec3(1, 1, 1), 44.0, n)};
+  EXPECT_EQ(stations[0].size(), 8u);
+  EXPECT_EQ(stations[1].size(), 8u);
+  std::vector<int> seen[2][2];
+  for (const DistinctEquilibrium& d : search.distinct) {
+    if (!d.taut) continue;
+    const auto c = configurationInOrbitalFrame(model, 0.0, d.equilibrium.y);
+    const double pitch = valueOf(c, "tether.pitch");
+    // On the local vertical, to the tilt of the offsets (4e-6 rad measured).
+    EXPECT_LT(std::abs(valueOf(c, "tether.roll")), 1e-5);
+    EXPECT_LT(std::abs(std::sin(pitch)), 1e-5);
+    const int up = std::cos(pitch) > 0.0 ? 1 : 0;
+    const double sub_pitch = valueOf(c, "subsatellite.pitch");
+    EXPECT_LT(std::abs(std::sin(sub_pitch - pitch)), 1e-5);
+    const int outboard = std::cos(sub_pitch - pitch) > 0.0 ? 1 : 0;
+    const Mat3 R = rotation321(valueOf(c, "station.pitch"), valueOf(c, "station.roll"),
+                               valueOf(c, "station.yaw"));
+    int which = -1;
+    for (size_t i = 0; i < stations[up].size(); ++i)
+      if (Eigen::AngleAxisd(R.transpose() * stations[up][i]).angle() < 0.5 * kDegToRad)
+        which = static_cast<int>(i);
+    EXPECT_GE(which, 0) << "the station is at no critical point of its effective potential";
+    EXPECT_EQ(std::count(seen[up][outboard].begin(), seen[up][outboard].end(), which), 0);
+    seen[up][outboard].push_back(which);
+    ++matched[up][outboard];
+  }
+  for (int up = 0; up < 2; ++up)
+    for (int out = 0; out < 2; ++out) EXPECT_EQ(matched[up][out], 8) << up << out;
 }
 
 // Fig. 5's system with a free first link: its place along track is held (the circular orbit's
