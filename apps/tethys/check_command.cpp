@@ -10,6 +10,33 @@
 
 namespace tethys::app {
 
+namespace {
+
+// How a tether's length moves (docs/theory.md 5, 5.1, 5.2).
+const char* lengthKind(const TetherModel& tm) {
+  if (tm.rateControlled()) return "reel-controlled (rate mode: l and ldot are states)";
+  if (tm.tensionControlled()) return "reel-controlled (tension mode: l and ldot are states)";
+  return tm.length.isConstant() ? "constant" : "prescribed l(t)";
+}
+
+// The integrator a scenario asks for (docs/scenario.md `integrator.method`).
+const char* methodName(IntegratorMethod m) {
+  switch (m) {
+    case IntegratorMethod::kExplicit:
+      return "explicit Runge-Kutta (Dormand-Prince 5(4))";
+    case IntegratorMethod::kExplicitHigh:
+      return "explicit Runge-Kutta (Fehlberg 7(8))";
+    case IntegratorMethod::kImplicit:
+      return "implicit (ARK4(3)7L[2]SA DIRK)";
+    case IntegratorMethod::kAuto:
+      return "auto (explicit Dormand-Prince 5(4), implicit once the chain's stiffest mode holds "
+             "its steps)";
+  }
+  return "";
+}
+
+}  // namespace
+
 int checkCommand(const std::string& scenario_path, const std::vector<std::string>& sets) {
   Prepared p;
   if (!prepare(scenario_path, sets, p)) return kExitBadInput;
@@ -32,8 +59,7 @@ int checkCommand(const std::string& scenario_path, const std::vector<std::string
       const auto& mi = l.tether.modal();
       coords += "pitch, roll, " + std::to_string(mi.nx) + " longitudinal + " +
                 std::to_string(mi.ny) + " in-plane + " + std::to_string(mi.nz) +
-                " out-of-plane modes; length " +
-                (l.tether.length.isConstant() ? "constant" : "prescribed l(t)");
+                " out-of-plane modes; length " + lengthKind(l.tether);
     } else {
       coords += "attitude (quaternion, 3 rates)";
       if (l.rigid.deploys_tether >= 0)
@@ -61,9 +87,7 @@ int checkCommand(const std::string& scenario_path, const std::vector<std::string
               est.scales.back().what.c_str());
   std::printf("simulation: %.1f s (%.2f orbits), output every %.3g s, %s, rtol %.1e, atol %.1e\n",
               sc.spec.simulation.duration, sc.spec.simulation.duration / P,
-              sc.spec.simulation.output_interval,
-              sc.spec.simulation.method == IntegratorMethod::kImplicit ? "implicit (ARK DIRK)"
-                                                                       : "explicit Runge-Kutta",
+              sc.spec.simulation.output_interval, methodName(sc.spec.simulation.method),
               sc.spec.simulation.rtol, sc.spec.simulation.atol);
   return kExitOk;
 }

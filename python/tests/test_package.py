@@ -185,6 +185,30 @@ def test_from_dict_is_the_file_as_data():
     assert e.value.file == "<dict>" and e.value.key == "links.tether.tether.ea_n"
 
 
+def test_from_dict_takes_yaml_s_unquoted_epoch():
+    """PyYAML reads an unquoted epoch as a datetime (a date alone as a date): from_dict takes both
+    as the UTC epoch they name, the same scenario as the quoted text; other values that are not
+    data are refused with their path."""
+    yaml = pytest.importorskip("yaml")
+    with open(STATIONKEEPING) as f:
+        text = f.read().replace("simulation:\n", "environment: {epoch: 2026-03-20T12:30:00Z}\n"
+                                "simulation:\n", 1)
+    spec = yaml.safe_load(text)
+    assert not isinstance(spec["environment"]["epoch"], str)
+    del spec["simulation"]["duration_orbits"]
+    spec["simulation"]["duration_s"] = 20
+    unquoted = tethys.simulate(tethys.from_dict(spec)).timeseries
+    spec["environment"]["epoch"] = "2026-03-20T12:30:00Z"
+    quoted = tethys.simulate(tethys.from_dict(spec)).timeseries
+    assert (unquoted["cm_longitude_deg"] == quoted["cm_longitude_deg"]).all()
+    spec["environment"]["epoch"] = yaml.safe_load("d: 2026-03-20")["d"]  # a date: midnight
+    midnight = tethys.simulate(tethys.from_dict(spec)).timeseries
+    assert abs(midnight["cm_longitude_deg"][0] - quoted["cm_longitude_deg"][0]) > 1.0
+    spec["environment"]["epoch"] = {1, 2}
+    with pytest.raises(ValueError, match="from_dict.*at 'environment.epoch'"):
+        tethys.from_dict(spec)
+
+
 def test_check_reports_what_tethys_check_prints(tethys_cli):
     report = tethys.load(STATIONKEEPING).compile().check()
     printed = subprocess.run([tethys_cli, "check", STATIONKEEPING], check=True,
@@ -278,6 +302,10 @@ def test_modes_are_the_cli_s():
     assert len(pitch) == 1
     n = 2 * math.pi / model.orbit_period_s
     assert abs(pitch[0]["frequency_rad_s"] / n - 1.723) < 0.001
+    # modes.json's fields, and no actuator limit (there is no actuator)
+    assert pitch[0]["frequency_over_n"] == pytest.approx(pitch[0]["frequency_rad_s"] / n, 1e-12)
+    assert pitch[0]["period_s"] == pytest.approx(2 * math.pi / pitch[0]["frequency_rad_s"])
+    assert lin["active_limits"] == [] and lin["steps_across_limits"] == []
     assert max(abs(r) for r in lin["rates"][lin["nq"]:]) > 0  # (not an equilibrium)
     with pytest.raises(ValueError, match="vector of 24 numbers"):
         model.modes(0.0, [0.0])
@@ -290,7 +318,12 @@ def test_equilibria_are_the_cli_s():
     model = tethys.load(STATIONKEEPING).compile()
     found = model.equilibria(starts=200, seed=1)
     assert found["starts"] == 201
-    assert len(found["equilibria"]) + found["not_converged"] <= 201
+    tried = 201 + found["recombined_starts"]
+    assert len(found["equilibria"]) + found["not_converged"] <= tried
+    # every taut one first (the C++ equilibrium_test checks that Fig. 5 has 32)
+    taut = [e["taut"] for e in found["equilibria"]]
+    assert found["taut_equilibria"] == sum(taut) == 32
+    assert taut == sorted(taut, reverse=True)
     stable_up = [
         e for e in found["equilibria"]
         if e["stable"] and abs(e["configuration"]["tether.pitch_deg"]) < 1e-3

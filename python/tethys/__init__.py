@@ -19,6 +19,7 @@ Studies over many runs: :mod:`tethys.sweep` (Dask).
 """
 from __future__ import annotations
 
+import datetime
 import json
 import math
 import os
@@ -43,16 +44,11 @@ OverridesLike = Optional[Mapping[str, Any]]
 PathLike = Union[str, "os.PathLike[str]"]
 
 
-def _value_text(path: str, value: Any) -> str:
-    """An override's value as the YAML (JSON) text the scenario reader takes."""
-    value = _plain(value)
-    if isinstance(value, float) and not math.isfinite(value):
-        raise ValueError(f"override {path!r}: {value!r} is not a finite number")
-    try:
-        return json.dumps(_plain(value), allow_nan=False)
-    except (TypeError, ValueError) as e:
-        raise ValueError(f"override {path!r}: the value {value!r} is not a number, a string, "
-                         f"a bool, or a list or mapping of those ({e})") from None
+def _value_text(path: str, value: Any, what: Optional[str] = None) -> str:
+    """A value (an override's, or a whole scenario's) as the YAML (JSON) text the scenario reader
+    takes; ``what`` names it in errors (default: the override at ``path``)."""
+    what = what or f"override {path!r}"
+    return json.dumps(_plain(value, what), allow_nan=False)
 
 
 def _override_strings(overrides: OverridesLike) -> list[str]:
@@ -144,23 +140,44 @@ def from_dict(spec: Mapping[str, Any], overrides: OverridesLike = None,
         raise TypeError("from_dict: expected a mapping with orbit, links and simulation")
     if not isinstance(source, str) or "\n" in source or "\0" in source:
         raise ValueError("from_dict: source is a one-line label")
-    text = _value_text("<scenario>", _plain(spec))
+    text = _value_text("", spec, f"from_dict({source!r})")
     return Scenario(("text", text, source), overrides)
 
 
-def _plain(value: Any) -> Any:
-    """numpy scalars and arrays inside a spec as Python numbers and lists."""
+def _utc_text(when: Union[datetime.date, datetime.datetime]) -> str:
+    """A date or a date and time as the epoch's ISO 8601 UTC text (naive times are UTC, as a
+    YAML timestamp without a zone is)."""
+    if not isinstance(when, datetime.datetime):
+        return f"{when.isoformat()}T00:00:00Z"
+    if when.tzinfo is not None:
+        when = when.astimezone(datetime.timezone.utc).replace(tzinfo=None)
+    fraction = f".{when.microsecond:06d}" if when.microsecond else ""
+    return when.strftime("%Y-%m-%dT%H:%M:%S") + fraction + "Z"
+
+
+def _plain(value: Any, what: str = "value", path: str = "") -> Any:
+    """A spec or a value as plain JSON data: numpy scalars and arrays as Python numbers and lists,
+    dates and datetimes (PyYAML's reading of an unquoted epoch) as ISO 8601 UTC text. Anything
+    else is refused, naming ``what`` and the path inside it."""
+    where = f"{what}" + (f" at {path!r}" if path else "")
     if isinstance(value, Mapping):
         if not all(isinstance(k, str) for k in value):
-            raise TypeError(f"keys are strings: {list(value)!r}")
-        return {k: _plain(v) for k, v in value.items()}
+            raise ValueError(f"{where}: keys are strings, got {list(value)!r}")
+        return {k: _plain(v, what, f"{path}.{k}" if path else k) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
+        return [_plain(v, what, f"{path}[{i}]") for i, v in enumerate(value)]
     if isinstance(value, np.ndarray):
-        return value.tolist()
+        return _plain(value.tolist(), what, path)
     if isinstance(value, np.generic):
-        return value.item()
-    return value
+        value = value.item()
+    if isinstance(value, (datetime.date, datetime.datetime)):
+        return _utc_text(value)
+    if isinstance(value, float) and not math.isfinite(value):
+        raise ValueError(f"{where}: {value!r} is not a finite number")
+    if value is None or isinstance(value, (str, bool, int, float)):
+        return value
+    raise ValueError(f"{where}: the value {value!r} is not a number, a string, a bool, a date, "
+                     f"or a list or mapping of those")
 
 
 class Model:

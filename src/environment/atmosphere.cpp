@@ -125,14 +125,19 @@ EnvironmentInstant environmentAt(const EnvironmentModel& env, const Mat3& eci_fr
 }
 
 Vec3 sunDirectionEci(double julian_date) {
-  // Montenbruck and Gill, "Satellite Orbits", eq. 3.43-3.44 (the Astronomical Almanac's low
-  // precision Sun, about 0.1 deg): mean anomaly, ecliptic longitude, the obliquity of J2000.
+  // Vallado, "Fundamentals of Astrodynamics and Applications", 4th ed., algorithm 29 (the
+  // Astronomical Almanac's low-precision Sun, 0.01 deg from 1950 to 2050): the mean longitude
+  // and the ecliptic longitude from the mean equinox of date, and the mean obliquity of date, so
+  // the direction is in the frame of the mean equator and equinox that GMST turns (theory.md
+  // 11.1). (Montenbruck and Gill's eq. 3.43, used before, is referred to J2000's equinox and holds
+  // the perihelion fixed: 0.43 deg off in 2026.)
   const double T = (julian_date - 2451545.0) / 36525.0;
   const double deg = kPi / 180.0;
-  const double M_deg = 357.5256 + 35999.049 * T, M = M_deg * deg;
-  const double sin_M = std::sin(M), sin_2M = 2.0 * sin_M * std::cos(M);
-  const double lambda = (282.9400 + M_deg + (6892.0 * sin_M + 72.0 * sin_2M) / 3600.0) * deg;
-  const double eps = 23.43929111 * deg;
+  const double mean_longitude = 280.460 + 36000.771 * T;  // [deg]
+  const double M = (357.5291092 + 35999.05034 * T) * deg;
+  const double lambda =
+      (mean_longitude + 1.914666471 * std::sin(M) + 0.019994643 * std::sin(2.0 * M)) * deg;
+  const double eps = (23.439291 - 0.0130042 * T) * deg;
   return Vec3(std::cos(lambda), std::sin(lambda) * std::cos(eps), std::sin(lambda) * std::sin(eps));
 }
 

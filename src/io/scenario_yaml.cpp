@@ -65,9 +65,17 @@ LoadedScenario parseScenario(const std::string& text, const std::string& source,
         source + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1),
         "", "YAML syntax error: " + e.msg);
   }
-  if (!root.IsMap())
-    throw ScenarioError(source, "",
-                        "a scenario file is a mapping with orbit, links and simulation");
+  if (!root.IsMap()) {
+    // (an empty file has no mark: its first line)
+    const YAML::Mark m = root.Mark();
+    const int line = m.line >= 0 ? m.line + 1 : 1, column = m.column >= 0 ? m.column + 1 : 1;
+    throw ScenarioError(source + ":" + std::to_string(line) + ":" + std::to_string(column), "",
+                        std::string("a scenario file is a mapping with orbit, links and "
+                                    "simulation, not ") +
+                            (root.IsSequence() ? "a list"
+                             : root.IsScalar() ? "a single value"
+                                               : "an empty document"));
+  }
   std::vector<OverrideValue> set_values;
   for (const auto& o : overrides)
     for (OverrideValue& v : applyOverride(root, o)) set_values.push_back(std::move(v));

@@ -168,6 +168,15 @@ TEST(Cli, CheckPrintsTheModel) {
   EXPECT_NE(r.out.find("degrees of freedom: 11"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("static equilibrium stretch"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("fastest"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("length constant"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("explicit Runge-Kutta (Dormand-Prince 5(4))"), std::string::npos) << r.out;
+  // The default method is auto; a reel's length is a state, not constant.
+  const Invocation reel =
+      sh("check " + (kScenarios / "stss-3body-controlled-retrieval.yaml").string() +
+         " --set simulation.integrator.method=auto");
+  EXPECT_EQ(reel.code, 0) << reel.out;
+  EXPECT_NE(reel.out.find("length reel-controlled (rate mode"), std::string::npos) << reel.out;
+  EXPECT_NE(reel.out.find(", auto (explicit"), std::string::npos) << reel.out;
 }
 
 // `tethys modes`: the table, modes.json, and the tether's pitch libration where the pendulum

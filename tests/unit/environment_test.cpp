@@ -74,6 +74,25 @@ TEST(Environment, EpochsAndSiderealTime) {
   EXPECT_TRUE(parseEpoch("2000-02-29T00:00:00Z", jd));  // 2000 is a leap year
 }
 
+// The Sun's direction (T 38's ephemeris) in the ECI of the mean equator and equinox of date: at
+// the March equinoxes (the US Naval Observatory's instants, to the minute: 2000-03-20 07:35,
+// 2024-03-20 03:06, 2025-03-20 09:01, 2026-03-20 14:46 UTC) its right ascension and declination
+// are zero to the formula's 0.01 deg plus nutation and aberration (0.005 and 0.006 deg) and the
+// minute's rounding (7e-4 deg). Referred to J2000's equinox instead, the 2026 one was 0.36 deg off.
+TEST(Environment, SunIsAtTheEquinoxOfDateAtTheMarchEquinoxes) {
+  for (const char* epoch : {"2000-03-20T07:35:00Z", "2024-03-20T03:06:00Z", "2025-03-20T09:01:00Z",
+                            "2026-03-20T14:46:00Z"}) {
+    double jd = 0.0;
+    ASSERT_TRUE(parseEpoch(epoch, jd));
+    const Vec3 sun = sunDirectionEci(jd);
+    const double ra = std::atan2(sun.y(), sun.x()) / kDegToRad;
+    const double dec = std::asin(sun.z()) / kDegToRad;
+    std::printf("%s: right ascension %.4f deg, declination %.4f deg\n", epoch, ra, dec);
+    EXPECT_LT(std::abs(ra), 0.02) << epoch;
+    EXPECT_LT(std::abs(dec), 0.02) << epoch;
+  }
+}
+
 // Geodetic coordinates round-trip through the ellipsoid's closed form
 // r = ((N + h) cos(lat) cos(lon), (N + h) cos(lat) sin(lon), (N (1 - e^2) + h) sin(lat)).
 TEST(Environment, GeodeticCoordinatesInvertTheEllipsoid) {

@@ -401,6 +401,20 @@ TEST(InputRefusal, EnvironmentIsRefusedWithItsLocation) {
   expectRefused(cases);
 }
 
+// A file whose top level is no mapping is refused at its first node's line and column (an empty
+// one at 1:1), and says what it found.
+TEST(InputRefusal, TopLevelThatIsNoMappingHasALocation) {
+  EXPECT_EQ(errorOf("\n\n  - a\n  - b\n"),
+            "case.yaml:3:3: a scenario file is a mapping with orbit, links and simulation, not a "
+            "list");
+  EXPECT_EQ(errorOf("# nothing but\n5\n"),
+            "case.yaml:2:1: a scenario file is a mapping with orbit, links and simulation, not a "
+            "single value");
+  EXPECT_EQ(errorOf(""),
+            "case.yaml:1:1: a scenario file is a mapping with orbit, links and simulation, not an "
+            "empty document");
+}
+
 TEST(InputRefusal, TheGoodScenarioAndItsLimitsAreAccepted) {
   EXPECT_EQ(errorOf(kGood), "");
   // Document markers that belong to the one document.
