@@ -3,14 +3,13 @@
 # (the ohmic law I = EMF / R: the current follows the motional EMF and always drags). Under the
 # IGRF-14 field (to degree 13), J2 and the Harris-Priester atmosphere, with a free first link.
 # What it shows (environment.png): the EMF along the tether swinging with the field over each
-# orbit (400-1100 V), the current (0.1-0.2 A) and the Lorentz force it gives (0.005-0.035 N),
-# the orbit sinking by about 10 km a day (its mean a - R_E from 700 to 560 km in two weeks); and
+# orbit, the current and the Lorentz force it gives, the orbit sinking day by day; and
 # (attitude.png) the libration the Lorentz force drives: the uncontrolled tether's libration
-# grows (the classic instability of a current that does not follow the libration), from 5 deg of
-# pitch and 17 deg of roll on the first day to 19 and 31 deg on the last. Left longer, it
-# tumbles: near day 18 the tether's roll passes 85 deg, where its pitch-roll angles are
-# singular, and the run stops (exit code 3) with the results so far. With 2 kohm (more current)
-# the orbit sinks faster and the tether tumbles on day 9.
+# grows (the classic instability of a current that does not follow the libration). The numbers
+# (EMF, current and force, the decay, the libration on the first and the last day) are in
+# docs/validation.md. Left longer, the libration grows until the tether's roll nears 90 deg,
+# where its pitch-roll angles are singular (a chart's singularity: theory.md 1, not a tumble of
+# the tether), and the run stops (exit code 3) with the results so far.
 #
 # Chosen here (no paper): the satellite (150 kg, diag(20, 25, 25) kg m^2, Cd 2.2 over 1.5 m^2),
 # the tape (20 mm x 50 um of aluminium: EA = 70 kN, 2.7 kg/km; drag Cd 2.2 over its 20 mm width,

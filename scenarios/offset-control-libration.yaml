@@ -6,7 +6,10 @@
 # theta and phi the pitch and roll of the line from the nominal attachment to the subsatellite,
 # through a servo (T 29) with a 10 m stroke. Linearised (T 31), the law adds the damping ratio
 # sqrt(3) g / (2 l) = 0.087 to the pitch libration and 3 g / (4 l) = 0.075 to the roll libration
-# for g = 200 m; while the command exceeds the stroke the drive saturates (bang-bang, slower).
+# for g = 200 m and a fast servo; through this scenario's 100 s servo (T 31 with T 29, 4 x 4 per
+# axis) the damping ratios are 0.0520 (pitch) and 0.0377 (roll), and `tethys modes` at the
+# relative equilibrium gives 0.0522 and 0.0379 (checked by scenario_headers_test). While the
+# command exceeds the stroke the drive saturates (bang-bang, slower).
 # Without the drive (attachment.control removed) the libration does not decay.
 #
 # Chosen here (nothing is given): the platform (300 t, inertia 1e10 kg m^2 about every axis: a

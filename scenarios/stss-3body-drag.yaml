@@ -2,10 +2,12 @@
 # 20 km tether and subsatellite at 289 km, now with J2 and the Harris-Priester atmosphere, drag on
 # both bodies and along the tether, and a free first link (the orbit decays; its reference is
 # re-based as it goes, theory.md 11.6). What it shows: how fast the system sinks (environment.png:
-# the osculating semi-major axis swings by 13 km with J2's short-period terms; its mean over an
-# orbit falls by about 1.3 km a day), and how drag trims the tether's pitch (attitude.png: its
-# mean over the day is -0.031 deg, against +0.003 deg with the atmosphere off, --set
-# "environment.atmosphere={model: none}"), while the undamped station tumbles as in Fig. 5.
+# the osculating semi-major axis swings with J2's short-period terms while its mean over an orbit
+# falls), and how drag trims the tether's pitch backwards (attitude.png), against the run with the
+# atmosphere off (--set "environment.atmosphere={model: none}"), while the undamped station
+# tumbles as in Fig. 5. docs/validation.md gives the day's decay and the trim: the pitch's mean
+# fitted with the harmonics of the orbit rate, which J2's forced oscillation would otherwise leak
+# into.
 #
 # From the paper (Fig. 5): the masses, inertias, tether EA = 61,645 N, 4.9 kg/km, 0.5 % structural
 # damping, one mode per direction, l = 20 km, the offset (1, 1, 1) m, 289 km circular.

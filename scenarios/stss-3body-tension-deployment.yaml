@@ -8,9 +8,14 @@
 # Chosen here (nothing is given): the STSS of Fig. 5 with offset d = (1, 0, 0) m, a pinned
 # platform, paying out at 1 m/s at the start with the longitudinal mode at static equilibrium;
 # l_c a smooth ramp from 1 km to 20 km over four orbits, then held (stationkeeping);
-# (k_l, k_r, k_p) = (4, 3, 1), whose linearised closed loop at fixed l_c has the roots
-# -0.944 +- 2.109 i and -0.556 +- 0.503 i (units of n, T 28); a 20 kg spool with 2 N s/m of viscous
-# and 0.05 N of Coulomb friction; the brake force within [0.05, 200] N. The law's mass m is the
+# (k_l, k_r, k_p) = (4, 3, 1); a 20 kg spool with 2 N s/m of viscous and 0.05 N of Coulomb
+# friction; the brake force within [0.05, 200] N. The spool's viscous friction adds c / (m n) to
+# the law's k_r, more than k_r itself, so that at fixed l_c = 20 km the dumbbell's closed loop
+# with the spool (T 28a) has the roots -4.969, -0.378 +- 1.667 i and -0.199 (units of n; the law
+# alone, T 28: -0.944 +- 2.109 i and -0.556 +- 0.503 i), and `tethys modes` with the tether's own
+# mass and elasticity (Coulomb friction off) -4.539, -0.394 +- 1.681 i and -0.146. At rest the
+# Coulomb friction, smoothed over 1e-3 m/s, damps far more (its slope F_c / v_c); paying out it
+# is a constant force. (Checked by scenario_headers_test.) The law's mass m is the
 # subsatellite's plus half the tether's at l_c, so that 3 m n^2 l_c is the static tension there:
 # with the subsatellite's 500 kg alone, the law's equilibrium lies 6 km beyond l_c (the 98 kg
 # tether's own gravity-gradient pull, 3 n^2 rho l^2 / 2, is 10 % of the total).

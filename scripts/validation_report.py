@@ -101,15 +101,26 @@ def environment_scenarios(runs, figdir, w):
         per = int(np.searchsorted(c["orbits"], 1.0))
         return np.convolve(c["osc_semi_major_axis_m"], np.ones(per) / per, mode="valid") / 1e3, per
 
+    def fitted_mean(c, period):  # the pitch's constant in a fit with the orbit rate's harmonics
+        t, y = c["time_s"], c["tether.pitch_deg"]
+        n = 2 * math.pi / period
+        cols = [np.ones_like(t)]
+        for k in (1, 2, 3):
+            cols += [np.cos(k * n * t), np.sin(k * n * t)]
+        return np.linalg.lstsq(np.stack(cols, axis=1), y, rcond=None)[0][0]
+
     c, s = load(os.path.join(runs, "stss-3body-drag"))
-    off, _ = load(os.path.join(runs, "stss-3body-drag-off"))
+    off, s_off = load(os.path.join(runs, "stss-3body-drag-off"))
     a, per = mean_a_km(c)
     days = (c["time_s"][-1] - c["time_s"][per - 1]) / 86400
     w("`scenarios/stss-3body-drag.yaml`: Fig. 5's system at 289 km, 51.6 deg, J2, Harris-Priester")
     w(f"and drag on every link, free, one day: the orbit-mean semi-major axis falls by "
-      f"{(a[0] - a[-1]) / days:.2f} km a day; the tether's mean pitch is "
-      f"{np.mean(c['tether.pitch_deg']):+.4f} deg against {np.mean(off['tether.pitch_deg']):+.4f} deg "
-      f"with the atmosphere off; energy balance {s['energy_drift_rel']:.1e} "
+      f"{(a[0] - a[-1]) / days:.2f} km a day; the tether's pitch, fitted over the day with a "
+      f"constant and the harmonics of the orbit rate to the third (J2's forced oscillation), has "
+      f"the mean {fitted_mean(c, s['orbit_period_s']):+.4f} deg against "
+      f"{fitted_mean(off, s_off['orbit_period_s']):+.5f} deg with the "
+      f"atmosphere off (plain means {np.mean(c['tether.pitch_deg']):+.4f} and "
+      f"{np.mean(off['tether.pitch_deg']):+.4f} deg); energy balance {s['energy_drift_rel']:.1e} "
       f"({s['reference_rebases']} re-basings, {s['wall_time_s']:.1f} s of wall time).\n")
     for name in ("stss-3body-drag", "edt-deorbit"):
         src = os.path.join(runs, name, "environment.png")

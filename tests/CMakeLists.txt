@@ -40,6 +40,7 @@ set(TETHYS_UNIT_TESTS
   newton_matrix_test
   implicit_damping_test
   pinned_orbit_test
+  scenario_headers_test
 )
 foreach(t ${TETHYS_UNIT_TESTS})
   add_executable(${t} unit/${t}.cpp)

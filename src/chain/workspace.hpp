@@ -55,8 +55,10 @@ struct ActuatorLimits {
   }
   bool operator==(const ActuatorLimits&) const = default;
 };
-/// -1 if x < lo, +1 if x > hi, else 0.
+/// -1 if x < lo, +1 if x > hi, else 0; 0 also when lo == hi (an axis held fixed, whose output
+/// does not depend on x: no kink).
 inline signed char clipSide(double x, double lo, double hi) {
+  if (lo == hi) return 0;
   return x < lo ? -1 : x > hi ? 1 : 0;
 }
 

@@ -1,0 +1,182 @@
+// The numbers that the shipped scenarios' headers quote from a computation, computed again: each
+// is read after its anchor text in the header and must equal the computation to the digits
+// printed. A header that is edited without its computation, or a computation that moves, fails.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "tethys/modes.hpp"
+#include "tethys/scenario.hpp"
+
+namespace tethys {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path scenarioFile(const std::string& name) {
+  return fs::path(TETHYS_SOURCE_DIR) / "scenarios" / (name + ".yaml");
+}
+
+// The header (the leading comment lines) as one line of text, "# " taken off.
+std::string headerOf(const std::string& name) {
+  std::ifstream f(scenarioFile(name));
+  EXPECT_TRUE(f) << name;
+  std::string line, text;
+  while (std::getline(f, line) && line.rfind('#', 0) == 0) text += line.substr(1) + " ";
+  return std::regex_replace(text, std::regex("\\s+"), " ");
+}
+
+struct Quoted {
+  double value;
+  double half_unit;  // half the last printed digit
+};
+
+// The first `count` decimal numbers after `anchor` in the header.
+std::vector<Quoted> quotedAfter(const std::string& header, const std::string& anchor, int count) {
+  std::vector<Quoted> out;
+  const size_t at = header.find(anchor);
+  EXPECT_NE(at, std::string::npos) << "no '" << anchor << "' in the header";
+  if (at == std::string::npos) return out;
+  const std::regex number("[-+]?[0-9]+\\.([0-9]+)");
+  const std::string rest = header.substr(at + anchor.size());
+  for (auto it = std::sregex_iterator(rest.begin(), rest.end(), number);
+       it != std::sregex_iterator() && static_cast<int>(out.size()) < count; ++it)
+    out.push_back(
+        {std::stod(it->str()), 0.5 * std::pow(10.0, -static_cast<double>((*it)[1].length()))});
+  EXPECT_EQ(static_cast<int>(out.size()), count) << anchor;
+  return out;
+}
+
+void expectQuoted(const std::vector<Quoted>& quoted, const std::vector<double>& computed,
+                  const std::string& what) {
+  ASSERT_EQ(quoted.size(), computed.size()) << what;
+  for (size_t i = 0; i < computed.size(); ++i) {
+    std::printf("%s [%zu]: quoted %g, computed %.6f\n", what.c_str(), i, quoted[i].value,
+                computed[i]);
+    EXPECT_LE(std::abs(quoted[i].value - computed[i]), quoted[i].half_unit * (1.0 + 1e-9))
+        << what << " [" << i << "]";
+  }
+}
+
+// A polynomial's roots (highest power first): the eigenvalues of its companion matrix.
+std::vector<std::complex<double>> roots(const std::vector<double>& c) {
+  const int d = static_cast<int>(c.size()) - 1;
+  MatX companion = MatX::Zero(d, d);
+  for (int i = 0; i < d; ++i) companion(0, i) = -c[i + 1] / c[0];
+  for (int i = 1; i < d; ++i) companion(i, i - 1) = 1.0;
+  const Eigen::VectorXcd ev = Eigen::EigenSolver<MatX>(companion).eigenvalues();
+  return {ev.data(), ev.data() + d};
+}
+
+// A mode's eigenvalue in units of n: the one with the largest share of `coordinate`, among
+// the oscillating modes or among the real ones.
+std::complex<double> modeOf(const Linearization& lin, const std::vector<Mode>& modes,
+                            const std::string& coordinate, bool oscillating, double n) {
+  int c = -1;
+  for (int i = 0; i < lin.nq + lin.na; ++i)
+    if (lin.participantName(i) == coordinate) c = i;
+  EXPECT_GE(c, 0) << coordinate;
+  const Mode* best = nullptr;
+  for (const Mode& m : modes)
+    if ((m.frequency > 0.0) == oscillating &&
+        (!best || m.participation[c] > best->participation[c]))
+      best = &m;
+  EXPECT_NE(best, nullptr) << coordinate;
+  return best ? best->eigenvalue / n : std::complex<double>();
+}
+
+// The tension deployment (T 28, T 28a): the law alone, the dumbbell with the spool's inertia and
+// viscous friction, and tethys's own modes at l = l_c = 20 km (Coulomb friction off).
+TEST(ScenarioHeaders, TensionDeploymentQuotesItsClosedLoop) {
+  const std::string name = "stss-3body-tension-deployment";
+  const std::string header = headerOf(name);
+  const std::vector<std::string> sets = {
+      "links.tether.tether.length.length_m=20000", "links.tether.tether.reel.initial_rate_m_s=0",
+      "links.tether.tether.reel.law.commanded_length=20000", "links.tether.tether.reel.coulomb_n=0",
+      "initial=equilibrium"};
+  const LoadedScenario sc = loadScenario(scenarioFile(name).string(), sets);
+  const Model model = compileScenario(sc);
+  const double n = model.orbit.meanMotion();
+  const ReelSpec& reel = sc.spec.system.links[1].tether.reel;
+  const LinearTensionLaw& law = reel.law.linear_tension;
+  const double kl = law.length_gain, kr = law.rate_gain, kp = law.pitch_gain, m = law.mass;
+  const auto closedLoop = [&](double mu, double kappa) {
+    const double K = kr + kappa;
+    std::vector<std::complex<double>> r =
+        roots({1.0 + mu, K, kl + 4.0 + 3.0 * mu, 3.0 * K - 2.0 * kp, 3.0 * (kl - 3.0)});
+    std::sort(r.begin(), r.end(), [](auto a, auto b) { return a.real() < b.real(); });
+    return r;
+  };
+  const auto alone = closedLoop(0.0, 0.0);  // two pairs, the less damped last
+  expectQuoted(
+      quotedAfter(header, "the law alone, T 28: ", 4),
+      {alone[0].real(), std::abs(alone[0].imag()), alone[2].real(), std::abs(alone[2].imag())},
+      "T 28");
+  // With the spool: a fast real root, a pair, and a slow real root.
+  const auto spool = closedLoop(reel.spool_mass / m, reel.viscous / (m * n));
+  expectQuoted(quotedAfter(header, "has the roots ", 4),
+               {spool[0].real(), spool[1].real(), std::abs(spool[1].imag()), spool[3].real()},
+               "T 28a");
+  const Linearization lin = linearize(model, 0.0, scenarioInitialState(sc, model));
+  const std::vector<Mode> modes = naturalModes(lin);
+  const std::complex<double> rate = modeOf(lin, modes, "tether.reel_rate", false, n);
+  const std::complex<double> pitch = modeOf(lin, modes, "tether.pitch", true, n);
+  const std::complex<double> length = modeOf(lin, modes, "tether.reel_length", false, n);
+  expectQuoted(quotedAfter(header, "(Coulomb friction off) ", 4),
+               {rate.real(), pitch.real(), std::abs(pitch.imag()), length.real()}, "tethys modes");
+}
+
+// The attachment drive (T 29-T 31): the fast servo's damping ratios, those through the 100 s
+// servo (the 4 x 4 system per axis: the libration of T 31 driven by the servo T 29 on the law
+// T 30), and tethys's own at the relative equilibrium, which the 4 x 4 systems match to 1 %.
+TEST(ScenarioHeaders, OffsetControlQuotesItsDampingRatios) {
+  const std::string name = "offset-control-libration";
+  const std::string header = headerOf(name);
+  const LoadedScenario sc = loadScenario(scenarioFile(name).string(), {"initial=equilibrium"});
+  const Model model = compileScenario(sc);
+  const double n = model.orbit.meanMotion();
+  const LinkSpec& tether = sc.spec.system.links[1];
+  const double l = tether.tether.length(0.0).value;
+  const OffsetControlSpec& oc = tether.offset_control;
+  const double gp = oc.law.libration.pitch_rate_gain, gr = oc.law.libration.roll_rate_gain;
+  expectQuoted(quotedAfter(header, "sqrt(3) g / (2 l) = ", 1), {std::sqrt(3.0) * gp / (2.0 * l)},
+               "fast pitch");
+  expectQuoted(quotedAfter(header, "3 g / (4 l) = ", 1), {3.0 * gr / (4.0 * l)}, "fast roll");
+  // x = (angle, angle', d, d') in tau = n t: angle'' = -w2 angle + b d / l, the servo
+  // tau d'' + d' + d / (4 tau) = d_cmd / (4 tau) with d_cmd = -s g angle'.
+  const double tau = oc.servo_time_constant * n;
+  const auto servoDamping = [&](double w2, double b, double g, double s) {
+    Eigen::Matrix4d A;
+    A << 0, 1, 0, 0, -w2, 0, b / l, 0, 0, 0, 0, 1, 0, -s * g / (4 * tau * tau),
+        -1 / (4 * tau * tau), -1 / tau;
+    const Eigen::Vector4cd ev = Eigen::EigenSolver<Eigen::Matrix4d>(A).eigenvalues();
+    double zeta = 0.0;  // of the libration pair (the servo's own roots are real here)
+    for (int i = 0; i < 4; ++i)
+      if (std::abs(ev[i].imag()) > 0.5) zeta = -ev[i].real() / std::abs(ev[i]);
+    return zeta;
+  };
+  const double pitch_4x4 = servoDamping(3.0, 3.0, gp, 1.0);
+  const double roll_4x4 = servoDamping(4.0, -3.0, gr, -1.0);
+  expectQuoted(quotedAfter(header, "axis) the damping ratios are ", 2), {pitch_4x4, roll_4x4},
+               "servo 4 x 4");
+  const Linearization lin = linearize(model, 0.0, scenarioInitialState(sc, model));
+  const std::vector<Mode> modes = naturalModes(lin);
+  const auto zeta = [](std::complex<double> s) { return -s.real() / std::abs(s); };
+  const double pitch = zeta(modeOf(lin, modes, "tether.pitch", true, n));
+  const double roll = zeta(modeOf(lin, modes, "tether.roll", true, n));
+  expectQuoted(quotedAfter(header, "relative equilibrium gives ", 2), {pitch, roll},
+               "tethys modes");
+  EXPECT_NEAR(pitch, pitch_4x4, 0.01 * pitch_4x4);
+  EXPECT_NEAR(roll, roll_4x4, 0.01 * roll_4x4);
+}
+
+}  // namespace
+}  // namespace tethys
