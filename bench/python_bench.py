@@ -5,16 +5,24 @@
    scenario for one orbit (load, compile, run, DataFrame and summary), against the integration's
    own wall time in the same call (summary.json's wall_time_s, what `tethys run` spends
    integrating); medians of REPS calls.
-2. Sweep throughput: a 64-run grid (the STSS station keeping, 8 orbits each, about 0.4 s of
+2. The cost of Python callbacks: the controlled retrieval (a rate reel, scenarios/
+   stss-3body-controlled-retrieval.yaml) for one orbit without a callback, with a control law
+   that returns nothing (the call alone), and with the exponential rate law written in Python
+   (what the built-in law computes, from the links' dicts); each run's wall time and its
+   evaluations (summary.json), medians of REPS; per evaluation, the time beyond the run without.
+3. Sweep throughput: a 64-run grid (the STSS station keeping, 8 orbits each, about 0.4 s of
    integration a run, so that Dask's per-task cost of milliseconds does not count) on a Dask
    LocalCluster
    of 1 worker and of 2 workers (each cluster started before its timing), in one run of this
    script, alternated REPS_SWEEP times; the ratio of the medians.
 
 Usage: PYTHONPATH=build/python bench/python_bench.py [--reps 15] [--sweep-reps 3]
+Prints each result and writes them to docs/performance/python.md.
 """
 import argparse
 import logging
+import math
+import platform
 import warnings
 import os
 import pathlib
@@ -39,10 +47,46 @@ def overhead(reps):
         totals.append(total)
         inner.append(integration)
         ratios.append((total - integration) / integration)
-    print(f"python path, 1-orbit 3-body station keeping, {reps} calls: median "
-          f"{statistics.median(totals) * 1e3:.1f} ms a call, of which the integration "
-          f"{statistics.median(inner) * 1e3:.1f} ms; overhead median "
-          f"{100 * statistics.median(ratios):.2f} % (max {100 * max(ratios):.2f} %)")
+    return (f"python path, 1-orbit 3-body station keeping, {reps} calls: median "
+            f"{statistics.median(totals) * 1e3:.1f} ms a call, of which the integration "
+            f"{statistics.median(inner) * 1e3:.1f} ms; overhead median "
+            f"{100 * statistics.median(ratios):.2f} % (max {100 * max(ratios):.2f} %)")
+
+
+def callbacks(reps):
+    path = str(ROOT / "scenarios" / "stss-3body-controlled-retrieval.yaml")
+    scenario = tethys.load(path, {"simulation.duration_orbits": 1})
+    n = 2 * math.pi / scenario.compile().orbit_period_s
+
+    def nothing(t, links):
+        return None
+
+    def exponential_rate(t, links):  # T 25 with the scenario's gains (c, l_f, k_p, k_d)
+        tether = links[1]
+        l, pitch, pitch_rate = tether["length_m"], tether["pitch_rad"], tether["pitch_rate_rad_s"]
+        eps0 = -0.25 * (1.0 - 200.0 / l)
+        pitch_ref = 0.5 * math.asin(max(-1.0, min(1.0, -4.0 * eps0 / 3.0)))
+        rate = n * (-0.25 * (l - 200.0) + l * (0.5 * (pitch - pitch_ref) + pitch_rate / n))
+        return {"tether": {"reel_rate_m_s": rate}}
+
+    laws = {"none": None, "no-op": nothing, "exponential rate law": exponential_rate}
+    wall = {k: [] for k in laws}
+    evaluations = {}
+    for _ in range(reps):  # (alternated, so that the machine's drift hits each alike)
+        for name, law in laws.items():
+            result = tethys.simulate(scenario, control=law)
+            wall[name].append(result.summary["wall_time_s"])
+            evaluations[name] = result.summary["rhs_evaluations"]
+    base = statistics.median(wall["none"])
+    lines = []
+    for name in ("no-op", "exponential rate law"):
+        t = statistics.median(wall[name])
+        per = (t - base) / evaluations[name]
+        lines.append(f"Python control law ({name}), 1 orbit of the controlled retrieval, "
+                     f"medians of {reps}: {t:.3f} s against {base:.3f} s without, "
+                     f"{t / base:.2f} times; {per * 1e6:.1f} us an evaluation beyond "
+                     f"({evaluations[name]} evaluations)")
+    return lines
 
 
 def throughput(reps):
@@ -66,8 +110,8 @@ def throughput(reps):
                 times[n].append(time.perf_counter() - start)
                 assert len(table) == 64 and (table["status"] == "completed").all()
     one, two = statistics.median(times[1]), statistics.median(times[2])
-    print(f"64-run sweep: 1 worker {one:.2f} s, 2 workers {two:.2f} s (medians of {reps}); "
-          f"speed-up {one / two:.2f}x on {os.cpu_count()} cores")
+    return (f"64-run sweep: 1 worker {one:.2f} s, 2 workers {two:.2f} s (medians of {reps}); "
+            f"speed-up {one / two:.2f}x on {os.cpu_count()} cores")
 
 
 def main():
@@ -77,8 +121,14 @@ def main():
     parser.add_argument("--reps", type=int, default=15)
     parser.add_argument("--sweep-reps", type=int, default=3)
     args = parser.parse_args()
-    overhead(args.reps)
-    throughput(args.sweep_reps)
+    lines = [overhead(args.reps)] + callbacks(max(3, args.reps // 3)) + [throughput(args.sweep_reps)]
+    for line in lines:
+        print(line)
+    with open(ROOT / "docs" / "performance" / "python.md", "w") as f:
+        f.write("# The Python package's costs\n\nWritten by `bench/python_bench.py` (`make bench`) "
+                f"on a machine of {os.cpu_count()} cores ({platform.processor() or platform.machine()}"
+                "); one run, medians inside it.\n\n")
+        f.write("".join(f"- {line}\n" for line in lines))
 
 
 if __name__ == "__main__":

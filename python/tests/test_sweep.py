@@ -205,6 +205,78 @@ def test_a_python_metric_and_its_failure():
     assert table["error"][0] == "ZeroDivisionError: division by zero"
 
 
+RETRIEVAL = str(SOURCE_DIR / "scenarios" / "stss-3body-controlled-retrieval.yaml")
+
+
+def test_a_study_over_a_python_control_law():
+    """control= (and loads=) run on the workers, as a function or by its import name: every row
+    equals the same run made with tethys.simulate directly; a name that cannot be imported is
+    refused before any run."""
+    import sweep_laws
+    study = {"scenario": RETRIEVAL, "overrides": {"simulation.duration_s": 600},
+             "grid": {"links.tether.tether.damping": [0.0, 0.01]},
+             "metrics": {"final_length_m": {"column": "tether.length_m", "reduce": "final"}}}
+    for law in (sweep_laws.retrieve, "sweep_laws:retrieve",
+                lambda t, links: {"tether": {"reel_rate_m_s": -0.01}}):
+        table = sweep.run(dict(study, control=law), workers=1, progress=False)
+        assert (table["status"] == "completed").all(), table["error"].tolist()
+        for damping, length in zip(table["links.tether.tether.damping"], table["final_length_m"]):
+            by_hand = tethys.simulate(RETRIEVAL, overrides={"simulation.duration_s": 600,
+                                                             "links.tether.tether.damping": damping},
+                                      control=sweep_laws.retrieve)
+            assert length == by_hand.timeseries["tether.length_m"].iloc[-1]
+    free = sweep.run(study, workers=1, progress=False)  # the scenario's own law
+    assert (free["final_length_m"] != table["final_length_m"]).all()
+    with pytest.raises(sweep.StudyError, match="cannot import 'sweep_laws:nothing'"):
+        sweep.Study(dict(study, control="sweep_laws:nothing"))
+    with pytest.raises(sweep.StudyError, match="not a function or a 'module:function'"):
+        sweep.Study(dict(study, loads=5))
+
+
+def test_a_stopped_run_has_no_metrics():
+    """A run that stops part way (the uncontrolled retrieval goes slack) is a row with NaN
+    metrics and the time it covered, not a reduction over part of it."""
+    study = {"scenario": str(SOURCE_DIR / "scenarios" / "stss-3body-retrieval.yaml"),
+             "overrides": {"simulation.duration_orbits": 3.5},
+             "grid": {"links.tether.tether.damping": [0.005]},
+             "metrics": {"max_pitch_deg": {"column": "tether.pitch_deg", "reduce": "absmax"},
+                         "rows": lambda result: len(result.timeseries)}}
+    table = sweep.run(study, workers=1, progress=False)
+    assert table["status"][0] == "stopped" and "slack" in table["error"][0]
+    assert math.isnan(table["max_pitch_deg"][0]) and math.isnan(table["rows"][0])
+    assert 0 < table["t_end_s"][0] < 3.5 * 5417.8
+
+
+def test_a_script_without_the_main_guard_is_refused_within_seconds(tmp_path):
+    """Dask's worker processes import the main script again: one that starts a study at its top
+    level would start one in every worker, for ever. It is refused within seconds, with the
+    remedy; read from standard input (which the workers cannot import) it is refused at once."""
+    script = tmp_path / "study.py"
+    script.write_text(
+        "from tethys import sweep\n"
+        f"sweep.run({{'scenario': {DEPLOYMENT!r}, 'overrides': {{'simulation.duration_s': 20}},\n"
+        "           'grid': {'links.tether.tether.damping': [0.0, 0.01]}, 'metrics': {}},\n"
+        "          workers=2, progress=False)\n")
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    for args, stdin in (([str(script)], None), (["-"], script.read_text())):
+        start = time.monotonic()
+        done = subprocess.run([sys.executable] + args, input=stdin, env=env, cwd=tmp_path,
+                              capture_output=True, text=True, timeout=300)
+        elapsed = time.monotonic() - start
+        assert done.returncode != 0
+        assert "StudyError" in done.stderr and '__name__ == "__main__"' in done.stderr, \
+            done.stderr[-2000:]
+        assert elapsed < 60, elapsed
+
+
+def test_a_scheduler_that_does_not_answer_is_refused(monkeypatch):
+    monkeypatch.setattr(sweep, "CONNECT_TIMEOUT_S", 1.0)
+    study = {"scenario": DEPLOYMENT, "grid": {"links.tether.tether.damping": [0.0]},
+             "metrics": {}}
+    with pytest.raises(sweep.StudyError, match="did not answer in 1 s"):
+        sweep.run(study, scheduler="tcp://127.0.0.1:9", progress=False)
+
+
 def test_the_command_line(tmp_path):
     study = tmp_path / "study.yaml"
     study.write_text(

@@ -315,7 +315,7 @@ def simulate(scenario: Union[Scenario, Model, PathLike], *, overrides: Overrides
     tether length_m, length_rate_m_s, pitch_rad, roll_rad and their rates.
 
     Python callbacks run at every evaluation of the state derivative, with the interpreter's
-    lock: expect a run 10 to 100 times slower than without them; a law written in C++
+    lock: some microseconds an evaluation (docs/performance/python.md); a law written in C++
     (``ControlFunction``, docs/theory.md 5) runs at full speed. An exception raised in a
     callback stops the run and is raised here. Ctrl-C stops the run at its next step
     (KeyboardInterrupt; with out_dir, summary.json says "interrupted").

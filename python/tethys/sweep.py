@@ -21,13 +21,18 @@ dispersions {path: {normal: {mean, std}} or {uniform: {low, high}}}}, ``metrics`
 {column, reduce}} with reduce one of max, min, mean, absmax, initial, final, integral (over
 time), time_nonzero (the time a column is nonzero, e.g. a tether's slack flag), and
 ``timeseries`` (true: each run's timeseries.csv and summary.json in DIR/runs/run-NNNNN; the
-workers must share the file system). In Python a metric may also be a function of the
-tethys.Result returning a number.
+workers must share the file system), and ``loads`` and ``control``: tethys.simulate's callbacks
+for every run, as "module:function" (imported on each worker) or, in Python, a function (pickled
+to the workers). In Python a metric may also be a function of the tethys.Result returning a
+number. Where a LocalCluster is started, the script that calls run must keep it under
+``if __name__ == "__main__":`` (the workers import the main script again: without the guard the
+study is refused within seconds) and be a file (not standard input).
 
 Each run is a row: ``run`` (its index), the overrides that made it, the metrics, ``status``
 (completed, stopped, or error), ``error`` (why, or empty), ``t_end_s`` and ``wall_time_s``. A
 run that fails (a slack tether, a parameter the scenario refuses) is a row with its error, not
-a lost study; a worker that dies is replaced by Dask and its run done again. The table goes to
+a lost study; a run that stopped part way has NaN metrics (a reduction over part of the run is
+not the run's), its t_end_s says how far it got; a worker that dies is replaced by Dask and its run done again. The table goes to
 DIR/results.csv as rows arrive and, at the end, sorted, to DIR/results.csv and DIR/results.nc
 (NetCDF through xarray: each column a variable along ``run``, with its unit and the study's
 definition as attributes).
@@ -72,7 +77,8 @@ class Study:
     def __init__(self, definition: Mapping[str, Any], base_dir: str = ".", label: str = "study"):
         if not isinstance(definition, Mapping):
             _fail(label, "a study is a mapping with scenario, grid or monte_carlo, and metrics")
-        known = {"scenario", "overrides", "grid", "monte_carlo", "metrics", "timeseries"}
+        known = {"scenario", "overrides", "grid", "monte_carlo", "metrics", "timeseries",
+                 "loads", "control"}
         for key in definition:
             if key not in known:
                 _fail(f"{label}: {key!r}", f"unknown key (valid keys: {', '.join(sorted(known))})")
@@ -85,6 +91,10 @@ class Study:
         base = tethys.load(self.scenario_path, self.overrides)  # ScenarioError, located
         with open(self.scenario_path, "rb") as f:
             self.scenario_text = f.read().decode("utf-8")
+        # Python callbacks of every run (tethys.simulate's loads= and control=): a function
+        # (pickled to the workers) or "module:function" (imported there).
+        self.callbacks = {k: _check_callback(definition[k], f"{label}: {k!r}")
+                          for k in ("loads", "control") if definition.get(k) is not None}
         self.timeseries = definition.get("timeseries", False)
         if not isinstance(self.timeseries, bool):
             _fail(f"{label}: 'timeseries'", "true or false")
@@ -131,6 +141,8 @@ class Study:
              "metrics": {k: (v if isinstance(v, dict) else f"python:{getattr(v, '__name__', v)}")
                          for k, v in self.metrics.items()},
              "timeseries": self.timeseries, "runs": len(self.runs), "version": tethys.__version__}
+        if self.callbacks:  # (absent otherwise: the fingerprints of earlier studies hold)
+            d["callbacks"] = {k: _callback_name(v) for k, v in self.callbacks.items()}
         if self.kind == "grid":
             d["grid"] = self.grid
         else:
@@ -142,6 +154,37 @@ class Study:
         d = self.definition()
         d.pop("version")
         return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def _check_callback(value: Any, where: str):
+    """A study's loads or control: a callable, or "module:function" resolved now (so that a
+    wrong name is refused before any run) and again on each worker."""
+    if callable(value):
+        return value
+    if not isinstance(value, str) or not re.fullmatch(r"[A-Za-z_][\w.]*:[A-Za-z_]\w*", value):
+        _fail(where, f"{value!r} is not a function or a 'module:function' name")
+    _resolve_callback(value, where)
+    return value
+
+
+def _resolve_callback(value, where: str = "callback"):
+    import importlib
+    if callable(value):
+        return value
+    module, _, name = value.partition(":")
+    try:
+        function = getattr(importlib.import_module(module), name)
+    except (ImportError, AttributeError) as e:
+        _fail(where, f"cannot import {value!r}: {e}")
+    if not callable(function):
+        _fail(where, f"{value!r} is not a function")
+    return function
+
+
+def _callback_name(value) -> str:
+    if isinstance(value, str):
+        return value
+    return f"python:{getattr(value, '__module__', '?')}.{getattr(value, '__qualname__', value)}"
 
 
 def _check_path(path: Any, where: str) -> str:
@@ -282,7 +325,7 @@ def reduce_column(t: np.ndarray, x: np.ndarray, how: str) -> float:
 
 
 def run_one(scenario_text: str, scenario_label: str, overrides: dict, run_overrides: dict,
-            metrics: dict, run_dir: Optional[str]) -> dict:
+            metrics: dict, run_dir: Optional[str], callbacks: Optional[dict] = None) -> dict:
     """One run of a study, as its row (what a Dask worker executes). Never raises for the run's
     own failures: they are the row's status and error."""
     row: dict = {"status": "error", "error": "", "t_end_s": math.nan, "wall_time_s": math.nan}
@@ -291,12 +334,19 @@ def run_one(scenario_text: str, scenario_label: str, overrides: dict, run_overri
         merged = dict(overrides)
         merged.update(run_overrides)
         scenario = tethys.Scenario(("text", scenario_text, scenario_label), merged)
-        result = tethys.simulate(scenario, out_dir=run_dir)
+        laws = {k: _resolve_callback(v, k) for k, v in (callbacks or {}).items()}
+        result = tethys.simulate(scenario, out_dir=run_dir, **laws)
         ts = result.timeseries
         t = ts["time_s"].to_numpy()
+        # A run that stopped part way has no metrics: a reduction over part of it is not the
+        # run's (t_end_s says how far it got).
         for name, m in metrics.items():
-            row[name] = (float(m(result)) if callable(m)
-                         else reduce_column(t, ts[m["column"]].to_numpy(), m["reduce"]))
+            if not result.ok:
+                row[name] = math.nan
+            elif callable(m):
+                row[name] = float(m(result))
+            else:
+                row[name] = reduce_column(t, ts[m["column"]].to_numpy(), m["reduce"])
         row["status"] = "completed" if result.ok else "stopped"
         row["error"] = result.error
         row["t_end_s"] = float(result.summary["t_end_s"])
@@ -378,17 +428,102 @@ class _Progress:
             sys.stderr.write("\n")
 
 
+#: [s] How long a study waits for a scheduler to answer, for its first worker, and for a
+#: LocalCluster's workers to start, before it gives up with a StudyError.
+CONNECT_TIMEOUT_S, WORKERS_TIMEOUT_S = 30.0, 120.0
+_SPAWN_MARKER = "TETHYS_SWEEP_SPAWN_MARKER"
+_GUARD_REMEDY = ("put the study under `if __name__ == \"__main__\":` (Dask's worker processes "
+                 "import the main script again, and without the guard each starts a study of its "
+                 "own), or give sweep.run a client= or scheduler=")
+
+
+def _refuse_in_worker_import():
+    """In a LocalCluster's worker process that is importing the main script again (a script
+    without the `__main__` guard): tell the parent why, through the file it named, and end this
+    process (the parent then refuses the study within seconds instead of waiting)."""
+    pid, _, marker = os.environ.get(_SPAWN_MARKER, "").partition(":")
+    if not marker or pid == str(os.getpid()):
+        return
+    try:
+        with open(marker, "w") as f:
+            f.write("a worker process imported the study's script again and reached "
+                    "sweep.run: " + _GUARD_REMEDY)
+    finally:
+        os._exit(3)
+
+
+def _check_main_importable():
+    """Refuses a study whose main script Dask's spawned workers cannot import: one read from
+    standard input (`python3 - <<EOF`), whose __file__ names no file."""
+    main = sys.modules.get("__main__")
+    path = getattr(main, "__file__", None)
+    if path is not None and not os.path.isfile(path):
+        raise StudyError(f"the script running the study is {path!r}, not a file: Dask's worker "
+                         "processes import the main script again and cannot import this one; "
+                         "save it to a file (with the `if __name__ == \"__main__\":` guard), or "
+                         "give sweep.run a client= or scheduler=")
+
+
+def _local_cluster(n: int):
+    """A LocalCluster of n worker processes, started within WORKERS_TIMEOUT_S, or a StudyError
+    (within seconds when a worker re-imports a script without the `__main__` guard)."""
+    import logging
+    import tempfile
+    import threading
+    from distributed import LocalCluster
+    _check_main_importable()
+    fd, marker = tempfile.mkstemp(prefix="tethys-sweep-")
+    os.close(fd)
+    os.environ[_SPAWN_MARKER] = f"{os.getpid()}:{marker}"  # (the workers inherit it)
+    made: dict = {}
+
+    def start():  # (in a daemon thread: a start that never ends must not hold the exit)
+        try:
+            made["cluster"] = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                           dashboard_address=None, silence_logs=logging.ERROR)
+        except BaseException as e:  # (re-raised in the caller's thread)
+            made["error"] = e
+
+    starter = threading.Thread(target=start, name="tethys-sweep-cluster", daemon=True)
+    try:
+        starter.start()
+        deadline = time.monotonic() + WORKERS_TIMEOUT_S
+        while starter.is_alive():
+            starter.join(0.2)
+            with open(marker) as f:
+                reason = f.read()
+            if reason:
+                raise StudyError(reason)
+            if time.monotonic() > deadline:
+                raise StudyError(f"the LocalCluster's {n} worker process(es) did not start in "
+                                 f"{WORKERS_TIMEOUT_S:.0f} s")
+        if "error" in made:
+            raise made["error"]
+        return made["cluster"]
+    finally:
+        del os.environ[_SPAWN_MARKER]
+        os.unlink(marker)
+
+
 def _client(client, scheduler: Optional[str], workers: Optional[int]):
     """The Dask client to use and whether this call owns it (and its cluster)."""
-    from distributed import Client, LocalCluster
+    from distributed import Client
     if client is not None:
         return client, None
     if scheduler is not None:
-        return Client(scheduler), None
-    import logging
-    n = workers or os.cpu_count() or 1
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=logging.ERROR)
+        try:
+            connected = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
+        except (OSError, TimeoutError) as e:
+            raise StudyError(f"the scheduler {scheduler!r} did not answer in "
+                             f"{CONNECT_TIMEOUT_S:.0f} s ({e})") from None
+        try:
+            connected.wait_for_workers(1, timeout=WORKERS_TIMEOUT_S)
+        except TimeoutError:
+            connected.close()
+            raise StudyError(f"no worker joined the scheduler {scheduler!r} in "
+                             f"{WORKERS_TIMEOUT_S:.0f} s") from None
+        return connected, None
+    cluster = _local_cluster(workers or os.cpu_count() or 1)
     return Client(cluster), cluster
 
 
@@ -408,6 +543,7 @@ def run(study: Union[Study, Mapping[str, Any], str], output: Optional[str] = Non
     restart: replace the results in output instead of resuming.
     """
     import pandas as pd
+    _refuse_in_worker_import()
     if not isinstance(study, Study):
         if isinstance(study, str):
             study = load_study(study)
@@ -435,7 +571,8 @@ def run(study: Union[Study, Mapping[str, Any], str], output: Optional[str] = Non
                            else None)
                 f = dask_client.submit(run_one, study.scenario_text, study.scenario_path,
                                        study.overrides, study.runs[i], study.metrics, run_dir,
-                                       key=f"tethys-{fingerprint}-{i}", pure=False, retries=2)
+                                       study.callbacks, key=f"tethys-{fingerprint}-{i}",
+                                       pure=False, retries=2)
                 futures[f] = i
             csv = open(os.path.join(output, RESULTS_CSV), "a") if output is not None else None
             try:
