@@ -101,12 +101,12 @@ def environment_scenarios(runs, figdir, w):
         per = int(np.searchsorted(c["orbits"], 1.0))
         return np.convolve(c["osc_semi_major_axis_m"], np.ones(per) / per, mode="valid") / 1e3, per
 
-    def fitted_mean(c, period):  # the pitch's constant in a fit with the orbit rate's harmonics
+    def fitted_mean(c, period):  # the pitch's constant, its oscillations fitted out
         t, y = c["time_s"], c["tether.pitch_deg"]
         n = 2 * math.pi / period
         cols = [np.ones_like(t)]
-        for k in (1, 2, 3):
-            cols += [np.cos(k * n * t), np.sin(k * n * t)]
+        for w in (n, 2 * n, 3 * n, math.sqrt(3) * n):  # J2's forcing; the pitch libration
+            cols += [np.cos(w * t), np.sin(w * t)]
         return np.linalg.lstsq(np.stack(cols, axis=1), y, rcond=None)[0][0]
 
     c, s = load(os.path.join(runs, "stss-3body-drag"))
@@ -116,8 +116,8 @@ def environment_scenarios(runs, figdir, w):
     w("`scenarios/stss-3body-drag.yaml`: Fig. 5's system at 289 km, 51.6 deg, J2, Harris-Priester")
     w(f"and drag on every link, free, one day: the orbit-mean semi-major axis falls by "
       f"{(a[0] - a[-1]) / days:.2f} km a day; the tether's pitch, fitted over the day with a "
-      f"constant and the harmonics of the orbit rate to the third (J2's forced oscillation), has "
-      f"the mean {fitted_mean(c, s['orbit_period_s']):+.4f} deg against "
+      f"constant, the orbit rate's harmonics to the third (J2's forcing) and its libration at "
+      f"sqrt(3) n, which leak into a plain mean), has the mean {fitted_mean(c, s['orbit_period_s']):+.4f} deg against "
       f"{fitted_mean(off, s_off['orbit_period_s']):+.5f} deg with the "
       f"atmosphere off (plain means {np.mean(c['tether.pitch_deg']):+.4f} and "
       f"{np.mean(off['tether.pitch_deg']):+.4f} deg); energy balance {s['energy_drift_rel']:.1e} "
@@ -456,7 +456,8 @@ def main():
     h = np.stack([c["angmom_dev_x"], c["angmom_dev_y"], c["angmom_dev_z"]], axis=1)
     w("Angular momentum about Earth's centre during the cartwheeling deployment (free first body, the")
     w(f"stowed tether carried by it): largest change {np.linalg.norm(h - h[0], axis=1).max():.3e} kg m^2/s, "
-      f"{s['angmom_drift_rel']:.2e} of the relative angular momentum ({c['angmom_rel'][0]:.4g} kg m^2/s) at rtol "
+      f"{s['angmom_drift_rel']:.2e} of the largest relative angular momentum "
+      f"({np.abs(c['angmom_rel']).max():.4g} kg m^2/s; {c['angmom_rel'][0]:.4g} at the start) at rtol "
       "1e-9 through a slack episode; the total mass stays "
       f"{c['mass_kg'].min():.6f} .. {c['mass_kg'].max():.6f} kg.\n")
     w("The same run at tighter tolerances. The drift is integration error and falls with the tolerance.")
@@ -464,7 +465,7 @@ def main():
     w("re-tensionings that last about one 5 s output sample. The time spent slack converges. The number")
     w("of slack events (each re-tensioning seen at an output starts a new one) does not: whether a brief")
     w("snap falls on an output sample depends on the trajectory's last digits.\n")
-    w("| rtol = atol | angular momentum drift (relative) | output samples slack | slack events | steps | wall [s] |")
+    w("| rtol = atol | angular momentum drift (of the largest H_rel) | output samples slack | slack events | steps | wall [s] |")
     w("| --- | --- | --- | --- | --- | --- |")
     for tol, d in (("1e-9", "biceps-cartwheel-deployment"), ("1e-10", "biceps-rtol-1e-10"),
                    ("1e-11", "biceps-rtol-1e-11"), ("1e-12", "biceps-rtol-1e-12")):
@@ -518,8 +519,8 @@ def main():
     w(f"The same with a free platform (orbit coupled), {s['wall_time_s']:.1f} s of wall time: total energy "
       f"changes by at most {np.abs(e - e[0]).max():.3e} J ({np.abs(e - e[0]).max() / abs(c['energy_rel_j'][0]):.2e} of "
       f"the relative-motion energy), angular momentum about Earth's centre by "
-      f"{np.linalg.norm(h - h[0], axis=1).max():.3e} kg m^2/s ({s['angmom_drift_rel']:.2e} of the relative "
-      "angular momentum).\n")
+      f"{np.linalg.norm(h - h[0], axis=1).max():.3e} kg m^2/s ({s['angmom_drift_rel']:.2e} of the largest "
+      "relative angular momentum).\n")
 
     # The same pinned run at rtol 1e-12: without damping the station's attitude motion is chaotic.
     c11, _ = load(os.path.join(runs, "conservation-100-orbits"))

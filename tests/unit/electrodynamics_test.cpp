@@ -15,6 +15,7 @@
 #include "chain/workspace.hpp"
 #include "environment/environment_forces.hpp"
 #include "tethys/environment.hpp"
+#include "tethys/errors.hpp"
 #include "tethys/invariants.hpp"
 #include "tethys/simulate.hpp"
 
@@ -53,6 +54,53 @@ TEST(Geomagnetic, IgrfDipoleAndItsEpochs) {
   igrfGaussCoefficients(2027.0, 1, 0, g, h);
   EXPECT_NEAR(g, -29350.0 + 2.0 * 12.6, 1e-9);  // g10 and its secular variation, nT/yr
   EXPECT_NEAR(decimalYear(2451544.5), 2000.0, 1e-12);
+}
+
+// The dipole of IGRF-14's earlier models (IGRF 1900-1940, DGRF 1945-2015: g_1^0 -31543 nT in
+// 1900, -29692 in 1995, -29619.4 in 2000, -29441.46 in 2015, the published values), linear
+// between the epochs and into 2020's; the decimal year counts calendar years (2030-01-01 is
+// 2030.0, which the 365.25-day year put at 2030.0014, past the coefficients' end). A 1996
+// epoch is accepted with the dipole models and refused for degree 2 and above, whose
+// coefficients tethys carries from 2020.0 only.
+TEST(Geomagnetic, DipoleOfTheEarlierModels) {
+  double g = 0.0, h = 0.0;
+  igrfGaussCoefficients(1900.0, 1, 0, g, h);
+  EXPECT_DOUBLE_EQ(g, -31543.0);
+  igrfGaussCoefficients(1997.5, 1, 0, g, h);
+  EXPECT_DOUBLE_EQ(g, 0.5 * (-29692.0 - 29619.4));
+  igrfGaussCoefficients(1997.5, 1, 1, g, h);
+  EXPECT_DOUBLE_EQ(g, 0.5 * (-1784.0 - 1728.2));
+  EXPECT_DOUBLE_EQ(h, 0.5 * (5306.0 + 5186.1));
+  double g15 = 0.0, g20 = 0.0;
+  igrfGaussCoefficients(2015.0, 1, 0, g15, h);
+  igrfGaussCoefficients(2020.0, 1, 0, g20, h);
+  EXPECT_DOUBLE_EQ(g15, -29441.46);
+  igrfGaussCoefficients(2017.5, 1, 0, g, h);
+  EXPECT_DOUBLE_EQ(g, 0.5 * (g15 + g20));
+  igrfGaussCoefficients(2010.0, 2, 0, g, h);
+  EXPECT_EQ(g, 0.0);  // (not carried: refused by the validation)
+  double jd = 0.0;
+  ASSERT_TRUE(parseEpoch("2030-01-01T00:00:00Z", jd));
+  EXPECT_EQ(decimalYear(jd), 2030.0);
+  ASSERT_TRUE(parseEpoch("2024-07-02T00:00:00Z", jd));  // day 183 of 366
+  EXPECT_NEAR(decimalYear(jd), 2024.0 + 183.0 / 366.0, 1e-12);
+  ASSERT_TRUE(parseEpoch("1999-12-31T12:00:00Z", jd));
+  EXPECT_NEAR(decimalYear(jd), 1999.0 + 364.5 / 365.0, 1e-12);
+  SystemSpec s = testing::stss3(2000.0, 0, FirstLinkMode::kPinned);
+  s.environment.enabled = true;
+  s.environment.epoch = "1996-02-22T20:18:00Z";  // the TSS-1R deployment's day
+  s.environment.magnetic_field.model = MagneticFieldModel::kAxialDipole;
+  EXPECT_NO_THROW(compile(s));
+  s.environment.magnetic_field.model = MagneticFieldModel::kIgrf;
+  s.environment.magnetic_field.degree = 1;
+  EXPECT_NO_THROW(compile(s));
+  s.environment.magnetic_field.degree = 2;
+  EXPECT_THROW(compile(s), SpecError);
+  s.environment.epoch = "2030-01-01T00:00:00Z";
+  EXPECT_NO_THROW(compile(s));
+  s.environment.epoch = "1899-12-31T00:00:00Z";
+  s.environment.magnetic_field.model = MagneticFieldModel::kAxialDipole;
+  EXPECT_THROW(compile(s), SpecError);
 }
 
 // Degree 1 through the recursion (T 42, T 43) against the closed form of a dipole,
