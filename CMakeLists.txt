@@ -50,6 +50,7 @@ set(TETHYS_LIBRARY_SOURCES
   src/environment/atmosphere.cpp
   src/environment/environment_forces.cpp
   src/environment/igrf14.cpp
+  src/environment/igrf14_history.cpp
   src/environment/magnetic.cpp
   src/mechanics/gravity.cpp
   src/mechanics/link_rigid.cpp

@@ -36,7 +36,7 @@ struct AtmosphereSpec {
 /// tilted dipole), or its axial dipole alone (g_1^0 only, the field of textbook results).
 enum class MagneticFieldModel {
   kNone,
-  kIgrf,         // IGRF-14, degree 1 (tilted dipole, 1900.0-2030.0) to 13 (2020.0-2030.0)
+  kIgrf,         // IGRF-14, degree 1 (tilted dipole) to 13, epochs 1900.0-2030.0
   kAxialDipole,  // IGRF-14's g_1^0 alone: a dipole along the Earth's axis
 };
 
@@ -71,13 +71,11 @@ inline constexpr double kWgs84Flattening = 1.0 / 298.257223563;
 
 /// IGRF-14 (International Association of Geomagnetism and Aeronomy, "IGRF-14", released November
 /// 2024, doi:10.5281/zenodo.14012302, file igrf14coeffs.txt): its reference radius, largest
-/// degree and the epochs tethys carries: the whole field from 2020.0 (DGRF 2020, IGRF 2025 and its
-/// secular variation to 2030.0), its dipole (degree 1) from 1900.0 (IGRF 1900-1940, DGRF
-/// 1945-2015).
+/// degree and the epochs it covers: its every model, IGRF 1900-1940 and DGRF 1945-2020 (to degree
+/// 10 until 1995, 13 from 2000), and the IGRF 2025 with its secular variation to 2030.0.
 inline constexpr double kIgrfRadius = 6371200.0;  // [m]
 inline constexpr int kIgrfMaxDegree = 13;
-inline constexpr double kIgrfFirstYear = 2020.0, kIgrfLastYear = 2030.0;
-inline constexpr double kIgrfDipoleFirstYear = 1900.0;
+inline constexpr double kIgrfFirstYear = 1900.0, kIgrfLastYear = 2030.0;
 
 /// An internal field B = -grad V, V = a sum_n (a/r)^(n+1) sum_m (g_n^m cos m lambda +
 /// h_n^m sin m lambda) P_n^m(sin latitude) in the Earth-fixed frame (T 41). The coefficients are
@@ -88,9 +86,9 @@ struct MagneticField {
   std::vector<double> c, s;     // [T] the cosine and sine coefficients
   bool present() const { return degree >= 1; }
 };
-/// IGRF-14 at a decimal year (kIgrfFirstYear..kIgrfLastYear: linear between the 2020 and 2025
-/// models, then the 2025 model and its secular variation; degree 1 also from
-/// kIgrfDipoleFirstYear, linear between the 5-year models), to `degree`; axial: g_1^0 alone.
+/// IGRF-14 at a decimal year (kIgrfFirstYear..kIgrfLastYear: linear between its 5-year models
+/// to 2025, then the 2025 model and its secular variation), to `degree` (a model of degree 10
+/// has zeros above it); axial: g_1^0 alone.
 MagneticField igrfField(double decimal_year, int degree, bool axial = false);
 /// The Gauss coefficients g_n^m, h_n^m [nT] of IGRF-14 at a decimal year (Schmidt
 /// semi-normalized, as published).

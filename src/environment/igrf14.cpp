@@ -1,13 +1,15 @@
 // The coefficients of IGRF-14 that tethys carries (docs/theory.md 11.5): the definitive model
 // for 2020.0 (DGRF 2020), the model for 2025.0 and its predicted secular variation for
-// 2025.0-2030.0 (to degree 8; zero above), and the dipole of every model from 1900.0, as
-// published by the International Association of
+// 2025.0-2030.0 (to degree 8; zero above); the models before 2020.0 are in igrf14_history.cpp.
+// As published by the International Association of
 // Geomagnetism and Aeronomy (IGRF-14, November 2024, doi:10.5281/zenodo.14012302, the file
 // igrf14coeffs.txt). Schmidt semi-normalized Gauss coefficients [nT], secular variation [nT/yr].
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <span>
 
+#include "igrf14_history.hpp"
 #include "tethys/environment.hpp"
 
 namespace tethys {
@@ -129,50 +131,22 @@ constexpr GaussRow kIgrf14[] = {
 
 static_assert(std::size(kIgrf14) == kIgrfMaxDegree * (kIgrfMaxDegree + 3) / 2);
 
-// The dipole (degree 1) of IGRF-14's models 1900.0-2015.0 at their 5-year epochs (the same file:
-// IGRF 1900-1940, DGRF 1945-2015), [nT]: g_1^0, g_1^1, h_1^1. 2020.0 on is the table above.
-struct DipoleRow {
-  double year, g10, g11, h11;
-};
-constexpr DipoleRow kIgrf14Dipole[] = {
-    {1900, -31543, -2298, 5922},          {1905, -31464, -2298, 5909},
-    {1910, -31354, -2297, 5898},          {1915, -31212, -2306, 5875},
-    {1920, -31060, -2317, 5845},          {1925, -30926, -2318, 5817},
-    {1930, -30805, -2316, 5808},          {1935, -30715, -2306, 5812},
-    {1940, -30654, -2292, 5821},          {1945, -30594, -2285, 5810},
-    {1950, -30554, -2250, 5815},          {1955, -30500, -2215, 5820},
-    {1960, -30421, -2169, 5791},          {1965, -30334, -2119, 5776},
-    {1970, -30220, -2068, 5737},          {1975, -30100, -2013, 5675},
-    {1980, -29992, -1956, 5604},          {1985, -29873, -1905, 5500},
-    {1990, -29775, -1848, 5406},          {1995, -29692, -1784, 5306},
-    {2000, -29619.4, -1728.2, 5186.1},    {2005, -29554.63, -1669.05, 5077.99},
-    {2010, -29496.57, -1586.42, 4944.26}, {2015, -29441.46, -1501.77, 4795.99},
-};
-static_assert(std::size(kIgrf14Dipole) * 5 + 1900 == kIgrfFirstYear);
-
-// The dipole before 2020.0, linear between its epochs (the IGRF's definition).
-void dipoleBefore2020(double year, int m, double& g, double& h) {
-  const int i = std::min(static_cast<int>((year - 1900.0) / 5.0),
-                         static_cast<int>(std::size(kIgrf14Dipole)) - 1);
-  const DipoleRow& a = kIgrf14Dipole[i];
-  const DipoleRow b =
-      i + 1 < static_cast<int>(std::size(kIgrf14Dipole))
-          ? kIgrf14Dipole[i + 1]
-          : DipoleRow{2020.0, kIgrf14[0].g2020, kIgrf14[1].g2020, kIgrf14[1].h2020};  // (DGRF)
-  const double w = (year - a.year) / (b.year - a.year);
-  g = m == 0 ? a.g10 + w * (b.g10 - a.g10) : a.g11 + w * (b.g11 - a.g11);
-  h = m == 0 ? 0.0 : a.h11 + w * (b.h11 - a.h11);
-}
-
 }  // namespace
 
 void igrfGaussCoefficients(double year, int n, int m, double& g, double& h) {
-  if (year < kIgrfFirstYear) {  // the dipole alone is carried before 2020.0 (validated)
-    g = h = 0.0;
-    if (n == 1) dipoleBefore2020(year, m, g, h);
+  const GaussRow& row = kIgrf14[n * (n + 1) / 2 + m - 1];
+  if (year < 2020.0) {  // linear between the earlier models, the last to DGRF 2020
+    const std::span<const detail::IgrfEpoch> history = detail::igrf14History();
+    const int last = static_cast<int>(history.size()) - 1;
+    const int i = std::clamp(static_cast<int>(std::floor((year - history[0].year) / 5.0)), 0, last);
+    const detail::IgrfEpoch& a = history[i];
+    const double g_next = i < last ? history[i + 1].g_at(n, m) : row.g2020;
+    const double h_next = i < last ? history[i + 1].h_at(n, m) : row.h2020;
+    const double w = (year - a.year) / 5.0;
+    g = a.g_at(n, m) + w * (g_next - a.g_at(n, m));
+    h = a.h_at(n, m) + w * (h_next - a.h_at(n, m));
     return;
   }
-  const GaussRow& row = kIgrf14[n * (n + 1) / 2 + m - 1];
   if (year < 2025.0) {  // linear between the two models (the IGRF's definition)
     const double w = (year - 2020.0) / 5.0;
     g = row.g2020 + w * (row.g2025 - row.g2020);

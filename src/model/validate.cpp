@@ -368,12 +368,9 @@ void validateEnvironment(const EnvironmentSpec& e) {
         "IGRF-14 has the degrees 1 (the tilted dipole) to 13, got " + std::to_string(m.degree));
   if (m.model != MagneticFieldModel::kNone) {
     const double year = decimalYear(jd);
-    const bool dipole = m.model == MagneticFieldModel::kAxialDipole || m.degree == 1;
-    const double first = dipole ? kIgrfDipoleFirstYear : kIgrfFirstYear;
-    if (!(year >= first && year <= kIgrfLastYear)) {
+    if (!(year >= kIgrfFirstYear && year <= kIgrfLastYear)) {
       std::ostringstream msg;
-      msg << "tethys carries IGRF-14's dipole (degree 1, or axial_dipole) for the epochs 1900.0 "
-             "to 2030.0 and its whole field (degree 2 to 13) for 2020.0 to 2030.0; got "
+      msg << "the magnetic field's IGRF-14 coefficients cover the epochs 1900.0 to 2030.0, got "
           << year;
       throw SpecError("environment.epoch", msg.str());
     }

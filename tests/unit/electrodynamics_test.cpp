@@ -5,8 +5,12 @@
 // balance of a run.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <span>
+#include <utility>
+#include <vector>
 
 #include "../support/invariant_record.hpp"
 #include "../support/paper_systems.hpp"
@@ -14,6 +18,7 @@
 #include "../support/run_series.hpp"
 #include "chain/workspace.hpp"
 #include "environment/environment_forces.hpp"
+#include "environment/igrf14_history.hpp"
 #include "tethys/environment.hpp"
 #include "tethys/errors.hpp"
 #include "tethys/invariants.hpp"
@@ -56,29 +61,61 @@ TEST(Geomagnetic, IgrfDipoleAndItsEpochs) {
   EXPECT_NEAR(decimalYear(2451544.5), 2000.0, 1e-12);
 }
 
-// The dipole of IGRF-14's earlier models (IGRF 1900-1940, DGRF 1945-2015: g_1^0 -31543 nT in
-// 1900, -29692 in 1995, -29619.4 in 2000, -29441.46 in 2015, the published values), linear
-// between the epochs and into 2020's; the decimal year counts calendar years (2030-01-01 is
-// 2030.0, which the 365.25-day year put at 2030.0014, past the coefficients' end). A 1996
-// epoch is accepted with the dipole models and refused for degree 2 and above, whose
-// coefficients tethys carries from 2020.0 only.
-TEST(Geomagnetic, DipoleOfTheEarlierModels) {
+// IGRF-14's models before 2020.0 (IGRF 1900-1940, DGRF 1945-2015), checked for what a table
+// transcribed with a value lost or doubled would break: every h_n^0 is zero (a shift moves
+// them), each coefficient moves between neighbouring epochs by less than half its size plus
+// 150 nT to degree 3 and 40 nT above (the secular variation, which turns h_2^2 by 90 nT in five
+// years as it passes zero around 1972; a shift would put a neighbour there, as g_2^1 = 2905 nT
+// where g_2^2 is 924 in 1900), and the dipole's g_1^0 is the
+// published -31543 nT (1900), -29692 (1995), -29619.4 (2000), -29441.46 (2015). Between epochs
+// the field is linear, into 2020's model; a degree-10 model's degrees 11 to 13 are zero. The
+// decimal year counts calendar years (2030-01-01 is 2030.0, which the 365.25-day year put at
+// 2030.0014, past the coefficients' end). A 1996 epoch (the TSS-1R flight) is accepted.
+TEST(Geomagnetic, EarlierModelsAndTheirEpochs) {
+  const std::span<const detail::IgrfEpoch> history = detail::igrf14History();
+  ASSERT_EQ(history.size(), 24u);
+  double worst_step = 0.0;
+  for (size_t i = 0; i < history.size(); ++i) {
+    const detail::IgrfEpoch& e = history[i];
+    EXPECT_EQ(e.year, 1900.0 + 5.0 * i);
+    EXPECT_EQ(e.degree, e.year < 2000.0 ? 10 : 13);
+    for (int n = 1; n <= e.degree; ++n) {
+      EXPECT_EQ(e.h_at(n, 0), 0.0) << e.year << " h" << n << "0";
+      if (i == 0) continue;
+      for (int m = 0; m <= n; ++m) {
+        const detail::IgrfEpoch& p = history[i - 1];
+        if (n > p.degree) continue;
+        const auto step = [&](double a, double b, const char* what) {
+          const double bound =  // [nT]
+              0.5 * std::max(std::abs(a), std::abs(b)) + (n <= 3 ? 150.0 : 40.0);
+          worst_step = std::max(worst_step, std::abs(a - b) / bound);
+          EXPECT_LT(std::abs(a - b), bound) << e.year << " " << what << n << m;
+        };
+        step(e.g_at(n, m), p.g_at(n, m), "g");
+        step(e.h_at(n, m), p.h_at(n, m), "h");
+      }
+    }
+  }
+  std::printf("largest step of a coefficient between neighbouring models: %.3f of its bound\n",
+              worst_step);
   double g = 0.0, h = 0.0;
-  igrfGaussCoefficients(1900.0, 1, 0, g, h);
-  EXPECT_DOUBLE_EQ(g, -31543.0);
-  igrfGaussCoefficients(1997.5, 1, 0, g, h);
-  EXPECT_DOUBLE_EQ(g, 0.5 * (-29692.0 - 29619.4));
+  for (const auto& [year, g10] : std::vector<std::pair<double, double>>{
+           {1900.0, -31543.0}, {1995.0, -29692.0}, {2000.0, -29619.4}, {2015.0, -29441.46}}) {
+    igrfGaussCoefficients(year, 1, 0, g, h);
+    EXPECT_DOUBLE_EQ(g, g10) << year;
+  }
   igrfGaussCoefficients(1997.5, 1, 1, g, h);
   EXPECT_DOUBLE_EQ(g, 0.5 * (-1784.0 - 1728.2));
   EXPECT_DOUBLE_EQ(h, 0.5 * (5306.0 + 5186.1));
+  igrfGaussCoefficients(1997.5, 11, 0, g, h);  // (zero in 1995, 2000's from there)
+  double g11_2000 = 0.0;
+  igrfGaussCoefficients(2000.0, 11, 0, g11_2000, h);
+  EXPECT_DOUBLE_EQ(g, 0.5 * g11_2000);
   double g15 = 0.0, g20 = 0.0;
-  igrfGaussCoefficients(2015.0, 1, 0, g15, h);
-  igrfGaussCoefficients(2020.0, 1, 0, g20, h);
-  EXPECT_DOUBLE_EQ(g15, -29441.46);
-  igrfGaussCoefficients(2017.5, 1, 0, g, h);
+  igrfGaussCoefficients(2015.0, 3, 2, g15, h);
+  igrfGaussCoefficients(2020.0, 3, 2, g20, h);
+  igrfGaussCoefficients(2017.5, 3, 2, g, h);
   EXPECT_DOUBLE_EQ(g, 0.5 * (g15 + g20));
-  igrfGaussCoefficients(2010.0, 2, 0, g, h);
-  EXPECT_EQ(g, 0.0);  // (not carried: refused by the validation)
   double jd = 0.0;
   ASSERT_TRUE(parseEpoch("2030-01-01T00:00:00Z", jd));
   EXPECT_EQ(decimalYear(jd), 2030.0);
@@ -89,17 +126,12 @@ TEST(Geomagnetic, DipoleOfTheEarlierModels) {
   SystemSpec s = testing::stss3(2000.0, 0, FirstLinkMode::kPinned);
   s.environment.enabled = true;
   s.environment.epoch = "1996-02-22T20:18:00Z";  // the TSS-1R deployment's day
-  s.environment.magnetic_field.model = MagneticFieldModel::kAxialDipole;
-  EXPECT_NO_THROW(compile(s));
   s.environment.magnetic_field.model = MagneticFieldModel::kIgrf;
-  s.environment.magnetic_field.degree = 1;
+  s.environment.magnetic_field.degree = 13;
   EXPECT_NO_THROW(compile(s));
-  s.environment.magnetic_field.degree = 2;
-  EXPECT_THROW(compile(s), SpecError);
   s.environment.epoch = "2030-01-01T00:00:00Z";
   EXPECT_NO_THROW(compile(s));
-  s.environment.epoch = "1899-12-31T00:00:00Z";
-  s.environment.magnetic_field.model = MagneticFieldModel::kAxialDipole;
+  s.environment.epoch = "2030-01-02T00:00:00Z";
   EXPECT_THROW(compile(s), SpecError);
 }
 

@@ -359,11 +359,11 @@ TEST(InputRefusal, EnvironmentIsRefusedWithItsLocation) {
        {},
        "1 (the tilted dipole) to 13",
        "case.yaml:6:"},
-      {"IGRF's whole field at an epoch it does not cover",
-       with(replaceOnce(good, "2026-03-20", "2019-03-20") +
+      {"IGRF at an epoch it does not cover",
+       with(replaceOnce(good, "2026-03-20", "2031-03-20") +
             "  magnetic_field: {model: igrf, degree: 13}\n"),
        {},
-       "its whole field (degree 2 to 13) for 2020.0 to 2030.0",
+       "cover the epochs 1900.0 to 2030.0",
        "case.yaml:4:"},
       {"a degree of the axial dipole",
        with(good + "  magnetic_field: {model: axial_dipole, degree: 2}\n"),
