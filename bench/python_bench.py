@@ -22,10 +22,10 @@ Prints each result and writes them to docs/performance/python.md.
 import argparse
 import logging
 import math
-import platform
 import warnings
 import os
 import pathlib
+import sys
 import statistics
 import time
 
@@ -33,6 +33,8 @@ import tethys
 from tethys import sweep
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "scripts"))
+import machine  # noqa: E402 (scripts/machine.py)
 
 
 def overhead(reps):
@@ -126,8 +128,7 @@ def main():
         print(line)
     with open(ROOT / "docs" / "performance" / "python.md", "w") as f:
         f.write("# The Python package's costs\n\nWritten by `bench/python_bench.py` (`make bench`) "
-                f"on a machine of {os.cpu_count()} cores ({platform.processor() or platform.machine()}"
-                "); one run, medians inside it.\n\n")
+                f"on {machine.describe()}; one run, medians inside it.\n\n")
         f.write("".join(f"- {line}\n" for line in lines))
 
 

@@ -17,6 +17,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+import machine as machine_spec  # noqa: E402 (scripts/machine.py)
+
 path = sys.argv[1] if len(sys.argv) > 1 else "build-bench/bench.json"
 with open(path) as f:
     data = json.load(f)
@@ -113,9 +115,8 @@ for m in sorted({k[1] for k in steps}):
     summary.append(f"- One step, {m} mode(s) per direction (BM_Step): " + "; ".join(parts) + ".")
 nrep = max(reps.values())
 caches = ", ".join(f"L{c['level']}{c['type'][0]} {c['size'] // 1024} KiB" for c in ctx["caches"])
-machine = (f"{ctx['host_name']}, {ctx['num_cpus']} cores at {ctx['mhz_per_cpu']} MHz, "
-           + (f"caches {caches}" if caches else "caches not reported")
-           + f"; {ctx['date'][:10]}")
+machine = (f"{machine_spec.describe()} at {ctx['mhz_per_cpu']} MHz, "
+           + (f"caches {caches}" if caches else "caches not reported"))
 text = (f"Medians of {nrep} repetitions (interleaved at random), `make bench` "
         f"(`build-bench/bench/tethys_bench`, results in `{path}`), on {machine}.\n\n"
         + "\n".join(lines) + "\n\n" + "\n".join(summary) + "\n")

@@ -10,10 +10,11 @@ simulated time / median wall time. Writes the table to docs/performance/scenario
 """
 import json
 import os
-import platform
 import statistics
 import subprocess
 import sys
+
+import machine  # (scripts/machine.py)
 
 exe = sys.argv[1] if len(sys.argv) > 1 else "build/tethys"
 reps = int(sys.argv[2]) if len(sys.argv) > 2 else 5
@@ -44,8 +45,7 @@ for method in methods:
         rows.append((name, method, s["dof"], s["t_end_s"], wall, min(walls), max(walls),
                      s["rhs_evaluations"], s["steps"], s["t_end_s"] / wall, status))
 
-lines = [f"Medians of {reps} runs each, `/usr/bin/python3 scripts/bench_scenarios.py`, on {platform.node()} "
-         f"({os.cpu_count()} cores); the scenarios' own tolerances.", "",
+lines = [f"Medians of {reps} runs each, `/usr/bin/python3 scripts/bench_scenarios.py`, on {machine.describe()}; the scenarios' own tolerances.", "",
          "| scenario | integrator | dof | simulated [s] | wall, median [s] | wall, min-max [s] | RHS evaluations | steps | real-time factor | end |",
          "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
 for r in rows:

@@ -12,13 +12,14 @@ wall_time_s) and the median over the repetitions of each run's time over the tim
 """
 import json
 import os
-import platform
 import statistics
 import subprocess
 import sys
 
 import numpy as np
 import pandas as pd
+
+import machine  # (scripts/machine.py)
 
 exe = sys.argv[1] if len(sys.argv) > 1 else "build/tethys"
 reps = int(sys.argv[2]) if len(sys.argv) > 2 else 5
@@ -45,8 +46,7 @@ def angles(d):
     return t[[c for c in t.columns if c.endswith(("pitch_deg", "roll_deg", "yaw_deg"))]].to_numpy()
 
 
-lines = [f"`/usr/bin/python3 scripts/bench_stiff.py`, {reps} interleaved repetitions, on {platform.node()} "
-         f"({os.cpu_count()} cores). Error: max |angle - reference| over all outputs and every pitch, "
+lines = [f"`/usr/bin/python3 scripts/bench_stiff.py`, {reps} interleaved repetitions, on {machine.describe()}. Error: max |angle - reference| over all outputs and every pitch, "
          "roll and yaw [deg]; reference explicit8 at 1e-12. Ratio: median over the repetitions of the "
          f"run's time over the {BASE[0]} {BASE[1]:g} run's just before it.", ""]
 for scenario in SCENARIOS:

@@ -79,7 +79,7 @@ def free_flight(runs, figdir, w):
     plt.close(fig)
     w("Fig. 5's system with a free platform and no damping, 1000 orbits (63 days) at the default")
     w("tolerance; the energy and angular-momentum changes relative to the relative-motion energy and")
-    w("angular momentum at t = 0 (the issue asks at most 1e-6, growing no faster than linearly):\n")
+    w("angular momentum at t = 0 (required: at most 1e-6, growing no faster than linearly):\n")
     w("| reference orbit | re-basings | steps | wall time | energy | angular momentum |")
     w("| --- | --- | --- | --- | --- | --- |")
     for label, s, de, dh in rows:

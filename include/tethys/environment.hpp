@@ -143,6 +143,8 @@ EnvironmentInstant environmentAt(const EnvironmentModel& env, const Mat3& eci_fr
 /// Parses an ISO 8601 UTC epoch (the form of EnvironmentSpec::epoch) into a Julian date; false
 /// if it does not parse or names no real date (years 1900-2100).
 bool parseEpoch(const std::string& text, double& julian_date);
+/// The Julian date of 0h UTC on a calendar day (Vallado's algorithm 14, 1900-2100).
+double julianDate(int year, int month, int day);
 /// Greenwich mean sidereal angle [rad] at a Julian date (UT1, taken as UTC), IAU 1982 (T 34).
 double greenwichMeanSiderealAngle(double julian_date);
 

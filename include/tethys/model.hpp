@@ -60,6 +60,13 @@ struct LinkModel {
   LinkLayout layout;                    // where its coordinates sit in the state (state_layout.hpp)
   int nv() const { return layout.nv; }  // link velocity size, Ddot included
   bool isTether() const { return kind == LinkKind::kTether; }
+  /// The environment exerts on it more than gravity: drag (it declares drag, and there is an
+  /// atmosphere) or the Lorentz force (a tether with a current, and a magnetic field).
+  bool feelsDragOrLorentz(const EnvironmentModel& env) const {
+    const bool drag = isTether() ? tether.drag_diameter_cd > 0.0 : rigid.drag_area_cd > 0.0;
+    return (drag && env.hasAtmosphere()) ||
+           (isTether() && tether.carriesCurrent() && env.hasMagneticField());
+  }
 };
 
 struct Model {

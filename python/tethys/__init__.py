@@ -44,10 +44,9 @@ OverridesLike = Optional[Mapping[str, Any]]
 PathLike = Union[str, "os.PathLike[str]"]
 
 
-def _value_text(path: str, value: Any, what: Optional[str] = None) -> str:
+def _value_text(what: str, value: Any) -> str:
     """A value (an override's, or a whole scenario's) as the YAML (JSON) text the scenario reader
-    takes; ``what`` names it in errors (default: the override at ``path``)."""
-    what = what or f"override {path!r}"
+    takes; ``what`` names it in errors."""
     return json.dumps(_plain(value, what), allow_nan=False)
 
 
@@ -62,7 +61,7 @@ def _override_strings(overrides: OverridesLike) -> list[str]:
         if not isinstance(path, str) or not path or "=" in path or "\n" in path:
             raise ValueError(f"override path {path!r}: expected a dotted path such as "
                              "'links.tether.tether.damping' (no '=' or newline)")
-        out.append(path + "=" + _value_text(path, value))
+        out.append(path + "=" + _value_text(f"override {path!r}", value))
     return out
 
 
@@ -140,7 +139,7 @@ def from_dict(spec: Mapping[str, Any], overrides: OverridesLike = None,
         raise TypeError("from_dict: expected a mapping with orbit, links and simulation")
     if not isinstance(source, str) or "\n" in source or "\0" in source:
         raise ValueError("from_dict: source is a one-line label")
-    text = _value_text("", spec, f"from_dict({source!r})")
+    text = _value_text(f"from_dict({source!r})", spec)
     return Scenario(("text", text, source), overrides)
 
 

@@ -32,8 +32,8 @@ Each run is a row: ``run`` (its index), the overrides that made it, the metrics,
 (completed, stopped, or error), ``error`` (why, or empty), ``t_end_s`` and ``wall_time_s``. A
 run that fails (a slack tether, a parameter the scenario refuses) is a row with its error, not
 a lost study; a run that stopped part way has NaN metrics (a reduction over part of the run is
-not the run's), its t_end_s says how far it got; a worker that dies is replaced by Dask and its run done again. The table goes to
-DIR/results.csv as rows arrive and, at the end, sorted, to DIR/results.csv and DIR/results.nc
+not the run's), its t_end_s says how far it got; a worker that dies is replaced by Dask and its
+run done again. The table goes to DIR/results.csv as rows arrive and, at the end, sorted, to DIR/results.csv and DIR/results.nc
 (NetCDF through xarray: each column a variable along ``run``, with its unit and the study's
 definition as attributes).
 """
@@ -159,9 +159,8 @@ class Study:
 def _check_callback(value: Any, where: str):
     """A study's loads or control: a callable, or "module:function" resolved now (so that a
     wrong name is refused before any run) and again on each worker."""
-    if callable(value):
-        return value
-    if not isinstance(value, str) or not re.fullmatch(r"[A-Za-z_][\w.]*:[A-Za-z_]\w*", value):
+    if not callable(value) and not (
+            isinstance(value, str) and re.fullmatch(r"[A-Za-z_][\w.]*:[A-Za-z_]\w*", value)):
         _fail(where, f"{value!r} is not a function or a 'module:function' name")
     _resolve_callback(value, where)
     return value
@@ -338,15 +337,11 @@ def run_one(scenario_text: str, scenario_label: str, overrides: dict, run_overri
         result = tethys.simulate(scenario, out_dir=run_dir, **laws)
         ts = result.timeseries
         t = ts["time_s"].to_numpy()
-        # A run that stopped part way has no metrics: a reduction over part of it is not the
-        # run's (t_end_s says how far it got).
-        for name, m in metrics.items():
-            if not result.ok:
-                row[name] = math.nan
-            elif callable(m):
-                row[name] = float(m(result))
-            else:
-                row[name] = reduce_column(t, ts[m["column"]].to_numpy(), m["reduce"])
+        # A run that stopped part way has no metrics (NaN, below): a reduction over part of it
+        # is not the run's (t_end_s says how far it got).
+        for name, m in (metrics.items() if result.ok else ()):
+            row[name] = (float(m(result)) if callable(m)
+                         else reduce_column(t, ts[m["column"]].to_numpy(), m["reduce"]))
         row["status"] = "completed" if result.ok else "stopped"
         row["error"] = result.error
         row["t_end_s"] = float(result.summary["t_end_s"])

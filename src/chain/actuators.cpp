@@ -127,16 +127,13 @@ void applyOffsetServo(const Model& model, Workspace& ws, int k) {
   const double tau = oc.servo_time_constant;
   ActuatorLimits& limits = ws.links[k].limits;
   for (int i = 0; i < 3; ++i) {
-    const double lo = d0[i] - oc.stroke[i], hi = d0[i] + oc.stroke[i];
-    limits.offset_stroke[i] = clipSide(cmd[i], lo, hi);
-    const double target = std::clamp(cmd[i], lo, hi);
+    const double target =
+        clip(cmd[i], d0[i] - oc.stroke[i], d0[i] + oc.stroke[i], limits.offset_stroke[i]);
     ws.links[k].offset_command_B[i] = target;
-    const double v = (target - parent.p_B[i]) / (4.0 * tau);
-    limits.offset_rate[i] = clipSide(v, -oc.max_rate, oc.max_rate);
-    const double v_cmd = std::clamp(v, -oc.max_rate, oc.max_rate);
-    const double a = (v_cmd - parent.pdot_B[i]) / tau;
-    limits.offset_accel[i] = clipSide(a, -oc.max_accel, oc.max_accel);
-    parent.pddot_presc_B[i] = std::clamp(a, -oc.max_accel, oc.max_accel);
+    const double v_cmd = clip((target - parent.p_B[i]) / (4.0 * tau), -oc.max_rate, oc.max_rate,
+                              limits.offset_rate[i]);
+    parent.pddot_presc_B[i] =
+        clip((v_cmd - parent.pdot_B[i]) / tau, -oc.max_accel, oc.max_accel, limits.offset_accel[i]);
   }
 }
 
@@ -168,8 +165,8 @@ void applyControl(const Model& model, Workspace& ws) {
       // The brake force, clipped to what the reel can apply; lddot follows from the solve.
       const double f = ws.commands[k].reel_force;
       if (!std::isfinite(f)) ws.bad_command_link = k;
-      c.limits.reel_force = clipSide(f, reel.min_tension, reel.max_tension);
-      c.tether.reel_force_command = std::clamp(f, reel.min_tension, reel.max_tension);
+      c.tether.reel_force_command =
+          clip(f, reel.min_tension, reel.max_tension, c.limits.reel_force);
       continue;
     }
     // The reel's servo (theory.md 5.1): the command clipped to the largest rate, the
@@ -177,11 +174,10 @@ void applyControl(const Model& model, Workspace& ws) {
     // A command that is not finite makes the derivative so (the integrator then fails); the
     // run names the law as the cause.
     if (!std::isfinite(ws.commands[k].reel_rate)) ws.bad_command_link = k;
-    c.limits.reel_rate = clipSide(ws.commands[k].reel_rate, -reel.max_rate, reel.max_rate);
-    const double cmd = std::clamp(ws.commands[k].reel_rate, -reel.max_rate, reel.max_rate);
-    const double a = (cmd - c.tether.ldot) / reel.servo_time_constant;
-    c.limits.reel_accel = clipSide(a, -reel.max_accel, reel.max_accel);
-    const double lddot = std::clamp(a, -reel.max_accel, reel.max_accel);
+    const double cmd =
+        clip(ws.commands[k].reel_rate, -reel.max_rate, reel.max_rate, c.limits.reel_rate);
+    const double lddot = clip((cmd - c.tether.ldot) / reel.servo_time_constant, -reel.max_accel,
+                              reel.max_accel, c.limits.reel_accel);
     c.tether.reel_command = cmd;
     addReelAcceleration(lm.tether, lddot, c, c.tether);
   }

@@ -131,14 +131,9 @@ EnergyCheck energyCheck(const Model& model) {
 
 AngularMomentumCheck angularMomentumCheck(const Model& model) {
   if (model.pinned()) return AngularMomentumCheck::kNone;
-  const EnvironmentModel& env = model.environment;
-  for (const LinkModel& l : model.links) {
-    const bool drag = l.isTether() ? l.tether.drag_diameter_cd > 0.0 : l.rigid.drag_area_cd > 0.0;
-    if (drag && env.hasAtmosphere()) return AngularMomentumCheck::kNone;
-    if (l.isTether() && l.tether.carriesCurrent() && env.hasMagneticField())
-      return AngularMomentumCheck::kNone;
-  }
-  return env.hasZonal() ? AngularMomentumCheck::kAxial : AngularMomentumCheck::kFull;
+  for (const LinkModel& l : model.links)
+    if (l.feelsDragOrLorentz(model.environment)) return AngularMomentumCheck::kNone;
+  return model.environment.hasZonal() ? AngularMomentumCheck::kAxial : AngularMomentumCheck::kFull;
 }
 
 const char* describe(AngularMomentumCheck check) {

@@ -48,18 +48,13 @@ struct JointSolve {
 struct ActuatorLimits {
   signed char reel_rate = 0, reel_accel = 0, reel_force = 0;                  // a controlled reel's
   std::array<signed char, 3> offset_stroke{}, offset_rate{}, offset_accel{};  // a drive's
-  bool any() const {
-    bool a = reel_rate || reel_accel || reel_force;
-    for (int i = 0; i < 3; ++i) a = a || offset_stroke[i] || offset_rate[i] || offset_accel[i];
-    return a;
-  }
   bool operator==(const ActuatorLimits&) const = default;
 };
-/// -1 if x < lo, +1 if x > hi, else 0; 0 also when lo == hi (an axis held fixed, whose output
-/// does not depend on x: no kink).
-inline signed char clipSide(double x, double lo, double hi) {
-  if (lo == hi) return 0;
-  return x < lo ? -1 : x > hi ? 1 : 0;
+/// x clipped to [lo, hi]; side is set to -1 if x < lo, +1 if x > hi, else 0, and to 0 also when
+/// lo == hi (an axis held fixed, whose output does not depend on x: no kink).
+inline double clip(double x, double lo, double hi, signed char& side) {
+  side = lo == hi ? 0 : x < lo ? -1 : x > hi ? 1 : 0;
+  return x < lo ? lo : x > hi ? hi : x;
 }
 
 struct LinkCache : LinkKinematics, LinkTerms, JointSolve {

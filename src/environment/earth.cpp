@@ -54,12 +54,16 @@ bool parseEpoch(const std::string& text, double& julian_date) {
   if (y < 1900 || y > 2100 || mo < 1 || mo > 12 || d < 1 || h > 23 || mi > 59 || s > 59)
     return false;
   if (d > kDays[mo - 1] + (mo == 2 && isLeap(y) ? 1 : 0)) return false;
+  julian_date = julianDate(y, mo, d) + ((s + fraction) / 3600.0 + mi / 60.0 + h) / 24.0;
+  return true;
+}
+
+double julianDate(int year, int month, int day) {
   // Vallado, "Fundamentals of Astrodynamics and Applications", 4th ed., algorithm 14 (valid
   // 1900-2100).
-  const double day = 367.0 * y - std::floor(7.0 * (y + std::floor((mo + 9) / 12.0)) / 4.0) +
-                     std::floor(275.0 * mo / 9.0) + d + 1721013.5;
-  julian_date = day + ((s + fraction) / 3600.0 + mi / 60.0 + h) / 24.0;
-  return true;
+  const double y = year;
+  return 367.0 * y - std::floor(7.0 * (y + std::floor((month + 9) / 12.0)) / 4.0) +
+         std::floor(275.0 * month / 9.0) + day + 1721013.5;
 }
 
 double greenwichMeanSiderealAngle(double julian_date) {

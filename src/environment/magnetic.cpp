@@ -43,12 +43,11 @@ void harmonics(double a, const Vec3& r, int degree, Harmonics& h) {
 }  // namespace
 
 double decimalYear(double julian_date) {
-  // January 1st, 0h UTC, of year y by Vallado's algorithm 14 (as parseEpoch).
-  const auto newYear = [](double y) { return 367.0 * y - std::floor(7.0 * y / 4.0) + 1721044.5; };
-  double year = std::floor(2000.0 + (julian_date - 2451544.5) / 365.25);
-  if (julian_date < newYear(year)) year -= 1.0;
-  if (julian_date >= newYear(year + 1.0)) year += 1.0;
-  return year + (julian_date - newYear(year)) / (newYear(year + 1.0) - newYear(year));
+  const auto newYear = [](int y) { return julianDate(y, 1, 1); };
+  int year = static_cast<int>(std::floor(2000.0 + (julian_date - 2451544.5) / 365.25));
+  if (julian_date < newYear(year)) --year;
+  if (julian_date >= newYear(year + 1)) ++year;
+  return year + (julian_date - newYear(year)) / (newYear(year + 1) - newYear(year));
 }
 
 MagneticField igrfField(double year, int degree, bool axial) {

@@ -107,13 +107,7 @@ void attachDeployers(const SystemSpec& spec, Model& model) {
 // Whether the environment moves a pinned first link's root off the Kepler orbit: its forces on
 // link 0 beyond the point mass's gravity (theory.md 11.7).
 bool environmentPerturbsFirstLink(const Model& model) {
-  const EnvironmentModel& env = model.environment;
-  if (env.hasZonal()) return true;
-  const LinkModel& lm = model.links[0];
-  if (lm.isTether())
-    return (env.hasAtmosphere() && lm.tether.drag_diameter_cd > 0.0) ||
-           (env.hasMagneticField() && lm.tether.carriesCurrent());
-  return env.hasAtmosphere() && lm.rigid.drag_area_cd > 0.0;
+  return model.environment.hasZonal() || model.links[0].feelsDragOrLorentz(model.environment);
 }
 
 }  // namespace

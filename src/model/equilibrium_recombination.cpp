@@ -21,32 +21,38 @@ Recombination::Recombination(const Model& model, double t, const std::vector<boo
     : model_(model),
       t_(t),
       solve_(solve_links.empty() ? std::vector<bool>(model.numLinks(), true) : solve_links),
-      groups_(model.numLinks()) {}
+      groups_(model.numLinks()),
+      member_(model.numLinks()) {}
 
-VecX Recombination::placement(const VecX& y, int k) const {
+std::vector<VecX> Recombination::placements(const VecX& y) const {
   Workspace ws(model_);
   computePositions(model_, ws, t_, y.data());
   const Mat3 L = orbitalFrameAt(ws.orbit_state).L;
-  const LinkCache& c = ws.links[k];
-  const Mat3 R = L.transpose() * c.T;  // link axes -> L
-  const LinkModel& lm = model_.links[k];
-  if (lm.isTether()) {
-    const ModalIntegrals& mi = lm.tether.modal();
-    VecX p(3 + mi.nf());
-    p.head<3>() = R.col(0);
-    const double size = 1e-3 * c.tether.l;  // (a mode's size, T 52)
-    for (int i = 0; i < mi.nf(); ++i)
-      p[3 + i] = c.tether.delta[i] / std::max(std::abs(c.tether.delta[i]), size);
-    return p;
+  std::vector<VecX> out;
+  for (int k = 0; k < model_.numLinks(); ++k) {
+    const LinkCache& c = ws.links[k];
+    const Mat3 R = L.transpose() * c.T;  // link axes -> L
+    const LinkModel& lm = model_.links[k];
+    if (lm.isTether()) {
+      const ModalIntegrals& mi = lm.tether.modal();
+      VecX p(3 + mi.nf());
+      p.head<3>() = R.col(0);
+      const double size = 1e-3 * c.tether.l;  // (a mode's size, T 52)
+      for (int i = 0; i < mi.nf(); ++i)
+        p[3 + i] = c.tether.delta[i] / std::max(std::abs(c.tether.delta[i]), size);
+      out.push_back(std::move(p));
+      continue;
+    }
+    const Vec3 cm = c.S_B / c.m;
+    const Mat3 I_cm = c.J_B - c.m * (cm.squaredNorm() * Mat3::Identity() - cm * cm.transpose());
+    const Mat3 I_L = R * I_cm * R.transpose() / I_cm.trace();
+    VecX p(15);
+    p.head<9>() = Eigen::Map<const VecX>(I_L.data(), 9);
+    p.segment<3>(9) = R * cm;
+    p.segment<3>(12) = R * c.p_B;
+    out.push_back(std::move(p));
   }
-  const Vec3 cm = c.S_B / c.m;
-  const Mat3 I_cm = c.J_B - c.m * (cm.squaredNorm() * Mat3::Identity() - cm * cm.transpose());
-  const Mat3 I_L = R * I_cm * R.transpose() / I_cm.trace();
-  VecX p(15);
-  p.head<9>() = Eigen::Map<const VecX>(I_L.data(), 9);
-  p.segment<3>(9) = R * cm;
-  p.segment<3>(12) = R * c.p_B;
-  return p;
+  return out;
 }
 
 int Recombination::groupOf(int k, const VecX& placement) {
@@ -59,37 +65,36 @@ int Recombination::groupOf(int k, const VecX& placement) {
 
 std::vector<VecX> Recombination::starts(const EquilibriumSearch& search) {
   const int n = model_.numLinks();
-  // Every taut equilibrium's combination of groups, and each group's first state.
-  std::vector<std::vector<int>> found;
-  std::vector<const VecX*> state;
-  std::vector<std::vector<const VecX*>> member(n);  // per link and group: a state in it
-  for (const DistinctEquilibrium& d : search.distinct) {
+  // The groups of the taut equilibria found since the last call (the distinct ones are only
+  // appended to), and a member of each group.
+  for (int e = static_cast<int>(keys_.size()); e < static_cast<int>(search.distinct.size()); ++e) {
+    const DistinctEquilibrium& d = search.distinct[e];
+    keys_.emplace_back();
     if (!d.taut) continue;
-    std::vector<int> key(n);
+    const std::vector<VecX> p = placements(d.equilibrium.y);
+    std::vector<int>& key = keys_.back();
     for (int k = 0; k < n; ++k) {
-      key[k] = groupOf(k, placement(d.equilibrium.y, k));
-      if (static_cast<int>(member[k].size()) <= key[k]) member[k].resize(key[k] + 1, nullptr);
-      if (!member[k][key[k]]) member[k][key[k]] = &d.equilibrium.y;
+      key.push_back(groupOf(k, p[k]));
+      if (static_cast<int>(member_[k].size()) <= key[k]) member_[k].push_back(e);
     }
     combinations_.insert(key);
-    found.push_back(std::move(key));
-    state.push_back(&d.equilibrium.y);
+    taut_.push_back(e);
   }
   std::vector<VecX> out;
-  for (size_t e = 0; e < found.size(); ++e)
+  for (int e : taut_)
     for (int k = 0; k < n; ++k) {
       if (!solve_[k]) continue;
-      for (int g = 0; g < static_cast<int>(member[k].size()); ++g) {
-        if (g == found[e][k] || !member[k][g]) continue;
-        std::vector<int> key = found[e];
+      for (int g = 0; g < static_cast<int>(member_[k].size()); ++g) {
+        if (g == keys_[e][k]) continue;
+        std::vector<int> key = keys_[e];
         key[k] = g;
         if (!combinations_.insert(key).second) continue;
         // Link k's configuration and rates (at rest in L: both states are) from the other.
-        VecX y = *state[e];
+        VecX y = search.distinct[e].equilibrium.y;
+        const VecX& other = search.distinct[member_[k][g]].equilibrium.y;
         const LinkLayout& L = model_.links[k].layout;
         for (const StateSlice& s : {L.positions, L.velocities})
-          std::copy(s.of(member[k][g]->data()), s.of(member[k][g]->data()) + s.size,
-                    s.of(y.data()));
+          std::copy(s.of(other.data()), s.of(other.data()) + s.size, s.of(y.data()));
         out.push_back(std::move(y));
       }
     }

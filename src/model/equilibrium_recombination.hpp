@@ -25,16 +25,19 @@ class Recombination {
   std::vector<VecX> starts(const EquilibriumSearch& search);
 
  private:
-  // The placement of link k at y, in L: a body's inertia about its centre of mass over its
+  // Every link's placement at y, in L: a body's inertia about its centre of mass over its
   // trace, its centre of mass and next attachment point [m]; a tether's frame axes and modes
   // over their sizes (T 55a).
-  VecX placement(const VecX& y, int k) const;
+  std::vector<VecX> placements(const VecX& y) const;
   int groupOf(int k, const VecX& placement);  // its group, a new one if none is near
 
   const Model& model_;
   double t_;
   std::vector<bool> solve_;
   std::vector<std::vector<VecX>> groups_;    // per link: each group's first placement
+  std::vector<std::vector<int>> member_;     // per link and group: a distinct equilibrium in it
+  std::vector<std::vector<int>> keys_;       // per distinct equilibrium seen: its groups (taut)
+  std::vector<int> taut_;                    // the distinct equilibria seen that are taut
   std::set<std::vector<int>> combinations_;  // found or tried
 };
 

@@ -60,11 +60,12 @@ std::vector<std::string> describeLimits(const Model& model,
 std::vector<double> smoothingWidths(const Model& model, const RelativeLayout& rl) {
   const int nz = 2 * rl.nq + rl.na;
   std::vector<double> w(nz, std::numeric_limits<double>::infinity());
-  for (int i = 0; i < rl.na; ++i)
-    for (const LinkModel& lm : model.links)
-      if (lm.isTether() && lm.tether.tensionControlled() && lm.tether.reel.coulomb > 0.0 &&
-          rl.act_y[i] == lm.layout.reel_rate.start)
-        w[2 * rl.nq + i] = lm.tether.reel.coulomb_speed;
+  for (int i = 2 * rl.nq; i < nz; ++i) {
+    const LinkModel& lm = model.links[rl.link[i]];
+    if (lm.isTether() && lm.tether.tensionControlled() && lm.tether.reel.coulomb > 0.0 &&
+        rl.act_y[i - 2 * rl.nq] == lm.layout.reel_rate.start)
+      w[i] = lm.tether.reel.coulomb_speed;
+  }
   return w;
 }
 

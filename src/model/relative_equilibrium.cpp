@@ -353,6 +353,7 @@ void addEquilibrium(const Model& model, double t, const VecX& start,
   d.equilibrium = std::move(e);
   s.distinct.push_back(std::move(d));
 }
+
 }  // namespace
 
 int EquilibriumSearch::taut() const {
