@@ -96,7 +96,8 @@ function(tethys_library suffix)
   add_library(tethys_run_io${suffix} STATIC ${PROJECT_SOURCE_DIR}/src/io/results_writer.cpp
               ${PROJECT_SOURCE_DIR}/src/io/run_summary.cpp
               ${PROJECT_SOURCE_DIR}/src/io/equilibria_json.cpp
-              ${PROJECT_SOURCE_DIR}/src/io/geometry_file.cpp)
+              ${PROJECT_SOURCE_DIR}/src/io/geometry_file.cpp
+              ${PROJECT_SOURCE_DIR}/src/io/output_files.cpp)
   target_include_directories(tethys_run_io${suffix} PUBLIC ${PROJECT_SOURCE_DIR}/src/io)
   target_compile_options(tethys_run_io${suffix} PRIVATE -Wall -Wextra -Wno-unused-parameter)
   target_link_libraries(tethys_run_io${suffix} PUBLIC tethys${suffix}

@@ -23,7 +23,8 @@ set_target_properties(tethys_core PROPERTIES OUTPUT_NAME _core
 target_link_libraries(tethys_core PRIVATE tethys_pic tethys_run_io_pic nlohmann_json::nlohmann_json)
 target_compile_options(tethys_core PRIVATE -Wall -Wextra -Wno-unused-parameter)
 
-# The pure-Python modules, and the run figures' script (one source: scripts/plot_run.py).
+# The pure-Python modules, and the run figures' script with its file writing (one source each:
+# scripts/plot_run.py and scripts/output_files.py, copied in as _plot_run and _output_files).
 set(_py_sources __init__.py sweep.py geometry.py)
 set(_py_outputs)
 foreach(f ${_py_sources})
@@ -32,10 +33,12 @@ foreach(f ${_py_sources})
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tethys/${f})
   list(APPEND _py_outputs ${TETHYS_PYTHON_DIR}/${f})
 endforeach()
-add_custom_command(OUTPUT ${TETHYS_PYTHON_DIR}/_plot_run.py
-  COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/scripts/plot_run.py ${TETHYS_PYTHON_DIR}/_plot_run.py
-  DEPENDS ${PROJECT_SOURCE_DIR}/scripts/plot_run.py)
-list(APPEND _py_outputs ${TETHYS_PYTHON_DIR}/_plot_run.py)
+foreach(f plot_run output_files)
+  add_custom_command(OUTPUT ${TETHYS_PYTHON_DIR}/_${f}.py
+    COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/scripts/${f}.py ${TETHYS_PYTHON_DIR}/_${f}.py
+    DEPENDS ${PROJECT_SOURCE_DIR}/scripts/${f}.py)
+  list(APPEND _py_outputs ${TETHYS_PYTHON_DIR}/_${f}.py)
+endforeach()
 add_custom_target(tethys_python ALL DEPENDS ${_py_outputs} tethys_core)
 
 # Where `cmake --install` puts the package, relative to the prefix: the interpreter's

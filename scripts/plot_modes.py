@@ -22,7 +22,15 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+import output_files  # noqa: E402 (scripts/, beside this file)
+
 MAX_MODES = 12
+
+
+def save(fig, out_dir, name):
+    """out_dir/name, written whole or not at all (output_files.new_file)."""
+    with output_files.new_file(out_dir, name) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
 
 
 def kind(name):
@@ -86,7 +94,7 @@ def plot_shapes(out_dir, doc):
     fig.suptitle(f"{doc['name']}: natural modes at t = {doc['t_s']:.0f} s "
                  f"(n = {doc['mean_motion_rad_s']:.4e} rad/s)", fontsize=10)
     fig.tight_layout(rect=(0, 0, 1, 0.97))
-    fig.savefig(os.path.join(out_dir, "modes.png"), dpi=110)
+    save(fig, out_dir, "modes.png")
     plt.close(fig)
     return "modes.png"
 
@@ -121,16 +129,13 @@ def plot_sweep(out_dir, path):
     ax.set_title("natural frequencies against tether length (a linearization at each length, "
                  "at its relative equilibrium)", fontsize=9)
     fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, "frequencies_vs_length.png"), dpi=110)
+    save(fig, out_dir, "frequencies_vs_length.png")
     plt.close(fig)
     return "frequencies_vs_length.png"
 
 
-def main():
-    if len(sys.argv) != 2:
-        print(__doc__)
-        return 2
-    out_dir = sys.argv[1]
+def draw(out_dir):
+    """The figures that apply to out_dir; returns their names."""
     files = []
     modes = os.path.join(out_dir, "modes.json")
     if os.path.exists(modes):
@@ -144,8 +149,21 @@ def main():
         name = plot_sweep(out_dir, sweep)
         if name:
             files.append(name)
-    elif os.path.exists(stale):
+    elif os.path.lexists(stale):
         os.remove(stale)  # (a figure of an earlier sweep in this folder)
+    return files
+
+
+def main():
+    if len(sys.argv) != 2:
+        print(__doc__)
+        return 2
+    out_dir = sys.argv[1]
+    try:
+        files = draw(out_dir)
+    except OSError as e:
+        print(f"tethys modes: a figure could not be written: {e}", file=sys.stderr)
+        return 4
     if not files:
         print(f"plot_modes.py: nothing to plot in {out_dir}", file=sys.stderr)
         return 1

@@ -10,9 +10,12 @@ transverse deflections at l/4, l/2 and 3l/4). Up to 6 links (3 tethers) a panel 
 one panel per quantity with the links overlaid and a legend, so that a 21-link chain's figures
 keep the width of a 3-link one. figures() gives the matplotlib figures without writing them.
 """
+import io
 import json
 import os
+import stat
 import sys
+import warnings
 
 import matplotlib
 
@@ -21,17 +24,66 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
+try:  # (in the tethys package, this file is tethys._plot_run)
+    from . import _output_files as output_files
+except ImportError:  # (scripts/, beside this file)
+    import output_files
+
+#: The largest summary.json read [bytes]: tethys writes a few kB.
+SUMMARY_LIMIT = 1 << 20
+#: The columns of every time series `tethys run` writes that the figures read.
+REQUIRED_COLUMNS = ("time_s", "orbits", "energy_rel_j", "energy_dev_j", "jacobi_dev_j",
+                    "power_prescribed_w", "dissipation_w", "angmom_rel", "angmom_dev_x",
+                    "angmom_dev_y", "angmom_dev_z")
+
+
+class InputError(ValueError):
+    """A file of the run folder that cannot be drawn: the message names it and says why."""
+
+
 def load(run_dir):
+    """(header, {column: values}, summary) of a run folder; InputError naming the file when
+    timeseries.csv is not a time series tethys wrote (not a regular file, not text, no rows,
+    rows of another width, a cell that is not a number, a column missing) or summary.json is not
+    a JSON object."""
     path = os.path.join(run_dir, "timeseries.csv")
-    with open(path) as f:
-        header = f.readline().strip().split(",")
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | os.O_CLOEXEC)
+    except OSError as e:
+        raise InputError(f"{path}: {e.strerror}") from None
+    with os.fdopen(fd, "rb") as f:
+        if not stat.S_ISREG(os.fstat(fd).st_mode):
+            raise InputError(f"{path} is not a regular file")
+        try:
+            first = f.readline(1 << 20).decode("utf-8")
+            header = first.rstrip("\r\n").split(",")
+            if not first.strip():
+                raise ValueError("no header line")
+            if len(set(header)) != len(header) or not all(header):
+                raise ValueError("the header is not a list of distinct column names")
+            missing = [n for n in REQUIRED_COLUMNS if n not in header]
+            if missing:
+                raise ValueError(f"no column {missing[0]!r}")
+            text = io.TextIOWrapper(f, encoding="utf-8", errors="strict")
+            with warnings.catch_warnings():  # (no rows: said below, not warned)
+                warnings.simplefilter("ignore")
+                data = np.loadtxt(text, delimiter=",", ndmin=2, dtype=float)
+        except (UnicodeDecodeError, ValueError) as e:
+            raise InputError(f"{path} is not a tethys time series: {e}") from None
+    if data.shape[0] == 0:
+        raise InputError(f"{path} has no rows (the run wrote none)")
+    if data.shape[1] != len(header):
+        raise InputError(f"{path}: rows of {data.shape[1]} values under {len(header)} columns")
     cols = {name: data[:, i] for i, name in enumerate(header)}
     summary = {}
     spath = os.path.join(run_dir, "summary.json")
-    if os.path.exists(spath):
-        with open(spath) as f:
-            summary = json.load(f)
+    if os.path.lexists(spath):
+        try:
+            summary = json.loads(output_files.read_regular(spath, SUMMARY_LIMIT).decode("utf-8"))
+        except (OSError, ValueError) as e:  # (JSONDecodeError and UnicodeDecodeError among them)
+            raise InputError(f"{spath} is not a run's summary ({e})") from None
+        if not isinstance(summary, dict):
+            raise InputError(f"{spath} is not a run's summary (not a JSON object)")
     return header, cols, summary
 
 
@@ -54,7 +106,8 @@ def title(fig, summary, what):
     name = summary.get("name", "")
     scen = summary.get("scenario", "")
     status = "" if summary.get("ok", True) else "\n(run stopped early: " + str(summary.get("error")) + ")"
-    fig.suptitle(f"{name}: {what}\n{scen}{status}", fontsize=10)
+    # (the user's text is drawn as it is, never as math: a '$' in a path is a '$')
+    fig.suptitle(f"{name}: {what}\n{scen}{status}", fontsize=10, parse_math=False)
 
 
 def finish(fig, axes, summary, what):
@@ -262,8 +315,9 @@ def invariants(header, c, summary):
         # A first link pinned to an elliptic orbit, or pinned under the environment's forces: the
         # prescribed motion does work on the system (docs/theory.md 8); no energy statement holds.
         ax.plot(x, c["energy_rel_j"], lw=0.8, color="C7", label="E_rel, energy relative to the centre of mass")
-        ax.set_title("nothing is conserved (" + measure.replace("none applies: ", "") +
-                     ")\nno drift is measured; the energy is shown as it is", fontsize=8, wrap=True)
+        ax.set_title("nothing is conserved (" + str(measure).replace("none applies: ", "") +
+                     ")\nno drift is measured; the energy is shown as it is", fontsize=8, wrap=True,
+                     parse_math=False)
         ax.set_ylabel("energy [J]")
         ax.legend(fontsize=8)
     else:
@@ -425,26 +479,47 @@ def figures(header, c, summary):
 
 
 def plot_all(run_dir, header, c, summary):
-    """Writes every figure of the run into run_dir; returns their file names. A figure that does
-    not apply to this run (no tether: no vibration.png) is removed if an earlier run left it."""
+    """Writes every figure of the run into run_dir, holding its lock (output_files.OutputBusy if
+    a run is writing there); returns their file names. Each figure is written whole or not at
+    all; a figure that does not apply to this run (no tether: no vibration.png) is removed if an
+    earlier run left it."""
     files = []
-    for name, fig in figures(header, c, summary).items():
-        fig.savefig(os.path.join(run_dir, name), dpi=DPI)
-        plt.close(fig)
-        files.append(name)
-    for name, _ in FIGURES:
-        if name not in files and os.path.exists(os.path.join(run_dir, name)):
-            os.remove(os.path.join(run_dir, name))  # a figure of an earlier run in this folder
+    with output_files.folder_lock(run_dir):
+        for name, fig in figures(header, c, summary).items():
+            with output_files.new_file(run_dir, name) as tmp:
+                fig.savefig(tmp, dpi=DPI, format="png")
+            plt.close(fig)
+            files.append(name)
+        for name, _ in FIGURES:
+            if name not in files and os.path.lexists(os.path.join(run_dir, name)):
+                os.remove(os.path.join(run_dir, name))  # a figure of an earlier run in this folder
     return files
 
 
 def main():
+    """Exit codes as the command line's: 0 done, 2 a file that cannot be drawn (or the folder in
+    use), 4 a figure that could not be written."""
     if len(sys.argv) != 2:
         print(__doc__)
         return 2
     run_dir = sys.argv[1]
-    header, c, summary = load(run_dir)
-    files = plot_all(run_dir, header, c, summary)
+    try:
+        header, c, summary = load(run_dir)
+        files = plot_all(run_dir, header, c, summary)
+    except InputError as e:
+        print(f"tethys plot: {e}", file=sys.stderr)
+        return 2
+    except KeyError as e:
+        print(f"tethys plot: {os.path.join(run_dir, 'timeseries.csv')} is not a tethys time "
+              f"series: no column {e}", file=sys.stderr)
+        return 2
+    except output_files.OutputBusy as e:
+        print(f"tethys plot: {e.strerror} (no figure written)", file=sys.stderr)
+        return 2
+    except OSError as e:
+        print(f"tethys plot: a figure could not be written: {e} (no figure of this plot has its "
+              "final name unless whole)", file=sys.stderr)
+        return 4
     print("figures: " + ", ".join(os.path.join(run_dir, f) for f in files))
     return 0
 

@@ -87,13 +87,19 @@ target_link_libraries(derivative_dump PRIVATE tethys::tethys)
 
 # The command-line program, run as a user would.
 if(TETHYS_BUILD_APP)
-  add_executable(cli_test unit/cli_test.cpp)
-  target_link_libraries(cli_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
-  target_compile_definitions(cli_test PRIVATE TETHYS_EXE="$<TARGET_FILE:tethys_app>"
-                                              TETHYS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(cli_test tethys_app)
-  add_test(NAME cli_test COMMAND cli_test)
-  set_tests_properties(cli_test PROPERTIES LABELS cli)
+  add_library(tethys_cli_support STATIC support/cli_process.cpp)
+  target_include_directories(tethys_cli_support PUBLIC support)
+  target_link_libraries(tethys_cli_support PUBLIC nlohmann_json::nlohmann_json)
+  target_compile_definitions(tethys_cli_support PRIVATE TETHYS_EXE="$<TARGET_FILE:tethys_app>")
+  foreach(t cli_test output_safety_test)
+    add_executable(${t} unit/${t}.cpp)
+    target_link_libraries(${t} PRIVATE tethys_cli_support GTest::gtest_main)
+    target_compile_definitions(${t} PRIVATE TETHYS_EXE="$<TARGET_FILE:tethys_app>"
+                                            TETHYS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_dependencies(${t} tethys_app)
+    add_test(NAME ${t} COMMAND ${t})
+    set_tests_properties(${t} PROPERTIES LABELS cli)
+  endforeach()
 endif()
 
 # The hot path under Eigen's malloc check: the library's sources compiled again with

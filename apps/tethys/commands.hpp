@@ -47,8 +47,9 @@ int writeOutput(const std::string& command, const std::string& dir, const std::s
                 const std::string& text);
 
 /// Runs scripts/<script_name> (a figure script) on dir with a Python that has matplotlib, its
-/// output shown; kExitOk, or kExitInternal with the reason on stderr (no such Python or script,
-/// or the script failed). `command` names the subcommand in the message.
+/// output shown; kExitOk, the script's kExitBadInput (a file it cannot draw, the folder in use)
+/// or kExitWriteFailed (a figure not written), or kExitInternal with the reason on stderr (no
+/// such Python or script, or the script failed otherwise). `command` names the subcommand.
 int drawFigures(const std::string& command, const std::string& script_name, const std::string& dir);
 
 /// Installs SIGINT and SIGTERM handlers that only record the signal (async-signal-safe).

@@ -2,6 +2,7 @@
 // `tethys equilibria`, `tethys plot`, `tethys view`
 // (one file each; exit codes in commands.hpp).
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <iostream>
 
 #include "commands.hpp"
@@ -11,6 +12,9 @@
 using namespace tethys;
 
 int main(int argc, char** argv) {
+  // A file size limit (ulimit -f) fails the write that passes it (EFBIG): reported, exit 4,
+  // like a full disk, instead of a signal that kills the run with its files unnamed.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"tethys: order-N simulator of multibody tethered satellite systems"};
   app.set_version_flag("--version", std::string("tethys ") + tethys::version());
   app.require_subcommand(1);

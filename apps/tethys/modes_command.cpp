@@ -121,7 +121,8 @@ int modesCommand(const std::string& scenario_path, const std::string& out_dir,
   doc["largest_relative_acceleration"] = {{"coordinate", lin.names[lin.nq + worst]},
                                           {"value_over_n2", accel / (n * n)}};
   if (const int rc = writeOutput("modes", out_dir, "modes.json", doc.dump(2) + "\n")) return rc;
-  if (figure && drawFigures("modes", "plot_modes.py", out_dir) != kExitOk) return kExitInternal;
+  if (figure)
+    if (const int rc = drawFigures("modes", "plot_modes.py", out_dir)) return rc;
   return kExitOk;
 }
 

@@ -133,7 +133,8 @@ int modesSweepCommand(const std::string& scenario_path, const std::string& out_d
                 sweep.count);
   if (out_dir.empty()) return failed ? kExitStopped : kExitOk;
   if (const int rc = writeOutput("modes", out_dir, "modes_vs_length.csv", csv)) return rc;
-  if (figure && drawFigures("modes", "plot_modes.py", out_dir) != kExitOk) return kExitInternal;
+  if (figure)
+    if (const int rc = drawFigures("modes", "plot_modes.py", out_dir)) return rc;
   return failed ? kExitStopped : kExitOk;
 }
 

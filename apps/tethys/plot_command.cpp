@@ -79,7 +79,9 @@ int drawFigures(const std::string& command, const std::string& script_name,
     return kExitInternal;
   }
   std::fflush(stdout);  // (our lines before the script's)
-  return spawnAndWait({py, script, dir}, false) == 0 ? kExitOk : kExitInternal;
+  // (the scripts exit as the program does: 2 a file they cannot draw, 4 a figure not written)
+  const int rc = spawnAndWait({py, script, dir}, false);
+  return rc == kExitOk || rc == kExitBadInput || rc == kExitWriteFailed ? rc : kExitInternal;
 }
 
 int plotCommand(const std::string& dir) {

@@ -135,6 +135,9 @@ int runCommand(const std::string& scenario_path, std::string out_dir,
       return 128 + signo;
     }
     return kExitOk;
+  } catch (const OutputBusyError& e) {
+    std::cerr << "tethys: " << e.what() << " (nothing was written)\n";
+    return kExitBadInput;
   } catch (const WriteError& e) {
     std::cerr << "tethys: the results could not be written: " << e.what() << "\n(nothing in "
               << out_dir << " is complete: no summary.json)\n";

@@ -159,7 +159,101 @@ def test_a_rerun_leaves_no_figure_of_the_earlier_run(tmp_path, tethys_cli):
             subprocess.run([tethys_cli, "plot", str(out)], check=True, capture_output=True)
             subprocess.run([tethys_cli, "view", str(out)], check=True, capture_output=True)
             assert (out / "control.png").exists() and (out / "view.html").exists()
-    assert sorted(p.name for p in out.iterdir()) == ["geometry.bin", "summary.json", "timeseries.csv"]
+    # (and the folder's lock file, which a run leaves: removing it would race with the next run)
+    assert sorted(p.name for p in out.iterdir()) == [".tethys.lock", "geometry.bin", "summary.json",
+                                                     "timeseries.csv"]
     subprocess.run([tethys_cli, "plot", str(out)], check=True, capture_output=True)
     assert not (out / "control.png").exists()
     assert (out / "attitude.png").exists()
+
+
+@pytest.fixture(scope="module")
+def short_run(tmp_path_factory, tethys_cli):
+    """A short run's folder, to copy and break."""
+    out = tmp_path_factory.mktemp("plot_inputs") / "run"
+    subprocess.run([tethys_cli, "run", str(SCENARIOS / "stss-3body-stationkeeping.yaml"), "-o",
+                    str(out), "--quiet", "--set", "simulation.duration_s=60"], check=True)
+    return out
+
+
+def _broken_copy(short_run, tmp_path, name, timeseries=None, summary=None):
+    import os
+    import shutil
+    d = tmp_path / name
+    shutil.copytree(short_run, d)
+    for file, content in (("timeseries.csv", timeseries), ("summary.json", summary)):
+        if content is None:
+            continue
+        os.remove(d / file)
+        if content == "fifo":
+            os.mkfifo(d / file)
+        else:
+            (d / file).write_bytes(content)
+    return d
+
+
+def test_plot_refuses_what_it_cannot_draw_with_exit_2_and_a_reason(short_run, tmp_path,
+                                                                    tethys_cli):
+    header = (short_run / "timeseries.csv").read_bytes().split(b"\n")[0]
+    row = (short_run / "timeseries.csv").read_bytes().split(b"\n")[1]
+    cases = {  # name: (timeseries.csv, summary.json, what the message says)
+        "empty": (b"", None, "not a tethys time series"),
+        "header_only": (header + b"\n", None, "has no rows"),
+        "no_orbits": (header.replace(b",orbits,", b",turns,") + b"\n" + row + b"\n", None,
+                      "no column 'orbits'"),
+        "text_cell": (header + b"\n" + row.replace(b",", b",abc,", 1)[:len(row) + 4] + b"\n",
+                      None, "not a tethys time series"),
+        "binary": (bytes(range(256)) * 8, None, "not a tethys time series"),
+        "short_row": (header + b"\n" + b"1,2,3\n", None, "rows of 3 values under"),
+        "summary_text": (None, b"this is not json", "not a run's summary"),
+        "summary_list": (None, b"[1, 2]", "not a run's summary"),
+        "summary_fifo": (None, "fifo", "not a regular file"),
+        "timeseries_fifo": ("fifo", None, "not a regular file"),
+    }
+    for name, (timeseries, summary, says) in cases.items():
+        d = _broken_copy(short_run, tmp_path, name, timeseries, summary)
+        r = subprocess.run([tethys_cli, "plot", str(d)], capture_output=True, text=True,
+                           timeout=60)
+        assert r.returncode == 2, (name, r.stderr)
+        assert says in r.stderr, (name, r.stderr)
+        assert "Traceback" not in r.stderr, (name, r.stderr)
+        assert not (d / "attitude.png").exists(), name
+
+
+def test_plot_draws_user_text_as_text_never_as_math(short_run, tmp_path, tethys_cli):
+    import json
+    import shutil
+    # A scenario path with '$' (a legitimate run) and TeX in the summary's text fields.
+    d = tmp_path / "price $5 and $x^2$"
+    shutil.copytree(short_run, d)
+    s = json.loads((d / "summary.json").read_text())
+    s.update(scenario="runs/$\\frac{a}{b}$/x.yaml", name="$\\alpha$", ok=False,
+             error="stopped at $\\sqrt{2}$ \\\\ \\begin{x}",
+             energy_drift_measure="none applies: $\\int$")
+    (d / "summary.json").write_text(json.dumps(s))
+    r = subprocess.run([tethys_cli, "plot", str(d)], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert (d / "attitude.png").stat().st_size > 10000
+    header = (d / "timeseries.csv").read_text().split("\n")[0].split(",")
+    import numpy as np
+    data = np.loadtxt(d / "timeseries.csv", delimiter=",", skiprows=1, ndmin=2)
+    columns = {n: data[:, i] for i, n in enumerate(header)}
+    fig = _plot_run.figures(header, columns, s)["attitude.png"]
+    assert "$\\frac{a}{b}$" in fig._suptitle.get_text()
+    assert not fig._suptitle.get_parse_math()
+
+
+def test_plot_on_a_full_disk_exits_4_and_leaves_no_figure(short_run, tmp_path, tethys_cli):
+    import resource
+    import shutil
+    d = tmp_path / "full"
+    shutil.copytree(short_run, d)
+
+    def limit_file_size():  # (ulimit -f: writes past 20 kB fail as on a full disk)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (20000, 20000))
+
+    r = subprocess.run([tethys_cli, "plot", str(d)], capture_output=True, text=True, timeout=120,
+                       preexec_fn=limit_file_size)
+    assert r.returncode == 4, r.stderr
+    assert "could not be written" in r.stderr and "Traceback" not in r.stderr
+    assert not [p.name for p in d.iterdir() if p.name.endswith(".png") or ".partial" in p.name]

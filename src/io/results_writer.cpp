@@ -1,5 +1,3 @@
-#include <unistd.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -90,48 +88,12 @@ void RunStatistics::add(const std::vector<double>& row) {
   }
 }
 
-namespace {
-
-std::string reason(const std::string& what, const fs::path& file) {
-  return "cannot " + what + " " + file.string() + ": " + std::strerror(errno);
-}
-
-// Flushes, syncs and closes f (always closed); throws WriteError on any failure.
-void closeChecked(std::FILE* f, const fs::path& file) {
-  const bool flushed = std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
-  const int saved = errno;
-  const bool closed = std::fclose(f) == 0;
-  if (!flushed) errno = saved;
-  if (!flushed || !closed) throw WriteError(reason("write", file));
-}
-
-void renameChecked(const fs::path& from, const fs::path& to) {
-  if (std::rename(from.c_str(), to.c_str()) != 0) throw WriteError(reason("rename", from));
-}
-
-}  // namespace
-
-namespace {
-
-std::FILE* openChecked(const fs::path& file) {
-  std::FILE* f = std::fopen(file.c_str(), "wb");
-  if (!f) throw WriteError(reason("write", file));
-  return f;
-}
-
-void writeChecked(std::FILE* f, const void* data, size_t bytes, const fs::path& file) {
-  if (std::fwrite(data, 1, bytes, f) != bytes) throw WriteError(reason("write", file));
-}
-
-}  // namespace
-
 RunWriter::RunWriter(const std::string& dir, const std::vector<std::string>& columns,
                      const Model& model, const SimulationSpec& sim, const std::string& scenario)
-    : dir_(dir), model_(model), stride_(sim.geometry_stride) {
+    : dir_(dir), lock_(dir), model_(model), stride_(sim.geometry_stride) {
+  // Nothing of an earlier run may stay beside this one's results (the lock is held: no other
+  // run is writing them).
   std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw WriteError("cannot create the output directory " + dir + ": " + ec.message());
-  // Nothing of an earlier run may stay beside this one's results.
   std::vector<std::string> stale = kRunFiles;
   stale.insert(stale.end(), kFigureFiles.begin(), kFigureFiles.end());
   if (sim.geometry_points == 0) stale.push_back("geometry.bin.partial");
@@ -140,7 +102,7 @@ RunWriter::RunWriter(const std::string& dir, const std::vector<std::string>& col
     if (ec) throw WriteError("cannot remove " + (fs::path(dir) / f).string() + ": " + ec.message());
   }
   const fs::path file = fs::path(dir) / "timeseries.csv.partial";
-  csv_ = openChecked(file);
+  csv_ = createNewFile(file);
   std::string header;
   for (size_t i = 0; i < columns.size(); ++i) header += (i ? "," : "") + columns[i];
   header += '\n';
@@ -149,7 +111,7 @@ RunWriter::RunWriter(const std::string& dir, const std::vector<std::string>& col
     layout_ = std::make_unique<GeometryLayout>(model, sim.geometry_points);
     record_.resize(layout_->recordSize());
     const fs::path gfile = fs::path(dir) / "geometry.bin.partial";
-    geometry_ = openChecked(gfile);
+    geometry_ = createNewFile(gfile);
     const std::string preamble = geometryPreamble(model, *layout_, scenario);
     writeChecked(geometry_, preamble.data(), preamble.size(), gfile);
   }
@@ -177,21 +139,7 @@ void RunWriter::row(const std::vector<double>& v) {
     line.append(buf, static_cast<size_t>(n));
   }
   line += '\n';
-  if (std::fwrite(line.data(), 1, line.size(), csv_) != line.size())
-    throw WriteError(reason("write", fs::path(dir_) / "timeseries.csv.partial"));
-}
-
-void writeFileChecked(const std::string& path, const std::string& text) {
-  const fs::path file(path);
-  std::FILE* f = std::fopen(file.c_str(), "w");
-  if (!f) throw WriteError(reason("write", file));
-  if (std::fwrite(text.data(), 1, text.size(), f) != text.size()) {
-    const int saved = errno;
-    std::fclose(f);
-    errno = saved;
-    throw WriteError(reason("write", file));
-  }
-  closeChecked(f, file);
+  writeChecked(csv_, line.data(), line.size(), fs::path(dir_) / "timeseries.csv.partial");
 }
 
 void RunWriter::finish(const std::string& summary_json) {
@@ -203,19 +151,10 @@ void RunWriter::finish(const std::string& summary_json) {
   geometry_ = nullptr;
   if (geometry) closeChecked(geometry, dir / "geometry.bin.partial");
   const fs::path tmp = dir / "summary.json.partial";
-  writeFileChecked(tmp.string(), summary_json + "\n");
+  writeNewFile(tmp, summary_json + "\n");
   renameChecked(dir / "timeseries.csv.partial", dir / "timeseries.csv");
   if (geometry) renameChecked(dir / "geometry.bin.partial", dir / "geometry.bin");
   renameChecked(tmp, dir / "summary.json");
-}
-
-void writeFileAtomically(const std::string& dir, const std::string& name, const std::string& text) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw WriteError("cannot create the output directory " + dir + ": " + ec.message());
-  const fs::path tmp = fs::path(dir) / (name + ".partial");
-  writeFileChecked(tmp.string(), text);
-  renameChecked(tmp, fs::path(dir) / name);
 }
 
 }  // namespace tethys

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "output_files.hpp"
 #include "tethys/geometry.hpp"
 #include "tethys/invariants.hpp"
 #include "tethys/model.hpp"
@@ -74,19 +75,6 @@ std::vector<std::string> equilibriumRunSets(
 std::string equilibriaJson(const Model& model, double t, const EquilibriumSearch& search,
                            const std::string& scenario, int starts, unsigned long long seed);
 
-/// A write, flush, sync, rename or close of a run's files that failed (a full disk, a read-only
-/// or removed directory, a quota): the run cannot be trusted to be on disk.
-class WriteError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-/// Writes text to path, checked, flushed and synced (WriteError on any failure).
-void writeFileChecked(const std::string& path, const std::string& text);
-/// Writes DIR/NAME (creating DIR) by way of NAME.partial, renamed once complete: a file with its
-/// final name is whole.
-void writeFileAtomically(const std::string& dir, const std::string& name, const std::string& text);
-
 /// The figures `tethys plot` writes into a run directory (scripts/plot_run.py); a new run
 /// removes them so that no figure of an earlier run sits beside new data.
 inline const std::vector<std::string> kFigureFiles = {"attitude.png", "vibration.png",
@@ -94,15 +82,17 @@ inline const std::vector<std::string> kFigureFiles = {"attitude.png", "vibration
                                                       "control.png",  "environment.png"};
 
 /// The files a run writes, and the `tethys view` page made from them: a new run removes them all
-/// first, so that nothing of an earlier run sits beside its results (the .partial files it opens
-/// itself are replaced by opening them; a run without geometry removes geometry.bin.partial).
+/// first, so that nothing of an earlier run sits beside its results (the .partial files it writes
+/// are made anew, createNewFile; a run without geometry removes geometry.bin.partial).
 inline const std::vector<std::string> kRunFiles = {
     "timeseries.csv", "summary.json", "summary.json.partial", "geometry.bin", "view.html"};
 
 /// Writes DIR/timeseries.csv, DIR/geometry.bin (unless sim.geometry_points is 0) and
 /// DIR/summary.json. Every write is checked (WriteError). Rows go to timeseries.csv.partial and
 /// geometry.bin.partial; finish() writes summary.json.partial, syncs them all, and only then
-/// renames them, the summary last: a file with its final name is complete.
+/// renames them, the summary last: a file with its final name is complete. The folder's lock
+/// (OutputFolderLock) is taken before anything in it is touched and held until the writer is
+/// destroyed: a second run into it is refused (OutputBusyError).
 class RunWriter {
  public:
   RunWriter(const std::string& dir, const std::vector<std::string>& columns, const Model& model,
@@ -121,6 +111,7 @@ class RunWriter {
 
  private:
   std::string dir_;
+  OutputFolderLock lock_;  // (held from before the first file is touched to the end)
   std::FILE* csv_ = nullptr;
   std::FILE* geometry_ = nullptr;
   const Model& model_;

@@ -2,7 +2,6 @@
 // 3 a run that failed part way and kept its results), the output files and the figures.
 #include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -13,19 +12,22 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-extern char** environ;
+#include "cli_process.hpp"
 
 namespace fs = std::filesystem;
 
+namespace tethys {
 namespace {
 
 const std::string kExe = TETHYS_EXE;
 const fs::path kScenarios = fs::path(TETHYS_SOURCE_DIR) / "scenarios";
 
-struct Invocation {
-  int code;
-  std::string out;
-};
+using test::finish;
+using test::freshDir;
+using test::Invocation;
+using test::run;
+using test::start;
+using test::summary;
 
 Invocation sh(const std::string& args) {
   const fs::path log = fs::temp_directory_path() / "tethys_cli_test.log";
@@ -34,49 +36,6 @@ Invocation sh(const std::string& args) {
   std::stringstream ss;
   ss << f.rdbuf();
   return {WEXITSTATUS(status), ss.str()};
-}
-
-// Starts the program with an argument vector (no shell), output to a log file.
-pid_t start(const std::vector<std::string>& args, const fs::path& log) {
-  std::vector<std::string> all = {kExe};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0644);
-  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-  pid_t pid = 0;
-  EXPECT_EQ(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&fa);
-  return pid;
-}
-
-Invocation finish(pid_t pid, const fs::path& log) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  std::ifstream f(log);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
-}
-
-Invocation run(const std::vector<std::string>& args) {
-  const fs::path log = fs::temp_directory_path() / "tethys_cli_test_argv.log";
-  return finish(start(args, log), log);
-}
-
-fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("tethys_cli_" + name);
-  fs::remove_all(d);
-  return d;
-}
-
-nlohmann::json summary(const fs::path& dir) {
-  std::ifstream f(dir / "summary.json");
-  return nlohmann::json::parse(f);
 }
 
 TEST(Cli, VersionAndHelp) {
@@ -288,25 +247,6 @@ TEST(Cli, PlotWritesTheFigures) {
     EXPECT_GT(fs::file_size(d / f), 10000u) << f;
 }
 
-// A full disk (the time series, or the geometry, is /dev/full): exit 4, a message, and nothing
-// that looks complete. Two lengths: the rows fail while running (a long run) or only when the
-// file is flushed at the end (a short one, whose rows fit in the buffer).
-TEST(Cli, FullDiskExits4AndLeavesNothingComplete) {
-  for (const char* file : {"timeseries.csv.partial", "geometry.bin.partial"})
-    for (const char* duration : {"simulation.duration_s=3000", "simulation.duration_s=20"}) {
-      const fs::path d = freshDir("full");
-      fs::create_directories(d);
-      fs::create_symlink("/dev/full", d / file);
-      const Invocation r = run({"run", (kScenarios / "stss-3body-stationkeeping.yaml").string(),
-                                "-o", d.string(), "--quiet", "--set", duration});
-      EXPECT_EQ(r.code, 4) << r.out;
-      EXPECT_NE(r.out.find("No space left on device"), std::string::npos) << r.out;
-      EXPECT_FALSE(fs::exists(d / "summary.json")) << duration;
-      EXPECT_FALSE(fs::exists(d / "timeseries.csv")) << duration;
-      EXPECT_FALSE(fs::exists(d / "geometry.bin")) << duration;
-    }
-}
-
 // SIGINT and SIGTERM end the run at the next step: exit 128 + signal, the rows so far renamed
 // to timeseries.csv and summary.json saying interrupted, by what and when.
 TEST(Cli, SignalsEndTheRunWithItsResultsKept) {
@@ -407,3 +347,4 @@ TEST(Cli, ScenarioNameCannotEscapeTheOutputFolder) {
 }
 
 }  // namespace
+}  // namespace tethys
