@@ -75,6 +75,7 @@ set(TETHYS_LIBRARY_SOURCES
   src/io/scenario_sections.cpp
   src/io/scenario_environment.cpp
   src/io/overrides.cpp
+  src/io/regular_file.cpp
   src/version.cpp
 )
 list(TRANSFORM TETHYS_LIBRARY_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)

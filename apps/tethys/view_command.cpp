@@ -4,14 +4,15 @@
 // DIR/geometry.bin.partial of a run that is going or was killed, and DIR/summary.json if there.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "commands.hpp"
 #include "geometry_file.hpp"
+#include "regular_file.hpp"
 
 namespace tethys::app {
 
@@ -76,7 +77,7 @@ struct Packed {
   std::vector<float> frames;
 };
 
-Packed pack(const GeometryFile& g, const json& h, long max_frames) {
+Packed pack(const GeometryReader& g, const json& h, long max_frames) {
   if (!h.contains("bodies") || !h["bodies"].is_array() || !h.contains("tethers") ||
       !h["tethers"].is_array() || !h.contains("xi") || !h["xi"].is_array())
     throw BadGeometry("the header has no bodies, tethers or xi");
@@ -112,16 +113,35 @@ Packed pack(const GeometryFile& g, const json& h, long max_frames) {
   slot("frame_quat_eci", 4);
   // Every stride-th record, the last one always (where a run stopped is what a user looks for):
   // at most max_frames, and at most kViewDataBytes of frames (a page a browser opens quickly).
+  // Only the chosen records are read: a file of any length costs what the page holds.
+  if (2L * 4L * floats > kViewDataBytes)
+    throw BadGeometry("a frame of this run is " + std::to_string(4L * floats >> 20) +
+                      " MB, more than a page can show (write fewer points along the tethers: "
+                      "simulation.geometry_points)");
   max_frames = std::clamp(kViewDataBytes / (4L * floats), 2L, max_frames);
-  const long stride = std::max(1L, (g.count + max_frames - 1) / max_frames);
+  const long count = g.count();
+  const long stride = std::max(1L, (count + max_frames - 1) / max_frames);
   std::vector<long> chosen;
-  for (long i = 0; i < g.count; i += stride) chosen.push_back(i);
-  if (chosen.back() != g.count - 1) chosen.push_back(g.count - 1);
+  for (long i = 0; i < count; i += stride) chosen.push_back(i);
+  if (chosen.back() != count - 1) chosen.push_back(count - 1);
   Packed p;
   p.frames.reserve(chosen.size() * floats);
+  std::vector<double> record(static_cast<size_t>(g.recordSize()));
   double extent = 0, t_min = 1e300, t_max = -1e300;
   for (long i : chosen) {
-    const double* r = g.record(i);
+    g.read(i, record.data());
+    const double* r = record.data();
+    // (what a run writes: times that go forward, attitudes that are rotations; a file of zeros
+    // or of noise is refused rather than drawn)
+    if (!std::isfinite(r[o_time]) || (!p.times.empty() && r[o_time] < p.times.back()))
+      throw BadGeometry("record " + std::to_string(i) + ": its time does not follow the last");
+    for (int b = 0; b < nb; ++b) {
+      const double* q = r + o_quat + 4 * b;
+      if (!(std::abs(std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]) - 1.0) <
+            1e-6))
+        throw BadGeometry("record " + std::to_string(i) + ": body " + std::to_string(b) +
+                          "'s attitude is not a unit quaternion");
+    }
     p.times.push_back(r[o_time]);
     auto put = [&](double x) { p.frames.push_back(static_cast<float>(x)); };
     for (int k = 0; k < 3 * nb; ++k) put(r[o_body + k]);
@@ -200,16 +220,42 @@ Packed pack(const GeometryFile& g, const json& h, long max_frames) {
   return p;
 }
 
-std::string statusOf(const fs::path& dir, const GeometryFile& g, bool partial_file, long frames,
+/// [bytes] The largest summary.json read (a run writes a few kB).
+constexpr long long kMaxSummaryBytes = 1 << 20;
+
+// DIR/summary.json as a run wrote it, or null if there is none; BadSummary when something else
+// is under the name (not a regular file, too large, not a run's summary).
+class BadSummary : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+json readSummary(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(file, ec))) return json();
+  const detail::RegularFileRead f = detail::readRegularFile(file.string(), kMaxSummaryBytes);
+  if (f.open_errno) throw BadSummary(std::string("cannot open: ") + std::strerror(f.open_errno));
+  if (!f.regular) throw BadSummary("not a regular file");
+  if (!f.read) throw BadSummary("more than " + std::to_string(kMaxSummaryBytes) + " bytes");
+  json s = json::parse(f.text, nullptr, false);
+  if (s.is_discarded() || !s.is_object()) throw BadSummary("not a JSON object");
+  for (const char* key : {"status", "error"})
+    if (s.contains(key) && !s[key].is_string() && !s[key].is_null())
+      throw BadSummary(std::string("its ") + key + " is not text");
+  if (s.contains("t_end_s") && !s["t_end_s"].is_number())
+    throw BadSummary("its t_end_s is not a number");
+  return s;
+}
+
+std::string statusOf(const json& summary, long records, bool partial_file, long frames,
                      long stride) {
   std::string s;
-  std::ifstream in(dir / "summary.json");
-  const json summary = in ? json::parse(in, nullptr, false) : json();
   if (partial_file || !summary.is_object()) {
-    s = "incomplete: the run is going or was killed (no summary.json): " + std::to_string(g.count) +
+    s = "incomplete: the run is going or was killed (no summary.json): " + std::to_string(records) +
         " records";
   } else {
-    const std::string status = summary.value("status", "");
+    const std::string status =
+        summary.contains("status") && summary["status"].is_string() ? summary["status"] : "";
     s = status == "completed" ? "completed" : status;
     if (summary.contains("error") && summary["error"].is_string())
       s += ": " + summary["error"].get<std::string>();
@@ -239,13 +285,21 @@ int viewCommand(const std::string& dir_text, long max_frames) {
       return kExitBadInput;
     }
   }
+  json summary;
   try {
-    const GeometryFile g = readGeometryFile(file.string());
-    if (g.count == 0) throw BadGeometry("no complete record");
-    const json header = json::parse(g.header_json);
+    summary = readSummary(dir / "summary.json");
+  } catch (const BadSummary& e) {
+    std::cerr << "tethys view: " << (dir / "summary.json").string() << ": " << e.what()
+              << " (not a run's summary)\n";
+    return kExitBadInput;
+  }
+  try {
+    const GeometryReader g(file.string());
+    if (g.count() == 0) throw BadGeometry("no complete record");
+    const json header = json::parse(g.headerJson());
     Packed p = pack(g, header, max_frames);
     p.meta["title"] = header.value("name", "run") + "  (" + header.value("scenario", "") + ")";
-    p.meta["status"] = statusOf(dir, g, partial_file, static_cast<long>(p.times.size()),
+    p.meta["status"] = statusOf(summary, g.count(), partial_file, static_cast<long>(p.times.size()),
                                 p.meta["frame_stride"].get<long>());
     const std::string page(reinterpret_cast<const char*>(kViewerPage), kViewerPageSize);
     const std::string script(reinterpret_cast<const char*>(kViewerScript), kViewerScriptSize);

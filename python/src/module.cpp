@@ -114,7 +114,14 @@ py::array_t<double> derivative(CompiledModel& m, double t, const py::handle& y,
       throw py::value_error("derivative: out must be a writable contiguous float64 vector of " +
                             std::to_string(m.model.stateSize()) + " numbers");
   }
-  if (!evaluateDerivative(m.model, m.workspace, t, state.data(), ydot.mutable_data()))
+  // out may be y, or overlap it (derivative(t, y, out=y)): the evaluation reads y while it
+  // writes out, so y is copied first.
+  const double *y_begin = state.data(), *y_end = y_begin + state.size();
+  const double *out_begin = ydot.data(), *out_end = out_begin + ydot.size();
+  std::vector<double> copy;
+  if (y_begin < out_end && out_begin < y_end) copy.assign(y_begin, y_end);
+  const double* y_in = copy.empty() ? y_begin : copy.data();
+  if (!evaluateDerivative(m.model, m.workspace, t, y_in, ydot.mutable_data()))
     throw py::value_error("derivative: the state is not finite");
   return ydot;
 }

@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "bindings.hpp"
+#include "geometry_file.hpp"
 #include "run_results.hpp"
 #include "tethys/simulate.hpp"
 
@@ -73,6 +74,7 @@ int linkIndex(const Model& model, const std::string& name, const char* what) {
 // next step and the error is raised by simulate), and the signal check's clock.
 struct CallbackState {
   std::optional<py::error_already_set> error;
+  std::string raised_in;  // "loads", "control" or "" (the signal check)
   std::chrono::steady_clock::time_point last_check = std::chrono::steady_clock::now();
   bool failed() const { return error.has_value(); }
 };
@@ -104,6 +106,7 @@ bool callPython(const py::object& fn, double t, const Model& model, const Worksp
     PyErr_SetString(PyExc_RuntimeError, e.what());
     state.error = py::error_already_set();
   }
+  state.raised_in = what;
   return false;
 }
 
@@ -213,6 +216,22 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
     };
     r = simulate(model, sim, y0, cb, load_fn, control_fn);
   }
+  // A callback's exception ends the run, and the summary says so: a KeyboardInterrupt (in a
+  // callback or at a signal check) as an interruption, any other as the run's error, named
+  // (not the integrator's failure that the callback's NaN then causes).
+  if (state.failed()) {
+    if (state.error->matches(PyExc_KeyboardInterrupt)) {
+      interrupted = true;  // (nothing failed: the integrator's error is the callback's NaN)
+      r.ok = true;
+      r.error.clear();
+    } else {
+      r.ok = false;
+      const std::string type = py::str(state.error->type().attr("__name__"));
+      const std::string text = py::str(state.error->value());
+      r.error = "the Python " + state.raised_in + " callback raised " + type +
+                (text.empty() ? "" : ": " + text);
+    }
+  }
   const std::string summary =
       runSummaryJson(model, r, stats, scenario_label, interrupted ? "SIGINT" : nullptr);
   if (writer) writer->finish(summary);
@@ -227,10 +246,31 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
   return result;
 }
 
+// geometry.bin's layout as GeometryReader checks it (the one reader of the format): the header,
+// the record size and count, and where the records start; ValueError with the reason.
+py::dict geometryLayout(const std::string& path) {
+  try {
+    const GeometryReader g(path);
+    py::dict d;
+    d["header_json"] = g.headerJson();
+    d["record_doubles"] = g.recordSize();
+    d["count"] = g.count();
+    d["partial_record"] = g.partialRecord();
+    d["data_offset"] = g.dataOffset();
+    return d;
+  } catch (const GeometryFileError& e) {
+    throw py::value_error(e.what());
+  }
+}
+
 }  // namespace
 
 void bindSimulate(py::module_& m) {
-  static py::exception<WriteError> write_error(m, "WriteError", PyExc_OSError);
+  m.def("geometry_layout", &geometryLayout, py::arg("path"),
+        "geometry.bin checked: {'header_json', 'record_doubles', 'count', 'partial_record', "
+        "'data_offset'} (ValueError if it is not one).");
+  // (a folder in use, OutputBusyError, is a WriteError too)
+  py::register_exception<WriteError>(m, "WriteError", PyExc_OSError);
   m.def("simulate", &simulateModel, py::arg("model"), py::arg("out_dir"), py::arg("loads"),
         py::arg("control"), py::arg("scenario_label"),
         "Runs the model; returns {'data', 'columns', 'summary' (JSON), 'ok', 'error'}.");

@@ -16,16 +16,15 @@ from __future__ import annotations
 
 import json
 import os
-import struct
 from typing import Any, Union
 
 import numpy as np
 
+from . import _core
+
 __all__ = ["Geometry", "read", "MAGIC"]
 
 MAGIC = b"tethys-geometry\n"
-_VERSION = 1
-_MAX_HEADER_BYTES = 64 << 20
 
 
 class Geometry:
@@ -60,14 +59,12 @@ class Geometry:
                 f"{len(self.header.get('tethers', []))} tethers)")
 
 
-def _fail(path: str, why: str) -> None:
-    raise ValueError(f"{path}: {why}")
-
-
 def read(path: Union[str, "os.PathLike[str]"]) -> Geometry:
     """Reads a geometry file, or DIR/geometry.bin (else DIR/geometry.bin.partial, a run still
     going or killed) of a run directory. ValueError if it is not a geometry file of this
-    version or its header does not describe its records."""
+    version or its header does not describe its records (the C++ reader's checks, the one
+    reader of the format). The records are mapped from the file, not read into memory: a run of
+    any length opens at once, and a field is read when it is used."""
     p = os.fspath(path)
     if os.path.isdir(p):
         for name in ("geometry.bin", "geometry.bin.partial"):
@@ -77,30 +74,12 @@ def read(path: Union[str, "os.PathLike[str]"]) -> Geometry:
         else:
             raise FileNotFoundError(f"{p}: no geometry.bin (was the run made with "
                                     "simulation.geometry_points: 0?)")
-    with open(p, "rb") as f:
-        data = f.read()
-    if len(data) < 24 or data[:16] != MAGIC:
-        _fail(p, "not a tethys geometry file (no 'tethys-geometry' magic)")
-    (header_bytes,) = struct.unpack("<Q", data[16:24])
-    if header_bytes > _MAX_HEADER_BYTES or 24 + header_bytes > len(data):
-        _fail(p, f"the header's length ({header_bytes} bytes) exceeds the file")
-    try:
-        header: Any = json.loads(data[24:24 + header_bytes].decode("utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError) as e:
-        _fail(p, f"the header is not JSON ({e})")
-    if (not isinstance(header, dict) or header.get("format") != "tethys-geometry"
-            or header.get("version") != _VERSION):
-        _fail(p, f"not version {_VERSION} of the geometry format")
-    size = header.get("record_doubles")
-    if not isinstance(size, int) or size < 1:
-        _fail(p, "record_doubles is not a positive count")
-    for fld in header.get("fields", []):
-        shape, offset = fld.get("shape"), fld.get("offset")
-        if (not isinstance(shape, list) or not all(isinstance(s, int) and s >= 0 for s in shape)
-                or not isinstance(offset, int) or offset < 0
-                or offset + int(np.prod(shape, dtype=np.int64)) > size):
-            _fail(p, f"field {fld.get('name')!r} lies outside the record")
-    body = memoryview(data)[24 + header_bytes:]
-    count = len(body) // (8 * size)
-    records = np.frombuffer(body[:count * 8 * size], dtype="<f8").reshape(count, size)
-    return Geometry(header, records, len(body) % (8 * size) != 0, p)
+    layout = _core.geometry_layout(p)
+    header: Any = json.loads(layout["header_json"])
+    size, count = layout["record_doubles"], layout["count"]
+    if count == 0:
+        records = np.empty((0, size), dtype="<f8")
+    else:
+        records = np.memmap(p, dtype="<f8", mode="r", offset=layout["data_offset"],
+                            shape=(count, size))
+    return Geometry(header, records, layout["partial_record"], p)

@@ -1,10 +1,15 @@
 // geometry.bin's preamble and its reader (geometry_file.hpp, docs/scenario.md "Geometry").
 #include "geometry_file.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <bit>
+#include <cerrno>
 #include <cstring>
-#include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "tethys/model.hpp"
 #include "tethys/version.hpp"
@@ -93,29 +98,61 @@ std::string geometryPreamble(const Model& model, const GeometryLayout& layout,
   return out;
 }
 
-GeometryFile readGeometryFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw GeometryFileError("cannot open " + path + ": " + std::strerror(errno));
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  in.seekg(0);
+GeometryReader::GeometryReader(const std::string& path) : path_(path) {
   auto fail = [&](const std::string& why) { throw GeometryFileError(path + ": " + why); };
+  // (O_NONBLOCK: a FIFO under the name must not hang the open; it is refused below)
+  fd_ = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd_ < 0) throw GeometryFileError("cannot open " + path + ": " + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd_);
+    fd_ = -1;
+    fail("not a regular file");
+  }
+  try {
+    readHeader(static_cast<uint64_t>(st.st_size));
+  } catch (...) {
+    ::close(fd_);
+    fd_ = -1;
+    throw;
+  }
+}
+
+GeometryReader::~GeometryReader() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void GeometryReader::readBytes(uint64_t offset, void* out, uint64_t bytes) const {
+  auto* p = static_cast<char*>(out);
+  while (bytes > 0) {
+    const ssize_t n = ::pread(fd_, p, bytes, static_cast<off_t>(offset));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0)
+      throw GeometryFileError(path_ + ": cannot read " + std::to_string(bytes) + " bytes at " +
+                              std::to_string(offset) +
+                              (n < 0 ? std::string(": ") + std::strerror(errno) : ""));
+    p += n;
+    offset += static_cast<uint64_t>(n);
+    bytes -= static_cast<uint64_t>(n);
+  }
+}
+
+void GeometryReader::readHeader(uint64_t size) {
+  auto fail = [&](const std::string& why) { throw GeometryFileError(path_ + ": " + why); };
   char magic[kMagicBytes];
   uint64_t header_bytes = 0;
-  if (size < static_cast<std::streamoff>(kMagicBytes + kLengthBytes) ||
-      !in.read(magic, kMagicBytes) || std::memcmp(magic, kGeometryMagic, kMagicBytes) != 0)
+  if (size < kMagicBytes + kLengthBytes)
+    fail("not a tethys geometry file (shorter than its 'tethys-geometry' magic and length)");
+  readBytes(0, magic, kMagicBytes);
+  if (std::memcmp(magic, kGeometryMagic, kMagicBytes) != 0)
     fail("not a tethys geometry file (no 'tethys-geometry' magic)");
-  char len[kLengthBytes];
-  in.read(len, kLengthBytes);
-  std::memcpy(&header_bytes, len, kLengthBytes);
-  const uint64_t data_start = kMagicBytes + kLengthBytes + header_bytes;
-  if (header_bytes > kMaxHeaderBytes || data_start > static_cast<uint64_t>(size))
+  readBytes(kMagicBytes, &header_bytes, kLengthBytes);
+  data_start_ = kMagicBytes + kLengthBytes + header_bytes;
+  if (header_bytes > kMaxHeaderBytes || data_start_ > size)
     fail("the header's length (" + std::to_string(header_bytes) + " bytes) exceeds the file");
-  GeometryFile g;
-  g.header_json.resize(header_bytes);
-  if (!in.read(g.header_json.data(), static_cast<std::streamsize>(header_bytes)))
-    fail("cannot read the header");
-  const nlohmann::json h = nlohmann::json::parse(g.header_json, nullptr, false);
+  header_json_.resize(header_bytes);
+  readBytes(kMagicBytes + kLengthBytes, header_json_.data(), header_bytes);
+  const nlohmann::json h = nlohmann::json::parse(header_json_, nullptr, false);
   if (h.is_discarded() || !h.is_object()) fail("the header is not a JSON object");
   if (h.value("format", "") != "tethys-geometry" || !h.contains("version") ||
       !h["version"].is_number_integer() || h["version"].get<long>() != kGeometryFormatVersion)
@@ -123,30 +160,45 @@ GeometryFile readGeometryFile(const std::string& path) {
   if (!h.contains("record_doubles") || !h["record_doubles"].is_number_integer() ||
       h["record_doubles"].get<long>() < 1 || h["record_doubles"].get<long>() > (1L << 28))
     fail("record_doubles is not a positive count");
-  g.record_size = h["record_doubles"].get<int>();
+  record_size_ = h["record_doubles"].get<int>();
   if (!h.contains("fields") || !h["fields"].is_array()) fail("no fields");
+  std::set<std::string> names;
   for (const auto& f : h["fields"]) {
     long count = 1;
-    if (!f.is_object() || !f.contains("shape") || !f["shape"].is_array() || !f.contains("offset") ||
-        !f["offset"].is_number_integer())
-      fail("a field without shape and offset");
+    if (!f.is_object() || !f.contains("name") || !f["name"].is_string() || !f.contains("shape") ||
+        !f["shape"].is_array() || !f.contains("offset") || !f["offset"].is_number_integer())
+      fail("a field without a name, shape and offset");
+    if (!names.insert(f["name"].get<std::string>()).second)
+      fail("field " + f["name"].get<std::string>() + " is given twice");
     for (const auto& s : f["shape"]) {
-      if (!s.is_number_integer() || s.get<long>() < 0 || s.get<long>() > g.record_size)
+      if (!s.is_number_integer() || s.get<long>() < 0 || s.get<long>() > record_size_)
         fail("a field's shape is not a list of counts");
       count *= s.get<long>();
-      if (count > g.record_size) fail("a field is larger than the record");
+      if (count > record_size_) fail("a field is larger than the record");
     }
     const long offset = f["offset"].get<long>();
-    if (offset < 0 || offset + count > g.record_size) fail("a field lies outside the record");
+    if (offset < 0 || offset + count > record_size_) fail("a field lies outside the record");
   }
-  const uint64_t record_bytes = 8u * static_cast<uint64_t>(g.record_size);
-  const uint64_t data_bytes = static_cast<uint64_t>(size) - data_start;
-  g.count = static_cast<long>(data_bytes / record_bytes);
-  g.partial_record = data_bytes % record_bytes != 0;
+  if (!names.count("time_s")) fail("no field time_s");
+  const uint64_t data_bytes = size - data_start_;
+  count_ = static_cast<long>(data_bytes / recordBytes());
+  partial_record_ = data_bytes % recordBytes() != 0;
+}
+
+void GeometryReader::read(long i, double* out) const {
+  if (i < 0 || i >= count_) throw std::out_of_range("geometry record " + std::to_string(i));
+  readBytes(data_start_ + static_cast<uint64_t>(i) * recordBytes(), out, recordBytes());
+}
+
+GeometryFile readGeometryFile(const std::string& path) {
+  const GeometryReader reader(path);
+  GeometryFile g;
+  g.header_json = reader.headerJson();
+  g.record_size = reader.recordSize();
+  g.count = reader.count();
+  g.partial_record = reader.partialRecord();
   g.records.resize(static_cast<size_t>(g.count) * g.record_size);
-  if (!in.read(reinterpret_cast<char*>(g.records.data()),
-               static_cast<std::streamsize>(g.count * record_bytes)))
-    fail("cannot read the records");
+  for (long i = 0; i < g.count; ++i) reader.read(i, g.records.data() + i * g.record_size);
   return g;
 }
 

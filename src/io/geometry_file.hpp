@@ -37,8 +37,36 @@ struct GeometryFile {
   const double* record(long i) const { return records.data() + i * record_size; }
 };
 
-/// Reads path; every length and count is checked against the file (hostile input):
+/// An open geometry file whose header is checked against the file (hostile input: every length
+/// and count; not a regular file, a FIFO among them, is refused without waiting), its records
+/// read one at a time, so that a file of any size is read in what its records need.
 /// GeometryFileError with the reason.
+class GeometryReader {
+ public:
+  explicit GeometryReader(const std::string& path);
+  ~GeometryReader();
+  GeometryReader(const GeometryReader&) = delete;
+  GeometryReader& operator=(const GeometryReader&) = delete;
+  const std::string& headerJson() const { return header_json_; }
+  int recordSize() const { return record_size_; }  // doubles per record
+  long count() const { return count_; }            // complete records
+  bool partialRecord() const { return partial_record_; }
+  uint64_t dataOffset() const { return data_start_; }  // [bytes] where the first record starts
+  /// Record i (0 <= i < count()) into out (recordSize() doubles).
+  void read(long i, double* out) const;
+
+ private:
+  void readHeader(uint64_t file_bytes);
+  void readBytes(uint64_t offset, void* out, uint64_t bytes) const;
+  uint64_t recordBytes() const { return 8u * static_cast<uint64_t>(record_size_); }
+  std::string path_, header_json_;
+  int fd_ = -1, record_size_ = 0;
+  long count_ = 0;
+  bool partial_record_ = false;
+  uint64_t data_start_ = 0;
+};
+
+/// The whole file read (GeometryReader, every record).
 GeometryFile readGeometryFile(const std::string& path);
 
 }  // namespace tethys

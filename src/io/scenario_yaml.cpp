@@ -1,18 +1,13 @@
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
-#include <cctype>
-#include <cerrno>
-#include <cstring>
-
 #include <algorithm>
+#include <cctype>
 #include <cmath>
-#include <fstream>
+#include <cstring>
 #include <set>
 #include <sstream>
 
+#include "regular_file.hpp"
 #include "tethys/errors.hpp"
 #include "tethys/limits.hpp"
 #include "tethys/model.hpp"
@@ -113,30 +108,16 @@ LoadedScenario parseScenario(const std::string& text, const std::string& source,
 }
 
 LoadedScenario loadScenario(const std::string& path, const std::vector<std::string>& overrides) {
-  // Opened without blocking (a FIFO), then refused unless a regular file of at most
-  // kMaxScenarioBytes, before anything is read (/dev/zero would be read until memory ran out).
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) throw ScenarioError(path, "", std::string("cannot open: ") + std::strerror(errno));
-  struct stat st {};
-  std::string text;
-  const bool regular = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
-  if (regular && st.st_size <= kMaxScenarioBytes) {
-    text.resize(static_cast<size_t>(st.st_size));
-    size_t got = 0;
-    while (got < text.size()) {
-      const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) break;
-      got += static_cast<size_t>(n);
-    }
-    text.resize(got);
-  }
-  ::close(fd);
-  if (!regular) throw ScenarioError(path, "", "a scenario must be a regular file");
-  if (st.st_size > kMaxScenarioBytes)
+  // Refused unless a regular file of at most kMaxScenarioBytes, before anything is read.
+  const detail::RegularFileRead file = detail::readRegularFile(path, kMaxScenarioBytes);
+  if (file.open_errno)
+    throw ScenarioError(path, "", std::string("cannot open: ") + std::strerror(file.open_errno));
+  if (!file.regular) throw ScenarioError(path, "", "a scenario must be a regular file");
+  if (!file.read)
     throw ScenarioError(path, "",
-                        "the file has " + std::to_string(st.st_size) +
+                        "the file has " + std::to_string(file.bytes) +
                             " bytes; a scenario has at most " + std::to_string(kMaxScenarioBytes));
+  const std::string& text = file.text;
   return parseScenario(text, path, overrides);
 }
 

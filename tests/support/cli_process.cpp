@@ -1,6 +1,7 @@
 #include "cli_process.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -13,7 +14,7 @@ namespace tethys::test {
 
 namespace fs = std::filesystem;
 
-pid_t start(const std::vector<std::string>& args, const fs::path& log, long file_size_limit) {
+pid_t start(const std::vector<std::string>& args, const fs::path& log, Limits limits) {
   std::vector<std::string> all = {TETHYS_EXE};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -25,11 +26,12 @@ pid_t start(const std::vector<std::string>& args, const fs::path& log, long file
   if (pid == 0) {  // (the child: only async-signal-safe calls until exec)
     ::dup2(out, STDOUT_FILENO);
     ::dup2(out, STDERR_FILENO);
-    if (file_size_limit > 0) {
-      const rlimit limit{static_cast<rlim_t>(file_size_limit),
-                         static_cast<rlim_t>(file_size_limit)};
-      ::setrlimit(RLIMIT_FSIZE, &limit);
-    }
+    for (const auto& [resource, bytes] :
+         {std::pair{RLIMIT_FSIZE, limits.file_size}, {RLIMIT_AS, limits.memory}})
+      if (bytes > 0) {
+        const rlimit limit{static_cast<rlim_t>(bytes), static_cast<rlim_t>(bytes)};
+        ::setrlimit(resource, &limit);
+      }
     ::execv(argv[0], argv.data());
     ::_exit(127);
   }
@@ -38,16 +40,23 @@ pid_t start(const std::vector<std::string>& args, const fs::path& log, long file
   return pid;
 }
 
-Invocation finish(pid_t pid, const fs::path& log) {
+Invocation finish(pid_t pid, const fs::path& log, double timeout_s) {
   int status = 0;
-  ::waitpid(pid, &status, 0);
+  for (double waited = 0; ::waitpid(pid, &status, WNOHANG) == 0; waited += 0.01) {
+    if (waited > timeout_s) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      return {-2, fileText(log)};
+    }
+    ::usleep(10000);
+  }
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, fileText(log)};
 }
 
-Invocation run(const std::vector<std::string>& args, long file_size_limit) {
+Invocation run(const std::vector<std::string>& args, Limits limits, double timeout_s) {
   const fs::path log =
       fs::temp_directory_path() / ("tethys_cli_test_" + std::to_string(::getpid()) + ".log");
-  return finish(start(args, log, file_size_limit), log);
+  return finish(start(args, log, limits), log, timeout_s);
 }
 
 fs::path freshDir(const std::string& name) {

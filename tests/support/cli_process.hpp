@@ -16,14 +16,20 @@ struct Invocation {
   std::string out;
 };
 
-/// Starts TETHYS_EXE with args, stdout and stderr to log. file_size_limit > 0 [bytes]: the
-/// child runs under that RLIMIT_FSIZE (ulimit -f), so its writes past it fail as on a full disk.
+/// Resource limits of the child [bytes] (0: none). file_size: RLIMIT_FSIZE (ulimit -f), so its
+/// writes past it fail as on a full disk; memory: RLIMIT_AS (ulimit -v).
+struct Limits {
+  long file_size = 0;
+  long memory = 0;
+};
+
+/// Starts TETHYS_EXE with args, stdout and stderr to log, under limits.
 pid_t start(const std::vector<std::string>& args, const std::filesystem::path& log,
-            long file_size_limit = 0);
-/// Waits for pid and reads its log.
-Invocation finish(pid_t pid, const std::filesystem::path& log);
+            Limits limits = {});
+/// Waits for pid (at most timeout_s seconds, then kills it: code -2) and reads its log.
+Invocation finish(pid_t pid, const std::filesystem::path& log, double timeout_s = 600);
 /// start then finish.
-Invocation run(const std::vector<std::string>& args, long file_size_limit = 0);
+Invocation run(const std::vector<std::string>& args, Limits limits = {}, double timeout_s = 600);
 /// A temporary directory of this name, removed (it is not created).
 std::filesystem::path freshDir(const std::string& name);
 /// DIR/summary.json.

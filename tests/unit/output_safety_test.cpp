@@ -1,8 +1,9 @@
-// What the program writes into a folder the user named, which may hold anything or be shared:
+// What the program does with a folder the user named, which may hold anything or be shared:
 // a full disk (a file size limit, ulimit -f, fails writes as a full disk does) leaves nothing
 // that looks complete; a second run into a folder a run is writing is refused before it touches
 // anything; symlinks planted under every name a command writes are replaced, never written
-// through.
+// through; what `tethys view` reads there is bounded (no hang on a FIFO, a file of any size read
+// in what the page holds) and refused with the file to blame.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/stat.h>
@@ -27,8 +28,8 @@ TEST(OutputSafety, FullDiskExits4AndLeavesNothingComplete) {
   for (const auto& [limit, duration] :
        {std::pair{200000L, "simulation.duration_s=3000"}, {3000L, "simulation.duration_s=20"}}) {
     const fs::path d = freshDir("full");
-    const Invocation r =
-        run({"run", kStation, "-o", d.string(), "--quiet", "--set", duration}, limit);
+    const Invocation r = run({"run", kStation, "-o", d.string(), "--quiet", "--set", duration},
+                             {.file_size = limit});
     EXPECT_EQ(r.code, 4) << r.out;
     EXPECT_NE(r.out.find("File too large"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("nothing in"), std::string::npos) << r.out;
@@ -127,6 +128,45 @@ TEST(OutputSafety, APlantedLockFileIsRefused) {
   const Invocation f = run({"run", kStation, "-o", d.string(), "--quiet"});
   EXPECT_EQ(f.code, 4) << f.out;
   EXPECT_NE(f.out.find("not a regular file"), std::string::npos) << f.out;
+}
+
+// summary.json that is a FIFO (the review's view blocked forever) or not a run's summary (a
+// status of 5 made view blame geometry.bin): exit 2 naming summary.json, at once.
+TEST(OutputSafety, ViewRefusesASummaryItCannotReadNamingIt) {
+  const fs::path d = freshDir("view_summary");
+  ASSERT_EQ(
+      run({"run", kStation, "-o", d.string(), "--quiet", "--set", "simulation.duration_s=60"}).code,
+      0);
+  const std::string good = fileText(d / "summary.json");
+  fs::remove(d / "summary.json");
+  ASSERT_EQ(mkfifo((d / "summary.json").c_str(), 0644), 0);
+  const Invocation fifo = run({"view", d.string()}, {}, 30);
+  EXPECT_EQ(fifo.code, 2) << fifo.out;
+  EXPECT_NE(fifo.out.find("summary.json: not a regular file"), std::string::npos) << fifo.out;
+  fs::remove(d / "summary.json");
+  std::ofstream(d / "summary.json") << "{\"status\": 5}";
+  const Invocation bad = run({"view", d.string()}, {}, 30);
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("summary.json: its status is not text"), std::string::npos) << bad.out;
+  EXPECT_EQ(bad.out.find("geometry.bin"), std::string::npos) << bad.out;
+  std::ofstream(d / "summary.json") << good;
+  EXPECT_EQ(run({"view", d.string()}, {}, 60).code, 0);
+}
+
+// A 20 GB geometry file (a real header, then a hole that reads as zeros) under a 1 GiB memory
+// limit: view reads only the records it would show (the review's bad_alloc came from reading the
+// whole file) and refuses them, naming the first that is not what a run writes.
+TEST(OutputSafety, ViewStreamsAHugeGeometryFileAndRefusesZeros) {
+  const fs::path d = freshDir("view_huge");
+  ASSERT_EQ(
+      run({"run", kStation, "-o", d.string(), "--quiet", "--set", "simulation.duration_s=10"}).code,
+      0);
+  fs::resize_file(d / "geometry.bin", 20LL << 30);
+  const Invocation r = run({"view", d.string()}, {.memory = 1L << 30}, 120);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("not a unit quaternion"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d / "view.html"));
+  fs::remove(d / "geometry.bin");
 }
 
 }  // namespace

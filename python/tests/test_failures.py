@@ -1,0 +1,157 @@
+"""The package when things go wrong: a callback that raises (at once, later, or with Ctrl-C)
+leaves a summary that names it; out= that is y; writes that fail raise WriteError (a file where
+the folder should be, a full disk, a folder another run is writing); a geometry file that is not
+one raises ValueError, whatever is wrong with it."""
+import json
+import os
+import struct
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import tethys
+import tethys.geometry
+from conftest import SOURCE_DIR
+
+STATIONKEEPING = str(SOURCE_DIR / "scenarios" / "stss-3body-stationkeeping.yaml")
+CONTROLLED = str(SOURCE_DIR / "scenarios" / "stss-3body-controlled-retrieval.yaml")
+
+
+def _summary(folder):
+    return json.loads((folder / "summary.json").read_text())
+
+
+@pytest.mark.parametrize("when", [0.0, 50.0])
+def test_a_callback_that_raises_is_named_in_the_summary(tmp_path, when):
+    """The review's summary said completed and ok after a raise at the first evaluation, and
+    "integrator failed (ARKODE flag -11)" after a later one."""
+    def broken(t, links):
+        if t >= when:
+            raise ValueError("the user's law broke")
+
+    # (a control law is called when the scenario has something to control)
+    for kind, path in (("loads", STATIONKEEPING), ("control", CONTROLLED)):
+        scenario = tethys.load(path, overrides={"simulation.duration_s": 200})
+        out = tmp_path / f"{kind}_{when:g}"
+        with pytest.raises(ValueError, match="the user's law broke"):
+            tethys.simulate(scenario, out_dir=out, **{kind: broken})
+        s = _summary(out)
+        assert s["status"] == "stopped" and s["ok"] is False, s
+        assert s["error"] == f"the Python {kind} callback raised ValueError: the user's law broke"
+        assert s["interrupted_by"] is None
+        rows = (out / "timeseries.csv").read_text().count("\n") - 1
+        assert s["t_end_s"] < when + 1.0 and rows >= 1, (s["t_end_s"], rows)
+
+
+def test_a_keyboard_interrupt_in_a_callback_is_an_interruption(tmp_path):
+    scenario = tethys.load(STATIONKEEPING, overrides={"simulation.duration_s": 200})
+
+    def interrupted(t, links):
+        if t > 30:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        tethys.simulate(scenario, out_dir=tmp_path, loads=interrupted)
+    s = _summary(tmp_path)
+    assert s["status"] == "interrupted" and s["interrupted_by"] == "SIGINT" and s["error"] is None
+    # (the rows up to the last output before the evaluation that raised: outputs every 10 s)
+    assert 20.0 <= s["t_end_s"] <= 30.0
+
+
+def test_derivative_into_its_own_state_is_the_derivative():
+    """out=y (and out overlapping y): the review's answer differed by 1.0 relative."""
+    model = tethys.load(STATIONKEEPING).compile()
+    y = model.initial_state()
+    y[3] += 0.01  # (a state off equilibrium: every entry of dy/dt moves)
+    expected = model.derivative(10.0, y)
+    same = y.copy()
+    assert model.derivative(10.0, same, out=same) is same
+    np.testing.assert_array_equal(same, expected)
+    n = model.state_size
+    big = np.zeros(n + 1)
+    big[:n] = y
+    model.derivative(10.0, big[:n], out=big[1:])
+    np.testing.assert_array_equal(big[1:], expected)
+
+
+def test_a_file_where_the_folder_should_be_raises_write_error(tmp_path):
+    scenario = tethys.load(STATIONKEEPING, overrides={"simulation.duration_s": 10})
+    blocker = tmp_path / "a_file"
+    blocker.write_text("x")
+    for target in (blocker, blocker / "under"):
+        with pytest.raises(tethys.WriteError, match="cannot create the output directory"):
+            tethys.simulate(scenario, out_dir=target)
+    assert blocker.read_text() == "x"
+
+
+def test_a_full_disk_raises_write_error_and_leaves_nothing_complete(tmp_path):
+    # (in a child under ulimit -f: writes past 100 kB fail as on a full disk)
+    code = (f"import tethys\ntry:\n    tethys.simulate({STATIONKEEPING!r}, duration_s=3000, "
+            f"out_dir={str(tmp_path)!r})\nexcept tethys.WriteError as e:\n    print('WriteError', "
+            "e)\n    raise SystemExit(4)\n")
+
+    def limit():
+        import resource
+        resource.setrlimit(resource.RLIMIT_FSIZE, (100000, 100000))
+
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       preexec_fn=limit, timeout=120)
+    assert r.returncode == 4, r.stdout + r.stderr
+    assert "File too large" in r.stdout
+    assert not (tmp_path / "summary.json").exists()
+    assert not (tmp_path / "timeseries.csv").exists()
+
+
+def test_a_folder_another_run_is_writing_raises_write_error(tmp_path, tethys_cli):
+    run = subprocess.Popen([tethys_cli, "run", STATIONKEEPING, "-o", str(tmp_path), "--quiet",
+                            "--set", "simulation.duration_orbits=1000"])
+    try:
+        partial = tmp_path / "timeseries.csv.partial"
+        for _ in range(400):
+            if partial.exists() and partial.stat().st_size > 10000:
+                break
+            subprocess.run(["sleep", "0.05"])
+        with pytest.raises(tethys.WriteError, match="is in use"):
+            tethys.simulate(STATIONKEEPING, duration_s=10, out_dir=tmp_path)
+    finally:
+        run.terminate()
+        run.wait()
+    assert _summary(tmp_path)["status"] == "interrupted"
+
+
+def _geometry_file(path, header, records=b""):
+    text = json.dumps(header).encode()
+    path.write_bytes(tethys.geometry.MAGIC + struct.pack("<Q", len(text)) + text + records)
+    return path
+
+
+def test_a_geometry_file_that_is_not_one_raises_value_error(tmp_path):
+    """The review's malformed headers raised TypeError; a FIFO must not hang the reader."""
+    good = {"format": "tethys-geometry", "version": 1, "record_doubles": 2,
+            "fields": [{"name": "time_s", "shape": [], "offset": 0},
+                       {"name": "x", "shape": [1], "offset": 1}]}
+    g = tethys.geometry.read(_geometry_file(tmp_path / "good.bin", good,
+                                            struct.pack("<4d", 0.0, 1.0, 2.0, 3.0)))
+    np.testing.assert_array_equal(g.time_s, [0.0, 2.0])
+    np.testing.assert_array_equal(g["x"][:, 0], [1.0, 3.0])
+    bad_headers = {
+        "fields_a_number": dict(good, fields=5),
+        "field_a_number": dict(good, fields=[5]),
+        "field_without_name": dict(good, fields=[{"shape": [], "offset": 0}]),
+        "name_a_number": dict(good, fields=[{"name": 3, "shape": [], "offset": 0}]),
+        "shape_a_number": dict(good, fields=[{"name": "time_s", "shape": 2, "offset": 0}]),
+        "offset_text": dict(good, fields=[{"name": "time_s", "shape": [], "offset": "0"}]),
+        "outside": dict(good, fields=[{"name": "time_s", "shape": [3], "offset": 0}]),
+        "twice": dict(good, fields=[good["fields"][0], good["fields"][0]]),
+        "no_time": dict(good, fields=[good["fields"][1]]),
+        "record_text": dict(good, record_doubles="2"),
+        "a_list": [1, 2],
+    }
+    for name, header in bad_headers.items():
+        with pytest.raises(ValueError):
+            tethys.geometry.read(_geometry_file(tmp_path / f"{name}.bin", header))
+    os.mkfifo(tmp_path / "fifo.bin")
+    with pytest.raises(ValueError, match="not a regular file"):
+        tethys.geometry.read(tmp_path / "fifo.bin")
