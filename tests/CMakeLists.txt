@@ -41,6 +41,7 @@ set(TETHYS_UNIT_TESTS
   implicit_damping_test
   pinned_orbit_test
   scenario_headers_test
+  section_shape_test
 )
 foreach(t ${TETHYS_UNIT_TESTS})
   add_executable(${t} unit/${t}.cpp)

@@ -112,6 +112,15 @@ bool callPython(const py::object& fn, double t, const Model& model, const Worksp
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// A command's value, refused (ValueError) for a link that has no such actuator: a command that
+// would be silently dropped.
+double commanded(bool has_actuator, const py::handle& v, const std::string& where,
+                 const char* actuator) {
+  if (!has_actuator)
+    throw py::value_error(where + ": the link has no " + actuator + " to command");
+  return v.cast<double>();
+}
+
 LoadFunction pythonLoads(const py::object& fn, CallbackState& state) {
   if (fn.is_none()) return {};
   return [fn, &state](double t, const Model& model, const Workspace& ws,
@@ -124,10 +133,19 @@ LoadFunction pythonLoads(const py::object& fn, CallbackState& state) {
                      LinkLoads& l = loads[k];
                      if (f == "force_n")
                        l.force = vec3(v, where);
+                     else if (f == "point_B_m" && model.links[k].isTether())
+                       throw py::value_error(where +
+                                             ": a tether's force acts at its tip (point_B_m is "
+                                             "a rigid body's point; see distributed_n_m)");
                      else if (f == "point_B_m")
                        l.point_B = vec3(v, where);
+                     else if (f == "torque_B_nm" && model.links[k].isTether())
+                       throw py::value_error(where + ": a tether takes no torque (a rigid "
+                                                     "body's load)");
                      else if (f == "torque_B_nm")
                        l.torque_B = vec3(v, where);
+                     else if (f == "distributed_n_m" && !model.links[k].isTether())
+                       throw py::value_error(where + ": a load per unit length is a tether's");
                      else if (f == "distributed_n_m")
                        l.distributed = vec3(v, where);
                      else
@@ -149,14 +167,22 @@ ControlFunction pythonControl(const py::object& fn, CallbackState& state) {
         callPython(fn, t, model, ws, "control", state,
                    [&](int k, const std::string& f, const py::handle& v, const std::string& where) {
                      ActuatorCommand& c = commands[k];
+                     const LinkModel& lm = model.links[k];
                      if (f == "reel_rate_m_s")
-                       c.reel_rate = v.cast<double>();
+                       c.reel_rate = commanded(lm.isTether() && lm.tether.rateControlled(), v,
+                                               where, "reel under rate control");
                      else if (f == "reel_force_n")
-                       c.reel_force = v.cast<double>();
+                       c.reel_force = commanded(lm.isTether() && lm.tether.tensionControlled(), v,
+                                                where, "reel under tension control");
                      else if (f == "offset_B_m")
-                       c.offset_B = vec3(v, where);
+                       c.offset_B = lm.controlledOffset()
+                                        ? vec3(v, where)
+                                        : Vec3::Constant(commanded(false, v, where,
+                                                                   "controlled attachment"));
                      else if (f == "current_a")
-                       c.current = v.cast<double>();
+                       c.current = commanded(lm.isTether() && lm.tether.current.law ==
+                                                                  CurrentLaw::kProfile,
+                                             v, where, "current given as a profile");
                      else
                        throw py::key_error(where +
                                            ": unknown (reel_rate_m_s, reel_force_n, "
@@ -175,6 +201,15 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
   const SimulationSpec& sim = cm->scenario.spec.simulation;
   const OutputTable& table = cm->table;
   const size_t ncol = table.columns().size();
+  bool controllable = false;  // (a control law with nothing to command would never be called)
+  for (const LinkModel& lm : model.links)
+    controllable = controllable || lm.controlledOffset() ||
+                   (lm.isTether() && (lm.tether.controlledReel() ||
+                                      lm.tether.current.law == CurrentLaw::kProfile));
+  if (!control.is_none() && !controllable)
+    throw py::value_error(
+        "simulate: control is given, but the scenario has nothing to control (no controlled "
+        "reel or attachment, no current given as a profile)");
   CallbackState state;
   const LoadFunction load_fn = pythonLoads(loads, state);
   const ControlFunction control_fn = pythonControl(control, state);

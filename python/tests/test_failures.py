@@ -155,3 +155,28 @@ def test_a_geometry_file_that_is_not_one_raises_value_error(tmp_path):
     os.mkfifo(tmp_path / "fifo.bin")
     with pytest.raises(ValueError, match="not a regular file"):
         tethys.geometry.read(tmp_path / "fifo.bin")
+
+
+def test_commands_and_loads_that_would_be_dropped_are_refused():
+    """A command for an actuator the link does not have, a rigid body's load on a tether (or a
+    tether's on a body), a control law for a scenario with nothing to control: the review found
+    them silently ignored."""
+    controlled = tethys.load(CONTROLLED, overrides={"simulation.duration_s": 20})
+    plain = tethys.load(STATIONKEEPING, overrides={"simulation.duration_s": 20})
+    refused = [
+        (controlled, "control", {"station": {"reel_rate_m_s": 0.1}}, "no reel under rate"),
+        (controlled, "control", {"tether": {"reel_force_n": 1.0}}, "reel under tension control"),
+        (controlled, "control", {"tether": {"offset_B_m": [0, 0, 0]}}, "controlled attachment"),
+        (controlled, "control", {"tether": {"current_a": 1.0}}, "current given as a profile"),
+        (plain, "loads", {"tether": {"point_B_m": [0, 0, 1]}}, "a tether's force acts at its tip"),
+        (plain, "loads", {"tether": {"torque_B_nm": [0, 0, 1]}}, "a tether takes no torque"),
+        (plain, "loads", {"station": {"distributed_n_m": [0, 0, 1]}}, "per unit length"),
+    ]
+    for scenario, kind, returned, says in refused:
+        with pytest.raises(ValueError, match=says):
+            tethys.simulate(scenario, **{kind: lambda t, links, r=returned: r})
+    with pytest.raises(ValueError, match="nothing to control"):
+        tethys.simulate(plain, control=lambda t, links: None)
+    # (what the links do have is taken)
+    assert tethys.simulate(controlled, control=lambda t, links: {
+        "tether": {"reel_rate_m_s": -0.5}}).ok

@@ -48,10 +48,20 @@ class Reader {
   }
   void record(const std::string& key, const YAML::Node& n) { out_.locations[key] = where(n); }
 
+  // Refuses a node that is not a mapping where one belongs (a scalar would make yaml-cpp's
+  // lookup throw, unlocated): every keyed lookup goes through here first.
+  void requireMapping(const YAML::Node& map, const std::string& path) const {
+    if (map.IsMap()) return;
+    const std::string got = map.IsScalar()     ? "the value '" + map.Scalar() + "'"
+                            : map.IsSequence() ? "a list"
+                                               : "nothing";
+    fail(map, path, "expected a mapping (key: value lines), got " + got);
+  }
+
   // Checks that a mapping has only allowed keys, suggesting the closest one otherwise.
   void allowKeys(const YAML::Node& map, const std::string& path,
                  const std::vector<std::string>& allowed) {
-    if (!map.IsMap()) fail(map, path, "expected a mapping (key: value lines)");
+    requireMapping(map, path);
     record(path, map);
     std::set<std::string> seen;
     for (const auto& kv : map) {
@@ -80,12 +90,14 @@ class Reader {
   }
 
   YAML::Node required(const YAML::Node& map, const std::string& path, const std::string& key) {
+    requireMapping(map, path);
     const YAML::Node n = map[key];
     if (!n) fail(map, join(path, key), "missing required key '" + key + "'");
     record(join(path, key), n);
     return n;
   }
   YAML::Node optional(const YAML::Node& map, const std::string& path, const std::string& key) {
+    requireMapping(map, path);
     const YAML::Node n = map[key];
     if (n) record(join(path, key), n);
     return n;

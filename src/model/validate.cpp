@@ -388,10 +388,20 @@ void validateSpec(const SystemSpec& spec) {
   validateEnvironment(spec.environment);
   const bool field = spec.environment.enabled &&
                      spec.environment.magnetic_field.model != MagneticFieldModel::kNone;
-  for (const LinkSpec& l : spec.links)
+  const bool air = spec.environment.enabled &&
+                   spec.environment.atmosphere.model != AtmosphereModel::kNone;
+  for (const LinkSpec& l : spec.links) {
     if (l.kind == LinkKind::kTether && l.tether.current.law != CurrentLaw::kNone && !field)
       throw SpecError(linkKey(l, "tether.current"),
                       "a current needs the geomagnetic field: environment.magnetic_field");
+    // (drag without air would be silently nothing)
+    const bool rigid = l.kind == LinkKind::kRigid;
+    const double cd = rigid ? l.rigid.drag_cd : l.tether.drag_cd;
+    const double size = rigid ? l.rigid.drag_area : l.tether.drag_diameter;
+    if ((cd > 0.0 || size > 0.0) && !air)
+      throw SpecError(linkKey(l, rigid ? "rigid.drag" : "tether.drag"),
+                      "drag needs an atmosphere: environment.atmosphere");
+  }
 }
 
 }  // namespace tethys
