@@ -61,7 +61,18 @@ int main(int argc, char** argv) {
   equilibria->add_option("--set", sets, "override a scenario value: PATH=VALUE");
   equilibria->add_option("--starts", starts, "random starts besides the scenario's (default 200)")
       ->check(CLI::Range(0, 100000));
-  equilibria->add_option("--seed", seed, "seed of the random starts (default 1)");
+  // (CLI11 would take -1 or 2^64 as 2^64 - 1: only the digits of a number below 2^64 are a seed)
+  const CLI::Validator seed_range(
+      [](std::string& text) -> std::string {
+        if (text.empty() || text.size() > 20 ||
+            text.find_first_not_of("0123456789") != std::string::npos ||
+            (text.size() == 20 && text > "18446744073709551615"))
+          return "a seed is a whole number from 0 to 18446744073709551615";
+        return "";
+      },
+      "0..2^64-1");
+  equilibria->add_option("--seed", seed, "seed of the random starts (default 1)")
+      ->check(seed_range);
   auto* plot = app.add_subcommand(
       "plot", "write the figures of a run (attitude, vibration, tension, invariants) into DIR");
   plot->add_option("dir", plot_dir, "run output directory")->required();

@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "run_results.hpp"
+#include "tethys/limits.hpp"
 #include "tethys/modes.hpp"
 
 namespace tethys::app {
@@ -44,8 +45,10 @@ bool parseSweep(const std::string& text, Sweep& s, std::string& why) {
     why = "FROM and TO are lengths in metres and COUNT a whole number";
     return false;
   }
-  if (!(s.from > 0.0) || !(s.to > s.from) || !std::isfinite(s.to)) {
-    why = "the lengths must be finite with 0 < FROM < TO";
+  if (!(s.from > 0.0) || !(s.to > s.from) || !(s.to <= limits::kMaxLengthScale)) {
+    why =
+        "the lengths must be 0 < FROM < TO <= 1e8 m (a tether's longest, docs/scenario.md "
+        "\"Limits\")";
     return false;
   }
   if (s.count < 2 || s.count > 200) {

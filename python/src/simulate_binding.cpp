@@ -116,8 +116,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // would be silently dropped.
 double commanded(bool has_actuator, const py::handle& v, const std::string& where,
                  const char* actuator) {
-  if (!has_actuator)
-    throw py::value_error(where + ": the link has no " + actuator + " to command");
+  if (!has_actuator) throw py::value_error(where + ": the link has no " + actuator + " to command");
   return v.cast<double>();
 }
 
@@ -140,8 +139,9 @@ LoadFunction pythonLoads(const py::object& fn, CallbackState& state) {
                      else if (f == "point_B_m")
                        l.point_B = vec3(v, where);
                      else if (f == "torque_B_nm" && model.links[k].isTether())
-                       throw py::value_error(where + ": a tether takes no torque (a rigid "
-                                                     "body's load)");
+                       throw py::value_error(where +
+                                             ": a tether takes no torque (a rigid "
+                                             "body's load)");
                      else if (f == "torque_B_nm")
                        l.torque_B = vec3(v, where);
                      else if (f == "distributed_n_m" && !model.links[k].isTether())
@@ -177,12 +177,12 @@ ControlFunction pythonControl(const py::object& fn, CallbackState& state) {
                      else if (f == "offset_B_m")
                        c.offset_B = lm.controlledOffset()
                                         ? vec3(v, where)
-                                        : Vec3::Constant(commanded(false, v, where,
-                                                                   "controlled attachment"));
+                                        : Vec3::Constant(
+                                              commanded(false, v, where, "controlled attachment"));
                      else if (f == "current_a")
-                       c.current = commanded(lm.isTether() && lm.tether.current.law ==
-                                                                  CurrentLaw::kProfile,
-                                             v, where, "current given as a profile");
+                       c.current =
+                           commanded(lm.isTether() && lm.tether.current.law == CurrentLaw::kProfile,
+                                     v, where, "current given as a profile");
                      else
                        throw py::key_error(where +
                                            ": unknown (reel_rate_m_s, reel_force_n, "
@@ -204,8 +204,8 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
   bool controllable = false;  // (a control law with nothing to command would never be called)
   for (const LinkModel& lm : model.links)
     controllable = controllable || lm.controlledOffset() ||
-                   (lm.isTether() && (lm.tether.controlledReel() ||
-                                      lm.tether.current.law == CurrentLaw::kProfile));
+                   (lm.isTether() &&
+                    (lm.tether.controlledReel() || lm.tether.current.law == CurrentLaw::kProfile));
   if (!control.is_none() && !controllable)
     throw py::value_error(
         "simulate: control is given, but the scenario has nothing to control (no controlled "

@@ -388,8 +388,8 @@ void validateSpec(const SystemSpec& spec) {
   validateEnvironment(spec.environment);
   const bool field = spec.environment.enabled &&
                      spec.environment.magnetic_field.model != MagneticFieldModel::kNone;
-  const bool air = spec.environment.enabled &&
-                   spec.environment.atmosphere.model != AtmosphereModel::kNone;
+  const bool air =
+      spec.environment.enabled && spec.environment.atmosphere.model != AtmosphereModel::kNone;
   for (const LinkSpec& l : spec.links) {
     if (l.kind == LinkKind::kTether && l.tether.current.law != CurrentLaw::kNone && !field)
       throw SpecError(linkKey(l, "tether.current"),

@@ -346,5 +346,25 @@ TEST(Cli, ScenarioNameCannotEscapeTheOutputFolder) {
   EXPECT_FALSE(fs::exists(fs::path("out") / ".." / ".." / "escaped"));
 }
 
+// Numbers out of their range are refused (exit 2), not wrapped or run: the review's --seed -1
+// and a seed past 2^64 both became 2^64 - 1; a length sweep past the 1e8 m limit ran and
+// exited 3 with every row "no equilibrium".
+TEST(Cli, NumbersOutOfTheirRangeAreRefused) {
+  const std::string station = (kScenarios / "stss-3body-stationkeeping.yaml").string();
+  for (const char* seed : {"-1", "18446744073709551616", "1e3", ""}) {
+    const Invocation r = run({"equilibria", station, "--starts", "1", "--seed", seed});
+    EXPECT_EQ(r.code, 2) << seed << ": " << r.out;
+    EXPECT_NE(r.out.find("a seed is a whole number"), std::string::npos) << seed << r.out;
+  }
+  EXPECT_EQ(run({"equilibria", station, "--starts", "1", "--seed", "18446744073709551615"}).code,
+            0);
+  const fs::path d = freshDir("sweep_limit");
+  const Invocation r =
+      run({"modes", station, "--length-sweep", "tether:10:2e8:3", "-o", d.string(), "--no-figure"});
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("TO <= 1e8 m"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d));
+}
+
 }  // namespace
 }  // namespace tethys
