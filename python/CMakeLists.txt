@@ -25,7 +25,7 @@ target_compile_options(tethys_core PRIVATE -Wall -Wextra -Wno-unused-parameter)
 
 # The pure-Python modules, and the run figures' script with its file writing (one source each:
 # scripts/plot_run.py and scripts/output_files.py, copied in as _plot_run and _output_files).
-set(_py_sources __init__.py sweep.py geometry.py)
+set(_py_sources __init__.py sweep.py _sweep_cluster.py _sweep_files.py geometry.py)
 set(_py_outputs)
 foreach(f ${_py_sources})
   add_custom_command(OUTPUT ${TETHYS_PYTHON_DIR}/${f}

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <limits>
 #include <optional>
+#include <sstream>
 
 #include "bindings.hpp"
 #include "geometry_file.hpp"
@@ -195,7 +196,7 @@ ControlFunction pythonControl(const py::object& fn, CallbackState& state) {
 
 py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_dir,
                        const py::object& loads, const py::object& control,
-                       const std::string& scenario_label) {
+                       const std::string& scenario_label, double time_limit_s) {
   const Model& model = cm->model;
   const VecX y0 = scenarioInitialState(cm->scenario, model);
   const SimulationSpec& sim = cm->scenario.spec.simulation;
@@ -221,7 +222,8 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
   std::vector<double> data, row;
   OutputState shared;  // (what the row and the geometry record share)
   SimulationResult r;
-  bool interrupted = false;
+  bool interrupted = false, timed_out = false;
+  const auto started = std::chrono::steady_clock::now();
   {
     py::gil_scoped_release release;
     Workspace ws(model, load_fn, control_fn);
@@ -239,6 +241,10 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
     cb.step = [&](double) {
       if (state.failed()) return false;
       const auto now = std::chrono::steady_clock::now();
+      if (time_limit_s > 0.0 && std::chrono::duration<double>(now - started).count() > time_limit_s) {
+        timed_out = true;
+        return false;
+      }
       if (now - state.last_check < std::chrono::milliseconds(50)) return true;
       state.last_check = now;
       py::gil_scoped_acquire gil;
@@ -266,6 +272,13 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
       r.error = "the Python " + state.raised_in + " callback raised " + type +
                 (text.empty() ? "" : ": " + text);
     }
+  }
+  if (timed_out && !state.failed()) {  // (a limit of the caller's: the run did not finish)
+    r.ok = false;
+    std::ostringstream why;
+    why << "the run's wall-clock limit of " << time_limit_s << " s passed at t = " << r.t_end
+        << " s";
+    r.error = why.str();
   }
   const std::string summary =
       runSummaryJson(model, r, stats, scenario_label, interrupted ? "SIGINT" : nullptr);
@@ -307,7 +320,7 @@ void bindSimulate(py::module_& m) {
   // (a folder in use, OutputBusyError, is a WriteError too)
   py::register_exception<WriteError>(m, "WriteError", PyExc_OSError);
   m.def("simulate", &simulateModel, py::arg("model"), py::arg("out_dir"), py::arg("loads"),
-        py::arg("control"), py::arg("scenario_label"),
+        py::arg("control"), py::arg("scenario_label"), py::arg("time_limit_s"),
         "Runs the model; returns {'data', 'columns', 'summary' (JSON), 'ok', 'error'}.");
 }
 

@@ -270,7 +270,7 @@ def test_a_script_without_the_main_guard_is_refused_within_seconds(tmp_path):
 
 
 def test_a_scheduler_that_does_not_answer_is_refused(monkeypatch):
-    monkeypatch.setattr(sweep, "CONNECT_TIMEOUT_S", 1.0)
+    monkeypatch.setattr(tethys._sweep_cluster, "CONNECT_TIMEOUT_S", 1.0)
     study = {"scenario": DEPLOYMENT, "grid": {"links.tether.tether.damping": [0.0]},
              "metrics": {}}
     with pytest.raises(sweep.StudyError, match="did not answer in 1 s"):

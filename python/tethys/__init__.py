@@ -296,7 +296,8 @@ LinkStates = list  # of dicts, one per link (see simulate)
 def simulate(scenario: Union[Scenario, Model, PathLike], *, overrides: OverridesLike = None,
              duration_s: Optional[float] = None, out_dir: Optional[PathLike] = None,
              loads: Optional[Callable[[float, LinkStates], Optional[dict]]] = None,
-             control: Optional[Callable[[float, LinkStates], Optional[dict]]] = None) -> Result:
+             control: Optional[Callable[[float, LinkStates], Optional[dict]]] = None,
+             time_limit_s: Optional[float] = None) -> Result:
     """Runs a scenario (a Scenario, a compiled Model, or a file path) and returns its Result.
 
     overrides, duration_s: applied to the scenario first (as ``--set``; duration_s is
@@ -309,6 +310,9 @@ def simulate(scenario: Union[Scenario, Model, PathLike], *, overrides: Overrides
     control(t, links) -> {link name: {"reel_rate_m_s", "reel_force_n", "offset_B_m",
         "current_a"}}: commands for the scenario's controlled reels, attachments and currents
         (docs/theory.md 5, 11.5); keys left out keep the scenario's law or profile.
+    time_limit_s: a wall-clock limit [s]: past it the run stops at its next step, with the
+        rows up to then (``result.ok`` False, ``result.error`` says so). A callback that never
+        returns is not stopped by it.
     ``links`` is a list with a dict per link: name, kind, mass_kg, attitude (body to P),
     origin_m, origin_rel_m, velocity_m_s, velocity_rel_m_s, angular_velocity_B_rad_s, and for a
     tether length_m, length_rate_m_s, pitch_rad, roll_rad and their rates.
@@ -336,5 +340,11 @@ def simulate(scenario: Union[Scenario, Model, PathLike], *, overrides: Overrides
         if fn is not None and not callable(fn):
             raise TypeError(f"simulate: {name} must be callable (t, links) -> dict")
     target = None if out_dir is None else _path_argument(out_dir, "simulate: out_dir")
-    raw = _core.simulate(model._core, target, loads, control, model.scenario.source)
+    limit = 0.0
+    if time_limit_s is not None:
+        if (isinstance(time_limit_s, bool) or not isinstance(time_limit_s, (int, float))
+                or not 0 < time_limit_s < math.inf):
+            raise ValueError("simulate: time_limit_s must be a positive number of seconds")
+        limit = float(time_limit_s)
+    raw = _core.simulate(model._core, target, loads, control, model.scenario.source, limit)
     return Result(raw, target)

@@ -53,16 +53,16 @@ import numpy as np
 
 import tethys
 
+from . import _output_files, _sweep_cluster, _sweep_files
+from ._sweep_files import FIXED_COLUMNS, RESULTS_CSV, RESULTS_NC
+
 __all__ = ["StudyError", "Study", "run", "grid_runs", "monte_carlo_runs", "main"]
 
 REDUCTIONS = ("max", "min", "mean", "absmax", "initial", "final", "integral", "time_nonzero")
-FIXED_COLUMNS = ("run", "status", "error", "t_end_s", "wall_time_s")
-RESULTS_CSV, RESULTS_NC, STUDY_JSON = "results.csv", "results.nc", "study.json"
 MAX_RUNS = 1_000_000
 
 
-class StudyError(ValueError):
-    """A study that cannot start: what is wrong, and where (the study's key)."""
+from ._sweep_cluster import StudyError  # noqa: E402 (one class for both modules)
 
 
 def _fail(where: str, message: str):
@@ -78,7 +78,7 @@ class Study:
         if not isinstance(definition, Mapping):
             _fail(label, "a study is a mapping with scenario, grid or monte_carlo, and metrics")
         known = {"scenario", "overrides", "grid", "monte_carlo", "metrics", "timeseries",
-                 "loads", "control"}
+                 "loads", "control", "run_time_limit_s", "time_limit_s"}
         for key in definition:
             if key not in known:
                 _fail(f"{label}: {key!r}", f"unknown key (valid keys: {', '.join(sorted(known))})")
@@ -87,7 +87,14 @@ class Study:
         if not isinstance(path, str) or not path:
             _fail(f"{label}: 'scenario'", "the path of a scenario file")
         self.scenario_path = path if os.path.isabs(path) else os.path.join(base_dir, path)
-        self.overrides = dict(definition.get("overrides") or {})
+        overrides = definition.get("overrides") or {}
+        if not isinstance(overrides, Mapping):
+            _fail(f"{label}: 'overrides'", "a mapping {override path: value}")
+        self.overrides = dict(overrides)
+        # Wall-clock limits (not part of what identifies the study: a resume may change them).
+        self.run_time_limit_s = _limit(definition.get("run_time_limit_s"),
+                                       f"{label}: 'run_time_limit_s'")
+        self.time_limit_s = _limit(definition.get("time_limit_s"), f"{label}: 'time_limit_s'")
         base = tethys.load(self.scenario_path, self.overrides)  # ScenarioError, located
         with open(self.scenario_path, "rb") as f:
             self.scenario_text = f.read().decode("utf-8")
@@ -324,7 +331,8 @@ def reduce_column(t: np.ndarray, x: np.ndarray, how: str) -> float:
 
 
 def run_one(scenario_text: str, scenario_label: str, overrides: dict, run_overrides: dict,
-            metrics: dict, run_dir: Optional[str], callbacks: Optional[dict] = None) -> dict:
+            metrics: dict, run_dir: Optional[str], callbacks: Optional[dict] = None,
+            time_limit_s: Optional[float] = None) -> dict:
     """One run of a study, as its row (what a Dask worker executes). Never raises for the run's
     own failures: they are the row's status and error."""
     row: dict = {"status": "error", "error": "", "t_end_s": math.nan, "wall_time_s": math.nan}
@@ -334,7 +342,7 @@ def run_one(scenario_text: str, scenario_label: str, overrides: dict, run_overri
         merged.update(run_overrides)
         scenario = tethys.Scenario(("text", scenario_text, scenario_label), merged)
         laws = {k: _resolve_callback(v, k) for k, v in (callbacks or {}).items()}
-        result = tethys.simulate(scenario, out_dir=run_dir, **laws)
+        result = tethys.simulate(scenario, out_dir=run_dir, time_limit_s=time_limit_s, **laws)
         ts = result.timeseries
         t = ts["time_s"].to_numpy()
         # A run that stopped part way has no metrics (NaN, below): a reduction over part of it
@@ -351,57 +359,6 @@ def run_one(scenario_text: str, scenario_label: str, overrides: dict, run_overri
         row.setdefault(name, math.nan)
     row["wall_time_s"] = time.perf_counter() - start
     return row
-
-
-def _results_columns(study: Study) -> list[str]:
-    return ["run"] + study.parameters + list(study.metrics) + list(FIXED_COLUMNS[1:])
-
-
-def _open_output(study: Study, output: str, restart: bool):
-    """The output directory: new, or holding this study's earlier rows (resume). Returns the
-    runs already done {index: row}."""
-    import pandas as pd
-    os.makedirs(output, exist_ok=True)
-    study_file = os.path.join(output, STUDY_JSON)
-    csv = os.path.join(output, RESULTS_CSV)
-    fingerprint = study.fingerprint()
-    done = {}
-    if os.path.exists(study_file) and not restart:
-        with open(study_file) as f:
-            earlier = json.load(f)
-        if earlier.get("fingerprint") != fingerprint:
-            _fail(output, "holds the results of another study (a different scenario, runs or "
-                          "metrics): use a new directory, or restart=True (--restart) to replace them")
-        if os.path.exists(csv):
-            table = pd.read_csv(csv, keep_default_na=False, na_values=["nan"])
-            for record in table.to_dict("records"):
-                done[int(record["run"])] = record
-    elif os.path.exists(csv) and not os.path.exists(study_file) and not restart:
-        _fail(output, f"has a {RESULTS_CSV} of no known study: use a new directory or restart")
-    definition = study.definition()
-    definition["fingerprint"] = fingerprint
-    _write_atomic(study_file, json.dumps(definition, indent=2) + "\n")
-    if restart or not done:
-        _write_atomic(csv, ",".join(_results_columns(study)) + "\n")
-    return done
-
-
-def _write_atomic(path: str, text: str):
-    tmp = path + ".partial"
-    with open(tmp, "w") as f:
-        f.write(text)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
-
-
-def _csv_field(value: Any) -> str:
-    if isinstance(value, float):
-        return repr(value) if math.isfinite(value) else "nan"
-    text = str(value)
-    if any(c in text for c in ',"\n\r'):
-        return '"' + text.replace('"', '""').replace("\n", " ").replace("\r", " ") + '"'
-    return text
 
 
 class _Progress:
@@ -423,122 +380,38 @@ class _Progress:
             sys.stderr.write("\n")
 
 
-#: [s] How long a study waits for a scheduler to answer, for its first worker, and for a
-#: LocalCluster's workers to start, before it gives up with a StudyError.
-CONNECT_TIMEOUT_S, WORKERS_TIMEOUT_S = 30.0, 120.0
-_SPAWN_MARKER = "TETHYS_SWEEP_SPAWN_MARKER"
-_GUARD_REMEDY = ("put the study under `if __name__ == \"__main__\":` (Dask's worker processes "
-                 "import the main script again, and without the guard each starts a study of its "
-                 "own), or give sweep.run a client= or scheduler=")
-
-
-def _refuse_in_worker_import():
-    """In a LocalCluster's worker process that is importing the main script again (a script
-    without the `__main__` guard): tell the parent why, through the file it named, and end this
-    process (the parent then refuses the study within seconds instead of waiting)."""
-    pid, _, marker = os.environ.get(_SPAWN_MARKER, "").partition(":")
-    if not marker or pid == str(os.getpid()):
-        return
-    try:
-        with open(marker, "w") as f:
-            f.write("a worker process imported the study's script again and reached "
-                    "sweep.run: " + _GUARD_REMEDY)
-    finally:
-        os._exit(3)
-
-
-def _check_main_importable():
-    """Refuses a study whose main script Dask's spawned workers cannot import: one read from
-    standard input (`python3 - <<EOF`), whose __file__ names no file."""
-    main = sys.modules.get("__main__")
-    path = getattr(main, "__file__", None)
-    if path is not None and not os.path.isfile(path):
-        raise StudyError(f"the script running the study is {path!r}, not a file: Dask's worker "
-                         "processes import the main script again and cannot import this one; "
-                         "save it to a file (with the `if __name__ == \"__main__\":` guard), or "
-                         "give sweep.run a client= or scheduler=")
-
-
-def _local_cluster(n: int):
-    """A LocalCluster of n worker processes, started within WORKERS_TIMEOUT_S, or a StudyError
-    (within seconds when a worker re-imports a script without the `__main__` guard)."""
-    import logging
-    import tempfile
-    import threading
-    from distributed import LocalCluster
-    _check_main_importable()
-    fd, marker = tempfile.mkstemp(prefix="tethys-sweep-")
-    os.close(fd)
-    os.environ[_SPAWN_MARKER] = f"{os.getpid()}:{marker}"  # (the workers inherit it)
-    made: dict = {}
-
-    def start():  # (in a daemon thread: a start that never ends must not hold the exit)
-        try:
-            made["cluster"] = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                           dashboard_address=None, silence_logs=logging.ERROR)
-        except BaseException as e:  # (re-raised in the caller's thread)
-            made["error"] = e
-
-    starter = threading.Thread(target=start, name="tethys-sweep-cluster", daemon=True)
-    try:
-        starter.start()
-        deadline = time.monotonic() + WORKERS_TIMEOUT_S
-        while starter.is_alive():
-            starter.join(0.2)
-            with open(marker) as f:
-                reason = f.read()
-            if reason:
-                raise StudyError(reason)
-            if time.monotonic() > deadline:
-                raise StudyError(f"the LocalCluster's {n} worker process(es) did not start in "
-                                 f"{WORKERS_TIMEOUT_S:.0f} s")
-        if "error" in made:
-            raise made["error"]
-        return made["cluster"]
-    finally:
-        del os.environ[_SPAWN_MARKER]
-        os.unlink(marker)
-
-
-def _client(client, scheduler: Optional[str], workers: Optional[int]):
-    """The Dask client to use and whether this call owns it (and its cluster)."""
-    from distributed import Client
-    if client is not None:
-        return client, None
-    if scheduler is not None:
-        try:
-            connected = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
-        except (OSError, TimeoutError) as e:
-            raise StudyError(f"the scheduler {scheduler!r} did not answer in "
-                             f"{CONNECT_TIMEOUT_S:.0f} s ({e})") from None
-        try:
-            connected.wait_for_workers(1, timeout=WORKERS_TIMEOUT_S)
-        except TimeoutError:
-            connected.close()
-            raise StudyError(f"no worker joined the scheduler {scheduler!r} in "
-                             f"{WORKERS_TIMEOUT_S:.0f} s") from None
-        return connected, None
-    cluster = _local_cluster(workers or os.cpu_count() or 1)
-    return Client(cluster), cluster
+def _limit(value, where: str) -> Optional[float]:
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or \
+            not 0 < value < math.inf:
+        _fail(where, "a wall-clock time in seconds, more than 0")
+    return float(value)
 
 
 def run(study: Union[Study, Mapping[str, Any], str], output: Optional[str] = None, *,
         client=None, scheduler: Optional[str] = None, workers: Optional[int] = None,
-        progress: Optional[bool] = None, restart: bool = False):
+        progress: Optional[bool] = None, restart: bool = False,
+        run_time_limit_s: Optional[float] = None, time_limit_s: Optional[float] = None):
     """Runs a study (a Study, a dict, or a study file's path) and returns its table (pandas,
-    one row per run, sorted by run; ``table.attrs["runs_executed"]`` says how many ran now).
+    one row per run, sorted by run; ``table.attrs["runs_executed"]`` says how many ran now and
+    ``table.attrs["runs_not_done"]`` how many the study's time limit left for a resume).
 
     output: the directory of results.csv, results.nc and study.json (and runs/ with
-        timeseries); a directory holding this study's earlier rows resumes it (finished runs
-        are not redone). None: nothing written (timeseries must then be false).
+        timeseries), held by its lock while the study runs (another driver into it is
+        refused); a directory holding this study's earlier rows resumes it (finished runs are
+        not redone; a row cut short, by a full disk or a kill, is dropped and its run done
+        again). None: nothing written (timeseries must then be false).
     client / scheduler / workers: an existing dask.distributed Client; or a scheduler's
         address ("tcp://host:8786"); or the size of the LocalCluster started (default: the
         machine's cores, one thread each).
     progress: a progress bar on stderr (default: when stderr is a terminal).
     restart: replace the results in output instead of resuming.
+    run_time_limit_s, time_limit_s: wall-clock limits [s] of each run (past it the run stops,
+        a row with that error) and of the whole study (past it the runs not finished are
+        cancelled and left for a resume); they replace the study's own keys of those names.
     """
-    import pandas as pd
-    _refuse_in_worker_import()
+    _sweep_cluster.refuse_in_worker_import()
     if not isinstance(study, Study):
         if isinstance(study, str):
             study = load_study(study)
@@ -549,15 +422,39 @@ def run(study: Union[Study, Mapping[str, Any], str], output: Optional[str] = Non
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
                                 or not 1 <= workers <= 1024):
         raise ValueError("workers: a whole number in [1, 1024]")
-    done = _open_output(study, output, restart) if output is not None else {}
+    per_run = _limit(run_time_limit_s, "run_time_limit_s") or study.run_time_limit_s
+    whole = _limit(time_limit_s, "time_limit_s") or study.time_limit_s
+    if output is None:
+        return _run_rows(study, None, {}, client, scheduler, workers, progress, per_run, whole)
+    output = os.fspath(output)
+    _sweep_files.check_folder(output)
+    try:
+        with _output_files.folder_lock(output):
+            done, dropped = _sweep_files.open_output(study, output, restart)
+            if dropped:
+                print(f"tethys.sweep: {output}/{RESULTS_CSV}: {dropped} line(s) cut short or not "
+                      "this study's were dropped; their runs are done again", file=sys.stderr)
+            return _run_rows(study, output, done, client, scheduler, workers, progress, per_run,
+                             whole)
+    except _output_files.OutputBusy as e:
+        raise StudyError(e.strerror) from None
+
+
+def _run_rows(study: Study, output: Optional[str], done: dict, client, scheduler, workers,
+              progress, run_time_limit_s, time_limit_s):
+    """The runs not in done, on Dask, each row appended to output's results.csv as it comes;
+    the table of all of them (written, sorted, to results.csv and results.nc)."""
+    import pandas as pd
     todo = [i for i in range(len(study.runs)) if i not in done]
     rows = dict(done)
     show = sys.stderr.isatty() if progress is None else progress
     bar = _Progress(len(study.runs), len(done), show)
     failed = sum(1 for r in done.values() if r["status"] != "completed")
+    not_done = 0
     if todo:
-        from distributed import as_completed
-        dask_client, cluster = _client(client, scheduler, workers)
+        from distributed import wait
+        dask_client, cluster = _sweep_cluster.client_for(client, scheduler, workers)
+        deadline = None if time_limit_s is None else time.monotonic() + time_limit_s
         try:
             fingerprint = study.fingerprint()
             futures = {}
@@ -566,81 +463,79 @@ def run(study: Union[Study, Mapping[str, Any], str], output: Optional[str] = Non
                            else None)
                 f = dask_client.submit(run_one, study.scenario_text, study.scenario_path,
                                        study.overrides, study.runs[i], study.metrics, run_dir,
-                                       study.callbacks, key=f"tethys-{fingerprint}-{i}",
-                                       pure=False, retries=2)
+                                       study.callbacks, run_time_limit_s,
+                                       key=f"tethys-{fingerprint}-{i}", pure=False, retries=2)
                 futures[f] = i
-            csv = open(os.path.join(output, RESULTS_CSV), "a") if output is not None else None
+            results = _sweep_files.append_rows(output) if output is not None else None
             try:
-                for f in as_completed(futures):
-                    i = futures[f]
-                    row = dict(f.result(), run=i, **study.runs[i])
-                    rows[i] = row
-                    if csv is not None:
-                        csv.write(",".join(_csv_field(row[c]) for c in _results_columns(study))
-                                  + "\n")
-                        csv.flush()
-                        os.fsync(csv.fileno())
-                    bar.count += 1
-                    failed += row["status"] != "completed"
-                    bar.update(failed)
+                pending = set(futures)
+                while pending:
+                    remaining = None if deadline is None else deadline - time.monotonic()
+                    try:
+                        if remaining is not None and remaining <= 0:
+                            raise TimeoutError
+                        finished, pending = wait(pending, timeout=remaining,
+                                                 return_when="FIRST_COMPLETED")
+                    except TimeoutError:  # (the study's limit: the rest is left for a resume)
+                        not_done = len(pending)
+                        dask_client.cancel(list(pending))
+                        break
+                    for f in finished:
+                        i = futures[f]
+                        row = dict(f.result(), run=i, **study.runs[i])
+                        rows[i] = row
+                        if results is not None:
+                            _sweep_files.append_row(results, row, study)
+                        bar.count += 1
+                        failed += row["status"] != "completed"
+                        bar.update(failed)
             finally:
-                if csv is not None:
-                    csv.close()
+                if results is not None:
+                    results.close()
         finally:
             bar.close()
             if cluster is not None:
                 dask_client.close()
                 cluster.close()
-    table = pd.DataFrame([rows[i] for i in sorted(rows)], columns=_results_columns(study))
+    table = pd.DataFrame([rows[i] for i in sorted(rows)], columns=_sweep_files.results_columns(study))
     table["error"] = table["error"].fillna("").astype(str)
     if output is not None:
-        _write_table(study, table, output)
-    table.attrs["runs_executed"] = len(todo)
+        _sweep_files.write_table(study, table, output)
+    table.attrs["runs_executed"] = len(rows) - len(done)
+    table.attrs["runs_not_done"] = not_done
     return table
 
 
-def _write_table(study: Study, table, output: str):
-    import xarray as xr
-    csv = os.path.join(output, RESULTS_CSV)
-    text = ",".join(table.columns) + "\n" + "".join(
-        ",".join(_csv_field(v) for v in row) + "\n" for row in
-        table.astype(object).itertuples(index=False))
-    _write_atomic(csv, text)
-    frame = table.set_index("run")
-    for name in frame.columns:  # (text for NetCDF: strings, and values that are lists)
-        if frame[name].dtype == object:
-            frame[name] = [v if isinstance(v, str) else json.dumps(v) for v in frame[name]]
-    ds = xr.Dataset.from_dataframe(frame)
-    for name, m in study.metrics.items():
-        if isinstance(m, dict):
-            ds[name].attrs["units"] = study.units.get(m["column"], "")
-            ds[name].attrs["long_name"] = f"{m['reduce']} of {m['column']}"
-        else:
-            ds[name].attrs["long_name"] = f"python:{getattr(m, '__name__', 'function')}"
-    for p in study.parameters:
-        ds[p].attrs["long_name"] = f"override {p}"
-    ds.attrs["study"] = json.dumps(study.definition())
-    ds.attrs["title"] = f"tethys {study.kind} study of {study.scenario_path}"
-    tmp = os.path.join(output, RESULTS_NC + ".partial")
-    ds.to_netcdf(tmp)
-    os.replace(tmp, os.path.join(output, RESULTS_NC))
+#: [bytes] The largest study file read: as a scenario file is bounded.
+STUDY_FILE_LIMIT = 1 << 20
 
 
 def load_study(path: str) -> Study:
     """A study file (YAML, the keys of the module's documentation); paths in it are relative to
-    its directory."""
+    its directory. At most STUDY_FILE_LIMIT bytes, a regular file, and no YAML aliases (an alias
+    bomb, a few lines that expand to gigabytes, is refused before it is built)."""
     import yaml
     try:
-        with open(path) as f:
-            definition = yaml.safe_load(f)
+        text = _output_files.read_regular(path, STUDY_FILE_LIMIT).decode("utf-8")
     except OSError as e:
         _fail(path, f"cannot read the study: {e.strerror}")
+    except (ValueError, UnicodeDecodeError) as e:
+        _fail(path, f"cannot read the study: {e}")
+    try:
+        for event in yaml.parse(text, Loader=yaml.SafeLoader):
+            if isinstance(event, yaml.AliasEvent):
+                mark = event.start_mark
+                _fail(f"{path}:{mark.line + 1}:{mark.column + 1}",
+                      "a YAML alias (*name): a study is written out, without aliases")
+        definition = yaml.safe_load(text)
     except yaml.YAMLError as e:
         _fail(path, f"YAML syntax error: {e}")
     return Study(definition, base_dir=os.path.dirname(os.path.abspath(path)), label=path)
 
 
 def main(argv=None) -> int:
+    """Exit codes: 0 done; 2 the study refused (nothing run); 3 the study's time limit left runs
+    for a resume; 4 the results could not be written (a full disk)."""
     parser = argparse.ArgumentParser(
         prog="python3 -m tethys.sweep",
         description="Runs a tethys study (a grid or a Monte Carlo over overrides) on Dask.")
@@ -652,18 +547,32 @@ def main(argv=None) -> int:
     parser.add_argument("--workers", type=int, help="LocalCluster workers (default: the cores)")
     parser.add_argument("--restart", action="store_true", help="replace earlier results")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--run-time-limit", type=float, metavar="S",
+                        help="each run's wall-clock limit in seconds (the study's "
+                             "run_time_limit_s)")
+    parser.add_argument("--time-limit", type=float, metavar="S",
+                        help="the whole study's wall-clock limit in seconds (time_limit_s)")
     args = parser.parse_args(argv)
     try:
         study = load_study(args.study)
         table = run(study, args.output, scheduler=args.scheduler, workers=args.workers,
-                    progress=None if not args.quiet else False, restart=args.restart)
-    except (StudyError, tethys.ScenarioError, ValueError) as e:
+                    progress=None if not args.quiet else False, restart=args.restart,
+                    run_time_limit_s=args.run_time_limit, time_limit_s=args.time_limit)
+    except (StudyError, tethys.ScenarioError, ValueError, TypeError) as e:
         print(f"tethys.sweep: {e}", file=sys.stderr)
         return 2
+    except OSError as e:  # (tethys.WriteError among them: a full disk, a removed folder)
+        print(f"tethys.sweep: the results could not be written: {e} (the rows written before "
+              "are whole: run the same command again to resume)", file=sys.stderr)
+        return 4
     failed = int((table["status"] != "completed").sum())
     print(f"tethys.sweep: {len(table)} runs ({table.attrs['runs_executed']} now), {failed} not "
           f"completed; {os.path.join(args.output, RESULTS_CSV)}, "
           f"{os.path.join(args.output, RESULTS_NC)}")
+    if table.attrs["runs_not_done"]:
+        print(f"tethys.sweep: the study's time limit passed with {table.attrs['runs_not_done']} "
+              "runs not done: run the same command again to resume", file=sys.stderr)
+        return 3
     return 0
 
 
