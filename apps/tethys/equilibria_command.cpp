@@ -42,7 +42,14 @@ int equilibriaCommand(const std::string& scenario_path, const std::string& out_d
   const Model& model = p.model;
   std::vector<VecX> all = {p.y0};
   for (VecX& s : randomStarts(model, 0.0, p.y0, starts, seed)) all.push_back(std::move(s));
-  const EquilibriumSearch search = findEquilibria(model, 0.0, all);
+  EquilibriumOptions options;  // (SIGINT and SIGTERM end the search between starts)
+  options.keep_going = [] { return stopSignal() == 0; };
+  installStopHandlers();
+  const EquilibriumSearch search = findEquilibria(model, 0.0, all, options);
+  if (search.stopped) {
+    std::cerr << "tethys equilibria: interrupted (nothing written)\n";
+    return 128 + stopSignal();
+  }
   std::printf("scenario %s: %s, relative equilibria in the local orbital frame (theory.md 12.4)\n",
               model.name.c_str(), scenario_path.c_str());
   const int tried = static_cast<int>(all.size()) + search.recombined_starts;

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "tethys/modes.hpp"
 #include "tethys/scenario.hpp"
 #include "tethys/version.hpp"
 
@@ -101,6 +102,9 @@ int main(int argc, char** argv) {
     if (*equilibria) return app::equilibriaCommand(scenario, out_dir, sets, starts, seed);
   } catch (const ScenarioError& e) {
     std::cerr << "tethys: " << e.what() << "\n";
+    return app::kExitBadInput;
+  } catch (const AnalysisLimitError& e) {
+    std::cerr << "tethys: " << e.what() << " (nothing written)\n";
     return app::kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "tethys: internal error: " << e.what() << "\n";

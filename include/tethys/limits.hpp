@@ -9,6 +9,11 @@ inline constexpr int kMaxLinks = 10001;  // links in a chain (the benchmarks go 
 /// Modes per direction: the shape families stay well-conditioned up to here
 /// (docs/validation.md, mode convergence); the quartic strain tensor has n^4 entries.
 inline constexpr int kMaxModes = 10;
+/// The largest dense analysis (tethys modes, tethys equilibria, initial: equilibrium): the
+/// linearization's size 2 nq + na (configuration, rates and actuator states relative to the
+/// orbital frame). Its matrices hold this squared and its eigen-solve costs this cubed; a longer
+/// chain is refused up front (a 2001-link chain's modes ran out of memory after 69 s).
+inline constexpr int kMaxDenseDimension = 2000;
 inline constexpr long kMaxOutputRows = 10'000'000;  // duration / output interval
 /// [bytes] the geometry file (docs/scenario.md, "Geometry"): records x record size
 inline constexpr long kMaxGeometryBytes = 4L << 30;

@@ -8,6 +8,8 @@
 #pragma once
 
 #include <complex>
+#include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -79,6 +81,14 @@ struct EquilibriumOptions {
   double tolerance = 1e-9;
   /// findEquilibria: after the starts, recombine the links' configurations (T 55a).
   bool recombine = true;
+  /// findEquilibria: asked before each start; false stops the search (Ctrl-C). Optional.
+  std::function<bool()> keep_going;
+};
+
+/// A dense analysis larger than limits::kMaxDenseDimension, refused before any work.
+class AnalysisLimitError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
 };
 
 /// The result of Newton's iteration from one start (T 53-T 55).
@@ -112,8 +122,9 @@ struct DistinctEquilibrium {
 };
 struct EquilibriumSearch {
   std::vector<DistinctEquilibrium> distinct;  // in the order first found
-  int not_converged = 0;                      // starts that did not converge
-  Equilibrium best_failure;                   // the one of them with the smallest residual
+  bool stopped = false;       // options.keep_going said stop: what was found before it
+  int not_converged = 0;      // starts that did not converge
+  Equilibrium best_failure;   // the one of them with the smallest residual
   int recombined_starts = 0;  // starts made by recombining links' configurations (T 55a)
   int taut() const;           // how many of the distinct equilibria are taut
 };

@@ -192,10 +192,16 @@ py::dict equilibria(CompiledModel& m, double t, const py::handle& y, int starts,
   std::vector<VecX> all = {y0};
   for (VecX& s : randomStarts(m.model, t, y0, starts, seed)) all.push_back(std::move(s));
   EquilibriumSearch search;
+  EquilibriumOptions options;  // (Ctrl-C between starts: KeyboardInterrupt)
+  options.keep_going = [] {
+    const py::gil_scoped_acquire gil;
+    return PyErr_CheckSignals() == 0;
+  };
   {
     const py::gil_scoped_release release;
-    search = findEquilibria(m.model, t, all);
+    search = findEquilibria(m.model, t, all, options);
   }
+  if (search.stopped) throw py::error_already_set();
   // The document equilibria.json holds (one serialization), with each equilibrium's state.
   py::dict out = py::module_::import("json").attr("loads")(
       equilibriaJson(m.model, t, search, m.scenario.source, static_cast<int>(all.size()), seed));

@@ -241,7 +241,8 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
     cb.step = [&](double) {
       if (state.failed()) return false;
       const auto now = std::chrono::steady_clock::now();
-      if (time_limit_s > 0.0 && std::chrono::duration<double>(now - started).count() > time_limit_s) {
+      if (time_limit_s > 0.0 &&
+          std::chrono::duration<double>(now - started).count() > time_limit_s) {
         timed_out = true;
         return false;
       }

@@ -180,3 +180,52 @@ def test_commands_and_loads_that_would_be_dropped_are_refused():
     # (what the links do have is taken)
     assert tethys.simulate(controlled, control=lambda t, links: {
         "tether": {"reel_rate_m_s": -0.5}}).ok
+
+
+def test_overrides_are_bounded_as_a_scenario_file_is():
+    """The review's 100 MB description by override was accepted, and a list shared nine levels
+    deep (387 million values once expanded) ran into a MemoryError after 98 s."""
+    import time
+    with pytest.raises(tethys.ScenarioError, match="at most 1048576 bytes together"):
+        tethys.load(STATIONKEEPING, overrides={"description": "x" * (2 << 20)})
+    bomb = ["x"] * 9
+    for _ in range(9):
+        bomb = [bomb] * 9
+    start = time.monotonic()
+    with pytest.raises(ValueError, match="more than 1000000 values"):
+        tethys.load(STATIONKEEPING, overrides={"description": bomb})
+    assert time.monotonic() - start < 10.0
+
+
+def test_dense_analyses_past_their_limit_are_refused_up_front(tmp_path, tethys_cli):
+    """A 401-link chain (a dense problem of size 3206): modes, equilibria and initial:
+    equilibrium refused at once (the review's 2001-link modes ran out of memory after 69 s)."""
+    import time
+    sys.path.insert(0, str(SOURCE_DIR / "tests" / "support"))
+    from chain_scenario import chain_yaml
+    path = tmp_path / "chain401.yaml"
+    path.write_text(chain_yaml(401, 100.0, 10.0))
+    start = time.monotonic()
+    for args, says in ((["modes", str(path)], "the linearization of this system is a dense"),
+                       (["equilibria", str(path), "--starts", "1"], "the equilibrium of this"),
+                       (["check", str(path), "--set", "initial=equilibrium"], "'initial'")):
+        r = subprocess.run([tethys_cli, *args], capture_output=True, text=True, timeout=60)
+        assert r.returncode == 2 and says in r.stderr and "at most 2000" in r.stderr, r.stderr
+    model = tethys.load(str(path)).compile()
+    with pytest.raises(ValueError, match="dense problem of size 3206"):
+        model.modes()
+    with pytest.raises(ValueError, match="dense problem of size 3206"):
+        model.equilibria(starts=1)
+    assert time.monotonic() - start < 30.0
+
+
+def test_an_equilibrium_search_ends_at_a_signal(tethys_cli):
+    """SIGINT between starts: exit 130 and nothing written (100000 starts would take minutes)."""
+    import signal
+    import time
+    run = subprocess.Popen([tethys_cli, "equilibria", STATIONKEEPING, "--starts", "100000"],
+                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    time.sleep(1.5)
+    run.send_signal(signal.SIGINT)
+    _, err = run.communicate(timeout=30)
+    assert run.returncode == 130 and "interrupted" in err, err

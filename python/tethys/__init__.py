@@ -44,10 +44,15 @@ OverridesLike = Optional[Mapping[str, Any]]
 PathLike = Union[str, "os.PathLike[str]"]
 
 
+#: The most values (numbers, strings, lists, mappings) a scenario's data or an override holds:
+#: data that shares its lists (an alias bomb built in Python) is refused before it is expanded.
+MAX_VALUES = 1_000_000
+
+
 def _value_text(what: str, value: Any) -> str:
     """A value (an override's, or a whole scenario's) as the YAML (JSON) text the scenario reader
     takes; ``what`` names it in errors."""
-    return json.dumps(_plain(value, what), allow_nan=False)
+    return json.dumps(_plain(value, what, budget=[MAX_VALUES]), allow_nan=False)
 
 
 def _override_strings(overrides: OverridesLike) -> list[str]:
@@ -154,19 +159,29 @@ def _utc_text(when: Union[datetime.date, datetime.datetime]) -> str:
     return when.strftime("%Y-%m-%dT%H:%M:%S") + fraction + "Z"
 
 
-def _plain(value: Any, what: str = "value", path: str = "") -> Any:
+def _plain(value: Any, what: str = "value", path: str = "", budget: Optional[list] = None) -> Any:
     """A spec or a value as plain JSON data: numpy scalars and arrays as Python numbers and lists,
     dates and datetimes (PyYAML's reading of an unquoted epoch) as ISO 8601 UTC text. Anything
-    else is refused, naming ``what`` and the path inside it."""
+    else is refused, naming ``what`` and the path inside it, and so is data of more than
+    budget[0] values."""
     where = f"{what}" + (f" at {path!r}" if path else "")
+    if budget is None:
+        budget = [MAX_VALUES]
+    budget[0] -= 1
+    if budget[0] < 0:
+        raise ValueError(f"{what}: more than {MAX_VALUES} values (a scenario has at most a "
+                         "megabyte of text)")
     if isinstance(value, Mapping):
         if not all(isinstance(k, str) for k in value):
             raise ValueError(f"{where}: keys are strings, got {list(value)!r}")
-        return {k: _plain(v, what, f"{path}.{k}" if path else k) for k, v in value.items()}
+        return {k: _plain(v, what, f"{path}.{k}" if path else k, budget)
+                for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_plain(v, what, f"{path}[{i}]") for i, v in enumerate(value)]
+        return [_plain(v, what, f"{path}[{i}]", budget) for i, v in enumerate(value)]
     if isinstance(value, np.ndarray):
-        return _plain(value.tolist(), what, path)
+        if value.size > MAX_VALUES:
+            raise ValueError(f"{where}: more than {MAX_VALUES} values")
+        return _plain(value.tolist(), what, path, budget)
     if isinstance(value, np.generic):
         value = value.item()
     if isinstance(value, (datetime.date, datetime.datetime)):

@@ -49,6 +49,16 @@ LoadedScenario parseScenario(const std::string& text, const std::string& source,
   if (text.size() > static_cast<size_t>(kMaxScenarioBytes))
     throw ScenarioError(source, "",
                         "a scenario has at most " + std::to_string(kMaxScenarioBytes) + " bytes");
+  // The overrides are bounded as the file is: their text together at most kMaxScenarioBytes
+  // (a 100 MB description by --set was accepted).
+  size_t override_bytes = 0;
+  for (const std::string& o : overrides) {
+    override_bytes += o.size();
+    if (override_bytes > static_cast<size_t>(kMaxScenarioBytes))
+      throw ScenarioError("--set " + o.substr(0, o.find('=')) + "=...", "",
+                          "the --set values have at most " + std::to_string(kMaxScenarioBytes) +
+                              " bytes together, as a scenario file");
+  }
   if (const int line = secondDocumentLine(text); line > 0)
     throw ScenarioError(source + ":" + std::to_string(line) + ":1", "",
                         "a scenario file holds one YAML document; this starts a second one");

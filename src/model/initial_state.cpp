@@ -101,7 +101,12 @@ void solveRelativeEquilibrium(const Model& model, VecX& y) {
     all = all && lm.initial.equilibrium;
   }
   if (!any) return;
-  const Equilibrium e = findEquilibrium(model, 0.0, y, options);
+  Equilibrium e;
+  try {
+    e = findEquilibrium(model, 0.0, y, options);
+  } catch (const AnalysisLimitError& limit) {  // (located: the key that asked for it)
+    throw SpecError("initial", limit.what());
+  }
   if (!e.converged) {
     std::string key = "initial";
     if (!all)

@@ -79,6 +79,7 @@ Linearization linearize(const Model& model, double t, const VecX& y) {
   computePositions(model, ws, t, y.data());  // (the reference orbit at t)
   const OrbitalFrame F = orbitalFrameAt(ws.orbit_state);
   const RelativeLayout rl = relativeLayout(model, y, model.orbit.meanMotion());
+  requireDenseSize(rl, "the linearization");
   const int nz = 2 * rl.nq + rl.na;
   Linearization lin;
   lin.t = t;

@@ -131,6 +131,8 @@ void check(const Model& model, const VecX& y, const EquilibriumOptions& options)
     throw std::invalid_argument("equilibrium: solve_links needs one entry per link");
   if (!(options.tolerance > 0.0) || options.max_iterations < 1)
     throw std::invalid_argument("equilibrium: the tolerance must be > 0 and iterations >= 1");
+  detail::requireDenseSize(detail::relativeLayout(model, y, model.orbit.meanMotion()),
+                           "the equilibrium");
 }
 
 // The neutral directions at y: an orthonormal basis (in the scaled unknowns) of the directions
@@ -370,13 +372,22 @@ EquilibriumSearch findEquilibria(const Model& model, double t, const std::vector
   const auto add = [&](const VecX& start) {
     addEquilibrium(model, t, start, options, s, neutral, at);
   };
-  for (const VecX& start : starts) add(start);
+  const auto go_on = [&] { return !options.keep_going || options.keep_going(); };
+  for (const VecX& start : starts)
+    if (!(s.stopped = !go_on()))
+      add(start);
+    else
+      return s;
   if (!options.recombine) return s;
   detail::Recombination recombination(model, t, options.solve_links);
   for (std::vector<VecX> more = recombination.starts(s); !more.empty();
        more = recombination.starts(s)) {
     s.recombined_starts += static_cast<int>(more.size());
-    for (const VecX& start : more) add(start);
+    for (const VecX& start : more)
+      if (!(s.stopped = !go_on()))
+        add(start);
+      else
+        return s;
   }
   return s;
 }

@@ -7,6 +7,8 @@
 #include <stdexcept>
 
 #include "tethys/dynamics.hpp"
+#include "tethys/limits.hpp"
+#include "tethys/modes.hpp"
 #include "tethys/orbit.hpp"
 
 namespace tethys::detail {
@@ -47,6 +49,15 @@ OrbitalFrame orbitalFrameAt(const OrbitState& o) {
   f.w = h / r2;
   f.w_dot = -2.0 * o.r.dot(o.v) / (r2 * r2) * h;
   return f;
+}
+
+void requireDenseSize(const RelativeLayout& rl, const char* what) {
+  const int nz = 2 * rl.nq + rl.na;
+  if (nz > limits::kMaxDenseDimension)
+    throw AnalysisLimitError(std::string(what) + " of this system is a dense problem of size " +
+                             std::to_string(nz) + " (2 nq + na); at most " +
+                             std::to_string(limits::kMaxDenseDimension) +
+                             " (docs/scenario.md, \"Limits\")");
 }
 
 RelativeLayout relativeLayout(const Model& model, const VecX& y, double n) {

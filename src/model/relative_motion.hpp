@@ -44,6 +44,9 @@ struct RelativeLayout {
 /// The layout at the state y (a mode's size is the larger of its coordinate in y and 1e-3 l);
 /// n [rad/s] scales the rates.
 RelativeLayout relativeLayout(const Model& model, const VecX& y, double n);
+/// Refuses (AnalysisLimitError, naming `what`) a dense analysis of rl larger than
+/// limits::kMaxDenseDimension.
+void requireDenseSize(const RelativeLayout& rl, const char* what);
 
 /// The state at relative coordinates z about the point y0 (T 50).
 VecX stateAt(const Model& model, const RelativeLayout& rl, const OrbitalFrame& F, const VecX& y0,
