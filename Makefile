@@ -11,9 +11,11 @@
 #                  implicit (docs/performance/stiff.md), the environment's paired ratios, and the
 #                  Python package's overhead and sweep throughput (bench/python_bench.py); about
 #                  20 min
-#   make fuzz      the libFuzzer target over the scenario reader, --set, compile and one state
-#                  derivative (clang, ASan/UBSan, build-fuzz/) for FUZZ_SECONDS; findings go to
-#                  fuzz/crashes/, which make test replays
+#   make fuzz      the libFuzzer target over the scenario reader, --set, compile, the initial
+#                  state, one state derivative and a few integrator steps (clang, ASan/UBSan,
+#                  build-fuzz/) for FUZZ_SECONDS, in fork mode on JOBS processes (a finding is
+#                  kept and the campaign goes on); findings go to fuzz/crashes/, which make test
+#                  replays; the corpus grows in build-fuzz/corpus, kept between campaigns
 JOBS ?= 2
 BENCH_REPS ?= 30
 SCENARIO ?= scenarios/stss-3body-stationkeeping.yaml
@@ -72,7 +74,8 @@ fuzz:
 	cmake --build build-fuzz -j$(JOBS) --target scenario_fuzzer
 	mkdir -p build-fuzz/corpus fuzz/crashes
 	./build-fuzz/fuzz/scenario_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=8192 -timeout=20 \
-	  -rss_limit_mb=4096 -artifact_prefix=fuzz/crashes/ build-fuzz/corpus fuzz/corpus scenarios
+	  -rss_limit_mb=4096 -fork=$(JOBS) -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 \
+	  -artifact_prefix=fuzz/crashes/ build-fuzz/corpus fuzz/corpus scenarios
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')

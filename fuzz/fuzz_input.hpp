@@ -1,5 +1,6 @@
 // One fuzz input through everything a user's text reaches: the scenario reader, `--set`
-// overrides, compile, the initial state and one state derivative. Shared by the libFuzzer target
+// overrides, compile, the initial state (`initial: equilibrium` among them), one state
+// derivative and a few integrator steps with their output rows. Shared by the libFuzzer target
 // (scenario_fuzzer.cpp, `make fuzz`) and the unit test that replays the corpus and every crash
 // found (tests/unit/fuzz_replay_test.cpp, `make test`).
 //
@@ -14,7 +15,7 @@
 namespace tethys::fuzz {
 
 enum class Outcome {
-  kAccepted,   // read, compiled, evaluated
+  kAccepted,   // read, compiled, evaluated, integrated a few steps
   kRefused,    // refused with a located ScenarioError (exit 2 in the program)
   kUnexpected  // any other exception: the program would exit 1 without a location (a bug)
 };
