@@ -134,3 +134,24 @@ def test_what_cannot_be_a_study_is_refused_with_exit_2(tmp_path, case):
     assert says in r.stderr, r.stderr
     if case not in ("output_a_file", "output_under_a_file"):
         assert not os.path.exists(out)
+
+
+def test_symlinks_in_a_study_s_folder_are_replaced_not_written_through(tmp_path):
+    """The review overwrote a file through study.json.partial planted as a symlink."""
+    out, victims = tmp_path / "out", tmp_path / "victims"
+    out.mkdir()
+    victims.mkdir()
+    names = ["study.json", "study.json.partial", "results.csv", "results.csv.partial",
+             "results.nc", "results.nc.partial"]
+    for name in names:
+        (victims / name).write_text("precious")
+        (out / name).symlink_to(victims / name)
+    # (study.json, a link to what is not a study, is refused for a resume; replaced on restart)
+    with pytest.raises(sweep.StudyError, match="is not a study's"):
+        sweep.run(grid_study(), out, workers=1, progress=False)
+    table = sweep.run(grid_study(), out, workers=1, progress=False, restart=True)
+    assert len(table) == 6
+    for name in names:
+        assert (victims / name).read_text() == "precious", name
+    for name in ("study.json", "results.csv", "results.nc"):
+        assert (out / name).is_file() and not (out / name).is_symlink(), name

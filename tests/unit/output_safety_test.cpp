@@ -82,8 +82,8 @@ TEST(OutputSafety, ASecondRunIntoABusyFolderIsRefused) {
 TEST(OutputSafety, SymlinksInTheFolderAreReplacedNotWrittenThrough) {
   const fs::path base = freshDir("symlinks");
   const fs::path victims = base / "victims", d = base / "run", m = base / "modes",
-                 e = base / "equilibria";
-  for (const fs::path& p : {victims, d, m, e}) fs::create_directories(p);
+                 e = base / "equilibria", l = base / "sweep";
+  for (const fs::path& p : {victims, d, m, e, l}) fs::create_directories(p);
   std::vector<fs::path> targets;
   auto plant = [&](const fs::path& dir, const std::string& name) {
     const fs::path target = victims / (dir.filename().string() + "_" + name);
@@ -98,17 +98,22 @@ TEST(OutputSafety, SymlinksInTheFolderAreReplacedNotWrittenThrough) {
     plant(d, name);
   for (const char* name : {"modes.json", "modes.json.partial", "modes.png"}) plant(m, name);
   for (const char* name : {"equilibria.json", "equilibria.json.partial"}) plant(e, name);
+  for (const char* name : {"modes_vs_length.csv", "frequencies_vs_length.png"}) plant(l, name);
   const std::string set = "simulation.duration_s=60";
   EXPECT_EQ(run({"run", kStation, "-o", d.string(), "--quiet", "--set", set}).code, 0);
   EXPECT_EQ(run({"view", d.string()}).code, 0);
   EXPECT_EQ(run({"plot", d.string()}).code, 0);
   EXPECT_EQ(run({"modes", kStation, "-o", m.string()}).code, 0);
   EXPECT_EQ(run({"equilibria", kStation, "-o", e.string(), "--starts", "2"}).code, 0);
+  EXPECT_EQ(
+      run({"modes", kStation, "-o", l.string(), "--length-sweep", "tether:1000:20000:3"}).code, 0);
   for (const fs::path& t : targets) EXPECT_EQ(fileText(t), "precious") << t;
   for (const char* name : {"timeseries.csv", "summary.json", "view.html", "attitude.png"})
     EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(d / name))) << name;
   EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(m / "modes.json")));
   EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(e / "equilibria.json")));
+  for (const char* name : {"modes_vs_length.csv", "frequencies_vs_length.png"})
+    EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(l / name))) << name;
 }
 
 // The lock file itself planted as a symlink (or a FIFO): refused with the reason, the target
