@@ -155,6 +155,15 @@ if(TETHYS_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+# What `make run` needs, without the tests: the program (with the viewer) and the Python package.
+add_custom_target(programs)
+if(TETHYS_BUILD_APP)
+  add_dependencies(programs tethys_app)
+endif()
+if(TETHYS_BUILD_PYTHON)
+  add_dependencies(programs tethys_python)
+endif()
+
 if(TETHYS_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -1,9 +1,10 @@
 # tethys: the two commands of the README, and the longer jobs.
-#   make run       install what is missing, build (Release, build/), run the default scenario,
-#                  write out/stss-3body-stationkeeping/ with the time series, summary and figures
+#   make run       install what is missing, build the program and the Python package (Release,
+#                  build/; not the tests), run the default scenario, write
+#                  out/stss-3body-stationkeeping/ with the time series, summary and figures
 #   make test      build and run every test (ctest: the viewer's in headless chromium among them),
 #                  the format check, and the unit tests again with -fsanitize=address,undefined
-#                  (build-asan/)
+#                  (build-asan/: the library and the unit tests alone)
 #   make validate  the long validation runs and docs/validation.md (not part of make test)
 #   make bench     Google Benchmark, Release (not part of make test): the cost table and log-log plot
 #                  (docs/performance/cost_vs_links.*), then every scenario end to end
@@ -23,13 +24,19 @@ OUT ?= out/stss-3body-stationkeeping
 CMAKE_FLAGS ?=
 FUZZ_SECONDS ?= 300
 
-.PHONY: run test deps deps-test build build-asan validate bench fuzz clean format
+.PHONY: run test deps deps-test configure build build-all build-asan validate bench fuzz clean format
 
 deps:
 	@bash scripts/install_deps.sh
 
-build: deps
+configure: deps
 	cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+
+# The program and the Python package (what make run needs); build-all adds the tests.
+build: configure
+	cmake --build build -j$(JOBS) --target programs
+
+build-all: configure
 	cmake --build build -j$(JOBS)
 
 run: build
@@ -38,20 +45,21 @@ run: build
 	./build/tethys view $(OUT)
 	@echo "tethys: results in $(OUT)/ (timeseries.csv, geometry.bin, summary.json, the figures *.png, view.html: open it in a browser)"
 
+# The unit tests under the sanitizers (the program and its tests run in the Release pass).
 build-asan: deps
 	cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DTETHYS_SANITIZE=address,undefined \
-	  -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" $(CMAKE_FLAGS)
+	  -DTETHYS_BUILD_APP=OFF -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" $(CMAKE_FLAGS)
 	cmake --build build-asan -j$(JOBS)
 
 deps-test:
 	@bash scripts/install_deps.sh test
 
-test: deps-test build build-asan
+test: deps-test build-all build-asan
 	ctest --test-dir build --output-on-failure -j$(JOBS)
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --test-dir build-asan --output-on-failure -j$(JOBS) -L unit
 
-validate: build
+validate: build-all
 	bash scripts/validate.sh
 
 bench: deps

@@ -104,7 +104,9 @@ if(TETHYS_BUILD_APP)
 endif()
 
 # The hot path under Eigen's malloc check: the library's sources compiled again with
-# EIGEN_RUNTIME_NO_MALLOC into the test.
+# EIGEN_RUNTIME_NO_MALLOC into the test. Not in a sanitizer build: what it checks (that the hot
+# path does not allocate) does not change there, and the Release pass runs it.
+if(NOT TETHYS_SANITIZE)
 add_executable(no_malloc_test unit/no_malloc_test.cpp support/random_chain.cpp support/paper_systems.cpp
   ${TETHYS_LIBRARY_SOURCES})
 target_include_directories(no_malloc_test PRIVATE ${PROJECT_SOURCE_DIR}/include)
@@ -116,6 +118,7 @@ target_link_libraries(no_malloc_test PRIVATE Eigen3::Eigen GTest::gtest_main SUN
   nlohmann_json::nlohmann_json)
 add_test(NAME no_malloc_test COMMAND no_malloc_test)
 set_tests_properties(no_malloc_test PROPERTIES LABELS unit)
+endif()
 
 # The installed package (find_package(tethys CONFIG)) used by a separate project, examples/embed.
 add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
