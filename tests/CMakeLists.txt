@@ -103,21 +103,14 @@ if(TETHYS_BUILD_APP)
   endforeach()
 endif()
 
-# The hot path under Eigen's malloc check: the library's sources compiled again with
-# EIGEN_RUNTIME_NO_MALLOC into the test. Not in a sanitizer build: what it checks (that the hot
-# path does not allocate) does not change there, and the Release pass runs it.
+# The hot path allocates nothing: the test replaces the C library's allocation functions (see
+# its header), which the sanitizers' runtime replaces too: not in a sanitizer build (what it
+# checks does not change there; the Release pass runs it).
 if(NOT TETHYS_SANITIZE)
-add_executable(no_malloc_test unit/no_malloc_test.cpp support/random_chain.cpp support/paper_systems.cpp
-  ${TETHYS_LIBRARY_SOURCES})
-target_include_directories(no_malloc_test PRIVATE ${PROJECT_SOURCE_DIR}/include)
-target_compile_definitions(no_malloc_test PRIVATE EIGEN_RUNTIME_NO_MALLOC TETHYS_VERSION="test")
-# eigen_assert must stay active (Release defines NDEBUG).
-target_compile_options(no_malloc_test PRIVATE -UNDEBUG)
-target_link_libraries(no_malloc_test PRIVATE Eigen3::Eigen GTest::gtest_main SUNDIALS::arkode_shared
-  SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared yaml-cpp
-  nlohmann_json::nlohmann_json)
-add_test(NAME no_malloc_test COMMAND no_malloc_test)
-set_tests_properties(no_malloc_test PROPERTIES LABELS unit)
+  add_executable(no_malloc_test unit/no_malloc_test.cpp)
+  target_link_libraries(no_malloc_test PRIVATE tethys_test_support GTest::gtest_main)
+  add_test(NAME no_malloc_test COMMAND no_malloc_test)
+  set_tests_properties(no_malloc_test PROPERTIES LABELS unit)
 endif()
 
 # The installed package (find_package(tethys CONFIG)) used by a separate project, examples/embed.

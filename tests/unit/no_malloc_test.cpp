@@ -1,9 +1,12 @@
 // The state-derivative evaluation allocates no memory once the workspace exists. This
-// executable compiles the library's sources with EIGEN_RUNTIME_NO_MALLOC (Eigen asserts on any
-// heap allocation while it is disallowed) and also counts every global operator new.
+// executable replaces the C library's allocation functions (malloc, calloc, realloc,
+// posix_memalign, aligned_alloc, memalign: every heap allocation of the process, Eigen's and
+// operator new's among them) by ones that count and then call glibc's own, and checks the count
+// over evaluations. It links the library as every other test does.
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cstdlib>
 #include <new>
 
@@ -13,29 +16,74 @@
 #include "tethys/dynamics.hpp"
 
 static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
+
+// glibc's allocator under its exported internal names (what the replacements forward to).
+extern "C" {
+void* __libc_malloc(size_t);
+void* __libc_calloc(size_t, size_t);
+void* __libc_realloc(void*, size_t);
+void* __libc_memalign(size_t, size_t);
+
+void* malloc(size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(n);
 }
-void operator delete(void* p) noexcept {
-  std::free(p);
+void* calloc(size_t count, size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(count, n);
 }
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
+void* realloc(void* p, size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(p, n);
+}
+void* memalign(size_t alignment, size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_memalign(alignment, n);
+}
+void* aligned_alloc(size_t alignment, size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_memalign(alignment, n);
+}
+int posix_memalign(void** out, size_t alignment, size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  *out = __libc_memalign(alignment, n);
+  return *out ? 0 : ENOMEM;
+}
 }
 
 namespace tethys {
 namespace {
+
+void* volatile g_escape;  // (allocations the compiler may not elide)
+
+// The count sees every way the process allocates: the test of the test.
+TEST(NoMalloc, TheCounterSeesEveryKindOfAllocation) {
+  const long before = g_allocations.load();
+  g_escape = std::malloc(24);
+  std::free(g_escape);
+  g_escape = std::calloc(3, 8);
+  g_escape = std::realloc(g_escape, 4096);
+  std::free(g_escape);
+  void* aligned = nullptr;
+  ASSERT_EQ(posix_memalign(&aligned, 64, 128), 0);
+  g_escape = aligned;
+  std::free(g_escape);
+  g_escape = std::aligned_alloc(64, 128);
+  std::free(g_escape);
+  int* boxed = new int(3);
+  g_escape = boxed;
+  delete boxed;
+  VecX big = VecX::Random(1000);  // (Eigen's aligned allocation)
+  g_escape = big.data();
+  EXPECT_GE(g_allocations.load() - before, 7);
+}
 
 // Allocations of three evaluations after a warm-up one.
 long allocationsOfEvaluations(const Model& model, Workspace& ws, const VecX& y) {
   VecX ydot(model.stateSize());
   evaluateDerivative(model, ws, 1.0, y.data(), ydot.data());  // warm up
   const long before = g_allocations.load();
-  Eigen::internal::set_is_malloc_allowed(false);
   for (int i = 0; i < 3; ++i) evaluateDerivative(model, ws, 2.0 + i, y.data(), ydot.data());
-  Eigen::internal::set_is_malloc_allowed(true);
   return g_allocations.load() - before;
 }
 
@@ -142,9 +190,7 @@ TEST(NoMalloc, NewtonMatrix) {
     };
     cycle(0.1);  // warm up
     const long before = g_allocations.load();
-    Eigen::internal::set_is_malloc_allowed(false);
     for (double gamma : {0.2, 1.0, 5.0}) cycle(gamma);
-    Eigen::internal::set_is_malloc_allowed(true);
     EXPECT_EQ(g_allocations.load() - before, 0) << "tension_only " << tension_only;
   }
 }
