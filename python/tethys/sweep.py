@@ -47,22 +47,20 @@ import os
 import re
 import sys
 import time
-from typing import Any, Callable, Mapping, Optional, Union
+from typing import Any, Mapping, Optional, Union
 
 import numpy as np
 
 import tethys
 
 from . import _output_files, _sweep_cluster, _sweep_files
+from ._sweep_cluster import StudyError  # (one class for the three modules)
 from ._sweep_files import FIXED_COLUMNS, RESULTS_CSV, RESULTS_NC
 
 __all__ = ["StudyError", "Study", "run", "grid_runs", "monte_carlo_runs", "main"]
 
 REDUCTIONS = ("max", "min", "mean", "absmax", "initial", "final", "integral", "time_nonzero")
 MAX_RUNS = 1_000_000
-
-
-from ._sweep_cluster import StudyError  # noqa: E402 (one class for both modules)
 
 
 def _fail(where: str, message: str):
