@@ -46,9 +46,11 @@ run: build
 	@echo "tethys: results in $(OUT)/ (timeseries.csv, geometry.bin, summary.json, the figures *.png, view.html: open it in a browser)"
 
 # The unit tests under the sanitizers (the program and its tests run in the Release pass).
+# -g1: line tables only, which is what the sanitizers' reports need (file:line in every frame);
+# full debug information made the heaviest unit compile 1.6x longer and its object 5.5x larger.
 build-asan: deps
 	cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DTETHYS_SANITIZE=address,undefined \
-	  -DTETHYS_BUILD_APP=OFF -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" $(CMAKE_FLAGS)
+	  -DTETHYS_BUILD_APP=OFF -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" $(CMAKE_FLAGS)
 	cmake --build build-asan -j$(JOBS)
 
 deps-test:
