@@ -80,31 +80,27 @@ set(TETHYS_LIBRARY_SOURCES
 )
 list(TRANSFORM TETHYS_LIBRARY_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
 # The library, and the command line's run bookkeeping (results files, run statistics: not part of
-# the installed library). tethys_library(SUFFIX) defines both, named tethys${SUFFIX} and
-# tethys_run_io${SUFFIX}: the Python module links a position-independent build of them
-# (python/CMakeLists.txt), the program and the tests this one (PIC costs the hot path 2-4 %,
-# measured with BM_Derivative).
-function(tethys_library suffix)
-  add_library(tethys${suffix} ${TETHYS_LIBRARY_SOURCES})
-  target_include_directories(tethys${suffix} PUBLIC
-    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-    $<INSTALL_INTERFACE:include>)
-  target_compile_options(tethys${suffix} PRIVATE -Wall -Wextra -Wno-unused-parameter)
-  target_link_libraries(tethys${suffix} PUBLIC Eigen3::Eigen
-    PRIVATE SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
-            SUNDIALS::sunmatrixdense_shared yaml-cpp nlohmann_json::nlohmann_json)
-  target_compile_definitions(tethys${suffix} PRIVATE TETHYS_VERSION="${PROJECT_VERSION}")
-  add_library(tethys_run_io${suffix} STATIC ${PROJECT_SOURCE_DIR}/src/io/results_writer.cpp
-              ${PROJECT_SOURCE_DIR}/src/io/run_summary.cpp
-              ${PROJECT_SOURCE_DIR}/src/io/equilibria_json.cpp
-              ${PROJECT_SOURCE_DIR}/src/io/geometry_file.cpp
-              ${PROJECT_SOURCE_DIR}/src/io/output_files.cpp)
-  target_include_directories(tethys_run_io${suffix} PUBLIC ${PROJECT_SOURCE_DIR}/src/io)
-  target_compile_options(tethys_run_io${suffix} PRIVATE -Wall -Wextra -Wno-unused-parameter)
-  target_link_libraries(tethys_run_io${suffix} PUBLIC tethys${suffix}
-    PRIVATE nlohmann_json::nlohmann_json)
-endfunction()
-tethys_library("")
+# the installed library), compiled once for the program, the tests and the Python module:
+# position-independent (the module is a shared object) with -fno-semantic-interposition, which
+# keeps the library's own calls direct and inlinable; paired runs of the profiling driver find
+# its hot path as fast as the executable's own code (scripts/pic_ratio.py, docs/performance.md).
+add_library(tethys ${TETHYS_LIBRARY_SOURCES})
+target_include_directories(tethys PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(tethys PUBLIC Eigen3::Eigen
+  PRIVATE SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
+          SUNDIALS::sunmatrixdense_shared yaml-cpp nlohmann_json::nlohmann_json)
+target_compile_definitions(tethys PRIVATE TETHYS_VERSION="${PROJECT_VERSION}")
+add_library(tethys_run_io STATIC src/io/results_writer.cpp src/io/run_summary.cpp
+            src/io/equilibria_json.cpp src/io/geometry_file.cpp src/io/output_files.cpp)
+target_include_directories(tethys_run_io PUBLIC ${PROJECT_SOURCE_DIR}/src/io)
+target_link_libraries(tethys_run_io PUBLIC tethys PRIVATE nlohmann_json::nlohmann_json)
+foreach(t tethys tethys_run_io)
+  set_target_properties(${t} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(${t} PRIVATE -Wall -Wextra -Wno-unused-parameter
+                                      -fno-semantic-interposition)
+endforeach()
 add_library(tethys::tethys ALIAS tethys)
 
 if(TETHYS_BUILD_APP)

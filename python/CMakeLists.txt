@@ -10,17 +10,10 @@ find_package(Python 3.9 COMPONENTS Interpreter Development.Module REQUIRED)
 find_package(pybind11 2.10 CONFIG REQUIRED)
 
 set(TETHYS_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/tethys)
-# The library once more, position-independent, for the module (the program keeps the faster
-# non-PIC build; -fno-semantic-interposition keeps the library's calls inlined).
-tethys_library(_pic)
-foreach(t tethys_pic tethys_run_io_pic)
-  set_target_properties(${t} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-  target_compile_options(${t} PRIVATE -fno-semantic-interposition)
-endforeach()
 pybind11_add_module(tethys_core MODULE src/module.cpp src/simulate_binding.cpp)
 set_target_properties(tethys_core PROPERTIES OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${TETHYS_PYTHON_DIR})
-target_link_libraries(tethys_core PRIVATE tethys_pic tethys_run_io_pic nlohmann_json::nlohmann_json)
+target_link_libraries(tethys_core PRIVATE tethys tethys_run_io nlohmann_json::nlohmann_json)
 target_compile_options(tethys_core PRIVATE -Wall -Wextra -Wno-unused-parameter)
 
 # The pure-Python modules, and the run figures' script with its file writing (one source each:
