@@ -1,5 +1,6 @@
-// Time integration with SUNDIALS ARKODE: explicit adaptive Runge-Kutta (ERKStep) by default,
-// diagonally implicit (ARKStep with a dense Newton solver) for stiff cases. Output at a fixed
+// Time integration with SUNDIALS ARKODE: explicit adaptive Runge-Kutta (ERKStep), diagonally
+// implicit (ARKStep, its Newton iteration solved at order-N cost with the chain's Newton matrix:
+// docs/theory.md 14), or `auto`, explicit until the chain is found stiff (14.5). Output at a fixed
 // interval from the integrator's dense output; the run stops at profile breakpoints and at any
 // failure, keeping everything computed up to then.
 #pragma once
@@ -45,8 +46,9 @@ SimulationResult simulate(const Model& model, const SimulationSpec& sim, const V
 
 /// Checks that stop a run (besides integrator failures), after every step: returns an empty
 /// string if the state is admissible, or the reason: a non-finite state, a tether frame close to
-/// its roll singularity (|roll| > 85 deg), or a slack tether (strain <= 0 at one of 33 points)
-/// that has no tension-only model.
+/// its roll singularity (|roll| > 85 deg), a controlled reel's length outside its range, or a
+/// slack tether (strain <= 0 at one of ModalIntegrals::numProbes() points) that has no
+/// tension-only model.
 std::string stateProblem(const Model& model, double t, const double* y);
 
 }  // namespace tethys
