@@ -113,12 +113,9 @@ bool callPython(const py::object& fn, double t, const Model& model, const Worksp
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// A command's value, refused (ValueError) for a link that has no such actuator: a command that
-// would be silently dropped.
-double commanded(bool has_actuator, const py::handle& v, const std::string& where,
-                 const char* actuator) {
+// Refuses (ValueError) a command for an actuator the link does not have: it would be dropped.
+void requireActuator(bool has_actuator, const std::string& where, const char* actuator) {
   if (!has_actuator) throw py::value_error(where + ": the link has no " + actuator + " to command");
-  return v.cast<double>();
 }
 
 LoadFunction pythonLoads(const py::object& fn, CallbackState& state) {
@@ -169,25 +166,27 @@ ControlFunction pythonControl(const py::object& fn, CallbackState& state) {
                    [&](int k, const std::string& f, const py::handle& v, const std::string& where) {
                      ActuatorCommand& c = commands[k];
                      const LinkModel& lm = model.links[k];
-                     if (f == "reel_rate_m_s")
-                       c.reel_rate = commanded(lm.isTether() && lm.tether.rateControlled(), v,
-                                               where, "reel under rate control");
-                     else if (f == "reel_force_n")
-                       c.reel_force = commanded(lm.isTether() && lm.tether.tensionControlled(), v,
-                                                where, "reel under tension control");
-                     else if (f == "offset_B_m")
-                       c.offset_B = lm.controlledOffset()
-                                        ? vec3(v, where)
-                                        : Vec3::Constant(
-                                              commanded(false, v, where, "controlled attachment"));
-                     else if (f == "current_a")
-                       c.current =
-                           commanded(lm.isTether() && lm.tether.current.law == CurrentLaw::kProfile,
-                                     v, where, "current given as a profile");
-                     else
+                     const bool tether = lm.isTether();
+                     if (f == "reel_rate_m_s") {
+                       requireActuator(tether && lm.tether.rateControlled(), where,
+                                       "reel under rate control");
+                       c.reel_rate = v.cast<double>();
+                     } else if (f == "reel_force_n") {
+                       requireActuator(tether && lm.tether.tensionControlled(), where,
+                                       "reel under tension control");
+                       c.reel_force = v.cast<double>();
+                     } else if (f == "offset_B_m") {
+                       requireActuator(lm.controlledOffset(), where, "controlled attachment");
+                       c.offset_B = vec3(v, where);
+                     } else if (f == "current_a") {
+                       requireActuator(tether && lm.tether.current.law == CurrentLaw::kProfile,
+                                       where, "current given as a profile");
+                       c.current = v.cast<double>();
+                     } else {
                        throw py::key_error(where +
                                            ": unknown (reel_rate_m_s, reel_force_n, "
                                            "offset_B_m, current_a)");
+                     }
                    });
     if (!ok)  // (a command that is not finite stops the run: theory.md 5)
       for (ActuatorCommand& c : commands) c.reel_rate = kNaN;

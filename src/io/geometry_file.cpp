@@ -185,9 +185,12 @@ void GeometryReader::readHeader(uint64_t size) {
   partial_record_ = data_bytes % recordBytes() != 0;
 }
 
-void GeometryReader::read(long i, double* out) const {
-  if (i < 0 || i >= count_) throw std::out_of_range("geometry record " + std::to_string(i));
-  readBytes(data_start_ + static_cast<uint64_t>(i) * recordBytes(), out, recordBytes());
+void GeometryReader::readRecords(long first, long count, double* out) const {
+  if (first < 0 || count < 0 || first + count > count_)
+    throw std::out_of_range("geometry records " + std::to_string(first) + " + " +
+                            std::to_string(count));
+  readBytes(data_start_ + static_cast<uint64_t>(first) * recordBytes(), out,
+            static_cast<uint64_t>(count) * recordBytes());
 }
 
 GeometryFile readGeometryFile(const std::string& path) {
@@ -198,7 +201,7 @@ GeometryFile readGeometryFile(const std::string& path) {
   g.count = reader.count();
   g.partial_record = reader.partialRecord();
   g.records.resize(static_cast<size_t>(g.count) * g.record_size);
-  for (long i = 0; i < g.count; ++i) reader.read(i, g.records.data() + i * g.record_size);
+  if (g.count > 0) reader.readRecords(0, g.count, g.records.data());
   return g;
 }
 

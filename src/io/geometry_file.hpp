@@ -52,8 +52,11 @@ class GeometryReader {
   long count() const { return count_; }            // complete records
   bool partialRecord() const { return partial_record_; }
   uint64_t dataOffset() const { return data_start_; }  // [bytes] where the first record starts
+  /// Records first .. first + count - 1 (within count()) into out (count x recordSize()
+  /// doubles), in one read.
+  void readRecords(long first, long count, double* out) const;
   /// Record i (0 <= i < count()) into out (recordSize() doubles).
-  void read(long i, double* out) const;
+  void read(long i, double* out) const { readRecords(i, 1, out); }
 
  private:
   void readHeader(uint64_t file_bytes);
