@@ -91,7 +91,10 @@ target_include_directories(tethys PUBLIC
 target_link_libraries(tethys PUBLIC Eigen3::Eigen
   PRIVATE SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
           SUNDIALS::sunmatrixdense_shared yaml-cpp nlohmann_json::nlohmann_json)
-target_compile_definitions(tethys PRIVATE TETHYS_VERSION="${PROJECT_VERSION}")
+# (on its one unit: a definition for the whole library would have to match the precompiled
+# header's in every target that reuses it)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/version.cpp PROPERTIES
+  COMPILE_DEFINITIONS TETHYS_VERSION="${PROJECT_VERSION}")
 add_library(tethys_run_io STATIC src/io/results_writer.cpp src/io/run_summary.cpp
             src/io/equilibria_json.cpp src/io/geometry_file.cpp src/io/output_files.cpp)
 target_include_directories(tethys_run_io PUBLIC ${PROJECT_SOURCE_DIR}/src/io)
@@ -102,6 +105,12 @@ foreach(t tethys tethys_run_io)
                                       -fno-semantic-interposition)
 endforeach()
 add_library(tethys::tethys ALIAS tethys)
+# Precompiled headers: what nearly every unit of the library parses (Eigen's dense modules, the
+# standard library), parsed once per build instead of once per unit (docs/performance.md 6).
+set(TETHYS_PRECOMPILED_HEADERS <algorithm> <cmath> <functional> <memory> <stdexcept> <string>
+    <vector> <Eigen/Dense>)
+target_precompile_headers(tethys PRIVATE ${TETHYS_PRECOMPILED_HEADERS})
+target_precompile_headers(tethys_run_io REUSE_FROM tethys)
 
 if(TETHYS_BUILD_APP)
   find_package(CLI11 CONFIG REQUIRED)

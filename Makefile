@@ -3,8 +3,9 @@
 #                  build/; not the tests), run the default scenario, write
 #                  out/stss-3body-stationkeeping/ with the time series, summary and figures
 #   make test      build and run every test (ctest: the viewer's in headless chromium among them),
-#                  the format check, and the unit tests again with -fsanitize=address,undefined
-#                  (build-asan/: the library and the unit tests alone)
+#                  the format check and the linters, and the C++ tests that do not need the
+#                  program again with -fsanitize=address,undefined (build-asan/; not the longest
+#                  runs, label long)
 #   make validate  the long validation runs and docs/validation.md (not part of make test)
 #   make bench     Google Benchmark, Release (not part of make test): the cost table and log-log plot
 #                  (docs/performance/cost_vs_links.*), then every scenario end to end
@@ -30,7 +31,7 @@ deps:
 	@bash scripts/install_deps.sh
 
 configure: deps
-	cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+	cmake --preset release $(CMAKE_FLAGS)
 
 # The program and the Python package (what make run needs); build-all adds the tests.
 build: configure
@@ -45,27 +46,27 @@ run: build
 	./build/tethys view $(OUT)
 	@echo "tethys: results in $(OUT)/ (timeseries.csv, geometry.bin, summary.json, the figures *.png, view.html: open it in a browser)"
 
-# The unit tests under the sanitizers (the program and its tests run in the Release pass).
+# The library and its C++ tests under the sanitizers (the program and its tests run in the
+# Release pass); the configurations are CMakePresets.json's, the sanitizer pass's test selection
+# its asan test preset (not the labels long, install, lint).
 # -g1: line tables only, which is what the sanitizers' reports need (file:line in every frame);
 # full debug information made the heaviest unit compile 1.6x longer and its object 5.5x larger.
 build-asan: deps
-	cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DTETHYS_SANITIZE=address,undefined \
-	  -DTETHYS_BUILD_APP=OFF -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" $(CMAKE_FLAGS)
+	cmake --preset asan $(CMAKE_FLAGS)
 	cmake --build build-asan -j$(JOBS)
 
 deps-test:
 	@bash scripts/install_deps.sh test
 
 test: deps-test build-all build-asan
-	ctest --test-dir build --output-on-failure -j$(JOBS)
-	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-	  ctest --test-dir build-asan --output-on-failure -j$(JOBS) -L unit
+	ctest --preset release -j$(JOBS)
+	ctest --preset asan -j$(JOBS)
 
 validate: build-all
 	bash scripts/validate.sh
 
 bench: deps
-	cmake -S . -B build-bench -G Ninja -DCMAKE_BUILD_TYPE=Release -DTETHYS_BUILD_BENCH=ON -DTETHYS_BUILD_TESTS=OFF
+	cmake --preset bench
 	cmake --build build-bench -j$(JOBS)
 	./build-bench/bench/tethys_bench --benchmark_repetitions=$(BENCH_REPS) --benchmark_min_time=0.05 \
 	  --benchmark_enable_random_interleaving=true \
@@ -78,9 +79,7 @@ bench: deps
 
 fuzz:
 	@bash scripts/install_deps.sh fuzz
-	cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_COMPILER=clang++ \
-	  -DTETHYS_SANITIZE=address,undefined,fuzzer-no-link -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
-	  -DTETHYS_BUILD_FUZZ=ON -DTETHYS_BUILD_TESTS=OFF -DTETHYS_BUILD_APP=OFF
+	cmake --preset fuzz
 	cmake --build build-fuzz -j$(JOBS) --target scenario_fuzzer
 	mkdir -p build-fuzz/corpus fuzz/crashes
 	./build-fuzz/fuzz/scenario_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=8192 -timeout=20 \

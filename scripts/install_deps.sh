@@ -10,8 +10,9 @@ packages=(build-essential cmake ninja-build pkg-config libeigen3-dev libsundials
 command -v node >/dev/null && command -v npm >/dev/null || packages+=(nodejs npm)
 # `install_deps.sh fuzz`: also clang and its sanitizer/fuzzer runtimes (make fuzz only).
 if [ "${1:-}" = fuzz ]; then packages+=(clang libclang-rt-14-dev); fi
-# `install_deps.sh test`: also the headless browser of the viewer's checks (make test, validate).
-if [ "${1:-}" = test ]; then packages+=(chromium chromium-driver python3-selenium); fi
+# `install_deps.sh test`: also the headless browser of the viewer's checks (make test, validate),
+# and pyflakes, the Python linter of make test (python_lint).
+if [ "${1:-}" = test ]; then packages+=(chromium chromium-driver python3-selenium python3-pyflakes); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

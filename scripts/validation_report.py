@@ -590,7 +590,7 @@ def main():
       f"{mdiff('fig5-rtol-1e-7', 'station.pitch_deg', 'fig5-rtol-1e-11'):.2g} deg of rtol 1e-11.\n")
 
     w("## Independent cross-check\n")
-    w("`tests/unit/cross_check_test.cpp`: the station case with a rigid tether (2 km, point-like end")
+    w("`tests/physics/cross_check_test.cpp`: the station case with a rigid tether (2 km, point-like end")
     w("bodies) against a lumped point-mass chain written for the test only: Cartesian coordinates, the")
     w("platform point on the Kepler orbit, 12 tether beads joined by stiff springs, exact point gravity,")
     w("integrated separately with ARKODE. The two differ in the gravity model (eq. 17 is second order in")

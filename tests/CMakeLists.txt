@@ -1,86 +1,67 @@
 find_package(GTest CONFIG REQUIRED)
 
 add_library(tethys_test_support STATIC support/dense_reference.cpp support/random_chain.cpp
-  support/paper_systems.cpp
+  support/paper_systems.cpp support/spectra.cpp
   support/run_series.cpp support/scenario_text.cpp support/invariant_record.cpp)
 # White-box tests read the pipeline's private caches (src/chain/workspace.hpp).
 target_include_directories(tethys_test_support PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tethys_test_support PUBLIC tethys::tethys tethys_run_io GTest::gtest)
+# Every test parses GoogleTest, Eigen and the library's public headers: once, here, for all of
+# them (REUSE_FROM below; docs/performance.md 6).
+target_precompile_headers(tethys_test_support PRIVATE ${TETHYS_PRECOMPILED_HEADERS} <complex>
+  <filesystem> <fstream> <random> <gtest/gtest.h> "${PROJECT_SOURCE_DIR}/include/tethys/dynamics.hpp"
+  "${PROJECT_SOURCE_DIR}/include/tethys/simulate.hpp"
+  "${PROJECT_SOURCE_DIR}/include/tethys/scenario.hpp")
 
-set(TETHYS_UNIT_TESTS
-  geometry_test
-  modes_test
-  equilibrium_test
-  chain_solve_test
-  environment_test
-  electrodynamics_test
-  reference_orbit_test
-  gravity_test
-  reel_control_test
-  reel_tension_test
-  offset_control_test
-  mass_matrix_test
-  conservation_test
-  frequencies_test
-  deployment_test
-  scenario_test
-  regression_test
-  attitude_test
-  loads_test
-  integrator_test
-  cross_check_test
-  small_cholesky_test
-  memory_safety_test
-  tether_forces_test
-  input_refusal_test
-  run_statistics_test
-  modal_integrals_test
-  fuzz_replay_test
-  profile_orbit_test
-  newton_matrix_test
-  implicit_damping_test
-  pinned_orbit_test
-  scenario_headers_test
-  section_shape_test
-)
-foreach(t ${TETHYS_UNIT_TESTS})
-  add_executable(${t} unit/${t}.cpp)
-  if(t STREQUAL "fuzz_replay_test")
-    target_sources(${t} PRIVATE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_input.cpp)
-  endif()
-  target_link_libraries(${t} PRIVATE tethys_test_support GTest::gtest_main SUNDIALS::arkode_shared
-                                     SUNDIALS::nvecserial_shared)
-  add_test(NAME ${t} COMMAND ${t})
-  set_tests_properties(${t} PROPERTIES LABELS unit)
-  target_compile_definitions(${t} PRIVATE TETHYS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The tests, one folder and one ctest label per kind (CONTRIBUTING.md): unit (a piece against
+# its definition), physics (the model against closed forms and conservation), system (the
+# program and its files as a user meets them), regression (the scenarios' stored answers).
+set(TETHYS_TESTS_unit chain_solve_test fuzz_replay_test geometry_test gravity_test
+    input_refusal_test mass_matrix_test memory_safety_test modal_integrals_test newton_matrix_test
+    profile_orbit_test run_statistics_test scenario_test section_shape_test small_cholesky_test
+    tether_forces_test)
+set(TETHYS_TESTS_physics attitude_test conservation_test cross_check_test deployment_test
+    electrodynamics_test environment_test equilibrium_test frequencies_test implicit_damping_test
+    integrator_test loads_test modes_test offset_control_test pinned_orbit_test reel_control_test
+    reel_tension_test reference_orbit_test)
+set(TETHYS_TESTS_system scenario_headers_test)
+set(TETHYS_TESTS_regression regression_test)
+foreach(kind unit physics system regression)
+  foreach(t ${TETHYS_TESTS_${kind}})
+    add_executable(${t} ${kind}/${t}.cpp)
+    target_link_libraries(${t} PRIVATE tethys_test_support GTest::gtest_main
+                                       SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared)
+    target_precompile_headers(${t} REUSE_FROM tethys_test_support)
+    target_compile_definitions(${t} PRIVATE TETHYS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_test(NAME ${t} COMMAND ${t})
+    set_tests_properties(${t} PROPERTIES LABELS ${kind})
+  endforeach()
 endforeach()
-# The 1e-9 energy balance of the controlled reels integrates 15,000 s with 0.02 s outputs: 11 s in
-# a Release build, over 4 minutes under the sanitizers. It runs in the Release pass of make test
-# (label physics), not in the sanitizer pass (label unit), which runs the other reel tests.
-set_tests_properties(reel_tension_test PROPERTIES ENVIRONMENT
-                     "GTEST_FILTER=-ReelTension.EnergyBalanceClosesToE9OfTheWork")
-add_test(NAME reel_energy_balance COMMAND reel_tension_test
-         --gtest_filter=ReelTension.EnergyBalanceClosesToE9OfTheWork)
-set_tests_properties(reel_energy_balance PROPERTIES LABELS physics)
-# Likewise the environment's long runs (4.5 s in Release, 100 s under the sanitizers): a day of a
-# lone body under J2, BICEPS's energy along tethers and its balance with drag (0.5 s outputs).
-set(TETHYS_ENVIRONMENT_RUNS
-    "Environment.J2TurnsTheNodeAndThePerigeeAtTheSecularRates:Environment.ZonalGravityAlongTethersConservesEnergy:Environment.DragBalancesTheEnergy:Environment.J2ShiftsThePitchLibrationByTheClosedForm")
-set_tests_properties(environment_test PROPERTIES ENVIRONMENT
-                     "GTEST_FILTER=-${TETHYS_ENVIRONMENT_RUNS}")
-add_test(NAME environment_energy COMMAND environment_test --gtest_filter=${TETHYS_ENVIRONMENT_RUNS})
-set_tests_properties(environment_energy PROPERTIES LABELS physics)
-set_tests_properties(reference_orbit_test PROPERTIES ENVIRONMENT
-                     "GTEST_FILTER=-ReferenceOrbit.FreeFlightDriftGrowsLinearly")
-add_test(NAME free_flight COMMAND reference_orbit_test
-         --gtest_filter=ReferenceOrbit.FreeFlightDriftGrowsLinearly)
-set_tests_properties(free_flight PROPERTIES LABELS physics)
-set(TETHYS_ELECTRODYNAMICS_RUNS "Electrodynamics.LorentzForceBalancesTheEnergy")
-set_tests_properties(electrodynamics_test PROPERTIES ENVIRONMENT
-                     "GTEST_FILTER=-${TETHYS_ELECTRODYNAMICS_RUNS}")
-add_test(NAME electrodynamics_energy
-         COMMAND electrodynamics_test --gtest_filter=${TETHYS_ELECTRODYNAMICS_RUNS})
-set_tests_properties(electrodynamics_energy PROPERTIES LABELS physics)
+target_sources(fuzz_replay_test PRIVATE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_input.cpp)
+# The longest physics runs, label long: a test's cases FILTER run as their own ctest NAME, which
+# the Release pass of make test runs and the sanitizer pass (-LE long) does not; the sanitizer
+# pass runs the test's other cases. Release and sanitizer times of one clean-clone run:
+function(tethys_long_runs test name filter)
+  set_tests_properties(${test} PROPERTIES ENVIRONMENT "GTEST_FILTER=-${filter}")
+  add_test(NAME ${name} COMMAND ${test} --gtest_filter=${filter})
+  set_tests_properties(${name} PROPERTIES LABELS "physics;long")
+endfunction()
+# the controlled reels' 1e-9 energy balance (15,000 s with 0.02 s outputs: 11 s, over 4 min);
+tethys_long_runs(reel_tension_test reel_energy_balance ReelTension.EnergyBalanceClosesToE9OfTheWork)
+# the environment's (4.5 s, 100 s): a day of a lone body under J2, BICEPS's energy along tethers
+# and its balance with drag (0.5 s outputs);
+tethys_long_runs(environment_test environment_energy
+  "Environment.J2TurnsTheNodeAndThePerigeeAtTheSecularRates:Environment.ZonalGravityAlongTethersConservesEnergy:Environment.DragBalancesTheEnergy:Environment.J2ShiftsThePitchLibrationByTheClosedForm")
+# a hundred orbits of free flight; the Lorentz force's energy balance;
+tethys_long_runs(reference_orbit_test free_flight ReferenceOrbit.FreeFlightDriftGrowsLinearly)
+tethys_long_runs(electrodynamics_test electrodynamics_energy
+  Electrodynamics.LorentzForceBalancesTheEnergy)
+# the 32 taut equilibria of Fig. 5's system (48 s under the sanitizers) and the Jacobi integral
+# with 3 modes per direction (39 s): the sanitizer pass runs the other equilibrium searches and
+# the 1-mode Jacobi integral, and the 3-mode terms in the dense comparisons.
+tethys_long_runs(equilibrium_test fig5_equilibria Equilibrium.Fig5HasThirtyTwoTautEquilibria)
+tethys_long_runs(conservation_test jacobi_three_modes
+  Conservation.PinnedPlatformJacobiIntegralThreeModes)
 
 # The C++ evaluation the Python package's tests compare against (python/tests).
 add_executable(derivative_dump support/derivative_dump.cpp)
@@ -93,13 +74,13 @@ if(TETHYS_BUILD_APP)
   target_link_libraries(tethys_cli_support PUBLIC nlohmann_json::nlohmann_json)
   target_compile_definitions(tethys_cli_support PRIVATE TETHYS_EXE="$<TARGET_FILE:tethys_app>")
   foreach(t cli_test output_safety_test)
-    add_executable(${t} unit/${t}.cpp)
+    add_executable(${t} system/${t}.cpp)
     target_link_libraries(${t} PRIVATE tethys_cli_support GTest::gtest_main)
     target_compile_definitions(${t} PRIVATE TETHYS_EXE="$<TARGET_FILE:tethys_app>"
                                             TETHYS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_dependencies(${t} tethys_app)
     add_test(NAME ${t} COMMAND ${t})
-    set_tests_properties(${t} PROPERTIES LABELS cli)
+    set_tests_properties(${t} PROPERTIES LABELS system)
   endforeach()
 endif()
 
@@ -109,6 +90,7 @@ endif()
 if(NOT TETHYS_SANITIZE)
   add_executable(no_malloc_test unit/no_malloc_test.cpp)
   target_link_libraries(no_malloc_test PRIVATE tethys_test_support GTest::gtest_main)
+  target_precompile_headers(no_malloc_test REUSE_FROM tethys_test_support)
   add_test(NAME no_malloc_test COMMAND no_malloc_test)
   set_tests_properties(no_malloc_test PROPERTIES LABELS unit)
 endif()
@@ -119,7 +101,7 @@ add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BI
   "-DPYTHON_SITE=$<$<BOOL:${TETHYS_BUILD_PYTHON}>:${TETHYS_PYTHON_INSTALL_DIR}>"
   -DPYTHON=${TETHYS_PYTHON_EXECUTABLE}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer.cmake)
-set_tests_properties(install_consumer PROPERTIES LABELS install)
+set_tests_properties(install_consumer PROPERTIES LABELS "system;install")
 
 # Formatting is enforced: every tracked C++ file must be clang-format clean.
 find_program(CLANG_FORMAT_EXE NAMES clang-format clang-format-14)
@@ -130,6 +112,27 @@ if(CLANG_FORMAT_EXE)
        ${PROJECT_SOURCE_DIR}/examples/*.cpp ${PROJECT_SOURCE_DIR}/fuzz/*.cpp ${PROJECT_SOURCE_DIR}/fuzz/*.hpp
        ${PROJECT_SOURCE_DIR}/python/src/*.cpp ${PROJECT_SOURCE_DIR}/python/src/*.hpp)
   add_test(NAME format_check COMMAND ${CLANG_FORMAT_EXE} --dry-run --Werror ${TETHYS_FORMAT_FILES})
+  set_tests_properties(format_check PROPERTIES LABELS "system;lint")
+endif()
+
+# The linters (label lint, the Release pass): pyflakes over the Python (Debian's
+# python3-pyflakes, installed by make test's dependencies), ESLint over the viewer's JavaScript
+# (viewer/package-lock.json), and every (T n) the code and the documents cite defined in
+# docs/theory.md.
+if(TETHYS_BUILD_PYTHON)  # (the package's interpreter, /usr/bin/python3 on Debian)
+  add_test(NAME python_lint COMMAND ${TETHYS_PYTHON_EXECUTABLE} -m pyflakes
+    ${PROJECT_SOURCE_DIR}/python/tethys ${PROJECT_SOURCE_DIR}/python/tests
+    ${PROJECT_SOURCE_DIR}/python/examples ${PROJECT_SOURCE_DIR}/scripts ${PROJECT_SOURCE_DIR}/bench
+    ${PROJECT_SOURCE_DIR}/tests/viewer ${PROJECT_SOURCE_DIR}/tests/support)
+  add_test(NAME theory_refs COMMAND ${TETHYS_PYTHON_EXECUTABLE}
+    ${PROJECT_SOURCE_DIR}/scripts/check_theory_refs.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python_lint theory_refs PROPERTIES LABELS "system;lint")
+endif()
+if(TETHYS_BUILD_APP)
+  add_test(NAME viewer_lint COMMAND ${PROJECT_SOURCE_DIR}/viewer/node_modules/.bin/eslint
+           --max-warnings 0 .
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/viewer)
+  set_tests_properties(viewer_lint PROPERTIES LABELS "system;lint")
 endif()
 
 # The viewer in a real browser (tests/viewer: Debian's chromium and chromedriver, selenium; the

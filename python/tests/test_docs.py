@@ -6,7 +6,6 @@ examples and the build tree where the snippets expect them. The files are taken 
 README first, so that a snippet reading the output of an earlier one finds it."""
 import copy
 import os
-import pathlib
 import re
 import subprocess
 import sys

@@ -3,10 +3,9 @@
 // terms, so this checks the factorization, the multipliers and the joint kinematics.
 #include <gtest/gtest.h>
 
-#include <Eigen/Eigenvalues>
-
 #include "../support/dense_reference.hpp"
 #include "../support/random_chain.hpp"
+#include "../support/spectra.hpp"
 #include "tethys/dynamics.hpp"
 
 namespace tethys {
@@ -51,7 +50,7 @@ void checkAgainstDense(bool pinned, bool time_varying, unsigned seed, int modes_
     double tolerance = 1e-9;
     if (modes_each >= 4)
       for (int k = 0; k < model.numLinks(); ++k) {
-        const VecX ev = Eigen::SelfAdjointEigenSolver<MatX>(ws.links[k].M).eigenvalues();
+        const VecX ev = testing::symmetricEigenvalues(ws.links[k].M);
         tolerance = std::max(tolerance, ev.maxCoeff() / ev.minCoeff() * 1.1e-16);
       }
     // Compare each link's block relative to its own scale (blocks mix m/s^2 and rad/s^2).

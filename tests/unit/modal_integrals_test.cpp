@@ -3,11 +3,11 @@
 // the linearized engine converging to closed forms.
 #include <gtest/gtest.h>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
 #include "../support/paper_systems.hpp"
+#include "../support/spectra.hpp"
 #include "chain/workspace.hpp"
 #include "tethys/dynamics.hpp"
 #include "tethys/limits.hpp"
@@ -49,13 +49,13 @@ TEST(ModalIntegrals, MassMatrixStaysWellConditionedTo10Modes) {
     Workspace ws(model);
     VecX y = initialState(model), ydot(model.stateSize());
     ASSERT_TRUE(evaluateDerivative(model, ws, 0.0, y.data(), ydot.data()));
-    const VecX ev = Eigen::SelfAdjointEigenSolver<MatX>(ws.links[1].M).eigenvalues();
+    const VecX ev = testing::symmetricEigenvalues(ws.links[1].M);
     const double cond = ev.maxCoeff() / ev.minCoeff();
     if (modes == 1) cond1 = cond;
     MatX hilbert(modes, modes);
     for (int j = 0; j < modes; ++j)
       for (int k = 0; k < modes; ++k) hilbert(j, k) = 1.0 / (2 * j + 2 * k + 3);
-    const VecX hv = Eigen::SelfAdjointEigenSolver<MatX>(hilbert).eigenvalues();
+    const VecX hv = testing::symmetricEigenvalues(hilbert);
     std::printf("%2d modes per direction: cond(M_t) %.3g (monomial Gram: %.3g)\n", modes, cond,
                 hv.maxCoeff() / hv.minCoeff());
     EXPECT_LT(cond, 20.0 * cond1) << modes;
@@ -79,8 +79,7 @@ std::vector<double> frequencies(const Model& model, const VecX& y0) {
     J.col(i) = (fp - fm) / (2 * h);
   }
   std::vector<double> w;
-  const Eigen::EigenSolver<MatX> solver(J, false);
-  for (const auto& ev : solver.eigenvalues())
+  for (const auto& ev : testing::eigenvalues(J))
     if (ev.imag() > 1e-9) w.push_back(ev.imag());
   std::sort(w.begin(), w.end());
   return w;

@@ -4,12 +4,12 @@
 // whole Newton matrix I - gamma J of the derivative's difference quotients on a stiff chain.
 #include <gtest/gtest.h>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <random>
 
 #include "../support/dense_reference.hpp"
 #include "../support/random_chain.hpp"
+#include "../support/spectra.hpp"
 #include "chain/newton_matrix.hpp"
 #include "tethys/dynamics.hpp"
 #include "tethys/modes.hpp"
@@ -176,7 +176,7 @@ TEST(NewtonMatrix, ApproximatesTheNewtonMatrixOfAStiffChain) {
   ASSERT_TRUE(evaluateDerivative(model, ws, t, y.data(), ydot.data()));
   const MatX J = derivativeJacobian(model, t, y);
   const int n = model.stateSize();
-  const double fastest = Eigen::EigenSolver<MatX>(J).eigenvalues().cwiseAbs().maxCoeff();
+  const double fastest = testing::eigenvalues(J).cwiseAbs().maxCoeff();
   EXPECT_GT(fastest, 100.0);  // [1/s] the chain is stiff: 243 1/s against n = 1.1e-3 rad/s
   detail::NewtonMatrix P(model);
   P.capture(ws);
@@ -190,7 +190,7 @@ TEST(NewtonMatrix, ApproximatesTheNewtonMatrixOfAStiffChain) {
       error.col(i) = z;
     }
     error -= MatX::Identity(n, n);
-    const double rho = Eigen::EigenSolver<MatX>(error).eigenvalues().cwiseAbs().maxCoeff();
+    const double rho = testing::eigenvalues(error).cwiseAbs().maxCoeff();
     EXPECT_LE(rho, 10.0 * gamma * n_orbit)
         << "gamma " << gamma << " s, gamma |lambda(J)| " << gamma * fastest;
   }

@@ -43,12 +43,14 @@ void checkAgainstEigen(double decades, unsigned seed) {
     Eigen::Matrix<double, N, R, (R == 1 ? Eigen::ColMajor : Eigen::RowMajor)> X;
     for (int i = 0; i < N; ++i)
       for (int r = 0; r < R; ++r) X(i, r) = u(rng);
-    const Eigen::Matrix<double, N, R> expected = M.llt().solve(Eigen::Matrix<double, N, R>(X));
+    // (Eigen's LLT at run-time size, one instantiation for every N and R)
+    const Eigen::MatrixXd expected =
+        Eigen::LLT<Eigen::MatrixXd>(Eigen::MatrixXd(M)).solve(Eigen::MatrixXd(X));
     SmallCholesky<N> f;
     ASSERT_TRUE(f.factor(M.data()));
     f.template solveInPlace<R>(X.data());
     // Both are backward stable: their difference is bounded by about cond(M) eps.
-    const double rel = (Eigen::Matrix<double, N, R>(X) - expected).norm() / expected.norm();
+    const double rel = (Eigen::MatrixXd(X) - expected).norm() / expected.norm();
     worst = std::max(worst, rel);
     EXPECT_LE(rel, 10.0 * std::pow(10.0, decades) * 2.2e-16) << "N " << N << " R " << R;
   }

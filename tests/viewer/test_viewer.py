@@ -6,14 +6,13 @@ plays at 30 frames per second or more on the software renderer."""
 import io
 import json
 import os
-import shutil
 
 import numpy as np
 import pytest
 
 import tethys.geometry
 from chain_scenario import chain_yaml
-from conftest import SCENARIOS, WINDOW, open_page, run_tethys
+from conftest import SCENARIOS, open_page, run_tethys
 
 BACKGROUND = np.array([16, 19, 26])  # the scene's background, 0x10131a (viewer/src/main.js)
 
@@ -172,9 +171,9 @@ def test_a_1001_link_chain_plays_at_30_frames_per_second(browser, tmp_path):
     on SwiftShader, 1200 x 800. This test runs alone (ctest RUN_SERIAL): the rate is the
     machine's, and another test's load on the 2 cores would halve it. The rate's bound is a
     timed check, so only the timed run (make validate, TETHYS_FPS_SECONDS=10) holds it; make
-    test checks that the page plays (on the EPYC host of 2026-12-21 it measured 27.2 frames per
+    test checks that the page plays (on the AMD EPYC 2.1 GHz VM it measured 27.2 frames per
     second in a 4 s window of one CI run and 36.0 in a later one, 38.5 in the timed run; 36-41
-    on the Xeon host before)."""
+    on the Intel Xeon 2.6 GHz VM before)."""
     scenario = tmp_path / "chain.yaml"
     scenario.write_text(chain_yaml(1001, 2.0, 0.25, tether_m=10, ea_n=2000, mass_kg=10))
     out = make_run(tmp_path, scenario)

@@ -8,10 +8,9 @@
 #include <cmath>
 #include <random>
 
-#include <Eigen/Eigenvalues>
-
 #include "../support/invariant_record.hpp"
 #include "../support/paper_systems.hpp"
+#include "../support/spectra.hpp"
 #include "tethys/errors.hpp"
 #include "tethys/invariants.hpp"
 #include "tethys/outputs.hpp"
@@ -273,18 +272,14 @@ TEST(ReelTension, LinearTensionLawFollowsItsCharacteristicEquation) {
   Eigen::Matrix4d A;
   A << 0, 1, 0, 0, -(law.length_gain - 3.0), -law.rate_gain, -law.pitch_gain, 2.0, 0, 0, 0, 1, 0,
       -2.0, -3.0, 0;
-  const Eigen::EigenSolver<Eigen::Matrix4d> eig(A);
   const double x_eq = -3.0 * (l0 / model.orbit.semiMajorAxis()) / (law.length_gain - 3.0);
-  const Eigen::Vector4cd coef =
-      eig.eigenvectors().colPivHouseholderQr().solve(Eigen::Vector4cd(-x_eq, 0.0, theta0, 0.0));
+  const testing::LinearResponse response(A, Eigen::Vector4d(-x_eq, 0.0, theta0, 0.0));
   auto linear = [&](double t) {
-    Eigen::Vector4cd e;
-    for (int i = 0; i < 4; ++i) e[i] = std::exp(eig.eigenvalues()[i] * (n * t)) * coef[i];
-    return Eigen::Vector4d((eig.eigenvectors() * e).real() + Eigen::Vector4d(x_eq, 0, 0, 0));
+    return Eigen::Vector4d(response.at(n * t) + Eigen::Vector4d(x_eq, 0, 0, 0));
   };
   for (int i = 0; i < 4; ++i)
-    std::printf("closed-loop root %d: %.4f %+.4f i (n)\n", i, eig.eigenvalues()[i].real(),
-                eig.eigenvalues()[i].imag());
+    std::printf("closed-loop root %d: %.4f %+.4f i (n)\n", i, response.roots()[i].real(),
+                response.roots()[i].imag());
   SimulationSpec sim;
   sim.duration = 2.0 * model.orbit.period();
   sim.output_interval = 100.0;

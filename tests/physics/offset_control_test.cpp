@@ -6,11 +6,11 @@
 // drive's power lambda . T ddot.
 #include <gtest/gtest.h>
 
-#include <Eigen/Eigenvalues>
 #include <cmath>
 
 #include "../support/invariant_record.hpp"
 #include "../support/paper_systems.hpp"
+#include "../support/spectra.hpp"
 #include "tethys/errors.hpp"
 #include "tethys/invariants.hpp"
 #include "tethys/outputs.hpp"
@@ -94,17 +94,10 @@ TEST(OffsetControl, LibrationLawFollowsItsLinearClosedLoop) {
   Ar.row(2) << 0.0, 0.0, 0.0, 1.0;
   Ar.row(3) << 0.0, k * gain / tn, -k / tn, -1.0 / tn;
   auto response = [&](const Eigen::Matrix4d& A, double x0) {
-    const Eigen::EigenSolver<Eigen::Matrix4d> eig(A);
-    const Eigen::Vector4cd c =
-        eig.eigenvectors().colPivHouseholderQr().solve(Eigen::Vector4cd(x0, 0.0, 0.0, 0.0));
+    const testing::LinearResponse linear(A, Eigen::Vector4d(x0, 0.0, 0.0, 0.0));
     for (int i = 0; i < 4; ++i)
-      std::printf("  root %.4f %+.4f i (n)\n", eig.eigenvalues()[i].real(),
-                  eig.eigenvalues()[i].imag());
-    return [eig, c, n](double t) {
-      Eigen::Vector4cd e;
-      for (int i = 0; i < 4; ++i) e[i] = std::exp(eig.eigenvalues()[i] * (n * t)) * c[i];
-      return Eigen::Vector4d((eig.eigenvectors() * e).real());
-    };
+      std::printf("  root %.4f %+.4f i (n)\n", linear.roots()[i].real(), linear.roots()[i].imag());
+    return [linear, n](double t) { return Eigen::Vector4d(linear.at(n * t)); };
   };
   std::printf("pitch loop:\n");
   const auto pitch = response(Ap, angle0);

@@ -6,11 +6,11 @@
 #include <cmath>
 #include <filesystem>
 
-#include <Eigen/Eigenvalues>
 #include <random>
 
 #include "../support/paper_systems.hpp"
 #include "../support/random_chain.hpp"
+#include "../support/spectra.hpp"
 #include "model/relative_motion.hpp"
 #include "tethys/dynamics.hpp"
 #include "tethys/modes.hpp"
@@ -131,7 +131,7 @@ TEST(Modes, TetherPendulumMatchesTheExactPotential) {
 // chain (2 modes per direction, stiffnesses 1e9 apart) to 1.9e-8 (bound 5e-8: the differences'
 // noise over that spread; central differences with 6e-6 steps gave 7.3e-6).
 double spectrumAsymmetry(const Linearization& lin, double n) {
-  const Eigen::VectorXcd lambda = Eigen::EigenSolver<MatX>(lin.A).eigenvalues();
+  const Eigen::VectorXcd lambda = testing::eigenvalues(lin.A);
   double worst = 0.0;
   for (Eigen::Index i = 0; i < lambda.size(); ++i) {
     double nearest = INFINITY;

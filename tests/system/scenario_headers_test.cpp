@@ -3,16 +3,16 @@
 // printed. A header that is edited without its computation, or a computation that moves, fails.
 #include <gtest/gtest.h>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <complex>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <string>
 #include <vector>
 
+#include "../support/spectra.hpp"
 #include "tethys/modes.hpp"
 #include "tethys/scenario.hpp"
 
@@ -31,7 +31,19 @@ std::string headerOf(const std::string& name) {
   EXPECT_TRUE(f) << name;
   std::string line, text;
   while (std::getline(f, line) && line.rfind('#', 0) == 0) text += line.substr(1) + " ";
-  return std::regex_replace(text, std::regex("\\s+"), " ");
+  std::string collapsed;  // every run of white space as one space
+  for (const char c : text) {
+    const bool space = std::isspace(static_cast<unsigned char>(c)) != 0;
+    if (!space)
+      collapsed += c;
+    else if (collapsed.empty() || collapsed.back() != ' ')
+      collapsed += ' ';
+  }
+  return collapsed;
+}
+
+bool isDigit(char c) {
+  return c >= '0' && c <= '9';
 }
 
 struct Quoted {
@@ -45,12 +57,24 @@ std::vector<Quoted> quotedAfter(const std::string& header, const std::string& an
   const size_t at = header.find(anchor);
   EXPECT_NE(at, std::string::npos) << "no '" << anchor << "' in the header";
   if (at == std::string::npos) return out;
-  const std::regex number("[-+]?[0-9]+\\.([0-9]+)");
+  // Each number written [-+]?[0-9]+\.[0-9]+, leftmost first (a run of digits without a decimal
+  // point is skipped whole).
   const std::string rest = header.substr(at + anchor.size());
-  for (auto it = std::sregex_iterator(rest.begin(), rest.end(), number);
-       it != std::sregex_iterator() && static_cast<int>(out.size()) < count; ++it)
-    out.push_back(
-        {std::stod(it->str()), 0.5 * std::pow(10.0, -static_cast<double>((*it)[1].length()))});
+  for (size_t i = 0; i < rest.size() && static_cast<int>(out.size()) < count;) {
+    if (!isDigit(rest[i])) {
+      ++i;
+      continue;
+    }
+    size_t begin = i;
+    if (begin > 0 && (rest[begin - 1] == '-' || rest[begin - 1] == '+')) --begin;
+    while (i < rest.size() && isDigit(rest[i])) ++i;
+    if (i + 1 < rest.size() && rest[i] == '.' && isDigit(rest[i + 1])) {
+      const size_t point = i++;
+      while (i < rest.size() && isDigit(rest[i])) ++i;
+      out.push_back({std::stod(rest.substr(begin, i - begin)),
+                     0.5 * std::pow(10.0, -static_cast<double>(i - point - 1))});
+    }
+  }
   EXPECT_EQ(static_cast<int>(out.size()), count) << anchor;
   return out;
 }
@@ -72,7 +96,7 @@ std::vector<std::complex<double>> roots(const std::vector<double>& c) {
   MatX companion = MatX::Zero(d, d);
   for (int i = 0; i < d; ++i) companion(0, i) = -c[i + 1] / c[0];
   for (int i = 1; i < d; ++i) companion(i, i - 1) = 1.0;
-  const Eigen::VectorXcd ev = Eigen::EigenSolver<MatX>(companion).eigenvalues();
+  const Eigen::VectorXcd ev = testing::eigenvalues(companion);
   return {ev.data(), ev.data() + d};
 }
 
@@ -157,7 +181,7 @@ TEST(ScenarioHeaders, OffsetControlQuotesItsDampingRatios) {
     Eigen::Matrix4d A;
     A << 0, 1, 0, 0, -w2, 0, b / l, 0, 0, 0, 0, 1, 0, -s * g / (4 * tau * tau),
         -1 / (4 * tau * tau), -1 / tau;
-    const Eigen::Vector4cd ev = Eigen::EigenSolver<Eigen::Matrix4d>(A).eigenvalues();
+    const Eigen::VectorXcd ev = testing::eigenvalues(A);
     double zeta = 0.0;  // of the libration pair (the servo's own roots are real here)
     for (int i = 0; i < 4; ++i)
       if (std::abs(ev[i].imag()) > 0.5) zeta = -ev[i].real() / std::abs(ev[i]);
