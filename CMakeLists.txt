@@ -32,50 +32,53 @@ find_package(SUNDIALS 6 CONFIG REQUIRED)
 find_package(yaml-cpp CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 
+# The library's sources by layer, from the bottom up (docs/architecture.md).
 set(TETHYS_LIBRARY_SOURCES
   src/profile/profile.cpp
-  src/model/validate.cpp
-  src/model/compile.cpp
-  src/model/initial_state.cpp
-  src/model/holding_forces.cpp
-  src/model/equilibrium.cpp
-  src/model/time_scales.cpp
-  src/model/linearization.cpp
-  src/model/relative_motion.cpp
-  src/model/relative_equilibrium.cpp
-  src/model/equilibrium_recombination.cpp
-  src/mechanics/modal_integrals.cpp
+  src/compile/validate.cpp
+  src/compile/compile.cpp
+  src/compile/modal_integrals.cpp
   src/mechanics/orbit.cpp
+  src/mechanics/gravity.cpp
+  src/mechanics/link_rigid.cpp
+  src/mechanics/link_tether.cpp
+  src/mechanics/tether_strain.cpp
   src/environment/earth.cpp
   src/environment/atmosphere.cpp
   src/environment/environment_forces.cpp
   src/environment/igrf14.cpp
   src/environment/igrf14_history.cpp
   src/environment/magnetic.cpp
-  src/mechanics/gravity.cpp
-  src/mechanics/link_rigid.cpp
-  src/mechanics/link_tether.cpp
-  src/mechanics/tether_strain.cpp
   src/chain/dynamics.cpp
   src/chain/chain_solve.cpp
   src/chain/newton_matrix.cpp
   src/chain/actuators.cpp
-  src/chain/invariants.cpp
-  src/chain/outputs.cpp
-  src/chain/geometry.cpp
-  src/chain/reference_orbit.cpp
-  src/chain/output_table.cpp
   src/chain/length_equation.cpp
-  src/integrate/events.cpp
+  src/chain/reference_orbit.cpp
+  src/chain/rate_jumps.cpp
+  src/chain/stop_checks.cpp
+  src/outputs/outputs.cpp
+  src/outputs/output_table.cpp
+  src/outputs/invariants.cpp
+  src/outputs/geometry.cpp
   src/integrate/simulate.cpp
+  src/integrate/rebase_reference.cpp
   src/integrate/stiffness.cpp
   src/integrate/steppers.cpp
-  src/io/scenario_yaml.cpp
-  src/io/yaml_reader.cpp
-  src/io/scenario_sections.cpp
-  src/io/scenario_environment.cpp
-  src/io/overrides.cpp
-  src/io/regular_file.cpp
+  src/analysis/initial_state.cpp
+  src/analysis/holding_forces.cpp
+  src/analysis/equilibrium.cpp
+  src/analysis/time_scales.cpp
+  src/analysis/linearization.cpp
+  src/analysis/relative_motion.cpp
+  src/analysis/relative_equilibrium.cpp
+  src/analysis/equilibrium_recombination.cpp
+  src/scenario/scenario_yaml.cpp
+  src/scenario/yaml_reader.cpp
+  src/scenario/scenario_sections.cpp
+  src/scenario/scenario_environment.cpp
+  src/scenario/overrides.cpp
+  src/scenario/regular_file.cpp
   src/version.cpp
 )
 list(TRANSFORM TETHYS_LIBRARY_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
@@ -88,6 +91,8 @@ add_library(tethys ${TETHYS_LIBRARY_SOURCES})
 target_include_directories(tethys PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
+# (the library's own headers by their path under src/: "chain/workspace.hpp")
+target_include_directories(tethys PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tethys PUBLIC Eigen3::Eigen
   PRIVATE SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
           SUNDIALS::sunmatrixdense_shared yaml-cpp nlohmann_json::nlohmann_json)
@@ -95,9 +100,9 @@ target_link_libraries(tethys PUBLIC Eigen3::Eigen
 # header's in every target that reuses it)
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/version.cpp PROPERTIES
   COMPILE_DEFINITIONS TETHYS_VERSION="${PROJECT_VERSION}")
-add_library(tethys_run_io STATIC src/io/results_writer.cpp src/io/run_summary.cpp
-            src/io/equilibria_json.cpp src/io/geometry_file.cpp src/io/output_files.cpp)
-target_include_directories(tethys_run_io PUBLIC ${PROJECT_SOURCE_DIR}/src/io)
+add_library(tethys_run_io STATIC src/run/results_writer.cpp src/run/run_summary.cpp
+            src/run/equilibria_json.cpp src/run/geometry_file.cpp src/run/output_files.cpp)
+target_include_directories(tethys_run_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tethys_run_io PUBLIC tethys PRIVATE nlohmann_json::nlohmann_json)
 foreach(t tethys tethys_run_io)
   set_target_properties(${t} PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,5 +1,5 @@
 """Writing result files into a folder the user named, which may hold anything: the Python side of
-src/io/output_files.hpp, for the figures and the studies.
+src/run/output_files.hpp, for the figures and the studies.
 
 Every file is made as a private temporary file beside its final name (created exclusively, so
 never through a symlink planted in the folder, and never by truncating a file another process

@@ -117,8 +117,8 @@ endif()
 
 # The linters (label lint, the Release pass): pyflakes over the Python (Debian's
 # python3-pyflakes, installed by make test's dependencies), ESLint over the viewer's JavaScript
-# (viewer/package-lock.json), and every (T n) the code and the documents cite defined in
-# docs/theory.md.
+# (viewer/package-lock.json), every (T n) the code and the documents cite defined in
+# docs/theory.md, and no include of src/ running back up its layers (docs/architecture.md).
 if(TETHYS_BUILD_PYTHON)  # (the package's interpreter, /usr/bin/python3 on Debian)
   add_test(NAME python_lint COMMAND ${TETHYS_PYTHON_EXECUTABLE} -m pyflakes
     ${PROJECT_SOURCE_DIR}/python/tethys ${PROJECT_SOURCE_DIR}/python/tests
@@ -126,7 +126,9 @@ if(TETHYS_BUILD_PYTHON)  # (the package's interpreter, /usr/bin/python3 on Debia
     ${PROJECT_SOURCE_DIR}/tests/viewer ${PROJECT_SOURCE_DIR}/tests/support)
   add_test(NAME theory_refs COMMAND ${TETHYS_PYTHON_EXECUTABLE}
     ${PROJECT_SOURCE_DIR}/scripts/check_theory_refs.py ${PROJECT_SOURCE_DIR})
-  set_tests_properties(python_lint theory_refs PROPERTIES LABELS "system;lint")
+  add_test(NAME layers COMMAND ${TETHYS_PYTHON_EXECUTABLE}
+    ${PROJECT_SOURCE_DIR}/scripts/check_layers.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python_lint theory_refs layers PROPERTIES LABELS "system;lint")
 endif()
 if(TETHYS_BUILD_APP)
   add_test(NAME viewer_lint COMMAND ${PROJECT_SOURCE_DIR}/viewer/node_modules/.bin/eslint

@@ -7,7 +7,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "run_results.hpp"
+#include "run/run_results.hpp"
 #include "tethys/modes.hpp"
 
 namespace tethys::app {

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "run_results.hpp"
+#include "run/run_results.hpp"
 #include "tethys/modes.hpp"
 #include "tethys/version.hpp"
 

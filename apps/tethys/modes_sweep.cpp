@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "run_results.hpp"
+#include "run/run_results.hpp"
 #include "tethys/limits.hpp"
 #include "tethys/modes.hpp"
 

@@ -3,7 +3,7 @@
 #include <cstdio>
 
 #include "commands.hpp"
-#include "run_results.hpp"
+#include "run/run_results.hpp"
 
 namespace tethys::app {
 

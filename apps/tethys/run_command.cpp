@@ -10,7 +10,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "run_results.hpp"
+#include "run/run_results.hpp"
 #include "tethys/outputs.hpp"
 #include "tethys/simulate.hpp"
 #include "tethys/version.hpp"

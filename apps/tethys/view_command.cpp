@@ -11,8 +11,8 @@
 #include <string>
 
 #include "commands.hpp"
-#include "geometry_file.hpp"
-#include "regular_file.hpp"
+#include "run/geometry_file.hpp"
+#include "scenario/regular_file.hpp"
 
 namespace tethys::app {
 

@@ -10,18 +10,10 @@
 #include <string_view>
 #include <vector>
 
+#include "tethys/loads.hpp"
 #include "tethys/model.hpp"
 
 namespace tethys {
-
-/// Loads applied by user code (controllers, disturbances), all in the simulation frame P.
-struct LinkLoads {
-  Vec3 force = Vec3::Zero();        // [N] rigid: force at point_B; tether: at the tip
-  Vec3 point_B = Vec3::Zero();      // [m] rigid: point of application, body axes
-  Vec3 torque_B = Vec3::Zero();     // [N m] rigid: torque, body axes
-  Vec3 distributed = Vec3::Zero();  // [N/m] tether: uniform force per unit length
-  void clear() { *this = LinkLoads(); }
-};
 
 struct Workspace;
 /// Called inside every state-derivative evaluation after positions and velocities are known
@@ -147,12 +139,6 @@ void writeInitialReference(const Model& model, double* y);
 /// from the reference orbit at (t, y) (0 with a pinned first link on the Kepler orbit).
 /// Overwrites ws.
 double referenceDeviation(const Model& model, Workspace& ws, double t, const double* y);
-/// Re-bases the reference orbit at (t, y) on the osculating orbit of the centre of mass (a
-/// perturbed pinned link's root): the state's reference block and the root's deviation change,
-/// nothing physical does (to
-/// rounding: an ulp of the orbit's radius). The energy and angular momentum deviations keep
-/// counting from the original reference (their offsets are in the block). Overwrites ws.
-void rebaseReferenceOrbit(const Model& model, Workspace& ws, double t, double* y);
 
 /// `side` picks the one-sided limit of the prescribed lengths and offsets where t is one of
 /// their breakpoints (Model::breakpoints()); elsewhere it changes nothing.

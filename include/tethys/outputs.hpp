@@ -41,8 +41,6 @@ struct TetherOutputs {
 };
 
 TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k);
-/// f_l of tether k's l equation (T 15), after evaluateDerivative (length_equation.cpp).
-double lengthForce(const Model& model, const Workspace& ws, int k);
 /// Slack: strain not positive somewhere (65 points), or for an inextensible tether (no
 /// longitudinal mode) an end force that is not a pull.
 bool isSlack(const TetherModel& tether, const TetherOutputs& outputs);

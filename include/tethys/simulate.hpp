@@ -44,11 +44,12 @@ SimulationResult simulate(const Model& model, const SimulationSpec& sim, const V
                           const SimulationCallbacks& callbacks, const LoadFunction& loads = {},
                           const ControlFunction& control = {});
 
-/// Checks that stop a run (besides integrator failures), after every step: returns an empty
-/// string if the state is admissible, or the reason: a non-finite state, a tether frame close to
-/// its roll singularity (|roll| > 85 deg), a controlled reel's length outside its range, or a
-/// slack tether (strain <= 0 at one of ModalIntegrals::numProbes() points) that has no
-/// tension-only model.
-std::string stateProblem(const Model& model, double t, const double* y);
+/// Re-bases the reference orbit at (t, y) on the osculating orbit of the centre of mass (a
+/// perturbed pinned link's root), as simulate does between segments when the deviation from it
+/// grows (referenceDeviation): the state's reference block and the root's deviation change,
+/// nothing physical does (to rounding: an ulp of the orbit's radius). The energy and angular
+/// momentum deviations keep counting from the original reference (their offsets are in the
+/// block). Overwrites ws.
+void rebaseReferenceOrbit(const Model& model, Workspace& ws, double t, double* y);
 
 }  // namespace tethys

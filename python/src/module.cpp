@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "bindings.hpp"
-#include "run_results.hpp"
+#include "run/run_results.hpp"
 #include "tethys/modes.hpp"
 #include "tethys/time_scales.hpp"
 #include "tethys/version.hpp"

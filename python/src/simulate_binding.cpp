@@ -13,8 +13,8 @@
 #include <sstream>
 
 #include "bindings.hpp"
-#include "geometry_file.hpp"
-#include "run_results.hpp"
+#include "run/geometry_file.hpp"
+#include "run/run_results.hpp"
 #include "tethys/simulate.hpp"
 
 namespace tethys::python {

@@ -6,10 +6,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "../mechanics/links.hpp"
-#include "length_equation.hpp"
-#include "passes.hpp"
-#include "tethys/outputs.hpp"
+#include "chain/length_equation.hpp"
+#include "chain/passes.hpp"
+#include "mechanics/links.hpp"
 
 namespace tethys {
 

@@ -4,8 +4,8 @@
 #include <limits>
 #include <type_traits>
 
-#include "../mechanics/links.hpp"
-#include "passes.hpp"
+#include "chain/passes.hpp"
+#include "mechanics/links.hpp"
 
 namespace tethys {
 

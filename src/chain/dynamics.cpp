@@ -8,8 +8,8 @@
 #include <string>
 #include <utility>
 
-#include "../mechanics/links.hpp"
-#include "passes.hpp"
+#include "chain/passes.hpp"
+#include "mechanics/links.hpp"
 #include "tethys/dynamics.hpp"
 
 namespace tethys {

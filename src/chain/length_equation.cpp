@@ -2,11 +2,10 @@
 // its length to the prescribed l(t), l treated as a coordinate with a multiplier, evaluated after
 // the solve from the link terms of the same evaluation (the link's force field and strain
 // energy) and the solved accelerations and joint forces.
-#include "length_equation.hpp"
-#include "../mechanics/gravity.hpp"
-#include "../mechanics/links.hpp"
-#include "tethys/outputs.hpp"
-#include "workspace.hpp"
+#include "chain/length_equation.hpp"
+#include "chain/workspace.hpp"
+#include "mechanics/gravity.hpp"
+#include "mechanics/links.hpp"
 
 namespace tethys {
 
@@ -95,15 +94,15 @@ double lengthForceOnLengthField(const Model& model, const Workspace& ws, int k) 
   return fl;
 }
 
-}  // namespace detail
-
 double lengthForce(const Model& model, const Workspace& ws, int k) {
   const ModalIntegrals& mi = model.links[k].tether.modal();
-  const detail::TetherCache& tc = ws.links[k].tether;
-  detail::LengthScratch& s = tc.length_scratch;  // (allocation free)
+  const TetherCache& tc = ws.links[k].tether;
+  LengthScratch& s = tc.length_scratch;  // (allocation free)
   // s(xi) = i + (1 - xi) Phi' delta / l: d R / d l at a fixed material point, and int B s^T dxi.
-  detail::materialLengthField(mi, tc, s.Cs, s.GBt);
-  return detail::lengthForceOnLengthField(model, ws, k);
+  materialLengthField(mi, tc, s.Cs, s.GBt);
+  return lengthForceOnLengthField(model, ws, k);
 }
+
+}  // namespace detail
 
 }  // namespace tethys

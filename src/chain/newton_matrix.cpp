@@ -1,11 +1,11 @@
 // The Newton matrix of the implicit integrators at order-N cost (docs/theory.md 14): the stiff
 // part of the Jacobian (T 58, T 59) solved by the chain's joint-force sweep (T 60).
-#include "newton_matrix.hpp"
+#include "chain/newton_matrix.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "passes.hpp"
+#include "chain/passes.hpp"
 
 namespace tethys::detail {
 

@@ -5,8 +5,8 @@
 
 #include <vector>
 
-#include "../mechanics/links.hpp"
-#include "workspace.hpp"
+#include "chain/workspace.hpp"
+#include "mechanics/links.hpp"
 
 namespace tethys::detail {
 

@@ -6,8 +6,8 @@
 // (inward).
 #pragma once
 
+#include "chain/workspace.hpp"
 #include "tethys/dynamics.hpp"
-#include "workspace.hpp"
 
 namespace tethys::detail {
 

@@ -4,9 +4,10 @@
 
 #include <array>
 
-#include "../environment/environment_forces.hpp"
-#include "../mechanics/link_state.hpp"
-#include "small_cholesky.hpp"
+#include "chain/small_cholesky.hpp"
+#include "environment/environment_forces.hpp"
+#include "mechanics/link_state.hpp"
+#include "tethys/dynamics.hpp"
 
 namespace tethys {
 namespace detail {

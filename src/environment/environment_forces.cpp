@@ -3,13 +3,13 @@
 // every coordinate through dR/dv (T 35), and on its length through dR/dl at a material point
 // (T 36). Per node: the zonal gravity, the drag of the co-rotating atmosphere and the Lorentz
 // force on the tether's current.
-#include "environment_forces.hpp"
+#include "environment/environment_forces.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "../mechanics/gravity.hpp"
-#include "../mechanics/links.hpp"
+#include "mechanics/gravity.hpp"
+#include "mechanics/links.hpp"
 #include "tethys/limits.hpp"
 
 namespace tethys::detail {

@@ -3,7 +3,7 @@
 // invariants and the outputs need of them. The one place an environment force enters a link.
 #pragma once
 
-#include "../mechanics/link_state.hpp"
+#include "mechanics/link_state.hpp"
 #include "tethys/environment.hpp"
 #include "tethys/model.hpp"
 

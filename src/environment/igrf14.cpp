@@ -9,7 +9,7 @@
 #include <iterator>
 #include <span>
 
-#include "igrf14_history.hpp"
+#include "environment/igrf14_history.hpp"
 #include "tethys/environment.hpp"
 
 namespace tethys {

@@ -5,7 +5,7 @@
 // earlier generations, frozen once definitive). Schmidt semi-normalized Gauss coefficients [nT],
 // g and h at index n (n + 1) / 2 + m (index 0 unused): to degree 10 until 1995, 13 from 2000,
 // zero beyond.
-#include "igrf14_history.hpp"
+#include "environment/igrf14_history.hpp"
 
 #include <cstddef>
 

@@ -8,62 +8,12 @@
 #include <memory>
 #include <sstream>
 
-#include "../mechanics/links.hpp"
-#include "events.hpp"
-#include "steppers.hpp"
-#include "stiffness.hpp"
+#include "chain/rate_jumps.hpp"
+#include "chain/stop_checks.hpp"
+#include "integrate/steppers.hpp"
+#include "integrate/stiffness.hpp"
 
 namespace tethys {
-
-namespace {
-
-// |roll| of a tether frame beyond which the run stops: its pitch-roll angles are singular at
-// 90 deg (the tether along the orbit normal of P).
-constexpr double kTetherRollLimit = 85.0 * kDegToRad;
-
-}  // namespace
-
-std::string stateProblem(const Model& model, double t, const double* y) {
-  for (int i = 0; i < model.stateSize(); ++i)
-    if (!std::isfinite(y[i])) return "the state is not finite (index " + std::to_string(i) + ")";
-  for (const LinkModel& lm : model.links) {
-    if (!lm.isTether()) continue;
-    if (lm.tether.controlledReel()) {
-      const double l = tetherLength(lm, t, y).value;
-      const ReelSpec& reel = lm.tether.reel;
-      if (!(l >= reel.min_length && l <= reel.max_length)) {
-        std::ostringstream s;
-        s << "tether '" << lm.name << "' reached length " << l << " m, outside its reel's range ["
-          << reel.min_length << ", " << reel.max_length << "] m";
-        return s.str();
-      }
-    }
-    const ModalIntegrals& mi = lm.tether.modal();
-    if (!lm.tether.tension_only && mi.nf() > 0) {
-      // Eq. (18) assumes a taut tether: stop where the strain is not positive somewhere.
-      const double l = tetherLength(lm, t, y).value;
-      int at = 0;
-      const double eps = detail::minProbeStrain(mi, lm.layout.modal.of(y), l, &at);
-      if (eps <= 0.0) {
-        std::ostringstream s;
-        s << "tether '" << lm.name << "' went slack (strain " << eps
-          << " at x/l = " << ModalIntegrals::probeXi(at)
-          << "): eq. (18) assumes a taut tether; set tension_only: true on it to simulate slack "
-             "episodes";
-        return s.str();
-      }
-    }
-    const double roll = lm.layout.attitude.of(y)[1];
-    const double wrapped = std::remainder(roll, 2.0 * kPi);
-    if (std::abs(std::cos(wrapped)) < std::cos(kTetherRollLimit)) {
-      std::ostringstream s;
-      s << "tether '" << lm.name << "' frame reached roll " << wrapped * kRadToDeg
-        << " deg relative to the initial orbit plane: its pitch-roll angles are singular at 90 deg";
-      return s.str();
-    }
-  }
-  return {};
-}
 
 namespace {
 
@@ -98,7 +48,7 @@ class Run {
 
   SimulationResult run() {
     keep_going_ = output(0.0, N_VGetArrayPointer(y_));
-    result_.error = stateProblem(model_, 0.0, N_VGetArrayPointer(y_));
+    result_.error = detail::stateProblem(model_, 0.0, N_VGetArrayPointer(y_));
     if (!result_.error.empty()) keep_going_ = false;
     while (keep_going_ && t_ < sim_.duration && step()) {
     }
@@ -139,7 +89,7 @@ class Run {
       result_.error = s.str();
       return false;
     }
-    const std::string problem = stateProblem(model_, t_, N_VGetArrayPointer(y_));
+    const std::string problem = detail::stateProblem(model_, t_, N_VGetArrayPointer(y_));
     // (A run that ends on a breakpoint ends after its jump, as its last output says.)
     const bool last_stop = next_stop_ + 1 == stops_.size();
     const bool at_breakpoint = flag == ARK_TSTOP_RETURN && (!last_stop || end_is_breakpoint_);

@@ -1,4 +1,4 @@
-#include "steppers.hpp"
+#include "integrate/steppers.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "../chain/newton_matrix.hpp"
+#include "chain/newton_matrix.hpp"
 
 #include "tethys/simulate.hpp"
 

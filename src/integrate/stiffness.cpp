@@ -1,4 +1,4 @@
-#include "stiffness.hpp"
+#include "integrate/stiffness.hpp"
 
 #include <algorithm>
 

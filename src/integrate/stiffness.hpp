@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "../chain/newton_matrix.hpp"
+#include "chain/newton_matrix.hpp"
 #include "tethys/dynamics.hpp"
 
 namespace tethys::detail {

@@ -1,4 +1,4 @@
-#include "gravity.hpp"
+#include "mechanics/gravity.hpp"
 
 #include <cmath>
 

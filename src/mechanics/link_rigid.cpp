@@ -4,8 +4,8 @@
 #include <cassert>
 #include <cmath>
 
-#include "gravity.hpp"
-#include "links.hpp"
+#include "mechanics/gravity.hpp"
+#include "mechanics/links.hpp"
 
 namespace tethys::detail {
 

@@ -3,7 +3,7 @@
 // decoupled form that the chain solve consumes (docs/theory.md 2, 4.2).
 #pragma once
 
-#include "tethys/dynamics.hpp"
+#include "tethys/types.hpp"
 
 namespace tethys::detail {
 

@@ -6,8 +6,8 @@
 // so the integrals are products with the precomputed Gram matrix (no quadrature here).
 #include <cmath>
 
-#include "gravity.hpp"
-#include "tether_shape.hpp"
+#include "mechanics/gravity.hpp"
+#include "mechanics/tether_shape.hpp"
 #include "tethys/orbit.hpp"
 
 namespace tethys::detail {

@@ -2,7 +2,9 @@
 // link's own coordinates (D_i, attitude, delta_i) and l_i prescribed.
 #pragma once
 
-#include "link_state.hpp"
+#include "mechanics/link_state.hpp"
+#include "tethys/loads.hpp"
+#include "tethys/model.hpp"
 
 namespace tethys::detail {
 

@@ -6,7 +6,7 @@
 // not the arithmetic, was most of the per-link cost (docs/performance.md 4).
 #pragma once
 
-#include "links.hpp"
+#include "mechanics/links.hpp"
 
 namespace tethys::detail {
 

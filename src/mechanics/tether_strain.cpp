@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "tether_shape.hpp"
+#include "mechanics/tether_shape.hpp"
 
 namespace tethys::detail {
 

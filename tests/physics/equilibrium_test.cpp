@@ -13,7 +13,7 @@
 #include "../support/paper_systems.hpp"
 #include "../support/random_chain.hpp"
 #include "../support/run_series.hpp"
-#include "model/relative_motion.hpp"
+#include "analysis/relative_motion.hpp"
 #include "tethys/dynamics.hpp"
 #include "tethys/errors.hpp"
 #include "tethys/invariants.hpp"

@@ -11,7 +11,7 @@
 #include "../support/paper_systems.hpp"
 #include "../support/random_chain.hpp"
 #include "../support/spectra.hpp"
-#include "model/relative_motion.hpp"
+#include "analysis/relative_motion.hpp"
 #include "tethys/dynamics.hpp"
 #include "tethys/modes.hpp"
 #include "tethys/scenario.hpp"

@@ -11,6 +11,7 @@
 #include "../support/invariant_record.hpp"
 #include "../support/paper_systems.hpp"
 #include "../support/spectra.hpp"
+#include "chain/length_equation.hpp"
 #include "tethys/errors.hpp"
 #include "tethys/invariants.hpp"
 #include "tethys/outputs.hpp"
@@ -104,7 +105,7 @@ TEST(ReelTension, InvertsTheRateModeSolve) {
         VecX dr(mr.stateSize()), dt(mt.stateSize());
         ASSERT_TRUE(evaluateDerivative(mr, wr, t, y.data(), dr.data()));
         std::vector<double> brake(mr.numLinks(), 0.0);
-        for (int k = 1; k < mr.numLinks(); k += 2) brake[k] = -lengthForce(mr, wr, k);
+        for (int k = 1; k < mr.numLinks(); k += 2) brake[k] = -detail::lengthForce(mr, wr, k);
         const ControlFunction force = [&](double, const Model& m, const Workspace&,
                                           std::vector<ActuatorCommand>& c) {
           for (int k = 1; k < m.numLinks(); k += 2) c[k].reel_force = brake[k];
@@ -116,7 +117,7 @@ TEST(ReelTension, InvertsTheRateModeSolve) {
         for (int k = 1; k < mr.numLinks(); k += 2) {
           EXPECT_NEAR(*mt.links[k].layout.reel_rate.of(dt.data()), lddot[k], 1e-9)
               << "link " << k << " modes " << modes;
-          EXPECT_NEAR(lengthForce(mt, wt, k), -brake[k], 1e-7 * (1.0 + std::abs(brake[k])));
+          EXPECT_NEAR(detail::lengthForce(mt, wt, k), -brake[k], 1e-7 * (1.0 + std::abs(brake[k])));
         }
         // f_l is a sum of terms of rho |Rdot(0)|^2 ~ 3e5 N that cancel to a few N (T 15), so it
         // carries ~1e-10 N of rounding; over the reel's effective inertia (1.6 kg for an elastic
@@ -221,7 +222,7 @@ TEST(ReelTension, StaticTensionHoldsAndZeroTensionIsTheDumbbellsFreeFall) {
   const VecX y0 = initialState(mr);
   VecX d(mr.stateSize());
   ASSERT_TRUE(evaluateDerivative(mr, wr, 0.0, y0.data(), d.data()));
-  const double hold = -lengthForce(mr, wr, 1);
+  const double hold = -detail::lengthForce(mr, wr, 1);
   const double n = mr.orbit.meanMotion();
   // The tip's static tension m [n^2 (r + l) - mu / (r + l)^2] (= 3 m n^2 l (1 - l / r)) and
   // the tether's own gravity-gradient load 3 n^2 rho l^2 / 2 (2e-5 N).

@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <cmath>
 
+#include "chain/length_equation.hpp"
 #include "mechanics/links.hpp"
 #include "tethys/outputs.hpp"
 
@@ -100,20 +101,20 @@ DenseReelSolution denseReelSolve(const Model& model, Workspace& ws) {
     const double step = 1e6;
     const detail::LinkCache rest = c;
     c.vdot.setZero();
-    f0[i] = lengthForce(model, ws, k);
+    f0[i] = detail::lengthForce(model, ws, k);
     auto at = [&](int j, double value) {
       c.vdot.setZero();
       c.vdot[j] = value;
-      return lengthForce(model, ws, k);
+      return detail::lengthForce(model, ws, k);
     };
     for (int j = 0; j < nv; ++j) A(row[k] + j, i) = (at(j, step) - at(j, -step)) / (2.0 * step);
     c.vdot.setZero();
     detail::addReelAcceleration(model.links[k].tether, step, c, c.tether);
-    const double up = lengthForce(model, ws, k);
+    const double up = detail::lengthForce(model, ws, k);
     c = rest;
     c.vdot.setZero();
     detail::addReelAcceleration(model.links[k].tether, -step, c, c.tether);
-    b[i] = (up - lengthForce(model, ws, k)) / (2.0 * step);
+    b[i] = (up - detail::lengthForce(model, ws, k)) / (2.0 * step);
     c = rest;
     // The reel's own forces (T 23): the brake, the spool's friction and inertia.
     const ReelSpec& reel = model.links[k].tether.reel;

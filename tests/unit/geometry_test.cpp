@@ -13,8 +13,8 @@
 
 #include "../support/paper_systems.hpp"
 #include "../support/scenario_text.hpp"
-#include "geometry_file.hpp"
-#include "run_results.hpp"
+#include "run/geometry_file.hpp"
+#include "run/run_results.hpp"
 #include "tethys/geometry.hpp"
 #include "tethys/orbit.hpp"
 #include "tethys/outputs.hpp"

@@ -10,9 +10,9 @@
 #include <cstdlib>
 #include <new>
 
-#include "../../src/chain/newton_matrix.hpp"
 #include "../support/paper_systems.hpp"
 #include "../support/random_chain.hpp"
+#include "chain/newton_matrix.hpp"
 #include "tethys/dynamics.hpp"
 
 static std::atomic<long> g_allocations{0};

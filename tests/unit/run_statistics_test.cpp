@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "../support/paper_systems.hpp"
-#include "run_results.hpp"
+#include "run/run_results.hpp"
 #include "tethys/outputs.hpp"
 #include "tethys/simulate.hpp"
 

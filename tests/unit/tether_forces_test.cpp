@@ -10,7 +10,7 @@
 #include "../support/run_series.hpp"
 #include "chain/workspace.hpp"
 #include "mechanics/links.hpp"
-#include "run_results.hpp"
+#include "run/run_results.hpp"
 #include "tethys/outputs.hpp"
 #include "tethys/scenario.hpp"
 #include "tethys/simulate.hpp"

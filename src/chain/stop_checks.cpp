@@ -1,0 +1,61 @@
+// The checks that stop a run (stop_checks.hpp).
+#include "chain/stop_checks.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "mechanics/links.hpp"
+
+namespace tethys::detail {
+
+namespace {
+
+// |roll| of a tether frame beyond which the run stops: its pitch-roll angles are singular at
+// 90 deg (the tether along the orbit normal of P).
+constexpr double kTetherRollLimit = 85.0 * kDegToRad;
+
+}  // namespace
+
+std::string stateProblem(const Model& model, double t, const double* y) {
+  for (int i = 0; i < model.stateSize(); ++i)
+    if (!std::isfinite(y[i])) return "the state is not finite (index " + std::to_string(i) + ")";
+  for (const LinkModel& lm : model.links) {
+    if (!lm.isTether()) continue;
+    if (lm.tether.controlledReel()) {
+      const double l = tetherLength(lm, t, y).value;
+      const ReelSpec& reel = lm.tether.reel;
+      if (!(l >= reel.min_length && l <= reel.max_length)) {
+        std::ostringstream s;
+        s << "tether '" << lm.name << "' reached length " << l << " m, outside its reel's range ["
+          << reel.min_length << ", " << reel.max_length << "] m";
+        return s.str();
+      }
+    }
+    const ModalIntegrals& mi = lm.tether.modal();
+    if (!lm.tether.tension_only && mi.nf() > 0) {
+      // Eq. (18) assumes a taut tether: stop where the strain is not positive somewhere.
+      const double l = tetherLength(lm, t, y).value;
+      int at = 0;
+      const double eps = detail::minProbeStrain(mi, lm.layout.modal.of(y), l, &at);
+      if (eps <= 0.0) {
+        std::ostringstream s;
+        s << "tether '" << lm.name << "' went slack (strain " << eps
+          << " at x/l = " << ModalIntegrals::probeXi(at)
+          << "): eq. (18) assumes a taut tether; set tension_only: true on it to simulate slack "
+             "episodes";
+        return s.str();
+      }
+    }
+    const double roll = lm.layout.attitude.of(y)[1];
+    const double wrapped = std::remainder(roll, 2.0 * kPi);
+    if (std::abs(std::cos(wrapped)) < std::cos(kTetherRollLimit)) {
+      std::ostringstream s;
+      s << "tether '" << lm.name << "' frame reached roll " << wrapped * kRadToDeg
+        << " deg relative to the initial orbit plane: its pitch-roll angles are singular at 90 deg";
+      return s.str();
+    }
+  }
+  return {};
+}
+
+}  // namespace tethys::detail

@@ -1,0 +1,154 @@
+// The geometry record (include/tethys/geometry.hpp, docs/scenario.md "Geometry").
+#include "tethys/geometry.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <stdexcept>
+
+#include "chain/workspace.hpp"
+#include "mechanics/links.hpp"
+#include "tethys/invariants.hpp"
+#include "tethys/outputs.hpp"
+
+namespace tethys {
+
+int GeometryField::count() const {
+  int n = 1;
+  for (int s : shape) n *= s;
+  return n;
+}
+
+BodyBox bodyBox(const RigidModel& body) {
+  BodyBox box;
+  const double m = body.mass;
+  const Vec3 c = body.first_moment_B / m;
+  // About the centre of mass (parallel axes): J_c = J_o - m (|c|^2 1 - c c^T).
+  const Mat3 J =
+      body.inertia_origin_B - m * (c.squaredNorm() * Mat3::Identity() - c * c.transpose());
+  Eigen::SelfAdjointEigenSolver<Mat3> eig(0.5 * (J + J.transpose()));
+  Mat3 axes = eig.eigenvectors();
+  if (axes.determinant() < 0) axes.col(2) = -axes.col(2);
+  const Vec3 I = eig.eigenvalues();
+  // A uniform box a x b x c: I_1 = m (b^2 + c^2) / 12 and so on, so a^2 = 6 (I_2 + I_3 - I_1) / m
+  // (T 57). A body's moments obey the triangle inequality, so a^2 >= 0 up to rounding.
+  for (int i = 0; i < 3; ++i) {
+    const double sq = 6.0 * (I.sum() - 2.0 * I[i]) / m;
+    box.size_m[i] = std::sqrt(std::max(sq, 0.0));
+  }
+  box.body_from_box = Quat(axes).normalized();
+  box.center_of_mass_B = c;
+  return box;
+}
+
+int GeometryLayout::add(std::string name, std::string unit, std::vector<int> shape,
+                        std::string meaning) {
+  GeometryField f{std::move(name), std::move(unit), std::move(meaning), std::move(shape),
+                  record_size_};
+  record_size_ += f.count();
+  fields_.push_back(std::move(f));
+  return fields_.back().offset;
+}
+
+GeometryLayout::GeometryLayout(const Model& model, int tether_points) {
+  if (tether_points < 2 || tether_points > ModalIntegrals::kProbeIntervals + 1)
+    throw std::invalid_argument("geometry: 2 to 65 points per tether");
+  for (int i = 0; i < tether_points; ++i)
+    xi_.push_back(static_cast<double>(i) / (tether_points - 1));
+  for (int k = 0; k < model.numLinks(); ++k)
+    (model.links[k].isTether() ? tethers_ : bodies_).push_back(k);
+  const int nb = static_cast<int>(bodies_.size()), nt = static_cast<int>(tethers_.size());
+  const int np = tether_points;
+  time_ = add("time_s", "s", {}, "time");
+  cm_r_ = add("cm_position_eci_m", "m", {3}, "centre of mass, ECI");
+  cm_v_ = add("cm_velocity_eci_m_s", "m/s", {3}, "its velocity, ECI");
+  frame_q_ = add("orbital_frame_quat_eci", "-", {4},
+                 "orbital frame (x radial, y along track, z orbit normal) to ECI, w x y z");
+  body_r_ = add("body_position_m", "m", {nb, 3},
+                "each body's centre of mass from the system's, orbital-frame axes");
+  body_r_eci_ = add("body_position_eci_m", "m", {nb, 3}, "each body's centre of mass, ECI");
+  body_q_ = add("body_quat", "-", {nb, 4}, "body axes to orbital axes, w x y z");
+  body_q_eci_ = add("body_quat_eci", "-", {nb, 4}, "body axes to ECI axes, w x y z");
+  points_ = add("tether_points_m", "m", {nt, np, 3},
+                "material points at xi from the system's centre of mass, orbital-frame axes");
+  tension_ = add("tether_tension_n", "N", {nt, np},
+                 "EA eps at the points (tension-only: max(eps, 0)); without longitudinal modes, "
+                 "the end tensions interpolated");
+  slack_ = add("tether_slack", "0/1", {nt}, "as the time series' <tether>.slack");
+  length_ = add("tether_length_m", "m", {nt}, "l(t)");
+}
+
+const GeometryField& GeometryLayout::field(const std::string& name) const {
+  for (const GeometryField& f : fields_)
+    if (f.name == name) return f;
+  throw std::out_of_range("no geometry field " + name);
+}
+
+namespace {
+
+void putQuat(const Mat3& R, double* out) {
+  const Quat q = Quat(R).normalized();
+  out[0] = q.w();
+  out[1] = q.x();
+  out[2] = q.y();
+  out[3] = q.z();
+}
+
+void putVec(const Vec3& v, double* out) {
+  for (int i = 0; i < 3; ++i) out[i] = v[i];
+}
+
+}  // namespace
+
+void GeometryLayout::record(const Model& model, const Workspace& ws, double t, double* out,
+                            const OutputState* state) const {
+  const OutputState own = state ? OutputState{} : outputState(model, ws);
+  const OutputState& s = state ? *state : own;
+  const Invariants& inv = s.inv;
+  const Mat3& L = s.L;  // the time series' angles' frame (P)
+  const Mat3& E = model.eci_from_P;
+  const Vec3 r_ref = ws.referenceOrbit().r;
+  out[time_] = t;
+  putVec(E * inv.r_cm, out + cm_r_);
+  putVec(E * inv.v_cm, out + cm_v_);
+  putQuat(E * L, out + frame_q_);
+  // A point at D_rel + T x (relative to the reference orbit) from the centre of mass, orbital axes
+  // (docs/theory.md T 56).
+  auto fromCm = [&](const LinkCache& c, const Vec3& x_B) {
+    return Vec3(L.transpose() * (c.D_rel + c.T * x_B - inv.r_cm_rel));
+  };
+  for (size_t b = 0; b < bodies_.size(); ++b) {
+    const LinkCache& c = ws.links[bodies_[b]];
+    const Vec3 cm_B = c.S_B / c.m;
+    putVec(fromCm(c, cm_B), out + body_r_ + 3 * b);
+    putVec(E * (r_ref + c.D_rel + c.T * cm_B), out + body_r_eci_ + 3 * b);
+    putQuat(L.transpose() * c.T, out + body_q_ + 4 * b);
+    putQuat(E * c.T, out + body_q_eci_ + 4 * b);
+  }
+  const int np = tetherPoints();
+  VecX basis;
+  for (size_t j = 0; j < tethers_.size(); ++j) {
+    const int k = tethers_[j];
+    const TetherModel& tm = model.links[k].tether;
+    const ModalIntegrals& mi = tm.modal();
+    const LinkCache& c = ws.links[k];
+    const TetherCache& tc = c.tether;
+    const TetherOutputs& o = s.tethers[k];
+    for (int i = 0; i < np; ++i) {
+      mi.basisAt(xi_[i], basis);
+      putVec(fromCm(c, tc.Cg * basis), out + points_ + 3 * (j * np + i));  // g = l xi i + Phi delta
+      double tension;
+      if (mi.nx > 0) {
+        const Vec3 s = mi.slopeAt(xi_[i], tc.delta.data());
+        const double eps = detail::axialStrain(s.x(), s.y(), s.z(), tc.l);
+        tension = tm.ea * (tm.tension_only ? std::max(eps, 0.0) : eps);
+      } else {
+        tension = (1.0 - xi_[i]) * o.tension_base + xi_[i] * o.tension_tip;
+      }
+      out[tension_ + j * np + i] = tension;
+    }
+    out[slack_ + j] = isSlack(tm, o) ? 1.0 : 0.0;
+    out[length_ + j] = tc.l;
+  }
+}
+
+}  // namespace tethys

@@ -1,0 +1,201 @@
+// The output table (docs/scenario.md, "Outputs"): one list of columns, each a name, its unit and
+// the getter that computes it from a row's context, so that names, units and values cannot
+// disagree.
+#include <algorithm>
+#include <cmath>
+
+#include "chain/workspace.hpp"
+#include "tethys/environment.hpp"
+#include "tethys/orbit.hpp"
+#include "tethys/outputs.hpp"
+
+namespace tethys {
+
+/// What every getter of one row reads, computed once per row.
+struct OutputTable::Row {
+  const Model& model;
+  const Workspace& ws;
+  double t;
+  Invariants inv;
+  Mat3 L;                              // local orbital frame (columns in P)
+  std::vector<Vec3> angles_deg;        // per link: 3-2-1 angles relative to L
+  std::vector<TetherOutputs> tethers;  // per link (rigid links: unused)
+  std::vector<Vec3> joint_force_L;     // per link: jointForce in orbital axes [N]
+  Vec3 H_eci, Hdev_eci;                // angular momentum and its deviation, ECI axes
+  Geodetic cm_geodetic;                // the centre of mass over the ellipsoid (environment on)
+  OrbitalElements cm_elements;         // its osculating orbit in ECI (environment on)
+};
+
+namespace {
+
+using Row = OutputTable::Row;
+
+}  // namespace
+
+void OutputTable::add(std::string name, std::string unit, Getter get) {
+  names_.push_back(std::move(name));
+  columns_.push_back({names_.back(), std::move(unit), std::move(get)});
+}
+
+void OutputTable::addLinkColumns(const Model& model, int k) {
+  const LinkModel& lm = model.links[k];
+  const std::string& n = lm.name;
+  add(n + ".pitch_deg", "deg", [k](const Row& r) { return r.angles_deg[k][0]; });
+  add(n + ".roll_deg", "deg", [k](const Row& r) { return r.angles_deg[k][1]; });
+  if (!lm.isTether()) {
+    add(n + ".yaw_deg", "deg", [k](const Row& r) { return r.angles_deg[k][2]; });
+  } else {
+    const ModalIntegrals& mi = lm.tether.modal();
+    add(n + ".length_m", "m", [k](const Row& r) { return r.ws.links[k].tether.l; });
+    auto modal = [&](const char* what, int count, int (ModalIntegrals::*index)(int) const) {
+      for (int j = 0; j < count; ++j) {
+        const int i = (mi.*index)(j);
+        add(n + "." + what + std::to_string(j + 1) + "_m", "m",
+            [k, i](const Row& r) { return r.ws.links[k].tether.delta[i]; });
+      }
+    };
+    modal("long", mi.nx, &ModalIntegrals::modeX);
+    modal("inplane", mi.ny, &ModalIntegrals::modeY);
+    modal("outplane", mi.nz, &ModalIntegrals::modeZ);
+    auto tether = [&](const char* suffix, const char* unit, double TetherOutputs::*field) {
+      add(n + suffix, unit, [k, field](const Row& r) { return r.tethers[k].*field; });
+    };
+    tether(".stretch_tip_m", "m", &TetherOutputs::stretch_tip);
+    tether(".inplane_mid_m", "m", &TetherOutputs::inplane_mid);
+    tether(".outplane_mid_m", "m", &TetherOutputs::outplane_mid);
+    tether(".inplane_quarter_m", "m", &TetherOutputs::inplane_quarter);
+    tether(".inplane_3quarter_m", "m", &TetherOutputs::inplane_3quarter);
+    tether(".outplane_quarter_m", "m", &TetherOutputs::outplane_quarter);
+    tether(".outplane_3quarter_m", "m", &TetherOutputs::outplane_3quarter);
+    tether(".tension_base_n", "N", &TetherOutputs::tension_base);
+    tether(".tension_tip_n", "N", &TetherOutputs::tension_tip);
+    tether(".reel_force_n", "N", &TetherOutputs::reel_force);
+    if (lm.tether.tension_only) tether(".end_push_n", "N", &TetherOutputs::end_push);  // (T 20a)
+    add(n + ".slack", "0/1",
+        [k](const Row& r) { return isSlack(r.model.links[k].tether, r.tethers[k]) ? 1.0 : 0.0; });
+    if (lm.tether.rateControlled())  // the reel's servo (theory.md 5.1)
+      add(n + ".reel_rate_cmd_m_s", "m/s",
+          [k](const Row& r) { return r.ws.links[k].tether.reel_command; });
+    if (lm.tether.tensionControlled())  // the reel's brake force (theory.md 5.2)
+      add(n + ".reel_force_cmd_n", "N",
+          [k](const Row& r) { return r.ws.links[k].tether.reel_force_command; });
+    if (lm.tether.controlledReel()) {
+      add(n + ".length_rate_m_s", "m/s", [k](const Row& r) { return r.ws.links[k].tether.ldot; });
+      add(n + ".length_accel_m_s2", "m/s^2",
+          [k](const Row& r) { return r.ws.links[k].tether.lddot; });
+      tether(".reel_power_w", "W", &TetherOutputs::reel_power);
+    }
+    if (lm.tether.carriesCurrent() && model.environment.hasMagneticField()) {  // (theory.md 11.5)
+      add(n + ".current_a", "A", [k](const Row& r) { return r.ws.links[k].environment.current; });
+      add(n + ".emf_v", "V", [k](const Row& r) { return r.ws.links[k].environment.emf; });
+      add(n + ".lorentz_force_n", "N",
+          [k](const Row& r) { return r.ws.links[k].environment.lorentz_force.norm(); });
+      add(n + ".lorentz_power_w", "W",
+          [k](const Row& r) { return r.ws.links[k].environment.lorentz_power; });
+    }
+  }
+  if (lm.controlledOffset()) {  // the attachment's drive (theory.md 5.4), parent's body axes
+    const char* cmd[] = {".offset_cmd_x_m", ".offset_cmd_y_m", ".offset_cmd_z_m"};
+    const char* pos[] = {".offset_x_m", ".offset_y_m", ".offset_z_m"};
+    for (int i = 0; i < 3; ++i) {
+      add(n + cmd[i], "m", [k, i](const Row& r) { return r.ws.links[k].offset_command_B[i]; });
+      add(n + pos[i], "m", [k, i](const Row& r) { return r.ws.links[k - 1].p_B[i]; });
+    }
+    add(n + ".offset_power_w", "W", [k](const Row& r) {
+      const LinkCache& p = r.ws.links[k - 1];
+      return r.ws.links[k].lambda.dot(p.T * p.pdot_B);  // the drive's power (T 29)
+    });
+  }
+  if (!lm.layout.hasRootState()) {  // a joint at its root
+    const char* axes[] = {".joint_force_x_n", ".joint_force_y_n", ".joint_force_z_n"};
+    for (int i = 0; i < 3; ++i)
+      add(n + axes[i], "N", [k, i](const Row& r) { return r.joint_force_L[k][i]; });
+  }
+}
+
+void OutputTable::addSystemColumns() {
+  add("energy_j", "J", [](const Row& r) { return r.inv.energy(); });
+  add("angmom_x", "kg m^2/s", [](const Row& r) { return r.H_eci.x(); });
+  add("angmom_y", "kg m^2/s", [](const Row& r) { return r.H_eci.y(); });
+  add("angmom_z", "kg m^2/s", [](const Row& r) { return r.H_eci.z(); });
+  add("energy_rel_j", "J", [](const Row& r) { return r.inv.energy_relative; });
+  add("kinetic_rel_j", "J", [](const Row& r) { return r.inv.kinetic_relative; });
+  add("angmom_rel", "kg m^2/s",
+      [](const Row& r) { return r.inv.angular_momentum_relative.norm(); });
+  add("energy_dev_j", "J", [](const Row& r) { return r.inv.energy_deviation; });
+  add("angmom_dev_x", "kg m^2/s", [](const Row& r) { return r.Hdev_eci.x(); });
+  add("angmom_dev_y", "kg m^2/s", [](const Row& r) { return r.Hdev_eci.y(); });
+  add("angmom_dev_z", "kg m^2/s", [](const Row& r) { return r.Hdev_eci.z(); });
+  add("jacobi_dev_j", "J", [](const Row& r) {
+    const double n = r.model.orbit.meanMotion();
+    return r.inv.energy_deviation - n * r.inv.angular_momentum_deviation.z();
+  });
+  add("power_prescribed_w", "W",
+      [](const Row& r) { return prescribedPower(r.model, r.ws, &r.tethers); });
+  add("dissipation_w", "W", [](const Row& r) { return r.inv.dissipation; });
+  add("mass_kg", "kg", [](const Row& r) { return r.inv.mass; });
+  add("orbit_radius_m", "m", [](const Row& r) { return r.inv.r_cm.norm(); });
+  add("true_anomaly_deg", "deg", [](const Row& r) {
+    double nu = std::atan2(r.inv.r_cm.y(), r.inv.r_cm.x()) + r.model.orbit.trueAnomaly0();
+    nu = std::fmod(nu, 2 * kPi);
+    if (nu < 0) nu += 2 * kPi;
+    return nu * kRadToDeg;
+  });
+}
+
+// With an environment (theory.md 11.1): where the centre of mass is over the Earth, and its
+// osculating orbit.
+void OutputTable::addEnvironmentColumns() {
+  add("power_environment_w", "W", [](const Row& r) { return environmentPower(r.ws); });
+  add("cm_latitude_deg", "deg", [](const Row& r) { return r.cm_geodetic.latitude * kRadToDeg; });
+  add("cm_longitude_deg", "deg", [](const Row& r) { return r.cm_geodetic.longitude * kRadToDeg; });
+  add("cm_altitude_m", "m", [](const Row& r) { return r.cm_geodetic.altitude; });
+  add("osc_semi_major_axis_m", "m", [](const Row& r) { return r.cm_elements.semi_major_axis; });
+  add("osc_eccentricity", "-", [](const Row& r) { return r.cm_elements.eccentricity; });
+  auto angle = [&](const char* name, double OrbitalElements::*field) {
+    add(name, "deg", [field](const Row& r) { return r.cm_elements.*field * kRadToDeg; });
+  };
+  angle("osc_inclination_deg", &OrbitalElements::inclination);
+  angle("osc_raan_deg", &OrbitalElements::raan);
+  angle("osc_arg_perigee_deg", &OrbitalElements::arg_perigee);
+}
+
+OutputTable::OutputTable(const Model& model) {
+  add("time_s", "s", [](const Row& r) { return r.t; });
+  add("orbits", "-", [](const Row& r) { return r.t / r.model.orbit.period(); });
+  for (int k = 0; k < model.numLinks(); ++k) addLinkColumns(model, k);
+  addSystemColumns();
+  if (model.environment.enabled) addEnvironmentColumns();
+}
+
+int OutputTable::index(const std::string& name) const {
+  const auto it = std::find(names_.begin(), names_.end(), name);
+  return it == names_.end() ? -1 : static_cast<int>(it - names_.begin());
+}
+
+void OutputTable::row(const Model& model, Workspace& ws, double t, const double* y,
+                      std::vector<double>& out, OutputState* state) const {
+  std::vector<double> ydot(model.stateSize());
+  evaluateDerivative(model, ws, t, y, ydot.data());
+  OutputState shared = outputState(model, ws);
+  Row r{model, ws, t, shared.inv, shared.L, {}, std::move(shared.tethers), {}, {}, {}, {}, {}};
+  const int n = model.numLinks();
+  r.angles_deg.resize(n);
+  r.joint_force_L.resize(n);
+  for (int k = 0; k < n; ++k) {
+    r.angles_deg[k] = angles321(r.L.transpose() * ws.links[k].T) * kRadToDeg;
+    r.joint_force_L[k] = r.L.transpose() * jointForce(model, ws, k);  // on this link
+  }
+  r.H_eci = model.eci_from_P * r.inv.angular_momentum;
+  r.Hdev_eci = model.eci_from_P * r.inv.angular_momentum_deviation;
+  if (model.environment.enabled) {
+    r.cm_geodetic = geodeticFromEcef(model.environment.ecefFromP(model.eci_from_P, t) * r.inv.r_cm);
+    r.cm_elements = elementsFromCartesian(model.orbit.mu(), model.eci_from_P * r.inv.r_cm,
+                                          model.eci_from_P * r.inv.v_cm);
+  }
+  out.clear();
+  for (const Column& c : columns_) out.push_back(c.get(r));
+  if (state) *state = OutputState{r.inv, r.L, std::move(r.tethers)};
+}
+
+}  // namespace tethys

@@ -1,0 +1,160 @@
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+#include "run/geometry_file.hpp"
+#include "run/run_results.hpp"
+
+namespace tethys {
+
+namespace fs = std::filesystem;
+
+RunStatistics::RunStatistics(const Model& model, const std::vector<std::string>& cols)
+    : energy_check(energyCheck(model)),
+      angmom_check(angularMomentumCheck(model)),
+      orbit_specific_energy_(-0.5 * model.orbit.mu() / model.orbit.semiMajorAxis()) {
+  auto idx = [&](const std::string& n) {
+    const auto it = std::find(cols.begin(), cols.end(), n);
+    if (it == cols.end()) throw std::logic_error("no output column " + n);
+    return static_cast<int>(it - cols.begin());
+  };
+  i_time_ = idx("time_s");
+  i_energy_ = idx("energy_dev_j");
+  i_jacobi_ = idx("jacobi_dev_j");
+  i_hx_ = idx("angmom_dev_x");
+  i_erel_ = idx("energy_rel_j");
+  i_krel_ = idx("kinetic_rel_j");
+  i_hrel_ = idx("angmom_rel");
+  i_power_ = idx("power_prescribed_w");
+  const auto env = std::find(cols.begin(), cols.end(), "power_environment_w");
+  i_env_power_ = env == cols.end() ? -1 : static_cast<int>(env - cols.begin());
+  i_dissipation_ = idx("dissipation_w");
+  i_mass_ = idx("mass_kg");
+  for (const LinkModel& l : model.links) {
+    if (!l.isTether()) continue;
+    i_slack_.push_back(idx(l.name + ".slack"));
+    i_tension_.push_back(idx(l.name + ".tension_base_n"));
+    i_tension_.push_back(idx(l.name + ".tension_tip_n"));
+    if (l.tether.tension_only) i_push_.push_back(idx(l.name + ".end_push_n"));
+  }
+  if (!i_push_.empty()) max_end_push = 0.0;
+  slack_prev_.assign(i_slack_.size(), 0.0);
+}
+
+void RunStatistics::add(const std::vector<double>& row) {
+  const bool jacobi =
+      energy_check == EnergyCheck::kJacobi || energy_check == EnergyCheck::kJacobiBalance;
+  const bool balance =
+      energy_check == EnergyCheck::kEnergyBalance || energy_check == EnergyCheck::kJacobiBalance;
+  const double e = jacobi ? row[i_jacobi_] : row[i_energy_];
+  const double t = row[i_time_], p = row[i_power_] + (i_env_power_ >= 0 ? row[i_env_power_] : 0.0) -
+                                     2.0 * row[i_dissipation_];
+  if (first_) {
+    e0_ = e;
+    scale0_ = energyScale(row[i_krel_], row[i_erel_]);
+    orbital_energy_j = std::abs(row[i_mass_] * orbit_specific_energy_);
+    for (int i = 0; i < 3; ++i) h0_[i] = row[i_hx_ + i];
+    first_ = false;
+  } else if (balance) {
+    work_ += 0.5 * (t - t_prev_) * (p + p_prev_);
+    work_abs_ += 0.5 * (t - t_prev_) * (std::abs(p) + std::abs(p_prev_));
+  }
+  t_prev_ = t;
+  p_prev_ = p;
+  energy_scale_j = scale0_ + work_abs_;
+  if (energy_check != EnergyCheck::kNone) {
+    energy_drift_j = std::max(energy_drift_j, std::abs(e - e0_ - work_));
+    if (energy_scale_j > 0.0) energy_drift_rel = energy_drift_j / energy_scale_j;
+  }
+  // (ECI axes: z is the Earth's axis)
+  const Vec3 dH(row[i_hx_] - h0_[0], row[i_hx_ + 1] - h0_[1], row[i_hx_ + 2] - h0_[2]);
+  angmom_scale = std::max(angmom_scale, std::abs(row[i_hrel_]));
+  if (angmom_check != AngularMomentumCheck::kNone) {
+    const double change =
+        angmom_check == AngularMomentumCheck::kAxial ? std::abs(dH.z()) : dH.norm();
+    angmom_drift = std::max(angmom_drift, change);
+    if (angmom_scale > 0.0) angmom_drift_rel = angmom_drift / angmom_scale;
+  }
+  for (int i : i_tension_) min_tension = std::min(min_tension, row[i]);
+  for (int i : i_push_) max_end_push = std::max(max_end_push, row[i]);
+  for (size_t k = 0; k < i_slack_.size(); ++k) {
+    const double s = row[i_slack_[k]];
+    if (s > 0.5 && slack_prev_[k] < 0.5) ++slack_events;
+    slack_prev_[k] = s;
+  }
+}
+
+RunWriter::RunWriter(const std::string& dir, const std::vector<std::string>& columns,
+                     const Model& model, const SimulationSpec& sim, const std::string& scenario)
+    : dir_(dir), lock_(dir), model_(model), stride_(sim.geometry_stride) {
+  // Nothing of an earlier run may stay beside this one's results (the lock is held: no other
+  // run is writing them).
+  std::error_code ec;
+  std::vector<std::string> stale = kRunFiles;
+  stale.insert(stale.end(), kFigureFiles.begin(), kFigureFiles.end());
+  if (sim.geometry_points == 0) stale.push_back("geometry.bin.partial");
+  for (const std::string& f : stale) {
+    fs::remove(fs::path(dir) / f, ec);
+    if (ec) throw WriteError("cannot remove " + (fs::path(dir) / f).string() + ": " + ec.message());
+  }
+  const fs::path file = fs::path(dir) / "timeseries.csv.partial";
+  csv_ = createNewFile(file);
+  std::string header;
+  for (size_t i = 0; i < columns.size(); ++i) header += (i ? "," : "") + columns[i];
+  header += '\n';
+  writeChecked(csv_, header.data(), header.size(), file);
+  if (sim.geometry_points > 0) {
+    layout_ = std::make_unique<GeometryLayout>(model, sim.geometry_points);
+    record_.resize(layout_->recordSize());
+    const fs::path gfile = fs::path(dir) / "geometry.bin.partial";
+    geometry_ = createNewFile(gfile);
+    const std::string preamble = geometryPreamble(model, *layout_, scenario);
+    writeChecked(geometry_, preamble.data(), preamble.size(), gfile);
+  }
+}
+
+RunWriter::~RunWriter() {
+  if (csv_) std::fclose(csv_);  // not finished: the .partial files say so
+  if (geometry_) std::fclose(geometry_);
+}
+
+void RunWriter::geometry(const Workspace& ws, double t, const OutputState& state) {
+  if (!geometry_ || outputs_++ % stride_ != 0) return;
+  layout_->record(model_, ws, t, record_.data(), &state);
+  writeChecked(geometry_, record_.data(), record_.size() * sizeof(double),
+               fs::path(dir_) / "geometry.bin.partial");
+}
+
+void RunWriter::row(const std::vector<double>& v) {
+  char buf[32];
+  std::string line;
+  line.reserve(20 * v.size());
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (i) line += ',';
+    const int n = std::snprintf(buf, sizeof buf, "%.12g", v[i]);
+    line.append(buf, static_cast<size_t>(n));
+  }
+  line += '\n';
+  writeChecked(csv_, line.data(), line.size(), fs::path(dir_) / "timeseries.csv.partial");
+}
+
+void RunWriter::finish(const std::string& summary_json) {
+  const fs::path dir(dir_);
+  std::FILE* csv = csv_;
+  csv_ = nullptr;
+  closeChecked(csv, dir / "timeseries.csv.partial");
+  std::FILE* geometry = geometry_;
+  geometry_ = nullptr;
+  if (geometry) closeChecked(geometry, dir / "geometry.bin.partial");
+  const fs::path tmp = dir / "summary.json.partial";
+  writeNewFile(tmp, summary_json + "\n");
+  renameChecked(dir / "timeseries.csv.partial", dir / "timeseries.csv");
+  if (geometry) renameChecked(dir / "geometry.bin.partial", dir / "geometry.bin");
+  renameChecked(tmp, dir / "summary.json");
+}
+
+}  // namespace tethys

@@ -1,0 +1,67 @@
+// summary.json (docs/scenario.md): what a run covers, how it ended and how well its invariants
+// held; written by `tethys run` and returned by the Python package's simulate.
+#include <nlohmann/json.hpp>
+
+#include "run/run_results.hpp"
+#include "tethys/version.hpp"
+
+namespace tethys {
+
+std::string runSummaryJson(const Model& model, const SimulationResult& r, const RunStatistics& st,
+                           const std::string& scenario, const char* interrupted_by) {
+  nlohmann::json j;
+  j["scenario"] = scenario;
+  j["name"] = model.name;
+  const bool interrupted = interrupted_by != nullptr;
+  j["status"] = !r.ok ? "stopped" : interrupted ? "interrupted" : "completed";
+  j["ok"] = r.ok && !interrupted;
+  j["error"] = r.ok ? nlohmann::json(nullptr) : nlohmann::json(r.error);
+  j["interrupted_by"] = interrupted ? nlohmann::json(interrupted_by) : nlohmann::json(nullptr);
+  // What the results cover: the last row written. The integrator may have gone further (a step
+  // past the last output time, or a failed step).
+  j["t_end_s"] = r.t_last_output;
+  j["t_integrated_s"] = r.t_end;
+  j["wall_time_s"] = r.wall_time;
+  j["real_time_factor"] = r.wall_time > 0 ? r.t_last_output / r.wall_time : 0.0;
+  j["steps"] = r.steps;
+  j["rhs_evaluations"] = r.rhs_evaluations;
+  j["failed_steps"] = r.failed_steps;
+  j["newton_iterations"] = r.newton_iterations;
+  j["newton_setups"] = r.newton_setups;
+  // `auto` (theory.md 14.5): when the implicit method took over (null: it did not).
+  j["implicit_from_s"] =
+      r.implicit_from >= 0.0 ? nlohmann::json(r.implicit_from) : nlohmann::json(nullptr);
+  j["fastest_elastic_frequency_rad_s"] = r.fastest_elastic_frequency;
+  j["reference_rebases"] = r.rebases;  // (theory.md 11.6)
+  // Drifts only where a statement applies (null otherwise, and the measure says why).
+  const bool energy = st.energy_check != EnergyCheck::kNone;
+  j["energy_drift_rel"] = energy ? nlohmann::json(st.energy_drift_rel) : nlohmann::json(nullptr);
+  j["energy_drift_measure"] =
+      std::string(describe(st.energy_check)) +
+      (energy ? "; max |residual| / (K_rel + |E_rel - K_rel| at t = 0 + int |P - 2 W| dt), "
+                "K_rel and E_rel the kinetic and total energy relative to the centre of mass"
+              : "");
+  j["energy_drift_j"] = energy ? nlohmann::json(st.energy_drift_j) : nlohmann::json(nullptr);
+  j["energy_scale_j"] = st.energy_scale_j;
+  j["orbital_energy_j"] = st.orbital_energy_j;
+  const bool angmom = st.angmom_check != AngularMomentumCheck::kNone;
+  j["angmom_drift_rel"] = angmom ? nlohmann::json(st.angmom_drift_rel) : nlohmann::json(nullptr);
+  j["angmom_drift_measure"] =
+      std::string(describe(st.angmom_check)) +
+      (angmom ? "; max |change| / max |H_rel| over the run, H_rel the angular momentum about the "
+                "centre of mass"
+              : "");
+  j["min_tension_n"] =
+      st.min_tension < 1e299 ? nlohmann::json(st.min_tension) : nlohmann::json(nullptr);
+  j["max_end_push_n"] =
+      st.max_end_push >= 0.0 ? nlohmann::json(st.max_end_push) : nlohmann::json(nullptr);
+  j["slack_events"] = st.slack_events;
+  j["first_link"] = model.pinned() ? "pinned" : "free";
+  j["dof"] = model.nvel;
+  j["state_size"] = model.stateSize();
+  j["orbit_period_s"] = model.orbit.period();
+  j["version"] = version();
+  return j.dump(2);
+}
+
+}  // namespace tethys

@@ -1,0 +1,443 @@
+// The sections of a scenario file (docs/scenario.md): orbit, links, simulation.
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "scenario/yaml_reader.hpp"
+#include "tethys/errors.hpp"
+#include "tethys/limits.hpp"
+
+namespace tethys::detail {
+
+namespace {
+
+Profile readLengthProfile(Reader& r, const YAML::Node& n, const std::string& path) {
+  if (n.IsScalar()) return Profile::constant(r.number(n, path));
+  r.allowKeys(
+      n, path,
+      {"profile", "length_m", "from_m", "to_m", "duration_s", "start_s", "times_s", "lengths_m"});
+  const std::string kind = n["profile"] ? r.text(n["profile"], path + ".profile") : "constant";
+  try {
+    if (kind == "constant") return Profile::constant(r.requiredNumber(n, path, "length_m"));
+    if (kind == "table") {
+      const std::vector<double> t = r.list(r.required(n, path, "times_s"), path + ".times_s");
+      const std::vector<double> v = r.list(r.required(n, path, "lengths_m"), path + ".lengths_m");
+      return Profile::table(t, v);
+    }
+    const double from = r.requiredNumber(n, path, "from_m"), to = r.requiredNumber(n, path, "to_m");
+    const double duration = r.requiredNumber(n, path, "duration_s");
+    const double start = r.number(n, path, "start_s", 0.0);
+    if (kind == "linear") return Profile::linear(from, to, duration, start);
+    if (kind == "exponential") return Profile::exponential(from, to, duration, start);
+    if (kind == "smooth") return Profile::smooth(from, to, duration, start);
+  } catch (const SpecError& e) {  // the profile's own check, located at its key
+    r.fail(n, path, e.message());
+  }
+  r.fail(n["profile"], path + ".profile",
+         "unknown length profile '" + kind + "' (constant, linear, exponential, smooth, table)");
+}
+
+// A reel law (docs/scenario.md, theory.md 5.3): its gains are required, none has a default.
+ReelLawSpec readReelLaw(Reader& r, const YAML::Node& n, const std::string& path, ReelMode mode) {
+  ReelLawSpec law;
+  const std::string type = r.text(r.required(n, path, "type"), path + ".type");
+  if (type == "exponential_rate") {
+    if (mode != ReelMode::kRate)
+      r.fail(n["type"], path + ".type", "the exponential_rate law drives a reel in mode: rate");
+    r.allowKeys(n, path,
+                {"type", "rate_constant", "final_length_m", "pitch_gain", "pitch_rate_gain"});
+    law.kind = ReelLawKind::kExponentialRate;
+    ExponentialRateLaw& e = law.exponential;
+    e.rate_constant = r.requiredNumber(n, path, "rate_constant");
+    e.final_length = r.requiredNumber(n, path, "final_length_m");
+    e.pitch_gain = r.requiredNumber(n, path, "pitch_gain");
+    e.pitch_rate_gain = r.requiredNumber(n, path, "pitch_rate_gain");
+  } else if (type == "linear_tension") {
+    if (mode != ReelMode::kTension)
+      r.fail(n["type"], path + ".type", "the linear_tension law drives a reel in mode: tension");
+    r.allowKeys(n, path,
+                {"type", "commanded_length", "mass_kg", "length_gain", "rate_gain", "pitch_gain"});
+    law.kind = ReelLawKind::kLinearTension;
+    LinearTensionLaw& t = law.linear_tension;
+    t.commanded_length =
+        readLengthProfile(r, r.required(n, path, "commanded_length"), path + ".commanded_length");
+    t.mass = r.number(n, path, "mass_kg", 0.0);
+    t.length_gain = r.requiredNumber(n, path, "length_gain");
+    t.rate_gain = r.requiredNumber(n, path, "rate_gain");
+    t.pitch_gain = r.requiredNumber(n, path, "pitch_gain");
+  } else {
+    r.fail(n["type"], path + ".type",
+           "unknown reel law '" + type + "' (exponential_rate, linear_tension)");
+  }
+  return law;
+}
+
+// A controlled reel: its mode, range, servo or brake, and law (theory.md 5.1-5.3). The keys of
+// the other mode are refused, so that a limit never silently does nothing.
+ReelSpec readReel(Reader& r, const YAML::Node& n, const std::string& path) {
+  ReelSpec reel;
+  const std::string mode = r.text(r.required(n, path, "mode"), path + ".mode");
+  const std::vector<std::string> common{"mode", "max_length_m", "min_length_m", "initial_rate_m_s",
+                                        "law"};
+  std::vector<std::string> keys = common;
+  if (mode == "rate") {
+    reel.mode = ReelMode::kRate;
+    for (const char* k : {"servo_time_constant_s", "max_rate_m_s", "max_accel_m_s2"})
+      keys.push_back(k);
+    r.allowKeys(n, path, keys);
+    reel.servo_time_constant = r.number(n, path, "servo_time_constant_s", reel.servo_time_constant);
+    reel.max_rate = r.number(n, path, "max_rate_m_s", reel.max_rate);
+    reel.max_accel = r.number(n, path, "max_accel_m_s2", reel.max_accel);
+  } else if (mode == "tension") {
+    reel.mode = ReelMode::kTension;
+    for (const char* k : {"min_tension_n", "max_tension_n", "spool_mass_kg", "viscous_n_s_per_m",
+                          "coulomb_n", "coulomb_speed_m_s"})
+      keys.push_back(k);
+    r.allowKeys(n, path, keys);
+    reel.min_tension = r.number(n, path, "min_tension_n", reel.min_tension);
+    reel.max_tension = r.number(n, path, "max_tension_n", reel.max_tension);
+    reel.spool_mass = r.number(n, path, "spool_mass_kg", reel.spool_mass);
+    reel.viscous = r.number(n, path, "viscous_n_s_per_m", reel.viscous);
+    reel.coulomb = r.number(n, path, "coulomb_n", reel.coulomb);
+    reel.coulomb_speed = r.number(n, path, "coulomb_speed_m_s", reel.coulomb_speed);
+  } else {
+    r.fail(n["mode"], path + ".mode", "unknown reel mode '" + mode + "' (rate, tension)");
+  }
+  reel.max_length = r.requiredNumber(n, path, "max_length_m");
+  reel.min_length = r.number(n, path, "min_length_m", reel.min_length);
+  reel.initial_rate = r.number(n, path, "initial_rate_m_s", reel.initial_rate);
+  if (const YAML::Node law = r.optional(n, path, "law"))
+    reel.law = readReelLaw(r, law, path + ".law", reel.mode);
+  return reel;
+}
+
+// A controlled attachment (attachment.control: theory.md 5.4); the law's gains are required.
+OffsetControlSpec readOffsetControl(Reader& r, const YAML::Node& n, const std::string& path) {
+  OffsetControlSpec oc;
+  oc.enabled = true;
+  r.allowKeys(n, path,
+              {"servo_time_constant_s", "max_rate_m_s", "max_accel_m_s2", "stroke_m", "law"});
+  oc.servo_time_constant = r.number(n, path, "servo_time_constant_s", oc.servo_time_constant);
+  oc.max_rate = r.number(n, path, "max_rate_m_s", oc.max_rate);
+  oc.max_accel = r.number(n, path, "max_accel_m_s2", oc.max_accel);
+  oc.stroke = r.vec3(r.required(n, path, "stroke_m"), path + ".stroke_m");
+  if (const YAML::Node law = r.optional(n, path, "law")) {
+    const std::string lp = path + ".law";
+    const std::string type = r.text(r.required(law, lp, "type"), lp + ".type");
+    if (type != "libration_pd")
+      r.fail(law["type"], lp + ".type", "unknown offset law '" + type + "' (libration_pd)");
+    r.allowKeys(law, lp,
+                {"type", "pitch_gain_m", "pitch_rate_gain_m", "roll_gain_m", "roll_rate_gain_m"});
+    oc.law.kind = OffsetLawKind::kLibrationPD;
+    LibrationOffsetLaw& g = oc.law.libration;
+    g.pitch_gain = r.requiredNumber(law, lp, "pitch_gain_m");
+    g.pitch_rate_gain = r.requiredNumber(law, lp, "pitch_rate_gain_m");
+    g.roll_gain = r.requiredNumber(law, lp, "roll_gain_m");
+    g.roll_rate_gain = r.requiredNumber(law, lp, "roll_rate_gain_m");
+  }
+  return oc;
+}
+
+VectorProfile readAttachment(Reader& r, const YAML::Node& n, const std::string& path) {
+  r.allowKeys(n, path,
+              {"profile", "offset_m", "mean_m", "amplitude_m", "frequency_hz", "phase_deg",
+               "times_s", "offsets_m", "control"});
+  const std::string kind = n["profile"] ? r.text(n["profile"], path + ".profile") : "constant";
+  if (kind == "constant") {
+    const YAML::Node o = r.optional(n, path, "offset_m");
+    return VectorProfile::constant(o ? r.vec3(o, path + ".offset_m") : Vec3::Zero());
+  }
+  if (kind == "sinusoidal") {
+    const Vec3 mean = r.vec3(r.required(n, path, "mean_m"), path + ".mean_m");
+    const Vec3 amp = r.vec3(r.required(n, path, "amplitude_m"), path + ".amplitude_m");
+    const double f = r.requiredNumber(n, path, "frequency_hz");
+    const double ph = r.number(n, path, "phase_deg", 0.0) * kDegToRad;
+    if (!(f >= 0.0)) r.fail(n["frequency_hz"], path + ".frequency_hz", "must not be negative");
+    VectorProfile p;
+    p.x = Profile::sinusoidal(mean.x(), amp.x(), f, ph);
+    p.y = Profile::sinusoidal(mean.y(), amp.y(), f, ph);
+    p.z = Profile::sinusoidal(mean.z(), amp.z(), f, ph);
+    return p;
+  }
+  if (kind == "table") {
+    const std::vector<double> t = r.list(r.required(n, path, "times_s"), path + ".times_s");
+    const YAML::Node rows = r.required(n, path, "offsets_m");
+    if (!rows.IsSequence() || rows.size() != t.size())
+      r.fail(rows, path + ".offsets_m", "needs one [x, y, z] row per time");
+    std::vector<double> x, y, z;
+    for (const auto& row : rows) {
+      const Vec3 v = r.vec3(row, path + ".offsets_m");
+      x.push_back(v.x());
+      y.push_back(v.y());
+      z.push_back(v.z());
+    }
+    try {
+      VectorProfile p;
+      p.x = Profile::table(t, x);
+      p.y = Profile::table(t, y);
+      p.z = Profile::table(t, z);
+      return p;
+    } catch (const SpecError& e) {  // the profile's own check, located at its key
+      r.fail(n, path, e.message());
+    }
+  }
+  r.fail(n["profile"], path + ".profile",
+         "unknown offset profile '" + kind + "' (constant, sinusoidal, table)");
+}
+
+void readInitial(Reader& r, const YAML::Node& n, const std::string& path, LinkInitial& ic) {
+  if (n.IsScalar()) {  // `initial: equilibrium`: solved from the orbital frame's axes
+    if (n.Scalar() != "equilibrium")
+      r.fail(n, path, "expected a mapping of initial values, or 'equilibrium'");
+    ic.equilibrium = true;
+    return;
+  }
+  r.allowKeys(
+      n, path,
+      {"pitch_deg", "roll_deg", "yaw_deg", "pitch_rate_deg_s", "roll_rate_deg_s", "yaw_rate_deg_s",
+       "longitudinal_m", "in_plane_m", "out_of_plane_m", "longitudinal_rate_m_s",
+       "in_plane_rate_m_s", "out_of_plane_rate_m_s", "equilibrium", "principal_axes"});
+  if (const YAML::Node eq = r.optional(n, path, "equilibrium"))
+    ic.equilibrium = r.boolean(eq, path + ".equilibrium");
+  if (const YAML::Node pa = r.optional(n, path, "principal_axes"))
+    ic.principal_axes = r.boolean(pa, path + ".principal_axes");
+  ic.pitch = r.number(n, path, "pitch_deg", 0.0) * kDegToRad;
+  ic.roll = r.number(n, path, "roll_deg", 0.0) * kDegToRad;
+  ic.yaw = r.number(n, path, "yaw_deg", 0.0) * kDegToRad;
+  ic.pitch_rate = r.number(n, path, "pitch_rate_deg_s", 0.0) * kDegToRad;
+  ic.roll_rate = r.number(n, path, "roll_rate_deg_s", 0.0) * kDegToRad;
+  ic.yaw_rate = r.number(n, path, "yaw_rate_deg_s", 0.0) * kDegToRad;
+  auto modes = [&](const char* key, std::vector<double>& v) {
+    const YAML::Node m = r.optional(n, path, key);
+    if (m) v = r.list(m, path + "." + key);
+  };
+  if (const YAML::Node lm = r.optional(n, path, "longitudinal_m");
+      lm && lm.IsScalar() && lm.Scalar() == "equilibrium")
+    ic.longitudinal_equilibrium = true;
+  else
+    modes("longitudinal_m", ic.longitudinal);
+  modes("in_plane_m", ic.in_plane);
+  modes("out_of_plane_m", ic.out_of_plane);
+  modes("longitudinal_rate_m_s", ic.longitudinal_rate);
+  modes("in_plane_rate_m_s", ic.in_plane_rate);
+  modes("out_of_plane_rate_m_s", ic.out_of_plane_rate);
+}
+
+}  // namespace
+
+LinkSpec readLink(Reader& r, const YAML::Node& n, size_t index, std::set<std::string>& names) {
+  LinkSpec l;
+  if (!n.IsMap())
+    r.fail(n, "links", "each link is a mapping with a name and 'rigid:' or 'tether:'");
+  const YAML::Node name = n["name"];
+  if (!name) r.fail(n, "links[" + std::to_string(index) + "]", "missing required key 'name'");
+  l.name = r.text(name, "links[" + std::to_string(index) + "].name");
+  if (!isSafeName(l.name, false))
+    r.fail(name, "links[" + std::to_string(index) + "].name",
+           "a link name is 1 to 64 letters, digits, '_' or '-', starting with a letter or digit");
+  if (!names.insert(l.name).second) r.fail(name, "links." + l.name, "link name used twice");
+  const std::string path = "links." + l.name;
+  r.allowKeys(n, path, {"name", "rigid", "tether", "attachment", "initial"});
+  if (n["rigid"] && n["tether"])
+    r.fail(n, path, "a link is either 'rigid:' or 'tether:', not both");
+  if (const YAML::Node rg = r.optional(n, path, "rigid")) {
+    l.kind = LinkKind::kRigid;
+    const std::string p = path + ".rigid";
+    r.allowKeys(rg, p, {"mass_kg", "inertia_kgm2", "center_of_mass_m", "drag"});
+    l.rigid.mass = r.requiredNumber(rg, p, "mass_kg");
+    l.rigid.inertia_cm = r.mat3(r.required(rg, p, "inertia_kgm2"), p + ".inertia_kgm2");
+    if (const YAML::Node c = r.optional(rg, p, "center_of_mass_m"))
+      l.rigid.center_of_mass = r.vec3(c, p + ".center_of_mass_m");
+    if (const YAML::Node d = r.optional(rg, p, "drag")) {  // (theory.md 11.4)
+      r.allowKeys(d, p + ".drag", {"cd", "area_m2"});
+      l.rigid.drag_cd = r.requiredNumber(d, p + ".drag", "cd");
+      l.rigid.drag_area = r.requiredNumber(d, p + ".drag", "area_m2");
+    }
+  } else if (const YAML::Node tt = r.optional(n, path, "tether")) {
+    l.kind = LinkKind::kTether;
+    const std::string p = path + ".tether";
+    r.allowKeys(tt, p,
+                {"ea_n", "density_kg_per_m", "damping", "modes", "length", "tension_only", "reel",
+                 "drag", "current"});
+    l.tether.ea = r.requiredNumber(tt, p, "ea_n");
+    l.tether.density = r.requiredNumber(tt, p, "density_kg_per_m");
+    l.tether.damping = r.number(tt, p, "damping", 0.0);
+    if (const YAML::Node m = r.optional(tt, p, "modes")) {
+      r.allowKeys(m, p + ".modes", {"longitudinal", "in_plane", "out_of_plane"});
+      auto count = [&](const char* key, int& dst) {
+        if (const YAML::Node c = r.optional(m, p + ".modes", key))
+          dst = r.integer(c, p + ".modes." + key);
+      };
+      count("longitudinal", l.tether.n_longitudinal);
+      count("in_plane", l.tether.n_in_plane);
+      count("out_of_plane", l.tether.n_out_of_plane);
+    }
+    l.tether.length = readLengthProfile(r, r.required(tt, p, "length"), p + ".length");
+    if (const YAML::Node to = r.optional(tt, p, "tension_only"))
+      l.tether.tension_only = r.boolean(to, p + ".tension_only");
+    if (const YAML::Node reel = r.optional(tt, p, "reel"))
+      l.tether.reel = readReel(r, reel, p + ".reel");
+    if (const YAML::Node d = r.optional(tt, p, "drag")) {  // (theory.md 11.4)
+      r.allowKeys(d, p + ".drag", {"cd", "diameter_m"});
+      l.tether.drag_cd = r.requiredNumber(d, p + ".drag", "cd");
+      l.tether.drag_diameter = r.requiredNumber(d, p + ".drag", "diameter_m");
+    }
+    if (const YAML::Node c = r.optional(tt, p, "current"))  // (theory.md 11.5)
+      l.tether.current = readTetherCurrent(r, c, p + ".current");
+  } else {
+    r.fail(n, path, "missing 'rigid:' or 'tether:' (what kind of link is it?)");
+  }
+  if (const YAML::Node a = r.optional(n, path, "attachment")) {
+    l.attachment = readAttachment(r, a, path + ".attachment");
+    if (const YAML::Node c = r.optional(a, path + ".attachment", "control"))
+      l.offset_control = readOffsetControl(r, c, path + ".attachment.control");
+  }
+  if (const YAML::Node ic = r.optional(n, path, "initial"))
+    readInitial(r, ic, path + ".initial", l.initial);
+  return l;
+}
+
+OrbitSpec readOrbit(Reader& r, const YAML::Node& n) {
+  OrbitSpec o;
+  r.allowKeys(n, "orbit",
+              {"altitude_km", "semi_major_axis_km", "eccentricity", "inclination_deg", "raan_deg",
+               "arg_perigee_deg", "true_anomaly_deg", "first_link", "mu_m3_s2"});
+  if (n["altitude_km"] && n["semi_major_axis_km"])
+    r.fail(n, "orbit", "give either altitude_km (circular) or semi_major_axis_km, not both");
+  if (const YAML::Node a = r.optional(n, "orbit", "altitude_km")) {
+    o.semi_major_axis = kEarthRadius + 1e3 * r.number(a, "orbit.altitude_km");
+    if (n["eccentricity"])
+      r.fail(n["eccentricity"], "orbit.eccentricity",
+             "altitude_km describes a circular orbit; use semi_major_axis_km with an eccentricity");
+    r.record("orbit.semi_major_axis_km", a);
+  } else {
+    o.semi_major_axis = 1e3 * r.requiredNumber(n, "orbit", "semi_major_axis_km");
+  }
+  o.eccentricity = r.number(n, "orbit", "eccentricity", 0.0);
+  o.inclination = r.number(n, "orbit", "inclination_deg", 0.0) * kDegToRad;
+  o.raan = r.number(n, "orbit", "raan_deg", 0.0) * kDegToRad;
+  o.arg_perigee = r.number(n, "orbit", "arg_perigee_deg", 0.0) * kDegToRad;
+  o.true_anomaly = r.number(n, "orbit", "true_anomaly_deg", 0.0) * kDegToRad;
+  o.mu = r.number(n, "orbit", "mu_m3_s2", kEarthMu);
+  if (const YAML::Node f = r.optional(n, "orbit", "first_link"))
+    o.first_link = r.choice<FirstLinkMode>(
+        f, "orbit.first_link",
+        {{"pinned", FirstLinkMode::kPinned}, {"free", FirstLinkMode::kFree}});
+  return o;
+}
+
+namespace {
+
+// The geometry file's points per tether and spacing (docs/scenario.md, "Geometry"), refused if
+// it would exceed limits::kMaxGeometryBytes.
+void readGeometryOutput(Reader& r, const YAML::Node& n, const SystemSpec& system,
+                        SimulationSpec& s) {
+  if (const YAML::Node p = r.optional(n, "simulation", "geometry_points")) {
+    const double v = r.number(p, "simulation.geometry_points");
+    if (!(v == 0.0 || (v >= 2.0 && v <= 65.0 && v == std::floor(v))))
+      r.fail(p, "simulation.geometry_points",
+             "must be a whole number from 2 to 65 (points along each tether), or 0 for no "
+             "geometry file");
+    s.geometry_points = static_cast<int>(v);
+  }
+  const YAML::Node gi = r.optional(n, "simulation", "geometry_interval_s");
+  if (gi) {
+    const double v = r.number(gi, "simulation.geometry_interval_s");
+    const double ratio = v / s.output_interval;
+    if (!(ratio >= 1.0 && ratio <= static_cast<double>(limits::kMaxOutputRows) &&
+          std::abs(ratio - std::round(ratio)) <= 1e-9 * ratio))
+      r.fail(gi, "simulation.geometry_interval_s",
+             "must be a whole multiple of output_interval_s (the geometry is recorded at output "
+             "times)");
+    s.geometry_stride = static_cast<long>(std::round(ratio));
+  }
+  if (s.geometry_points == 0) return;
+  long bodies = 0, tethers = 0;
+  for (const LinkSpec& l : system.links) ++(l.kind == LinkKind::kTether ? tethers : bodies);
+  const double record_bytes = 8.0 * (14 + 14 * bodies + tethers * (4 * s.geometry_points + 2));
+  const double rows = std::floor(s.duration / s.output_interval) + 1;
+  auto bytes = [&](long stride) { return (std::floor((rows - 1) / stride) + 1) * record_bytes; };
+  if (!gi) {  // the default: every output time, or every k-th that keeps the file within 1 GiB
+    while (bytes(s.geometry_stride) > static_cast<double>(limits::kDefaultGeometryBytes))
+      s.geometry_stride *= 2;
+    return;
+  }
+  if (bytes(s.geometry_stride) > static_cast<double>(limits::kMaxGeometryBytes)) {
+    std::ostringstream msg;
+    msg << "the geometry file would take " << bytes(s.geometry_stride) / (1 << 30)
+        << " GiB; at most " << limits::kMaxGeometryBytes / (1 << 30)
+        << " (raise geometry_interval_s, lower geometry_points, or 0 for none)";
+    r.fail(gi, "simulation.geometry_interval_s", msg.str());
+  }
+}
+
+}  // namespace
+
+SimulationSpec readSimulation(Reader& r, const YAML::Node& n, const SystemSpec& system) {
+  SimulationSpec s;
+  const OrbitSpec& orbit = system.orbit;
+  r.allowKeys(n, "simulation",
+              {"duration_s", "duration_orbits", "output_interval_s", "integrator",
+               "rebase_distance_m", "geometry_points", "geometry_interval_s"});
+  if (n["duration_s"] && n["duration_orbits"])
+    r.fail(n, "simulation", "give duration_s or duration_orbits, not both");
+  const double period = 2.0 * kPi * std::sqrt(std::pow(orbit.semi_major_axis, 3) / orbit.mu);
+  // (yaml-cpp's Node::operator= assigns values, it does not rebind: keep one node per key.)
+  const YAML::Node orbits = r.optional(n, "simulation", "duration_orbits");
+  const YAML::Node seconds = r.optional(n, "simulation", "duration_s");
+  YAML::Node dnode;
+  if (orbits) {
+    s.duration = r.number(orbits, "simulation.duration_orbits") * period;
+    dnode.reset(orbits);
+  } else if (seconds) {
+    s.duration = r.number(seconds, "simulation.duration_s");
+    dnode.reset(seconds);
+  } else {
+    r.fail(n, "simulation", "missing required key 'duration_s' or 'duration_orbits'");
+  }
+  if (!(s.duration > 0.0))
+    r.fail(dnode, "simulation.duration", "the end time must be after the start (duration > 0)");
+  if (!(s.duration <= limits::kMaxDuration))
+    r.fail(dnode, "simulation.duration", "the duration is at most 1e10 s (317 years)");
+  s.output_interval = r.number(n, "simulation", "output_interval_s", 10.0);
+  if (!(s.output_interval > 0.0))
+    r.fail(n["output_interval_s"], "simulation.output_interval_s", "must be positive");
+  if (s.duration / s.output_interval > static_cast<double>(limits::kMaxOutputRows)) {
+    std::ostringstream msg;
+    msg << "the run would write " << s.duration / s.output_interval << " rows; at most "
+        << limits::kMaxOutputRows << " (raise output_interval_s)";
+    r.fail(n["output_interval_s"] ? n["output_interval_s"] : dnode, "simulation.output_interval_s",
+           msg.str());
+  }
+  readGeometryOutput(r, n, system, s);
+  // A free first link's reference orbit (theory.md 11.6): 0 never re-bases it.
+  if (const YAML::Node rb = r.optional(n, "simulation", "rebase_distance_m")) {
+    s.rebase_distance = r.number(rb, "simulation.rebase_distance_m");
+    if (!(s.rebase_distance >= 0.0 && s.rebase_distance <= limits::kMaxLengthScale))
+      r.fail(rb, "simulation.rebase_distance_m", "must be in [0, 1e8] m (0: never)");
+  }
+  if (const YAML::Node ig = r.optional(n, "simulation", "integrator")) {
+    r.allowKeys(ig, "simulation.integrator", {"method", "rtol", "atol", "max_steps"});
+    if (const YAML::Node m = r.optional(ig, "simulation.integrator", "method"))
+      s.method = r.choice<IntegratorMethod>(m, "simulation.integrator.method",
+                                            {{"explicit", IntegratorMethod::kExplicit},
+                                             {"explicit8", IntegratorMethod::kExplicitHigh},
+                                             {"implicit", IntegratorMethod::kImplicit},
+                                             {"auto", IntegratorMethod::kAuto}});
+    s.rtol = r.number(ig, "simulation.integrator", "rtol", s.rtol);
+    s.atol = r.number(ig, "simulation.integrator", "atol", s.atol);
+    if (!(s.rtol >= limits::kMinTolerance && s.rtol < 1.0))
+      r.fail(ig["rtol"], "simulation.integrator.rtol", "tolerance must be in [1e-15, 1)");
+    if (!(s.atol >= limits::kMinTolerance && s.atol < 1.0))
+      r.fail(ig["atol"], "simulation.integrator.atol", "tolerance must be in [1e-15, 1)");
+    if (const YAML::Node ms = r.optional(ig, "simulation.integrator", "max_steps")) {
+      const double v = r.number(ms, "simulation.integrator.max_steps");
+      if (!(v >= 1.0 && v <= static_cast<double>(limits::kMaxSteps) && v == std::floor(v)))
+        r.fail(ms, "simulation.integrator.max_steps", "must be a whole number in [1, 1e10]");
+      s.max_steps = static_cast<long>(v);
+    }
+  }
+  return s;
+}
+
+}  // namespace tethys::detail

@@ -1,0 +1,175 @@
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <set>
+#include <sstream>
+
+#include "scenario/regular_file.hpp"
+#include "scenario/yaml_reader.hpp"
+#include "tethys/errors.hpp"
+#include "tethys/limits.hpp"
+#include "tethys/model.hpp"
+#include "tethys/scenario.hpp"
+
+namespace tethys {
+
+using detail::applyOverride;
+using detail::isSafeName;
+using detail::OverrideValue;
+using detail::readEnvironment;
+using detail::Reader;
+using detail::readLink;
+using detail::readOrbit;
+using detail::readSimulation;
+using detail::secondDocumentLine;
+
+ScenarioError::ScenarioError(const std::string& location, const std::string& key,
+                             const std::string& message)
+    : std::runtime_error(location + ": " + (key.empty() ? "" : "'" + key + "': ") + message),
+      location_(location),
+      key_(key),
+      message_(message) {}
+
+std::string LoadedScenario::locate(const std::string& key) const {
+  std::string k = key;
+  while (true) {
+    const auto it = locations.find(k);
+    if (it != locations.end()) return it->second;
+    const auto dot = k.find_last_of('.');
+    if (dot == std::string::npos) return source;
+    k = k.substr(0, dot);
+  }
+}
+
+LoadedScenario parseScenario(const std::string& text, const std::string& source,
+                             const std::vector<std::string>& overrides) {
+  if (text.size() > static_cast<size_t>(kMaxScenarioBytes))
+    throw ScenarioError(source, "",
+                        "a scenario has at most " + std::to_string(kMaxScenarioBytes) + " bytes");
+  // The overrides are bounded as the file is: their text together at most kMaxScenarioBytes
+  // (a 100 MB description by --set was accepted).
+  size_t override_bytes = 0;
+  for (const std::string& o : overrides) {
+    override_bytes += o.size();
+    if (override_bytes > static_cast<size_t>(kMaxScenarioBytes))
+      throw ScenarioError("--set " + o.substr(0, o.find('=')) + "=...", "",
+                          "the --set values have at most " + std::to_string(kMaxScenarioBytes) +
+                              " bytes together, as a scenario file");
+  }
+  if (const int line = secondDocumentLine(text); line > 0)
+    throw ScenarioError(source + ":" + std::to_string(line) + ":1", "",
+                        "a scenario file holds one YAML document; this starts a second one");
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(
+        source + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1),
+        "", "YAML syntax error: " + e.msg);
+  }
+  if (!root.IsMap()) {
+    // (an empty file has no mark: its first line)
+    const YAML::Mark m = root.Mark();
+    const int line = m.line >= 0 ? m.line + 1 : 1, column = m.column >= 0 ? m.column + 1 : 1;
+    throw ScenarioError(source + ":" + std::to_string(line) + ":" + std::to_string(column), "",
+                        std::string("a scenario file is a mapping with orbit, links and "
+                                    "simulation, not ") +
+                            (root.IsSequence() ? "a list"
+                             : root.IsScalar() ? "a single value"
+                                               : "an empty document"));
+  }
+  std::vector<OverrideValue> set_values;
+  for (const auto& o : overrides)
+    for (OverrideValue& v : applyOverride(root, o)) set_values.push_back(std::move(v));
+  LoadedScenario out;
+  out.source = source;
+  Reader r(source, out, set_values);
+  r.allowKeys(root, "",
+              {"name", "description", "orbit", "environment", "links", "simulation", "initial"});
+  ScenarioSpec& spec = out.spec;
+  if (const YAML::Node name = r.optional(root, "", "name")) {
+    spec.system.name = r.text(name, "name");
+    if (!isSafeName(spec.system.name, true))
+      r.fail(name, "name",
+             "the name names the output directory out/<name>: 1 to 64 letters, digits, '_', "
+             "'-' or '.', starting with a letter or digit");
+  } else {
+    spec.system.name = "scenario";
+  }
+  spec.system.orbit = readOrbit(r, r.required(root, "", "orbit"));
+  if (const YAML::Node env = r.optional(root, "", "environment"))
+    spec.system.environment = readEnvironment(r, env);
+  const YAML::Node links = r.required(root, "", "links");
+  if (!links.IsSequence() || links.size() == 0)
+    r.fail(links, "links", "expected a list of links (- name: ...)");
+  std::set<std::string> names;
+  for (size_t i = 0; i < links.size(); ++i)
+    spec.system.links.push_back(readLink(r, links[i], i, names));
+  if (const YAML::Node ic = r.optional(root, "", "initial")) {  // every link (theory.md 12.4)
+    if (!ic.IsScalar() || ic.Scalar() != "equilibrium")
+      r.fail(ic, "initial", "expected 'equilibrium' (the whole system at a relative equilibrium)");
+    for (LinkSpec& l : spec.system.links) l.initial.equilibrium = true;
+  }
+  spec.simulation = readSimulation(r, r.required(root, "", "simulation"), spec.system);
+  return out;
+}
+
+LoadedScenario loadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  // Refused unless a regular file of at most kMaxScenarioBytes, before anything is read.
+  const detail::RegularFileRead file = detail::readRegularFile(path, kMaxScenarioBytes);
+  if (file.open_errno)
+    throw ScenarioError(path, "", std::string("cannot open: ") + std::strerror(file.open_errno));
+  if (!file.regular) throw ScenarioError(path, "", "a scenario must be a regular file");
+  if (!file.read)
+    throw ScenarioError(path, "",
+                        "the file has " + std::to_string(file.bytes) +
+                            " bytes; a scenario has at most " + std::to_string(kMaxScenarioBytes));
+  const std::string& text = file.text;
+  return parseScenario(text, path, overrides);
+}
+
+namespace {
+
+// Work the simulation would ask for that the model reveals: a prescribed sinusoid needs about
+// kStepsPerCycle steps per cycle, so f * duration * kStepsPerCycle must fit in max_steps.
+void checkSimulationWork(const SystemSpec& system, const SimulationSpec& sim) {
+  for (const LinkSpec& l : system.links)
+    for (const Profile* p : {&l.attachment.x, &l.attachment.y, &l.attachment.z}) {
+      const double steps = p->frequency() * sim.duration * limits::kStepsPerCycle;
+      if (steps > static_cast<double>(sim.max_steps)) {
+        std::ostringstream msg;
+        msg << "a sinusoid at " << p->frequency() << " Hz over " << sim.duration
+            << " s needs about " << steps << " integrator steps, more than max_steps ("
+            << sim.max_steps << ")";
+        throw SpecError("links." + l.name + ".attachment.frequency_hz", msg.str());
+      }
+    }
+}
+
+}  // namespace
+
+// Runs fn, turning a SpecError into a ScenarioError at the key's location in the scenario.
+template <typename Fn>
+auto located(const LoadedScenario& scenario, Fn fn) {
+  try {
+    return fn();
+  } catch (const SpecError& e) {
+    throw ScenarioError(scenario.locate(e.where()), e.where(), e.message());
+  }
+}
+
+Model compileScenario(const LoadedScenario& scenario) {
+  return located(scenario, [&] {
+    checkSimulationWork(scenario.spec.system, scenario.spec.simulation);
+    return compile(scenario.spec.system);
+  });
+}
+
+VecX scenarioInitialState(const LoadedScenario& scenario, const Model& model) {
+  return located(scenario, [&] { return initialState(model); });
+}
+
+}  // namespace tethys
