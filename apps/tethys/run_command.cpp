@@ -10,7 +10,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "run/run_results.hpp"
+#include "run/run_recorder.hpp"
 #include "tethys/outputs.hpp"
 #include "tethys/simulate.hpp"
 #include "tethys/version.hpp"
@@ -83,20 +83,13 @@ int runCommand(const std::string& scenario_path, std::string out_dir,
   const Model& model = p.model;
   if (out_dir.empty()) out_dir = "out/" + model.name;  // the name is a checked file name
   const OutputTable table(model);
-  RunStatistics stats(model, table.columns());
   try {
-    RunWriter writer(out_dir, table.columns(), model, p.scenario.spec.simulation, scenario_path);
-    Workspace ws(model);
-    std::vector<double> row;
-    OutputState shared;  // (what the row and the geometry record share)
     const SimulationSpec& sim = p.scenario.spec.simulation;
+    RunRecorder recorder(model, table, sim, out_dir, scenario_path, /*keep_rows=*/false);
     Progress progress(sim.duration, model.orbit.period(), !quiet && isatty(STDERR_FILENO));
     SimulationCallbacks cb;
     cb.output = [&](double t, const double* y) {
-      table.row(model, ws, t, y, row, &shared);
-      writer.row(row);  // throws WriteError: the run ends, its files stay .partial
-      writer.geometry(ws, t, shared);
-      stats.add(row);
+      recorder.record(t, y);
       return true;
     };
     cb.step = [&](double t) {
@@ -109,8 +102,7 @@ int runCommand(const std::string& scenario_path, std::string out_dir,
     progress.done();
     // Interrupted: the run stopped early because a signal came (one after the end changes nothing).
     const int signo = r.stopped_early ? stopSignal() : 0;
-    writer.finish(
-        runSummaryJson(model, r, stats, scenario_path, signo ? signalName(signo) : nullptr));
+    recorder.finish(r, signo ? signalName(signo) : nullptr);
     if (!quiet) {
       std::printf(
           "%s: %s, %.1f s simulated (%.2f orbits) in %.2f s wall (%.3g x real time), %ld steps\n",

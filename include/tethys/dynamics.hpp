@@ -132,14 +132,6 @@ struct Workspace {
   Vec3 reference_angular_momentum_offset = Vec3::Zero();  // [kg m^2/s], P axes
 };
 
-/// A free first link's reference orbit (docs/theory.md 11.6) at t = 0: the model's orbit,
-/// written into the state's reference block (initialState does it).
-void writeInitialReference(const Model& model, double* y);
-/// [m] How far the system's centre of mass (a perturbed pinned link's root, theory.md 11.7) is
-/// from the reference orbit at (t, y) (0 with a pinned first link on the Kepler orbit).
-/// Overwrites ws.
-double referenceDeviation(const Model& model, Workspace& ws, double t, const double* y);
-
 /// `side` picks the one-sided limit of the prescribed lengths and offsets where t is one of
 /// their breakpoints (Model::breakpoints()); elsewhere it changes nothing.
 void computePositions(const Model& model, Workspace& ws, double t, const double* y,
@@ -149,7 +141,8 @@ void computeLinkTerms(const Model& model, Workspace& ws);
 void solveChain(const Model& model, Workspace& ws);
 
 /// The whole pipeline: y -> ydot (side as for computePositions). Returns false if the state is
-/// not finite.
+/// not finite. ws must have been made for this Model (Workspace(model)): std::invalid_argument
+/// otherwise (here and in computePositions, which every evaluation starts with).
 bool evaluateDerivative(const Model& model, Workspace& ws, double t, const double* y, double* ydot,
                         ProfileSide side = ProfileSide::kAfter);
 

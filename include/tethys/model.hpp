@@ -60,6 +60,17 @@ struct LinkModel {
   LinkLayout layout;                    // where its coordinates sit in the state (state_layout.hpp)
   int nv() const { return layout.nv; }  // link velocity size, Ddot included
   bool isTether() const { return kind == LinkKind::kTether; }
+  /// A tether whose reel is under rate or tension control (l, ldot are states; theory.md 5.1-5.2).
+  bool controlledReel() const { return isTether() && tether.controlledReel(); }
+  /// A tether whose current is a profile, which a control law may replace (theory.md 11.5).
+  bool commandableCurrent() const {
+    return isTether() && tether.current.law == CurrentLaw::kProfile;
+  }
+  /// Something a control law commands (ActuatorCommand): a controlled reel or attachment, or a
+  /// current given as a profile.
+  bool commandable() const {
+    return controlledReel() || controlledOffset() || commandableCurrent();
+  }
   /// The environment exerts on it more than gravity: drag (it declares drag, and there is an
   /// atmosphere) or the Lorentz force (a tether with a current, and a magnetic field).
   bool feelsDragOrLorentz(const EnvironmentModel& env) const {

@@ -5,6 +5,7 @@
 // ends it at the next step and raises KeyboardInterrupt.
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -14,7 +15,7 @@
 
 #include "bindings.hpp"
 #include "run/geometry_file.hpp"
-#include "run/run_results.hpp"
+#include "run/run_recorder.hpp"
 #include "tethys/simulate.hpp"
 
 namespace tethys::python {
@@ -179,8 +180,8 @@ ControlFunction pythonControl(const py::object& fn, CallbackState& state) {
                        requireActuator(lm.controlledOffset(), where, "controlled attachment");
                        c.offset_B = vec3(v, where);
                      } else if (f == "current_a") {
-                       requireActuator(tether && lm.tether.current.law == CurrentLaw::kProfile,
-                                       where, "current given as a profile");
+                       requireActuator(lm.commandableCurrent(), where,
+                                       "current given as a profile");
                        c.current = v.cast<double>();
                      } else {
                        throw py::key_error(where +
@@ -201,11 +202,9 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
   const SimulationSpec& sim = cm->scenario.spec.simulation;
   const OutputTable& table = cm->table;
   const size_t ncol = table.columns().size();
-  bool controllable = false;  // (a control law with nothing to command would never be called)
-  for (const LinkModel& lm : model.links)
-    controllable = controllable || lm.controlledOffset() ||
-                   (lm.isTether() &&
-                    (lm.tether.controlledReel() || lm.tether.current.law == CurrentLaw::kProfile));
+  // (a control law with nothing to command would never be called)
+  const bool controllable = std::any_of(model.links.begin(), model.links.end(),
+                                        [](const LinkModel& lm) { return lm.commandable(); });
   if (!control.is_none() && !controllable)
     throw py::value_error(
         "simulate: control is given, but the scenario has nothing to control (no controlled "
@@ -213,28 +212,19 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
   CallbackState state;
   const LoadFunction load_fn = pythonLoads(loads, state);
   const ControlFunction control_fn = pythonControl(control, state);
-  std::unique_ptr<RunWriter> writer;
-  if (!out_dir.is_none())
-    writer = std::make_unique<RunWriter>(out_dir.cast<std::string>(), table.columns(), model, sim,
-                                         scenario_label);
-  RunStatistics stats(model, table.columns());
-  std::vector<double> data, row;
-  OutputState shared;  // (what the row and the geometry record share)
+  const std::string dir = out_dir.is_none() ? "" : out_dir.cast<std::string>();
+  if (!out_dir.is_none() && dir.empty())
+    throw py::value_error("simulate: out_dir is empty (None: no files)");
+  RunRecorder recorder(model, table, sim, dir, scenario_label, /*keep_rows=*/true, load_fn,
+                       control_fn);
   SimulationResult r;
   bool interrupted = false, timed_out = false;
   const auto started = std::chrono::steady_clock::now();
   {
     py::gil_scoped_release release;
-    Workspace ws(model, load_fn, control_fn);
     SimulationCallbacks cb;
     cb.output = [&](double t, const double* y) {
-      table.row(model, ws, t, y, row, &shared);
-      if (writer) {
-        writer->row(row);
-        writer->geometry(ws, t, shared);
-      }
-      stats.add(row);
-      data.insert(data.end(), row.begin(), row.end());
+      recorder.record(t, y);
       return !state.failed();
     };
     cb.step = [&](double) {
@@ -280,11 +270,10 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
         << " s";
     r.error = why.str();
   }
-  const std::string summary =
-      runSummaryJson(model, r, stats, scenario_label, interrupted ? "SIGINT" : nullptr);
-  if (writer) writer->finish(summary);
+  const std::string summary = recorder.finish(r, interrupted ? "SIGINT" : nullptr);
   if (state.failed()) throw std::move(*state.error);
   py::dict result;
+  const std::vector<double>& data = recorder.rows();
   const py::ssize_t nrow = static_cast<py::ssize_t>(data.size() / ncol);
   result["data"] = array(data.data(), {nrow, static_cast<py::ssize_t>(ncol)});
   result["columns"] = table.columns();

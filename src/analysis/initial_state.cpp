@@ -6,7 +6,7 @@
 #include <cstdio>
 
 #include "analysis/initial_state.hpp"
-#include "chain/workspace.hpp"
+#include "chain/passes.hpp"
 #include "tethys/dynamics.hpp"
 #include "tethys/errors.hpp"
 #include "tethys/invariants.hpp"
@@ -134,7 +134,7 @@ void detail::placeFirstLink(const Model& model, VecX& y) {
   // of mass on the reference orbit.
   const OrbitState o = model.orbit.at(0.0);
   Workspace ws(model);
-  writeInitialReference(model, y.data());
+  detail::writeInitialReference(model, y.data());
   Vec3::Map(L.root_position.of(y.data())).setZero();
   Vec3::Map(L.root_velocity.of(y.data())).setZero();
   computePositions(model, ws, 0.0, y.data());
@@ -146,7 +146,7 @@ void detail::placeFirstLink(const Model& model, VecX& y) {
 
 VecX initialState(const Model& model) {
   VecX y = VecX::Zero(model.stateSize());
-  writeInitialReference(model, y.data());
+  detail::writeInitialReference(model, y.data());
   const OrbitState o = model.orbit.at(0.0);
   const double orbit_rate = o.r.cross(o.v).norm() / o.r.squaredNorm();  // [rad/s] about z of P
   std::vector<int> eq_index;  // state indices of longitudinal modes to put at equilibrium

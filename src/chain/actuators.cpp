@@ -142,22 +142,22 @@ void applyControl(const Model& model, Workspace& ws) {
   if (!ws.has_actuators) return;
   for (int k = 0; k < model.numLinks(); ++k) {
     ws.commands[k] = ActuatorCommand();
-    if (model.links[k].isTether() && model.links[k].tether.controlledReel())
-      builtInCommand(model, ws, k, ws.commands[k]);
-    if (model.links[k].controlledOffset()) ws.commands[k].offset_B = builtInOffset(model, ws, k);
-    if (model.links[k].isTether() && model.links[k].tether.current.law == CurrentLaw::kProfile)
-      ws.commands[k].current = model.links[k].tether.current.current(ws.t, ws.side).value;
+    const LinkModel& lm = model.links[k];
+    if (lm.controlledReel()) builtInCommand(model, ws, k, ws.commands[k]);
+    if (lm.controlledOffset()) ws.commands[k].offset_B = builtInOffset(model, ws, k);
+    if (lm.commandableCurrent())
+      ws.commands[k].current = lm.tether.current.current(ws.t, ws.side).value;
   }
   if (ws.control_function) ws.control_function(ws.t, model, ws, ws.commands);
   ws.bad_command_link = -1;
   for (int k = 0; k < model.numLinks(); ++k) {
     const LinkModel& lm = model.links[k];
     if (lm.controlledOffset()) applyOffsetServo(model, ws, k);
-    if (lm.isTether() && lm.tether.current.law == CurrentLaw::kProfile) {
+    if (lm.commandableCurrent()) {
       if (!std::isfinite(ws.commands[k].current)) ws.bad_command_link = k;
       ws.links[k].tether.current_command = ws.commands[k].current;  // (theory.md 11.5)
     }
-    if (!lm.isTether() || !lm.tether.controlledReel()) continue;
+    if (!lm.controlledReel()) continue;
     const ReelSpec& reel = lm.tether.reel;
     LinkCache& c = ws.links[k];
     if (lm.tether.tensionControlled()) {

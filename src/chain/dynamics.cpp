@@ -23,14 +23,13 @@ Workspace::Workspace(const Model& model, LoadFunction load_fn, ControlFunction c
       control_function(std::move(control_fn)) {
   for (int k = 0; k < model.numLinks(); ++k) {
     const LinkModel& lm = model.links[k];
-    if (!lm.isTether() || !lm.tether.controlledReel()) continue;
+    if (!lm.controlledReel()) continue;
     has_actuators = true;
     if (lm.tether.tensionControlled()) tension_reels.push_back(k);
   }
   // A profile's current goes through the control pass only if a control law may replace it.
   for (const LinkModel& lm : model.links)
-    if (lm.controlledOffset() ||
-        (control_function && lm.isTether() && lm.tether.current.law == CurrentLaw::kProfile))
+    if (lm.controlledOffset() || (control_function && lm.commandableCurrent()))
       has_actuators = true;
   const int m = static_cast<int>(tension_reels.size());
   if (m > 0) {
@@ -161,6 +160,11 @@ Vec3 pointMassAcceleration(double mu, const Vec3& r) {
 
 void beginEvaluation(const Model& model, Workspace& ws, double t, ProfileSide side,
                      const double* y) {
+  // The caches are laid out for one Model: another one's state would be read with the wrong
+  // slices (a copy of the Model is another one: make its own Workspace).
+  if (ws.model != &model)
+    throw std::invalid_argument(
+        "the Workspace was made for another Model (make one with Workspace(model))");
   ws.t = t;
   ws.side = side;
   // The reference Kepler orbit: the pinned link follows it; a free first link is integrated as
@@ -269,7 +273,7 @@ void linkTerms(const Model& model, Workspace& ws, int k) {
     rigidLinkTerms(mu, c, ws.loads[k], c);
   }
   // A profile's current, when no control pass set it (theory.md 11.5).
-  if (lm.isTether() && lm.tether.current.law == CurrentLaw::kProfile && !ws.has_actuators)
+  if (lm.commandableCurrent() && !ws.has_actuators)
     c.tether.current_command = lm.tether.current.current(ws.t, ws.side).value;
   if (model.environment.enabled)  // the environment's forces (theory.md 11.3)
     c.environment =

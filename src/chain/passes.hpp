@@ -19,6 +19,13 @@ void beginEvaluation(const Model& model, Workspace& ws, double t, ProfileSide si
 /// model.orbit until a re-basing, then the orbit of the state's reference block (cached in ws).
 /// reference_orbit.cpp.
 const KeplerOrbit& referenceOrbit(const Model& model, Workspace& ws, const double* y);
+/// A free first link's reference orbit (docs/theory.md 11.6) at t = 0: the model's orbit,
+/// written into the state's reference block (initialState does it). reference_orbit.cpp.
+void writeInitialReference(const Model& model, double* y);
+/// [m] How far the system's centre of mass (a perturbed pinned link's root, theory.md 11.7) is
+/// from the reference orbit at (t, y) (0 with a pinned first link on the Kepler orbit), which
+/// simulate re-bases beyond SimulationSpec::rebase_distance. Overwrites ws. reference_orbit.cpp.
+double referenceDeviation(const Model& model, Workspace& ws, double t, const double* y);
 void linkPositions(const Model& model, Workspace& ws, int k, const double* y);
 void linkVelocities(const Model& model, Workspace& ws, int k, const double* y);
 /// Calls the built-in reel laws and the control law, and applies their commands: a rate reel's

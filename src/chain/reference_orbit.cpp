@@ -27,6 +27,8 @@ std::array<double, 7> initialKey(const Model& model) {
 
 }  // namespace
 
+namespace detail {
+
 void writeInitialReference(const Model& model, double* y) {
   const ReferenceLayout& R = model.reference;
   if (!R.present()) return;
@@ -39,8 +41,6 @@ void writeInitialReference(const Model& model, double* y) {
   *R.energy_offset.of(y) = 0.0;
   Vec3::Map(R.angular_momentum_offset.of(y)).setZero();
 }
-
-namespace detail {
 
 const KeplerOrbit& referenceOrbit(const Model& model, Workspace& ws, const double* y) {
   const ReferenceLayout& R = model.reference;
@@ -55,8 +55,6 @@ const KeplerOrbit& referenceOrbit(const Model& model, Workspace& ws, const doubl
   return ws.reference_orbit;
 }
 
-}  // namespace detail
-
 double referenceDeviation(const Model& model, Workspace& ws, double t, const double* y) {
   if (!model.reference.present()) return 0.0;
   if (model.pinned_orbit.present())
@@ -70,5 +68,7 @@ double referenceDeviation(const Model& model, Workspace& ws, double t, const dou
   }
   return first_moment.norm() / mass;
 }
+
+}  // namespace detail
 
 }  // namespace tethys

@@ -144,7 +144,7 @@ void layOutState(Model& model) {
   // Actuator states, link by link: a controlled reel's l and ldot, a controlled offset's d and
   // ddot.
   for (LinkModel& lm : model.links) {
-    const bool reel = lm.isTether() && lm.tether.controlledReel();
+    const bool reel = lm.controlledReel();
     lm.layout.reel_length = take(reel ? 1 : 0);
     lm.layout.reel_rate = take(reel ? 1 : 0);
     const int offset = lm.controlledOffset() ? 3 : 0;

@@ -8,6 +8,7 @@
 #include <memory>
 #include <sstream>
 
+#include "chain/passes.hpp"
 #include "chain/rate_jumps.hpp"
 #include "chain/stop_checks.hpp"
 #include "integrate/steppers.hpp"
@@ -142,7 +143,7 @@ class Run {
     if (t_ < next_rebase_check_) return true;
     next_rebase_check_ = t_ + 0.01 * model_.orbit.period();
     double* y = N_VGetArrayPointer(y_);
-    if (referenceDeviation(model_, ws_, t_, y) <= sim_.rebase_distance) return true;
+    if (detail::referenceDeviation(model_, ws_, t_, y) <= sim_.rebase_distance) return true;
     rebaseReferenceOrbit(model_, ws_, t_, y);
     ++result_.rebases;
     stepper_->stats(result_);

@@ -10,7 +10,7 @@
 #include "../support/paper_systems.hpp"
 #include "../support/random_chain.hpp"
 #include "../support/run_series.hpp"
-#include "chain/workspace.hpp"
+#include "chain/passes.hpp"
 #include "tethys/invariants.hpp"
 #include "tethys/scenario.hpp"
 #include "tethys/simulate.hpp"
@@ -70,9 +70,9 @@ TEST(ReferenceOrbit, RebasingMovesNothingPhysical) {
     vdot0.push_back(c.vdot.head<3>() + Vec3::Zero());
   }
   const Invariants inv0 = computeInvariants(model, ws);
-  const double deviation0 = referenceDeviation(model, ws, t, y.data());
+  const double deviation0 = detail::referenceDeviation(model, ws, t, y.data());
   rebaseReferenceOrbit(model, ws, t, y.data());
-  const double deviation1 = referenceDeviation(model, ws, t, y.data());
+  const double deviation1 = detail::referenceDeviation(model, ws, t, y.data());
   ASSERT_TRUE(evaluateDerivative(model, ws, t, y.data(), ydot1.data()));
   const Invariants inv1 = computeInvariants(model, ws);
   std::printf("deviation %.3f m -> %.2e m\n", deviation0, deviation1);

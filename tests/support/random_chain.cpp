@@ -1,5 +1,6 @@
 #include "random_chain.hpp"
 
+#include "chain/passes.hpp"
 #include "tethys/dynamics.hpp"
 
 #include <Eigen/Geometry>
@@ -197,7 +198,7 @@ SystemSpec oneReelChain(int links, int reel_mode) {
 
 VecX randomState(const Model& model, std::mt19937& rng) {
   VecX y = VecX::Zero(model.stateSize());
-  writeInitialReference(model, y.data());  // (theory.md 11.6)
+  detail::writeInitialReference(model, y.data());  // (theory.md 11.6)
   for (int k = 0; k < model.numLinks(); ++k) {
     const LinkModel& lm = model.links[k];
     const LinkLayout& L = lm.layout;

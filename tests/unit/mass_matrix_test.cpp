@@ -69,7 +69,7 @@ VecX positionRates(const Model& model, const VecX& y, const VecX& v) {
   VecX yd = VecX::Zero(model.stateSize());
   int reel = model.nvel;
   for (const LinkModel& lm : model.links)
-    if (lm.isTether() && lm.tether.controlledReel()) yd[lm.layout.reel_length.start] = v[reel++];
+    if (lm.controlledReel()) yd[lm.layout.reel_length.start] = v[reel++];
   for (int k = 0; k < model.numLinks(); ++k) {
     const LinkLayout& L = model.links[k].layout;
     // v holds the state's velocities: index = state index - npos.

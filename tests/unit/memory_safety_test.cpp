@@ -7,8 +7,10 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "../support/paper_systems.hpp"
+#include "../support/random_chain.hpp"
 #include "../support/run_series.hpp"
 #include "tethys/dynamics.hpp"
 #include "tethys/errors.hpp"
@@ -22,6 +24,25 @@ testing::Series shortRun(const Model& model, double duration, double dt) {
   sim.duration = duration;
   sim.output_interval = dt;
   return testing::runSeries(model, initialState(model), sim);
+}
+
+// A Workspace's caches are laid out for the Model it was made for: another Model's state (here
+// 5 links against 3, read with the 3-link slices) would be read out of bounds. Refused at every
+// evaluation's start, also for a copy of the same Model (a copy is another Model).
+TEST(MemorySafety, WorkspaceOfAnotherModelIsRefused) {
+  const Model small = compile(testing::stss3(2000.0, 1, FirstLinkMode::kPinned));
+  const Model large = compile(testing::benchmarkChain(5, 1));
+  Workspace ws(small);
+  const VecX y = initialState(large);
+  VecX ydot(large.stateSize());
+  EXPECT_THROW(evaluateDerivative(large, ws, 0.0, y.data(), ydot.data()), std::invalid_argument);
+  EXPECT_THROW(computePositions(large, ws, 0.0, y.data()), std::invalid_argument);
+  const Model copy = small;
+  const VecX y_small = initialState(small);
+  VecX ydot_small(small.stateSize());
+  EXPECT_THROW(evaluateDerivative(copy, ws, 0.0, y_small.data(), ydot_small.data()),
+               std::invalid_argument);
+  EXPECT_TRUE(evaluateDerivative(small, ws, 0.0, y_small.data(), ydot_small.data()));
 }
 
 TEST(MemorySafety, TableProfileAtItsKnotsFromBothSides) {

@@ -1,0 +1,36 @@
+// One run, recorded (run_recorder.hpp).
+#include "run/run_recorder.hpp"
+
+namespace tethys {
+
+RunRecorder::RunRecorder(const Model& model, const OutputTable& table, const SimulationSpec& sim,
+                         const std::string& out_dir, const std::string& scenario_label,
+                         bool keep_rows, const LoadFunction& loads, const ControlFunction& control)
+    : model_(model),
+      table_(table),
+      scenario_label_(scenario_label),
+      keep_rows_(keep_rows),
+      writer_(out_dir.empty() ? nullptr
+                              : std::make_unique<RunWriter>(out_dir, table.columns(), model, sim,
+                                                            scenario_label)),
+      stats_(model, table.columns()),
+      ws_(model, loads, control) {}
+
+void RunRecorder::record(double t, const double* y) {
+  table_.row(model_, ws_, t, y, row_, &shared_);
+  if (writer_) {
+    writer_->row(row_);  // throws WriteError: the run ends, its files stay .partial
+    writer_->geometry(ws_, t, shared_);
+  }
+  stats_.add(row_);
+  if (keep_rows_) rows_.insert(rows_.end(), row_.begin(), row_.end());
+}
+
+std::string RunRecorder::finish(const SimulationResult& result, const char* interrupted_by) {
+  const std::string summary =
+      runSummaryJson(model_, result, stats_, scenario_label_, interrupted_by);
+  if (writer_) writer_->finish(summary);
+  return summary;
+}
+
+}  // namespace tethys

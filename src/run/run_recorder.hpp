@@ -1,0 +1,52 @@
+// One run, recorded: what the command line and the Python package do at every output time of a
+// simulation and at its end, written once (the callers keep only what is theirs: progress and
+// signals, Python's callbacks and time limit).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "run/run_results.hpp"
+#include "tethys/outputs.hpp"
+#include "tethys/simulate.hpp"
+
+namespace tethys {
+
+/// At each output time: the output table's row of the state (evaluated in the recorder's own
+/// Workspace, made with the run's loads and control law as simulate's is), the run files'
+/// row and geometry record when there is an output folder, the run statistics, and the rows
+/// themselves when the caller keeps them. At the end: summary.json, which completes the files.
+class RunRecorder {
+ public:
+  /// out_dir empty: no files (RunWriter's lock and checks otherwise: OutputBusyError,
+  /// WriteError). scenario_label: summary.json's "scenario". keep_rows: rows() holds them all.
+  RunRecorder(const Model& model, const OutputTable& table, const SimulationSpec& sim,
+              const std::string& out_dir, const std::string& scenario_label, bool keep_rows,
+              const LoadFunction& loads = {}, const ControlFunction& control = {});
+  RunRecorder(const RunRecorder&) = delete;
+  RunRecorder& operator=(const RunRecorder&) = delete;
+
+  /// The output callback's work for the state y at t (WriteError if a file cannot take it).
+  void record(double t, const double* y);
+  /// summary.json of the run as it ended (interrupted_by: the signal's name, or null); the
+  /// files are completed with it when there are files. Returns its text.
+  std::string finish(const SimulationResult& result, const char* interrupted_by);
+
+  /// Every row recorded, row after row (keep_rows), table.columns().size() values each.
+  const std::vector<double>& rows() const { return rows_; }
+  bool writesFiles() const { return writer_ != nullptr; }
+
+ private:
+  const Model& model_;
+  const OutputTable& table_;
+  std::string scenario_label_;
+  bool keep_rows_;
+  std::unique_ptr<RunWriter> writer_;
+  RunStatistics stats_;
+  Workspace ws_;
+  std::vector<double> row_, rows_;
+  OutputState shared_;  // (what the row and the geometry record share)
+};
+
+}  // namespace tethys
