@@ -6,3 +6,4 @@ target_include_directories(tethys_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # Profiling driver: tethys_profile [links] [modes] [evaluations], for callgrind/cachegrind/perf.
 add_executable(tethys_profile profile_derivative.cpp ../tests/support/random_chain.cpp)
 target_link_libraries(tethys_profile PRIVATE tethys::tethys)
+target_include_directories(tethys_profile PRIVATE ${PROJECT_SOURCE_DIR}/src)  # (random_chain.cpp)

@@ -32,7 +32,11 @@ int main(int argc, char** argv) {
     evaluateDerivative(model, ws, 10.0, y.data(), ydot.data());
     checksum += ydot[model.stateSize() - 1];
   }
-  std::printf("%d links, %d modes/dir, %d evaluations, checksum %.6e\n", links, modes, evaluations,
-              checksum);
+  // The last derivative's digest, to every digit: two builds that print the same one computed
+  // the same numbers (scripts/pic_ratio.py compares them).
+  double digest = 0.0;
+  for (int i = 0; i < model.stateSize(); ++i) digest += ydot[i] * (i + 1);
+  std::printf("%d links, %d modes/dir, %d evaluations, checksum %.6e, digest %.17g\n", links, modes,
+              evaluations, checksum, digest);
   return 0;
 }

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Where a build's compile time goes, from ninja's log (BUILD/.ninja_log): the CPU seconds of
-each group of outputs (the library, the tests, the program, the Python module) and the slowest
-translation units (docs/performance.md, "Compile time"). Read after a build from nothing (a
+each group of outputs (the library, the tests, the program, the Python module), the build's wall
+time and the slowest translation units (docs/performance.md, "Compile time"). Read after a build from nothing (a
 log of several builds counts each output's last one).
 
 Usage: scripts/compile_times.py BUILD [--top 10]
@@ -27,13 +27,14 @@ def main():
     p.add_argument("build")
     p.add_argument("--top", type=int, default=10)
     args = p.parse_args()
-    last = {}
+    last, span = {}, {}
     with open(os.path.join(args.build, ".ninja_log")) as f:
         for line in f:
             if line.startswith("#"):
                 continue
             start, end, _, output, _ = line.rstrip("\n").split("\t")
             last[output] = (int(end) - int(start)) / 1000.0
+            span[output] = (int(start), int(end))
     totals = {}
     for output, seconds in last.items():
         totals[group(output)] = totals.get(group(output), 0.0) + seconds
@@ -42,6 +43,10 @@ def main():
     for name, seconds in sorted(totals.items(), key=lambda kv: -kv[1]):
         print(f"| {name} | {seconds:.0f} |")
     print(f"| all | {sum(totals.values()):.0f} |")
+    # The wall time from the first output's start to the last one's end (of each output's last
+    # build: a build from nothing's wall time).
+    wall = (max(e for _, e in span.values()) - min(s for s, _ in span.values())) / 1000.0
+    print(f"\nwall: {wall:.0f} s")
     print()
     for output, seconds in sorted(last.items(), key=lambda kv: -kv[1])[:args.top]:
         print(f"{seconds:6.1f} s  {output}")

@@ -37,6 +37,50 @@ Air airAt(const EnvironmentModel& env, const Vec3& pole, const Vec3& bulge_apex,
   return air;
 }
 
+// The distributed forces, one function each: the force at a point (per unit length along a
+// tether, whole at a body's centre of mass) and what the invariants count of it, its potential
+// (a conservative force) or its power (one that is not). Every kind of link composes them at its
+// points: a body at its centre of mass, a tether at the environment nodes.
+struct ForceDensity {
+  Vec3 force = Vec3::Zero();  // [N/m] or [N]
+  double potential = 0.0;     // [J/m] or [J]
+  double power = 0.0;         // [W/m] or [W]
+};
+
+// The zonal harmonics' gravity (T 33) per unit mass at r (r's axes; the pole in the same axes):
+// a link multiplies it by its mass, a tether by its density.
+ForceDensity zonalGravity(const EnvironmentModel& env, const Vec3& pole, const Vec3& r,
+                          double inv_r) {
+  const ZonalField zonal = zonalField(env, pole, r, inv_r);
+  return {zonal.acceleration, zonal.potential, 0.0};
+}
+
+// Drag in the co-rotating atmosphere (T 39, T 40) of a point moving at v: on a body (no tangent)
+// the whole relative wind, on a tether the component normal to its tangent dR/dx (a cylinder).
+// cd_size: Cd A [m^2] of a body, Cd d [m] of a tether.
+ForceDensity drag(const Air& air, const Vec3& v, const Vec3* tangent, double cd_size) {
+  Vec3 v_rel = v - air.velocity;
+  if (tangent) v_rel -= (v_rel.dot(*tangent) / tangent->squaredNorm()) * *tangent;
+  ForceDensity d;
+  d.force = -0.5 * air.density * cd_size * v_rel.norm() * v_rel;
+  d.power = d.force.dot(v);
+  return d;
+}
+
+// The Lorentz force on a current along the tangent dR/dx in the field B (T 44), per ampere: its
+// force dR/dx x B [N/(A m)] and power; and the EMF density (Rdot - v_plasma) x B . dR/dx [V/m]
+// of the wind through the co-rotating plasma (T 45).
+struct LorentzDensity {
+  Vec3 force_per_ampere;
+  double power_per_ampere;
+  double emf;
+};
+LorentzDensity lorentzPerAmpere(const Vec3& B, const Vec3& tangent, const Vec3& Rdot,
+                                const Vec3& v_plasma) {
+  const Vec3 u = tangent.cross(B);
+  return {u, u.dot(Rdot), (Rdot - v_plasma).cross(B).dot(tangent)};
+}
+
 // The generalized forces of a force per unit length f (body axes) sampled at the environment
 // nodes (T 35): on Ddot int f dx (body axes here, turned to P once), the moment int g x f dx for
 // the angles, Q_l = int f . s dx on the length, and the modal forces int Phi^T f dx.
@@ -74,16 +118,16 @@ LinkEnvironment rigidEnvironment(const EnvironmentModel& env, const EnvironmentI
   LinkEnvironment e;
   const Vec3 c_B = kin.S_B / kin.m;  // centre of mass, body axes
   const Vec3 c_P = kin.D + kin.T * c_B;
-  const ZonalField zonal = zonalField(env, c_P);
-  Vec3 force = kin.m * zonal.acceleration;
+  const double inv_r = 1.0 / c_P.norm();
+  const ForceDensity zonal = zonalGravity(env, env.pole_P, c_P, inv_r);  // per unit mass
+  Vec3 force = kin.m * zonal.force;
   e.potential = kin.m * zonal.potential;
-  if (rm.drag_area_cd > 0.0 && env.hasAtmosphere()) {  // T 39
-    const Air air = airAt(env, env.pole_P, now.bulge_apex_P, c_P, 1.0 / c_P.norm());
+  if (rm.drag_area_cd > 0.0 && env.hasAtmosphere()) {
+    const Air air = airAt(env, env.pole_P, now.bulge_apex_P, c_P, inv_r);
     const Vec3 v = kin.Ddot + kin.T * kin.omega_B.cross(c_B);
-    const Vec3 v_rel = v - air.velocity;
-    const Vec3 drag = -0.5 * air.density * rm.drag_area_cd * v_rel.norm() * v_rel;
-    e.power += drag.dot(v);
-    force += drag;
+    const ForceDensity d = drag(air, v, nullptr, rm.drag_area_cd);
+    e.power += d.power;
+    force += d.force;
   }
   out.h.head<3>() += force;
   out.h.segment<3>(3) += c_B.cross(kin.T.transpose() * force);
@@ -91,7 +135,7 @@ LinkEnvironment rigidEnvironment(const EnvironmentModel& env, const EnvironmentI
   // The stowed tether leaves at the stow point p: with V = m phi(c), c = S / m, and dm = -dS/p,
   // dV/dm = phi(c) + grad phi(c) . (p - c) (T 36).
   if (rm.deploys_tether >= 0)
-    e.stow_potential = zonal.potential - zonal.acceleration.dot(kin.T * (rm.stow_point_B - c_B));
+    e.stow_potential = zonal.potential - zonal.force.dot(kin.T * (rm.stow_point_B - c_B));
   return e;
 }
 
@@ -103,7 +147,7 @@ LinkEnvironment tetherEnvironment(const EnvironmentModel& env, const Environment
   const Mat3& T = kin.T;
   const double l = tc.l, inv_l = 1.0 / l, rho = tm.density;
   const double* delta = tc.delta.data();
-  const bool drag = tm.drag_diameter_cd > 0.0 && env.hasAtmosphere();
+  const bool has_drag = tm.drag_diameter_cd > 0.0 && env.hasAtmosphere();
   const bool lorentz = tm.carriesCurrent() && env.hasMagneticField();
   // A current known before the EMF (a profile's, a law's) joins the node's force; the ohmic law's
   // comes from the EMF, so its force is projected per ampere and scaled after the nodes.
@@ -113,7 +157,7 @@ LinkEnvironment tetherEnvironment(const EnvironmentModel& env, const Environment
   // directions (the pole, the bulge's apex, the dipole), which turn once per link.
   const Vec3 D_B = T.transpose() * kin.D, Ddot_B = T.transpose() * kin.Ddot;
   const Vec3 pole_B = T.transpose() * env.pole_P;
-  const Vec3 apex_B = drag ? Vec3(T.transpose() * now.bulge_apex_P) : Vec3::Zero();
+  const Vec3 apex_B = has_drag ? Vec3(T.transpose() * now.bulge_apex_P) : Vec3::Zero();
   const bool dipole = env.magnetic.degree == 1;
   const Vec3 dipole_B = lorentz && dipole ? Vec3(T.transpose() * now.dipole_P) : Vec3::Zero();
   const Mat3 ecef_from_B = lorentz && !dipole ? Mat3(now.ecef_from_P * T) : Mat3::Identity();
@@ -140,38 +184,35 @@ LinkEnvironment tetherEnvironment(const EnvironmentModel& env, const Environment
     const Vec3 R = D_B + g;                                       // (body axes, from the Earth)
     const double inv_r = 1.0 / R.norm();                          // (the fields below share it)
     // The force per unit length there [N/m]: the zonal harmonics' gravity, and the drag.
-    const ZonalField zonal = zonalField(env, pole_B, R, inv_r);
-    Vec3 f = rho * zonal.acceleration;
+    const ForceDensity zonal = zonalGravity(env, pole_B, R, inv_r);  // per unit mass
+    Vec3 f = rho * zonal.force;
     e.potential += wl * rho * zonal.potential;
     Vec3 Rdot = Vec3::Zero(), dRdx = Vec3::Zero();  // dR/dx: the tangent (unnormalized)
-    if (drag || lorentz) {
+    if (has_drag || lorentz) {
       Vec3 gdot = Vec3::Zero();  // gdot = Cgd basis(x_q) (a loop: nb is a handful)
       for (int b = 0; b < mi.nb; ++b) gdot += mi.env_basis(q, b) * tc.Cgd.col(b);
       Rdot = Ddot_B + kin.omega_B.cross(g) + gdot;
       dRdx = Vec3::UnitX() + inv_l * slope;
     }
-    if (drag) {  // T 40: the normal component of the relative wind on a cylinder
-      const Air air = airAt(env, pole_B, apex_B, R, inv_r);
-      const Vec3 v_rel = Rdot - air.velocity;
-      const Vec3 v_normal = v_rel - (v_rel.dot(dRdx) / dRdx.squaredNorm()) * dRdx;
-      const Vec3 f_drag = -0.5 * air.density * tm.drag_diameter_cd * v_normal.norm() * v_normal;
-      e.power += wl * f_drag.dot(Rdot);
-      f += f_drag;
+    if (has_drag) {
+      const ForceDensity d =
+          drag(airAt(env, pole_B, apex_B, R, inv_r), Rdot, &dRdx, tm.drag_diameter_cd);
+      e.power += wl * d.power;
+      f += d.force;
     }
-    if (lorentz) {  // T 44, T 45: I dR x B, and the EMF of the wind through the co-rotating plasma
-      // (degree 1 in closed form)
+    if (lorentz) {  // I dR x B and the EMF (the field of degree 1 in closed form)
       const Vec3 B =
           dipole ? dipoleFieldAt(dipole_B, env.magnetic.radius, R, inv_r)
                  : Vec3(ecef_from_B.transpose() * magneticFieldAt(env.magnetic, ecef_from_B * R));
-      const Vec3 v_plasma = kEarthRotationRate * pole_B.cross(R);
-      e.emf += wl * (Rdot - v_plasma).cross(B).dot(dRdx);
-      const Vec3 u = dRdx.cross(B);  // force per unit length per ampere
-      lorentz_per_ampere += wl * u;
-      lorentz_power_per_ampere += wl * u.dot(Rdot);
+      const LorentzDensity u =
+          lorentzPerAmpere(B, dRdx, Rdot, kEarthRotationRate * pole_B.cross(R));
+      e.emf += wl * u.emf;
+      lorentz_per_ampere += wl * u.force_per_ampere;
+      lorentz_power_per_ampere += wl * u.power_per_ampere;
       if (ohmic)
-        per_ampere.add(mi, q, wl, u, g, s);
+        per_ampere.add(mi, q, wl, u.force_per_ampere, g, s);
       else
-        f += current * u;
+        f += current * u.force_per_ampere;
     }
     field.add(mi, q, wl, f, g, s);
   }
