@@ -55,7 +55,7 @@ py::list linkStates(const Model& model, const Workspace& ws) {
     if (v.model->isTether()) {
       d["length_m"] = v.length;
       d["length_rate_m_s"] = v.length_rate;
-      const Libration lib = libration(v, ws.orbit_state);
+      const Libration lib = libration(v, ws.referenceOrbit());
       d["pitch_rad"] = lib.pitch;
       d["pitch_rate_rad_s"] = lib.pitch_rate;
       d["roll_rad"] = lib.roll;

@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "chain/link_kinds.hpp"
 #include "chain/passes.hpp"
 #include "mechanics/links.hpp"
 #include "tethys/dynamics.hpp"
@@ -61,42 +62,7 @@ Workspace::Workspace(const Model& model, LoadFunction load_fn, ControlFunction c
     }
     const Mat3 identity = Mat3::Identity();
     c.schur_factor.factor(identity.data());  // defined contents from the start
-    if (lm.isTether()) {
-      const ModalIntegrals& mi = lm.tether.modal();
-      TetherCache& tc = c.tether;
-      const int nf = mi.nf(), nb = mi.nb, nt = mi.nt;
-      tc.delta = VecX::Zero(nf);
-      tc.deltadot = VecX::Zero(nf);
-      tc.Cg = Mat3X::Zero(3, nb);
-      tc.Cgd = Mat3X::Zero(3, nb);
-      tc.Cgdd = Mat3X::Zero(3, nb);
-      tc.Cf = Mat3X::Zero(3, nb);
-      tc.GCgT = MatX3::Zero(nb, 3);
-      tc.GCfT = MatX3::Zero(nb, 3);
-      tc.fmodal = VecX::Zero(nf);
-      tc.strain_grad = VecX::Zero(nf);
-      tc.damping_force = VecX::Zero(nf);
-      tc.work_t1 = VecX::Zero(nt);
-      tc.work_t2 = VecX::Zero(nt);
-      tc.work_t3 = VecX::Zero(nt);
-      tc.work_t4 = VecX::Zero(nt);
-      tc.work_tt1 = MatX::Zero(nt, nt);
-      tc.work_tt2 = MatX::Zero(nt, nt);
-      const int nq = static_cast<int>(mi.quad_weight.size());
-      // Quadrature scratch only where it is used, so that the data an evaluation touches stays
-      // close together in memory.
-      if (lm.tether.tension_only)
-        for (VecX* v : {&tc.q_a, &tc.q_b, &tc.q_c, &tc.q_ad, &tc.q_bd, &tc.q_cd})
-          *v = VecX::Zero(nq);
-      tc.E.setZero();
-      tc.omegadot_bias_B.setZero();
-      detail::LengthScratch& ls = tc.length_scratch;
-      for (Mat3X* f : {&ls.Cs, &ls.Cacc}) *f = Mat3X::Zero(3, nb);
-      ls.GBt = MatX3::Zero(nb, 3);
-      for (VecX* v : {&ls.t1, &ls.t2, &ls.q}) *v = VecX::Zero(nt);
-      ls.x = VecX::Zero(mi.nx);
-      for (VecX* v : {&ls.qa, &ls.qb, &ls.qc}) *v = VecX::Zero(nq);
-    }
+    detail::forKind(lm.kind, [&](auto kind) { kind.allocate(lm, c); });
   }
 }
 
@@ -116,16 +82,7 @@ LinkView Workspace::link(int k) const {
   v.angular_velocity_B = c.omega_B;
   v.mass = c.m;
   v.offset_command_B = c.offset_command_B;
-  if (v.model->isTether()) {
-    const TetherCache& tc = c.tether;
-    v.length = tc.l;
-    v.length_rate = tc.ldot;
-    v.length_accel = tc.lddot;
-    v.reel_command = tc.reel_command;
-    v.reel_force_command = tc.reel_force_command;
-    new (&v.modal) Eigen::Map<const VecX>(tc.delta.data(), tc.delta.size());
-    new (&v.modal_rate) Eigen::Map<const VecX>(tc.deltadot.data(), tc.deltadot.size());
-  }
+  detail::forKind(v.model->kind, [&](auto kind) { kind.view(c, v); });
   return v;
 }
 
@@ -186,8 +143,6 @@ void beginEvaluation(const Model& model, Workspace& ws, double t, ProfileSide si
 }
 
 void linkPositions(const Model& model, Workspace& ws, int k, const double* y) {
-  const int n = model.numLinks();
-  const double t = ws.t;
   const LinkModel& lm = model.links[k];
   const LinkLayout& L = lm.layout;
   LinkCache& c = ws.links[k];
@@ -199,35 +154,7 @@ void linkPositions(const Model& model, Workspace& ws, int k, const double* y) {
     c.D_rel.noalias() = parent.D_rel + parent.T * parent.p_B;  // eq. (26)
   }
   c.D = ws.orbit_state.r + c.D_rel;
-  if (lm.isTether()) {
-    // A tether's deployer is the link before it (attachDeployers), which sampled the length in
-    // this pass already.
-    const bool deployed = k > 0 && model.links[k - 1].rigid.deploys_tether == k;
-    const ProfileSample ls =
-        deployed ? ws.links[k - 1].deployed_length : tetherLength(lm, t, y, ws.side);
-    c.tether.l = ls.value;
-    c.tether.ldot = ls.rate;
-    c.tether.lddot = ls.accel;
-    tetherPositionFields(lm.tether, L.coordinates().of(y), c, c.tether);
-  } else {
-    const double* q_wxyz = L.attitude.of(y);
-    const Quat q(q_wxyz[0], q_wxyz[1], q_wxyz[2], q_wxyz[3]);
-    c.T = q.normalized().toRotationMatrix();
-    const RigidModel& rm = lm.rigid;
-    const TetherModel* deployed =
-        rm.deploys_tether >= 0 ? &model.links[rm.deploys_tether].tether : nullptr;
-    c.deployed_length =
-        deployed ? tetherLength(model.links[rm.deploys_tether], t, y, ws.side) : ProfileSample{};
-    rigidMassProperties(rm, deployed, c.deployed_length, c);
-    if (k + 1 < n) {
-      // Attachment of the next link on this body, eq. (26) d_{k+1}(t), body axes.
-      attachmentAt(model.links[k + 1], t, y, ws.side, c.p_B, c.pdot_B, c.pddot_presc_B);
-    } else {
-      c.p_B.setZero();
-      c.pdot_B.setZero();
-      c.pddot_presc_B.setZero();
-    }
-  }
+  forKind(lm.kind, [&](auto kind) { kind.positions(model, ws, k, y); });
 }
 
 void linkVelocities(const Model& model, Workspace& ws, int k, const double* y) {
@@ -247,10 +174,7 @@ void linkVelocities(const Model& model, Workspace& ws, int k, const double* y) {
   const StateSlice rates = L.rates();
   const double* r = rates.of(y);
   for (int i = 0; i < rates.size; ++i) c.v[3 + i] = r[i];
-  if (lm.isTether())
-    tetherVelocityFields(lm.tether, r, c, c.tether);
-  else
-    c.omega_B = Vec3(r[0], r[1], r[2]);
+  forKind(lm.kind, [&](auto kind) { kind.velocities(lm, r, c); });
 }
 
 void applyLoadFunction(const Model& model, Workspace& ws) {
@@ -261,25 +185,7 @@ void applyLoadFunction(const Model& model, Workspace& ws) {
 
 void linkTerms(const Model& model, Workspace& ws, int k) {
   LinkCache& c = ws.links[k];
-  const double mu = model.orbit.mu();
-  const LinkModel& lm = model.links[k];
-  if (lm.isTether()) {
-    tetherLinkTerms(lm.tether, mu, c, c.tether, ws.loads[k], c);
-    // A tension reel's lddot is solved after the chain (theory.md 5.2): its h per unit lddot
-    // rides along as the link solve's extra right-hand side.
-    if (lm.tether.tensionControlled())
-      tetherLengthColumn(lm.tether.modal(), c, c.tether, 1.0, c.extra_rhs.data());
-  } else {
-    rigidLinkTerms(mu, c, ws.loads[k], c);
-  }
-  // A profile's current, when no control pass set it (theory.md 11.5).
-  if (lm.commandableCurrent() && !ws.has_actuators)
-    c.tether.current_command = lm.tether.current.current(ws.t, ws.side).value;
-  if (model.environment.enabled)  // the environment's forces (theory.md 11.3)
-    c.environment =
-        lm.isTether()
-            ? tetherEnvironment(model.environment, ws.environment, lm.tether, c, c.tether, c)
-            : rigidEnvironment(model.environment, ws.environment, lm.rigid, c, c);
+  forKind(model.links[k].kind, [&](auto kind) { kind.terms(model, ws, k); });
   // Acceleration bias of the joint at this link's root: D_k'' = B_{k-1} v_{k-1}' + gamma_k.
   if (k == 0) {
     // A pinned first link's root follows its orbit; a free one has no joint. A perturbed orbit
@@ -290,7 +196,8 @@ void linkTerms(const Model& model, Workspace& ws, int k) {
     c.gamma = model.links[0].layout.hasRootState() ? Vec3::Zero() : ws.orbit_state.a;
   } else {
     const LinkCache& p = ws.links[k - 1];
-    const Vec3 wdot_bias = model.links[k - 1].isTether() ? p.tether.omegadot_bias_B : Vec3::Zero();
+    const Vec3 wdot_bias =
+        forKind(model.links[k - 1].kind, [&](auto kind) { return kind.omegadotBias(p); });
     const Vec3& w = p.omega_B;
     c.gamma.noalias() = p.T * (wdot_bias.cross(p.p_B) + w.cross(w.cross(p.p_B)) +
                                2.0 * w.cross(p.pdot_B) + p.pddot_presc_B);
@@ -344,13 +251,7 @@ void writeLinkDerivative(const Model& model, const Workspace& ws, int k, const d
   const StateSlice rates = L.rates();
   double* rd = rates.of(ydot);
   for (int i = 0; i < rates.size; ++i) rd[i] = c.vdot[3 + i];
-  double* pd = L.coordinates().of(ydot);
-  if (lm.isTether()) {
-    const double* r = rates.of(y);
-    for (int i = 0; i < rates.size; ++i) pd[i] = r[i];
-  } else {
-    Eigen::Vector4d::Map(pd) = detail::quaternionRate(L.attitude.of(y), L.angular_rate.of(y));
-  }
+  detail::forKind(lm.kind, [&](auto kind) { kind.coordinateRates(L, y, ydot); });
 }
 
 }  // namespace

@@ -1,0 +1,70 @@
+// The link kinds in the chain's per-link steps (private to the library). A kind is a struct of
+// the same static functions, one for each step whose work depends on the kind, written in its
+// own file (link_kind_rigid.hpp, link_kind_tether.hpp, inline: the hot path calls them once per
+// link and evaluation); the steps reach them through forKind,
+// the one switch on LinkModel::kind. A new kind is a new struct and file and one case in forKind
+// (the compiler's -Wswitch names a missing one). What every kind shares (the joint's kinematics,
+// eqs. 26 and 34, the joint-force solve) stays in the steps themselves (dynamics.cpp).
+#pragma once
+
+#include "chain/workspace.hpp"
+
+namespace tethys::detail {
+
+/// A rigid body (docs/theory.md 2.1): attitude by a quaternion, angular velocity in body axes.
+struct RigidKind {
+  /// The caches its evaluations fill beyond the common ones, sized once (none).
+  static void allocate(const LinkModel& lm, LinkCache& c);
+  /// After the origin D: the attitude, the mass properties (a deployer's with its stowed
+  /// tether) and the next link's attachment point.
+  static void positions(const Model& model, Workspace& ws, int k, const double* y);
+  /// From the link's rates in the state (after Ddot): the angular velocity.
+  static void velocities(const LinkModel& lm, const double* rates, LinkCache& c);
+  /// Its terms M, h, B (T 2) and the environment's forces on it.
+  static void terms(const Model& model, Workspace& ws, int k);
+  /// The bias of its frame's angular acceleration that the next joint carries (none: omega is
+  /// a state).
+  static Vec3 omegadotBias(const LinkCache&) { return Vec3::Zero(); }
+  /// The derivative of its coordinates: the quaternion's from omega.
+  static void coordinateRates(const LinkLayout& L, const double* y, double* ydot);
+  /// What a LinkView shows of it beyond the common fields (nothing).
+  static void view(const LinkCache&, LinkView&) {}
+};
+
+/// A tether (docs/theory.md 2.2): pitch and roll of its frame, its length (prescribed or a reel's
+/// state) and its modal coordinates.
+struct TetherKind {
+  static void allocate(const LinkModel& lm, LinkCache& c);
+  /// After the origin D: the length (its deployer's sample, or its own) and the position fields
+  /// over the modal basis.
+  static void positions(const Model& model, Workspace& ws, int k, const double* y);
+  /// The velocity fields from the angle and modal rates.
+  static void velocities(const LinkModel& lm, const double* rates, LinkCache& c);
+  /// Its terms (T 5-T 8), a tension reel's h per unit lddot, the current of a profile (when no
+  /// control pass sets it) and the environment's forces along it.
+  static void terms(const Model& model, Workspace& ws, int k);
+  /// Edot thetadot: the angles' rates turn the frame's axes.
+  static Vec3 omegadotBias(const LinkCache& c) { return c.tether.omegadot_bias_B; }
+  /// The derivative of its coordinates: their rates.
+  static void coordinateRates(const LinkLayout& L, const double* y, double* ydot);
+  /// Length, rates, reel commands and modal coordinates.
+  static void view(const LinkCache& c, LinkView& v);
+};
+
+/// step(K{}) for the link kind's struct K: the one dispatch on the kind.
+template <class Step>
+inline decltype(auto) forKind(LinkKind kind, Step&& step) {
+  switch (kind) {
+    case LinkKind::kRigid:
+      return step(RigidKind{});
+    case LinkKind::kTether:
+      return step(TetherKind{});
+  }
+  __builtin_unreachable();
+}
+
+}  // namespace tethys::detail
+
+// The kinds' functions (after the declarations, which they include too).
+#include "chain/link_kind_rigid.hpp"
+#include "chain/link_kind_tether.hpp"
