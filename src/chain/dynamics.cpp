@@ -62,7 +62,7 @@ Workspace::Workspace(const Model& model, LoadFunction load_fn, ControlFunction c
     }
     const Mat3 identity = Mat3::Identity();
     c.schur_factor.factor(identity.data());  // defined contents from the start
-    detail::forKind(lm.kind, [&](auto kind) { kind.allocate(lm, c); });
+    detail::forKind<detail::ChainKind>(lm.kind, [&](auto kind) { kind.allocate(lm, c); });
   }
 }
 
@@ -82,7 +82,7 @@ LinkView Workspace::link(int k) const {
   v.angular_velocity_B = c.omega_B;
   v.mass = c.m;
   v.offset_command_B = c.offset_command_B;
-  detail::forKind(v.model->kind, [&](auto kind) { kind.view(c, v); });
+  detail::forKind<detail::ChainKind>(v.model->kind, [&](auto kind) { kind.view(c, v); });
   return v;
 }
 
@@ -154,7 +154,7 @@ void linkPositions(const Model& model, Workspace& ws, int k, const double* y) {
     c.D_rel.noalias() = parent.D_rel + parent.T * parent.p_B;  // eq. (26)
   }
   c.D = ws.orbit_state.r + c.D_rel;
-  forKind(lm.kind, [&](auto kind) { kind.positions(model, ws, k, y); });
+  forKind<ChainKind>(lm.kind, [&](auto kind) { kind.positions(model, ws, k, y); });
 }
 
 void linkVelocities(const Model& model, Workspace& ws, int k, const double* y) {
@@ -174,7 +174,7 @@ void linkVelocities(const Model& model, Workspace& ws, int k, const double* y) {
   const StateSlice rates = L.rates();
   const double* r = rates.of(y);
   for (int i = 0; i < rates.size; ++i) c.v[3 + i] = r[i];
-  forKind(lm.kind, [&](auto kind) { kind.velocities(lm, r, c); });
+  forKind<ChainKind>(lm.kind, [&](auto kind) { kind.velocities(lm, r, c); });
 }
 
 void applyLoadFunction(const Model& model, Workspace& ws) {
@@ -185,7 +185,7 @@ void applyLoadFunction(const Model& model, Workspace& ws) {
 
 void linkTerms(const Model& model, Workspace& ws, int k) {
   LinkCache& c = ws.links[k];
-  forKind(model.links[k].kind, [&](auto kind) { kind.terms(model, ws, k); });
+  forKind<ChainKind>(model.links[k].kind, [&](auto kind) { kind.terms(model, ws, k); });
   // Acceleration bias of the joint at this link's root: D_k'' = B_{k-1} v_{k-1}' + gamma_k.
   if (k == 0) {
     // A pinned first link's root follows its orbit; a free one has no joint. A perturbed orbit
@@ -196,8 +196,8 @@ void linkTerms(const Model& model, Workspace& ws, int k) {
     c.gamma = model.links[0].layout.hasRootState() ? Vec3::Zero() : ws.orbit_state.a;
   } else {
     const LinkCache& p = ws.links[k - 1];
-    const Vec3 wdot_bias =
-        forKind(model.links[k - 1].kind, [&](auto kind) { return kind.omegadotBias(p); });
+    const Vec3 wdot_bias = forKind<ChainKind>(model.links[k - 1].kind,
+                                              [&](auto kind) { return kind.omegadotBias(p); });
     const Vec3& w = p.omega_B;
     c.gamma.noalias() = p.T * (wdot_bias.cross(p.p_B) + w.cross(w.cross(p.p_B)) +
                                2.0 * w.cross(p.pdot_B) + p.pddot_presc_B);
@@ -251,7 +251,7 @@ void writeLinkDerivative(const Model& model, const Workspace& ws, int k, const d
   const StateSlice rates = L.rates();
   double* rd = rates.of(ydot);
   for (int i = 0; i < rates.size; ++i) rd[i] = c.vdot[3 + i];
-  detail::forKind(lm.kind, [&](auto kind) { kind.coordinateRates(L, y, ydot); });
+  detail::forKind<detail::ChainKind>(lm.kind, [&](auto kind) { kind.coordinateRates(L, y, ydot); });
 }
 
 }  // namespace

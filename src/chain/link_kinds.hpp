@@ -1,18 +1,23 @@
-// The link kinds in the chain's per-link steps (private to the library). A kind is a struct of
-// the same static functions, one for each step whose work depends on the kind, written in its
-// own file (link_kind_rigid.hpp, link_kind_tether.hpp, inline: the hot path calls them once per
-// link and evaluation); the steps reach them through forKind,
-// the one switch on LinkModel::kind. A new kind is a new struct and file and one case in forKind
-// (the compiler's -Wswitch names a missing one). What every kind shares (the joint's kinematics,
-// eqs. 26 and 34, the joint-force solve) stays in the steps themselves (dynamics.cpp).
+// The link kinds in the chain's per-link steps (private to the library): ChainKind<kind>, a
+// struct of the same static functions for every kind, one for each step whose work depends on
+// the kind, written in its own file (link_kind_rigid.hpp, link_kind_tether.hpp, inline: the hot
+// path calls them once per link and evaluation); the steps reach them through
+// forKind<ChainKind> (mechanics/link_kind.hpp, the one switch on LinkModel::kind). What every
+// kind shares (the joint's kinematics, eqs. 26 and 34, the joint-force solve) stays in the steps
+// themselves (dynamics.cpp).
 #pragma once
 
 #include "chain/workspace.hpp"
+#include "mechanics/link_kind.hpp"
 
 namespace tethys::detail {
 
+template <LinkKind>
+struct ChainKind;
+
 /// A rigid body (docs/theory.md 2.1): attitude by a quaternion, angular velocity in body axes.
-struct RigidKind {
+template <>
+struct ChainKind<LinkKind::kRigid> {
   /// The caches its evaluations fill beyond the common ones, sized once (none).
   static void allocate(const LinkModel& lm, LinkCache& c);
   /// After the origin D: the attitude, the mass properties (a deployer's with its stowed
@@ -33,7 +38,8 @@ struct RigidKind {
 
 /// A tether (docs/theory.md 2.2): pitch and roll of its frame, its length (prescribed or a reel's
 /// state) and its modal coordinates.
-struct TetherKind {
+template <>
+struct ChainKind<LinkKind::kTether> {
   static void allocate(const LinkModel& lm, LinkCache& c);
   /// After the origin D: the length (its deployer's sample, or its own) and the position fields
   /// over the modal basis.
@@ -51,17 +57,8 @@ struct TetherKind {
   static void view(const LinkCache& c, LinkView& v);
 };
 
-/// step(K{}) for the link kind's struct K: the one dispatch on the kind.
-template <class Step>
-inline decltype(auto) forKind(LinkKind kind, Step&& step) {
-  switch (kind) {
-    case LinkKind::kRigid:
-      return step(RigidKind{});
-    case LinkKind::kTether:
-      return step(TetherKind{});
-  }
-  __builtin_unreachable();
-}
+using RigidKind = ChainKind<LinkKind::kRigid>;
+using TetherKind = ChainKind<LinkKind::kTether>;
 
 }  // namespace tethys::detail
 

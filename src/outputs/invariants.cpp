@@ -5,6 +5,7 @@
 #include "chain/workspace.hpp"
 
 #include "mechanics/gravity.hpp"
+#include "mechanics/link_kind.hpp"
 #include "mechanics/links.hpp"
 #include "tethys/environment.hpp"
 
@@ -25,10 +26,33 @@ struct RelativeMotion {
   double kinetic = 0.0;
 };
 
-RelativeMotion relativeMotion(const LinkModel& lm, const LinkCache& c) {
-  RelativeMotion r;
-  const Mat3& T = c.T;
-  if (lm.isTether()) {
+// The link kinds' parts of the invariants (mechanics/link_kind.hpp): a link's motion relative to
+// the reference orbit, and its internal energies.
+template <LinkKind>
+struct InvariantKind;
+
+template <>
+struct InvariantKind<LinkKind::kRigid> {
+  static RelativeMotion relativeMotion(const LinkModel&, const LinkCache& c) {
+    RelativeMotion r;
+    const Mat3& T = c.T;
+    const Vec3 v_B = T.transpose() * c.Ddot_rel;
+    const Vec3& w = c.omega_B;
+    r.kinetic =
+        0.5 * c.m * c.Ddot_rel.squaredNorm() + v_B.dot(w.cross(c.S_B)) + 0.5 * w.dot(c.J_B * w);
+    r.momentum = c.m * c.Ddot_rel + T * w.cross(c.S_B);
+    r.angular_momentum = c.D_rel.cross(r.momentum) + T * (c.S_B.cross(v_B) + c.J_B * w);
+    return r;
+  }
+  // (a rigid body stores no strain energy and dissipates nothing)
+  static void addInternalEnergies(const LinkModel&, const LinkCache&, Invariants&) {}
+};
+
+template <>
+struct InvariantKind<LinkKind::kTether> {
+  static RelativeMotion relativeMotion(const LinkModel& lm, const LinkCache& c) {
+    RelativeMotion r;
+    const Mat3& T = c.T;
     const TetherCache& tc = c.tether;
     const ModalIntegrals& mi = lm.tether.modal();
     // Material velocity in the tether frame: T^T Ddot' + omega x g + gdot.
@@ -40,16 +64,14 @@ RelativeMotion relativeMotion(const LinkModel& lm, const LinkCache& c) {
     r.momentum = c.m * (T * (Cv * mi.mean));
     const Vec3 gxv = detail::crossOfOuter(detail::fieldOuter(tc.Cg, GCvT));  // int g x v
     r.angular_momentum = c.D_rel.cross(r.momentum) + T * (c.m * gxv);
-  } else {
-    const Vec3 v_B = T.transpose() * c.Ddot_rel;
-    const Vec3& w = c.omega_B;
-    r.kinetic =
-        0.5 * c.m * c.Ddot_rel.squaredNorm() + v_B.dot(w.cross(c.S_B)) + 0.5 * w.dot(c.J_B * w);
-    r.momentum = c.m * c.Ddot_rel + T * w.cross(c.S_B);
-    r.angular_momentum = c.D_rel.cross(r.momentum) + T * (c.S_B.cross(v_B) + c.J_B * w);
+    return r;
   }
-  return r;
-}
+  // The strain energy (eq. 19) and the Rayleigh function W (eq. 20).
+  static void addInternalEnergies(const LinkModel& lm, const LinkCache& c, Invariants& inv) {
+    inv.strain += detail::tetherStrainEnergy(lm.tether, c.tether);
+    inv.dissipation += detail::tetherDissipation(lm.tether, c.tether);
+  }
+};
 
 }  // namespace
 
@@ -64,13 +86,12 @@ Invariants computeInvariants(const Model& model, const Workspace& ws) {
     const LinkModel& lm = model.links[k];
     const LinkCache& c = ws.links[k];
     const Mat3& T = c.T;
-    const RelativeMotion rel = relativeMotion(lm, c);
+    const RelativeMotion rel = detail::forKind<InvariantKind>(
+        lm.kind, [&](auto kind) { return kind.relativeMotion(lm, c); });
     const Vec3 &Pp = rel.momentum, &Hp = rel.angular_momentum;
     const double Kp = rel.kinetic;
-    if (lm.isTether()) {
-      inv.strain += detail::tetherStrainEnergy(lm.tether, c.tether);
-      inv.dissipation += detail::tetherDissipation(lm.tether, c.tether);
-    }
+    detail::forKind<InvariantKind>(lm.kind,
+                                   [&](auto kind) { kind.addInternalEnergies(lm, c, inv); });
     const Vec3 Sp = c.m * c.D_rel + T * c.S_B;  // first moment about the reference point
     const Vec3 d_B = T.transpose() * c.D;
     const double V = detail::bodyGravity(mu, c.m, c.S_B, c.Pi_B, T, c.D).potential;
