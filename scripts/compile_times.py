@@ -27,14 +27,14 @@ def main():
     p.add_argument("build")
     p.add_argument("--top", type=int, default=10)
     args = p.parse_args()
-    last, span = {}, {}
+    span = {}  # output -> (start, end) [ms] of its last build
     with open(os.path.join(args.build, ".ninja_log")) as f:
         for line in f:
             if line.startswith("#"):
                 continue
             start, end, _, output, _ = line.rstrip("\n").split("\t")
-            last[output] = (int(end) - int(start)) / 1000.0
             span[output] = (int(start), int(end))
+    last = {output: (end - start) / 1000.0 for output, (start, end) in span.items()}
     totals = {}
     for output, seconds in last.items():
         totals[group(output)] = totals.get(group(output), 0.0) + seconds

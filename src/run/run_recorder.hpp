@@ -35,7 +35,6 @@ class RunRecorder {
 
   /// Every row recorded, row after row (keep_rows), table.columns().size() values each.
   const std::vector<double>& rows() const { return rows_; }
-  bool writesFiles() const { return writer_ != nullptr; }
 
  private:
   const Model& model_;
