@@ -51,7 +51,7 @@ int checkCommand(const std::string& scenario_path, const std::vector<std::string
   double total = 0.0;
   for (int k = 0; k < model.numLinks(); ++k) {
     const LinkModel& l = model.links[k];
-    const double m = l.isTether() ? l.tether.density * l.tether.length0 : l.rigid.mass;
+    const double m = l.initialMass();
     total += m;
     std::string coords;
     if (l.layout.hasRootState()) coords += "position (3), ";
@@ -65,8 +65,8 @@ int checkCommand(const std::string& scenario_path, const std::vector<std::string
       if (l.rigid.deploys_tether >= 0)
         coords += "; deploys " + model.links[l.rigid.deploys_tether].name;
     }
-    std::printf("%-3d %-16s %-7s %10.3f %s\n", k + 1, l.name.c_str(),
-                l.isTether() ? "tether" : "rigid", m, coords.c_str());
+    std::printf("%-3d %-16s %-7s %10.3f %s\n", k + 1, l.name.c_str(), l.kindName(), m,
+                coords.c_str());
   }
   std::printf("degrees of freedom: %d (state size %d), total mass %.3f kg\n", model.nvel,
               model.stateSize(), total);

@@ -19,7 +19,7 @@ namespace {
 // Velocity of the last link's origin relative to the first's, in the rotating orbital frame of
 // the reference orbit (expressed in P) [m/s]. Positions and velocities must be current.
 tethys::Vec3 relativeVelocityInOrbitFrame(const tethys::Workspace& ws) {
-  const tethys::LinkView sub = ws.link(ws.model->numLinks() - 1);
+  const tethys::LinkView sub = ws.link(ws.model().numLinks() - 1);
   const tethys::LinkView station = ws.link(0);
   const tethys::OrbitState& o = ws.referenceOrbit();
   const tethys::Vec3 w_orbit = o.r.cross(o.v) / o.r.squaredNorm();  // [rad/s]

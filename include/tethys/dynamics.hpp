@@ -4,9 +4,8 @@
 // own cache. Nothing here allocates after the Workspace is constructed.
 #pragma once
 
-#include <Eigen/LU>
-#include <array>
 #include <functional>
+#include <memory>
 #include <string_view>
 #include <vector>
 
@@ -15,7 +14,7 @@
 
 namespace tethys {
 
-struct Workspace;
+class Workspace;
 /// Called inside every state-derivative evaluation after positions and velocities are known
 /// (read them with Workspace::link); writes loads. Must not allocate if the hot path is to stay
 /// allocation free.
@@ -78,12 +77,14 @@ using ControlFunction =
     std::function<void(double t, const Model&, const Workspace&, std::vector<ActuatorCommand>&)>;
 
 namespace detail {
-struct LinkCache;  // the per-link caches of the pipeline (private: src/chain/workspace.hpp)
+struct WorkspaceData;  // the pipeline's caches (private to the library: src/chain/workspace.hpp)
 }
 
 /// Everything an evaluation writes: one per thread, for one model (which must outlive it).
-/// Nothing is allocated after construction.
-struct Workspace {
+/// Nothing is allocated after construction. What a caller reads of it: the links' views, the
+/// time and the reference orbit of the last evaluation; its caches are the library's own.
+class Workspace {
+ public:
   /// loads: the user's load function; control: the control law of the model's controlled
   /// actuators. Both are called in every evaluation (both optional).
   explicit Workspace(const Model& model, LoadFunction loads = {}, ControlFunction control = {});
@@ -95,41 +96,23 @@ struct Workspace {
   /// evaluation (positions and velocities are there once computePositions/Velocities ran).
   LinkView link(int k) const;
   LinkView link(std::string_view name) const;
-  double time() const { return t; }  // [s] of the last evaluation
+  double time() const;  // [s] of the last evaluation
   /// At time(): the orbit of the pinned first link's root, or the free chain's reference orbit.
-  const OrbitState& referenceOrbit() const { return orbit_state; }
+  const OrbitState& referenceOrbit() const;
+  const Model& model() const;  // the model it was made for
 
-  // The library's own state (its types are private to the library).
-  const Model* model;
-  std::vector<detail::LinkCache> links;
-  std::vector<LinkLoads> loads;
-  LoadFunction load_function;
-  std::vector<ActuatorCommand> commands;  // per link, as of the last evaluation
-  ControlFunction control_function;
-  bool has_actuators = false;      // the model has a controlled reel or attachment
-  std::vector<int> tension_reels;  // the links whose reel is under tension control
-  // The tension-mode solve (theory.md 5.2): the l equations' f_l at lddot = 0, and the linear
-  // system in the reels' accelerations.
-  VecX reel_force0;              // m [N]
-  MatX reel_matrix;              // m x m
-  VecX reel_rhs, reel_solution;  // m: right-hand side, then the reels' lddot [m/s^2]
-  Eigen::PartialPivLU<MatX> reel_lu;
-  int bad_command_link = -1;  // the link whose command was not finite in the last evaluation
-  // Set by every evaluation from its arguments (read by the stages after computePositions):
-  double t = 0.0;                          // [s]
-  ProfileSide side = ProfileSide::kAfter;  // the prescribed profiles' side at t (profile.hpp)
-  /// The orbit the chain's positions count from at t: the reference orbit (a free first link),
-  /// or the pinned first link's root on its orbit (theory.md 11.7; its acceleration is complete
-  /// once link 0's terms are computed).
-  OrbitState orbit_state;
-  OrbitState reference_state;      // the reference Kepler orbit at t (the Encke deviations' origin)
-  EnvironmentInstant environment;  // the environment at t (with an environment)
-  // A free first link's re-based reference orbit (theory.md 11.6), cached by the state's block
-  // that defines it, and the block's offsets as of the last evaluation.
-  KeplerOrbit reference_orbit;
-  std::array<double, 7> reference_key{};
-  double reference_energy_offset = 0.0;                   // [J]
-  Vec3 reference_angular_momentum_offset = Vec3::Zero();  // [kg m^2/s], P axes
+  /// The caller's hooks, called by every evaluation (empty if not given).
+  const LoadFunction& loadFunction() const { return load_function_; }
+  const ControlFunction& controlFunction() const { return control_function_; }
+
+  /// The caches of the pipeline (a type private to the library).
+  detail::WorkspaceData& data() { return *data_; }
+  const detail::WorkspaceData& data() const { return *data_; }
+
+ private:
+  std::unique_ptr<detail::WorkspaceData> data_;
+  LoadFunction load_function_;
+  ControlFunction control_function_;
 };
 
 /// `side` picks the one-sided limit of the prescribed lengths and offsets where t is one of

@@ -59,7 +59,15 @@ struct LinkModel {
   LinkInitial initial;                  // initial conditions relative to the local orbital frame
   LinkLayout layout;                    // where its coordinates sit in the state (state_layout.hpp)
   int nv() const { return layout.nv; }  // link velocity size, Ddot included
+  /// The link's role: a tether (a length, a reel, end tensions) or a rigid body. What depends
+  /// on how a kind is modelled (its coordinates, its terms) goes through the library's kind
+  /// parts instead (docs/architecture.md).
   bool isTether() const { return kind == LinkKind::kTether; }
+  /// "tether" or "rigid": the kind's name in files, the command line and Python.
+  const char* kindName() const { return isTether() ? "tether" : "rigid"; }
+  /// [kg] Its own mass at t = 0: a body's (a deployer's with its stowed tether), a tether's
+  /// rho l(0).
+  double initialMass() const { return isTether() ? tether.density * tether.length0 : rigid.mass; }
   /// A tether whose reel is under rate or tension control (l, ldot are states; theory.md 5.1-5.2).
   bool controlledReel() const { return isTether() && tether.controlledReel(); }
   /// A tether whose current is a profile, which a control law may replace (theory.md 11.5).
@@ -111,7 +119,7 @@ void layOutState(Model& model);
 /// of the reference orbit at t = 0), with longitudinal modes at static equilibrium where asked.
 VecX initialState(const Model& model);
 
-struct Workspace;
+class Workspace;
 /// Inverse dynamics with all free accelerations zero: the generalized forces (one per free
 /// velocity, state order) that would hold every coordinate in its present motion. O(N).
 void holdingForces(const Model& model, Workspace& ws, double t, const double* y, VecX& holding);

@@ -65,8 +65,8 @@ py::dict checkReport(const CompiledModel& m) {
   for (const LinkModel& l : model.links) {
     py::dict e;
     e["name"] = l.name;
-    e["kind"] = l.isTether() ? "tether" : "rigid";
-    const double mass = l.isTether() ? l.tether.density * l.tether.length0 : l.rigid.mass;
+    e["kind"] = l.kindName();
+    const double mass = l.initialMass();
     e["mass_kg"] = mass;
     total += mass;
     if (l.isTether()) {

@@ -42,7 +42,7 @@ py::list linkStates(const Model& model, const Workspace& ws) {
     const LinkView v = ws.link(k);
     py::dict d;
     d["name"] = v.model->name;
-    d["kind"] = v.model->isTether() ? "tether" : "rigid";
+    d["kind"] = v.model->kindName();
     d["mass_kg"] = v.mass;
     // (Eigen is column-major: the transpose's storage is the matrix's rows)
     const Mat3 rows = v.attitude.transpose();

@@ -27,10 +27,10 @@ Recombination::Recombination(const Model& model, double t, const std::vector<boo
 std::vector<VecX> Recombination::placements(const VecX& y) const {
   Workspace ws(model_);
   computePositions(model_, ws, t_, y.data());
-  const Mat3 L = orbitalFrameAt(ws.orbit_state).L;
+  const Mat3 L = orbitalFrameAt(ws.data().orbit_state).L;
   std::vector<VecX> out;
   for (int k = 0; k < model_.numLinks(); ++k) {
-    const LinkCache& c = ws.links[k];
+    const LinkCache& c = ws.data().links[k];
     const Mat3 R = L.transpose() * c.T;  // link axes -> L
     const LinkModel& lm = model_.links[k];
     if (lm.isTether()) {

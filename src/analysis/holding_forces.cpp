@@ -15,21 +15,21 @@ namespace {
 Vec3 holdingSweep(const Model& model, Workspace& ws, const Vec3& a0, VecX& holding) {
   const int n = model.numLinks();
   for (int k = 0; k < n; ++k) {
-    LinkCache& c = ws.links[k];
+    LinkCache& c = ws.data().links[k];
     c.vdot.setZero();
     if (k == 0) {
       c.vdot.head<3>() = a0;
     } else {
-      const LinkCache& p = ws.links[k - 1];
+      const LinkCache& p = ws.data().links[k - 1];
       c.vdot.head<3>() = c.gamma;
       c.vdot.head<3>().noalias() += p.B * p.vdot;
     }
   }
   Vec3 link0_force = Vec3::Zero();
   for (int k = n - 1; k >= 0; --k) {
-    LinkCache& c = ws.links[k];
+    LinkCache& c = ws.data().links[k];
     VecX res = c.M * c.vdot - c.h;
-    if (k + 1 < n) res += c.B.transpose() * ws.links[k + 1].lambda;
+    if (k + 1 < n) res += c.B.transpose() * ws.data().links[k + 1].lambda;
     const LinkLayout& L = model.links[k].layout;
     const bool joint = !L.hasRootState();  // a free first link has no joint at its root
     c.lambda = joint ? Vec3(res.head<3>()) : Vec3::Zero();
@@ -49,7 +49,7 @@ void holdingForces(const Model& model, Workspace& ws, double t, const double* y,
   computeVelocities(model, ws, y);
   computeLinkTerms(model, ws);
   // A pinned first link follows the reference orbit (its joint supplies the holding force).
-  const Vec3 a_ref = ws.orbit_state.a;
+  const Vec3 a_ref = ws.data().orbit_state.a;
   const Vec3 f0 = holdingSweep(model, ws, a_ref, holding);
   if (!model.links[0].layout.hasRootState()) return;
   // A free system is held relative to its centre of mass: the whole chain translates with the
@@ -57,7 +57,7 @@ void holdingForces(const Model& model, Workspace& ws, double t, const double* y,
   // translational acceleration by da changes that force by (total mass) da, exactly (the
   // joints pass the translational rows of every link to link 0), so one correction is exact.
   double total_mass = 0.0;
-  for (const LinkCache& c : ws.links) total_mass += c.m;
+  for (const LinkCache& c : ws.data().links) total_mass += c.m;
   holdingSweep(model, ws, a_ref - f0 / total_mass, holding);
 }
 

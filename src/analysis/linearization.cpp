@@ -27,8 +27,8 @@ namespace {
 // Every link's limit states as of the last evaluation.
 std::vector<ActuatorLimits> limitStates(const Workspace& ws) {
   std::vector<ActuatorLimits> s;
-  s.reserve(ws.links.size());
-  for (const LinkCache& c : ws.links) s.push_back(c.limits);
+  s.reserve(ws.data().links.size());
+  for (const LinkCache& c : ws.data().links) s.push_back(c.limits);
   return s;
 }
 
@@ -77,7 +77,7 @@ Linearization linearize(const Model& model, double t, const VecX& y) {
                                 std::to_string(model.stateSize()));
   Workspace ws(model);
   computePositions(model, ws, t, y.data());  // (the reference orbit at t)
-  const OrbitalFrame F = orbitalFrameAt(ws.orbit_state);
+  const OrbitalFrame F = orbitalFrameAt(ws.data().orbit_state);
   const RelativeLayout rl = relativeLayout(model, y, model.orbit.meanMotion());
   requireDenseSize(rl, "the linearization");
   const int nz = 2 * rl.nq + rl.na;
@@ -92,7 +92,7 @@ Linearization linearize(const Model& model, double t, const VecX& y) {
     const C kind = rl.kind[i];
     lin.angle_length.push_back(kind == C::kAngle ? 1.0
                                : kind == C::kRootPosition || kind == C::kRootAlongTrack
-                                   ? ws.orbit_state.r.norm()
+                                   ? ws.data().orbit_state.r.norm()
                                    : tetherLength(model.links[rl.link[i]], t, y.data()).value);
   }
   lin.A.resize(nz, nz);

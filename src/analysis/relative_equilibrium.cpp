@@ -67,7 +67,7 @@ struct Problem {
           bool longitudinal_only = false)
       : model(m), t(time), ws(m) {
     computePositions(model, ws, t, y.data());  // (the reference orbit at t)
-    F = detail::orbitalFrameAt(ws.orbit_state);
+    F = detail::orbitalFrameAt(ws.data().orbit_state);
     const double n = model.orbit.meanMotion();
     n2 = n * n;
     rl = detail::relativeLayout(model, y, n);

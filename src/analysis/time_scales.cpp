@@ -14,8 +14,7 @@ namespace {
 // Mass of each link at t = 0 [kg] (a tether: rho l(0)).
 std::vector<double> linkMasses(const Model& model) {
   std::vector<double> m;
-  for (const LinkModel& l : model.links)
-    m.push_back(l.isTether() ? l.tether.density * l.tether.length0 : l.rigid.mass);
+  for (const LinkModel& l : model.links) m.push_back(l.initialMass());
   return m;
 }
 

@@ -56,7 +56,7 @@ namespace {
 void builtInCommand(const Model& model, const Workspace& ws, int k, ActuatorCommand& command) {
   const TetherModel& tm = model.links[k].tether;
   const ReelLawSpec& law = tm.reel.law;
-  const TetherCache& tc = ws.links[k].tether;
+  const TetherCache& tc = ws.data().links[k].tether;
   const double n = model.orbit.meanMotion();
   const double l = tc.l, ldot = tc.ldot;
   switch (law.kind) {
@@ -66,7 +66,7 @@ void builtInCommand(const Model& model, const Workspace& ws, int k, ActuatorComm
       return;
     case ReelLawKind::kExponentialRate: {
       const ExponentialRateLaw& e = law.exponential;
-      const Libration lib = libration(ws.link(k), ws.orbit_state);
+      const Libration lib = libration(ws.link(k), ws.data().orbit_state);
       // The pitch at which the nominal rate ldot/l = n eps0 holds the tether still (T 26).
       const double eps0 = -e.rate_constant * (l - e.final_length) / l;
       const double pitch_ref = 0.5 * std::asin(std::clamp(-4.0 * eps0 / 3.0, -1.0, 1.0));
@@ -78,8 +78,8 @@ void builtInCommand(const Model& model, const Workspace& ws, int k, ActuatorComm
     }
     case ReelLawKind::kLinearTension: {
       const LinearTensionLaw& r = law.linear_tension;
-      const Libration lib = libration(ws.link(k), ws.orbit_state);
-      const double lc = r.commanded_length(ws.t, ws.side).value;
+      const Libration lib = libration(ws.link(k), ws.data().orbit_state);
+      const double lc = r.commanded_length(ws.data().t, ws.data().side).value;
       command.reel_force = tm.law_mass * n * n *
                            (3.0 * lc + r.length_gain * (l - lc) + r.rate_gain * ldot / n +
                             r.pitch_gain * lc * lib.pitch);
@@ -100,15 +100,15 @@ Vec3 builtInOffset(const Model& model, const Workspace& ws, int k) {
   // The line from the nominal attachment point to the tether's tip, which the drive's own
   // motion does not turn (the tether's chord does: feeding its rate back would close an
   // algebraic loop through the servo, T 31).
-  const LinkCache& parent = ws.links[k - 1];
-  const LinkCache& tether = ws.links[k];
+  const LinkCache& parent = ws.data().links[k - 1];
+  const LinkCache& tether = ws.data().links[k];
   const Vec3 root = parent.D + parent.T * d0;
   const Vec3 root_velocity = parent.Ddot + parent.T * parent.omega_B.cross(d0);
   const Vec3 tip = tether.D + tether.T * tether.p_B;
   const Vec3 tip_velocity =
       tether.Ddot + tether.T * (tether.omega_B.cross(tether.p_B) + tether.pdot_B);
-  const Libration lib = libration(root, root_velocity, tip, tip_velocity, ws.orbit_state);
-  const Mat3 L = orbitalFrame(ws.orbit_state.r, ws.orbit_state.v);
+  const Libration lib = libration(root, root_velocity, tip, tip_velocity, ws.data().orbit_state);
+  const Mat3 L = orbitalFrame(ws.data().orbit_state.r, ws.data().orbit_state.v);
   const Vec3 shift_L(0.0, -(g.pitch_gain * lib.pitch + g.pitch_rate_gain * lib.pitch_rate / n),
                      g.roll_gain * lib.roll + g.roll_rate_gain * lib.roll_rate / n);
   return d0 + parent.T.transpose() * (L * shift_L);
@@ -118,17 +118,17 @@ Vec3 builtInOffset(const Model& model, const Workspace& ws, int k) {
 // 1 / (4 tau) on a rate loop of time constant tau, each clipped; writes the parent's dddot.
 void applyOffsetServo(const Model& model, Workspace& ws, int k) {
   const OffsetControlSpec& oc = model.links[k].offset_control;
-  LinkCache& parent = ws.links[k - 1];
+  LinkCache& parent = ws.data().links[k - 1];
   Vec3 d0, rate, accel;
   model.links[k].attachment.evaluate(0.0, d0, rate, accel);
-  const Vec3& cmd = ws.commands[k].offset_B;
-  if (!cmd.allFinite()) ws.bad_command_link = k;
+  const Vec3& cmd = ws.data().commands[k].offset_B;
+  if (!cmd.allFinite()) ws.data().bad_command_link = k;
   const double tau = oc.servo_time_constant;
-  ActuatorLimits& limits = ws.links[k].limits;
+  ActuatorLimits& limits = ws.data().links[k].limits;
   for (int i = 0; i < 3; ++i) {
     const double target =
         clip(cmd[i], d0[i] - oc.stroke[i], d0[i] + oc.stroke[i], limits.offset_stroke[i]);
-    ws.links[k].offset_command_B[i] = target;
+    ws.data().links[k].offset_command_B[i] = target;
     const double v_cmd = clip((target - parent.p_B[i]) / (4.0 * tau), -oc.max_rate, oc.max_rate,
                               limits.offset_rate[i]);
     parent.pddot_presc_B[i] =
@@ -139,31 +139,32 @@ void applyOffsetServo(const Model& model, Workspace& ws, int k) {
 }  // namespace
 
 void applyControl(const Model& model, Workspace& ws) {
-  if (!ws.has_actuators) return;
+  if (!ws.data().has_actuators) return;
   for (int k = 0; k < model.numLinks(); ++k) {
-    ws.commands[k] = ActuatorCommand();
+    ws.data().commands[k] = ActuatorCommand();
     const LinkModel& lm = model.links[k];
-    if (lm.controlledReel()) builtInCommand(model, ws, k, ws.commands[k]);
-    if (lm.controlledOffset()) ws.commands[k].offset_B = builtInOffset(model, ws, k);
+    if (lm.controlledReel()) builtInCommand(model, ws, k, ws.data().commands[k]);
+    if (lm.controlledOffset()) ws.data().commands[k].offset_B = builtInOffset(model, ws, k);
     if (lm.commandableCurrent())
-      ws.commands[k].current = lm.tether.current.current(ws.t, ws.side).value;
+      ws.data().commands[k].current = lm.tether.current.current(ws.data().t, ws.data().side).value;
   }
-  if (ws.control_function) ws.control_function(ws.t, model, ws, ws.commands);
-  ws.bad_command_link = -1;
+  if (ws.controlFunction()) ws.controlFunction()(ws.data().t, model, ws, ws.data().commands);
+  ws.data().bad_command_link = -1;
   for (int k = 0; k < model.numLinks(); ++k) {
     const LinkModel& lm = model.links[k];
     if (lm.controlledOffset()) applyOffsetServo(model, ws, k);
     if (lm.commandableCurrent()) {
-      if (!std::isfinite(ws.commands[k].current)) ws.bad_command_link = k;
-      ws.links[k].tether.current_command = ws.commands[k].current;  // (theory.md 11.5)
+      if (!std::isfinite(ws.data().commands[k].current)) ws.data().bad_command_link = k;
+      ws.data().links[k].tether.current_command =
+          ws.data().commands[k].current;  // (theory.md 11.5)
     }
     if (!lm.controlledReel()) continue;
     const ReelSpec& reel = lm.tether.reel;
-    LinkCache& c = ws.links[k];
+    LinkCache& c = ws.data().links[k];
     if (lm.tether.tensionControlled()) {
       // The brake force, clipped to what the reel can apply; lddot follows from the solve.
-      const double f = ws.commands[k].reel_force;
-      if (!std::isfinite(f)) ws.bad_command_link = k;
+      const double f = ws.data().commands[k].reel_force;
+      if (!std::isfinite(f)) ws.data().bad_command_link = k;
       c.tether.reel_force_command =
           clip(f, reel.min_tension, reel.max_tension, c.limits.reel_force);
       continue;
@@ -172,9 +173,9 @@ void applyControl(const Model& model, Workspace& ws) {
     // acceleration (ldot_cmd - ldot) / tau clipped to the largest acceleration.
     // A command that is not finite makes the derivative so (the integrator then fails); the
     // run names the law as the cause.
-    if (!std::isfinite(ws.commands[k].reel_rate)) ws.bad_command_link = k;
+    if (!std::isfinite(ws.data().commands[k].reel_rate)) ws.data().bad_command_link = k;
     const double cmd =
-        clip(ws.commands[k].reel_rate, -reel.max_rate, reel.max_rate, c.limits.reel_rate);
+        clip(ws.data().commands[k].reel_rate, -reel.max_rate, reel.max_rate, c.limits.reel_rate);
     const double lddot = clip((cmd - c.tether.ldot) / reel.servo_time_constant, -reel.max_accel,
                               reel.max_accel, c.limits.reel_accel);
     c.tether.reel_command = cmd;
@@ -183,7 +184,7 @@ void applyControl(const Model& model, Workspace& ws) {
 }
 
 void solveTensionReels(const Model& model, Workspace& ws) {
-  const int m = static_cast<int>(ws.tension_reels.size());
+  const int m = static_cast<int>(ws.data().tension_reels.size());
   const int n = model.numLinks();
   if (m == 0) return;
   // The chain was solved with every tension reel at lddot = 0 (a failed factor left NaN there,
@@ -191,50 +192,50 @@ void solveTensionReels(const Model& model, Workspace& ws) {
   // and the reels' f_l are affine in the reels' lddot: the response to each reel's unit lddot
   // comes from the same factors (chainResponse), and f_l's from its part linear in the
   // accelerations (lengthForceResponse).
-  for (int p = 0; p < m; ++p) chainResponse(model, ws, ws.tension_reels[p], p);
+  for (int p = 0; p < m; ++p) chainResponse(model, ws.data(), ws.data().tension_reels[p], p);
   for (int i = 0; i < m; ++i) {
-    const int k = ws.tension_reels[i];
-    ws.reel_force0[i] = lengthForceOnLengthField(model, ws, k);  // s from the link terms
+    const int k = ws.data().tension_reels[i];
+    ws.data().reel_force0[i] = lengthForceOnLengthField(model, ws, k);  // s from the link terms
     for (int p = 0; p < m; ++p) {
       const Vec3 dlambda_tip =
-          k + 1 < n ? Vec3(ws.links[k + 1].lambda_response.col(p)) : Vec3::Zero();
-      ws.reel_matrix(i, p) =
-          lengthForceResponse(model, ws, k, ws.links[k].vdot_response.col(p).data(), dlambda_tip,
-                              ws.tension_reels[p] == k ? 1.0 : 0.0);
+          k + 1 < n ? Vec3(ws.data().links[k + 1].lambda_response.col(p)) : Vec3::Zero();
+      ws.data().reel_matrix(i, p) =
+          lengthForceResponse(model, ws, k, ws.data().links[k].vdot_response.col(p).data(),
+                              dlambda_tip, ws.data().tension_reels[p] == k ? 1.0 : 0.0);
     }
   }
   // The l equations f_l(lddot) + m_s lddot = -(F_brake + c ldot + F_c tanh(ldot / v_c)) (T 23).
   for (int i = 0; i < m; ++i) {
-    const int k = ws.tension_reels[i];
+    const int k = ws.data().tension_reels[i];
     const ReelSpec& reel = model.links[k].tether.reel;
-    const double ldot = ws.links[k].tether.ldot;
-    ws.reel_matrix(i, i) += reel.spool_mass;
-    ws.reel_rhs[i] = -(ws.links[k].tether.reel_force_command + reel.viscous * ldot +
-                       reel.coulomb * std::tanh(ldot / reel.coulomb_speed)) -
-                     ws.reel_force0[i];
+    const double ldot = ws.data().links[k].tether.ldot;
+    ws.data().reel_matrix(i, i) += reel.spool_mass;
+    ws.data().reel_rhs[i] = -(ws.data().links[k].tether.reel_force_command + reel.viscous * ldot +
+                              reel.coulomb * std::tanh(ldot / reel.coulomb_speed)) -
+                            ws.data().reel_force0[i];
   }
   if (m == 1) {
-    ws.reel_solution[0] = ws.reel_rhs[0] / ws.reel_matrix(0, 0);
+    ws.data().reel_solution[0] = ws.data().reel_rhs[0] / ws.data().reel_matrix(0, 0);
   } else {  // m x m, a few reels (factor and solution preallocated)
-    ws.reel_lu.compute(ws.reel_matrix);
-    ws.reel_solution = ws.reel_lu.solve(ws.reel_rhs);
+    ws.data().reel_lu.compute(ws.data().reel_matrix);
+    ws.data().reel_solution = ws.data().reel_lu.solve(ws.data().reel_rhs);
   }
   // Superpose, and leave each reel's fields (and h) at its solved lddot.
   for (int k = 0; k < n; ++k) {
-    LinkCache& c = ws.links[k];
+    LinkCache& c = ws.data().links[k];
     // (Column by column: m is a few, where a general matrix-vector product costs more.)
     for (int p = 0; p < m; ++p) {
-      c.vdot.noalias() += ws.reel_solution[p] * c.vdot_response.col(p);
-      c.lambda.noalias() += ws.reel_solution[p] * c.lambda_response.col(p);
+      c.vdot.noalias() += ws.data().reel_solution[p] * c.vdot_response.col(p);
+      c.lambda.noalias() += ws.data().reel_solution[p] * c.lambda_response.col(p);
     }
   }
   for (int i = 0; i < m; ++i) {
-    const int k = ws.tension_reels[i];
-    LinkCache& c = ws.links[k];
-    const double lddot = ws.reel_solution[i];
+    const int k = ws.data().tension_reels[i];
+    LinkCache& c = ws.data().links[k];
+    const double lddot = ws.data().reel_solution[i];
     addReelAcceleration(model.links[k].tether, lddot, c, c.tether);
     c.h.noalias() += lddot * c.extra_rhs;
-    if (k + 1 < n) ws.links[k + 1].gamma.noalias() += lddot * c.T.col(0);
+    if (k + 1 < n) ws.data().links[k + 1].gamma.noalias() += lddot * c.T.col(0);
   }
 }
 

@@ -146,7 +146,7 @@ void linkAccelerations(const LinkCache& c, const Eigen::Matrix<double, 8, 1>& co
 
 namespace detail {
 
-bool eliminateJoint(const Model& model, Workspace& ws, int k) {
+bool eliminateJoint(const Model& model, WorkspaceData& ws, int k) {
   const int n = model.numLinks();
   const int first = firstJoint(model);
   LinkCache& c = ws.links[k];
@@ -188,7 +188,7 @@ void solveLinkForce(LinkCache& c) {
   });
 }
 
-void eliminateJointRhs(const Model& model, Workspace& ws, int k) {
+void eliminateJointRhs(const Model& model, WorkspaceData& ws, int k) {
   const int first = firstJoint(model);
   LinkCache& c = ws.links[k];
   if (k < first) return;
@@ -197,7 +197,7 @@ void eliminateJointRhs(const Model& model, Workspace& ws, int k) {
   if (k > first) c.rhs.noalias() -= c.coupling.transpose() * ws.links[k - 1].rhs;
 }
 
-void substituteJoint(const Model& model, Workspace& ws, int k, bool definite) {
+void substituteJoint(const Model& model, WorkspaceData& ws, int k, bool definite) {
   const int n = model.numLinks();
   const int first = firstJoint(model);
   LinkCache& c = ws.links[k];
@@ -218,7 +218,7 @@ void substituteJoint(const Model& model, Workspace& ws, int k, bool definite) {
   linkAccelerations(c, coef, c.vdot.data());
 }
 
-void chainResponse(const Model& model, Workspace& ws, int j, int column) {
+void chainResponse(const Model& model, WorkspaceData& ws, int j, int column) {
   const int n = model.numLinks();
   const int first = firstJoint(model);
   LinkCache& reel = ws.links[j];
@@ -267,8 +267,8 @@ void chainResponse(const Model& model, Workspace& ws, int j, int column) {
 void solveChain(const Model& model, Workspace& ws) {
   const int n = model.numLinks();
   bool definite = true;
-  for (int k = 0; k < n; ++k) definite = detail::eliminateJoint(model, ws, k) && definite;
-  for (int k = n - 1; k >= 0; --k) detail::substituteJoint(model, ws, k, definite);
+  for (int k = 0; k < n; ++k) definite = detail::eliminateJoint(model, ws.data(), k) && definite;
+  for (int k = n - 1; k >= 0; --k) detail::substituteJoint(model, ws.data(), k, definite);
   detail::solveTensionReels(model, ws);
 }
 

@@ -10,39 +10,42 @@
 
 #include "chain/link_kinds.hpp"
 #include "chain/passes.hpp"
+#include "chain/workspace.hpp"
 #include "mechanics/links.hpp"
 #include "tethys/dynamics.hpp"
 
 namespace tethys {
 
 Workspace::Workspace(const Model& model, LoadFunction load_fn, ControlFunction control_fn)
-    : model(&model),
-      links(model.links.size()),
-      loads(model.links.size()),
-      load_function(std::move(load_fn)),
-      commands(model.links.size()),
-      control_function(std::move(control_fn)) {
+    : data_(std::make_unique<detail::WorkspaceData>()),
+      load_function_(std::move(load_fn)),
+      control_function_(std::move(control_fn)) {
+  detail::WorkspaceData& d = *data_;
+  d.model = &model;
+  d.links.resize(model.links.size());
+  d.loads.resize(model.links.size());
+  d.commands.resize(model.links.size());
   for (int k = 0; k < model.numLinks(); ++k) {
     const LinkModel& lm = model.links[k];
     if (!lm.controlledReel()) continue;
-    has_actuators = true;
-    if (lm.tether.tensionControlled()) tension_reels.push_back(k);
+    d.has_actuators = true;
+    if (lm.tether.tensionControlled()) d.tension_reels.push_back(k);
   }
   // A profile's current goes through the control pass only if a control law may replace it.
   for (const LinkModel& lm : model.links)
-    if (lm.controlledOffset() || (control_function && lm.commandableCurrent()))
-      has_actuators = true;
-  const int m = static_cast<int>(tension_reels.size());
+    if (lm.controlledOffset() || (control_function_ && lm.commandableCurrent()))
+      d.has_actuators = true;
+  const int m = static_cast<int>(d.tension_reels.size());
   if (m > 0) {
-    reel_force0 = VecX::Zero(m);
-    reel_matrix = MatX::Zero(m, m);
-    reel_rhs = VecX::Zero(m);
-    reel_solution = VecX::Zero(m);
-    reel_lu = Eigen::PartialPivLU<MatX>(m);
+    d.reel_force0 = VecX::Zero(m);
+    d.reel_matrix = MatX::Zero(m, m);
+    d.reel_rhs = VecX::Zero(m);
+    d.reel_solution = VecX::Zero(m);
+    d.reel_lu = Eigen::PartialPivLU<MatX>(m);
   }
   for (size_t k = 0; k < model.links.size(); ++k) {
     const LinkModel& lm = model.links[k];
-    LinkCache& c = links[k];
+    LinkCache& c = d.links[k];
     const int nv = lm.nv();
     c.v = VecX::Zero(nv);
     c.M = MatX::Zero(nv, nv);
@@ -70,10 +73,20 @@ Workspace::~Workspace() = default;
 Workspace::Workspace(Workspace&&) noexcept = default;
 Workspace& Workspace::operator=(Workspace&&) noexcept = default;
 
+double Workspace::time() const {
+  return data_->t;
+}
+const OrbitState& Workspace::referenceOrbit() const {
+  return data_->orbit_state;
+}
+const Model& Workspace::model() const {
+  return *data_->model;
+}
+
 LinkView Workspace::link(int k) const {
-  const LinkCache& c = links.at(k);
+  const LinkCache& c = data_->links.at(k);
   LinkView v;
-  v.model = &model->links[k];
+  v.model = &data_->model->links[k];
   v.attitude = c.T;
   v.origin = c.D;
   v.origin_rel = c.D_rel;
@@ -87,8 +100,9 @@ LinkView Workspace::link(int k) const {
 }
 
 LinkView Workspace::link(std::string_view name) const {
-  for (int k = 0; k < model->numLinks(); ++k)
-    if (model->links[k].name == name) return link(k);
+  const Model& m = model();
+  for (int k = 0; k < m.numLinks(); ++k)
+    if (m.links[k].name == name) return link(k);
   throw std::out_of_range("no link named '" + std::string(name) + "'");
 }
 
@@ -119,30 +133,31 @@ void beginEvaluation(const Model& model, Workspace& ws, double t, ProfileSide si
                      const double* y) {
   // The caches are laid out for one Model: another one's state would be read with the wrong
   // slices (a copy of the Model is another one: make its own Workspace).
-  if (ws.model != &model)
+  if (ws.data().model != &model)
     throw std::invalid_argument(
         "the Workspace was made for another Model (make one with Workspace(model))");
-  ws.t = t;
-  ws.side = side;
+  WorkspaceData& d = ws.data();
+  d.t = t;
+  d.side = side;
   // The reference Kepler orbit: the pinned link follows it; a free first link is integrated as
   // its deviation from it (Encke), so that rounding in a 7000 km position does not accumulate.
-  ws.reference_state = referenceOrbit(model, ws, y).at(t);
-  ws.orbit_state = ws.reference_state;
+  d.reference_state = referenceOrbit(model, ws, y).at(t);
+  d.orbit_state = d.reference_state;
   const PinnedOrbitLayout& pin = model.pinned_orbit;
   if (pin.present()) {  // a perturbed pinned link's root, by its deviation (theory.md 11.7)
-    ws.orbit_state.r += Vec3::Map(pin.position.of(y));
-    ws.orbit_state.v += Vec3::Map(pin.velocity.of(y));
-    ws.orbit_state.a = pointMassAcceleration(model.orbit.mu(), ws.orbit_state.r);
+    d.orbit_state.r += Vec3::Map(pin.position.of(y));
+    d.orbit_state.v += Vec3::Map(pin.velocity.of(y));
+    d.orbit_state.a = pointMassAcceleration(model.orbit.mu(), d.orbit_state.r);
   }
   if (model.reference.present()) {
-    ws.reference_energy_offset = *model.reference.energy_offset.of(y);
-    ws.reference_angular_momentum_offset = Vec3::Map(model.reference.angular_momentum_offset.of(y));
+    d.reference_energy_offset = *model.reference.energy_offset.of(y);
+    d.reference_angular_momentum_offset = Vec3::Map(model.reference.angular_momentum_offset.of(y));
   }
   if (model.environment.enabled)
-    ws.environment = environmentAt(model.environment, model.eci_from_P, t);
+    d.environment = environmentAt(model.environment, model.eci_from_P, t);
 }
 
-void linkPositions(const Model& model, Workspace& ws, int k, const double* y) {
+void linkPositions(const Model& model, WorkspaceData& ws, int k, const double* y) {
   const LinkModel& lm = model.links[k];
   const LinkLayout& L = lm.layout;
   LinkCache& c = ws.links[k];
@@ -157,7 +172,7 @@ void linkPositions(const Model& model, Workspace& ws, int k, const double* y) {
   forKind<ChainKind>(lm.kind, [&](auto kind) { kind.positions(model, ws, k, y); });
 }
 
-void linkVelocities(const Model& model, Workspace& ws, int k, const double* y) {
+void linkVelocities(const Model& model, WorkspaceData& ws, int k, const double* y) {
   const LinkModel& lm = model.links[k];
   const LinkLayout& L = lm.layout;
   LinkCache& c = ws.links[k];
@@ -178,12 +193,12 @@ void linkVelocities(const Model& model, Workspace& ws, int k, const double* y) {
 }
 
 void applyLoadFunction(const Model& model, Workspace& ws) {
-  if (!ws.load_function) return;
-  for (auto& l : ws.loads) l.clear();
-  ws.load_function(ws.t, model, ws, ws.loads);
+  if (!ws.loadFunction()) return;
+  for (auto& l : ws.data().loads) l.clear();
+  ws.loadFunction()(ws.data().t, model, ws, ws.data().loads);
 }
 
-void linkTerms(const Model& model, Workspace& ws, int k) {
+void linkTerms(const Model& model, WorkspaceData& ws, int k) {
   LinkCache& c = ws.links[k];
   forKind<ChainKind>(model.links[k].kind, [&](auto kind) { kind.terms(model, ws, k); });
   // Acceleration bias of the joint at this link's root: D_k'' = B_{k-1} v_{k-1}' + gamma_k.
@@ -209,24 +224,24 @@ void linkTerms(const Model& model, Workspace& ws, int k) {
 void computePositions(const Model& model, Workspace& ws, double t, const double* y,
                       ProfileSide side) {
   detail::beginEvaluation(model, ws, t, side, y);
-  for (int k = 0; k < model.numLinks(); ++k) detail::linkPositions(model, ws, k, y);
+  for (int k = 0; k < model.numLinks(); ++k) detail::linkPositions(model, ws.data(), k, y);
 }
 
 void computeVelocities(const Model& model, Workspace& ws, const double* y) {
-  for (int k = 0; k < model.numLinks(); ++k) detail::linkVelocities(model, ws, k, y);
+  for (int k = 0; k < model.numLinks(); ++k) detail::linkVelocities(model, ws.data(), k, y);
 }
 
 void computeLinkTerms(const Model& model, Workspace& ws) {
   detail::applyControl(model, ws);
   detail::applyLoadFunction(model, ws);
-  for (int k = 0; k < model.numLinks(); ++k) detail::linkTerms(model, ws, k);
+  for (int k = 0; k < model.numLinks(); ++k) detail::linkTerms(model, ws.data(), k);
 }
 
 namespace {
 
 // Link k's part of ydot from its state and its accelerations c.vdot.
-void writeLinkDerivative(const Model& model, const Workspace& ws, int k, const double* y,
-                         double* ydot) {
+void writeLinkDerivative(const Model& model, const detail::WorkspaceData& ws, int k,
+                         const double* y, double* ydot) {
   const LinkModel& lm = model.links[k];
   const LinkLayout& L = lm.layout;
   const LinkCache& c = ws.links[k];
@@ -260,44 +275,45 @@ bool evaluateDerivative(const Model& model, Workspace& ws, double t, const doubl
                         ProfileSide side) {
   const int n = model.numLinks();
   detail::beginEvaluation(model, ws, t, side, y);
+  detail::WorkspaceData& d = ws.data();
   bool definite = true;
   // Outward pass. User loads see the whole chain's kinematics, so with a load function the
   // kinematics run as a pass of their own first; the arithmetic is the same either way.
   // So do the controlled reels: their acceleration is set by the control law.
-  const bool kinematics_first = static_cast<bool>(ws.load_function) || ws.has_actuators;
+  const bool kinematics_first = static_cast<bool>(ws.loadFunction()) || d.has_actuators;
   if (kinematics_first) {
     for (int k = 0; k < n; ++k) {
-      detail::linkPositions(model, ws, k, y);
-      detail::linkVelocities(model, ws, k, y);
+      detail::linkPositions(model, d, k, y);
+      detail::linkVelocities(model, d, k, y);
     }
     detail::applyControl(model, ws);
     detail::applyLoadFunction(model, ws);
   }
   for (int k = 0; k < n; ++k) {
     if (!kinematics_first) {
-      detail::linkPositions(model, ws, k, y);
-      detail::linkVelocities(model, ws, k, y);
+      detail::linkPositions(model, d, k, y);
+      detail::linkVelocities(model, d, k, y);
     }
-    detail::linkTerms(model, ws, k);
-    definite = detail::eliminateJoint(model, ws, k) && definite;
+    detail::linkTerms(model, d, k);
+    definite = detail::eliminateJoint(model, d, k) && definite;
   }
   // Inward pass.
-  if (ws.tension_reels.empty()) {
+  if (d.tension_reels.empty()) {
     for (int k = n - 1; k >= 0; --k) {
-      detail::substituteJoint(model, ws, k, definite);
-      writeLinkDerivative(model, ws, k, y, ydot);
+      detail::substituteJoint(model, d, k, definite);
+      writeLinkDerivative(model, d, k, y, ydot);
     }
   } else {  // the reels' lddot from their l equations, by superposition (theory.md 5.2)
-    for (int k = n - 1; k >= 0; --k) detail::substituteJoint(model, ws, k, definite);
+    for (int k = n - 1; k >= 0; --k) detail::substituteJoint(model, d, k, definite);
     detail::solveTensionReels(model, ws);
-    for (int k = n - 1; k >= 0; --k) writeLinkDerivative(model, ws, k, y, ydot);
+    for (int k = n - 1; k >= 0; --k) writeLinkDerivative(model, d, k, y, ydot);
   }
   // A perturbed pinned link's orbit, as its deviation from the reference (T 63).
   const PinnedOrbitLayout& pin = model.pinned_orbit;
   if (pin.present())
     for (int i = 0; i < 3; ++i) {
       pin.position.of(ydot)[i] = pin.velocity.of(y)[i];
-      pin.velocity.of(ydot)[i] = ws.orbit_state.a[i] - ws.reference_state.a[i];
+      pin.velocity.of(ydot)[i] = d.orbit_state.a[i] - d.reference_state.a[i];
     }
   // The reference orbit's block is constant between re-basings (theory.md 11.6).
   const ReferenceLayout& R = model.reference;

@@ -38,7 +38,7 @@ namespace detail {
 
 double lengthForceResponse(const Model& model, const Workspace& ws, int k, const double* dvdot,
                            const Vec3& dlambda_tip, double dlddot) {
-  const LinkCache& c = ws.links[k];
+  const LinkCache& c = ws.data().links[k];
   const LengthScratch& s = c.tether.length_scratch;  // s and G s^T of tetherLengthColumn
   const int nv = model.links[k].nv();
   // The mass matrix is symmetric in (v, l)
@@ -55,7 +55,7 @@ double lengthForceResponse(const Model& model, const Workspace& ws, int k, const
 double lengthForceOnLengthField(const Model& model, const Workspace& ws, int k) {
   const TetherModel& tm = model.links[k].tether;
   const ModalIntegrals& mi = tm.modal();
-  const LinkCache& c = ws.links[k];
+  const LinkCache& c = ws.data().links[k];
   const TetherCache& tc = c.tether;
   LengthScratch& s = tc.length_scratch;
   // s0 = T (i + Phi'(0) delta / l) and Rdot(0) = Ddot + ldot s0, the velocity of the material
@@ -81,7 +81,7 @@ double lengthForceOnLengthField(const Model& model, const Workspace& ws, int k) 
   fl += c.environment.length_force;  // the environment's share (T 36), from the link terms
   // The deployer body loses the stowed point mass: -dK_p/dl + dV_p/dl.
   if (k > 0 && model.links[k - 1].rigid.deploys_tether == k) {
-    const LinkCache& p = ws.links[k - 1];
+    const LinkCache& p = ws.data().links[k - 1];
     const Vec3& ps = model.links[k - 1].rigid.stow_point_B;
     const Vec3 vs = p.Ddot + p.T * p.omega_B.cross(ps);
     fl += 0.5 * rho * vs.squaredNorm();
@@ -89,14 +89,14 @@ double lengthForceOnLengthField(const Model& model, const Workspace& ws, int k) 
     fl -= rho * p.environment.stow_potential;                  // and the zonal terms' (T 36)
   }
   // The load and the joint force of the body at the tip (they act at the tip, dR_tip/dl = T i).
-  fl -= ws.loads[k].force.dot(c.T.col(0));
-  if (k + 1 < model.numLinks()) fl += ws.links[k + 1].lambda.dot(c.T.col(0));
+  fl -= ws.data().loads[k].force.dot(c.T.col(0));
+  if (k + 1 < model.numLinks()) fl += ws.data().links[k + 1].lambda.dot(c.T.col(0));
   return fl;
 }
 
 double lengthForce(const Model& model, const Workspace& ws, int k) {
   const ModalIntegrals& mi = model.links[k].tether.modal();
-  const TetherCache& tc = ws.links[k].tether;
+  const TetherCache& tc = ws.data().links[k].tether;
   LengthScratch& s = tc.length_scratch;  // (allocation free)
   // s(xi) = i + (1 - xi) Phi' delta / l: d R / d l at a fixed material point, and int B s^T dxi.
   materialLengthField(mi, tc, s.Cs, s.GBt);

@@ -10,7 +10,7 @@ namespace tethys::detail {
 
 inline void RigidKind::allocate(const LinkModel&, LinkCache&) {}
 
-inline void RigidKind::positions(const Model& model, Workspace& ws, int k, const double* y) {
+inline void RigidKind::positions(const Model& model, WorkspaceData& ws, int k, const double* y) {
   const LinkModel& lm = model.links[k];
   const LinkLayout& L = lm.layout;
   LinkCache& c = ws.links[k];
@@ -38,7 +38,7 @@ inline void RigidKind::velocities(const LinkModel&, const double* rates, LinkCac
   c.omega_B = Vec3(rates[0], rates[1], rates[2]);
 }
 
-inline void RigidKind::terms(const Model& model, Workspace& ws, int k) {
+inline void RigidKind::terms(const Model& model, WorkspaceData& ws, int k) {
   const LinkModel& lm = model.links[k];
   LinkCache& c = ws.links[k];
   rigidLinkTerms(model.orbit.mu(), c, ws.loads[k], c);

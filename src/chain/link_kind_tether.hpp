@@ -46,7 +46,7 @@ inline void TetherKind::allocate(const LinkModel& lm, LinkCache& c) {
   for (VecX* v : {&ls.qa, &ls.qb, &ls.qc}) *v = VecX::Zero(nq);
 }
 
-inline void TetherKind::positions(const Model& model, Workspace& ws, int k, const double* y) {
+inline void TetherKind::positions(const Model& model, WorkspaceData& ws, int k, const double* y) {
   const LinkModel& lm = model.links[k];
   LinkCache& c = ws.links[k];
   // A tether's deployer is the link before it (attachDeployers), which sampled the length in
@@ -64,7 +64,7 @@ inline void TetherKind::velocities(const LinkModel& lm, const double* rates, Lin
   tetherVelocityFields(lm.tether, rates, c, c.tether);
 }
 
-inline void TetherKind::terms(const Model& model, Workspace& ws, int k) {
+inline void TetherKind::terms(const Model& model, WorkspaceData& ws, int k) {
   const LinkModel& lm = model.links[k];
   LinkCache& c = ws.links[k];
   tetherLinkTerms(lm.tether, model.orbit.mu(), c, c.tether, ws.loads[k], c);

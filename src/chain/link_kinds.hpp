@@ -2,13 +2,13 @@
 // struct of the same static functions for every kind, one for each step whose work depends on
 // the kind, written in its own file (link_kind_rigid.hpp, link_kind_tether.hpp, inline: the hot
 // path calls them once per link and evaluation); the steps reach them through
-// forKind<ChainKind> (mechanics/link_kind.hpp, the one switch on LinkModel::kind). What every
+// forKind<ChainKind> (compile/link_kind.hpp, the one switch on LinkModel::kind). What every
 // kind shares (the joint's kinematics, eqs. 26 and 34, the joint-force solve) stays in the steps
 // themselves (dynamics.cpp).
 #pragma once
 
 #include "chain/workspace.hpp"
-#include "mechanics/link_kind.hpp"
+#include "compile/link_kind.hpp"
 
 namespace tethys::detail {
 
@@ -22,11 +22,11 @@ struct ChainKind<LinkKind::kRigid> {
   static void allocate(const LinkModel& lm, LinkCache& c);
   /// After the origin D: the attitude, the mass properties (a deployer's with its stowed
   /// tether) and the next link's attachment point.
-  static void positions(const Model& model, Workspace& ws, int k, const double* y);
+  static void positions(const Model& model, WorkspaceData& ws, int k, const double* y);
   /// From the link's rates in the state (after Ddot): the angular velocity.
   static void velocities(const LinkModel& lm, const double* rates, LinkCache& c);
   /// Its terms M, h, B (T 2) and the environment's forces on it.
-  static void terms(const Model& model, Workspace& ws, int k);
+  static void terms(const Model& model, WorkspaceData& ws, int k);
   /// The bias of its frame's angular acceleration that the next joint carries (none: omega is
   /// a state).
   static Vec3 omegadotBias(const LinkCache&) { return Vec3::Zero(); }
@@ -43,12 +43,12 @@ struct ChainKind<LinkKind::kTether> {
   static void allocate(const LinkModel& lm, LinkCache& c);
   /// After the origin D: the length (its deployer's sample, or its own) and the position fields
   /// over the modal basis.
-  static void positions(const Model& model, Workspace& ws, int k, const double* y);
+  static void positions(const Model& model, WorkspaceData& ws, int k, const double* y);
   /// The velocity fields from the angle and modal rates.
   static void velocities(const LinkModel& lm, const double* rates, LinkCache& c);
   /// Its terms (T 5-T 8), a tension reel's h per unit lddot, the current of a profile (when no
   /// control pass sets it) and the environment's forces along it.
-  static void terms(const Model& model, Workspace& ws, int k);
+  static void terms(const Model& model, WorkspaceData& ws, int k);
   /// Edot thetadot: the angles' rates turn the frame's axes.
   static Vec3 omegadotBias(const LinkCache& c) { return c.tether.omegadot_bias_B; }
   /// The derivative of its coordinates: their rates.

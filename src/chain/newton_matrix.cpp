@@ -19,7 +19,7 @@ NewtonMatrix::NewtonMatrix(const Model& model)
     link.velocity = VecX::Zero(nv);
     link.force = VecX::Zero(nv);
     if (lm.isTether()) link.elastic = ElasticJacobian(lm.tether.modal());
-    LinkCache& f = factors_.links[k];
+    LinkCache& f = factors_.data().links[k];
     f.h.setZero();
     f.extra_rhs.setZero();
   }
@@ -28,10 +28,10 @@ NewtonMatrix::NewtonMatrix(const Model& model)
 void NewtonMatrix::capture(const Workspace& ws) {
   for (int k = 0; k < model_.numLinks(); ++k) {
     const LinkModel& lm = model_.links[k];
-    const LinkCache& c = ws.links[k];
+    const LinkCache& c = ws.data().links[k];
     Link& link = links_[k];
     link.mass = c.M;
-    factors_.links[k].B = c.B;
+    factors_.data().links[k].B = c.B;
     if (lm.isTether() && lm.tether.modal().nf() > 0)
       tetherElasticJacobian(lm.tether, c.tether.delta, c.tether.l, link.elastic);
   }
@@ -42,14 +42,14 @@ bool NewtonMatrix::factor(double gamma) {
   bool definite = true;
   for (int k = 0; k < model_.numLinks(); ++k) {
     Link& link = links_[k];
-    LinkCache& f = factors_.links[k];
+    LinkCache& f = factors_.data().links[k];
     f.M = link.mass;
     const int nf = static_cast<int>(link.elastic.stiffness.rows());
     if (nf > 0)  // T 60: the elastic forces' derivatives join the modal block of M
       f.M.bottomRightCorner(nf, nf) +=
           gamma * gamma * link.elastic.stiffness + gamma * link.elastic.damping;
     f.gamma.setZero();  // the sweep solves for velocities: no acceleration bias
-    definite = eliminateJoint(model_, factors_, k) && definite;
+    definite = eliminateJoint(model_, factors_.data(), k) && definite;
   }
   return definite;
 }
@@ -57,12 +57,12 @@ bool NewtonMatrix::factor(double gamma) {
 void NewtonMatrix::sweep() {
   const int n = model_.numLinks();
   for (int k = 0; k < n; ++k) {
-    LinkCache& f = factors_.links[k];
+    LinkCache& f = factors_.data().links[k];
     f.h = links_[k].force;
     solveLinkForce(f);
-    eliminateJointRhs(model_, factors_, k);
+    eliminateJointRhs(model_, factors_.data(), k);
   }
-  for (int k = n - 1; k >= 0; --k) substituteJoint(model_, factors_, k, true);
+  for (int k = n - 1; k >= 0; --k) substituteJoint(model_, factors_.data(), k, true);
 }
 
 void NewtonMatrix::solve(const double* y, const double* r, double* z) {
@@ -78,7 +78,7 @@ void NewtonMatrix::solve(const double* y, const double* r, double* z) {
       link.velocity.head<3>() =
           L.hasRootState() ? Vec3(Vec3::Map(L.root_velocity.of(r))) : Vec3::Zero();
     else
-      link.velocity.head<3>().noalias() = factors_.links[k - 1].B * links_[k - 1].velocity;
+      link.velocity.head<3>().noalias() = factors_.data().links[k - 1].B * links_[k - 1].velocity;
     const StateSlice rates = L.rates();
     link.velocity.tail(rates.size) = Eigen::Map<const VecX>(rates.of(r), rates.size);
     link.force.noalias() = link.mass * link.velocity;
@@ -92,7 +92,7 @@ void NewtonMatrix::solve(const double* y, const double* r, double* z) {
   for (int k = n - 1; k >= 0; --k) {
     const LinkModel& lm = model_.links[k];
     const LinkLayout& L = lm.layout;
-    const VecX& dv = factors_.links[k].vdot;
+    const VecX& dv = factors_.data().links[k].vdot;
     const StateSlice rates = L.rates();
     for (int i = 0; i < rates.size; ++i) rates.of(z)[i] = dv[3 + i];
     if (L.hasRootState())
@@ -142,7 +142,7 @@ double NewtonMatrix::fastestElasticFrequency(int iterations) {
       Link& link = links_[k];
       const int nf = static_cast<int>(link.elastic.stiffness.rows());
       if (nf == 0) continue;
-      link.velocity.tail(nf) = factors_.links[k].vdot.tail(nf);
+      link.velocity.tail(nf) = factors_.data().links[k].vdot.tail(nf);
       next += link.velocity.tail(nf).squaredNorm();
     }
     lambda = std::sqrt(next);  // |M^-1 K w| for |w| = 1

@@ -35,7 +35,7 @@ class NewtonMatrix {
 
  private:
   /// The chain's sweep for the link forces links_[k].force: the solution of (M + gamma^2 K +
-  /// gamma C) x = P^T f in factors_.links[k].vdot (link velocities).
+  /// gamma C) x = P^T f in factors_.data().links[k].vdot (link velocities).
   void sweep();
   struct Link {
     MatX mass;                // the captured M (nv x nv)

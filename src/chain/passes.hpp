@@ -26,8 +26,8 @@ void writeInitialReference(const Model& model, double* y);
 /// from the reference orbit at (t, y) (0 with a pinned first link on the Kepler orbit), which
 /// simulate re-bases beyond SimulationSpec::rebase_distance. Overwrites ws. reference_orbit.cpp.
 double referenceDeviation(const Model& model, Workspace& ws, double t, const double* y);
-void linkPositions(const Model& model, Workspace& ws, int k, const double* y);
-void linkVelocities(const Model& model, Workspace& ws, int k, const double* y);
+void linkPositions(const Model& model, WorkspaceData& ws, int k, const double* y);
+void linkVelocities(const Model& model, WorkspaceData& ws, int k, const double* y);
 /// Calls the built-in reel laws and the control law, and applies their commands: a rate reel's
 /// through its servo (theory.md 5.1), a tension reel's brake force clipped (5.2), if the model
 /// has controlled reels (after all kinematics, before any link terms). actuators.cpp.
@@ -35,13 +35,13 @@ void applyControl(const Model& model, Workspace& ws);
 /// The chain's response to a unit lddot of the tension reel of tether j (its h changes by its
 /// extra right-hand side, the joint at its tip by T i), from the factors of the last solve:
 /// into column `column` of every link's vdot_response and lambda_response.
-void chainResponse(const Model& model, Workspace& ws, int j, int column);
+void chainResponse(const Model& model, WorkspaceData& ws, int j, int column);
 /// After a chain solve with every tension reel at lddot = 0: the reels' lddot from their l
 /// equations (T 23) and the chain's accelerations and joint forces with them (theory.md 5.2).
 void solveTensionReels(const Model& model, Workspace& ws);
 /// Calls the user's load function, if any (after all kinematics, before any link terms).
 void applyLoadFunction(const Model& model, Workspace& ws);
-void linkTerms(const Model& model, Workspace& ws, int k);
+void linkTerms(const Model& model, WorkspaceData& ws, int k);
 
 /// Link sizes whose per-link solve has compile-time dimensions (chain_solve.cpp): rigid bodies
 /// (6) and tethers with 1, 2 or 3 modes in every direction (8, 11, 14).
@@ -53,16 +53,16 @@ constexpr bool hasFixedSizeSolver(int nv) {
 /// A M^-1 A^T, A M^-1 B^T, B M^-1 B^T, A M^-1 h, B M^-1 h), then the elimination of joint k (at
 /// link k's root) from the block-tridiagonal system (eq. 51).
 /// Returns false if a factor is not positive definite.
-bool eliminateJoint(const Model& model, Workspace& ws, int k);
+bool eliminateJoint(const Model& model, WorkspaceData& ws, int k);
 /// Link k's part of the solve for a new h (c.h) with the factor of the last eliminateJoint: h's
 /// column of c.forward, c.Au and c.Bu (T 14b). Then eliminateJointRhs, for every link in turn,
 /// and substituteJoint solve the chain with the same matrices and the new right-hand sides.
 void solveLinkForce(LinkCache& c);
 /// The right-hand side part of eliminateJoint alone: joint k's eliminated right-hand side from
 /// link k's c.Au, c.Bu and joint k - 1's, with the factors of the last eliminateJoint.
-void eliminateJointRhs(const Model& model, Workspace& ws, int k);
+void eliminateJointRhs(const Model& model, WorkspaceData& ws, int k);
 /// Inward step: joint force lambda_k (given lambda_{k+1}), then link k's accelerations.
 /// definite = every eliminateJoint returned true (otherwise the results are NaN).
-void substituteJoint(const Model& model, Workspace& ws, int k, bool definite);
+void substituteJoint(const Model& model, WorkspaceData& ws, int k, bool definite);
 
 }  // namespace tethys::detail

@@ -47,12 +47,12 @@ const KeplerOrbit& referenceOrbit(const Model& model, Workspace& ws, const doubl
   if (!R.present()) return model.orbit;
   const std::array<double, 7> key = referenceKey(R, y);
   if (key == initialKey(model)) return model.orbit;  // not re-based: the model's own orbit
-  if (key != ws.reference_key) {
-    ws.reference_orbit = KeplerOrbit::fromState(model.orbit.mu(), Vec3(key[0], key[1], key[2]),
-                                                Vec3(key[3], key[4], key[5]), key[6]);
-    ws.reference_key = key;
+  if (key != ws.data().reference_key) {
+    ws.data().reference_orbit = KeplerOrbit::fromState(
+        model.orbit.mu(), Vec3(key[0], key[1], key[2]), Vec3(key[3], key[4], key[5]), key[6]);
+    ws.data().reference_key = key;
   }
-  return ws.reference_orbit;
+  return ws.data().reference_orbit;
 }
 
 double referenceDeviation(const Model& model, Workspace& ws, double t, const double* y) {
@@ -62,7 +62,7 @@ double referenceDeviation(const Model& model, Workspace& ws, double t, const dou
   computePositions(model, ws, t, y);
   Vec3 first_moment = Vec3::Zero();  // about the reference point
   double mass = 0.0;
-  for (const detail::LinkCache& c : ws.links) {
+  for (const detail::LinkCache& c : ws.data().links) {
     first_moment += c.m * c.D_rel + c.T * c.S_B;
     mass += c.m;
   }

@@ -2,7 +2,9 @@
 // terms (mechanics/link_state.hpp) with the joint-force solve's own scratch (chain_solve.cpp).
 #pragma once
 
+#include <Eigen/LU>
 #include <array>
+#include <vector>
 
 #include "chain/small_cholesky.hpp"
 #include "environment/environment_forces.hpp"
@@ -64,6 +66,38 @@ struct LinkCache : LinkKinematics, LinkTerms, JointSolve {
   Vec3 offset_command_B = Vec3::Zero();  // [m] a controlled attachment's d_cmd (parent's axes)
   ProfileSample deployed_length;         // a deployer: its tether's length sample (positions)
   LinkEnvironment environment;           // what the environment's forces left (theory.md 11.3)
+};
+
+/// The pipeline's caches (Workspace::data()): what the stages write and read, for one Model.
+struct WorkspaceData {
+  const Model* model = nullptr;  // the model the caches are laid out for
+  std::vector<LinkCache> links;
+  std::vector<LinkLoads> loads;
+  std::vector<ActuatorCommand> commands;  // per link, as of the last evaluation
+  bool has_actuators = false;             // the model has a controlled reel or attachment
+  std::vector<int> tension_reels;         // the links whose reel is under tension control
+  // The tension-mode solve (theory.md 5.2): the l equations' f_l at lddot = 0, and the linear
+  // system in the reels' accelerations.
+  VecX reel_force0;              // m [N]
+  MatX reel_matrix;              // m x m
+  VecX reel_rhs, reel_solution;  // m: right-hand side, then the reels' lddot [m/s^2]
+  Eigen::PartialPivLU<MatX> reel_lu;
+  int bad_command_link = -1;  // the link whose command was not finite in the last evaluation
+  // Set by every evaluation from its arguments (read by the stages after computePositions):
+  double t = 0.0;                          // [s]
+  ProfileSide side = ProfileSide::kAfter;  // the prescribed profiles' side at t (profile.hpp)
+  /// The orbit the chain's positions count from at t: the reference orbit (a free first link),
+  /// or the pinned first link's root on its orbit (theory.md 11.7; its acceleration is complete
+  /// once link 0's terms are computed).
+  OrbitState orbit_state;
+  OrbitState reference_state;      // the reference Kepler orbit at t (the Encke deviations' origin)
+  EnvironmentInstant environment;  // the environment at t (with an environment)
+  // A free first link's re-based reference orbit (theory.md 11.6), cached by the state's block
+  // that defines it, and the block's offsets as of the last evaluation.
+  KeplerOrbit reference_orbit;
+  std::array<double, 7> reference_key{};
+  double reference_energy_offset = 0.0;                   // [J]
+  Vec3 reference_angular_momentum_offset = Vec3::Zero();  // [kg m^2/s], P axes
 };
 
 }  // namespace detail

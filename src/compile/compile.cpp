@@ -6,7 +6,9 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "compile/link_kind.hpp"
 #include "tethys/errors.hpp"
 #include "tethys/model.hpp"
 
@@ -112,6 +114,26 @@ bool environmentPerturbsFirstLink(const Model& model) {
 
 }  // namespace
 
+namespace {
+
+// A link kind's coordinates in the state (theory.md 1): attitude, angular rates, modal.
+template <LinkKind>
+struct LayoutKind;
+template <>
+struct LayoutKind<LinkKind::kRigid> {  // a quaternion and the body rates omega_B
+  static int attitude(const LinkModel&) { return 4; }
+  static int angularRates(const LinkModel&) { return 3; }
+  static int modal(const LinkModel&) { return 0; }
+};
+template <>
+struct LayoutKind<LinkKind::kTether> {  // pitch and roll, their rates, the assumed modes
+  static int attitude(const LinkModel&) { return 2; }
+  static int angularRates(const LinkModel&) { return 2; }
+  static int modal(const LinkModel& lm) { return lm.tether.modal().nf(); }
+};
+
+}  // namespace
+
 void layOutState(Model& model) {
   // Positions of every link first, then velocities, link by link in chain order (theory.md 1).
   int next = 0;
@@ -120,23 +142,26 @@ void layOutState(Model& model) {
     next += size;
     return s;
   };
+  std::vector<int> rate_sizes(model.links.size());
   for (int k = 0; k < model.numLinks(); ++k) {
     LinkModel& lm = model.links[k];
     LinkLayout& L = lm.layout;
-    const int nf = lm.isTether() ? lm.tether.modal().nf() : 0;
     const int start = next;
     L.root_position = take(k == 0 && !model.pinned() ? 3 : 0);
-    L.attitude = take(lm.isTether() ? 2 : 4);
-    L.modal = take(nf);
+    detail::forKind<LayoutKind>(lm.kind, [&](auto kind) {
+      L.attitude = take(kind.attitude(lm));
+      L.modal = take(kind.modal(lm));
+      rate_sizes[k] = kind.angularRates(lm);
+    });
     L.positions = {start, next - start};
-    L.nv = lm.isTether() ? 5 + nf : 6;
+    L.nv = 3 + rate_sizes[k] + L.modal.size;  // Ddot, the rates, the modal rates
   }
   model.npos = next;
   for (int k = 0; k < model.numLinks(); ++k) {
     LinkLayout& L = model.links[k].layout;
     const int start = next;
     L.root_velocity = take(L.root_position.size);
-    L.angular_rate = take(L.attitude.size == 4 ? 3 : 2);
+    L.angular_rate = take(rate_sizes[k]);
     L.modal_rate = take(L.modal.size);
     L.velocities = {start, next - start};
   }

@@ -15,11 +15,11 @@ void rebaseReferenceOrbit(const Model& model, Workspace& ws, double t, double* y
   computePositions(model, ws, t, y);
   computeVelocities(model, ws, y);
   const Invariants before = computeInvariants(model, ws);
-  const OrbitState old_ref = ws.reference_state;
+  const OrbitState old_ref = ws.data().reference_state;
   // The osculating orbit at t of the centre of mass (free) or of the pinned root (T 63), as it
   // is now: r_ref + dr, v_ref + dv.
-  const Vec3 r = pin.present() ? ws.orbit_state.r : before.r_cm;
-  const Vec3 v = pin.present() ? ws.orbit_state.v : before.v_cm;
+  const Vec3 r = pin.present() ? ws.data().orbit_state.r : before.r_cm;
+  const Vec3 v = pin.present() ? ws.data().orbit_state.v : before.v_cm;
   const KeplerOrbit orbit = KeplerOrbit::fromState(model.orbit.mu(), r, v, t);
   const OrbitState new_ref = orbit.at(t);
   Vec3::Map(R.position.of(y)) = r;

@@ -78,14 +78,14 @@ class Run {
     if (flag < 0) {
       std::ostringstream s;
       s << "integrator failed at t = " << t_ << " s (ARKODE flag " << flag << ")";
-      if (ws_.bad_command_link >= 0) {
-        const ActuatorCommand& c = ws_.commands[ws_.bad_command_link];
+      if (ws_.data().bad_command_link >= 0) {
+        const ActuatorCommand& c = ws_.data().commands[ws_.data().bad_command_link];
         const char* what = !std::isfinite(c.reel_rate)    ? "reel rate"
                            : !std::isfinite(c.reel_force) ? "reel force"
                            : !std::isfinite(c.current)    ? "current"
                                                           : "offset";
         s << ": the control law's " << what << " command for '"
-          << model_.links[ws_.bad_command_link].name << "' is not finite";
+          << model_.links[ws_.data().bad_command_link].name << "' is not finite";
       }
       result_.error = s.str();
       return false;

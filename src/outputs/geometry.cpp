@@ -117,7 +117,7 @@ void GeometryLayout::record(const Model& model, const Workspace& ws, double t, d
     return Vec3(L.transpose() * (c.D_rel + c.T * x_B - inv.r_cm_rel));
   };
   for (size_t b = 0; b < bodies_.size(); ++b) {
-    const LinkCache& c = ws.links[bodies_[b]];
+    const LinkCache& c = ws.data().links[bodies_[b]];
     const Vec3 cm_B = c.S_B / c.m;
     putVec(fromCm(c, cm_B), out + body_r_ + 3 * b);
     putVec(E * (r_ref + c.D_rel + c.T * cm_B), out + body_r_eci_ + 3 * b);
@@ -130,7 +130,7 @@ void GeometryLayout::record(const Model& model, const Workspace& ws, double t, d
     const int k = tethers_[j];
     const TetherModel& tm = model.links[k].tether;
     const ModalIntegrals& mi = tm.modal();
-    const LinkCache& c = ws.links[k];
+    const LinkCache& c = ws.data().links[k];
     const TetherCache& tc = c.tether;
     const TetherOutputs& o = s.tethers[k];
     for (int i = 0; i < np; ++i) {

@@ -4,8 +4,8 @@
 #include "tethys/invariants.hpp"
 #include "chain/workspace.hpp"
 
+#include "compile/link_kind.hpp"
 #include "mechanics/gravity.hpp"
-#include "mechanics/link_kind.hpp"
 #include "mechanics/links.hpp"
 #include "tethys/environment.hpp"
 
@@ -26,7 +26,7 @@ struct RelativeMotion {
   double kinetic = 0.0;
 };
 
-// The link kinds' parts of the invariants (mechanics/link_kind.hpp): a link's motion relative to
+// The link kinds' parts of the invariants (compile/link_kind.hpp): a link's motion relative to
 // the reference orbit, and its internal energies.
 template <LinkKind>
 struct InvariantKind;
@@ -78,13 +78,13 @@ struct InvariantKind<LinkKind::kTether> {
 Invariants computeInvariants(const Model& model, const Workspace& ws) {
   Invariants inv;
   const double mu = model.orbit.mu();
-  const Vec3& r_ref = ws.orbit_state.r;
-  const Vec3& v_ref = ws.orbit_state.v;
+  const Vec3& r_ref = ws.data().orbit_state.r;
+  const Vec3& v_ref = ws.data().orbit_state.v;
   Vec3 first_moment_rel = Vec3::Zero(), momentum_rel = Vec3::Zero();
   double kinetic_rel_ref = 0.0;  // kinetic energy of the velocities relative to v_ref
   for (int k = 0; k < model.numLinks(); ++k) {
     const LinkModel& lm = model.links[k];
-    const LinkCache& c = ws.links[k];
+    const LinkCache& c = ws.data().links[k];
     const Mat3& T = c.T;
     const RelativeMotion rel = detail::forKind<InvariantKind>(
         lm.kind, [&](auto kind) { return kind.relativeMotion(lm, c); });
@@ -127,8 +127,8 @@ Invariants computeInvariants(const Model& model, const Workspace& ws) {
   inv.angular_momentum_relative =
       inv.angular_momentum_deviation - M * (r_ref.cross(dv) + dr.cross(v_ref) + dr.cross(dv));
   // After a re-basing the deviations still count from the original reference orbit (T 47).
-  inv.energy_deviation += ws.reference_energy_offset;
-  inv.angular_momentum_deviation += ws.reference_angular_momentum_offset;
+  inv.energy_deviation += ws.data().reference_energy_offset;
+  inv.angular_momentum_deviation += ws.data().reference_angular_momentum_offset;
   return inv;
 }
 

@@ -46,12 +46,12 @@ void OutputTable::addLinkColumns(const Model& model, int k) {
     add(n + ".yaw_deg", "deg", [k](const Row& r) { return r.angles_deg[k][2]; });
   } else {
     const ModalIntegrals& mi = lm.tether.modal();
-    add(n + ".length_m", "m", [k](const Row& r) { return r.ws.links[k].tether.l; });
+    add(n + ".length_m", "m", [k](const Row& r) { return r.ws.data().links[k].tether.l; });
     auto modal = [&](const char* what, int count, int (ModalIntegrals::*index)(int) const) {
       for (int j = 0; j < count; ++j) {
         const int i = (mi.*index)(j);
         add(n + "." + what + std::to_string(j + 1) + "_m", "m",
-            [k, i](const Row& r) { return r.ws.links[k].tether.delta[i]; });
+            [k, i](const Row& r) { return r.ws.data().links[k].tether.delta[i]; });
       }
     };
     modal("long", mi.nx, &ModalIntegrals::modeX);
@@ -75,35 +75,38 @@ void OutputTable::addLinkColumns(const Model& model, int k) {
         [k](const Row& r) { return isSlack(r.model.links[k].tether, r.tethers[k]) ? 1.0 : 0.0; });
     if (lm.tether.rateControlled())  // the reel's servo (theory.md 5.1)
       add(n + ".reel_rate_cmd_m_s", "m/s",
-          [k](const Row& r) { return r.ws.links[k].tether.reel_command; });
+          [k](const Row& r) { return r.ws.data().links[k].tether.reel_command; });
     if (lm.tether.tensionControlled())  // the reel's brake force (theory.md 5.2)
       add(n + ".reel_force_cmd_n", "N",
-          [k](const Row& r) { return r.ws.links[k].tether.reel_force_command; });
+          [k](const Row& r) { return r.ws.data().links[k].tether.reel_force_command; });
     if (lm.tether.controlledReel()) {
-      add(n + ".length_rate_m_s", "m/s", [k](const Row& r) { return r.ws.links[k].tether.ldot; });
+      add(n + ".length_rate_m_s", "m/s",
+          [k](const Row& r) { return r.ws.data().links[k].tether.ldot; });
       add(n + ".length_accel_m_s2", "m/s^2",
-          [k](const Row& r) { return r.ws.links[k].tether.lddot; });
+          [k](const Row& r) { return r.ws.data().links[k].tether.lddot; });
       tether(".reel_power_w", "W", &TetherOutputs::reel_power);
     }
     if (lm.tether.carriesCurrent() && model.environment.hasMagneticField()) {  // (theory.md 11.5)
-      add(n + ".current_a", "A", [k](const Row& r) { return r.ws.links[k].environment.current; });
-      add(n + ".emf_v", "V", [k](const Row& r) { return r.ws.links[k].environment.emf; });
+      add(n + ".current_a", "A",
+          [k](const Row& r) { return r.ws.data().links[k].environment.current; });
+      add(n + ".emf_v", "V", [k](const Row& r) { return r.ws.data().links[k].environment.emf; });
       add(n + ".lorentz_force_n", "N",
-          [k](const Row& r) { return r.ws.links[k].environment.lorentz_force.norm(); });
+          [k](const Row& r) { return r.ws.data().links[k].environment.lorentz_force.norm(); });
       add(n + ".lorentz_power_w", "W",
-          [k](const Row& r) { return r.ws.links[k].environment.lorentz_power; });
+          [k](const Row& r) { return r.ws.data().links[k].environment.lorentz_power; });
     }
   }
   if (lm.controlledOffset()) {  // the attachment's drive (theory.md 5.4), parent's body axes
     const char* cmd[] = {".offset_cmd_x_m", ".offset_cmd_y_m", ".offset_cmd_z_m"};
     const char* pos[] = {".offset_x_m", ".offset_y_m", ".offset_z_m"};
     for (int i = 0; i < 3; ++i) {
-      add(n + cmd[i], "m", [k, i](const Row& r) { return r.ws.links[k].offset_command_B[i]; });
-      add(n + pos[i], "m", [k, i](const Row& r) { return r.ws.links[k - 1].p_B[i]; });
+      add(n + cmd[i], "m",
+          [k, i](const Row& r) { return r.ws.data().links[k].offset_command_B[i]; });
+      add(n + pos[i], "m", [k, i](const Row& r) { return r.ws.data().links[k - 1].p_B[i]; });
     }
     add(n + ".offset_power_w", "W", [k](const Row& r) {
-      const LinkCache& p = r.ws.links[k - 1];
-      return r.ws.links[k].lambda.dot(p.T * p.pdot_B);  // the drive's power (T 29)
+      const LinkCache& p = r.ws.data().links[k - 1];
+      return r.ws.data().links[k].lambda.dot(p.T * p.pdot_B);  // the drive's power (T 29)
     });
   }
   if (!lm.layout.hasRootState()) {  // a joint at its root
@@ -183,7 +186,7 @@ void OutputTable::row(const Model& model, Workspace& ws, double t, const double*
   r.angles_deg.resize(n);
   r.joint_force_L.resize(n);
   for (int k = 0; k < n; ++k) {
-    r.angles_deg[k] = angles321(r.L.transpose() * ws.links[k].T) * kRadToDeg;
+    r.angles_deg[k] = angles321(r.L.transpose() * ws.data().links[k].T) * kRadToDeg;
     r.joint_force_L[k] = r.L.transpose() * jointForce(model, ws, k);  // on this link
   }
   r.H_eci = model.eci_from_P * r.inv.angular_momentum;

@@ -12,14 +12,14 @@
 namespace tethys {
 
 Vec3 stowedVelocity(const Model& model, const Workspace& ws, int k) {
-  const LinkCache& p = ws.links[k - 1];
+  const LinkCache& p = ws.data().links[k - 1];
   const RigidModel& deployer = model.links[k - 1].rigid;
-  if (deployer.deploys_tether != k) return ws.links[k].Ddot;  // (no reel: never used)
+  if (deployer.deploys_tether != k) return ws.data().links[k].Ddot;  // (no reel: never used)
   return p.Ddot + p.T * p.omega_B.cross(deployer.stow_point_B);
 }
 
 Vec3 jointForce(const Model& model, const Workspace& ws, int k) {
-  const LinkCache& c = ws.links[k];
+  const LinkCache& c = ws.data().links[k];
   if (!model.links[k].isTether() || c.tether.ldot == 0.0) return c.lambda;
   // The multiplier of a deploying tether's root also carries the momentum rho ldot v_s that the
   // deployer's Lagrangian gives the stowed tether it pays out (T 19).
@@ -30,7 +30,7 @@ TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k) {
   const LinkModel& lm = model.links[k];
   const TetherModel& tm = lm.tether;
   const ModalIntegrals& mi = tm.modal();
-  const LinkCache& c = ws.links[k];
+  const LinkCache& c = ws.data().links[k];
   const TetherCache& tc = c.tether;
   const int nx = mi.nx, ny = mi.ny, nz = mi.nz;
   TetherOutputs o;
@@ -58,8 +58,8 @@ TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k) {
   const Vec3 tip_tangent = (c.T * detail::endTangent(mi, tc, 1)).normalized();
   o.end_force_base = (tm.density * tc.ldot * Rdot0 - c.lambda).dot(root_tangent);
   o.reel_force = -jointForce(model, ws, k).dot(root_tangent);
-  o.end_force_tip = k + 1 < model.numLinks() ? -ws.links[k + 1].lambda.dot(tip_tangent)
-                                             : ws.loads[k].force.dot(tip_tangent);
+  o.end_force_tip = k + 1 < model.numLinks() ? -ws.data().links[k + 1].lambda.dot(tip_tangent)
+                                             : ws.data().loads[k].force.dot(tip_tangent);
   // A cable's load cell reads a pull or nothing (T 20a).
   o.tension_base = tm.tension_only ? std::max(o.end_force_base, 0.0) : o.end_force_base;
   o.tension_tip = tm.tension_only ? std::max(o.end_force_tip, 0.0) : o.end_force_tip;
@@ -80,11 +80,11 @@ double prescribedPower(const Model& model, const Workspace& ws,
                        const std::vector<TetherOutputs>* tethers) {
   double P = 0.0;
   for (int k = 0; k < model.numLinks(); ++k) {
-    const LinkCache& c = ws.links[k];
+    const LinkCache& c = ws.data().links[k];
     if (model.links[k].isTether())
       P += tethers ? (*tethers)[k].reel_power : tetherOutputs(model, ws, k).reel_power;
     if (k > 0 && !model.links[k - 1].isTether()) {
-      const LinkCache& p = ws.links[k - 1];
+      const LinkCache& p = ws.data().links[k - 1];
       P += c.lambda.dot(p.T * p.pdot_B);  // offset drive: joint force times relative velocity
     }
   }
@@ -93,7 +93,7 @@ double prescribedPower(const Model& model, const Workspace& ws,
 
 double environmentPower(const Workspace& ws) {
   double P = 0.0;
-  for (const LinkCache& c : ws.links) P += c.environment.power;
+  for (const LinkCache& c : ws.data().links) P += c.environment.power;
   return P;
 }
 
@@ -110,8 +110,8 @@ OutputState outputState(const Model& model, const Workspace& ws) {
 Mat3 localOrbitalFrame(const Model& model, const Workspace& ws, const Invariants& inv) {
   Vec3 r = inv.r_cm, v = inv.v_cm;
   if (model.pinned()) {
-    r = ws.orbit_state.r;
-    v = ws.orbit_state.v;
+    r = ws.data().orbit_state.r;
+    v = ws.data().orbit_state.v;
   }
   return orbitalFrame(r, v);
 }

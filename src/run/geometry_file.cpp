@@ -58,7 +58,7 @@ std::string geometryPreamble(const Model& model, const GeometryLayout& layout,
   h["xi"] = layout.xi();
   h["links"] = nlohmann::json::array();
   for (const LinkModel& l : model.links)
-    h["links"].push_back({{"name", l.name}, {"kind", l.isTether() ? "tether" : "rigid"}});
+    h["links"].push_back({{"name", l.name}, {"kind", l.kindName()}});
   h["bodies"] = nlohmann::json::array();
   for (int k : layout.bodies()) {
     const RigidModel& rm = model.links[k].rigid;

@@ -223,7 +223,7 @@ TEST(Electrodynamics, StraightTetherMatchesTheClosedForms) {
   Workspace ws(model);
   std::vector<double> ydot(model.stateSize());
   evaluateDerivative(model, ws, 0.0, y.data(), ydot.data());
-  const detail::LinkCache& c = ws.links[1];
+  const detail::LinkCache& c = ws.data().links[1];
   const detail::LinkEnvironment& e = c.environment;
   double g10, h;
   igrfGaussCoefficients(decimalYear(model.environment.epoch_jd), 1, 0, g10, h);
@@ -271,10 +271,10 @@ TEST(Electrodynamics, GeneralizedForcesHaveThePowerOfTheForce) {
     evaluateDerivative(model, ws, 0.0, y.data(), ydot.data());
     for (int k = 0; k < model.numLinks(); ++k) {
       if (!model.links[k].isTether()) continue;
-      detail::LinkCache& c = ws.links[k];
+      detail::LinkCache& c = ws.data().links[k];
       c.h.setZero();
       const detail::LinkEnvironment e = detail::tetherEnvironment(
-          model.environment, ws.environment, model.links[k].tether, c, c.tether, c);
+          model.environment, ws.data().environment, model.links[k].tether, c, c.tether, c);
       const double hv = c.h.dot(c.v);
       std::printf("degree %d, tether %d: h . v %.12g W, int f . Rdot %.12g W\n", degree, k, hv,
                   e.lorentz_power);
@@ -304,7 +304,7 @@ TEST(Electrodynamics, ControlLawSetsTheCurrent) {
   ASSERT_TRUE(evaluateDerivative(m2, w2, 10.0, y.data(), d2.data()));
   ASSERT_TRUE(evaluateDerivative(m0, w0, 10.0, y.data(), d0.data()));
   EXPECT_EQ(seen, 0.0);
-  EXPECT_EQ(w0.links[1].environment.current, 2.0);
+  EXPECT_EQ(w0.data().links[1].environment.current, 2.0);
   for (int i = 0; i < m2.stateSize(); ++i) EXPECT_EQ(d0[i], d2[i]) << i;
 }
 

@@ -201,7 +201,7 @@ TEST(Environment, TetherForcesAreTheGradientOfTheirPotential) {
       Workspace ws(model);
       computePositions(model, ws, 0.0, state.data());
       computeVelocities(model, ws, state.data());
-      detail::LinkCache& c = ws.links[1];
+      detail::LinkCache& c = ws.data().links[1];
       c.h.setZero();
       const detail::LinkEnvironment e = detail::tetherEnvironment(
           model.environment, EnvironmentInstant(), lm.tether, c, c.tether, c);
@@ -372,7 +372,7 @@ TEST(Environment, ZonalGravityAlongTethersConservesEnergy) {
     const SimulationResult r =
         testing::recordRun(model, sim, rec, {}, [&](const Workspace& ws, const double*) {
           double V = 0.0;
-          for (const LinkCache& c : ws.links) V += c.environment.potential;
+          for (const LinkCache& c : ws.data().links) V += c.environment.potential;
           low = std::min(low, V);
           high = std::max(high, V);
         });
@@ -467,12 +467,12 @@ TEST(Environment, TetherDragMatchesItsClosedFormIntegrals) {
   Workspace ws(model);
   computePositions(model, ws, 0.0, y.data());
   computeVelocities(model, ws, y.data());
-  detail::LinkCache& c = ws.links[1];
+  detail::LinkCache& c = ws.data().links[1];
   c.h.setZero();
-  detail::tetherEnvironment(model.environment, ws.environment, model.links[1].tether, c, c.tether,
-                            c);
+  detail::tetherEnvironment(model.environment, ws.data().environment, model.links[1].tether, c,
+                            c.tether, c);
   // Closed forms (P axes: x radial, y along-track at t = 0).
-  const double r0 = ws.links[1].D.norm(), n = model.orbit.meanMotion(), l = 20000.0;
+  const double r0 = ws.data().links[1].D.norm(), n = model.orbit.meanMotion(), l = 20000.0;
   const double H = a.scale_height, E = std::exp(-l / H);
   const double I0 = H * (1 - E), I1 = H * H * (1 - E) - H * l * E;
   const double I2 = 2 * std::pow(H, 3) * (1 - E) - E * (H * l * l + 2 * H * H * l);

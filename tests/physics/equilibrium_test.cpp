@@ -14,6 +14,7 @@
 #include "../support/random_chain.hpp"
 #include "../support/run_series.hpp"
 #include "analysis/relative_motion.hpp"
+#include "chain/workspace.hpp"
 #include "tethys/dynamics.hpp"
 #include "tethys/errors.hpp"
 #include "tethys/invariants.hpp"
@@ -384,7 +385,7 @@ TEST(Equilibrium, LinearizedFrequenciesMatchTheNonlinearRun) {
   const std::vector<Mode> modes = naturalModes(lin);
   Workspace ws(model);
   computePositions(model, ws, 0.0, y_eq.data());
-  const detail::OrbitalFrame F = detail::orbitalFrameAt(ws.orbit_state);
+  const detail::OrbitalFrame F = detail::orbitalFrameAt(ws.data().orbit_state);
   const detail::RelativeLayout rl = detail::relativeLayout(model, y_eq, n);
   struct Case {
     const char* coordinate;  // the mode's main coordinate (Linearization::participantName)

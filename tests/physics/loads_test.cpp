@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "../support/paper_systems.hpp"
+#include "chain/workspace.hpp"
 #include "tethys/invariants.hpp"
 #include "tethys/outputs.hpp"
 #include "tethys/simulate.hpp"
@@ -40,7 +41,7 @@ TEST(Loads, ForcesChangeMomentumByTheirImpulse) {
     computeVelocities(model, ws, y);
     const Invariants inv = computeInvariants(model, ws);
     // Momentum relative to the reference orbit's velocity (constant here: gravity is negligible).
-    momentum.push_back(inv.momentum - inv.mass * ws.orbit_state.v);
+    momentum.push_back(inv.momentum - inv.mass * ws.data().orbit_state.v);
     return true;
   };
   const SimulationResult r = simulate(model, sim, y0, cb, loads);

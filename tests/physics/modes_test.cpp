@@ -12,6 +12,7 @@
 #include "../support/random_chain.hpp"
 #include "../support/spectra.hpp"
 #include "analysis/relative_motion.hpp"
+#include "chain/workspace.hpp"
 #include "tethys/dynamics.hpp"
 #include "tethys/modes.hpp"
 #include "tethys/scenario.hpp"
@@ -180,7 +181,7 @@ TEST(Modes, JacobianAgreesWithSmallStepCentralDifferences) {
   const Linearization lin = linearize(model, 0.0, e.y);
   Workspace ws(model);
   computePositions(model, ws, 0.0, e.y.data());
-  const detail::OrbitalFrame F = detail::orbitalFrameAt(ws.orbit_state);
+  const detail::OrbitalFrame F = detail::orbitalFrameAt(ws.data().orbit_state);
   const detail::RelativeLayout rl = detail::relativeLayout(model, e.y, n);
   const int nz = static_cast<int>(lin.A.cols());
   const double floor = 1e-6 * lin.A.cwiseAbs().maxCoeff();  // (a nearly neutral column is noise)
@@ -209,7 +210,7 @@ double columnError(const Model& model, const VecX& y, const Linearization& lin,
   const double n = model.orbit.meanMotion();
   Workspace ws(model);
   computePositions(model, ws, 0.0, y.data());
-  const detail::OrbitalFrame F = detail::orbitalFrameAt(ws.orbit_state);
+  const detail::OrbitalFrame F = detail::orbitalFrameAt(ws.data().orbit_state);
   const detail::RelativeLayout rl = detail::relativeLayout(model, y, n);
   const int nz = static_cast<int>(lin.A.cols());
   const double floor = 1e-6 * lin.A.cwiseAbs().maxCoeff();

@@ -177,11 +177,11 @@ TEST(PinnedOrbit, DeviationRateIsTheRootsAccelerationLessTheReferences) {
   ASSERT_TRUE(evaluateDerivative(model, ws, t, y.data(), ydot.data()));
   const OrbitState ref = model.orbit.at(t);
   const Vec3 D = ref.r + dr, V = ref.v + dv;
-  EXPECT_NEAR((ws.links[0].D - D).norm(), 0.0, 1e-8);
+  EXPECT_NEAR((ws.data().links[0].D - D).norm(), 0.0, 1e-8);
   // The station's centre of mass is its origin; its velocity there is V (no offset).
   const Vec3 zonal = detail::zonalField(model.environment, D).acceleration;
   const Vec3 a_point = -model.orbit.mu() / std::pow(D.norm(), 3) * D;
-  const detail::LinkCache& c = ws.links[0];
+  const detail::LinkCache& c = ws.data().links[0];
   const Vec3 drag = c.environment.force - 90000.0 * zonal;
   // The drag opposes the wind of the co-rotating atmosphere, v - omega_E k x r.
   const Vec3 wind = V - kEarthRotationRate * model.environment.pole_P.cross(D);

@@ -11,6 +11,7 @@
 #include "../support/random_chain.hpp"
 #include "../support/run_series.hpp"
 #include "chain/passes.hpp"
+#include "chain/workspace.hpp"
 #include "tethys/invariants.hpp"
 #include "tethys/scenario.hpp"
 #include "tethys/simulate.hpp"
@@ -64,7 +65,7 @@ TEST(ReferenceOrbit, RebasingMovesNothingPhysical) {
   VecX ydot0(model.stateSize()), ydot1(model.stateSize());
   ASSERT_TRUE(evaluateDerivative(model, ws, t, y.data(), ydot0.data()));
   std::vector<Vec3> D0, Ddot0, vdot0;
-  for (const detail::LinkCache& c : ws.links) {
+  for (const detail::LinkCache& c : ws.data().links) {
     D0.push_back(c.D);
     Ddot0.push_back(c.Ddot);
     vdot0.push_back(c.vdot.head<3>() + Vec3::Zero());
@@ -80,7 +81,7 @@ TEST(ReferenceOrbit, RebasingMovesNothingPhysical) {
   EXPECT_LT(deviation1, 1e-8);
   const double r = D0[0].norm(), v = Ddot0[0].norm();
   for (int k = 0; k < model.numLinks(); ++k) {
-    const detail::LinkCache& c = ws.links[k];
+    const detail::LinkCache& c = ws.data().links[k];
     EXPECT_LT((c.D - D0[k]).norm(), 4e-16 * r) << k;
     EXPECT_LT((c.Ddot - Ddot0[k]).norm(), 4e-16 * v) << k;
     // (the accelerations of the root: m/s^2 of ~9, to rounding)

@@ -1,4 +1,5 @@
 #include "dense_reference.hpp"
+#include "chain/workspace.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
@@ -34,7 +35,7 @@ DenseSystem assembleDense(const Model& model, const Workspace& ws) {
   d.ht = VecX::Zero(nt);
   for (int k = 0; k < n; ++k) {
     const LinkModel& lm = model.links[k];
-    const LinkCache& lc = ws.links[k];
+    const LinkCache& lc = ws.data().links[k];
     const int r = row[k], nv = lm.nv();
     d.Mt.block(r, r, nv, nv) = lc.M;
     d.ht.segment(r, nv) = lc.h;
@@ -47,7 +48,7 @@ DenseSystem assembleDense(const Model& model, const Workspace& ws) {
       if (k == 0) {
         d.c.segment<3>(r) = lc.gamma;  // pinned: orbit acceleration
       } else {
-        const LinkCache& p = ws.links[k - 1];
+        const LinkCache& p = ws.data().links[k - 1];
         const int rp = row[k - 1];
         d.J.block(r, 0, 3, nq) = p.B * d.J.block(rp, 0, model.links[k - 1].nv(), nq);
         d.c.segment<3>(r) = p.B * d.c.segment(rp, model.links[k - 1].nv()) + lc.gamma;
@@ -76,7 +77,7 @@ DenseReelSolution denseReelSolve(const Model& model, Workspace& ws) {
   const DenseSystem d = assembleDense(model, ws);
   const std::vector<int> row = linkRows(model);
   const int n = model.numLinks(), nt = row[n], nq = model.nvel;
-  const int m = static_cast<int>(ws.tension_reels.size());
+  const int m = static_cast<int>(ws.data().tension_reels.size());
   // G: the unit tip acceleration of each reel's tether carried down the chain as the joint
   // biases are (D_r'' = B_{r-1} v_{r-1}' + ...); E: each reel's h per unit lddot; a: the
   // coefficients of f_l in its own link's accelerations (f_l is affine in them), b its
@@ -85,14 +86,14 @@ DenseReelSolution denseReelSolve(const Model& model, Workspace& ws) {
   MatX G = MatX::Zero(nt, m), E = MatX::Zero(nt, m), A = MatX::Zero(nt, m);
   VecX f0(m), b(m), rhs_l(m);
   for (int i = 0; i < m; ++i) {
-    const int k = ws.tension_reels[i];
-    detail::LinkCache& c = ws.links[k];
+    const int k = ws.data().tension_reels[i];
+    detail::LinkCache& c = ws.data().links[k];
     if (k + 1 < n) {
       G.block(row[k + 1], i, 3, 1) = c.T.col(0);
       for (int r = k + 2; r < n; ++r)
         G.block(row[r], i, 3, 1) =
-            ws.links[r - 1].B * G.block(row[r - 1], i, row[r] - row[r - 1], 1);
-      ws.links[k + 1].lambda.setZero();
+            ws.data().links[r - 1].B * G.block(row[r - 1], i, row[r] - row[r - 1], 1);
+      ws.data().links[k + 1].lambda.setZero();
     }
     E.block(row[k], i, c.extra_rhs.size(), 1) = c.extra_rhs;
     // f_l is affine in the accelerations: its coefficients from central differences of a step

@@ -22,7 +22,7 @@ DenseSystem assembleDense(const Model& model, const Workspace& ws);
 VecX denseLinkAccelerations(const Model& model, const Workspace& ws);
 
 /// The dense solve with the tension reels' lengths as coordinates (docs/theory.md 5.2): the
-/// unknowns are (q'', lddot of each reel in ws.tension_reels), the link accelerations are
+/// unknowns are (q'', lddot of each reel in ws.data().tension_reels), the link accelerations are
 /// v_t' = J q'' + G lddot + c (G: the unit tip acceleration T i of each reel carried down the
 /// chain), the link forces h_t + E lddot (E: each reel's h per unit lddot), and each reel's row is
 /// its l equation T 23 with f_l taken from lengthForce (T 15) at unit accelerations (it is affine

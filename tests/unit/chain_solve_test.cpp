@@ -6,6 +6,7 @@
 #include "../support/dense_reference.hpp"
 #include "../support/random_chain.hpp"
 #include "../support/spectra.hpp"
+#include "chain/workspace.hpp"
 #include "tethys/dynamics.hpp"
 
 namespace tethys {
@@ -17,7 +18,7 @@ VecX stackedAccelerations(const Model& model, const Workspace& ws) {
   VecX a(n);
   int r = 0;
   for (int k = 0; k < model.numLinks(); ++k) {
-    a.segment(r, model.links[k].nv()) = ws.links[k].vdot;
+    a.segment(r, model.links[k].nv()) = ws.data().links[k].vdot;
     r += model.links[k].nv();
   }
   return a;
@@ -50,7 +51,7 @@ void checkAgainstDense(bool pinned, bool time_varying, unsigned seed, int modes_
     double tolerance = 1e-9;
     if (modes_each >= 4)
       for (int k = 0; k < model.numLinks(); ++k) {
-        const VecX ev = testing::symmetricEigenvalues(ws.links[k].M);
+        const VecX ev = testing::symmetricEigenvalues(ws.data().links[k].M);
         tolerance = std::max(tolerance, ev.maxCoeff() / ev.minCoeff() * 1.1e-16);
       }
     // Compare each link's block relative to its own scale (blocks mix m/s^2 and rad/s^2).
@@ -140,7 +141,7 @@ TEST(ChainSolve, MatchesDenseWithFreeLengths) {
     VecX ydot(model.stateSize());
     ASSERT_TRUE(evaluateDerivative(model, ws, t, y.data(), ydot.data()));
     const VecX order_n = stackedAccelerations(model, ws);
-    const VecX order_n_reels = ws.reel_solution;
+    const VecX order_n_reels = ws.data().reel_solution;
     // The dense reference from the link terms with every tension reel at lddot = 0.
     Workspace wd(model);
     computePositions(model, wd, t, y.data());
@@ -162,7 +163,7 @@ TEST(ChainSolve, MatchesDenseWithFreeLengths) {
       EXPECT_LE(rel, 1e-9) << "links " << model.numLinks() << " link " << k << " trial " << trial;
       r += nv;
     }
-    const int m = static_cast<int>(ws.tension_reels.size());
+    const int m = static_cast<int>(ws.data().tension_reels.size());
     reels_seen += m;
     for (int i = 0; i < m; ++i) {
       const double rel = std::abs(order_n_reels[i] - dense.reel_accelerations[i]) /

@@ -10,6 +10,7 @@
 
 #include "../support/dense_reference.hpp"
 #include "../support/random_chain.hpp"
+#include "chain/workspace.hpp"
 #include "tethys/dynamics.hpp"
 #include "tethys/modal_integrals.hpp"
 
@@ -256,7 +257,7 @@ TEST(MassMatrix, ReelInertiaIsTheKineticEnergysSchurComplement) {
     Workspace ws(model);
     VecX ydot(model.stateSize());
     ASSERT_TRUE(evaluateDerivative(model, ws, t, y.data(), ydot.data()));
-    const int nv = model.nvel, m = static_cast<int>(ws.tension_reels.size());
+    const int nv = model.nvel, m = static_cast<int>(ws.data().tension_reels.size());
     const MatX H = kineticHessian(model, y, nv + m, t);
     const MatX Hvv = H.topLeftCorner(nv, nv), HvL = H.topRightCorner(nv, m);
     const MatX schur = H.bottomRightCorner(m, m) - HvL.transpose() * Hvv.ldlt().solve(HvL);
@@ -265,10 +266,11 @@ TEST(MassMatrix, ReelInertiaIsTheKineticEnergysSchurComplement) {
         // The complement cancels H_LL (the tip body's mass, hundreds of kg) down to the tether's
         // share (a few kg): judge it against H_LL, where the KE's 1e-7 accuracy applies.
         const double scale = std::sqrt(H(nv + i, nv + i) * H(nv + j, nv + j));
-        const double err = std::abs(ws.reel_matrix(i, j) - schur(i, j)) / scale;
+        const double err = std::abs(ws.data().reel_matrix(i, j) - schur(i, j)) / scale;
         worst = std::max(worst, err);
-        EXPECT_LT(err, 1e-7) << "reels (" << i << ", " << j << "): solve " << ws.reel_matrix(i, j)
-                             << " vs " << schur(i, j) << " kg, " << model.numLinks() << " links";
+        EXPECT_LT(err, 1e-7) << "reels (" << i << ", " << j << "): solve "
+                             << ws.data().reel_matrix(i, j) << " vs " << schur(i, j) << " kg, "
+                             << model.numLinks() << " links";
       }
   }
   std::printf(

@@ -49,7 +49,7 @@ TEST(ModalIntegrals, MassMatrixStaysWellConditionedTo10Modes) {
     Workspace ws(model);
     VecX y = initialState(model), ydot(model.stateSize());
     ASSERT_TRUE(evaluateDerivative(model, ws, 0.0, y.data(), ydot.data()));
-    const VecX ev = testing::symmetricEigenvalues(ws.links[1].M);
+    const VecX ev = testing::symmetricEigenvalues(ws.data().links[1].M);
     const double cond = ev.maxCoeff() / ev.minCoeff();
     if (modes == 1) cond1 = cond;
     MatX hilbert(modes, modes);

@@ -11,6 +11,7 @@
 #include "../support/random_chain.hpp"
 #include "../support/spectra.hpp"
 #include "chain/newton_matrix.hpp"
+#include "chain/workspace.hpp"
 #include "tethys/dynamics.hpp"
 #include "tethys/modes.hpp"
 
@@ -53,7 +54,8 @@ MatX denseNewtonMatrix(const Model& model, const Workspace& ws, const VecX& y, d
       const int nf = lm.tether.modal().nf();
       if (nf == 0) continue;
       detail::ElasticJacobian ej(lm.tether.modal());
-      detail::tetherElasticJacobian(lm.tether, ws.links[k].tether.delta, ws.links[k].tether.l, ej);
+      detail::tetherElasticJacobian(lm.tether, ws.data().links[k].tether.delta,
+                                    ws.data().links[k].tether.l, ej);
       force.block(L.modal_rate.start - np, L.modal.start, nf, nf) = -ej.stiffness;
       force.block(L.modal_rate.start - np, L.modal_rate.start, nf, nf) = -ej.damping;
     } else {
@@ -98,7 +100,7 @@ TEST(NewtonMatrix, ElasticJacobiansAreTheElasticForcesDerivatives) {
     Workspace ws(model);
     VecX ydot(model.stateSize());
     ASSERT_TRUE(evaluateDerivative(model, ws, 10.0, y.data(), ydot.data()));
-    const detail::TetherCache tc = ws.links[1].tether;
+    const detail::TetherCache tc = ws.data().links[1].tether;
     detail::ElasticJacobian ej(tm.modal());
     detail::tetherElasticJacobian(tm, tc.delta, tc.l, ej);
     // Central differences of the generalized forces the derivative uses (tc.strain_grad, the
@@ -113,8 +115,8 @@ TEST(NewtonMatrix, ElasticJacobiansAreTheElasticForcesDerivatives) {
           VecX ys = y;
           ys[index] += s == 0 ? h : -h;
           evaluateDerivative(model, ws, 10.0, ys.data(), ydot.data());
-          diff[s] =
-              rate ? VecX(-ws.links[1].tether.damping_force) : VecX(ws.links[1].tether.strain_grad);
+          diff[s] = rate ? VecX(-ws.data().links[1].tether.damping_force)
+                         : VecX(ws.data().links[1].tether.strain_grad);
         }
         (rate ? C_dq : K_dq).col(j) = (diff[0] - diff[1]) / (2.0 * h);
       }

@@ -49,7 +49,7 @@ TEST(TetherForces, StrainLengthDerivativeIsTheEnergysSlope) {
     Workspace ws(model);
     VecX ydot(model.stateSize());
     ASSERT_TRUE(evaluateDerivative(model, ws, 0.0, y.data(), ydot.data()));
-    const detail::TetherCache& tc = ws.links[1].tether;
+    const detail::TetherCache& tc = ws.data().links[1].tether;
     const double dVdl = detail::strainEnergyLengthDerivative(lm.tether, tc);
     const double h = 1e-4 * l;
     detail::TetherCache shifted = tc;
@@ -165,14 +165,14 @@ TEST(TetherForces, DeployingJointForceCarriesNoOrbitalMomentum) {
   VecX ydot(model.stateSize());
   const VecX y = initialState(model);
   evaluateDerivative(model, ws, 0.0, y.data(), ydot.data());
-  const Vec3 along_track = ws.orbit_state.v.normalized();
+  const Vec3 along_track = ws.data().orbit_state.v.normalized();
   const double n = model.orbit.meanMotion(), coriolis = 2 * n * 1.0 * (500.0 + 4.9e-3 * 1000.0);
   const double spurious = 4.9e-3 * 1.0 * stowedVelocity(model, ws, 1).dot(along_track);
   const double f = jointForce(model, ws, 1).dot(along_track);
   std::printf("along-track joint force %.6g N (Coriolis bound %.4g N; multiplier %.6g N)\n", f,
-              coriolis, ws.links[1].lambda.dot(along_track));
+              coriolis, ws.data().links[1].lambda.dot(along_track));
   EXPECT_LT(std::abs(f), coriolis);
-  EXPECT_NEAR(ws.links[1].lambda.dot(along_track) - f, spurious, 1e-9 * spurious);
+  EXPECT_NEAR(ws.data().links[1].lambda.dot(along_track) - f, spurious, 1e-9 * spurious);
 }
 
 // A tension-only tether paying out at 5 m/s from a deployer whose brake grips at once (100 N at

@@ -1,7 +1,8 @@
 // The one dispatch on a link's kind (private to the library). A layer whose work depends on the
 // kind writes its part as a class template over the kind, specialized for every kind (the
-// chain's steps: ChainKind in chain/link_kinds.hpp; the invariants': InvariantKind in
-// outputs/invariants.cpp), and reaches it through forKind<Part>. A new kind is one case here
+// state's layout: LayoutKind in compile/compile.cpp; the chain's steps: ChainKind in
+// chain/link_kinds.hpp; the invariants': InvariantKind in outputs/invariants.cpp), and reaches
+// it through forKind<Part>. A new kind is one case here
 // and a specialization of every part (a missing one does not compile; -Wswitch names a missing
 // case).
 #pragma once
