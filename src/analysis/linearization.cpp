@@ -10,6 +10,7 @@
 
 #include "analysis/relative_motion.hpp"
 #include "chain/workspace.hpp"
+#include "compile/compile.hpp"
 #include "tethys/dynamics.hpp"
 #include "tethys/modes.hpp"
 

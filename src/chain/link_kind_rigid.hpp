@@ -3,6 +3,7 @@
 #pragma once
 
 #include "chain/link_kinds.hpp"
+#include "compile/compile.hpp"
 #include "environment/environment_forces.hpp"
 #include "mechanics/links.hpp"
 

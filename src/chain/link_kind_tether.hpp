@@ -5,6 +5,7 @@
 #include <new>
 
 #include "chain/link_kinds.hpp"
+#include "compile/compile.hpp"
 #include "environment/environment_forces.hpp"
 #include "mechanics/links.hpp"
 

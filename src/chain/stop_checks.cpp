@@ -1,5 +1,6 @@
 // The checks that stop a run (stop_checks.hpp).
 #include "chain/stop_checks.hpp"
+#include "compile/compile.hpp"
 
 #include <cmath>
 #include <sstream>

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "compile/compile.hpp"
 #include "compile/link_kind.hpp"
 #include "tethys/errors.hpp"
 #include "tethys/model.hpp"

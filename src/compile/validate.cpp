@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "compile/compile.hpp"
 #include "tethys/errors.hpp"
 #include "tethys/limits.hpp"
 #include "tethys/model.hpp"

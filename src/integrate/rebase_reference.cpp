@@ -1,6 +1,7 @@
 // The reference orbit's re-basing on the osculating orbit of the centre of mass (or of the
 // pinned root), docs/theory.md 11.6-11.7: an event of the run loop between two integration
 // segments, which keeps the invariants' deviations counting from the original reference.
+#include "integrate/rebase_reference.hpp"
 #include "chain/passes.hpp"
 #include "tethys/invariants.hpp"
 #include "tethys/simulate.hpp"

@@ -1,5 +1,6 @@
 // simulate(): the run loop over integration segments, and the checks that stop a run.
 #include "tethys/simulate.hpp"
+#include "integrate/rebase_reference.hpp"
 
 #include <algorithm>
 #include <chrono>

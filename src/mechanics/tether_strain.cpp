@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "compile/compile.hpp"
 #include "mechanics/tether_shape.hpp"
 
 namespace tethys::detail {

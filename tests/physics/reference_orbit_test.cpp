@@ -12,6 +12,7 @@
 #include "../support/run_series.hpp"
 #include "chain/passes.hpp"
 #include "chain/workspace.hpp"
+#include "integrate/rebase_reference.hpp"
 #include "tethys/invariants.hpp"
 #include "tethys/scenario.hpp"
 #include "tethys/simulate.hpp"
