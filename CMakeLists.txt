@@ -43,6 +43,7 @@ set(TETHYS_LIBRARY_SOURCES
   src/mechanics/link_rigid.cpp
   src/mechanics/link_tether.cpp
   src/mechanics/tether_strain.cpp
+  src/mechanics/tether_chart.cpp
   src/environment/earth.cpp
   src/environment/atmosphere.cpp
   src/environment/environment_forces.cpp

@@ -98,8 +98,14 @@ struct Model {
   int npos = 0, nvel = 0;        // positions and velocities in the state (velocities start at npos)
   int nact = 0;                  // actuator states after them (controlled reels: l, ldot)
   PinnedOrbitLayout pinned_orbit;  // a perturbed pinned first link's orbit (theory.md 11.7)
-  ReferenceLayout reference;       // the re-based reference orbit, last (theory.md 11.6)
-  int stateSize() const { return npos + nvel + nact + pinned_orbit.size() + reference.size(); }
+  ReferenceLayout reference;       // the re-based reference orbit (theory.md 11.6)
+  int ncharts = 0;                 // the tethers' charts, last (3 each; theory.md 3.6)
+  int stateSize() const {
+    return npos + nvel + nact + pinned_orbit.size() + reference.size() + ncharts;
+  }
+  /// Where the state's constant blocks (the reference orbit's, the charts) start: they are its
+  /// last entries, constant between the run's restarts.
+  int constantBlocksStart() const { return stateSize() - reference.size() - ncharts; }
   int numLinks() const { return static_cast<int>(links.size()); }
   bool pinned() const { return first_link == FirstLinkMode::kPinned; }
   /// Breakpoints of all prescribed profiles (the integrator stops at each).

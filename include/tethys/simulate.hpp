@@ -26,8 +26,9 @@ struct SimulationResult {
   /// not), and the chain's fastest elastic frequency at its last check [rad/s] (0: none made).
   double implicit_from = -1.0;
   double fastest_elastic_frequency = 0.0;
-  long rebases = 0;        // re-basings of the reference orbit (theory.md 11.6)
-  double wall_time = 0.0;  // [s]
+  long rebases = 0;         // re-basings of the reference orbit (theory.md 11.6)
+  long chart_switches = 0;  // tethers moved to a new chart (theory.md 3.6)
+  double wall_time = 0.0;   // [s]
 };
 
 struct SimulationCallbacks {

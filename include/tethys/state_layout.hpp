@@ -25,7 +25,7 @@ struct LinkLayout {
   /// origin follows from the parent's: eqs. 26 and 34).
   StateSlice root_position, root_velocity;
   /// Rigid: the quaternion (w, x, y, z) of body -> P. Tether: pitch and roll (alpha, beta) [rad]
-  /// of the tether frame, T = Rz(alpha) Ry(beta).
+  /// of the tether frame in its chart, T = C Rz(alpha) Ry(beta) (docs/theory.md 3.6).
   StateSlice attitude;
   /// Rigid: omega in body axes [rad/s]. Tether: (alphadot, betadot) [rad/s].
   StateSlice angular_rate;
@@ -40,6 +40,10 @@ struct LinkLayout {
   /// A link whose attachment on its parent is controlled: the offset d [m] and its rate [m/s]
   /// (3 each, the parent's body axes), in the actuator block. Empty for every other link.
   StateSlice offset, offset_rate;
+  /// A tether: its chart C (theory.md 3.6) as a rotation vector [rad] (axis times angle, P
+  /// axes; 0 is P), constant between the run's changes of chart, in the chart block at the end
+  /// of the state. Empty for a rigid link.
+  StateSlice chart;
   /// Size of the link velocity v = (Ddot, rates): 6 (rigid) or 5 + nf (tether).
   int nv = 0;
 

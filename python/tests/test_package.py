@@ -93,7 +93,7 @@ def test_derivative_equals_the_cpp_evaluation(path, derivative_dump):
 def test_derivative_refuses_bad_states():
     model = tethys.load(STATIONKEEPING).compile()
     y = model.initial_state()
-    with pytest.raises(ValueError, match="vector of 24 numbers"):
+    with pytest.raises(ValueError, match=f"vector of {model.state_size} numbers"):
         model.derivative(0.0, y[:-1])
     bad = y.copy()
     bad[3] = math.nan
@@ -307,7 +307,7 @@ def test_modes_are_the_cli_s():
     assert pitch[0]["period_s"] == pytest.approx(2 * math.pi / pitch[0]["frequency_rad_s"])
     assert lin["active_limits"] == [] and lin["steps_across_limits"] == []
     assert max(abs(r) for r in lin["rates"][lin["nq"]:]) > 0  # (not an equilibrium)
-    with pytest.raises(ValueError, match="vector of 24 numbers"):
+    with pytest.raises(ValueError, match=f"vector of {model.state_size} numbers"):
         model.modes(0.0, [0.0])
 
 

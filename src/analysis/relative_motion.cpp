@@ -69,6 +69,12 @@ RelativeLayout relativeLayout(const Model& model, const VecX& y, double n) {
   for (int k = 0; k < model.numLinks(); ++k) {
     const LinkModel& lm = model.links[k];
     const LinkLayout& L = lm.layout;
+    // (T 49 counts a tether's pitch from P's x, about P's z: its chart must be P)
+    if (L.chart.size == 3 && !Vec3(L.chart.of(y.data())).isZero(0.0))
+      throw std::invalid_argument("tether '" + lm.name +
+                                  "' counts its angles from a chart other than P (a state after a "
+                                  "change of chart, theory.md 3.6): the relative coordinates "
+                                  "(T 49) need them from P");
     r.q_start.push_back(static_cast<int>(qn.size()));
     const auto add = [&](const std::string& what, double scale, RelativeCoordinate kind) {
       qn.push_back(lm.name + "." + what);

@@ -8,6 +8,7 @@
 #include "compile/compile.hpp"
 #include "environment/environment_forces.hpp"
 #include "mechanics/links.hpp"
+#include "mechanics/tether_chart.hpp"
 
 namespace tethys::detail {
 
@@ -59,6 +60,15 @@ inline void TetherKind::positions(const Model& model, WorkspaceData& ws, int k, 
   c.tether.ldot = ls.rate;
   c.tether.lddot = ls.accel;
   tetherPositionFields(lm.tether, lm.layout.coordinates().of(y), c, c.tether);
+  // Its chart (T 64), made again only when the state's chart changes.
+  TetherCache& tc = c.tether;
+  const Vec3 chart(lm.layout.chart.of(y));
+  if (!(chart == tc.chart_key)) {
+    tc.chart_key = chart;
+    tc.chart = chartRotation(chart.data());
+    tc.chart_is_identity = chart.isZero(0.0);
+  }
+  if (!tc.chart_is_identity) c.T = tc.chart * c.T;
 }
 
 inline void TetherKind::velocities(const LinkModel& lm, const double* rates, LinkCache& c) {
@@ -85,6 +95,8 @@ inline void TetherKind::coordinateRates(const LinkLayout& L, const double* y, do
   const double* r = rates.of(y);
   double* pd = L.coordinates().of(ydot);
   for (int i = 0; i < rates.size; ++i) pd[i] = r[i];
+  double* chart_rate = L.chart.of(ydot);  // constant between changes of chart
+  for (int i = 0; i < L.chart.size; ++i) chart_rate[i] = 0.0;
 }
 
 inline void TetherKind::view(const LinkCache& c, LinkView& v) {

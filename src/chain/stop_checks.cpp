@@ -9,14 +9,6 @@
 
 namespace tethys::detail {
 
-namespace {
-
-// |roll| of a tether frame beyond which the run stops: its pitch-roll angles are singular at
-// 90 deg (the tether along the orbit normal of P).
-constexpr double kTetherRollLimit = 85.0 * kDegToRad;
-
-}  // namespace
-
 std::string stateProblem(const Model& model, double t, const double* y) {
   for (int i = 0; i < model.stateSize(); ++i)
     if (!std::isfinite(y[i])) return "the state is not finite (index " + std::to_string(i) + ")";
@@ -46,14 +38,6 @@ std::string stateProblem(const Model& model, double t, const double* y) {
              "episodes";
         return s.str();
       }
-    }
-    const double roll = lm.layout.attitude.of(y)[1];
-    const double wrapped = std::remainder(roll, 2.0 * kPi);
-    if (std::abs(std::cos(wrapped)) < std::cos(kTetherRollLimit)) {
-      std::ostringstream s;
-      s << "tether '" << lm.name << "' frame reached roll " << wrapped * kRadToDeg
-        << " deg relative to the initial orbit plane: its pitch-roll angles are singular at 90 deg";
-      return s.str();
     }
   }
   return {};

@@ -9,8 +9,7 @@
 namespace tethys::detail {
 
 /// After every step: an empty string if the state is admissible, or the reason: a non-finite
-/// state, a tether frame close to its roll singularity (|roll| > 85 deg), a controlled reel's
-/// length outside its range, or a slack tether (strain <= 0 at one of
+/// state, a controlled reel's length outside its range, or a slack tether (strain <= 0 at one of
 /// ModalIntegrals::numProbes() points) that has no tension-only model.
 std::string stateProblem(const Model& model, double t, const double* y);
 

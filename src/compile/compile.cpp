@@ -125,12 +125,14 @@ struct LayoutKind<LinkKind::kRigid> {  // a quaternion and the body rates omega_
   static int attitude(const LinkModel&) { return 4; }
   static int angularRates(const LinkModel&) { return 3; }
   static int modal(const LinkModel&) { return 0; }
+  static int chart(const LinkModel&) { return 0; }
 };
 template <>
 struct LayoutKind<LinkKind::kTether> {  // pitch and roll, their rates, the assumed modes
   static int attitude(const LinkModel&) { return 2; }
   static int angularRates(const LinkModel&) { return 2; }
   static int modal(const LinkModel& lm) { return lm.tether.modal().nf(); }
+  static int chart(const LinkModel&) { return 3; }  // its chart's rotation vector (3.6)
 };
 
 }  // namespace
@@ -189,6 +191,12 @@ void layOutState(Model& model) {
     R.energy_offset = take(1);
     R.angular_momentum_offset = take(3);
   }
+  // The tethers' charts (theory.md 3.6), last: constant between changes of chart.
+  const int charts_start = next;
+  for (LinkModel& lm : model.links)
+    detail::forKind<LayoutKind>(lm.kind,
+                                [&](auto kind) { lm.layout.chart = take(kind.chart(lm)); });
+  model.ncharts = next - charts_start;
 }
 
 ProfileSample tetherLength(const LinkModel& lm, double t, const double* y, ProfileSide side) {

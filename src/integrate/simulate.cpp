@@ -14,6 +14,7 @@
 #include "chain/stop_checks.hpp"
 #include "integrate/steppers.hpp"
 #include "integrate/stiffness.hpp"
+#include "mechanics/tether_chart.hpp"
 
 namespace tethys {
 
@@ -52,6 +53,7 @@ class Run {
     keep_going_ = output(0.0, N_VGetArrayPointer(y_));
     result_.error = detail::stateProblem(model_, 0.0, N_VGetArrayPointer(y_));
     if (!result_.error.empty()) keep_going_ = false;
+    if (keep_going_ && !switchCharts()) keep_going_ = false;  // a tether that starts near it
     while (keep_going_ && t_ < sim_.duration && step()) {
     }
     // Final output at t_end if the interval does not divide the duration.
@@ -108,7 +110,31 @@ class Run {
       return true;
     }
     if (at_breakpoint && !restart()) return false;
-    return rebaseIfDeviated() && switchIfStiff();
+    return switchCharts() && rebaseIfDeviated() && switchIfStiff();
+  }
+
+  // A tether whose roll in its chart passed kChartRollLimit moves to the chart of its present
+  // frame (theory.md 3.6: the same material points, positions and velocities); the integrator
+  // restarts from the new state with its step.
+  bool switchCharts() {
+    double* y = N_VGetArrayPointer(y_);
+    bool any = false;
+    for (const LinkModel& lm : model_.links) {
+      if (!lm.isTether() || !detail::chartNearSingularity(lm, y)) continue;
+      detail::switchTetherChart(lm, y);
+      ++result_.chart_switches;
+      any = true;
+    }
+    if (!any) return true;
+    stepper_->stats(result_);
+    const int reset = stepper_->reset(t_, y_, true);
+    const int stop = reset < 0 ? reset : stepper_->stopTime(stops_[next_stop_]);
+    if (stop < 0) {
+      result_.error = "integrator restart after a tether's change of chart failed at t = " +
+                      std::to_string(t_) + " s (ARKODE flag " + std::to_string(stop) + ")";
+      return false;
+    }
+    return true;
   }
 
   // `auto` (theory.md 14.5): from the step at which the explicit steps are found held by the

@@ -110,13 +110,12 @@ SUNLinearSolver newtonMatrixSolver(SUNContext ctx) {
 
 int errorWeights(N_Vector y, N_Vector ewt, void* user) {
   const auto* d = static_cast<const RhsData*>(user);
-  const ReferenceLayout& R = d->model->reference;
-  const int n_all = static_cast<int>(N_VGetLength(y)), n = n_all - R.size();
+  const int n_all = static_cast<int>(N_VGetLength(y)), n = d->model->constantBlocksStart();
   const double scale = std::sqrt(static_cast<double>(n_all) / n);
   const double* yv = N_VGetArrayPointer(y);
   double* w = N_VGetArrayPointer(ewt);
   for (int i = 0; i < n_all; ++i) {
-    const bool block = i >= R.position.start;  // (the block is the state's last)
+    const bool block = i >= n;  // (the blocks are the state's last)
     w[i] = block ? 0.0 : scale / (d->rtol * std::abs(yv[i]) + d->atol);
   }
   return 0;

@@ -51,8 +51,9 @@ int newtonSetup(realtype t, N_Vector y, N_Vector fy, booleantype jok, booleantyp
                 realtype gamma, void* user);
 int newtonSolve(realtype t, N_Vector y, N_Vector fy, N_Vector r, N_Vector z, realtype gamma,
                 realtype delta, int lr, void* user);
-/// The error weights with a reference block in the state (theory.md 11.6): none on the block
-/// (constant between re-basings), and on the n physical entries of the N
+/// The error weights with constant blocks in the state (a reference orbit's, theory.md 11.6;
+/// the tethers' charts, 3.6): none on them (constant between restarts), and on the n physical
+/// entries of the N
 /// sqrt(N / n) / (rtol |y_i| + atol), so that the WRMS norm over all N is the norm over the
 /// physical entries alone: the steps do not depend on the block.
 /// A linear solver that applies the preconditioner alone (x = P^-1 b): ARKODE's Newton
@@ -84,7 +85,7 @@ class ExplicitStepper : public Stepper {
     mem_ = ERKStepCreate(rhs, t0, y, ctx);
     if (!mem_) throw SundialsError("ERKStepCreate failed (out of memory)");
     check(ERKStepSetUserData(mem_, data), "ERKStepSetUserData");
-    if (data->model->reference.present())
+    if (data->model->constantBlocksStart() < data->model->stateSize())
       check(ERKStepWFtolerances(mem_, errorWeights), "ERKStepWFtolerances");
     else
       check(ERKStepSStolerances(mem_, s.rtol, s.atol), "ERKStepSStolerances");
@@ -137,7 +138,7 @@ class ImplicitStepper : public Stepper {
     mem_ = ARKStepCreate(nullptr, rhs, t0, y, ctx);
     if (!mem_) throw SundialsError("ARKStepCreate failed (out of memory)");
     check(ARKStepSetUserData(mem_, data), "ARKStepSetUserData");
-    if (data->model->reference.present())
+    if (data->model->constantBlocksStart() < data->model->stateSize())
       check(ARKStepWFtolerances(mem_, errorWeights), "ARKStepWFtolerances");
     else
       check(ARKStepSStolerances(mem_, s.rtol, s.atol), "ARKStepSStolerances");

@@ -1,12 +1,14 @@
 // Tether link: eqs. (1)-(21) of the paper for one decoupled flexible link of prescribed length.
 // Material points move out of the deployer at dx/dt = ldot (s_i = i + Phi_D delta, eq. 8);
 // their position in the tether frame is g = x i + Phi(x/l) delta. The tether frame has pitch
-// and roll only (T = Rz(alpha) Ry(beta) in P): its spin is a pure gauge (docs/theory.md 3.3).
+// and roll only (T = Rz(alpha) Ry(beta) in its chart, theory.md 3.6): its spin is a pure gauge
+// (docs/theory.md 3.3).
 // Every field along the tether is held as coefficients over the basis of modal_integrals.hpp,
 // so the integrals are products with the precomputed Gram matrix (no quadrature here).
 #include <cmath>
 
 #include "mechanics/gravity.hpp"
+#include "mechanics/tether_chart.hpp"
 #include "mechanics/tether_shape.hpp"
 #include "tethys/orbit.hpp"
 
@@ -58,7 +60,7 @@ void positionFields(const TetherModel& tm, const double* pos, LinkKinematics& ki
   for (int i = 0; i < nf; ++i) tc.delta[i] = pos[2 + i];
   const double sa = std::sin(tc.alpha), ca = std::cos(tc.alpha);
   const double sb = std::sin(tc.beta), cb = std::cos(tc.beta);
-  kin.T << ca * cb, -sa, ca * sb, sa * cb, ca, sa * sb, -sb, 0.0, cb;  // Rz(alpha) Ry(beta)
+  kin.T = pitchRollFrame(sa, ca, sb, cb);  // in its chart (the chain applies C: T 64)
   tc.E << -sb, 0.0, 0.0, 1.0, cb, 0.0;
   // g = l xi i + Phi delta.
   typename Shape::Field Cg(tc.Cg.data(), 3, nb);

@@ -32,7 +32,8 @@ std::string runSummaryJson(const Model& model, const SimulationResult& r, const 
   j["implicit_from_s"] =
       r.implicit_from >= 0.0 ? nlohmann::json(r.implicit_from) : nlohmann::json(nullptr);
   j["fastest_elastic_frequency_rad_s"] = r.fastest_elastic_frequency;
-  j["reference_rebases"] = r.rebases;  // (theory.md 11.6)
+  j["reference_rebases"] = r.rebases;      // (theory.md 11.6)
+  j["chart_switches"] = r.chart_switches;  // (theory.md 3.6)
   // Drifts only where a statement applies (null otherwise, and the measure says why).
   const bool energy = st.energy_check != EnergyCheck::kNone;
   j["energy_drift_rel"] = energy ? nlohmann::json(st.energy_drift_rel) : nlohmann::json(nullptr);

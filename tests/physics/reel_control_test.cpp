@@ -60,7 +60,8 @@ TEST(ReelControl, ConstantCommandIsTheLinearProfile) {
   VecX dp(mp.stateSize()), dc(mc.stateSize());
   ASSERT_TRUE(evaluateDerivative(mp, wp, t, yp.data(), dp.data()));
   ASSERT_TRUE(evaluateDerivative(mc, wc, t, yc.data(), dc.data()));
-  for (int i = 0; i < mp.stateSize(); ++i)
+  // (the reel's l and ldot sit after the velocities; both states end with the tether's chart)
+  for (int i = 0; i < mp.npos + mp.nvel; ++i)
     EXPECT_NEAR(dc[i], dp[i], 1e-12 * (std::abs(dp[i]) + 1e-9)) << "state index " << i;
   EXPECT_EQ(*mc.links[1].layout.reel_length.of(dc.data()), 1.0);  // l' = ldot
   EXPECT_EQ(*mc.links[1].layout.reel_rate.of(dc.data()), 0.0);    // ldot' = 0

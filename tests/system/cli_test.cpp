@@ -109,16 +109,19 @@ TEST(Cli, SlackTetherStopsTheRunWithExit3AndKeepsResults) {
   EXPECT_EQ(s["status"], "stopped");
 }
 
-TEST(Cli, TetherSingularityStopsWithAClearMessage) {
+// A tether through roll 90 deg (its pitch-roll angles' singularity in a fixed chart) runs on:
+// it changes chart (theory.md 3.6), which summary.json counts.
+TEST(Cli, TetherThroughRollNinetyRunsOn) {
   const fs::path d = freshDir("singular");
   const Invocation r =
       sh("run " + (kScenarios / "oedipus-spin.yaml").string() + " -o " + d.string() +
          " --quiet --set links.tether.initial.roll_deg=80 --set "
          "links.tether.initial.roll_rate_deg_s=0.5"
          " --set links.satellite2.initial.roll_deg=80");
-  EXPECT_EQ(r.code, 3) << r.out;
-  EXPECT_NE(r.out.find("singular"), std::string::npos) << r.out;
-  EXPECT_FALSE(summary(d)["ok"].get<bool>());
+  EXPECT_EQ(r.code, 0) << r.out;
+  const auto s = summary(d);
+  EXPECT_TRUE(s["ok"].get<bool>());
+  EXPECT_GE(s["chart_switches"].get<long>(), 1);
 }
 
 TEST(Cli, CheckPrintsTheModel) {

@@ -1,0 +1,250 @@
+// Tethers in any attitude (docs/theory.md 3.6): a rigid tether tumbling end over end in its
+// orbit plane, cartwheeling out of it through roll +-90 deg, and both at once, against an
+// independent model written here, and the invariants of a flexible chain across its changes of
+// chart.
+//
+// The independent model: a rigid rod pinned at one end to a point on the Kepler orbit, free at
+// the other, in the truncated field of T 9 (the one tethys uses along a tether). Its direction u
+// (a unit vector in P) obeys, about the pin,
+//     u x uddot = tau / J,  tau = 3 mu J / R^3 (u . Rhat) (u x Rhat),  J = int s^2 dm,
+// because the pin's acceleration -mu Rhat / R^2 cancels the field's uniform part (T 9's
+// -mu/D^3 (d + r - 3 (dhat . r) dhat) less the pin's -mu d/D^3); with u . uddot = -|udot|^2:
+//     uddot = 3 mu / R^3 (u . Rhat) (u x Rhat) x u - |udot|^2 u,
+// for any mass distribution along the rod. It is integrated in Cartesian coordinates (no
+// angles, no chart) with ARKODE's 8th-order Fehlberg method at rtol 1e-12.
+#include <arkode/arkode_erkstep.h>
+#include <gtest/gtest.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+
+#include <cmath>
+#include <vector>
+
+#include "../support/invariant_record.hpp"
+#include "tethys/dynamics.hpp"
+#include "tethys/model.hpp"
+#include "tethys/simulate.hpp"
+
+namespace tethys {
+namespace {
+
+constexpr double kOrbitRadius = 7.0e6;  // [m] circular orbit of the pin
+
+// A point-like station pinned to the orbit and a rigid tether with a free end.
+Model pendulum(double pitch, double roll, double pitch_rate, double roll_rate) {
+  SystemSpec spec;
+  spec.orbit.semi_major_axis = kOrbitRadius;
+  spec.orbit.first_link = FirstLinkMode::kPinned;
+  LinkSpec station;
+  station.name = "station";
+  station.kind = LinkKind::kRigid;
+  station.rigid.mass = 1000.0;
+  station.rigid.inertia_cm = Mat3::Identity();
+  LinkSpec tether;
+  tether.name = "tether";
+  tether.kind = LinkKind::kTether;
+  tether.tether.length = Profile::constant(1000.0);
+  tether.tether.density = 5e-3;
+  tether.tether.ea = 1e5;
+  tether.tether.n_longitudinal = tether.tether.n_in_plane = tether.tether.n_out_of_plane = 0;
+  tether.initial.pitch = pitch;
+  tether.initial.roll = roll;
+  tether.initial.pitch_rate = pitch_rate;
+  tether.initial.roll_rate = roll_rate;
+  spec.links = {station, tether};
+  return compile(spec);
+}
+
+struct Rod {
+  KeplerOrbit orbit;
+};
+
+int rodRhs(double t, N_Vector yv, N_Vector ydv, void* user) {
+  const Rod& rod = *static_cast<Rod*>(user);
+  const double* y = N_VGetArrayPointer(yv);
+  double* yd = N_VGetArrayPointer(ydv);
+  const Vec3 u(y), udot(y + 3);
+  const Vec3 R = rod.orbit.at(t).r;
+  const double Rn = R.norm();
+  const Vec3 Rhat = R / Rn;
+  const double mu = rod.orbit.mu();
+  const Vec3 uddot =
+      3.0 * mu / (Rn * Rn * Rn) * u.dot(Rhat) * u.cross(Rhat).cross(u) - udot.squaredNorm() * u;
+  for (int i = 0; i < 3; ++i) {
+    yd[i] = udot[i];
+    yd[3 + i] = uddot[i];
+  }
+  return 0;
+}
+
+// The rod's direction at `times` from u(0), udot(0).
+std::vector<Vec3> rodDirections(const KeplerOrbit& orbit, const Vec3& u0, const Vec3& udot0,
+                                const std::vector<double>& times) {
+  SUNContext ctx;
+  EXPECT_EQ(SUNContext_Create(nullptr, &ctx), 0);
+  N_Vector y = N_VNew_Serial(6, ctx);
+  for (int i = 0; i < 3; ++i) {
+    NV_Ith_S(y, i) = u0[i];
+    NV_Ith_S(y, 3 + i) = udot0[i];
+  }
+  Rod rod{orbit};
+  void* mem = ERKStepCreate(rodRhs, 0.0, y, ctx);
+  ERKStepSetTableNum(mem, ARKODE_FEHLBERG_13_7_8);
+  ERKStepSStolerances(mem, 1e-12, 1e-14);
+  ERKStepSetUserData(mem, &rod);
+  ERKStepSetMaxNumSteps(mem, 1000000);
+  std::vector<Vec3> out;
+  double t = 0.0;
+  for (double tout : times) {
+    if (tout > 0.0) EXPECT_GE(ERKStepEvolve(mem, tout, y, &t, ARK_NORMAL), 0);
+    out.push_back(Vec3(N_VGetArrayPointer(y)).normalized());
+  }
+  ERKStepFree(&mem);
+  N_VDestroy(y);
+  SUNContext_Free(&ctx);
+  return out;
+}
+
+// tethys's tether direction at every output against the rod's; returns the run's result.
+struct Comparison {
+  SimulationResult run;
+  double worst = 0.0;        // largest |u - u_rod| over the outputs
+  double max_normal = 0.0;   // largest |u . z_P|: 1 is the tether along the orbit normal
+  int normal_crossings = 0;  // sign changes of u . z_P: two per revolution out of the plane
+};
+
+Comparison compareWithRod(const Model& model, double duration) {
+  const VecX y0 = initialState(model);
+  Workspace ws(model);
+  computePositions(model, ws, 0.0, y0.data());
+  computeVelocities(model, ws, y0.data());
+  const LinkView v0 = ws.link(1);
+  const Vec3 u0 = v0.attitude.col(0);
+  const Vec3 udot0 = v0.attitude * v0.angular_velocity_B.cross(Vec3::UnitX());
+  SimulationSpec sim;
+  sim.duration = duration;
+  sim.output_interval = 20.0;
+  sim.method = IntegratorMethod::kExplicit;
+  sim.rtol = sim.atol = 1e-12;
+  std::vector<double> times;
+  std::vector<Vec3> directions;
+  SimulationCallbacks cb;
+  cb.output = [&](double t, const double* y) {
+    computePositions(model, ws, t, y);
+    times.push_back(t);
+    directions.push_back(ws.link(1).attitude.col(0));
+    return true;
+  };
+  Comparison c;
+  c.run = simulate(model, sim, y0, cb);
+  EXPECT_TRUE(c.run.ok) << c.run.error;
+  const std::vector<Vec3> rod = rodDirections(model.orbit, u0, udot0, times);
+  for (size_t i = 0; i < times.size(); ++i) {
+    c.worst = std::max(c.worst, (directions[i] - rod[i]).norm());
+    c.max_normal = std::max(c.max_normal, std::abs(rod[i].z()));
+    if (i > 0 && (rod[i].z() > 0.0) != (rod[i - 1].z() > 0.0)) ++c.normal_crossings;
+  }
+  std::printf("%ld changes of chart; |u . z_P| up to %.6f, %d sign changes; |u - u_rod| <= %.3g\n",
+              c.run.chart_switches, c.max_normal, c.normal_crossings, c.worst);
+  return c;
+}
+
+constexpr double kDeg = kPi / 180.0;
+
+// Ten revolutions in 3000 s (the gravity gradient, 3 n^2, is 1 % of the spin's omega^2). The
+// bound 1e-6 of the length is the issue's; the two models agree to 3e-10 and 6e-10 (printed).
+TEST(Tumbling, EndOverEndInThePlane) {
+  const Comparison c = compareWithRod(pendulum(0.0, 0.0, 0.021, 0.0), 3000.0);
+  EXPECT_EQ(c.run.chart_switches, 0);  // the roll stays 0
+  EXPECT_EQ(c.max_normal, 0.0);
+  EXPECT_LT(c.worst, 1e-6);
+}
+
+// A roll rate alone: the tether passes over the orbit normal (roll +-90 deg in P) ten times.
+// After each change of chart the motion is a great circle tilted in the new chart, so the
+// changes become rare (4 in this run), whatever the revolutions.
+TEST(Tumbling, CartwheelThroughRollNinety) {
+  const Comparison c = compareWithRod(pendulum(0.0, 0.0, 0.0, 0.021), 3000.0);
+  EXPECT_GE(c.run.chart_switches, 1);
+  EXPECT_GT(c.max_normal, std::sin(85.0 * kDeg));
+  EXPECT_GE(c.normal_crossings, 18);
+  EXPECT_LT(c.worst, 1e-6);
+}
+
+TEST(Tumbling, BothAtOnceFromAnInclinedStart) {
+  const Comparison c = compareWithRod(pendulum(20.0 * kDeg, 70.0 * kDeg, 0.013, -0.017), 3000.0);
+  EXPECT_GE(c.run.chart_switches, 1);  // from roll 70 deg, at t = 0
+  EXPECT_GT(c.max_normal, std::sin(80.0 * kDeg));
+  EXPECT_GE(c.normal_crossings, 10);
+  EXPECT_LT(c.worst, 1e-6);
+}
+
+// A free chain (station, flexible tether with one mode per direction, subsatellite) tumbling
+// in its plane (no change of chart) and out of it (through roll 90 deg, with changes): the
+// energy and the angular momentum drift no more across the changes of chart than without
+// them (the changes are exact, tether_chart_test). Measured drifts are printed.
+struct Drift {
+  long changes = 0;
+  double energy = 0.0, angular_momentum = 0.0;  // largest |E - E0| / K_rel(0), |H - H0| / |H_rel|
+};
+
+Drift flexibleTumble(double pitch_rate, double roll_rate) {
+  SystemSpec spec;
+  spec.orbit.semi_major_axis = kOrbitRadius;
+  spec.orbit.first_link = FirstLinkMode::kFree;
+  LinkSpec station;
+  station.name = "station";
+  station.kind = LinkKind::kRigid;
+  station.rigid.mass = 1000.0;
+  station.rigid.inertia_cm = Mat3::Identity() * 500.0;
+  LinkSpec tether;
+  tether.name = "tether";
+  tether.kind = LinkKind::kTether;
+  tether.tether.length = Profile::constant(1000.0);
+  tether.tether.density = 5e-3;
+  tether.tether.ea = 2e5;
+  tether.tether.n_longitudinal = tether.tether.n_in_plane = tether.tether.n_out_of_plane = 1;
+  tether.initial.pitch_rate = pitch_rate;
+  tether.initial.roll_rate = roll_rate;
+  tether.initial.longitudinal = {0.01};  // [m] taut under the spin
+  tether.initial.in_plane = {0.5};
+  tether.initial.out_of_plane = {-0.3};
+  LinkSpec sub = station;
+  sub.name = "subsatellite";
+  sub.rigid.mass = 50.0;
+  sub.rigid.inertia_cm = Mat3::Identity() * 5.0;
+  spec.links = {station, tether, sub};
+  const Model model = compile(spec);
+  SimulationSpec sim;
+  sim.duration = 1500.0;
+  sim.output_interval = 10.0;
+  sim.method = IntegratorMethod::kExplicit;
+  sim.rtol = sim.atol = 1e-10;
+  testing::InvariantRecord rec;
+  const SimulationResult r = testing::recordRun(model, sim, rec);
+  EXPECT_TRUE(r.ok) << r.error;
+  Drift d;
+  d.changes = r.chart_switches;
+  for (double e : rec.energy) d.energy = std::max(d.energy, std::abs(e) / rec.energy_rel0);
+  d.angular_momentum = rec.angmom_drift;
+  std::printf(
+      "pitch rate %g, roll rate %g rad/s: %ld changes of chart, energy drift %.3g, "
+      "angular momentum drift %.3g\n",
+      pitch_rate, roll_rate, d.changes, d.energy, d.angular_momentum);
+  return d;
+}
+
+TEST(Tumbling, FlexibleChainKeepsItsInvariantsAcrossChanges) {
+  const Drift in_plane = flexibleTumble(0.02, 0.0);
+  const Drift out_of_plane = flexibleTumble(0.0, 0.02);
+  EXPECT_EQ(in_plane.changes, 0);
+  EXPECT_GE(out_of_plane.changes, 1);
+  // The same tolerance, the same spin: drifts within a factor of 3 of each other (rounding and
+  // step-size noise), and small in absolute terms.
+  EXPECT_LT(out_of_plane.energy, 3.0 * in_plane.energy + 1e-12);
+  EXPECT_LT(out_of_plane.angular_momentum, 3.0 * in_plane.angular_momentum + 1e-12);
+  EXPECT_LT(out_of_plane.energy, 1e-6);
+}
+
+}  // namespace
+}  // namespace tethys
