@@ -7,9 +7,10 @@
 # (attitude.png) the libration the Lorentz force drives: the uncontrolled tether's libration
 # grows (the classic instability of a current that does not follow the libration). The numbers
 # (EMF, current and force, the decay, the libration on the first and the last day) are in
-# docs/validation.md. Left longer, the libration grows until the tether's roll nears 90 deg,
-# where its pitch-roll angles are singular (a chart's singularity: theory.md 1, not a tumble of
-# the tether), and the run stops (exit code 3) with the results so far.
+# docs/validation.md. Left longer (--set simulation.duration_s=3456000, 40 days), the orbit
+# decays ever faster and the centre of mass falls below the reentry altitude (100 km,
+# simulation.reentry_altitude_km) at day 28.4: the run ends there with status reentered
+# (exit 0), the tether having changed the chart of its angles on the way (theory.md 3.6).
 #
 # Chosen here (no paper): the satellite (150 kg, diag(20, 25, 25) kg m^2, Cd 2.2 over 1.5 m^2),
 # the tape (20 mm x 50 um of aluminium: EA = 70 kN, 2.7 kg/km; drag Cd 2.2 over its 20 mm width,

@@ -23,7 +23,7 @@ set(TETHYS_TESTS_unit chain_solve_test fuzz_replay_test geometry_test gravity_te
 set(TETHYS_TESTS_physics attitude_test conservation_test cross_check_test deployment_test
     electrodynamics_test environment_test equilibrium_test frequencies_test implicit_damping_test
     integrator_test loads_test modes_test offset_control_test pinned_orbit_test reel_control_test
-    reel_tension_test reference_orbit_test tumbling_test)
+    reel_tension_test reentry_test reference_orbit_test tumbling_test)
 set(TETHYS_TESTS_system scenario_headers_test)
 set(TETHYS_TESTS_regression regression_test)
 foreach(kind unit physics system regression)
@@ -62,6 +62,8 @@ tethys_long_runs(electrodynamics_test electrodynamics_energy
 tethys_long_runs(equilibrium_test fig5_equilibria Equilibrium.Fig5HasThirtyTwoTautEquilibria)
 tethys_long_runs(conservation_test jacobi_three_modes
   Conservation.PinnedPlatformJacobiIntegralThreeModes)
+# the electrodynamic tether's 28 days to reentry (4 s).
+tethys_long_runs(scenario_headers_test edt_reentry ScenarioHeaders.EdtDeorbitQuotesItsReentry)
 
 # The C++ evaluation the Python package's tests compare against (python/tests).
 add_executable(derivative_dump support/derivative_dump.cpp)

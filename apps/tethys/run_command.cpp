@@ -3,6 +3,7 @@
 // SIGINT and SIGTERM end it at the next step with what was computed kept and summary.json saying
 // so, and summary.json reports the time the written results reach.
 #include <unistd.h>
+#include <cmath>
 
 #include <chrono>
 #include <csignal>
@@ -107,9 +108,10 @@ int runCommand(const std::string& scenario_path, std::string out_dir,
       std::printf(
           "%s: %s, %.1f s simulated (%.2f orbits) in %.2f s wall (%.3g x real time), %ld steps\n",
           model.name.c_str(),
-          !r.ok   ? "FAILED"
-          : signo ? "INTERRUPTED"
-                  : "completed",
+          !r.ok         ? "FAILED"
+          : signo       ? "INTERRUPTED"
+          : r.reentered ? "reentered"
+                        : "completed",
           r.t_last_output, r.t_last_output / model.orbit.period(), r.wall_time,
           r.wall_time > 0 ? r.t_last_output / r.wall_time : 0.0, r.steps);
       std::printf("outputs: %s/timeseries.csv, %s%s/summary.json\n", out_dir.c_str(),
@@ -125,6 +127,14 @@ int runCommand(const std::string& scenario_path, std::string out_dir,
       std::cerr << "tethys: interrupted by " << signalName(signo) << " at t = " << r.t_last_output
                 << " s (results up to then are kept in " << out_dir << ")\n";
       return 128 + signo;
+    }
+    if (r.reentered && !quiet) {
+      std::printf("reentered: the centre of mass fell below %.1f km at t = %.1f s (day %.3f)",
+                  sim.reentry_altitude / 1e3, r.reentry_time, r.reentry_time / 86400.0);
+      if (std::isfinite(r.reentry_latitude))
+        std::printf(", latitude %.2f deg, longitude %.2f deg", r.reentry_latitude * kRadToDeg,
+                    r.reentry_longitude * kRadToDeg);
+      std::printf("\n");
     }
     return kExitOk;
   } catch (const OutputBusyError& e) {

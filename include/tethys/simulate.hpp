@@ -28,7 +28,12 @@ struct SimulationResult {
   double fastest_elastic_frequency = 0.0;
   long rebases = 0;         // re-basings of the reference orbit (theory.md 11.6)
   long chart_switches = 0;  // tethers moved to a new chart (theory.md 3.6)
-  double wall_time = 0.0;   // [s]
+  /// The centre of mass fell below SimulationSpec::reentry_altitude (ok stays true): when
+  /// [s] and where (latitude, longitude [rad], NaN without an environment; altitude [m]).
+  bool reentered = false;
+  double reentry_time = 0.0;
+  double reentry_latitude = 0.0, reentry_longitude = 0.0, reentry_altitude = 0.0;
+  double wall_time = 0.0;  // [s]
 };
 
 struct SimulationCallbacks {

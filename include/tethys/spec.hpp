@@ -210,6 +210,9 @@ struct SimulationSpec {
   /// [m] A free first link's reference orbit is re-based on the osculating orbit of the
   /// centre of mass when the centre of mass is this far from it (theory.md 11.6); 0: never.
   double rebase_distance = 1.0;
+  /// [m] The run ends, as reentered, when the centre of mass's altitude falls below this (the
+  /// crossing located on the dense output); 0: never.
+  double reentry_altitude = 100e3;
 };
 
 struct ScenarioSpec {

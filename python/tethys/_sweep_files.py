@@ -17,7 +17,9 @@ from ._sweep_cluster import StudyError
 
 RESULTS_CSV, RESULTS_NC, STUDY_JSON = "results.csv", "results.nc", "study.json"
 FIXED_COLUMNS = ("run", "status", "error", "t_end_s", "wall_time_s")
-STATUSES = ("completed", "stopped", "error")
+STATUSES = ("completed", "reentered", "stopped", "error")
+#: The statuses of a run that ended as it should (the rest failed).
+SUCCESSES = ("completed", "reentered")
 #: [bytes] The largest study.json read back (a study's definition is bounded as a file is).
 STUDY_JSON_LIMIT = 8 << 20
 

@@ -29,7 +29,7 @@ number. Where a LocalCluster is started, the script that calls run must keep it 
 study is refused within seconds) and be a file (not standard input).
 
 Each run is a row: ``run`` (its index), the overrides that made it, the metrics, ``status``
-(completed, stopped, or error), ``error`` (why, or empty), ``t_end_s`` and ``wall_time_s``. A
+(completed, reentered: the run ended at its reentry altitude, stopped, or error), ``error`` (why, or empty), ``t_end_s`` and ``wall_time_s``. A
 run that fails (a slack tether, a parameter the scenario refuses) is a row with its error, not
 a lost study; a run that stopped part way has NaN metrics (a reduction over part of the run is
 not the run's), its t_end_s says how far it got; a worker that dies is replaced by Dask and its
@@ -348,7 +348,9 @@ def run_one(scenario_text: str, scenario_label: str, overrides: dict, run_overri
         for name, m in (metrics.items() if result.ok else ()):
             row[name] = (float(m(result)) if callable(m)
                          else reduce_column(t, ts[m["column"]].to_numpy(), m["reduce"]))
-        row["status"] = "completed" if result.ok else "stopped"
+        row["status"] = ("stopped" if not result.ok
+                         else "reentered" if result.summary.get("status") == "reentered"
+                         else "completed")
         row["error"] = result.error
         row["t_end_s"] = float(result.summary["t_end_s"])
     except Exception as e:  # (the run's own failure, or the user's metric function's)
@@ -447,7 +449,7 @@ def _run_rows(study: Study, output: Optional[str], done: dict, client, scheduler
     rows = dict(done)
     show = sys.stderr.isatty() if progress is None else progress
     bar = _Progress(len(study.runs), len(done), show)
-    failed = sum(1 for r in done.values() if r["status"] != "completed")
+    failed = sum(1 for r in done.values() if r["status"] not in _sweep_files.SUCCESSES)
     not_done = 0
     if todo:
         from distributed import wait
@@ -485,7 +487,7 @@ def _run_rows(study: Study, output: Optional[str], done: dict, client, scheduler
                         if results is not None:
                             _sweep_files.append_row(results, row, study)
                         bar.count += 1
-                        failed += row["status"] != "completed"
+                        failed += row["status"] not in _sweep_files.SUCCESSES
                         bar.update(failed)
             finally:
                 if results is not None:
@@ -563,9 +565,9 @@ def main(argv=None) -> int:
         print(f"tethys.sweep: the results could not be written: {e} (the rows written before "
               "are whole: run the same command again to resume)", file=sys.stderr)
         return 4
-    failed = int((table["status"] != "completed").sum())
+    failed = int((~table["status"].isin(_sweep_files.SUCCESSES)).sum())
     print(f"tethys.sweep: {len(table)} runs ({table.attrs['runs_executed']} now), {failed} not "
-          f"completed; {os.path.join(args.output, RESULTS_CSV)}, "
+          f"completed or reentered; {os.path.join(args.output, RESULTS_CSV)}, "
           f"{os.path.join(args.output, RESULTS_NC)}")
     if table.attrs["runs_not_done"]:
         print(f"tethys.sweep: the study's time limit passed with {table.attrs['runs_not_done']} "

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -15,6 +16,8 @@
 #include "integrate/steppers.hpp"
 #include "integrate/stiffness.hpp"
 #include "mechanics/tether_chart.hpp"
+#include "outputs/place.hpp"
+#include "tethys/invariants.hpp"
 
 namespace tethys {
 
@@ -54,6 +57,17 @@ class Run {
     result_.error = detail::stateProblem(model_, 0.0, N_VGetArrayPointer(y_));
     if (!result_.error.empty()) keep_going_ = false;
     if (keep_going_ && !switchCharts()) keep_going_ = false;  // a tether that starts near it
+    if (keep_going_ && sim_.reentry_altitude > 0.0) {
+      const double h0 = altitudeOfCentreOfMass(0.0, N_VGetArrayPointer(y_));
+      if (!(h0 > sim_.reentry_altitude)) {
+        std::ostringstream s;
+        s << "the centre of mass starts at altitude " << h0 / 1e3
+          << " km, not above the reentry altitude " << sim_.reentry_altitude / 1e3
+          << " km (simulation.reentry_altitude_km)";
+        result_.error = s.str();
+        keep_going_ = false;
+      }
+    }
     while (keep_going_ && t_ < sim_.duration && step()) {
     }
     // Final output at t_end if the interval does not divide the duration.
@@ -93,6 +107,7 @@ class Run {
       result_.error = s.str();
       return false;
     }
+    if (reentered()) return false;
     const std::string problem = detail::stateProblem(model_, t_, N_VGetArrayPointer(y_));
     // (A run that ends on a breakpoint ends after its jump, as its last output says.)
     const bool last_stop = next_stop_ + 1 == stops_.size();
@@ -111,6 +126,54 @@ class Run {
     }
     if (at_breakpoint && !restart()) return false;
     return switchCharts() && rebaseIfDeviated() && switchIfStiff();
+  }
+
+  // [m] The centre of mass's altitude at (t, y) (outputs/place.hpp). Overwrites ws_.
+  double altitudeOfCentreOfMass(double t, const double* y) {
+    computePositions(model_, ws_, t, y);
+    computeVelocities(model_, ws_, y);
+    return detail::placeOf(model_, t, computeInvariants(model_, ws_).r_cm).altitude;
+  }
+
+  // Whether the centre of mass fell below the reentry altitude in the last step: then the
+  // crossing is located by bisection on the dense output (to 1e-9 s and rounding), the outputs
+  // up to it and one at it written, and the run ends there. Checked a hundred times an orbit,
+  // and after every step once within kReentryMargin of the altitude.
+  bool reentered() {
+    constexpr double kReentryMargin = 50e3;  // [m]
+    const double h_end = sim_.reentry_altitude;
+    if (!(h_end > 0.0) || t_ < next_reentry_check_) return false;
+    const double h = altitudeOfCentreOfMass(t_, N_VGetArrayPointer(y_));
+    next_reentry_check_ = h > h_end + kReentryMargin ? t_ + 0.01 * model_.orbit.period() : t_;
+    if (h > h_end) return false;
+    double lo = t_ - stepper_->lastStep(), hi = t_;  // (above at the step's start: the margin)
+    while (hi - lo > 1e-9 + 4.0 * std::numeric_limits<double>::epsilon() * hi) {
+      const double mid = 0.5 * (lo + hi);
+      if (stepper_->dky(mid, yout_) < 0) break;
+      (altitudeOfCentreOfMass(mid, N_VGetArrayPointer(yout_)) > h_end ? lo : hi) = mid;
+    }
+    const double dt_out = sim_.output_interval;
+    while (keep_going_ && k_out_ * dt_out < hi) {
+      if (stepper_->dky(k_out_ * dt_out, yout_) < 0 ||
+          !output(k_out_ * dt_out, N_VGetArrayPointer(yout_)))
+        keep_going_ = false;
+      ++k_out_;
+    }
+    if (stepper_->dky(hi, yout_) < 0) {
+      result_.error = "dense output failed at the reentry, t = " + std::to_string(hi) + " s";
+      return true;
+    }
+    const double* y = N_VGetArrayPointer(yout_);
+    if (keep_going_) output(hi, y);
+    altitudeOfCentreOfMass(hi, y);
+    const Geodetic place = detail::placeOf(model_, hi, computeInvariants(model_, ws_).r_cm);
+    result_.reentered = true;
+    result_.reentry_time = hi;
+    result_.reentry_latitude = place.latitude;
+    result_.reentry_longitude = place.longitude;
+    result_.reentry_altitude = place.altitude;
+    keep_going_ = false;
+    return true;
   }
 
   // A tether whose roll in its chart passed kChartRollLimit moves to the chart of its present
@@ -233,7 +296,8 @@ class Run {
   size_t next_stop_ = 0;
   bool end_is_breakpoint_ = false;  // a profile's breakpoint at t = duration
   long k_out_ = 1;  // the next output is k_out_ * output_interval (t = 0 is output 0)
-  double next_rebase_check_ = 0.0;  // [s]
+  double next_rebase_check_ = 0.0;   // [s]
+  double next_reentry_check_ = 0.0;  // [s]
   double t_ = 0.0;
   bool keep_going_ = true;
   SimulationResult result_;

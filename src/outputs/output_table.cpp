@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "chain/workspace.hpp"
+#include "outputs/place.hpp"
 #include "tethys/environment.hpp"
 #include "tethys/orbit.hpp"
 #include "tethys/outputs.hpp"
@@ -192,7 +193,7 @@ void OutputTable::row(const Model& model, Workspace& ws, double t, const double*
   r.H_eci = model.eci_from_P * r.inv.angular_momentum;
   r.Hdev_eci = model.eci_from_P * r.inv.angular_momentum_deviation;
   if (model.environment.enabled) {
-    r.cm_geodetic = geodeticFromEcef(model.environment.ecefFromP(model.eci_from_P, t) * r.inv.r_cm);
+    r.cm_geodetic = detail::placeOf(model, t, r.inv.r_cm);
     r.cm_elements = elementsFromCartesian(model.orbit.mu(), model.eci_from_P * r.inv.r_cm,
                                           model.eci_from_P * r.inv.v_cm);
   }

@@ -4,12 +4,25 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "mechanics/gravity.hpp"
 #include "mechanics/links.hpp"
+#include "outputs/place.hpp"
 #include "tethys/orbit.hpp"
 
 namespace tethys {
+
+namespace detail {
+
+Geodetic placeOf(const Model& model, double t, const Vec3& r_P) {
+  if (model.environment.enabled)
+    return geodeticFromEcef(model.environment.ecefFromP(model.eci_from_P, t) * r_P);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  return {nan, nan, r_P.norm() - kEarthRadius};
+}
+
+}  // namespace detail
 
 Vec3 stowedVelocity(const Model& model, const Workspace& ws, int k) {
   const LinkCache& p = ws.data().links[k - 1];

@@ -2,6 +2,8 @@
 // held; written by `tethys run` and returned by the Python package's simulate.
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+
 #include "run/run_results.hpp"
 #include "tethys/version.hpp"
 
@@ -13,7 +15,10 @@ std::string runSummaryJson(const Model& model, const SimulationResult& r, const 
   j["scenario"] = scenario;
   j["name"] = model.name;
   const bool interrupted = interrupted_by != nullptr;
-  j["status"] = !r.ok ? "stopped" : interrupted ? "interrupted" : "completed";
+  j["status"] = !r.ok         ? "stopped"
+                : interrupted ? "interrupted"
+                : r.reentered ? "reentered"
+                              : "completed";
   j["ok"] = r.ok && !interrupted;
   j["error"] = r.ok ? nlohmann::json(nullptr) : nlohmann::json(r.error);
   j["interrupted_by"] = interrupted ? nlohmann::json(interrupted_by) : nlohmann::json(nullptr);
@@ -34,6 +39,16 @@ std::string runSummaryJson(const Model& model, const SimulationResult& r, const 
   j["fastest_elastic_frequency_rad_s"] = r.fastest_elastic_frequency;
   j["reference_rebases"] = r.rebases;      // (theory.md 11.6)
   j["chart_switches"] = r.chart_switches;  // (theory.md 3.6)
+  // Where the centre of mass crossed simulation.reentry_altitude_km (null: it did not).
+  const auto number = [](double x) {
+    return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+  };
+  j["reentry"] = r.reentered
+                     ? nlohmann::json{{"t_s", r.reentry_time},
+                                      {"latitude_deg", number(r.reentry_latitude * kRadToDeg)},
+                                      {"longitude_deg", number(r.reentry_longitude * kRadToDeg)},
+                                      {"altitude_m", r.reentry_altitude}}
+                     : nlohmann::json(nullptr);
   // Drifts only where a statement applies (null otherwise, and the measure says why).
   const bool energy = st.energy_check != EnergyCheck::kNone;
   j["energy_drift_rel"] = energy ? nlohmann::json(st.energy_drift_rel) : nlohmann::json(nullptr);

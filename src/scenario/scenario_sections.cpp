@@ -376,9 +376,10 @@ void readGeometryOutput(Reader& r, const YAML::Node& n, const SystemSpec& system
 SimulationSpec readSimulation(Reader& r, const YAML::Node& n, const SystemSpec& system) {
   SimulationSpec s;
   const OrbitSpec& orbit = system.orbit;
-  r.allowKeys(n, "simulation",
-              {"duration_s", "duration_orbits", "output_interval_s", "integrator",
-               "rebase_distance_m", "geometry_points", "geometry_interval_s"});
+  r.allowKeys(
+      n, "simulation",
+      {"duration_s", "duration_orbits", "output_interval_s", "integrator", "rebase_distance_m",
+       "reentry_altitude_km", "geometry_points", "geometry_interval_s"});
   if (n["duration_s"] && n["duration_orbits"])
     r.fail(n, "simulation", "give duration_s or duration_orbits, not both");
   const double period = 2.0 * kPi * std::sqrt(std::pow(orbit.semi_major_axis, 3) / orbit.mu);
@@ -415,6 +416,12 @@ SimulationSpec readSimulation(Reader& r, const YAML::Node& n, const SystemSpec& 
     s.rebase_distance = r.number(rb, "simulation.rebase_distance_m");
     if (!(s.rebase_distance >= 0.0 && s.rebase_distance <= limits::kMaxLengthScale))
       r.fail(rb, "simulation.rebase_distance_m", "must be in [0, 1e8] m (0: never)");
+  }
+  // The altitude of the centre of mass at which the run ends as reentered: 0 never.
+  if (const YAML::Node re = r.optional(n, "simulation", "reentry_altitude_km")) {
+    s.reentry_altitude = r.number(re, "simulation.reentry_altitude_km") * 1e3;
+    if (!(s.reentry_altitude >= 0.0 && s.reentry_altitude <= 1e7))
+      r.fail(re, "simulation.reentry_altitude_km", "must be in [0, 10000] km (0: never)");
   }
   if (const YAML::Node ig = r.optional(n, "simulation", "integrator")) {
     r.allowKeys(ig, "simulation.integrator", {"method", "rtol", "atol", "max_steps"});

@@ -15,6 +15,7 @@
 #include "../support/spectra.hpp"
 #include "tethys/modes.hpp"
 #include "tethys/scenario.hpp"
+#include "tethys/simulate.hpp"
 
 namespace tethys {
 namespace {
@@ -200,6 +201,24 @@ TEST(ScenarioHeaders, OffsetControlQuotesItsDampingRatios) {
                "tethys modes");
   EXPECT_NEAR(pitch, pitch_4x4, 0.01 * pitch_4x4);
   EXPECT_NEAR(roll, roll_4x4, 0.01 * roll_4x4);
+}
+
+// The electrodynamic tether's lifetime: the run left longer than the scenario's two weeks ends
+// at reentry, the day the header quotes.
+TEST(ScenarioHeaders, EdtDeorbitQuotesItsReentry) {
+  const std::string name = "edt-deorbit";
+  const LoadedScenario sc =
+      loadScenario(scenarioFile(name).string(), {"simulation.duration_s=3456000"});
+  const Model model = compileScenario(sc);
+  const SimulationResult r =
+      simulate(model, sc.spec.simulation, scenarioInitialState(sc, model), {});
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_TRUE(r.reentered);
+  std::printf("edt-deorbit: reentered at t = %.1f s, %ld changes of chart\n", r.reentry_time,
+              r.chart_switches);
+  EXPECT_GE(r.chart_switches, 1);
+  expectQuoted(quotedAfter(headerOf(name), "reentry_altitude_km) at day ", 1),
+               {r.reentry_time / 86400.0}, "reentry day");
 }
 
 }  // namespace
