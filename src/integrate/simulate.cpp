@@ -77,7 +77,7 @@ class Run {
       output(t_end, N_VGetArrayPointer(y_));
     stepper_->stats(result_);
     result_.t_end = t_;
-    result_.stopped_early = result_.error.empty() && !keep_going_;
+    result_.stopped_early = result_.error.empty() && !keep_going_ && !result_.reentered;
     result_.ok = result_.error.empty();
     return result_;
   }

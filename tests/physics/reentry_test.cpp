@@ -45,6 +45,7 @@ TEST(Reentry, EndsTheRunWhereKeplerCrossesTheAltitude) {
   const SimulationResult r = simulate(model, sim, initialState(model), cb);
   ASSERT_TRUE(r.ok) << r.error;
   ASSERT_TRUE(r.reentered);
+  EXPECT_FALSE(r.stopped_early);  // (no callback asked it to stop)
   const double a = spec.orbit.semi_major_axis, e = spec.orbit.eccentricity;
   const double r_star = kEarthRadius + sim.reentry_altitude;
   const double E = 2.0 * kPi - std::acos((1.0 - r_star / a) / e);
