@@ -38,6 +38,7 @@ set(TETHYS_LIBRARY_SOURCES
   src/compile/validate.cpp
   src/compile/compile.cpp
   src/compile/modal_integrals.cpp
+  src/compile/state_names.cpp
   src/mechanics/orbit.cpp
   src/mechanics/gravity.cpp
   src/mechanics/link_rigid.cpp

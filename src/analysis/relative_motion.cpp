@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "compile/state_names.hpp"
 #include "tethys/dynamics.hpp"
 #include "tethys/limits.hpp"
 #include "tethys/modes.hpp"
@@ -27,16 +28,6 @@ RelativeCoordinate modalKind(const ModalIntegrals& mi, int i) {
   for (int j = 0; j < mi.nx; ++j)
     if (mi.modeX(j) == i) return RelativeCoordinate::kLongitudinal;
   return RelativeCoordinate::kTransverse;
-}
-
-std::string modalName(const ModalIntegrals& mi, int i) {
-  for (int j = 0; j < mi.nx; ++j)
-    if (mi.modeX(j) == i) return "long" + std::to_string(j + 1);
-  for (int j = 0; j < mi.ny; ++j)
-    if (mi.modeY(j) == i) return "inplane" + std::to_string(j + 1);
-  for (int j = 0; j < mi.nz; ++j)
-    if (mi.modeZ(j) == i) return "outplane" + std::to_string(j + 1);
-  return "mode" + std::to_string(i + 1);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "chain/passes.hpp"
 #include "chain/rate_jumps.hpp"
 #include "chain/stop_checks.hpp"
+#include "compile/state_names.hpp"
 #include "integrate/steppers.hpp"
 #include "integrate/stiffness.hpp"
 #include "mechanics/tether_chart.hpp"
@@ -94,7 +95,8 @@ class Run {
     const int flag = stepper_->evolve(stops_[next_stop_], y_, &t_);
     if (flag < 0) {
       std::ostringstream s;
-      s << "integrator failed at t = " << t_ << " s (ARKODE flag " << flag << ")";
+      s << "integrator failed at t = " << t_ << " s (ARKODE flag " << flag << ")"
+        << failureReason(flag);
       if (ws_.data().bad_command_link >= 0) {
         const ActuatorCommand& c = ws_.data().commands[ws_.data().bad_command_link];
         const char* what = !std::isfinite(c.reel_rate)    ? "reel rate"
@@ -126,6 +128,37 @@ class Run {
     }
     if (at_breakpoint && !restart()) return false;
     return switchCharts() && rebaseIfDeviated() && switchIfStiff();
+  }
+
+  // What a failed step says of itself (ARKODE's flags: arkode.h): the derivative that was not
+  // finite and where, or the step it had fallen to and the coordinate whose error held it, with
+  // what to try.
+  std::string failureReason(int flag) {
+    std::ostringstream s;
+    const bool rhs_failed = flag == ARK_RHSFUNC_FAIL || flag == ARK_FIRST_RHSFUNC_ERR ||
+                            flag == ARK_REPTD_RHSFUNC_ERR || flag == ARK_UNREC_RHSFUNC_ERR;
+    if (rhs_failed && data_.nonfinite_entry >= 0) {
+      s << ": the state derivative was not finite";
+      if (data_.nonfinite_link >= 0)
+        s << " from the terms of link '" << model_.links[data_.nonfinite_link].name
+          << "' (its loads, its state, its environment)";
+      else
+        s << " (first in " << detail::stateEntryName(model_, data_.nonfinite_entry) << ")";
+      s << " at t = " << data_.nonfinite_t
+        << " s: a load or command that is not finite, or a state beyond what the model "
+           "describes (a length or stretch near zero, rates far beyond its modes')";
+      return s.str();
+    }
+    if (flag == ARK_TOO_MUCH_ACC)
+      return ": the tolerances ask for more than double precision can give "
+             "(simulation.integrator.rtol and atol)";
+    const int entry = stepper_->largestErrorEntry();
+    s << ": the step fell to " << stepper_->currentStep() << " s";
+    if (entry >= 0) s << ", held by the error in " << detail::stateEntryName(model_, entry);
+    if (sim_.method != IntegratorMethod::kImplicit && result_.implicit_from < 0.0)
+      s << "; a stiff system (a taut, light or short tether's vibration) runs with "
+           "simulation.integrator.method: implicit";
+    return s.str();
   }
 
   // [m] The centre of mass's altitude at (t, y) (outputs/place.hpp). Overwrites ws_.

@@ -1,5 +1,7 @@
 #include "integrate/steppers.hpp"
 
+#include "chain/workspace.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -22,9 +24,30 @@ bool evaluate(RhsData& d, double t, const double* y, double* ydot) {
 }  // namespace
 
 int rhs(realtype t, N_Vector y, N_Vector ydot, void* user) {
-  const bool finite =
-      evaluate(*static_cast<RhsData*>(user), t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
-  return finite ? 0 : 1;  // recoverable: the integrator retries with a smaller step
+  auto& d = *static_cast<RhsData*>(user);
+  double* f = N_VGetArrayPointer(ydot);
+  if (evaluate(d, t, N_VGetArrayPointer(y), f)) return 0;
+  const int n = static_cast<int>(N_VGetLength(ydot));
+  d.nonfinite_entry =
+      static_cast<int>(std::find_if(f, f + n, [](double x) { return !std::isfinite(x); }) - f);
+  d.nonfinite_t = t;
+  d.nonfinite_link = -1;  // where it came from: the first link whose own terms were not finite
+  const auto& links = d.ws->data().links;
+  for (int k = 0; k < static_cast<int>(links.size()) && d.nonfinite_link < 0; ++k)
+    if (!links[k].h.allFinite() || !links[k].M.allFinite()) d.nonfinite_link = k;
+  return 1;  // recoverable: the integrator retries with a smaller step
+}
+
+int largestWeightedEntry(N_Vector error, N_Vector weight) {
+  const double *e = N_VGetArrayPointer(error), *w = N_VGetArrayPointer(weight);
+  int best = -1;
+  double largest = 0.0;
+  for (int i = 0; i < static_cast<int>(N_VGetLength(error)); ++i)
+    if (std::abs(e[i] * w[i]) > largest) {
+      largest = std::abs(e[i] * w[i]);
+      best = i;
+    }
+  return best;
 }
 
 int newtonSetup(realtype t, N_Vector y, N_Vector, booleantype jok, booleantype* jcur,

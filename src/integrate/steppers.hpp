@@ -44,6 +44,10 @@ struct RhsData {
   VecX scratch, last_y;
   double last_t = 0.0;
   long setup_evaluations = 0;
+  /// The first entry of the last derivative that was not finite, its time, and the first link
+  /// whose own terms (before the chain's solve) were not finite there (-1: none).
+  int nonfinite_entry = -1, nonfinite_link = -1;
+  double nonfinite_t = 0.0;
 };
 int rhs(realtype t, N_Vector y, N_Vector ydot, void* user);
 /// ARKODE's preconditioner set-up and solve: the chain's Newton matrix (newton_matrix.hpp).
@@ -60,6 +64,8 @@ int newtonSolve(realtype t, N_Vector y, N_Vector fy, N_Vector r, N_Vector z, rea
 /// iteration becomes a modified Newton iteration in the chain's Newton matrix.
 SUNLinearSolver newtonMatrixSolver(SUNContext ctx);
 int errorWeights(N_Vector y, N_Vector ewt, void* user);
+/// The entry i with the largest |error_i weight_i| (-1 if all are 0).
+int largestWeightedEntry(N_Vector error, N_Vector weight);
 void silentErrors(int, const char*, const char*, char*, void*);
 
 // One interface over ERKStep and ARKStep.
@@ -75,6 +81,10 @@ class Stepper {
   virtual void stats(SimulationResult& r) = 0;
   /// [s] The size of the last accepted step (0 before the first).
   virtual double lastStep() = 0;
+  /// The step it was trying [s], and the state entry with the largest weighted local error
+  /// estimate of its last attempt (-1 if it has none), for a failure's message.
+  virtual double currentStep() = 0;
+  virtual int largestErrorEntry() = 0;
 };
 
 class ExplicitStepper : public Stepper {
@@ -96,8 +106,23 @@ class ExplicitStepper : public Stepper {
     check(ERKStepSetMaxNumSteps(mem_, s.max_steps), "ERKStepSetMaxNumSteps");
     check(ERKStepSetMaxErrTestFails(mem_, 50), "ERKStepSetMaxErrTestFails");
     check(ERKStepSetErrHandlerFn(mem_, silentErrors, nullptr), "ERKStepSetErrHandlerFn");
+    error_ = N_VClone(y);
+    weight_ = N_VClone(y);
   }
-  ~ExplicitStepper() override { ERKStepFree(&mem_); }
+  ~ExplicitStepper() override {
+    ERKStepFree(&mem_);
+    N_VDestroy(error_);
+    N_VDestroy(weight_);
+  }
+  double currentStep() override {
+    double h = 0.0;
+    return ERKStepGetCurrentStep(mem_, &h) < 0 ? 0.0 : h;
+  }
+  int largestErrorEntry() override {
+    if (ERKStepGetEstLocalErrors(mem_, error_) < 0 || ERKStepGetErrWeights(mem_, weight_) < 0)
+      return -1;
+    return largestWeightedEntry(error_, weight_);
+  }
   int evolve(double tout, N_Vector y, double* t) override {
     return ERKStepEvolve(mem_, tout, y, t, ARK_ONE_STEP);
   }
@@ -127,6 +152,7 @@ class ExplicitStepper : public Stepper {
 
  private:
   void* mem_ = nullptr;
+  N_Vector error_ = nullptr, weight_ = nullptr;  // (a failure's message)
 };
 
 class ImplicitStepper : public Stepper {
@@ -161,10 +187,23 @@ class ImplicitStepper : public Stepper {
     check(ARKStepSetDeduceImplicitRhs(mem_, SUNTRUE), "ARKStepSetDeduceImplicitRhs");
     check(ARKStepSetMaxNumSteps(mem_, s.max_steps), "ARKStepSetMaxNumSteps");
     check(ARKStepSetErrHandlerFn(mem_, silentErrors, nullptr), "ARKStepSetErrHandlerFn");
+    error_ = N_VClone(y);
+    weight_ = N_VClone(y);
   }
   ~ImplicitStepper() override {
     ARKStepFree(&mem_);
     SUNLinSolFree(ls_);
+    N_VDestroy(error_);
+    N_VDestroy(weight_);
+  }
+  double currentStep() override {
+    double h = 0.0;
+    return ARKStepGetCurrentStep(mem_, &h) < 0 ? 0.0 : h;
+  }
+  int largestErrorEntry() override {
+    if (ARKStepGetEstLocalErrors(mem_, error_) < 0 || ARKStepGetErrWeights(mem_, weight_) < 0)
+      return -1;
+    return largestWeightedEntry(error_, weight_);
   }
   int evolve(double tout, N_Vector y, double* t) override {
     return ARKStepEvolve(mem_, tout, y, t, ARK_ONE_STEP);
@@ -202,6 +241,7 @@ class ImplicitStepper : public Stepper {
   void* mem_ = nullptr;
   RhsData* data_ = nullptr;
   SUNLinearSolver ls_ = nullptr;
+  N_Vector error_ = nullptr, weight_ = nullptr;  // (a failure's message)
 };
 
 }  // namespace tethys::detail

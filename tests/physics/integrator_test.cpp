@@ -4,6 +4,8 @@
 // stability and only there (theory.md 14.5).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "../support/paper_systems.hpp"
 #include "../support/random_chain.hpp"
 #include "../support/run_series.hpp"
@@ -111,6 +113,34 @@ TEST(Integrator, AutoSwitchesWhereTheExplicitStepsAreHeldByStability) {
       run(station, initialState(station), IntegratorMethod::kAuto, 1e-6, 3000.0);
   EXPECT_LT(steady.result.implicit_from, 0.0);
   EXPECT_GT(steady.result.fastest_elastic_frequency, 0.0);
+}
+
+// A failed run says what failed: a derivative that is not finite names its first entry; a
+// step that cannot go on names the coordinate whose error estimate held it, and what to try.
+TEST(Integrator, FailuresSayWhatHappened) {
+  SystemSpec spec = testing::stss3(1000.0, 1, FirstLinkMode::kPinned);
+  spec.links[1].initial.longitudinal_equilibrium = true;  // taut from the start
+  const Model model = compile(spec);
+  SimulationSpec sim;
+  sim.duration = 100.0;
+  sim.method = IntegratorMethod::kExplicit;
+  // A user load that turns non-finite at t = 30 s on the subsatellite.
+  const LoadFunction bad = [](double t, const Model&, const Workspace&,
+                              std::vector<LinkLoads>& loads) {
+    if (t > 30.0) loads[2].force = Vec3(std::nan(""), 0.0, 0.0);
+  };
+  const SimulationResult r = simulate(model, sim, initialState(model), {}, bad);
+  ASSERT_FALSE(r.ok);
+  std::printf("%s\n", r.error.c_str());
+  EXPECT_NE(r.error.find("the state derivative was not finite from the terms of link "
+                         "'subsatellite'"),
+            std::string::npos);
+  // Tolerances below double precision: ARKODE refuses at once, and the message says why.
+  sim.rtol = sim.atol = 1e-20;
+  const SimulationResult s = simulate(model, sim, initialState(model), {});
+  ASSERT_FALSE(s.ok);
+  std::printf("%s\n", s.error.c_str());
+  EXPECT_NE(s.error.find("more than double precision"), std::string::npos);
 }
 
 }  // namespace

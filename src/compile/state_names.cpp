@@ -1,0 +1,52 @@
+// Names of the state's entries (state_names.hpp).
+#include "compile/state_names.hpp"
+
+namespace tethys::detail {
+
+std::string modalName(const ModalIntegrals& mi, int i) {
+  for (int j = 0; j < mi.nx; ++j)
+    if (mi.modeX(j) == i) return "long" + std::to_string(j + 1);
+  for (int j = 0; j < mi.ny; ++j)
+    if (mi.modeY(j) == i) return "inplane" + std::to_string(j + 1);
+  for (int j = 0; j < mi.nz; ++j)
+    if (mi.modeZ(j) == i) return "outplane" + std::to_string(j + 1);
+  return "mode" + std::to_string(i + 1);
+}
+
+std::string stateEntryName(const Model& model, int i) {
+  for (const LinkModel& lm : model.links) {
+    const LinkLayout& L = lm.layout;
+    const auto in = [i](const StateSlice& s) { return i >= s.start && i < s.end(); };
+    const auto named = [&](const std::string& what) { return lm.name + "." + what; };
+    const auto axis = [&](const StateSlice& s, const char* what) {
+      return named(std::string(what) + "_" + "xyz"[i - s.start]);
+    };
+    if (in(L.root_position)) return axis(L.root_position, "root_deviation");
+    if (in(L.root_velocity)) return axis(L.root_velocity, "root_velocity_deviation");
+    if (in(L.attitude)) {
+      if (lm.isTether()) return named(i == L.attitude.start ? "pitch" : "roll");
+      return named(std::string("quat_") + "wxyz"[i - L.attitude.start]);
+    }
+    if (in(L.angular_rate)) {
+      if (lm.isTether()) return named(i == L.angular_rate.start ? "pitch_rate" : "roll_rate");
+      return axis(L.angular_rate, "omega");
+    }
+    if (in(L.modal)) return named(modalName(lm.tether.modal(), i - L.modal.start));
+    if (in(L.modal_rate))
+      return named(modalName(lm.tether.modal(), i - L.modal_rate.start) + "_rate");
+    if (in(L.reel_length)) return named("reel_length");
+    if (in(L.reel_rate)) return named("reel_rate");
+    if (in(L.offset)) return axis(L.offset, "offset");
+    if (in(L.offset_rate)) return axis(L.offset_rate, "offset_rate");
+    if (in(L.chart)) return axis(L.chart, "chart");
+  }
+  if (i >= model.stateSize() - model.ncharts - model.reference.size() - model.pinned_orbit.size() &&
+      i < model.stateSize() - model.ncharts - model.reference.size())
+    return "pinned orbit";
+  if (model.reference.present() && i >= model.reference.position.start &&
+      i < model.reference.position.start + model.reference.size())
+    return "reference orbit";
+  return "state entry " + std::to_string(i);
+}
+
+}  // namespace tethys::detail
