@@ -66,9 +66,8 @@ inline void TetherKind::positions(const Model& model, WorkspaceData& ws, int k, 
   if (!(chart == tc.chart_key)) {
     tc.chart_key = chart;
     tc.chart = chartRotation(chart.data());
-    tc.chart_is_identity = chart.isZero(0.0);
   }
-  if (!tc.chart_is_identity) c.T = tc.chart * c.T;
+  if (!chart.isZero(0.0)) c.T = tc.chart * c.T;  // (P itself: nothing to apply)
 }
 
 inline void TetherKind::velocities(const LinkModel& lm, const double* rates, LinkCache& c) {

@@ -14,9 +14,9 @@ std::string modalName(const ModalIntegrals& mi, int i) {
 }
 
 std::string stateEntryName(const Model& model, int i) {
+  const auto in = [i](const StateSlice& s) { return i >= s.start && i < s.end(); };
   for (const LinkModel& lm : model.links) {
     const LinkLayout& L = lm.layout;
-    const auto in = [i](const StateSlice& s) { return i >= s.start && i < s.end(); };
     const auto named = [&](const std::string& what) { return lm.name + "." + what; };
     const auto axis = [&](const StateSlice& s, const char* what) {
       return named(std::string(what) + "_" + "xyz"[i - s.start]);
@@ -40,12 +40,12 @@ std::string stateEntryName(const Model& model, int i) {
     if (in(L.offset_rate)) return axis(L.offset_rate, "offset_rate");
     if (in(L.chart)) return axis(L.chart, "chart");
   }
-  if (i >= model.stateSize() - model.ncharts - model.reference.size() - model.pinned_orbit.size() &&
-      i < model.stateSize() - model.ncharts - model.reference.size())
-    return "pinned orbit";
-  if (model.reference.present() && i >= model.reference.position.start &&
-      i < model.reference.position.start + model.reference.size())
-    return "reference orbit";
+  const PinnedOrbitLayout& pin = model.pinned_orbit;
+  if (in(pin.position) || in(pin.velocity)) return "pinned orbit";
+  const ReferenceLayout& R = model.reference;
+  for (const StateSlice& s :
+       {R.position, R.velocity, R.epoch, R.energy_offset, R.angular_momentum_offset})
+    if (in(s)) return "reference orbit";
   return "state entry " + std::to_string(i);
 }
 

@@ -59,7 +59,7 @@ class Run {
     if (!result_.error.empty()) keep_going_ = false;
     if (keep_going_ && !switchCharts()) keep_going_ = false;  // a tether that starts near it
     if (keep_going_ && sim_.reentry_altitude > 0.0) {
-      const double h0 = altitudeOfCentreOfMass(0.0, N_VGetArrayPointer(y_));
+      const double h0 = placeOfCentreOfMass(0.0, N_VGetArrayPointer(y_)).altitude;
       if (!(h0 > sim_.reentry_altitude)) {
         std::ostringstream s;
         s << "the centre of mass starts at altitude " << h0 / 1e3
@@ -161,11 +161,11 @@ class Run {
     return s.str();
   }
 
-  // [m] The centre of mass's altitude at (t, y) (outputs/place.hpp). Overwrites ws_.
-  double altitudeOfCentreOfMass(double t, const double* y) {
+  // Where the centre of mass is at (t, y) (outputs/place.hpp). Overwrites ws_.
+  Geodetic placeOfCentreOfMass(double t, const double* y) {
     computePositions(model_, ws_, t, y);
     computeVelocities(model_, ws_, y);
-    return detail::placeOf(model_, t, computeInvariants(model_, ws_).r_cm).altitude;
+    return detail::placeOf(model_, t, computeInvariants(model_, ws_).r_cm);
   }
 
   // Whether the centre of mass fell below the reentry altitude in the last step: then the
@@ -176,30 +176,23 @@ class Run {
     constexpr double kReentryMargin = 50e3;  // [m]
     const double h_end = sim_.reentry_altitude;
     if (!(h_end > 0.0) || t_ < next_reentry_check_) return false;
-    const double h = altitudeOfCentreOfMass(t_, N_VGetArrayPointer(y_));
+    const double h = placeOfCentreOfMass(t_, N_VGetArrayPointer(y_)).altitude;
     next_reentry_check_ = h > h_end + kReentryMargin ? t_ + 0.01 * model_.orbit.period() : t_;
     if (h > h_end) return false;
     double lo = t_ - stepper_->lastStep(), hi = t_;  // (above at the step's start: the margin)
     while (hi - lo > 1e-9 + 4.0 * std::numeric_limits<double>::epsilon() * hi) {
       const double mid = 0.5 * (lo + hi);
       if (stepper_->dky(mid, yout_) < 0) break;
-      (altitudeOfCentreOfMass(mid, N_VGetArrayPointer(yout_)) > h_end ? lo : hi) = mid;
+      (placeOfCentreOfMass(mid, N_VGetArrayPointer(yout_)).altitude > h_end ? lo : hi) = mid;
     }
-    const double dt_out = sim_.output_interval;
-    while (keep_going_ && k_out_ * dt_out < hi) {
-      if (stepper_->dky(k_out_ * dt_out, yout_) < 0 ||
-          !output(k_out_ * dt_out, N_VGetArrayPointer(yout_)))
-        keep_going_ = false;
-      ++k_out_;
-    }
+    if (!outputsUpTo(hi, true)) return true;
     if (stepper_->dky(hi, yout_) < 0) {
       result_.error = "dense output failed at the reentry, t = " + std::to_string(hi) + " s";
       return true;
     }
     const double* y = N_VGetArrayPointer(yout_);
     if (keep_going_) output(hi, y);
-    altitudeOfCentreOfMass(hi, y);
-    const Geodetic place = detail::placeOf(model_, hi, computeInvariants(model_, ws_).r_cm);
+    const Geodetic place = placeOfCentreOfMass(hi, y);
     result_.reentered = true;
     result_.reentry_time = hi;
     result_.reentry_latitude = place.latitude;
@@ -221,16 +214,7 @@ class Run {
       ++result_.chart_switches;
       any = true;
     }
-    if (!any) return true;
-    stepper_->stats(result_);
-    const int reset = stepper_->reset(t_, y_, true);
-    const int stop = reset < 0 ? reset : stepper_->stopTime(stops_[next_stop_]);
-    if (stop < 0) {
-      result_.error = "integrator restart after a tether's change of chart failed at t = " +
-                      std::to_string(t_) + " s (ARKODE flag " + std::to_string(stop) + ")";
-      return false;
-    }
-    return true;
+    return !any || restartStepper(true, " after a tether's change of chart");
   }
 
   // `auto` (theory.md 14.5): from the step at which the explicit steps are found held by the
@@ -269,25 +253,19 @@ class Run {
     if (detail::referenceDeviation(model_, ws_, t_, y) <= sim_.rebase_distance) return true;
     rebaseReferenceOrbit(model_, ws_, t_, y);
     ++result_.rebases;
-    stepper_->stats(result_);
-    const int reset = stepper_->reset(t_, y_, true);
-    const int stop = reset < 0 ? reset : stepper_->stopTime(stops_[next_stop_]);
-    if (stop < 0) {
-      result_.error = "integrator restart after re-basing the reference orbit failed at t = " +
-                      std::to_string(t_) + " s (ARKODE flag " + std::to_string(stop) + ")";
-      return false;
-    }
-    return true;
+    return restartStepper(true, " after re-basing the reference orbit");
   }
 
   // Outputs up to the end of this step from the dense output; an output exactly at a
   // breakpoint is written after the restart (after any velocity jump there).
-  bool outputsUpTo(bool at_breakpoint) {
+  bool outputsUpTo(bool at_breakpoint) { return outputsUpTo(t_, at_breakpoint); }
+  // The same up to t (within the last step): before t only if `before`.
+  bool outputsUpTo(double t, bool before) {
     const double dt_out = sim_.output_interval, t_end = sim_.duration;
-    while (keep_going_ && (at_breakpoint ? k_out_ * dt_out < t_ * (1.0 - 1e-14)
-                                         : k_out_ * dt_out <= t_ * (1.0 + 1e-14))) {
+    while (keep_going_ &&
+           (before ? k_out_ * dt_out < t * (1.0 - 1e-14) : k_out_ * dt_out <= t * (1.0 + 1e-14))) {
       const double to = std::min(k_out_ * dt_out, t_end);
-      const int flag = stepper_->dky(std::min(to, t_), yout_);
+      const int flag = stepper_->dky(std::min(to, t), yout_);
       if (flag < 0) {
         result_.error = "dense output failed at t = " + std::to_string(to) + " s (ARKODE flag " +
                         std::to_string(flag) + ")";
@@ -304,13 +282,20 @@ class Run {
   bool restart() {
     ++next_stop_;
     detail::applyRateJumps(model_, ws_, t_, N_VGetArrayPointer(y_));
-    stepper_->stats(result_);
     data_.segment_end = stops_[next_stop_];
-    const int reset = stepper_->reset(t_, y_);
+    return restartStepper(false, "");
+  }
+
+  // The integrator restarted at (t_, y_) for the present segment: keep_step from the last
+  // step's size (the state changed in meaning only), else from a new estimate (a jump).
+  bool restartStepper(bool keep_step, const char* after) {
+    stepper_->stats(result_);
+    const int reset = stepper_->reset(t_, y_, keep_step);
     const int stop = reset < 0 ? reset : stepper_->stopTime(stops_[next_stop_]);
     if (stop < 0) {
-      result_.error = "integrator restart failed at t = " + std::to_string(t_) +
-                      " s (ARKODE flag " + std::to_string(stop) + ")";
+      result_.error = std::string("integrator restart") + after +
+                      " failed at t = " + std::to_string(t_) + " s (ARKODE flag " +
+                      std::to_string(stop) + ")";
       return false;
     }
     return true;

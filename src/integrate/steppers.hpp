@@ -60,10 +60,10 @@ int newtonSolve(realtype t, N_Vector y, N_Vector fy, N_Vector r, N_Vector z, rea
 /// entries of the N
 /// sqrt(N / n) / (rtol |y_i| + atol), so that the WRMS norm over all N is the norm over the
 /// physical entries alone: the steps do not depend on the block.
+int errorWeights(N_Vector y, N_Vector ewt, void* user);
 /// A linear solver that applies the preconditioner alone (x = P^-1 b): ARKODE's Newton
 /// iteration becomes a modified Newton iteration in the chain's Newton matrix.
 SUNLinearSolver newtonMatrixSolver(SUNContext ctx);
-int errorWeights(N_Vector y, N_Vector ewt, void* user);
 /// The entry i with the largest |error_i weight_i| (-1 if all are 0).
 int largestWeightedEntry(N_Vector error, N_Vector weight);
 void silentErrors(int, const char*, const char*, char*, void*);
@@ -71,7 +71,13 @@ void silentErrors(int, const char*, const char*, char*, void*);
 // One interface over ERKStep and ARKStep.
 class Stepper {
  public:
-  virtual ~Stepper() = default;
+  explicit Stepper(N_Vector y) : error_(N_VClone(y)), weight_(N_VClone(y)) {}
+  virtual ~Stepper() {
+    N_VDestroy(error_);
+    N_VDestroy(weight_);
+  }
+  Stepper(const Stepper&) = delete;
+  Stepper& operator=(const Stepper&) = delete;
   virtual int evolve(double tout, N_Vector y, double* t) = 0;
   virtual int dky(double t, N_Vector out) = 0;
   /// Restarts at (t, y); keep_step: from the last step's size (the state changed in meaning
@@ -84,14 +90,24 @@ class Stepper {
   /// The step it was trying [s], and the state entry with the largest weighted local error
   /// estimate of its last attempt (-1 if it has none), for a failure's message.
   virtual double currentStep() = 0;
-  virtual int largestErrorEntry() = 0;
+  int largestErrorEntry() {
+    return localErrors(error_, weight_) ? largestWeightedEntry(error_, weight_) : -1;
+  }
+
+ protected:
+  /// The last attempt's local error estimates and the error weights.
+  virtual bool localErrors(N_Vector error, N_Vector weight) = 0;
+
+ private:
+  N_Vector error_, weight_;  // (a failure's message)
 };
 
 class ExplicitStepper : public Stepper {
  public:
   /// From (t0, y).
   ExplicitStepper(SUNContext ctx, N_Vector y, RhsData* data, const SimulationSpec& s,
-                  double t0 = 0.0) {
+                  double t0 = 0.0)
+      : Stepper(y) {
     mem_ = ERKStepCreate(rhs, t0, y, ctx);
     if (!mem_) throw SundialsError("ERKStepCreate failed (out of memory)");
     check(ERKStepSetUserData(mem_, data), "ERKStepSetUserData");
@@ -106,22 +122,14 @@ class ExplicitStepper : public Stepper {
     check(ERKStepSetMaxNumSteps(mem_, s.max_steps), "ERKStepSetMaxNumSteps");
     check(ERKStepSetMaxErrTestFails(mem_, 50), "ERKStepSetMaxErrTestFails");
     check(ERKStepSetErrHandlerFn(mem_, silentErrors, nullptr), "ERKStepSetErrHandlerFn");
-    error_ = N_VClone(y);
-    weight_ = N_VClone(y);
   }
-  ~ExplicitStepper() override {
-    ERKStepFree(&mem_);
-    N_VDestroy(error_);
-    N_VDestroy(weight_);
-  }
+  ~ExplicitStepper() override { ERKStepFree(&mem_); }
   double currentStep() override {
     double h = 0.0;
     return ERKStepGetCurrentStep(mem_, &h) < 0 ? 0.0 : h;
   }
-  int largestErrorEntry() override {
-    if (ERKStepGetEstLocalErrors(mem_, error_) < 0 || ERKStepGetErrWeights(mem_, weight_) < 0)
-      return -1;
-    return largestWeightedEntry(error_, weight_);
+  bool localErrors(N_Vector error, N_Vector weight) override {
+    return ERKStepGetEstLocalErrors(mem_, error) >= 0 && ERKStepGetErrWeights(mem_, weight) >= 0;
   }
   int evolve(double tout, N_Vector y, double* t) override {
     return ERKStepEvolve(mem_, tout, y, t, ARK_ONE_STEP);
@@ -152,7 +160,6 @@ class ExplicitStepper : public Stepper {
 
  private:
   void* mem_ = nullptr;
-  N_Vector error_ = nullptr, weight_ = nullptr;  // (a failure's message)
 };
 
 class ImplicitStepper : public Stepper {
@@ -160,7 +167,7 @@ class ImplicitStepper : public Stepper {
   /// From (t0, y).
   ImplicitStepper(SUNContext ctx, N_Vector y, RhsData* data, const SimulationSpec& s,
                   double t0 = 0.0)
-      : data_(data) {
+      : Stepper(y), data_(data) {
     mem_ = ARKStepCreate(nullptr, rhs, t0, y, ctx);
     if (!mem_) throw SundialsError("ARKStepCreate failed (out of memory)");
     check(ARKStepSetUserData(mem_, data), "ARKStepSetUserData");
@@ -187,23 +194,17 @@ class ImplicitStepper : public Stepper {
     check(ARKStepSetDeduceImplicitRhs(mem_, SUNTRUE), "ARKStepSetDeduceImplicitRhs");
     check(ARKStepSetMaxNumSteps(mem_, s.max_steps), "ARKStepSetMaxNumSteps");
     check(ARKStepSetErrHandlerFn(mem_, silentErrors, nullptr), "ARKStepSetErrHandlerFn");
-    error_ = N_VClone(y);
-    weight_ = N_VClone(y);
   }
   ~ImplicitStepper() override {
     ARKStepFree(&mem_);
     SUNLinSolFree(ls_);
-    N_VDestroy(error_);
-    N_VDestroy(weight_);
   }
   double currentStep() override {
     double h = 0.0;
     return ARKStepGetCurrentStep(mem_, &h) < 0 ? 0.0 : h;
   }
-  int largestErrorEntry() override {
-    if (ARKStepGetEstLocalErrors(mem_, error_) < 0 || ARKStepGetErrWeights(mem_, weight_) < 0)
-      return -1;
-    return largestWeightedEntry(error_, weight_);
+  bool localErrors(N_Vector error, N_Vector weight) override {
+    return ARKStepGetEstLocalErrors(mem_, error) >= 0 && ARKStepGetErrWeights(mem_, weight) >= 0;
   }
   int evolve(double tout, N_Vector y, double* t) override {
     return ARKStepEvolve(mem_, tout, y, t, ARK_ONE_STEP);
@@ -241,7 +242,6 @@ class ImplicitStepper : public Stepper {
   void* mem_ = nullptr;
   RhsData* data_ = nullptr;
   SUNLinearSolver ls_ = nullptr;
-  N_Vector error_ = nullptr, weight_ = nullptr;  // (a failure's message)
 };
 
 }  // namespace tethys::detail

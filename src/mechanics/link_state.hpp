@@ -48,15 +48,14 @@ struct TetherCache {
   double alpha = 0, beta = 0;         // [rad] pitch and roll of the tether frame in its chart
   Vec3 chart_key = Vec3::Zero();      // the chart's rotation vector that `chart` was made from
   Mat3 chart = Mat3::Identity();      // C (theory.md 3.6, T 64)
-  bool chart_is_identity = true;
-  double alphadot = 0, betadot = 0;  // [rad/s]
-  Eigen::Matrix<double, 3, 2> E;     // omega_B = E (alphadot, betadot)
-  Vec3 omegadot_bias_B;              // Edot thetadot
-  VecX delta, deltadot;              // modal coordinates [m], rates [m/s]
-  Mat3X Cg, Cgd, Cgdd, Cf;           // 3 x nb: g, gdot, gddot bias, force per unit mass
-  double force_field_lddot = 0;      // [m/s^2] the lddot that Cf was built with
-  Vec3 strain_energy_by_degree;      // [J] V_2, V_3, V_4 of the taut model (eq. 19)
-  MatX3 GCgT;                        // nb x 3: G Cg^T
+  double alphadot = 0, betadot = 0;   // [rad/s]
+  Eigen::Matrix<double, 3, 2> E;      // omega_B = E (alphadot, betadot)
+  Vec3 omegadot_bias_B;               // Edot thetadot
+  VecX delta, deltadot;               // modal coordinates [m], rates [m/s]
+  Mat3X Cg, Cgd, Cgdd, Cf;            // 3 x nb: g, gdot, gddot bias, force per unit mass
+  double force_field_lddot = 0;       // [m/s^2] the lddot that Cf was built with
+  Vec3 strain_energy_by_degree;       // [J] V_2, V_3, V_4 of the taut model (eq. 19)
+  MatX3 GCgT;                         // nb x 3: G Cg^T
   MatX3 GCfT;   // nb x 3: G Cf^T on the rows of g's coefficients (B_xi, U_j, V_j) only
   VecX fmodal;  // nf: generalized forces on delta
   VecX strain_grad, damping_force;       // nf

@@ -18,6 +18,7 @@
 #include <sundials/sundials_context.h>
 
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "../support/invariant_record.hpp"
@@ -30,29 +31,44 @@ namespace {
 
 constexpr double kOrbitRadius = 7.0e6;  // [m] circular orbit of the pin
 
-// A point-like station pinned to the orbit and a rigid tether with a free end.
-Model pendulum(double pitch, double roll, double pitch_rate, double roll_rate) {
+// A rigid body with its centre of mass at its origin and a spherical inertia [kg], [kg m^2].
+LinkSpec body(const char* name, double mass, double inertia) {
+  LinkSpec b;
+  b.name = name;
+  b.kind = LinkKind::kRigid;
+  b.rigid.mass = mass;
+  b.rigid.inertia_cm = Mat3::Identity() * inertia;
+  return b;
+}
+
+// A 1 km tether of 5 g/m with `modes` modes per direction, starting at these angle rates.
+LinkSpec tetherLink(double ea, int modes, double pitch_rate, double roll_rate) {
+  LinkSpec t;
+  t.name = "tether";
+  t.kind = LinkKind::kTether;
+  t.tether.length = Profile::constant(1000.0);
+  t.tether.density = 5e-3;
+  t.tether.ea = ea;
+  t.tether.n_longitudinal = t.tether.n_in_plane = t.tether.n_out_of_plane = modes;
+  t.initial.pitch_rate = pitch_rate;
+  t.initial.roll_rate = roll_rate;
+  return t;
+}
+
+SystemSpec onCircularOrbit(FirstLinkMode first_link, std::vector<LinkSpec> links) {
   SystemSpec spec;
   spec.orbit.semi_major_axis = kOrbitRadius;
-  spec.orbit.first_link = FirstLinkMode::kPinned;
-  LinkSpec station;
-  station.name = "station";
-  station.kind = LinkKind::kRigid;
-  station.rigid.mass = 1000.0;
-  station.rigid.inertia_cm = Mat3::Identity();
-  LinkSpec tether;
-  tether.name = "tether";
-  tether.kind = LinkKind::kTether;
-  tether.tether.length = Profile::constant(1000.0);
-  tether.tether.density = 5e-3;
-  tether.tether.ea = 1e5;
-  tether.tether.n_longitudinal = tether.tether.n_in_plane = tether.tether.n_out_of_plane = 0;
+  spec.orbit.first_link = first_link;
+  spec.links = std::move(links);
+  return spec;
+}
+
+// A point-like station pinned to the orbit and a rigid tether with a free end.
+Model pendulum(double pitch, double roll, double pitch_rate, double roll_rate) {
+  LinkSpec tether = tetherLink(1e5, 0, pitch_rate, roll_rate);
   tether.initial.pitch = pitch;
   tether.initial.roll = roll;
-  tether.initial.pitch_rate = pitch_rate;
-  tether.initial.roll_rate = roll_rate;
-  spec.links = {station, tether};
-  return compile(spec);
+  return compile(onCircularOrbit(FirstLinkMode::kPinned, {body("station", 1000.0, 1.0), tether}));
 }
 
 struct Rod {
@@ -152,7 +168,7 @@ Comparison compareWithRod(const Model& model, double duration) {
 constexpr double kDeg = kPi / 180.0;
 
 // Ten revolutions in 3000 s (the gravity gradient, 3 n^2, is 1 % of the spin's omega^2). The
-// bound 1e-6 of the length is the issue's; the two models agree to 3e-10 and 6e-10 (printed).
+// bound 1e-6 of the length is the issue's; the two models agree to 2.5e-10 to 5.1e-10 (printed).
 TEST(Tumbling, EndOverEndInThePlane) {
   const Comparison c = compareWithRod(pendulum(0.0, 0.0, 0.021, 0.0), 3000.0);
   EXPECT_EQ(c.run.chart_switches, 0);  // the roll stays 0
@@ -189,32 +205,13 @@ struct Drift {
 };
 
 Drift flexibleTumble(double pitch_rate, double roll_rate) {
-  SystemSpec spec;
-  spec.orbit.semi_major_axis = kOrbitRadius;
-  spec.orbit.first_link = FirstLinkMode::kFree;
-  LinkSpec station;
-  station.name = "station";
-  station.kind = LinkKind::kRigid;
-  station.rigid.mass = 1000.0;
-  station.rigid.inertia_cm = Mat3::Identity() * 500.0;
-  LinkSpec tether;
-  tether.name = "tether";
-  tether.kind = LinkKind::kTether;
-  tether.tether.length = Profile::constant(1000.0);
-  tether.tether.density = 5e-3;
-  tether.tether.ea = 2e5;
-  tether.tether.n_longitudinal = tether.tether.n_in_plane = tether.tether.n_out_of_plane = 1;
-  tether.initial.pitch_rate = pitch_rate;
-  tether.initial.roll_rate = roll_rate;
+  LinkSpec tether = tetherLink(2e5, 1, pitch_rate, roll_rate);
   tether.initial.longitudinal = {0.01};  // [m] taut under the spin
   tether.initial.in_plane = {0.5};
   tether.initial.out_of_plane = {-0.3};
-  LinkSpec sub = station;
-  sub.name = "subsatellite";
-  sub.rigid.mass = 50.0;
-  sub.rigid.inertia_cm = Mat3::Identity() * 5.0;
-  spec.links = {station, tether, sub};
-  const Model model = compile(spec);
+  const Model model =
+      compile(onCircularOrbit(FirstLinkMode::kFree, {body("station", 1000.0, 500.0), tether,
+                                                     body("subsatellite", 50.0, 5.0)}));
   SimulationSpec sim;
   sim.duration = 1500.0;
   sim.output_interval = 10.0;

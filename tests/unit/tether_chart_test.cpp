@@ -7,6 +7,7 @@
 
 #include <random>
 
+#include "../support/paper_systems.hpp"
 #include "../support/random_chain.hpp"
 #include "chain/workspace.hpp"
 #include "mechanics/tether_chart.hpp"
@@ -116,22 +117,8 @@ TEST(TetherChart, SwitchKeepsTheSystemThreeModes) {
 // returned is its kinetic energy per unit mass, 1/2 (sin(beta) alphadot)^2 sum delta_y,j^2
 // (T 66, with int V_j V_k = delta_jk).
 TEST(TetherChart, UnpairedModesReportWhatTheyDrop) {
-  SystemSpec spec;
-  LinkSpec body;
-  body.name = "station";
-  body.kind = LinkKind::kRigid;
-  body.rigid.mass = 1000.0;
-  body.rigid.inertia_cm = Mat3::Identity() * 100.0;
-  LinkSpec tether;
-  tether.name = "tether";
-  tether.kind = LinkKind::kTether;
-  tether.tether.length = Profile::constant(1000.0);
-  tether.tether.density = 5e-3;
-  tether.tether.ea = 2e4;
-  tether.tether.n_longitudinal = 1;
-  tether.tether.n_in_plane = 2;
-  tether.tether.n_out_of_plane = 1;
-  spec.links = {body, tether};
+  SystemSpec spec = testing::stss3(1000.0, 1, FirstLinkMode::kPinned);
+  spec.links[1].tether.n_in_plane = 2;  // one unpaired in-plane mode
   const Model model = compile(spec);
   VecX y = initialState(model);
   const LinkModel& lm = model.links[1];
