@@ -92,6 +92,7 @@ Packed pack(const GeometryReader& g, const json& h, long max_frames) {
   const int o_ten = fieldOffset(h, "tether_tension_n", {nt, np});
   const int o_slack = fieldOffset(h, "tether_slack", {nt});
   const int o_len = fieldOffset(h, "tether_length_m", {nt});
+  const int o_ang = fieldOffset(h, "tether_angles_deg", {nt, 3});
   std::vector<double> xi = h["xi"].get<std::vector<double>>();
   if (np < 2 || xi.front() != 0.0 || xi.back() != 1.0) throw BadGeometry("xi does not span [0, 1]");
   // The packed frame: what the page draws, in the order of `offsets`.
@@ -109,6 +110,7 @@ Packed pack(const GeometryReader& g, const json& h, long max_frames) {
   slot("tension", nt * np);
   slot("slack", nt);
   slot("length", nt);
+  slot("angles", 3 * nt);
   slot("cm_eci", 3);
   slot("frame_quat_eci", 4);
   // Every stride-th record, the last one always (where a run stopped is what a user looks for):
@@ -163,6 +165,7 @@ Packed pack(const GeometryReader& g, const json& h, long max_frames) {
     }
     for (int k = 0; k < nt; ++k) put(r[o_slack + k]);
     for (int k = 0; k < nt; ++k) put(r[o_len + k]);
+    for (int k = 0; k < 3 * nt; ++k) put(r[o_ang + k]);
     for (int k = 0; k < 3; ++k) put(r[o_cm + k]);
     for (int k = 0; k < 4; ++k) put(r[o_frame + k]);
     // The chain's size: the largest diagonal of its bounding box over the run.

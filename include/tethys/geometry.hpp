@@ -37,6 +37,9 @@ BodyBox bodyBox(const RigidModel& body);
 class GeometryLayout {
  public:
   GeometryLayout(const Model& model, int tether_points);
+  /// The record's size of a chain of `bodies` bodies and `tethers` tethers (what a scenario's
+  /// geometry file will take, before there is a model).
+  static long recordSize(long bodies, long tethers, int tether_points);
   const std::vector<GeometryField>& fields() const { return fields_; }
   const GeometryField& field(const std::string& name) const;  // std::out_of_range if absent
   int recordSize() const { return record_size_; }
@@ -47,11 +50,13 @@ class GeometryLayout {
 
   /// One record (recordSize() doubles) of the state that `ws` was last evaluated at, at time t:
   /// evaluateDerivative (or OutputTable::row) must have run on it. `state` is that state's
-  /// OutputState (OutputTable::row gives it), or computed here.
+  /// OutputState (OutputTable::row gives it), or computed here (its pitches then the principal
+  /// values).
   void record(const Model& model, const Workspace& ws, double t, double* out,
               const OutputState* state = nullptr) const;
 
  private:
+  GeometryLayout(int bodies, int tethers, int tether_points);  // fields_ and xi_ alone
   int add(std::string name, std::string unit, std::vector<int> shape, std::string meaning);
   std::vector<GeometryField> fields_;
   std::vector<double> xi_;
@@ -59,7 +64,7 @@ class GeometryLayout {
   int record_size_ = 0;
   // Offsets of the fields, in the order record() fills them.
   int time_, cm_r_, cm_v_, frame_q_, body_r_, body_r_eci_, body_q_, body_q_eci_, points_, tension_,
-      slack_, length_;
+      slack_, length_, angles_;
 };
 
 }  // namespace tethys

@@ -65,15 +65,30 @@ double environmentPower(const Workspace& ws);
 /// angles: the pinned link's orbit, or the centre of mass's osculating orbit.
 Mat3 localOrbitalFrame(const Model& model, const Workspace& ws, const Invariants& inv);
 
+/// A link's line (a tether's, a body's x axis) e = L^T T i as an engineer reads it, relative to
+/// the local orbital frame L (docs/theory.md 13.3, T 67-T 68).
+struct LinkAngles {
+  double pitch = 0.0;  // [rad] in-plane angle atan2(e_y, e_x), continued through +-pi (T 68)
+  double roll = 0.0;   // [rad] out-of-plane angle asin(-e_z) (the 3-2-1 roll), -pi/2 to pi/2
+  double from_vertical = 0.0;  // [rad] angle between e and the local vertical x_L, 0 to pi
+  double pitch_rate = 0.0;     // [rad/s] the in-plane angle's rate relative to L (T 67)
+};
+
 /// What every output of one state shares, computed once per output time (after
-/// evaluateDerivative): the invariants, the local orbital frame and each tether's outputs (the
-/// time series' row and the geometry record both read it).
+/// evaluateDerivative): the invariants, the local orbital frame, each link's angles and each
+/// tether's outputs (the time series' row and the geometry record both read it).
 struct OutputState {
+  double t = 0.0;  // [s]
   Invariants inv;
   Mat3 L = Mat3::Identity();           // localOrbitalFrame (columns in P)
+  std::vector<LinkAngles> angles;      // per link
   std::vector<TetherOutputs> tethers;  // per link (rigid links: unused)
 };
-OutputState outputState(const Model& model, const Workspace& ws);
+/// The outputs' shared state at t. previous: the state of the run's last output time, from which
+/// each pitch is continued (T 68); without it (or with no angles in it) pitches are the principal
+/// values, in (-pi, pi].
+OutputState outputState(const Model& model, const Workspace& ws, double t,
+                        const OutputState* previous = nullptr);
 
 /// The columns of timeseries.csv (docs/scenario.md): one list of {name, unit, getter}.
 class OutputTable {
@@ -81,8 +96,10 @@ class OutputTable {
   explicit OutputTable(const Model& model);
   const std::vector<std::string>& columns() const { return names_; }
   const std::string& unit(int column) const { return columns_[column].unit; }
-  /// Evaluates the state (the workspace is overwritten) and fills one row; the shared
-  /// OutputState of the state goes to *state if given (for the geometry record).
+  /// Evaluates the state (the workspace is overwritten) and fills one row. state, if given,
+  /// holds the OutputState of the run's previous output time (the pitch columns continue from
+  /// it, T 68; a default OutputState at a run's first row) and receives this one's (for the
+  /// geometry record and the next row).
   void row(const Model& model, Workspace& ws, double t, const double* y, std::vector<double>& out,
            OutputState* state = nullptr) const;
   int index(const std::string& name) const;

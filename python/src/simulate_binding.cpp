@@ -303,6 +303,7 @@ py::dict geometryLayout(const std::string& path) {
 }  // namespace
 
 void bindSimulate(py::module_& m) {
+  m.attr("geometry_format_version") = kGeometryFormatVersion;  // the version it reads
   m.def("geometry_layout", &geometryLayout, py::arg("path"),
         "geometry.bin checked: {'header_json', 'record_doubles', 'count', 'partial_record', "
         "'data_offset'} (ValueError if it is not one).");

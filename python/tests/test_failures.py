@@ -129,7 +129,8 @@ def _geometry_file(path, header, records=b""):
 
 def test_a_geometry_file_that_is_not_one_raises_value_error(tmp_path):
     """The review's malformed headers raised TypeError; a FIFO must not hang the reader."""
-    good = {"format": "tethys-geometry", "version": 1, "record_doubles": 2,
+    good = {"format": "tethys-geometry", "version": tethys.geometry.FORMAT_VERSION,
+            "record_doubles": 2,
             "fields": [{"name": "time_s", "shape": [], "offset": 0},
                        {"name": "x", "shape": [1], "offset": 1}]}
     g = tethys.geometry.read(_geometry_file(tmp_path / "good.bin", good,

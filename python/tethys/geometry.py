@@ -22,9 +22,10 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["Geometry", "read", "MAGIC"]
+__all__ = ["Geometry", "read", "MAGIC", "FORMAT_VERSION"]
 
 MAGIC = b"tethys-geometry\n"
+FORMAT_VERSION: int = _core.geometry_format_version  # the header's "version" this reads
 
 
 class Geometry:

@@ -49,14 +49,31 @@ int GeometryLayout::add(std::string name, std::string unit, std::vector<int> sha
   return fields_.back().offset;
 }
 
-GeometryLayout::GeometryLayout(const Model& model, int tether_points) {
+namespace {
+
+int countTethers(const Model& model) {
+  return static_cast<int>(std::count_if(model.links.begin(), model.links.end(),
+                                        [](const LinkModel& l) { return l.isTether(); }));
+}
+
+}  // namespace
+
+GeometryLayout::GeometryLayout(const Model& model, int tether_points)
+    : GeometryLayout(model.numLinks() - countTethers(model), countTethers(model), tether_points) {
+  for (int k = 0; k < model.numLinks(); ++k)
+    (model.links[k].isTether() ? tethers_ : bodies_).push_back(k);
+}
+
+long GeometryLayout::recordSize(long bodies, long tethers, int tether_points) {
+  return GeometryLayout(static_cast<int>(bodies), static_cast<int>(tethers), tether_points)
+      .recordSize();
+}
+
+GeometryLayout::GeometryLayout(int nb, int nt, int tether_points) {
   if (tether_points < 2 || tether_points > ModalIntegrals::kProbeIntervals + 1)
     throw std::invalid_argument("geometry: 2 to 65 points per tether");
   for (int i = 0; i < tether_points; ++i)
     xi_.push_back(static_cast<double>(i) / (tether_points - 1));
-  for (int k = 0; k < model.numLinks(); ++k)
-    (model.links[k].isTether() ? tethers_ : bodies_).push_back(k);
-  const int nb = static_cast<int>(bodies_.size()), nt = static_cast<int>(tethers_.size());
   const int np = tether_points;
   time_ = add("time_s", "s", {}, "time");
   cm_r_ = add("cm_position_eci_m", "m", {3}, "centre of mass, ECI");
@@ -75,6 +92,9 @@ GeometryLayout::GeometryLayout(const Model& model, int tether_points) {
                  "the end tensions interpolated");
   slack_ = add("tether_slack", "0/1", {nt}, "as the time series' <tether>.slack");
   length_ = add("tether_length_m", "m", {nt}, "l(t)");
+  angles_ = add("tether_angles_deg", "deg", {nt, 3},
+                "as the time series' <tether>.vertical_angle_deg, .pitch_deg (continued through "
+                "+-180) and .roll_deg");
 }
 
 const GeometryField& GeometryLayout::field(const std::string& name) const {
@@ -101,7 +121,7 @@ void putVec(const Vec3& v, double* out) {
 
 void GeometryLayout::record(const Model& model, const Workspace& ws, double t, double* out,
                             const OutputState* state) const {
-  const OutputState own = state ? OutputState{} : outputState(model, ws);
+  const OutputState own = state ? OutputState{} : outputState(model, ws, t);
   const OutputState& s = state ? *state : own;
   const Invariants& inv = s.inv;
   const Mat3& L = s.L;  // the time series' angles' frame (P)
@@ -148,6 +168,10 @@ void GeometryLayout::record(const Model& model, const Workspace& ws, double t, d
     }
     out[slack_ + j] = isSlack(tm, o) ? 1.0 : 0.0;
     out[length_ + j] = tc.l;
+    const LinkAngles& angles = s.angles[k];
+    out[angles_ + 3 * j] = angles.from_vertical * kRadToDeg;
+    out[angles_ + 3 * j + 1] = angles.pitch * kRadToDeg;
+    out[angles_ + 3 * j + 2] = angles.roll * kRadToDeg;
   }
 }
 

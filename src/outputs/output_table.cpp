@@ -17,14 +17,12 @@ struct OutputTable::Row {
   const Model& model;
   const Workspace& ws;
   double t;
-  Invariants inv;
-  Mat3 L;                              // local orbital frame (columns in P)
-  std::vector<Vec3> angles_deg;        // per link: 3-2-1 angles relative to L
-  std::vector<TetherOutputs> tethers;  // per link (rigid links: unused)
-  std::vector<Vec3> joint_force_L;     // per link: jointForce in orbital axes [N]
-  Vec3 H_eci, Hdev_eci;                // angular momentum and its deviation, ECI axes
-  Geodetic cm_geodetic;                // the centre of mass over the ellipsoid (environment on)
-  OrbitalElements cm_elements;         // its osculating orbit in ECI (environment on)
+  const OutputState& shared;        // the invariants, L, the angles and the tethers' outputs
+  std::vector<double> yaw_deg;      // per body: the 3-2-1 yaw relative to L
+  std::vector<Vec3> joint_force_L;  // per link: jointForce in orbital axes [N]
+  Vec3 H_eci, Hdev_eci;             // angular momentum and its deviation, ECI axes
+  Geodetic cm_geodetic;             // the centre of mass over the ellipsoid (environment on)
+  OrbitalElements cm_elements;      // its osculating orbit in ECI (environment on)
 };
 
 namespace {
@@ -41,11 +39,16 @@ void OutputTable::add(std::string name, std::string unit, Getter get) {
 void OutputTable::addLinkColumns(const Model& model, int k) {
   const LinkModel& lm = model.links[k];
   const std::string& n = lm.name;
-  add(n + ".pitch_deg", "deg", [k](const Row& r) { return r.angles_deg[k][0]; });
-  add(n + ".roll_deg", "deg", [k](const Row& r) { return r.angles_deg[k][1]; });
+  auto angle = [&](const char* suffix, double LinkAngles::*field) {
+    add(n + suffix, "deg",
+        [k, field](const Row& r) { return r.shared.angles[k].*field * kRadToDeg; });
+  };
+  angle(".pitch_deg", &LinkAngles::pitch);
+  angle(".roll_deg", &LinkAngles::roll);
   if (!lm.isTether()) {
-    add(n + ".yaw_deg", "deg", [k](const Row& r) { return r.angles_deg[k][2]; });
+    add(n + ".yaw_deg", "deg", [k](const Row& r) { return r.yaw_deg[k]; });
   } else {
+    angle(".vertical_angle_deg", &LinkAngles::from_vertical);
     const ModalIntegrals& mi = lm.tether.modal();
     add(n + ".length_m", "m", [k](const Row& r) { return r.ws.data().links[k].tether.l; });
     auto modal = [&](const char* what, int count, int (ModalIntegrals::*index)(int) const) {
@@ -59,7 +62,7 @@ void OutputTable::addLinkColumns(const Model& model, int k) {
     modal("inplane", mi.ny, &ModalIntegrals::modeY);
     modal("outplane", mi.nz, &ModalIntegrals::modeZ);
     auto tether = [&](const char* suffix, const char* unit, double TetherOutputs::*field) {
-      add(n + suffix, unit, [k, field](const Row& r) { return r.tethers[k].*field; });
+      add(n + suffix, unit, [k, field](const Row& r) { return r.shared.tethers[k].*field; });
     };
     tether(".stretch_tip_m", "m", &TetherOutputs::stretch_tip);
     tether(".inplane_mid_m", "m", &TetherOutputs::inplane_mid);
@@ -72,8 +75,9 @@ void OutputTable::addLinkColumns(const Model& model, int k) {
     tether(".tension_tip_n", "N", &TetherOutputs::tension_tip);
     tether(".reel_force_n", "N", &TetherOutputs::reel_force);
     if (lm.tether.tension_only) tether(".end_push_n", "N", &TetherOutputs::end_push);  // (T 20a)
-    add(n + ".slack", "0/1",
-        [k](const Row& r) { return isSlack(r.model.links[k].tether, r.tethers[k]) ? 1.0 : 0.0; });
+    add(n + ".slack", "0/1", [k](const Row& r) {
+      return isSlack(r.model.links[k].tether, r.shared.tethers[k]) ? 1.0 : 0.0;
+    });
     if (lm.tether.rateControlled())  // the reel's servo (theory.md 5.1)
       add(n + ".reel_rate_cmd_m_s", "m/s",
           [k](const Row& r) { return r.ws.data().links[k].tether.reel_command; });
@@ -118,29 +122,30 @@ void OutputTable::addLinkColumns(const Model& model, int k) {
 }
 
 void OutputTable::addSystemColumns() {
-  add("energy_j", "J", [](const Row& r) { return r.inv.energy(); });
+  add("energy_j", "J", [](const Row& r) { return r.shared.inv.energy(); });
   add("angmom_x", "kg m^2/s", [](const Row& r) { return r.H_eci.x(); });
   add("angmom_y", "kg m^2/s", [](const Row& r) { return r.H_eci.y(); });
   add("angmom_z", "kg m^2/s", [](const Row& r) { return r.H_eci.z(); });
-  add("energy_rel_j", "J", [](const Row& r) { return r.inv.energy_relative; });
-  add("kinetic_rel_j", "J", [](const Row& r) { return r.inv.kinetic_relative; });
+  add("energy_rel_j", "J", [](const Row& r) { return r.shared.inv.energy_relative; });
+  add("kinetic_rel_j", "J", [](const Row& r) { return r.shared.inv.kinetic_relative; });
   add("angmom_rel", "kg m^2/s",
-      [](const Row& r) { return r.inv.angular_momentum_relative.norm(); });
-  add("energy_dev_j", "J", [](const Row& r) { return r.inv.energy_deviation; });
+      [](const Row& r) { return r.shared.inv.angular_momentum_relative.norm(); });
+  add("energy_dev_j", "J", [](const Row& r) { return r.shared.inv.energy_deviation; });
   add("angmom_dev_x", "kg m^2/s", [](const Row& r) { return r.Hdev_eci.x(); });
   add("angmom_dev_y", "kg m^2/s", [](const Row& r) { return r.Hdev_eci.y(); });
   add("angmom_dev_z", "kg m^2/s", [](const Row& r) { return r.Hdev_eci.z(); });
   add("jacobi_dev_j", "J", [](const Row& r) {
     const double n = r.model.orbit.meanMotion();
-    return r.inv.energy_deviation - n * r.inv.angular_momentum_deviation.z();
+    return r.shared.inv.energy_deviation - n * r.shared.inv.angular_momentum_deviation.z();
   });
   add("power_prescribed_w", "W",
-      [](const Row& r) { return prescribedPower(r.model, r.ws, &r.tethers); });
-  add("dissipation_w", "W", [](const Row& r) { return r.inv.dissipation; });
-  add("mass_kg", "kg", [](const Row& r) { return r.inv.mass; });
-  add("orbit_radius_m", "m", [](const Row& r) { return r.inv.r_cm.norm(); });
+      [](const Row& r) { return prescribedPower(r.model, r.ws, &r.shared.tethers); });
+  add("dissipation_w", "W", [](const Row& r) { return r.shared.inv.dissipation; });
+  add("mass_kg", "kg", [](const Row& r) { return r.shared.inv.mass; });
+  add("orbit_radius_m", "m", [](const Row& r) { return r.shared.inv.r_cm.norm(); });
   add("true_anomaly_deg", "deg", [](const Row& r) {
-    double nu = std::atan2(r.inv.r_cm.y(), r.inv.r_cm.x()) + r.model.orbit.trueAnomaly0();
+    double nu =
+        std::atan2(r.shared.inv.r_cm.y(), r.shared.inv.r_cm.x()) + r.model.orbit.trueAnomaly0();
     nu = std::fmod(nu, 2 * kPi);
     if (nu < 0) nu += 2 * kPi;
     return nu * kRadToDeg;
@@ -181,25 +186,26 @@ void OutputTable::row(const Model& model, Workspace& ws, double t, const double*
                       std::vector<double>& out, OutputState* state) const {
   std::vector<double> ydot(model.stateSize());
   evaluateDerivative(model, ws, t, y, ydot.data());
-  OutputState shared = outputState(model, ws);
-  Row r{model, ws, t, shared.inv, shared.L, {}, std::move(shared.tethers), {}, {}, {}, {}, {}};
+  OutputState shared = outputState(model, ws, t, state);
+  Row r{model, ws, t, shared, {}, {}, {}, {}, {}, {}};
   const int n = model.numLinks();
-  r.angles_deg.resize(n);
+  r.yaw_deg.assign(n, 0.0);
   r.joint_force_L.resize(n);
   for (int k = 0; k < n; ++k) {
-    r.angles_deg[k] = angles321(r.L.transpose() * ws.data().links[k].T) * kRadToDeg;
-    r.joint_force_L[k] = r.L.transpose() * jointForce(model, ws, k);  // on this link
+    if (!model.links[k].isTether())
+      r.yaw_deg[k] = angles321(shared.L.transpose() * ws.data().links[k].T)[2] * kRadToDeg;
+    r.joint_force_L[k] = shared.L.transpose() * jointForce(model, ws, k);  // on this link
   }
-  r.H_eci = model.eci_from_P * r.inv.angular_momentum;
-  r.Hdev_eci = model.eci_from_P * r.inv.angular_momentum_deviation;
+  r.H_eci = model.eci_from_P * shared.inv.angular_momentum;
+  r.Hdev_eci = model.eci_from_P * shared.inv.angular_momentum_deviation;
   if (model.environment.enabled) {
-    r.cm_geodetic = detail::placeOf(model, t, r.inv.r_cm);
-    r.cm_elements = elementsFromCartesian(model.orbit.mu(), model.eci_from_P * r.inv.r_cm,
-                                          model.eci_from_P * r.inv.v_cm);
+    r.cm_geodetic = detail::placeOf(model, t, shared.inv.r_cm);
+    r.cm_elements = elementsFromCartesian(model.orbit.mu(), model.eci_from_P * shared.inv.r_cm,
+                                          model.eci_from_P * shared.inv.v_cm);
   }
   out.clear();
   for (const Column& c : columns_) out.push_back(c.get(r));
-  if (state) *state = OutputState{r.inv, r.L, std::move(r.tethers)};
+  if (state) *state = std::move(shared);
 }
 
 }  // namespace tethys

@@ -110,23 +110,59 @@ double environmentPower(const Workspace& ws) {
   return P;
 }
 
-OutputState outputState(const Model& model, const Workspace& ws) {
+namespace {
+
+// The local orbital frame's orbit: the pinned link's, or the centre of mass's (osculating).
+OrbitState frameOrbit(const Model& model, const Workspace& ws, const Invariants& inv) {
+  if (model.pinned()) return ws.data().orbit_state;
+  return OrbitState{inv.r_cm, inv.v_cm, Vec3::Zero()};
+}
+
+// The line e = L^T T i of link c relative to L, which turns at w = h / r^2 (P axes), and its
+// in-plane angle continued from `previous` at dt before (docs/theory.md T 67, T 68).
+LinkAngles linkAngles(const Mat3& L, const Vec3& w, const LinkCache& c, const LinkAngles* previous,
+                      double dt) {
+  const Vec3 x = c.T.col(0);
+  const Vec3 e = L.transpose() * x;
+  const Vec3 edot = L.transpose() * ((c.T * c.omega_B).cross(x) - w.cross(x));
+  LinkAngles a;
+  const double in_plane_sq = e.x() * e.x() + e.y() * e.y();
+  a.pitch = std::atan2(e.y(), e.x());
+  a.roll = std::asin(std::clamp(-e.z(), -1.0, 1.0));
+  a.from_vertical = std::atan2(std::hypot(e.y(), e.z()), e.x());
+  a.pitch_rate = in_plane_sq > 0.0 ? (e.x() * edot.y() - e.y() * edot.x()) / in_plane_sq : 0.0;
+  if (previous) {  // the branch nearest the trapezoidal prediction (T 68)
+    const double predicted = previous->pitch + 0.5 * (previous->pitch_rate + a.pitch_rate) * dt;
+    a.pitch += 2.0 * kPi * std::round((predicted - a.pitch) / (2.0 * kPi));
+  }
+  return a;
+}
+
+}  // namespace
+
+OutputState outputState(const Model& model, const Workspace& ws, double t,
+                        const OutputState* previous) {
   OutputState s;
+  s.t = t;
   s.inv = computeInvariants(model, ws);
-  s.L = localOrbitalFrame(model, ws, s.inv);
-  s.tethers.resize(model.numLinks());
-  for (int k = 0; k < model.numLinks(); ++k)
+  const OrbitState o = frameOrbit(model, ws, s.inv);
+  s.L = orbitalFrame(o.r, o.v);
+  const Vec3 w = o.r.cross(o.v) / o.r.squaredNorm();  // L's angular velocity (T 67)
+  const int n = model.numLinks();
+  const bool continues = previous && static_cast<int>(previous->angles.size()) == n;
+  s.angles.resize(n);
+  s.tethers.resize(n);
+  for (int k = 0; k < n; ++k) {
+    s.angles[k] = linkAngles(s.L, w, ws.data().links[k], continues ? &previous->angles[k] : nullptr,
+                             continues ? t - previous->t : 0.0);
     if (model.links[k].isTether()) s.tethers[k] = tetherOutputs(model, ws, k);
+  }
   return s;
 }
 
 Mat3 localOrbitalFrame(const Model& model, const Workspace& ws, const Invariants& inv) {
-  Vec3 r = inv.r_cm, v = inv.v_cm;
-  if (model.pinned()) {
-    r = ws.data().orbit_state.r;
-    v = ws.data().orbit_state.v;
-  }
-  return orbitalFrame(r, v);
+  const OrbitState o = frameOrbit(model, ws, inv);
+  return orbitalFrame(o.r, o.v);
 }
 
 }  // namespace tethys

@@ -15,7 +15,7 @@
 namespace tethys {
 
 inline constexpr char kGeometryMagic[] = "tethys-geometry\n";  // 16 bytes without the NUL
-inline constexpr int kGeometryFormatVersion = 1;
+inline constexpr int kGeometryFormatVersion = 2;
 
 /// The file's preamble: magic, length, header JSON (padded).
 std::string geometryPreamble(const Model& model, const GeometryLayout& layout,

@@ -5,6 +5,7 @@
 
 #include "scenario/yaml_reader.hpp"
 #include "tethys/errors.hpp"
+#include "tethys/geometry.hpp"
 #include "tethys/limits.hpp"
 
 namespace tethys::detail {
@@ -354,7 +355,8 @@ void readGeometryOutput(Reader& r, const YAML::Node& n, const SystemSpec& system
   if (s.geometry_points == 0) return;
   long bodies = 0, tethers = 0;
   for (const LinkSpec& l : system.links) ++(l.kind == LinkKind::kTether ? tethers : bodies);
-  const double record_bytes = 8.0 * (14 + 14 * bodies + tethers * (4 * s.geometry_points + 2));
+  const double record_bytes =
+      8.0 * static_cast<double>(GeometryLayout::recordSize(bodies, tethers, s.geometry_points));
   const double rows = std::floor(s.duration / s.output_interval) + 1;
   auto bytes = [&](long stride) { return (std::floor((rows - 1) / stride) + 1) * record_bytes; };
   if (!gi) {  // the default: every output time, or every k-th that keeps the file within 1 GiB

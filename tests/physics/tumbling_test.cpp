@@ -1,7 +1,7 @@
 // Tethers in any attitude (docs/theory.md 3.6): a rigid tether tumbling end over end in its
 // orbit plane, cartwheeling out of it through roll +-90 deg, and both at once, against an
 // independent model written here, and the invariants of a flexible chain across its changes of
-// chart.
+// chart; and the angle columns an engineer reads (theory.md 13.3) against the rod's.
 //
 // The independent model: a rigid rod pinned at one end to a point on the Kepler orbit, free at
 // the other, in the truncated field of T 9 (the one tethys uses along a tether). Its direction u
@@ -24,6 +24,7 @@
 #include "../support/invariant_record.hpp"
 #include "tethys/dynamics.hpp"
 #include "tethys/model.hpp"
+#include "tethys/outputs.hpp"
 #include "tethys/simulate.hpp"
 
 namespace tethys {
@@ -193,6 +194,98 @@ TEST(Tumbling, BothAtOnceFromAnInclinedStart) {
   EXPECT_GT(c.max_normal, std::sin(80.0 * kDeg));
   EXPECT_GE(c.normal_crossings, 10);
   EXPECT_LT(c.worst, 1e-6);
+}
+
+// The time series' angles (theory.md 13.3) against the rod's direction in the orbital frame of
+// the pin's orbit: its pitch unwrapped on a 1 s grid (a turn of at most 1.3 deg between points,
+// where the nearest branch is the right one), roll asin(-u_z) and angle from the vertical.
+struct AngleErrors {
+  double pitch = 0.0, roll = 0.0, vertical = 0.0;  // [deg] largest differences
+  double last_pitch = 0.0;                         // [deg] the column at the last output
+  double last_rod_pitch = 0.0;                     // [deg] the rod's there
+  double last_nearest = 0.0;  // [deg] the principal values unwrapped row to row, there
+  double pitch_min = 1e300, pitch_max = -1e300;  // [deg] the column's range
+};
+
+AngleErrors anglesAgainstRod(const Model& model, double duration, double output_interval) {
+  const VecX y0 = initialState(model);
+  Workspace ws(model);
+  computePositions(model, ws, 0.0, y0.data());
+  computeVelocities(model, ws, y0.data());
+  const LinkView v0 = ws.link(1);
+  const Vec3 u0 = v0.attitude.col(0);
+  const Vec3 udot0 = v0.attitude * v0.angular_velocity_B.cross(Vec3::UnitX());
+  std::vector<double> fine;
+  for (double t = 0.0; t <= duration + 0.5; t += 1.0) fine.push_back(t);
+  const std::vector<Vec3> rod = rodDirections(model.orbit, u0, udot0, fine);
+  std::vector<double> rod_pitch(fine.size());
+  for (size_t i = 0; i < fine.size(); ++i) {
+    const OrbitState o = model.orbit.at(fine[i]);
+    const Vec3 e = orbitalFrame(o.r, o.v).transpose() * rod[i];
+    rod_pitch[i] = std::atan2(e.y(), e.x());
+    if (i > 0) rod_pitch[i] += 2 * kPi * std::round((rod_pitch[i - 1] - rod_pitch[i]) / (2 * kPi));
+  }
+  const OutputTable table(model);
+  const int pitch = table.index("tether.pitch_deg"), roll = table.index("tether.roll_deg");
+  const int vertical = table.index("tether.vertical_angle_deg");
+  EXPECT_GE(std::min({pitch, roll, vertical}), 0);
+  SimulationSpec sim;
+  sim.duration = duration;
+  sim.output_interval = output_interval;
+  sim.method = IntegratorMethod::kExplicit;
+  sim.rtol = sim.atol = 1e-12;
+  OutputState state;
+  std::vector<double> row;
+  AngleErrors err;
+  SimulationCallbacks cb;
+  cb.output = [&](double t, const double* y) {
+    table.row(model, ws, t, y, row, &state);
+    const size_t i = static_cast<size_t>(std::lround(t));  // output times are whole seconds
+    const OrbitState o = model.orbit.at(t);
+    const Vec3 e = orbitalFrame(o.r, o.v).transpose() * rod[i];
+    const double to_deg = 180.0 / kPi;
+    err.pitch = std::max(err.pitch, std::abs(row[pitch] - rod_pitch[i] * to_deg));
+    err.roll = std::max(err.roll, std::abs(row[roll] - std::asin(-e.z()) * to_deg));
+    err.vertical = std::max(err.vertical, std::abs(row[vertical] - std::acos(e.x()) * to_deg));
+    const double principal = std::remainder(row[pitch], 360.0);
+    err.last_nearest = t == 0.0
+                           ? principal
+                           : principal + 360.0 * std::round((err.last_nearest - principal) / 360.0);
+    err.last_pitch = row[pitch];
+    err.last_rod_pitch = rod_pitch[i] * to_deg;
+    err.pitch_min = std::min(err.pitch_min, row[pitch]);
+    err.pitch_max = std::max(err.pitch_max, row[pitch]);
+    return true;
+  };
+  const SimulationResult r = simulate(model, sim, y0, cb);
+  EXPECT_TRUE(r.ok) << r.error;
+  std::printf("pitch %.4g to %.4g deg; differences: pitch %.3g, roll %.3g, vertical %.3g deg\n",
+              err.pitch_min, err.pitch_max, err.pitch, err.roll, err.vertical);
+  return err;
+}
+
+// Ten revolutions end over end, written every 250 s: 285 deg of turning between rows (unwrapped
+// row to row, the principal values lose revolutions); the column counts every one of them.
+TEST(Tumbling, PitchColumnCountsTheRevolutions) {
+  const AngleErrors e = anglesAgainstRod(pendulum(0.0, 0.0, 0.021, 0.0), 3000.0, 250.0);
+  EXPECT_GT(std::abs(e.last_nearest - e.last_rod_pitch), 300.0);  // (what the test would catch)
+  EXPECT_LT(e.pitch, 1e-4);  // [deg] (1e-6 of the length is 5.7e-5 deg)
+  EXPECT_LT(e.vertical, 1e-4);
+  EXPECT_LT(e.roll, 1e-9);
+  EXPECT_GT(e.last_pitch, 9.5 * 360.0);  // 0.021 rad/s less n for 3000 s: about 9.6 turns
+}
+
+// A tether hanging below its pin, librating through pitch 180 deg in and out of the plane: the
+// pitch column stays near 180 (it jumped between -180 and 180), the angle from the vertical near
+// 180.
+TEST(Tumbling, HangingTetherHasAContinuousPitch) {
+  const AngleErrors e =
+      anglesAgainstRod(pendulum(178.0 * kDeg, 1.0 * kDeg, 0.0003, 0.0), 6000.0, 10.0);
+  EXPECT_GT(e.pitch_min, 170.0);
+  EXPECT_LT(e.pitch_max, 190.0);
+  EXPECT_LT(e.pitch, 1e-4);
+  EXPECT_LT(e.roll, 1e-4);
+  EXPECT_LT(e.vertical, 1e-4);
 }
 
 // A free chain (station, flexible tether with one mode per direction, subsatellite) tumbling

@@ -59,11 +59,12 @@ Recorded record(const Model& model, const GeometryLayout& layout, double duratio
   sim.duration = duration;
   sim.output_interval = 20.0;
   Recorded out;
+  OutputState state;  // shared by the row and the record, and carried to the next row
   SimulationCallbacks cb;
   cb.output = [&](double t, const double* y) {
     std::vector<double> row, rec(layout.recordSize());
-    table.row(model, ws, t, y, row);
-    layout.record(model, ws, t, rec.data());
+    table.row(model, ws, t, y, row, &state);
+    layout.record(model, ws, t, rec.data(), &state);
     out.rows.push_back(row);
     out.records.push_back(rec);
     return true;
@@ -99,7 +100,9 @@ TEST(Geometry, AgreesWithTheTimeSeriesAndTheClosedFormShapes) {
     for (size_t b = 0; b < layout.bodies().size(); ++b) {
       const std::string& name = model.links[layout.bodies()[b]].name;
       const Vec3 a = angles321(quatAt(g + body_q + 4 * b).toRotationMatrix()) * kRadToDeg;
-      worst_angle = std::max({worst_angle, std::abs(a[0] - col(row, name + ".pitch_deg")),
+      // (the column's pitch is continued through +-180 deg: equal modulo 360)
+      const double pitch = col(row, name + ".pitch_deg");
+      worst_angle = std::max({worst_angle, std::abs(std::remainder(a[0] - pitch, 360.0)),
                               std::abs(a[1] - col(row, name + ".roll_deg")),
                               std::abs(a[2] - col(row, name + ".yaw_deg"))});
     }
@@ -107,6 +110,15 @@ TEST(Geometry, AgreesWithTheTimeSeriesAndTheClosedFormShapes) {
     const double l = col(row, "tether.length_m");
     EXPECT_EQ(g[layout.field("tether_length_m").offset], l);
     EXPECT_EQ(g[layout.field("tether_slack").offset], col(row, "tether.slack"));
+    const double* angles = g + layout.field("tether_angles_deg").offset;
+    EXPECT_EQ(angles[0], col(row, "tether.vertical_angle_deg"));
+    EXPECT_EQ(angles[1], col(row, "tether.pitch_deg"));
+    EXPECT_EQ(angles[2], col(row, "tether.roll_deg"));
+    // The line's x component in L, cos(pitch) cos(roll), is the cosine of the vertical angle.
+    worst_angle = std::max(
+        worst_angle, std::abs(std::cos(angles[0] * kDegToRad) -
+                              std::cos(angles[1] * kDegToRad) * std::cos(angles[2] * kDegToRad)) *
+                         kRadToDeg);
     const Mat3 T = rotation321(col(row, "tether.pitch_deg") * kDegToRad,
                                col(row, "tether.roll_deg") * kDegToRad, 0.0);
     const double dx[2] = {col(row, "tether.long1_m"), col(row, "tether.long2_m")};
@@ -180,6 +192,9 @@ TEST(Geometry, AgreesWithTheTimeSeriesAndTheClosedFormShapes) {
 TEST(Geometry, PositionsAreFromTheCentreOfMass) {
   const Model model = deflectedStss();
   const GeometryLayout layout(model, 65);
+  // The record's size docs/scenario.md's limits quote: 11 + 14 bodies + tethers (4 points + 5).
+  EXPECT_EQ(layout.recordSize(), GeometryLayout::recordSize(2, 1, 65));
+  EXPECT_EQ(GeometryLayout::recordSize(3, 2, 65), 11 + 14 * 3 + 2 * (4 * 65 + 5));
   const Recorded run = record(model, layout, 100.0);
   const int body_r = layout.field("body_position_m").offset;
   const int points = layout.field("tether_points_m").offset;
@@ -281,7 +296,9 @@ TEST(Geometry, TheFileReadsBackAndACutFileKeepsItsCompleteRecords) {
   std::string outside = bytes;
   const size_t rd = outside.find("\"record_doubles\":");
   ASSERT_NE(rd, std::string::npos);
-  outside.replace(rd + 17, 1, " ");  // record_doubles 112 -> 12: the fields lie outside
+  const size_t digits = outside.find_first_not_of("0123456789", rd + 17) - (rd + 17);
+  ASSERT_GE(digits, 2u);  // record_doubles -> 12 (padded to the same length): fields lie outside
+  outside.replace(rd + 17, digits, "12" + std::string(digits - 2, ' '));
   EXPECT_NE(refusal(outside).find("outside the record"), std::string::npos) << refusal(outside);
   fs::remove_all(dir);
 }

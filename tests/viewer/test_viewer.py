@@ -129,7 +129,15 @@ def test_the_slider_moves_the_time(browser, tmp_path):
     frame = browser.execute_script("return window.tethysView.frame")
     assert abs(frame - 0.75 * (count - 1)) <= 0.06 * count, (frame, count)
     t = browser.execute_script("return window.tethysView.times[window.tethysView.frame]")
-    assert browser.find_element(By.ID, "readout").text.startswith(f"t = {t:.6g}"[:7])
+    readout = browser.find_element(By.ID, "readout").text
+    assert readout.startswith(f"t = {t:.6g}"[:7])
+    # The tether's angles are the geometry file's at that frame (to the HUD's 0.1 deg).
+    g = tethys.geometry.read(out)
+    i = int(np.argmin(np.abs(g.time_s - t)))
+    # (as the page holds them, 32-bit; + 0.0 writes -0 as JavaScript's toFixed does: 0.0)
+    vertical, pitch, roll = (float(np.float32(a)) + 0.0 for a in g["tether_angles_deg"][i, 0])
+    assert (f"{vertical:.1f}° from vertical (in plane {pitch:.1f}°, out of plane {roll:.1f}°)"
+            in readout), readout
 
 
 def test_a_run_that_stopped_or_was_cut_short_is_shown_with_what_it_has(browser, tmp_path):

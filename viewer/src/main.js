@@ -447,8 +447,12 @@ class Viewer {
       total += l;
       tmax = Math.max(tmax, tk);
       if (a[base + off.slack + k] > 0.5) slack.push(tt.name);
-      if (m.tethers.length <= 6)
-        lines.push(`${tt.name}: length ${formatNumber(l, 6)} m, tension max ${formatNumber(tk)} N`);
+      if (m.tethers.length <= 6) {
+        const ang = base + off.angles + 3 * k;
+        lines.push(`${tt.name}: length ${formatNumber(l, 6)} m, tension max ${formatNumber(tk)} N, ` +
+                   `${a[ang].toFixed(1)}° from vertical (in plane ${a[ang + 1].toFixed(1)}°, ` +
+                   `out of plane ${a[ang + 2].toFixed(1)}°)`);
+      }
     });
     if (m.tethers.length > 6)
       lines.push(`${m.tethers.length} tethers: total length ${formatNumber(total, 6)} m, ` +
