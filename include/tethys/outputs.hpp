@@ -32,7 +32,8 @@ struct TetherOutputs {
   /// [N] EA eps at the ends: the assumed modes' strain, which with few longitudinal modes is
   /// only an average of the tension along the tether (one linear mode: uniform).
   double strain_tension_base = 0.0, strain_tension_tip = 0.0;
-  double min_strain = 0.0;  // [-] smallest strain on 65 points along the tether
+  double min_strain = 0.0;      // [-] smallest strain on 65 points along the tether
+  double slack_fraction = 0.0;  // [-] share of the length where the strain is not positive
   /// [N] Force with which the reel holds the tether back at the exit (T 21): the exit tension
   /// less the momentum flux rho ldot (Rdot(0) - v_s) . t0 of the tether paid out.
   double reel_force = 0.0;

@@ -25,6 +25,9 @@ struct SimulationResult {
   /// `auto` (theory.md 14.5): when it went on with the implicit method [s] (negative: it did
   /// not), and the chain's fastest elastic frequency at its last check [rad/s] (0: none made).
   double implicit_from = -1.0;
+  /// Why: "stiffness (T 62)", or "the explicit method failed: ..." with its failure (empty: no
+  /// switch).
+  std::string implicit_reason;
   double fastest_elastic_frequency = 0.0;
   long rebases = 0;         // re-basings of the reference orbit (theory.md 11.6)
   long chart_switches = 0;  // tethers moved to a new chart (theory.md 3.6)

@@ -33,7 +33,14 @@ class Run {
   Run(const Model& model, const SimulationSpec& sim, const SimulationCallbacks& cb,
       const LoadFunction& loads, const ControlFunction& control, SUNContext ctx, N_Vector y,
       N_Vector yout)
-      : model_(model), sim_(sim), cb_(cb), ws_(model, loads, control), data_(), y_(y), yout_(yout) {
+      : model_(model),
+        sim_(sim),
+        cb_(cb),
+        ws_(model, loads, control),
+        data_(),
+        y_(y),
+        yout_(yout),
+        ctx_(ctx) {
     data_.model = &model;
     data_.ws = &ws_;
     data_.rtol = sim.rtol;
@@ -92,11 +99,26 @@ class Run {
 
   // One internal step, its outputs and checks; false when the run must stop.
   bool step() {
+    const bool may_fall_back = monitor_ && result_.implicit_from < 0.0;
+    if (may_fall_back) {  // the state this step starts from, for `auto` to go back to
+      const double* y = N_VGetArrayPointer(y_);
+      step_start_.assign(y, y + model_.stateSize());
+      t_step_start_ = t_;
+    }
     const int flag = stepper_->evolve(stops_[next_stop_], y_, &t_);
     if (flag < 0) {
       std::ostringstream s;
       s << "integrator failed at t = " << t_ << " s (ARKODE flag " << flag << ")"
         << failureReason(flag);
+      if (may_fall_back && fallBackToImplicit(flag)) {  // `auto`: implicit, from the step's start
+        result_.implicit_reason = "the explicit method failed: " + s.str();
+        std::copy(step_start_.begin(), step_start_.end(), N_VGetArrayPointer(y_));
+        t_ = t_step_start_;
+        return switchToImplicit();
+      }
+      if (result_.implicit_from >= 0.0)
+        s << " (the implicit method, from t = " << result_.implicit_from << " s, for "
+          << result_.implicit_reason << ")";
       if (ws_.data().bad_command_link >= 0) {
         const ActuatorCommand& c = ws_.data().commands[ws_.data().bad_command_link];
         const char* what = !std::isfinite(c.reel_rate)    ? "reel rate"
@@ -225,6 +247,20 @@ class Run {
     const bool stiff = monitor_->stiff(stepper_->lastStep(), ws_, t_, N_VGetArrayPointer(y_));
     result_.fastest_elastic_frequency = monitor_->fastestFrequency();
     if (!stiff) return true;
+    result_.implicit_reason = "stiffness (T 62)";
+    return switchToImplicit();
+  }
+
+  // `auto` after a failed explicit step (theory.md 14.5): the implicit method goes on from the
+  // state the failed step started from (ARKODE may have moved y_ on to a state whose derivative
+  // it then failed to evaluate), unless the failure is one it cannot mend: tolerances beyond
+  // double precision, or a control law's command that is not finite.
+  bool fallBackToImplicit(int flag) const {
+    return flag != ARK_TOO_MUCH_ACC && ws_.data().bad_command_link < 0;
+  }
+
+  // The implicit method from the present state, keeping the run's statistics so far.
+  bool switchToImplicit() {
     stepper_->stats(result_);
     try {
       stepper_ = std::make_unique<detail::ImplicitStepper>(ctx_, y_, &data_, sim_, t_);
@@ -317,6 +353,8 @@ class Run {
   double next_rebase_check_ = 0.0;   // [s]
   double next_reentry_check_ = 0.0;  // [s]
   double t_ = 0.0;
+  std::vector<double> step_start_;  // `auto` while explicit: the state at t_step_start_
+  double t_step_start_ = 0.0;       // [s]
   bool keep_going_ = true;
   SimulationResult result_;
 };

@@ -105,6 +105,9 @@ inline double axialStrainRate(double b, double c, double ad, double bd, double c
 double probeStrain(const ModalIntegrals& mi, const double* delta, double l, int i);
 /// The smallest strain over the probe set; the probe where it is goes to *where if given.
 double minProbeStrain(const ModalIntegrals& mi, const double* delta, double l, int* where);
+/// The fraction of the tether's length where the strain is not positive, the strain taken as
+/// linear between the probe points (docs/theory.md 4.4).
+double slackFraction(const ModalIntegrals& mi, const double* delta, double l);
 
 /// The elastic generalized forces on delta: tc.strain_grad = dV_e/ddelta (eq. 19) and
 /// tc.damping_force = -dW/ddeltadot (eqs. 20-21), taut or tension-only (theory.md 4.4); for the

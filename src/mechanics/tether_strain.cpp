@@ -386,4 +386,20 @@ double minProbeStrain(const ModalIntegrals& mi, const double* delta, double l, i
   return lowest;
 }
 
+double slackFraction(const ModalIntegrals& mi, const double* delta, double l) {
+  double slack = 0.0;  // in probe intervals
+  double a = probeStrain(mi, delta, l, 0);
+  for (int i = 1; i < mi.numProbes(); ++i) {
+    const double b = probeStrain(mi, delta, l, i);
+    if (a <= 0.0 && b <= 0.0)
+      slack += 1.0;
+    else if (a <= 0.0)  // a zero at a / (a - b) of the interval: slack before it
+      slack += a / (a - b);
+    else if (b <= 0.0)  // and after it
+      slack += b / (b - a);
+    a = b;
+  }
+  return slack / ModalIntegrals::kProbeIntervals;
+}
+
 }  // namespace tethys::detail

@@ -75,6 +75,10 @@ void OutputTable::addLinkColumns(const Model& model, int k) {
     tether(".tension_tip_n", "N", &TetherOutputs::tension_tip);
     tether(".reel_force_n", "N", &TetherOutputs::reel_force);
     if (lm.tether.tension_only) tether(".end_push_n", "N", &TetherOutputs::end_push);  // (T 20a)
+    if (mi.nx > 0) {  // (an inextensible tether has no strain)
+      tether(".min_strain", "-", &TetherOutputs::min_strain);
+      tether(".slack_fraction", "-", &TetherOutputs::slack_fraction);
+    }
     add(n + ".slack", "0/1", [k](const Row& r) {
       return isSlack(r.model.links[k].tether, r.shared.tethers[k]) ? 1.0 : 0.0;
     });

@@ -61,6 +61,7 @@ TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k) {
   o.strain_tension_base = tm.ea * detail::probeStrain(mi, delta, tc.l, 0);
   o.strain_tension_tip = tm.ea * detail::probeStrain(mi, delta, tc.l, mi.numProbes() - 1);
   o.min_strain = detail::minProbeStrain(mi, delta, tc.l, nullptr);
+  o.slack_fraction = detail::slackFraction(mi, delta, tc.l);
   // End forces from the joint forces (docs/theory.md 4.3, T 19-T 21): what load cells at the
   // deployer exit and at the tip body would read. Tangents at the ends, P axes.
   // s0 = T (i + Phi'(0) delta / l) and Rdot(0) = Ddot + ldot s0, the velocity of the material

@@ -36,6 +36,8 @@ std::string runSummaryJson(const Model& model, const SimulationResult& r, const 
   // `auto` (theory.md 14.5): when the implicit method took over (null: it did not).
   j["implicit_from_s"] =
       r.implicit_from >= 0.0 ? nlohmann::json(r.implicit_from) : nlohmann::json(nullptr);
+  j["implicit_reason"] =
+      r.implicit_from >= 0.0 ? nlohmann::json(r.implicit_reason) : nlohmann::json(nullptr);
   j["fastest_elastic_frequency_rad_s"] = r.fastest_elastic_frequency;
   j["reference_rebases"] = r.rebases;      // (theory.md 11.6)
   j["chart_switches"] = r.chart_switches;  // (theory.md 3.6)

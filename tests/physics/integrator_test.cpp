@@ -143,5 +143,56 @@ TEST(Integrator, FailuresSayWhatHappened) {
   EXPECT_NE(s.error.find("more than double precision"), std::string::npos);
 }
 
+// `auto` after a failed explicit step (theory.md 14.5): one evaluation of the derivative fails
+// (a user load that is not finite once, just after t = 30 s, as a stage can meet a state the
+// model does not describe). The explicit method cannot recover from a failed evaluation (ARKODE
+// flag -11); `auto` goes on from the last accepted state with the implicit method, which retries
+// the step, and ends where a run without the glitch ends.
+TEST(Integrator, AutoGoesOnWithTheImplicitMethodWhenTheExplicitFails) {
+  SystemSpec spec = testing::stss3(1000.0, 1, FirstLinkMode::kPinned);
+  spec.links[1].initial.longitudinal_equilibrium = true;
+  spec.links[1].initial.in_plane = {0.5};
+  const Model model = compile(spec);
+  SimulationSpec sim;
+  sim.duration = 100.0;
+  sim.rtol = sim.atol = 1e-9;
+  long glitches = 0;
+  const LoadFunction glitch = [&glitches](double t, const Model&, const Workspace&,
+                                          std::vector<LinkLoads>& loads) {
+    if (t > 30.0 && glitches == 0) {
+      ++glitches;
+      loads[2].force = Vec3(std::nan(""), 0.0, 0.0);
+    }
+  };
+  VecX end_state;
+  SimulationCallbacks keep_end;
+  keep_end.output = [&](double, const double* y) {
+    end_state = Eigen::Map<const VecX>(y, model.stateSize());
+    return true;
+  };
+  sim.method = IntegratorMethod::kExplicit;
+  const SimulationResult reference = simulate(model, sim, initialState(model), keep_end);
+  ASSERT_TRUE(reference.ok) << reference.error;
+  const VecX expected = end_state;
+  const SimulationResult explicit_alone = simulate(model, sim, initialState(model), {}, glitch);
+  EXPECT_FALSE(explicit_alone.ok);
+  EXPECT_EQ(glitches, 1);
+  glitches = 0;
+  sim.method = IntegratorMethod::kAuto;
+  const SimulationResult r = simulate(model, sim, initialState(model), keep_end, glitch);
+  ASSERT_TRUE(r.ok) << r.error << " / implicit from " << r.implicit_from;
+  EXPECT_EQ(glitches, 1);
+  std::printf("auto: implicit from t = %.6g s, for %s\n", r.implicit_from,
+              r.implicit_reason.c_str());
+  EXPECT_GT(r.implicit_from, 29.0);
+  EXPECT_LE(r.implicit_from, 30.0);
+  EXPECT_EQ(r.implicit_reason.rfind("the explicit method failed: integrator failed at t = ", 0),
+            0u);
+  EXPECT_NE(r.implicit_reason.find("not finite from the terms of link 'subsatellite'"),
+            std::string::npos);
+  // The same end state as the run without the glitch, to the tolerance's order (rad, m).
+  EXPECT_LT((end_state - expected).lpNorm<Eigen::Infinity>(), 1e-6);
+}
+
 }  // namespace
 }  // namespace tethys

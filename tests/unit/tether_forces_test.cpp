@@ -236,5 +236,34 @@ simulation: {duration_s: 20, output_interval_s: 0.5}
   EXPECT_LT(push[1], 0.05 * push[0]);
 }
 
+// The slack share of the length against its closed form. With two longitudinal modes (U_1 = xi,
+// U_2 = P_3 = (5 xi^3 - 3 xi) / 2) and no transverse deflection, eps = (d_1 + d_2 (15 xi^2 - 3)
+// / 2) / l, not positive for xi <= xi_0 = sqrt((3 - 2 d_1 / d_2) / 15) when d_2 > 0. Between
+// the 65 probes the strain is taken as linear: the error is that of the one interval holding
+// xi_0, below its curvature's (15 d_2 / l) (1/64)^2 / 8 over the slope, about 1e-4 here.
+TEST(TetherForces, SlackFractionIsTheShareOfTheLengthWithoutStrain) {
+  SystemSpec spec = testing::stss3(2000.0, 2, FirstLinkMode::kPinned);
+  spec.links[1].tether.n_in_plane = spec.links[1].tether.n_out_of_plane = 0;
+  spec.links[1].tether.tension_only = true;
+  const Model model = compile(spec);
+  Workspace ws(model);
+  const int ux = model.links[1].layout.modal.start;
+  for (const double d1 : {-0.04, 0.0, 0.02}) {
+    VecX y = initialState(model);
+    const double d2 = 0.03;  // [m]
+    y[ux] = d1;
+    y[ux + 1] = d2;
+    const TetherOutputs o = outputsAt(model, 0.0, y, ws);
+    const double xi0 = std::sqrt((3.0 - 2.0 * d1 / d2) / 15.0);
+    EXPECT_NEAR(o.slack_fraction, xi0, 2e-4) << d1;
+    EXPECT_NEAR(o.min_strain, (d1 - 1.5 * d2) / 2000.0, 1e-18);  // at xi = 0
+  }
+  VecX y = initialState(model);
+  y[ux] = 0.01;  // uniform strain: taut everywhere, then slack everywhere
+  EXPECT_EQ(outputsAt(model, 0.0, y, ws).slack_fraction, 0.0);
+  y[ux] = -0.01;
+  EXPECT_EQ(outputsAt(model, 0.0, y, ws).slack_fraction, 1.0);
+}
+
 }  // namespace
 }  // namespace tethys
