@@ -35,6 +35,46 @@ const char* methodName(IntegratorMethod m) {
   return "";
 }
 
+// The largest |rate| of a profile over [0, t_end] [unit/s]: on a grid of 2000 intervals and on
+// both sides of each breakpoint (a ramp's rate is largest at its ends or on its way).
+double largestRate(const Profile& p, double t_end) {
+  double largest = 0.0;
+  auto at = [&](double t, ProfileSide side) {
+    largest = std::max(largest, std::abs(p(t, side).rate));
+  };
+  for (int i = 0; i <= 2000; ++i) at(t_end * i / 2000.0, ProfileSide::kAfter);
+  for (double b : p.breakpoints())
+    if (b >= 0.0 && b <= t_end) at(b, ProfileSide::kBefore), at(b, ProfileSide::kAfter);
+  return largest;
+}
+
+// The pay-out speed a tether's length is set to reach [m/s]: a prescribed profile's largest
+// rate; a controlled reel's initial rate, or its tension law's commanded rate if larger.
+double payOutSpeed(const TetherSpec& t, double t_end) {
+  if (t.reel.mode == ReelMode::kPrescribed) return largestRate(t.length, t_end);
+  double v = std::abs(t.reel.initial_rate);
+  if (t.reel.law.kind == ReelLawKind::kLinearTension)
+    v = std::max(v, largestRate(t.reel.law.linear_tension.commanded_length, t_end));
+  return v;
+}
+
+// A tension-only tether so light for its pay-out that its slack flag depends on the modes
+// (docs/validation.md, "Slack of a light tether"): a longitudinal wave of particle speed
+// v_s = T / sqrt(EA rho) takes its static tension T to zero (the tether's impedance), and its
+// pay-out changes by more than that. Prints the warning; returns whether there was one.
+bool warnOfLightTether(const TetherSpec& t, const TetherEquilibrium& eq, double t_end) {
+  const double v_unload = eq.tension_base / std::sqrt(t.ea * t.density);
+  const double v_payout = payOutSpeed(t, t_end);
+  if (!(v_payout > v_unload)) return false;
+  std::printf(
+      "warning: tether %s: its static tension at t = 0, %.3g N, is unloaded by a longitudinal "
+      "wave of particle speed T / sqrt(EA rho) = %.3g m/s, less than its pay-out speed (%.3g "
+      "m/s): expect slack episodes, whose extent (slack_fraction) depends on the number of "
+      "longitudinal modes (docs/validation.md, \"Slack of a light tether\")\n",
+      eq.name.c_str(), eq.tension_base, v_unload, v_payout);
+  return true;
+}
+
 }  // namespace
 
 int checkCommand(const std::string& scenario_path, const std::vector<std::string>& sets) {
@@ -80,6 +120,10 @@ int checkCommand(const std::string& scenario_path, const std::vector<std::string
     std::printf(
         "tether %s: l = %.1f m, static equilibrium stretch %.6g m (tension %.4g N at the root)\n",
         t.name.c_str(), t.length, t.stretch_tip, t.tension_base);
+  for (const TetherEquilibrium& t : est.tethers)
+    for (const LinkSpec& l : sc.spec.system.links)
+      if (l.name == t.name && l.tether.tension_only && l.tether.n_longitudinal > 0)
+        warnOfLightTether(l.tether, t, sc.spec.simulation.duration);
   std::printf("natural time scales (estimates):\n");
   for (const TimeScale& s : est.scales) std::printf("  %12.3f s  %s\n", s.period, s.what.c_str());
   std::printf("fastest %.3f s (%s), slowest %.1f s (%s)\n", est.scales.front().period,

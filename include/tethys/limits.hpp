@@ -34,6 +34,11 @@ inline constexpr double kMaxMu = 1e21;             // [m^3/s^2] (the Sun: 1.3e20
 inline constexpr double kMaxSemiMajorAxis = 1e12;  // [m]
 inline constexpr double kMaxDuration = 1e10;       // [s] (317 years)
 inline constexpr double kMinTolerance = 1e-15;     // rtol, atol: below rounding is meaningless
+// A tether's validity (docs/theory.md 6): its length at every time, and the strain of its initial
+// state (as given, or as its spin's pull estimates it). Eq. (18) is a linear elastic law in a
+// small strain; tether materials (aramid, UHMWPE, steel) break below 5 %.
+inline constexpr double kMinTetherLength = 1e-2;  // [m]
+inline constexpr double kMaxInitialStrain = 0.1;  // [-]
 // A controlled reel (theory.md 5.1): bounds of what is meaningful, far beyond any deployer.
 inline constexpr double kMaxReelRate = 1e3;   // [m/s]
 inline constexpr double kMaxReelAccel = 1e2;  // [m/s^2]

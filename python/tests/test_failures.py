@@ -205,7 +205,7 @@ def test_dense_analyses_past_their_limit_are_refused_up_front(tmp_path, tethys_c
     sys.path.insert(0, str(SOURCE_DIR / "tests" / "support"))
     from chain_scenario import chain_yaml
     path = tmp_path / "chain401.yaml"
-    path.write_text(chain_yaml(401, 100.0, 10.0))
+    path.write_text(chain_yaml(401, 100.0, 10.0, ea_n=2e6))  # (taut, strained 0.6 %)
     start = time.monotonic()
     for args, says in ((["modes", str(path)], "the linearization of this system is a dense"),
                        (["equilibria", str(path), "--starts", "1"], "the equilibrium of this"),

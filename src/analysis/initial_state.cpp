@@ -4,12 +4,16 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 
 #include "analysis/initial_state.hpp"
 #include "chain/passes.hpp"
+#include "compile/compile.hpp"
+#include "mechanics/links.hpp"
 #include "tethys/dynamics.hpp"
 #include "tethys/errors.hpp"
 #include "tethys/invariants.hpp"
+#include "tethys/limits.hpp"
 #include "tethys/model.hpp"
 #include "tethys/modes.hpp"
 #include "tethys/orbit.hpp"
@@ -144,6 +148,60 @@ void detail::placeFirstLink(const Model& model, VecX& y) {
   Vec3::Map(L.root_velocity.of(y.data())) = -(inv.v_cm - o.v);
 }
 
+namespace {
+
+std::string initialKey(const LinkModel& lm, const char* what) {
+  return "links." + lm.name + ".initial" + (what[0] ? std::string(".") + what : "");
+}
+
+// The initial state within the model's validity (docs/theory.md 6, limits::kMaxInitialStrain):
+// each tether's strain on the probe points as given, and the pull of its rotation relative to
+// the orbital frame, omega^2 l (m_r + rho l / 2) / EA (T 69) with m_r the reduced mass of the chain
+// on its two sides (the whole chain below it when the first link is pinned). SpecError otherwise.
+void requireValidInitialState(const Model& model, const double* y) {
+  const int n = model.numLinks();
+  std::vector<double> mass_before(n + 1, 0.0);
+  for (int k = 0; k < n; ++k) mass_before[k + 1] = mass_before[k] + model.links[k].initialMass();
+  for (int k = 0; k < n; ++k) {
+    const LinkModel& lm = model.links[k];
+    if (!lm.isTether() || lm.tether.modal().nx == 0) continue;
+    const TetherModel& tm = lm.tether;
+    const ModalIntegrals& mi = tm.modal();
+    const double l = tetherLength(lm, 0.0, y).value;
+    for (int i = 0; i < mi.numProbes(); ++i) {
+      const double eps = detail::probeStrain(mi, lm.layout.modal.of(y), l, i);
+      if (std::abs(eps) > limits::kMaxInitialStrain) {
+        std::ostringstream msg;
+        msg << "the initial strain of tether '" << lm.name << "' is " << eps
+            << " at x/l = " << ModalIntegrals::probeXi(i)
+            << "; eq. (18) is a law for small strains: at most 0.1 in size";
+        throw SpecError(initialKey(lm, lm.initial.longitudinal.empty() ? "" : "longitudinal_m"),
+                        msg.str());
+      }
+    }
+    const double below = mass_before[n] - mass_before[k + 1];
+    const double above = mass_before[k];
+    const double m_r = model.pinned() ? below : above * below / (above + below);
+    const double omega_sq =
+        lm.initial.pitch_rate * lm.initial.pitch_rate + lm.initial.roll_rate * lm.initial.roll_rate;
+    const double spin_strain = omega_sq * l * (m_r + 0.5 * tm.density * l) / tm.ea;
+    if (spin_strain > limits::kMaxInitialStrain) {
+      std::ostringstream msg;
+      msg << "tether '" << lm.name << "' turning at " << std::sqrt(omega_sq) * 180.0 / kPi
+          << " deg/s would pull itself to a strain of about " << spin_strain
+          << " (omega^2 l (m_r + rho l / 2) / EA); eq. (18) is a law for small strains: at most "
+             "0.1";
+      throw SpecError(
+          initialKey(lm, std::abs(lm.initial.pitch_rate) >= std::abs(lm.initial.roll_rate)
+                             ? "pitch_rate_deg_s"
+                             : "roll_rate_deg_s"),
+          msg.str());
+    }
+  }
+}
+
+}  // namespace
+
 VecX initialState(const Model& model) {
   VecX y = VecX::Zero(model.stateSize());
   detail::writeInitialReference(model, y.data());
@@ -168,6 +226,7 @@ VecX initialState(const Model& model) {
   detail::placeFirstLink(model, y);
   if (!eq_index.empty()) detail::solveLongitudinalEquilibrium(model, eq_index, y);
   solveRelativeEquilibrium(model, y);
+  requireValidInitialState(model, y.data());
   return y;
 }
 

@@ -188,7 +188,7 @@ void validateReel(const LinkSpec& l) {
       throw SpecError(linkKey(l, "tether.reel.initial_rate_m_s"),
                       "the initial rate must be at most 1e3 m/s in size");
   }
-  requireRange(r.min_length, 0.0, l0, linkKey(l, "tether.reel.min_length_m"),
+  requireRange(r.min_length, limits::kMinTetherLength, l0, linkKey(l, "tether.reel.min_length_m"),
                "the shortest length (at most l(0))");
   if (!(r.max_length >= l0 && r.max_length <= limits::kMaxLengthScale))
     throw SpecError(linkKey(l, "tether.reel.max_length_m"),
@@ -217,8 +217,10 @@ void validateTether(const LinkSpec& l) {
                     "transverse modes need at least one longitudinal mode: a tether's transverse "
                     "stiffness comes from its tension, which without longitudinal modes is a "
                     "constraint force that the assumed modes do not carry (docs/theory.md 3.2)");
-  if (!(t.length.minValue() > 0.0))
-    throw SpecError(linkKey(l, "tether.length"), "length must stay positive");
+  if (!(t.length.minValue() >= limits::kMinTetherLength))
+    throw SpecError(linkKey(l, "tether.length"),
+                    "length must stay at least 0.01 m (shorter, a tether is no longer a tether: "
+                    "join the bodies directly)");
   if (!(t.length.maxValue() <= limits::kMaxLengthScale))
     throw SpecError(linkKey(l, "tether.length"), "length must stay at most 1e8 m");
   validateReel(l);

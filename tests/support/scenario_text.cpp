@@ -37,7 +37,8 @@ std::string editGoodScenario(const std::string& from, const std::string& to) {
 
 std::string errorOf(const std::string& text, const std::vector<std::string>& sets) {
   try {
-    initialState(compileScenario(parseScenario(text, "case.yaml", sets)));
+    const LoadedScenario sc = parseScenario(text, "case.yaml", sets);
+    scenarioInitialState(sc, compileScenario(sc));
   } catch (const ScenarioError& e) {
     return e.what();
   }

@@ -141,6 +141,27 @@ TEST(Cli, CheckPrintsTheModel) {
   EXPECT_NE(reel.out.find(", auto (explicit"), std::string::npos) << reel.out;
 }
 
+// `tethys check` warns of a tension-only tether whose static tension a wave slower than its
+// pay-out unloads (the light deployment of docs/validation.md: 0.69 mN, 0.34 mm/s against 0.3
+// m/s), and not of the shipped tension-only scenarios (BICEPS: 8.4 N from 10 m; OEDIPUS: a
+// constant length).
+TEST(Cli, CheckWarnsOfALightTetherWhoseSlackDependsOnTheModes) {
+  const fs::path light =
+      fs::path(TETHYS_SOURCE_DIR) / "scripts" / "cases" / "light-tether-deployment.yaml";
+  const Invocation r = sh("check " + light.string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("warning: tether tether: its static tension at t = 0, 0.00069 N, is "
+                       "unloaded by a longitudinal wave of particle speed T / sqrt(EA rho) = "
+                       "0.000341 m/s, less than its pay-out speed (0.3 m/s)"),
+            std::string::npos)
+      << r.out;
+  for (const char* quiet : {"biceps-cartwheel-deployment.yaml", "oedipus-spin.yaml"}) {
+    const Invocation q = sh("check " + (kScenarios / quiet).string());
+    EXPECT_EQ(q.code, 0) << q.out;
+    EXPECT_EQ(q.out.find("warning"), std::string::npos) << q.out;
+  }
+}
+
 // `tethys modes`: the table, modes.json, and the tether's pitch libration where the pendulum
 // puts it (sqrt(3) n less the l / r0 correction and the couplings of Fig. 5's offset station;
 // the closed forms are checked in modes_test).

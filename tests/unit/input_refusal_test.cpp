@@ -147,6 +147,35 @@ const std::string kTensionReel =
 
 // A controlled reel's refusals (theory.md 5.1-5.3): a law without its gains, a limit that
 // contradicts another, a law of the other mode, a key of the other mode.
+// States outside the model's validity (limits::kMinTetherLength, kMaxInitialStrain), each with
+// its quantity and limit: a 1 um tether, an initial stretch of 1e4 m on 20 km (strain 0.5, at
+// xi = 0 where the one linear mode's strain is), and a tether turning at 1e5 deg/s (its pull,
+// omega^2 l (m_r + rho l / 2) / EA, is 5e8). At the edge, a turn of 1 deg/s (strain 0.05) is
+// accepted.
+TEST(InputRefusal, StatesOutsideTheModelAreRefused) {
+  const std::string tether = "      length: {profile: constant, length_m: 20000}\n";
+  const std::string initial = tether + "    initial: ";
+  expectRefused({
+      {"1 um tether",
+       edit("length_m: 20000}", "length_m: 1.0e-6}"),
+       {},
+       "length must stay at least 0.01 m",
+       "case.yaml:13:15"},
+      {"stretch of 1e4 m",
+       edit(tether, initial + "{longitudinal_m: [1.0e4]}\n"),
+       {},
+       "the initial strain of tether 'tether' is 0.5 at x/l = 0; eq. (18) is a law for small "
+       "strains: at most 0.1",
+       "case.yaml:14:31"},
+      {"1e5 deg/s",
+       edit(tether, initial + "{pitch_rate_deg_s: 1.0e5}\n"),
+       {},
+       "tether 'tether' turning at 100000 deg/s would pull itself to a strain of about 5.4",
+       "case.yaml:14:33"},
+  });
+  EXPECT_EQ(errorOf(edit(tether, initial + "{pitch_rate_deg_s: 1}\n")), "");
+}
+
 TEST(InputRefusal, ReelsAreRefusedWithTheirLocation) {
   const std::vector<Case> cases = {
       {"law without its gain",
