@@ -102,6 +102,12 @@ for tol in 1e-7 1e-11; do
     --set simulation.integrator.atol=$tol \
     --set "links.tether.initial={pitch_deg: 2, roll_deg: 1, longitudinal_m: equilibrium, in_plane_m: [1], out_of_plane_m: [1]}"
 done
+# Slack of a light tether: the brake-deployed CubeSat line with 1, 2, 3 and 5 modes per direction.
+for m in 1 2 3 5; do
+  run "light-tether-modes-$m" scripts/cases/light-tether-deployment.yaml \
+    --set "links.tether.tether.modes={longitudinal: $m, in_plane: $m, out_of_plane: $m}"
+done
+build/tethys check scripts/cases/light-tether-deployment.yaml | grep "^warning" > "$W/light-tether-check.txt"
 # BICEPS (slack episodes) against the tolerance: angular momentum drift and the slack count.
 for tol in 1e-10 1e-11 1e-12; do
   run "biceps-rtol-$tol" scenarios/biceps-cartwheel-deployment.yaml --set simulation.integrator.rtol=$tol \

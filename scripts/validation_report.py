@@ -198,6 +198,62 @@ def fig6_frequencies(runs, figdir, w):
     w("![stss-3body-deployment frequencies](validation/stss-3body-deployment-frequencies.png)\n")
 
 
+def light_tether(runs, w):
+    """Slack of a light tether: the slack flag and share against the number of modes."""
+    cases = [1, 2, 3, 5]
+    data = {m: load(os.path.join(runs, f"light-tether-modes-{m}")) for m in cases}
+    w("## Slack of a light tether (`scripts/cases/light-tether-deployment.yaml`)\n")
+    w("A 4 kg CubeSat pays out a 0.19 g/m line (EA 21.5 kN) from 20 m with a 1 kg tip, held by a")
+    w("brake under the linear tension law of millinewtons, for three orbits, tension-only, with 1, 2,")
+    w("3 and 5 modes per direction. `tethys check` says of it:\n")
+    with open(os.path.join(runs, "light-tether-check.txt")) as f:
+        w("    " + f.read().strip() + "\n")
+    w("| modes | rows flagged slack | mean slack share of the length | lowest strain | lowest end tensions [N] | tether pitch [deg] | final length [m] | steps | wall [s] |")
+    w("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for m in cases:
+        c, s = data[m]
+        w(f"| {m} | {np.mean(c['tether.slack']):.1%} | {np.mean(c['tether.slack_fraction']):.1%} | "
+          f"{np.min(c['tether.min_strain']):.3g} | {np.min(c['tether.tension_base_n']):.3g}, "
+          f"{np.min(c['tether.tension_tip_n']):.3g} | {np.min(c['tether.pitch_deg']):.4g} to "
+          f"{np.max(c['tether.pitch_deg']):.4g} | {c['tether.length_m'][-1]:.5g} | {s['steps']} | "
+          f"{s['wall_time_s']:.0f} |")
+    w("")
+    ref = data[cases[-1]][0]
+
+    def dev(m, col):
+        c = data[m][0]
+        k = min(len(c[col]), len(ref[col]))
+        return np.abs(c[col][:k] - ref[col][:k]).max()
+
+    strain0 = np.median(data[1][0]["tether.tension_base_n"]) / 21500.0
+    flags = [np.mean(data[m][0]["tether.slack"]) for m in cases]
+    shares = [np.mean(data[m][0]["tether.slack_fraction"]) for m in cases]
+    w("What the table says:")
+    w(f"- The motion does not depend on the modes: the tether's pitch is within "
+      f"{max(dev(m, 'tether.pitch_deg') for m in cases[:-1]):.2g} deg and its length within "
+      f"{max(dev(m, 'tether.length_m') for m in cases[:-1]):.2g} m of the 5-mode run at every output.")
+    ends = {m: min(np.min(data[m][0]["tether.tension_base_n"]), np.min(data[m][0]["tether.tension_tip_n"]))
+            for m in cases}
+    pulling = [m for m in cases if ends[m] > 0.0]
+    w(f"- The tension is of the order of its median at the root, {strain0 * 21500.0:.2g} N: a static "
+      f"strain of {strain0:.2g}, while the strain the modes carry in vibration reaches "
+      f"{min(np.min(data[m][0]['tether.min_strain']) for m in cases):.2g}. The flag `slack` (somewhere "
+      f"not positive) is set in {min(flags):.0%} to {max(flags):.0%} of the rows at every mode count"
+      + (f", while both end tensions stay above {min(ends[m] for m in pulling):.2g} N with "
+         f"{', '.join(str(m) for m in pulling)} modes per direction" if pulling else "")
+      + ": the line is slack along part of its length while its ends pull, the pattern of a "
+      "longitudinal wave running along it.")
+    w(f"- The share of the length that is slack is not converged: {shares[0]:.0%} with one mode, "
+      + ", ".join(f"{sh:.0%} with {m}" for m, sh in zip(cases[1:], shares[1:])) + ". With few "
+      "modes the strain is a low-degree field along the tether (one longitudinal mode makes the "
+      "axial strain uniform; only the transverse slopes' share varies along it), so the share "
+      "follows the modes' shapes more than the wave's.")
+    w("- So for a line this light the flag says that slack episodes happen (they do at every mode "
+      "count, and `tethys check` predicts them); how much of the line is slack, and the snap loads "
+      "when it tightens, need more modes than the motion does, or a model that resolves the wave "
+      "(a lumped-mass line). That comparison is not yet in this report.\n")
+
+
 def main():
     runs, docs = sys.argv[1], sys.argv[2]
     figdir = os.path.join(docs, "validation")
@@ -589,6 +645,7 @@ def main():
     w(f"- The default tolerance (rtol 1e-9) is ample: rtol 1e-7 stays within "
       f"{mdiff('fig5-rtol-1e-7', 'station.pitch_deg', 'fig5-rtol-1e-11'):.2g} deg of rtol 1e-11.\n")
 
+    light_tether(runs, w)
     w("## Independent cross-check\n")
     w("`tests/physics/cross_check_test.cpp`: the station case with a rigid tether (2 km, point-like end")
     w("bodies) against a lumped point-mass chain written for the test only: Cartesian coordinates, the")
@@ -611,6 +668,7 @@ def main():
     w("")
     w("## Not yet in this report\n")
     w("- A side-by-side overlay with the paper's curves (the OCR text has no figure data).")
+    w("- The light tether's slack against a lumped-mass line (above).")
     with open(os.path.join(docs, "validation.md"), "w") as f:
         f.write("\n".join(out) + "\n")
 
