@@ -94,9 +94,17 @@ int rodRhs(double t, N_Vector yv, N_Vector ydv, void* user) {
   return 0;
 }
 
-// The rod's direction at `times` from u(0), udot(0).
-std::vector<Vec3> rodDirections(const KeplerOrbit& orbit, const Vec3& u0, const Vec3& udot0,
-                                const std::vector<double>& times) {
+// The rod's direction at `times` from u(0), udot(0): those of the model's tether (link 1) in its
+// initial state.
+std::vector<Vec3> rodDirections(const Model& model, const std::vector<double>& times) {
+  const VecX y0 = initialState(model);
+  Workspace ws(model);
+  computePositions(model, ws, 0.0, y0.data());
+  computeVelocities(model, ws, y0.data());
+  const LinkView v0 = ws.link(1);
+  const Vec3 u0 = v0.attitude.col(0);
+  const Vec3 udot0 = v0.attitude * v0.angular_velocity_B.cross(Vec3::UnitX());
+  const KeplerOrbit& orbit = model.orbit;
   SUNContext ctx;
   EXPECT_EQ(SUNContext_Create(nullptr, &ctx), 0);
   N_Vector y = N_VNew_Serial(6, ctx);
@@ -133,11 +141,6 @@ struct Comparison {
 Comparison compareWithRod(const Model& model, double duration) {
   const VecX y0 = initialState(model);
   Workspace ws(model);
-  computePositions(model, ws, 0.0, y0.data());
-  computeVelocities(model, ws, y0.data());
-  const LinkView v0 = ws.link(1);
-  const Vec3 u0 = v0.attitude.col(0);
-  const Vec3 udot0 = v0.attitude * v0.angular_velocity_B.cross(Vec3::UnitX());
   SimulationSpec sim;
   sim.duration = duration;
   sim.output_interval = 20.0;
@@ -155,7 +158,7 @@ Comparison compareWithRod(const Model& model, double duration) {
   Comparison c;
   c.run = simulate(model, sim, y0, cb);
   EXPECT_TRUE(c.run.ok) << c.run.error;
-  const std::vector<Vec3> rod = rodDirections(model.orbit, u0, udot0, times);
+  const std::vector<Vec3> rod = rodDirections(model, times);
   for (size_t i = 0; i < times.size(); ++i) {
     c.worst = std::max(c.worst, (directions[i] - rod[i]).norm());
     c.max_normal = std::max(c.max_normal, std::abs(rod[i].z()));
@@ -210,14 +213,9 @@ struct AngleErrors {
 AngleErrors anglesAgainstRod(const Model& model, double duration, double output_interval) {
   const VecX y0 = initialState(model);
   Workspace ws(model);
-  computePositions(model, ws, 0.0, y0.data());
-  computeVelocities(model, ws, y0.data());
-  const LinkView v0 = ws.link(1);
-  const Vec3 u0 = v0.attitude.col(0);
-  const Vec3 udot0 = v0.attitude * v0.angular_velocity_B.cross(Vec3::UnitX());
   std::vector<double> fine;
   for (double t = 0.0; t <= duration + 0.5; t += 1.0) fine.push_back(t);
-  const std::vector<Vec3> rod = rodDirections(model.orbit, u0, udot0, fine);
+  const std::vector<Vec3> rod = rodDirections(model, fine);
   std::vector<double> rod_pitch(fine.size());
   for (size_t i = 0; i < fine.size(); ++i) {
     const OrbitState o = model.orbit.at(fine[i]);
