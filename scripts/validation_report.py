@@ -229,7 +229,7 @@ def light_tether(runs, w):
     flags = [np.mean(data[m][0]["tether.slack"]) for m in cases]
     shares = [np.mean(data[m][0]["tether.slack_fraction"]) for m in cases]
     w("What the table says:")
-    w(f"- The motion does not depend on the modes: the tether's pitch is within "
+    w(f"- The motion barely depends on the modes: the tether's pitch is within "
       f"{max(dev(m, 'tether.pitch_deg') for m in cases[:-1]):.2g} deg and its length within "
       f"{max(dev(m, 'tether.length_m') for m in cases[:-1]):.2g} m of the 5-mode run at every output.")
     ends = {m: min(np.min(data[m][0]["tether.tension_base_n"]), np.min(data[m][0]["tether.tension_tip_n"]))
