@@ -49,4 +49,16 @@ std::string stateEntryName(const Model& model, int i) {
   return "state entry " + std::to_string(i);
 }
 
+int stateEntryLink(const Model& model, int i) {
+  const auto in = [i](const StateSlice& s) { return i >= s.start && i < s.end(); };
+  for (int k = 0; k < model.numLinks(); ++k) {
+    const LinkLayout& L = model.links[k].layout;
+    for (const StateSlice& s :
+         {L.root_position, L.root_velocity, L.attitude, L.angular_rate, L.modal, L.modal_rate,
+          L.reel_length, L.reel_rate, L.offset, L.offset_rate, L.chart})
+      if (in(s)) return k;
+  }
+  return -1;
+}
+
 }  // namespace tethys::detail

@@ -13,9 +13,11 @@
 #include "chain/passes.hpp"
 #include "chain/rate_jumps.hpp"
 #include "chain/stop_checks.hpp"
+#include "compile/compile.hpp"
 #include "compile/state_names.hpp"
 #include "integrate/steppers.hpp"
 #include "integrate/stiffness.hpp"
+#include "mechanics/links.hpp"
 #include "mechanics/tether_chart.hpp"
 #include "outputs/place.hpp"
 #include "tethys/invariants.hpp"
@@ -132,6 +134,14 @@ class Run {
       return false;
     }
     if (reentered()) return false;
+    if (++steps_taken_ >= sim_.max_steps && t_ < sim_.duration) {  // (one step per evolve)
+      std::ostringstream s;
+      s << "stopped at t = " << t_ << " s after " << steps_taken_
+        << " steps, its limit (simulation.integrator.max_steps): the step is " << stepDiagnosis();
+      result_.error = s.str();
+      outputsUpTo(false);
+      return false;
+    }
     const std::string problem = detail::stateProblem(model_, t_, N_VGetArrayPointer(y_));
     // (A run that ends on a breakpoint ends after its jump, as its last output says.)
     const bool last_stop = next_stop_ + 1 == stops_.size();
@@ -174,12 +184,37 @@ class Run {
     if (flag == ARK_TOO_MUCH_ACC)
       return ": the tolerances ask for more than double precision can give "
              "(simulation.integrator.rtol and atol)";
+    return ": the step fell to " + stepDiagnosis();
+  }
+
+  // "h s, held by the error in <entry>[; tether 'X' is slack there, ...][; a stiff system ...]":
+  // the step the integrator is at and what holds it, from its last attempt's error estimate.
+  std::string stepDiagnosis() {
+    std::ostringstream s;
     const int entry = stepper_->largestErrorEntry();
-    s << ": the step fell to " << stepper_->currentStep() << " s";
-    if (entry >= 0) s << ", held by the error in " << detail::stateEntryName(model_, entry);
+    s << stepper_->currentStep() << " s";
+    if (entry >= 0) {
+      s << ", held by the error in " << detail::stateEntryName(model_, entry);
+      s << slackNote(detail::stateEntryLink(model_, entry));
+    }
     if (sim_.method != IntegratorMethod::kImplicit && result_.implicit_from < 0.0)
       s << "; a stiff system (a taut, light or short tether's vibration) runs with "
            "simulation.integrator.method: implicit";
+    return s.str();
+  }
+
+  // "; tether 'X' is slack, over N % of its L m" when link k is a tether with strain that is not
+  // positive somewhere at the present state (a slack boundary holds explicit steps); else "".
+  std::string slackNote(int k) const {
+    if (k < 0 || !model_.links[k].isTether() || model_.links[k].tether.modal().nx == 0) return {};
+    const LinkModel& lm = model_.links[k];
+    const double* y = N_VGetArrayPointer(y_);
+    const double l = tetherLength(lm, t_, y).value;
+    const double share = detail::slackFraction(lm.tether.modal(), lm.layout.modal.of(y), l);
+    if (!(share > 0.0)) return {};
+    std::ostringstream s;
+    s << "; tether '" << lm.name << "' is slack there, over " << 100.0 * share << " % of its " << l
+      << " m";
     return s.str();
   }
 
@@ -353,6 +388,7 @@ class Run {
   double next_rebase_check_ = 0.0;   // [s]
   double next_reentry_check_ = 0.0;  // [s]
   double t_ = 0.0;
+  long steps_taken_ = 0;            // accepted steps, against sim_.max_steps
   std::vector<double> step_start_;  // `auto` while explicit: the state at t_step_start_
   double t_step_start_ = 0.0;       // [s]
   bool keep_going_ = true;

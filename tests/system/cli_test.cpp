@@ -162,6 +162,25 @@ TEST(Cli, CheckWarnsOfALightTetherWhoseSlackDependsOnTheModes) {
   }
 }
 
+// integrator.max_steps ends a run (exit 3, results kept) with what held its steps: OEDIPUS with
+// its tether started 0.5 m short (strain -5e-4, slack) stops after 50 steps with the step, the
+// coordinate whose error sets it and the slack share of the tether there.
+TEST(Cli, StepLimitEndsTheRunWithWhatHeldTheSteps) {
+  const fs::path d = freshDir("max-steps");
+  const Invocation r = run({"run", (kScenarios / "oedipus-spin.yaml").string(), "-o", d.string(),
+                            "--quiet", "--set", "simulation.integrator.max_steps=50", "--set",
+                            "links.tether.initial.longitudinal_m=[-0.5]"});
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(
+      r.out.find(" after 50 steps, its limit (simulation.integrator.max_steps): the step is "),
+      std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("held by the error in tether."), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("; tether 'tether' is slack there, over "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" % of its 1000 m"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(d / "timeseries.csv")) << r.out;
+}
+
 // `tethys modes`: the table, modes.json, and the tether's pitch libration where the pendulum
 // puts it (sqrt(3) n less the l / r0 correction and the couplings of Fig. 5's offset station;
 // the closed forms are checked in modes_test).
