@@ -63,6 +63,7 @@ set(TETHYS_LIBRARY_SOURCES
   src/outputs/output_table.cpp
   src/outputs/invariants.cpp
   src/outputs/geometry.cpp
+  src/integrate/events.cpp
   src/integrate/simulate.cpp
   src/integrate/rebase_reference.cpp
   src/integrate/stiffness.cpp
@@ -77,6 +78,7 @@ set(TETHYS_LIBRARY_SOURCES
   src/analysis/equilibrium_recombination.cpp
   src/scenario/scenario_yaml.cpp
   src/scenario/yaml_reader.cpp
+  src/scenario/scenario_events.cpp
   src/scenario/scenario_sections.cpp
   src/scenario/scenario_environment.cpp
   src/scenario/overrides.cpp

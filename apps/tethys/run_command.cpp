@@ -128,6 +128,10 @@ int runCommand(const std::string& scenario_path, std::string out_dir,
                 << " s (results up to then are kept in " << out_dir << ")\n";
       return 128 + signo;
     }
+    if (!quiet)
+      for (const FiredEvent& f : r.events)
+        std::printf("event %s at t = %.9g s%s\n", f.name.c_str(), f.time,
+                    f.stopped ? ": the run stops there" : "");
     if (r.reentered && !quiet) {
       std::printf("reentered: the centre of mass fell below %.1f km at t = %.1f s (day %.3f)",
                   sim.reentry_altitude / 1e3, r.reentry_time, r.reentry_time / 86400.0);

@@ -36,6 +36,10 @@ struct SimulationResult {
   bool reentered = false;
   double reentry_time = 0.0;
   double reentry_latitude = 0.0, reentry_longitude = 0.0, reentry_altitude = 0.0;
+  /// The events that fired, in order (theory.md 7.1), and the one whose `stop` ended the run
+  /// (empty: none; ok stays true, the run is complete).
+  std::vector<FiredEvent> events;
+  std::string stopped_by_event;
   double wall_time = 0.0;  // [s]
 };
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "tethys/environment.hpp"
+#include "tethys/events.hpp"
 #include "tethys/profile.hpp"
 #include "tethys/types.hpp"
 
@@ -213,6 +214,8 @@ struct SimulationSpec {
   /// [m] The run ends, as reentered, when the centre of mass's altitude falls below this (the
   /// crossing located on the dense output); 0: never.
   double reentry_altitude = 100e3;
+  /// What happens when (docs/scenario.md "Events"; theory.md 7.1), in the order given.
+  std::vector<EventSpec> events;
 };
 
 struct ScenarioSpec {

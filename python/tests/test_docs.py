@@ -23,7 +23,8 @@ FENCE = re.compile(r"^```(\w+)\n(.*?)^```", re.M | re.S)
 # Lines of sh blocks that are not examples to run here: the README's two commands for a new
 # machine (they install, build and test the whole tree: what CI runs).
 NOT_RUN = ("make ",)
-SCENARIO_KEYS = {"name", "description", "orbit", "environment", "links", "simulation", "initial"}
+SCENARIO_KEYS = {"name", "description", "orbit", "environment", "links", "simulation", "initial",
+                 "events"}
 TETHER_KEYS = {"ea_n", "density_kg_per_m", "damping", "tension_only", "modes", "length", "reel",
                "drag", "current"}
 

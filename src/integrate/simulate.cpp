@@ -15,11 +15,13 @@
 #include "chain/stop_checks.hpp"
 #include "compile/compile.hpp"
 #include "compile/state_names.hpp"
+#include "integrate/events.hpp"
 #include "integrate/steppers.hpp"
 #include "integrate/stiffness.hpp"
 #include "mechanics/links.hpp"
 #include "mechanics/tether_chart.hpp"
 #include "outputs/place.hpp"
+#include "tethys/errors.hpp"
 #include "tethys/invariants.hpp"
 
 namespace tethys {
@@ -53,6 +55,8 @@ class Run {
       stepper_ = std::make_unique<detail::ExplicitStepper>(ctx, y, &data_, sim);
     if (sim.method == IntegratorMethod::kAuto)
       monitor_ = std::make_unique<detail::StiffnessMonitor>(model);
+    if (!sim.events.empty())
+      events_ = std::make_unique<detail::EventMonitor>(model, sim.events, loads, control);
     for (double b : model.breakpoints()) {
       if (b > 0.0 && b < sim.duration) stops_.push_back(b);
       if (b == sim.duration) end_is_breakpoint_ = true;
@@ -78,6 +82,7 @@ class Run {
         keep_going_ = false;
       }
     }
+    if (keep_going_ && events_) take(events_->start(0.0, N_VGetArrayPointer(y_)));
     while (keep_going_ && t_ < sim_.duration && step()) {
     }
     // Final output at t_end if the interval does not divide the duration.
@@ -87,7 +92,8 @@ class Run {
       output(t_end, N_VGetArrayPointer(y_));
     stepper_->stats(result_);
     result_.t_end = t_;
-    result_.stopped_early = result_.error.empty() && !keep_going_ && !result_.reentered;
+    result_.stopped_early = result_.error.empty() && !keep_going_ && !result_.reentered &&
+                            result_.stopped_by_event.empty();
     result_.ok = result_.error.empty();
     return result_;
   }
@@ -133,7 +139,7 @@ class Run {
       result_.error = s.str();
       return false;
     }
-    if (reentered()) return false;
+    if (reentered() || !eventsInStep()) return false;
     if (++steps_taken_ >= sim_.max_steps && t_ < sim_.duration) {  // (one step per evolve)
       std::ostringstream s;
       s << "stopped at t = " << t_ << " s after " << steps_taken_
@@ -216,6 +222,46 @@ class Run {
     s << "; tether '" << lm.name << "' is slack there, over " << 100.0 * share << " % of its " << l
       << " m";
     return s.str();
+  }
+
+  // The events that fired in the step just taken (theory.md 7.1); false when one stopped the
+  // run (its outputs up to the firing and one at it written).
+  bool eventsInStep() {
+    if (!events_) return true;
+    const double t0 = t_ - stepper_->lastStep();
+    const detail::EventMonitor::Dense dense = [this](double t, const double*& y) {
+      if (stepper_->dky(t, yout_) < 0) return false;
+      y = N_VGetArrayPointer(yout_);
+      return true;
+    };
+    const std::vector<FiredEvent> fired = events_->step(t0, t_, N_VGetArrayPointer(y_), dense);
+    if (fired.empty() || !fired.back().stopped) return take(fired);
+    const double t_stop = fired.back().time;
+    if (!outputsUpTo(t_stop, true)) return take(fired);
+    if (t_stop < t_) {
+      if (stepper_->dky(t_stop, yout_) < 0) {
+        result_.error = "dense output failed at the event '" + fired.back().name +
+                        "', t = " + std::to_string(t_stop) + " s";
+        return take(fired);
+      }
+      if (keep_going_) output(t_stop, N_VGetArrayPointer(yout_));
+    } else if (keep_going_) {
+      output(t_stop, N_VGetArrayPointer(y_));
+    }
+    return take(fired);
+  }
+
+  // Records the events fired; a `stop` among them ends the run there. False if it did.
+  bool take(const std::vector<FiredEvent>& fired) {
+    for (const FiredEvent& f : fired) {
+      result_.events.push_back(f);
+      if (f.stopped) {
+        result_.stopped_by_event = f.name;
+        keep_going_ = false;
+        return false;
+      }
+    }
+    return true;
   }
 
   // Where the centre of mass is at (t, y) (outputs/place.hpp). Overwrites ws_.
@@ -381,6 +427,7 @@ class Run {
   SUNContext ctx_;
   std::unique_ptr<detail::Stepper> stepper_;
   std::unique_ptr<detail::StiffnessMonitor> monitor_;  // `auto` only
+  std::unique_ptr<detail::EventMonitor> events_;       // with events only
   std::vector<double> stops_;
   size_t next_stop_ = 0;
   bool end_is_breakpoint_ = false;  // a profile's breakpoint at t = duration
@@ -411,11 +458,15 @@ SimulationResult simulate(const Model& model, const SimulationSpec& sim, const V
     yout = N_VNew_Serial(n, ctx);
     if (!y || !yout) throw detail::SundialsError("N_VNew_Serial failed (out of memory)");
     std::copy(y0.data(), y0.data() + n, N_VGetArrayPointer(y));
+    detail::validateEvents(model, sim.events);
     Run run(model, sim, cb, loads, control, ctx, y, yout);
     result = run.run();
   } catch (const detail::SundialsError& e) {
     result.ok = false;
     result.error = std::string("integrator set-up failed: ") + e.what();
+  } catch (const SpecError& e) {  // (events the model cannot have: validateEvents)
+    result.ok = false;
+    result.error = std::string(e.what());
   }
   if (y) N_VDestroy(y);
   if (yout) N_VDestroy(yout);

@@ -39,6 +39,19 @@ std::string runSummaryJson(const Model& model, const SimulationResult& r, const 
   j["implicit_reason"] =
       r.implicit_from >= 0.0 ? nlohmann::json(r.implicit_reason) : nlohmann::json(nullptr);
   j["fastest_elastic_frequency_rad_s"] = r.fastest_elastic_frequency;
+  // The events that fired, in order (theory.md 7.1), and the one that stopped the run.
+  nlohmann::json events = nlohmann::json::array();
+  for (const FiredEvent& f : r.events) {
+    nlohmann::json e;
+    e["name"] = f.name;
+    e["time_s"] = f.time;
+    e["value"] = f.value;
+    e["stopped"] = f.stopped;
+    events.push_back(e);
+  }
+  j["events"] = events;
+  j["stopped_by_event"] =
+      r.stopped_by_event.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.stopped_by_event);
   j["reference_rebases"] = r.rebases;      // (theory.md 11.6)
   j["chart_switches"] = r.chart_switches;  // (theory.md 3.6)
   // Where the centre of mass crossed simulation.reentry_altitude_km (null: it did not).

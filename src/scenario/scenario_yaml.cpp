@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "integrate/events.hpp"
 #include "scenario/regular_file.hpp"
 #include "scenario/yaml_reader.hpp"
 #include "tethys/errors.hpp"
@@ -87,8 +88,9 @@ LoadedScenario parseScenario(const std::string& text, const std::string& source,
   LoadedScenario out;
   out.source = source;
   Reader r(source, out, set_values);
-  r.allowKeys(root, "",
-              {"name", "description", "orbit", "environment", "links", "simulation", "initial"});
+  r.allowKeys(
+      root, "",
+      {"name", "description", "orbit", "environment", "links", "simulation", "initial", "events"});
   ScenarioSpec& spec = out.spec;
   if (const YAML::Node name = r.optional(root, "", "name")) {
     spec.system.name = r.text(name, "name");
@@ -114,6 +116,8 @@ LoadedScenario parseScenario(const std::string& text, const std::string& source,
     for (LinkSpec& l : spec.system.links) l.initial.equilibrium = true;
   }
   spec.simulation = readSimulation(r, r.required(root, "", "simulation"), spec.system);
+  if (const YAML::Node events = r.optional(root, "", "events"))
+    spec.simulation.events = detail::readEvents(r, events);
   return out;
 }
 
@@ -164,7 +168,9 @@ auto located(const LoadedScenario& scenario, Fn fn) {
 Model compileScenario(const LoadedScenario& scenario) {
   return located(scenario, [&] {
     checkSimulationWork(scenario.spec.system, scenario.spec.simulation);
-    return compile(scenario.spec.system);
+    Model model = compile(scenario.spec.system);
+    detail::validateEvents(model, scenario.spec.simulation.events);
+    return model;
   });
 }
 

@@ -194,7 +194,8 @@ bool isSafeName(const std::string& s, bool allow_dot);
 OrbitSpec readOrbit(Reader& r, const YAML::Node& n);
 LinkSpec readLink(Reader& r, const YAML::Node& n, size_t index, std::set<std::string>& names);
 SimulationSpec readSimulation(Reader& r, const YAML::Node& n, const SystemSpec& system);
-EnvironmentSpec readEnvironment(Reader& r, const YAML::Node& n);  // scenario_environment.cpp
+std::vector<EventSpec> readEvents(Reader& r, const YAML::Node& n);  // scenario_events.cpp
+EnvironmentSpec readEnvironment(Reader& r, const YAML::Node& n);    // scenario_environment.cpp
 /// A tether's `current:` (theory.md 11.5): a number [A], or a law with its keys.
 TetherCurrentSpec readTetherCurrent(Reader& r, const YAML::Node& n, const std::string& path);
 

@@ -181,6 +181,25 @@ TEST(Cli, StepLimitEndsTheRunWithWhatHeldTheSteps) {
   EXPECT_TRUE(fs::exists(d / "timeseries.csv")) << r.out;
 }
 
+// Events from --set (docs/scenario.md "Events"): a time that records, and a stop 30 s after it;
+// the run completes (exit 0) at the stop, and summary.json lists both.
+TEST(Cli, EventsEndTheRunAndAreListed) {
+  const fs::path d = freshDir("events");
+  const Invocation r =
+      run({"run", (kScenarios / "oedipus-spin.yaml").string(), "-o", d.string(), "--quiet", "--set",
+           "events=[{name: mark, time_s: 12.5, actions: []}, {name: end, after: {event: mark, "
+           "delay_s: 30}, actions: [stop]}]"});
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json s = summary(d);
+  EXPECT_EQ(s["status"], "completed");
+  EXPECT_EQ(s["stopped_by_event"], "end");
+  ASSERT_EQ(s["events"].size(), 2u);
+  EXPECT_EQ(s["events"][0]["name"], "mark");
+  EXPECT_EQ(s["events"][0]["time_s"], 12.5);
+  EXPECT_EQ(s["events"][1]["time_s"], 42.5);
+  EXPECT_EQ(s["t_end_s"], 42.5);
+}
+
 // `tethys modes`: the table, modes.json, and the tether's pitch libration where the pendulum
 // puts it (sqrt(3) n less the l / r0 correction and the couplings of Fig. 5's offset station;
 // the closed forms are checked in modes_test).

@@ -176,6 +176,41 @@ TEST(InputRefusal, StatesOutsideTheModelAreRefused) {
   EXPECT_EQ(errorOf(edit(tether, initial + "{pitch_rate_deg_s: 1}\n")), "");
 }
 
+// Events (docs/scenario.md "Events"), each refused at its place.
+TEST(InputRefusal, EventsAreRefusedWithTheirLocation) {
+  auto with = [](const std::string& event) { return kGood + "events:\n  - " + event + "\n"; };
+  expectRefused({
+      {"a bad comparison",
+       with("{name: a, when: \"tether.length_m => 3\", actions: [stop]}"),
+       {},
+       "unknown comparison '=>'",
+       "case.yaml:21:"},
+      {"two triggers",
+       with("{name: a, time_s: 3, when: \"tether.length_m >= 3\", actions: []}"),
+       {},
+       "give one trigger: time_s, when or after",
+       "case.yaml:21:"},
+      {"no such column",
+       with("{name: a, when: \"tether.lenght_m >= 3\", actions: [stop]}"),
+       {},
+       "no column 'tether.lenght_m' in this run's time series",
+       "case.yaml:21:"},
+      {"an unknown action",
+       with("{name: a, time_s: 3, actions: [explode]}"),
+       {},
+       "expected stop, got 'explode'",
+       "case.yaml:21:"},
+      {"no such event",
+       with("{name: a, after: {event: b}, actions: [stop]}"),
+       {},
+       "no event named 'b'",
+       "case.yaml:21:"},
+  });
+  EXPECT_EQ(errorOf(with("{name: a, when: \"tether.length_m crosses 3 upward\", once: false, "
+                         "actions: []}")),
+            "");
+}
+
 TEST(InputRefusal, ReelsAreRefusedWithTheirLocation) {
   const std::vector<Case> cases = {
       {"law without its gain",

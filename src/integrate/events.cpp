@@ -1,0 +1,278 @@
+// Events (include/tethys/events.hpp, src/integrate/events.hpp; docs/theory.md 7.1).
+#include "integrate/events.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include "tethys/errors.hpp"
+
+namespace tethys {
+
+const char* actionName(EventAction a) {
+  switch (a) {
+    case EventAction::kStop:
+      return "stop";
+  }
+  return "";
+}
+
+EventCondition parseEventCondition(const std::string& text) {
+  // Tokens separated by spaces: QUANTITY OP NUMBER, or QUANTITY crosses NUMBER upward|downward.
+  std::vector<std::pair<std::string, size_t>> tokens;
+  for (size_t i = 0; i < text.size();) {
+    if (std::isspace(static_cast<unsigned char>(text[i]))) {
+      ++i;
+      continue;
+    }
+    const size_t begin = i;
+    while (i < text.size() && !std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+    tokens.emplace_back(text.substr(begin, i - begin), begin);
+  }
+  const auto fail = [&](const std::string& msg, size_t offset) {
+    throw EventConditionError{msg, offset};
+  };
+  const std::string form =
+      "expected 'QUANTITY OP NUMBER' (OP one of >=, >, <=, <) or 'QUANTITY crosses NUMBER "
+      "upward|downward'";
+  if (tokens.size() < 3) fail(form, text.size());
+  EventCondition c;
+  c.quantity = tokens[0].first;
+  const std::string& op = tokens[1].first;
+  const bool crosses = op == "crosses";
+  if (crosses ? tokens.size() != 4 : tokens.size() != 3)
+    fail(form, tokens[std::min<size_t>(tokens.size() - 1, 3)].second);
+  if (op == ">=")
+    c.crossing = Crossing::kAtLeast;
+  else if (op == ">")
+    c.crossing = Crossing::kAbove;
+  else if (op == "<=")
+    c.crossing = Crossing::kAtMost;
+  else if (op == "<")
+    c.crossing = Crossing::kBelow;
+  else if (!crosses)
+    fail("unknown comparison '" + op + "'; " + form, tokens[1].second);
+  const std::string& number = tokens[2].first;
+  char* end = nullptr;
+  c.threshold = std::strtod(number.c_str(), &end);
+  if (number.empty() || end != number.c_str() + number.size() || !std::isfinite(c.threshold))
+    fail("expected a finite number, got '" + number + "'", tokens[2].second);
+  if (crosses) {
+    const std::string& dir = tokens[3].first;
+    if (dir == "upward")
+      c.crossing = Crossing::kUpward;
+    else if (dir == "downward")
+      c.crossing = Crossing::kDownward;
+    else
+      fail("expected 'upward' or 'downward', got '" + dir + "'", tokens[3].second);
+  }
+  return c;
+}
+
+namespace detail {
+
+namespace {
+
+std::string eventKey(size_t i, const char* what) {
+  return "events[" + std::to_string(i) + "]" + (what[0] ? std::string(".") + what : "");
+}
+
+// The condition holds on this side of the threshold (g = quantity - threshold).
+bool satisfied(Crossing c, double g) {
+  switch (c) {
+    case Crossing::kAtLeast:
+    case Crossing::kUpward:
+      return g >= 0.0;
+    case Crossing::kAbove:
+      return g > 0.0;
+    case Crossing::kAtMost:
+    case Crossing::kDownward:
+      return g <= 0.0;
+    case Crossing::kBelow:
+      return g < 0.0;
+  }
+  return false;
+}
+
+}  // namespace
+
+void validateEvents(const Model& model, const std::vector<EventSpec>& events) {
+  if (events.empty()) return;
+  const OutputTable table(model);
+  std::set<std::string> names;
+  for (size_t i = 0; i < events.size(); ++i) {
+    const EventSpec& e = events[i];
+    if (e.name.empty()) throw SpecError(eventKey(i, "name"), "an event needs a name");
+    if (!names.insert(e.name).second)
+      throw SpecError(eventKey(i, "name"), "event '" + e.name + "' is named twice");
+    if (e.trigger == EventTrigger::kTime && !(e.time >= 0.0 && std::isfinite(e.time)))
+      throw SpecError(eventKey(i, "time_s"), "the time must be a finite number >= 0");
+    if (e.trigger == EventTrigger::kAfter && !(e.delay >= 0.0 && std::isfinite(e.delay)))
+      throw SpecError(eventKey(i, "after.delay_s"), "the delay must be a finite number >= 0");
+    if (!e.once && e.trigger != EventTrigger::kCondition)
+      throw SpecError(eventKey(i, "once"), "only a condition (`when`) can fire more than once");
+    if (e.trigger == EventTrigger::kCondition && table.index(e.condition.quantity) < 0) {
+      std::string best;
+      size_t best_d = std::numeric_limits<size_t>::max();
+      for (const std::string& c : table.columns()) {
+        size_t d = 0;  // the shared prefix: the nearest has the shortest rest after it
+        while (d < c.size() && d < e.condition.quantity.size() && c[d] == e.condition.quantity[d])
+          ++d;
+        if (c.size() - d < best_d) best_d = c.size() - d, best = c;
+      }
+      throw SpecError(eventKey(i, "when"), "no column '" + e.condition.quantity +
+                                               "' in this run's time series (docs/scenario.md, "
+                                               "\"Outputs\"); the nearest is '" +
+                                               best + "'");
+    }
+  }
+  for (size_t i = 0; i < events.size(); ++i) {
+    if (events[i].trigger != EventTrigger::kAfter) continue;
+    // An `after` chain ends at an event of another kind, or it never fires.
+    std::set<std::string> seen{events[i].name};
+    const EventSpec* e = &events[i];
+    while (e->trigger == EventTrigger::kAfter) {
+      const auto it = std::find_if(events.begin(), events.end(),
+                                   [&](const EventSpec& o) { return o.name == e->after; });
+      if (it == events.end())
+        throw SpecError(eventKey(i, "after.event"), "no event named '" + e->after + "'");
+      if (!seen.insert(it->name).second)
+        throw SpecError(eventKey(i, "after.event"),
+                        "'after' events that wait for each other in a circle never fire");
+      e = &*it;
+    }
+  }
+}
+
+EventMonitor::EventMonitor(const Model& model, const std::vector<EventSpec>& events,
+                           const LoadFunction& loads, const ControlFunction& control)
+    : model_(model), table_(model), ws_(model, loads, control) {
+  for (const EventSpec& e : events) {
+    Armed a;
+    a.spec = &e;
+    a.armed = e.trigger != EventTrigger::kAfter;
+    a.at = e.time;
+    if (e.trigger == EventTrigger::kCondition) a.column = table_.index(e.condition.quantity);
+    events_.push_back(a);
+  }
+}
+
+double EventMonitor::value(const Armed& a, double t, const double* y) {
+  OutputState continued = state_;  // (the pitch continued from t_)
+  table_.row(model_, ws_, t, y, row_, &continued);
+  return row_[a.column] - a.spec->condition.threshold;
+}
+
+void EventMonitor::evaluateAll(double t, const double* y) {
+  bool any = false;
+  for (const Armed& a : events_) any = any || a.column >= 0;
+  if (any) {
+    table_.row(model_, ws_, t, y, row_, &state_);
+    for (Armed& a : events_)
+      if (a.column >= 0) a.g = row_[a.column] - a.spec->condition.threshold;
+  }
+  t_ = t;
+}
+
+FiredEvent EventMonitor::fire(Armed& a, double t, double value) {
+  a.done = a.spec->once;
+  FiredEvent f{a.spec->name, t, value, false};
+  for (EventAction act : a.spec->actions)
+    if (act == EventAction::kStop) f.stopped = true;
+  for (Armed& o : events_)  // what waits for it starts its delay
+    if (o.spec->trigger == EventTrigger::kAfter && o.spec->after == a.spec->name && !o.done) {
+      o.armed = true;
+      o.at = t + o.spec->delay;
+    }
+  return f;
+}
+
+std::vector<FiredEvent> EventMonitor::start(double t0, const double* y0) {
+  evaluateAll(t0, y0);
+  std::vector<FiredEvent> fired;
+  // Repeated: an `after` with no delay fires with its event.
+  for (bool again = true; again;) {
+    again = false;
+    for (Armed& a : events_) {
+      if (!a.armed || a.done || (!fired.empty() && fired.back().stopped)) continue;
+      const EventSpec& e = *a.spec;
+      const bool now = e.trigger == EventTrigger::kCondition
+                           ? e.condition.crossing != Crossing::kUpward &&
+                                 e.condition.crossing != Crossing::kDownward &&
+                                 satisfied(e.condition.crossing, a.g)
+                           : a.at <= t0;
+      if (!now) continue;
+      fired.push_back(fire(a, t0, a.column >= 0 ? a.g + e.condition.threshold : t0));
+      if (a.column >= 0 && !e.once) a.armed = true;  // (repeatable: waits to cross back)
+      again = true;
+    }
+  }
+  return fired;
+}
+
+std::vector<FiredEvent> EventMonitor::step(double t0, double t1, const double* y1,
+                                           const Dense& dense) {
+  std::vector<FiredEvent> fired;
+  double lo = t0;
+  std::vector<double> g1(events_.size());
+  bool have_g1 = false;
+  OutputState state1;  // at t1, continued from t_
+  while (fired.empty() || !fired.back().stopped) {
+    // The earliest firing in (lo, t1]: a time exactly, a crossing by bisection to 1e-9 s.
+    int best = -1;
+    double best_t = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < events_.size(); ++i) {
+      Armed& a = events_[i];
+      if (!a.armed || a.done) continue;
+      if (a.column < 0) {
+        if (a.at <= t1 && a.at >= lo && a.at < best_t) best = static_cast<int>(i), best_t = a.at;
+        continue;
+      }
+      if (!have_g1) {  // every condition's quantity at t1, once per step (with continuity)
+        state1 = state_;
+        table_.row(model_, ws_, t1, y1, row_, &state1);
+        for (size_t j = 0; j < events_.size(); ++j)
+          if (events_[j].column >= 0)
+            g1[j] = row_[events_[j].column] - events_[j].spec->condition.threshold;
+        have_g1 = true;
+      }
+      const Crossing c = a.spec->condition.crossing;
+      if (satisfied(c, a.g) || !satisfied(c, g1[i])) continue;
+      double left = lo, right = t1;
+      while (right - left > 1e-9 + 4.0 * std::numeric_limits<double>::epsilon() * right) {
+        const double mid = 0.5 * (left + right);
+        const double* y = nullptr;
+        if (!dense(mid, y)) break;
+        (satisfied(c, value(a, mid, y)) ? right : left) = mid;
+      }
+      if (right < best_t) best = static_cast<int>(i), best_t = right;
+    }
+    if (best < 0) break;
+    Armed& a = events_[best];
+    double v = best_t;
+    const double* y = y1;
+    if (best_t < t1 && !dense(best_t, y)) y = y1;  // (the step's end if the output fails)
+    if (a.column >= 0) v = value(a, best_t, y) + a.spec->condition.threshold;
+    fired.push_back(fire(a, best_t, v));
+    // Every condition from the firing on: its quantity there (a fired repeatable one is then
+    // on its satisfied side and waits to cross back).
+    evaluateAll(best_t, y);
+    lo = best_t;
+    have_g1 = false;
+  }
+  if (fired.empty() && have_g1) {  // the step's end, as computed: every condition there
+    for (size_t i = 0; i < events_.size(); ++i) events_[i].g = g1[i];
+    state_ = std::move(state1);
+    t_ = t1;
+  } else if (fired.empty() || !fired.back().stopped) {
+    evaluateAll(t1, y1);
+  }
+  return fired;
+}
+
+}  // namespace detail
+}  // namespace tethys

@@ -1,0 +1,58 @@
+// The run's events while it runs (private to the library; docs/theory.md 7.1): which are armed,
+// where a condition's quantity crosses its threshold within a step (on the dense output), and
+// the order in which they fire.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "tethys/events.hpp"
+#include "tethys/outputs.hpp"
+
+namespace tethys::detail {
+
+/// Checks the events against the model (unique names, an `after` that names another event,
+/// conditions on columns of its time series); throws SpecError keyed "events[i]..." otherwise.
+void validateEvents(const Model& model, const std::vector<EventSpec>& events);
+
+class EventMonitor {
+ public:
+  /// The state at t within the step just taken (false if the dense output cannot give it).
+  using Dense = std::function<bool(double t, const double*& y)>;
+
+  /// events must have passed validateEvents; loads and control as the run's (a condition's
+  /// quantity is the time series' value, evaluated with them).
+  EventMonitor(const Model& model, const std::vector<EventSpec>& events, const LoadFunction& loads,
+               const ControlFunction& control);
+
+  /// At the run's start t0: the events that fire there (a time of t0, a condition that holds
+  /// in the direction it asks for), in order, up to the first that stops the run.
+  std::vector<FiredEvent> start(double t0, const double* y0);
+  /// After the step (t0, t1] with y1 at t1: the events that fire in it, in time order (a
+  /// condition at its crossing to 1e-9 s), up to and with the first that stops the run.
+  std::vector<FiredEvent> step(double t0, double t1, const double* y1, const Dense& dense);
+
+ private:
+  struct Armed {
+    const EventSpec* spec = nullptr;
+    int column = -1;     // a condition's column in the output table
+    bool armed = false;  // a time, a condition, or an `after` whose event fired
+    bool done = false;   // fired, and once
+    double at = 0.0;     // [s] when a time or an `after` fires
+    double g = 0.0;      // a condition's quantity less its threshold at t_
+  };
+  double value(const Armed& a, double t, const double* y);  // quantity at (t, y)
+  FiredEvent fire(Armed& a, double t, double value);
+  void evaluateAll(double t, const double* y);  // every condition's g, and the angles' state
+
+  const Model& model_;
+  OutputTable table_;
+  Workspace ws_;
+  std::vector<Armed> events_;
+  std::vector<double> row_;
+  OutputState state_;  // at t_: the pitch columns continue from it
+  double t_ = 0.0;     // [s] where every condition's g holds
+};
+
+}  // namespace tethys::detail

@@ -1,0 +1,76 @@
+// The scenario's `events:` (docs/scenario.md "Events"): each event's name, its one trigger and
+// its actions, refused with their location when wrong. Their columns are checked against the
+// compiled model (validateEvents, from compileScenario).
+#include <set>
+
+#include "scenario/yaml_reader.hpp"
+
+namespace tethys::detail {
+
+namespace {
+
+EventSpec readEvent(Reader& r, const YAML::Node& n, const std::string& path,
+                    std::set<std::string>& names) {
+  r.allowKeys(n, path, {"name", "time_s", "when", "after", "once", "actions"});
+  EventSpec e;
+  const YAML::Node name = r.required(n, path, "name");
+  e.name = r.text(name, path + ".name");
+  if (!isSafeName(e.name, false))
+    r.fail(name, path + ".name",
+           "1 to 64 letters, digits, '_' or '-', starting with a letter or digit");
+  if (!names.insert(e.name).second)
+    r.fail(name, path + ".name", "event '" + e.name + "' is named twice");
+  const YAML::Node time = r.optional(n, path, "time_s"), when = r.optional(n, path, "when"),
+                   after = r.optional(n, path, "after");
+  if ((time ? 1 : 0) + (when ? 1 : 0) + (after ? 1 : 0) != 1)
+    r.fail(n, path, "give one trigger: time_s, when or after");
+  if (time) {
+    e.trigger = EventTrigger::kTime;
+    e.time = r.number(time, path + ".time_s");
+    if (!(e.time >= 0.0)) r.fail(time, path + ".time_s", "must be >= 0");
+  } else if (when) {
+    e.trigger = EventTrigger::kCondition;
+    const std::string text = r.text(when, path + ".when");
+    try {
+      e.condition = parseEventCondition(text);
+    } catch (const EventConditionError& err) {
+      r.fail(when, path + ".when",
+             err.message + " (at character " + std::to_string(err.offset + 1) + " of \"" + text +
+                 "\")");
+    }
+  } else {
+    const std::string key = path + ".after";
+    r.allowKeys(after, key, {"event", "delay_s"});
+    e.trigger = EventTrigger::kAfter;
+    e.after = r.text(r.required(after, key, "event"), key + ".event");
+    e.delay = r.number(after, key, "delay_s", 0.0);
+    if (!(e.delay >= 0.0)) r.fail(after, key + ".delay_s", "must be >= 0");
+  }
+  if (const YAML::Node once = r.optional(n, path, "once")) {
+    e.once = r.boolean(once, path + ".once");
+    if (!e.once && !when) r.fail(once, path + ".once", "only a condition (`when`) can repeat");
+  }
+  const YAML::Node actions = r.required(n, path, "actions");
+  if (!actions.IsSequence())
+    r.fail(actions, path + ".actions", "expected a list of actions, e.g. [stop] ([] to record)");
+  for (size_t i = 0; i < actions.size(); ++i)
+    e.actions.push_back(r.choice<EventAction>(
+        actions[i], path + ".actions[" + std::to_string(i) + "]", {{"stop", EventAction::kStop}}));
+  return e;
+}
+
+}  // namespace
+
+std::vector<EventSpec> readEvents(Reader& r, const YAML::Node& n) {
+  if (!n.IsSequence()) r.fail(n, "events", "expected a list of events (- name: ...)");
+  std::vector<EventSpec> events;
+  std::set<std::string> names;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const std::string path = "events[" + std::to_string(i) + "]";
+    r.record(path, n[i]);
+    events.push_back(readEvent(r, n[i], path, names));
+  }
+  return events;
+}
+
+}  // namespace tethys::detail
