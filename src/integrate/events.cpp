@@ -100,6 +100,18 @@ bool satisfied(Crossing c, double g) {
 
 }  // namespace
 
+double bisectCrossing(double lo, double hi,
+                      const std::function<bool(double t, const double* y)>& holds,
+                      const DenseState& dense) {
+  while (hi - lo > 1e-9 + 4.0 * std::numeric_limits<double>::epsilon() * hi) {
+    const double mid = 0.5 * (lo + hi);
+    const double* y = nullptr;
+    if (!dense(mid, y)) break;
+    (holds(mid, y) ? hi : lo) = mid;
+  }
+  return hi;
+}
+
 void validateEvents(const Model& model, const std::vector<EventSpec>& events) {
   if (events.empty()) return;
   const OutputTable table(model);
@@ -242,14 +254,9 @@ std::vector<FiredEvent> EventMonitor::step(double t0, double t1, const double* y
       }
       const Crossing c = a.spec->condition.crossing;
       if (satisfied(c, a.g) || !satisfied(c, g1[i])) continue;
-      double left = lo, right = t1;
-      while (right - left > 1e-9 + 4.0 * std::numeric_limits<double>::epsilon() * right) {
-        const double mid = 0.5 * (left + right);
-        const double* y = nullptr;
-        if (!dense(mid, y)) break;
-        (satisfied(c, value(a, mid, y)) ? right : left) = mid;
-      }
-      if (right < best_t) best = static_cast<int>(i), best_t = right;
+      const double at = bisectCrossing(
+          lo, t1, [&](double t, const double* y) { return satisfied(c, value(a, t, y)); }, dense);
+      if (at < best_t) best = static_cast<int>(i), best_t = at;
     }
     if (best < 0) break;
     Armed& a = events_[best];

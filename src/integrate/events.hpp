@@ -16,10 +16,18 @@ namespace tethys::detail {
 /// conditions on columns of its time series); throws SpecError keyed "events[i]..." otherwise.
 void validateEvents(const Model& model, const std::vector<EventSpec>& events);
 
+/// The state at t within the step just taken (false if the dense output cannot give it).
+using DenseState = std::function<bool(double t, const double*& y)>;
+
+/// Where, in (lo, hi], `holds` becomes true (false at lo, true at hi): bisection on the dense
+/// output to 1e-9 s and rounding; the first time found true (hi if the output fails).
+double bisectCrossing(double lo, double hi,
+                      const std::function<bool(double t, const double* y)>& holds,
+                      const DenseState& dense);
+
 class EventMonitor {
  public:
-  /// The state at t within the step just taken (false if the dense output cannot give it).
-  using Dense = std::function<bool(double t, const double*& y)>;
+  using Dense = DenseState;
 
   /// events must have passed validateEvents; loads and control as the run's (a condition's
   /// quantity is the time series' value, evaluated with them).

@@ -229,12 +229,8 @@ class Run {
   bool eventsInStep() {
     if (!events_) return true;
     const double t0 = t_ - stepper_->lastStep();
-    const detail::EventMonitor::Dense dense = [this](double t, const double*& y) {
-      if (stepper_->dky(t, yout_) < 0) return false;
-      y = N_VGetArrayPointer(yout_);
-      return true;
-    };
-    const std::vector<FiredEvent> fired = events_->step(t0, t_, N_VGetArrayPointer(y_), dense);
+    const std::vector<FiredEvent> fired =
+        events_->step(t0, t_, N_VGetArrayPointer(y_), denseState());
     if (fired.empty() || !fired.back().stopped) return take(fired);
     const double t_stop = fired.back().time;
     if (!outputsUpTo(t_stop, true)) return take(fired);
@@ -249,6 +245,15 @@ class Run {
       output(t_stop, N_VGetArrayPointer(y_));
     }
     return take(fired);
+  }
+
+  // The state at t within the last step, from its dense output (into yout_).
+  detail::DenseState denseState() {
+    return [this](double t, const double*& y) {
+      if (stepper_->dky(t, yout_) < 0) return false;
+      y = N_VGetArrayPointer(yout_);
+      return true;
+    };
   }
 
   // Records the events fired; a `stop` among them ends the run there. False if it did.
@@ -282,12 +287,11 @@ class Run {
     const double h = placeOfCentreOfMass(t_, N_VGetArrayPointer(y_)).altitude;
     next_reentry_check_ = h > h_end + kReentryMargin ? t_ + 0.01 * model_.orbit.period() : t_;
     if (h > h_end) return false;
-    double lo = t_ - stepper_->lastStep(), hi = t_;  // (above at the step's start: the margin)
-    while (hi - lo > 1e-9 + 4.0 * std::numeric_limits<double>::epsilon() * hi) {
-      const double mid = 0.5 * (lo + hi);
-      if (stepper_->dky(mid, yout_) < 0) break;
-      (placeOfCentreOfMass(mid, N_VGetArrayPointer(yout_)).altitude > h_end ? lo : hi) = mid;
-    }
+    // (above at the step's start: the margin)
+    const double hi = detail::bisectCrossing(
+        t_ - stepper_->lastStep(), t_,
+        [&](double t, const double* y) { return placeOfCentreOfMass(t, y).altitude <= h_end; },
+        denseState());
     if (!outputsUpTo(hi, true)) return true;
     if (stepper_->dky(hi, yout_) < 0) {
       result_.error = "dense output failed at the reentry, t = " + std::to_string(hi) + " s";
