@@ -206,11 +206,13 @@ FiredEvent EventMonitor::fire(Armed& a, double t, double value) {
 std::vector<FiredEvent> EventMonitor::start(double t0, const double* y0) {
   evaluateAll(t0, y0);
   std::vector<FiredEvent> fired;
+  std::vector<bool> fired_here(events_.size(), false);  // (a repeatable one fires once here)
   // Repeated: an `after` with no delay fires with its event.
   for (bool again = true; again;) {
     again = false;
-    for (Armed& a : events_) {
-      if (!a.armed || a.done || (!fired.empty() && fired.back().stopped)) continue;
+    for (size_t i = 0; i < events_.size(); ++i) {
+      Armed& a = events_[i];
+      if (!a.armed || a.done || fired_here[i] || (!fired.empty() && fired.back().stopped)) continue;
       const EventSpec& e = *a.spec;
       const bool now = e.trigger == EventTrigger::kCondition
                            ? e.condition.crossing != Crossing::kUpward &&
@@ -219,7 +221,7 @@ std::vector<FiredEvent> EventMonitor::start(double t0, const double* y0) {
                            : a.at <= t0;
       if (!now) continue;
       fired.push_back(fire(a, t0, a.column >= 0 ? a.g + e.condition.threshold : t0));
-      if (a.column >= 0 && !e.once) a.armed = true;  // (repeatable: waits to cross back)
+      fired_here[i] = true;  // (repeatable: then waits to cross back)
       again = true;
     }
   }

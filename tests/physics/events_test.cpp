@@ -82,6 +82,19 @@ TEST(Events, AConditionThatNeverHoldsNeverFires) {
   EXPECT_EQ(r.last_output, 300.0);
 }
 
+// A comparison that holds at t = 0 fires there, once even if repeatable (it fires again only
+// after going back to the other side, which a growing length never does).
+TEST(Events, AComparisonThatHoldsAtTheStartFiresThereOnce) {
+  EventSpec e = conditionEvent("long", "tether.length_m >= 500", false);
+  e.once = false;
+  const EventRun r = runWith(deploying(), {e}, 100.0);
+  ASSERT_TRUE(r.result.ok) << r.result.error;
+  ASSERT_EQ(r.result.events.size(), 1u);
+  EXPECT_EQ(r.result.events[0].time, 0.0);
+  EXPECT_EQ(r.result.events[0].value, 1000.0);
+  EXPECT_EQ(r.last_output, 100.0);
+}
+
 // A time fires at its time exactly (no output there: between two), an `after` at its delay, and
 // one with no delay with it; the last of them stops the run.
 TEST(Events, TimesAndDelaysFireExactly) {
