@@ -159,10 +159,7 @@ std::string initialKey(const LinkModel& lm, const char* what) {
 // the orbital frame, omega^2 l (m_r + rho l / 2) / EA (T 69) with m_r the reduced mass of the chain
 // on its two sides (the whole chain below it when the first link is pinned). SpecError otherwise.
 void requireValidInitialState(const Model& model, const double* y) {
-  const int n = model.numLinks();
-  std::vector<double> mass_before(n + 1, 0.0);
-  for (int k = 0; k < n; ++k) mass_before[k + 1] = mass_before[k] + model.links[k].initialMass();
-  for (int k = 0; k < n; ++k) {
+  for (int k = 0; k < model.numLinks(); ++k) {
     const LinkModel& lm = model.links[k];
     if (!lm.isTether() || lm.tether.modal().nx == 0) continue;
     const TetherModel& tm = lm.tether;
@@ -179,8 +176,7 @@ void requireValidInitialState(const Model& model, const double* y) {
                         msg.str());
       }
     }
-    const double below = mass_before[n] - mass_before[k + 1];
-    const double above = mass_before[k];
+    const auto [above, below] = massesAround(model, k);
     const double m_r = model.pinned() ? below : above * below / (above + below);
     const double omega_sq =
         lm.initial.pitch_rate * lm.initial.pitch_rate + lm.initial.roll_rate * lm.initial.roll_rate;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "compile/compile.hpp"
 #include "tethys/errors.hpp"
 #include "tethys/outputs.hpp"
 
@@ -11,20 +12,11 @@ namespace tethys {
 
 namespace {
 
-// Mass of each link at t = 0 [kg] (a tether: rho l(0)).
-std::vector<double> linkMasses(const Model& model) {
-  std::vector<double> m;
-  for (const LinkModel& l : model.links) m.push_back(l.initialMass());
-  return m;
-}
-
 // The tether's longitudinal and string-mode periods from its equilibrium.
-void tetherScales(const Model& model, int k, const std::vector<double>& masses,
-                  const TetherOutputs& eq, std::vector<TimeScale>& scales) {
+void tetherScales(const Model& model, int k, const TetherOutputs& eq,
+                  std::vector<TimeScale>& scales) {
   const LinkModel& l = model.links[k];
-  double above = 0.0, below = 0.0;
-  for (int j = 0; j < model.numLinks(); ++j)
-    if (j != k) (j < k ? above : below) += masses[j];
+  const auto [above, below] = massesAround(model, k);
   const double l0 = l.tether.length0, rho = l.tether.density;
   const double mred = (below > 0 ? above * below / (above + below) : 0.0) + rho * l0 / 3;
   const ModalIntegrals& mi = l.tether.modal();
@@ -59,7 +51,6 @@ StaticEstimates staticEstimates(const SystemSpec& spec) {
   out.scales = {{model.orbit.period(), "orbit"},
                 {2 * kPi / (std::sqrt(3.0) * n), "in-plane libration (pitch)"},
                 {2 * kPi / (2 * n), "out-of-plane libration (roll)"}};
-  const std::vector<double> masses = linkMasses(model);
   for (int k = 0; k < model.numLinks(); ++k) {
     const LinkModel& l = model.links[k];
     if (!l.isTether()) {
@@ -71,7 +62,7 @@ StaticEstimates staticEstimates(const SystemSpec& spec) {
     }
     const TetherOutputs to = tetherOutputs(model, ws, k);
     out.tethers.push_back({l.name, l.tether.length0, to.stretch_tip, to.tension_base});
-    tetherScales(model, k, masses, to, out.scales);
+    tetherScales(model, k, to, out.scales);
   }
   std::sort(out.scales.begin(), out.scales.end(),
             [](const TimeScale& a, const TimeScale& b) { return a.period < b.period; });

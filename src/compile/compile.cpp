@@ -265,4 +265,11 @@ Model compile(const SystemSpec& spec) {
   return model;
 }
 
+MassesAround massesAround(const Model& model, int k) {
+  MassesAround m;
+  for (int j = 0; j < model.numLinks(); ++j)
+    if (j != k) (j < k ? m.above : m.below) += model.links[j].initialMass();
+  return m;
+}
+
 }  // namespace tethys

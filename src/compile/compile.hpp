@@ -29,4 +29,11 @@ void attachmentAt(const LinkModel& link, double t, const double* y, ProfileSide 
 /// (Rayleigh-Ritz with the linear mode U_1 = xi); pi/2 sqrt(EA/rho)/l for a free end.
 double tetherDampingFrequency(const TetherModel& tether, double length);
 
+/// The initial masses of the chain on either side of link k [kg]: the links before it, and
+/// those after it.
+struct MassesAround {
+  double above = 0.0, below = 0.0;
+};
+MassesAround massesAround(const Model& model, int k);
+
 }  // namespace tethys

@@ -169,6 +169,7 @@ EventMonitor::EventMonitor(const Model& model, const std::vector<EventSpec>& eve
     a.armed = e.trigger != EventTrigger::kAfter;
     a.at = e.time;
     if (e.trigger == EventTrigger::kCondition) a.column = table_.index(e.condition.quantity);
+    has_conditions_ = has_conditions_ || a.column >= 0;
     events_.push_back(a);
   }
 }
@@ -179,13 +180,20 @@ double EventMonitor::value(const Armed& a, double t, const double* y) {
   return row_[a.column] - a.spec->condition.threshold;
 }
 
+void EventMonitor::conditionsAt(double t, const double* y, OutputState& state,
+                                std::vector<double>& g) {
+  table_.row(model_, ws_, t, y, row_, &state);
+  g.assign(events_.size(), 0.0);
+  for (size_t i = 0; i < events_.size(); ++i)
+    if (events_[i].column >= 0)
+      g[i] = row_[events_[i].column] - events_[i].spec->condition.threshold;
+}
+
 void EventMonitor::evaluateAll(double t, const double* y) {
-  bool any = false;
-  for (const Armed& a : events_) any = any || a.column >= 0;
-  if (any) {
-    table_.row(model_, ws_, t, y, row_, &state_);
-    for (Armed& a : events_)
-      if (a.column >= 0) a.g = row_[a.column] - a.spec->condition.threshold;
+  if (has_conditions_) {
+    std::vector<double> g;
+    conditionsAt(t, y, state_, g);
+    for (size_t i = 0; i < events_.size(); ++i) events_[i].g = g[i];
   }
   t_ = t;
 }
@@ -232,7 +240,7 @@ std::vector<FiredEvent> EventMonitor::step(double t0, double t1, const double* y
                                            const Dense& dense) {
   std::vector<FiredEvent> fired;
   double lo = t0;
-  std::vector<double> g1(events_.size());
+  std::vector<double> g1;
   bool have_g1 = false;
   OutputState state1;  // at t1, continued from t_
   while (fired.empty() || !fired.back().stopped) {
@@ -248,10 +256,7 @@ std::vector<FiredEvent> EventMonitor::step(double t0, double t1, const double* y
       }
       if (!have_g1) {  // every condition's quantity at t1, once per step (with continuity)
         state1 = state_;
-        table_.row(model_, ws_, t1, y1, row_, &state1);
-        for (size_t j = 0; j < events_.size(); ++j)
-          if (events_[j].column >= 0)
-            g1[j] = row_[events_[j].column] - events_[j].spec->condition.threshold;
+        conditionsAt(t1, y1, state1, g1);
         have_g1 = true;
       }
       const Crossing c = a.spec->condition.crossing;

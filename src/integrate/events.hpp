@@ -53,6 +53,9 @@ class EventMonitor {
   double value(const Armed& a, double t, const double* y);  // quantity at (t, y)
   FiredEvent fire(Armed& a, double t, double value);
   void evaluateAll(double t, const double* y);  // every condition's g, and the angles' state
+  /// Every condition's g at (t, y) (0 for the other events), the pitch continued from `state`,
+  /// which then holds (t, y)'s.
+  void conditionsAt(double t, const double* y, OutputState& state, std::vector<double>& g);
 
   const Model& model_;
   OutputTable table_;
@@ -61,6 +64,7 @@ class EventMonitor {
   std::vector<double> row_;
   OutputState state_;  // at t_: the pitch columns continue from it
   double t_ = 0.0;     // [s] where every condition's g holds
+  bool has_conditions_ = false;
 };
 
 }  // namespace tethys::detail
