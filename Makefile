@@ -49,9 +49,11 @@ run: build
 # The library and its C++ tests under the sanitizers (the program and its tests run in the
 # Release pass); the configurations are CMakePresets.json's, the sanitizer pass's test selection
 # its asan test preset (not the labels long, install, lint).
+# clang: under the sanitizers it compiles the library and the tests in about 0.6 of g++ 12's
+# time (docs/performance.md 6); the Release pass stays with g++.
 # -g1: line tables only, which is what the sanitizers' reports need (file:line in every frame);
 # full debug information made the heaviest unit compile 1.6x longer and its object 5.5x larger.
-build-asan: deps
+build-asan: deps-test
 	cmake --preset asan $(CMAKE_FLAGS)
 	cmake --build build-asan -j$(JOBS)
 

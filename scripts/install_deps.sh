@@ -8,8 +8,9 @@ packages=(build-essential cmake ninja-build pkg-config libeigen3-dev libsundials
 # Node.js and npm build the viewer page (viewer/, three.js bundled by esbuild): from Debian
 # unless a node is already installed.
 command -v node >/dev/null && command -v npm >/dev/null || packages+=(nodejs npm)
-# `install_deps.sh fuzz`: also clang and its sanitizer/fuzzer runtimes (make fuzz only).
-if [ "${1:-}" = fuzz ]; then packages+=(clang libclang-rt-14-dev); fi
+# `install_deps.sh fuzz` and `test`: also clang and its sanitizer/fuzzer runtimes (make fuzz, and
+# make test's sanitizer pass).
+if [ "${1:-}" = fuzz ] || [ "${1:-}" = test ]; then packages+=(clang libclang-rt-14-dev); fi
 # `install_deps.sh test`: also the headless browser of the viewer's checks (make test, validate),
 # and pyflakes, the Python linter of make test (python_lint).
 if [ "${1:-}" = test ]; then packages+=(chromium chromium-driver python3-selenium python3-pyflakes); fi

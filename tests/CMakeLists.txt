@@ -63,7 +63,12 @@ tethys_long_runs(electrodynamics_test electrodynamics_energy
 tethys_long_runs(equilibrium_test fig5_equilibria Equilibrium.Fig5HasThirtyTwoTautEquilibria)
 tethys_long_runs(conservation_test jacobi_three_modes
   Conservation.PinnedPlatformJacobiIntegralThreeModes)
-# the electrodynamic tether's 28 days to reentry (4 s).
+# the electrodynamic tether's 28 days to reentry (4 s);
+# a flexible chain tumbling out of the plane through its changes of chart (1.1 s, 40 s: the
+# sanitizer pass runs the other tumbling cases, which change chart too) and a rigid tether
+# against a lumped-mass chain over an orbit (5.6 s, 19 s).
+tethys_long_runs(tumbling_test tumbling_flexible Tumbling.FlexibleChainKeepsItsInvariantsAcrossChanges)
+tethys_long_runs(cross_check_test rigid_against_lumped CrossCheck.RigidTetherAgainstLumpedMassChain)
 tethys_long_runs(scenario_headers_test edt_reentry ScenarioHeaders.EdtDeorbitQuotesItsReentry)
 
 # The C++ evaluation the Python package's tests compare against (python/tests).

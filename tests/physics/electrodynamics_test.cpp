@@ -30,7 +30,7 @@ namespace {
 Vec3 randomPoint(std::mt19937& rng, double r_min, double r_max) {
   std::uniform_real_distribution<double> u(-1.0, 1.0), radius(r_min, r_max);
   Vec3 d;
-  do d = Vec3(u(rng), u(rng), u(rng));
+  do d = testing::drawVec3([&] { return u(rng); });
   while (d.norm() < 0.1 || d.norm() > 1.0);
   return radius(rng) * d.normalized();
 }

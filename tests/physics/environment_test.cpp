@@ -142,9 +142,10 @@ TEST(Environment, ZonalFieldIsTheGradientOfItsPotential) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int degree = 2; degree <= 4; ++degree)
     for (int i = 0; i < 20; ++i) {
-      const EnvironmentModel env = zonalEarth(degree, Vec3(0.3 * u(rng), 0.2 * u(rng), 1.0));
-      const Vec3 r =
-          (kEarthRadius + 3e5 + 1e6 * (1.0 + u(rng))) * Vec3(u(rng), u(rng), u(rng)).normalized();
+      const double pole_x = 0.3 * u(rng), pole_y = 0.2 * u(rng);
+      const EnvironmentModel env = zonalEarth(degree, Vec3(pole_x, pole_y, 1.0));
+      const double radius = kEarthRadius + 3e5 + 1e6 * (1.0 + u(rng));
+      const Vec3 r = radius * testing::drawVec3([&] { return u(rng); }).normalized();
       const detail::ZonalField z = detail::zonalField(env, r);
       // (Steps of 1 km: the potential, ~5e4 J/kg, rounds to ~1e-12 J/kg, which shorter steps'
       // second differences would see; their truncation stays at 1e-6 of the second derivatives.)
@@ -165,7 +166,7 @@ TEST(Environment, ZonalFieldIsTheGradientOfItsPotential) {
   const EnvironmentModel j2 = zonalEarth(2);
   const double J2 = kEgm96J[2], R = kEgm96Radius, mu = kEarthMu;
   for (int i = 0; i < 20; ++i) {
-    const Vec3 r = 7e6 * Vec3(u(rng), u(rng), u(rng)).normalized();
+    const Vec3 r = 7e6 * testing::drawVec3([&] { return u(rng); }).normalized();
     const double rn = r.norm(), z2 = r.z() * r.z() / (rn * rn);
     const double c = -1.5 * J2 * mu * R * R / std::pow(rn, 5);
     const Vec3 expected(c * r.x() * (1 - 5 * z2), c * r.y() * (1 - 5 * z2),

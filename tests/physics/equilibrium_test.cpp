@@ -247,8 +247,7 @@ std::vector<Mat3> effectivePotentialEquilibria(const Mat3& I, const Vec3& d, dou
   std::normal_distribution<double> normal;
   std::vector<Mat3> found;
   for (int s = 0; s < 400; ++s) {
-    Mat3 R =
-        Quat(normal(rng), normal(rng), normal(rng), normal(rng)).normalized().toRotationMatrix();
+    Mat3 R = testing::drawQuat([&] { return normal(rng); }).toRotationMatrix();
     bool converged = false;
     for (int it = 0; it < 60 && !converged; ++it) {
       Mat3 H;

@@ -33,7 +33,8 @@ TEST(ReferenceOrbit, OsculatingOrbitReproducesItsState) {
     const double e = trial == 0 ? 0.0 : 0.3 * (u(rng) + 1.0) * (trial % 3 == 0 ? 1e-6 : 1.0);
     const double nu = kPi * u(rng);
     const KeplerOrbit planar(kEarthMu, a, e, nu);
-    const Mat3 R = rotZ(u(rng)) * rotX(1.5 * u(rng)) * rotZ(u(rng));  // an inclined plane
+    const double node = u(rng), inclination = 1.5 * u(rng), perigee = u(rng);
+    const Mat3 R = rotZ(node) * rotX(inclination) * rotZ(perigee);  // an inclined plane
     const OrbitState s = planar.at(0.0);
     const double t0 = 1000.0 * u(rng);
     const KeplerOrbit o = KeplerOrbit::fromState(kEarthMu, R * s.r, R * s.v, t0);

@@ -93,7 +93,7 @@ SystemSpec randomChain(std::mt19937& rng, const RandomChainOptions& opt) {
       l.kind = LinkKind::kRigid;
       l.rigid.mass = uniform(rng, 50.0, 2000.0);
       l.rigid.inertia_cm = randomInertia(rng, l.rigid.mass * uniform(rng, 0.5, 5.0));
-      l.rigid.center_of_mass = Vec3(uniform(rng, -2, 2), uniform(rng, -2, 2), uniform(rng, -2, 2));
+      l.rigid.center_of_mass = drawVec3([&] { return uniform(rng, -2, 2); });
       if (k > 0) l.attachment = VectorProfile::constant(Vec3::Zero());
     } else {
       l.kind = LinkKind::kTether;
@@ -111,7 +111,7 @@ SystemSpec randomChain(std::mt19937& rng, const RandomChainOptions& opt) {
       const double l0 = uniform(rng, 50.0, 500.0);
       t.length = opt.time_varying ? Profile::smooth(l0, l0 * uniform(rng, 1.5, 3.0), 1000.0)
                                   : Profile::constant(l0);
-      const Vec3 d(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1));
+      const Vec3 d = drawVec3([&] { return uniform(rng, -1, 1); });
       if (opt.time_varying) {
         l.attachment.x = Profile::sinusoidal(d.x(), 0.3, 0.01, 0.2);
         l.attachment.y = Profile::sinusoidal(d.y(), 0.2, 0.02, 1.0);

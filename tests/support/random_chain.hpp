@@ -17,6 +17,26 @@ struct RandomChainOptions {
   int modes_each = 0;
 };
 
+/// A vector from three draws of `draw()`, sequenced: the arguments of Vec3(d(), d(), d()) are
+/// evaluated in an unspecified order, which g++ and clang++ choose differently, so that a seeded
+/// test's input would depend on the compiler. The draws go to z, y, x in that order: the order
+/// g++ gives those arguments, in which the seeded tests were written and their bounds measured.
+template <class Draw>
+Vec3 drawVec3(Draw&& draw) {
+  const double z = draw();
+  const double y = draw();
+  const double x = draw();
+  return Vec3(x, y, z);
+}
+/// A unit quaternion from four draws to z, y, x, w in that order (as drawVec3), normalised
+/// (from Gaussian draws: a uniformly distributed rotation).
+template <class Draw>
+Quat drawQuat(Draw&& draw) {
+  const Vec3 v = drawVec3(draw);
+  const double w = draw();
+  return Quat(w, v.x(), v.y(), v.z()).normalized();
+}
+
 SystemSpec randomChain(std::mt19937& rng, const RandomChainOptions& opt);
 /// A random chain of `links` links with constant lengths and offsets and exactly `modes` modes
 /// per direction in every tether.

@@ -7,6 +7,7 @@
 #include <numeric>
 #include <random>
 
+#include "../support/random_chain.hpp"
 #include "mechanics/gravity.hpp"
 
 namespace tethys {
@@ -34,7 +35,7 @@ Cloud randomCloud(std::mt19937& rng, double size) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   Cloud c;
   for (int i = 0; i < 5; ++i) {
-    c.x.push_back(size * Vec3(u(rng), u(rng), u(rng)));
+    c.x.push_back(size * testing::drawVec3([&] { return u(rng); }));
     c.m.push_back(100.0 * (1.5 + u(rng)));
   }
   return c;
@@ -43,7 +44,7 @@ Cloud randomCloud(std::mt19937& rng, double size) {
 // A rotation drawn from rng (Eigen's UnitRandom would draw from the C library's rand()).
 Mat3 randomRotation(std::mt19937& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
-  return Quat(n(rng), n(rng), n(rng), n(rng)).normalized().toRotationMatrix();
+  return testing::drawQuat([&] { return n(rng); }).toRotationMatrix();
 }
 
 TEST(Gravity, SecondOrderExpansionOfThePointMassPotential) {

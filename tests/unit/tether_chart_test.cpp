@@ -22,7 +22,7 @@ void randomCharts(const Model& model, std::mt19937& rng, VecX& y) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (const LinkModel& lm : model.links)
     if (lm.isTether()) {
-      Vec3 axis(u(rng), u(rng), u(rng));
+      Vec3 axis = testing::drawVec3([&] { return u(rng); });
       Vec3::Map(lm.layout.chart.of(y.data())) = kPi * u(rng) * axis.normalized();
     }
 }
