@@ -21,7 +21,8 @@ set(TETHYS_TESTS_unit chain_solve_test fuzz_replay_test geometry_test gravity_te
     profile_orbit_test run_statistics_test scenario_test section_shape_test small_cholesky_test
     tether_chart_test tether_forces_test)
 set(TETHYS_TESTS_physics attitude_test conservation_test cross_check_test deployment_test
-    electrodynamics_test environment_test equilibrium_test events_test frequencies_test
+    continuation_test electrodynamics_test environment_test equilibrium_test events_test
+    frequencies_test
     implicit_damping_test
     integrator_test loads_test modes_test offset_control_test pinned_orbit_test reel_control_test
     reel_tension_test reentry_test reference_orbit_test tumbling_test)

@@ -8,6 +8,9 @@
 #include <functional>
 #include <string>
 
+#include <optional>
+
+#include "tethys/checkpoint.hpp"
 #include "tethys/dynamics.hpp"
 #include "tethys/spec.hpp"
 
@@ -40,6 +43,9 @@ struct SimulationResult {
   /// (empty: none; ok stays true, the run is complete).
   std::vector<FiredEvent> events;
   std::string stopped_by_event;
+  /// A run that reached its end time (ok, not stopped by a callback, an event or the reentry):
+  /// where it stands, to be continued (simulate's second form; theory.md 7.2).
+  std::optional<RunCheckpoint> checkpoint;
   double wall_time = 0.0;  // [s]
 };
 
@@ -54,6 +60,14 @@ struct SimulationCallbacks {
 /// loads: the user's loads; control: the control law of the model's controlled actuators
 /// (dynamics.hpp). An OutputTable row evaluated for this run needs a Workspace with the same two.
 SimulationResult simulate(const Model& model, const SimulationSpec& sim, const VecX& y0,
+                          const SimulationCallbacks& callbacks, const LoadFunction& loads = {},
+                          const ControlFunction& control = {});
+/// Continues a run from its checkpoint to sim.duration (counted from t = 0, as the saved run's):
+/// the first output is the saved run's last (at from.t), then those after it. With the same
+/// model, settings and events, and an explicit method, the outputs are the unsplit run's to the
+/// bit (theory.md 7.2). A checkpoint that does not fit (sizes, events, method, a duration not
+/// after from.t) is refused: result.ok false, result.error saying why, no output.
+SimulationResult simulate(const Model& model, const SimulationSpec& sim, const RunCheckpoint& from,
                           const SimulationCallbacks& callbacks, const LoadFunction& loads = {},
                           const ControlFunction& control = {});
 

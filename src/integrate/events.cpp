@@ -288,5 +288,31 @@ std::vector<FiredEvent> EventMonitor::step(double t0, double t1, const double* y
   return fired;
 }
 
+EventsProgress EventMonitor::progress() const {
+  EventsProgress p;
+  p.t = t_;
+  p.angles = angleHistory(state_);
+  for (const Armed& a : events_) p.events.push_back({a.spec->name, a.armed, a.done, a.at, a.g});
+  return p;
+}
+
+void EventMonitor::restore(const EventsProgress& p) {
+  if (p.events.size() != events_.size())
+    throw std::invalid_argument("the saved run has " + std::to_string(p.events.size()) +
+                                " events, the scenario " + std::to_string(events_.size()));
+  for (size_t i = 0; i < events_.size(); ++i) {
+    const EventProgress& e = p.events[i];
+    if (e.name != events_[i].spec->name)
+      throw std::invalid_argument("the saved run's event " + std::to_string(i + 1) + " is '" +
+                                  e.name + "', the scenario's '" + events_[i].spec->name + "'");
+    events_[i].armed = e.armed;
+    events_[i].done = e.done;
+    events_[i].at = e.at;
+    events_[i].g = e.g;
+  }
+  t_ = p.t;
+  state_ = continuedFrom(p.angles);
+}
+
 }  // namespace detail
 }  // namespace tethys

@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "tethys/checkpoint.hpp"
 #include "tethys/events.hpp"
 #include "tethys/outputs.hpp"
 
@@ -40,6 +41,10 @@ class EventMonitor {
   /// After the step (t0, t1] with y1 at t1: the events that fire in it, in time order (a
   /// condition at its crossing to 1e-9 s), up to and with the first that stops the run.
   std::vector<FiredEvent> step(double t0, double t1, const double* y1, const Dense& dense);
+  /// Every event's progress, and the restoring of it (a continuation, theory.md 7.2; refused
+  /// with std::invalid_argument unless it names the same events in the same order).
+  EventsProgress progress() const;
+  void restore(const EventsProgress& p);
 
  private:
   struct Armed {

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "chain/passes.hpp"
@@ -34,9 +35,10 @@ using detail::check;
 // dense output, the restarts at breakpoints (with their velocity jumps) and the stop checks.
 class Run {
  public:
+  /// from: a saved run to continue (theory.md 7.2; y holds its y_step), or null.
   Run(const Model& model, const SimulationSpec& sim, const SimulationCallbacks& cb,
       const LoadFunction& loads, const ControlFunction& control, SUNContext ctx, N_Vector y,
-      N_Vector yout)
+      N_Vector yout, const RunCheckpoint* from)
       : model_(model),
         sim_(sim),
         cb_(cb),
@@ -49,24 +51,46 @@ class Run {
     data_.ws = &ws_;
     data_.rtol = sim.rtol;
     data_.atol = sim.atol;
-    if (sim.method == IntegratorMethod::kImplicit)
-      stepper_ = std::make_unique<detail::ImplicitStepper>(ctx, y, &data_, sim);
+    t_ = from ? from->t_step : 0.0;
+    implicit_ = from ? from->implicit : sim.method == IntegratorMethod::kImplicit;
+    if (implicit_)
+      stepper_ = std::make_unique<detail::ImplicitStepper>(ctx, y, &data_, sim, t_);
     else
-      stepper_ = std::make_unique<detail::ExplicitStepper>(ctx, y, &data_, sim);
+      stepper_ = std::make_unique<detail::ExplicitStepper>(ctx, y, &data_, sim, t_);
     if (sim.method == IntegratorMethod::kAuto)
       monitor_ = std::make_unique<detail::StiffnessMonitor>(model);
     if (!sim.events.empty())
       events_ = std::make_unique<detail::EventMonitor>(model, sim.events, loads, control);
+    // The segments are the model's, whatever the duration: a run takes the same steps up to its
+    // end as a longer one (theory.md 7.2); it ends on a breakpoint only if one is there.
     for (double b : model.breakpoints()) {
-      if (b > 0.0 && b < sim.duration) stops_.push_back(b);
+      if (b > t_) stops_.push_back(b);
       if (b == sim.duration) end_is_breakpoint_ = true;
     }
-    stops_.push_back(sim.duration);
-    data_.segment_end = stops_[0];
-    check(stepper_->stopTime(stops_[0]), "SetStopTime");
+    check(enterSegment(), "SetStopTime");
+    if (from) resumeFrom(*from);
   }
 
   SimulationResult run() {
+    if (resume_t_ >= 0.0)
+      keep_going_ = !cb_.output || cb_.output(resume_t_, from_y_.data());  // (its end's row)
+    else
+      start();
+    while (keep_going_ && t_ < sim_.duration && step()) {
+    }
+    if (result_.error.empty() && keep_going_ && t_ >= sim_.duration) end();
+    stepper_->stats(result_);
+    result_.t_end = std::min(t_, sim_.duration);
+    result_.stopped_early = result_.error.empty() && !keep_going_ && !result_.reentered &&
+                            result_.stopped_by_event.empty();
+    result_.ok = result_.error.empty();
+    if (!result_.ok || !keep_going_) result_.checkpoint.reset();
+    return result_;
+  }
+
+ private:
+  // A new run's first output and checks at t = 0.
+  void start() {
     keep_going_ = output(0.0, N_VGetArrayPointer(y_));
     result_.error = detail::stateProblem(model_, 0.0, N_VGetArrayPointer(y_));
     if (!result_.error.empty()) keep_going_ = false;
@@ -83,37 +107,101 @@ class Run {
       }
     }
     if (keep_going_ && events_) take(events_->start(0.0, N_VGetArrayPointer(y_)));
-    while (keep_going_ && t_ < sim_.duration && step()) {
-    }
-    // Final output at t_end if the interval does not divide the duration.
-    const double t_end = sim_.duration, dt_out = sim_.output_interval;
-    if (result_.error.empty() && keep_going_ && t_ >= t_end &&
-        (k_out_ - 1) * dt_out < t_end * (1.0 - 1e-14))
-      output(t_end, N_VGetArrayPointer(y_));
-    stepper_->stats(result_);
-    result_.t_end = t_;
-    result_.stopped_early = result_.error.empty() && !keep_going_ && !result_.reentered &&
-                            result_.stopped_by_event.empty();
-    result_.ok = result_.error.empty();
-    return result_;
   }
 
- private:
+  // The run has reached its end time (theory.md 7.2): the state there (the dense output's
+  // within the last step; after the velocity jump of a breakpoint there), its output if the
+  // interval does not divide the duration, and the checkpoint from the last step's start.
+  void end() {
+    const double t_end = sim_.duration, dt_out = sim_.output_interval;
+    const int n = model_.stateSize();
+    VecX y_end(n);
+    if (t_ > t_end) {
+      if (stepper_->dky(t_end, yout_) < 0) {
+        result_.error = "dense output failed at the end, t = " + std::to_string(t_end) + " s";
+        return;
+      }
+      std::copy(N_VGetArrayPointer(yout_), N_VGetArrayPointer(yout_) + n, y_end.data());
+    } else {
+      std::copy(N_VGetArrayPointer(y_), N_VGetArrayPointer(y_) + n, y_end.data());
+      if (end_is_breakpoint_) detail::applyRateJumps(model_, ws_, t_end, y_end.data());
+    }
+    if ((k_out_ - 1) * dt_out < t_end * (1.0 - 1e-14) && !output(t_end, y_end.data())) return;
+    if (!last_step_start_) return;  // (no step was taken: nothing to continue)
+    result_.checkpoint = std::move(*last_step_start_);
+    result_.checkpoint->t = t_end;
+    result_.checkpoint->y = std::move(y_end);
+  }
+
+  // Before a step that may reach the end time: the run as it stands, to be continued from.
+  void saveStepStart() {
+    RunCheckpoint& c = last_step_start_.emplace();
+    const double* y = N_VGetArrayPointer(y_);
+    c.t_step = t_;
+    c.y_step = Eigen::Map<const VecX>(y, model_.stateSize());
+    c.h_step = stepper_->nextStep();
+    c.step_error = stepper_->stepError();
+    c.first_step = stepper_->firstStep();
+    c.implicit = implicit_;
+    c.implicit_from = result_.implicit_from;
+    c.implicit_reason = result_.implicit_reason;
+    c.next_output = k_out_;
+    c.steps_taken = steps_taken_;
+    c.next_rebase_check = next_rebase_check_;
+    c.next_reentry_check = next_reentry_check_;
+    if (events_) c.events = events_->progress();
+    if (monitor_) c.stiffness = monitor_->progress();
+  }
+
+  // A continuation (theory.md 7.2): the integrator, the outputs, the checks and the events as
+  // they stood at the start of the saved run's last step, which is taken again; what falls at
+  // or before the saved run's end (outputs, events) was that run's.
+  void resumeFrom(const RunCheckpoint& c) {
+    check(stepper_->resume(c.h_step, c.step_error, c.first_step), "SetInitStep");
+    result_.implicit_from = c.implicit_from;
+    result_.implicit_reason = c.implicit_reason;
+    k_out_ = c.next_output;
+    steps_taken_ = c.steps_taken;
+    next_rebase_check_ = c.next_rebase_check;
+    next_reentry_check_ = c.next_reentry_check;
+    if (events_) events_->restore(c.events);
+    if (monitor_) monitor_->restore(c.stiffness);
+    resume_t_ = c.t;
+    from_y_ = c.y;
+  }
+
+  // The segment from t_ to the next breakpoint (none: no stop, +inf, which also clears the
+  // last breakpoint's stop).
+  int enterSegment() {
+    const double end =
+        next_stop_ < stops_.size() ? stops_[next_stop_] : std::numeric_limits<double>::infinity();
+    data_.segment_end = end;
+    return stepper_->stopTime(end);
+  }
+  // Where the next evolve aims: the next breakpoint, or an orbit on (what ARKODE's first-step
+  // estimate is bounded by: the same for every duration).
+  double evolveTarget() const {
+    return next_stop_ < stops_.size() ? stops_[next_stop_] : t_ + model_.orbit.period();
+  }
   // Every output goes through here, so the result knows what its outputs cover.
+  // (A continuation's outputs at or before the saved run's end were that run's.)
   bool output(double t, const double* state) {
+    if (t <= resume_t_) return true;
     result_.t_last_output = t;
     return !cb_.output || cb_.output(t, state);
   }
 
   // One internal step, its outputs and checks; false when the run must stop.
   bool step() {
+    const double h_next = stepper_->nextStep();
+    if (!(h_next > 0.0) || t_ + h_next >= sim_.duration) saveStepStart();
     const bool may_fall_back = monitor_ && result_.implicit_from < 0.0;
     if (may_fall_back) {  // the state this step starts from, for `auto` to go back to
       const double* y = N_VGetArrayPointer(y_);
       step_start_.assign(y, y + model_.stateSize());
       t_step_start_ = t_;
     }
-    const int flag = stepper_->evolve(stops_[next_stop_], y_, &t_);
+    const int flag = stepper_->evolve(evolveTarget(), y_, &t_);
     if (flag < 0) {
       std::ostringstream s;
       s << "integrator failed at t = " << t_ << " s (ARKODE flag " << flag << ")"
@@ -140,7 +228,8 @@ class Run {
       return false;
     }
     if (reentered() || !eventsInStep()) return false;
-    if (++steps_taken_ >= sim_.max_steps && t_ < sim_.duration) {  // (one step per evolve)
+    const double t_end = sim_.duration;
+    if (++steps_taken_ >= sim_.max_steps && t_ < t_end) {  // (one step per evolve)
       std::ostringstream s;
       s << "stopped at t = " << t_ << " s after " << steps_taken_
         << " steps, its limit (simulation.integrator.max_steps): the step is " << stepDiagnosis();
@@ -148,22 +237,20 @@ class Run {
       outputsUpTo(false);
       return false;
     }
-    const std::string problem = detail::stateProblem(model_, t_, N_VGetArrayPointer(y_));
-    // (A run that ends on a breakpoint ends after its jump, as its last output says.)
-    const bool last_stop = next_stop_ + 1 == stops_.size();
-    const bool at_breakpoint = flag == ARK_TSTOP_RETURN && (!last_stop || end_is_breakpoint_);
-    if (!outputsUpTo(at_breakpoint)) return false;
-    if (cb_.step && !cb_.step(t_)) keep_going_ = false;
+    // (Past the end the state is the continuation's to judge, and its work after the step.)
+    const std::string problem =
+        t_ <= t_end ? detail::stateProblem(model_, t_, N_VGetArrayPointer(y_)) : std::string();
+    // (An output at a breakpoint is written after its jump; the end's, by end().)
+    const bool at_breakpoint = flag == ARK_TSTOP_RETURN;
+    if (!outputsUpTo(std::min(t_, t_end), at_breakpoint && t_ <= t_end)) return false;
+    if (cb_.step && !cb_.step(std::min(t_, t_end))) keep_going_ = false;
     if (!problem.empty()) {
       std::ostringstream s;
       s << "stopped at t = " << t_ << " s: " << problem;
       result_.error = s.str();
       return false;
     }
-    if (at_breakpoint && last_stop) {
-      detail::applyRateJumps(model_, ws_, t_, N_VGetArrayPointer(y_));
-      return true;
-    }
+    if (t_ >= t_end) return true;
     if (at_breakpoint && !restart()) return false;
     return switchCharts() && rebaseIfDeviated() && switchIfStiff();
   }
@@ -229,8 +316,11 @@ class Run {
   bool eventsInStep() {
     if (!events_) return true;
     const double t0 = t_ - stepper_->lastStep();
-    const std::vector<FiredEvent> fired =
-        events_->step(t0, t_, N_VGetArrayPointer(y_), denseState());
+    std::vector<FiredEvent> fired = events_->step(t0, t_, N_VGetArrayPointer(y_), denseState());
+    // (a continuation's at or before the saved run's end were that run's; after the end, the
+    // next run's)
+    std::erase_if(
+        fired, [&](const FiredEvent& f) { return f.time <= resume_t_ || f.time > sim_.duration; });
     if (fired.empty() || !fired.back().stopped) return take(fired);
     const double t_stop = fired.back().time;
     if (!outputsUpTo(t_stop, true)) return take(fired);
@@ -292,6 +382,7 @@ class Run {
         t_ - stepper_->lastStep(), t_,
         [&](double t, const double* y) { return placeOfCentreOfMass(t, y).altitude <= h_end; },
         denseState());
+    if (hi > sim_.duration) return false;  // (the next run's)
     if (!outputsUpTo(hi, true)) return true;
     if (stepper_->dky(hi, yout_) < 0) {
       result_.error = "dense output failed at the reentry, t = " + std::to_string(hi) + " s";
@@ -354,7 +445,8 @@ class Run {
       return false;
     }
     result_.implicit_from = t_;
-    const int stop = stepper_->stopTime(stops_[next_stop_]);
+    implicit_ = true;
+    const int stop = enterSegment();
     if (stop < 0) {
       result_.error = "switching to the implicit method failed at t = " + std::to_string(t_) +
                       " s (ARKODE flag " + std::to_string(stop) + ")";
@@ -403,7 +495,6 @@ class Run {
   bool restart() {
     ++next_stop_;
     detail::applyRateJumps(model_, ws_, t_, N_VGetArrayPointer(y_));
-    data_.segment_end = stops_[next_stop_];
     return restartStepper(false, "");
   }
 
@@ -412,7 +503,7 @@ class Run {
   bool restartStepper(bool keep_step, const char* after) {
     stepper_->stats(result_);
     const int reset = stepper_->reset(t_, y_, keep_step);
-    const int stop = reset < 0 ? reset : stepper_->stopTime(stops_[next_stop_]);
+    const int stop = reset < 0 ? reset : enterSegment();
     if (stop < 0) {
       result_.error = std::string("integrator restart") + after +
                       " failed at t = " + std::to_string(t_) + " s (ARKODE flag " +
@@ -432,10 +523,14 @@ class Run {
   std::unique_ptr<detail::Stepper> stepper_;
   std::unique_ptr<detail::StiffnessMonitor> monitor_;  // `auto` only
   std::unique_ptr<detail::EventMonitor> events_;       // with events only
-  std::vector<double> stops_;
+  std::vector<double> stops_;  // the model's breakpoints after the run's start
   size_t next_stop_ = 0;
-  bool end_is_breakpoint_ = false;  // a profile's breakpoint at t = duration
-  long k_out_ = 1;  // the next output is k_out_ * output_interval (t = 0 is output 0)
+  bool end_is_breakpoint_ = false;                // a profile's breakpoint at t = duration
+  bool implicit_ = false;                         // the method in use
+  std::optional<RunCheckpoint> last_step_start_;  // before the last step that may reach the end
+  double resume_t_ = -1.0;  // [s] a continuation: the saved run's end (< 0: a new run)
+  VecX from_y_;             // the state there
+  long k_out_ = 1;          // the next output is k_out_ * output_interval (t = 0 is output 0)
   double next_rebase_check_ = 0.0;   // [s]
   double next_reentry_check_ = 0.0;  // [s]
   double t_ = 0.0;
@@ -448,9 +543,36 @@ class Run {
 
 }  // namespace
 
-SimulationResult simulate(const Model& model, const SimulationSpec& sim, const VecX& y0,
-                          const SimulationCallbacks& cb, const LoadFunction& loads,
-                          const ControlFunction& control) {
+namespace {
+
+// Why `from` cannot continue a run of this model with these settings (empty: it can).
+std::string checkpointProblem(const Model& model, const SimulationSpec& sim,
+                              const RunCheckpoint& c) {
+  const long n = model.stateSize();
+  if (c.y.size() != n || c.y_step.size() != n)
+    return "the saved state has " + std::to_string(c.y.size()) + " entries, the model " +
+           std::to_string(n);
+  if (!c.y.allFinite() || !c.y_step.allFinite() || !std::isfinite(c.t) ||
+      !std::isfinite(c.t_step) || !(c.h_step >= 0.0) || !std::isfinite(c.h_step) ||
+      !(c.step_error >= 0.0) || !std::isfinite(c.step_error) || !(c.t_step <= c.t) ||
+      !(c.t_step >= 0.0) || c.next_output < 0 || c.steps_taken < 0)
+    return "the saved run's times, state or step are not a run's";
+  if (!(sim.duration > c.t))
+    return "the saved run ends at t = " + std::to_string(c.t) +
+           " s: the duration (counted from t = 0) must be after it";
+  if (c.implicit && sim.method == IntegratorMethod::kExplicit)
+    return "the saved run went on with the implicit method; this one is explicit";
+  if (!c.implicit && sim.method == IntegratorMethod::kImplicit)
+    return "the saved run is explicit; this one is implicit";
+  if (c.stiffness.steps.size() > static_cast<size_t>(detail::StiffnessMonitor::kWindow) ||
+      c.stiffness.count < static_cast<long>(c.stiffness.steps.size()))
+    return "the saved run's stiffness record is not one";
+  return {};
+}
+
+SimulationResult runFrom(const Model& model, const SimulationSpec& sim, const VecX& y0,
+                         const RunCheckpoint* from, const SimulationCallbacks& cb,
+                         const LoadFunction& loads, const ControlFunction& control) {
   const auto wall0 = std::chrono::steady_clock::now();
   SimulationResult result;
   SUNContext ctx = nullptr;
@@ -463,7 +585,7 @@ SimulationResult simulate(const Model& model, const SimulationSpec& sim, const V
     if (!y || !yout) throw detail::SundialsError("N_VNew_Serial failed (out of memory)");
     std::copy(y0.data(), y0.data() + n, N_VGetArrayPointer(y));
     detail::validateEvents(model, sim.events);
-    Run run(model, sim, cb, loads, control, ctx, y, yout);
+    Run run(model, sim, cb, loads, control, ctx, y, yout, from);
     result = run.run();
   } catch (const detail::SundialsError& e) {
     result.ok = false;
@@ -471,6 +593,9 @@ SimulationResult simulate(const Model& model, const SimulationSpec& sim, const V
   } catch (const SpecError& e) {  // (events the model cannot have: validateEvents)
     result.ok = false;
     result.error = std::string(e.what());
+  } catch (const std::invalid_argument& e) {  // (a checkpoint's events that are not these)
+    result.ok = false;
+    result.error = std::string("the saved run cannot be continued: ") + e.what();
   }
   if (y) N_VDestroy(y);
   if (yout) N_VDestroy(yout);
@@ -478,6 +603,27 @@ SimulationResult simulate(const Model& model, const SimulationSpec& sim, const V
   result.wall_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return result;
+}
+
+}  // namespace
+
+SimulationResult simulate(const Model& model, const SimulationSpec& sim, const VecX& y0,
+                          const SimulationCallbacks& cb, const LoadFunction& loads,
+                          const ControlFunction& control) {
+  return runFrom(model, sim, y0, nullptr, cb, loads, control);
+}
+
+SimulationResult simulate(const Model& model, const SimulationSpec& sim, const RunCheckpoint& from,
+                          const SimulationCallbacks& cb, const LoadFunction& loads,
+                          const ControlFunction& control) {
+  const std::string problem = checkpointProblem(model, sim, from);
+  if (!problem.empty()) {
+    SimulationResult r;
+    r.ok = false;
+    r.error = "the saved run cannot be continued: " + problem;
+    return r;
+  }
+  return runFrom(model, sim, from.y_step, &from, cb, loads, control);
 }
 
 }  // namespace tethys

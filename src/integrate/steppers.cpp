@@ -144,6 +144,20 @@ int errorWeights(N_Vector y, N_Vector ewt, void* user) {
   return 0;
 }
 
+int piStepSize(N_Vector, realtype, realtype h1, realtype, realtype, realtype e1, realtype, realtype,
+               int, int p, realtype* hnew, void* controller) {
+  // T 70: ARKODE's default gains for ERKStep, (k1, k2) = (0.8, 0.31) over the embedded method's
+  // order p, and its floor of 1e-10 on the error norms; ARKODE then applies its safety factor
+  // and growth bounds to *hnew.
+  constexpr double kK1 = 0.8, kK2 = 0.31, kTiny = 1e-10;
+  auto& c = *static_cast<StepController*>(controller);
+  c.last = e1;
+  const double k = p;
+  *hnew =
+      h1 * std::pow(std::max(e1, kTiny), -kK1 / k) * std::pow(std::max(c.error, kTiny), kK2 / k);
+  return 0;
+}
+
 // ARKODE's own messages are not printed: every failure is reported through its flag.
 void silentErrors(int, const char*, const char*, char*, void*) {}
 

@@ -64,6 +64,21 @@ int errorWeights(N_Vector y, N_Vector ewt, void* user);
 /// A linear solver that applies the preconditioner alone (x = P^-1 b): ARKODE's Newton
 /// iteration becomes a modified Newton iteration in the chain's Newton matrix.
 SUNLinearSolver newtonMatrixSolver(SUNContext ctx);
+
+/// The explicit method's step-size controller: ARKODE's default for ERKStep, the PI formula of
+/// T 70, with its error history kept here instead of inside ARKODE, where a saved run can restore
+/// it (theory.md 7.2). ARKODE passes each attempt's biased error norm; accept() enters the last
+/// one into the history after an accepted step, clear() empties it as ARKODE's
+/// ERKStepSetInitStep does. (The same steps as ARKODE's own controller, to the bit.)
+struct StepController {
+  double error = 1.0;  // [-] the last accepted step's (ARKODE's ehist[0])
+  double last = 1.0;   // [-] the last attempt's
+  void accept() { error = last; }
+  void clear() { error = 1.0; }
+};
+/// ARKAdaptFn of a StepController (user_data): the next step from the attempt's h1 and e1.
+int piStepSize(N_Vector y, realtype t, realtype h1, realtype h2, realtype h3, realtype e1,
+               realtype e2, realtype e3, int q, int p, realtype* hnew, void* controller);
 /// The entry i with the largest |error_i weight_i| (-1 if all are 0).
 int largestWeightedEntry(N_Vector error, N_Vector weight);
 void silentErrors(int, const char*, const char*, char*, void*);
@@ -84,6 +99,16 @@ class Stepper {
   /// only, theory.md 11.6), else from a new estimate (a jump at a breakpoint).
   virtual int reset(double t, N_Vector y, bool keep_step = false) = 0;
   virtual int stopTime(double t) = 0;
+  /// A continuation's first step (theory.md 7.2): of size h (0: ARKODE's estimate), with the
+  /// explicit controller's error history; not `first`: the step is not the first since a
+  /// (re)start, and its growth is bounded as any later step's.
+  virtual int resume(double h, double error, bool first) = 0;
+  /// The explicit controller's error history (T 70; 1 for the implicit method), and whether
+  /// the next step is the first since the integrator (re)started.
+  virtual double stepError() const { return 1.0; }
+  bool firstStep() const { return first_step_; }
+  /// [s] The step the next evolve attempts (0: ARKODE's estimate, after a restart without one).
+  double nextStep() { return first_step_ ? init_step_ : currentStep(); }
   virtual void stats(SimulationResult& r) = 0;
   /// [s] The size of the last accepted step (0 before the first).
   virtual double lastStep() = 0;
@@ -97,6 +122,13 @@ class Stepper {
  protected:
   /// The last attempt's local error estimates and the error weights.
   virtual bool localErrors(N_Vector error, N_Vector weight) = 0;
+  /// ARKODE's bounds on a step's growth over the last, and on the first step's over its
+  /// estimate (its defaults, set here: a continuation's first step is bounded as any later one,
+  /// and the first steps after its restarts as ever).
+  static constexpr double kMaxGrowth = 20.0, kMaxFirstGrowth = 1e4;
+  bool first_step_ = true;
+  double init_step_ = 0.0;             // [s] the first step's, given (0: ARKODE's estimate)
+  bool restore_first_growth_ = false;  // a continuation's first step is under way
 
  private:
   N_Vector error_, weight_;  // (a failure's message)
@@ -122,6 +154,9 @@ class ExplicitStepper : public Stepper {
     check(ERKStepSetMaxNumSteps(mem_, s.max_steps), "ERKStepSetMaxNumSteps");
     check(ERKStepSetMaxErrTestFails(mem_, 50), "ERKStepSetMaxErrTestFails");
     check(ERKStepSetErrHandlerFn(mem_, silentErrors, nullptr), "ERKStepSetErrHandlerFn");
+    check(ERKStepSetAdaptivityFn(mem_, piStepSize, &controller_), "ERKStepSetAdaptivityFn");
+    check(ERKStepSetMaxGrowth(mem_, kMaxGrowth), "ERKStepSetMaxGrowth");
+    check(ERKStepSetMaxFirstGrowth(mem_, kMaxFirstGrowth), "ERKStepSetMaxFirstGrowth");
   }
   ~ExplicitStepper() override { ERKStepFree(&mem_); }
   double currentStep() override {
@@ -132,7 +167,14 @@ class ExplicitStepper : public Stepper {
     return ERKStepGetEstLocalErrors(mem_, error) >= 0 && ERKStepGetErrWeights(mem_, weight) >= 0;
   }
   int evolve(double tout, N_Vector y, double* t) override {
-    return ERKStepEvolve(mem_, tout, y, t, ARK_ONE_STEP);
+    const int flag = ERKStepEvolve(mem_, tout, y, t, ARK_ONE_STEP);
+    if (flag < 0) return flag;
+    controller_.accept();  // (one step per call)
+    first_step_ = false;
+    if (!restore_first_growth_) return flag;
+    restore_first_growth_ = false;
+    const int growth = ERKStepSetMaxFirstGrowth(mem_, kMaxFirstGrowth);
+    return growth < 0 ? growth : flag;
   }
   int dky(double t, N_Vector out) override { return ERKStepGetDky(mem_, t, 0, out); }
   // A full re-initialization: ERKStepReset would reuse the last stage (FSAL) of the step before
@@ -140,10 +182,22 @@ class ExplicitStepper : public Stepper {
   int reset(double t, N_Vector y, bool keep_step) override {
     double h = 0.0;
     if (keep_step && ERKStepGetLastStep(mem_, &h) < 0) h = 0.0;
-    const int flag = ERKStepSetInitStep(mem_, h);
+    const int flag = ERKStepSetInitStep(mem_, h);  // (which clears ARKODE's error history)
+    controller_.clear();
+    first_step_ = true;
+    init_step_ = h;
     return flag < 0 ? flag : ERKStepReInit(mem_, rhs, t, y);
   }
   int stopTime(double t) override { return ERKStepSetStopTime(mem_, t); }
+  int resume(double h, double error, bool first) override {
+    controller_.error = error;
+    first_step_ = first;
+    init_step_ = h;
+    restore_first_growth_ = !first;
+    const int flag = ERKStepSetInitStep(mem_, h);
+    return flag < 0 || first ? flag : ERKStepSetMaxFirstGrowth(mem_, kMaxGrowth);
+  }
+  double stepError() const override { return controller_.error; }
   double lastStep() override {
     double h = 0.0;
     return ERKStepGetLastStep(mem_, &h) < 0 ? 0.0 : h;
@@ -160,6 +214,7 @@ class ExplicitStepper : public Stepper {
 
  private:
   void* mem_ = nullptr;
+  StepController controller_;
 };
 
 class ImplicitStepper : public Stepper {
@@ -194,6 +249,8 @@ class ImplicitStepper : public Stepper {
     check(ARKStepSetDeduceImplicitRhs(mem_, SUNTRUE), "ARKStepSetDeduceImplicitRhs");
     check(ARKStepSetMaxNumSteps(mem_, s.max_steps), "ARKStepSetMaxNumSteps");
     check(ARKStepSetErrHandlerFn(mem_, silentErrors, nullptr), "ARKStepSetErrHandlerFn");
+    check(ARKStepSetMaxGrowth(mem_, kMaxGrowth), "ARKStepSetMaxGrowth");
+    check(ARKStepSetMaxFirstGrowth(mem_, kMaxFirstGrowth), "ARKStepSetMaxFirstGrowth");
   }
   ~ImplicitStepper() override {
     ARKStepFree(&mem_);
@@ -207,7 +264,13 @@ class ImplicitStepper : public Stepper {
     return ARKStepGetEstLocalErrors(mem_, error) >= 0 && ARKStepGetErrWeights(mem_, weight) >= 0;
   }
   int evolve(double tout, N_Vector y, double* t) override {
-    return ARKStepEvolve(mem_, tout, y, t, ARK_ONE_STEP);
+    const int flag = ARKStepEvolve(mem_, tout, y, t, ARK_ONE_STEP);
+    if (flag < 0) return flag;
+    first_step_ = false;
+    if (!restore_first_growth_) return flag;
+    restore_first_growth_ = false;
+    const int growth = ARKStepSetMaxFirstGrowth(mem_, kMaxFirstGrowth);
+    return growth < 0 ? growth : flag;
   }
   int dky(double t, N_Vector out) override { return ARKStepGetDky(mem_, t, 0, out); }
   int reset(double t, N_Vector y, bool keep_step) override {
@@ -215,9 +278,20 @@ class ImplicitStepper : public Stepper {
     if (keep_step && ARKStepGetLastStep(mem_, &h) < 0) h = 0.0;
     const int flag = ARKStepSetInitStep(mem_, h);
     data_->last_t = std::numeric_limits<double>::quiet_NaN();  // the state may have jumped
+    first_step_ = true;
+    init_step_ = h;
     return flag < 0 ? flag : ARKStepReInit(mem_, nullptr, rhs, t, y);
   }
   int stopTime(double t) override { return ARKStepSetStopTime(mem_, t); }
+  // (The implicit method's predictor reads the last step's interpolant, which a continuation
+  // does not have: its steps equal the unsplit run's to the tolerances, not to the bit.)
+  int resume(double h, double, bool first) override {
+    first_step_ = first;
+    init_step_ = h;
+    restore_first_growth_ = !first;
+    const int flag = ARKStepSetInitStep(mem_, h);
+    return flag < 0 || first ? flag : ARKStepSetMaxFirstGrowth(mem_, kMaxGrowth);
+  }
   double lastStep() override {
     double h = 0.0;
     return ARKStepGetLastStep(mem_, &h) < 0 ? 0.0 : h;

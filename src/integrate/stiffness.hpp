@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "chain/newton_matrix.hpp"
+#include "tethys/checkpoint.hpp"
 #include "tethys/dynamics.hpp"
 
 namespace tethys::detail {
@@ -28,6 +29,14 @@ class StiffnessMonitor {
   /// [rad/s] omega_max at the last check (0 before the first), and h omega_max of its median step.
   double fastestFrequency() const { return omega_max_; }
   double medianStepTimesFrequency() const { return held_; }
+  /// What it has seen, and the restoring of it (a continuation, theory.md 7.2).
+  StiffnessProgress progress() const { return {steps_, count_, omega_max_, held_}; }
+  void restore(const StiffnessProgress& p) {
+    steps_ = p.steps;
+    count_ = p.count;
+    omega_max_ = p.omega_max;
+    held_ = p.held;
+  }
 
  private:
   const Model& model_;

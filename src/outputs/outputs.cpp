@@ -9,6 +9,7 @@
 #include "mechanics/gravity.hpp"
 #include "mechanics/links.hpp"
 #include "outputs/place.hpp"
+#include "tethys/checkpoint.hpp"
 #include "tethys/orbit.hpp"
 
 namespace tethys {
@@ -158,6 +159,17 @@ OutputState outputState(const Model& model, const Workspace& ws, double t,
                              continues ? t - previous->t : 0.0);
     if (model.links[k].isTether()) s.tethers[k] = tetherOutputs(model, ws, k);
   }
+  return s;
+}
+
+AngleHistory angleHistory(const OutputState& state) {
+  return {state.t, state.angles};
+}
+
+OutputState continuedFrom(const AngleHistory& history) {
+  OutputState s;
+  s.t = history.t;
+  s.angles = history.angles;
   return s;
 }
 
