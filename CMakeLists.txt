@@ -105,7 +105,8 @@ target_link_libraries(tethys PUBLIC Eigen3::Eigen
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/version.cpp PROPERTIES
   COMPILE_DEFINITIONS TETHYS_VERSION="${PROJECT_VERSION}")
 add_library(tethys_run_io STATIC src/run/results_writer.cpp src/run/run_summary.cpp
-            src/run/run_recorder.cpp src/run/equilibria_json.cpp src/run/geometry_file.cpp
+            src/run/run_recorder.cpp src/run/run_state.cpp src/run/equilibria_json.cpp
+            src/run/geometry_file.cpp
             src/run/output_files.cpp)
 target_include_directories(tethys_run_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tethys_run_io PUBLIC tethys PRIVATE nlohmann_json::nlohmann_json)

@@ -28,8 +28,10 @@ struct Prepared {
 /// returns false (the caller exits 2, having written nothing).
 bool prepare(const std::string& path, const std::vector<std::string>& sets, Prepared& out);
 
+/// from_dir not empty: continue the run saved there (DIR/state.json; refused, exit 2, if it does
+/// not fit the scenario).
 int runCommand(const std::string& scenario, std::string out_dir,
-               const std::vector<std::string>& sets, bool quiet);
+               const std::vector<std::string>& sets, bool quiet, const std::string& from_dir);
 int checkCommand(const std::string& scenario, const std::vector<std::string>& sets);
 int plotCommand(const std::string& dir);
 /// `tethys view DIR`: DIR/view.html from DIR/geometry.bin, at most max_frames frames.

@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   CLI::App app{"tethys: order-N simulator of multibody tethered satellite systems"};
   app.set_version_flag("--version", std::string("tethys ") + tethys::version());
   app.require_subcommand(1);
-  std::string scenario, out_dir, plot_dir;
+  std::string scenario, out_dir, plot_dir, from_dir;
   std::vector<std::string> sets;
   bool quiet = false;
   auto* run = app.add_subcommand(
@@ -31,6 +31,9 @@ int main(int argc, char** argv) {
   run->add_option(
       "--set", sets,
       "override a scenario value: PATH=VALUE, links by name (links.tether.tether.damping=0)");
+  run->add_option("--from", from_dir,
+                  "continue the completed run in DIR (its state.json) to this scenario's end "
+                  "time, counted from t = 0");
   run->add_flag("-q,--quiet", quiet, "no progress bar and no report");
   auto* check = app.add_subcommand("check", "validate a scenario and print the compiled model");
   check->add_option("scenario", scenario, "scenario file (YAML)")
@@ -92,7 +95,7 @@ int main(int argc, char** argv) {
     return code == 0 ? app::kExitOk : app::kExitBadInput;
   }
   try {
-    if (*run) return app::runCommand(scenario, out_dir, sets, quiet);
+    if (*run) return app::runCommand(scenario, out_dir, sets, quiet, from_dir);
     if (*check) return app::checkCommand(scenario, sets);
     if (*plot) return app::plotCommand(plot_dir);
     if (*view) return app::viewCommand(view_dir, max_frames);

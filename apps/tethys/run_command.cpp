@@ -8,10 +8,13 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "commands.hpp"
 #include "run/run_recorder.hpp"
+#include "run/run_state.hpp"
 #include "tethys/outputs.hpp"
 #include "tethys/simulate.hpp"
 #include "tethys/version.hpp"
@@ -78,15 +81,31 @@ int stopSignal() {
 }
 
 int runCommand(const std::string& scenario_path, std::string out_dir,
-               const std::vector<std::string>& sets, bool quiet) {
+               const std::vector<std::string>& sets, bool quiet, const std::string& from_dir) {
   Prepared p;
   if (!prepare(scenario_path, sets, p)) return kExitBadInput;
   const Model& model = p.model;
   if (out_dir.empty()) out_dir = "out/" + model.name;  // the name is a checked file name
   const OutputTable table(model);
+  const SimulationSpec& sim = p.scenario.spec.simulation;
+  std::optional<SavedRun> saved;  // --from: read and checked before anything is written
+  if (!from_dir.empty()) {
+    try {
+      saved =
+          readStateFile((std::filesystem::path(from_dir) / kStateFileName).string(), model, sim);
+    } catch (const StateFileError& e) {
+      std::cerr << "tethys: --from: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+    if (!(sim.duration > saved->checkpoint.t)) {
+      std::cerr << "tethys: --from: the saved run ends at t = " << saved->checkpoint.t
+                << " s; simulation.duration_s (counted from t = 0) must be after it\n";
+      return kExitBadInput;
+    }
+  }
   try {
-    const SimulationSpec& sim = p.scenario.spec.simulation;
     RunRecorder recorder(model, table, sim, out_dir, scenario_path, /*keep_rows=*/false);
+    if (saved) recorder.continueFrom(saved->rows);
     Progress progress(sim.duration, model.orbit.period(), !quiet && isatty(STDERR_FILENO));
     SimulationCallbacks cb;
     cb.output = [&](double t, const double* y) {
@@ -98,7 +117,8 @@ int runCommand(const std::string& scenario_path, std::string out_dir,
       return stopSignal() == 0;
     };
     installStopHandlers();
-    const SimulationResult r = simulate(model, sim, p.y0, cb);
+    const SimulationResult r =
+        saved ? simulate(model, sim, saved->checkpoint, cb) : simulate(model, sim, p.y0, cb);
     progress.update(r.t_end, true);
     progress.done();
     // Interrupted: the run stopped early because a signal came (one after the end changes nothing).

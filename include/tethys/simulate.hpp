@@ -46,7 +46,8 @@ struct SimulationResult {
   /// A run that reached its end time (ok, not stopped by a callback, an event or the reentry):
   /// where it stands, to be continued (simulate's second form; theory.md 7.2).
   std::optional<RunCheckpoint> checkpoint;
-  double wall_time = 0.0;  // [s]
+  double continued_from = -1.0;  // [s] a continuation: the saved run's end (< 0: a new run)
+  double wall_time = 0.0;        // [s]
 };
 
 struct SimulationCallbacks {

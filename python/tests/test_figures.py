@@ -160,8 +160,8 @@ def test_a_rerun_leaves_no_figure_of_the_earlier_run(tmp_path, tethys_cli):
             subprocess.run([tethys_cli, "view", str(out)], check=True, capture_output=True)
             assert (out / "control.png").exists() and (out / "view.html").exists()
     # (and the folder's lock file, which a run leaves: removing it would race with the next run)
-    assert sorted(p.name for p in out.iterdir()) == [".tethys.lock", "geometry.bin", "summary.json",
-                                                     "timeseries.csv"]
+    assert sorted(p.name for p in out.iterdir()) == [".tethys.lock", "geometry.bin", "state.json",
+                                                     "summary.json", "timeseries.csv"]
     subprocess.run([tethys_cli, "plot", str(out)], check=True, capture_output=True)
     assert not (out / "control.png").exists()
     assert (out / "attitude.png").exists()

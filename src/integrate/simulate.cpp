@@ -167,6 +167,7 @@ class Run {
     if (events_) events_->restore(c.events);
     if (monitor_) monitor_->restore(c.stiffness);
     resume_t_ = c.t;
+    result_.continued_from = c.t;
     from_y_ = c.y;
   }
 

@@ -142,7 +142,7 @@ void RunWriter::row(const std::vector<double>& v) {
   writeChecked(csv_, line.data(), line.size(), fs::path(dir_) / "timeseries.csv.partial");
 }
 
-void RunWriter::finish(const std::string& summary_json) {
+void RunWriter::finish(const std::string& summary_json, const std::string& state_json) {
   const fs::path dir(dir_);
   std::FILE* csv = csv_;
   csv_ = nullptr;
@@ -150,10 +150,12 @@ void RunWriter::finish(const std::string& summary_json) {
   std::FILE* geometry = geometry_;
   geometry_ = nullptr;
   if (geometry) closeChecked(geometry, dir / "geometry.bin.partial");
+  if (!state_json.empty()) writeNewFile(dir / "state.json.partial", state_json + "\n");
   const fs::path tmp = dir / "summary.json.partial";
   writeNewFile(tmp, summary_json + "\n");
   renameChecked(dir / "timeseries.csv.partial", dir / "timeseries.csv");
   if (geometry) renameChecked(dir / "geometry.bin.partial", dir / "geometry.bin");
+  if (!state_json.empty()) renameChecked(dir / "state.json.partial", dir / "state.json");
   renameChecked(tmp, dir / "summary.json");
 }
 

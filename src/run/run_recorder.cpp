@@ -1,6 +1,8 @@
 // One run, recorded (run_recorder.hpp).
 #include "run/run_recorder.hpp"
 
+#include "run/run_state.hpp"
+
 namespace tethys {
 
 RunRecorder::RunRecorder(const Model& model, const OutputTable& table, const SimulationSpec& sim,
@@ -8,6 +10,7 @@ RunRecorder::RunRecorder(const Model& model, const OutputTable& table, const Sim
                          bool keep_rows, const LoadFunction& loads, const ControlFunction& control)
     : model_(model),
       table_(table),
+      sim_(sim),
       scenario_label_(scenario_label),
       keep_rows_(keep_rows),
       writer_(out_dir.empty() ? nullptr
@@ -29,7 +32,10 @@ void RunRecorder::record(double t, const double* y) {
 std::string RunRecorder::finish(const SimulationResult& result, const char* interrupted_by) {
   const std::string summary =
       runSummaryJson(model_, result, stats_, scenario_label_, interrupted_by);
-  if (writer_) writer_->finish(summary);
+  if (writer_)
+    writer_->finish(summary, result.checkpoint && !interrupted_by
+                                 ? stateJson(model_, sim_, {*result.checkpoint, rowsAngles()})
+                                 : std::string());
   return summary;
 }
 

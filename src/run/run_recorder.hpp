@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "run/run_results.hpp"
+#include "tethys/checkpoint.hpp"
 #include "tethys/outputs.hpp"
 #include "tethys/simulate.hpp"
 
@@ -27,11 +28,16 @@ class RunRecorder {
   RunRecorder(const RunRecorder&) = delete;
   RunRecorder& operator=(const RunRecorder&) = delete;
 
+  /// A continuation's rows: the pitch continued from the saved run's last row (theory.md 7.2).
+  void continueFrom(const AngleHistory& rows) { shared_ = continuedFrom(rows); }
   /// The output callback's work for the state y at t (WriteError if a file cannot take it).
   void record(double t, const double* y);
   /// summary.json of the run as it ended (interrupted_by: the signal's name, or null); the
-  /// files are completed with it when there are files. Returns its text.
+  /// files are completed with it when there are files, and with state.json when the run can
+  /// be continued (result.checkpoint). Returns its text.
   std::string finish(const SimulationResult& result, const char* interrupted_by);
+  /// The time series' pitch continuity at the last row.
+  AngleHistory rowsAngles() const { return angleHistory(shared_); }
 
   /// Every row recorded, row after row (keep_rows), table.columns().size() values each.
   const std::vector<double>& rows() const { return rows_; }
@@ -39,6 +45,7 @@ class RunRecorder {
  private:
   const Model& model_;
   const OutputTable& table_;
+  const SimulationSpec& sim_;
   std::string scenario_label_;
   bool keep_rows_;
   std::unique_ptr<RunWriter> writer_;

@@ -85,7 +85,8 @@ inline const std::vector<std::string> kFigureFiles = {"attitude.png", "vibration
 /// first, so that nothing of an earlier run sits beside its results (the .partial files it writes
 /// are made anew, createNewFile; a run without geometry removes geometry.bin.partial).
 inline const std::vector<std::string> kRunFiles = {
-    "timeseries.csv", "summary.json", "summary.json.partial", "geometry.bin", "view.html"};
+    "timeseries.csv", "summary.json", "summary.json.partial", "geometry.bin",
+    "view.html",      "state.json",   "state.json.partial"};
 
 /// Writes DIR/timeseries.csv, DIR/geometry.bin (unless sim.geometry_points is 0) and
 /// DIR/summary.json. Every write is checked (WriteError). Rows go to timeseries.csv.partial and
@@ -105,8 +106,9 @@ class RunWriter {
   /// OutputState from OutputTable::row), at every sim.geometry_stride-th output time from the
   /// first.
   void geometry(const Workspace& ws, double t, const OutputState& state);
-  /// Closes the time series and the geometry and writes summary.json.
-  void finish(const std::string& summary_json);
+  /// Closes the time series and the geometry and writes summary.json, and state.json when
+  /// state_json is not empty (a run that can be continued).
+  void finish(const std::string& summary_json, const std::string& state_json = {});
   const std::string& dir() const { return dir_; }
 
  private:

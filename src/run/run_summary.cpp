@@ -52,6 +52,11 @@ std::string runSummaryJson(const Model& model, const SimulationResult& r, const 
   j["events"] = events;
   j["stopped_by_event"] =
       r.stopped_by_event.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.stopped_by_event);
+  // A continuation (theory.md 7.2): the saved run's end it went on from (null: a new run), and
+  // whether this one can be continued (state.json written beside).
+  j["continued_from_s"] =
+      r.continued_from >= 0.0 ? nlohmann::json(r.continued_from) : nlohmann::json(nullptr);
+  j["continuable"] = r.checkpoint.has_value() && !interrupted;
   j["reference_rebases"] = r.rebases;      // (theory.md 11.6)
   j["chart_switches"] = r.chart_switches;  // (theory.md 3.6)
   // Where the centre of mass crossed simulation.reentry_altitude_km (null: it did not).

@@ -200,6 +200,70 @@ TEST(Cli, EventsEndTheRunAndAreListed) {
   EXPECT_EQ(s["t_end_s"], 42.5);
 }
 
+// `--from DIR` continues a completed run from DIR/state.json: the two parts' time series are
+// the unsplit run's, character for character (the continuation's first row is the saved run's
+// last; 1234.5 s is not an output time); what does not fit is refused before anything is
+// written, exit 2, with the reason.
+TEST(Cli, RunContinuesFromItsStateFile) {
+  const fs::path whole = freshDir("from_whole"), first = freshDir("from_first"),
+                 second = freshDir("from_second");
+  const std::string scenario = (kScenarios / "stss-3body-deployment.yaml").string();
+  ASSERT_EQ(
+      run({"run", scenario, "-o", whole.string(), "-q", "--set", "simulation.duration_s=2000"})
+          .code,
+      0);
+  ASSERT_EQ(
+      run({"run", scenario, "-o", first.string(), "-q", "--set", "simulation.duration_s=1234.5"})
+          .code,
+      0);
+  EXPECT_TRUE(summary(first)["continuable"].get<bool>());
+  const Invocation r = run({"run", scenario, "-o", second.string(), "-q", "--from", first.string(),
+                            "--set", "simulation.duration_s=2000"});
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(summary(second)["continued_from_s"], 1234.5);
+  const auto lines = [](const fs::path& f) {
+    std::vector<std::string> out;
+    std::istringstream in(test::fileText(f));
+    for (std::string line; std::getline(in, line);) out.push_back(line);
+    return out;
+  };
+  const std::vector<std::string> a = lines(whole / "timeseries.csv"),
+                                 b = lines(first / "timeseries.csv"),
+                                 c = lines(second / "timeseries.csv");
+  ASSERT_GE(c.size(), 3u);
+  EXPECT_EQ(c[0], a[0]);      // the header
+  EXPECT_EQ(c[1], b.back());  // the saved end's row
+  std::vector<std::string> joined(b.begin(), b.end() - 1);
+  joined.insert(joined.end(), c.begin() + 2, c.end());
+  EXPECT_EQ(joined, a);
+  // Refused: a duration not after the saved end, another structure, a file that is not one.
+  const fs::path refused = freshDir("from_refused");
+  const Invocation early = run({"run", scenario, "-o", refused.string(), "-q", "--from",
+                                first.string(), "--set", "simulation.duration_s=1000"});
+  EXPECT_EQ(early.code, 2);
+  EXPECT_NE(early.out.find("must be after it"), std::string::npos) << early.out;
+  const Invocation other =
+      run({"run", scenario, "-o", refused.string(), "-q", "--from", first.string(), "--set",
+           "links.tether.tether.modes.in_plane=2", "--set", "simulation.duration_s=2000"});
+  EXPECT_EQ(other.code, 2);
+  EXPECT_NE(other.out.find("another structure"), std::string::npos) << other.out;
+  const Invocation tolerance =
+      run({"run", scenario, "-o", refused.string(), "-q", "--from", first.string(), "--set",
+           "simulation.integrator.rtol=1e-8", "--set", "simulation.duration_s=2000"});
+  EXPECT_EQ(tolerance.code, 2);
+  EXPECT_NE(tolerance.out.find("settings.rtol"), std::string::npos) << tolerance.out;
+  const Invocation none = run({"run", scenario, "-o", refused.string(), "-q", "--from",
+                               whole.string() + "/missing", "--set", "simulation.duration_s=2000"});
+  EXPECT_EQ(none.code, 2);
+  EXPECT_FALSE(fs::exists(refused / "timeseries.csv"));
+  // A run that did not reach its end leaves no state file (nor an old one).
+  const Invocation stopped =
+      run({"run", scenario, "-o", first.string(), "-q", "--set", "simulation.duration_s=2000",
+           "--set", "events=[{name: end, time_s: 100, actions: [stop]}]"});
+  ASSERT_EQ(stopped.code, 0) << stopped.out;
+  EXPECT_FALSE(fs::exists(first / "state.json"));
+}
+
 // `tethys modes`: the table, modes.json, and the tether's pitch libration where the pendulum
 // puts it (sqrt(3) n less the l / r0 correction and the couplings of Fig. 5's offset station;
 // the closed forms are checked in modes_test).

@@ -1,0 +1,255 @@
+// DIR/state.json (run_state.hpp).
+#include "run/run_state.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <nlohmann/json.hpp>
+
+#include "compile/state_names.hpp"
+#include "scenario/regular_file.hpp"
+#include "tethys/version.hpp"
+
+namespace tethys {
+
+namespace {
+
+using nlohmann::json;
+
+const char* methodName(IntegratorMethod m) {
+  switch (m) {
+    case IntegratorMethod::kExplicit:
+      return "explicit";
+    case IntegratorMethod::kExplicitHigh:
+      return "explicit8";
+    case IntegratorMethod::kImplicit:
+      return "implicit";
+    case IntegratorMethod::kAuto:
+      return "auto";
+  }
+  return "?";
+}
+
+json vectorJson(const VecX& v) {
+  return json(std::vector<double>(v.data(), v.data() + v.size()));
+}
+
+json anglesJson(const AngleHistory& a) {
+  json links = json::array();
+  for (const LinkAngles& l : a.angles)
+    links.push_back({{"pitch_rad", l.pitch},
+                     {"roll_rad", l.roll},
+                     {"from_vertical_rad", l.from_vertical},
+                     {"pitch_rate_rad_per_s", l.pitch_rate}});
+  return {{"t_s", a.t}, {"links", links}};
+}
+
+// Reading: every value checked for its type (and a number for being finite), with the key
+// path in the message.
+class Reader {
+ public:
+  explicit Reader(const std::string& path) : path_(path) {}
+  [[noreturn]] void fail(const std::string& key, const std::string& why) const {
+    throw StateFileError(path_ + ": " + key + ": " + why);
+  }
+  const json& at(const json& j, const std::string& key, const std::string& where) const {
+    if (!j.is_object() || !j.contains(key)) fail(where + key, "missing");
+    return j.at(key);
+  }
+  double number(const json& j, const std::string& key, const std::string& where = "") const {
+    const json& v = at(j, key, where);
+    if (!v.is_number()) fail(where + key, "not a number");
+    const double x = v.get<double>();
+    if (!std::isfinite(x)) fail(where + key, "not finite");
+    return x;
+  }
+  long integer(const json& j, const std::string& key, const std::string& where = "") const {
+    const json& v = at(j, key, where);
+    if (!v.is_number_integer()) fail(where + key, "not an integer");
+    return v.get<long>();
+  }
+  bool flag(const json& j, const std::string& key, const std::string& where = "") const {
+    const json& v = at(j, key, where);
+    if (!v.is_boolean()) fail(where + key, "not true or false");
+    return v.get<bool>();
+  }
+  std::string text(const json& j, const std::string& key, const std::string& where = "") const {
+    const json& v = at(j, key, where);
+    if (!v.is_string()) fail(where + key, "not a string");
+    return v.get<std::string>();
+  }
+  const json& list(const json& j, const std::string& key, const std::string& where = "") const {
+    const json& v = at(j, key, where);
+    if (!v.is_array()) fail(where + key, "not a list");
+    return v;
+  }
+  VecX vector(const json& j, const std::string& key, long size, const std::string& where = "") {
+    const json& v = list(j, key, where);
+    if (static_cast<long>(v.size()) != size)
+      fail(where + key,
+           std::to_string(v.size()) + " entries, the model's state has " + std::to_string(size));
+    VecX out(size);
+    for (long i = 0; i < size; ++i) {
+      if (!v[i].is_number() || !std::isfinite(v[i].get<double>()))
+        fail(where + key + "[" + std::to_string(i) + "]", "not a finite number");
+      out[i] = v[i].get<double>();
+    }
+    return out;
+  }
+  AngleHistory angles(const json& j, const std::string& key, int links) const {
+    const json& a = at(j, key, "");
+    AngleHistory h;
+    h.t = number(a, "t_s", key + ".");
+    const json& l = list(a, "links", key + ".");
+    if (!l.empty() && static_cast<int>(l.size()) != links)
+      fail(key + ".links",
+           std::to_string(l.size()) + " links, the model has " + std::to_string(links));
+    for (size_t k = 0; k < l.size(); ++k) {
+      const std::string where = key + ".links[" + std::to_string(k) + "].";
+      h.angles.push_back({number(l[k], "pitch_rad", where), number(l[k], "roll_rad", where),
+                          number(l[k], "from_vertical_rad", where),
+                          number(l[k], "pitch_rate_rad_per_s", where)});
+    }
+    return h;
+  }
+
+ private:
+  std::string path_;
+};
+
+}  // namespace
+
+std::string stateJson(const Model& model, const SimulationSpec& sim, const SavedRun& run) {
+  const RunCheckpoint& c = run.checkpoint;
+  json names = json::array();
+  for (int i = 0; i < model.stateSize(); ++i) names.push_back(detail::stateEntryName(model, i));
+  json events = json::array();
+  for (const EventProgress& e : c.events.events)
+    events.push_back(
+        {{"name", e.name}, {"armed", e.armed}, {"done", e.done}, {"at_s", e.at}, {"g", e.g}});
+  json j = {{"format", "tethys state"},
+            {"version", kStateFormatVersion},
+            {"tethys_version", version()},
+            {"model", model.name},
+            {"state_names", names},
+            {"settings",
+             {{"method", methodName(sim.method)},
+              {"rtol", sim.rtol},
+              {"atol", sim.atol},
+              {"output_interval_s", sim.output_interval}}},
+            {"t_s", c.t},
+            {"state", vectorJson(c.y)},
+            {"rows_angles", anglesJson(run.rows)},
+            {"step",
+             {{"t_s", c.t_step},
+              {"h_s", c.h_step},
+              {"error", c.step_error},
+              {"first", c.first_step},
+              {"state", vectorJson(c.y_step)}}},
+            {"implicit", c.implicit},
+            {"implicit_from_s", c.implicit_from},
+            {"implicit_reason", c.implicit_reason},
+            {"next_output", c.next_output},
+            {"steps_taken", c.steps_taken},
+            {"next_rebase_check_s", c.next_rebase_check},
+            {"next_reentry_check_s", c.next_reentry_check},
+            {"events",
+             {{"t_s", c.events.t}, {"events", events}, {"angles", anglesJson(c.events.angles)}}},
+            {"stiffness",
+             {{"steps_s", c.stiffness.steps},
+              {"count", c.stiffness.count},
+              {"omega_max_rad_per_s", c.stiffness.omega_max},
+              {"held", c.stiffness.held}}}};
+  // (17 significant digits: every double reads back to the bit)
+  return j.dump(1);
+}
+
+SavedRun readStateFile(const std::string& path, const Model& model, const SimulationSpec& sim) {
+  const detail::RegularFileRead file = detail::readRegularFile(path, kMaxStateFileBytes);
+  if (file.open_errno != 0)
+    throw StateFileError(path + ": cannot be read: " + std::strerror(file.open_errno));
+  if (!file.regular) throw StateFileError(path + ": not a regular file");
+  if (!file.read)
+    throw StateFileError(path + ": larger than " + std::to_string(kMaxStateFileBytes) + " bytes");
+  const json j = json::parse(file.text, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded() || !j.is_object()) throw StateFileError(path + ": not JSON (a state file)");
+  Reader r(path);
+  if (r.text(j, "format") != "tethys state") r.fail("format", "not a tethys state file");
+  if (r.integer(j, "version") != kStateFormatVersion)
+    r.fail("version", "format " + std::to_string(r.integer(j, "version")) + ", this tethys reads " +
+                          std::to_string(kStateFormatVersion));
+  // The same model: its name and every state entry's.
+  if (r.text(j, "model") != model.name)
+    r.fail("model", "the saved run is of '" + r.text(j, "model") + "', this scenario of '" +
+                        model.name + "'");
+  const json& names = r.list(j, "state_names");
+  const long n = model.stateSize();
+  if (static_cast<long>(names.size()) != n)
+    r.fail("state_names", std::to_string(names.size()) + " entries, this model's state has " +
+                              std::to_string(n) + " (another structure)");
+  for (long i = 0; i < n; ++i)
+    if (!names[i].is_string() || names[i].get<std::string>() != detail::stateEntryName(model, i))
+      r.fail("state_names[" + std::to_string(i) + "]",
+             "'" + (names[i].is_string() ? names[i].get<std::string>() : std::string("?")) +
+                 "', this model's is '" + detail::stateEntryName(model, i) +
+                 "' (another structure)");
+  // The same settings (the steps and the output times continue only with them).
+  const json& s = r.at(j, "settings", "");
+  if (r.text(s, "method", "settings.") != methodName(sim.method))
+    r.fail("settings.method", "the saved run's is " + r.text(s, "method", "settings.") +
+                                  ", this one's " + methodName(sim.method));
+  const auto same = [&](const char* key, double here) {
+    const double saved = r.number(s, key, "settings.");
+    if (saved != here)
+      r.fail(std::string("settings.") + key, "the saved run's is " + std::to_string(saved) +
+                                                 ", this one's " + std::to_string(here));
+  };
+  same("rtol", sim.rtol);
+  same("atol", sim.atol);
+  same("output_interval_s", sim.output_interval);
+
+  SavedRun out;
+  RunCheckpoint& c = out.checkpoint;
+  c.t = r.number(j, "t_s");
+  c.y = r.vector(j, "state", n);
+  out.rows = r.angles(j, "rows_angles", model.numLinks());
+  const json& step = r.at(j, "step", "");
+  c.t_step = r.number(step, "t_s", "step.");
+  c.h_step = r.number(step, "h_s", "step.");
+  c.step_error = r.number(step, "error", "step.");
+  c.first_step = r.flag(step, "first", "step.");
+  c.y_step = r.vector(step, "state", n, "step.");
+  c.implicit = r.flag(j, "implicit");
+  c.implicit_from = r.number(j, "implicit_from_s");
+  c.implicit_reason = r.text(j, "implicit_reason");
+  c.next_output = r.integer(j, "next_output");
+  c.steps_taken = r.integer(j, "steps_taken");
+  c.next_rebase_check = r.number(j, "next_rebase_check_s");
+  c.next_reentry_check = r.number(j, "next_reentry_check_s");
+  const json& ev = r.at(j, "events", "");
+  c.events.t = r.number(ev, "t_s", "events.");
+  const json& list = r.list(ev, "events", "events.");
+  if (list.size() != sim.events.size())
+    r.fail("events.events", std::to_string(list.size()) + " events, the scenario has " +
+                                std::to_string(sim.events.size()));
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string where = "events.events[" + std::to_string(i) + "].";
+    c.events.events.push_back({r.text(list[i], "name", where), r.flag(list[i], "armed", where),
+                               r.flag(list[i], "done", where), r.number(list[i], "at_s", where),
+                               r.number(list[i], "g", where)});
+  }
+  c.events.angles = r.angles(ev, "angles", model.numLinks());
+  const json& st = r.at(j, "stiffness", "");
+  const json& steps = r.list(st, "steps_s", "stiffness.");
+  if (steps.size() > 1000) r.fail("stiffness.steps_s", "more steps than a stiffness record has");
+  for (size_t i = 0; i < steps.size(); ++i) {
+    if (!steps[i].is_number() || !std::isfinite(steps[i].get<double>()))
+      r.fail("stiffness.steps_s[" + std::to_string(i) + "]", "not a finite number");
+    c.stiffness.steps.push_back(steps[i].get<double>());
+  }
+  c.stiffness.count = r.integer(st, "count", "stiffness.");
+  c.stiffness.omega_max = r.number(st, "omega_max_rad_per_s", "stiffness.");
+  c.stiffness.held = r.number(st, "held", "stiffness.");
+  return out;
+}
+
+}  // namespace tethys

@@ -1,0 +1,40 @@
+// DIR/state.json: where a completed run stands, to continue it (`tethys run --from DIR`;
+// docs/scenario.md "Continuing a run", docs/theory.md 7.2). The checkpoint with the layout of
+// its state (every entry's name), the settings a continuation must share, and the time series'
+// pitch continuity. Doubles are written with 17 significant digits: read back to the bit.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include "tethys/checkpoint.hpp"
+#include "tethys/model.hpp"
+#include "tethys/spec.hpp"
+
+namespace tethys {
+
+/// The name of the state file in a run's folder, and its format's version.
+inline constexpr char kStateFileName[] = "state.json";
+inline constexpr int kStateFormatVersion = 1;
+/// Largest state file read [bytes] (a 1001-link chain's is about 2 MB).
+inline constexpr long long kMaxStateFileBytes = 256LL << 20;
+
+/// A state file that cannot continue this run: unreadable, not one, or of another model or
+/// settings. what() says which and why.
+class StateFileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct SavedRun {
+  RunCheckpoint checkpoint;
+  AngleHistory rows;  // the time series' pitch continuity at checkpoint.t
+};
+
+/// The text of DIR/state.json for the run of `model` under `sim` that ended at `checkpoint`.
+std::string stateJson(const Model& model, const SimulationSpec& sim, const SavedRun& run);
+/// DIR/state.json read for a continuation of `model` under `sim` (the same state layout, method,
+/// tolerances, output interval and events); StateFileError otherwise.
+SavedRun readStateFile(const std::string& path, const Model& model, const SimulationSpec& sim);
+
+}  // namespace tethys
