@@ -16,6 +16,7 @@
 #include "bindings.hpp"
 #include "run/geometry_file.hpp"
 #include "run/run_recorder.hpp"
+#include "run/run_state.hpp"
 #include "tethys/simulate.hpp"
 
 namespace tethys::python {
@@ -196,10 +197,24 @@ ControlFunction pythonControl(const py::object& fn, CallbackState& state) {
 
 py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_dir,
                        const py::object& loads, const py::object& control,
-                       const std::string& scenario_label, double time_limit_s) {
+                       const std::string& scenario_label, double time_limit_s,
+                       const py::object& initial_state) {
   const Model& model = cm->model;
-  const VecX y0 = scenarioInitialState(cm->scenario, model);
   const SimulationSpec& sim = cm->scenario.spec.simulation;
+  // A continuation (theory.md 7.2): the saved run's state.json text, checked against the model.
+  std::optional<SavedRun> saved;
+  if (!initial_state.is_none()) {
+    try {
+      saved = parseStateJson(initial_state.cast<std::string>(), "initial_state", model, sim);
+    } catch (const StateFileError& e) {
+      throw py::value_error(std::string("simulate: ") + e.what());
+    }
+    if (!(sim.duration > saved->checkpoint.t))
+      throw py::value_error(
+          "simulate: initial_state ends at t = " + std::to_string(saved->checkpoint.t) +
+          " s; the duration (counted from t = 0) must be after it");
+  }
+  const VecX y0 = saved ? VecX() : scenarioInitialState(cm->scenario, model);
   const OutputTable& table = cm->table;
   const size_t ncol = table.columns().size();
   // (a control law with nothing to command would never be called)
@@ -217,6 +232,7 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
     throw py::value_error("simulate: out_dir is empty (None: no files)");
   RunRecorder recorder(model, table, sim, dir, scenario_label, /*keep_rows=*/true, load_fn,
                        control_fn);
+  if (saved) recorder.continueFrom(saved->rows);
   SimulationResult r;
   bool interrupted = false, timed_out = false;
   const auto started = std::chrono::steady_clock::now();
@@ -245,7 +261,8 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
       }
       return true;
     };
-    r = simulate(model, sim, y0, cb, load_fn, control_fn);
+    r = saved ? simulate(model, sim, saved->checkpoint, cb, load_fn, control_fn)
+              : simulate(model, sim, y0, cb, load_fn, control_fn);
   }
   // A callback's exception ends the run, and the summary says so: a KeyboardInterrupt (in a
   // callback or at a signal check) as an interruption, any other as the run's error, named
@@ -280,6 +297,10 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
   result["summary"] = summary;
   result["ok"] = r.ok;
   result["error"] = r.error;
+  result["state_json"] =
+      r.checkpoint && !interrupted
+          ? py::object(py::str(stateJson(model, sim, {*r.checkpoint, recorder.rowsAngles()})))
+          : py::object(py::none());
   return result;
 }
 
@@ -311,7 +332,10 @@ void bindSimulate(py::module_& m) {
   py::register_exception<WriteError>(m, "WriteError", PyExc_OSError);
   m.def("simulate", &simulateModel, py::arg("model"), py::arg("out_dir"), py::arg("loads"),
         py::arg("control"), py::arg("scenario_label"), py::arg("time_limit_s"),
-        "Runs the model; returns {'data', 'columns', 'summary' (JSON), 'ok', 'error'}.");
+        py::arg("initial_state"),
+        "Runs the model (from initial_state, a saved run's state.json text, if not None); "
+        "returns {'data', 'columns', 'summary' (JSON), 'ok', 'error', 'state_json' (None "
+        "unless the run reached its end)}.");
 }
 
 }  // namespace tethys::python

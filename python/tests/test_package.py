@@ -343,3 +343,35 @@ def test_equilibria_are_the_cli_s():
         model.equilibria(starts=2.5)
     with pytest.raises(ValueError, match="seed"):
         model.equilibria(seed=-1)
+
+
+def test_a_run_continues_from_its_final_state_to_the_bit(tethys_cli, tmp_path):
+    """A 2000 s deployment run whole, and as 1234.5 s continued from result.final_state (and from
+    the command line's state.json): the same rows to the bit; the continuation's first row is
+    the saved run's last (1234.5 s is not an output time). What does not fit is refused."""
+    deployment = tethys.load(str(SOURCE_DIR / "scenarios" / "stss-3body-deployment.yaml"))
+    whole = tethys.simulate(deployment, duration_s=2000)
+    first = tethys.simulate(deployment, duration_s=1234.5)
+    assert isinstance(first.final_state, tethys.RunState) and first.final_state.t_s == 1234.5
+    second = tethys.simulate(deployment, duration_s=2000, initial_state=first.final_state)
+    assert second.summary["continued_from_s"] == 1234.5
+    a, b, c = (r.timeseries.to_numpy() for r in (whole, first, second))
+    assert np.array_equal(c[0], b[-1])
+    assert np.array_equal(np.vstack([b[:-1], c[1:]]), a)
+    path = str(SOURCE_DIR / "scenarios" / "stss-3body-deployment.yaml")
+    subprocess.run([tethys_cli, "run", path, "-o", str(tmp_path / "cli"), "--quiet",
+                    "--set", "simulation.duration_s=1234.5"], check=True)
+    from_cli = tethys.simulate(deployment, duration_s=2000,
+                               initial_state=tethys.RunState.load(tmp_path / "cli"))
+    assert np.array_equal(from_cli.timeseries.to_numpy(), c)
+    with pytest.raises(ValueError, match="another structure"):
+        tethys.simulate(deployment, duration_s=2000, initial_state=first.final_state,
+                        overrides={"links.tether.tether.modes.in_plane": 2})
+    with pytest.raises(ValueError, match="must be after it"):
+        tethys.simulate(deployment, duration_s=1000, initial_state=first.final_state)
+    with pytest.raises(TypeError, match="RunState"):
+        tethys.simulate(deployment, duration_s=2000, initial_state=first.final_state.text)
+    stopped = tethys.simulate(deployment, duration_s=2000,
+                              overrides={"events": [{"name": "end", "time_s": 10,
+                                                     "actions": ["stop"]}]})
+    assert stopped.final_state is None and not stopped.summary["continuable"]

@@ -29,8 +29,8 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["ScenarioError", "WriteError", "Scenario", "Model", "Result", "load", "from_dict",
-           "simulate", "__version__"]
+__all__ = ["ScenarioError", "WriteError", "Scenario", "Model", "Result", "RunState", "load",
+           "from_dict", "simulate", "__version__"]
 __version__ = _core.__version__
 
 #: A scenario's error: ``location`` ("file:line:column" or "--set PATH=VALUE"), ``file``,
@@ -264,10 +264,51 @@ class Model:
         return f"tethys.Model({self.name!r}, {len(self.link_names)} links, dof={self.dof})"
 
 
+class RunState:
+    """Where a completed run stands (its state.json, docs/scenario.md "Continuing a run"): give it
+    to ``simulate(..., initial_state=...)`` to continue the run to a later end time (to the bit
+    with the explicit methods). ``t_s`` is the time it reached, ``state`` the state vector there
+    and ``names`` its entries' names; ``text`` is the file's content, ``save(path)`` writes it
+    and ``RunState.load(path)`` reads one (a ``tethys run`` folder's state.json too)."""
+
+    def __init__(self, text: str):
+        if not isinstance(text, str):
+            raise TypeError("RunState: the text of a state.json")
+        self.text = text
+        data = json.loads(text)
+        if not isinstance(data, dict) or data.get("format") != "tethys state":
+            raise ValueError("RunState: not a tethys state file")
+        self.t_s = float(data["t_s"])
+        self.state = np.asarray(data["state"], dtype=float)
+        self.names = list(data["state_names"])
+
+    @classmethod
+    def load(cls, path: PathLike) -> "RunState":
+        p = _path_argument(path, "RunState.load: path")
+        if os.path.isdir(p):
+            p = os.path.join(p, "state.json")
+        with open(p, encoding="utf-8") as f:
+            if os.fstat(f.fileno()).st_size > _MAX_STATE_FILE_BYTES:
+                raise ValueError(f"RunState.load: {p} is larger than 256 MiB: not a state file")
+            return cls(f.read())
+
+    def save(self, path: PathLike) -> None:
+        with open(_path_argument(path, "RunState.save: path"), "w", encoding="utf-8") as f:
+            f.write(self.text)
+
+    def __repr__(self) -> str:
+        return f"tethys.RunState(t = {self.t_s} s, {len(self.state)} entries)"
+
+
+#: The largest state file read (as the program's kMaxStateFileBytes).
+_MAX_STATE_FILE_BYTES = 256 << 20
+
+
 class Result:
     """One run: ``timeseries`` (pandas DataFrame, the columns of timeseries.csv), ``summary``
-    (the dict of summary.json), ``ok`` and ``error`` (why the run stopped part way), and
-    ``out_dir`` where it was written (or None)."""
+    (the dict of summary.json), ``ok`` and ``error`` (why the run stopped part way), ``out_dir``
+    where it was written (or None), and ``final_state`` (a :class:`RunState` to continue it
+    from, or None unless it reached its end)."""
 
     def __init__(self, raw: dict, out_dir: Optional[str]):
         import pandas as pd
@@ -276,6 +317,7 @@ class Result:
         self.ok = bool(raw["ok"])
         self.error = raw["error"]
         self.out_dir = out_dir
+        self.final_state = RunState(raw["state_json"]) if raw["state_json"] is not None else None
 
     def plot(self, out_dir: Optional[PathLike] = None) -> list[str]:
         """Writes the figures of ``tethys plot`` (attitude, vibration, tension, invariants, and
@@ -312,7 +354,8 @@ def simulate(scenario: Union[Scenario, Model, PathLike], *, overrides: Overrides
              duration_s: Optional[float] = None, out_dir: Optional[PathLike] = None,
              loads: Optional[Callable[[float, LinkStates], Optional[dict]]] = None,
              control: Optional[Callable[[float, LinkStates], Optional[dict]]] = None,
-             time_limit_s: Optional[float] = None) -> Result:
+             time_limit_s: Optional[float] = None,
+             initial_state: Optional[RunState] = None) -> Result:
     """Runs a scenario (a Scenario, a compiled Model, or a file path) and returns its Result.
 
     overrides, duration_s: applied to the scenario first (as ``--set``; duration_s is
@@ -328,6 +371,10 @@ def simulate(scenario: Union[Scenario, Model, PathLike], *, overrides: Overrides
     time_limit_s: a wall-clock limit [s]: past it the run stops at its next step, with the
         rows up to then (``result.ok`` False, ``result.error`` says so). A callback that never
         returns is not stopped by it.
+    initial_state: a completed run's ``result.final_state`` (or ``RunState.load(DIR)``): the
+        run continues from it to the scenario's end time, counted from t = 0 (docs/scenario.md
+        "Continuing a run"); the first row is the saved run's last. ValueError if it does not
+        fit (another model or structure, settings, events, a duration not after its end).
     ``links`` is a list with a dict per link: name, kind, mass_kg, attitude (body to P),
     origin_m, origin_rel_m, velocity_m_s, velocity_rel_m_s, angular_velocity_B_rad_s, and for a
     tether length_m, length_rate_m_s, pitch_rad, roll_rad and their rates.
@@ -361,5 +408,8 @@ def simulate(scenario: Union[Scenario, Model, PathLike], *, overrides: Overrides
                 or not 0 < time_limit_s < math.inf):
             raise ValueError("simulate: time_limit_s must be a positive number of seconds")
         limit = float(time_limit_s)
-    raw = _core.simulate(model._core, target, loads, control, model.scenario.source, limit)
+    if initial_state is not None and not isinstance(initial_state, RunState):
+        raise TypeError("simulate: initial_state must be a tethys.RunState (result.final_state)")
+    raw = _core.simulate(model._core, target, loads, control, model.scenario.source, limit,
+                         None if initial_state is None else initial_state.text)
     return Result(raw, target)

@@ -170,7 +170,12 @@ SavedRun readStateFile(const std::string& path, const Model& model, const Simula
   if (!file.regular) throw StateFileError(path + ": not a regular file");
   if (!file.read)
     throw StateFileError(path + ": larger than " + std::to_string(kMaxStateFileBytes) + " bytes");
-  const json j = json::parse(file.text, nullptr, /*allow_exceptions=*/false);
+  return parseStateJson(file.text, path, model, sim);
+}
+
+SavedRun parseStateJson(const std::string& text, const std::string& path, const Model& model,
+                        const SimulationSpec& sim) {
+  const json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded() || !j.is_object()) throw StateFileError(path + ": not JSON (a state file)");
   Reader r(path);
   if (r.text(j, "format") != "tethys state") r.fail("format", "not a tethys state file");

@@ -36,5 +36,8 @@ std::string stateJson(const Model& model, const SimulationSpec& sim, const Saved
 /// DIR/state.json read for a continuation of `model` under `sim` (the same state layout, method,
 /// tolerances, output interval and events); StateFileError otherwise.
 SavedRun readStateFile(const std::string& path, const Model& model, const SimulationSpec& sim);
+/// The same from the file's text (source names it in errors).
+SavedRun parseStateJson(const std::string& text, const std::string& source, const Model& model,
+                        const SimulationSpec& sim);
 
 }  // namespace tethys
