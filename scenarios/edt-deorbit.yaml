@@ -9,8 +9,10 @@
 # (EMF, current and force, the decay, the libration on the first and the last day) are in
 # docs/validation.md. Left longer (--set simulation.duration_s=3456000, 40 days), the orbit
 # decays ever faster and the centre of mass falls below the reentry altitude (100 km,
-# simulation.reentry_altitude_km) at day 28.4: the run ends there with status reentered
-# (exit 0), the tether having changed the chart of its angles on the way (theory.md 3.6).
+# simulation.reentry_altitude_km) at day 28.6: the run ends there with status reentered
+# (exit 0), the tether having changed the chart of its angles on the way (theory.md 3.6). The
+# day depends on the integration's details in its decimal: the libration the current drives
+# amplifies step-sized differences (a tighter rtol moves it later, by less than a day).
 #
 # Chosen here (no paper): the satellite (150 kg, diag(20, 25, 25) kg m^2, Cd 2.2 over 1.5 m^2),
 # the tape (20 mm x 50 um of aluminium: EA = 70 kN, 2.7 kg/km; drag Cd 2.2 over its 20 mm width,

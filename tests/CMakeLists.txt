@@ -44,7 +44,14 @@ target_sources(fuzz_replay_test PRIVATE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_input.cp
 # the Release pass of make test runs and the sanitizer pass (-LE long) does not; the sanitizer
 # pass runs the test's other cases. Release and sanitizer times of one clean-clone run:
 function(tethys_long_runs test name filter)
-  set_tests_properties(${test} PROPERTIES ENVIRONMENT "GTEST_FILTER=-${filter}")
+  get_property(excluded GLOBAL PROPERTY TETHYS_LONG_${test})  # (a test's long cases so far)
+  if(excluded)
+    set(excluded "${excluded}:${filter}")
+  else()
+    set(excluded "${filter}")
+  endif()
+  set_property(GLOBAL PROPERTY TETHYS_LONG_${test} "${excluded}")
+  set_tests_properties(${test} PROPERTIES ENVIRONMENT "GTEST_FILTER=-${excluded}")
   add_test(NAME ${name} COMMAND ${test} --gtest_filter=${filter})
   set_tests_properties(${name} PROPERTIES LABELS "physics;long")
 endfunction()
@@ -70,6 +77,16 @@ tethys_long_runs(conservation_test jacobi_three_modes
 # against a lumped-mass chain over an orbit (5.6 s, 19 s).
 tethys_long_runs(tumbling_test tumbling_flexible Tumbling.FlexibleChainKeepsItsInvariantsAcrossChanges)
 tethys_long_runs(cross_check_test rigid_against_lumped CrossCheck.RigidTetherAgainstLumpedMassChain)
+# a free platform's energy and angular momentum over an orbit, circular and elliptic (0.4 s,
+# 22 s with g++'s sanitizers, twice that with clang's: the pinned platform's run in both
+# passes), a free platform deploying through slack (0.4 s, 11 s) and `auto` switching by
+# stiffness (0.4 s, 11 s; its fallback on a failed step runs in both).
+tethys_long_runs(conservation_test free_platform_conservation
+  "Conservation.FreePlatformCircularOrbit:Conservation.FreePlatformEllipticOrbit")
+tethys_long_runs(deployment_test free_platform_slack
+  Deployment.FreePlatformDeploymentThroughSlackConservesMassAndAngularMomentum)
+tethys_long_runs(integrator_test auto_by_stiffness
+  Integrator.AutoSwitchesWhereTheExplicitStepsAreHeldByStability)
 tethys_long_runs(scenario_headers_test edt_reentry ScenarioHeaders.EdtDeorbitQuotesItsReentry)
 
 # The C++ evaluation the Python package's tests compare against (python/tests).

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "run/run_state.hpp"
 #include "tethys/checkpoint.hpp"
 #include "tethys/model.hpp"
 #include "tethys/outputs.hpp"
@@ -237,6 +238,51 @@ TEST(Continuation, WhatDoesNotFitIsRefused) {
   e.time = 1000.0;
   with_event.events = {e};
   EXPECT_NE(refusal(with_event, c).find("events"), std::string::npos);
+}
+
+// A state file is input like any other: cut short, with keys missing or values of the wrong
+// kind, it is refused with the key; with values a run cannot have, the continuation refuses
+// them or fails cleanly (under the sanitizers: without touching memory it must not).
+TEST(Continuation, HostileStateFilesAreRefused) {
+  const Deployment d = deployment();
+  SimulationSpec part = d.scenario.spec.simulation;
+  part.duration = 300.0;
+  const Rows first = runNew(d.model, part, d.y0);
+  ASSERT_TRUE(first.result.checkpoint);
+  const SimulationSpec& sim = d.scenario.spec.simulation;
+  const std::string text =
+      stateJson(d.model, part, {*first.result.checkpoint, angleHistory(first.last)});
+  const SavedRun back = parseStateJson(text, "state.json", d.model, sim);
+  EXPECT_EQ(back.checkpoint.y_step, first.result.checkpoint->y_step);  // (to the bit)
+  EXPECT_EQ(back.checkpoint.h_step, first.result.checkpoint->h_step);
+  int refused = 0;
+  for (size_t cut = 0; cut < text.size(); cut += text.size() / 37 + 1) {
+    EXPECT_THROW(parseStateJson(text.substr(0, cut), "state.json", d.model, sim), StateFileError);
+    ++refused;
+  }
+  for (const char* key : {"\"format\"", "\"state_names\"", "\"settings\"", "\"t_s\"", "\"step\"",
+                          "\"events\"", "\"stiffness\"", "\"rows_angles\""}) {
+    std::string renamed = text;
+    renamed.replace(renamed.find(key), std::strlen(key), "\"other\"");
+    EXPECT_THROW(parseStateJson(renamed, "state.json", d.model, sim), StateFileError) << key;
+    ++refused;
+  }
+  // Values of the wrong kind or out of any run's range, in place of the step's size.
+  const std::string h = "\"h_s\": ";
+  const size_t at = text.find(h) + h.size(), end = text.find_first_of(",\n", at);
+  int failed = 0;
+  for (const char* value : {"\"1\"", "null", "1e999", "-1.0", "1e300", "0", "[1]", "true"}) {
+    const std::string changed = text.substr(0, at) + value + text.substr(end);
+    try {
+      const SavedRun s = parseStateJson(changed, "state.json", d.model, sim);
+      const Rows r = runOn(d.model, sim, s.checkpoint, s.rows);
+      if (!r.result.ok) ++failed;
+    } catch (const StateFileError&) {
+      ++refused;
+    }
+  }
+  std::printf("%d state files refused, %d continuations failed with a reason\n", refused, failed);
+  EXPECT_GE(failed, 1);  // (h = -1: refused by simulate)
 }
 
 }  // namespace
