@@ -197,6 +197,20 @@ struct SystemSpec {
 
 /// kAuto: explicit, switched to implicit once the chain is found stiff (docs/theory.md 14.5).
 enum class IntegratorMethod { kExplicit, kExplicitHigh, kImplicit, kAuto };
+/// A method's name in a scenario (docs/scenario.md `integrator.method`) and in state.json.
+inline const char* integratorMethodName(IntegratorMethod m) {
+  switch (m) {
+    case IntegratorMethod::kExplicit:
+      return "explicit";
+    case IntegratorMethod::kExplicitHigh:
+      return "explicit8";
+    case IntegratorMethod::kImplicit:
+      return "implicit";
+    case IntegratorMethod::kAuto:
+      return "auto";
+  }
+  return "";
+}
 
 struct SimulationSpec {
   double duration = 0.0;          // [s]

@@ -15,20 +15,6 @@ namespace {
 
 using nlohmann::json;
 
-const char* methodName(IntegratorMethod m) {
-  switch (m) {
-    case IntegratorMethod::kExplicit:
-      return "explicit";
-    case IntegratorMethod::kExplicitHigh:
-      return "explicit8";
-    case IntegratorMethod::kImplicit:
-      return "implicit";
-    case IntegratorMethod::kAuto:
-      return "auto";
-  }
-  return "?";
-}
-
 json vectorJson(const VecX& v) {
   return json(std::vector<double>(v.data(), v.data() + v.size()));
 }
@@ -132,7 +118,7 @@ std::string stateJson(const Model& model, const SimulationSpec& sim, const Saved
             {"model", model.name},
             {"state_names", names},
             {"settings",
-             {{"method", methodName(sim.method)},
+             {{"method", integratorMethodName(sim.method)},
               {"rtol", sim.rtol},
               {"atol", sim.atol},
               {"output_interval_s", sim.output_interval}}},
@@ -199,9 +185,9 @@ SavedRun parseStateJson(const std::string& text, const std::string& path, const 
                  "' (another structure)");
   // The same settings (the steps and the output times continue only with them).
   const json& s = r.at(j, "settings", "");
-  if (r.text(s, "method", "settings.") != methodName(sim.method))
+  if (r.text(s, "method", "settings.") != integratorMethodName(sim.method))
     r.fail("settings.method", "the saved run's is " + r.text(s, "method", "settings.") +
-                                  ", this one's " + methodName(sim.method));
+                                  ", this one's " + integratorMethodName(sim.method));
   const auto same = [&](const char* key, double here) {
     const double saved = r.number(s, key, "settings.");
     if (saved != here)

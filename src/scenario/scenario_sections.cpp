@@ -428,11 +428,12 @@ SimulationSpec readSimulation(Reader& r, const YAML::Node& n, const SystemSpec& 
   if (const YAML::Node ig = r.optional(n, "simulation", "integrator")) {
     r.allowKeys(ig, "simulation.integrator", {"method", "rtol", "atol", "max_steps"});
     if (const YAML::Node m = r.optional(ig, "simulation.integrator", "method"))
-      s.method = r.choice<IntegratorMethod>(m, "simulation.integrator.method",
-                                            {{"explicit", IntegratorMethod::kExplicit},
-                                             {"explicit8", IntegratorMethod::kExplicitHigh},
-                                             {"implicit", IntegratorMethod::kImplicit},
-                                             {"auto", IntegratorMethod::kAuto}});
+      s.method = r.choice<IntegratorMethod>(
+          m, "simulation.integrator.method",
+          {{integratorMethodName(IntegratorMethod::kExplicit), IntegratorMethod::kExplicit},
+           {integratorMethodName(IntegratorMethod::kExplicitHigh), IntegratorMethod::kExplicitHigh},
+           {integratorMethodName(IntegratorMethod::kImplicit), IntegratorMethod::kImplicit},
+           {integratorMethodName(IntegratorMethod::kAuto), IntegratorMethod::kAuto}});
     s.rtol = r.number(ig, "simulation.integrator", "rtol", s.rtol);
     s.atol = r.number(ig, "simulation.integrator", "atol", s.atol);
     if (!(s.rtol >= limits::kMinTolerance && s.rtol < 1.0))

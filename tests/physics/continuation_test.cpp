@@ -81,6 +81,15 @@ Deployment deployment(const std::vector<std::string>& more = {}) {
   return d;
 }
 
+// The deployment's first 300 s, and where it ended.
+Rows firstPart(const Deployment& d) {
+  SimulationSpec part = d.scenario.spec.simulation;
+  part.duration = 300.0;
+  Rows first = runNew(d.model, part, d.y0);
+  EXPECT_TRUE(first.result.checkpoint);
+  return first;
+}
+
 // The unsplit run's rows against the first part's and then the continuation's (whose first
 // row is the first part's last; the split's own row only if it is an output time of the
 // unsplit run): every value to the bit.
@@ -210,10 +219,10 @@ TEST(Continuation, ImplicitSplitEqualsTheUnsplitRunToItsTolerances) {
 
 TEST(Continuation, WhatDoesNotFitIsRefused) {
   const Deployment d = deployment();
+  const Rows first = firstPart(d);
+  ASSERT_TRUE(first.result.checkpoint);
   SimulationSpec part = d.scenario.spec.simulation;
   part.duration = 300.0;
-  const Rows first = runNew(d.model, part, d.y0);
-  ASSERT_TRUE(first.result.checkpoint);
   const RunCheckpoint& c = *first.result.checkpoint;
   const auto refusal = [&](const SimulationSpec& sim, const RunCheckpoint& from) {
     const Rows r = runOn(d.model, sim, from, {});
@@ -245,13 +254,11 @@ TEST(Continuation, WhatDoesNotFitIsRefused) {
 // them or fails cleanly (under the sanitizers: without touching memory it must not).
 TEST(Continuation, HostileStateFilesAreRefused) {
   const Deployment d = deployment();
-  SimulationSpec part = d.scenario.spec.simulation;
-  part.duration = 300.0;
-  const Rows first = runNew(d.model, part, d.y0);
+  const Rows first = firstPart(d);
   ASSERT_TRUE(first.result.checkpoint);
   const SimulationSpec& sim = d.scenario.spec.simulation;
   const std::string text =
-      stateJson(d.model, part, {*first.result.checkpoint, angleHistory(first.last)});
+      stateJson(d.model, sim, {*first.result.checkpoint, angleHistory(first.last)});
   const SavedRun back = parseStateJson(text, "state.json", d.model, sim);
   EXPECT_EQ(back.checkpoint.y_step, first.result.checkpoint->y_step);  // (to the bit)
   EXPECT_EQ(back.checkpoint.h_step, first.result.checkpoint->h_step);
