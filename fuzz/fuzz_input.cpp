@@ -5,6 +5,10 @@
 
 #include <algorithm>
 
+#include <cmath>
+#include <cstring>
+
+#include "run/run_state.hpp"
 #include "tethys/dynamics.hpp"
 #include "tethys/outputs.hpp"
 #include "tethys/scenario.hpp"
@@ -14,6 +18,7 @@ namespace tethys::fuzz {
 
 namespace {
 constexpr long kFuzzSteps = 200;
+constexpr char kStateMarker[] = "\n--- state.json ---\n";
 }  // namespace
 
 Outcome runInput(const uint8_t* data, size_t size, std::string* what) {
@@ -26,8 +31,12 @@ Outcome runInput(const uint8_t* data, size_t size, std::string* what) {
     sets.push_back(input.substr(pos + 6, stop - pos - 6));
     pos = end == std::string::npos ? input.size() : end + 1;
   }
+  const size_t mark = input.find(kStateMarker, pos);
+  const std::string yaml = input.substr(pos, mark == std::string::npos ? mark : mark - pos);
+  const std::string state =
+      mark == std::string::npos ? "" : input.substr(mark + std::strlen(kStateMarker));
   try {
-    const LoadedScenario sc = parseScenario(input.substr(pos), "fuzz.yaml", sets);
+    const LoadedScenario sc = parseScenario(yaml, "fuzz.yaml", sets);
     const Model model = compileScenario(sc);
     const VecX y0 = scenarioInitialState(sc, model);
     Workspace ws(model);
@@ -46,8 +55,16 @@ Outcome runInput(const uint8_t* data, size_t size, std::string* what) {
       return true;
     };
     simulate(model, sim, y0, callbacks);  // (a failure is a result, not an exception)
+    if (mark != std::string::npos) {      // a continuation from the state file: a few steps more
+      const SavedRun saved = parseStateJson(state, "fuzz state.json", model, sc.spec.simulation);
+      sim.duration = saved.checkpoint.t + 3.0 * sim.output_interval;
+      if (std::isfinite(sim.duration)) simulate(model, sim, saved.checkpoint, callbacks);
+    }
     return Outcome::kAccepted;
   } catch (const ScenarioError& e) {
+    if (what) *what = e.what();
+    return Outcome::kRefused;
+  } catch (const StateFileError& e) {
     if (what) *what = e.what();
     return Outcome::kRefused;
   } catch (const std::exception& e) {

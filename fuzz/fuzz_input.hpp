@@ -5,7 +5,9 @@
 // found (tests/unit/fuzz_replay_test.cpp, `make test`).
 //
 // Input format: lines at the start of the form "--set PATH=VALUE" are overrides; the rest is the
-// scenario's YAML text.
+// scenario's YAML text, up to a line "--- state.json ---" after which, if there is one, comes a
+// state file (docs/scenario.md "Continuing a run") that the scenario's run then continues from
+// for a few steps.
 #pragma once
 
 #include <cstddef>
@@ -16,7 +18,7 @@ namespace tethys::fuzz {
 
 enum class Outcome {
   kAccepted,   // read, compiled, evaluated, integrated a few steps
-  kRefused,    // refused with a located ScenarioError (exit 2 in the program)
+  kRefused,    // refused with a located ScenarioError or a StateFileError (exit 2)
   kUnexpected  // any other exception: the program would exit 1 without a location (a bug)
 };
 

@@ -30,6 +30,9 @@ TEST(FuzzReplay, CorpusAndCrashesAreAcceptedOrRefused) {
       const fuzz::Outcome o =
           fuzz::runInput(reinterpret_cast<const uint8_t*>(data.data()), data.size(), &what);
       EXPECT_NE(o, fuzz::Outcome::kUnexpected) << entry.path() << ": " << what;
+      // (the seed of the state file's path: a run's state.json, continued)
+      if (entry.path().filename() == "continue-from-state.txt")
+        EXPECT_EQ(o, fuzz::Outcome::kAccepted) << what;
       if (o == fuzz::Outcome::kRefused) ++refused;
       ++inputs;
     }
