@@ -4,8 +4,8 @@
 #                  out/stss-3body-stationkeeping/ with the time series, summary and figures
 #   make test      build and run every test (ctest: the viewer's in headless chromium among them),
 #                  the format check and the linters, and the C++ tests that do not need the
-#                  program again with -fsanitize=address,undefined (build-asan/; not the longest
-#                  runs, label long)
+#                  program again with -fsanitize=address,undefined (clang, build-asan/; not the
+#                  longest runs, label long)
 #   make validate  the long validation runs and docs/validation.md (not part of make test)
 #   make bench     Google Benchmark, Release (not part of make test): the cost table and log-log plot
 #                  (docs/performance/cost_vs_links.*), then every scenario end to end
@@ -44,7 +44,7 @@ run: build
 	./build/tethys run $(SCENARIO) -o $(OUT)
 	./build/tethys plot $(OUT)
 	./build/tethys view $(OUT)
-	@echo "tethys: results in $(OUT)/ (timeseries.csv, geometry.bin, summary.json, the figures *.png, view.html: open it in a browser)"
+	@echo "tethys: results in $(OUT)/ (timeseries.csv, geometry.bin, summary.json, state.json to continue the run from, the figures *.png, view.html: open it in a browser)"
 
 # The library and its C++ tests under the sanitizers (the program and its tests run in the
 # Release pass); the configurations are CMakePresets.json's, the sanitizer pass's test selection
