@@ -140,6 +140,33 @@ TEST(Continuation, ExplicitSplitAnywhereEqualsTheUnsplitRunToTheBit) {
   }
 }
 
+// A free first link in the space environment (the EDT deorbit: J2-J4, the atmosphere, IGRF-14,
+// a current by the ohmic law), whose reference orbit is re-based as the centre of mass drifts
+// from it, and `auto` (explicit here, its record of the steps kept): split at a generic time and
+// after a re-basing, the same rows to the bit.
+TEST(Continuation, FreeFlightInTheEnvironmentEqualsTheUnsplitRunToTheBit) {
+  const LoadedScenario sc =
+      loadScenario(TETHYS_SOURCE_DIR "/scenarios/edt-deorbit.yaml",
+                   {"simulation.duration_s=20000", "simulation.output_interval_s=60",
+                    "simulation.integrator.method=auto", "simulation.rebase_distance_m=20"});
+  const Model model = compileScenario(sc);
+  const VecX y0 = scenarioInitialState(sc, model);
+  const SimulationSpec& sim = sc.spec.simulation;
+  const Rows whole = runNew(model, sim, y0);
+  ASSERT_TRUE(whole.result.ok) << whole.result.error;
+  ASSERT_GE(whole.result.rebases, 2) << "the test needs re-basings on both sides";
+  for (double split : {4321.0, 15000.5}) {
+    SimulationSpec part = sim;
+    part.duration = split;
+    const Rows first = runNew(model, part, y0);
+    ASSERT_TRUE(first.result.checkpoint) << first.result.error;
+    const Rows second = runOn(model, sim, *first.result.checkpoint, angleHistory(first.last));
+    expectSameBits(whole, first, second, split);
+    std::printf("free flight split at %g s: %ld + %ld re-basings (%ld unsplit)\n", split,
+                first.result.rebases, second.result.rebases, whole.result.rebases);
+  }
+}
+
 // Repeatable conditions (the tether's pitch crossing -30 deg on its way out and back), a time
 // and an `after`: the firings of the two parts are the unsplit run's, at the same times to the
 // bit.
