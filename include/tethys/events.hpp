@@ -57,6 +57,7 @@ struct FiredEvent {
   double time = 0.0;   // [s]
   double value = 0.0;  // the condition's quantity at `time` (its unit), or time [s]
   bool stopped = false;
+  std::vector<EventAction> actions;  // what it did, in order
 };
 
 const char* actionName(EventAction a);

@@ -200,7 +200,7 @@ void EventMonitor::evaluateAll(double t, const double* y) {
 
 FiredEvent EventMonitor::fire(Armed& a, double t, double value) {
   a.done = a.spec->once;
-  FiredEvent f{a.spec->name, t, value, false};
+  FiredEvent f{a.spec->name, t, value, false, a.spec->actions};
   for (EventAction act : a.spec->actions)
     if (act == EventAction::kStop) f.stopped = true;
   for (Armed& o : events_)  // what waits for it starts its delay

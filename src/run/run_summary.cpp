@@ -47,6 +47,9 @@ std::string runSummaryJson(const Model& model, const SimulationResult& r, const 
     e["time_s"] = f.time;
     e["value"] = f.value;
     e["stopped"] = f.stopped;
+    nlohmann::json actions = nlohmann::json::array();
+    for (EventAction a : f.actions) actions.push_back(actionName(a));
+    e["actions"] = actions;
     events.push_back(e);
   }
   j["events"] = events;

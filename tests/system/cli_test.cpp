@@ -197,6 +197,8 @@ TEST(Cli, EventsEndTheRunAndAreListed) {
   EXPECT_EQ(s["events"][0]["name"], "mark");
   EXPECT_EQ(s["events"][0]["time_s"], 12.5);
   EXPECT_EQ(s["events"][1]["time_s"], 42.5);
+  EXPECT_EQ(s["events"][0]["actions"], nlohmann::json::array());
+  EXPECT_EQ(s["events"][1]["actions"], nlohmann::json::array({"stop"}));
   EXPECT_EQ(s["t_end_s"], 42.5);
 }
 
