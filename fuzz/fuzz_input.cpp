@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "run/run_state.hpp"
 #include "tethys/dynamics.hpp"
@@ -56,7 +57,10 @@ Outcome runInput(const uint8_t* data, size_t size, std::string* what) {
     };
     simulate(model, sim, y0, callbacks);  // (a failure is a result, not an exception)
     if (mark != std::string::npos) {      // a continuation from the state file: a few steps more
-      const SavedRun saved = parseStateJson(state, "fuzz state.json", model, sc.spec.simulation);
+      // (the scenario's settings, and an end after any saved one; then three intervals on)
+      SimulationSpec on = sc.spec.simulation;
+      on.duration = std::numeric_limits<double>::infinity();
+      const SavedRun saved = parseStateJson(state, "fuzz state.json", model, on);
       sim.duration = saved.checkpoint.t + 3.0 * sim.output_interval;
       if (std::isfinite(sim.duration)) simulate(model, sim, saved.checkpoint, callbacks);
     }

@@ -97,11 +97,6 @@ int runCommand(const std::string& scenario_path, std::string out_dir,
       std::cerr << "tethys: --from: " << e.what() << "\n";
       return kExitBadInput;
     }
-    if (!(sim.duration > saved->checkpoint.t)) {
-      std::cerr << "tethys: --from: the saved run ends at t = " << saved->checkpoint.t
-                << " s; simulation.duration_s (counted from t = 0) must be after it\n";
-      return kExitBadInput;
-    }
   }
   try {
     RunRecorder recorder(model, table, sim, out_dir, scenario_path, /*keep_rows=*/false);

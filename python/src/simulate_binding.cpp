@@ -209,10 +209,6 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
     } catch (const StateFileError& e) {
       throw py::value_error(std::string("simulate: ") + e.what());
     }
-    if (!(sim.duration > saved->checkpoint.t))
-      throw py::value_error(
-          "simulate: initial_state ends at t = " + std::to_string(saved->checkpoint.t) +
-          " s; the duration (counted from t = 0) must be after it");
   }
   const VecX y0 = saved ? VecX() : scenarioInitialState(cm->scenario, model);
   const OutputTable& table = cm->table;

@@ -52,8 +52,7 @@ class Run {
     data_.rtol = sim.rtol;
     data_.atol = sim.atol;
     t_ = from ? from->t_step : 0.0;
-    implicit_ = from ? from->implicit : sim.method == IntegratorMethod::kImplicit;
-    if (implicit_)
+    if (from ? from->implicit : sim.method == IntegratorMethod::kImplicit)
       stepper_ = std::make_unique<detail::ImplicitStepper>(ctx, y, &data_, sim, t_);
     else
       stepper_ = std::make_unique<detail::ExplicitStepper>(ctx, y, &data_, sim, t_);
@@ -68,12 +67,13 @@ class Run {
       if (b == sim.duration) end_is_breakpoint_ = true;
     }
     check(enterSegment(), "SetStopTime");
+    from_ = from;
     if (from) resumeFrom(*from);
   }
 
   SimulationResult run() {
-    if (resume_t_ >= 0.0)
-      keep_going_ = !cb_.output || cb_.output(resume_t_, from_y_.data());  // (its end's row)
+    if (from_)  // (its first row: the saved end's)
+      keep_going_ = !cb_.output || cb_.output(from_->t, from_->y.data());
     else
       start();
     while (keep_going_ && t_ < sim_.duration && step()) {
@@ -142,7 +142,7 @@ class Run {
     c.h_step = stepper_->nextStep();
     c.step_error = stepper_->stepError();
     c.first_step = stepper_->firstStep();
-    c.implicit = implicit_;
+    c.implicit = stepper_->implicit();
     c.implicit_from = result_.implicit_from;
     c.implicit_reason = result_.implicit_reason;
     c.next_output = k_out_;
@@ -155,7 +155,7 @@ class Run {
 
   // A continuation (theory.md 7.2): the integrator, the outputs, the checks and the events as
   // they stood at the start of the saved run's last step, which is taken again; what falls at
-  // or before the saved run's end (outputs, events) was that run's.
+  // or before the saved run's end (result_.continued_from: outputs, events) was that run's.
   void resumeFrom(const RunCheckpoint& c) {
     check(stepper_->resume(c.h_step, c.step_error, c.first_step), "SetInitStep");
     result_.implicit_from = c.implicit_from;
@@ -166,9 +166,7 @@ class Run {
     next_reentry_check_ = c.next_reentry_check;
     if (events_) events_->restore(c.events);
     if (monitor_) monitor_->restore(c.stiffness);
-    resume_t_ = c.t;
     result_.continued_from = c.t;
-    from_y_ = c.y;
   }
 
   // The segment from t_ to the next breakpoint (none: no stop, +inf, which also clears the
@@ -187,7 +185,7 @@ class Run {
   // Every output goes through here, so the result knows what its outputs cover.
   // (A continuation's outputs at or before the saved run's end were that run's.)
   bool output(double t, const double* state) {
-    if (t <= resume_t_) return true;
+    if (t <= result_.continued_from) return true;
     result_.t_last_output = t;
     return !cb_.output || cb_.output(t, state);
   }
@@ -320,8 +318,9 @@ class Run {
     std::vector<FiredEvent> fired = events_->step(t0, t_, N_VGetArrayPointer(y_), denseState());
     // (a continuation's at or before the saved run's end were that run's; after the end, the
     // next run's)
-    std::erase_if(
-        fired, [&](const FiredEvent& f) { return f.time <= resume_t_ || f.time > sim_.duration; });
+    std::erase_if(fired, [&](const FiredEvent& f) {
+      return f.time <= result_.continued_from || f.time > sim_.duration;
+    });
     if (fired.empty() || !fired.back().stopped) return take(fired);
     const double t_stop = fired.back().time;
     if (!outputsUpTo(t_stop, true)) return take(fired);
@@ -446,7 +445,6 @@ class Run {
       return false;
     }
     result_.implicit_from = t_;
-    implicit_ = true;
     const int stop = enterSegment();
     if (stop < 0) {
       result_.error = "switching to the implicit method failed at t = " + std::to_string(t_) +
@@ -527,11 +525,9 @@ class Run {
   std::vector<double> stops_;  // the model's breakpoints after the run's start
   size_t next_stop_ = 0;
   bool end_is_breakpoint_ = false;                // a profile's breakpoint at t = duration
-  bool implicit_ = false;                         // the method in use
   std::optional<RunCheckpoint> last_step_start_;  // before the last step that may reach the end
-  double resume_t_ = -1.0;  // [s] a continuation: the saved run's end (< 0: a new run)
-  VecX from_y_;             // the state there
-  long k_out_ = 1;          // the next output is k_out_ * output_interval (t = 0 is output 0)
+  const RunCheckpoint* from_ = nullptr;           // a continuation's (the caller's, for the run)
+  long k_out_ = 1;  // the next output is k_out_ * output_interval (t = 0 is output 0)
   double next_rebase_check_ = 0.0;   // [s]
   double next_reentry_check_ = 0.0;  // [s]
   double t_ = 0.0;

@@ -107,6 +107,7 @@ class Stepper {
   /// the next step is the first since the integrator (re)started.
   virtual double stepError() const { return 1.0; }
   bool firstStep() const { return first_step_; }
+  virtual bool implicit() const = 0;
   /// [s] The step the next evolve attempts (0: ARKODE's estimate, after a restart without one).
   double nextStep() { return first_step_ ? init_step_ : currentStep(); }
   virtual void stats(SimulationResult& r) = 0;
@@ -126,6 +127,33 @@ class Stepper {
   /// estimate (its defaults, set here: a continuation's first step is bounded as any later one,
   /// and the first steps after its restarts as ever).
   static constexpr double kMaxGrowth = 20.0, kMaxFirstGrowth = 1e4;
+  /// ERKStepSetMaxFirstGrowth or ARKStepSetMaxFirstGrowth, on the stepper's memory.
+  using FirstGrowthSetter = int (*)(void*, realtype);
+  /// The bookkeeping after evolve's flag: the first step taken, and a continuation's first-step
+  /// bound put back to ARKODE's.
+  int stepTaken(int flag, void* mem, FirstGrowthSetter set) {
+    if (flag < 0) return flag;
+    first_step_ = false;
+    if (!restore_first_growth_) return flag;
+    restore_first_growth_ = false;
+    const int growth = set(mem, kMaxFirstGrowth);
+    return growth < 0 ? growth : flag;
+  }
+  /// A continuation's first step: h (after set_init_step's flag), bounded as a later step's
+  /// unless it is a first step.
+  int resumed(int set_init_step, double h, bool first, void* mem, FirstGrowthSetter set) {
+    first_step_ = first;
+    init_step_ = h;
+    restore_first_growth_ = !first;
+    return set_init_step < 0 || first ? set_init_step : set(mem, kMaxGrowth);
+  }
+  /// After a reset with a first step of h (0: ARKODE's estimate).
+  void restarted(double h) {
+    first_step_ = true;
+    init_step_ = h;
+  }
+
+ private:
   bool first_step_ = true;
   double init_step_ = 0.0;             // [s] the first step's, given (0: ARKODE's estimate)
   bool restore_first_growth_ = false;  // a continuation's first step is under way
@@ -168,13 +196,8 @@ class ExplicitStepper : public Stepper {
   }
   int evolve(double tout, N_Vector y, double* t) override {
     const int flag = ERKStepEvolve(mem_, tout, y, t, ARK_ONE_STEP);
-    if (flag < 0) return flag;
-    controller_.accept();  // (one step per call)
-    first_step_ = false;
-    if (!restore_first_growth_) return flag;
-    restore_first_growth_ = false;
-    const int growth = ERKStepSetMaxFirstGrowth(mem_, kMaxFirstGrowth);
-    return growth < 0 ? growth : flag;
+    if (flag >= 0) controller_.accept();  // (one step per call)
+    return stepTaken(flag, mem_, ERKStepSetMaxFirstGrowth);
   }
   int dky(double t, N_Vector out) override { return ERKStepGetDky(mem_, t, 0, out); }
   // A full re-initialization: ERKStepReset would reuse the last stage (FSAL) of the step before
@@ -184,20 +207,16 @@ class ExplicitStepper : public Stepper {
     if (keep_step && ERKStepGetLastStep(mem_, &h) < 0) h = 0.0;
     const int flag = ERKStepSetInitStep(mem_, h);  // (which clears ARKODE's error history)
     controller_.clear();
-    first_step_ = true;
-    init_step_ = h;
+    restarted(h);
     return flag < 0 ? flag : ERKStepReInit(mem_, rhs, t, y);
   }
   int stopTime(double t) override { return ERKStepSetStopTime(mem_, t); }
   int resume(double h, double error, bool first) override {
     controller_.error = error;
-    first_step_ = first;
-    init_step_ = h;
-    restore_first_growth_ = !first;
-    const int flag = ERKStepSetInitStep(mem_, h);
-    return flag < 0 || first ? flag : ERKStepSetMaxFirstGrowth(mem_, kMaxGrowth);
+    return resumed(ERKStepSetInitStep(mem_, h), h, first, mem_, ERKStepSetMaxFirstGrowth);
   }
   double stepError() const override { return controller_.error; }
+  bool implicit() const override { return false; }
   double lastStep() override {
     double h = 0.0;
     return ERKStepGetLastStep(mem_, &h) < 0 ? 0.0 : h;
@@ -264,13 +283,7 @@ class ImplicitStepper : public Stepper {
     return ARKStepGetEstLocalErrors(mem_, error) >= 0 && ARKStepGetErrWeights(mem_, weight) >= 0;
   }
   int evolve(double tout, N_Vector y, double* t) override {
-    const int flag = ARKStepEvolve(mem_, tout, y, t, ARK_ONE_STEP);
-    if (flag < 0) return flag;
-    first_step_ = false;
-    if (!restore_first_growth_) return flag;
-    restore_first_growth_ = false;
-    const int growth = ARKStepSetMaxFirstGrowth(mem_, kMaxFirstGrowth);
-    return growth < 0 ? growth : flag;
+    return stepTaken(ARKStepEvolve(mem_, tout, y, t, ARK_ONE_STEP), mem_, ARKStepSetMaxFirstGrowth);
   }
   int dky(double t, N_Vector out) override { return ARKStepGetDky(mem_, t, 0, out); }
   int reset(double t, N_Vector y, bool keep_step) override {
@@ -278,20 +291,16 @@ class ImplicitStepper : public Stepper {
     if (keep_step && ARKStepGetLastStep(mem_, &h) < 0) h = 0.0;
     const int flag = ARKStepSetInitStep(mem_, h);
     data_->last_t = std::numeric_limits<double>::quiet_NaN();  // the state may have jumped
-    first_step_ = true;
-    init_step_ = h;
+    restarted(h);
     return flag < 0 ? flag : ARKStepReInit(mem_, nullptr, rhs, t, y);
   }
   int stopTime(double t) override { return ARKStepSetStopTime(mem_, t); }
   // (The implicit method's predictor reads the last step's interpolant, which a continuation
   // does not have: its steps equal the unsplit run's to the tolerances, not to the bit.)
   int resume(double h, double, bool first) override {
-    first_step_ = first;
-    init_step_ = h;
-    restore_first_growth_ = !first;
-    const int flag = ARKStepSetInitStep(mem_, h);
-    return flag < 0 || first ? flag : ARKStepSetMaxFirstGrowth(mem_, kMaxGrowth);
+    return resumed(ARKStepSetInitStep(mem_, h), h, first, mem_, ARKStepSetMaxFirstGrowth);
   }
+  bool implicit() const override { return true; }
   double lastStep() override {
     double h = 0.0;
     return ARKStepGetLastStep(mem_, &h) < 0 ? 0.0 : h;

@@ -201,6 +201,9 @@ SavedRun parseStateJson(const std::string& text, const std::string& path, const 
   SavedRun out;
   RunCheckpoint& c = out.checkpoint;
   c.t = r.number(j, "t_s");
+  if (!(sim.duration > c.t))
+    r.fail("t_s", "the saved run ends at t = " + std::to_string(c.t) +
+                      " s; simulation.duration_s (counted from t = 0) must be after it");
   c.y = r.vector(j, "state", n);
   out.rows = r.angles(j, "rows_angles", model.numLinks());
   const json& step = r.at(j, "step", "");

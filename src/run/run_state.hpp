@@ -34,7 +34,8 @@ struct SavedRun {
 /// The text of DIR/state.json for the run of `model` under `sim` that ended at `checkpoint`.
 std::string stateJson(const Model& model, const SimulationSpec& sim, const SavedRun& run);
 /// DIR/state.json read for a continuation of `model` under `sim` (the same state layout, method,
-/// tolerances, output interval and events); StateFileError otherwise.
+/// tolerances, output interval and events, and a duration after its end); StateFileError
+/// otherwise.
 SavedRun readStateFile(const std::string& path, const Model& model, const SimulationSpec& sim);
 /// The same from the file's text (source names it in errors).
 SavedRun parseStateJson(const std::string& text, const std::string& source, const Model& model,
