@@ -64,6 +64,7 @@ set(TETHYS_LIBRARY_SOURCES
   src/outputs/invariants.cpp
   src/outputs/geometry.cpp
   src/integrate/events.cpp
+  src/integrate/model_changes.cpp
   src/integrate/simulate.cpp
   src/integrate/rebase_reference.cpp
   src/integrate/stiffness.cpp
@@ -106,7 +107,7 @@ set_source_files_properties(${PROJECT_SOURCE_DIR}/src/version.cpp PROPERTIES
   COMPILE_DEFINITIONS TETHYS_VERSION="${PROJECT_VERSION}")
 add_library(tethys_run_io STATIC src/run/results_writer.cpp src/run/run_summary.cpp
             src/run/run_recorder.cpp src/run/run_state.cpp src/run/equilibria_json.cpp
-            src/run/geometry_file.cpp
+            src/run/geometry_file.cpp src/run/action_json.cpp
             src/run/output_files.cpp)
 target_include_directories(tethys_run_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tethys_run_io PUBLIC tethys PRIVATE nlohmann_json::nlohmann_json)

@@ -107,6 +107,7 @@ int runCommand(const std::string& scenario_path, std::string out_dir,
       recorder.record(t, y);
       return true;
     };
+    cb.model_changed = [&](double, const Model& changed) { recorder.changeModel(changed); };
     cb.step = [&](double t) {
       progress.update(t);
       return stopSignal() == 0;

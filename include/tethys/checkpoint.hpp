@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "tethys/events.hpp"
 #include "tethys/outputs.hpp"
 #include "tethys/types.hpp"
 
@@ -43,6 +44,13 @@ struct StiffnessProgress {
   double held = 0.0;          // [-] h omega_max of the median step there
 };
 
+/// An action that changed the model (theory.md 7.3), and when: a continuation replays them on
+/// the scenario's model to go on with the same one.
+struct AppliedAction {
+  double t = 0.0;  // [s]
+  EventAction action;
+};
+
 struct RunCheckpoint {
   double t = 0.0;  // [s] the time the run reached (its end time, its last output)
   VecX y;          // the state there (after any velocity jump at t)
@@ -61,6 +69,7 @@ struct RunCheckpoint {
   double next_rebase_check = 0.0, next_reentry_check = 0.0;  // [s]
   EventsProgress events;
   StiffnessProgress stiffness;
+  std::vector<AppliedAction> changes;  // the model's changes up to t_step, in order
 };
 
 }  // namespace tethys

@@ -4,7 +4,10 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "tethys/types.hpp"
 
 namespace tethys {
 
@@ -35,8 +38,47 @@ struct EventConditionError {
   size_t offset = 0;  // [characters] into the text
 };
 
-enum class EventAction {
-  kStop,  // end the run there, as completed
+/// A value a `set` action gives (docs/scenario.md "Events"): a number in the key's unit, a
+/// vector (an attachment's offset [m]) or a named choice (a law's type).
+struct ParameterValue {
+  enum class Kind { kNumber, kVector, kChoice };
+  Kind kind = Kind::kNumber;
+  double number = 0.0;
+  Vec3 vector = Vec3::Zero();
+  std::string choice;
+};
+
+/// One assignment of a `set`: the key, as the scenario spells it below the link (e.g.
+/// "tether.reel.max_rate_m_s"), of the link named `link`.
+struct ParameterAssignment {
+  std::string link;
+  std::string key;
+  ParameterValue value;
+  /// The scenario's path of the key, as `--set` writes it: "links.LINK.KEY".
+  std::string path() const { return "links." + link + "." + key; }
+};
+
+enum class ActionKind {
+  kStop,    // end the run there, as completed
+  kLock,    // the tether's reel holds its length (an impulsive stop if it moves; theory.md 7.3)
+  kUnlock,  // the reel lets it go again
+  kSet,     // values that may change during a run take new ones (theory.md 7.3)
+};
+
+struct EventAction {
+  ActionKind kind = ActionKind::kStop;
+  std::string tether;                    // kLock, kUnlock: the tether's name
+  std::vector<ParameterAssignment> set;  // kSet, applied together
+  static EventAction stop() { return {}; }
+  static EventAction lock(std::string tether) { return {ActionKind::kLock, std::move(tether), {}}; }
+  static EventAction unlock(std::string tether) {
+    return {ActionKind::kUnlock, std::move(tether), {}};
+  }
+  static EventAction assign(std::vector<ParameterAssignment> set) {
+    return {ActionKind::kSet, {}, std::move(set)};
+  }
+  /// It changes the model the run goes on with (lock, unlock, set).
+  bool changesModel() const { return kind != ActionKind::kStop; }
 };
 
 struct EventSpec {
@@ -58,8 +100,14 @@ struct FiredEvent {
   double value = 0.0;  // the condition's quantity at `time` (its unit), or time [s]
   bool stopped = false;
   std::vector<EventAction> actions;  // what it did, in order
+  /// [J] The change of the system's energy by its actions (an impulsive stop or start of a
+  /// reel, theory.md 7.3); 0 for the others.
+  double energy_change = 0.0;
+  /// An action changed the model: the run restarted there from the changed one.
+  bool changed_model = false;
 };
 
-const char* actionName(EventAction a);
+/// An action's name in files: "stop", "lock", "unlock", "set".
+const char* actionName(ActionKind a);
 
 }  // namespace tethys

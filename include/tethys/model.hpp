@@ -37,6 +37,11 @@ struct TetherModel {
   bool rateControlled() const { return reel.mode == ReelMode::kRate; }
   bool tensionControlled() const { return reel.mode == ReelMode::kTension; }
   bool controlledReel() const { return reel.mode != ReelMode::kPrescribed; }
+  /// A controlled reel locked by an event (theory.md 7.3): its length holds (lddot = 0, and ldot
+  /// is 0 from the lock on) whatever its servo or brake commands.
+  bool reel_locked = false;
+  /// A tension reel whose lddot comes from its l equation (T 15, T 23): not locked.
+  bool solvesLength() const { return tensionControlled() && !reel_locked; }
   double law_mass = 0.0;  // [kg] the linear tension law's reference mass (T 24), resolved
   double tip_mass = 0.0;  // [kg] mass of the body at the tip (0 for a free end); sets omega_i
   double drag_diameter_cd = 0.0;  // [m] Cd d (theory.md 11.4)
@@ -90,6 +95,8 @@ struct LinkModel {
 
 struct Model {
   std::string name;
+  /// What it was compiled from (a `set` action compiles a changed copy: theory.md 7.3).
+  std::shared_ptr<const SystemSpec> spec;
   std::vector<LinkModel> links;
   FirstLinkMode first_link = FirstLinkMode::kPinned;
   KeplerOrbit orbit;  // reference orbit in the simulation frame P (pinned link 0, or the CM)

@@ -74,13 +74,26 @@ class Profile {
   double minValue() const;
   double maxValue() const;
 
+  /// The profile paused at t: its value there from then on, at rest (a reel locked by an
+  /// event, docs/theory.md 7.3). A paused profile is unchanged by a second pause.
+  Profile pausedAt(double t) const;
+  /// A paused profile resumed at t: it goes on from where it was paused, delayed by the pause
+  /// (the same values, later). An unpaused profile is returned unchanged.
+  Profile resumedAt(double t) const;
+  bool paused() const { return paused_; }
+
  private:
-  std::pair<double, double> sampledRange() const;         // a table's (min, max), sampled
-  ProfileSample ramp(double t, bool left_limit) const;    // linear, exponential, smooth
-  ProfileSample spline(double t, bool left_limit) const;  // table
+  ProfileSample sample(double s, ProfileSide side) const;  // at the profile's own time s
+  std::pair<double, double> sampledRange() const;          // a table's (min, max), sampled
+  ProfileSample ramp(double t, bool left_limit) const;     // linear, exponential, smooth
+  ProfileSample spline(double t, bool left_limit) const;   // table
   Kind kind_ = Kind::kConstant;
   double a_ = 0.0, b_ = 0.0, duration_ = 0.0, start_ = 0.0, freq_ = 0.0, phase_ = 0.0;
   std::vector<double> t_, y_, m_;  // table knots, values, second derivatives of the spline
+  // Pauses (theory.md 7.3): the profile's own time is t - delay_, or paused_at_ while paused.
+  double delay_ = 0.0;  // [s] the pauses so far
+  bool paused_ = false;
+  double paused_at_ = 0.0;  // [s] its own time at the pause
 };
 
 /// A vector function of time, one Profile per component (expressed in the parent link's frame).

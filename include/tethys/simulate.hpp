@@ -56,6 +56,11 @@ struct SimulationCallbacks {
   /// Called after every internal step (progress reporting, interruption). Return false to stop
   /// after this step. Optional.
   std::function<bool(double t)> step;
+  /// Called when an event changes the model the run goes on with (a lock, an unlock, a `set`:
+  /// theory.md 7.3), and at the start of a continuation of a run whose model was changed: the
+  /// outputs from t on are of `model` (which lives until the next call or the run's end).
+  /// Optional; without it, outputs evaluated with the original model miss the change.
+  std::function<void(double t, const Model& model)> model_changed;
 };
 
 /// loads: the user's loads; control: the control law of the model's controlled actuators

@@ -239,6 +239,7 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
       recorder.record(t, y);
       return !state.failed();
     };
+    cb.model_changed = [&](double, const Model& changed) { recorder.changeModel(changed); };
     cb.step = [&](double) {
       if (state.failed()) return false;
       const auto now = std::chrono::steady_clock::now();

@@ -161,6 +161,11 @@ void applyControl(const Model& model, Workspace& ws) {
     if (!lm.controlledReel()) continue;
     const ReelSpec& reel = lm.tether.reel;
     LinkCache& c = ws.data().links[k];
+    if (lm.tether.reel_locked) {  // it holds its length, whatever is commanded (theory.md 7.3)
+      c.tether.reel_command = 0.0;
+      c.tether.reel_force_command = 0.0;
+      continue;
+    }
     if (lm.tether.tensionControlled()) {
       // The brake force, clipped to what the reel can apply; lddot follows from the solve.
       const double f = ws.data().commands[k].reel_force;

@@ -29,7 +29,7 @@ Workspace::Workspace(const Model& model, LoadFunction load_fn, ControlFunction c
     const LinkModel& lm = model.links[k];
     if (!lm.controlledReel()) continue;
     d.has_actuators = true;
-    if (lm.tether.tensionControlled()) d.tension_reels.push_back(k);
+    if (lm.tether.solvesLength()) d.tension_reels.push_back(k);
   }
   // A profile's current goes through the control pass only if a control law may replace it.
   for (const LinkModel& lm : model.links)

@@ -80,7 +80,7 @@ inline void TetherKind::terms(const Model& model, WorkspaceData& ws, int k) {
   tetherLinkTerms(lm.tether, model.orbit.mu(), c, c.tether, ws.loads[k], c);
   // A tension reel's lddot is solved after the chain (theory.md 5.2): its h per unit lddot
   // rides along as the link solve's extra right-hand side.
-  if (lm.tether.tensionControlled())
+  if (lm.tether.solvesLength())
     tetherLengthColumn(lm.tether.modal(), c, c.tether, 1.0, c.extra_rhs.data());
   // A profile's current, when no control pass set it (theory.md 11.5).
   if (lm.commandableCurrent() && !ws.has_actuators)

@@ -2,18 +2,30 @@
 #include "chain/rate_jumps.hpp"
 #include "chain/passes.hpp"
 
+#include <vector>
+
 #include "mechanics/links.hpp"
 
 namespace tethys::detail {
 
 bool applyRateJumps(const Model& model, Workspace& ws, double t, double* y) {
-  const int n = model.numLinks();
+  std::vector<double> jumps(model.links.size(), 0.0);
   bool any = false;
-  for (const LinkModel& lm : model.links)
-    if (lm.isTether() && lm.tether.length.rateJump(t) != 0.0) any = true;
+  for (size_t k = 0; k < model.links.size(); ++k) {
+    const LinkModel& lm = model.links[k];
+    if (lm.isTether()) jumps[k] = lm.tether.length.rateJump(t);
+    any = any || jumps[k] != 0.0;
+  }
   if (!any) return false;
   // The state before the jump: the profiles as limits from before t.
-  computePositions(model, ws, t, y, ProfileSide::kBefore);
+  applyLengthRateJumps(model, ws, t, y, ProfileSide::kBefore, jumps);
+  return true;
+}
+
+void applyLengthRateJumps(const Model& model, Workspace& ws, double t, double* y, ProfileSide side,
+                          const std::vector<double>& jumps) {
+  const int n = model.numLinks();
+  computePositions(model, ws, t, y, side);
   computeVelocities(model, ws, y);
   computeLinkTerms(model, ws);  // M and B (h and gamma are replaced below)
   for (int k = 0; k < n; ++k) {
@@ -21,15 +33,11 @@ bool applyRateJumps(const Model& model, Workspace& ws, double t, double* y) {
     LinkCache& c = ws.data().links[k];
     c.h.setZero();
     c.gamma.setZero();
-    if (k > 0 && model.links[k - 1].isTether()) {  // the tip moves with ldot: T i dldot
-      const LinkCache& p = ws.data().links[k - 1];
-      c.gamma = p.T.col(0) * model.links[k - 1].tether.length.rateJump(t);
-    }
-    if (!lm.isTether()) continue;
-    const double dl = lm.tether.length.rateJump(t);
-    if (dl == 0.0) continue;
+    if (k > 0 && model.links[k - 1].isTether())  // the tip moves with ldot: T i dldot
+      c.gamma = ws.data().links[k - 1].T.col(0) * jumps[k - 1];
+    if (!lm.isTether() || jumps[k] == 0.0) continue;
     // The link's momentum changes by m int (dR/dq)^T T s dxi dldot at fixed velocities.
-    tetherLengthColumn(lm.tether.modal(), c, c.tether, dl, c.h.data());
+    tetherLengthColumn(lm.tether.modal(), c, c.tether, jumps[k], c.h.data());
   }
   // The chain's response to the impulses: vdot now holds the velocity jumps. (A reel under
   // tension control keeps its rate through the jump: its brake holds during the impulse.)
@@ -42,8 +50,8 @@ bool applyRateJumps(const Model& model, Workspace& ws, double t, double* y) {
     double* v = L.velocities.of(y);
     const int first = L.firstStateVelocity();  // a free first link's Ddot is a state
     for (int i = first; i < L.nv; ++i) v[i - first] += dv[i];
+    if (!L.reel_rate.empty()) *L.reel_rate.of(y) += jumps[k];  // a controlled reel's own rate
   }
-  return true;
 }
 
 }  // namespace tethys::detail

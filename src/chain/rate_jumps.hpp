@@ -2,6 +2,8 @@
 // breakpoint of the prescribed profiles, between two integration segments.
 #pragma once
 
+#include <vector>
+
 #include "tethys/dynamics.hpp"
 
 namespace tethys::detail {
@@ -13,5 +15,11 @@ namespace tethys::detail {
 /// with the profiles' limits from before t. Updates the velocities in y; returns true if
 /// anything jumped.
 bool applyRateJumps(const Model& model, Workspace& ws, double t, double* y);
+
+/// The same for given jumps of the length rates [m/s], one per link (0 for rigid links and for
+/// tethers that do not jump), from the state at (t, y) evaluated with `side`: the free
+/// coordinates' momenta are kept, and a controlled reel's rate state jumps with its tether.
+void applyLengthRateJumps(const Model& model, Workspace& ws, double t, double* y, ProfileSide side,
+                          const std::vector<double>& jumps);
 
 }  // namespace tethys::detail

@@ -237,6 +237,7 @@ Model compile(const SystemSpec& spec) {
   validateSpec(spec);
   const OrbitSpec& o = spec.orbit;
   Model model;
+  model.spec = std::make_shared<const SystemSpec>(spec);
   model.name = spec.name;
   model.first_link = o.first_link;
   model.orbit = KeplerOrbit(o.mu, o.semi_major_axis, o.eccentricity, o.true_anomaly);

@@ -9,14 +9,21 @@
 #include <set>
 #include <sstream>
 
+#include "integrate/model_changes.hpp"
 #include "tethys/errors.hpp"
 
 namespace tethys {
 
-const char* actionName(EventAction a) {
+const char* actionName(ActionKind a) {
   switch (a) {
-    case EventAction::kStop:
+    case ActionKind::kStop:
       return "stop";
+    case ActionKind::kLock:
+      return "lock";
+    case ActionKind::kUnlock:
+      return "unlock";
+    case ActionKind::kSet:
+      return "set";
   }
   return "";
 }
@@ -142,6 +149,24 @@ void validateEvents(const Model& model, const std::vector<EventSpec>& events) {
                                                best + "'");
     }
   }
+  // The changes of the model, each on the model as the events before it in the list left it
+  // (their usual order in time: phases); a run that fires them in another order checks them
+  // again there (theory.md 7.3).
+  Model changed = model;
+  for (size_t i = 0; i < events.size(); ++i)
+    for (size_t j = 0; j < events[i].actions.size(); ++j) {
+      const EventAction& a = events[i].actions[j];
+      if (!a.changesModel()) continue;
+      const std::string key = eventKey(i, ("actions[" + std::to_string(j) + "]").c_str());
+      try {
+        changed = changedModel(changed, a, 0.0);
+      } catch (const SpecError& e) {
+        throw SpecError(
+            key + "." +
+                (a.kind == ActionKind::kSet ? "set." + e.where() : std::string(actionName(a.kind))),
+            e.message());
+      }
+    }
   for (size_t i = 0; i < events.size(); ++i) {
     if (events[i].trigger != EventTrigger::kAfter) continue;
     // An `after` chain ends at an event of another kind, or it never fires.
@@ -162,7 +187,7 @@ void validateEvents(const Model& model, const std::vector<EventSpec>& events) {
 
 EventMonitor::EventMonitor(const Model& model, const std::vector<EventSpec>& events,
                            const LoadFunction& loads, const ControlFunction& control)
-    : model_(model), table_(model), ws_(model, loads, control) {
+    : model_(&model), table_(model), ws_(model, loads, control), loads_(loads), control_(control) {
   for (const EventSpec& e : events) {
     Armed a;
     a.spec = &e;
@@ -176,13 +201,13 @@ EventMonitor::EventMonitor(const Model& model, const std::vector<EventSpec>& eve
 
 double EventMonitor::value(const Armed& a, double t, const double* y) {
   OutputState continued = state_;  // (the pitch continued from t_)
-  table_.row(model_, ws_, t, y, row_, &continued);
+  table_.row(*model_, ws_, t, y, row_, &continued);
   return row_[a.column] - a.spec->condition.threshold;
 }
 
 void EventMonitor::conditionsAt(double t, const double* y, OutputState& state,
                                 std::vector<double>& g) {
-  table_.row(model_, ws_, t, y, row_, &state);
+  table_.row(*model_, ws_, t, y, row_, &state);
   g.assign(events_.size(), 0.0);
   for (size_t i = 0; i < events_.size(); ++i)
     if (events_[i].column >= 0)
@@ -201,8 +226,10 @@ void EventMonitor::evaluateAll(double t, const double* y) {
 FiredEvent EventMonitor::fire(Armed& a, double t, double value) {
   a.done = a.spec->once;
   FiredEvent f{a.spec->name, t, value, false, a.spec->actions};
-  for (EventAction act : a.spec->actions)
-    if (act == EventAction::kStop) f.stopped = true;
+  for (const EventAction& act : a.spec->actions) {
+    f.stopped = f.stopped || act.kind == ActionKind::kStop;
+    f.changed_model = f.changed_model || act.changesModel();
+  }
   for (Armed& o : events_)  // what waits for it starts its delay
     if (o.spec->trigger == EventTrigger::kAfter && o.spec->after == a.spec->name && !o.done) {
       o.armed = true;
@@ -220,7 +247,9 @@ std::vector<FiredEvent> EventMonitor::start(double t0, const double* y0) {
     again = false;
     for (size_t i = 0; i < events_.size(); ++i) {
       Armed& a = events_[i];
-      if (!a.armed || a.done || fired_here[i] || (!fired.empty() && fired.back().stopped)) continue;
+      if (!a.armed || a.done || fired_here[i] ||
+          (!fired.empty() && (fired.back().stopped || fired.back().changed_model)))
+        continue;
       const EventSpec& e = *a.spec;
       const bool now = e.trigger == EventTrigger::kCondition
                            ? e.condition.crossing != Crossing::kUpward &&
@@ -243,7 +272,11 @@ std::vector<FiredEvent> EventMonitor::step(double t0, double t1, const double* y
   std::vector<double> g1;
   bool have_g1 = false;
   OutputState state1;  // at t1, continued from t_
-  while (fired.empty() || !fired.back().stopped) {
+  // (after a stop or a change of the model the step's end is not the run's)
+  const auto interrupted = [&] {
+    return !fired.empty() && (fired.back().stopped || fired.back().changed_model);
+  };
+  while (!interrupted()) {
     // The earliest firing in (lo, t1]: a time exactly, a crossing by bisection to 1e-9 s.
     int best = -1;
     double best_t = std::numeric_limits<double>::infinity();
@@ -282,10 +315,17 @@ std::vector<FiredEvent> EventMonitor::step(double t0, double t1, const double* y
     for (size_t i = 0; i < events_.size(); ++i) events_[i].g = g1[i];
     state_ = std::move(state1);
     t_ = t1;
-  } else if (fired.empty() || !fired.back().stopped) {
+  } else if (!interrupted()) {
     evaluateAll(t1, y1);
   }
   return fired;
+}
+
+void EventMonitor::changeModel(const Model& model, double t, const double* y) {
+  model_ = &model;
+  table_ = OutputTable(model);
+  ws_ = Workspace(model, loads_, control_);
+  evaluateAll(t, y);
 }
 
 EventsProgress EventMonitor::progress() const {

@@ -36,14 +36,19 @@ class EventMonitor {
                const ControlFunction& control);
 
   /// At the run's start t0: the events that fire there (a time of t0, a condition that holds
-  /// in the direction it asks for), in order, up to the first that stops the run.
+  /// in the direction it asks for), in order, up to the first that stops the run or changes
+  /// its model (the run then calls changeModel and start again).
   std::vector<FiredEvent> start(double t0, const double* y0);
   /// After the step (t0, t1] with y1 at t1: the events that fire in it, in time order (a
-  /// condition at its crossing to 1e-9 s), up to and with the first that stops the run.
+  /// condition at its crossing to 1e-9 s), up to and with the first that stops the run or
+  /// changes its model (the rest of the step is then not the run's).
   std::vector<FiredEvent> step(double t0, double t1, const double* y1, const Dense& dense);
   /// Every event's progress, and the restoring of it (a continuation, theory.md 7.2; refused
   /// with std::invalid_argument unless it names the same events in the same order).
   EventsProgress progress() const;
+  /// The run goes on at (t, y) with `model` (an event's change, theory.md 7.3): the conditions
+  /// are evaluated there with it. model must outlive the monitor or the next change.
+  void changeModel(const Model& model, double t, const double* y);
   void restore(const EventsProgress& p);
 
  private:
@@ -62,9 +67,11 @@ class EventMonitor {
   /// which then holds (t, y)'s.
   void conditionsAt(double t, const double* y, OutputState& state, std::vector<double>& g);
 
-  const Model& model_;
+  const Model* model_;
   OutputTable table_;
   Workspace ws_;
+  LoadFunction loads_;
+  ControlFunction control_;
   std::vector<Armed> events_;
   std::vector<double> row_;
   OutputState state_;  // at t_: the pitch columns continue from it

@@ -17,6 +17,7 @@
 #include "compile/compile.hpp"
 #include "compile/state_names.hpp"
 #include "integrate/events.hpp"
+#include "integrate/model_changes.hpp"
 #include "integrate/steppers.hpp"
 #include "integrate/stiffness.hpp"
 #include "mechanics/links.hpp"
@@ -39,15 +40,18 @@ class Run {
   Run(const Model& model, const SimulationSpec& sim, const SimulationCallbacks& cb,
       const LoadFunction& loads, const ControlFunction& control, SUNContext ctx, N_Vector y,
       N_Vector yout, const RunCheckpoint* from)
-      : model_(model),
+      : model_(std::make_shared<const Model>(from ? detail::replayChanges(model, from->changes)
+                                                  : model)),
         sim_(sim),
         cb_(cb),
-        ws_(model, loads, control),
+        loads_(loads),
+        control_(control),
+        ws_(*model_, loads, control),
         data_(),
         y_(y),
         yout_(yout),
         ctx_(ctx) {
-    data_.model = &model;
+    data_.model = model_.get();
     data_.ws = &ws_;
     data_.rtol = sim.rtol;
     data_.atol = sim.atol;
@@ -57,18 +61,17 @@ class Run {
     else
       stepper_ = std::make_unique<detail::ExplicitStepper>(ctx, y, &data_, sim, t_);
     if (sim.method == IntegratorMethod::kAuto)
-      monitor_ = std::make_unique<detail::StiffnessMonitor>(model);
+      monitor_ = std::make_unique<detail::StiffnessMonitor>(*model_);
     if (!sim.events.empty())
-      events_ = std::make_unique<detail::EventMonitor>(model, sim.events, loads, control);
-    // The segments are the model's, whatever the duration: a run takes the same steps up to its
-    // end as a longer one (theory.md 7.2); it ends on a breakpoint only if one is there.
-    for (double b : model.breakpoints()) {
-      if (b > t_) stops_.push_back(b);
-      if (b == sim.duration) end_is_breakpoint_ = true;
-    }
+      events_ = std::make_unique<detail::EventMonitor>(*model_, sim.events, loads, control);
+    segmentsFrom(t_);
     check(enterSegment(), "SetStopTime");
     from_ = from;
-    if (from) resumeFrom(*from);
+    if (from) {
+      changes_ = from->changes;
+      resumeFrom(*from);
+    }
+    if (from && cb_.model_changed && !changes_.empty()) cb_.model_changed(from->t, *model_);
   }
 
   SimulationResult run() {
@@ -92,7 +95,7 @@ class Run {
   // A new run's first output and checks at t = 0.
   void start() {
     keep_going_ = output(0.0, N_VGetArrayPointer(y_));
-    result_.error = detail::stateProblem(model_, 0.0, N_VGetArrayPointer(y_));
+    result_.error = detail::stateProblem(*model_, 0.0, N_VGetArrayPointer(y_));
     if (!result_.error.empty()) keep_going_ = false;
     if (keep_going_ && !switchCharts()) keep_going_ = false;  // a tether that starts near it
     if (keep_going_ && sim_.reentry_altitude > 0.0) {
@@ -106,7 +109,13 @@ class Run {
         keep_going_ = false;
       }
     }
-    if (keep_going_ && events_) take(events_->start(0.0, N_VGetArrayPointer(y_)));
+    // (an event that changes the model there: the others are looked at again with it)
+    while (keep_going_ && events_) {
+      std::vector<FiredEvent> fired = events_->start(0.0, N_VGetArrayPointer(y_));
+      const bool changed = !fired.empty() && fired.back().changed_model;
+      if (changed && !changeModel(fired.back())) keep_going_ = false;
+      if (!take(fired) || !changed) break;
+    }
   }
 
   // The run has reached its end time (theory.md 7.2): the state there (the dense output's
@@ -114,7 +123,7 @@ class Run {
   // interval does not divide the duration, and the checkpoint from the last step's start.
   void end() {
     const double t_end = sim_.duration, dt_out = sim_.output_interval;
-    const int n = model_.stateSize();
+    const int n = model_->stateSize();
     VecX y_end(n);
     if (t_ > t_end) {
       if (stepper_->dky(t_end, yout_) < 0) {
@@ -124,7 +133,7 @@ class Run {
       std::copy(N_VGetArrayPointer(yout_), N_VGetArrayPointer(yout_) + n, y_end.data());
     } else {
       std::copy(N_VGetArrayPointer(y_), N_VGetArrayPointer(y_) + n, y_end.data());
-      if (end_is_breakpoint_) detail::applyRateJumps(model_, ws_, t_end, y_end.data());
+      if (end_is_breakpoint_) detail::applyRateJumps(*model_, ws_, t_end, y_end.data());
     }
     if ((k_out_ - 1) * dt_out < t_end * (1.0 - 1e-14) && !output(t_end, y_end.data())) return;
     if (!last_step_start_) return;  // (no step was taken: nothing to continue)
@@ -138,7 +147,7 @@ class Run {
     RunCheckpoint& c = last_step_start_.emplace();
     const double* y = N_VGetArrayPointer(y_);
     c.t_step = t_;
-    c.y_step = Eigen::Map<const VecX>(y, model_.stateSize());
+    c.y_step = Eigen::Map<const VecX>(y, model_->stateSize());
     c.h_step = stepper_->nextStep();
     c.step_error = stepper_->stepError();
     c.first_step = stepper_->firstStep();
@@ -151,6 +160,7 @@ class Run {
     c.next_reentry_check = next_reentry_check_;
     if (events_) c.events = events_->progress();
     if (monitor_) c.stiffness = monitor_->progress();
+    c.changes = changes_;
   }
 
   // A continuation (theory.md 7.2): the integrator, the outputs, the checks and the events as
@@ -169,6 +179,18 @@ class Run {
     result_.continued_from = c.t;
   }
 
+  // The segments are the model's, whatever the duration: a run takes the same steps up to its
+  // end as a longer one (theory.md 7.2); it ends on a breakpoint only if one is there.
+  void segmentsFrom(double t) {
+    stops_.clear();
+    next_stop_ = 0;
+    end_is_breakpoint_ = false;
+    for (double b : model_->breakpoints()) {
+      if (b > t) stops_.push_back(b);
+      if (b == sim_.duration) end_is_breakpoint_ = true;
+    }
+  }
+
   // The segment from t_ to the next breakpoint (none: no stop, +inf, which also clears the
   // last breakpoint's stop).
   int enterSegment() {
@@ -180,7 +202,7 @@ class Run {
   // Where the next evolve aims: the next breakpoint, or an orbit on (what ARKODE's first-step
   // estimate is bounded by: the same for every duration).
   double evolveTarget() const {
-    return next_stop_ < stops_.size() ? stops_[next_stop_] : t_ + model_.orbit.period();
+    return next_stop_ < stops_.size() ? stops_[next_stop_] : t_ + model_->orbit.period();
   }
   // Every output goes through here, so the result knows what its outputs cover.
   // (A continuation's outputs at or before the saved run's end were that run's.)
@@ -197,7 +219,7 @@ class Run {
     const bool may_fall_back = monitor_ && result_.implicit_from < 0.0;
     if (may_fall_back) {  // the state this step starts from, for `auto` to go back to
       const double* y = N_VGetArrayPointer(y_);
-      step_start_.assign(y, y + model_.stateSize());
+      step_start_.assign(y, y + model_->stateSize());
       t_step_start_ = t_;
     }
     const int flag = stepper_->evolve(evolveTarget(), y_, &t_);
@@ -221,12 +243,14 @@ class Run {
                            : !std::isfinite(c.current)    ? "current"
                                                           : "offset";
         s << ": the control law's " << what << " command for '"
-          << model_.links[ws_.data().bad_command_link].name << "' is not finite";
+          << model_->links[ws_.data().bad_command_link].name << "' is not finite";
       }
       result_.error = s.str();
       return false;
     }
-    if (reentered() || !eventsInStep()) return false;
+    const bool at_breakpoint = flag == ARK_TSTOP_RETURN;
+    changed_ = false;
+    if (reentered() || !eventsInStep(at_breakpoint)) return false;
     const double t_end = sim_.duration;
     if (++steps_taken_ >= sim_.max_steps && t_ < t_end) {  // (one step per evolve)
       std::ostringstream s;
@@ -236,11 +260,14 @@ class Run {
       outputsUpTo(false);
       return false;
     }
+    if (changed_) {  // (the step ended at the event: its outputs and checks are done)
+      if (cb_.step && !cb_.step(t_)) keep_going_ = false;
+      return true;
+    }
     // (Past the end the state is the continuation's to judge, and its work after the step.)
     const std::string problem =
-        t_ <= t_end ? detail::stateProblem(model_, t_, N_VGetArrayPointer(y_)) : std::string();
+        t_ <= t_end ? detail::stateProblem(*model_, t_, N_VGetArrayPointer(y_)) : std::string();
     // (An output at a breakpoint is written after its jump; the end's, by end().)
-    const bool at_breakpoint = flag == ARK_TSTOP_RETURN;
     if (!outputsUpTo(std::min(t_, t_end), at_breakpoint && t_ <= t_end)) return false;
     if (cb_.step && !cb_.step(std::min(t_, t_end))) keep_going_ = false;
     if (!problem.empty()) {
@@ -264,10 +291,10 @@ class Run {
     if (rhs_failed && data_.nonfinite_entry >= 0) {
       s << ": the state derivative was not finite";
       if (data_.nonfinite_link >= 0)
-        s << " from the terms of link '" << model_.links[data_.nonfinite_link].name
+        s << " from the terms of link '" << model_->links[data_.nonfinite_link].name
           << "' (its loads, its state, its environment)";
       else
-        s << " (first in " << detail::stateEntryName(model_, data_.nonfinite_entry) << ")";
+        s << " (first in " << detail::stateEntryName(*model_, data_.nonfinite_entry) << ")";
       s << " at t = " << data_.nonfinite_t
         << " s: a load or command that is not finite, or a state beyond what the model "
            "describes (a length or stretch near zero, rates far beyond its modes')";
@@ -286,8 +313,8 @@ class Run {
     const int entry = stepper_->largestErrorEntry();
     s << stepper_->currentStep() << " s";
     if (entry >= 0) {
-      s << ", held by the error in " << detail::stateEntryName(model_, entry);
-      s << slackNote(detail::stateEntryLink(model_, entry));
+      s << ", held by the error in " << detail::stateEntryName(*model_, entry);
+      s << slackNote(detail::stateEntryLink(*model_, entry));
     }
     if (sim_.method != IntegratorMethod::kImplicit && result_.implicit_from < 0.0)
       s << "; a stiff system (a taut, light or short tether's vibration) runs with "
@@ -298,8 +325,8 @@ class Run {
   // "; tether 'X' is slack, over N % of its L m" when link k is a tether with strain that is not
   // positive somewhere at the present state (a slack boundary holds explicit steps); else "".
   std::string slackNote(int k) const {
-    if (k < 0 || !model_.links[k].isTether() || model_.links[k].tether.modal().nx == 0) return {};
-    const LinkModel& lm = model_.links[k];
+    if (k < 0 || !model_->links[k].isTether() || model_->links[k].tether.modal().nx == 0) return {};
+    const LinkModel& lm = model_->links[k];
     const double* y = N_VGetArrayPointer(y_);
     const double l = tetherLength(lm, t_, y).value;
     const double share = detail::slackFraction(lm.tether.modal(), lm.layout.modal.of(y), l);
@@ -311,17 +338,18 @@ class Run {
   }
 
   // The events that fired in the step just taken (theory.md 7.1); false when one stopped the
-  // run (its outputs up to the firing and one at it written).
-  bool eventsInStep() {
+  // run (its outputs up to the firing and one at it written). One that changed the model
+  // (theory.md 7.3) takes the run back to its time, which goes on from there with the new model
+  // (changed_ is then set; a breakpoint the step had reached is not reached).
+  bool eventsInStep(bool at_breakpoint) {
     if (!events_) return true;
     const double t0 = t_ - stepper_->lastStep();
     std::vector<FiredEvent> fired = events_->step(t0, t_, N_VGetArrayPointer(y_), denseState());
-    // (a continuation's at or before the saved run's end were that run's; after the end, the
-    // next run's)
-    std::erase_if(fired, [&](const FiredEvent& f) {
-      return f.time <= result_.continued_from || f.time > sim_.duration;
-    });
-    if (fired.empty() || !fired.back().stopped) return take(fired);
+    // (after the end, the next run's)
+    std::erase_if(fired, [&](const FiredEvent& f) { return f.time > sim_.duration; });
+    if (fired.empty()) return true;
+    if (fired.back().changed_model) return changeInStep(fired, at_breakpoint);
+    if (!fired.back().stopped || fired.back().time <= result_.continued_from) return take(fired);
     const double t_stop = fired.back().time;
     if (!outputsUpTo(t_stop, true)) return take(fired);
     if (t_stop < t_) {
@@ -337,6 +365,95 @@ class Run {
     return take(fired);
   }
 
+  // The last of `fired` changes the model at its time t_e within the step: the outputs before
+  // t_e from the step, the state there (after a breakpoint's jump if the step ended on one at
+  // t_e), the change with its velocity jump, an output at t_e if one falls there, and the
+  // integrator restarted at t_e. False if the run must stop.
+  bool changeInStep(std::vector<FiredEvent>& fired, bool at_breakpoint) {
+    const double t_e = fired.back().time;
+    if (!outputsUpTo(t_e, true)) {
+      take(fired);
+      return false;
+    }
+    double* y = N_VGetArrayPointer(y_);
+    if (t_e < t_) {
+      if (stepper_->dky(t_e, yout_) < 0) {
+        result_.error = "dense output failed at the event '" + fired.back().name +
+                        "', t = " + std::to_string(t_e) + " s";
+        take(fired);
+        return false;
+      }
+      std::copy(N_VGetArrayPointer(yout_), N_VGetArrayPointer(yout_) + model_->stateSize(), y);
+      t_ = t_e;
+    } else if (at_breakpoint) {  // (the breakpoint's own jump first)
+      ++next_stop_;
+      detail::applyRateJumps(*model_, ws_, t_, y);
+    }
+    if (!changeModel(fired.back())) {
+      take(fired);
+      return false;
+    }
+    changed_ = true;
+    if (fired.back().stopped) {  // (its last output is there, after the change)
+      if (keep_going_) output(t_, y);
+      take(fired);
+      return false;
+    }
+    if (!take(fired)) return false;
+    const double dt_out = sim_.output_interval;
+    while (keep_going_ && k_out_ * dt_out <= t_ * (1.0 + 1e-14)) {  // (an output at t_e)
+      if (!output(std::min(k_out_ * dt_out, sim_.duration), y)) keep_going_ = false;
+      ++k_out_;
+    }
+    const std::string problem = detail::stateProblem(*model_, t_, y);
+    if (!problem.empty()) {
+      result_.error = "stopped at t = " + std::to_string(t_) + " s: " + problem;
+      return false;
+    }
+    return restartStepper(false, " after an event's change of the model");
+  }
+
+  // The event's actions that change the model, in order, at (t_, y_): each with its velocity
+  // jump (its energy change recorded in `f`); then the run's parts go on with the new model.
+  bool changeModel(FiredEvent& f) {
+    double* y = N_VGetArrayPointer(y_);
+    std::shared_ptr<const Model> m = model_;
+    for (const EventAction& a : f.actions) {
+      if (!a.changesModel()) continue;
+      std::shared_ptr<const Model> next;
+      try {
+        next = std::make_shared<const Model>(detail::changedModel(*m, a, t_));
+      } catch (const SpecError& e) {
+        std::ostringstream s;
+        s << "the event '" << f.name << "' at t = " << t_ << " s cannot " << actionName(a.kind)
+          << ": " << e.what();
+        result_.error = s.str();
+        return false;
+      }
+      if (next->stateSize() != m->stateSize()) {  // (changedModel keeps the structure)
+        result_.error = "the event '" + f.name + "' changed the model's structure";
+        return false;
+      }
+      Workspace ws_m(*m, loads_, control_);
+      f.energy_change += detail::applyModelChangeJump(*m, *next, ws_m, t_, y);
+      changes_.push_back({t_, a});
+      m = std::move(next);
+    }
+    model_ = std::move(m);
+    ws_ = Workspace(*model_, loads_, control_);
+    data_.model = model_.get();
+    if (data_.newton) data_.newton = std::make_unique<detail::NewtonMatrix>(*model_);
+    if (monitor_) {
+      const StiffnessProgress seen = monitor_->progress();
+      monitor_ = std::make_unique<detail::StiffnessMonitor>(*model_);
+      monitor_->restore(seen);
+    }
+    if (events_) events_->changeModel(*model_, t_, y);
+    if (cb_.model_changed) cb_.model_changed(t_, *model_);
+    segmentsFrom(t_);
+    return true;
+  }
+
   // The state at t within the last step, from its dense output (into yout_).
   detail::DenseState denseState() {
     return [this](double t, const double*& y) {
@@ -346,9 +463,12 @@ class Run {
     };
   }
 
-  // Records the events fired; a `stop` among them ends the run there. False if it did.
+  // Records the events fired (a continuation's at or before the saved run's end were that
+  // run's: their changes are made again, not recorded); a `stop` among them ends the run there.
+  // False if it did.
   bool take(const std::vector<FiredEvent>& fired) {
     for (const FiredEvent& f : fired) {
+      if (f.time <= result_.continued_from) continue;
       result_.events.push_back(f);
       if (f.stopped) {
         result_.stopped_by_event = f.name;
@@ -361,9 +481,9 @@ class Run {
 
   // Where the centre of mass is at (t, y) (outputs/place.hpp). Overwrites ws_.
   Geodetic placeOfCentreOfMass(double t, const double* y) {
-    computePositions(model_, ws_, t, y);
-    computeVelocities(model_, ws_, y);
-    return detail::placeOf(model_, t, computeInvariants(model_, ws_).r_cm);
+    computePositions(*model_, ws_, t, y);
+    computeVelocities(*model_, ws_, y);
+    return detail::placeOf(*model_, t, computeInvariants(*model_, ws_).r_cm);
   }
 
   // Whether the centre of mass fell below the reentry altitude in the last step: then the
@@ -375,7 +495,7 @@ class Run {
     const double h_end = sim_.reentry_altitude;
     if (!(h_end > 0.0) || t_ < next_reentry_check_) return false;
     const double h = placeOfCentreOfMass(t_, N_VGetArrayPointer(y_)).altitude;
-    next_reentry_check_ = h > h_end + kReentryMargin ? t_ + 0.01 * model_.orbit.period() : t_;
+    next_reentry_check_ = h > h_end + kReentryMargin ? t_ + 0.01 * model_->orbit.period() : t_;
     if (h > h_end) return false;
     // (above at the step's start: the margin)
     const double hi = detail::bisectCrossing(
@@ -406,7 +526,7 @@ class Run {
   bool switchCharts() {
     double* y = N_VGetArrayPointer(y_);
     bool any = false;
-    for (const LinkModel& lm : model_.links) {
+    for (const LinkModel& lm : model_->links) {
       if (!lm.isTether() || !detail::chartNearSingularity(lm, y)) continue;
       detail::switchTetherChart(lm, y);
       ++result_.chart_switches;
@@ -458,12 +578,12 @@ class Run {
   // the centre of mass is rebase_distance from it (theory.md 11.6), checked a hundred times an
   // orbit; the integrator restarts from the re-based state.
   bool rebaseIfDeviated() {
-    if (!model_.reference.present() || !(sim_.rebase_distance > 0.0)) return true;
+    if (!model_->reference.present() || !(sim_.rebase_distance > 0.0)) return true;
     if (t_ < next_rebase_check_) return true;
-    next_rebase_check_ = t_ + 0.01 * model_.orbit.period();
+    next_rebase_check_ = t_ + 0.01 * model_->orbit.period();
     double* y = N_VGetArrayPointer(y_);
-    if (detail::referenceDeviation(model_, ws_, t_, y) <= sim_.rebase_distance) return true;
-    rebaseReferenceOrbit(model_, ws_, t_, y);
+    if (detail::referenceDeviation(*model_, ws_, t_, y) <= sim_.rebase_distance) return true;
+    rebaseReferenceOrbit(*model_, ws_, t_, y);
     ++result_.rebases;
     return restartStepper(true, " after re-basing the reference orbit");
   }
@@ -493,7 +613,7 @@ class Run {
   // restart the integrator for the next segment.
   bool restart() {
     ++next_stop_;
-    detail::applyRateJumps(model_, ws_, t_, N_VGetArrayPointer(y_));
+    detail::applyRateJumps(*model_, ws_, t_, N_VGetArrayPointer(y_));
     return restartStepper(false, "");
   }
 
@@ -512,9 +632,11 @@ class Run {
     return true;
   }
 
-  const Model& model_;
+  std::shared_ptr<const Model> model_;  // the run's, as its events changed it (theory.md 7.3)
   const SimulationSpec& sim_;
   const SimulationCallbacks& cb_;
+  const LoadFunction& loads_;
+  const ControlFunction& control_;
   Workspace ws_;
   detail::RhsData data_;
   N_Vector y_, yout_;
@@ -535,6 +657,8 @@ class Run {
   std::vector<double> step_start_;  // `auto` while explicit: the state at t_step_start_
   double t_step_start_ = 0.0;       // [s]
   bool keep_going_ = true;
+  bool changed_ = false;                // the last step ended at an event's change of the model
+  std::vector<AppliedAction> changes_;  // the model's changes so far (a continuation's too)
   SimulationResult result_;
 };
 

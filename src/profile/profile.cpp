@@ -159,6 +159,29 @@ ProfileSample Profile::spline(double t, bool left_limit) const {
 }
 
 ProfileSample Profile::operator()(double t, ProfileSide side) const {
+  if (!paused_) return sample(t - delay_, side);
+  ProfileSample s;
+  s.value = sample(paused_at_, ProfileSide::kAfter).value;
+  return s;
+}
+
+Profile Profile::pausedAt(double t) const {
+  Profile p = *this;
+  if (paused_) return p;
+  p.paused_ = true;
+  p.paused_at_ = t - delay_;
+  return p;
+}
+
+Profile Profile::resumedAt(double t) const {
+  Profile p = *this;
+  if (!paused_) return p;
+  p.paused_ = false;
+  p.delay_ = t - paused_at_;
+  return p;
+}
+
+ProfileSample Profile::sample(double t, ProfileSide side) const {
   const bool left_limit = side == ProfileSide::kBefore;
   ProfileSample s;
   switch (kind_) {
@@ -184,22 +207,24 @@ ProfileSample Profile::operator()(double t, ProfileSide side) const {
 }
 
 double Profile::rateJump(double t) const {
-  if (kind_ != Kind::kLinear && kind_ != Kind::kExponential) return 0.0;
+  if (paused_ || (kind_ != Kind::kLinear && kind_ != Kind::kExponential)) return 0.0;
+  t -= delay_;
   const double end = start_ + duration_;
   const double scale = breakpointTolerance(end);
-  if (std::abs(t - start_) <= scale) return (*this)(start_, ProfileSide::kAfter).rate;
-  if (std::abs(t - end) <= scale) return -(*this)(end, ProfileSide::kBefore).rate;
+  if (std::abs(t - start_) <= scale) return sample(start_, ProfileSide::kAfter).rate;
+  if (std::abs(t - end) <= scale) return -sample(end, ProfileSide::kBefore).rate;
   return 0.0;
 }
 
 std::vector<double> Profile::breakpoints() const {
+  if (paused_) return {};
   switch (kind_) {
     case Kind::kLinear:
     case Kind::kExponential:
     case Kind::kSmooth:
-      return {start_, start_ + duration_};
+      return {start_ + delay_, start_ + duration_ + delay_};
     case Kind::kTable:
-      return {t_.front(), t_.back()};
+      return {t_.front() + delay_, t_.back() + delay_};
     default:
       return {};
   }
@@ -210,7 +235,7 @@ std::pair<double, double> Profile::sampledRange() const {
   double lo = y_.front(), hi = y_.front();
   for (size_t i = 0; i + 1 < t_.size(); ++i)
     for (int k = 0; k <= 64; ++k) {
-      const double v = (*this)(t_[i] + (t_[i + 1] - t_[i]) * k / 64.0).value;
+      const double v = sample(t_[i] + (t_[i + 1] - t_[i]) * k / 64.0, ProfileSide::kAfter).value;
       lo = std::min(lo, v);
       hi = std::max(hi, v);
     }

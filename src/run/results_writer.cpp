@@ -90,7 +90,7 @@ void RunStatistics::add(const std::vector<double>& row) {
 
 RunWriter::RunWriter(const std::string& dir, const std::vector<std::string>& columns,
                      const Model& model, const SimulationSpec& sim, const std::string& scenario)
-    : dir_(dir), lock_(dir), model_(model), stride_(sim.geometry_stride) {
+    : dir_(dir), lock_(dir), stride_(sim.geometry_stride) {
   // Nothing of an earlier run may stay beside this one's results (the lock is held: no other
   // run is writing them).
   std::error_code ec;
@@ -122,9 +122,10 @@ RunWriter::~RunWriter() {
   if (geometry_) std::fclose(geometry_);
 }
 
-void RunWriter::geometry(const Workspace& ws, double t, const OutputState& state) {
+void RunWriter::geometry(const Model& model, const Workspace& ws, double t,
+                         const OutputState& state) {
   if (!geometry_ || outputs_++ % stride_ != 0) return;
-  layout_->record(model_, ws, t, record_.data(), &state);
+  layout_->record(model, ws, t, record_.data(), &state);
   writeChecked(geometry_, record_.data(), record_.size() * sizeof(double),
                fs::path(dir_) / "geometry.bin.partial");
 }

@@ -17,13 +17,21 @@ RunRecorder::RunRecorder(const Model& model, const OutputTable& table, const Sim
                               : std::make_unique<RunWriter>(out_dir, table.columns(), model, sim,
                                                             scenario_label)),
       stats_(model, table.columns()),
+      loads_(loads),
+      control_(control),
       ws_(model, loads, control) {}
 
+void RunRecorder::changeModel(const Model& model) {
+  changed_ = std::make_shared<const Model>(model);
+  ws_ = Workspace(*changed_, loads_, control_);
+}
+
 void RunRecorder::record(double t, const double* y) {
-  table_.row(model_, ws_, t, y, row_, &shared_);
+  const Model& model = changed_ ? *changed_ : model_;
+  table_.row(model, ws_, t, y, row_, &shared_);
   if (writer_) {
     writer_->row(row_);  // throws WriteError: the run ends, its files stay .partial
-    writer_->geometry(ws_, t, shared_);
+    writer_->geometry(model, ws_, t, shared_);
   }
   stats_.add(row_);
   if (keep_rows_) rows_.insert(rows_.end(), row_.begin(), row_.end());

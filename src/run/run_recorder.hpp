@@ -30,6 +30,9 @@ class RunRecorder {
 
   /// A continuation's rows: the pitch continued from the saved run's last row (theory.md 7.2).
   void continueFrom(const AngleHistory& rows) { shared_ = continuedFrom(rows); }
+  /// The rows from now on are of `model` (SimulationCallbacks::model_changed: an event changed
+  /// the run's model, theory.md 7.3); it keeps a copy.
+  void changeModel(const Model& model);
   /// The output callback's work for the state y at t (WriteError if a file cannot take it).
   void record(double t, const double* y);
   /// summary.json of the run as it ended (interrupted_by: the signal's name, or null); the
@@ -44,12 +47,15 @@ class RunRecorder {
 
  private:
   const Model& model_;
+  std::shared_ptr<const Model> changed_;  // the run's model since an event changed it
   const OutputTable& table_;
   const SimulationSpec& sim_;
   std::string scenario_label_;
   bool keep_rows_;
   std::unique_ptr<RunWriter> writer_;
   RunStatistics stats_;
+  LoadFunction loads_;
+  ControlFunction control_;
   Workspace ws_;
   std::vector<double> row_, rows_;
   OutputState shared_;  // (what the row and the geometry record share)

@@ -105,7 +105,7 @@ class RunWriter {
   /// After row() at an output time: the geometry of the state ws was evaluated at (its
   /// OutputState from OutputTable::row), at every sim.geometry_stride-th output time from the
   /// first.
-  void geometry(const Workspace& ws, double t, const OutputState& state);
+  void geometry(const Model& model, const Workspace& ws, double t, const OutputState& state);
   /// Closes the time series and the geometry and writes summary.json, and state.json when
   /// state_json is not empty (a run that can be continued).
   void finish(const std::string& summary_json, const std::string& state_json = {});
@@ -116,7 +116,6 @@ class RunWriter {
   OutputFolderLock lock_;  // (held from before the first file is touched to the end)
   std::FILE* csv_ = nullptr;
   std::FILE* geometry_ = nullptr;
-  const Model& model_;
   std::unique_ptr<GeometryLayout> layout_;
   long stride_ = 1, outputs_ = 0;
   std::vector<double> record_;

@@ -6,7 +6,10 @@
 #include <nlohmann/json.hpp>
 
 #include "compile/state_names.hpp"
+#include "integrate/model_changes.hpp"
+#include "run/action_json.hpp"
 #include "scenario/regular_file.hpp"
+#include "tethys/errors.hpp"
 #include "tethys/version.hpp"
 
 namespace tethys {
@@ -112,6 +115,9 @@ std::string stateJson(const Model& model, const SimulationSpec& sim, const Saved
   for (const EventProgress& e : c.events.events)
     events.push_back(
         {{"name", e.name}, {"armed", e.armed}, {"done", e.done}, {"at_s", e.at}, {"g", e.g}});
+  json changes = json::array();  // (theory.md 7.3: replayed on the scenario's model)
+  for (const AppliedAction& a : c.changes)
+    changes.push_back({{"t_s", a.t}, {"action", actionJson(a.action)}});
   json j = {{"format", "tethys state"},
             {"version", kStateFormatVersion},
             {"tethys_version", version()},
@@ -144,7 +150,8 @@ std::string stateJson(const Model& model, const SimulationSpec& sim, const Saved
              {{"steps_s", c.stiffness.steps},
               {"count", c.stiffness.count},
               {"omega_max_rad_per_s", c.stiffness.omega_max},
-              {"held", c.stiffness.held}}}};
+              {"held", c.stiffness.held}}},
+            {"changes", changes}};
   // (17 significant digits: every double reads back to the bit)
   return j.dump(1);
 }
@@ -243,6 +250,27 @@ SavedRun parseStateJson(const std::string& text, const std::string& path, const 
   c.stiffness.count = r.integer(st, "count", "stiffness.");
   c.stiffness.omega_max = r.number(st, "omega_max_rad_per_s", "stiffness.");
   c.stiffness.held = r.number(st, "held", "stiffness.");
+  // (absent from the files of runs whose events changed nothing: none)
+  const json& changes = j.contains("changes") ? r.list(j, "changes") : json::array();
+  if (changes.size() > 1'000'000) r.fail("changes", "more changes than a run makes");
+  Model changed = model;
+  for (size_t i = 0; i < changes.size(); ++i) {
+    const std::string where = "changes[" + std::to_string(i) + "]";
+    AppliedAction a;
+    a.t = r.number(changes[i], "t_s", where + ".");
+    if (!(a.t >= 0.0 && a.t <= c.t_step))
+      r.fail(where + ".t_s", "a change must fall within the saved run, before its last step");
+    try {
+      a.action = actionFromJson(r.at(changes[i], "action", where + "."));
+      if (!a.action.changesModel()) throw std::invalid_argument("'stop' changes no model");
+      changed = detail::changedModel(changed, a.action, a.t);
+    } catch (const std::invalid_argument& e) {
+      r.fail(where + ".action", e.what());
+    } catch (const SpecError& e) {
+      r.fail(where + ".action", e.what());
+    }
+    c.changes.push_back(std::move(a));
+  }
   return out;
 }
 

@@ -2,6 +2,8 @@
 // held; written by `tethys run` and returned by the Python package's simulate.
 #include <nlohmann/json.hpp>
 
+#include "run/action_json.hpp"
+
 #include <cmath>
 
 #include "run/run_results.hpp"
@@ -48,8 +50,10 @@ std::string runSummaryJson(const Model& model, const SimulationResult& r, const 
     e["value"] = f.value;
     e["stopped"] = f.stopped;
     nlohmann::json actions = nlohmann::json::array();
-    for (EventAction a : f.actions) actions.push_back(actionName(a));
+    for (const EventAction& a : f.actions) actions.push_back(actionJson(a));
     e["actions"] = actions;
+    // (a reel stopped or started at once: the energy its impulse took, theory.md 7.3)
+    e["energy_change_j"] = f.energy_change;
     events.push_back(e);
   }
   j["events"] = events;

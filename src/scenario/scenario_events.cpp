@@ -1,13 +1,74 @@
 // The scenario's `events:` (docs/scenario.md "Events"): each event's name, its one trigger and
 // its actions, refused with their location when wrong. Their columns are checked against the
 // compiled model (validateEvents, from compileScenario).
+#include <cstdlib>
 #include <set>
+#include <string>
 
 #include "scenario/yaml_reader.hpp"
 
 namespace tethys::detail {
 
 namespace {
+
+bool isNumber(const std::string& s) {
+  char* end = nullptr;
+  std::strtod(s.c_str(), &end);
+  return !s.empty() && end == s.c_str() + s.size();
+}
+
+// A `set`'s value: a number, three numbers, or a name (the key's table says which it needs).
+ParameterValue readValue(Reader& r, const YAML::Node& n, const std::string& key) {
+  ParameterValue v;
+  if (n.IsSequence()) {
+    v.kind = ParameterValue::Kind::kVector;
+    v.vector = r.vec3(n, key);
+  } else if (n.IsScalar() && isNumber(n.Scalar())) {
+    v.number = r.number(n, key);
+  } else {
+    v.kind = ParameterValue::Kind::kChoice;
+    v.choice = r.text(n, key);
+  }
+  return v;
+}
+
+// `set: {links.NAME.KEY: VALUE, ...}` (the paths of `--set`).
+std::vector<ParameterAssignment> readSet(Reader& r, const YAML::Node& n, const std::string& path) {
+  r.requireMapping(n, path);
+  if (n.size() == 0) r.fail(n, path, "expected one or more 'links.NAME.KEY: VALUE'");
+  std::vector<ParameterAssignment> set;
+  for (const auto& kv : n) {
+    const std::string text = kv.first.IsScalar() ? kv.first.Scalar() : std::string();
+    const std::string key = path + "." + text;
+    r.record(key, kv.second);
+    const size_t dot = text.find('.', 6);
+    if (text.rfind("links.", 0) != 0 || dot == std::string::npos || dot + 1 >= text.size())
+      r.fail(kv.first, key, "expected a path links.NAME.KEY (as --set writes it)");
+    ParameterAssignment a;
+    a.link = text.substr(6, dot - 6);
+    a.key = text.substr(dot + 1);
+    a.value = readValue(r, kv.second, key);
+    set.push_back(std::move(a));
+  }
+  return set;
+}
+
+// One action: `stop`, `{lock: TETHER}`, `{unlock: TETHER}` or `{set: {...}}`.
+EventAction readAction(Reader& r, const YAML::Node& n, const std::string& path) {
+  const std::string forms =
+      "stop, {lock: TETHER}, {unlock: TETHER} or {set: {links.NAME.KEY: VALUE}}";
+  if (n.IsScalar()) {
+    if (n.Scalar() != "stop") r.fail(n, path, "expected " + forms + ", got '" + n.Scalar() + "'");
+    return EventAction::stop();
+  }
+  if (!n.IsMap() || n.size() != 1) r.fail(n, path, "expected one action: " + forms);
+  r.allowKeys(n, path, {"lock", "unlock", "set"});
+  if (const YAML::Node t = r.optional(n, path, "lock"))
+    return EventAction::lock(r.text(t, path + ".lock"));
+  if (const YAML::Node t = r.optional(n, path, "unlock"))
+    return EventAction::unlock(r.text(t, path + ".unlock"));
+  return EventAction::assign(readSet(r, r.required(n, path, "set"), path + ".set"));
+}
 
 EventSpec readEvent(Reader& r, const YAML::Node& n, const std::string& path,
                     std::set<std::string>& names) {
@@ -54,8 +115,7 @@ EventSpec readEvent(Reader& r, const YAML::Node& n, const std::string& path,
   if (!actions.IsSequence())
     r.fail(actions, path + ".actions", "expected a list of actions, e.g. [stop] ([] to record)");
   for (size_t i = 0; i < actions.size(); ++i)
-    e.actions.push_back(r.choice<EventAction>(
-        actions[i], path + ".actions[" + std::to_string(i) + "]", {{"stop", EventAction::kStop}}));
+    e.actions.push_back(readAction(r, actions[i], path + ".actions[" + std::to_string(i) + "]"));
   return e;
 }
 

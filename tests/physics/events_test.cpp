@@ -21,7 +21,7 @@ EventSpec conditionEvent(const std::string& name, const std::string& when, bool 
   e.trigger = EventTrigger::kCondition;
   e.condition = parseEventCondition(when);
   if (stop)
-    e.actions = {EventAction::kStop};
+    e.actions = {EventAction::stop()};
   else
     e.actions = {};
   return e;
@@ -108,7 +108,7 @@ TEST(Events, TimesAndDelaysFireExactly) {
   EventSpec later = same;
   later.name = "later";
   later.delay = 40.0;
-  later.actions = {EventAction::kStop};
+  later.actions = {EventAction::stop()};
   const EventRun r = runWith(deploying(), {later, at, same}, 900.0);
   ASSERT_TRUE(r.result.ok) << r.result.error;
   ASSERT_EQ(r.result.events.size(), 3u);
@@ -158,7 +158,7 @@ TEST(Events, WrongEventsAreRefused) {
   orphan.name = "orphan";
   orphan.trigger = EventTrigger::kAfter;
   orphan.after = "nobody";
-  orphan.actions = {EventAction::kStop};
+  orphan.actions = {EventAction::stop()};
   EXPECT_NE(error({orphan}).find("no event named 'nobody'"), std::string::npos);
   EventSpec a = orphan, b = orphan;
   a.name = "a", a.after = "b", b.name = "b", b.after = "a";

@@ -241,7 +241,7 @@ TEST(Geometry, TheFileReadsBackAndACutFileKeepsItsCompleteRecords) {
       OutputState shared;
       table.row(model, ws, t, y, row, &shared);
       writer.row(row);
-      writer.geometry(ws, t, shared);
+      writer.geometry(model, ws, t, shared);
       if (n++ % 3 == 0) {
         layout.record(model, ws, t, rec.data());
         expected.push_back(rec);

@@ -198,7 +198,8 @@ TEST(InputRefusal, EventsAreRefusedWithTheirLocation) {
       {"an unknown action",
        with("{name: a, time_s: 3, actions: [explode]}"),
        {},
-       "expected stop, got 'explode'",
+       "expected stop, {lock: TETHER}, {unlock: TETHER} or {set: {links.NAME.KEY: VALUE}}, got "
+       "'explode'",
        "case.yaml:21:"},
       {"no such event",
        with("{name: a, after: {event: b}, actions: [stop]}"),

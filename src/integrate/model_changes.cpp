@@ -1,0 +1,308 @@
+// The model a run goes on with after an event's actions (model_changes.hpp; theory.md 7.3).
+#include "integrate/model_changes.hpp"
+
+#include <algorithm>
+#include <functional>
+#include <string>
+
+#include "chain/rate_jumps.hpp"
+#include "mechanics/links.hpp"
+#include "tethys/errors.hpp"
+#include "tethys/invariants.hpp"
+
+namespace tethys::detail {
+
+namespace {
+
+// Which links a key belongs to.
+enum class Holder {
+  kReel,         // a controlled reel, either mode
+  kRateReel,     // a reel in mode: rate
+  kTensionReel,  // a reel in mode: tension
+  kExponential,  // a reel whose law (after the set's `type`) is exponential_rate
+  kLinear,       // ... linear_tension
+  kReelLaw,      // a reel with a law of either type
+  kProfileCurrent,
+  kOhmicCurrent,
+  kOffset,    // a controlled attachment
+  kOffsetLaw  // a controlled attachment with its libration_pd law
+};
+
+// One key a `set` may give: where it lives and what it writes (docs/scenario.md "Events").
+struct Settable {
+  const char* key;
+  Holder holder;
+  ParameterValue::Kind kind;
+  std::function<void(LinkSpec&, const ParameterValue&)> write;
+};
+
+using K = ParameterValue::Kind;
+
+ReelSpec& reel(LinkSpec& l) {
+  return l.tether.reel;
+}
+ExponentialRateLaw& exponential(LinkSpec& l) {
+  return l.tether.reel.law.exponential;
+}
+LinearTensionLaw& linear(LinkSpec& l) {
+  return l.tether.reel.law.linear_tension;
+}
+LibrationOffsetLaw& offsetLaw(LinkSpec& l) {
+  return l.offset_control.law.libration;
+}
+
+const std::vector<Settable>& settables() {
+  using V = const ParameterValue&;
+  static const std::vector<Settable> table = {
+      {"tether.reel.min_length_m", Holder::kReel, K::kNumber,
+       [](LinkSpec& l, V v) { reel(l).min_length = v.number; }},
+      {"tether.reel.servo_time_constant_s", Holder::kRateReel, K::kNumber,
+       [](LinkSpec& l, V v) { reel(l).servo_time_constant = v.number; }},
+      {"tether.reel.max_rate_m_s", Holder::kRateReel, K::kNumber,
+       [](LinkSpec& l, V v) { reel(l).max_rate = v.number; }},
+      {"tether.reel.max_accel_m_s2", Holder::kRateReel, K::kNumber,
+       [](LinkSpec& l, V v) { reel(l).max_accel = v.number; }},
+      {"tether.reel.min_tension_n", Holder::kTensionReel, K::kNumber,
+       [](LinkSpec& l, V v) { reel(l).min_tension = v.number; }},
+      {"tether.reel.max_tension_n", Holder::kTensionReel, K::kNumber,
+       [](LinkSpec& l, V v) { reel(l).max_tension = v.number; }},
+      {"tether.reel.viscous_n_s_per_m", Holder::kTensionReel, K::kNumber,
+       [](LinkSpec& l, V v) { reel(l).viscous = v.number; }},
+      {"tether.reel.coulomb_n", Holder::kTensionReel, K::kNumber,
+       [](LinkSpec& l, V v) { reel(l).coulomb = v.number; }},
+      {"tether.reel.coulomb_speed_m_s", Holder::kTensionReel, K::kNumber,
+       [](LinkSpec& l, V v) { reel(l).coulomb_speed = v.number; }},
+      {"tether.reel.law.rate_constant", Holder::kExponential, K::kNumber,
+       [](LinkSpec& l, V v) { exponential(l).rate_constant = v.number; }},
+      {"tether.reel.law.final_length_m", Holder::kExponential, K::kNumber,
+       [](LinkSpec& l, V v) { exponential(l).final_length = v.number; }},
+      {"tether.reel.law.pitch_rate_gain", Holder::kExponential, K::kNumber,
+       [](LinkSpec& l, V v) { exponential(l).pitch_rate_gain = v.number; }},
+      {"tether.reel.law.pitch_gain", Holder::kReelLaw, K::kNumber,
+       [](LinkSpec& l, V v) {
+         if (l.tether.reel.law.kind == ReelLawKind::kExponentialRate)
+           exponential(l).pitch_gain = v.number;
+         else
+           linear(l).pitch_gain = v.number;
+       }},
+      {"tether.reel.law.commanded_length", Holder::kLinear, K::kNumber,
+       [](LinkSpec& l, V v) { linear(l).commanded_length = Profile::constant(v.number); }},
+      {"tether.reel.law.length_gain", Holder::kLinear, K::kNumber,
+       [](LinkSpec& l, V v) { linear(l).length_gain = v.number; }},
+      {"tether.reel.law.rate_gain", Holder::kLinear, K::kNumber,
+       [](LinkSpec& l, V v) { linear(l).rate_gain = v.number; }},
+      {"tether.reel.law.mass_kg", Holder::kLinear, K::kNumber,
+       [](LinkSpec& l, V v) { linear(l).mass = v.number; }},
+      {"tether.current.current_a", Holder::kProfileCurrent, K::kNumber,
+       [](LinkSpec& l, V v) { l.tether.current.current = Profile::constant(v.number); }},
+      {"tether.current.resistance_ohm", Holder::kOhmicCurrent, K::kNumber,
+       [](LinkSpec& l, V v) { l.tether.current.resistance = v.number; }},
+      {"tether.current.max_current_a", Holder::kOhmicCurrent, K::kNumber,
+       [](LinkSpec& l, V v) { l.tether.current.max_current = v.number; }},
+      {"attachment.offset_m", Holder::kOffset, K::kVector,
+       [](LinkSpec& l, V v) { l.attachment = VectorProfile::constant(v.vector); }},
+      {"attachment.control.servo_time_constant_s", Holder::kOffset, K::kNumber,
+       [](LinkSpec& l, V v) { l.offset_control.servo_time_constant = v.number; }},
+      {"attachment.control.max_rate_m_s", Holder::kOffset, K::kNumber,
+       [](LinkSpec& l, V v) { l.offset_control.max_rate = v.number; }},
+      {"attachment.control.max_accel_m_s2", Holder::kOffset, K::kNumber,
+       [](LinkSpec& l, V v) { l.offset_control.max_accel = v.number; }},
+      {"attachment.control.stroke_m", Holder::kOffset, K::kVector,
+       [](LinkSpec& l, V v) { l.offset_control.stroke = v.vector; }},
+      {"attachment.control.law.pitch_gain_m", Holder::kOffsetLaw, K::kNumber,
+       [](LinkSpec& l, V v) { offsetLaw(l).pitch_gain = v.number; }},
+      {"attachment.control.law.pitch_rate_gain_m", Holder::kOffsetLaw, K::kNumber,
+       [](LinkSpec& l, V v) { offsetLaw(l).pitch_rate_gain = v.number; }},
+      {"attachment.control.law.roll_gain_m", Holder::kOffsetLaw, K::kNumber,
+       [](LinkSpec& l, V v) { offsetLaw(l).roll_gain = v.number; }},
+      {"attachment.control.law.roll_rate_gain_m", Holder::kOffsetLaw, K::kNumber,
+       [](LinkSpec& l, V v) { offsetLaw(l).roll_rate_gain = v.number; }},
+  };
+  return table;
+}
+
+// Why the link cannot take a key of `holder` (empty: it can).
+std::string holderProblem(const LinkSpec& l, Holder holder) {
+  const ReelSpec& r = l.tether.reel;
+  const bool tether = l.kind == LinkKind::kTether;
+  const bool reel = tether && r.mode != ReelMode::kPrescribed;
+  switch (holder) {
+    case Holder::kReel:
+      return reel ? "" : "the key belongs to a controlled reel (tether.reel)";
+    case Holder::kRateReel:
+      return reel && r.mode == ReelMode::kRate ? "" : "the key belongs to a reel in mode: rate";
+    case Holder::kTensionReel:
+      return reel && r.mode == ReelMode::kTension ? ""
+                                                  : "the key belongs to a reel in mode: tension";
+    case Holder::kExponential:
+      return reel && r.law.kind == ReelLawKind::kExponentialRate
+                 ? ""
+                 : "the key belongs to the exponential_rate law, which the reel does not run";
+    case Holder::kLinear:
+      return reel && r.law.kind == ReelLawKind::kLinearTension
+                 ? ""
+                 : "the key belongs to the linear_tension law, which the reel does not run";
+    case Holder::kReelLaw:
+      return reel && r.law.kind != ReelLawKind::kNone ? "" : "the reel runs no law";
+    case Holder::kProfileCurrent:
+      return tether && l.tether.current.law == CurrentLaw::kProfile
+                 ? ""
+                 : "the key belongs to a tether whose current is given (law: constant or table)";
+    case Holder::kOhmicCurrent:
+      return tether && l.tether.current.law == CurrentLaw::kOhmic
+                 ? ""
+                 : "the key belongs to a tether with law: ohmic";
+    case Holder::kOffset:
+      return l.offset_control.enabled ? "" : "the key belongs to a controlled attachment";
+    case Holder::kOffsetLaw:
+      return l.offset_control.enabled && l.offset_control.law.kind == OffsetLawKind::kLibrationPD
+                 ? ""
+                 : "the key belongs to an attachment with law: libration_pd";
+  }
+  return "";
+}
+
+const char* kindName(K k) {
+  return k == K::kNumber ? "a number" : k == K::kVector ? "a vector [x, y, z]" : "a name";
+}
+
+LinkSpec& linkOf(SystemSpec& spec, const ParameterAssignment& a) {
+  for (LinkSpec& l : spec.links)
+    if (l.name == a.link) return l;
+  throw SpecError(a.path(), "no link named '" + a.link + "'");
+}
+
+// A law's type: its parameters start from zero and must all be set with it (checked by the
+// caller, which sees the whole `set`).
+void assignLawType(LinkSpec& l, const ParameterAssignment& a) {
+  if (a.value.kind != K::kChoice)
+    throw SpecError(a.path(), "expected a law's type: none, exponential_rate or linear_tension");
+  if (!holderProblem(l, Holder::kReel).empty())
+    throw SpecError(a.path(), holderProblem(l, Holder::kReel));
+  ReelLawSpec law;
+  if (a.value.choice == "exponential_rate")
+    law.kind = ReelLawKind::kExponentialRate;
+  else if (a.value.choice == "linear_tension")
+    law.kind = ReelLawKind::kLinearTension;
+  else if (a.value.choice != "none")
+    throw SpecError(a.path(), "unknown reel law '" + a.value.choice +
+                                  "' (none, exponential_rate, linear_tension)");
+  l.tether.reel.law = law;
+}
+
+// The keys a law of this kind needs when a `set` gives its type.
+std::vector<std::string> lawKeys(ReelLawKind kind) {
+  switch (kind) {
+    case ReelLawKind::kExponentialRate:
+      return {"rate_constant", "final_length_m", "pitch_gain", "pitch_rate_gain"};
+    case ReelLawKind::kLinearTension:
+      return {"commanded_length", "length_gain", "rate_gain", "pitch_gain"};
+    case ReelLawKind::kNone:
+      return {};
+  }
+  return {};
+}
+
+// The spec with the whole `set` applied: every law type first (with the keys it needs), then
+// the other keys in order; then the spec's own checks (SpecError keyed by their path).
+SystemSpec assignedSpec(const SystemSpec& spec, const std::vector<ParameterAssignment>& set) {
+  SystemSpec out = spec;
+  for (const ParameterAssignment& a : set) {
+    if (a.key != "tether.reel.law.type") continue;
+    LinkSpec& l = linkOf(out, a);
+    assignLawType(l, a);
+    for (const std::string& k : lawKeys(l.tether.reel.law.kind)) {
+      const bool given = std::any_of(set.begin(), set.end(), [&](const ParameterAssignment& o) {
+        return o.link == a.link && o.key == "tether.reel.law." + k;
+      });
+      if (!given)
+        throw SpecError(a.path(), "a new law needs all its keys in the same set: links." + a.link +
+                                      ".tether.reel.law." + k + " is missing");
+    }
+  }
+  for (const ParameterAssignment& a : set)
+    if (a.key != "tether.reel.law.type") assignParameter(out, a);
+  return out;
+}
+
+}  // namespace
+
+void assignParameter(SystemSpec& spec, const ParameterAssignment& a) {
+  LinkSpec& l = linkOf(spec, a);
+  if (a.key == "tether.reel.law.type") return assignLawType(l, a);
+  const auto& table = settables();
+  const auto it =
+      std::find_if(table.begin(), table.end(), [&](const Settable& s) { return a.key == s.key; });
+  if (it == table.end()) {
+    std::string keys = "tether.reel.law.type";
+    for (const Settable& s : table) keys += std::string(", ") + s.key;
+    throw SpecError(
+        a.path(),
+        "'" + a.key + "' is not a value that may change during a run; those are: " + keys);
+  }
+  const std::string problem = holderProblem(l, it->holder);
+  if (!problem.empty()) throw SpecError(a.path(), problem);
+  if (a.value.kind != it->kind)
+    throw SpecError(a.path(), std::string("expected ") + kindName(it->kind));
+  it->write(l, a.value);
+}
+
+Model changedModel(const Model& model, const EventAction& action, double t) {
+  if (action.kind == ActionKind::kStop) return model;
+  if (action.kind == ActionKind::kSet) {
+    Model changed = compile(assignedSpec(*model.spec, action.set));
+    // The locks and pauses stay: they are the run's, not the spec's.
+    for (size_t k = 0; k < model.links.size(); ++k) {
+      if (!model.links[k].isTether()) continue;
+      changed.links[k].tether.reel_locked = model.links[k].tether.reel_locked;
+      changed.links[k].tether.length = model.links[k].tether.length;
+    }
+    return changed;
+  }
+  Model changed = model;
+  const auto it = std::find_if(changed.links.begin(), changed.links.end(),
+                               [&](const LinkModel& l) { return l.name == action.tether; });
+  const char* verb = action.kind == ActionKind::kLock ? "lock" : "unlock";
+  if (it == changed.links.end() || !it->isTether())
+    throw SpecError(verb, "'" + action.tether + "' is not a tether of the model");
+  TetherModel& tm = it->tether;
+  const bool lock = action.kind == ActionKind::kLock;
+  if (tm.controlledReel())
+    tm.reel_locked = lock;
+  else
+    tm.length = lock ? tm.length.pausedAt(t) : tm.length.resumedAt(t);
+  return changed;
+}
+
+Model replayChanges(const Model& model, const std::vector<AppliedAction>& history) {
+  Model m = model;
+  for (const AppliedAction& a : history) m = changedModel(m, a.action, a.t);
+  return m;
+}
+
+double applyModelChangeJump(const Model& before, const Model& after, Workspace& ws, double t,
+                            double* y) {
+  std::vector<double> jumps(before.links.size(), 0.0);
+  bool any = false;
+  for (size_t k = 0; k < before.links.size(); ++k) {
+    const LinkModel& b = before.links[k];
+    if (!b.isTether()) continue;
+    const LinkModel& a = after.links[k];
+    if (b.controlledReel())
+      jumps[k] = a.tether.reel_locked && !b.tether.reel_locked ? -*b.layout.reel_rate.of(y) : 0.0;
+    else
+      jumps[k] = a.tether.length(t).rate - b.tether.length(t).rate;
+    any = any || jumps[k] != 0.0;
+  }
+  if (!any) return 0.0;
+  computePositions(before, ws, t, y);
+  computeVelocities(before, ws, y);
+  const double kinetic_before = computeInvariants(before, ws).kinetic;
+  applyLengthRateJumps(before, ws, t, y, ProfileSide::kAfter, jumps);
+  Workspace ws_after(after);
+  computePositions(after, ws_after, t, y);
+  computeVelocities(after, ws_after, y);
+  return computeInvariants(after, ws_after).kinetic - kinetic_before;
+}
+
+}  // namespace tethys::detail

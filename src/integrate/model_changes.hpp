@@ -1,0 +1,37 @@
+// What an event's actions do to the model a run goes on with (private to the library;
+// docs/theory.md 7.3): a lock or an unlock of a reel, a `set` of values that may change during
+// a run. The structure (the state's layout) never changes; the state's velocities jump where a
+// reel stops or starts at once.
+#pragma once
+
+#include <vector>
+
+#include "tethys/checkpoint.hpp"
+#include "tethys/dynamics.hpp"
+#include "tethys/events.hpp"
+
+namespace tethys::detail {
+
+/// The model after `action` at t: a lock pauses a prescribed length or locks a controlled reel,
+/// an unlock lets it go, a `set` compiles the model's spec with its assignments (the locks and
+/// pauses kept). `stop` changes nothing. Throws SpecError keyed by the assignment's path
+/// ("links.NAME.KEY") when an assignment does not apply or the result is not a valid model.
+Model changedModel(const Model& model, const EventAction& action, double t);
+
+/// The model after every change of `history` in order (a continuation's, theory.md 7.2).
+Model replayChanges(const Model& model, const std::vector<AppliedAction>& history);
+
+/// The velocity jump from `before` to `after` at (t, y): every tether whose length rate
+/// differs between them (a prescribed length paused or resumed, a controlled reel locked) jumps
+/// to the new rate with the momenta of the free coordinates kept (T 17), and a locked reel's
+/// rate state becomes 0. ws is a Workspace of `before`. Returns the change of the system's
+/// kinetic energy [J] (0 if nothing jumped).
+double applyModelChangeJump(const Model& before, const Model& after, Workspace& ws, double t,
+                            double* y);
+
+/// Applies the assignment to the spec's link (the keys of docs/scenario.md "Events", `set`).
+/// Throws SpecError keyed by its path when the link has no such key, the value is of another
+/// kind, or the key belongs to another mode or law than the link's.
+void assignParameter(SystemSpec& spec, const ParameterAssignment& a);
+
+}  // namespace tethys::detail

@@ -1,0 +1,76 @@
+// Actions as JSON (action_json.hpp).
+#include "run/action_json.hpp"
+
+#include <stdexcept>
+
+namespace tethys {
+
+using nlohmann::json;
+
+json actionJson(const EventAction& action) {
+  switch (action.kind) {
+    case ActionKind::kStop:
+      return "stop";
+    case ActionKind::kLock:
+    case ActionKind::kUnlock:
+      return {{actionName(action.kind), action.tether}};
+    case ActionKind::kSet: {
+      json set = json::object();
+      for (const ParameterAssignment& a : action.set) {
+        const ParameterValue& v = a.value;
+        switch (v.kind) {
+          case ParameterValue::Kind::kNumber:
+            set[a.path()] = v.number;
+            break;
+          case ParameterValue::Kind::kVector:
+            set[a.path()] = {v.vector.x(), v.vector.y(), v.vector.z()};
+            break;
+          case ParameterValue::Kind::kChoice:
+            set[a.path()] = v.choice;
+            break;
+        }
+      }
+      return {{"set", set}};
+    }
+  }
+  return nullptr;
+}
+
+EventAction actionFromJson(const json& j) {
+  if (j.is_string() && j.get<std::string>() == "stop") return EventAction::stop();
+  if (!j.is_object() || j.size() != 1)
+    throw std::invalid_argument("an action is \"stop\" or an object with one of lock, unlock, set");
+  const auto& [kind, value] = *j.items().begin();
+  if (kind == "lock" || kind == "unlock") {
+    if (!value.is_string()) throw std::invalid_argument(kind + ": expected a tether's name");
+    return kind == "lock" ? EventAction::lock(value.get<std::string>())
+                          : EventAction::unlock(value.get<std::string>());
+  }
+  if (kind != "set" || !value.is_object() || value.empty())
+    throw std::invalid_argument("unknown action '" + kind + "'");
+  std::vector<ParameterAssignment> set;
+  for (const auto& [path, v] : value.items()) {
+    const size_t dot = path.find('.', 6);
+    if (path.rfind("links.", 0) != 0 || dot == std::string::npos)
+      throw std::invalid_argument("set: '" + path + "' is not a path links.NAME.KEY");
+    ParameterAssignment a;
+    a.link = path.substr(6, dot - 6);
+    a.key = path.substr(dot + 1);
+    if (v.is_number()) {
+      a.value.number = v.get<double>();
+    } else if (v.is_array() && v.size() == 3 && v[0].is_number() && v[1].is_number() &&
+               v[2].is_number()) {
+      a.value.kind = ParameterValue::Kind::kVector;
+      a.value.vector = Vec3(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+    } else if (v.is_string()) {
+      a.value.kind = ParameterValue::Kind::kChoice;
+      a.value.choice = v.get<std::string>();
+    } else {
+      throw std::invalid_argument("set: '" + path + "' has no number, vector or name");
+    }
+    set.push_back(std::move(a));
+  }
+  return EventAction::assign(std::move(set));
+}
+
+}  // namespace tethys

@@ -1,0 +1,17 @@
+// An event's action in summary.json and state.json (docs/scenario.md "Events"): "stop",
+// {"lock": TETHER}, {"unlock": TETHER}, {"set": {"links.NAME.KEY": VALUE, ...}}, as the
+// scenario writes it.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "tethys/events.hpp"
+
+namespace tethys {
+
+nlohmann::json actionJson(const EventAction& action);
+/// The action back from actionJson's form; std::invalid_argument saying what is wrong.
+EventAction actionFromJson(const nlohmann::json& j);
+
+}  // namespace tethys
