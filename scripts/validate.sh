@@ -44,6 +44,10 @@ done
 for s in stss-3body-drag edt-deorbit; do
   run "$s" "scenarios/$s.yaml"
 done
+# Mission phases switched by events (docs/theory.md 7.3), and the same run locked at full speed.
+run deploy-hold-retrieve scenarios/deploy-hold-retrieve.yaml
+run deploy-hold-retrieve-hard-stop scenarios/deploy-hold-retrieve.yaml \
+  --set 'events[0].when=tether.length_m >= 10000'
 run stss-3body-drag-off scenarios/stss-3body-drag.yaml --set "environment.atmosphere={model: none}"
 for c in 0.15 0.25 0.35; do
   for kd in 0.5 1.0 1.5; do

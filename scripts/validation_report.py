@@ -254,6 +254,52 @@ def light_tether(runs, w):
       "(a lumped-mass line). That comparison is not yet in this report.\n")
 
 
+def mission_phases(runs, figdir, w, P):
+    """One run in three phases switched by events (docs/theory.md 7.3), and the same run locked at
+    full speed."""
+    w("## Mission phases: lock, hold, set and retrieve in one run (`scenarios/deploy-hold-retrieve.yaml`)\n")
+    c, s = load(os.path.join(runs, "deploy-hold-retrieve"))
+    t, l = c["time_s"], c["tether.length_m"]
+    ev = {e["name"]: e for e in s["events"]}
+    w("A rate reel's exponential law pays the STSS's tether out from 1 km; `deployed` locks the reel")
+    w("once the pay-out has slowed below 0.02 m/s, `retrieve` sets the law of the controlled retrieval")
+    w("an orbit later and unlocks it, `in` stops the run at 250 m:\n")
+    w("| event | at | length | energy of the change | phase that follows: min tension | max abs pitch |")
+    w("| --- | --- | --- | --- | --- | --- |")
+    names = [e["name"] for e in s["events"]]
+    bounds = [ev[n]["time_s"] for n in names] + [t[-1] + 1.0]
+    for i, n in enumerate(names):
+        e = ev[n]
+        k = int(np.argmin(np.abs(t - e["time_s"])))
+        phase = (t >= e["time_s"]) & (t < bounds[i + 1])
+        tmin = min(c["tether.tension_base_n"][phase].min(), c["tether.tension_tip_n"][phase].min()) \
+            if phase.any() else float("nan")
+        pmax = np.abs(c["tether.pitch_deg"][phase]).max() if phase.any() else float("nan")
+        w(f"| `{n}` ({', '.join(a if isinstance(a, str) else next(iter(a)) for a in e['actions'])}) | "
+          f"{e['time_s'] / P:.3f} orbits | {l[k]:.1f} m | {e['energy_change_j']:.3g} J | {tmin:.3f} N | {pmax:.1f} deg |")
+    hold = (t >= ev["deployed"]["time_s"]) & (t < ev["retrieve"]["time_s"])
+    w("")
+    w(f"While the reel is locked the length stays within {np.ptp(l[hold]):.1e} m and its rate is "
+      f"{np.abs(c['tether.length_rate_m_s'][hold]).max():.1e} m/s; the energy balance, with the lock's impulse "
+      f"counted, closes to {s['energy_drift_rel']:.2e} of the energy scale; slack samples: "
+      f"{int((c['tether.slack'] > 0.5).sum())}.\n")
+    f, sf = load(os.path.join(runs, "deploy-hold-retrieve-hard-stop"))
+    e = sf["events"][0] if sf["events"] else None
+    if e:
+        after = f["time_s"] >= e["time_s"]
+        w(f"Locked at a length instead (`tether.length_m >= 10000`, at {e['time_s'] / P:.3f} orbits) the reel stops "
+          f"a pay-out of {f['tether.length_rate_m_s'][f['time_s'] < e['time_s']][-1]:.2f} m/s at once: the change "
+          f"itself takes only {e['energy_change_j']:.3g} J (the elastic tether's tip keeps its speed through the "
+          f"impulse), and the subsatellite's momentum then stretches the tether, the tension peaking at "
+          f"{f['tether.tension_base_n'][after].max():.1f} N (from {f['tether.tension_base_n'][~after][-1]:.1f} N), "
+          f"until the rebound goes slack and the run stops at {sf['t_end_s'] / P:.3f} orbits: "
+          f"{sf['error'] if sf['error'] else 'completed'}\n")
+    src = os.path.join(runs, "deploy-hold-retrieve", "control.png")
+    if os.path.exists(src):
+        shutil.copy(src, os.path.join(figdir, "deploy-hold-retrieve-control.png"))
+    w("![deploy-hold-retrieve control](validation/deploy-hold-retrieve-control.png)\n")
+
+
 def main():
     runs, docs = sys.argv[1], sys.argv[2]
     figdir = os.path.join(docs, "validation")
@@ -597,6 +643,7 @@ def main():
 
     free_flight(runs, figdir, w)
     environment_scenarios(runs, figdir, w)
+    mission_phases(runs, figdir, w, P)
 
     w("## Convergence with the number of modes and the tolerance\n")
     w("Largest difference over the run from the finest case (5 modes per direction; rtol 1e-11),")

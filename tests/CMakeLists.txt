@@ -24,7 +24,8 @@ set(TETHYS_TESTS_physics attitude_test conservation_test cross_check_test deploy
     continuation_test electrodynamics_test environment_test equilibrium_test events_test
     frequencies_test
     implicit_damping_test
-    integrator_test loads_test modes_test offset_control_test pinned_orbit_test reel_control_test
+    integrator_test loads_test model_changes_test modes_test offset_control_test pinned_orbit_test
+    reel_control_test
     reel_tension_test reentry_test reference_orbit_test tumbling_test)
 set(TETHYS_TESTS_system scenario_headers_test)
 set(TETHYS_TESTS_regression regression_test)

@@ -107,7 +107,9 @@ int runCommand(const std::string& scenario_path, std::string out_dir,
       recorder.record(t, y);
       return true;
     };
-    cb.model_changed = [&](double, const Model& changed) { recorder.changeModel(changed); };
+    cb.model_changed = [&](double, const Model& changed, double energy_j) {
+      recorder.changeModel(changed, energy_j);
+    };
     cb.step = [&](double t) {
       progress.update(t);
       return stopSignal() == 0;

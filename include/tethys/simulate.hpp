@@ -58,9 +58,11 @@ struct SimulationCallbacks {
   std::function<bool(double t)> step;
   /// Called when an event changes the model the run goes on with (a lock, an unlock, a `set`:
   /// theory.md 7.3), and at the start of a continuation of a run whose model was changed: the
-  /// outputs from t on are of `model` (which lives until the next call or the run's end).
-  /// Optional; without it, outputs evaluated with the original model miss the change.
-  std::function<void(double t, const Model& model)> model_changed;
+  /// outputs from t on are of `model` (which lives until the next call or the run's end), and
+  /// energy_j [J] is the change's impulsive change of the balanced energy (T 71; 0 at a
+  /// continuation's start). Optional; without it, outputs evaluated with the original model
+  /// miss the change.
+  std::function<void(double t, const Model& model, double energy_j)> model_changed;
 };
 
 /// loads: the user's loads; control: the control law of the model's controlled actuators

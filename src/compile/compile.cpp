@@ -233,8 +233,10 @@ std::vector<double> Model::breakpoints() const {
   return all;
 }
 
-Model compile(const SystemSpec& spec) {
-  validateSpec(spec);
+namespace {
+
+Model compileAfter(const SystemSpec& spec, SpecPhase phase) {
+  validateSpec(spec, phase);
   const OrbitSpec& o = spec.orbit;
   Model model;
   model.spec = std::make_shared<const SystemSpec>(spec);
@@ -264,6 +266,16 @@ Model compile(const SystemSpec& spec) {
   attachDeployers(spec, model);
   layOutState(model);
   return model;
+}
+
+}  // namespace
+
+Model compile(const SystemSpec& spec) {
+  return compileAfter(spec, SpecPhase::kStart);
+}
+
+Model compileLaterPhase(const SystemSpec& spec) {
+  return compileAfter(spec, SpecPhase::kLater);
 }
 
 MassesAround massesAround(const Model& model, int k) {

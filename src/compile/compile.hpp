@@ -6,8 +6,16 @@
 
 namespace tethys {
 
+/// Which checks apply: a spec at a run's start, or the spec a `set` makes of a later phase of
+/// it (theory.md 7.3), where what holds only at t = 0 (a reel's initial rate within its largest,
+/// its shortest length at most l(0)) is not asked.
+enum class SpecPhase { kStart, kLater };
+
 /// The validation compile() starts with (throws tethys::SpecError).
-void validateSpec(const SystemSpec& spec);
+void validateSpec(const SystemSpec& spec, SpecPhase phase = SpecPhase::kStart);
+
+/// compile() for a later phase of a run (SpecPhase::kLater).
+Model compileLaterPhase(const SystemSpec& spec);
 
 /// Assigns every link's slices of the state (theory.md 4.1) and the model's sizes; compile()
 /// calls it once the links are built.

@@ -144,7 +144,7 @@ void validateReelLaw(const LinkSpec& l) {
 }
 
 // A controlled reel (theory.md 5.1, 5.2): its range, servo or brake, and law are consistent.
-void validateReel(const LinkSpec& l) {
+void validateReel(const LinkSpec& l, SpecPhase phase) {
   const TetherSpec& t = l.tether;
   const ReelSpec& r = t.reel;
   if (r.mode == ReelMode::kPrescribed) {
@@ -163,7 +163,7 @@ void validateReel(const LinkSpec& l) {
                  "the largest reel rate");
     requireRange(r.max_accel, 0.0, limits::kMaxReelAccel, linkKey(l, "tether.reel.max_accel_m_s2"),
                  "the largest reel acceleration");
-    if (!(std::abs(r.initial_rate) <= r.max_rate))
+    if (phase == SpecPhase::kStart && !(std::abs(r.initial_rate) <= r.max_rate))
       throw SpecError(linkKey(l, "tether.reel.initial_rate_m_s"),
                       "the initial rate must be within the largest rate");
   } else {
@@ -188,15 +188,20 @@ void validateReel(const LinkSpec& l) {
       throw SpecError(linkKey(l, "tether.reel.initial_rate_m_s"),
                       "the initial rate must be at most 1e3 m/s in size");
   }
-  requireRange(r.min_length, limits::kMinTetherLength, l0, linkKey(l, "tether.reel.min_length_m"),
-               "the shortest length (at most l(0))");
+  if (phase == SpecPhase::kStart)
+    requireRange(r.min_length, limits::kMinTetherLength, l0, linkKey(l, "tether.reel.min_length_m"),
+                 "the shortest length (at most l(0))");
+  else  // (a later phase: the length is no longer l(0))
+    requireRange(r.min_length, limits::kMinTetherLength, r.max_length,
+                 linkKey(l, "tether.reel.min_length_m"),
+                 "the shortest length (at most max_length_m)");
   if (!(r.max_length >= l0 && r.max_length <= limits::kMaxLengthScale))
     throw SpecError(linkKey(l, "tether.reel.max_length_m"),
                     "the longest length must be at least l(0) and at most 1e8 m");
   validateReelLaw(l);
 }
 
-void validateTether(const LinkSpec& l) {
+void validateTether(const LinkSpec& l, SpecPhase phase) {
   const TetherSpec& t = l.tether;
   requireDrag(t.drag_cd, t.drag_diameter, 10.0, "diameter_m", l, "tether");
   validateCurrent(l);
@@ -223,7 +228,7 @@ void validateTether(const LinkSpec& l) {
                     "join the bodies directly)");
   if (!(t.length.maxValue() <= limits::kMaxLengthScale))
     throw SpecError(linkKey(l, "tether.length"), "length must stay at most 1e8 m");
-  validateReel(l);
+  validateReel(l, phase);
   auto checkCount = [&](const std::vector<double>& v, int n, const char* key) {
     if (!v.empty() && static_cast<int>(v.size()) != n)
       throw SpecError(
@@ -276,7 +281,7 @@ void validateOffsetControl(const LinkSpec& l, bool rigid_parent) {
         throw SpecError(key + ".law." + name, "the gain must be finite, at most 1e8 m/rad");
 }
 
-void validateChain(const SystemSpec& spec) {
+void validateChain(const SystemSpec& spec, SpecPhase phase) {
   if (spec.links.empty()) throw SpecError("links", "the chain needs at least one link");
   if (spec.links.size() > static_cast<size_t>(limits::kMaxLinks))
     throw SpecError("links", "a chain has at most " + std::to_string(limits::kMaxLinks) + " links");
@@ -297,7 +302,7 @@ void validateChain(const SystemSpec& spec) {
     if (l.kind == LinkKind::kRigid)
       validateRigid(l);
     else
-      validateTether(l);
+      validateTether(l, phase);
     const ReelLawSpec& law = l.tether.reel.law;
     if (l.kind == LinkKind::kTether && law.kind == ReelLawKind::kLinearTension &&
         law.linear_tension.mass == 0.0 && k + 1 == spec.links.size())
@@ -385,8 +390,8 @@ void validateEnvironment(const EnvironmentSpec& e) {
 
 }  // namespace
 
-void validateSpec(const SystemSpec& spec) {
-  validateChain(spec);
+void validateSpec(const SystemSpec& spec, SpecPhase phase) {
+  validateChain(spec, phase);
   validateOrbit(spec.orbit);
   validateEnvironment(spec.environment);
   const bool field = spec.environment.enabled &&

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "chain/rate_jumps.hpp"
+#include "compile/compile.hpp"
 #include "mechanics/links.hpp"
 #include "tethys/errors.hpp"
 #include "tethys/invariants.hpp"
@@ -250,7 +251,7 @@ void assignParameter(SystemSpec& spec, const ParameterAssignment& a) {
 Model changedModel(const Model& model, const EventAction& action, double t) {
   if (action.kind == ActionKind::kStop) return model;
   if (action.kind == ActionKind::kSet) {
-    Model changed = compile(assignedSpec(*model.spec, action.set));
+    Model changed = compileLaterPhase(assignedSpec(*model.spec, action.set));
     // The locks and pauses stay: they are the run's, not the spec's.
     for (size_t k = 0; k < model.links.size(); ++k) {
       if (!model.links[k].isTether()) continue;
@@ -297,12 +298,18 @@ double applyModelChangeJump(const Model& before, const Model& after, Workspace& 
   if (!any) return 0.0;
   computePositions(before, ws, t, y);
   computeVelocities(before, ws, y);
-  const double kinetic_before = computeInvariants(before, ws).kinetic;
+  const Invariants i0 = computeInvariants(before, ws);
   applyLengthRateJumps(before, ws, t, y, ProfileSide::kAfter, jumps);
   Workspace ws_after(after);
   computePositions(after, ws_after, t, y);
   computeVelocities(after, ws_after, y);
-  return computeInvariants(after, ws_after).kinetic - kinetic_before;
+  const Invariants i1 = computeInvariants(after, ws_after);
+  // (the positions do not jump: the kinetic energy's change is the energy's)
+  const EnergyCheck check = energyCheck(before);
+  const bool jacobi = check == EnergyCheck::kJacobi || check == EnergyCheck::kJacobiBalance;
+  return i1.kinetic - i0.kinetic -
+         (jacobi ? before.orbit.meanMotion() * (i1.angular_momentum.z() - i0.angular_momentum.z())
+                 : 0.0);
 }
 
 }  // namespace tethys::detail

@@ -24,8 +24,9 @@ Model replayChanges(const Model& model, const std::vector<AppliedAction>& histor
 /// The velocity jump from `before` to `after` at (t, y): every tether whose length rate
 /// differs between them (a prescribed length paused or resumed, a controlled reel locked) jumps
 /// to the new rate with the momenta of the free coordinates kept (T 17), and a locked reel's
-/// rate state becomes 0. ws is a Workspace of `before`. Returns the change of the system's
-/// kinetic energy [J] (0 if nothing jumped).
+/// rate state becomes 0. ws is a Workspace of `before`. Returns the change [J] (0 if nothing
+/// jumped) of what the run's energy check balances (energyCheck): the energy E, or with a
+/// pinned first link the Jacobi integral E - n H_z (T 71).
 double applyModelChangeJump(const Model& before, const Model& after, Workspace& ws, double t,
                             double* y);
 

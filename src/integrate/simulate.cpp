@@ -71,7 +71,7 @@ class Run {
       changes_ = from->changes;
       resumeFrom(*from);
     }
-    if (from && cb_.model_changed && !changes_.empty()) cb_.model_changed(from->t, *model_);
+    if (from && cb_.model_changed && !changes_.empty()) cb_.model_changed(from->t, *model_, 0.0);
   }
 
   SimulationResult run() {
@@ -449,7 +449,7 @@ class Run {
       monitor_->restore(seen);
     }
     if (events_) events_->changeModel(*model_, t_, y);
-    if (cb_.model_changed) cb_.model_changed(t_, *model_);
+    if (cb_.model_changed) cb_.model_changed(t_, *model_, f.energy_change);
     segmentsFrom(t_);
     return true;
   }

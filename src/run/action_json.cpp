@@ -40,7 +40,8 @@ EventAction actionFromJson(const json& j) {
   if (j.is_string() && j.get<std::string>() == "stop") return EventAction::stop();
   if (!j.is_object() || j.size() != 1)
     throw std::invalid_argument("an action is \"stop\" or an object with one of lock, unlock, set");
-  const auto& [kind, value] = *j.items().begin();
+  const std::string kind = j.begin().key();
+  const json& value = j.begin().value();
   if (kind == "lock" || kind == "unlock") {
     if (!value.is_string()) throw std::invalid_argument(kind + ": expected a tether's name");
     return kind == "lock" ? EventAction::lock(value.get<std::string>())
@@ -49,7 +50,9 @@ EventAction actionFromJson(const json& j) {
   if (kind != "set" || !value.is_object() || value.empty())
     throw std::invalid_argument("unknown action '" + kind + "'");
   std::vector<ParameterAssignment> set;
-  for (const auto& [path, v] : value.items()) {
+  for (auto it = value.begin(); it != value.end(); ++it) {
+    const std::string& path = it.key();
+    const json& v = it.value();
     const size_t dot = path.find('.', 6);
     if (path.rfind("links.", 0) != 0 || dot == std::string::npos)
       throw std::invalid_argument("set: '" + path + "' is not a path links.NAME.KEY");

@@ -88,6 +88,11 @@ void RunStatistics::add(const std::vector<double>& row) {
   }
 }
 
+void RunStatistics::addImpulse(double energy_j) {
+  work_ += energy_j;
+  work_abs_ += std::abs(energy_j);
+}
+
 RunWriter::RunWriter(const std::string& dir, const std::vector<std::string>& columns,
                      const Model& model, const SimulationSpec& sim, const std::string& scenario)
     : dir_(dir), lock_(dir), stride_(sim.geometry_stride) {

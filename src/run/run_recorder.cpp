@@ -21,7 +21,8 @@ RunRecorder::RunRecorder(const Model& model, const OutputTable& table, const Sim
       control_(control),
       ws_(model, loads, control) {}
 
-void RunRecorder::changeModel(const Model& model) {
+void RunRecorder::changeModel(const Model& model, double energy_j) {
+  stats_.addImpulse(energy_j);
   changed_ = std::make_shared<const Model>(model);
   ws_ = Workspace(*changed_, loads_, control_);
 }

@@ -26,6 +26,9 @@ namespace tethys {
 struct RunStatistics {
   explicit RunStatistics(const Model& model, const std::vector<std::string>& columns);
   void add(const std::vector<double>& row);
+  /// An event's impulsive change of the balanced energy [J] (a reel stopped or started at
+  /// once, theory.md 7.3, T 71), counted with the work from the next row on.
+  void addImpulse(double energy_j);
   EnergyCheck energy_check;
   AngularMomentumCheck angmom_check;
   double energy_drift_rel = 0.0, angmom_drift_rel = 0.0;

@@ -14,6 +14,7 @@
 
 #include "../support/spectra.hpp"
 #include "tethys/modes.hpp"
+#include "tethys/outputs.hpp"
 #include "tethys/scenario.hpp"
 #include "tethys/simulate.hpp"
 
@@ -219,6 +220,54 @@ TEST(ScenarioHeaders, EdtDeorbitQuotesItsReentry) {
   EXPECT_GE(r.chart_switches, 1);
   expectQuoted(quotedAfter(headerOf(name), "reentry_altitude_km) at day ", 1),
                {r.reentry_time / 86400.0}, "reentry day");
+}
+
+// Three phases switched by events (theory.md 7.3): when the reel locks, where, when the
+// retrieval ends, and the least tension on the way.
+TEST(ScenarioHeaders, DeployHoldRetrieveQuotesItsPhases) {
+  const std::string name = "deploy-hold-retrieve";
+  const LoadedScenario sc = loadScenario(scenarioFile(name).string(), {});
+  const Model model = compileScenario(sc);
+  double least_tension = 1e300, locked_length = 0.0;
+  const OutputTable table(model);
+  Model phase = model;  // (the rows of the model as the events change it)
+  Workspace ws(phase);
+  std::vector<double> row;
+  SimulationCallbacks cb;
+  cb.output = [&](double t, const double* y) {
+    table.row(phase, ws, t, y, row);
+    least_tension = std::min({least_tension, row[table.index("tether.tension_base_n")],
+                              row[table.index("tether.tension_tip_n")]});
+    return true;
+  };
+  cb.model_changed = [&](double, const Model& changed, double) {
+    phase = changed;
+    ws = Workspace(phase);
+  };
+  const SimulationResult r =
+      simulate(model, sc.spec.simulation, scenarioInitialState(sc, model), cb);
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_EQ(r.events.size(), 3u);
+  ASSERT_EQ(r.stopped_by_event, "in");
+  // (the length at the lock: the next output's, which the lock holds)
+  const SimulationResult to_lock = [&] {
+    SimulationSpec sim = sc.spec.simulation;
+    sim.duration = r.events[0].time + 1.0;
+    SimulationCallbacks last;
+    last.output = [&](double, const double* y) {
+      locked_length = y[model.links[1].layout.reel_length.start];  // (l, a state of the reel)
+      return true;
+    };
+    return simulate(model, sim, scenarioInitialState(sc, model), last);
+  }();
+  ASSERT_TRUE(to_lock.ok) << to_lock.error;
+  const double period = model.orbit.period();
+  const std::string header = headerOf(name);
+  expectQuoted(quotedAfter(header, "slowed below 0.02 m/s (at ", 2),
+               {r.events[0].time / period, locked_length / 1e3}, "lock (orbits, km)");
+  expectQuoted(quotedAfter(header, "stops the run at 250 m, at ", 1), {r.events[2].time / period},
+               "retrieved (orbits)");
+  expectQuoted(quotedAfter(header, "tension stays above ", 1), {least_tension}, "least tension");
 }
 
 }  // namespace
