@@ -48,7 +48,11 @@ done
 run deploy-hold-retrieve scenarios/deploy-hold-retrieve.yaml
 run deploy-hold-retrieve-hard-stop scenarios/deploy-hold-retrieve.yaml \
   --set 'events[0].when=tether.length_m >= 10000'
-run stss-3body-drag-off scenarios/stss-3body-drag.yaml --set "environment.atmosphere={model: none}"
+# (without an atmosphere no link may declare drag)
+run stss-3body-drag-off scenarios/stss-3body-drag.yaml --set "environment.atmosphere={model: none}" \
+  --set "links.station.rigid.drag={cd: 0, area_m2: 0}" \
+  --set "links.tether.tether.drag={cd: 0, diameter_m: 0}" \
+  --set "links.subsatellite.rigid.drag={cd: 0, area_m2: 0}"
 for c in 0.15 0.25 0.35; do
   for kd in 0.5 1.0 1.5; do
     run "retrieval-c$c-kd$kd" scenarios/stss-3body-controlled-retrieval.yaml \

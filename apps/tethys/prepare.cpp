@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 #include "run/run_results.hpp"
+#include "run/run_state.hpp"
 
 namespace tethys::app {
 
@@ -11,10 +12,16 @@ bool prepare(const std::string& path, const std::vector<std::string>& sets, Prep
   try {
     out.scenario = loadScenario(path, sets);
     out.model = compileScenario(out.scenario);
-    out.y0 = scenarioInitialState(out.scenario, out.model);
+    // (from the links' initial conditions, or a new phase from a saved state)
+    const ScenarioStart start = scenarioStart(out.scenario, out.model);
+    out.y0 = start.y;
+    out.scenario.spec.simulation.start_time = start.t;
     return true;
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "tethys: %s\n", e.what());
+  } catch (const StateFileError& e) {
+    std::fprintf(stderr, "tethys: %s: initial.state_file: %s\n",
+                 out.scenario.locate("initial.state_file").c_str(), e.what());
   }
   return false;
 }

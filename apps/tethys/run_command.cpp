@@ -89,6 +89,11 @@ int runCommand(const std::string& scenario_path, std::string out_dir,
   const OutputTable table(model);
   const SimulationSpec& sim = p.scenario.spec.simulation;
   std::optional<SavedRun> saved;  // --from: read and checked before anything is written
+  if (!from_dir.empty() && !p.scenario.initial_state_file.empty()) {
+    std::cerr << "tethys: --from continues a saved run; the scenario's initial.state_file starts a "
+                 "new phase: give one of them\n";
+    return kExitBadInput;
+  }
   if (!from_dir.empty()) {
     try {
       saved =

@@ -30,6 +30,10 @@ struct LoadedScenario {
   ScenarioSpec spec;
   std::string source;                            // file name
   std::map<std::string, std::string> locations;  // dotted key path -> "file:line:column"
+  /// `initial: {state_file: FILE}`: the run starts from that saved state, at its time (a new
+  /// phase; run_state.hpp reads it), FILE relative to the scenario's folder when read from a
+  /// file. Empty: from the links' initial conditions.
+  std::string initial_state_file;
   /// The location of a key path, or of its nearest ancestor that has one.
   std::string locate(const std::string& key) const;
 };

@@ -20,6 +20,7 @@ struct SimulationResult {
   bool ok = true;
   std::string error;           // empty when ok
   bool stopped_early = false;  // a callback asked to stop (ok stays true: nothing failed)
+  double t_start = 0.0;        // [s] where it started (SimulationSpec::start_time, a saved end)
   double t_end = 0.0;          // [s] last time the integrator reached
   double t_last_output = 0.0;  // [s] time of the last output (what the results cover)
   long steps = 0, rhs_evaluations = 0, failed_steps = 0;

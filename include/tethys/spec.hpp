@@ -213,7 +213,11 @@ inline const char* integratorMethodName(IntegratorMethod m) {
 }
 
 struct SimulationSpec {
-  double duration = 0.0;          // [s]
+  double duration = 0.0;  // [s] the end time, counted from t = 0
+  /// [s] Where the run starts: 0, or the time of a saved state it starts a new phase from
+  /// (docs/scenario.md "initial"); before duration. Outputs fall on the grid k output_interval
+  /// after it, the first at start_time itself.
+  double start_time = 0.0;
   double output_interval = 10.0;  // [s]
   /// The geometry file (docs/scenario.md, "Geometry"): points along each tether (0: no file),
   /// and a record every geometry_stride output times.

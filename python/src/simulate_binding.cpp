@@ -203,6 +203,10 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
   const SimulationSpec& sim = cm->scenario.spec.simulation;
   // A continuation (theory.md 7.2): the saved run's state.json text, checked against the model.
   std::optional<SavedRun> saved;
+  if (!cm->scenario.initial_state_file.empty() && !initial_state.is_none())
+    throw py::value_error(
+        "simulate: initial_state continues a saved run; the scenario's initial.state_file "
+        "starts a new phase: give one of them");
   if (!initial_state.is_none()) {
     try {
       saved = parseStateJson(initial_state.cast<std::string>(), "initial_state", model, sim);
@@ -210,7 +214,18 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
       throw py::value_error(std::string("simulate: ") + e.what());
     }
   }
-  const VecX y0 = saved ? VecX() : scenarioInitialState(cm->scenario, model);
+  // (a new run: from the links' initial conditions, or a new phase from a saved state)
+  SimulationSpec phase = sim;
+  VecX y0;
+  if (!saved) {
+    try {
+      const ScenarioStart start = scenarioStart(cm->scenario, model);
+      y0 = start.y;
+      phase.start_time = start.t;
+    } catch (const StateFileError& e) {
+      throw py::value_error(std::string("simulate: initial.state_file: ") + e.what());
+    }
+  }
   const OutputTable& table = cm->table;
   const size_t ncol = table.columns().size();
   // (a control law with nothing to command would never be called)
@@ -226,7 +241,7 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
   const std::string dir = out_dir.is_none() ? "" : out_dir.cast<std::string>();
   if (!out_dir.is_none() && dir.empty())
     throw py::value_error("simulate: out_dir is empty (None: no files)");
-  RunRecorder recorder(model, table, sim, dir, scenario_label, /*keep_rows=*/true, load_fn,
+  RunRecorder recorder(model, table, phase, dir, scenario_label, /*keep_rows=*/true, load_fn,
                        control_fn);
   if (saved) recorder.continueFrom(saved->rows);
   SimulationResult r;
@@ -260,8 +275,8 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
       }
       return true;
     };
-    r = saved ? simulate(model, sim, saved->checkpoint, cb, load_fn, control_fn)
-              : simulate(model, sim, y0, cb, load_fn, control_fn);
+    r = saved ? simulate(model, phase, saved->checkpoint, cb, load_fn, control_fn)
+              : simulate(model, phase, y0, cb, load_fn, control_fn);
   }
   // A callback's exception ends the run, and the summary says so: a KeyboardInterrupt (in a
   // callback or at a signal check) as an interruption, any other as the run's error, named
@@ -298,7 +313,7 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
   result["error"] = r.error;
   result["state_json"] =
       r.checkpoint && !interrupted
-          ? py::object(py::str(stateJson(model, sim, {*r.checkpoint, recorder.rowsAngles()})))
+          ? py::object(py::str(stateJson(model, phase, {*r.checkpoint, recorder.rowsAngles()})))
           : py::object(py::none());
   return result;
 }

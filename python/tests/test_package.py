@@ -345,6 +345,30 @@ def test_equilibria_are_the_cli_s():
         model.equilibria(seed=-1)
 
 
+def test_a_new_phase_starts_from_a_saved_state(tmp_path):
+    """A deployment saved at 1234.5 s goes on as a new phase on a 20 s grid: its first row is the
+    saved state's, its summary says where it started, and its rows follow the unsplit run's to
+    the integration's error (cli_test's bounds: twice the differences measured)."""
+    deployment = tethys.load(str(SOURCE_DIR / "scenarios" / "stss-3body-deployment.yaml"))
+    whole = tethys.simulate(deployment, duration_s=2000)
+    first = tethys.simulate(deployment, duration_s=1234.5)
+    first.final_state.save(tmp_path / "state.json")
+    phase = tethys.simulate(deployment, duration_s=2000, overrides={
+        "initial": {"state_file": str(tmp_path / "state.json")},
+        "simulation.output_interval_s": 20})
+    assert phase.summary["start_time_s"] == 1234.5
+    a, b, c = whole.timeseries, first.timeseries, phase.timeseries
+    assert np.array_equal(c.iloc[0].to_numpy(), b.iloc[-1].to_numpy())
+    later = c.iloc[1:].set_index("time_s")
+    same = a.set_index("time_s").loc[later.index]
+    for column, bound in (("tether.pitch_deg", 2e-10), ("tether.tension_base_n", 6e-7),
+                          ("subsatellite.pitch_deg", 6e-7)):
+        assert (later[column] - same[column]).abs().max() <= bound, column
+    with pytest.raises(ValueError, match="give one of them"):
+        tethys.simulate(deployment, duration_s=2000, initial_state=first.final_state,
+                        overrides={"initial": {"state_file": str(tmp_path / "state.json")}})
+
+
 def test_a_run_continues_from_its_final_state_to_the_bit(tethys_cli, tmp_path):
     """A 2000 s deployment run whole, and as 1234.5 s continued from result.final_state (and from
     the command line's state.json): the same rows to the bit; the continuation's first row is

@@ -241,7 +241,9 @@ FiredEvent EventMonitor::fire(Armed& a, double t, double value) {
 std::vector<FiredEvent> EventMonitor::start(double t0, const double* y0) {
   evaluateAll(t0, y0);
   std::vector<FiredEvent> fired;
-  std::vector<bool> fired_here(events_.size(), false);  // (a repeatable one fires once here)
+  // (a repeatable one fires once here, however often the run looks again after a change)
+  std::vector<bool>& fired_here = fired_at_start_;
+  fired_here.resize(events_.size(), false);
   // Repeated: an `after` with no delay fires with its event.
   for (bool again = true; again;) {
     again = false;

@@ -74,8 +74,9 @@ class EventMonitor {
   ControlFunction control_;
   std::vector<Armed> events_;
   std::vector<double> row_;
-  OutputState state_;  // at t_: the pitch columns continue from it
-  double t_ = 0.0;     // [s] where every condition's g holds
+  OutputState state_;                 // at t_: the pitch columns continue from it
+  double t_ = 0.0;                    // [s] where every condition's g holds
+  std::vector<bool> fired_at_start_;  // what start() fired
   bool has_conditions_ = false;
 };
 

@@ -55,7 +55,12 @@ class Run {
     data_.ws = &ws_;
     data_.rtol = sim.rtol;
     data_.atol = sim.atol;
-    t_ = from ? from->t_step : 0.0;
+    t_ = from ? from->t_step : sim.start_time;
+    result_.t_start = from ? from->t : sim.start_time;
+    if (!from) {  // (the outputs on the grid k output_interval after the start)
+      k_out_ = static_cast<long>(std::floor(t_ / sim.output_interval)) + 1;
+      next_rebase_check_ = next_reentry_check_ = t_;
+    }
     if (from ? from->implicit : sim.method == IntegratorMethod::kImplicit)
       stepper_ = std::make_unique<detail::ImplicitStepper>(ctx, y, &data_, sim, t_);
     else
@@ -92,14 +97,16 @@ class Run {
   }
 
  private:
-  // A new run's first output and checks at t = 0.
+  // A new run's first output and checks at its start t_ (0, or a saved state's time: a new
+  // phase, docs/scenario.md "initial").
   void start() {
-    keep_going_ = output(0.0, N_VGetArrayPointer(y_));
-    result_.error = detail::stateProblem(*model_, 0.0, N_VGetArrayPointer(y_));
+    const double t0 = t_;
+    keep_going_ = output(t0, N_VGetArrayPointer(y_));
+    result_.error = detail::stateProblem(*model_, t0, N_VGetArrayPointer(y_));
     if (!result_.error.empty()) keep_going_ = false;
     if (keep_going_ && !switchCharts()) keep_going_ = false;  // a tether that starts near it
     if (keep_going_ && sim_.reentry_altitude > 0.0) {
-      const double h0 = placeOfCentreOfMass(0.0, N_VGetArrayPointer(y_)).altitude;
+      const double h0 = placeOfCentreOfMass(t0, N_VGetArrayPointer(y_)).altitude;
       if (!(h0 > sim_.reentry_altitude)) {
         std::ostringstream s;
         s << "the centre of mass starts at altitude " << h0 / 1e3
@@ -111,7 +118,7 @@ class Run {
     }
     // (an event that changes the model there: the others are looked at again with it)
     while (keep_going_ && events_) {
-      std::vector<FiredEvent> fired = events_->start(0.0, N_VGetArrayPointer(y_));
+      std::vector<FiredEvent> fired = events_->start(t0, N_VGetArrayPointer(y_));
       const bool changed = !fired.empty() && fired.back().changed_model;
       if (changed && !changeModel(fired.back())) keep_going_ = false;
       if (!take(fired) || !changed) break;
@@ -731,6 +738,14 @@ SimulationResult runFrom(const Model& model, const SimulationSpec& sim, const Ve
 SimulationResult simulate(const Model& model, const SimulationSpec& sim, const VecX& y0,
                           const SimulationCallbacks& cb, const LoadFunction& loads,
                           const ControlFunction& control) {
+  if (!(sim.start_time >= 0.0 && sim.start_time < sim.duration)) {
+    SimulationResult r;
+    r.ok = false;
+    r.error = "the start time " + std::to_string(sim.start_time) +
+              " s must be at least 0 and before the end time " + std::to_string(sim.duration) +
+              " s (counted from t = 0)";
+    return r;
+  }
   return runFrom(model, sim, y0, nullptr, cb, loads, control);
 }
 

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "compile/state_names.hpp"
@@ -156,29 +157,34 @@ std::string stateJson(const Model& model, const SimulationSpec& sim, const Saved
   return j.dump(1);
 }
 
-SavedRun readStateFile(const std::string& path, const Model& model, const SimulationSpec& sim) {
+namespace {
+
+// The text of a state file (or of DIR/state.json when path is a folder), read within the size
+// limit.
+std::string stateFileText(std::string path, std::string& read_from) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    path = (std::filesystem::path(path) / kStateFileName).string();
+  read_from = path;
   const detail::RegularFileRead file = detail::readRegularFile(path, kMaxStateFileBytes);
   if (file.open_errno != 0)
     throw StateFileError(path + ": cannot be read: " + std::strerror(file.open_errno));
   if (!file.regular) throw StateFileError(path + ": not a regular file");
   if (!file.read)
     throw StateFileError(path + ": larger than " + std::to_string(kMaxStateFileBytes) + " bytes");
-  return parseStateJson(file.text, path, model, sim);
+  return file.text;
 }
 
-SavedRun parseStateJson(const std::string& text, const std::string& path, const Model& model,
-                        const SimulationSpec& sim) {
-  const json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
+// A state file of this tethys's format whose state is laid out as the model's (every entry's
+// name: the same structure).
+json stateOfThisLayout(const std::string& text, const std::string& path, const Model& model,
+                       Reader& r) {
+  json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded() || !j.is_object()) throw StateFileError(path + ": not JSON (a state file)");
-  Reader r(path);
   if (r.text(j, "format") != "tethys state") r.fail("format", "not a tethys state file");
   if (r.integer(j, "version") != kStateFormatVersion)
     r.fail("version", "format " + std::to_string(r.integer(j, "version")) + ", this tethys reads " +
                           std::to_string(kStateFormatVersion));
-  // The same model: its name and every state entry's.
-  if (r.text(j, "model") != model.name)
-    r.fail("model", "the saved run is of '" + r.text(j, "model") + "', this scenario of '" +
-                        model.name + "'");
   const json& names = r.list(j, "state_names");
   const long n = model.stateSize();
   if (static_cast<long>(names.size()) != n)
@@ -190,6 +196,44 @@ SavedRun parseStateJson(const std::string& text, const std::string& path, const 
              "'" + (names[i].is_string() ? names[i].get<std::string>() : std::string("?")) +
                  "', this model's is '" + detail::stateEntryName(model, i) +
                  "' (another structure)");
+  return j;
+}
+
+}  // namespace
+
+SavedRun readStateFile(const std::string& path, const Model& model, const SimulationSpec& sim) {
+  std::string read_from;
+  const std::string text = stateFileText(path, read_from);
+  return parseStateJson(text, read_from, model, sim);
+}
+
+ScenarioStart scenarioStart(const LoadedScenario& scenario, const Model& model) {
+  ScenarioStart start;
+  if (scenario.initial_state_file.empty()) {
+    start.y = scenarioInitialState(scenario, model);
+    return start;
+  }
+  std::string path;
+  const std::string text = stateFileText(scenario.initial_state_file, path);
+  Reader r(path);
+  const json j = stateOfThisLayout(text, path, model, r);
+  start.t = r.number(j, "t_s");
+  if (!(start.t >= 0.0 && start.t < scenario.spec.simulation.duration))
+    r.fail("t_s", "the saved state is at t = " + std::to_string(start.t) +
+                      " s; simulation.duration_s (counted from t = 0) must be after it");
+  start.y = r.vector(j, "state", model.stateSize());
+  return start;
+}
+
+SavedRun parseStateJson(const std::string& text, const std::string& path, const Model& model,
+                        const SimulationSpec& sim) {
+  Reader r(path);
+  const json j = stateOfThisLayout(text, path, model, r);
+  // The same model (its name too: a continuation goes on with the same scenario).
+  if (r.text(j, "model") != model.name)
+    r.fail("model", "the saved run is of '" + r.text(j, "model") + "', this scenario of '" +
+                        model.name + "'");
+  const long n = model.stateSize();
   // The same settings (the steps and the output times continue only with them).
   const json& s = r.at(j, "settings", "");
   if (r.text(s, "method", "settings.") != integratorMethodName(sim.method))

@@ -9,6 +9,7 @@
 
 #include "tethys/checkpoint.hpp"
 #include "tethys/model.hpp"
+#include "tethys/scenario.hpp"
 #include "tethys/spec.hpp"
 
 namespace tethys {
@@ -37,6 +38,18 @@ std::string stateJson(const Model& model, const SimulationSpec& sim, const Saved
 /// tolerances, output interval and events, and a duration after its end); StateFileError
 /// otherwise.
 SavedRun readStateFile(const std::string& path, const Model& model, const SimulationSpec& sim);
+/// Where a run of the scenario starts (docs/scenario.md "initial"): at t = 0 from the links'
+/// initial conditions (scenarioInitialState), or, with `initial: {state_file: FILE}`, at the
+/// time of the state FILE saved (a state.json, or the folder of a run) with that state: any
+/// scenario whose state is laid out the same (the same structure) may start a new phase from
+/// it. StateFileError for a file that is not such a state, ScenarioError as
+/// scenarioInitialState.
+struct ScenarioStart {
+  double t = 0.0;  // [s] SimulationSpec::start_time
+  VecX y;
+};
+ScenarioStart scenarioStart(const LoadedScenario& scenario, const Model& model);
+
 /// The same from the file's text (source names it in errors).
 SavedRun parseStateJson(const std::string& text, const std::string& source, const Model& model,
                         const SimulationSpec& sim);

@@ -26,6 +26,7 @@ std::string runSummaryJson(const Model& model, const SimulationResult& r, const 
   j["interrupted_by"] = interrupted ? nlohmann::json(interrupted_by) : nlohmann::json(nullptr);
   // What the results cover: the last row written. The integrator may have gone further (a step
   // past the last output time, or a failed step).
+  j["start_time_s"] = r.t_start;  // (0, or a saved state's time: docs/scenario.md "initial")
   j["t_end_s"] = r.t_last_output;
   j["t_integrated_s"] = r.t_end;
   j["wall_time_s"] = r.wall_time;

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <set>
 #include <sstream>
 
@@ -110,10 +111,20 @@ LoadedScenario parseScenario(const std::string& text, const std::string& source,
   std::set<std::string> names;
   for (size_t i = 0; i < links.size(); ++i)
     spec.system.links.push_back(readLink(r, links[i], i, names));
-  if (const YAML::Node ic = r.optional(root, "", "initial")) {  // every link (theory.md 12.4)
-    if (!ic.IsScalar() || ic.Scalar() != "equilibrium")
-      r.fail(ic, "initial", "expected 'equilibrium' (the whole system at a relative equilibrium)");
-    for (LinkSpec& l : spec.system.links) l.initial.equilibrium = true;
+  if (const YAML::Node ic = r.optional(root, "", "initial")) {
+    if (ic.IsMap()) {  // a new phase from a saved state (docs/scenario.md "initial")
+      r.allowKeys(ic, "initial", {"state_file"});
+      out.initial_state_file =
+          r.text(r.required(ic, "initial", "state_file"), "initial.state_file");
+      if (out.initial_state_file.empty())
+        r.fail(ic, "initial.state_file", "expected a state file or the folder of a run");
+    } else if (!ic.IsScalar() || ic.Scalar() != "equilibrium") {
+      r.fail(ic, "initial",
+             "expected 'equilibrium' (the whole system at a relative equilibrium) or "
+             "{state_file: FILE} (the state a run saved)");
+    } else {
+      for (LinkSpec& l : spec.system.links) l.initial.equilibrium = true;  // (theory.md 12.4)
+    }
   }
   spec.simulation = readSimulation(r, r.required(root, "", "simulation"), spec.system);
   if (const YAML::Node events = r.optional(root, "", "events"))
@@ -132,7 +143,12 @@ LoadedScenario loadScenario(const std::string& path, const std::vector<std::stri
                         "the file has " + std::to_string(file.bytes) +
                             " bytes; a scenario has at most " + std::to_string(kMaxScenarioBytes));
   const std::string& text = file.text;
-  return parseScenario(text, path, overrides);
+  LoadedScenario scenario = parseScenario(text, path, overrides);
+  // (a relative state file is the scenario folder's)
+  const std::filesystem::path state(scenario.initial_state_file);
+  if (!scenario.initial_state_file.empty() && state.is_relative())
+    scenario.initial_state_file = (std::filesystem::path(path).parent_path() / state).string();
+  return scenario;
 }
 
 namespace {

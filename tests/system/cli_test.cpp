@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -264,6 +265,92 @@ TEST(Cli, RunContinuesFromItsStateFile) {
            "--set", "events=[{name: end, time_s: 100, actions: [stop]}]"});
   ASSERT_EQ(stopped.code, 0) << stopped.out;
   EXPECT_FALSE(fs::exists(first / "state.json"));
+}
+
+// A new phase from a saved state (docs/scenario.md "initial"): `initial: {state_file: DIR}`
+// starts at the saved time with the saved state, under settings of its own (another output
+// interval; another method); its first row is the saved end's, and it goes on as the unsplit
+// run does to the integration's error (a fresh integrator: not to the bit).
+TEST(Cli, ANewPhaseStartsFromASavedState) {
+  const fs::path whole = freshDir("phase_whole"), first = freshDir("phase_first"),
+                 second = freshDir("phase_second"), third = freshDir("phase_third");
+  const std::string scenario = (kScenarios / "stss-3body-deployment.yaml").string();
+  ASSERT_EQ(
+      run({"run", scenario, "-o", whole.string(), "-q", "--set", "simulation.duration_s=2000"})
+          .code,
+      0);
+  ASSERT_EQ(
+      run({"run", scenario, "-o", first.string(), "-q", "--set", "simulation.duration_s=1234.5"})
+          .code,
+      0);
+  const std::string from = "initial={state_file: " + fs::absolute(first).string() + "}";
+  for (const auto& [dir, method] : {std::pair{second, "explicit"}, std::pair{third, "implicit"}}) {
+    const Invocation r = run({"run", scenario, "-o", dir.string(), "-q", "--set", from, "--set",
+                              "simulation.duration_s=2000", "--set",
+                              std::string("simulation.integrator.method=") + method, "--set",
+                              "simulation.output_interval_s=20"});
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_EQ(summary(dir)["start_time_s"], 1234.5);
+  }
+  struct Series {
+    std::vector<std::string> columns;
+    std::vector<std::vector<double>> rows;
+    double at(size_t row, const std::string& c) const {
+      return rows[row][std::find(columns.begin(), columns.end(), c) - columns.begin()];
+    }
+  };
+  const auto read = [](const fs::path& f) {
+    Series s;
+    std::istringstream in(test::fileText(f));
+    std::string line;
+    std::getline(in, line);
+    std::istringstream header(line);
+    for (std::string c; std::getline(header, c, ',');) s.columns.push_back(c);
+    while (std::getline(in, line)) {
+      std::vector<double> row;
+      std::istringstream cells(line);
+      for (std::string cell; std::getline(cells, cell, ',');) row.push_back(std::stod(cell));
+      s.rows.push_back(row);
+    }
+    return s;
+  };
+  const Series a = read(whole / "timeseries.csv"), b = read(first / "timeseries.csv");
+  // Bounds: twice the differences measured over the 765 s at rtol = atol = 1e-9 (the explicit
+  // phase: 1e-10 deg, 3.0e-7 N, 2.9e-7 deg; the implicit one, whose own error at this tolerance
+  // is larger: 5.8e-9 deg, 1.4e-5 N, 2.2e-5 deg).
+  const std::vector<std::pair<std::string, std::pair<double, double>>> bounds = {
+      {"tether.pitch_deg", {2e-10, 1.2e-8}},
+      {"tether.tension_base_n", {6e-7, 3e-5}},
+      {"subsatellite.pitch_deg", {6e-7, 5e-5}}};
+  for (const auto& [dir, implicit] : {std::pair{second, false}, std::pair{third, true}}) {
+    const Series c = read(dir / "timeseries.csv");
+    ASSERT_GE(c.rows.size(), 3u);
+    EXPECT_EQ(c.rows[0], b.rows.back());  // the saved state's row, at 1234.5 s
+    for (size_t i = 1; i < c.rows.size(); ++i) {
+      const double t = c.rows[i][0];
+      const auto it =
+          std::find_if(a.rows.begin(), a.rows.end(), [&](const auto& row) { return row[0] == t; });
+      ASSERT_NE(it, a.rows.end()) << t;
+      const size_t j = static_cast<size_t>(it - a.rows.begin());
+      EXPECT_EQ(c.at(i, "tether.length_m"), a.at(j, "tether.length_m")) << t;
+      for (const auto& [column, bound] : bounds)
+        EXPECT_LE(std::abs(c.at(i, column) - a.at(j, column)),
+                  implicit ? bound.second : bound.first)
+            << column << " at " << t << (implicit ? " (implicit)" : "");
+    }
+  }
+  // Refused before anything is written: another structure, and --from with it.
+  const fs::path refused = freshDir("phase_refused");
+  const Invocation other =
+      run({"run", scenario, "-o", refused.string(), "-q", "--set", from, "--set",
+           "links.tether.tether.modes.in_plane=2", "--set", "simulation.duration_s=2000"});
+  EXPECT_EQ(other.code, 2);
+  EXPECT_NE(other.out.find("another structure"), std::string::npos) << other.out;
+  EXPECT_NE(other.out.find("initial.state_file"), std::string::npos) << other.out;
+  const Invocation both = run({"run", scenario, "-o", refused.string(), "-q", "--set", from,
+                               "--from", first.string(), "--set", "simulation.duration_s=2000"});
+  EXPECT_EQ(both.code, 2);
+  EXPECT_FALSE(fs::exists(refused / "timeseries.csv"));
 }
 
 // `tethys modes`: the table, modes.json, and the tether's pitch libration where the pendulum
