@@ -155,22 +155,28 @@ TEST(ModelChanges, ALockStopsTheReelWithTheMomentaKept) {
 
 // In a run: locked at 300 s (400 m), unlocked at 500 s, the deployment goes on 200 s late:
 // l(t) = 100 + (t - 200) m until it ends at 1100 m at 1200 s; the lock takes mu v^2 / 2 and the
-// unlock gives it back (an impulsive start), each reported with its event.
+// unlock gives it back (an impulsive start), each reported with its event; with each method
+// (the implicit one's Newton matrix rebuilt for the changed model).
 TEST(ModelChanges, APausedDeploymentResumesLate) {
   const Model model = deploying();
-  const Recorded r =
-      record(model, settings(1300.0, {at("hold", 300.0, {EventAction::lock("tether")}),
-                                      at("go", 500.0, {EventAction::unlock("tether")})}));
-  ASSERT_TRUE(r.result.ok) << r.result.error;
-  ASSERT_EQ(r.result.events.size(), 2u);
-  const double stop = 0.5 * kReducedMass;  // [J] (1 m/s)
-  EXPECT_NEAR(r.result.events[0].energy_change, -stop, kLightTetherShare * stop);
-  EXPECT_NEAR(r.result.events[1].energy_change, stop, kLightTetherShare * stop);
-  for (double t : {250.0, 300.0, 400.0, 500.0, 700.0, 1100.0, 1200.0, 1300.0}) {
-    const double expected = t <= 300.0   ? 100.0 + t
-                            : t <= 500.0 ? 400.0
-                                         : std::min(t - 100.0, 1100.0);
-    EXPECT_NEAR(r.at(t, "tether.length_m"), expected, 1e-9) << t;
+  for (IntegratorMethod method :
+       {IntegratorMethod::kExplicit, IntegratorMethod::kImplicit, IntegratorMethod::kAuto}) {
+    SimulationSpec sim = settings(1300.0, {at("hold", 300.0, {EventAction::lock("tether")}),
+                                           at("go", 500.0, {EventAction::unlock("tether")})});
+    sim.method = method;
+    const Recorded r = record(model, sim);
+    const std::string name = integratorMethodName(method);
+    ASSERT_TRUE(r.result.ok) << name << ": " << r.result.error;
+    ASSERT_EQ(r.result.events.size(), 2u) << name;
+    const double stop = 0.5 * kReducedMass;  // [J] (1 m/s)
+    EXPECT_NEAR(r.result.events[0].energy_change, -stop, kLightTetherShare * stop) << name;
+    EXPECT_NEAR(r.result.events[1].energy_change, stop, kLightTetherShare * stop) << name;
+    for (double t : {250.0, 300.0, 400.0, 500.0, 700.0, 1100.0, 1200.0, 1300.0}) {
+      const double expected = t <= 300.0   ? 100.0 + t
+                              : t <= 500.0 ? 400.0
+                                           : std::min(t - 100.0, 1100.0);
+      EXPECT_NEAR(r.at(t, "tether.length_m"), expected, 1e-9) << name << " at " << t;
+    }
   }
 }
 

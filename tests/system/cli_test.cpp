@@ -207,18 +207,20 @@ TEST(Cli, EventsEndTheRunAndAreListed) {
 // the unsplit run's, character for character (the continuation's first row is the saved run's
 // last; 1234.5 s is not an output time); what does not fit is refused before anything is
 // written, exit 2, with the reason.
+// The STSS deployment run into DIR to `duration` [s] (exit 0 expected).
+void runDeployment(const fs::path& dir, const std::string& duration) {
+  const std::string scenario = (kScenarios / "stss-3body-deployment.yaml").string();
+  const Invocation r = run(
+      {"run", scenario, "-o", dir.string(), "-q", "--set", "simulation.duration_s=" + duration});
+  ASSERT_EQ(r.code, 0) << r.out;
+}
+
 TEST(Cli, RunContinuesFromItsStateFile) {
   const fs::path whole = freshDir("from_whole"), first = freshDir("from_first"),
                  second = freshDir("from_second");
   const std::string scenario = (kScenarios / "stss-3body-deployment.yaml").string();
-  ASSERT_EQ(
-      run({"run", scenario, "-o", whole.string(), "-q", "--set", "simulation.duration_s=2000"})
-          .code,
-      0);
-  ASSERT_EQ(
-      run({"run", scenario, "-o", first.string(), "-q", "--set", "simulation.duration_s=1234.5"})
-          .code,
-      0);
+  runDeployment(whole, "2000");
+  runDeployment(first, "1234.5");
   EXPECT_TRUE(summary(first)["continuable"].get<bool>());
   const Invocation r = run({"run", scenario, "-o", second.string(), "-q", "--from", first.string(),
                             "--set", "simulation.duration_s=2000"});
@@ -275,14 +277,8 @@ TEST(Cli, ANewPhaseStartsFromASavedState) {
   const fs::path whole = freshDir("phase_whole"), first = freshDir("phase_first"),
                  second = freshDir("phase_second"), third = freshDir("phase_third");
   const std::string scenario = (kScenarios / "stss-3body-deployment.yaml").string();
-  ASSERT_EQ(
-      run({"run", scenario, "-o", whole.string(), "-q", "--set", "simulation.duration_s=2000"})
-          .code,
-      0);
-  ASSERT_EQ(
-      run({"run", scenario, "-o", first.string(), "-q", "--set", "simulation.duration_s=1234.5"})
-          .code,
-      0);
+  runDeployment(whole, "2000");
+  runDeployment(first, "1234.5");
   const std::string from = "initial={state_file: " + fs::absolute(first).string() + "}";
   for (const auto& [dir, method] : {std::pair{second, "explicit"}, std::pair{third, "implicit"}}) {
     const Invocation r = run({"run", scenario, "-o", dir.string(), "-q", "--set", from, "--set",
