@@ -60,7 +60,11 @@ class Profile {
 
   /// Value and derivatives at t. At a breakpoint (within breakpointTolerance) the derivatives
   /// jump: `side` says which one-sided limit to return.
-  ProfileSample operator()(double t, ProfileSide side = ProfileSide::kAfter) const;
+  ProfileSample operator()(double t, ProfileSide side = ProfileSide::kAfter) const {
+    if (paused_) return pausedSample();
+    if (kind_ == Kind::kConstant) return {a_, 0.0, 0.0};  // (most attachments: no call)
+    return sample(t - delay_, side);
+  }
   Kind kind() const { return kind_; }
   bool isConstant() const { return kind_ == Kind::kConstant; }
   /// [Hz] of a sinusoid; 0 for every other kind.
@@ -84,6 +88,7 @@ class Profile {
 
  private:
   ProfileSample sample(double s, ProfileSide side) const;  // at the profile's own time s
+  ProfileSample pausedSample() const;                      // held: its value at the pause
   std::pair<double, double> sampledRange() const;          // a table's (min, max), sampled
   ProfileSample ramp(double t, bool left_limit) const;     // linear, exponential, smooth
   ProfileSample spline(double t, bool left_limit) const;   // table

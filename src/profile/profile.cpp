@@ -158,8 +158,7 @@ ProfileSample Profile::spline(double t, bool left_limit) const {
   return s;
 }
 
-ProfileSample Profile::operator()(double t, ProfileSide side) const {
-  if (!paused_) return sample(t - delay_, side);
+ProfileSample Profile::pausedSample() const {
   ProfileSample s;
   s.value = sample(paused_at_, ProfileSide::kAfter).value;
   return s;
