@@ -251,6 +251,8 @@ void assignParameter(SystemSpec& spec, const ParameterAssignment& a) {
 Model changedModel(const Model& model, const EventAction& action, double t) {
   if (action.kind == ActionKind::kStop) return model;
   if (action.kind == ActionKind::kSet) {
+    if (!model.spec)  // (a Model not made by compile())
+      throw SpecError("set", "the model keeps no spec to set values in: make it with compile()");
     Model changed = compileLaterPhase(assignedSpec(*model.spec, action.set));
     // The locks and pauses stay: they are the run's, not the spec's.
     for (size_t k = 0; k < model.links.size(); ++k) {
