@@ -56,6 +56,8 @@ struct ParameterAssignment {
   ParameterValue value;
   /// The scenario's path of the key, as `--set` writes it: "links.LINK.KEY".
   std::string path() const { return "links." + link + "." + key; }
+  /// link and key from such a path; false (and nothing set) if it is not one.
+  bool setPath(const std::string& path);
 };
 
 enum class ActionKind {

@@ -50,6 +50,10 @@ enum class EnergyCheck {
   kNone,           // first link pinned to an elliptic orbit: the orbit does work on the system
 };
 EnergyCheck energyCheck(const Model& model);
+/// The check is of the Jacobi integral E - n H_z (a pinned first link), not of E.
+inline bool checksJacobi(EnergyCheck c) {
+  return c == EnergyCheck::kJacobi || c == EnergyCheck::kJacobiBalance;
+}
 /// What the check measures, in words (summary.json).
 const char* describe(EnergyCheck check);
 

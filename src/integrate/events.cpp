@@ -14,6 +14,16 @@
 
 namespace tethys {
 
+bool ParameterAssignment::setPath(const std::string& path) {
+  const size_t dot = path.find('.', 6);
+  if (path.rfind("links.", 0) != 0 || dot == std::string::npos || dot == 6 ||
+      dot + 1 >= path.size())
+    return false;
+  link = path.substr(6, dot - 6);
+  key = path.substr(dot + 1);
+  return true;
+}
+
 const char* actionName(ActionKind a) {
   switch (a) {
     case ActionKind::kStop:
@@ -187,7 +197,7 @@ void validateEvents(const Model& model, const std::vector<EventSpec>& events) {
 
 EventMonitor::EventMonitor(const Model& model, const std::vector<EventSpec>& events,
                            const LoadFunction& loads, const ControlFunction& control)
-    : model_(&model), table_(model), ws_(model, loads, control), loads_(loads), control_(control) {
+    : model_(&model), table_(model), ws_(model, loads, control) {
   for (const EventSpec& e : events) {
     Armed a;
     a.spec = &e;
@@ -326,7 +336,7 @@ std::vector<FiredEvent> EventMonitor::step(double t0, double t1, const double* y
 void EventMonitor::changeModel(const Model& model, double t, const double* y) {
   model_ = &model;
   table_ = OutputTable(model);
-  ws_ = Workspace(model, loads_, control_);
+  ws_ = Workspace(model, ws_.loadFunction(), ws_.controlFunction());
   evaluateAll(t, y);
 }
 

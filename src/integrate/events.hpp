@@ -70,8 +70,6 @@ class EventMonitor {
   const Model* model_;
   OutputTable table_;
   Workspace ws_;
-  LoadFunction loads_;
-  ControlFunction control_;
   std::vector<Armed> events_;
   std::vector<double> row_;
   OutputState state_;                 // at t_: the pitch columns continue from it

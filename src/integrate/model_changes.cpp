@@ -204,6 +204,28 @@ std::vector<std::string> lawKeys(ReelLawKind kind) {
   return {};
 }
 
+// One assignment other than a law's type (the keys of docs/scenario.md "Events", `set`):
+// SpecError keyed by its path when the link has no such key, the value is of another kind, or
+// the key belongs to another mode or law than the link's.
+void assignParameter(SystemSpec& spec, const ParameterAssignment& a) {
+  LinkSpec& l = linkOf(spec, a);
+  const auto& table = settables();
+  const auto it =
+      std::find_if(table.begin(), table.end(), [&](const Settable& s) { return a.key == s.key; });
+  if (it == table.end()) {
+    std::string keys = "tether.reel.law.type";
+    for (const Settable& s : table) keys += std::string(", ") + s.key;
+    throw SpecError(
+        a.path(),
+        "'" + a.key + "' is not a value that may change during a run; those are: " + keys);
+  }
+  const std::string problem = holderProblem(l, it->holder);
+  if (!problem.empty()) throw SpecError(a.path(), problem);
+  if (a.value.kind != it->kind)
+    throw SpecError(a.path(), std::string("expected ") + kindName(it->kind));
+  it->write(l, a.value);
+}
+
 // The spec with the whole `set` applied: every law type first (with the keys it needs), then
 // the other keys in order; then the spec's own checks (SpecError keyed by their path).
 SystemSpec assignedSpec(const SystemSpec& spec, const std::vector<ParameterAssignment>& set) {
@@ -228,26 +250,6 @@ SystemSpec assignedSpec(const SystemSpec& spec, const std::vector<ParameterAssig
 
 }  // namespace
 
-void assignParameter(SystemSpec& spec, const ParameterAssignment& a) {
-  LinkSpec& l = linkOf(spec, a);
-  if (a.key == "tether.reel.law.type") return assignLawType(l, a);
-  const auto& table = settables();
-  const auto it =
-      std::find_if(table.begin(), table.end(), [&](const Settable& s) { return a.key == s.key; });
-  if (it == table.end()) {
-    std::string keys = "tether.reel.law.type";
-    for (const Settable& s : table) keys += std::string(", ") + s.key;
-    throw SpecError(
-        a.path(),
-        "'" + a.key + "' is not a value that may change during a run; those are: " + keys);
-  }
-  const std::string problem = holderProblem(l, it->holder);
-  if (!problem.empty()) throw SpecError(a.path(), problem);
-  if (a.value.kind != it->kind)
-    throw SpecError(a.path(), std::string("expected ") + kindName(it->kind));
-  it->write(l, a.value);
-}
-
 Model changedModel(const Model& model, const EventAction& action, double t) {
   if (action.kind == ActionKind::kStop) return model;
   if (action.kind == ActionKind::kSet) {
@@ -265,9 +267,9 @@ Model changedModel(const Model& model, const EventAction& action, double t) {
   Model changed = model;
   const auto it = std::find_if(changed.links.begin(), changed.links.end(),
                                [&](const LinkModel& l) { return l.name == action.tether; });
-  const char* verb = action.kind == ActionKind::kLock ? "lock" : "unlock";
   if (it == changed.links.end() || !it->isTether())
-    throw SpecError(verb, "'" + action.tether + "' is not a tether of the model");
+    throw SpecError(actionName(action.kind),
+                    "'" + action.tether + "' is not a tether of the model");
   TetherModel& tm = it->tether;
   const bool lock = action.kind == ActionKind::kLock;
   if (tm.controlledReel())
@@ -283,8 +285,7 @@ Model replayChanges(const Model& model, const std::vector<AppliedAction>& histor
   return m;
 }
 
-double applyModelChangeJump(const Model& before, const Model& after, Workspace& ws, double t,
-                            double* y) {
+double applyModelChangeJump(const Model& before, const Model& after, double t, double* y) {
   std::vector<double> jumps(before.links.size(), 0.0);
   bool any = false;
   for (size_t k = 0; k < before.links.size(); ++k) {
@@ -298,6 +299,8 @@ double applyModelChangeJump(const Model& before, const Model& after, Workspace& 
     any = any || jumps[k] != 0.0;
   }
   if (!any) return 0.0;
+  // (M and B of `before` only: the impulse's sweep replaces the loads' terms)
+  Workspace ws(before);
   computePositions(before, ws, t, y);
   computeVelocities(before, ws, y);
   const Invariants i0 = computeInvariants(before, ws);
@@ -307,11 +310,10 @@ double applyModelChangeJump(const Model& before, const Model& after, Workspace& 
   computeVelocities(after, ws_after, y);
   const Invariants i1 = computeInvariants(after, ws_after);
   // (the positions do not jump: the kinetic energy's change is the energy's)
-  const EnergyCheck check = energyCheck(before);
-  const bool jacobi = check == EnergyCheck::kJacobi || check == EnergyCheck::kJacobiBalance;
   return i1.kinetic - i0.kinetic -
-         (jacobi ? before.orbit.meanMotion() * (i1.angular_momentum.z() - i0.angular_momentum.z())
-                 : 0.0);
+         (checksJacobi(energyCheck(before))
+              ? before.orbit.meanMotion() * (i1.angular_momentum.z() - i0.angular_momentum.z())
+              : 0.0);
 }
 
 }  // namespace tethys::detail

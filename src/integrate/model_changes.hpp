@@ -24,15 +24,9 @@ Model replayChanges(const Model& model, const std::vector<AppliedAction>& histor
 /// The velocity jump from `before` to `after` at (t, y): every tether whose length rate
 /// differs between them (a prescribed length paused or resumed, a controlled reel locked) jumps
 /// to the new rate with the momenta of the free coordinates kept (T 17), and a locked reel's
-/// rate state becomes 0. ws is a Workspace of `before`. Returns the change [J] (0 if nothing
-/// jumped) of what the run's energy check balances (energyCheck): the energy E, or with a
-/// pinned first link the Jacobi integral E - n H_z (T 71).
-double applyModelChangeJump(const Model& before, const Model& after, Workspace& ws, double t,
-                            double* y);
-
-/// Applies the assignment to the spec's link (the keys of docs/scenario.md "Events", `set`).
-/// Throws SpecError keyed by its path when the link has no such key, the value is of another
-/// kind, or the key belongs to another mode or law than the link's.
-void assignParameter(SystemSpec& spec, const ParameterAssignment& a);
+/// rate state becomes 0. Returns the change [J] (0 if nothing jumped) of what the run's energy
+/// check balances (energyCheck): the energy E, or with a pinned first link the Jacobi integral
+/// E - n H_z (T 71).
+double applyModelChangeJump(const Model& before, const Model& after, double t, double* y);
 
 }  // namespace tethys::detail

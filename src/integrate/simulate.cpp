@@ -44,8 +44,6 @@ class Run {
                                                   : model)),
         sim_(sim),
         cb_(cb),
-        loads_(loads),
-        control_(control),
         ws_(*model_, loads, control),
         data_(),
         y_(y),
@@ -441,13 +439,12 @@ class Run {
         result_.error = "the event '" + f.name + "' changed the model's structure";
         return false;
       }
-      Workspace ws_m(*m, loads_, control_);
-      f.energy_change += detail::applyModelChangeJump(*m, *next, ws_m, t_, y);
+      f.energy_change += detail::applyModelChangeJump(*m, *next, t_, y);
       changes_.push_back({t_, a});
       m = std::move(next);
     }
     model_ = std::move(m);
-    ws_ = Workspace(*model_, loads_, control_);
+    ws_ = Workspace(*model_, ws_.loadFunction(), ws_.controlFunction());
     data_.model = model_.get();
     if (data_.newton) data_.newton = std::make_unique<detail::NewtonMatrix>(*model_);
     if (monitor_) {
@@ -642,8 +639,6 @@ class Run {
   std::shared_ptr<const Model> model_;  // the run's, as its events changed it (theory.md 7.3)
   const SimulationSpec& sim_;
   const SimulationCallbacks& cb_;
-  const LoadFunction& loads_;
-  const ControlFunction& control_;
   Workspace ws_;
   detail::RhsData data_;
   N_Vector y_, yout_;

@@ -53,12 +53,9 @@ EventAction actionFromJson(const json& j) {
   for (auto it = value.begin(); it != value.end(); ++it) {
     const std::string& path = it.key();
     const json& v = it.value();
-    const size_t dot = path.find('.', 6);
-    if (path.rfind("links.", 0) != 0 || dot == std::string::npos)
-      throw std::invalid_argument("set: '" + path + "' is not a path links.NAME.KEY");
     ParameterAssignment a;
-    a.link = path.substr(6, dot - 6);
-    a.key = path.substr(dot + 1);
+    if (!a.setPath(path))
+      throw std::invalid_argument("set: '" + path + "' is not a path links.NAME.KEY");
     if (v.is_number()) {
       a.value.number = v.get<double>();
     } else if (v.is_array() && v.size() == 3 && v[0].is_number() && v[1].is_number() &&

@@ -46,8 +46,7 @@ RunStatistics::RunStatistics(const Model& model, const std::vector<std::string>&
 }
 
 void RunStatistics::add(const std::vector<double>& row) {
-  const bool jacobi =
-      energy_check == EnergyCheck::kJacobi || energy_check == EnergyCheck::kJacobiBalance;
+  const bool jacobi = checksJacobi(energy_check);
   const bool balance =
       energy_check == EnergyCheck::kEnergyBalance || energy_check == EnergyCheck::kJacobiBalance;
   const double e = jacobi ? row[i_jacobi_] : row[i_energy_];

@@ -17,14 +17,12 @@ RunRecorder::RunRecorder(const Model& model, const OutputTable& table, const Sim
                               : std::make_unique<RunWriter>(out_dir, table.columns(), model, sim,
                                                             scenario_label)),
       stats_(model, table.columns()),
-      loads_(loads),
-      control_(control),
       ws_(model, loads, control) {}
 
 void RunRecorder::changeModel(const Model& model, double energy_j) {
   stats_.addImpulse(energy_j);
   changed_ = std::make_shared<const Model>(model);
-  ws_ = Workspace(*changed_, loads_, control_);
+  ws_ = Workspace(*changed_, ws_.loadFunction(), ws_.controlFunction());
 }
 
 void RunRecorder::record(double t, const double* y) {

@@ -55,8 +55,6 @@ class RunRecorder {
   bool keep_rows_;
   std::unique_ptr<RunWriter> writer_;
   RunStatistics stats_;
-  LoadFunction loads_;
-  ControlFunction control_;
   Workspace ws_;
   std::vector<double> row_, rows_;
   OutputState shared_;  // (what the row and the geometry record share)

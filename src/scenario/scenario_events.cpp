@@ -41,12 +41,9 @@ std::vector<ParameterAssignment> readSet(Reader& r, const YAML::Node& n, const s
     const std::string text = kv.first.IsScalar() ? kv.first.Scalar() : std::string();
     const std::string key = path + "." + text;
     r.record(key, kv.second);
-    const size_t dot = text.find('.', 6);
-    if (text.rfind("links.", 0) != 0 || dot == std::string::npos || dot + 1 >= text.size())
-      r.fail(kv.first, key, "expected a path links.NAME.KEY (as --set writes it)");
     ParameterAssignment a;
-    a.link = text.substr(6, dot - 6);
-    a.key = text.substr(dot + 1);
+    if (!a.setPath(text))
+      r.fail(kv.first, key, "expected a path links.NAME.KEY (as --set writes it)");
     a.value = readValue(r, kv.second, key);
     set.push_back(std::move(a));
   }

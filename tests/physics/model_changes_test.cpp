@@ -142,8 +142,7 @@ TEST(ModelChanges, ALockStopsTheReelWithTheMomentaKept) {
   y = run.checkpoint->y;
   const Model after = detail::changedModel(before, EventAction::lock("tether"), t);
   const Invariants i0 = invariantsOf(before, t, y);
-  Workspace ws(before);
-  const double de = detail::applyModelChangeJump(before, after, ws, t, y.data());
+  const double de = detail::applyModelChangeJump(before, after, t, y.data());
   const Invariants i1 = invariantsOf(after, t, y);
   EXPECT_EQ(after.links[1].tether.length(t + 100.0).value, before.links[1].tether.length(t).value);
   EXPECT_EQ(after.links[1].tether.length(t + 100.0).rate, 0.0);
