@@ -67,6 +67,7 @@ set(TETHYS_LIBRARY_SOURCES
   src/integrate/model_changes.cpp
   src/integrate/simulate.cpp
   src/integrate/rebase_reference.cpp
+  src/integrate/separation.cpp
   src/integrate/stiffness.cpp
   src/integrate/steppers.cpp
   src/analysis/initial_state.cpp

@@ -300,6 +300,67 @@ def mission_phases(runs, figdir, w, P):
     w("![deploy-hold-retrieve control](validation/deploy-hold-retrieve-control.png)\n")
 
 
+def release(runs, figdir, w, P):
+    """A capsule let go from a swinging tether (docs/theory.md 7.4): the parts' orbits, their
+    invariants after the release, and the rigid dumbbell's closed forms."""
+    w("## A release: the system in parts (`scenarios/momentum-exchange-release.yaml`)\n")
+    c, s = load(os.path.join(runs, "momentum-exchange-release"))
+    e = s["events"][0]
+    t = c["time_s"]
+    RE, mu = 6378137.0, 3.986004418e14
+    w(f"The 30 kg capsule lets go at t = {e['time_s']:.3f} s, as the 20 deg swing of its 20 km tether")
+    w(f"passes the vertical (pitch {e['value']:.9f} deg). Just after, each part's centre of mass")
+    w("(altitudes over the equatorial radius):\n")
+    w("| part | mass | perigee | apogee | period | delta-v against the whole |")
+    w("| --- | --- | --- | --- | --- | --- |")
+    for p in e["parts"]:
+        w(f"| `{p['root']}` | {p['mass_kg']:.1f} kg | {(p['perigee_radius_m'] - RE) / 1e3:.3f} km | "
+          f"{(p['apogee_radius_m'] - RE) / 1e3:.3f} km | {p['period_s']:.2f} s | {p['delta_v_m_s']:.4f} m/s |")
+    after = t > e["time_s"]
+    w("")
+    why = {"capsule": "a lone body: conserved", "platform": "its tether's damping takes the recoil's energy"}
+    for root in ("capsule", "platform"):
+        ed = c[f"{root}.part_energy_dev_j"][after]
+        rp = c[f"{root}.part_perigee_radius_m"][after]
+        w(f"After it, `{root}` ({why[root]}): energy deviation within {np.ptp(ed):.3g} J, perigee radius "
+          f"within {np.ptp(rp):.3g} m over {t[after][-1] - t[after][0]:.0f} s.")
+    w(f"The whole system's energy balance closes to {s['energy_drift_rel']:.2e} of its scale "
+      "(the freed tether's damping dissipates its recoil).")
+    # The rigid dumbbell: a pendulum phi'' = -3 n^2 sin phi in phi = 2 pitch (amplitude 40 deg).
+    r0 = RE + 400e3
+    n = np.sqrt(mu / r0 ** 3)
+    A, L = np.radians(20.0), 20000.0
+    a, b = 1.0, np.cos(A)
+    for _ in range(30):
+        a, b = 0.5 * (a + b), np.sqrt(a * b)
+    quarter = np.pi / (2 * a) / (np.sqrt(3) * n)
+    arm = L - (0.2 * 20 * L / 2 + 30 * L) / (6000 + 0.2 * 20 + 30)
+    swing = n * np.sqrt(3) * np.sin(A)
+    ra = r0 - arm
+    v = n * ra - swing * arm
+    rp = ra * ra * v * v / (2 * mu - ra * v * v)
+    cap = e["parts"][1]
+    w(f"The closed forms: release at {quarter:.1f} s (run {e['time_s']:.1f} s), delta-v "
+      f"{(n + swing) * arm:.3f} m/s (run {cap['delta_v_m_s']:.3f}), perigee drop {(ra - rp) / 1e3:.2f} km "
+      f"(run {(cap['apogee_radius_m'] - cap['perigee_radius_m']) / 1e3:.2f} km): within l/r = "
+      f"{100 * L / r0:.2f} %, the gravity beyond the gradient they leave out.\n")
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    for root in ("platform", "capsule"):
+        ax.plot(t / P, (c[f"{root}.part_orbit_radius_m"] - RE) / 1e3, label=f"{root}: centre of mass")
+        ax.plot(t / P, (c[f"{root}.part_perigee_radius_m"] - RE) / 1e3, "--", label=f"{root}: perigee")
+    ax.axvline(e["time_s"] / P, color="0.5", lw=0.8)
+    ax.set_xlabel("orbits")
+    ax.set_ylabel("altitude over R_E [km]")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(figdir, "momentum-exchange-release-parts.png"), dpi=110)
+    plt.close(fig)
+    w("![momentum-exchange-release parts](validation/momentum-exchange-release-parts.png)\n")
+
+
 def main():
     runs, docs = sys.argv[1], sys.argv[2]
     figdir = os.path.join(docs, "validation")
@@ -644,6 +705,7 @@ def main():
     free_flight(runs, figdir, w)
     environment_scenarios(runs, figdir, w)
     mission_phases(runs, figdir, w, P)
+    release(runs, figdir, w, P)
 
     w("## Convergence with the number of modes and the tolerance\n")
     w("Largest difference over the run from the finest case (5 modes per direction; rtol 1e-11),")

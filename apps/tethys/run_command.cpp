@@ -86,8 +86,8 @@ int runCommand(const std::string& scenario_path, std::string out_dir,
   if (!prepare(scenario_path, sets, p)) return kExitBadInput;
   const Model& model = p.model;
   if (out_dir.empty()) out_dir = "out/" + model.name;  // the name is a checked file name
-  const OutputTable table(model);
   const SimulationSpec& sim = p.scenario.spec.simulation;
+  const OutputTable table(model, sim.events);
   std::optional<SavedRun> saved;  // --from: read and checked before anything is written
   if (!from_dir.empty() && !p.scenario.initial_state_file.empty()) {
     std::cerr << "tethys: --from continues a saved run; the scenario's initial.state_file starts a "

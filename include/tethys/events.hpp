@@ -61,15 +61,16 @@ struct ParameterAssignment {
 };
 
 enum class ActionKind {
-  kStop,    // end the run there, as completed
-  kLock,    // the tether's reel holds its length (an impulsive stop if it moves; theory.md 7.3)
-  kUnlock,  // the reel lets it go again
-  kSet,     // values that may change during a run take new ones (theory.md 7.3)
+  kStop,     // end the run there, as completed
+  kLock,     // the tether's reel holds its length (an impulsive stop if it moves; theory.md 7.3)
+  kUnlock,   // the reel lets it go again
+  kSet,      // values that may change during a run take new ones (theory.md 7.3)
+  kRelease,  // the body at a tether's tip separates and flies on free (theory.md 7.4)
 };
 
 struct EventAction {
   ActionKind kind = ActionKind::kStop;
-  std::string tether;                    // kLock, kUnlock: the tether's name
+  std::string link;                      // kLock, kUnlock: the tether; kRelease: the body
   std::vector<ParameterAssignment> set;  // kSet, applied together
   static EventAction stop() { return {}; }
   static EventAction lock(std::string tether) { return {ActionKind::kLock, std::move(tether), {}}; }
@@ -79,7 +80,10 @@ struct EventAction {
   static EventAction assign(std::vector<ParameterAssignment> set) {
     return {ActionKind::kSet, {}, std::move(set)};
   }
-  /// It changes the model the run goes on with (lock, unlock, set).
+  static EventAction release(std::string body) {
+    return {ActionKind::kRelease, std::move(body), {}};
+  }
+  /// It changes the model the run goes on with (lock, unlock, set, release).
   bool changesModel() const { return kind != ActionKind::kStop; }
 };
 
@@ -107,9 +111,20 @@ struct FiredEvent {
   double energy_change = 0.0;
   /// An action changed the model: the run restarted there from the changed one.
   bool changed_model = false;
+  /// After a release (theory.md 7.4): every part of the system, by its root link, and the
+  /// osculating orbit of its centre of mass just after (the point mass's, P frame).
+  struct PartOrbit {
+    std::string root;
+    double mass = 0.0;                    // [kg]
+    double perigee_radius = 0.0;          // [m]
+    double apogee_radius = 0.0;           // [m] (NaN on an open orbit)
+    double period = 0.0;                  // [s] (NaN on an open orbit)
+    Vec3 velocity_change = Vec3::Zero();  // [m/s] v_cm less the whole's, P axes
+  };
+  std::vector<PartOrbit> parts;
 };
 
-/// An action's name in files: "stop", "lock", "unlock", "set".
+/// An action's name in files: "stop", "lock", "unlock", "set", "release".
 const char* actionName(ActionKind a);
 
 }  // namespace tethys

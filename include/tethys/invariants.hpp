@@ -40,6 +40,9 @@ inline double energyScale(double kinetic_relative, double energy_relative) {
 }
 
 Invariants computeInvariants(const Model& model, const Workspace& ws);
+/// The same of one part of the system (theory.md 7.4): the links from the root `root` to the
+/// next root. The parts' masses, momenta, energies and their deviations add up to the whole's.
+Invariants partInvariants(const Model& model, const Workspace& ws, int root);
 
 /// Which energy statement a run can be checked against (docs/theory.md section 8).
 enum class EnergyCheck {

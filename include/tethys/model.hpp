@@ -56,6 +56,10 @@ struct TetherModel {
 struct LinkModel {
   std::string name;
   LinkKind kind = LinkKind::kRigid;
+  /// The link it hangs from (the one before it), or -1 for a root: the first link, or a body an
+  /// event released from its tether (theory.md 7.4), which flies on free with what hangs below
+  /// it. The links of one part are contiguous: a root and the links after it up to the next.
+  int parent = -1;
   RigidModel rigid;
   TetherModel tether;
   VectorProfile attachment;          // [m] origin of this link in the parent's frame (eq. 26 d_i)
@@ -114,6 +118,22 @@ struct Model {
   /// last entries, constant between the run's restarts.
   int constantBlocksStart() const { return stateSize() - reference.size() - ncharts; }
   int numLinks() const { return static_cast<int>(links.size()); }
+  /// Link k carries the next link (which hangs from it); false at a chain's end or at a part's.
+  bool hasChild(int k) const { return k + 1 < numLinks() && links[k + 1].parent == k; }
+  /// A joint at link k's root (eq. 26): every link that hangs from another, and a pinned first
+  /// link (its joint prescribes its root's motion). A free root has none: its root is a state.
+  bool hasJoint(int k) const { return !links[k].layout.hasRootState(); }
+  /// The link that ends the part link k is in (one past its last link).
+  int partEnd(int k) const {
+    int e = k + 1;
+    while (e < numLinks() && links[e].parent >= 0) ++e;
+    return e;
+  }
+  /// The root of the part link k is in.
+  int partRoot(int k) const {
+    while (links[k].parent >= 0) k = links[k].parent;
+    return k;
+  }
   bool pinned() const { return first_link == FirstLinkMode::kPinned; }
   /// Breakpoints of all prescribed profiles (the integrator stops at each).
   std::vector<double> breakpoints() const;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "tethys/dynamics.hpp"
+#include "tethys/events.hpp"
 #include "tethys/invariants.hpp"
 
 namespace tethys {
@@ -84,6 +85,18 @@ struct OutputState {
   Mat3 L = Mat3::Identity();           // localOrbitalFrame (columns in P)
   std::vector<LinkAngles> angles;      // per link
   std::vector<TetherOutputs> tethers;  // per link (rigid links: unused)
+  /// A system an event split into parts (theory.md 7.4): each part's root link, invariants and
+  /// local orbital frame (its pinned root's orbit, or its centre of mass's), in the order of
+  /// their roots; empty while the system is one part (inv and L are its).
+  struct Part {
+    int root = 0;
+    Invariants inv;
+    Mat3 L = Mat3::Identity();
+  };
+  std::vector<Part> parts;
+  std::vector<int> part_of;  // per link: its part's index in `parts` (empty with them)
+  /// The local orbital frame link k's angles are relative to: its part's.
+  const Mat3& frameOf(int k) const { return parts.empty() ? L : parts[part_of[k]].L; }
 };
 /// The outputs' shared state at t. previous: the state of the run's last output time, from which
 /// each pitch is continued (T 68); without it (or with no angles in it) pitches are the principal
@@ -94,7 +107,9 @@ OutputState outputState(const Model& model, const Workspace& ws, double t,
 /// The columns of timeseries.csv (docs/scenario.md): one list of {name, unit, getter}.
 class OutputTable {
  public:
-  explicit OutputTable(const Model& model);
+  /// The columns of the model's links and of the system; with events that release bodies
+  /// (theory.md 7.4), those of each part they may split it into, named by its root.
+  explicit OutputTable(const Model& model, const std::vector<EventSpec>& events = {});
   const std::vector<std::string>& columns() const { return names_; }
   const std::string& unit(int column) const { return columns_[column].unit; }
   /// Evaluates the state (the workspace is overwritten) and fills one row. state, if given,
@@ -117,6 +132,8 @@ class OutputTable {
   void addLinkColumns(const Model& model, int k);
   void addSystemColumns();
   void addEnvironmentColumns();
+  void addPartColumns(const Model& model, int root);
+  std::vector<int> part_roots_;  // the planned parts' roots (addPartColumns)
   std::vector<std::string> names_;
   std::vector<Column> columns_;
 };

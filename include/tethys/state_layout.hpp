@@ -20,9 +20,10 @@ struct StateSlice {
 };
 
 struct LinkLayout {
-  /// Link 0 of a free chain only (Encke's form): its origin's deviation from the reference orbit,
-  /// D - r_ref(t) [m] and Ddot - v_ref(t) [m/s], P axes. Empty for every other link (their
-  /// origin follows from the parent's: eqs. 26 and 34).
+  /// Link 0 of a free chain, and a body a release freed (theory.md 7.4) (Encke's form): its
+  /// origin's deviation from the chain's origin orbit, D - r_ref(t) [m] and Ddot - v_ref(t)
+  /// [m/s], P axes. Empty for every other link (their origin follows from the parent's: eqs. 26
+  /// and 34).
   StateSlice root_position, root_velocity;
   /// Rigid: the quaternion (w, x, y, z) of body -> P. Tether: pitch and roll (alpha, beta) [rad]
   /// of the tether frame in its chart, T = C Rz(alpha) Ry(beta) (docs/theory.md 3.6).

@@ -17,7 +17,10 @@
 namespace tethys::python {
 
 CompiledModel::CompiledModel(const LoadedScenario& sc)
-    : scenario(sc), model(compileScenario(scenario)), workspace(model), table(model) {}
+    : scenario(sc),
+      model(compileScenario(scenario)),
+      workspace(model),
+      table(model, scenario.spec.simulation.events) {}
 
 py::array_t<double> stateArgument(const CompiledModel& m, const py::handle& y, const char* what) {
   auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(y);

@@ -313,7 +313,8 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
   result["error"] = r.error;
   result["state_json"] =
       r.checkpoint && !interrupted
-          ? py::object(py::str(stateJson(model, phase, {*r.checkpoint, recorder.rowsAngles()})))
+          ? py::object(
+                py::str(stateJson(recorder.model(), phase, {*r.checkpoint, recorder.rowsAngles()})))
           : py::object(py::none());
   return result;
 }

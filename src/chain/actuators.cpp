@@ -203,7 +203,7 @@ void solveTensionReels(const Model& model, Workspace& ws) {
     ws.data().reel_force0[i] = lengthForceOnLengthField(model, ws, k);  // s from the link terms
     for (int p = 0; p < m; ++p) {
       const Vec3 dlambda_tip =
-          k + 1 < n ? Vec3(ws.data().links[k + 1].lambda_response.col(p)) : Vec3::Zero();
+          model.hasChild(k) ? Vec3(ws.data().links[k + 1].lambda_response.col(p)) : Vec3::Zero();
       ws.data().reel_matrix(i, p) =
           lengthForceResponse(model, ws, k, ws.data().links[k].vdot_response.col(p).data(),
                               dlambda_tip, ws.data().tension_reels[p] == k ? 1.0 : 0.0);
@@ -240,7 +240,7 @@ void solveTensionReels(const Model& model, Workspace& ws) {
     const double lddot = ws.data().reel_solution[i];
     addReelAcceleration(model.links[k].tether, lddot, c, c.tether);
     c.h.noalias() += lddot * c.extra_rhs;
-    if (k + 1 < n) ws.data().links[k + 1].gamma.noalias() += lddot * c.T.col(0);
+    if (model.hasChild(k)) ws.data().links[k + 1].gamma.noalias() += lddot * c.T.col(0);
   }
 }
 

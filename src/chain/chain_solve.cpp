@@ -13,10 +13,11 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// The first joint of the chain: joint 0 prescribes a pinned first link's motion; a free first
-// link has no joint at its root.
-int firstJoint(const Model& model) {
-  return model.links[0].layout.hasRootState() ? 1 : 0;
+// Whether joint k is coupled with the joint of its parent in the joints' system (eq. 51): both
+// exist (a free root has no joint; theory.md 4.2, 7.4).
+bool coupledToParent(const Model& model, int k) {
+  const int parent = model.links[k].parent;
+  return parent >= 0 && model.hasJoint(parent);
 }
 
 // Calls solve with the link's nq = nv - 3 as a compile-time constant for the sizes of the shipped
@@ -147,8 +148,6 @@ void linkAccelerations(const LinkCache& c, const Eigen::Matrix<double, 8, 1>& co
 namespace detail {
 
 bool eliminateJoint(const Model& model, WorkspaceData& ws, int k) {
-  const int n = model.numLinks();
-  const int first = firstJoint(model);
   LinkCache& c = ws.links[k];
   LinkBlocks blocks;
   if (!factorLink(c, blocks)) {  // not positive definite: the accelerations come out NaN
@@ -158,14 +157,15 @@ bool eliminateJoint(const Model& model, WorkspaceData& ws, int k) {
     c.Au.setConstant(kNaN);
     return false;
   }
-  if (k < first) return true;
+  if (!model.hasJoint(k)) return true;
   // Block-tridiagonal system P^T M^-1 P lambda = rhs in the joint forces (eq. 51), solved by a
   // block Cholesky (Thomas) sweep: this is the forward elimination of joint k.
+  const int parent = model.links[k].parent;
   Mat3 diag = blocks.AY;
-  if (k >= 1) diag += ws.links[k - 1].BZ;  // B_{k-1} Z_{k-1}
-  if (k + 1 < n) c.off = -blocks.AZ;       // couples joint k with k + 1
-  if (k > first) {
-    const LinkCache& p = ws.links[k - 1];
+  if (parent >= 0) diag += ws.links[parent].BZ;  // B_{k-1} Z_{k-1}
+  if (model.hasChild(k)) c.off = -blocks.AZ;     // couples joint k with k + 1
+  if (coupledToParent(model, k)) {
+    const LinkCache& p = ws.links[parent];
     c.coupling = p.off;
     p.schur_factor.solveInPlace<3>(c.coupling.data());  // S_{k-1}^-1 off_{k-1}
     diag.noalias() -= p.off.transpose() * c.coupling;
@@ -189,26 +189,25 @@ void solveLinkForce(LinkCache& c) {
 }
 
 void eliminateJointRhs(const Model& model, WorkspaceData& ws, int k) {
-  const int first = firstJoint(model);
   LinkCache& c = ws.links[k];
-  if (k < first) return;
+  if (!model.hasJoint(k)) return;
+  const int parent = model.links[k].parent;
   c.rhs = c.gamma - c.Au;
-  if (k >= 1) c.rhs += ws.links[k - 1].Bu;
-  if (k > first) c.rhs.noalias() -= c.coupling.transpose() * ws.links[k - 1].rhs;
+  if (parent >= 0) c.rhs += ws.links[parent].Bu;
+  if (coupledToParent(model, k)) c.rhs.noalias() -= c.coupling.transpose() * ws.links[parent].rhs;
 }
 
 void substituteJoint(const Model& model, WorkspaceData& ws, int k, bool definite) {
-  const int n = model.numLinks();
-  const int first = firstJoint(model);
   LinkCache& c = ws.links[k];
-  const Vec3 next = k + 1 < n ? ws.links[k + 1].lambda : Vec3::Zero();
-  if (k < first) {
+  const bool child = model.hasChild(k);
+  const Vec3 next = child ? ws.links[k + 1].lambda : Vec3::Zero();
+  if (!model.hasJoint(k)) {
     c.lambda.setZero();
   } else if (!definite) {
     c.lambda.setConstant(kNaN);
   } else {
     Vec3 r = c.rhs;
-    if (k + 1 < n) r.noalias() -= c.off * next;
+    if (child) r.noalias() -= c.off * next;
     c.schur_factor.solveInPlace<1>(r.data());
     c.lambda = r;
   }
@@ -220,7 +219,6 @@ void substituteJoint(const Model& model, WorkspaceData& ws, int k, bool definite
 
 void chainResponse(const Model& model, WorkspaceData& ws, int j, int column) {
   const int n = model.numLinks();
-  const int first = firstJoint(model);
   LinkCache& reel = ws.links[j];
   // du = M^-1 e of the reel's tether (its h per unit lddot), kept in its column of the response
   // until the backward pass below writes the whole response there.
@@ -233,10 +231,10 @@ void chainResponse(const Model& model, WorkspaceData& ws, int j, int column) {
   for (int k = 0; k < n; ++k) {
     LinkCache& c = ws.links[k];
     c.response_rhs.setZero();
-    if (k < first || k < j) continue;
+    if (!model.hasJoint(k) || k < j) continue;
     if (k == j) c.response_rhs -= Vec3(du[0], du[1], du[2]);  // -A du
-    if (k == j + 1) c.response_rhs += reel.T.col(0) + reel.B * du;
-    if (k > first) {
+    if (k == j + 1 && model.hasChild(j)) c.response_rhs += reel.T.col(0) + reel.B * du;
+    if (coupledToParent(model, k)) {
       const LinkCache& p = ws.links[k - 1];
       Vec3 r = p.response_rhs;
       p.schur_factor.solveInPlace<1>(r.data());
@@ -247,10 +245,12 @@ void chainResponse(const Model& model, WorkspaceData& ws, int j, int column) {
   Vec3 next = Vec3::Zero();
   for (int k = n - 1; k >= 0; --k) {
     LinkCache& c = ws.links[k];
+    const bool child = model.hasChild(k);
+    if (!child) next.setZero();  // (the end of a part: nothing hangs from it)
     Vec3 dl = Vec3::Zero();
-    if (k >= first) {
+    if (model.hasJoint(k)) {
       dl = c.response_rhs;
-      if (k + 1 < n) dl.noalias() -= c.off * next;
+      if (child) dl.noalias() -= c.off * next;
       c.schur_factor.solveInPlace<1>(dl.data());
     }
     // dvdot = Y dl - Z next (+ du at the reel's tether).

@@ -162,10 +162,10 @@ void linkPositions(const Model& model, WorkspaceData& ws, int k, const double* y
   const LinkLayout& L = lm.layout;
   LinkCache& c = ws.links[k];
   // Positions are chained relative to the reference orbit (no 7000 km terms in the sums).
-  if (k == 0) {
+  if (lm.parent < 0) {
     c.D_rel = L.hasRootState() ? Vec3(Vec3::Map(L.root_position.of(y))) : Vec3::Zero();
   } else {
-    const LinkCache& parent = ws.links[k - 1];
+    const LinkCache& parent = ws.links[lm.parent];
     c.D_rel.noalias() = parent.D_rel + parent.T * parent.p_B;  // eq. (26)
   }
   c.D = ws.orbit_state.r + c.D_rel;
@@ -176,11 +176,11 @@ void linkVelocities(const Model& model, WorkspaceData& ws, int k, const double* 
   const LinkModel& lm = model.links[k];
   const LinkLayout& L = lm.layout;
   LinkCache& c = ws.links[k];
-  if (k == 0) {
+  if (lm.parent < 0) {
     c.Ddot_rel = L.hasRootState() ? Vec3(Vec3::Map(L.root_velocity.of(y))) : Vec3::Zero();
   } else {
     // Eq. (34): velocity of the joint = velocity of the parent's attachment point.
-    const LinkCache& parent = ws.links[k - 1];
+    const LinkCache& parent = ws.links[lm.parent];
     c.Ddot_rel.noalias() =
         parent.Ddot_rel + parent.T * (parent.omega_B.cross(parent.p_B) + parent.pdot_B);
   }
@@ -202,16 +202,17 @@ void linkTerms(const Model& model, WorkspaceData& ws, int k) {
   LinkCache& c = ws.links[k];
   forKind<ChainKind>(model.links[k].kind, [&](auto kind) { kind.terms(model, ws, k); });
   // Acceleration bias of the joint at this link's root: D_k'' = B_{k-1} v_{k-1}' + gamma_k.
-  if (k == 0) {
-    // A pinned first link's root follows its orbit; a free one has no joint. A perturbed orbit
+  const int parent = model.links[k].parent;
+  if (parent < 0) {
+    // A pinned first link's root follows its orbit; a free root has no joint. A perturbed orbit
     // feels what link 0 feels, per unit mass (T 63).
-    if (model.pinned_orbit.present())
+    if (k == 0 && model.pinned_orbit.present())
       ws.orbit_state.a =
           pointMassAcceleration(model.orbit.mu(), ws.orbit_state.r) + c.environment.force / c.m;
-    c.gamma = model.links[0].layout.hasRootState() ? Vec3::Zero() : ws.orbit_state.a;
+    c.gamma = model.links[k].layout.hasRootState() ? Vec3::Zero() : ws.orbit_state.a;
   } else {
-    const LinkCache& p = ws.links[k - 1];
-    const Vec3 wdot_bias = forKind<ChainKind>(model.links[k - 1].kind,
+    const LinkCache& p = ws.links[parent];
+    const Vec3 wdot_bias = forKind<ChainKind>(model.links[parent].kind,
                                               [&](auto kind) { return kind.omegadotBias(p); });
     const Vec3& w = p.omega_B;
     c.gamma.noalias() = p.T * (wdot_bias.cross(p.p_B) + w.cross(w.cross(p.p_B)) +
@@ -259,7 +260,7 @@ void writeLinkDerivative(const Model& model, const detail::WorkspaceData& ws, in
     *L.reel_rate.of(ydot) = c.tether.lddot;
   }
   if (!L.offset.empty()) {  // a controlled attachment: its parent holds d, ddot and dddot
-    const LinkCache& p = ws.links[k - 1];
+    const LinkCache& p = ws.links[lm.parent];
     Vec3::Map(L.offset.of(ydot)) = p.pdot_B;
     Vec3::Map(L.offset_rate.of(ydot)) = p.pddot_presc_B;
   }

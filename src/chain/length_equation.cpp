@@ -48,7 +48,7 @@ double lengthForceResponse(const Model& model, const Workspace& ws, int k, const
   // m int s . s dxi (the gddot bias of T 4 is lddot s).
   double df = dlddot != 0.0 ? dlddot * c.m * fieldDot(s.Cs, s.GBt) : 0.0;
   for (int i = 0; i < nv; ++i) df -= c.extra_rhs[i] * dvdot[i];
-  if (k + 1 < model.numLinks()) df += dlambda_tip.dot(c.T.col(0));
+  if (model.hasChild(k)) df += dlambda_tip.dot(c.T.col(0));
   return df;
 }
 
@@ -90,7 +90,7 @@ double lengthForceOnLengthField(const Model& model, const Workspace& ws, int k) 
   }
   // The load and the joint force of the body at the tip (they act at the tip, dR_tip/dl = T i).
   fl -= ws.data().loads[k].force.dot(c.T.col(0));
-  if (k + 1 < model.numLinks()) fl += ws.data().links[k + 1].lambda.dot(c.T.col(0));
+  if (model.hasChild(k)) fl += ws.data().links[k + 1].lambda.dot(c.T.col(0));
   return fl;
 }
 

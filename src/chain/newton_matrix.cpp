@@ -74,11 +74,12 @@ void NewtonMatrix::solve(const double* y, const double* r, double* z) {
   for (int k = 0; k < n; ++k) {
     const LinkLayout& L = model_.links[k].layout;
     Link& link = links_[k];
-    if (k == 0)
+    const int parent = model_.links[k].parent;
+    if (parent < 0)
       link.velocity.head<3>() =
           L.hasRootState() ? Vec3(Vec3::Map(L.root_velocity.of(r))) : Vec3::Zero();
     else
-      link.velocity.head<3>().noalias() = factors_.data().links[k - 1].B * links_[k - 1].velocity;
+      link.velocity.head<3>().noalias() = factors_.data().links[parent].B * links_[parent].velocity;
     const StateSlice rates = L.rates();
     link.velocity.tail(rates.size) = Eigen::Map<const VecX>(rates.of(r), rates.size);
     link.force.noalias() = link.mass * link.velocity;

@@ -33,8 +33,9 @@ void applyLengthRateJumps(const Model& model, Workspace& ws, double t, double* y
     LinkCache& c = ws.data().links[k];
     c.h.setZero();
     c.gamma.setZero();
-    if (k > 0 && model.links[k - 1].isTether())  // the tip moves with ldot: T i dldot
-      c.gamma = ws.data().links[k - 1].T.col(0) * jumps[k - 1];
+    const int parent = lm.parent;
+    if (parent >= 0 && model.links[parent].isTether())  // the tip moves with ldot: T i dldot
+      c.gamma = ws.data().links[parent].T.col(0) * jumps[parent];
     if (!lm.isTether() || jumps[k] == 0.0) continue;
     // The link's momentum changes by m int (dR/dq)^T T s dxi dldot at fixed velocities.
     tetherLengthColumn(lm.tether.modal(), c, c.tether, jumps[k], c.h.data());

@@ -150,7 +150,8 @@ void layOutState(Model& model) {
     LinkModel& lm = model.links[k];
     LinkLayout& L = lm.layout;
     const int start = next;
-    L.root_position = take(k == 0 && !model.pinned() ? 3 : 0);
+    // (a free root's position: link 0 of a free chain, a released body; theory.md 1, 7.4)
+    L.root_position = take(lm.parent < 0 && !(k == 0 && model.pinned()) ? 3 : 0);
     detail::forKind<LayoutKind>(lm.kind, [&](auto kind) {
       L.attitude = take(kind.attitude(lm));
       L.modal = take(kind.modal(lm));
@@ -252,6 +253,7 @@ Model compileAfter(const SystemSpec& spec, SpecPhase phase) {
     LinkModel lm;
     lm.name = ls.name;
     lm.kind = ls.kind;
+    lm.parent = k - 1;
     lm.attachment = ls.attachment;
     lm.offset_control = ls.offset_control;
     lm.initial = ls.initial;

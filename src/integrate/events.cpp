@@ -34,6 +34,8 @@ const char* actionName(ActionKind a) {
       return "unlock";
     case ActionKind::kSet:
       return "set";
+    case ActionKind::kRelease:
+      return "release";
   }
   return "";
 }
@@ -131,7 +133,7 @@ double bisectCrossing(double lo, double hi,
 
 void validateEvents(const Model& model, const std::vector<EventSpec>& events) {
   if (events.empty()) return;
-  const OutputTable table(model);
+  const OutputTable table(model, events);
   std::set<std::string> names;
   for (size_t i = 0; i < events.size(); ++i) {
     const EventSpec& e = events[i];
@@ -197,7 +199,7 @@ void validateEvents(const Model& model, const std::vector<EventSpec>& events) {
 
 EventMonitor::EventMonitor(const Model& model, const std::vector<EventSpec>& events,
                            const LoadFunction& loads, const ControlFunction& control)
-    : model_(&model), table_(model), ws_(model, loads, control) {
+    : model_(&model), table_(model, events), ws_(model, loads, control) {
   for (const EventSpec& e : events) {
     Armed a;
     a.spec = &e;
@@ -334,8 +336,7 @@ std::vector<FiredEvent> EventMonitor::step(double t0, double t1, const double* y
 }
 
 void EventMonitor::changeModel(const Model& model, double t, const double* y) {
-  model_ = &model;
-  table_ = OutputTable(model);
+  model_ = &model;  // (the columns stay the run's: a change keeps them, theory.md 7.3-7.4)
   ws_ = Workspace(model, ws_.loadFunction(), ws_.controlFunction());
   evaluateAll(t, y);
 }

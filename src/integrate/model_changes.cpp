@@ -7,6 +7,7 @@
 
 #include "chain/rate_jumps.hpp"
 #include "compile/compile.hpp"
+#include "integrate/separation.hpp"
 #include "mechanics/links.hpp"
 #include "tethys/errors.hpp"
 #include "tethys/invariants.hpp"
@@ -256,8 +257,9 @@ Model changedModel(const Model& model, const EventAction& action, double t) {
     if (!model.spec)  // (a Model not made by compile())
       throw SpecError("set", "the model keeps no spec to set values in: make it with compile()");
     Model changed = compileLaterPhase(assignedSpec(*model.spec, action.set));
-    // The locks and pauses stay: they are the run's, not the spec's.
-    for (size_t k = 0; k < model.links.size(); ++k) {
+    // The locks, pauses and releases stay: they are the run's, not the spec's.
+    for (int k = 0; k < model.numLinks(); ++k) {
+      if (k > 0 && model.links[k].parent < 0) freeBody(changed, k);
       if (!model.links[k].isTether()) continue;
       changed.links[k].tether.reel_locked = model.links[k].tether.reel_locked;
       changed.links[k].tether.length = model.links[k].tether.length;
@@ -266,10 +268,15 @@ Model changedModel(const Model& model, const EventAction& action, double t) {
   }
   Model changed = model;
   const auto it = std::find_if(changed.links.begin(), changed.links.end(),
-                               [&](const LinkModel& l) { return l.name == action.tether; });
+                               [&](const LinkModel& l) { return l.name == action.link; });
+  if (action.kind == ActionKind::kRelease) {
+    if (it == changed.links.end())
+      throw SpecError("release", "'" + action.link + "' is not a link of the model");
+    freeBody(changed, static_cast<int>(it - changed.links.begin()));
+    return changed;
+  }
   if (it == changed.links.end() || !it->isTether())
-    throw SpecError(actionName(action.kind),
-                    "'" + action.tether + "' is not a tether of the model");
+    throw SpecError(actionName(action.kind), "'" + action.link + "' is not a tether of the model");
   TetherModel& tm = it->tether;
   const bool lock = action.kind == ActionKind::kLock;
   if (tm.controlledReel())

@@ -12,7 +12,6 @@ void rebaseReferenceOrbit(const Model& model, Workspace& ws, double t, double* y
   const ReferenceLayout& R = model.reference;
   if (!R.present()) return;
   const PinnedOrbitLayout& pin = model.pinned_orbit;
-  const LinkLayout& L = model.links[0].layout;
   computePositions(model, ws, t, y);
   computeVelocities(model, ws, y);
   const Invariants before = computeInvariants(model, ws);
@@ -26,11 +25,18 @@ void rebaseReferenceOrbit(const Model& model, Workspace& ws, double t, double* y
   Vec3::Map(R.position.of(y)) = r;
   Vec3::Map(R.velocity.of(y)) = v;
   *R.epoch.of(y) = t;
-  // The root's deviation from the new reference: the same absolute position and velocity.
-  const StateSlice root_position = pin.present() ? pin.position : L.root_position;
-  const StateSlice root_velocity = pin.present() ? pin.velocity : L.root_velocity;
-  Vec3::Map(root_position.of(y)) += old_ref.r - new_ref.r;
-  Vec3::Map(root_velocity.of(y)) += old_ref.v - new_ref.v;
+  // The roots' deviations from the new reference: the same absolute positions and velocities.
+  // The pinned root's (the free roots of released bodies count from it: theory.md 7.4), or
+  // every free root's (link 0, the bodies released).
+  auto shift = [&](const StateSlice& position, const StateSlice& velocity) {
+    Vec3::Map(position.of(y)) += old_ref.r - new_ref.r;
+    Vec3::Map(velocity.of(y)) += old_ref.v - new_ref.v;
+  };
+  if (pin.present())
+    shift(pin.position, pin.velocity);
+  else
+    for (const LinkModel& lm : model.links)
+      if (lm.layout.hasRootState()) shift(lm.layout.root_position, lm.layout.root_velocity);
   // What the deviations of E and H lose to the new reference, kept in the offsets (T 47).
   computePositions(model, ws, t, y);
   computeVelocities(model, ws, y);

@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <type_traits>
 
 #include "chain/passes.hpp"
 #include "chain/rate_jumps.hpp"
@@ -18,6 +19,7 @@
 #include "compile/state_names.hpp"
 #include "integrate/events.hpp"
 #include "integrate/model_changes.hpp"
+#include "integrate/separation.hpp"
 #include "integrate/steppers.hpp"
 #include "integrate/stiffness.hpp"
 #include "mechanics/links.hpp"
@@ -32,23 +34,36 @@ namespace {
 
 using detail::check;
 
+struct VectorDeleter {
+  void operator()(N_Vector v) const { N_VDestroy(v); }
+};
+using OwnedVector = std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter>;
+
+// A serial N_Vector of n entries, with values from `values` (n of them) if not null.
+OwnedVector newVector(int n, const double* values, SUNContext ctx) {
+  OwnedVector v(N_VNew_Serial(n, ctx));
+  if (!v) throw detail::SundialsError("N_VNew_Serial failed (out of memory)");
+  if (values) std::copy(values, values + n, N_VGetArrayPointer(v.get()));
+  return v;
+}
+
 // One run: the integration segments between the profiles' breakpoints, the outputs from the
 // dense output, the restarts at breakpoints (with their velocity jumps) and the stop checks.
 class Run {
  public:
-  /// from: a saved run to continue (theory.md 7.2; y holds its y_step), or null.
+  /// y0: the state at the start, or a saved run's y_step to continue from (theory.md 7.2;
+  /// `from`, else null).
   Run(const Model& model, const SimulationSpec& sim, const SimulationCallbacks& cb,
-      const LoadFunction& loads, const ControlFunction& control, SUNContext ctx, N_Vector y,
-      N_Vector yout, const RunCheckpoint* from)
+      const LoadFunction& loads, const ControlFunction& control, SUNContext ctx, const VecX& y0,
+      const RunCheckpoint* from)
       : model_(std::make_shared<const Model>(from ? detail::replayChanges(model, from->changes)
                                                   : model)),
         sim_(sim),
         cb_(cb),
         ws_(*model_, loads, control),
         data_(),
-        y_(y),
-        yout_(yout),
         ctx_(ctx) {
+    newState(y0);  // (of the model's size: simulate checked it)
     data_.model = model_.get();
     data_.ws = &ws_;
     data_.rtol = sim.rtol;
@@ -59,10 +74,7 @@ class Run {
       k_out_ = static_cast<long>(std::floor(t_ / sim.output_interval)) + 1;
       next_rebase_check_ = next_reentry_check_ = t_;
     }
-    if (from ? from->implicit : sim.method == IntegratorMethod::kImplicit)
-      stepper_ = std::make_unique<detail::ImplicitStepper>(ctx, y, &data_, sim, t_);
-    else
-      stepper_ = std::make_unique<detail::ExplicitStepper>(ctx, y, &data_, sim, t_);
+    newStepper(from ? from->implicit : sim.method == IntegratorMethod::kImplicit);
     if (sim.method == IntegratorMethod::kAuto)
       monitor_ = std::make_unique<detail::StiffnessMonitor>(*model_);
     if (!sim.events.empty())
@@ -95,6 +107,23 @@ class Run {
   }
 
  private:
+  // The state vectors for the state y (of the run's model; theory.md 7.4: a release changes
+  // its size).
+  void newState(const VecX& y) {
+    const int n = static_cast<int>(y.size());
+    y_owner_ = newVector(n, y.data(), ctx_);
+    yout_owner_ = newVector(n, nullptr, ctx_);
+    y_ = y_owner_.get();
+    yout_ = yout_owner_.get();
+  }
+  // A new integrator from (t_, y_) for the run's model (the explicit or the implicit method).
+  void newStepper(bool implicit) {
+    if (implicit)
+      stepper_ = std::make_unique<detail::ImplicitStepper>(ctx_, y_, &data_, sim_, t_);
+    else
+      stepper_ = std::make_unique<detail::ExplicitStepper>(ctx_, y_, &data_, sim_, t_);
+  }
+
   // A new run's first output and checks at its start t_ (0, or a saved state's time: a new
   // phase, docs/scenario.md "initial").
   void start() {
@@ -398,6 +427,7 @@ class Run {
       take(fired);
       return false;
     }
+    y = N_VGetArrayPointer(y_);  // (a release made a new state vector)
     changed_ = true;
     if (fired.back().stopped) {  // (its last output is there, after the change)
       if (keep_going_) output(t_, y);
@@ -419,9 +449,12 @@ class Run {
   }
 
   // The event's actions that change the model, in order, at (t_, y_): each with its velocity
-  // jump (its energy change recorded in `f`); then the run's parts go on with the new model.
+  // jump (its energy change recorded in `f`), a release with the state carried to the new
+  // layout (theory.md 7.4, with a new integrator for it); then the run's parts go on with the
+  // new model.
   bool changeModel(FiredEvent& f) {
-    double* y = N_VGetArrayPointer(y_);
+    const int n0 = model_->stateSize();
+    VecX state = Eigen::Map<const VecX>(N_VGetArrayPointer(y_), n0);
     std::shared_ptr<const Model> m = model_;
     for (const EventAction& a : f.actions) {
       if (!a.changesModel()) continue;
@@ -435,18 +468,29 @@ class Run {
         result_.error = s.str();
         return false;
       }
-      if (next->stateSize() != m->stateSize()) {  // (changedModel keeps the structure)
-        result_.error = "the event '" + f.name + "' changed the model's structure";
-        return false;
-      }
-      f.energy_change += detail::applyModelChangeJump(*m, *next, t_, y);
+      if (a.kind == ActionKind::kRelease)  // (nothing moves: the state's layout changes)
+        state = detail::carriedState(*m, *next, t_, state.data());
+      else
+        f.energy_change += detail::applyModelChangeJump(*m, *next, t_, state.data());
       changes_.push_back({t_, a});
       m = std::move(next);
     }
     model_ = std::move(m);
     ws_ = Workspace(*model_, ws_.loadFunction(), ws_.controlFunction());
     data_.model = model_.get();
-    if (data_.newton) data_.newton = std::make_unique<detail::NewtonMatrix>(*model_);
+    if (model_->stateSize() != n0) {
+      newState(state);
+      stepper_->stats(result_);
+      newStepper(stepper_->implicit());
+    } else {
+      std::copy(state.data(), state.data() + n0, N_VGetArrayPointer(y_));
+      if (data_.newton) data_.newton = std::make_unique<detail::NewtonMatrix>(*model_);
+    }
+    double* y = N_VGetArrayPointer(y_);
+    const bool released = std::any_of(f.actions.begin(), f.actions.end(), [](const EventAction& a) {
+      return a.kind == ActionKind::kRelease;
+    });
+    if (released) f.parts = detail::partOrbits(*model_, t_, y);
     if (monitor_) {
       const StiffnessProgress seen = monitor_->progress();
       monitor_ = std::make_unique<detail::StiffnessMonitor>(*model_);
@@ -641,7 +685,8 @@ class Run {
   const SimulationCallbacks& cb_;
   Workspace ws_;
   detail::RhsData data_;
-  N_Vector y_, yout_;
+  OwnedVector y_owner_, yout_owner_;
+  N_Vector y_ = nullptr, yout_ = nullptr;  // (the owners')
   SUNContext ctx_;
   std::unique_ptr<detail::Stepper> stepper_;
   std::unique_ptr<detail::StiffnessMonitor> monitor_;  // `auto` only
@@ -671,7 +716,12 @@ namespace {
 // Why `from` cannot continue a run of this model with these settings (empty: it can).
 std::string checkpointProblem(const Model& model, const SimulationSpec& sim,
                               const RunCheckpoint& c) {
-  const long n = model.stateSize();
+  long n = 0;  // (the model as the saved run's changes left it: a release adds states, 7.4)
+  try {
+    n = detail::replayChanges(model, c.changes).stateSize();
+  } catch (const SpecError& e) {
+    return std::string("the saved run's changes of the model do not apply to it: ") + e.what();
+  }
   if (c.y.size() != n || c.y_step.size() != n)
     return "the saved state has " + std::to_string(c.y.size()) + " entries, the model " +
            std::to_string(n);
@@ -699,16 +749,10 @@ SimulationResult runFrom(const Model& model, const SimulationSpec& sim, const Ve
   const auto wall0 = std::chrono::steady_clock::now();
   SimulationResult result;
   SUNContext ctx = nullptr;
-  N_Vector y = nullptr, yout = nullptr;
   try {
     check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
-    const int n = model.stateSize();
-    y = N_VNew_Serial(n, ctx);
-    yout = N_VNew_Serial(n, ctx);
-    if (!y || !yout) throw detail::SundialsError("N_VNew_Serial failed (out of memory)");
-    std::copy(y0.data(), y0.data() + n, N_VGetArrayPointer(y));
     detail::validateEvents(model, sim.events);
-    Run run(model, sim, cb, loads, control, ctx, y, yout, from);
+    Run run(model, sim, cb, loads, control, ctx, y0, from);
     result = run.run();
   } catch (const detail::SundialsError& e) {
     result.ok = false;
@@ -720,8 +764,6 @@ SimulationResult runFrom(const Model& model, const SimulationSpec& sim, const Ve
     result.ok = false;
     result.error = std::string("the saved run cannot be continued: ") + e.what();
   }
-  if (y) N_VDestroy(y);
-  if (yout) N_VDestroy(yout);
   if (ctx) SUNContext_Free(&ctx);
   result.wall_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -739,6 +781,13 @@ SimulationResult simulate(const Model& model, const SimulationSpec& sim, const V
     r.error = "the start time " + std::to_string(sim.start_time) +
               " s must be at least 0 and before the end time " + std::to_string(sim.duration) +
               " s (counted from t = 0)";
+    return r;
+  }
+  if (y0.size() != model.stateSize()) {
+    SimulationResult r;
+    r.ok = false;
+    r.error = "the initial state has " + std::to_string(y0.size()) + " entries, the model " +
+              std::to_string(model.stateSize());
     return r;
   }
   return runFrom(model, sim, y0, nullptr, cb, loads, control);

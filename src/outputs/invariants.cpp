@@ -75,14 +75,17 @@ struct InvariantKind<LinkKind::kTether> {
 
 }  // namespace
 
-Invariants computeInvariants(const Model& model, const Workspace& ws) {
+namespace {
+
+// The invariants of links [first, end), without the reference orbit's offsets.
+Invariants linkRangeInvariants(const Model& model, const Workspace& ws, int first, int end) {
   Invariants inv;
   const double mu = model.orbit.mu();
   const Vec3& r_ref = ws.data().orbit_state.r;
   const Vec3& v_ref = ws.data().orbit_state.v;
   Vec3 first_moment_rel = Vec3::Zero(), momentum_rel = Vec3::Zero();
   double kinetic_rel_ref = 0.0;  // kinetic energy of the velocities relative to v_ref
-  for (int k = 0; k < model.numLinks(); ++k) {
+  for (int k = first; k < end; ++k) {
     const LinkModel& lm = model.links[k];
     const LinkCache& c = ws.data().links[k];
     const Mat3& T = c.T;
@@ -126,9 +129,27 @@ Invariants computeInvariants(const Model& model, const Workspace& ws) {
   inv.kinetic_relative = kinetic_rel_ref - 0.5 * momentum_rel.squaredNorm() / M;
   inv.angular_momentum_relative =
       inv.angular_momentum_deviation - M * (r_ref.cross(dv) + dr.cross(v_ref) + dr.cross(dv));
+  return inv;
+}
+
+}  // namespace
+
+Invariants computeInvariants(const Model& model, const Workspace& ws) {
+  Invariants inv = linkRangeInvariants(model, ws, 0, model.numLinks());
   // After a re-basing the deviations still count from the original reference orbit (T 47).
   inv.energy_deviation += ws.data().reference_energy_offset;
   inv.angular_momentum_deviation += ws.data().reference_angular_momentum_offset;
+  return inv;
+}
+
+Invariants partInvariants(const Model& model, const Workspace& ws, int root) {
+  Invariants inv = linkRangeInvariants(model, ws, root, model.partEnd(root));
+  // The offsets are M (eps_ref - eps_ref(0)) and M (h_ref - h_ref(0)) (T 47): a part's share is
+  // its share of the mass, so that the parts' deviations add up to the whole's.
+  double mass = 0.0;
+  for (const LinkCache& c : ws.data().links) mass += c.m;
+  inv.energy_deviation += inv.mass / mass * ws.data().reference_energy_offset;
+  inv.angular_momentum_deviation += inv.mass / mass * ws.data().reference_angular_momentum_offset;
   return inv;
 }
 

@@ -3,6 +3,7 @@
 // disagree.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "chain/workspace.hpp"
 #include "outputs/place.hpp"
@@ -23,6 +24,15 @@ struct OutputTable::Row {
   Vec3 H_eci, Hdev_eci;             // angular momentum and its deviation, ECI axes
   Geodetic cm_geodetic;             // the centre of mass over the ellipsoid (environment on)
   OrbitalElements cm_elements;      // its osculating orbit in ECI (environment on)
+  /// Per planned part (part_roots_): its invariants (null while its root hangs from a tether),
+  /// its centre of mass's osculating orbit (ECI) and place (environment on).
+  struct Part {
+    const Invariants* inv = nullptr;
+    Vec3 H_dev_eci = Vec3::Zero();
+    OrbitalElements elements;
+    Geodetic geodetic;
+  };
+  std::vector<Part> parts;
 };
 
 namespace {
@@ -118,7 +128,7 @@ void OutputTable::addLinkColumns(const Model& model, int k) {
       return r.ws.data().links[k].lambda.dot(p.T * p.pdot_B);  // the drive's power (T 29)
     });
   }
-  if (!lm.layout.hasRootState()) {  // a joint at its root
+  if (k > 0 || model.pinned()) {  // a joint at its root (0 once a release frees it: 7.4)
     const char* axes[] = {".joint_force_x_n", ".joint_force_y_n", ".joint_force_z_n"};
     for (int i = 0; i < 3; ++i)
       add(n + axes[i], "N", [k, i](const Row& r) { return r.joint_force_L[k][i]; });
@@ -156,6 +166,39 @@ void OutputTable::addSystemColumns() {
   });
 }
 
+// The columns of the part whose root is link k (theory.md 7.4): NAME.part_*, NaN while its root
+// hangs from a tether (the first part's: the whole system's until a release).
+void OutputTable::addPartColumns(const Model& model, int k) {
+  const int p = static_cast<int>(part_roots_.size());
+  part_roots_.push_back(k);
+  const std::string n = model.links[k].name + ".part_";
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  auto part = [&](const char* name, const char* unit, std::function<double(const Row::Part&)> f) {
+    add(n + name, unit, [p, f](const Row& r) { return r.parts[p].inv ? f(r.parts[p]) : kNaN; });
+  };
+  using P = const Row::Part&;
+  part("mass_kg", "kg", [](P q) { return q.inv->mass; });
+  part("energy_dev_j", "J", [](P q) { return q.inv->energy_deviation; });
+  part("energy_rel_j", "J", [](P q) { return q.inv->energy_relative; });
+  part("angmom_dev_x", "kg m^2/s", [](P q) { return q.H_dev_eci.x(); });
+  part("angmom_dev_y", "kg m^2/s", [](P q) { return q.H_dev_eci.y(); });
+  part("angmom_dev_z", "kg m^2/s", [](P q) { return q.H_dev_eci.z(); });
+  part("orbit_radius_m", "m", [](P q) { return q.inv->r_cm.norm(); });
+  part("semi_major_axis_m", "m", [](P q) { return q.elements.semi_major_axis; });
+  part("eccentricity", "-", [](P q) { return q.elements.eccentricity; });
+  part("perigee_radius_m", "m",
+       [](P q) { return q.elements.semi_major_axis * (1.0 - q.elements.eccentricity); });
+  part("apogee_radius_m", "m", [](P q) {  // (none on an open orbit)
+    const OrbitalElements& e = q.elements;
+    return e.eccentricity < 1.0 ? e.semi_major_axis * (1.0 + e.eccentricity) : kNaN;
+  });
+  part("inclination_deg", "deg", [](P q) { return q.elements.inclination * kRadToDeg; });
+  if (!model.environment.enabled) return;
+  part("cm_latitude_deg", "deg", [](P q) { return q.geodetic.latitude * kRadToDeg; });
+  part("cm_longitude_deg", "deg", [](P q) { return q.geodetic.longitude * kRadToDeg; });
+  part("cm_altitude_m", "m", [](P q) { return q.geodetic.altitude; });
+}
+
 // With an environment (theory.md 11.1): where the centre of mass is over the Earth, and its
 // osculating orbit.
 void OutputTable::addEnvironmentColumns() {
@@ -173,12 +216,23 @@ void OutputTable::addEnvironmentColumns() {
   angle("osc_arg_perigee_deg", &OrbitalElements::arg_perigee);
 }
 
-OutputTable::OutputTable(const Model& model) {
+OutputTable::OutputTable(const Model& model, const std::vector<EventSpec>& events) {
   add("time_s", "s", [](const Row& r) { return r.t; });
   add("orbits", "-", [](const Row& r) { return r.t / r.model.orbit.period(); });
   for (int k = 0; k < model.numLinks(); ++k) addLinkColumns(model, k);
   addSystemColumns();
   if (model.environment.enabled) addEnvironmentColumns();
+  // The parts the events' releases may split the system into (theory.md 7.4), by their roots.
+  std::vector<int> roots;
+  for (const EventSpec& e : events)
+    for (const EventAction& a : e.actions)
+      for (int k = 1; k < model.numLinks(); ++k)
+        if (a.kind == ActionKind::kRelease && model.links[k].name == a.link) roots.push_back(k);
+  if (roots.empty()) return;
+  roots.push_back(0);
+  std::sort(roots.begin(), roots.end());
+  roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
+  for (int k : roots) addPartColumns(model, k);
 }
 
 int OutputTable::index(const std::string& name) const {
@@ -191,14 +245,26 @@ void OutputTable::row(const Model& model, Workspace& ws, double t, const double*
   std::vector<double> ydot(model.stateSize());
   evaluateDerivative(model, ws, t, y, ydot.data());
   OutputState shared = outputState(model, ws, t, state);
-  Row r{model, ws, t, shared, {}, {}, {}, {}, {}, {}};
+  Row r{model, ws, t, shared, {}, {}, {}, {}, {}, {}, {}};
   const int n = model.numLinks();
   r.yaw_deg.assign(n, 0.0);
   r.joint_force_L.resize(n);
   for (int k = 0; k < n; ++k) {
+    const Mat3& L = shared.frameOf(k);  // (its part's)
     if (!model.links[k].isTether())
-      r.yaw_deg[k] = angles321(shared.L.transpose() * ws.data().links[k].T)[2] * kRadToDeg;
-    r.joint_force_L[k] = shared.L.transpose() * jointForce(model, ws, k);  // on this link
+      r.yaw_deg[k] = angles321(L.transpose() * ws.data().links[k].T)[2] * kRadToDeg;
+    r.joint_force_L[k] = L.transpose() * jointForce(model, ws, k);  // on this link
+  }
+  for (int root : part_roots_) {
+    Row::Part& p = r.parts.emplace_back();
+    if (model.links[root].parent >= 0) continue;  // (not separated yet)
+    const auto it = std::find_if(shared.parts.begin(), shared.parts.end(),
+                                 [&](const OutputState::Part& q) { return q.root == root; });
+    p.inv = it == shared.parts.end() ? &shared.inv : &it->inv;  // (one part: the whole)
+    p.H_dev_eci = model.eci_from_P * p.inv->angular_momentum_deviation;
+    p.elements = elementsFromCartesian(model.orbit.mu(), model.eci_from_P * p.inv->r_cm,
+                                       model.eci_from_P * p.inv->v_cm);
+    if (model.environment.enabled) p.geodetic = detail::placeOf(model, t, p.inv->r_cm);
   }
   r.H_eci = model.eci_from_P * shared.inv.angular_momentum;
   r.Hdev_eci = model.eci_from_P * shared.inv.angular_momentum_deviation;

@@ -73,8 +73,8 @@ TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k) {
   const Vec3 tip_tangent = (c.T * detail::endTangent(mi, tc, 1)).normalized();
   o.end_force_base = (tm.density * tc.ldot * Rdot0 - c.lambda).dot(root_tangent);
   o.reel_force = -jointForce(model, ws, k).dot(root_tangent);
-  o.end_force_tip = k + 1 < model.numLinks() ? -ws.data().links[k + 1].lambda.dot(tip_tangent)
-                                             : ws.data().loads[k].force.dot(tip_tangent);
+  o.end_force_tip = model.hasChild(k) ? -ws.data().links[k + 1].lambda.dot(tip_tangent)
+                                      : ws.data().loads[k].force.dot(tip_tangent);
   // A cable's load cell reads a pull or nothing (T 20a).
   o.tension_base = tm.tension_only ? std::max(o.end_force_base, 0.0) : o.end_force_base;
   o.tension_tip = tm.tension_only ? std::max(o.end_force_tip, 0.0) : o.end_force_tip;
@@ -114,10 +114,17 @@ double environmentPower(const Workspace& ws) {
 
 namespace {
 
-// The local orbital frame's orbit: the pinned link's, or the centre of mass's (osculating).
-OrbitState frameOrbit(const Model& model, const Workspace& ws, const Invariants& inv) {
-  if (model.pinned()) return ws.data().orbit_state;
+// The local orbital frame's orbit: the pinned link's, or the centre of mass's (osculating), of
+// the system or of the part whose root is `root` (theory.md 7.4).
+OrbitState frameOrbit(const Model& model, const Workspace& ws, const Invariants& inv,
+                      int root = 0) {
+  if (root == 0 && model.pinned()) return ws.data().orbit_state;
   return OrbitState{inv.r_cm, inv.v_cm, Vec3::Zero()};
+}
+
+// The orbital frame's angular velocity w = h / r^2 (P axes; T 67).
+Vec3 frameRate(const OrbitState& o) {
+  return o.r.cross(o.v) / o.r.squaredNorm();
 }
 
 // The line e = L^T T i of link c relative to L, which turns at w = h / r^2 (P axes), and its
@@ -149,14 +156,25 @@ OutputState outputState(const Model& model, const Workspace& ws, double t,
   s.inv = computeInvariants(model, ws);
   const OrbitState o = frameOrbit(model, ws, s.inv);
   s.L = orbitalFrame(o.r, o.v);
-  const Vec3 w = o.r.cross(o.v) / o.r.squaredNorm();  // L's angular velocity (T 67)
   const int n = model.numLinks();
+  std::vector<Vec3> part_rates;  // (a split system's: each part's frame turns at its own rate)
+  for (int k = 0; k < n && model.partEnd(0) < n; k = model.partEnd(k)) {
+    OutputState::Part& p = s.parts.emplace_back();
+    p.root = k;
+    p.inv = partInvariants(model, ws, k);
+    const OrbitState po = frameOrbit(model, ws, p.inv, k);
+    p.L = orbitalFrame(po.r, po.v);
+    part_rates.push_back(frameRate(po));
+    s.part_of.resize(model.partEnd(k), static_cast<int>(s.parts.size()) - 1);
+  }
+  const Vec3 w = frameRate(o);  // L's angular velocity (T 67)
   const bool continues = previous && static_cast<int>(previous->angles.size()) == n;
   s.angles.resize(n);
   s.tethers.resize(n);
   for (int k = 0; k < n; ++k) {
-    s.angles[k] = linkAngles(s.L, w, ws.data().links[k], continues ? &previous->angles[k] : nullptr,
-                             continues ? t - previous->t : 0.0);
+    s.angles[k] =
+        linkAngles(s.frameOf(k), s.parts.empty() ? w : part_rates[s.part_of[k]], ws.data().links[k],
+                   continues ? &previous->angles[k] : nullptr, continues ? t - previous->t : 0.0);
     if (model.links[k].isTether()) s.tethers[k] = tetherOutputs(model, ws, k);
   }
   return s;

@@ -13,7 +13,8 @@ json actionJson(const EventAction& action) {
       return "stop";
     case ActionKind::kLock:
     case ActionKind::kUnlock:
-      return {{actionName(action.kind), action.tether}};
+    case ActionKind::kRelease:
+      return {{actionName(action.kind), action.link}};
     case ActionKind::kSet: {
       json set = json::object();
       for (const ParameterAssignment& a : action.set) {
@@ -39,13 +40,18 @@ json actionJson(const EventAction& action) {
 EventAction actionFromJson(const json& j) {
   if (j.is_string() && j.get<std::string>() == "stop") return EventAction::stop();
   if (!j.is_object() || j.size() != 1)
-    throw std::invalid_argument("an action is \"stop\" or an object with one of lock, unlock, set");
+    throw std::invalid_argument(
+        "an action is \"stop\" or an object with one of lock, unlock, set, release");
   const std::string kind = j.begin().key();
   const json& value = j.begin().value();
   if (kind == "lock" || kind == "unlock") {
     if (!value.is_string()) throw std::invalid_argument(kind + ": expected a tether's name");
     return kind == "lock" ? EventAction::lock(value.get<std::string>())
                           : EventAction::unlock(value.get<std::string>());
+  }
+  if (kind == "release") {
+    if (!value.is_string()) throw std::invalid_argument("release: expected a body's name");
+    return EventAction::release(value.get<std::string>());
   }
   if (kind != "set" || !value.is_object() || value.empty())
     throw std::invalid_argument("unknown action '" + kind + "'");

@@ -26,7 +26,7 @@ void RunRecorder::changeModel(const Model& model, double energy_j) {
 }
 
 void RunRecorder::record(double t, const double* y) {
-  const Model& model = changed_ ? *changed_ : model_;
+  const Model& model = this->model();
   table_.row(model, ws_, t, y, row_, &shared_);
   if (writer_) {
     writer_->row(row_);  // throws WriteError: the run ends, its files stay .partial
@@ -41,7 +41,7 @@ std::string RunRecorder::finish(const SimulationResult& result, const char* inte
       runSummaryJson(model_, result, stats_, scenario_label_, interrupted_by);
   if (writer_)
     writer_->finish(summary, result.checkpoint && !interrupted_by
-                                 ? stateJson(model_, sim_, {*result.checkpoint, rowsAngles()})
+                                 ? stateJson(model(), sim_, {*result.checkpoint, rowsAngles()})
                                  : std::string());
   return summary;
 }

@@ -40,6 +40,9 @@ class RunRecorder {
   /// files are completed with it when there are files, and with state.json when the run can
   /// be continued (result.checkpoint). Returns its text.
   std::string finish(const SimulationResult& result, const char* interrupted_by);
+  /// The run's model as its events left it (a release changes the state's layout: the saved
+  /// state is of this one).
+  const Model& model() const { return changed_ ? *changed_ : model_; }
   /// The time series' pitch continuity at the last row.
   AngleHistory rowsAngles() const { return angleHistory(shared_); }
 

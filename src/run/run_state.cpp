@@ -106,6 +106,33 @@ class Reader {
   std::string path_;
 };
 
+// The saved run's changes of the model (into c.changes, each before its last step at
+// c.t_step), and the model they make of `model`.
+Model readChanges(const json& j, const Model& model, RunCheckpoint& c, Reader& r) {
+  // (absent from the files of runs whose events changed nothing: none)
+  const json& changes = j.contains("changes") ? r.list(j, "changes") : json::array();
+  if (changes.size() > 1'000'000) r.fail("changes", "more changes than a run makes");
+  Model changed = model;
+  for (size_t i = 0; i < changes.size(); ++i) {
+    const std::string where = "changes[" + std::to_string(i) + "]";
+    AppliedAction a;
+    a.t = r.number(changes[i], "t_s", where + ".");
+    if (!(a.t >= 0.0 && a.t <= c.t_step))
+      r.fail(where + ".t_s", "a change must fall within the saved run, before its last step");
+    try {
+      a.action = actionFromJson(r.at(changes[i], "action", where + "."));
+      if (!a.action.changesModel()) throw std::invalid_argument("'stop' changes no model");
+      changed = detail::changedModel(changed, a.action, a.t);
+    } catch (const std::invalid_argument& e) {
+      r.fail(where + ".action", e.what());
+    } catch (const SpecError& e) {
+      r.fail(where + ".action", e.what());
+    }
+    c.changes.push_back(std::move(a));
+  }
+  return changed;
+}
+
 }  // namespace
 
 std::string stateJson(const Model& model, const SimulationSpec& sim, const SavedRun& run) {
@@ -177,14 +204,18 @@ std::string stateFileText(std::string path, std::string& read_from) {
 
 // A state file of this tethys's format whose state is laid out as the model's (every entry's
 // name: the same structure).
-json stateOfThisLayout(const std::string& text, const std::string& path, const Model& model,
-                       Reader& r) {
+json stateFileJson(const std::string& text, const std::string& path, Reader& r) {
   json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded() || !j.is_object()) throw StateFileError(path + ": not JSON (a state file)");
   if (r.text(j, "format") != "tethys state") r.fail("format", "not a tethys state file");
   if (r.integer(j, "version") != kStateFormatVersion)
     r.fail("version", "format " + std::to_string(r.integer(j, "version")) + ", this tethys reads " +
                           std::to_string(kStateFormatVersion));
+  return j;
+}
+
+// The saved state's names are those of the model's state, entry by entry.
+void checkLayout(const json& j, const Model& model, Reader& r) {
   const json& names = r.list(j, "state_names");
   const long n = model.stateSize();
   if (static_cast<long>(names.size()) != n)
@@ -196,7 +227,6 @@ json stateOfThisLayout(const std::string& text, const std::string& path, const M
              "'" + (names[i].is_string() ? names[i].get<std::string>() : std::string("?")) +
                  "', this model's is '" + detail::stateEntryName(model, i) +
                  "' (another structure)");
-  return j;
 }
 
 }  // namespace
@@ -216,7 +246,8 @@ ScenarioStart scenarioStart(const LoadedScenario& scenario, const Model& model) 
   std::string path;
   const std::string text = stateFileText(scenario.initial_state_file, path);
   Reader r(path);
-  const json j = stateOfThisLayout(text, path, model, r);
+  const json j = stateFileJson(text, path, r);
+  checkLayout(j, model, r);
   start.t = r.number(j, "t_s");
   if (!(start.t >= 0.0 && start.t < scenario.spec.simulation.duration))
     r.fail("t_s", "the saved state is at t = " + std::to_string(start.t) +
@@ -228,12 +259,20 @@ ScenarioStart scenarioStart(const LoadedScenario& scenario, const Model& model) 
 SavedRun parseStateJson(const std::string& text, const std::string& path, const Model& model,
                         const SimulationSpec& sim) {
   Reader r(path);
-  const json j = stateOfThisLayout(text, path, model, r);
+  const json j = stateFileJson(text, path, r);
   // The same model (its name too: a continuation goes on with the same scenario).
   if (r.text(j, "model") != model.name)
     r.fail("model", "the saved run is of '" + r.text(j, "model") + "', this scenario of '" +
                         model.name + "'");
-  const long n = model.stateSize();
+  SavedRun out;
+  RunCheckpoint& c = out.checkpoint;
+  const json& step = r.at(j, "step", "");
+  c.t_step = r.number(step, "t_s", "step.");
+  // The changes of the model so far, made again on the scenario's (a release changes the
+  // state's layout: theory.md 7.4); the saved state is of the model they make.
+  const Model changed = readChanges(j, model, c, r);
+  checkLayout(j, changed, r);
+  const long n = changed.stateSize();
   // The same settings (the steps and the output times continue only with them).
   const json& s = r.at(j, "settings", "");
   if (r.text(s, "method", "settings.") != integratorMethodName(sim.method))
@@ -249,16 +288,12 @@ SavedRun parseStateJson(const std::string& text, const std::string& path, const 
   same("atol", sim.atol);
   same("output_interval_s", sim.output_interval);
 
-  SavedRun out;
-  RunCheckpoint& c = out.checkpoint;
   c.t = r.number(j, "t_s");
   if (!(sim.duration > c.t))
     r.fail("t_s", "the saved run ends at t = " + std::to_string(c.t) +
                       " s; simulation.duration_s (counted from t = 0) must be after it");
   c.y = r.vector(j, "state", n);
   out.rows = r.angles(j, "rows_angles", model.numLinks());
-  const json& step = r.at(j, "step", "");
-  c.t_step = r.number(step, "t_s", "step.");
   c.h_step = r.number(step, "h_s", "step.");
   c.step_error = r.number(step, "error", "step.");
   c.first_step = r.flag(step, "first", "step.");
@@ -294,27 +329,6 @@ SavedRun parseStateJson(const std::string& text, const std::string& path, const 
   c.stiffness.count = r.integer(st, "count", "stiffness.");
   c.stiffness.omega_max = r.number(st, "omega_max_rad_per_s", "stiffness.");
   c.stiffness.held = r.number(st, "held", "stiffness.");
-  // (absent from the files of runs whose events changed nothing: none)
-  const json& changes = j.contains("changes") ? r.list(j, "changes") : json::array();
-  if (changes.size() > 1'000'000) r.fail("changes", "more changes than a run makes");
-  Model changed = model;
-  for (size_t i = 0; i < changes.size(); ++i) {
-    const std::string where = "changes[" + std::to_string(i) + "]";
-    AppliedAction a;
-    a.t = r.number(changes[i], "t_s", where + ".");
-    if (!(a.t >= 0.0 && a.t <= c.t_step))
-      r.fail(where + ".t_s", "a change must fall within the saved run, before its last step");
-    try {
-      a.action = actionFromJson(r.at(changes[i], "action", where + "."));
-      if (!a.action.changesModel()) throw std::invalid_argument("'stop' changes no model");
-      changed = detail::changedModel(changed, a.action, a.t);
-    } catch (const std::invalid_argument& e) {
-      r.fail(where + ".action", e.what());
-    } catch (const SpecError& e) {
-      r.fail(where + ".action", e.what());
-    }
-    c.changes.push_back(std::move(a));
-  }
   return out;
 }
 

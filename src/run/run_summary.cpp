@@ -55,6 +55,20 @@ std::string runSummaryJson(const Model& model, const SimulationResult& r, const 
     e["actions"] = actions;
     // (a reel stopped or started at once: the energy its impulse took, theory.md 7.3)
     e["energy_change_j"] = f.energy_change;
+    if (!f.parts.empty()) {  // (a release: the parts' orbits just after, theory.md 7.4)
+      nlohmann::json parts = nlohmann::json::array();
+      const auto finite = [](double x) {
+        return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+      };
+      for (const FiredEvent::PartOrbit& p : f.parts)
+        parts.push_back({{"root", p.root},
+                         {"mass_kg", p.mass},
+                         {"perigee_radius_m", p.perigee_radius},
+                         {"apogee_radius_m", finite(p.apogee_radius)},
+                         {"period_s", finite(p.period)},
+                         {"delta_v_m_s", p.velocity_change.norm()}});
+      e["parts"] = parts;
+    }
     events.push_back(e);
   }
   j["events"] = events;

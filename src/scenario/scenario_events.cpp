@@ -50,16 +50,20 @@ std::vector<ParameterAssignment> readSet(Reader& r, const YAML::Node& n, const s
   return set;
 }
 
-// One action: `stop`, `{lock: TETHER}`, `{unlock: TETHER}` or `{set: {...}}`.
+// One action: `stop`, `{lock: TETHER}`, `{unlock: TETHER}`, `{set: {...}}` or
+// `{release: BODY}`.
 EventAction readAction(Reader& r, const YAML::Node& n, const std::string& path) {
   const std::string forms =
-      "stop, {lock: TETHER}, {unlock: TETHER} or {set: {links.NAME.KEY: VALUE}}";
+      "stop, {lock: TETHER}, {unlock: TETHER}, {set: {links.NAME.KEY: VALUE}} or "
+      "{release: BODY}";
   if (n.IsScalar()) {
     if (n.Scalar() != "stop") r.fail(n, path, "expected " + forms + ", got '" + n.Scalar() + "'");
     return EventAction::stop();
   }
   if (!n.IsMap() || n.size() != 1) r.fail(n, path, "expected one action: " + forms);
-  r.allowKeys(n, path, {"lock", "unlock", "set"});
+  r.allowKeys(n, path, {"lock", "unlock", "set", "release"});
+  if (const YAML::Node t = r.optional(n, path, "release"))
+    return EventAction::release(r.text(t, path + ".release"));
   if (const YAML::Node t = r.optional(n, path, "lock"))
     return EventAction::lock(r.text(t, path + ".lock"));
   if (const YAML::Node t = r.optional(n, path, "unlock"))

@@ -45,13 +45,13 @@ DenseSystem assembleDense(const Model& model, const Workspace& ws) {
       d.J.block(r, col, 6, 6).setIdentity();
     } else {
       d.J.block(r + 3, col, nv - 3, nv - 3).setIdentity();
-      if (k == 0) {
+      if (lm.parent < 0) {
         d.c.segment<3>(r) = lc.gamma;  // pinned: orbit acceleration
       } else {
-        const LinkCache& p = ws.data().links[k - 1];
-        const int rp = row[k - 1];
-        d.J.block(r, 0, 3, nq) = p.B * d.J.block(rp, 0, model.links[k - 1].nv(), nq);
-        d.c.segment<3>(r) = p.B * d.c.segment(rp, model.links[k - 1].nv()) + lc.gamma;
+        const LinkCache& p = ws.data().links[lm.parent];
+        const int rp = row[lm.parent], np = model.links[lm.parent].nv();
+        d.J.block(r, 0, 3, nq) = p.B * d.J.block(rp, 0, np, nq);
+        d.c.segment<3>(r) = p.B * d.c.segment(rp, np) + lc.gamma;
       }
     }
   }
@@ -88,9 +88,9 @@ DenseReelSolution denseReelSolve(const Model& model, Workspace& ws) {
   for (int i = 0; i < m; ++i) {
     const int k = ws.data().tension_reels[i];
     detail::LinkCache& c = ws.data().links[k];
-    if (k + 1 < n) {
+    if (model.hasChild(k)) {
       G.block(row[k + 1], i, 3, 1) = c.T.col(0);
-      for (int r = k + 2; r < n; ++r)
+      for (int r = k + 2; r < n && model.links[r].parent == r - 1; ++r)
         G.block(row[r], i, 3, 1) =
             ws.data().links[r - 1].B * G.block(row[r - 1], i, row[r] - row[r - 1], 1);
       ws.data().links[k + 1].lambda.setZero();

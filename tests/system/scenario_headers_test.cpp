@@ -270,5 +270,60 @@ TEST(ScenarioHeaders, DeployHoldRetrieveQuotesItsPhases) {
   expectQuoted(quotedAfter(header, "tension stays above ", 1), {least_tension}, "least tension");
 }
 
+// A capsule released from a swinging tether (theory.md 7.4): when, how much slower, the orbit
+// it reaches, and the rigid dumbbell's closed forms (a pendulum in twice the pitch) against it.
+TEST(ScenarioHeaders, MomentumExchangeReleaseQuotesItsOrbit) {
+  const std::string name = "momentum-exchange-release";
+  const LoadedScenario sc = loadScenario(scenarioFile(name).string(), {});
+  const Model model = compileScenario(sc);
+  const SimulationResult r =
+      simulate(model, sc.spec.simulation, scenarioInitialState(sc, model), {});
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_EQ(r.events.size(), 1u);
+  const FiredEvent& f = r.events[0];
+  ASSERT_EQ(f.parts.size(), 2u);
+  const FiredEvent::PartOrbit& capsule = f.parts[1];
+  const double mu = model.orbit.mu(), radius = model.orbit.semiMajorAxis();
+  const double n = std::sqrt(mu / (radius * radius * radius));
+  const double amplitude = 20.0 * kPi / 180.0, length = 20000.0;  // [rad], [m] (the scenario's)
+  const double m_platform = model.links[0].rigid.mass, m_capsule = model.links[2].rigid.mass;
+  const double m_tether = model.links[1].tether.density * length;
+  const double total = m_platform + m_tether + m_capsule;
+  // [m] the capsule from the centre of mass (a straight line; its 6 cm of stretch left out)
+  const double arm = length - (m_tether * length / 2.0 + m_capsule * length) / total;
+  // The pendulum phi'' = -3 n^2 sin phi, phi = 2 pitch, of amplitude 40 deg: its quarter period
+  // K(k) / (sqrt(3) n), k = sin 20 deg (K by the arithmetic-geometric mean), and its rate at the
+  // vertical, pitch' = n sqrt(3) sin 20 deg.
+  double a = 1.0, b = std::cos(amplitude);  // sqrt(1 - k^2)
+  for (int i = 0; i < 30; ++i) {
+    const double next = 0.5 * (a + b);
+    b = std::sqrt(a * b);
+    a = next;
+  }
+  const double quarter = kPi / (2.0 * a) / (std::sqrt(3.0) * n);
+  const double swing = n * std::sqrt(3.0) * std::sin(amplitude);
+  // Released below the centre of mass at its apogee r_a, at speed v = n r_a - pitch' arm:
+  // r_p = r_a^2 v^2 / (2 mu - r_a v^2) (vis-viva and the angular momentum).
+  const double r_a = radius - arm, v = n * r_a - swing * arm;
+  const double r_p = r_a * r_a * v * v / (2.0 * mu - r_a * v * v);
+  const double dv = (n + swing) * arm;
+  const std::string header = headerOf(name);
+  expectQuoted(quotedAfter(header, "upward`, at ", 1), {f.time}, "release (s)");
+  expectQuoted(quotedAfter(header, "its swing (pitch rate x its ", 2),
+               {arm / 1e3, capsule.velocity_change.norm()}, "arm (km), delta-v (m/s)");
+  expectQuoted(
+      quotedAfter(header, "flies from an apogee at ", 2),
+      {(capsule.apogee_radius - kEarthRadius) / 1e3, (capsule.perigee_radius - kEarthRadius) / 1e3},
+      "apogee, perigee (km)");
+  expectQuoted(quotedAfter(header, "sqrt(3) n) = ", 1), {quarter}, "quarter period (s)");
+  const double drop = capsule.apogee_radius - capsule.perigee_radius;
+  expectQuoted(quotedAfter(header, "the run agrees to ", 5),
+               {100.0 * std::abs(f.time / quarter - 1.0),
+                100.0 * std::abs(capsule.velocity_change.norm() / dv - 1.0),
+                100.0 * std::abs(drop / (r_a - r_p) - 1.0), drop / 1e3, (r_a - r_p) / 1e3},
+               "closed forms (%, km)");
+  expectQuoted(quotedAfter(header, "l/r = ", 1), {100.0 * length / radius}, "l/r (%)");
+}
+
 }  // namespace
 }  // namespace tethys

@@ -7,6 +7,7 @@
 #include "../support/random_chain.hpp"
 #include "../support/spectra.hpp"
 #include "chain/workspace.hpp"
+#include "integrate/separation.hpp"
 #include "tethys/dynamics.hpp"
 
 namespace tethys {
@@ -24,9 +25,22 @@ VecX stackedAccelerations(const Model& model, const Workspace& ws) {
   return a;
 }
 
+// Frees each body that hangs from a tether with probability 1/2 (a release, theory.md 7.4):
+// the chain becomes parts, each solved on its own. Returns how many it freed.
+int releaseSome(Model& model, std::mt19937& picks) {
+  int freed = 0;
+  for (int k = 1; k < model.numLinks(); ++k)
+    if (!model.links[k].isTether() && model.links[k - 1].isTether() && picks() % 2 == 0) {
+      detail::freeBody(model, k);
+      ++freed;
+    }
+  return freed;
+}
+
 void checkAgainstDense(bool pinned, bool time_varying, unsigned seed, int modes_each = 0,
-                       bool environment = false) {
-  std::mt19937 rng(seed);
+                       bool environment = false, bool release = false) {
+  std::mt19937 rng(seed), picks(seed + 1000);
+  int freed = 0;
   double worst = 0.0;
   for (int trial = 0; trial < 30; ++trial) {
     testing::RandomChainOptions opt;
@@ -36,7 +50,8 @@ void checkAgainstDense(bool pinned, bool time_varying, unsigned seed, int modes_
     opt.modes_each = modes_each;
     SystemSpec spec = testing::randomChain(rng, opt);
     if (environment) testing::withEveryEnvironmentModel(spec);
-    const Model model = compile(spec);
+    Model model = compile(spec);
+    if (release) freed += releaseSome(model, picks);
     const VecX y = testing::randomState(model, rng);
     Workspace ws(model);
     VecX ydot(model.stateSize());
@@ -66,7 +81,9 @@ void checkAgainstDense(bool pinned, bool time_varying, unsigned seed, int modes_
       r += nv;
     }
   }
-  std::printf("largest relative difference, order-N vs dense, over 30 chains: %.2e\n", worst);
+  if (release) EXPECT_GT(freed, 10);
+  std::printf("largest relative difference, order-N vs dense, over 30 chains%s: %.2e\n",
+              release ? " with bodies released" : "", worst);
 }
 
 TEST(ChainSolve, MatchesDenseFreePlatformTimeVarying) {
@@ -100,8 +117,9 @@ TEST(ChainSolve, MatchesDenseFixedSizeSolvers) {
 // free and pinned, with a random mix of tension, rate and prescribed tethers, brakes, spools and
 // friction. Both take f_l from lengthForce (T 15); the dense one assembles the whole augmented
 // system and solves it, the order-N one the m x m reel system from the chain's responses.
-TEST(ChainSolve, MatchesDenseWithFreeLengths) {
-  std::mt19937 rng(41);
+void checkFreeLengthsAgainstDense(unsigned seed, bool release) {
+  std::mt19937 rng(seed), picks(seed + 1000);
+  int freed = 0;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   double worst = 0.0, worst_asymmetry = 0.0;
   int reels_seen = 0;
@@ -134,7 +152,8 @@ TEST(ChainSolve, MatchesDenseWithFreeLengths) {
       reel.coulomb = 2.0 * unit(rng);
     }
     if (!any) continue;  // no tether in this chain
-    const Model model = compile(spec);
+    Model model = compile(spec);
+    if (release) freed += releaseSome(model, picks);
     const VecX y = testing::randomState(model, rng);
     const double t = 57.0;
     Workspace ws(model);
@@ -174,10 +193,24 @@ TEST(ChainSolve, MatchesDenseWithFreeLengths) {
     }
   }
   EXPECT_GT(reels_seen, 30);
+  if (release) EXPECT_GT(freed, 10);
   std::printf(
-      "free lengths (%d tension reels): largest relative difference, order-N vs dense, "
+      "free lengths (%d tension reels%s): largest relative difference, order-N vs dense, "
       "%.2e; largest asymmetry of the augmented mass matrix %.2e\n",
-      reels_seen, worst, worst_asymmetry);
+      reels_seen, release ? ", bodies released" : "", worst, worst_asymmetry);
+}
+
+TEST(ChainSolve, MatchesDenseWithFreeLengths) {
+  checkFreeLengthsAgainstDense(41, false);
+}
+
+// A system split by releases (theory.md 7.4): each body released from its tether is the free
+// root of its part, and the sweep must neither couple the parts nor lose a part's root.
+TEST(ChainSolve, MatchesDenseWithBodiesReleased) {
+  checkAgainstDense(false, true, 51, 0, false, true);
+  checkAgainstDense(true, true, 52, 0, true, true);
+  checkAgainstDense(true, true, 53, 2, false, true);
+  checkFreeLengthsAgainstDense(54, true);
 }
 
 // A chain of 1001 links evaluates and agrees with the dense solve on its first links' scale.

@@ -198,8 +198,13 @@ TEST(InputRefusal, EventsAreRefusedWithTheirLocation) {
       {"an unknown action",
        with("{name: a, time_s: 3, actions: [explode]}"),
        {},
-       "expected stop, {lock: TETHER}, {unlock: TETHER} or {set: {links.NAME.KEY: VALUE}}, got "
-       "'explode'",
+       "expected stop, {lock: TETHER}, {unlock: TETHER}, {set: {links.NAME.KEY: VALUE}} or "
+       "{release: BODY}, got 'explode'",
+       "case.yaml:21:"},
+      {"a release of a tether",
+       with("{name: a, time_s: 3, actions: [{release: tether}]}"),
+       {},
+       "is a tether: release names the body at its tip",
        "case.yaml:21:"},
       {"no such event",
        with("{name: a, after: {event: b}, actions: [stop]}"),

@@ -1,0 +1,101 @@
+// The release of a body from its tether (separation.hpp; docs/theory.md 7.4).
+#include "integrate/separation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "chain/workspace.hpp"
+#include "compile/compile.hpp"
+#include "tethys/environment.hpp"
+#include "tethys/errors.hpp"
+#include "tethys/invariants.hpp"
+
+namespace tethys::detail {
+
+namespace {
+
+// (the layouts differ by the released bodies' roots alone)
+void copySlice(const StateSlice& from, const StateSlice& to, const double* y, double* out) {
+  if (from.size != to.size) throw std::logic_error("carriedState: the layouts do not match");
+  std::copy(from.of(y), from.of(y) + from.size, to.of(out));
+}
+
+}  // namespace
+
+void freeBody(Model& model, int k) {
+  LinkModel& body = model.links[k];
+  if (body.isTether())
+    throw SpecError("release",
+                    "'" + body.name + "' is a tether: release names the body at its tip");
+  if (body.parent < 0)
+    throw SpecError("release", "'" + body.name + "' " +
+                                   (k == 0 ? "is the first link" : "flies free already") +
+                                   ": it hangs from no tether");
+  LinkModel& tether = model.links[body.parent];
+  if (!tether.isTether())
+    throw SpecError("release", "'" + body.name + "' hangs from the body '" + tether.name +
+                                   "', not from a tether's tip");
+  body.parent = -1;
+  // The tether's end is free: its damping's reference frequency is a free end's (T 20).
+  tether.tether.tip_mass = 0.0;
+  layOutState(model);
+}
+
+VecX carriedState(const Model& before, const Model& after, double t, const double* y) {
+  VecX out = VecX::Zero(after.stateSize());
+  Workspace ws(before);
+  computePositions(before, ws, t, y);
+  computeVelocities(before, ws, y);
+  for (int k = 0; k < before.numLinks(); ++k) {
+    const LinkLayout& from = before.links[k].layout;
+    const LinkLayout& to = after.links[k].layout;
+    if (to.hasRootState() && !from.hasRootState()) {  // released: where it is, how it moves
+      Vec3::Map(to.root_position.of(out.data())) = ws.data().links[k].D_rel;
+      Vec3::Map(to.root_velocity.of(out.data())) = ws.data().links[k].Ddot_rel;
+    } else {
+      copySlice(from.root_position, to.root_position, y, out.data());
+      copySlice(from.root_velocity, to.root_velocity, y, out.data());
+    }
+    copySlice(from.attitude, to.attitude, y, out.data());
+    copySlice(from.modal, to.modal, y, out.data());
+    copySlice(from.angular_rate, to.angular_rate, y, out.data());
+    copySlice(from.modal_rate, to.modal_rate, y, out.data());
+    copySlice(from.reel_length, to.reel_length, y, out.data());
+    copySlice(from.reel_rate, to.reel_rate, y, out.data());
+    copySlice(from.offset, to.offset, y, out.data());
+    copySlice(from.offset_rate, to.offset_rate, y, out.data());
+    copySlice(from.chart, to.chart, y, out.data());
+  }
+  copySlice({before.pinned_orbit.position.start, before.pinned_orbit.size()},
+            {after.pinned_orbit.position.start, after.pinned_orbit.size()}, y, out.data());
+  copySlice({before.reference.position.start, before.reference.size()},
+            {after.reference.position.start, after.reference.size()}, y, out.data());
+  return out;
+}
+
+std::vector<FiredEvent::PartOrbit> partOrbits(const Model& model, double t, const double* y) {
+  Workspace ws(model);
+  computePositions(model, ws, t, y);
+  computeVelocities(model, ws, y);
+  const Invariants whole = computeInvariants(model, ws);
+  const double mu = model.orbit.mu();
+  std::vector<FiredEvent::PartOrbit> parts;
+  for (int k = 0; k < model.numLinks(); k = model.partEnd(k)) {
+    const Invariants inv = partInvariants(model, ws, k);
+    const OrbitalElements e = elementsFromCartesian(mu, inv.r_cm, inv.v_cm);
+    FiredEvent::PartOrbit& p = parts.emplace_back();
+    p.root = model.links[k].name;
+    p.mass = inv.mass;
+    p.perigee_radius = e.semi_major_axis * (1.0 - e.eccentricity);
+    const bool closed = e.eccentricity < 1.0;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    p.apogee_radius = closed ? e.semi_major_axis * (1.0 + e.eccentricity) : nan;
+    p.period = closed ? 2.0 * kPi * std::sqrt(std::pow(e.semi_major_axis, 3) / mu) : nan;
+    p.velocity_change = inv.v_cm - whole.v_cm;  // (the momentum exchange, T 72)
+  }
+  return parts;
+}
+
+}  // namespace tethys::detail
