@@ -119,7 +119,7 @@ struct Model {
   int constantBlocksStart() const { return stateSize() - reference.size() - ncharts; }
   int numLinks() const { return static_cast<int>(links.size()); }
   /// Link k carries the next link (which hangs from it); false at a chain's end or at a part's.
-  bool hasChild(int k) const { return k + 1 < numLinks() && links[k + 1].parent == k; }
+  bool hasChild(int k) const { return links[k].layout.has_child; }
   /// A joint at link k's root (eq. 26): every link that hangs from another, and a pinned first
   /// link (its joint prescribes its root's motion). A free root has none: its root is a state.
   bool hasJoint(int k) const { return !links[k].layout.hasRootState(); }

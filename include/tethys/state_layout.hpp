@@ -47,6 +47,11 @@ struct LinkLayout {
   StateSlice chart;
   /// Size of the link velocity v = (Ddot, rates): 6 (rigid) or 5 + nf (tether).
   int nv = 0;
+  /// The structure the passes read, from the links' parents (layOutState): the next link
+  /// hangs from this one; this link's joint is coupled with its parent's in the joints' sweep
+  /// (both exist, theory.md 4.2 and 7.4).
+  bool has_child = false;
+  bool coupled_to_parent = false;
 
   bool hasRootState() const { return !root_position.empty(); }
   /// The link velocity's entries held in the state are v[firstStateVelocity() .. nv): Ddot is a

@@ -16,8 +16,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Whether joint k is coupled with the joint of its parent in the joints' system (eq. 51): both
 // exist (a free root has no joint; theory.md 4.2, 7.4).
 bool coupledToParent(const Model& model, int k) {
-  const int parent = model.links[k].parent;
-  return parent >= 0 && model.hasJoint(parent);
+  return model.links[k].layout.coupled_to_parent;
 }
 
 // Calls solve with the link's nq = nv - 3 as a compile-time constant for the sizes of the shipped

@@ -161,6 +161,13 @@ void layOutState(Model& model) {
     L.nv = 3 + rate_sizes[k] + L.modal.size;  // Ddot, the rates, the modal rates
   }
   model.npos = next;
+  for (int k = 0; k < model.numLinks(); ++k) {  // (the structure: theory.md 4.2, 7.4)
+    LinkLayout& L = model.links[k].layout;
+    const int parent = model.links[k].parent;
+    L.has_child = k + 1 < model.numLinks() && model.links[k + 1].parent == k;
+    L.coupled_to_parent =
+        parent >= 0 && !model.links[parent].layout.hasRootState() && !L.hasRootState();
+  }
   for (int k = 0; k < model.numLinks(); ++k) {
     LinkLayout& L = model.links[k].layout;
     const int start = next;
