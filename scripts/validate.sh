@@ -48,8 +48,9 @@ done
 run deploy-hold-retrieve scenarios/deploy-hold-retrieve.yaml
 run deploy-hold-retrieve-hard-stop scenarios/deploy-hold-retrieve.yaml \
   --set 'events[0].when=tether.length_m >= 10000'
-# A body released from its tether (docs/theory.md 7.4).
+# A body released from its tether, and a tether cut at its deployer (docs/theory.md 7.4).
 run momentum-exchange-release scenarios/momentum-exchange-release.yaml
+run tether-break scenarios/tether-break.yaml
 # (without an atmosphere no link may declare drag)
 run stss-3body-drag-off scenarios/stss-3body-drag.yaml --set "environment.atmosphere={model: none}" \
   --set "links.station.rigid.drag={cd: 0, area_m2: 0}" \

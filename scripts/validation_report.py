@@ -361,6 +361,48 @@ def release(runs, figdir, w, P):
     w("![momentum-exchange-release parts](validation/momentum-exchange-release-parts.png)\n")
 
 
+def tether_break(runs, w):
+    """A deploying tether cut at its deployer (docs/theory.md 7.4): the free part's orbit against
+    the rigid line's, from the pitch and swing the deployment leaves."""
+    w("## A cut: a tether that breaks at its deployer (`scenarios/tether-break.yaml`)\n")
+    c, s = load(os.path.join(runs, "tether-break"))
+    e = s["events"][0]
+    RE, mu = 6378137.0, 3.986004418e14
+    t = c["time_s"]
+    w(f"The tether breaks at its root at t = {e['time_s']:.6f} s (the profile reaches 19695 m at 18695 s); "
+      f"the cut takes {e['energy_change_j']:.3g} J (the line's flow is held by its coordinates):\n")
+    w("| part | mass | perigee | apogee | period | delta-v against the whole |")
+    w("| --- | --- | --- | --- | --- | --- |")
+    for p in e["parts"]:
+        w(f"| `{p['root']}` | {p['mass_kg']:.1f} kg | {(p['perigee_radius_m'] - RE) / 1e3:.3f} km | "
+          f"{(p['apogee_radius_m'] - RE) / 1e3:.3f} km | {p['period_s']:.2f} s | {p['delta_v_m_s']:.4f} m/s |")
+    before = np.nonzero(t < e["time_s"])[0][-2:]
+    th = np.radians(c["tether.pitch_deg"][before[-1]])
+    thd = np.radians(np.diff(c["tether.pitch_deg"][before])[0] / np.diff(t[before])[0])
+    ro = RE + 300e3
+    n = np.sqrt(mu / ro ** 3)
+    L, ms, mt = 19695.0, 500.0, 0.0049 * 19695.0
+    arm = (ms * L + mt * L / 2) / (ms + mt)
+
+    def apogee(theta, rate):
+        rel = arm * np.array([np.cos(theta), np.sin(theta), 0.0])
+        r = np.array([ro, 0.0, 0.0]) + rel
+        v = np.cross([0, 0, n], r) + np.cross([0, 0, rate], rel) + 1.0 * rel / arm
+        eps = v @ v / 2 - mu / np.linalg.norm(r)
+        a = -mu / (2 * eps)
+        h = np.linalg.norm(np.cross(r, v))
+        ecc = np.sqrt(1 - h * h / (mu * a))
+        return a * (1 + ecc) - RE
+
+    cut = e["parts"][1]
+    w("")
+    w(f"The rigid line (its centre of mass {arm / 1e3:.3f} km up, turning with the orbit frame, its material "
+      f"moving at 1 m/s along it) reaches {apogee(0, 0) / 1e3:.2f} km; with the pitch {np.degrees(th):.3f} deg and the "
+      f"swing {np.degrees(thd):.5f} deg/s at the break, {apogee(th, thd) / 1e3:.2f} km; the run "
+      f"{(cut['apogee_radius_m'] - RE) / 1e3:.2f} km. Energy balance over the 20 s rows "
+      f"{s['energy_drift_rel']:.2e} (the recoil's damping comes in spikes between rows).\n")
+
+
 def main():
     runs, docs = sys.argv[1], sys.argv[2]
     figdir = os.path.join(docs, "validation")
@@ -706,6 +748,7 @@ def main():
     environment_scenarios(runs, figdir, w)
     mission_phases(runs, figdir, w, P)
     release(runs, figdir, w, P)
+    tether_break(runs, w)
 
     w("## Convergence with the number of modes and the tolerance\n")
     w("Largest difference over the run from the finest case (5 modes per direction; rtol 1e-11),")

@@ -112,9 +112,7 @@ int runCommand(const std::string& scenario_path, std::string out_dir,
       recorder.record(t, y);
       return true;
     };
-    cb.model_changed = [&](double, const Model& changed, double energy_j) {
-      recorder.changeModel(changed, energy_j);
-    };
+    cb.model_changed = [&](const ModelChange& change) { recorder.changeModel(change); };
     cb.step = [&](double t) {
       progress.update(t);
       return stopSignal() == 0;

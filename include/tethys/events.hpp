@@ -66,12 +66,14 @@ enum class ActionKind {
   kUnlock,   // the reel lets it go again
   kSet,      // values that may change during a run take new ones (theory.md 7.3)
   kRelease,  // the body at a tether's tip separates and flies on free (theory.md 7.4)
+  kCut,      // the tether is severed at its root or at its tip (theory.md 7.4)
 };
 
 struct EventAction {
   ActionKind kind = ActionKind::kStop;
-  std::string link;                      // kLock, kUnlock: the tether; kRelease: the body
+  std::string link;                      // kLock, kUnlock, kCut: the tether; kRelease: the body
   std::vector<ParameterAssignment> set;  // kSet, applied together
+  double at_xi = 0.0;  // kCut: where along the tether, 0 at its root, 1 at its tip
   static EventAction stop() { return {}; }
   static EventAction lock(std::string tether) { return {ActionKind::kLock, std::move(tether), {}}; }
   static EventAction unlock(std::string tether) {
@@ -83,8 +85,13 @@ struct EventAction {
   static EventAction release(std::string body) {
     return {ActionKind::kRelease, std::move(body), {}};
   }
-  /// It changes the model the run goes on with (lock, unlock, set, release).
+  static EventAction cut(std::string tether, double at_xi) {
+    return {ActionKind::kCut, std::move(tether), {}, at_xi};
+  }
+  /// It changes the model the run goes on with (lock, unlock, set, release, cut).
   bool changesModel() const { return kind != ActionKind::kStop; }
+  /// It splits the system into one more part (release, cut: theory.md 7.4).
+  bool separates() const { return kind == ActionKind::kRelease || kind == ActionKind::kCut; }
 };
 
 struct EventSpec {
@@ -124,7 +131,7 @@ struct FiredEvent {
   std::vector<PartOrbit> parts;
 };
 
-/// An action's name in files: "stop", "lock", "unlock", "set", "release".
+/// An action's name in files: "stop", "lock", "unlock", "set", "release", "cut".
 const char* actionName(ActionKind a);
 
 }  // namespace tethys

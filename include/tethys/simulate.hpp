@@ -51,19 +51,30 @@ struct SimulationResult {
   double wall_time = 0.0;        // [s]
 };
 
+/// An event's change of the model a run goes on with (SimulationCallbacks::model_changed).
+struct ModelChange {
+  double t = 0.0;                // [s]
+  const Model* model = nullptr;  // the model from t on (lives until the next change or the end)
+  double energy_j = 0.0;         // [J] its impulsive change of the balanced energy (T 71)
+  /// The state at t just before the change (of the model until then) and just after it (of
+  /// `model`): a row of each closes the energy balance's integral at the change. Null at a
+  /// continuation's start.
+  const double* y_before = nullptr;
+  const double* y_after = nullptr;
+};
+
 struct SimulationCallbacks {
   /// Called at t = 0 and at every output time with the interpolated state. Return false to stop.
   std::function<bool(double t, const double* y)> output;
   /// Called after every internal step (progress reporting, interruption). Return false to stop
   /// after this step. Optional.
   std::function<bool(double t)> step;
-  /// Called when an event changes the model the run goes on with (a lock, an unlock, a `set`:
-  /// theory.md 7.3), and at the start of a continuation of a run whose model was changed: the
-  /// outputs from t on are of `model` (which lives until the next call or the run's end), and
-  /// energy_j [J] is the change's impulsive change of the balanced energy (T 71; 0 at a
-  /// continuation's start). Optional; without it, outputs evaluated with the original model
-  /// miss the change.
-  std::function<void(double t, const Model& model, double energy_j)> model_changed;
+  /// Called when an event changes the model the run goes on with (a lock, an unlock, a `set`,
+  /// a release or a cut: theory.md 7.3-7.4), and at the start of a continuation of a run whose
+  /// model was changed: the outputs from t on are of the change's model (energy_j 0 and no
+  /// states at a continuation's start). Optional; without it, outputs evaluated with the
+  /// original model miss the change.
+  std::function<void(const ModelChange& change)> model_changed;
 };
 
 /// loads: the user's loads; control: the control law of the model's controlled actuators

@@ -254,9 +254,7 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
       recorder.record(t, y);
       return !state.failed();
     };
-    cb.model_changed = [&](double, const Model& changed, double energy_j) {
-      recorder.changeModel(changed, energy_j);
-    };
+    cb.model_changed = [&](const ModelChange& change) { recorder.changeModel(change); };
     cb.step = [&](double) {
       if (state.failed()) return false;
       const auto now = std::chrono::steady_clock::now();

@@ -36,6 +36,8 @@ const char* actionName(ActionKind a) {
       return "set";
     case ActionKind::kRelease:
       return "release";
+    case ActionKind::kCut:
+      return "cut";
   }
   return "";
 }

@@ -251,15 +251,67 @@ SystemSpec assignedSpec(const SystemSpec& spec, const std::vector<ParameterAssig
 
 }  // namespace
 
+namespace {
+
+// A lock holds the tether's length from t on, an unlock lets it go (theory.md 7.3).
+void holdLength(TetherModel& tm, bool lock, double t) {
+  if (tm.controlledReel())
+    tm.reel_locked = lock;
+  else
+    tm.length = lock ? tm.length.pausedAt(t) : tm.length.resumedAt(t);
+}
+
+// Per link, the length rate's jump from `before` to `after` at t (y of before's layout): a
+// prescribed length paused or resumed, a controlled reel locked (0 for every other link).
+std::vector<double> lengthRateJumps(const Model& before, const Model& after, double t,
+                                    const double* y) {
+  std::vector<double> jumps(before.links.size(), 0.0);
+  for (size_t k = 0; k < before.links.size(); ++k) {
+    const LinkModel& b = before.links[k];
+    if (!b.isTether()) continue;
+    const LinkModel& a = after.links[k];
+    if (b.controlledReel())
+      jumps[k] = a.tether.reel_locked && !b.tether.reel_locked ? -*b.layout.reel_rate.of(y) : 0.0;
+    else
+      jumps[k] = a.tether.length(t).rate - b.tether.length(t).rate;
+  }
+  return jumps;
+}
+
+Invariants invariantsAt(const Model& model, double t, const double* y) {
+  Workspace ws(model);
+  computePositions(model, ws, t, y);
+  computeVelocities(model, ws, y);
+  return computeInvariants(model, ws);
+}
+
+// What the run's energy check balances changed by from (before, y0) to (after, y1) at t: E, or
+// with a pinned first link E - n H_z (T 71). The positions do not jump: the change is the
+// kinetic energy's, taken from the deviations (E - M eps_ref, H - M h_ref: the same reference
+// on both sides), which keep the digits that E's 1e12 J would round away.
+double balancedEnergyChange(const Model& before, const double* y0, const Model& after,
+                            const double* y1, double t) {
+  const Invariants i0 = invariantsAt(before, t, y0), i1 = invariantsAt(after, t, y1);
+  const double dHz = i1.angular_momentum_deviation.z() - i0.angular_momentum_deviation.z();
+  return i1.energy_deviation - i0.energy_deviation -
+         (checksJacobi(energyCheck(before)) ? before.orbit.meanMotion() * dHz : 0.0);
+}
+
+bool anyJump(const std::vector<double>& jumps) {
+  return std::any_of(jumps.begin(), jumps.end(), [](double j) { return j != 0.0; });
+}
+
+}  // namespace
+
 Model changedModel(const Model& model, const EventAction& action, double t) {
   if (action.kind == ActionKind::kStop) return model;
   if (action.kind == ActionKind::kSet) {
     if (!model.spec)  // (a Model not made by compile())
       throw SpecError("set", "the model keeps no spec to set values in: make it with compile()");
     Model changed = compileLaterPhase(assignedSpec(*model.spec, action.set));
-    // The locks, pauses and releases stay: they are the run's, not the spec's.
+    // The locks, pauses and separations stay: they are the run's, not the spec's.
     for (int k = 0; k < model.numLinks(); ++k) {
-      if (k > 0 && model.links[k].parent < 0) freeBody(changed, k);
+      if (k > 0 && model.links[k].parent < 0) freeLink(changed, k);
       if (!model.links[k].isTether()) continue;
       changed.links[k].tether.reel_locked = model.links[k].tether.reel_locked;
       changed.links[k].tether.length = model.links[k].tether.length;
@@ -267,22 +319,20 @@ Model changedModel(const Model& model, const EventAction& action, double t) {
     return changed;
   }
   Model changed = model;
-  const auto it = std::find_if(changed.links.begin(), changed.links.end(),
-                               [&](const LinkModel& l) { return l.name == action.link; });
-  if (action.kind == ActionKind::kRelease) {
-    if (it == changed.links.end())
-      throw SpecError("release", "'" + action.link + "' is not a link of the model");
-    freeBody(changed, static_cast<int>(it - changed.links.begin()));
+  if (action.separates()) {  // (theory.md 7.4)
+    const int k = separatedLink(changed, action);
+    if (changed.links[k].isTether()) holdLength(changed.links[k].tether, true, t);  // (a cut)
+    freeLink(changed, k);
     return changed;
   }
+  const auto it = std::find_if(changed.links.begin(), changed.links.end(),
+                               [&](const LinkModel& l) { return l.name == action.link; });
   if (it == changed.links.end() || !it->isTether())
     throw SpecError(actionName(action.kind), "'" + action.link + "' is not a tether of the model");
-  TetherModel& tm = it->tether;
-  const bool lock = action.kind == ActionKind::kLock;
-  if (tm.controlledReel())
-    tm.reel_locked = lock;
-  else
-    tm.length = lock ? tm.length.pausedAt(t) : tm.length.resumedAt(t);
+  if (it->parent < 0)
+    throw SpecError(actionName(action.kind),
+                    "tether '" + action.link + "' was cut from its reel: its length stays");
+  holdLength(it->tether, action.kind == ActionKind::kLock, t);
   return changed;
 }
 
@@ -293,34 +343,26 @@ Model replayChanges(const Model& model, const std::vector<AppliedAction>& histor
 }
 
 double applyModelChangeJump(const Model& before, const Model& after, double t, double* y) {
-  std::vector<double> jumps(before.links.size(), 0.0);
-  bool any = false;
-  for (size_t k = 0; k < before.links.size(); ++k) {
-    const LinkModel& b = before.links[k];
-    if (!b.isTether()) continue;
-    const LinkModel& a = after.links[k];
-    if (b.controlledReel())
-      jumps[k] = a.tether.reel_locked && !b.tether.reel_locked ? -*b.layout.reel_rate.of(y) : 0.0;
-    else
-      jumps[k] = a.tether.length(t).rate - b.tether.length(t).rate;
-    any = any || jumps[k] != 0.0;
-  }
-  if (!any) return 0.0;
+  const std::vector<double> jumps = lengthRateJumps(before, after, t, y);
+  if (!anyJump(jumps)) return 0.0;
+  const VecX y0 = Eigen::Map<const VecX>(y, before.stateSize());
   // (M and B of `before` only: the impulse's sweep replaces the loads' terms)
   Workspace ws(before);
-  computePositions(before, ws, t, y);
-  computeVelocities(before, ws, y);
-  const Invariants i0 = computeInvariants(before, ws);
   applyLengthRateJumps(before, ws, t, y, ProfileSide::kAfter, jumps);
-  Workspace ws_after(after);
-  computePositions(after, ws_after, t, y);
-  computeVelocities(after, ws_after, y);
-  const Invariants i1 = computeInvariants(after, ws_after);
-  // (the positions do not jump: the kinetic energy's change is the energy's)
-  return i1.kinetic - i0.kinetic -
-         (checksJacobi(energyCheck(before))
-              ? before.orbit.meanMotion() * (i1.angular_momentum.z() - i0.angular_momentum.z())
-              : 0.0);
+  return balancedEnergyChange(before, y0.data(), after, y, t);
+}
+
+VecX separatedState(const Model& before, const Model& after, double t, const double* y,
+                    double& energy_change) {
+  const std::vector<double> jumps = lengthRateJumps(before, after, t, y);
+  VecX carried = carriedState(before, after, t, y);
+  energy_change = 0.0;
+  if (!anyJump(jumps)) return carried;
+  // (the sweep in the parts: the cut tether's impulse stays in its own)
+  Workspace ws(after);
+  applyLengthRateJumps(after, ws, t, carried.data(), ProfileSide::kAfter, jumps);
+  energy_change = balancedEnergyChange(before, y, after, carried.data(), t);
+  return carried;
 }
 
 }  // namespace tethys::detail

@@ -29,4 +29,13 @@ Model replayChanges(const Model& model, const std::vector<AppliedAction>& histor
 /// E - n H_z (T 71).
 double applyModelChangeJump(const Model& before, const Model& after, double t, double* y);
 
+/// The state of `after`, a separation of `before` (a release or a cut, theory.md 7.4), at t
+/// from before's state y: carried to the new layout (carriedState) and, where a cut stops a
+/// moving length, with its velocity jump swept in the parts (the momenta of the free
+/// coordinates kept, T 17: the cut part's momentum and angular momentum are its own).
+/// energy_change: what the run's energy check balances changed by (0 if nothing jumped): the
+/// kinetic energy of the flow along the tether that its new coordinates do not hold.
+VecX separatedState(const Model& before, const Model& after, double t, const double* y,
+                    double& energy_change);
+
 }  // namespace tethys::detail

@@ -16,30 +16,59 @@ namespace tethys::detail {
 
 namespace {
 
-// (the layouts differ by the released bodies' roots alone)
+// (the layouts differ by the freed links' roots, and the states a cut tether's drive leaves)
 void copySlice(const StateSlice& from, const StateSlice& to, const double* y, double* out) {
+  if (to.empty()) return;
   if (from.size != to.size) throw std::logic_error("carriedState: the layouts do not match");
   std::copy(from.of(y), from.of(y) + from.size, to.of(out));
 }
 
 }  // namespace
 
-void freeBody(Model& model, int k) {
-  LinkModel& body = model.links[k];
-  if (body.isTether())
-    throw SpecError("release",
-                    "'" + body.name + "' is a tether: release names the body at its tip");
-  if (body.parent < 0)
-    throw SpecError("release", "'" + body.name + "' " +
+int separatedLink(const Model& model, const EventAction& action) {
+  const char* key = actionName(action.kind);
+  int k = 0;
+  while (k < model.numLinks() && model.links[k].name != action.link) ++k;
+  if (k == model.numLinks())
+    throw SpecError(key, "'" + action.link + "' is not a link of the model");
+  const LinkModel& lm = model.links[k];
+  if (action.kind == ActionKind::kRelease) {
+    if (lm.isTether())
+      throw SpecError(key, "'" + lm.name + "' is a tether: release names the body at its tip");
+    return k;
+  }
+  if (!lm.isTether()) throw SpecError(key, "'" + lm.name + "' is not a tether");
+  if (action.at_xi == 1.0) {  // at its tip: the body there goes
+    if (!model.hasChild(k))
+      throw SpecError(key, "tether '" + lm.name + "' holds no body at its tip to cut away");
+    return k + 1;
+  }
+  if (action.at_xi != 0.0)
+    throw SpecError(key,
+                    "a cut within the tether (at_xi between 0 and 1) is not supported yet: "
+                    "cut at 0 (its root) or 1 (its tip)");
+  return k;
+}
+
+void freeLink(Model& model, int k) {
+  LinkModel& lm = model.links[k];
+  if (lm.parent < 0)
+    throw SpecError("release", "'" + lm.name + "' " +
                                    (k == 0 ? "is the first link" : "flies free already") +
-                                   ": it hangs from no tether");
-  LinkModel& tether = model.links[body.parent];
-  if (!tether.isTether())
-    throw SpecError("release", "'" + body.name + "' hangs from the body '" + tether.name +
+                                   ": it hangs from nothing");
+  LinkModel& parent = model.links[lm.parent];
+  if (!lm.isTether() && !parent.isTether())
+    throw SpecError("release", "'" + lm.name + "' hangs from the body '" + parent.name +
                                    "', not from a tether's tip");
-  body.parent = -1;
-  // The tether's end is free: its damping's reference frequency is a free end's (T 20).
-  tether.tether.tip_mass = 0.0;
+  lm.parent = -1;
+  if (lm.isTether()) {
+    // Its root is a free end, no longer driven (the deployer keeps the stowed rest as its own:
+    // the held length keeps the stowed mass constant, theory.md 5).
+    lm.offset_control.enabled = false;
+  } else {
+    // The tether's end is free: its damping's reference frequency is a free end's (T 20).
+    parent.tether.tip_mass = 0.0;
+  }
   layOutState(model);
 }
 

@@ -86,7 +86,12 @@ class Run {
       changes_ = from->changes;
       resumeFrom(*from);
     }
-    if (from && cb_.model_changed && !changes_.empty()) cb_.model_changed(from->t, *model_, 0.0);
+    if (from && cb_.model_changed && !changes_.empty()) {
+      ModelChange c;
+      c.t = from->t;
+      c.model = model_.get();
+      cb_.model_changed(c);
+    }
   }
 
   SimulationResult run() {
@@ -454,7 +459,8 @@ class Run {
   // new model.
   bool changeModel(FiredEvent& f) {
     const int n0 = model_->stateSize();
-    VecX state = Eigen::Map<const VecX>(N_VGetArrayPointer(y_), n0);
+    const VecX before = Eigen::Map<const VecX>(N_VGetArrayPointer(y_), n0);
+    VecX state = before;
     std::shared_ptr<const Model> m = model_;
     for (const EventAction& a : f.actions) {
       if (!a.changesModel()) continue;
@@ -468,10 +474,13 @@ class Run {
         result_.error = s.str();
         return false;
       }
-      if (a.kind == ActionKind::kRelease)  // (nothing moves: the state's layout changes)
-        state = detail::carriedState(*m, *next, t_, state.data());
-      else
+      if (a.separates()) {  // (the state's layout changes; a cut stops its length)
+        double energy = 0.0;
+        state = detail::separatedState(*m, *next, t_, state.data(), energy);
+        f.energy_change += energy;
+      } else {
         f.energy_change += detail::applyModelChangeJump(*m, *next, t_, state.data());
+      }
       changes_.push_back({t_, a});
       m = std::move(next);
     }
@@ -487,17 +496,16 @@ class Run {
       if (data_.newton) data_.newton = std::make_unique<detail::NewtonMatrix>(*model_);
     }
     double* y = N_VGetArrayPointer(y_);
-    const bool released = std::any_of(f.actions.begin(), f.actions.end(), [](const EventAction& a) {
-      return a.kind == ActionKind::kRelease;
-    });
-    if (released) f.parts = detail::partOrbits(*model_, t_, y);
+    const bool separated = std::any_of(f.actions.begin(), f.actions.end(),
+                                       [](const EventAction& a) { return a.separates(); });
+    if (separated) f.parts = detail::partOrbits(*model_, t_, y);
     if (monitor_) {
       const StiffnessProgress seen = monitor_->progress();
       monitor_ = std::make_unique<detail::StiffnessMonitor>(*model_);
       monitor_->restore(seen);
     }
     if (events_) events_->changeModel(*model_, t_, y);
-    if (cb_.model_changed) cb_.model_changed(t_, *model_, f.energy_change);
+    if (cb_.model_changed) cb_.model_changed({t_, model_.get(), f.energy_change, before.data(), y});
     segmentsFrom(t_);
     return true;
   }

@@ -222,12 +222,16 @@ OutputTable::OutputTable(const Model& model, const std::vector<EventSpec>& event
   for (int k = 0; k < model.numLinks(); ++k) addLinkColumns(model, k);
   addSystemColumns();
   if (model.environment.enabled) addEnvironmentColumns();
-  // The parts the events' releases may split the system into (theory.md 7.4), by their roots.
+  // The parts the events' releases and cuts may split the system into (theory.md 7.4), by
+  // their roots: the body released (or at the tip of a tether cut at 1), the tether cut at 0.
   std::vector<int> roots;
   for (const EventSpec& e : events)
     for (const EventAction& a : e.actions)
-      for (int k = 1; k < model.numLinks(); ++k)
-        if (a.kind == ActionKind::kRelease && model.links[k].name == a.link) roots.push_back(k);
+      for (int k = 1; a.separates() && k < model.numLinks(); ++k) {
+        if (model.links[k].name != a.link) continue;
+        const bool tip = a.kind == ActionKind::kCut && a.at_xi == 1.0;
+        if (!tip || k + 1 < model.numLinks()) roots.push_back(tip ? k + 1 : k);
+      }
   if (roots.empty()) return;
   roots.push_back(0);
   std::sort(roots.begin(), roots.end());

@@ -15,6 +15,8 @@ json actionJson(const EventAction& action) {
     case ActionKind::kUnlock:
     case ActionKind::kRelease:
       return {{actionName(action.kind), action.link}};
+    case ActionKind::kCut:
+      return {{"cut", {{"tether", action.link}, {"at_xi", action.at_xi}}}};
     case ActionKind::kSet: {
       json set = json::object();
       for (const ParameterAssignment& a : action.set) {
@@ -41,7 +43,7 @@ EventAction actionFromJson(const json& j) {
   if (j.is_string() && j.get<std::string>() == "stop") return EventAction::stop();
   if (!j.is_object() || j.size() != 1)
     throw std::invalid_argument(
-        "an action is \"stop\" or an object with one of lock, unlock, set, release");
+        "an action is \"stop\" or an object with one of lock, unlock, set, release, cut");
   const std::string kind = j.begin().key();
   const json& value = j.begin().value();
   if (kind == "lock" || kind == "unlock") {
@@ -52,6 +54,12 @@ EventAction actionFromJson(const json& j) {
   if (kind == "release") {
     if (!value.is_string()) throw std::invalid_argument("release: expected a body's name");
     return EventAction::release(value.get<std::string>());
+  }
+  if (kind == "cut") {
+    if (!value.is_object() || value.size() != 2 || !value.contains("tether") ||
+        !value["tether"].is_string() || !value.contains("at_xi") || !value["at_xi"].is_number())
+      throw std::invalid_argument("cut: expected {\"tether\": NAME, \"at_xi\": X}");
+    return EventAction::cut(value["tether"].get<std::string>(), value["at_xi"].get<double>());
   }
   if (kind != "set" || !value.is_object() || value.empty())
     throw std::invalid_argument("unknown action '" + kind + "'");

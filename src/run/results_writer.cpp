@@ -45,13 +45,16 @@ RunStatistics::RunStatistics(const Model& model, const std::vector<std::string>&
   slack_prev_.assign(i_slack_.size(), 0.0);
 }
 
+double RunStatistics::power(const std::vector<double>& row) const {
+  return row[i_power_] + (i_env_power_ >= 0 ? row[i_env_power_] : 0.0) - 2.0 * row[i_dissipation_];
+}
+
 void RunStatistics::add(const std::vector<double>& row) {
   const bool jacobi = checksJacobi(energy_check);
   const bool balance =
       energy_check == EnergyCheck::kEnergyBalance || energy_check == EnergyCheck::kJacobiBalance;
   const double e = jacobi ? row[i_jacobi_] : row[i_energy_];
-  const double t = row[i_time_], p = row[i_power_] + (i_env_power_ >= 0 ? row[i_env_power_] : 0.0) -
-                                     2.0 * row[i_dissipation_];
+  const double t = row[i_time_], p = power(row);
   if (first_) {
     e0_ = e;
     scale0_ = energyScale(row[i_krel_], row[i_erel_]);
@@ -87,7 +90,20 @@ void RunStatistics::add(const std::vector<double>& row) {
   }
 }
 
-void RunStatistics::addImpulse(double energy_j) {
+void RunStatistics::addChange(const std::vector<double>& before, const std::vector<double>& after,
+                              double energy_j) {
+  // (the trapezoid up to the change with the power before it, and from it with the power after)
+  if (!first_ && !before.empty()) {
+    const double t = before[i_time_], p = power(before);
+    work_ += 0.5 * (t - t_prev_) * (p + p_prev_);
+    work_abs_ += 0.5 * (t - t_prev_) * (std::abs(p) + std::abs(p_prev_));
+    t_prev_ = t;
+    p_prev_ = p;
+  }
+  if (!first_ && !after.empty()) {
+    t_prev_ = after[i_time_];
+    p_prev_ = power(after);
+  }
   work_ += energy_j;
   work_abs_ += std::abs(energy_j);
 }

@@ -19,10 +19,13 @@ RunRecorder::RunRecorder(const Model& model, const OutputTable& table, const Sim
       stats_(model, table.columns()),
       ws_(model, loads, control) {}
 
-void RunRecorder::changeModel(const Model& model, double energy_j) {
-  stats_.addImpulse(energy_j);
-  changed_ = std::make_shared<const Model>(model);
+void RunRecorder::changeModel(const ModelChange& change) {
+  std::vector<double> before, after;
+  if (change.y_before) table_.row(model(), ws_, change.t, change.y_before, before);
+  changed_ = std::make_shared<const Model>(*change.model);
   ws_ = Workspace(*changed_, ws_.loadFunction(), ws_.controlFunction());
+  if (change.y_after) table_.row(*changed_, ws_, change.t, change.y_after, after);
+  stats_.addChange(before, after, change.energy_j);
 }
 
 void RunRecorder::record(double t, const double* y) {

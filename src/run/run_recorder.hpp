@@ -30,10 +30,11 @@ class RunRecorder {
 
   /// A continuation's rows: the pitch continued from the saved run's last row (theory.md 7.2).
   void continueFrom(const AngleHistory& rows) { shared_ = continuedFrom(rows); }
-  /// The rows from now on are of `model` (SimulationCallbacks::model_changed: an event changed
-  /// the run's model, theory.md 7.3), whose change took energy_j of the balanced energy; it
-  /// keeps a copy.
-  void changeModel(const Model& model, double energy_j);
+  /// The rows from now on are of the change's model (SimulationCallbacks::model_changed: an
+  /// event changed the run's model, theory.md 7.3-7.4), of which it keeps a copy; the run
+  /// statistics' energy balance takes the change's energy and, from a row of each side's state,
+  /// its power up to and from the change.
+  void changeModel(const ModelChange& change);
   /// The output callback's work for the state y at t (WriteError if a file cannot take it).
   void record(double t, const double* y);
   /// summary.json of the run as it ended (interrupted_by: the signal's name, or null); the

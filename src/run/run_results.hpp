@@ -26,9 +26,12 @@ namespace tethys {
 struct RunStatistics {
   explicit RunStatistics(const Model& model, const std::vector<std::string>& columns);
   void add(const std::vector<double>& row);
-  /// An event's impulsive change of the balanced energy [J] (a reel stopped or started at
-  /// once, theory.md 7.3, T 71), counted with the work from the next row on.
-  void addImpulse(double energy_j);
+  /// An event's change of the model at t (theory.md 7.3-7.4): the rows of the state just
+  /// before and just after it (either may be empty: none), which end the power's integral at t
+  /// and start it again there, and its impulsive change of the balanced energy [J] (a reel
+  /// stopped or started at once, T 71), counted with the work.
+  void addChange(const std::vector<double>& before, const std::vector<double>& after,
+                 double energy_j);
   EnergyCheck energy_check;
   AngularMomentumCheck angmom_check;
   double energy_drift_rel = 0.0, angmom_drift_rel = 0.0;
@@ -46,6 +49,8 @@ struct RunStatistics {
   int slack_events = 0;
 
  private:
+  /// [W] What the balance integrates: P - 2 W of a row (with the environment's power).
+  double power(const std::vector<double>& row) const;
   int i_time_, i_energy_, i_jacobi_, i_hx_, i_erel_, i_krel_, i_hrel_, i_power_, i_env_power_,
       i_dissipation_, i_mass_;
   double orbit_specific_energy_;  // [J/kg] -mu / (2 a)

@@ -50,20 +50,30 @@ std::vector<ParameterAssignment> readSet(Reader& r, const YAML::Node& n, const s
   return set;
 }
 
-// One action: `stop`, `{lock: TETHER}`, `{unlock: TETHER}`, `{set: {...}}` or
-// `{release: BODY}`.
+// One action: `stop`, `{lock: TETHER}`, `{unlock: TETHER}`, `{set: {...}}`, `{release: BODY}`
+// or `{cut: {tether: TETHER, at_xi: X}}`.
 EventAction readAction(Reader& r, const YAML::Node& n, const std::string& path) {
   const std::string forms =
-      "stop, {lock: TETHER}, {unlock: TETHER}, {set: {links.NAME.KEY: VALUE}} or "
-      "{release: BODY}";
+      "stop, {lock: TETHER}, {unlock: TETHER}, {set: {links.NAME.KEY: VALUE}}, "
+      "{release: BODY} or {cut: {tether: TETHER, at_xi: X}}";
   if (n.IsScalar()) {
     if (n.Scalar() != "stop") r.fail(n, path, "expected " + forms + ", got '" + n.Scalar() + "'");
     return EventAction::stop();
   }
   if (!n.IsMap() || n.size() != 1) r.fail(n, path, "expected one action: " + forms);
-  r.allowKeys(n, path, {"lock", "unlock", "set", "release"});
+  r.allowKeys(n, path, {"lock", "unlock", "set", "release", "cut"});
   if (const YAML::Node t = r.optional(n, path, "release"))
     return EventAction::release(r.text(t, path + ".release"));
+  if (const YAML::Node c = r.optional(n, path, "cut")) {
+    const std::string key = path + ".cut";
+    r.requireMapping(c, key);
+    r.allowKeys(c, key, {"tether", "at_xi"});
+    const std::string tether = r.text(r.required(c, key, "tether"), key + ".tether");
+    const YAML::Node at = r.required(c, key, "at_xi");
+    const double xi = r.number(at, key + ".at_xi");
+    if (!(xi >= 0.0 && xi <= 1.0)) r.fail(at, key + ".at_xi", "must be in [0, 1]");
+    return EventAction::cut(tether, xi);
+  }
   if (const YAML::Node t = r.optional(n, path, "lock"))
     return EventAction::lock(r.text(t, path + ".lock"));
   if (const YAML::Node t = r.optional(n, path, "unlock"))

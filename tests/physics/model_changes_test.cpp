@@ -113,9 +113,7 @@ Recorded record(const Model& model, const SimulationSpec& sim, const RunCheckpoi
     recorder.record(t, y);
     return true;
   };
-  cb.model_changed = [&](double, const Model& m, double energy_j) {
-    recorder.changeModel(m, energy_j);
-  };
+  cb.model_changed = [&](const ModelChange& change) { recorder.changeModel(change); };
   Recorded r;
   r.result = from ? simulate(model, sim, *from, cb) : simulate(model, sim, initialState(model), cb);
   r.columns = table.columns();

@@ -210,8 +210,8 @@ std::vector<double> rowsOf(const Model& model, const SimulationSpec& sim,
     rows.insert(rows.end(), row.begin(), row.end());
     return true;
   };
-  cb.model_changed = [&](double, const Model& m, double) {
-    current = std::make_shared<const Model>(m);
+  cb.model_changed = [&](const ModelChange& change) {
+    current = std::make_shared<const Model>(*change.model);
     ws = std::make_shared<Workspace>(*current);
   };
   const SimulationResult r =
@@ -239,6 +239,94 @@ TEST(Release, ARunSplitAcrossAReleaseEqualsTheUnsplitRun) {
       if (!(std::isnan(rows[i]) && std::isnan(whole[i])))
         ASSERT_EQ(rows[i], whole[i]) << "split at " << split << ", entry " << i;
   }
+}
+
+// A free hub deploying a heavy tether (0.1 kg/m) at 1 m/s from 100 m, a 100 kg body at its tip;
+// its modes: none, or one longitudinal.
+Model deploying(int longitudinal) {
+  SystemSpec s = spinning(0, false);
+  for (LinkSpec& l : s.links) l.initial = {};
+  LinkSpec& t = s.links[1];
+  t.tether.density = 0.1;
+  t.tether.n_longitudinal = longitudinal;
+  t.tether.length = Profile::linear(100.0, 1100.0, 1000.0);
+  t.initial.longitudinal_equilibrium = longitudinal > 0;
+  s.links[2].rigid.mass = 100.0;
+  return compile(s);
+}
+
+// A deploying tether cut at its root (theory.md 7.4): the length stops, and the piece (the tether
+// and its tip body) keeps the model's momentum and angular momentum, its free root's motion among
+// its coordinates. Its material moves at ldot along the line (T 3: s = i with no modes, and
+// linear in xi with one longitudinal mode, U_1 = xi): its coordinates hold that flow exactly, so
+// nothing is lost, the tip body flies on as it moved, and the cut end moves as the material left
+// the deployer, D' = Ddot + ldot T i.
+TEST(Cut, AtTheRootKeepsTheMomentaAndTheFlowOfTheLine) {
+  for (int longitudinal : {0, 1}) {
+    const Model before = deploying(longitudinal);
+    const double t = 300.0, ldot = 1.0;
+    const VecX y = stateAt(before, t);
+    const Model after = detail::changedModel(before, EventAction::cut("tether", 0.0), t);
+    ASSERT_EQ(after.links[1].parent, -1);
+    EXPECT_FALSE(after.hasChild(0));
+    double lost = 0.0;
+    const VecX y_after = detail::separatedState(before, after, t, y.data(), lost);
+    const Evaluated b(before, t, y), a(after, t, y_after);
+    EXPECT_EQ(a.ws.data().links[1].tether.ldot, 0.0);
+    EXPECT_EQ(a.inv.mass, b.inv.mass);
+    EXPECT_LE(relative(a.inv.momentum, b.inv.momentum), 1e-14) << longitudinal;
+    // (H about Earth's centre moves 40 kg m/s of the flow's momentum at 6.7e6 m: its rounding)
+    const double rod = before.links[1].tether.density * 400.0, body_mass = 100.0;
+    const double moved = b.inv.r_cm.norm() * rod * ldot;  // [kg m^2/s]
+    EXPECT_LE((a.inv.angular_momentum_deviation - b.inv.angular_momentum_deviation).norm(),
+              1e-15 * moved)
+        << longitudinal;
+    const double flow_energy = 0.5 * (rod + body_mass) * ldot * ldot;
+    EXPECT_LE(std::abs(lost), 1e-9 * flow_energy) << longitudinal;
+    const LinkCache &root_b = b.ws.data().links[1], &root_a = a.ws.data().links[1];
+    EXPECT_EQ(a.ws.data().links[0].Ddot, b.ws.data().links[0].Ddot);  // (the hub: untouched)
+    EXPECT_LE((a.ws.data().links[2].Ddot - b.ws.data().links[2].Ddot).norm(), 1e-12 * ldot);
+    if (longitudinal == 0)  // (with the mode the exit's flow is 1 + delta / l times ldot)
+      EXPECT_LE((root_a.Ddot - (root_b.Ddot + ldot * root_b.T.col(0))).norm(), 1e-12 * ldot);
+    std::printf(
+        "cut at the root of a line paid out at 1 m/s (%d longitudinal modes): energy %.3g J "
+        "of the flow's %.3g J\n",
+        longitudinal, lost, flow_energy);
+  }
+  // And the run goes on, both parts in flight.
+  const Model model = deploying(1);
+  SimulationSpec sim = settings(900.0, {});
+  EventSpec cut;
+  cut.name = "break";
+  cut.time = 300.0;
+  cut.actions = {EventAction::cut("tether", 0.0)};
+  sim.events = {cut};
+  const SimulationResult r = simulate(model, sim, initialState(model), {});
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_EQ(r.events.size(), 1u);
+  EXPECT_EQ(r.events[0].parts.size(), 2u);
+  EXPECT_EQ(r.events[0].parts[1].root, "tether");
+}
+
+// A cut at the tip is the release of the body there; within the tether it is refused (not yet),
+// as are a cut of a tether cut already and a lock of it.
+TEST(Cut, AtTheTipIsAReleaseAndWithinTheTetherIsRefused) {
+  const Model model = compile(spinning(0, true));
+  const Model tip = detail::changedModel(model, EventAction::cut("tether", 1.0), 0.0);
+  const Model released = detail::changedModel(model, EventAction::release("payload"), 0.0);
+  for (int k = 0; k < model.numLinks(); ++k)
+    EXPECT_EQ(tip.links[k].parent, released.links[k].parent);
+  EXPECT_EQ(tip.stateSize(), released.stateSize());
+  try {
+    detail::changedModel(model, EventAction::cut("tether", 0.5), 0.0);
+    ADD_FAILURE() << "a cut within the tether was taken";
+  } catch (const SpecError& e) {
+    EXPECT_NE(std::string(e.what()).find("not supported yet"), std::string::npos) << e.what();
+  }
+  const Model cut = detail::changedModel(model, EventAction::cut("tail", 0.0), 0.0);
+  EXPECT_THROW(detail::changedModel(cut, EventAction::cut("tail", 0.0), 1.0), SpecError);
+  EXPECT_THROW(detail::changedModel(cut, EventAction::unlock("tail"), 1.0), SpecError);
+  EXPECT_THROW(detail::changedModel(model, EventAction::cut("payload", 0.0), 0.0), SpecError);
 }
 
 // What cannot be released is refused before the run, keyed by the action.

@@ -9,6 +9,7 @@
 #include <complex>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -222,6 +223,25 @@ TEST(ScenarioHeaders, EdtDeorbitQuotesItsReentry) {
                {r.reentry_time / 86400.0}, "reentry day");
 }
 
+// The scenario's run, each output row given to on_row (of the model as the events change it).
+SimulationResult runWithRows(const LoadedScenario& sc, const Model& model, const OutputTable& table,
+                             const std::function<void(const std::vector<double>&)>& on_row) {
+  Model phase = model;
+  Workspace ws(phase);
+  std::vector<double> row;
+  SimulationCallbacks cb;
+  cb.output = [&](double t, const double* y) {
+    table.row(phase, ws, t, y, row);
+    on_row(row);
+    return true;
+  };
+  cb.model_changed = [&](const ModelChange& change) {
+    phase = *change.model;
+    ws = Workspace(phase);
+  };
+  return simulate(model, sc.spec.simulation, scenarioInitialState(sc, model), cb);
+}
+
 // Three phases switched by events (theory.md 7.3): when the reel locks, where, when the
 // retrieval ends, and the least tension on the way.
 TEST(ScenarioHeaders, DeployHoldRetrieveQuotesItsPhases) {
@@ -230,22 +250,10 @@ TEST(ScenarioHeaders, DeployHoldRetrieveQuotesItsPhases) {
   const Model model = compileScenario(sc);
   double least_tension = 1e300, locked_length = 0.0;
   const OutputTable table(model);
-  Model phase = model;  // (the rows of the model as the events change it)
-  Workspace ws(phase);
-  std::vector<double> row;
-  SimulationCallbacks cb;
-  cb.output = [&](double t, const double* y) {
-    table.row(phase, ws, t, y, row);
+  const SimulationResult r = runWithRows(sc, model, table, [&](const std::vector<double>& row) {
     least_tension = std::min({least_tension, row[table.index("tether.tension_base_n")],
                               row[table.index("tether.tension_tip_n")]});
-    return true;
-  };
-  cb.model_changed = [&](double, const Model& changed, double) {
-    phase = changed;
-    ws = Workspace(phase);
-  };
-  const SimulationResult r =
-      simulate(model, sc.spec.simulation, scenarioInitialState(sc, model), cb);
+  });
   ASSERT_TRUE(r.ok) << r.error;
   ASSERT_EQ(r.events.size(), 3u);
   ASSERT_EQ(r.stopped_by_event, "in");
@@ -323,6 +331,63 @@ TEST(ScenarioHeaders, MomentumExchangeReleaseQuotesItsOrbit) {
                 100.0 * std::abs(drop / (r_a - r_p) - 1.0), drop / 1e3, (r_a - r_p) / 1e3},
                "closed forms (%, km)");
   expectQuoted(quotedAfter(header, "l/r = ", 1), {100.0 * length / radius}, "l/r (%)");
+}
+
+// A tether cut at its deployer during deployment (theory.md 7.4): when, the free part's orbit,
+// and the rigid line's closed form from its motion at the break.
+TEST(ScenarioHeaders, TetherBreakQuotesTheOrbitAfter) {
+  const std::string name = "tether-break";
+  const LoadedScenario sc = loadScenario(scenarioFile(name).string(), {});
+  const Model model = compileScenario(sc);
+  const OutputTable table(model, sc.spec.simulation.events);
+  std::vector<std::vector<double>> rows;
+  const SimulationResult r =
+      runWithRows(sc, model, table, [&](const std::vector<double>& row) { rows.push_back(row); });
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_EQ(r.events.size(), 1u);
+  const FiredEvent& f = r.events[0];
+  ASSERT_EQ(f.parts.size(), 2u);
+  const FiredEvent::PartOrbit& freed = f.parts[1];
+  EXPECT_EQ(freed.root, "tether");
+  // The last two rows before the break: the line's pitch and its rate.
+  size_t last = 0;
+  while (last + 1 < rows.size() && rows[last + 1][0] < f.time) ++last;
+  ASSERT_GE(last, 1u);
+  const int pitch_column = table.index("tether.pitch_deg");
+  const double pitch = rows[last][pitch_column] * kPi / 180.0;
+  const double pitch_rate = (rows[last][pitch_column] - rows[last - 1][pitch_column]) * kPi /
+                            180.0 / (rows[last][0] - rows[last - 1][0]);
+  // The rigid line of length l with the satellite at its end, its centre of mass at arm from the
+  // orbiter along the line at pitch theta, turning with the orbit frame (n) and the swing
+  // (theta'), the material moving along it at ldot: the osculating orbit of that state.
+  const double mu = model.orbit.mu(), r_o = model.orbit.semiMajorAxis();
+  const double n = std::sqrt(mu / (r_o * r_o * r_o)), ldot = 1.0, length = 19695.0;
+  const double m_s = model.links[2].rigid.mass, m_t = model.links[1].tether.density * length;
+  const double arm = (m_s * length + m_t * length / 2.0) / (m_s + m_t);
+  auto apsides = [&](double theta, double theta_rate) {
+    const Vec3 rel(arm * std::cos(theta), arm * std::sin(theta), 0.0);
+    const Vec3 r(r_o + rel.x(), rel.y(), 0.0);
+    const Vec3 along(std::cos(theta), std::sin(theta), 0.0);
+    const Vec3 v =
+        Vec3(0.0, 0.0, n).cross(r) + Vec3(0.0, 0.0, theta_rate).cross(rel) + ldot * along;
+    const KeplerOrbit o = KeplerOrbit::fromState(mu, r, v, 0.0);
+    return std::pair<double, double>{o.semiMajorAxis() * (1.0 - o.eccentricity()) - kEarthRadius,
+                                     o.semiMajorAxis() * (1.0 + o.eccentricity()) - kEarthRadius};
+  };
+  const auto still = apsides(0.0, 0.0), swinging = apsides(pitch, pitch_rate);
+  const std::string header = headerOf(name);
+  expectQuoted(quotedAfter(header, "reaches 19695 m, at ", 1), {f.time}, "break (s)");
+  EXPECT_NEAR(f.time, 18695.0, 1e-6);  // (the profile: 1000 m + 1 m/s t)
+  expectQuoted(quotedAfter(header, "moves on with it): ", 3),
+               {freed.velocity_change.norm(), (freed.perigee_radius - kEarthRadius) / 1e3,
+                (freed.apogee_radius - kEarthRadius) / 1e3},
+               "delta-v (m/s), perigee, apogee (km)");
+  expectQuoted(quotedAfter(header, "its centre of mass ", 3),
+               {arm / 1e3, still.second / 1e3, still.first / 1e3}, "rigid line at rest (km)");
+  expectQuoted(quotedAfter(header, "with the pitch (", 4),
+               {pitch * 180.0 / kPi, pitch_rate * 180.0 / kPi, swinging.second / 1e3,
+                std::abs(swinging.second - (freed.apogee_radius - kEarthRadius)) / 1e3},
+               "the swing's correction");
 }
 
 }  // namespace

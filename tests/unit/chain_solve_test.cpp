@@ -31,7 +31,7 @@ int releaseSome(Model& model, std::mt19937& picks) {
   int freed = 0;
   for (int k = 1; k < model.numLinks(); ++k)
     if (!model.links[k].isTether() && model.links[k - 1].isTether() && picks() % 2 == 0) {
-      detail::freeBody(model, k);
+      detail::freeLink(model, k);
       ++freed;
     }
   return freed;
