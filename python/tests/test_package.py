@@ -369,6 +369,32 @@ def test_a_new_phase_starts_from_a_saved_state(tmp_path):
                         overrides={"initial": {"state_file": str(tmp_path / "state.json")}})
 
 
+def test_a_release_splits_the_run_into_parts_and_continues():
+    """A capsule let go from its swinging tether (docs/theory.md 7.4): the event lists the parts'
+    orbits, the time series has each part's columns (NaN before the release), the whole's
+    energy deviation goes on through it, and a run continued after the release from
+    result.final_state equals the unsplit run to the bit."""
+    release = tethys.load(str(SOURCE_DIR / "scenarios" / "momentum-exchange-release.yaml"))
+    whole = tethys.simulate(release, duration_s=1500)
+    event = whole.summary["events"][0]
+    assert event["actions"] == [{"release": "capsule"}]
+    roots = [p["root"] for p in event["parts"]]
+    assert roots == ["platform", "capsule"]
+    capsule = event["parts"][1]
+    assert capsule["perigee_radius_m"] < capsule["apogee_radius_m"]
+    ts = whole.timeseries
+    before = ts["time_s"] < event["time_s"]
+    assert ts.loc[before, "capsule.part_mass_kg"].isna().all()
+    assert (ts.loc[~before, "capsule.part_mass_kg"] == 30.0).all()
+    assert np.allclose(ts.loc[~before, "capsule.part_perigee_radius_m"],
+                       capsule["perigee_radius_m"], rtol=1e-9)
+    first = tethys.simulate(release, duration_s=1000)
+    assert "capsule.root_deviation_x" in first.final_state.names
+    rest = tethys.simulate(release, duration_s=1500, initial_state=first.final_state)
+    joined = np.vstack([first.timeseries.to_numpy(), rest.timeseries.to_numpy()[1:]])
+    assert np.array_equal(joined, ts.to_numpy(), equal_nan=True)
+
+
 def test_a_run_continues_from_its_final_state_to_the_bit(tethys_cli, tmp_path):
     """A 2000 s deployment run whole, and as 1234.5 s continued from result.final_state (and from
     the command line's state.json): the same rows to the bit; the continuation's first row is

@@ -454,9 +454,9 @@ class Run {
   }
 
   // The event's actions that change the model, in order, at (t_, y_): each with its velocity
-  // jump (its energy change recorded in `f`), a release with the state carried to the new
-  // layout (theory.md 7.4, with a new integrator for it); then the run's parts go on with the
-  // new model.
+  // jump (its energy change recorded in `f`), a release or a cut with the state carried to the
+  // new layout (theory.md 7.4, with a new integrator for it); then the run's parts go on with
+  // the new model.
   bool changeModel(FiredEvent& f) {
     const int n0 = model_->stateSize();
     const VecX before = Eigen::Map<const VecX>(N_VGetArrayPointer(y_), n0);
@@ -487,9 +487,9 @@ class Run {
     model_ = std::move(m);
     ws_ = Workspace(*model_, ws_.loadFunction(), ws_.controlFunction());
     data_.model = model_.get();
-    if (model_->stateSize() != n0) {
-      newState(state);
+    if (model_->stateSize() != n0) {  // (the old integrator's counts kept, then a new one)
       stepper_->stats(result_);
+      newState(state);
       newStepper(stepper_->implicit());
     } else {
       std::copy(state.data(), state.data() + n0, N_VGetArrayPointer(y_));
