@@ -223,9 +223,11 @@ TEST(ScenarioHeaders, EdtDeorbitQuotesItsReentry) {
                {r.reentry_time / 86400.0}, "reentry day");
 }
 
-// The scenario's run, each output row given to on_row (of the model as the events change it).
+// The scenario's run, each output row given to on_row (of the model as the events change it),
+// to `duration` if positive (the scenario's otherwise).
 SimulationResult runWithRows(const LoadedScenario& sc, const Model& model, const OutputTable& table,
-                             const std::function<void(const std::vector<double>&)>& on_row) {
+                             const std::function<void(const std::vector<double>&)>& on_row,
+                             double duration = 0.0) {
   Model phase = model;
   Workspace ws(phase);
   std::vector<double> row;
@@ -239,7 +241,9 @@ SimulationResult runWithRows(const LoadedScenario& sc, const Model& model, const
     phase = *change.model;
     ws = Workspace(phase);
   };
-  return simulate(model, sc.spec.simulation, scenarioInitialState(sc, model), cb);
+  SimulationSpec sim = sc.spec.simulation;
+  if (duration > 0.0) sim.duration = duration;
+  return simulate(model, sim, scenarioInitialState(sc, model), cb);
 }
 
 // Three phases switched by events (theory.md 7.3): when the reel locks, where, when the
@@ -284,8 +288,10 @@ TEST(ScenarioHeaders, MomentumExchangeReleaseQuotesItsOrbit) {
   const std::string name = "momentum-exchange-release";
   const LoadedScenario sc = loadScenario(scenarioFile(name).string(), {});
   const Model model = compileScenario(sc);
-  const SimulationResult r =
-      simulate(model, sc.spec.simulation, scenarioInitialState(sc, model), {});
+  // (up to just after the release: a run's steps and events do not depend on its end, 7.2)
+  SimulationSpec sim = sc.spec.simulation;
+  sim.duration = 900.0;
+  const SimulationResult r = simulate(model, sim, scenarioInitialState(sc, model), {});
   ASSERT_TRUE(r.ok) << r.error;
   ASSERT_EQ(r.events.size(), 1u);
   const FiredEvent& f = r.events[0];
@@ -342,7 +348,8 @@ TEST(ScenarioHeaders, TetherBreakQuotesTheOrbitAfter) {
   const OutputTable table(model, sc.spec.simulation.events);
   std::vector<std::vector<double>> rows;
   const SimulationResult r =
-      runWithRows(sc, model, table, [&](const std::vector<double>& row) { rows.push_back(row); });
+      runWithRows(  // (to just after the break: a run's steps do not depend on its end, 7.2)
+          sc, model, table, [&](const std::vector<double>& row) { rows.push_back(row); }, 18800.0);
   ASSERT_TRUE(r.ok) << r.error;
   ASSERT_EQ(r.events.size(), 1u);
   const FiredEvent& f = r.events[0];
