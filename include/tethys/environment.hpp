@@ -3,6 +3,7 @@
 // without an `environment:` section sees the point-mass Earth of the paper and nothing else.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -167,6 +168,18 @@ Geodetic geodeticFromEcef(const Vec3& r_ecef);
 struct OrbitalElements {
   double semi_major_axis = 0.0, eccentricity = 0.0;                             // [m], [-]
   double inclination = 0.0, raan = 0.0, arg_perigee = 0.0, true_anomaly = 0.0;  // [rad]
+  bool closed() const { return eccentricity < 1.0; }
+  double perigeeRadius() const { return semi_major_axis * (1.0 - eccentricity); }  // [m]
+  /// [m] NaN on an open orbit.
+  double apogeeRadius() const {
+    return closed() ? semi_major_axis * (1.0 + eccentricity) : std::nan("");
+  }
+  /// [s] NaN on an open orbit.
+  double period(double mu) const {
+    return closed()
+               ? 2.0 * kPi * std::sqrt(semi_major_axis * semi_major_axis * semi_major_axis / mu)
+               : std::nan("");
+  }
 };
 OrbitalElements elementsFromCartesian(double mu, const Vec3& r, const Vec3& v);
 

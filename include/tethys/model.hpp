@@ -118,6 +118,12 @@ struct Model {
   /// last entries, constant between the run's restarts.
   int constantBlocksStart() const { return stateSize() - reference.size() - ncharts; }
   int numLinks() const { return static_cast<int>(links.size()); }
+  /// The index of the link named `name`, or -1.
+  int linkIndex(const std::string& link_name) const {
+    for (int k = 0; k < numLinks(); ++k)
+      if (links[k].name == link_name) return k;
+    return -1;
+  }
   /// Link k carries the next link (which hangs from it); false at a chain's end or at a part's.
   bool hasChild(int k) const { return links[k].layout.has_child; }
   /// A joint at link k's root (eq. 26): every link that hangs from another, and a pinned first
@@ -128,11 +134,6 @@ struct Model {
     int e = k + 1;
     while (e < numLinks() && links[e].parent >= 0) ++e;
     return e;
-  }
-  /// The root of the part link k is in.
-  int partRoot(int k) const {
-    while (links[k].parent >= 0) k = links[k].parent;
-    return k;
   }
   bool pinned() const { return first_link == FirstLinkMode::kPinned; }
   /// Breakpoints of all prescribed profiles (the integrator stops at each).

@@ -68,9 +68,9 @@ py::list linkStates(const Model& model, const Workspace& ws) {
 }
 
 int linkIndex(const Model& model, const std::string& name, const char* what) {
-  for (int k = 0; k < model.numLinks(); ++k)
-    if (model.links[k].name == name) return k;
-  throw py::key_error(std::string(what) + ": no link named '" + name + "'");
+  const int k = model.linkIndex(name);
+  if (k < 0) throw py::key_error(std::string(what) + ": no link named '" + name + "'");
+  return k;
 }
 
 // The callbacks' shared state: the first Python error raised in one (the run then stops at the

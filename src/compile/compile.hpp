@@ -2,6 +2,9 @@
 // library; compile() and initialState() in tethys/model.hpp are the public entry points).
 #pragma once
 
+#include <string>
+
+#include "tethys/events.hpp"
 #include "tethys/model.hpp"
 
 namespace tethys {
@@ -20,6 +23,12 @@ Model compileLaterPhase(const SystemSpec& spec);
 /// Assigns every link's slices of the state (theory.md 4.1) and the model's sizes; compile()
 /// calls it once the links are built.
 void layOutState(Model& model);
+
+/// The link a separating action (a release or a cut, theory.md 7.4) frees: the body it
+/// releases, the body at the tip of a tether cut at 1, the tether cut at 0 (its root); -1 with
+/// the reason in `problem` when there is none (no such link, a release of a tether, a cut of a
+/// body, a tether's tip that holds no body, a cut within the tether: not yet).
+int separatedLink(const Model& model, const EventAction& action, std::string& problem);
 
 /// A tether's length, rate and acceleration at t: its profile (prescribed, one-sided at a
 /// breakpoint as `side` says), or for a controlled reel its states l and ldot in y

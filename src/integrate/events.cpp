@@ -239,7 +239,11 @@ void EventMonitor::evaluateAll(double t, const double* y) {
 
 FiredEvent EventMonitor::fire(Armed& a, double t, double value) {
   a.done = a.spec->once;
-  FiredEvent f{a.spec->name, t, value, false, a.spec->actions};
+  FiredEvent f;
+  f.name = a.spec->name;
+  f.time = t;
+  f.value = value;
+  f.actions = a.spec->actions;
   for (const EventAction& act : a.spec->actions) {
     f.stopped = f.stopped || act.kind == ActionKind::kStop;
     f.changed_model = f.changed_model || act.changesModel();

@@ -320,19 +320,20 @@ Model changedModel(const Model& model, const EventAction& action, double t) {
   }
   Model changed = model;
   if (action.separates()) {  // (theory.md 7.4)
-    const int k = separatedLink(changed, action);
+    std::string problem;
+    const int k = separatedLink(changed, action, problem);
+    if (k < 0) throw SpecError(actionName(action.kind), problem);
     if (changed.links[k].isTether()) holdLength(changed.links[k].tether, true, t);  // (a cut)
     freeLink(changed, k);
     return changed;
   }
-  const auto it = std::find_if(changed.links.begin(), changed.links.end(),
-                               [&](const LinkModel& l) { return l.name == action.link; });
-  if (it == changed.links.end() || !it->isTether())
+  const int k = changed.linkIndex(action.link);
+  if (k < 0 || !changed.links[k].isTether())
     throw SpecError(actionName(action.kind), "'" + action.link + "' is not a tether of the model");
-  if (it->parent < 0)
+  if (changed.links[k].parent < 0)
     throw SpecError(actionName(action.kind),
                     "tether '" + action.link + "' was cut from its reel: its length stays");
-  holdLength(it->tether, action.kind == ActionKind::kLock, t);
+  holdLength(changed.links[k].tether, action.kind == ActionKind::kLock, t);
   return changed;
 }
 

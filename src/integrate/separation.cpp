@@ -2,8 +2,6 @@
 #include "integrate/separation.hpp"
 
 #include <algorithm>
-#include <cmath>
-#include <limits>
 #include <stdexcept>
 
 #include "chain/workspace.hpp"
@@ -24,31 +22,6 @@ void copySlice(const StateSlice& from, const StateSlice& to, const double* y, do
 }
 
 }  // namespace
-
-int separatedLink(const Model& model, const EventAction& action) {
-  const char* key = actionName(action.kind);
-  int k = 0;
-  while (k < model.numLinks() && model.links[k].name != action.link) ++k;
-  if (k == model.numLinks())
-    throw SpecError(key, "'" + action.link + "' is not a link of the model");
-  const LinkModel& lm = model.links[k];
-  if (action.kind == ActionKind::kRelease) {
-    if (lm.isTether())
-      throw SpecError(key, "'" + lm.name + "' is a tether: release names the body at its tip");
-    return k;
-  }
-  if (!lm.isTether()) throw SpecError(key, "'" + lm.name + "' is not a tether");
-  if (action.at_xi == 1.0) {  // at its tip: the body there goes
-    if (!model.hasChild(k))
-      throw SpecError(key, "tether '" + lm.name + "' holds no body at its tip to cut away");
-    return k + 1;
-  }
-  if (action.at_xi != 0.0)
-    throw SpecError(key,
-                    "a cut within the tether (at_xi between 0 and 1) is not supported yet: "
-                    "cut at 0 (its root) or 1 (its tip)");
-  return k;
-}
 
 void freeLink(Model& model, int k) {
   LinkModel& lm = model.links[k];
@@ -117,11 +90,9 @@ std::vector<FiredEvent::PartOrbit> partOrbits(const Model& model, double t, cons
     FiredEvent::PartOrbit& p = parts.emplace_back();
     p.root = model.links[k].name;
     p.mass = inv.mass;
-    p.perigee_radius = e.semi_major_axis * (1.0 - e.eccentricity);
-    const bool closed = e.eccentricity < 1.0;
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    p.apogee_radius = closed ? e.semi_major_axis * (1.0 + e.eccentricity) : nan;
-    p.period = closed ? 2.0 * kPi * std::sqrt(std::pow(e.semi_major_axis, 3) / mu) : nan;
+    p.perigee_radius = e.perigeeRadius();
+    p.apogee_radius = e.apogeeRadius();
+    p.period = e.period(mu);
     p.velocity_change = inv.v_cm - whole.v_cm;  // (the momentum exchange, T 72)
   }
   return parts;

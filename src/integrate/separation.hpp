@@ -9,12 +9,6 @@
 
 namespace tethys::detail {
 
-/// The link a separating action frees: the body it releases, the body at the tip of a tether
-/// cut at 1, the tether cut at 0 (its root). Throws SpecError keyed by the action's name when
-/// there is none: no such link, a tether's tip that holds no body, a root already, or a cut
-/// within the tether (0 < at_xi < 1: not yet).
-int separatedLink(const Model& model, const EventAction& action);
-
 /// Link k flies free from now on with what hangs below it: it becomes a root (its position and
 /// velocity become states: theory.md 1). A body (a release) leaves the tether above it with a
 /// free end; a tether (cut at its root) leaves its deployer, whose stowed rest stays on it (the

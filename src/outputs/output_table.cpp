@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "chain/workspace.hpp"
+#include "compile/compile.hpp"
 #include "outputs/place.hpp"
 #include "tethys/environment.hpp"
 #include "tethys/orbit.hpp"
@@ -186,12 +187,8 @@ void OutputTable::addPartColumns(const Model& model, int k) {
   part("orbit_radius_m", "m", [](P q) { return q.inv->r_cm.norm(); });
   part("semi_major_axis_m", "m", [](P q) { return q.elements.semi_major_axis; });
   part("eccentricity", "-", [](P q) { return q.elements.eccentricity; });
-  part("perigee_radius_m", "m",
-       [](P q) { return q.elements.semi_major_axis * (1.0 - q.elements.eccentricity); });
-  part("apogee_radius_m", "m", [](P q) {  // (none on an open orbit)
-    const OrbitalElements& e = q.elements;
-    return e.eccentricity < 1.0 ? e.semi_major_axis * (1.0 + e.eccentricity) : kNaN;
-  });
+  part("perigee_radius_m", "m", [](P q) { return q.elements.perigeeRadius(); });
+  part("apogee_radius_m", "m", [](P q) { return q.elements.apogeeRadius(); });
   part("inclination_deg", "deg", [](P q) { return q.elements.inclination * kRadToDeg; });
   if (!model.environment.enabled) return;
   part("cm_latitude_deg", "deg", [](P q) { return q.geodetic.latitude * kRadToDeg; });
@@ -224,14 +221,14 @@ OutputTable::OutputTable(const Model& model, const std::vector<EventSpec>& event
   if (model.environment.enabled) addEnvironmentColumns();
   // The parts the events' releases and cuts may split the system into (theory.md 7.4), by
   // their roots: the body released (or at the tip of a tether cut at 1), the tether cut at 0.
+  // (one that frees nothing is refused before the run: validateEvents)
   std::vector<int> roots;
+  std::string problem;
   for (const EventSpec& e : events)
-    for (const EventAction& a : e.actions)
-      for (int k = 1; a.separates() && k < model.numLinks(); ++k) {
-        if (model.links[k].name != a.link) continue;
-        const bool tip = a.kind == ActionKind::kCut && a.at_xi == 1.0;
-        if (!tip || k + 1 < model.numLinks()) roots.push_back(tip ? k + 1 : k);
-      }
+    for (const EventAction& a : e.actions) {
+      const int k = a.separates() ? separatedLink(model, a, problem) : -1;
+      if (k > 0) roots.push_back(k);
+    }
   if (roots.empty()) return;
   roots.push_back(0);
   std::sort(roots.begin(), roots.end());

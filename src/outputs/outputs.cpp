@@ -158,7 +158,8 @@ OutputState outputState(const Model& model, const Workspace& ws, double t,
   s.L = orbitalFrame(o.r, o.v);
   const int n = model.numLinks();
   std::vector<Vec3> part_rates;  // (a split system's: each part's frame turns at its own rate)
-  for (int k = 0; k < n && model.partEnd(0) < n; k = model.partEnd(k)) {
+  const bool split = model.partEnd(0) < n;
+  for (int k = 0; split && k < n; k = model.partEnd(k)) {
     OutputState::Part& p = s.parts.emplace_back();
     p.root = k;
     p.inv = partInvariants(model, ws, k);

@@ -49,6 +49,13 @@ double RunStatistics::power(const std::vector<double>& row) const {
   return row[i_power_] + (i_env_power_ >= 0 ? row[i_env_power_] : 0.0) - 2.0 * row[i_dissipation_];
 }
 
+void RunStatistics::integrateTo(double t, double p) {
+  work_ += 0.5 * (t - t_prev_) * (p + p_prev_);
+  work_abs_ += 0.5 * (t - t_prev_) * (std::abs(p) + std::abs(p_prev_));
+  t_prev_ = t;
+  p_prev_ = p;
+}
+
 void RunStatistics::add(const std::vector<double>& row) {
   const bool jacobi = checksJacobi(energy_check);
   const bool balance =
@@ -62,8 +69,7 @@ void RunStatistics::add(const std::vector<double>& row) {
     for (int i = 0; i < 3; ++i) h0_[i] = row[i_hx_ + i];
     first_ = false;
   } else if (balance) {
-    work_ += 0.5 * (t - t_prev_) * (p + p_prev_);
-    work_abs_ += 0.5 * (t - t_prev_) * (std::abs(p) + std::abs(p_prev_));
+    integrateTo(t, p);
   }
   t_prev_ = t;
   p_prev_ = p;
@@ -93,13 +99,7 @@ void RunStatistics::add(const std::vector<double>& row) {
 void RunStatistics::addChange(const std::vector<double>& before, const std::vector<double>& after,
                               double energy_j) {
   // (the trapezoid up to the change with the power before it, and from it with the power after)
-  if (!first_ && !before.empty()) {
-    const double t = before[i_time_], p = power(before);
-    work_ += 0.5 * (t - t_prev_) * (p + p_prev_);
-    work_abs_ += 0.5 * (t - t_prev_) * (std::abs(p) + std::abs(p_prev_));
-    t_prev_ = t;
-    p_prev_ = p;
-  }
+  if (!first_ && !before.empty()) integrateTo(before[i_time_], power(before));
   if (!first_ && !after.empty()) {
     t_prev_ = after[i_time_];
     p_prev_ = power(after);

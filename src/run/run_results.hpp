@@ -51,6 +51,9 @@ struct RunStatistics {
  private:
   /// [W] What the balance integrates: P - 2 W of a row (with the environment's power).
   double power(const std::vector<double>& row) const;
+  /// The trapezoid of the power from the last row's (t_prev_, p_prev_) to (t, p), which it
+  /// becomes.
+  void integrateTo(double t, double p);
   int i_time_, i_energy_, i_jacobi_, i_hx_, i_erel_, i_krel_, i_hrel_, i_power_, i_env_power_,
       i_dissipation_, i_mass_;
   double orbit_specific_energy_;  // [J/kg] -mu / (2 a)
