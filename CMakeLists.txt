@@ -37,6 +37,7 @@ set(TETHYS_LIBRARY_SOURCES
   src/profile/profile.cpp
   src/compile/validate.cpp
   src/compile/compile.cpp
+  src/compile/separations.cpp
   src/compile/modal_integrals.cpp
   src/compile/state_names.cpp
   src/mechanics/orbit.cpp
@@ -68,6 +69,7 @@ set(TETHYS_LIBRARY_SOURCES
   src/integrate/simulate.cpp
   src/integrate/rebase_reference.cpp
   src/integrate/separation.cpp
+  src/integrate/cut_within.cpp
   src/integrate/stiffness.cpp
   src/integrate/steppers.cpp
   src/analysis/initial_state.cpp

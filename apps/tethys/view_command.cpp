@@ -144,6 +144,18 @@ Packed pack(const GeometryReader& g, const json& h, long max_frames) {
         throw BadGeometry("record " + std::to_string(i) + ": body " + std::to_string(b) +
                           "'s attitude is not a unit quaternion");
     }
+    // A tether not there yet (the piece of a cut within one, NaN until the cut: theory.md 7.4)
+    // is drawn as a point at the tip of the tether before it (or at the centre of mass).
+    for (int t = 0; t < nt; ++t) {
+      double* pts = record.data() + o_pts + 3 * t * np;
+      if (std::isfinite(pts[0])) continue;
+      const double* previous_tip = t > 0 ? pts - 3 : nullptr;  // (patched already if absent)
+      for (int j = 0; j < np; ++j)
+        for (int c = 0; c < 3; ++c) pts[3 * j + c] = previous_tip ? previous_tip[c] : 0.0;
+      std::fill(record.begin() + o_ten + t * np, record.begin() + o_ten + (t + 1) * np, 0.0);
+      record[o_slack + t] = record[o_len + t] = 0.0;
+      std::fill(record.begin() + o_ang + 3 * t, record.begin() + o_ang + 3 * (t + 1), 0.0);
+    }
     p.times.push_back(r[o_time]);
     auto put = [&](double x) { p.frames.push_back(static_cast<float>(x)); };
     for (int k = 0; k < 3 * nb; ++k) put(r[o_body + k]);

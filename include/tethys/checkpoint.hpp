@@ -44,13 +44,6 @@ struct StiffnessProgress {
   double held = 0.0;          // [-] h omega_max of the median step there
 };
 
-/// An action that changed the model (theory.md 7.3), and when: a continuation replays them on
-/// the scenario's model to go on with the same one.
-struct AppliedAction {
-  double t = 0.0;  // [s]
-  EventAction action;
-};
-
 struct RunCheckpoint {
   double t = 0.0;  // [s] the time the run reached (its end time, its last output)
   VecX y;          // the state there (after any velocity jump at t)

@@ -66,7 +66,7 @@ enum class ActionKind {
   kUnlock,   // the reel lets it go again
   kSet,      // values that may change during a run take new ones (theory.md 7.3)
   kRelease,  // the body at a tether's tip separates and flies on free (theory.md 7.4)
-  kCut,      // the tether is severed at its root or at its tip (theory.md 7.4)
+  kCut,      // the tether is severed at a material point (theory.md 7.4)
 };
 
 struct EventAction {
@@ -74,6 +74,10 @@ struct EventAction {
   std::string link;                      // kLock, kUnlock, kCut: the tether; kRelease: the body
   std::vector<ParameterAssignment> set;  // kSet, applied together
   double at_xi = 0.0;  // kCut: where along the tether, 0 at its root, 1 at its tip
+  /// [m] kCut within a tether (0 < at_xi < 1): its length l when the run cut it, which sets the
+  /// pieces' lengths at_xi l and (1 - at_xi) l. The run fills it in the actions it applied (a
+  /// continuation replays them: theory.md 7.2); 0 in a scenario's events.
+  double length_at_cut = 0.0;
   static EventAction stop() { return {}; }
   static EventAction lock(std::string tether) { return {ActionKind::kLock, std::move(tether), {}}; }
   static EventAction unlock(std::string tether) {
@@ -116,6 +120,10 @@ struct FiredEvent {
   /// [J] The change of the system's energy by its actions (an impulsive stop or start of a
   /// reel, theory.md 7.3); 0 for the others.
   double energy_change = 0.0;
+  /// [kg m^2/s] The change of the angular momentum about Earth's centre by its actions, P axes:
+  /// the fit of the pieces' shapes at a cut within a tether (theory.md 7.4, T 73); 0 for the
+  /// others, which keep it.
+  Vec3 angular_momentum_change = Vec3::Zero();
   /// An action changed the model: the run restarted there from the changed one.
   bool changed_model = false;
   /// After a release (theory.md 7.4): every part of the system, by its root link, and the
@@ -129,6 +137,13 @@ struct FiredEvent {
     Vec3 velocity_change = Vec3::Zero();  // [m/s] v_cm less the whole's, P axes
   };
   std::vector<PartOrbit> parts;
+};
+
+/// An action that changed the model (theory.md 7.3), and when: a continuation replays them on
+/// the scenario's model to go on with the same one.
+struct AppliedAction {
+  double t = 0.0;  // [s]
+  EventAction action;
 };
 
 /// An action's name in files: "stop", "lock", "unlock", "set", "release", "cut".

@@ -33,10 +33,11 @@ struct BodyBox {
 BodyBox bodyBox(const RigidModel& body);
 
 /// The record's layout for a model, with `tether_points` points along each tether at
-/// xi = i / (tether_points - 1) (2 to 65).
+/// xi = i / (tether_points - 1) (2 to 65). With events, the links the run may come to have (a cut
+/// within a tether adds its piece, theory.md 7.4), NaN in the records before they exist.
 class GeometryLayout {
  public:
-  GeometryLayout(const Model& model, int tether_points);
+  GeometryLayout(const Model& model, int tether_points, const std::vector<EventSpec>& events = {});
   /// The record's size of a chain of `bodies` bodies and `tethers` tethers (what a scenario's
   /// geometry file will take, before there is a model).
   static long recordSize(long bodies, long tethers, int tether_points);
@@ -45,8 +46,10 @@ class GeometryLayout {
   int recordSize() const { return record_size_; }
   int tetherPoints() const { return static_cast<int>(xi_.size()); }
   const std::vector<double>& xi() const { return xi_; }
-  const std::vector<int>& bodies() const { return bodies_; }    // link indices of rigid links
-  const std::vector<int>& tethers() const { return tethers_; }  // link indices of tethers
+  /// The links the records hold: the model's, and the pieces its events' cuts may add.
+  const std::vector<LinkModel>& links() const { return links_; }
+  const std::vector<int>& bodies() const { return bodies_; }    // indices in links() of bodies
+  const std::vector<int>& tethers() const { return tethers_; }  // indices in links() of tethers
 
   /// One record (recordSize() doubles) of the state that `ws` was last evaluated at, at time t:
   /// evaluateDerivative (or OutputTable::row) must have run on it. `state` is that state's
@@ -57,9 +60,12 @@ class GeometryLayout {
 
  private:
   GeometryLayout(int bodies, int tethers, int tether_points);  // fields_ and xi_ alone
+  GeometryLayout(int tether_points, std::vector<LinkModel> links);
   int add(std::string name, std::string unit, std::vector<int> shape, std::string meaning);
   std::vector<GeometryField> fields_;
   std::vector<double> xi_;
+  std::vector<LinkModel> links_;
+  std::vector<std::string> names_;  // links_'s
   std::vector<int> bodies_, tethers_;
   int record_size_ = 0;
   // Offsets of the fields, in the order record() fills them.

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "tethys/events.hpp"
 #include "tethys/modal_integrals.hpp"
 #include "tethys/orbit.hpp"
 #include "tethys/profile.hpp"
@@ -32,7 +33,9 @@ struct TetherModel {
   double damping = 0.0;  // [-] eta_d
   bool tension_only = false;
   Profile length = Profile::constant(1.0);  // [m]
-  double length0 = 0.0;                     // [m] l(0)
+  /// [m] l(0): the length at which a deployer above holds its spec mass (T 16). A cut within
+  /// the tether takes away (1 - at_xi) l of it (theory.md 7.4).
+  double length0 = 0.0;
   ReelSpec reel;  // a controlled reel: l, ldot are states (theory.md 5.1, 5.2)
   bool rateControlled() const { return reel.mode == ReelMode::kRate; }
   bool tensionControlled() const { return reel.mode == ReelMode::kTension; }
@@ -56,9 +59,10 @@ struct TetherModel {
 struct LinkModel {
   std::string name;
   LinkKind kind = LinkKind::kRigid;
-  /// The link it hangs from (the one before it), or -1 for a root: the first link, or a body an
-  /// event released from its tether (theory.md 7.4), which flies on free with what hangs below
-  /// it. The links of one part are contiguous: a root and the links after it up to the next.
+  /// The link it hangs from (the one before it), or -1 for a root: the first link, or a link an
+  /// event freed (a released body, a tether cut at its root, the piece of a tether cut within
+  /// it: theory.md 7.4), which flies on free with what hangs below it. The links of one part are
+  /// contiguous: a root and the links after it up to the next.
   int parent = -1;
   RigidModel rigid;
   TetherModel tether;
@@ -102,6 +106,9 @@ struct Model {
   /// What it was compiled from (a `set` action compiles a changed copy: theory.md 7.3).
   std::shared_ptr<const SystemSpec> spec;
   std::vector<LinkModel> links;
+  /// The releases and cuts applied to it, in order (theory.md 7.4): a `set` compiles the spec
+  /// again and applies them again.
+  std::vector<AppliedAction> separations;
   FirstLinkMode first_link = FirstLinkMode::kPinned;
   KeplerOrbit orbit;  // reference orbit in the simulation frame P (pinned link 0, or the CM)
   Mat3 eci_from_P;    // rotation from the simulation frame P to the Earth-centred inertial frame

@@ -107,8 +107,9 @@ OutputState outputState(const Model& model, const Workspace& ws, double t,
 /// The columns of timeseries.csv (docs/scenario.md): one list of {name, unit, getter}.
 class OutputTable {
  public:
-  /// The columns of the model's links and of the system; with events that release bodies
-  /// (theory.md 7.4), those of each part they may split it into, named by its root.
+  /// The columns of the model's links and of the system; with events that release bodies or
+  /// cut tethers (theory.md 7.4), those of the piece a cut within a tether makes (NaN before
+  /// it) and of each part they may split the system into, named by its root.
   explicit OutputTable(const Model& model, const std::vector<EventSpec>& events = {});
   const std::vector<std::string>& columns() const { return names_; }
   const std::string& unit(int column) const { return columns_[column].unit; }
@@ -124,16 +125,19 @@ class OutputTable {
 
  private:
   using Getter = std::function<double(const Row&)>;
+  using LinkGetter = std::function<double(const Row&, int k)>;  // of the row's link k
   struct Column {
     std::string name, unit;
     Getter get;
   };
   void add(std::string name, std::string unit, Getter get);
-  void addLinkColumns(const Model& model, int k);
+  void addLinkColumn(int slot, std::string name, std::string unit, LinkGetter get);
+  void addLinkColumns(const Model& model, const LinkModel& link, int slot);
   void addSystemColumns();
   void addEnvironmentColumns();
-  void addPartColumns(const Model& model, int root);
-  std::vector<int> part_roots_;  // the planned parts' roots (addPartColumns)
+  void addPartColumns(const Model& model, int slot);
+  std::vector<std::string> planned_;  // the links the run may have, in their order (their slots)
+  std::vector<int> part_roots_;       // the planned parts' roots' slots (addPartColumns)
   std::vector<std::string> names_;
   std::vector<Column> columns_;
 };

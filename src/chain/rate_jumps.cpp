@@ -40,8 +40,18 @@ void applyLengthRateJumps(const Model& model, Workspace& ws, double t, double* y
     // The link's momentum changes by m int (dR/dq)^T T s dxi dldot at fixed velocities.
     tetherLengthColumn(lm.tether.modal(), c, c.tether, jumps[k], c.h.data());
   }
-  // The chain's response to the impulses: vdot now holds the velocity jumps. (A reel under
-  // tension control keeps its rate through the jump: its brake holds during the impulse.)
+  // (A reel under tension control keeps its rate through the jump: its brake holds during the
+  // impulse.)
+  applyImpulses(model, ws, y);
+  for (int k = 0; k < n; ++k) {
+    const LinkLayout& L = model.links[k].layout;
+    if (!L.reel_rate.empty()) *L.reel_rate.of(y) += jumps[k];  // a controlled reel's own rate
+  }
+}
+
+void applyImpulses(const Model& model, Workspace& ws, double* y) {
+  const int n = model.numLinks();
+  // The chain's response to the impulses: vdot holds the velocity jumps.
   bool definite = true;
   for (int k = 0; k < n; ++k) definite = eliminateJoint(model, ws.data(), k) && definite;
   for (int k = n - 1; k >= 0; --k) substituteJoint(model, ws.data(), k, definite);
@@ -49,9 +59,8 @@ void applyLengthRateJumps(const Model& model, Workspace& ws, double t, double* y
     const LinkLayout& L = model.links[k].layout;
     const VecX& dv = ws.data().links[k].vdot;
     double* v = L.velocities.of(y);
-    const int first = L.firstStateVelocity();  // a free first link's Ddot is a state
+    const int first = L.firstStateVelocity();  // a free root's Ddot is a state
     for (int i = first; i < L.nv; ++i) v[i - first] += dv[i];
-    if (!L.reel_rate.empty()) *L.reel_rate.of(y) += jumps[k];  // a controlled reel's own rate
   }
 }
 

@@ -22,4 +22,11 @@ bool applyRateJumps(const Model& model, Workspace& ws, double t, double* y);
 void applyLengthRateJumps(const Model& model, Workspace& ws, double t, double* y, ProfileSide side,
                           const std::vector<double>& jumps);
 
+/// The chain's response to generalized impulses on the terms of the last computeLinkTerms (M and
+/// B of its state y): each link's h holds the impulse on its velocity coordinates and gamma the
+/// jump of its joint's velocity (both 0 for none). The velocities in y change by the jump that
+/// keeps the joints and gives every free coordinate's momentum its impulse, by the sweep of
+/// the accelerations (T 17).
+void applyImpulses(const Model& model, Workspace& ws, double* y);
+
 }  // namespace tethys::detail

@@ -287,34 +287,6 @@ Model compileLaterPhase(const SystemSpec& spec) {
   return compileAfter(spec, SpecPhase::kLater);
 }
 
-int separatedLink(const Model& model, const EventAction& action, std::string& problem) {
-  const int k = model.linkIndex(action.link);
-  if (k < 0) {
-    problem = "'" + action.link + "' is not a link of the model";
-    return -1;
-  }
-  const LinkModel& lm = model.links[k];
-  if (action.kind == ActionKind::kRelease) {
-    if (!lm.isTether()) return k;
-    problem = "'" + lm.name + "' is a tether: release names the body at its tip";
-    return -1;
-  }
-  if (!lm.isTether()) {
-    problem = "'" + lm.name + "' is not a tether";
-    return -1;
-  }
-  if (action.at_xi == 0.0) return k;
-  if (action.at_xi == 1.0) {  // at its tip: the body there goes
-    if (model.hasChild(k)) return k + 1;
-    problem = "tether '" + lm.name + "' holds no body at its tip to cut away";
-    return -1;
-  }
-  problem =
-      "a cut within the tether (at_xi between 0 and 1) is not supported yet: cut at 0 (its root) "
-      "or 1 (its tip)";
-  return -1;
-}
-
 MassesAround massesAround(const Model& model, int k) {
   MassesAround m;
   for (int j = 0; j < model.numLinks(); ++j)

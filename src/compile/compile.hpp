@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "tethys/events.hpp"
 #include "tethys/model.hpp"
@@ -24,11 +25,45 @@ Model compileLaterPhase(const SystemSpec& spec);
 /// calls it once the links are built.
 void layOutState(Model& model);
 
-/// The link a separating action (a release or a cut, theory.md 7.4) frees: the body it
-/// releases, the body at the tip of a tether cut at 1, the tether cut at 0 (its root); -1 with
-/// the reason in `problem` when there is none (no such link, a release of a tether, a cut of a
-/// body, a tether's tip that holds no body, a cut within the tether: not yet).
-int separatedLink(const Model& model, const EventAction& action, std::string& problem);
+/// The model after a release or a cut at t (theory.md 7.4): the body released, or the tether cut
+/// at its root (its length held), or the body at its tip cut away, flies free with what hangs
+/// below it; a cut within a tether (0 < at_xi < 1) splits it in two, the tip side a new link
+/// (cutPieceName) inserted after it, each piece of constant length without reel or current
+/// (action.length_at_cut, or where it is 0 the length at t without a state). The action is
+/// added to the model's separations. Throws SpecError keyed by the action's name when it does
+/// not apply (no such link, a release of a tether, a cut of a body, a tip that holds no body, a
+/// tether cut already, a piece's name taken).
+Model separatedModel(const Model& model, const EventAction& action, double t);
+
+/// The name of the link a cut within `tether` makes of its tip side.
+std::string cutPieceName(const std::string& tether);
+/// The tether was cut (or is the piece of one cut within): its length stays.
+bool wasCut(const Model& model, const std::string& tether);
+/// A lock holds a tether's length from t on (a prescribed one paused, a reel locked), an
+/// unlock lets it go (theory.md 7.3).
+void holdTetherLength(TetherModel& tether, bool lock, double t);
+
+/// A link a run may come to have (theory.md 7.4): as the model has it at t = 0, or a piece as
+/// the cut that makes it would; whether it is a root once every separation is done.
+struct PlannedLink {
+  LinkModel link;
+  bool root = false;
+};
+/// The links a run of `model` with these events may have, in the order it would have them: the
+/// model's, with the piece of each cut within a tether after that tether (an action the model
+/// refuses is left out: the events' check refuses it before a run).
+std::vector<PlannedLink> plannedLinks(const Model& model, const std::vector<EventSpec>& events);
+/// For each name, the index of the model's link of that name, or -1.
+std::vector<int> linkIndices(const Model& model, const std::vector<std::string>& names);
+
+namespace detail {
+/// Link k flies free from now on with what hangs below it: it becomes a root (its position and
+/// velocity become states: theory.md 1). A body (a release) leaves the tether above it with a
+/// free end; a tether (cut at its root) leaves its deployer, whose stowed rest stays on it (the
+/// tether's length must be held: a cut locks it first), and its attachment's drive. The state's
+/// layout is laid out again. Throws SpecError (key "release") if k hangs from nothing.
+void freeLink(Model& model, int k);
+}  // namespace detail
 
 /// A tether's length, rate and acceleration at t: its profile (prescribed, one-sided at a
 /// breakpoint as `side` says), or for a controlled reel its states l and ldot in y

@@ -253,14 +253,6 @@ SystemSpec assignedSpec(const SystemSpec& spec, const std::vector<ParameterAssig
 
 namespace {
 
-// A lock holds the tether's length from t on, an unlock lets it go (theory.md 7.3).
-void holdLength(TetherModel& tm, bool lock, double t) {
-  if (tm.controlledReel())
-    tm.reel_locked = lock;
-  else
-    tm.length = lock ? tm.length.pausedAt(t) : tm.length.resumedAt(t);
-}
-
 // Per link, the length rate's jump from `before` to `after` at t (y of before's layout): a
 // prescribed length paused or resumed, a controlled reel locked (0 for every other link).
 std::vector<double> lengthRateJumps(const Model& before, const Model& after, double t,
@@ -309,31 +301,26 @@ Model changedModel(const Model& model, const EventAction& action, double t) {
     if (!model.spec)  // (a Model not made by compile())
       throw SpecError("set", "the model keeps no spec to set values in: make it with compile()");
     Model changed = compileLaterPhase(assignedSpec(*model.spec, action.set));
-    // The locks, pauses and separations stay: they are the run's, not the spec's.
+    // The separations, locks and pauses stay: they are the run's, not the spec's.
+    for (const AppliedAction& s : model.separations)
+      changed = separatedModel(changed, s.action, s.t);
     for (int k = 0; k < model.numLinks(); ++k) {
-      if (k > 0 && model.links[k].parent < 0) freeLink(changed, k);
       if (!model.links[k].isTether()) continue;
-      changed.links[k].tether.reel_locked = model.links[k].tether.reel_locked;
-      changed.links[k].tether.length = model.links[k].tether.length;
+      TetherModel& tm = changed.links[changed.linkIndex(model.links[k].name)].tether;
+      tm.reel_locked = model.links[k].tether.reel_locked;
+      tm.length = model.links[k].tether.length;
     }
     return changed;
   }
+  if (action.separates()) return separatedModel(model, action, t);  // (theory.md 7.4)
   Model changed = model;
-  if (action.separates()) {  // (theory.md 7.4)
-    std::string problem;
-    const int k = separatedLink(changed, action, problem);
-    if (k < 0) throw SpecError(actionName(action.kind), problem);
-    if (changed.links[k].isTether()) holdLength(changed.links[k].tether, true, t);  // (a cut)
-    freeLink(changed, k);
-    return changed;
-  }
   const int k = changed.linkIndex(action.link);
   if (k < 0 || !changed.links[k].isTether())
     throw SpecError(actionName(action.kind), "'" + action.link + "' is not a tether of the model");
-  if (changed.links[k].parent < 0)
+  if (wasCut(changed, action.link))
     throw SpecError(actionName(action.kind),
-                    "tether '" + action.link + "' was cut from its reel: its length stays");
-  holdLength(changed.links[k].tether, action.kind == ActionKind::kLock, t);
+                    "tether '" + action.link + "' was cut: its length stays");
+  holdTetherLength(changed.links[k].tether, action.kind == ActionKind::kLock, t);
   return changed;
 }
 
@@ -354,7 +341,16 @@ double applyModelChangeJump(const Model& before, const Model& after, double t, d
 }
 
 VecX separatedState(const Model& before, const Model& after, double t, const double* y,
-                    double& energy_change) {
+                    double& energy_change, Vec3& angular_momentum_change) {
+  angular_momentum_change.setZero();
+  const EventAction& cut = after.separations.back().action;
+  if (cut.kind == ActionKind::kCut && cut.at_xi > 0.0 && cut.at_xi < 1.0) {  // (T 73)
+    VecX pieces = cutWithinState(before, after, before.linkIndex(cut.link), cut.at_xi, t, y);
+    energy_change = balancedEnergyChange(before, y, after, pieces.data(), t);
+    angular_momentum_change = invariantsAt(after, t, pieces.data()).angular_momentum_deviation -
+                              invariantsAt(before, t, y).angular_momentum_deviation;
+    return pieces;
+  }
   const std::vector<double> jumps = lengthRateJumps(before, after, t, y);
   VecX carried = carriedState(before, after, t, y);
   energy_change = 0.0;

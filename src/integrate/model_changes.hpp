@@ -35,7 +35,9 @@ double applyModelChangeJump(const Model& before, const Model& after, double t, d
 /// coordinates kept, T 17: the cut part's momentum and angular momentum are its own).
 /// energy_change: what the run's energy check balances changed by (0 if nothing jumped): the
 /// kinetic energy of the flow along the tether that its new coordinates do not hold.
+/// angular_momentum_change: that of the angular momentum about Earth's centre [kg m^2/s], P
+/// axes (0 but at a cut within a tether, where the pieces' shapes are fitted: T 73).
 VecX separatedState(const Model& before, const Model& after, double t, const double* y,
-                    double& energy_change);
+                    double& energy_change, Vec3& angular_momentum_change);
 
 }  // namespace tethys::detail

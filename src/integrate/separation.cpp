@@ -1,4 +1,4 @@
-// The release of a body from its tether (separation.hpp; docs/theory.md 7.4).
+// A link freed: the state carried across, the parts' orbits (separation.hpp; theory.md 7.4).
 #include "integrate/separation.hpp"
 
 #include <algorithm>
@@ -23,36 +23,16 @@ void copySlice(const StateSlice& from, const StateSlice& to, const double* y, do
 
 }  // namespace
 
-void freeLink(Model& model, int k) {
-  LinkModel& lm = model.links[k];
-  if (lm.parent < 0)
-    throw SpecError("release", "'" + lm.name + "' " +
-                                   (k == 0 ? "is the first link" : "flies free already") +
-                                   ": it hangs from nothing");
-  LinkModel& parent = model.links[lm.parent];
-  if (!lm.isTether() && !parent.isTether())
-    throw SpecError("release", "'" + lm.name + "' hangs from the body '" + parent.name +
-                                   "', not from a tether's tip");
-  lm.parent = -1;
-  if (lm.isTether()) {
-    // Its root is a free end, no longer driven (the deployer keeps the stowed rest as its own:
-    // the held length keeps the stowed mass constant, theory.md 5).
-    lm.offset_control.enabled = false;
-  } else {
-    // The tether's end is free: its damping's reference frequency is a free end's (T 20).
-    parent.tether.tip_mass = 0.0;
-  }
-  layOutState(model);
-}
-
 VecX carriedState(const Model& before, const Model& after, double t, const double* y) {
   VecX out = VecX::Zero(after.stateSize());
   Workspace ws(before);
   computePositions(before, ws, t, y);
   computeVelocities(before, ws, y);
-  for (int k = 0; k < before.numLinks(); ++k) {
+  for (int j = 0; j < after.numLinks(); ++j) {
+    const int k = before.linkIndex(after.links[j].name);
+    if (k < 0) continue;  // (a cut's piece)
     const LinkLayout& from = before.links[k].layout;
-    const LinkLayout& to = after.links[k].layout;
+    const LinkLayout& to = after.links[j].layout;
     if (to.hasRootState() && !from.hasRootState()) {  // released: where it is, how it moves
       Vec3::Map(to.root_position.of(out.data())) = ws.data().links[k].D_rel;
       Vec3::Map(to.root_velocity.of(out.data())) = ws.data().links[k].Ddot_rel;

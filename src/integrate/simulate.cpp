@@ -462,8 +462,12 @@ class Run {
     const VecX before = Eigen::Map<const VecX>(N_VGetArrayPointer(y_), n0);
     VecX state = before;
     std::shared_ptr<const Model> m = model_;
-    for (const EventAction& a : f.actions) {
+    for (EventAction a : f.actions) {
       if (!a.changesModel()) continue;
+      const bool within = a.kind == ActionKind::kCut && a.at_xi > 0.0 && a.at_xi < 1.0;
+      const int cut = within ? m->linkIndex(a.link) : -1;
+      if (cut >= 0 && m->links[cut].isTether())  // (a cut within: the pieces' lengths, T 73)
+        a.length_at_cut = tetherLength(m->links[cut], t_, state.data()).value;
       std::shared_ptr<const Model> next;
       try {
         next = std::make_shared<const Model>(detail::changedModel(*m, a, t_));
@@ -476,8 +480,10 @@ class Run {
       }
       if (a.separates()) {  // (the state's layout changes; a cut stops its length)
         double energy = 0.0;
-        state = detail::separatedState(*m, *next, t_, state.data(), energy);
+        Vec3 angular_momentum;
+        state = detail::separatedState(*m, *next, t_, state.data(), energy, angular_momentum);
         f.energy_change += energy;
+        f.angular_momentum_change += angular_momentum;
       } else {
         f.energy_change += detail::applyModelChangeJump(*m, *next, t_, state.data());
       }

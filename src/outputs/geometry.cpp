@@ -3,9 +3,11 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 #include "chain/workspace.hpp"
+#include "compile/compile.hpp"
 #include "mechanics/links.hpp"
 #include "tethys/invariants.hpp"
 #include "tethys/outputs.hpp"
@@ -51,17 +53,31 @@ int GeometryLayout::add(std::string name, std::string unit, std::vector<int> sha
 
 namespace {
 
-int countTethers(const Model& model) {
-  return static_cast<int>(std::count_if(model.links.begin(), model.links.end(),
-                                        [](const LinkModel& l) { return l.isTether(); }));
+std::vector<LinkModel> recordedLinks(const Model& model, const std::vector<EventSpec>& events) {
+  std::vector<LinkModel> links;
+  for (PlannedLink& p : plannedLinks(model, events)) links.push_back(std::move(p.link));
+  return links;
+}
+
+int countTethers(const std::vector<LinkModel>& links) {
+  return static_cast<int>(
+      std::count_if(links.begin(), links.end(), [](const LinkModel& l) { return l.isTether(); }));
 }
 
 }  // namespace
 
-GeometryLayout::GeometryLayout(const Model& model, int tether_points)
-    : GeometryLayout(model.numLinks() - countTethers(model), countTethers(model), tether_points) {
-  for (int k = 0; k < model.numLinks(); ++k)
-    (model.links[k].isTether() ? tethers_ : bodies_).push_back(k);
+GeometryLayout::GeometryLayout(const Model& model, int tether_points,
+                               const std::vector<EventSpec>& events)
+    : GeometryLayout(tether_points, recordedLinks(model, events)) {}
+
+GeometryLayout::GeometryLayout(int tether_points, std::vector<LinkModel> links)
+    : GeometryLayout(static_cast<int>(links.size()) - countTethers(links), countTethers(links),
+                     tether_points) {
+  links_ = std::move(links);
+  for (int k = 0; k < static_cast<int>(links_.size()); ++k) {
+    names_.push_back(links_[k].name);
+    (links_[k].isTether() ? tethers_ : bodies_).push_back(k);
+  }
 }
 
 long GeometryLayout::recordSize(long bodies, long tethers, int tether_points) {
@@ -136,8 +152,16 @@ void GeometryLayout::record(const Model& model, const Workspace& ws, double t, d
   auto fromCm = [&](const LinkCache& c, const Vec3& x_B) {
     return Vec3(L.transpose() * (c.D_rel + c.T * x_B - inv.r_cm_rel));
   };
+  const std::vector<int> index = linkIndices(model, names_);  // (-1: not there yet, NaN)
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto absent = [&](int offset, int count) { std::fill(out + offset, out + offset + count, nan); };
   for (size_t b = 0; b < bodies_.size(); ++b) {
-    const LinkCache& c = ws.data().links[bodies_[b]];
+    if (index[bodies_[b]] < 0) {
+      for (int f : {body_r_, body_r_eci_}) absent(f + 3 * b, 3);
+      for (int f : {body_q_, body_q_eci_}) absent(f + 4 * b, 4);
+      continue;
+    }
+    const LinkCache& c = ws.data().links[index[bodies_[b]]];
     const Vec3 cm_B = c.S_B / c.m;
     putVec(fromCm(c, cm_B), out + body_r_ + 3 * b);
     putVec(E * (r_ref + c.D_rel + c.T * cm_B), out + body_r_eci_ + 3 * b);
@@ -147,7 +171,15 @@ void GeometryLayout::record(const Model& model, const Workspace& ws, double t, d
   const int np = tetherPoints();
   VecX basis;
   for (size_t j = 0; j < tethers_.size(); ++j) {
-    const int k = tethers_[j];
+    const int k = index[tethers_[j]];
+    if (k < 0) {
+      absent(points_ + 3 * j * np, 3 * np);
+      absent(tension_ + j * np, np);
+      absent(slack_ + j, 1);
+      absent(length_ + j, 1);
+      absent(angles_ + 3 * j, 3);
+      continue;
+    }
     const TetherModel& tm = model.links[k].tether;
     const ModalIntegrals& mi = tm.modal();
     const LinkCache& c = ws.data().links[k];

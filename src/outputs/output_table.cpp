@@ -20,6 +20,7 @@ struct OutputTable::Row {
   const Workspace& ws;
   double t;
   const OutputState& shared;        // the invariants, L, the angles and the tethers' outputs
+  std::vector<int> link;            // per planned link: its index in the model, or -1
   std::vector<double> yaw_deg;      // per body: the 3-2-1 yaw relative to L
   std::vector<Vec3> joint_force_L;  // per link: jointForce in orbital axes [N]
   Vec3 H_eci, Hdev_eci;             // angular momentum and its deviation, ECI axes
@@ -47,33 +48,43 @@ void OutputTable::add(std::string name, std::string unit, Getter get) {
   columns_.push_back({names_.back(), std::move(unit), std::move(get)});
 }
 
-void OutputTable::addLinkColumns(const Model& model, int k) {
-  const LinkModel& lm = model.links[k];
+void OutputTable::addLinkColumn(int slot, std::string name, std::string unit, LinkGetter get) {
+  add(std::move(name), std::move(unit), [slot, get = std::move(get)](const Row& r) {
+    const int k = r.link[slot];
+    return k < 0 ? std::numeric_limits<double>::quiet_NaN() : get(r, k);
+  });
+}
+
+void OutputTable::addLinkColumns(const Model& model, const LinkModel& lm, int slot) {
+  // (each getter reads link k of the row's model: the slot's link there, NaN while it has none)
+  auto add = [this, slot](std::string name, std::string unit, LinkGetter get) {
+    addLinkColumn(slot, std::move(name), std::move(unit), std::move(get));
+  };
   const std::string& n = lm.name;
   auto angle = [&](const char* suffix, double LinkAngles::*field) {
     add(n + suffix, "deg",
-        [k, field](const Row& r) { return r.shared.angles[k].*field * kRadToDeg; });
+        [field](const Row& r, int k) { return r.shared.angles[k].*field * kRadToDeg; });
   };
   angle(".pitch_deg", &LinkAngles::pitch);
   angle(".roll_deg", &LinkAngles::roll);
   if (!lm.isTether()) {
-    add(n + ".yaw_deg", "deg", [k](const Row& r) { return r.yaw_deg[k]; });
+    add(n + ".yaw_deg", "deg", [](const Row& r, int k) { return r.yaw_deg[k]; });
   } else {
     angle(".vertical_angle_deg", &LinkAngles::from_vertical);
     const ModalIntegrals& mi = lm.tether.modal();
-    add(n + ".length_m", "m", [k](const Row& r) { return r.ws.data().links[k].tether.l; });
+    add(n + ".length_m", "m", [](const Row& r, int k) { return r.ws.data().links[k].tether.l; });
     auto modal = [&](const char* what, int count, int (ModalIntegrals::*index)(int) const) {
       for (int j = 0; j < count; ++j) {
         const int i = (mi.*index)(j);
         add(n + "." + what + std::to_string(j + 1) + "_m", "m",
-            [k, i](const Row& r) { return r.ws.data().links[k].tether.delta[i]; });
+            [i](const Row& r, int k) { return r.ws.data().links[k].tether.delta[i]; });
       }
     };
     modal("long", mi.nx, &ModalIntegrals::modeX);
     modal("inplane", mi.ny, &ModalIntegrals::modeY);
     modal("outplane", mi.nz, &ModalIntegrals::modeZ);
     auto tether = [&](const char* suffix, const char* unit, double TetherOutputs::*field) {
-      add(n + suffix, unit, [k, field](const Row& r) { return r.shared.tethers[k].*field; });
+      add(n + suffix, unit, [field](const Row& r, int k) { return r.shared.tethers[k].*field; });
     };
     tether(".stretch_tip_m", "m", &TetherOutputs::stretch_tip);
     tether(".inplane_mid_m", "m", &TetherOutputs::inplane_mid);
@@ -90,30 +101,32 @@ void OutputTable::addLinkColumns(const Model& model, int k) {
       tether(".min_strain", "-", &TetherOutputs::min_strain);
       tether(".slack_fraction", "-", &TetherOutputs::slack_fraction);
     }
-    add(n + ".slack", "0/1", [k](const Row& r) {
+    add(n + ".slack", "0/1", [](const Row& r, int k) {
       return isSlack(r.model.links[k].tether, r.shared.tethers[k]) ? 1.0 : 0.0;
     });
     if (lm.tether.rateControlled())  // the reel's servo (theory.md 5.1)
       add(n + ".reel_rate_cmd_m_s", "m/s",
-          [k](const Row& r) { return r.ws.data().links[k].tether.reel_command; });
+          [](const Row& r, int k) { return r.ws.data().links[k].tether.reel_command; });
     if (lm.tether.tensionControlled())  // the reel's brake force (theory.md 5.2)
       add(n + ".reel_force_cmd_n", "N",
-          [k](const Row& r) { return r.ws.data().links[k].tether.reel_force_command; });
+          [](const Row& r, int k) { return r.ws.data().links[k].tether.reel_force_command; });
     if (lm.tether.controlledReel()) {
       add(n + ".length_rate_m_s", "m/s",
-          [k](const Row& r) { return r.ws.data().links[k].tether.ldot; });
+          [](const Row& r, int k) { return r.ws.data().links[k].tether.ldot; });
       add(n + ".length_accel_m_s2", "m/s^2",
-          [k](const Row& r) { return r.ws.data().links[k].tether.lddot; });
+          [](const Row& r, int k) { return r.ws.data().links[k].tether.lddot; });
       tether(".reel_power_w", "W", &TetherOutputs::reel_power);
     }
     if (lm.tether.carriesCurrent() && model.environment.hasMagneticField()) {  // (theory.md 11.5)
       add(n + ".current_a", "A",
-          [k](const Row& r) { return r.ws.data().links[k].environment.current; });
-      add(n + ".emf_v", "V", [k](const Row& r) { return r.ws.data().links[k].environment.emf; });
-      add(n + ".lorentz_force_n", "N",
-          [k](const Row& r) { return r.ws.data().links[k].environment.lorentz_force.norm(); });
+          [](const Row& r, int k) { return r.ws.data().links[k].environment.current; });
+      add(n + ".emf_v", "V",
+          [](const Row& r, int k) { return r.ws.data().links[k].environment.emf; });
+      add(n + ".lorentz_force_n", "N", [](const Row& r, int k) {
+        return r.ws.data().links[k].environment.lorentz_force.norm();
+      });
       add(n + ".lorentz_power_w", "W",
-          [k](const Row& r) { return r.ws.data().links[k].environment.lorentz_power; });
+          [](const Row& r, int k) { return r.ws.data().links[k].environment.lorentz_power; });
     }
   }
   if (lm.controlledOffset()) {  // the attachment's drive (theory.md 5.4), parent's body axes
@@ -121,18 +134,18 @@ void OutputTable::addLinkColumns(const Model& model, int k) {
     const char* pos[] = {".offset_x_m", ".offset_y_m", ".offset_z_m"};
     for (int i = 0; i < 3; ++i) {
       add(n + cmd[i], "m",
-          [k, i](const Row& r) { return r.ws.data().links[k].offset_command_B[i]; });
-      add(n + pos[i], "m", [k, i](const Row& r) { return r.ws.data().links[k - 1].p_B[i]; });
+          [i](const Row& r, int k) { return r.ws.data().links[k].offset_command_B[i]; });
+      add(n + pos[i], "m", [i](const Row& r, int k) { return r.ws.data().links[k - 1].p_B[i]; });
     }
-    add(n + ".offset_power_w", "W", [k](const Row& r) {
+    add(n + ".offset_power_w", "W", [](const Row& r, int k) {
       const LinkCache& p = r.ws.data().links[k - 1];
       return r.ws.data().links[k].lambda.dot(p.T * p.pdot_B);  // the drive's power (T 29)
     });
   }
-  if (k > 0 || model.pinned()) {  // a joint at its root (0 once a release frees it: 7.4)
+  if (slot > 0 || model.pinned()) {  // a joint at its root (0 once an event frees it: 7.4)
     const char* axes[] = {".joint_force_x_n", ".joint_force_y_n", ".joint_force_z_n"};
     for (int i = 0; i < 3; ++i)
-      add(n + axes[i], "N", [k, i](const Row& r) { return r.joint_force_L[k][i]; });
+      add(n + axes[i], "N", [i](const Row& r, int k) { return r.joint_force_L[k][i]; });
   }
 }
 
@@ -167,12 +180,13 @@ void OutputTable::addSystemColumns() {
   });
 }
 
-// The columns of the part whose root is link k (theory.md 7.4): NAME.part_*, NaN while its root
-// hangs from a tether (the first part's: the whole system's until a release).
-void OutputTable::addPartColumns(const Model& model, int k) {
+// The columns of the part whose root is the planned link `slot` (theory.md 7.4): NAME.part_*,
+// NaN while its root hangs from a tether or is not there yet (the first part's: the whole
+// system's until a release).
+void OutputTable::addPartColumns(const Model& model, int slot) {
   const int p = static_cast<int>(part_roots_.size());
-  part_roots_.push_back(k);
-  const std::string n = model.links[k].name + ".part_";
+  part_roots_.push_back(slot);
+  const std::string n = planned_[slot] + ".part_";
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   auto part = [&](const char* name, const char* unit, std::function<double(const Row::Part&)> f) {
     add(n + name, unit, [p, f](const Row& r) { return r.parts[p].inv ? f(r.parts[p]) : kNaN; });
@@ -216,24 +230,18 @@ void OutputTable::addEnvironmentColumns() {
 OutputTable::OutputTable(const Model& model, const std::vector<EventSpec>& events) {
   add("time_s", "s", [](const Row& r) { return r.t; });
   add("orbits", "-", [](const Row& r) { return r.t / r.model.orbit.period(); });
-  for (int k = 0; k < model.numLinks(); ++k) addLinkColumns(model, k);
+  // The links the run may come to have (a cut within a tether adds its piece: theory.md 7.4).
+  const std::vector<PlannedLink> planned = plannedLinks(model, events);
+  for (const PlannedLink& p : planned) planned_.push_back(p.link.name);
+  for (size_t s = 0; s < planned.size(); ++s)
+    addLinkColumns(model, planned[s].link, static_cast<int>(s));
   addSystemColumns();
   if (model.environment.enabled) addEnvironmentColumns();
-  // The parts the events' releases and cuts may split the system into (theory.md 7.4), by
-  // their roots: the body released (or at the tip of a tether cut at 1), the tether cut at 0.
-  // (one that frees nothing is refused before the run: validateEvents)
-  std::vector<int> roots;
-  std::string problem;
-  for (const EventSpec& e : events)
-    for (const EventAction& a : e.actions) {
-      const int k = a.separates() ? separatedLink(model, a, problem) : -1;
-      if (k > 0) roots.push_back(k);
-    }
-  if (roots.empty()) return;
-  roots.push_back(0);
-  std::sort(roots.begin(), roots.end());
-  roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
-  for (int k : roots) addPartColumns(model, k);
+  // The parts the events' releases and cuts may split the system into, by their roots.
+  if (std::none_of(planned.begin() + 1, planned.end(), [](const PlannedLink& p) { return p.root; }))
+    return;
+  for (size_t s = 0; s < planned.size(); ++s)
+    if (s == 0 || planned[s].root) addPartColumns(model, static_cast<int>(s));
 }
 
 int OutputTable::index(const std::string& name) const {
@@ -246,7 +254,7 @@ void OutputTable::row(const Model& model, Workspace& ws, double t, const double*
   std::vector<double> ydot(model.stateSize());
   evaluateDerivative(model, ws, t, y, ydot.data());
   OutputState shared = outputState(model, ws, t, state);
-  Row r{model, ws, t, shared, {}, {}, {}, {}, {}, {}, {}};
+  Row r{model, ws, t, shared, linkIndices(model, planned_), {}, {}, {}, {}, {}, {}, {}};
   const int n = model.numLinks();
   r.yaw_deg.assign(n, 0.0);
   r.joint_force_L.resize(n);
@@ -256,9 +264,10 @@ void OutputTable::row(const Model& model, Workspace& ws, double t, const double*
       r.yaw_deg[k] = angles321(L.transpose() * ws.data().links[k].T)[2] * kRadToDeg;
     r.joint_force_L[k] = L.transpose() * jointForce(model, ws, k);  // on this link
   }
-  for (int root : part_roots_) {
+  for (int slot : part_roots_) {
     Row::Part& p = r.parts.emplace_back();
-    if (model.links[root].parent >= 0) continue;  // (not separated yet)
+    const int root = r.link[slot];
+    if (root < 0 || model.links[root].parent >= 0) continue;  // (not separated yet)
     const auto it = std::find_if(shared.parts.begin(), shared.parts.end(),
                                  [&](const OutputState::Part& q) { return q.root == root; });
     p.inv = it == shared.parts.end() ? &shared.inv : &it->inv;  // (one part: the whole)

@@ -3,6 +3,8 @@
 
 #include <stdexcept>
 
+#include "tethys/limits.hpp"
+
 namespace tethys {
 
 using nlohmann::json;
@@ -15,8 +17,11 @@ json actionJson(const EventAction& action) {
     case ActionKind::kUnlock:
     case ActionKind::kRelease:
       return {{actionName(action.kind), action.link}};
-    case ActionKind::kCut:
-      return {{"cut", {{"tether", action.link}, {"at_xi", action.at_xi}}}};
+    case ActionKind::kCut: {
+      json cut = {{"tether", action.link}, {"at_xi", action.at_xi}};
+      if (action.length_at_cut > 0.0) cut["length_m"] = action.length_at_cut;  // (a run's)
+      return {{"cut", cut}};
+    }
     case ActionKind::kSet: {
       json set = json::object();
       for (const ParameterAssignment& a : action.set) {
@@ -56,10 +61,23 @@ EventAction actionFromJson(const json& j) {
     return EventAction::release(value.get<std::string>());
   }
   if (kind == "cut") {
-    if (!value.is_object() || value.size() != 2 || !value.contains("tether") ||
-        !value["tether"].is_string() || !value.contains("at_xi") || !value["at_xi"].is_number())
-      throw std::invalid_argument("cut: expected {\"tether\": NAME, \"at_xi\": X}");
-    return EventAction::cut(value["tether"].get<std::string>(), value["at_xi"].get<double>());
+    const bool length = value.is_object() && value.contains("length_m");
+    if (!value.is_object() || value.size() != (length ? 3u : 2u) || !value.contains("tether") ||
+        !value["tether"].is_string() || !value.contains("at_xi") || !value["at_xi"].is_number() ||
+        (length && !value["length_m"].is_number()))
+      throw std::invalid_argument(
+          "cut: expected {\"tether\": NAME, \"at_xi\": X} (and \"length_m\": L in a run's "
+          "history)");
+    EventAction cut =
+        EventAction::cut(value["tether"].get<std::string>(), value["at_xi"].get<double>());
+    if (length) {
+      cut.length_at_cut = value["length_m"].get<double>();
+      if (!(cut.length_at_cut > 0.0 && cut.length_at_cut <= limits::kMaxLengthScale))
+        throw std::invalid_argument("cut: length_m must be positive, at most 1e8 m");
+    }
+    if (!(cut.at_xi >= 0.0 && cut.at_xi <= 1.0))
+      throw std::invalid_argument("cut: at_xi must be in [0, 1]");
+    return cut;
   }
   if (kind != "set" || !value.is_object() || value.empty())
     throw std::invalid_argument("unknown action '" + kind + "'");

@@ -57,13 +57,13 @@ std::string geometryPreamble(const Model& model, const GeometryLayout& layout,
                            {"offset", f.offset}});
   h["xi"] = layout.xi();
   h["links"] = nlohmann::json::array();
-  for (const LinkModel& l : model.links)
+  for (const LinkModel& l : layout.links())
     h["links"].push_back({{"name", l.name}, {"kind", l.kindName()}});
   h["bodies"] = nlohmann::json::array();
   for (int k : layout.bodies()) {
-    const RigidModel& rm = model.links[k].rigid;
+    const RigidModel& rm = layout.links()[k].rigid;
     const BodyBox box = bodyBox(rm);
-    h["bodies"].push_back({{"name", model.links[k].name},
+    h["bodies"].push_back({{"name", layout.links()[k].name},
                            {"link", k},
                            {"mass_kg", rm.mass},
                            {"box_m", vecJson(box.size_m)},
@@ -72,9 +72,9 @@ std::string geometryPreamble(const Model& model, const GeometryLayout& layout,
   }
   h["tethers"] = nlohmann::json::array();
   for (int k : layout.tethers()) {
-    const TetherModel& tm = model.links[k].tether;
+    const TetherModel& tm = layout.links()[k].tether;
     const ModalIntegrals& mi = tm.modal();
-    h["tethers"].push_back({{"name", model.links[k].name},
+    h["tethers"].push_back({{"name", layout.links()[k].name},
                             {"link", k},
                             {"ea_n", tm.ea},
                             {"density_kg_per_m", tm.density},

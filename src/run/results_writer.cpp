@@ -128,7 +128,7 @@ RunWriter::RunWriter(const std::string& dir, const std::vector<std::string>& col
   header += '\n';
   writeChecked(csv_, header.data(), header.size(), file);
   if (sim.geometry_points > 0) {
-    layout_ = std::make_unique<GeometryLayout>(model, sim.geometry_points);
+    layout_ = std::make_unique<GeometryLayout>(model, sim.geometry_points, sim.events);
     record_.resize(layout_->recordSize());
     const fs::path gfile = fs::path(dir) / "geometry.bin.partial";
     geometry_ = createNewFile(gfile);

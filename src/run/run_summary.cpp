@@ -55,6 +55,8 @@ std::string runSummaryJson(const Model& model, const SimulationResult& r, const 
     e["actions"] = actions;
     // (a reel stopped or started at once: the energy its impulse took, theory.md 7.3)
     e["energy_change_j"] = f.energy_change;
+    // (a cut within a tether: the pieces' fit, theory.md 7.4)
+    e["angular_momentum_change"] = f.angular_momentum_change.norm();
     if (!f.parts.empty()) {  // (a release: the parts' orbits just after, theory.md 7.4)
       nlohmann::json parts = nlohmann::json::array();
       const auto finite = [](double x) {

@@ -5,6 +5,7 @@
 // unsplit run to the bit; releases that cannot be are refused before the run.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -17,6 +18,7 @@
 #include "integrate/separation.hpp"
 #include "tethys/errors.hpp"
 #include "tethys/invariants.hpp"
+#include "tethys/modal_integrals.hpp"
 #include "tethys/model.hpp"
 #include "tethys/outputs.hpp"
 #include "tethys/simulate.hpp"
@@ -276,7 +278,9 @@ TEST(Cut, AtTheRootKeepsTheMomentaAndTheFlowOfTheLine) {
     ASSERT_EQ(after.links[1].parent, -1);
     EXPECT_FALSE(after.hasChild(0));
     double lost = 0.0;
-    const VecX y_after = detail::separatedState(before, after, t, y.data(), lost);
+    Vec3 turned;
+    const VecX y_after = detail::separatedState(before, after, t, y.data(), lost, turned);
+    EXPECT_EQ(turned, Vec3::Zero());
     const Evaluated b(before, t, y), a(after, t, y_after);
     EXPECT_EQ(a.ws.data().links[1].tether.ldot, 0.0);
     EXPECT_EQ(a.inv.mass, b.inv.mass);
@@ -314,25 +318,234 @@ TEST(Cut, AtTheRootKeepsTheMomentaAndTheFlowOfTheLine) {
   EXPECT_EQ(r.events[0].parts[1].root, "tether");
 }
 
-// A cut at the tip is the release of the body there; within the tether it is refused (not yet),
-// as are a cut of a tether cut already and a lock of it.
-TEST(Cut, AtTheTipIsAReleaseAndWithinTheTetherIsRefused) {
+// A cut at the tip is the release of the body there. A tether cut already (or a piece of one)
+// cannot be cut again, locked or unlocked, and a piece's name may not be taken.
+TEST(Cut, AtTheTipIsAReleaseAndACutTetherStaysCut) {
   const Model model = compile(spinning(0, true));
   const Model tip = detail::changedModel(model, EventAction::cut("tether", 1.0), 0.0);
   const Model released = detail::changedModel(model, EventAction::release("payload"), 0.0);
   for (int k = 0; k < model.numLinks(); ++k)
     EXPECT_EQ(tip.links[k].parent, released.links[k].parent);
   EXPECT_EQ(tip.stateSize(), released.stateSize());
-  try {
-    detail::changedModel(model, EventAction::cut("tether", 0.5), 0.0);
-    ADD_FAILURE() << "a cut within the tether was taken";
-  } catch (const SpecError& e) {
-    EXPECT_NE(std::string(e.what()).find("not supported yet"), std::string::npos) << e.what();
-  }
   const Model cut = detail::changedModel(model, EventAction::cut("tail", 0.0), 0.0);
   EXPECT_THROW(detail::changedModel(cut, EventAction::cut("tail", 0.0), 1.0), SpecError);
   EXPECT_THROW(detail::changedModel(cut, EventAction::unlock("tail"), 1.0), SpecError);
   EXPECT_THROW(detail::changedModel(model, EventAction::cut("payload", 0.0), 0.0), SpecError);
+  const Model within = detail::changedModel(model, EventAction::cut("tether", 0.5), 0.0);
+  for (const char* again : {"tether", "tether_tip_piece"})
+    EXPECT_THROW(detail::changedModel(within, EventAction::cut(again, 0.25), 1.0), SpecError);
+  EXPECT_THROW(detail::changedModel(within, EventAction::lock("tether"), 1.0), SpecError);
+  SystemSpec taken = spinning(0, true);
+  taken.links[4].name = "tail_tip_piece";
+  EXPECT_THROW(detail::changedModel(compile(taken), EventAction::cut("tail", 0.5), 0.0), SpecError);
+}
+
+// The cut of the hub's 2000 m tether at 40 % of it, in flight with its modes (three per
+// direction) and the two bodies below, as a run's event makes it.
+struct CutWithin {
+  explicit CutWithin(const SystemSpec& spec, double xi = 0.4)
+      : before(compile(spec)), y(stateAt(before, t)) {
+    EventAction cut = EventAction::cut("tether", xi);
+    cut.length_at_cut = 2000.0;
+    after = detail::changedModel(before, cut, t);
+    y_after = detail::separatedState(before, after, t, y.data(), energy_change, turned);
+  }
+  const double t = 240.0;
+  Model before, after;
+  VecX y, y_after;
+  double energy_change = 0.0;
+  Vec3 turned;  // [kg m^2/s] the angular momentum's change the event reports
+};
+
+// A material point of tether k at xi of its length: where and how fast (P axes, relative to the
+// origin orbit).
+struct MaterialPoint {
+  Vec3 r, v;
+};
+MaterialPoint materialPoint(const Model& model, const Workspace& ws, int k, double xi) {
+  const LinkCache& c = ws.data().links[k];
+  VecX basis;
+  model.links[k].tether.modal().basisAt(xi, basis);
+  const Vec3 g = c.tether.Cg * basis, gdot = c.tether.Cgd * basis;
+  return {c.D_rel + c.T * g, c.Ddot_rel + c.T * (c.omega_B.cross(g) + gdot)};
+}
+
+// The pieces of tether 1 of `before` cut at xi, as links 1 and 2 of `after`: a quadrature over
+// their material of f(old point, new point, mass).
+template <class F>
+void overPieces(const Model& before, const Workspace& b, const Model& after, const Workspace& a,
+                double xi, F f) {
+  std::vector<double> nodes, weights;
+  gaussLegendre01(64, nodes, weights);
+  const TetherModel& tm = before.links[1].tether;
+  const double l = b.data().links[1].tether.l;
+  for (int piece : {1, 2}) {
+    const double from = piece == 1 ? 0.0 : xi, span = piece == 1 ? xi : 1.0 - xi;
+    for (size_t q = 0; q < nodes.size(); ++q)
+      f(materialPoint(before, b, 1, from + span * nodes[q]),
+        materialPoint(after, a, piece, nodes[q]), tm.density * span * l * weights[q]);
+  }
+}
+
+// A cut within a tether (theory.md 7.4, T 73): the tip side is a new link, a free root with the
+// payload hanging from it; the pieces' ends stay where the material was, every other link where
+// it was. The velocities are the mass-metric projection of the material's on the new model's,
+// so the momentum is kept, and with as many out-of-plane as in-plane modes every rotation is
+// among the coordinates: the angular momentum changes only by the fit of the shapes,
+// int (r_new - r_old) x v_old dm over the pieces (checked by quadrature, to the rounding of the
+// 1e15 kg m^2/s orbital one: 1e-12 of the motion's H_rel), which the event reports with the
+// energy the projection changes.
+TEST(Cut, WithinATetherKeepsTheMomentaAndReportsTheProjection) {
+  const CutWithin c(spinning(3, true));
+  ASSERT_EQ(c.after.numLinks(), c.before.numLinks() + 1);
+  EXPECT_EQ(c.after.links[2].name, "tether_tip_piece");
+  EXPECT_EQ(c.after.links[2].parent, -1);
+  EXPECT_EQ(c.after.links[3].parent, 2);
+  EXPECT_FALSE(c.after.hasChild(1));
+  EXPECT_DOUBLE_EQ(c.after.links[1].tether.length(c.t).value, 800.0);
+  EXPECT_DOUBLE_EQ(c.after.links[2].tether.length(c.t).value, 1200.0);
+  const Evaluated b(c.before, c.t, c.y), a(c.after, c.t, c.y_after);
+  // Positions: the pieces' ends, the other links.
+  const MaterialPoint cut = materialPoint(c.before, b.ws, 1, 0.4);
+  const double r_scale = 2000.0;  // [m]
+  EXPECT_LE((materialPoint(c.after, a.ws, 1, 1.0).r - cut.r).norm(), 1e-12 * r_scale);
+  EXPECT_LE((materialPoint(c.after, a.ws, 2, 0.0).r - cut.r).norm(), 1e-12 * r_scale);
+  for (int k : {0, 2, 3, 4}) {  // (before's links, after's k + 1 beyond the cut)
+    const int j = k < 2 ? k : k + 1;
+    EXPECT_LE((a.ws.data().links[j].D_rel - b.ws.data().links[k].D_rel).norm(), 1e-12 * r_scale)
+        << k;
+    EXPECT_LE((a.ws.data().links[j].T - b.ws.data().links[k].T).norm(), 1e-15) << k;
+  }
+  // The whole's invariants.
+  EXPECT_NEAR(a.inv.mass, b.inv.mass, 1e-15 * b.inv.mass);
+  const double p_rel = (a.inv.momentum - b.inv.momentum).norm() / b.inv.momentum.norm();
+  EXPECT_LE(p_rel, 1e-14);
+  Vec3 fit = Vec3::Zero();    // int (r_new - r_old) x v_old dm, v_old inertial
+  double moved = 0.0;         // [m] the largest displacement of a material point
+  Vec3 shift = Vec3::Zero();  // [kg m] int (r_new - r_old) dm
+  const Vec3 v_ref = b.ws.referenceOrbit().v;
+  overPieces(c.before, b.ws, c.after, a.ws, 0.4,
+             [&](const MaterialPoint& old, const MaterialPoint& now, double dm) {
+               fit += dm * (now.r - old.r).cross(old.v + v_ref);
+               shift += dm * (now.r - old.r);
+               moved = std::max(moved, (now.r - old.r).norm());
+             });
+  const Vec3 dH = a.inv.angular_momentum_deviation - b.inv.angular_momentum_deviation;
+  const double h_scale = b.inv.angular_momentum_relative.norm();
+  EXPECT_LE((dH - fit).norm(), 1e-12 * h_scale) << dH.transpose() << " vs " << fit.transpose();
+  EXPECT_LE(shift.norm(), 1e-12 * r_scale * b.inv.mass);  // (the pieces' mass centres kept)
+  EXPECT_EQ(c.turned, dH);
+  const double scale = energyScale(b.inv.kinetic_relative, b.inv.energy_relative);
+  EXPECT_NEAR(a.inv.energy_deviation - b.inv.energy_deviation, c.energy_change, 1e-12 * scale);
+  // (the fit's error: measured 3e-8 of the motion's energy with three modes of each kind)
+  EXPECT_LE(std::abs(c.energy_change), 1e-6 * scale);
+  std::printf(
+      "cut within a 3/3/3-mode tether at 0.4: points moved by the fit up to %.2g m; momentum "
+      "kept to %.1e, angular momentum changed by %.2e of H_rel (the fit's, to %.1e); energy "
+      "%.3g J (%.1e of the motion's %.3g J)\n",
+      moved, p_rel, dH.norm() / h_scale, (dH - fit).norm() / h_scale, c.energy_change,
+      std::abs(c.energy_change) / scale, scale);
+}
+
+// The third-order term of the point-mass potential of the material of [from, from + span] of
+// tether 1 about the origin `origin` (P, absolute), which the second-order expansion of T 9 leaves
+// out: mu int |r|^3 P3(cos) dm / D^4, r from the origin (-mu / |D + r| = -mu / D sum_n
+// (-r / D)^n P_n(cos), cos the angle between D and r).
+double thirdOrderGravity(const Model& model, const Workspace& ws, const Vec3& origin,
+                         const std::vector<MaterialPoint>& points, const std::vector<double>& dm) {
+  const double mu = model.orbit.mu(), D = origin.norm();
+  double v3 = 0.0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Vec3 r = points[i].r + ws.referenceOrbit().r - origin;
+    const double c = r.normalized().dot(origin / D);
+    v3 += mu * dm[i] * std::pow(r.norm(), 3) * 0.5 * (5.0 * c * c * c - 3.0 * c) / std::pow(D, 4);
+  }
+  return v3;
+}
+
+// Where the pieces can hold the tether's motion exactly, the cut changes none of it: a straight
+// line with one longitudinal mode (uniform stretch, U_1 = xi), turning in its plane: every
+// material point keeps its place and velocity, so the kinetic energy, the strain's and the
+// momenta are kept. The energy changes by the gravity of the pieces alone: each link's is the
+// expansion of T 9 to second order about its own origin, so the third-order term the model
+// leaves out, mu int |r|^3 P3 dm / D^4, is redistributed (about 1e-3 J on 2000 m at 6800 km).
+TEST(Cut, WithinATetherThatItsPiecesHoldExactlyChangesNothing) {
+  SystemSpec s = spinning(1, true);
+  for (LinkSpec& l : s.links) l.tether.n_in_plane = l.tether.n_out_of_plane = 0;
+  const double xi = 0.3;
+  const CutWithin c(s, xi);
+  const Evaluated b(c.before, c.t, c.y), a(c.after, c.t, c.y_after);
+  double worst_r = 0.0, worst_v = 0.0;
+  std::vector<MaterialPoint> whole, upper, lower;
+  std::vector<double> dm_whole, dm_upper, dm_lower;
+  overPieces(c.before, b.ws, c.after, a.ws, xi,
+             [&](const MaterialPoint& old, const MaterialPoint& now, double dm) {
+               worst_r = std::max(worst_r, (now.r - old.r).norm());
+               worst_v = std::max(worst_v, (now.v - old.v).norm());
+               whole.push_back(old);
+               dm_whole.push_back(dm);
+               (upper.size() < 64 ? upper : lower).push_back(now);
+               (dm_upper.size() < 64 ? dm_upper : dm_lower).push_back(dm);
+             });
+  EXPECT_LE(worst_r, 1e-12 * 2000.0);
+  EXPECT_LE(worst_v, 1e-12 * kSpin * 2000.0);
+  const double scale = energyScale(b.inv.kinetic_relative, b.inv.energy_relative);
+  EXPECT_LE(std::abs(a.inv.kinetic_relative - b.inv.kinetic_relative), 1e-12 * scale);
+  EXPECT_LE(relative(a.inv.momentum, b.inv.momentum), 1e-14);
+  const double h_scale = b.inv.angular_momentum_relative.norm();
+  EXPECT_LE((a.inv.angular_momentum_deviation - b.inv.angular_momentum_deviation).norm(),
+            1e-12 * h_scale);
+  const double v3_before =
+      thirdOrderGravity(c.before, b.ws, b.ws.data().links[1].D, whole, dm_whole);
+  const double v3_after =
+      thirdOrderGravity(c.after, a.ws, a.ws.data().links[1].D, upper, dm_upper) +
+      thirdOrderGravity(c.after, a.ws, a.ws.data().links[2].D, lower, dm_lower);
+  // (the fourth-order terms are l / D = 3e-4 of the third's)
+  EXPECT_NEAR(c.energy_change, -(v3_after - v3_before), 1e-3 * std::abs(v3_after - v3_before));
+  std::printf(
+      "cut within a straight line: points kept to %.1e m and %.1e m/s; energy %.4g J, the "
+      "third-order gravity it redistributes %.4g J\n",
+      worst_r, worst_v, c.energy_change, -(v3_after - v3_before));
+}
+
+// A run with a cut within the tether goes on in two parts, and one split after the cut equals
+// the unsplit run to the bit (the saved history holds the length at the cut).
+TEST(Cut, ARunSplitAfterACutWithinEqualsTheUnsplitRun) {
+  const Model model = compile(spinning(1, true));
+  EventSpec cut;
+  cut.name = "severed";
+  cut.time = 300.0;
+  cut.actions = {EventAction::cut("tether", 0.6)};
+  auto at = [&](double duration) {
+    SimulationSpec sim = settings(duration, {cut});
+    sim.rtol = sim.atol = 1e-9;
+    return sim;
+  };
+  const SimulationResult whole_run = simulate(model, at(700.0), initialState(model), {});
+  ASSERT_TRUE(whole_run.ok) << whole_run.error;
+  ASSERT_EQ(whole_run.events.size(), 1u);
+  ASSERT_EQ(whole_run.events[0].parts.size(), 2u);
+  EXPECT_EQ(whole_run.events[0].parts[1].root, "tether_tip_piece");
+  const std::vector<double> whole = rowsOf(model, at(700.0), nullptr);
+  const SimulationSpec first = at(450.0);
+  const SimulationResult r = simulate(model, first, initialState(model), {});
+  ASSERT_TRUE(r.ok && r.checkpoint) << r.error;
+  ASSERT_EQ(r.checkpoint->changes.size(), 1u);
+  EXPECT_DOUBLE_EQ(r.checkpoint->changes[0].action.length_at_cut, 2000.0);
+  std::vector<double> rows = rowsOf(model, first, nullptr);
+  const std::vector<double> rest = rowsOf(model, at(700.0), &*r.checkpoint);
+  const OutputTable table(model, {cut});
+  const size_t ncol = table.columns().size();
+  rows.insert(rows.end(), rest.begin() + ncol, rest.end());
+  ASSERT_EQ(rows.size(), whole.size());
+  for (size_t i = 0; i < rows.size(); ++i)
+    if (!(std::isnan(rows[i]) && std::isnan(whole[i])))
+      ASSERT_EQ(rows[i], whole[i]) << "entry " << i;
+  // The piece's columns: NaN before the cut, its length after.
+  const int length = table.index("tether_tip_piece.length_m");
+  ASSERT_GE(length, 0);
+  EXPECT_TRUE(std::isnan(whole[length]));
+  EXPECT_DOUBLE_EQ(whole[whole.size() - ncol + length], 800.0);
 }
 
 // What cannot be released is refused before the run, keyed by the action.

@@ -7,7 +7,7 @@
 #include "../support/random_chain.hpp"
 #include "../support/spectra.hpp"
 #include "chain/workspace.hpp"
-#include "integrate/separation.hpp"
+#include "compile/compile.hpp"
 #include "tethys/dynamics.hpp"
 
 namespace tethys {

@@ -201,10 +201,11 @@ TEST(InputRefusal, EventsAreRefusedWithTheirLocation) {
        "expected stop, {lock: TETHER}, {unlock: TETHER}, {set: {links.NAME.KEY: VALUE}}, "
        "{release: BODY} or {cut: {tether: TETHER, at_xi: X}}, got 'explode'",
        "case.yaml:21:"},
-      {"a cut within the tether",
-       with("{name: a, time_s: 3, actions: [{cut: {tether: tether, at_xi: 0.5}}]}"),
+      {"a cut of a piece of a tether cut within",
+       with("{name: a, time_s: 3, actions: [{cut: {tether: tether, at_xi: 0.5}}, "
+            "{cut: {tether: tether_tip_piece, at_xi: 0.5}}]}"),
        {},
-       "a cut within the tether (at_xi between 0 and 1) is not supported yet",
+       "tether 'tether_tip_piece' was cut already",
        "case.yaml:21:"},
       {"a cut beyond the tether",
        with("{name: a, time_s: 3, actions: [{cut: {tether: tether, at_xi: 2}}]}"),
