@@ -56,6 +56,9 @@ struct ModelChange {
   double t = 0.0;                // [s]
   const Model* model = nullptr;  // the model from t on (lives until the next change or the end)
   double energy_j = 0.0;         // [J] its impulsive change of the balanced energy (T 71)
+  /// [kg m^2/s] its change of the angular momentum about Earth's centre, P axes (a cut within a
+  /// tether's fit, T 73; 0 for the others)
+  Vec3 angular_momentum = Vec3::Zero();
   /// The state at t just before the change (of the model until then) and just after it (of
   /// `model`): a row of each closes the energy balance's integral at the change. Null at a
   /// continuation's start.

@@ -300,6 +300,10 @@ Model changedModel(const Model& model, const EventAction& action, double t) {
   if (action.kind == ActionKind::kSet) {
     if (!model.spec)  // (a Model not made by compile())
       throw SpecError("set", "the model keeps no spec to set values in: make it with compile()");
+    for (const ParameterAssignment& a : action.set)
+      if (wasCut(model, a.link) && a.key.rfind("tether.", 0) == 0)
+        throw SpecError(
+            a.path(), "tether '" + a.link + "' was cut: it has no reel or current to set any more");
     Model changed = compileLaterPhase(assignedSpec(*model.spec, action.set));
     // The separations, locks and pauses stay: they are the run's, not the spec's.
     for (const AppliedAction& s : model.separations)

@@ -511,7 +511,9 @@ class Run {
       monitor_->restore(seen);
     }
     if (events_) events_->changeModel(*model_, t_, y);
-    if (cb_.model_changed) cb_.model_changed({t_, model_.get(), f.energy_change, before.data(), y});
+    if (cb_.model_changed)
+      cb_.model_changed(
+          {t_, model_.get(), f.energy_change, f.angular_momentum_change, before.data(), y});
     segmentsFrom(t_);
     return true;
   }

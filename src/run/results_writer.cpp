@@ -97,7 +97,7 @@ void RunStatistics::add(const std::vector<double>& row) {
 }
 
 void RunStatistics::addChange(const std::vector<double>& before, const std::vector<double>& after,
-                              double energy_j) {
+                              double energy_j, const Vec3& angular_momentum_eci) {
   // (the trapezoid up to the change with the power before it, and from it with the power after)
   if (!first_ && !before.empty()) integrateTo(before[i_time_], power(before));
   if (!first_ && !after.empty()) {
@@ -106,6 +106,7 @@ void RunStatistics::addChange(const std::vector<double>& before, const std::vect
   }
   work_ += energy_j;
   work_abs_ += std::abs(energy_j);
+  for (int i = 0; i < 3; ++i) h0_[i] += angular_momentum_eci[i];
 }
 
 RunWriter::RunWriter(const std::string& dir, const std::vector<std::string>& columns,

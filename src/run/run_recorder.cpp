@@ -25,7 +25,7 @@ void RunRecorder::changeModel(const ModelChange& change) {
   changed_ = std::make_shared<const Model>(*change.model);
   ws_ = Workspace(*changed_, ws_.loadFunction(), ws_.controlFunction());
   if (change.y_after) table_.row(*changed_, ws_, change.t, change.y_after, after);
-  stats_.addChange(before, after, change.energy_j);
+  stats_.addChange(before, after, change.energy_j, changed_->eci_from_P * change.angular_momentum);
 }
 
 void RunRecorder::record(double t, const double* y) {

@@ -29,9 +29,10 @@ struct RunStatistics {
   /// An event's change of the model at t (theory.md 7.3-7.4): the rows of the state just
   /// before and just after it (either may be empty: none), which end the power's integral at t
   /// and start it again there, and its impulsive change of the balanced energy [J] (a reel
-  /// stopped or started at once, T 71), counted with the work.
+  /// stopped or started at once, T 71), counted with the work, and of the angular momentum
+  /// [kg m^2/s, ECI] (a cut within a tether, T 73), which the drift is counted from.
   void addChange(const std::vector<double>& before, const std::vector<double>& after,
-                 double energy_j);
+                 double energy_j, const Vec3& angular_momentum_eci = Vec3::Zero());
   EnergyCheck energy_check;
   AngularMomentumCheck angmom_check;
   double energy_drift_rel = 0.0, angmom_drift_rel = 0.0;

@@ -293,7 +293,7 @@ SavedRun parseStateJson(const std::string& text, const std::string& path, const 
     r.fail("t_s", "the saved run ends at t = " + std::to_string(c.t) +
                       " s; simulation.duration_s (counted from t = 0) must be after it");
   c.y = r.vector(j, "state", n);
-  out.rows = r.angles(j, "rows_angles", model.numLinks());
+  out.rows = r.angles(j, "rows_angles", changed.numLinks());  // (per link of the model now)
   c.h_step = r.number(step, "h_s", "step.");
   c.step_error = r.number(step, "error", "step.");
   c.first_step = r.flag(step, "first", "step.");
@@ -317,7 +317,7 @@ SavedRun parseStateJson(const std::string& text, const std::string& path, const 
                                r.flag(list[i], "done", where), r.number(list[i], "at_s", where),
                                r.number(list[i], "g", where)});
   }
-  c.events.angles = r.angles(ev, "angles", model.numLinks());
+  c.events.angles = r.angles(ev, "angles", changed.numLinks());
   const json& st = r.at(j, "stiffness", "");
   const json& steps = r.list(st, "steps_s", "stiffness.");
   if (steps.size() > 1000) r.fail("stiffness.steps_s", "more steps than a stiffness record has");

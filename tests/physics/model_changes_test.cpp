@@ -105,7 +105,7 @@ struct Recorded {
 
 Recorded record(const Model& model, const SimulationSpec& sim, const RunCheckpoint* from = nullptr,
                 const AngleHistory* angles = nullptr) {
-  const OutputTable table(model);
+  const OutputTable table(model, sim.events);
   RunRecorder recorder(model, table, sim, "", "test", /*keep_rows=*/true);
   if (angles) recorder.continueFrom(*angles);
   SimulationCallbacks cb;
@@ -219,22 +219,21 @@ TEST(ModelChanges, ASetOfTheServoLimitGivesItsFirstOrderResponse) {
 // A run split at any time across a lock, an unlock and a set (in the step before one, between
 // them, at an output time) equals the unsplit run to the bit (explicit method, theory.md 7.2),
 // through the state file.
-TEST(ModelChanges, ARunSplitAcrossChangesEqualsTheUnsplitRun) {
-  const Model model = reeling();
-  ParameterAssignment slower{"tether", "tether.reel.max_rate_m_s", {}};
-  slower.value.number = 0.5;
-  const std::vector<EventSpec> events = {at("hold", 100.0, {EventAction::lock("tether")}),
-                                         at("free", 150.0, {EventAction::unlock("tether")}),
-                                         at("slow", 150.0, {EventAction::assign({slower})})};
+// The runs with `events` split at each of `splits` (through state.json, as `--from` reads it),
+// each equal to the unsplit run to the bit.
+void expectSplitRunsEqualTheWhole(const Model& model, const std::vector<EventSpec>& events,
+                                  const std::vector<double>& splits) {
   const Recorded whole = record(model, settings(400.0, events));
   ASSERT_TRUE(whole.result.ok) << whole.result.error;
-  for (double split : {99.9, 120.0, 150.0, 233.3}) {
+  for (double split : splits) {
     const Recorded first = record(model, settings(split, events));
     ASSERT_TRUE(first.result.checkpoint) << split;
     // (through state.json, as `--from` reads it: the changes so far are replayed)
     const SimulationSpec rest = settings(400.0, events);
+    // (written with the model the run's changes made, as the command line writes it)
+    const Model changed = detail::replayChanges(model, first.result.checkpoint->changes);
     const SavedRun saved = parseStateJson(
-        stateJson(model, settings(split, events), {*first.result.checkpoint, first.angles}),
+        stateJson(changed, settings(split, events), {*first.result.checkpoint, first.angles}),
         "state.json", model, rest);
     const Recorded second = record(model, rest, &saved.checkpoint, &saved.rows);
     ASSERT_TRUE(second.result.ok) << second.result.error;
@@ -247,9 +246,27 @@ TEST(ModelChanges, ARunSplitAcrossChangesEqualsTheUnsplitRun) {
                    joined.begin() + static_cast<long>(first.rows.size()));
     ASSERT_EQ(joined.size(), whole.rows.size()) << split;
     for (size_t i = 0; i < joined.size(); ++i)
-      ASSERT_EQ(joined[i], whole.rows[i])
-          << split << ": " << whole.columns[i % n] << " at row " << i / n;
+      if (!(std::isnan(joined[i]) && std::isnan(whole.rows[i])))  // (a link not there yet)
+        ASSERT_EQ(joined[i], whole.rows[i])
+            << split << ": " << whole.columns[i % n] << " at row " << i / n;
   }
+}
+
+TEST(ModelChanges, ARunSplitAcrossChangesEqualsTheUnsplitRun) {
+  ParameterAssignment slower{"tether", "tether.reel.max_rate_m_s", {}};
+  slower.value.number = 0.5;
+  expectSplitRunsEqualTheWhole(reeling(),
+                               {at("hold", 100.0, {EventAction::lock("tether")}),
+                                at("free", 150.0, {EventAction::unlock("tether")}),
+                                at("slow", 150.0, {EventAction::assign({slower})})},
+                               {99.9, 120.0, 150.0, 233.3});
+}
+
+// A cut within the reeling tether (theory.md 7.4): the saved run holds the length at the cut and
+// the link it added, and goes on from its file as it would have.
+TEST(ModelChanges, ARunSplitAfterACutWithinATetherEqualsTheUnsplitRun) {
+  expectSplitRunsEqualTheWhole(reeling(), {at("cut", 100.0, {EventAction::cut("tether", 0.5)})},
+                               {120.0, 233.3});
 }
 
 }  // namespace

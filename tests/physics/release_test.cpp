@@ -16,6 +16,7 @@
 #include "integrate/events.hpp"
 #include "integrate/model_changes.hpp"
 #include "integrate/separation.hpp"
+#include "tethys/environment.hpp"
 #include "tethys/errors.hpp"
 #include "tethys/invariants.hpp"
 #include "tethys/modal_integrals.hpp"
@@ -335,6 +336,24 @@ TEST(Cut, AtTheTipIsAReleaseAndACutTetherStaysCut) {
   for (const char* again : {"tether", "tether_tip_piece"})
     EXPECT_THROW(detail::changedModel(within, EventAction::cut(again, 0.25), 1.0), SpecError);
   EXPECT_THROW(detail::changedModel(within, EventAction::lock("tether"), 1.0), SpecError);
+  // A `set` after the cut: the model is compiled again with the separations made again; the cut
+  // tether has no reel or current left to set.
+  SystemSpec with_current = spinning(0, true);
+  for (LinkSpec& l : with_current.links) l.tether.current.law = CurrentLaw::kProfile;
+  with_current.environment.enabled = true;
+  with_current.environment.magnetic_field.model = MagneticFieldModel::kAxialDipole;
+  const Model current = compile(with_current);
+  const Model cut_current = detail::changedModel(current, EventAction::cut("tether", 0.5), 0.0);
+  ParameterAssignment amps{"tail", "tether.current.current_a", {}};
+  amps.value.number = 2.0;
+  const Model set = detail::changedModel(cut_current, EventAction::assign({amps}), 1.0);
+  ASSERT_EQ(set.numLinks(), cut_current.numLinks());
+  EXPECT_EQ(set.links[2].name, "tether_tip_piece");
+  EXPECT_EQ(set.stateSize(), cut_current.stateSize());
+  EXPECT_EQ(set.links[4].tether.current.current(0.0).value, 2.0);
+  EXPECT_EQ(set.links[1].tether.current.law, CurrentLaw::kNone);
+  amps.link = "tether";
+  EXPECT_THROW(detail::changedModel(cut_current, EventAction::assign({amps}), 1.0), SpecError);
   SystemSpec taken = spinning(0, true);
   taken.links[4].name = "tail_tip_piece";
   EXPECT_THROW(detail::changedModel(compile(taken), EventAction::cut("tail", 0.5), 0.0), SpecError);
