@@ -395,6 +395,32 @@ def test_a_release_splits_the_run_into_parts_and_continues():
     assert np.array_equal(joined, ts.to_numpy(), equal_nan=True)
 
 
+def test_a_cut_within_a_tether_adds_its_piece_and_continues():
+    """The broken tether of tether-break cut at its middle instead (docs/theory.md 7.4): the
+    tip side is a new link with its own columns (NaN before the cut) and part, both pieces hold
+    half the length at the cut, the fit's changes are reported, and a run continued after the
+    cut from result.final_state (which holds the piece's states) equals the unsplit run to the
+    bit."""
+    path = str(SOURCE_DIR / "scenarios" / "tether-break.yaml")
+    halved = tethys.load(path, overrides={
+        "events[0].actions": [{"cut": {"tether": "tether", "at_xi": 0.5}}]})
+    whole = tethys.simulate(halved, duration_s=19000)
+    event = whole.summary["events"][0]
+    assert [p["root"] for p in event["parts"]] == ["orbiter", "tether_tip_piece"]
+    assert np.isfinite(event["energy_change_j"]) and event["angular_momentum_change"] >= 0.0
+    ts = whole.timeseries
+    before = ts["time_s"] < event["time_s"]
+    assert ts.loc[before, "tether_tip_piece.length_m"].isna().all()
+    half = 0.5 * event["value"]  # (the condition's quantity: the length at the cut)
+    for piece in ("tether", "tether_tip_piece"):
+        assert np.allclose(ts.loc[~before, piece + ".length_m"], half, rtol=1e-15)
+    first = tethys.simulate(halved, duration_s=18800)
+    assert "tether_tip_piece.root_deviation_x" in first.final_state.names
+    rest = tethys.simulate(halved, duration_s=19000, initial_state=first.final_state)
+    joined = np.vstack([first.timeseries.to_numpy(), rest.timeseries.to_numpy()[1:]])
+    assert np.array_equal(joined, ts.to_numpy(), equal_nan=True)
+
+
 def test_a_run_continues_from_its_final_state_to_the_bit(tethys_cli, tmp_path):
     """A 2000 s deployment run whole, and as 1234.5 s continued from result.final_state (and from
     the command line's state.json): the same rows to the bit; the continuation's first row is
