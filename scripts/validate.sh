@@ -51,6 +51,7 @@ run deploy-hold-retrieve-hard-stop scenarios/deploy-hold-retrieve.yaml \
 # A body released from its tether, and a tether cut at its deployer (docs/theory.md 7.4).
 run momentum-exchange-release scenarios/momentum-exchange-release.yaml
 run tether-break scenarios/tether-break.yaml
+run tether-break-middle scenarios/tether-break.yaml --set 'events[0].actions=[{cut: {tether: tether, at_xi: 0.5}}]'
 # (without an atmosphere no link may declare drag)
 run stss-3body-drag-off scenarios/stss-3body-drag.yaml --set "environment.atmosphere={model: none}" \
   --set "links.station.rigid.drag={cd: 0, area_m2: 0}" \

@@ -361,46 +361,77 @@ def release(runs, figdir, w, P):
     w("![momentum-exchange-release parts](validation/momentum-exchange-release-parts.png)\n")
 
 
-def tether_break(runs, w):
-    """A deploying tether cut at its deployer (docs/theory.md 7.4): the free part's orbit against
-    the rigid line's, from the pitch and swing the deployment leaves."""
-    w("## A cut: a tether that breaks at its deployer (`scenarios/tether-break.yaml`)\n")
-    c, s = load(os.path.join(runs, "tether-break"))
-    e = s["events"][0]
-    RE, mu = 6378137.0, 3.986004418e14
+def rigid_line_apogee(arm, theta, rate, ro=RE + 300e3, flow=1.0):
+    """The apogee [m above RE] of a point `arm` along a rigid line from a pinned root on a
+    circular orbit of radius ro, at pitch theta [rad] turning at `rate` [rad/s] relative to the
+    orbital frame, its material moving along the line at `flow` [m/s] (a deployment)."""
+    n = np.sqrt(MU / ro ** 3)
+    rel = arm * np.array([np.cos(theta), np.sin(theta), 0.0])
+    r = np.array([ro, 0.0, 0.0]) + rel
+    v = np.cross([0, 0, n], r) + np.cross([0, 0, rate], rel) + flow * rel / arm
+    eps = v @ v / 2 - MU / np.linalg.norm(r)
+    a = -MU / (2 * eps)
+    h = np.linalg.norm(np.cross(r, v))
+    ecc = np.sqrt(1 - h * h / (MU * a))
+    return a * (1 + ecc) - RE
+
+
+def pitch_at_event(c, e):
+    """The tether's pitch [rad] and its rate [rad/s] at the last rows before the event."""
     t = c["time_s"]
-    w(f"The tether breaks at its root at t = {e['time_s']:.6f} s (the profile reaches 19695 m at 18695 s); "
-      f"the cut takes {e['energy_change_j']:.3g} J (the line's flow is held by its coordinates):\n")
+    before = np.nonzero(t < e["time_s"])[0][-2:]
+    th = np.radians(c["tether.pitch_deg"][before[-1]])
+    thd = np.radians(np.diff(c["tether.pitch_deg"][before])[0] / np.diff(t[before])[0])
+    return th, thd
+
+
+def parts_table(e, w):
     w("| part | mass | perigee | apogee | period | delta-v against the whole |")
     w("| --- | --- | --- | --- | --- | --- |")
     for p in e["parts"]:
         w(f"| `{p['root']}` | {p['mass_kg']:.1f} kg | {(p['perigee_radius_m'] - RE) / 1e3:.3f} km | "
           f"{(p['apogee_radius_m'] - RE) / 1e3:.3f} km | {p['period_s']:.2f} s | {p['delta_v_m_s']:.4f} m/s |")
-    before = np.nonzero(t < e["time_s"])[0][-2:]
-    th = np.radians(c["tether.pitch_deg"][before[-1]])
-    thd = np.radians(np.diff(c["tether.pitch_deg"][before])[0] / np.diff(t[before])[0])
-    ro = RE + 300e3
-    n = np.sqrt(mu / ro ** 3)
+
+
+def tether_break(runs, w):
+    """A deploying tether cut at its deployer (docs/theory.md 7.4): the free part's orbit against
+    the rigid line's, from the pitch and swing the deployment leaves; and the same break at the
+    tether's middle (the piece's part: the lower half and the satellite)."""
+    w("## A cut: a tether that breaks at its deployer (`scenarios/tether-break.yaml`)\n")
+    c, s = load(os.path.join(runs, "tether-break"))
+    e = s["events"][0]
+    w(f"The tether breaks at its root at t = {e['time_s']:.6f} s (the profile reaches 19695 m at 18695 s); "
+      f"the cut takes {e['energy_change_j']:.3g} J (the line's flow is held by its coordinates):\n")
+    parts_table(e, w)
+    th, thd = pitch_at_event(c, e)
     L, ms, mt = 19695.0, 500.0, 0.0049 * 19695.0
     arm = (ms * L + mt * L / 2) / (ms + mt)
-
-    def apogee(theta, rate):
-        rel = arm * np.array([np.cos(theta), np.sin(theta), 0.0])
-        r = np.array([ro, 0.0, 0.0]) + rel
-        v = np.cross([0, 0, n], r) + np.cross([0, 0, rate], rel) + 1.0 * rel / arm
-        eps = v @ v / 2 - mu / np.linalg.norm(r)
-        a = -mu / (2 * eps)
-        h = np.linalg.norm(np.cross(r, v))
-        ecc = np.sqrt(1 - h * h / (mu * a))
-        return a * (1 + ecc) - RE
-
     cut = e["parts"][1]
     w("")
     w(f"The rigid line (its centre of mass {arm / 1e3:.3f} km up, turning with the orbit frame, its material "
-      f"moving at 1 m/s along it) reaches {apogee(0, 0) / 1e3:.2f} km; with the pitch {np.degrees(th):.3f} deg and the "
-      f"swing {np.degrees(thd):.5f} deg/s at the break, {apogee(th, thd) / 1e3:.2f} km; the run "
+      f"moving at 1 m/s along it) reaches {rigid_line_apogee(arm, 0, 0) / 1e3:.2f} km; with the pitch "
+      f"{np.degrees(th):.3f} deg and the swing {np.degrees(thd):.5f} deg/s at the break, "
+      f"{rigid_line_apogee(arm, th, thd) / 1e3:.2f} km; the run "
       f"{(cut['apogee_radius_m'] - RE) / 1e3:.2f} km. Energy balance over the 20 s rows "
       f"{s['energy_drift_rel']:.2e} (the recoil's damping comes in spikes between rows).\n")
+    c, s = load(os.path.join(runs, "tether-break-middle"))
+    e = s["events"][0]
+    w("The same break at the tether's middle (`--set 'events[0].actions=[{cut: {tether: tether, at_xi: 0.5}}]'`): "
+      "the tether keeps its upper half, the lower half becomes the link `tether_tip_piece` with the "
+      "satellite below it, each piece's shape fitted and its motion projected in the mass metric "
+      f"(docs/theory.md T 73): {e['energy_change_j']:.3g} J and {e['angular_momentum_change']:.3g} kg m^2/s "
+      "(the pinned orbiter takes the angular momentum its joint is given) change at the cut:\n")
+    parts_table(e, w)
+    th, thd = pitch_at_event(c, e)
+    half = mt / 2
+    arm = (ms * L + half * 0.75 * L) / (ms + half)
+    piece = e["parts"][1]
+    w("")
+    w(f"The rigid line's lower half with the satellite (their centre of mass {arm / 1e3:.3f} km up) reaches "
+      f"{rigid_line_apogee(arm, th, thd) / 1e3:.2f} km with the pitch and swing at the break; the run "
+      f"{(piece['apogee_radius_m'] - RE) / 1e3:.2f} km. The energy at the cut is mostly the upper half's flow "
+      f"along the line, which its held length stops: rho (l / 2) ldot^2 / 2 = {0.5 * half * 1.0 ** 2:.1f} J. "
+      f"Energy balance {s['energy_drift_rel']:.2e}.\n")
 
 
 def main():
