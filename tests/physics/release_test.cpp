@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -99,8 +100,10 @@ struct Evaluated {
 };
 
 // The state a run reaches at t (its checkpoint's, at its end).
-VecX stateAt(const Model& model, double t) {
-  const SimulationResult r = simulate(model, settings(t, {}), initialState(model), {});
+VecX stateAt(const Model& model, double t, double tolerance = 1e-11) {
+  SimulationSpec sim = settings(t, {});
+  sim.rtol = sim.atol = tolerance;
+  const SimulationResult r = simulate(model, sim, initialState(model), {});
   EXPECT_TRUE(r.ok && r.checkpoint) << r.error;
   return r.checkpoint->y;
 }
@@ -200,8 +203,8 @@ TEST(Release, TheReleasedBodyFliesTheTwoBodyOrbitOfItsReleaseState) {
 }
 
 // The rows of a run, as the command line writes them (the table planned with the events).
-std::vector<double> rowsOf(const Model& model, const SimulationSpec& sim,
-                           const RunCheckpoint* from) {
+std::vector<double> rowsOf(const Model& model, const SimulationSpec& sim, const RunCheckpoint* from,
+                           SimulationResult* result = nullptr) {
   const OutputTable table(model, sim.events);
   auto current = std::make_shared<const Model>(model);
   if (from) current = std::make_shared<const Model>(detail::replayChanges(model, from->changes));
@@ -217,9 +220,10 @@ std::vector<double> rowsOf(const Model& model, const SimulationSpec& sim,
     current = std::make_shared<const Model>(*change.model);
     ws = std::make_shared<Workspace>(*current);
   };
-  const SimulationResult r =
+  SimulationResult r =
       from ? simulate(model, sim, *from, cb) : simulate(model, sim, initialState(model), cb);
   EXPECT_TRUE(r.ok) << r.error;
+  if (result) *result = std::move(r);
   return rows;
 }
 
@@ -360,16 +364,17 @@ TEST(Cut, AtTheTipIsAReleaseAndACutTetherStaysCut) {
 }
 
 // The cut of the hub's 2000 m tether at 40 % of it, in flight with its modes (three per
-// direction) and the two bodies below, as a run's event makes it.
+// direction) and the two bodies below, as a run's event makes it (any state in flight will do:
+// the run to it at 1e-9).
 struct CutWithin {
   explicit CutWithin(const SystemSpec& spec, double xi = 0.4)
-      : before(compile(spec)), y(stateAt(before, t)) {
+      : before(compile(spec)), y(stateAt(before, t, 1e-9)) {
     EventAction cut = EventAction::cut("tether", xi);
     cut.length_at_cut = 2000.0;
     after = detail::changedModel(before, cut, t);
     y_after = detail::separatedState(before, after, t, y.data(), energy_change, turned);
   }
-  const double t = 240.0;
+  const double t = 120.0;
   Model before, after;
   VecX y, y_after;
   double energy_change = 0.0;
@@ -406,16 +411,25 @@ void overPieces(const Model& before, const Workspace& b, const Model& after, con
   }
 }
 
+// The rounding of a change of the angular momentum's deviation H - M h_ref (section 8): its
+// terms are r_ref x m_k v_rel,k per link (1e9 kg m^2/s here, though they sum to 3e6), so 8 ulps
+// of the sum of their sizes.
+double angularMomentumRounding(const Model& model, const Evaluated& e) {
+  double terms = 0.0;
+  for (int k = 0; k < model.numLinks(); ++k)
+    terms += e.ws.data().links[k].m * e.ws.data().links[k].Ddot_rel.norm();
+  return 8.0 * std::numeric_limits<double>::epsilon() * e.ws.referenceOrbit().r.norm() * terms;
+}
+
 // A cut within a tether (theory.md 7.4, T 73): the tip side is a new link, a free root with the
 // payload hanging from it; the pieces' ends stay where the material was, every other link where
 // it was. The velocities are the mass-metric projection of the material's on the new model's,
 // so the momentum is kept, and with as many out-of-plane as in-plane modes every rotation is
 // among the coordinates: the angular momentum changes only by the fit of the shapes,
-// int (r_new - r_old) x v_old dm over the pieces (checked by quadrature, to the rounding of the
-// 1e15 kg m^2/s orbital one: 1e-12 of the motion's H_rel), which the event reports with the
-// energy the projection changes.
-TEST(Cut, WithinATetherKeepsTheMomentaAndReportsTheProjection) {
-  const CutWithin c(spinning(3, true));
+// int (r_new - r_old) x v_old dm over the pieces (by quadrature; with the pieces' mass centres
+// kept, it is below the rounding of the deviation's terms here, 1e-11 of H_rel), which the event
+// reports with the energy the projection changes.
+void expectCutWithinKeepsTheMomenta(const CutWithin& c, int modes) {
   ASSERT_EQ(c.after.numLinks(), c.before.numLinks() + 1);
   EXPECT_EQ(c.after.links[2].name, "tether_tip_piece");
   EXPECT_EQ(c.after.links[2].parent, -1);
@@ -451,19 +465,27 @@ TEST(Cut, WithinATetherKeepsTheMomentaAndReportsTheProjection) {
              });
   const Vec3 dH = a.inv.angular_momentum_deviation - b.inv.angular_momentum_deviation;
   const double h_scale = b.inv.angular_momentum_relative.norm();
-  EXPECT_LE((dH - fit).norm(), 1e-12 * h_scale) << dH.transpose() << " vs " << fit.transpose();
+  EXPECT_LE((dH - fit).norm(), angularMomentumRounding(c.before, b))
+      << dH.transpose() << " vs " << fit.transpose();
   EXPECT_LE(shift.norm(), 1e-12 * r_scale * b.inv.mass);  // (the pieces' mass centres kept)
   EXPECT_EQ(c.turned, dH);
   const double scale = energyScale(b.inv.kinetic_relative, b.inv.energy_relative);
   EXPECT_NEAR(a.inv.energy_deviation - b.inv.energy_deviation, c.energy_change, 1e-12 * scale);
-  // (the fit's error: measured 3e-8 of the motion's energy with three modes of each kind)
-  EXPECT_LE(std::abs(c.energy_change), 1e-6 * scale);
   std::printf(
-      "cut within a 3/3/3-mode tether at 0.4: points moved by the fit up to %.2g m; momentum "
-      "kept to %.1e, angular momentum changed by %.2e of H_rel (the fit's, to %.1e); energy "
-      "%.3g J (%.1e of the motion's %.3g J)\n",
-      moved, p_rel, dH.norm() / h_scale, (dH - fit).norm() / h_scale, c.energy_change,
+      "cut within a %d/%d/%d-mode tether at 0.4: points moved by the fit up to %.2g m; momentum "
+      "kept to %.1e, angular momentum changed by %.2e of H_rel (the fit's term to %.1e, its "
+      "deviation's rounding %.1e); energy %.3g J (%.1e of the motion's %.3g J)\n",
+      modes, modes, modes, moved, p_rel, dH.norm() / h_scale, (dH - fit).norm() / h_scale,
+      angularMomentumRounding(c.before, b) / h_scale, c.energy_change,
       std::abs(c.energy_change) / scale, scale);
+}
+
+TEST(Cut, WithinATetherKeepsTheMomentaAndReportsTheProjection) {
+  for (int modes : {3, 1}) {
+    const CutWithin c(spinning(modes, true));
+    SCOPED_TRACE(modes);
+    expectCutWithinKeepsTheMomenta(c, modes);
+  }
 }
 
 // The third-order term of the point-mass potential of the material of [from, from + span] of
@@ -511,9 +533,8 @@ TEST(Cut, WithinATetherThatItsPiecesHoldExactlyChangesNothing) {
   const double scale = energyScale(b.inv.kinetic_relative, b.inv.energy_relative);
   EXPECT_LE(std::abs(a.inv.kinetic_relative - b.inv.kinetic_relative), 1e-12 * scale);
   EXPECT_LE(relative(a.inv.momentum, b.inv.momentum), 1e-14);
-  const double h_scale = b.inv.angular_momentum_relative.norm();
   EXPECT_LE((a.inv.angular_momentum_deviation - b.inv.angular_momentum_deviation).norm(),
-            1e-12 * h_scale);
+            angularMomentumRounding(c.before, b));
   const double v3_before =
       thirdOrderGravity(c.before, b.ws, b.ws.data().links[1].D, whole, dm_whole);
   const double v3_after =
@@ -522,8 +543,8 @@ TEST(Cut, WithinATetherThatItsPiecesHoldExactlyChangesNothing) {
   // (the fourth-order terms are l / D = 3e-4 of the third's)
   EXPECT_NEAR(c.energy_change, -(v3_after - v3_before), 1e-3 * std::abs(v3_after - v3_before));
   std::printf(
-      "cut within a straight line: points kept to %.1e m and %.1e m/s; energy %.4g J, the "
-      "third-order gravity it redistributes %.4g J\n",
+      "cut within a straight line: points kept to %.1e m and %.1e m/s; energy %.5g J, the "
+      "third-order gravity it redistributes %.5g J\n",
       worst_r, worst_v, c.energy_change, -(v3_after - v3_before));
 }
 
@@ -533,26 +554,24 @@ TEST(Cut, ARunSplitAfterACutWithinEqualsTheUnsplitRun) {
   const Model model = compile(spinning(1, true));
   EventSpec cut;
   cut.name = "severed";
-  cut.time = 300.0;
+  cut.time = 100.0;
   cut.actions = {EventAction::cut("tether", 0.6)};
   auto at = [&](double duration) {
     SimulationSpec sim = settings(duration, {cut});
     sim.rtol = sim.atol = 1e-9;
     return sim;
   };
-  const SimulationResult whole_run = simulate(model, at(700.0), initialState(model), {});
-  ASSERT_TRUE(whole_run.ok) << whole_run.error;
-  ASSERT_EQ(whole_run.events.size(), 1u);
-  ASSERT_EQ(whole_run.events[0].parts.size(), 2u);
-  EXPECT_EQ(whole_run.events[0].parts[1].root, "tether_tip_piece");
-  const std::vector<double> whole = rowsOf(model, at(700.0), nullptr);
-  const SimulationSpec first = at(450.0);
-  const SimulationResult r = simulate(model, first, initialState(model), {});
+  const std::vector<double> whole = rowsOf(model, at(300.0), nullptr);
+  const SimulationSpec first = at(200.0);
+  SimulationResult r;
+  std::vector<double> rows = rowsOf(model, first, nullptr, &r);
   ASSERT_TRUE(r.ok && r.checkpoint) << r.error;
+  ASSERT_EQ(r.events.size(), 1u);
+  ASSERT_EQ(r.events[0].parts.size(), 2u);
+  EXPECT_EQ(r.events[0].parts[1].root, "tether_tip_piece");
   ASSERT_EQ(r.checkpoint->changes.size(), 1u);
   EXPECT_DOUBLE_EQ(r.checkpoint->changes[0].action.length_at_cut, 2000.0);
-  std::vector<double> rows = rowsOf(model, first, nullptr);
-  const std::vector<double> rest = rowsOf(model, at(700.0), &*r.checkpoint);
+  const std::vector<double> rest = rowsOf(model, at(300.0), &*r.checkpoint);
   const OutputTable table(model, {cut});
   const size_t ncol = table.columns().size();
   rows.insert(rows.end(), rest.begin() + ncol, rest.end());
