@@ -388,6 +388,15 @@ def test_a_release_splits_the_run_into_parts_and_continues():
     assert (ts.loc[~before, "capsule.part_mass_kg"] == 30.0).all()
     assert np.allclose(ts.loc[~before, "capsule.part_perigee_radius_m"],
                        capsule["perigee_radius_m"], rtol=1e-9)
+    # Each part's own angular momentum is kept from the release on, to the rounding of the
+    # orbital one whose offsets the parts share by mass, M sqrt(mu r) = 3e14 kg m^2/s (measured:
+    # 0.008 kg m^2/s, 3e-17 of it); energy has no statement of its own here (a damped tether).
+    drifts = {p["root"]: p for p in whole.summary["part_drifts"]}
+    assert set(drifts) == {"platform", "capsule"}
+    mass = sum(p["mass_kg"] for p in event["parts"])
+    orbital = mass * np.sqrt(3.986004418e14 * (6378137.0 + 400e3))
+    assert all(p["angmom_drift"] < 1e-16 * orbital and p["energy_drift_j"] is None
+               for p in drifts.values())
     first = tethys.simulate(release, duration_s=1000)
     assert "capsule.root_deviation_x" in first.final_state.names
     rest = tethys.simulate(release, duration_s=1500, initial_state=first.final_state)

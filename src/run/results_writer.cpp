@@ -43,6 +43,35 @@ RunStatistics::RunStatistics(const Model& model, const std::vector<std::string>&
   }
   if (!i_push_.empty()) max_end_push = 0.0;
   slack_prev_.assign(i_slack_.size(), 0.0);
+  const std::string suffix = ".part_angmom_dev_x";
+  for (size_t i = 0; i < cols.size(); ++i) {
+    const std::string& c = cols[i];
+    if (c.size() <= suffix.size() || c.compare(c.size() - suffix.size(), suffix.size(), suffix))
+      continue;
+    PartDrift& p = parts.emplace_back();
+    p.root = c.substr(0, c.size() - suffix.size());
+    p.i_hx = static_cast<int>(i);
+    p.i_energy = idx(p.root + ".part_energy_dev_j");
+  }
+}
+
+void RunStatistics::addToParts(const std::vector<double>& row) {
+  const bool energy = energy_check == EnergyCheck::kEnergy;
+  for (PartDrift& p : parts) {
+    if (std::isnan(row[p.i_hx])) continue;  // (not separated yet)
+    if (!p.started) {
+      for (int i = 0; i < 3; ++i) p.h0[i] = row[p.i_hx + i];
+      p.e0 = row[p.i_energy];
+      p.started = true;
+      continue;
+    }
+    const Vec3 dH(row[p.i_hx] - p.h0[0], row[p.i_hx + 1] - p.h0[1], row[p.i_hx + 2] - p.h0[2]);
+    if (angmom_check != AngularMomentumCheck::kNone)
+      p.angmom_drift =
+          std::max(p.angmom_drift,
+                   angmom_check == AngularMomentumCheck::kAxial ? std::abs(dH.z()) : dH.norm());
+    if (energy) p.energy_drift_j = std::max(p.energy_drift_j, std::abs(row[p.i_energy] - p.e0));
+  }
 }
 
 double RunStatistics::power(const std::vector<double>& row) const {
@@ -87,6 +116,7 @@ void RunStatistics::add(const std::vector<double>& row) {
     angmom_drift = std::max(angmom_drift, change);
     if (angmom_scale > 0.0) angmom_drift_rel = angmom_drift / angmom_scale;
   }
+  addToParts(row);
   for (int i : i_tension_) min_tension = std::min(min_tension, row[i]);
   for (int i : i_push_) max_end_push = std::max(max_end_push, row[i]);
   for (size_t k = 0; k < i_slack_.size(); ++k) {
@@ -107,6 +137,10 @@ void RunStatistics::addChange(const std::vector<double>& before, const std::vect
   work_ += energy_j;
   work_abs_ += std::abs(energy_j);
   for (int i = 0; i < 3; ++i) h0_[i] += angular_momentum_eci[i];
+  // (each part's drift counts again from just after the change: a part's invariants jump when a
+  // part leaves it)
+  for (PartDrift& p : parts) p.started = false;
+  if (!after.empty()) addToParts(after);
 }
 
 RunWriter::RunWriter(const std::string& dir, const std::vector<std::string>& columns,

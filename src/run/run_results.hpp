@@ -48,8 +48,22 @@ struct RunStatistics {
   /// [N] The largest push a tension-only tether's end forces carried (T 20a); -1: none is.
   double max_end_push = -1.0;
   int slack_events = 0;
+  /// Each part an event made (theory.md 7.4), by its root: the drift of its own angular
+  /// momentum and energy deviations (NAME.part_*), from the first row after each change of the
+  /// model, where the whole's statement is of them alone (a free system's angular momentum, its
+  /// energy with nothing prescribed moving and no damping; NaN otherwise).
+  struct PartDrift {
+    std::string root;
+    int i_hx = 0, i_energy = 0;
+    bool started = false;
+    double h0[3] = {0, 0, 0}, e0 = 0;
+    double angmom_drift = 0.0;  // [kg m^2/s]
+    double energy_drift_j = 0.0;
+  };
+  std::vector<PartDrift> parts;
 
  private:
+  void addToParts(const std::vector<double>& row);
   /// [W] What the balance integrates: P - 2 W of a row (with the environment's power).
   double power(const std::vector<double>& row) const;
   /// The trapezoid of the power from the last row's (t_prev_, p_prev_) to (t, p), which it

@@ -111,6 +111,19 @@ std::string runSummaryJson(const Model& model, const SimulationResult& r, const 
       (angmom ? "; max |change| / max |H_rel| over the run, H_rel the angular momentum about the "
                 "centre of mass"
               : "");
+  // Each part's own drift (theory.md 7.4), where the whole's statement is of it alone.
+  nlohmann::json parts = nlohmann::json::array();
+  const auto or_null = [](bool applies, double x) {
+    return applies ? nlohmann::json(x) : nlohmann::json(nullptr);
+  };
+  for (const RunStatistics::PartDrift& p : st.parts)
+    parts.push_back(
+        {{"root", p.root},
+         {"angmom_drift", or_null(angmom, p.angmom_drift)},
+         {"angmom_drift_rel",
+          or_null(angmom && st.angmom_scale > 0.0, p.angmom_drift / st.angmom_scale)},
+         {"energy_drift_j", or_null(st.energy_check == EnergyCheck::kEnergy, p.energy_drift_j)}});
+  j["part_drifts"] = parts;
   j["min_tension_n"] =
       st.min_tension < 1e299 ? nlohmann::json(st.min_tension) : nlohmann::json(nullptr);
   j["max_end_push_n"] =
