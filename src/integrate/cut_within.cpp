@@ -17,6 +17,18 @@ namespace {
 // ten modes, rescaled) and to rounding for the sines' products at ten modes.
 constexpr int kNodes = 64;
 
+struct Quadrature {
+  std::vector<double> nodes, weights;  // on [0, 1]
+};
+const Quadrature& pieceQuadrature() {
+  static const Quadrature q = [] {
+    Quadrature out;
+    gaussLegendre01(kNodes, out.nodes, out.weights);
+    return out;
+  }();
+  return q;
+}
+
 using Mat3N = Eigen::Matrix<double, 3, Eigen::Dynamic>;
 
 // The cut tether's material points as the model before the cut had them (relative to the
@@ -86,8 +98,7 @@ void placePiece(const OldTether& old, const Model& after, Piece& p, double* y) {
   VecX rhs = VecX::Zero(nf + nc);
   Mat3N phi_mean = Mat3N::Zero(3, nf);
   Vec3 d_mean = Vec3::Zero();
-  std::vector<double> nodes, weights;
-  gaussLegendre01(kNodes, nodes, weights);
+  const std::vector<double>&nodes = pieceQuadrature().nodes, &weights = pieceQuadrature().weights;
   for (int q = 0; q < kNodes; ++q) {
     const double s = nodes[q];
     const Vec3 d =
@@ -150,8 +161,7 @@ void pieceImpulse(const OldTether& old, const Model& after, const Piece& p, Link
   const ModalIntegrals& mi = lm.tether.modal();
   const TetherCache& tc = c.tether;
   const double mass = lm.tether.density * (p.b - p.a) * old.length();
-  std::vector<double> nodes, weights;
-  gaussLegendre01(kNodes, nodes, weights);
+  const std::vector<double>&nodes = pieceQuadrature().nodes, &weights = pieceQuadrature().weights;
   VecX basis;
   c.h.setZero();
   for (int q = 0; q < kNodes; ++q) {

@@ -277,16 +277,21 @@ Invariants invariantsAt(const Model& model, double t, const double* y) {
   return computeInvariants(model, ws);
 }
 
-// What the run's energy check balances changed by from (before, y0) to (after, y1) at t: E, or
-// with a pinned first link E - n H_z (T 71). The positions do not jump: the change is the
-// kinetic energy's, taken from the deviations (E - M eps_ref, H - M h_ref: the same reference
-// on both sides), which keep the digits that E's 1e12 J would round away.
-double balancedEnergyChange(const Model& before, const double* y0, const Model& after,
-                            const double* y1, double t) {
+// What the run's checks balance changed by from (before, y0) to (after, y1) at t: the energy E,
+// or with a pinned first link E - n H_z (T 71), and the angular momentum about Earth's centre
+// (P axes). Taken from the deviations (E - M eps_ref, H - M h_ref: the same reference on both
+// sides), which keep the digits that E's 1e12 J would round away.
+struct InvariantsChange {
+  double energy = 0.0;                   // [J]
+  Vec3 angular_momentum = Vec3::Zero();  // [kg m^2/s]
+};
+InvariantsChange invariantsChange(const Model& before, const double* y0, const Model& after,
+                                  const double* y1, double t) {
   const Invariants i0 = invariantsAt(before, t, y0), i1 = invariantsAt(after, t, y1);
-  const double dHz = i1.angular_momentum_deviation.z() - i0.angular_momentum_deviation.z();
-  return i1.energy_deviation - i0.energy_deviation -
-         (checksJacobi(energyCheck(before)) ? before.orbit.meanMotion() * dHz : 0.0);
+  const Vec3 dH = i1.angular_momentum_deviation - i0.angular_momentum_deviation;
+  const double jacobi =
+      checksJacobi(energyCheck(before)) ? before.orbit.meanMotion() * dH.z() : 0.0;
+  return {i1.energy_deviation - i0.energy_deviation - jacobi, dH};
 }
 
 bool anyJump(const std::vector<double>& jumps) {
@@ -341,18 +346,18 @@ double applyModelChangeJump(const Model& before, const Model& after, double t, d
   // (M and B of `before` only: the impulse's sweep replaces the loads' terms)
   Workspace ws(before);
   applyLengthRateJumps(before, ws, t, y, ProfileSide::kAfter, jumps);
-  return balancedEnergyChange(before, y0.data(), after, y, t);
+  return invariantsChange(before, y0.data(), after, y, t).energy;
 }
 
 VecX separatedState(const Model& before, const Model& after, double t, const double* y,
                     double& energy_change, Vec3& angular_momentum_change) {
   angular_momentum_change.setZero();
   const EventAction& cut = after.separations.back().action;
-  if (cut.kind == ActionKind::kCut && cut.at_xi > 0.0 && cut.at_xi < 1.0) {  // (T 73)
+  if (cut.cutsWithin()) {  // (T 73)
     VecX pieces = cutWithinState(before, after, before.linkIndex(cut.link), cut.at_xi, t, y);
-    energy_change = balancedEnergyChange(before, y, after, pieces.data(), t);
-    angular_momentum_change = invariantsAt(after, t, pieces.data()).angular_momentum_deviation -
-                              invariantsAt(before, t, y).angular_momentum_deviation;
+    const InvariantsChange d = invariantsChange(before, y, after, pieces.data(), t);
+    energy_change = d.energy;
+    angular_momentum_change = d.angular_momentum;
     return pieces;
   }
   const std::vector<double> jumps = lengthRateJumps(before, after, t, y);
@@ -362,7 +367,7 @@ VecX separatedState(const Model& before, const Model& after, double t, const dou
   // (the sweep in the parts: the cut tether's impulse stays in its own)
   Workspace ws(after);
   applyLengthRateJumps(after, ws, t, carried.data(), ProfileSide::kAfter, jumps);
-  energy_change = balancedEnergyChange(before, y, after, carried.data(), t);
+  energy_change = invariantsChange(before, y, after, carried.data(), t).energy;
   return carried;
 }
 

@@ -464,8 +464,7 @@ class Run {
     std::shared_ptr<const Model> m = model_;
     for (EventAction a : f.actions) {
       if (!a.changesModel()) continue;
-      const bool within = a.kind == ActionKind::kCut && a.at_xi > 0.0 && a.at_xi < 1.0;
-      const int cut = within ? m->linkIndex(a.link) : -1;
+      const int cut = a.cutsWithin() ? m->linkIndex(a.link) : -1;
       if (cut >= 0 && m->links[cut].isTether())  // (a cut within: the pieces' lengths, T 73)
         a.length_at_cut = tetherLength(m->links[cut], t_, state.data()).value;
       std::shared_ptr<const Model> next;

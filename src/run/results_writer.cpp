@@ -55,6 +55,10 @@ RunStatistics::RunStatistics(const Model& model, const std::vector<std::string>&
   }
 }
 
+double RunStatistics::conservedChange(const Vec3& dH_eci) const {
+  return angmom_check == AngularMomentumCheck::kAxial ? std::abs(dH_eci.z()) : dH_eci.norm();
+}
+
 void RunStatistics::addToParts(const std::vector<double>& row) {
   const bool energy = energy_check == EnergyCheck::kEnergy;
   for (PartDrift& p : parts) {
@@ -67,9 +71,7 @@ void RunStatistics::addToParts(const std::vector<double>& row) {
     }
     const Vec3 dH(row[p.i_hx] - p.h0[0], row[p.i_hx + 1] - p.h0[1], row[p.i_hx + 2] - p.h0[2]);
     if (angmom_check != AngularMomentumCheck::kNone)
-      p.angmom_drift =
-          std::max(p.angmom_drift,
-                   angmom_check == AngularMomentumCheck::kAxial ? std::abs(dH.z()) : dH.norm());
+      p.angmom_drift = std::max(p.angmom_drift, conservedChange(dH));
     if (energy) p.energy_drift_j = std::max(p.energy_drift_j, std::abs(row[p.i_energy] - p.e0));
   }
 }
@@ -111,9 +113,7 @@ void RunStatistics::add(const std::vector<double>& row) {
   const Vec3 dH(row[i_hx_] - h0_[0], row[i_hx_ + 1] - h0_[1], row[i_hx_ + 2] - h0_[2]);
   angmom_scale = std::max(angmom_scale, std::abs(row[i_hrel_]));
   if (angmom_check != AngularMomentumCheck::kNone) {
-    const double change =
-        angmom_check == AngularMomentumCheck::kAxial ? std::abs(dH.z()) : dH.norm();
-    angmom_drift = std::max(angmom_drift, change);
+    angmom_drift = std::max(angmom_drift, conservedChange(dH));
     if (angmom_scale > 0.0) angmom_drift_rel = angmom_drift / angmom_scale;
   }
   addToParts(row);

@@ -64,6 +64,9 @@ struct RunStatistics {
 
  private:
   void addToParts(const std::vector<double>& row);
+  /// What of a change of the angular momentum (ECI axes: z the Earth's axis) angmom_check
+  /// conserves: its axial component, or all of it.
+  double conservedChange(const Vec3& dH_eci) const;
   /// [W] What the balance integrates: P - 2 W of a row (with the environment's power).
   double power(const std::vector<double>& row) const;
   /// The trapezoid of the power from the last row's (t_prev_, p_prev_) to (t, p), which it
