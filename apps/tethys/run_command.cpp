@@ -154,8 +154,11 @@ int runCommand(const std::string& scenario_path, std::string out_dir,
         std::printf("event %s at t = %.9g s%s\n", f.name.c_str(), f.time,
                     f.stopped ? ": the run stops there" : "");
     if (r.reentered && !quiet) {
-      std::printf("reentered: the centre of mass fell below %.1f km at t = %.1f s (day %.3f)",
-                  sim.reentry_altitude / 1e3, r.reentry_time, r.reentry_time / 86400.0);
+      const std::string part =
+          r.reentry_part.empty() ? "" : " of the part of '" + r.reentry_part + "'";
+      std::printf("reentered: the centre of mass%s fell below %.1f km at t = %.1f s (day %.3f)",
+                  part.c_str(), sim.reentry_altitude / 1e3, r.reentry_time,
+                  r.reentry_time / 86400.0);
       if (std::isfinite(r.reentry_latitude))
         std::printf(", latitude %.2f deg, longitude %.2f deg", r.reentry_latitude * kRadToDeg,
                     r.reentry_longitude * kRadToDeg);

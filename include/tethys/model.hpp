@@ -117,13 +117,19 @@ struct Model {
   int nact = 0;                  // actuator states after them (controlled reels: l, ldot)
   PinnedOrbitLayout pinned_orbit;  // a perturbed pinned first link's orbit (theory.md 11.7)
   ReferenceLayout reference;       // the re-based reference orbit (theory.md 11.6)
-  int ncharts = 0;                 // the tethers' charts, last (3 each; theory.md 3.6)
+  /// The roots of the parts events made (k > 0), each with its own reference orbit after the
+  /// model's (LinkLayout::part_reference, theory.md 7.4), and the size of their blocks.
+  std::vector<int> separated_roots;
+  int npart_references = 0;
+  int ncharts = 0;  // the tethers' charts, last (3 each; theory.md 3.6)
   int stateSize() const {
-    return npos + nvel + nact + pinned_orbit.size() + reference.size() + ncharts;
+    return npos + nvel + nact + pinned_orbit.size() + reference.size() + npart_references + ncharts;
   }
-  /// Where the state's constant blocks (the reference orbit's, the charts) start: they are its
+  /// Where the state's constant blocks (the reference orbits', the charts) start: they are its
   /// last entries, constant between the run's restarts.
-  int constantBlocksStart() const { return stateSize() - reference.size() - ncharts; }
+  int constantBlocksStart() const {
+    return stateSize() - reference.size() - npart_references - ncharts;
+  }
   int numLinks() const { return static_cast<int>(links.size()); }
   /// The index of the link named `name`, or -1.
   int linkIndex(const std::string& link_name) const {
@@ -141,6 +147,11 @@ struct Model {
     int e = k + 1;
     while (e < numLinks() && links[e].parent >= 0) ++e;
     return e;
+  }
+  /// The root of the part link k is in (the link it hangs from, and so on, up to a root).
+  int partRoot(int k) const {
+    while (links[k].parent >= 0) k = links[k].parent;
+    return k;
   }
   bool pinned() const { return first_link == FirstLinkMode::kPinned; }
   /// Breakpoints of all prescribed profiles (the integrator stops at each).

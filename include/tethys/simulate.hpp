@@ -36,8 +36,11 @@ struct SimulationResult {
   long rebases = 0;         // re-basings of the reference orbit (theory.md 11.6)
   long chart_switches = 0;  // tethers moved to a new chart (theory.md 3.6)
   /// The centre of mass fell below SimulationSpec::reentry_altitude (ok stays true): when
-  /// [s] and where (latitude, longitude [rad], NaN without an environment; altitude [m]).
+  /// [s] and where (latitude, longitude [rad], NaN without an environment; altitude [m]). After
+  /// a separation, the first part whose centre of mass did, named by its root (theory.md 7.4;
+  /// empty in one part).
   bool reentered = false;
+  std::string reentry_part;
   double reentry_time = 0.0;
   double reentry_latitude = 0.0, reentry_longitude = 0.0, reentry_altitude = 0.0;
   /// The events that fired, in order (theory.md 7.1), and the one whose `stop` ended the run

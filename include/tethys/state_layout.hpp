@@ -19,11 +19,29 @@ struct StateSlice {
   const double* of(const double* y) const { return y + start; }
 };
 
+/// The reference orbit (docs/theory.md 11.6) of a free first link or of a perturbed pinned one,
+/// after the actuators: the osculating orbit it was last re-based on, and what the re-basings
+/// moved from the deviations of the energy and the angular momentum into the reference. A part
+/// an event made has its own (theory.md 7.4), without the offsets. Constant between re-basings
+/// (a zero derivative).
+struct ReferenceLayout {
+  StateSlice position, velocity;       // [m], [m/s] r and v at the epoch, P axes (3 each)
+  StateSlice epoch;                    // [s] t0 (1)
+  StateSlice energy_offset;            // [J] M (eps_ref - eps_ref(0)) (1)
+  StateSlice angular_momentum_offset;  // [kg m^2/s] M (h_ref - h_ref(0)), P axes (3)
+  bool present() const { return !position.empty(); }
+  int size() const {
+    return position.size + velocity.size + epoch.size + energy_offset.size +
+           angular_momentum_offset.size;
+  }
+};
+
 struct LinkLayout {
-  /// Link 0 of a free chain, and a body a release freed (theory.md 7.4) (Encke's form): its
-  /// origin's deviation from the chain's origin orbit, D - r_ref(t) [m] and Ddot - v_ref(t)
-  /// [m/s], P axes. Empty for every other link (their origin follows from the parent's: eqs. 26
-  /// and 34).
+  /// Link 0 of a free chain, and the root of a part an event freed (theory.md 7.4) (Encke's
+  /// form): its origin's deviation from its part's reference orbit, D - r_ref(t) [m] and
+  /// Ddot - v_ref(t) [m/s], P axes (the model's reference for link 0, part_reference for the
+  /// others). Empty for every other link (their origin follows from the parent's: eqs. 26 and
+  /// 34).
   StateSlice root_position, root_velocity;
   /// Rigid: the quaternion (w, x, y, z) of body -> P. Tether: pitch and roll (alpha, beta) [rad]
   /// of the tether frame in its chart, T = C Rz(alpha) Ry(beta) (docs/theory.md 3.6).
@@ -45,6 +63,11 @@ struct LinkLayout {
   /// axes; 0 is P), constant between the run's changes of chart, in the chart block at the end
   /// of the state. Empty for a rigid link.
   StateSlice chart;
+  /// The root of a part an event made (k > 0, theory.md 7.4): its own reference orbit (r, v and
+  /// the epoch; no offsets), which its root's deviation counts from, after the model's
+  /// reference block. Empty for link 0 (the model's reference is the first part's) and for every
+  /// link that hangs from another.
+  ReferenceLayout part_reference;
   /// Size of the link velocity v = (Ddot, rates): 6 (rigid) or 5 + nf (tether).
   int nv = 0;
   /// The structure the passes read, from the links' parents (layOutState): the next link
@@ -70,19 +93,6 @@ struct PinnedOrbitLayout {
   StateSlice position, velocity;
   bool present() const { return !position.empty(); }
   int size() const { return position.size + velocity.size; }
-};
-
-/// The reference orbit (docs/theory.md 11.6) of a free first link or of a perturbed pinned one,
-/// the last block of the state: the osculating orbit it was last re-based on, and what the
-/// re-basings moved from the deviations of the energy and the angular momentum into the
-/// reference. Constant between re-basings (a zero derivative).
-struct ReferenceLayout {
-  StateSlice position, velocity;       // [m], [m/s] r and v at the epoch, P axes (3 each)
-  StateSlice epoch;                    // [s] t0 (1)
-  StateSlice energy_offset;            // [J] M (eps_ref - eps_ref(0)) (1)
-  StateSlice angular_momentum_offset;  // [kg m^2/s] M (h_ref - h_ref(0)), P axes (3)
-  bool present() const { return !position.empty(); }
-  int size() const { return present() ? 11 : 0; }
 };
 
 }  // namespace tethys

@@ -141,7 +141,7 @@ void beginEvaluation(const Model& model, Workspace& ws, double t, ProfileSide si
   d.side = side;
   // The reference Kepler orbit: the pinned link follows it; a free first link is integrated as
   // its deviation from it (Encke), so that rounding in a 7000 km position does not accumulate.
-  d.reference_state = referenceOrbit(model, ws, y).at(t);
+  d.reference_state = referenceStateAt(model, d, t, y);
   d.orbit_state = d.reference_state;
   const PinnedOrbitLayout& pin = model.pinned_orbit;
   if (pin.present()) {  // a perturbed pinned link's root, by its deviation (theory.md 11.7)
@@ -149,6 +149,7 @@ void beginEvaluation(const Model& model, Workspace& ws, double t, ProfileSide si
     d.orbit_state.v += Vec3::Map(pin.velocity.of(y));
     d.orbit_state.a = pointMassAcceleration(model.orbit.mu(), d.orbit_state.r);
   }
+  partReferencesAt(model, d, t, y);  // (after orbit_state: the parts' offsets from it)
   if (model.reference.present()) {
     d.reference_energy_offset = *model.reference.energy_offset.of(y);
     d.reference_angular_momentum_offset = Vec3::Map(model.reference.angular_momentum_offset.of(y));
@@ -164,6 +165,8 @@ void linkPositions(const Model& model, WorkspaceData& ws, int k, const double* y
   // Positions are chained relative to the reference orbit (no 7000 km terms in the sums).
   if (lm.parent < 0) {
     c.D_rel = L.hasRootState() ? Vec3(Vec3::Map(L.root_position.of(y))) : Vec3::Zero();
+    // (a separated part's root counts from its own reference: theory.md 7.4)
+    if (L.part_reference.present()) c.D_rel += c.part_reference.offset_position;
   } else {
     const LinkCache& parent = ws.links[lm.parent];
     c.D_rel.noalias() = parent.D_rel + parent.T * parent.p_B;  // eq. (26)
@@ -178,6 +181,7 @@ void linkVelocities(const Model& model, WorkspaceData& ws, int k, const double* 
   LinkCache& c = ws.links[k];
   if (lm.parent < 0) {
     c.Ddot_rel = L.hasRootState() ? Vec3(Vec3::Map(L.root_velocity.of(y))) : Vec3::Zero();
+    if (L.part_reference.present()) c.Ddot_rel += c.part_reference.offset_velocity;
   } else {
     // Eq. (34): velocity of the joint = velocity of the parent's attachment point.
     const LinkCache& parent = ws.links[lm.parent];
@@ -250,9 +254,11 @@ void writeLinkDerivative(const Model& model, const detail::WorkspaceData& ws, in
     const double* v = L.root_velocity.of(y);
     double* pd = L.root_position.of(ydot);
     double* vd = L.root_velocity.of(ydot);
+    // Encke: the deviation from its part's reference orbit (theory.md 11.6, 7.4)
+    const Vec3& a_ref = L.part_reference.present() ? c.part_reference.state.a : ws.orbit_state.a;
     for (int i = 0; i < 3; ++i) {
       pd[i] = v[i];
-      vd[i] = c.vdot[i] - ws.orbit_state.a[i];  // Encke: deviation from the reference orbit
+      vd[i] = c.vdot[i] - a_ref[i];
     }
   }
   if (!L.reel_length.empty()) {  // a controlled reel
@@ -316,9 +322,13 @@ bool evaluateDerivative(const Model& model, Workspace& ws, double t, const doubl
       pin.position.of(ydot)[i] = pin.velocity.of(y)[i];
       pin.velocity.of(ydot)[i] = d.orbit_state.a[i] - d.reference_state.a[i];
     }
-  // The reference orbit's block is constant between re-basings (theory.md 11.6).
+  // The reference orbits' blocks are constant between re-basings (theory.md 11.6, 7.4).
   const ReferenceLayout& R = model.reference;
   std::fill(ydot + R.position.start, ydot + R.position.start + R.size(), 0.0);
+  for (int k : model.separated_roots) {
+    const ReferenceLayout& part = model.links[k].layout.part_reference;
+    std::fill(ydot + part.position.start, ydot + part.position.start + part.size(), 0.0);
+  }
   bool finite = true;
   for (int i = 0; i < model.stateSize(); ++i)
     if (!std::isfinite(ydot[i])) finite = false;

@@ -15,17 +15,33 @@ namespace tethys::detail {
 /// the steps below.
 void beginEvaluation(const Model& model, Workspace& ws, double t, ProfileSide side,
                      const double* y);
-/// The reference orbit the state y's Encke deviation counts from (theory.md 11.6):
-/// model.orbit until a re-basing, then the orbit of the state's reference block (cached in ws).
-/// reference_orbit.cpp.
-const KeplerOrbit& referenceOrbit(const Model& model, Workspace& ws, const double* y);
-/// A free first link's reference orbit (docs/theory.md 11.6) at t = 0: the model's orbit,
-/// written into the state's reference block (initialState does it). reference_orbit.cpp.
+/// The key of the reference orbit part `root`'s Encke deviation counts from (theory.md 11.6,
+/// 7.4): for the first part the model's reference block (the model's orbit's initial state
+/// without one), for a separated part its own block. reference_orbit.cpp.
+ReferenceKey partReferenceKey(const Model& model, int root, const double* y);
+/// Writes a key into a reference block (its offsets, if any, are left as they are).
+void writeReferenceKey(const ReferenceLayout& R, const ReferenceKey& key, double* y);
+/// The reference orbits at t = 0 (docs/theory.md 11.6): the model's orbit, written into the
+/// state's reference blocks (initialState does it), the offsets 0.
 void writeInitialReference(const Model& model, double* y);
-/// [m] How far the system's centre of mass (a perturbed pinned link's root, theory.md 11.7) is
-/// from the reference orbit at (t, y) (0 with a pinned first link on the Kepler orbit), which
-/// simulate re-bases beyond SimulationSpec::rebase_distance. Overwrites ws. reference_orbit.cpp.
-double referenceDeviation(const Model& model, Workspace& ws, double t, const double* y);
+/// The first part's reference Kepler orbit at t: model.orbit until a re-basing, then the orbit
+/// of the state's reference block (cached in ws).
+OrbitState referenceStateAt(const Model& model, WorkspaceData& ws, double t, const double* y);
+/// Each separated part's reference at t (its LinkCache::part_reference), after ws.orbit_state.
+void partReferencesAt(const Model& model, WorkspaceData& ws, double t, const double* y);
+/// Part `root`'s reference orbit at the last evaluation relative to ws.orbit_state, position
+/// [m] and velocity [m/s] (P axes): what its free root's D_rel adds to its deviation (for the
+/// first part, minus a perturbed pinned link's deviation; 0 otherwise).
+struct ReferenceOffset {
+  Vec3 position = Vec3::Zero(), velocity = Vec3::Zero();
+};
+ReferenceOffset partReferenceOffset(const Model& model, const WorkspaceData& ws, int root);
+/// [m] How far the centre of mass of part `root` (a perturbed pinned link's root for the first
+/// part, theory.md 11.7) is from its reference orbit at (t, y) (0 with a pinned first link on
+/// the Kepler orbit), which simulate re-bases beyond SimulationSpec::rebase_distance. Overwrites
+/// ws. reference_orbit.cpp.
+double referenceDeviation(const Model& model, Workspace& ws, double t, const double* y,
+                          int root = 0);
 void linkPositions(const Model& model, WorkspaceData& ws, int k, const double* y);
 void linkVelocities(const Model& model, WorkspaceData& ws, int k, const double* y);
 /// Calls the built-in reel laws and the control law, and applies their commands: a rate reel's

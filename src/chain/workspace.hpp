@@ -60,12 +60,30 @@ inline double clip(double x, double lo, double hi, signed char& side) {
   return x < lo ? lo : x > hi ? hi : x;
 }
 
+/// An orbit given by a reference block of the state (r, v, epoch: theory.md 11.6), cached by
+/// the block's values.
+using ReferenceKey = std::array<double, 7>;  // r [m], v [m/s] (P axes), epoch [s]
+struct ReferenceCache {
+  KeplerOrbit orbit;
+  ReferenceKey key{};
+};
+
+/// A separated part's reference orbit at t (theory.md 7.4): its state, and its position and
+/// velocity relative to the orbit the chain's positions count from (WorkspaceData::orbit_state),
+/// which its root's D_rel adds to the root's deviation.
+struct PartReference {
+  ReferenceCache cache;
+  OrbitState state;
+  Vec3 offset_position = Vec3::Zero(), offset_velocity = Vec3::Zero();  // [m], [m/s], P axes
+};
+
 struct LinkCache : LinkKinematics, LinkTerms, JointSolve {
   TetherCache tether;
   ActuatorLimits limits;
   Vec3 offset_command_B = Vec3::Zero();  // [m] a controlled attachment's d_cmd (parent's axes)
   ProfileSample deployed_length;         // a deployer: its tether's length sample (positions)
   LinkEnvironment environment;           // what the environment's forces left (theory.md 11.3)
+  PartReference part_reference;          // the root of a separated part: its own reference
 };
 
 /// The pipeline's caches (Workspace::data()): what the stages write and read, for one Model.
@@ -94,8 +112,7 @@ struct WorkspaceData {
   EnvironmentInstant environment;  // the environment at t (with an environment)
   // A free first link's re-based reference orbit (theory.md 11.6), cached by the state's block
   // that defines it, and the block's offsets as of the last evaluation.
-  KeplerOrbit reference_orbit;
-  std::array<double, 7> reference_key{};
+  ReferenceCache reference;
   double reference_energy_offset = 0.0;                   // [J]
   Vec3 reference_angular_momentum_offset = Vec3::Zero();  // [kg m^2/s], P axes
 };

@@ -199,6 +199,19 @@ void layOutState(Model& model) {
     R.energy_offset = take(1);
     R.angular_momentum_offset = take(3);
   }
+  // Each part an event made: its own reference orbit (theory.md 7.4), without offsets.
+  model.separated_roots.clear();
+  const int part_references_start = next;
+  for (int k = 1; k < model.numLinks(); ++k) {
+    ReferenceLayout& R = model.links[k].layout.part_reference;
+    R = ReferenceLayout{};
+    if (model.links[k].parent >= 0) continue;
+    model.separated_roots.push_back(k);
+    R.position = take(3);
+    R.velocity = take(3);
+    R.epoch = take(1);
+  }
+  model.npart_references = next - part_references_start;
   // The tethers' charts (theory.md 3.6), last: constant between changes of chart.
   const int charts_start = next;
   for (LinkModel& lm : model.links)

@@ -39,6 +39,9 @@ std::string stateEntryName(const Model& model, int i) {
     if (in(L.offset)) return axis(L.offset, "offset");
     if (in(L.offset_rate)) return axis(L.offset_rate, "offset_rate");
     if (in(L.chart)) return axis(L.chart, "chart");
+    const ReferenceLayout& R = L.part_reference;
+    for (const StateSlice& s : {R.position, R.velocity, R.epoch})
+      if (in(s)) return named("reference orbit");
   }
   const PinnedOrbitLayout& pin = model.pinned_orbit;
   if (in(pin.position) || in(pin.velocity)) return "pinned orbit";

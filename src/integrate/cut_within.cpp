@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <vector>
 
+#include "chain/passes.hpp"
 #include "chain/rate_jumps.hpp"
 #include "chain/workspace.hpp"
 #include "integrate/separation.hpp"
@@ -78,7 +79,8 @@ struct Piece {
 // inextensible piece (no longitudinal mode) keeps
 // its tip where it was when a body hangs from it (its root slides along the line), its root
 // otherwise.
-void placePiece(const OldTether& old, const Model& after, Piece& p, double* y) {
+void placePiece(const OldTether& old, const Model& after, const ReferenceOffset& offset, Piece& p,
+                double* y) {
   const LinkModel& lm = after.links[p.link];
   const LinkLayout& L = lm.layout;
   const ModalIntegrals& mi = lm.tether.modal();
@@ -127,14 +129,15 @@ void placePiece(const OldTether& old, const Model& after, Piece& p, double* y) {
   std::copy(delta.data(), delta.data() + nf, L.modal.of(y));
   const Eigen::AngleAxisd chart(p.frame);
   Vec3::Map(L.chart.of(y)) = chart.angle() * chart.axis();
-  if (free_root) Vec3::Map(L.root_position.of(y)) = root;
+  if (free_root) Vec3::Map(L.root_position.of(y)) = root - offset.position;  // (its deviation)
 }
 
 // A first guess of the piece's velocities that the projection corrects: at rest on a root held
 // by its joint; on a free root, the motion of its ends as they were (the tip body's velocity
 // kept): the root's velocity, the line's turning (omega_B = (0, betadot, alphadot) at zero
 // angles, T 6) and the first longitudinal mode's rate for the tip's.
-void startPiece(const OldTether& old, const Model& after, const Piece& p, double* y) {
+void startPiece(const OldTether& old, const Model& after, const ReferenceOffset& offset,
+                const Piece& p, double* y) {
   const LinkModel& lm = after.links[p.link];
   const LinkLayout& L = lm.layout;
   const ModalIntegrals& mi = lm.tether.modal();
@@ -151,7 +154,7 @@ void startPiece(const OldTether& old, const Model& after, const Piece& p, double
     L.modal_rate.of(y)[mi.modeX(0)] = w.x();
   else
     root_velocity += p.frame.col(0) * w.x();  // (an inextensible piece: the tip's along it)
-  Vec3::Map(L.root_velocity.of(y)) = root_velocity;
+  Vec3::Map(L.root_velocity.of(y)) = root_velocity - offset.velocity;
 }
 
 // The piece's generalized impulse: rho int (dR/dq)^T (v_old - v) dx over it (T 73), with
@@ -188,13 +191,16 @@ VecX cutWithinState(const Model& before, const Model& after, int k, double at_xi
   computeVelocities(before, old_ws, y);
   const OldTether old(old_ws.data().links[k], before.links[k].tether.modal());
   Piece pieces[2] = {{k, 0.0, at_xi}, {k + 1, at_xi, 1.0}};  // (root side, tip side)
+  // (where the tip side's reference, which carriedState gave it, is)
+  Workspace ws(after);
+  beginEvaluation(after, ws, t, ProfileSide::kAfter, out.data());
+  const ReferenceOffset offset = partReferenceOffset(after, ws.data(), k + 1);
   for (Piece& p : pieces) {
-    placePiece(old, after, p, out.data());
-    startPiece(old, after, p, out.data());
+    placePiece(old, after, offset, p, out.data());
+    startPiece(old, after, offset, p, out.data());
   }
   // The projection: M dv = J^T rho (v_old - v) on the pieces, everywhere else 0 (the guess is
   // the old motion there).
-  Workspace ws(after);
   computePositions(after, ws, t, out.data());
   computeVelocities(after, ws, out.data());
   computeLinkTerms(after, ws);

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "chain/workspace.hpp"
+#include "chain/passes.hpp"
 #include "compile/compile.hpp"
 #include "tethys/environment.hpp"
 #include "tethys/errors.hpp"
@@ -30,12 +30,21 @@ VecX carriedState(const Model& before, const Model& after, double t, const doubl
   computeVelocities(before, ws, y);
   for (int j = 0; j < after.numLinks(); ++j) {
     const int k = before.linkIndex(after.links[j].name);
-    if (k < 0) continue;  // (a cut's piece)
-    const LinkLayout& from = before.links[k].layout;
     const LinkLayout& to = after.links[j].layout;
+    // A part keeps its reference orbit; a new one starts on the reference of the part it came
+    // from (the same orbit: its root's D_rel is its deviation plus an offset of exactly 0, with
+    // a free first link), until its re-basing on its own centre of mass (theory.md 7.4). (A
+    // cut's piece, which `before` does not have, comes from the tether before it.)
+    const int source = k >= 0 ? k : before.linkIndex(after.links[j - 1].name);
+    const int source_root = before.partRoot(source);
+    if (to.part_reference.present())
+      writeReferenceKey(to.part_reference, partReferenceKey(before, source_root, y), out.data());
+    if (k < 0) continue;
+    const LinkLayout& from = before.links[k].layout;
     if (to.hasRootState() && !from.hasRootState()) {  // released: where it is, how it moves
-      Vec3::Map(to.root_position.of(out.data())) = ws.data().links[k].D_rel;
-      Vec3::Map(to.root_velocity.of(out.data())) = ws.data().links[k].Ddot_rel;
+      const ReferenceOffset offset = partReferenceOffset(before, ws.data(), source_root);
+      Vec3::Map(to.root_position.of(out.data())) = ws.data().links[k].D_rel - offset.position;
+      Vec3::Map(to.root_velocity.of(out.data())) = ws.data().links[k].Ddot_rel - offset.velocity;
     } else {
       copySlice(from.root_position, to.root_position, y, out.data());
       copySlice(from.root_velocity, to.root_velocity, y, out.data());

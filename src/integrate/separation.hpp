@@ -12,9 +12,10 @@ namespace tethys::detail {
 /// The state of `after` at t from the state y of `before`, whose structure `after` shares but
 /// for the links freed between them: every link's coordinates, rates and actuator states (by
 /// its name), the orbit blocks and the charts as they were; a freed link's root position and
-/// velocity from where it is and how it moves (relative to the chain's origin orbit, as a free
-/// root's are). Nothing moves: a release changes the state's meaning, not the motion. (A
-/// piece of a tether cut within, which `before` does not have, is left 0: cutWithinState.)
+/// velocity from where it is and how it moves (its deviation from its part's reference orbit,
+/// as a free root's are; a new part's reference is the one of the part it came from). Nothing
+/// moves: a release changes the state's meaning, not the motion. (A piece of a tether cut within,
+/// which `before` does not have, is left 0: cutWithinState.)
 VecX carriedState(const Model& before, const Model& after, double t, const double* y);
 
 /// The state of `after`, which a cut at at_xi within tether k of `before` made (theory.md 7.4,

@@ -138,7 +138,7 @@ class Run {
     if (!result_.error.empty()) keep_going_ = false;
     if (keep_going_ && !switchCharts()) keep_going_ = false;  // a tether that starts near it
     if (keep_going_ && sim_.reentry_altitude > 0.0) {
-      const double h0 = placeOfCentreOfMass(t0, N_VGetArrayPointer(y_)).altitude;
+      const double h0 = lowestPart(t0, N_VGetArrayPointer(y_)).place.altitude;
       if (!(h0 > sim_.reentry_altitude)) {
         std::ostringstream s;
         s << "the centre of mass starts at altitude " << h0 / 1e3
@@ -542,28 +542,38 @@ class Run {
     return true;
   }
 
-  // Where the centre of mass is at (t, y) (outputs/place.hpp). Overwrites ws_.
-  Geodetic placeOfCentreOfMass(double t, const double* y) {
+  // Where the lowest part's centre of mass is at (t, y) (outputs/place.hpp), and its root: the
+  // whole system's until an event separates it (theory.md 7.4). Overwrites ws_.
+  struct LowestPart {
+    Geodetic place;
+    int root = 0;
+  };
+  LowestPart lowestPart(double t, const double* y) {
     computePositions(*model_, ws_, t, y);
     computeVelocities(*model_, ws_, y);
-    return detail::placeOf(*model_, t, computeInvariants(*model_, ws_).r_cm);
+    LowestPart lowest;
+    for (int k = 0; k < model_->numLinks(); k = model_->partEnd(k)) {
+      const Geodetic place = detail::placeOf(*model_, t, partInvariants(*model_, ws_, k).r_cm);
+      if (k == 0 || place.altitude < lowest.place.altitude) lowest = {place, k};
+    }
+    return lowest;
   }
 
-  // Whether the centre of mass fell below the reentry altitude in the last step: then the
-  // crossing is located by bisection on the dense output (to 1e-9 s and rounding), the outputs
-  // up to it and one at it written, and the run ends there. Checked a hundred times an orbit,
-  // and after every step once within kReentryMargin of the altitude.
+  // Whether a part's centre of mass (the whole's, in one part) fell below the reentry altitude
+  // in the last step: then the crossing is located by bisection on the dense output (to 1e-9 s and
+  // rounding), the outputs up to it and one at it written, and the run ends there. Checked a
+  // hundred times an orbit, and after every step once within kReentryMargin of the altitude.
   bool reentered() {
     constexpr double kReentryMargin = 50e3;  // [m]
     const double h_end = sim_.reentry_altitude;
     if (!(h_end > 0.0) || t_ < next_reentry_check_) return false;
-    const double h = placeOfCentreOfMass(t_, N_VGetArrayPointer(y_)).altitude;
+    const double h = lowestPart(t_, N_VGetArrayPointer(y_)).place.altitude;
     next_reentry_check_ = h > h_end + kReentryMargin ? t_ + 0.01 * model_->orbit.period() : t_;
     if (h > h_end) return false;
     // (above at the step's start: the margin)
     const double hi = detail::bisectCrossing(
         t_ - stepper_->lastStep(), t_,
-        [&](double t, const double* y) { return placeOfCentreOfMass(t, y).altitude <= h_end; },
+        [&](double t, const double* y) { return lowestPart(t, y).place.altitude <= h_end; },
         denseState());
     if (hi > sim_.duration) return false;  // (the next run's)
     if (!outputsUpTo(hi, true)) return true;
@@ -573,8 +583,11 @@ class Run {
     }
     const double* y = N_VGetArrayPointer(yout_);
     if (keep_going_) output(hi, y);
-    const Geodetic place = placeOfCentreOfMass(hi, y);
+    const LowestPart lowest = lowestPart(hi, y);
+    const Geodetic& place = lowest.place;
     result_.reentered = true;
+    if (model_->partEnd(0) < model_->numLinks())  // (in parts)
+      result_.reentry_part = model_->links[lowest.root].name;
     result_.reentry_time = hi;
     result_.reentry_latitude = place.latitude;
     result_.reentry_longitude = place.longitude;
@@ -637,18 +650,27 @@ class Run {
     return true;
   }
 
-  // A free first link's reference orbit re-based on the centre of mass's osculating orbit once
-  // the centre of mass is rebase_distance from it (theory.md 11.6), checked a hundred times an
-  // orbit; the integrator restarts from the re-based state.
+  // A reference orbit (a free first link's, a separated part's) re-based on its part's centre
+  // of mass's osculating orbit once the centre of mass is rebase_distance from it (theory.md
+  // 11.6, 7.4), checked a hundred times an orbit; the integrator restarts from the re-based
+  // state.
   bool rebaseIfDeviated() {
-    if (!model_->reference.present() || !(sim_.rebase_distance > 0.0)) return true;
+    if (!(model_->reference.present() || !model_->separated_roots.empty()) ||
+        !(sim_.rebase_distance > 0.0))
+      return true;
     if (t_ < next_rebase_check_) return true;
     next_rebase_check_ = t_ + 0.01 * model_->orbit.period();
     double* y = N_VGetArrayPointer(y_);
-    if (detail::referenceDeviation(*model_, ws_, t_, y) <= sim_.rebase_distance) return true;
-    rebaseReferenceOrbit(*model_, ws_, t_, y);
-    ++result_.rebases;
-    return restartStepper(true, " after re-basing the reference orbit");
+    bool rebased = false;
+    auto rebaseIfFar = [&](int root) {
+      if (detail::referenceDeviation(*model_, ws_, t_, y, root) <= sim_.rebase_distance) return;
+      rebaseReferenceOrbit(*model_, ws_, t_, y, root);
+      ++result_.rebases;
+      rebased = true;
+    };
+    rebaseIfFar(0);
+    for (int root : model_->separated_roots) rebaseIfFar(root);
+    return !rebased || restartStepper(true, " after re-basing the reference orbit");
   }
 
   // Outputs up to the end of this step from the dense output; an output exactly at a

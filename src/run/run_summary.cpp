@@ -83,16 +83,20 @@ std::string runSummaryJson(const Model& model, const SimulationResult& r, const 
   j["continuable"] = r.checkpoint.has_value() && !interrupted;
   j["reference_rebases"] = r.rebases;      // (theory.md 11.6)
   j["chart_switches"] = r.chart_switches;  // (theory.md 3.6)
-  // Where the centre of mass crossed simulation.reentry_altitude_km (null: it did not).
+  // Where the centre of mass (a part's, named by its root) crossed
+  // simulation.reentry_altitude_km (null: it did not).
   const auto number = [](double x) {
     return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
   };
-  j["reentry"] = r.reentered
-                     ? nlohmann::json{{"t_s", r.reentry_time},
-                                      {"latitude_deg", number(r.reentry_latitude * kRadToDeg)},
-                                      {"longitude_deg", number(r.reentry_longitude * kRadToDeg)},
-                                      {"altitude_m", r.reentry_altitude}}
-                     : nlohmann::json(nullptr);
+  j["reentry"] =
+      r.reentered
+          ? nlohmann::json{{"t_s", r.reentry_time},
+                           {"latitude_deg", number(r.reentry_latitude * kRadToDeg)},
+                           {"longitude_deg", number(r.reentry_longitude * kRadToDeg)},
+                           {"altitude_m", r.reentry_altitude},
+                           {"part", r.reentry_part.empty() ? nlohmann::json(nullptr)
+                                                           : nlohmann::json(r.reentry_part)}}
+          : nlohmann::json(nullptr);
   // Drifts only where a statement applies (null otherwise, and the measure says why).
   const bool energy = st.energy_check != EnergyCheck::kNone;
   j["energy_drift_rel"] = energy ? nlohmann::json(st.energy_drift_rel) : nlohmann::json(nullptr);

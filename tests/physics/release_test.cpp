@@ -121,7 +121,8 @@ TEST(Release, KeepsTheInvariantsAndTheyAddUpOverTheParts) {
   const VecX y = stateAt(before, t);
   const Model after = detail::changedModel(before, EventAction::release("payload"), t);
   ASSERT_EQ(after.links[2].parent, -1);
-  ASSERT_EQ(after.stateSize(), before.stateSize() + 6);  // (the payload's root: 3 + 3)
+  // (the payload's root, 3 + 3, and its part's reference orbit: r, v, epoch)
+  ASSERT_EQ(after.stateSize(), before.stateSize() + 6 + 7);
   const VecX carried = detail::carriedState(before, after, t, y.data());
   const Evaluated b(before, t, y), a(after, t, carried);
   for (int k = 0; k < before.numLinks(); ++k) {
@@ -200,6 +201,100 @@ TEST(Release, TheReleasedBodyFliesTheTwoBodyOrbitOfItsReleaseState) {
       "from its Kepler orbit (%.1e of r)\n",
       omega_cross_r.norm(), dv.norm(), relative(dv, omega_cross_r), (flown.D - kepler.r).norm(),
       (flown.D - kepler.r).norm() / kepler.r.norm());
+}
+
+// The same payload flown on for thirty orbits, and a lone body of its kind flown as long from
+// its own orbit: each strays from the Kepler orbit of its start by the integrator's error alone
+// (the payload's moments' force is 1e-15 of its weight). A separated part has its own reference
+// orbit, re-based on its centre of mass (theory.md 7.4, T 74), so the payload's Encke deviation
+// stays within the re-basing distance, as the lone body's does, while its distance from the
+// hub's part grows to 10^3 km: the error is relative to the deviation, not to that distance.
+// Measured with this test before the parts had their own references (one reference, re-based on
+// the whole's centre of mass): ten orbits on, the payload was 1.35e-4 m off (now 4.9e-8 m), and
+// the run stopped at 21.7 orbits at a false reentry, the whole's centre of mass (a point between
+// parts thousands of km apart) below 100 km; reentry is now each part's.
+TEST(Release, TheReleasedBodyKeepsToItsOrbitAsALoneBodyDoes) {
+  const Model model = compile(spinning(0, false));
+  const double t_e = 300.0, t_end = t_e + 30.0 * model.orbit.period();
+  const double tolerance = 1e-9;  // (the default rtol and atol)
+  SimulationSpec sim = settings(t_end, {releaseAt("let-go", t_e, "payload")});
+  sim.rtol = sim.atol = tolerance;
+  const SimulationResult r = simulate(model, sim, initialState(model), {});
+  ASSERT_TRUE(r.ok && r.checkpoint && !r.reentered) << r.error;
+  const VecX y_e = stateAt(model, t_e, tolerance);
+  const Model released = detail::changedModel(model, EventAction::release("payload"), t_e);
+  const Evaluated at_release(released, t_e, detail::carriedState(model, released, t_e, y_e.data()));
+  const LinkCache& start = at_release.ws.data().links[2];
+  const KeplerOrbit orbit = KeplerOrbit::fromState(model.orbit.mu(), start.D, start.Ddot, t_e);
+  const Model after = detail::replayChanges(model, r.checkpoint->changes);
+  const Evaluated at_end(after, t_end, r.checkpoint->y);
+  const double released_error = (at_end.ws.data().links[2].D - orbit.at(t_end).r).norm();
+  const double apart = (at_end.ws.data().links[2].D - at_end.ws.data().links[0].D).norm();
+  // The lone body: the payload alone on the system's orbit, flown as long.
+  SystemSpec lone_spec = spinning(0, false);
+  lone_spec.links = {body("payload", 50.0, 2.0)};
+  const Model lone = compile(lone_spec);
+  SimulationSpec lone_sim = settings(t_end - t_e, {});
+  lone_sim.rtol = lone_sim.atol = tolerance;
+  const SimulationResult lr = simulate(lone, lone_sim, initialState(lone), {});
+  ASSERT_TRUE(lr.ok && lr.checkpoint) << lr.error;
+  const Evaluated lone_end(lone, t_end - t_e, lr.checkpoint->y);
+  const double lone_error = (lone_end.ws.data().links[0].D - lone.orbit.at(t_end - t_e).r).norm();
+  std::printf(
+      "thirty orbits after the release, %.0f km from the hub: the payload %.2e m from its Kepler "
+      "orbit, a lone body %.2e m; %ld re-basings\n",
+      apart / 1e3, released_error, lone_error, r.rebases);
+  EXPECT_GT(apart, 1000e3);
+  EXPECT_LE(released_error, lone_error);
+}
+
+// The time after t0 at which a Kepler orbit's radius first falls to r on its way to perigee
+// (Kepler's equation from the true anomaly; the orbit's elements from its state at t0).
+double descendsTo(double mu, const Vec3& r0, const Vec3& v0, double t0, double r) {
+  const KeplerOrbit o = KeplerOrbit::fromState(mu, r0, v0, t0);
+  const double a = o.semiMajorAxis(), e = o.eccentricity(), n = o.meanMotion();
+  const auto meanAnomaly = [e](double nu) {
+    const double E = 2.0 * std::atan(std::sqrt((1.0 - e) / (1.0 + e)) * std::tan(0.5 * nu));
+    return E - e * std::sin(E);
+  };
+  const double nu_r = 2.0 * kPi - std::acos((a * (1.0 - e * e) / r - 1.0) / e);  // (descending)
+  double dM = meanAnomaly(nu_r) - meanAnomaly(o.trueAnomaly0());
+  while (dM < 0.0) dM += 2.0 * kPi;
+  return t0 + dM / n;
+}
+
+// Reentry is each part's (theory.md 7.4): the payload let go lowers its perigee, and a reentry
+// altitude between the two parts' perigees ends the run when the payload's orbit comes down to
+// it, at the time Kepler's equation gives for its release state (to the integrator's error: the
+// crossing is located to 1e-9 s on the dense output), with the payload named.
+TEST(Release, AReentryIsThePartsThatComesDown) {
+  const Model model = compile(spinning(0, false));
+  const double t_e = 300.0;
+  const VecX y_e = stateAt(model, t_e, 1e-11);
+  const Model released = detail::changedModel(model, EventAction::release("payload"), t_e);
+  const VecX carried = detail::carriedState(model, released, t_e, y_e.data());
+  const std::vector<FiredEvent::PartOrbit> parts =
+      detail::partOrbits(released, t_e, carried.data());
+  ASSERT_EQ(parts.size(), 2u);
+  const double h = 0.5 * (parts[0].perigee_radius + parts[1].perigee_radius) - kEarthRadius;
+  ASSERT_LT(parts[1].perigee_radius, parts[0].perigee_radius - 10e3);  // (the payload's lower)
+  SimulationSpec sim = settings(2.0 * model.orbit.period(), {releaseAt("let-go", t_e, "payload")});
+  sim.reentry_altitude = h;
+  const SimulationResult r = simulate(model, sim, initialState(model), {});
+  ASSERT_TRUE(r.ok && r.reentered) << r.error;
+  EXPECT_EQ(r.reentry_part, "payload");
+  EXPECT_NEAR(r.reentry_altitude, h, 1e-6);
+  const Evaluated at_release(released, t_e, carried);
+  const LinkCache& payload = at_release.ws.data().links[2];
+  const double t_kepler =
+      descendsTo(model.orbit.mu(), payload.D, payload.Ddot, t_e, kEarthRadius + h);
+  std::printf(
+      "perigees %.1f km (hub's part), %.1f km (payload); the payload comes down to %.1f km at "
+      "%.6f s, Kepler's equation %.6f s (%.1e s)\n",
+      (parts[0].perigee_radius - kEarthRadius) / 1e3,
+      (parts[1].perigee_radius - kEarthRadius) / 1e3, h / 1e3, r.reentry_time, t_kepler,
+      r.reentry_time - t_kepler);
+  EXPECT_NEAR(r.reentry_time, t_kepler, 1e-6);
 }
 
 // The rows of a run, as the command line writes them (the table planned with the events).
