@@ -7,9 +7,11 @@
 //   says when).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "tethys/checkpoint.hpp"
 #include "tethys/model.hpp"
 #include "tethys/scenario.hpp"
 
@@ -23,10 +25,14 @@ struct Prepared {
   LoadedScenario scenario;
   Model model;
   VecX y0;
+  std::optional<AngleHistory> start_rows;  // a new phase's: the saved run's pitch continuity
 };
 /// Reads, compiles and builds the initial state; on refused input prints the located error and
 /// returns false (the caller exits 2, having written nothing).
 bool prepare(const std::string& path, const std::vector<std::string>& sets, Prepared& out);
+/// Whether the prepared system is one chain (not in the parts of a new phase after a release or
+/// a cut: theory.md 7.4), as the linearization's commands need; prints why not.
+bool oneChain(const Prepared& p, const char* command);
 
 /// from_dir not empty: continue the run saved there (DIR/state.json; refused, exit 2, if it does
 /// not fit the scenario).

@@ -38,7 +38,7 @@ int equilibriaCommand(const std::string& scenario_path, const std::string& out_d
     return kExitBadInput;
   }
   Prepared p;
-  if (!prepare(scenario_path, sets, p)) return kExitBadInput;
+  if (!prepare(scenario_path, sets, p) || !oneChain(p, "equilibria")) return kExitBadInput;
   const Model& model = p.model;
   std::vector<VecX> all = {p.y0};
   for (VecX& s : randomStarts(model, 0.0, p.y0, starts, seed)) all.push_back(std::move(s));

@@ -39,7 +39,7 @@ std::vector<std::pair<std::string, double>> mainCoordinates(const Linearization&
 int modesCommand(const std::string& scenario_path, const std::string& out_dir,
                  const std::vector<std::string>& sets, bool figure) {
   Prepared p;
-  if (!prepare(scenario_path, sets, p)) return kExitBadInput;
+  if (!prepare(scenario_path, sets, p) || !oneChain(p, "modes")) return kExitBadInput;
   const Model& model = p.model;
   const double n = model.orbit.meanMotion();
   const Linearization lin = linearize(model, 0.0, p.y0);

@@ -72,7 +72,7 @@ int modesSweepCommand(const std::string& scenario_path, const std::string& out_d
   std::string name;
   {  // The link must be a tether of the scenario with a prescribed length.
     Prepared base;
-    if (!prepare(scenario_path, sets, base)) return kExitBadInput;
+    if (!prepare(scenario_path, sets, base) || !oneChain(base, "modes")) return kExitBadInput;
     const LinkModel* found = nullptr;
     for (const LinkModel& lm : base.model.links)
       if (lm.name == sweep.link) found = &lm;

@@ -14,7 +14,9 @@ bool prepare(const std::string& path, const std::vector<std::string>& sets, Prep
     out.model = compileScenario(out.scenario);
     // (from the links' initial conditions, or a new phase from a saved state)
     const ScenarioStart start = scenarioStart(out.scenario, out.model);
+    if (start.model) out.model = *start.model;  // (in the saved run's parts: theory.md 7.4)
     out.y0 = start.y;
+    out.start_rows = start.rows;
     out.scenario.spec.simulation.start_time = start.t;
     return true;
   } catch (const ScenarioError& e) {
@@ -23,6 +25,15 @@ bool prepare(const std::string& path, const std::vector<std::string>& sets, Prep
     std::fprintf(stderr, "tethys: %s: initial.state_file: %s\n",
                  out.scenario.locate("initial.state_file").c_str(), e.what());
   }
+  return false;
+}
+
+bool oneChain(const Prepared& p, const char* command) {
+  if (p.model.partEnd(0) == p.model.numLinks()) return true;
+  std::fprintf(stderr,
+               "tethys %s: %s: the system starts in parts (a new phase from a state saved after "
+               "a release or a cut); %s takes one chain\n",
+               command, p.scenario.locate("initial.state_file").c_str(), command);
   return false;
 }
 

@@ -106,6 +106,7 @@ int runCommand(const std::string& scenario_path, std::string out_dir,
   try {
     RunRecorder recorder(model, table, sim, out_dir, scenario_path, /*keep_rows=*/false);
     if (saved) recorder.continueFrom(saved->rows);
+    if (p.start_rows) recorder.continueFrom(*p.start_rows);  // (a new phase's)
     Progress progress(sim.duration, model.orbit.period(), !quiet && isatty(STDERR_FILENO));
     SimulationCallbacks cb;
     cb.output = [&](double t, const double* y) {

@@ -52,5 +52,9 @@ Model compileScenario(const LoadedScenario& scenario);
 /// initialState(model) with its errors (an equilibrium that does not converge) located in the
 /// scenario like compile errors.
 VecX scenarioInitialState(const LoadedScenario& scenario, const Model& model);
+/// The scenario's events checked on another model than its own (a new phase's, in the parts a
+/// saved run's releases and cuts made: theory.md 7.4), refused at their location as in
+/// compileScenario.
+void checkScenarioEvents(const LoadedScenario& scenario, const Model& model);
 
 }  // namespace tethys

@@ -217,19 +217,26 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
   // (a new run: from the links' initial conditions, or a new phase from a saved state)
   SimulationSpec phase = sim;
   VecX y0;
+  std::shared_ptr<const Model> in_parts;  // a new phase in the saved run's parts (theory.md 7.4)
+  std::optional<AngleHistory> start_rows;
   if (!saved) {
     try {
       const ScenarioStart start = scenarioStart(cm->scenario, model);
       y0 = start.y;
       phase.start_time = start.t;
+      in_parts = start.model;
+      start_rows = start.rows;
     } catch (const StateFileError& e) {
       throw py::value_error(std::string("simulate: initial.state_file: ") + e.what());
     }
   }
-  const OutputTable& table = cm->table;
+  const Model& run_model = in_parts ? *in_parts : model;
+  std::optional<OutputTable> parts_table;  // (its columns planned from the parts)
+  if (in_parts) parts_table.emplace(run_model, sim.events);
+  const OutputTable& table = parts_table ? *parts_table : cm->table;
   const size_t ncol = table.columns().size();
   // (a control law with nothing to command would never be called)
-  const bool controllable = std::any_of(model.links.begin(), model.links.end(),
+  const bool controllable = std::any_of(run_model.links.begin(), run_model.links.end(),
                                         [](const LinkModel& lm) { return lm.commandable(); });
   if (!control.is_none() && !controllable)
     throw py::value_error(
@@ -241,9 +248,10 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
   const std::string dir = out_dir.is_none() ? "" : out_dir.cast<std::string>();
   if (!out_dir.is_none() && dir.empty())
     throw py::value_error("simulate: out_dir is empty (None: no files)");
-  RunRecorder recorder(model, table, phase, dir, scenario_label, /*keep_rows=*/true, load_fn,
+  RunRecorder recorder(run_model, table, phase, dir, scenario_label, /*keep_rows=*/true, load_fn,
                        control_fn);
   if (saved) recorder.continueFrom(saved->rows);
+  if (start_rows) recorder.continueFrom(*start_rows);  // (a new phase's)
   SimulationResult r;
   bool interrupted = false, timed_out = false;
   const auto started = std::chrono::steady_clock::now();
@@ -274,7 +282,7 @@ py::dict simulateModel(std::shared_ptr<CompiledModel> cm, const py::object& out_
       return true;
     };
     r = saved ? simulate(model, phase, saved->checkpoint, cb, load_fn, control_fn)
-              : simulate(model, phase, y0, cb, load_fn, control_fn);
+              : simulate(run_model, phase, y0, cb, load_fn, control_fn);
   }
   // A callback's exception ends the run, and the summary says so: a KeyboardInterrupt (in a
   // callback or at a signal check) as an interruption, any other as the run's error, named

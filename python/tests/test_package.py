@@ -404,6 +404,27 @@ def test_a_release_splits_the_run_into_parts_and_continues():
     assert np.array_equal(joined, ts.to_numpy(), equal_nan=True)
 
 
+def test_a_new_phase_after_a_release_goes_on_in_parts(tmp_path):
+    """A new phase from a state saved after the release: the parts fly on (the scenario's model
+    separated as the saved run's was), its own release event is refused on them, and its rows
+    follow the unsplit run's to the integration's error (cli_test's bounds)."""
+    release = tethys.load(str(SOURCE_DIR / "scenarios" / "momentum-exchange-release.yaml"))
+    whole = tethys.simulate(release, duration_s=1500)
+    tethys.simulate(release, duration_s=1000).final_state.save(tmp_path / "state.json")
+    start = {"initial": {"state_file": str(tmp_path / "state.json")}}
+    with pytest.raises(ValueError, match="flies free already"):
+        tethys.simulate(release, duration_s=1500, overrides=start)
+    phase = tethys.simulate(release, duration_s=1500, overrides={
+        **start, "events": [], "simulation.output_interval_s": 20})
+    assert phase.summary["start_time_s"] == 1000.0
+    later = phase.timeseries.iloc[1:].set_index("time_s")
+    same = whole.timeseries.set_index("time_s").loc[later.index]
+    for column, bound in (("tether.pitch_deg", 1.1e-6), ("tether.tension_base_n", 4.2e-3),
+                          ("platform.part_apogee_radius_m", 2e-5),
+                          ("capsule.part_perigee_radius_m", 1e-5)):
+        assert (later[column] - same[column]).abs().max() <= bound, column
+
+
 def test_a_cut_within_a_tether_adds_its_piece_and_continues():
     """The broken tether of tether-break cut at its middle instead (docs/theory.md 7.4): the
     tip side is a new link with its own columns (NaN before the cut) and part, both pieces hold

@@ -108,8 +108,12 @@ class Reader {
 
 // The saved run's changes of the model (into c.changes, each before its last step at
 // c.t_step), and the model they make of `model`.
-Model readChanges(const json& j, const Model& model, RunCheckpoint& c, Reader& r) {
-  // (absent from the files of runs whose events changed nothing: none)
+// The changes of the model a saved run made (its `changes`, absent from the files of runs whose
+// events changed nothing), each within the run before t_last, made again on `model` in order:
+// all of them (a continuation, into `applied`), or only its releases and cuts (a new phase:
+// theory.md 7.4).
+Model readChanges(const json& j, const Model& model, double t_last, bool separations_only,
+                  std::vector<AppliedAction>* applied, Reader& r) {
   const json& changes = j.contains("changes") ? r.list(j, "changes") : json::array();
   if (changes.size() > 1'000'000) r.fail("changes", "more changes than a run makes");
   Model changed = model;
@@ -117,18 +121,19 @@ Model readChanges(const json& j, const Model& model, RunCheckpoint& c, Reader& r
     const std::string where = "changes[" + std::to_string(i) + "]";
     AppliedAction a;
     a.t = r.number(changes[i], "t_s", where + ".");
-    if (!(a.t >= 0.0 && a.t <= c.t_step))
+    if (!(a.t >= 0.0 && a.t <= t_last))
       r.fail(where + ".t_s", "a change must fall within the saved run, before its last step");
     try {
       a.action = actionFromJson(r.at(changes[i], "action", where + "."));
       if (!a.action.changesModel()) throw std::invalid_argument("'stop' changes no model");
-      changed = detail::changedModel(changed, a.action, a.t);
+      if (!separations_only || a.action.separates())
+        changed = detail::changedModel(changed, a.action, a.t);
     } catch (const std::invalid_argument& e) {
       r.fail(where + ".action", e.what());
     } catch (const SpecError& e) {
       r.fail(where + ".action", e.what());
     }
-    c.changes.push_back(std::move(a));
+    if (applied) applied->push_back(std::move(a));
   }
   return changed;
 }
@@ -247,12 +252,20 @@ ScenarioStart scenarioStart(const LoadedScenario& scenario, const Model& model) 
   const std::string text = stateFileText(scenario.initial_state_file, path);
   Reader r(path);
   const json j = stateFileJson(text, path, r);
-  checkLayout(j, model, r);
   start.t = r.number(j, "t_s");
   if (!(start.t >= 0.0 && start.t < scenario.spec.simulation.duration))
     r.fail("t_s", "the saved state is at t = " + std::to_string(start.t) +
                       " s; simulation.duration_s (counted from t = 0) must be after it");
-  start.y = r.vector(j, "state", model.stateSize());
+  // The parts the saved run's releases and cuts made fly on (theory.md 7.4): the same
+  // separations of this scenario's model (its locks and sets are not carried).
+  Model phase = readChanges(j, model, start.t, true, nullptr, r);
+  checkLayout(j, phase, r);
+  start.y = r.vector(j, "state", phase.stateSize());
+  start.rows = r.angles(j, "rows_angles", phase.numLinks());
+  if (!phase.separations.empty()) {
+    checkScenarioEvents(scenario, phase);
+    start.model = std::make_shared<const Model>(std::move(phase));
+  }
   return start;
 }
 
@@ -270,7 +283,7 @@ SavedRun parseStateJson(const std::string& text, const std::string& path, const 
   c.t_step = r.number(step, "t_s", "step.");
   // The changes of the model so far, made again on the scenario's (a release changes the
   // state's layout: theory.md 7.4); the saved state is of the model they make.
-  const Model changed = readChanges(j, model, c, r);
+  const Model changed = readChanges(j, model, c.t_step, false, &c.changes, r);
   checkLayout(j, changed, r);
   const long n = changed.stateSize();
   // The same settings (the steps and the output times continue only with them).

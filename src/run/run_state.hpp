@@ -4,6 +4,8 @@
 // pitch continuity. Doubles are written with 17 significant digits: read back to the bit.
 #pragma once
 
+#include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -41,12 +43,17 @@ SavedRun readStateFile(const std::string& path, const Model& model, const Simula
 /// Where a run of the scenario starts (docs/scenario.md "initial"): at t = 0 from the links'
 /// initial conditions (scenarioInitialState), or, with `initial: {state_file: FILE}`, at the
 /// time of the state FILE saved (a state.json, or the folder of a run) with that state: any
-/// scenario whose state is laid out the same (the same structure) may start a new phase from
-/// it. StateFileError for a file that is not such a state, ScenarioError as
-/// scenarioInitialState.
+/// scenario whose state is laid out the same once the saved run's releases and cuts are made on
+/// its model (the same structure) may start a new phase from it; the model in parts they make
+/// (theory.md 7.4) is the one to run, its events checked on it. StateFileError for a file that
+/// is not such a state, ScenarioError as scenarioInitialState and for events that the model in
+/// parts cannot have.
 struct ScenarioStart {
   double t = 0.0;  // [s] SimulationSpec::start_time
   VecX y;
+  std::shared_ptr<const Model> model;  // the scenario's model in parts, or null: its own
+  /// The saved run's pitch continuity at t (a new phase's angles go on counting revolutions).
+  std::optional<AngleHistory> rows;
 };
 ScenarioStart scenarioStart(const LoadedScenario& scenario, const Model& model);
 

@@ -190,6 +190,10 @@ Model compileScenario(const LoadedScenario& scenario) {
   });
 }
 
+void checkScenarioEvents(const LoadedScenario& scenario, const Model& model) {
+  located(scenario, [&] { detail::validateEvents(model, scenario.spec.simulation.events); });
+}
+
 VecX scenarioInitialState(const LoadedScenario& scenario, const Model& model) {
   return located(scenario, [&] { return initialState(model); });
 }

@@ -269,6 +269,36 @@ TEST(Cli, RunContinuesFromItsStateFile) {
   EXPECT_FALSE(fs::exists(first / "state.json"));
 }
 
+// A time series as a run wrote it: its columns and its rows (every cell a number, NaN too).
+struct Series {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  double at(size_t row, const std::string& c) const {
+    return rows[row][std::find(columns.begin(), columns.end(), c) - columns.begin()];
+  }
+  // The row at time t exactly (rows.size() if none).
+  size_t rowAt(double t) const {
+    size_t j = 0;
+    while (j < rows.size() && rows[j][0] != t) ++j;
+    return j;
+  }
+};
+Series readSeries(const fs::path& f) {
+  Series s;
+  std::istringstream in(test::fileText(f));
+  std::string line;
+  std::getline(in, line);
+  std::istringstream header(line);
+  for (std::string c; std::getline(header, c, ',');) s.columns.push_back(c);
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) row.push_back(std::stod(cell));
+    s.rows.push_back(row);
+  }
+  return s;
+}
+
 // A new phase from a saved state (docs/scenario.md "initial"): `initial: {state_file: DIR}`
 // starts at the saved time with the saved state, under settings of its own (another output
 // interval; another method); its first row is the saved end's, and it goes on as the unsplit
@@ -288,29 +318,7 @@ TEST(Cli, ANewPhaseStartsFromASavedState) {
     ASSERT_EQ(r.code, 0) << r.out;
     EXPECT_EQ(summary(dir)["start_time_s"], 1234.5);
   }
-  struct Series {
-    std::vector<std::string> columns;
-    std::vector<std::vector<double>> rows;
-    double at(size_t row, const std::string& c) const {
-      return rows[row][std::find(columns.begin(), columns.end(), c) - columns.begin()];
-    }
-  };
-  const auto read = [](const fs::path& f) {
-    Series s;
-    std::istringstream in(test::fileText(f));
-    std::string line;
-    std::getline(in, line);
-    std::istringstream header(line);
-    for (std::string c; std::getline(header, c, ',');) s.columns.push_back(c);
-    while (std::getline(in, line)) {
-      std::vector<double> row;
-      std::istringstream cells(line);
-      for (std::string cell; std::getline(cells, cell, ',');) row.push_back(std::stod(cell));
-      s.rows.push_back(row);
-    }
-    return s;
-  };
-  const Series a = read(whole / "timeseries.csv"), b = read(first / "timeseries.csv");
+  const Series a = readSeries(whole / "timeseries.csv"), b = readSeries(first / "timeseries.csv");
   // Bounds: twice the differences measured over the 765 s at rtol = atol = 1e-9 (the explicit
   // phase: 1e-10 deg, 3.0e-7 N, 2.9e-7 deg; the implicit one, whose own error at this tolerance
   // is larger: 5.8e-9 deg, 1.4e-5 N, 2.2e-5 deg).
@@ -319,15 +327,13 @@ TEST(Cli, ANewPhaseStartsFromASavedState) {
       {"tether.tension_base_n", {6e-7, 3e-5}},
       {"subsatellite.pitch_deg", {6e-7, 5e-5}}};
   for (const auto& [dir, implicit] : {std::pair{second, false}, std::pair{third, true}}) {
-    const Series c = read(dir / "timeseries.csv");
+    const Series c = readSeries(dir / "timeseries.csv");
     ASSERT_GE(c.rows.size(), 3u);
     EXPECT_EQ(c.rows[0], b.rows.back());  // the saved state's row, at 1234.5 s
     for (size_t i = 1; i < c.rows.size(); ++i) {
       const double t = c.rows[i][0];
-      const auto it =
-          std::find_if(a.rows.begin(), a.rows.end(), [&](const auto& row) { return row[0] == t; });
-      ASSERT_NE(it, a.rows.end()) << t;
-      const size_t j = static_cast<size_t>(it - a.rows.begin());
+      const size_t j = a.rowAt(t);
+      ASSERT_LT(j, a.rows.size()) << t;
       EXPECT_EQ(c.at(i, "tether.length_m"), a.at(j, "tether.length_m")) << t;
       for (const auto& [column, bound] : bounds)
         EXPECT_LE(std::abs(c.at(i, column) - a.at(j, column)),
@@ -347,6 +353,57 @@ TEST(Cli, ANewPhaseStartsFromASavedState) {
                                "--from", first.string(), "--set", "simulation.duration_s=2000"});
   EXPECT_EQ(both.code, 2);
   EXPECT_FALSE(fs::exists(refused / "timeseries.csv"));
+}
+
+// A new phase from a state saved after a release: the saved run's parts fly on (theory.md 7.4),
+// the scenario's model separated the same way, under the new phase's settings (another output
+// interval) and events (its own release is refused there, at its location: the capsule flies
+// free already); it goes on as the unsplit run does to the integration's error. Modes are of
+// one chain: refused.
+TEST(Cli, ANewPhaseGoesOnInTheSavedRunsParts) {
+  const fs::path whole = freshDir("parts_whole"), first = freshDir("parts_first"),
+                 second = freshDir("parts_second"), refused = freshDir("parts_refused");
+  const std::string scenario = (kScenarios / "momentum-exchange-release.yaml").string();
+  for (const auto& [dir, end] : {std::pair{whole, "1500"}, std::pair{first, "1000"}}) {
+    const Invocation r = run({"run", scenario, "-o", dir.string(), "-q", "--set",
+                              std::string("simulation.duration_s=") + end});
+    ASSERT_EQ(r.code, 0) << r.out;
+  }
+  const std::string from = "initial={state_file: " + fs::absolute(first).string() + "}";
+  const Invocation again = run({"run", scenario, "-o", refused.string(), "-q", "--set", from,
+                                "--set", "simulation.duration_s=1500"});
+  EXPECT_EQ(again.code, 2);
+  EXPECT_NE(again.out.find("flies free already"), std::string::npos) << again.out;
+  EXPECT_NE(again.out.find("momentum-exchange-release.yaml:"), std::string::npos) << again.out;
+  const Invocation modes = run({"modes", scenario, "-o", refused.string(), "--set", from, "--set",
+                                "events=[]", "--set", "simulation.duration_s=1500"});
+  EXPECT_EQ(modes.code, 2);
+  EXPECT_NE(modes.out.find("in parts"), std::string::npos) << modes.out;
+  EXPECT_FALSE(fs::exists(refused / "timeseries.csv"));
+  const Invocation r =
+      run({"run", scenario, "-o", second.string(), "-q", "--set", from, "--set", "events=[]",
+           "--set", "simulation.duration_s=1500", "--set", "simulation.output_interval_s=20"});
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(summary(second)["start_time_s"], 1000.0);
+  const Series a = readSeries(whole / "timeseries.csv"), c = readSeries(second / "timeseries.csv");
+  // Bounds: twice the differences measured over the 500 s at rtol = atol = 1e-9 (the tether's
+  // pitch 5.4e-7 deg, its tension 2.1e-3 N of 0.2 N, a line that goes slack in spikes; the
+  // platform's apogee 1.0e-5 m), and one unit of the last of the 12 printed digits where they
+  // were equal (the capsule, a rigid body alone on its own reference orbit: theory.md 7.4).
+  const std::vector<std::pair<std::string, double>> bounds = {
+      {"tether.pitch_deg", 1.1e-6},
+      {"tether.tension_base_n", 4.2e-3},
+      {"platform.part_apogee_radius_m", 2e-5},
+      {"capsule.part_perigee_radius_m", 1e-5},
+      {"capsule.pitch_deg", 1e-9}};
+  ASSERT_EQ(c.rows.size(), 26u);  // (1000 s, then every 20 s to 1500 s)
+  for (size_t i = 1; i < c.rows.size(); ++i) {
+    const size_t j = a.rowAt(c.rows[i][0]);
+    ASSERT_LT(j, a.rows.size()) << c.rows[i][0];
+    for (const auto& [column, bound] : bounds)
+      EXPECT_LE(std::abs(c.at(i, column) - a.at(j, column)), bound)
+          << column << " at " << c.rows[i][0];
+  }
 }
 
 // `tethys modes`: the table, modes.json, and the tether's pitch libration where the pendulum
