@@ -78,6 +78,9 @@ struct EventAction {
   /// pieces' lengths at_xi l and (1 - at_xi) l. The run fills it in the actions it applied (a
   /// continuation replays them: theory.md 7.2); 0 in a scenario's events.
   double length_at_cut = 0.0;
+  /// [m] kLock by a reel's end stop (docs/theory.md 5.5): the end it holds the length at (the
+  /// crossing is located to 1e-9 s; the length is put there exactly). 0: where it is.
+  double hold_length = 0.0;
   static EventAction stop() { return {}; }
   static EventAction lock(std::string tether) { return {ActionKind::kLock, std::move(tether), {}}; }
   static EventAction unlock(std::string tether) {

@@ -69,8 +69,8 @@ struct ReelSpec {
   ReelMode mode = ReelMode::kPrescribed;
   double initial_rate = 0.0;  // [m/s] ldot(0)
   /// [m] Longest length the reel can pay out (l(0) plus the tether on the spool); the deployer
-  /// holds rho (max_length - l(0)) of stowed tether, and the run stops if l leaves
-  /// [min_length, max_length].
+  /// holds rho (max_length - l(0)) of stowed tether. At either end of [min_length, max_length]
+  /// the reel stops the tether and holds it (theory.md 5.5: an event of the run).
   double max_length = 0.0;
   double min_length = 1.0;  // [m]
   // Rate mode (T 22):

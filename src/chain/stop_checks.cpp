@@ -14,16 +14,6 @@ std::string stateProblem(const Model& model, double t, const double* y) {
     if (!std::isfinite(y[i])) return "the state is not finite (index " + std::to_string(i) + ")";
   for (const LinkModel& lm : model.links) {
     if (!lm.isTether()) continue;
-    if (lm.tether.controlledReel()) {
-      const double l = tetherLength(lm, t, y).value;
-      const ReelSpec& reel = lm.tether.reel;
-      if (!(l >= reel.min_length && l <= reel.max_length)) {
-        std::ostringstream s;
-        s << "tether '" << lm.name << "' reached length " << l << " m, outside its reel's range ["
-          << reel.min_length << ", " << reel.max_length << "] m";
-        return s.str();
-      }
-    }
     const ModalIntegrals& mi = lm.tether.modal();
     if (!lm.tether.tension_only && mi.nf() > 0) {
       // Eq. (18) assumes a taut tether: stop where the strain is not positive somewhere.

@@ -9,8 +9,9 @@
 namespace tethys::detail {
 
 /// After every step: an empty string if the state is admissible, or the reason: a non-finite
-/// state, a controlled reel's length outside its range, or a slack tether (strain <= 0 at one of
-/// ModalIntegrals::numProbes() points) that has no tension-only model.
+/// state, or a slack tether (strain <= 0 at one of ModalIntegrals::numProbes() points) that has
+/// no tension-only model. (A controlled reel's range ends at its end stops, events that lock it
+/// there: docs/theory.md 5.5.)
 std::string stateProblem(const Model& model, double t, const double* y);
 
 }  // namespace tethys::detail

@@ -133,15 +133,54 @@ double bisectCrossing(double lo, double hi,
   return hi;
 }
 
+namespace {
+
+constexpr char kTieOff[] = ".tie_off", kReeledIn[] = ".reeled_in";
+
+bool endsWith(const std::string& s, const char* suffix) {
+  const std::string x(suffix);
+  return s.size() > x.size() && s.compare(s.size() - x.size(), x.size(), x) == 0;
+}
+
+}  // namespace
+
+std::vector<EventSpec> reelEndEvents(const Model& model) {
+  std::vector<EventSpec> out;
+  for (const LinkModel& lm : model.links) {
+    if (!lm.controlledReel()) continue;
+    for (const bool paid_out : {true, false}) {
+      EventSpec e;
+      e.name = lm.name + (paid_out ? kTieOff : kReeledIn);
+      e.trigger = EventTrigger::kCondition;
+      e.condition.quantity = lm.name + ".length_m";
+      // (past the end, not at it: a reel let go at its end moves off it without firing)
+      e.condition.crossing = paid_out ? Crossing::kAbove : Crossing::kBelow;
+      e.condition.threshold = paid_out ? lm.tether.reel.max_length : lm.tether.reel.min_length;
+      e.once = false;
+      EventAction lock = EventAction::lock(lm.name);
+      lock.hold_length = e.condition.threshold;
+      e.actions = {lock};
+      out.push_back(std::move(e));
+    }
+  }
+  return out;
+}
+
 void validateEvents(const Model& model, const std::vector<EventSpec>& events) {
   if (events.empty()) return;
   const OutputTable table(model, events);
+  std::set<std::string> reel_ends;
+  for (const EventSpec& e : reelEndEvents(model)) reel_ends.insert(e.name);
   std::set<std::string> names;
   for (size_t i = 0; i < events.size(); ++i) {
     const EventSpec& e = events[i];
     if (e.name.empty()) throw SpecError(eventKey(i, "name"), "an event needs a name");
     if (!names.insert(e.name).second)
       throw SpecError(eventKey(i, "name"), "event '" + e.name + "' is named twice");
+    if (reel_ends.count(e.name))
+      throw SpecError(eventKey(i, "name"), "'" + e.name +
+                                               "' is the name of a reel's end stop (docs/"
+                                               "scenario.md, \"Reels\"): name the event otherwise");
     if (e.trigger == EventTrigger::kTime && !(e.time >= 0.0 && std::isfinite(e.time)))
       throw SpecError(eventKey(i, "time_s"), "the time must be a finite number >= 0");
     if (e.trigger == EventTrigger::kAfter && !(e.delay >= 0.0 && std::isfinite(e.delay)))
@@ -189,6 +228,7 @@ void validateEvents(const Model& model, const std::vector<EventSpec>& events) {
     while (e->trigger == EventTrigger::kAfter) {
       const auto it = std::find_if(events.begin(), events.end(),
                                    [&](const EventSpec& o) { return o.name == e->after; });
+      if (it == events.end() && reel_ends.count(e->after)) break;  // (a reel's end stop)
       if (it == events.end())
         throw SpecError(eventKey(i, "after.event"), "no event named '" + e->after + "'");
       if (!seen.insert(it->name).second)
@@ -200,8 +240,12 @@ void validateEvents(const Model& model, const std::vector<EventSpec>& events) {
 }
 
 EventMonitor::EventMonitor(const Model& model, const std::vector<EventSpec>& events,
-                           const LoadFunction& loads, const ControlFunction& control)
-    : model_(&model), table_(model, events), ws_(model, loads, control) {
+                           const Model& original, const LoadFunction& loads,
+                           const ControlFunction& control)
+    : reel_ends_(reelEndEvents(original)),
+      model_(&model),
+      table_(model, events),
+      ws_(model, loads, control) {
   for (const EventSpec& e : events) {
     Armed a;
     a.spec = &e;
@@ -211,9 +255,32 @@ EventMonitor::EventMonitor(const Model& model, const std::vector<EventSpec>& eve
     has_conditions_ = has_conditions_ || a.column >= 0;
     events_.push_back(a);
   }
+  for (EventSpec& e : reel_ends_) {
+    Armed a;
+    a.spec = &e;
+    placeReelEnd(a);
+    events_.push_back(a);
+  }
+}
+
+void EventMonitor::placeReelEnd(Armed& a) {
+  const std::string& name = a.spec->actions[0].link;
+  const int k = model_->linkIndex(name);
+  a.reel = k >= 0 && model_->links[k].controlledReel() ? k : -1;
+  // Armed while the reel moves: not while it is locked (at its end, or by an event), nor once
+  // its tether was cut (its reel is gone).
+  a.armed = a.reel >= 0 && !model_->links[k].tether.reel_locked;
+  if (a.reel < 0) return;
+  // (a `set` may move the ends: the spec is the monitor's own)
+  EventSpec& e = reel_ends_[static_cast<size_t>(a.spec - reel_ends_.data())];
+  const ReelSpec& reel = model_->links[k].tether.reel;
+  e.condition.threshold = endsWith(e.name, kTieOff) ? reel.max_length : reel.min_length;
+  e.actions[0].hold_length = e.condition.threshold;
 }
 
 double EventMonitor::value(const Armed& a, double t, const double* y) {
+  if (a.reel >= 0)
+    return *model_->links[a.reel].layout.reel_length.of(y) - a.spec->condition.threshold;
   OutputState continued = state_;  // (the pitch continued from t_)
   table_.row(*model_, ws_, t, y, row_, &continued);
   return row_[a.column] - a.spec->condition.threshold;
@@ -221,18 +288,28 @@ double EventMonitor::value(const Armed& a, double t, const double* y) {
 
 void EventMonitor::conditionsAt(double t, const double* y, OutputState& state,
                                 std::vector<double>& g) {
-  table_.row(*model_, ws_, t, y, row_, &state);
+  if (has_conditions_) table_.row(*model_, ws_, t, y, row_, &state);
   g.assign(events_.size(), 0.0);
-  for (size_t i = 0; i < events_.size(); ++i)
-    if (events_[i].column >= 0)
-      g[i] = row_[events_[i].column] - events_[i].spec->condition.threshold;
+  for (size_t i = 0; i < events_.size(); ++i) {
+    const Armed& a = events_[i];
+    if (a.reel >= 0)  // (read from the state: no row)
+      g[i] = *model_->links[a.reel].layout.reel_length.of(y) - a.spec->condition.threshold;
+    else if (a.column >= 0)
+      g[i] = row_[a.column] - a.spec->condition.threshold;
+  }
 }
 
 void EventMonitor::evaluateAll(double t, const double* y) {
-  if (has_conditions_) {
-    std::vector<double> g;
-    conditionsAt(t, y, state_, g);
-    for (size_t i = 0; i < events_.size(); ++i) events_[i].g = g[i];
+  std::vector<double> g;
+  conditionsAt(t, y, state_, g);
+  for (size_t i = 0; i < events_.size(); ++i) {
+    Armed& a = events_[i];
+    a.g = g[i];
+    // A reel at its end (held there to rounding) when it is let go: moving out further is a
+    // crossing (it stops again at once), moving back in is not.
+    if (a.reel >= 0)
+      a.g =
+          a.spec->condition.crossing == Crossing::kAbove ? std::min(a.g, 0.0) : std::max(a.g, 0.0);
   }
   t_ = t;
 }
@@ -277,7 +354,7 @@ std::vector<FiredEvent> EventMonitor::start(double t0, const double* y0) {
                                  satisfied(e.condition.crossing, a.g)
                            : a.at <= t0;
       if (!now) continue;
-      fired.push_back(fire(a, t0, a.column >= 0 ? a.g + e.condition.threshold : t0));
+      fired.push_back(fire(a, t0, a.column >= 0 || a.reel >= 0 ? a.g + e.condition.threshold : t0));
       fired_here[i] = true;  // (repeatable: then waits to cross back)
       again = true;
     }
@@ -303,7 +380,7 @@ std::vector<FiredEvent> EventMonitor::step(double t0, double t1, const double* y
     for (size_t i = 0; i < events_.size(); ++i) {
       Armed& a = events_[i];
       if (!a.armed || a.done) continue;
-      if (a.column < 0) {
+      if (a.column < 0 && a.reel < 0) {
         if (a.at <= t1 && a.at >= lo && a.at < best_t) best = static_cast<int>(i), best_t = a.at;
         continue;
       }
@@ -323,7 +400,7 @@ std::vector<FiredEvent> EventMonitor::step(double t0, double t1, const double* y
     double v = best_t;
     const double* y = y1;
     if (best_t < t1 && !dense(best_t, y)) y = y1;  // (the step's end if the output fails)
-    if (a.column >= 0) v = value(a, best_t, y) + a.spec->condition.threshold;
+    if (a.column >= 0 || a.reel >= 0) v = value(a, best_t, y) + a.spec->condition.threshold;
     fired.push_back(fire(a, best_t, v));
     // Every condition from the firing on: its quantity there (a fired repeatable one is then
     // on its satisfied side and waits to cross back).
@@ -344,6 +421,9 @@ std::vector<FiredEvent> EventMonitor::step(double t0, double t1, const double* y
 void EventMonitor::changeModel(const Model& model, double t, const double* y) {
   model_ = &model;  // (the columns stay the run's: a change keeps them, theory.md 7.3-7.4)
   ws_ = Workspace(model, ws_.loadFunction(), ws_.controlFunction());
+  for (Armed& a : events_)
+    if (a.spec >= reel_ends_.data() && a.spec < reel_ends_.data() + reel_ends_.size())
+      placeReelEnd(a);
   evaluateAll(t, y);
 }
 

@@ -13,8 +13,15 @@
 
 namespace tethys::detail {
 
-/// Checks the events against the model (unique names, an `after` that names another event,
-/// conditions on columns of its time series); throws SpecError keyed "events[i]..." otherwise.
+/// The end stops of the model's controlled reels (docs/theory.md 5.5): for each, an event that
+/// locks the reel where its length passes its reel's max_length, "NAME.tie_off" (the tether's
+/// end: it is tied off), and one where it passes min_length, "NAME.reeled_in", both repeatable
+/// (an unlock lets the reel go again). A run's events are the scenario's and these, after them.
+std::vector<EventSpec> reelEndEvents(const Model& model);
+
+/// Checks the events against the model (unique names, none a reel end's, an `after` that names
+/// another event or a reel end, conditions on columns of its time series); throws SpecError
+/// keyed "events[i]..." otherwise.
 void validateEvents(const Model& model, const std::vector<EventSpec>& events);
 
 /// The state at t within the step just taken (false if the dense output cannot give it).
@@ -31,9 +38,10 @@ class EventMonitor {
   using Dense = DenseState;
 
   /// events must have passed validateEvents; loads and control as the run's (a condition's
-  /// quantity is the time series' value, evaluated with them).
-  EventMonitor(const Model& model, const std::vector<EventSpec>& events, const LoadFunction& loads,
-               const ControlFunction& control);
+  /// quantity is the time series' value, evaluated with them). The reel ends of `original` (the
+  /// run's model at t = 0: reelEndEvents) follow them.
+  EventMonitor(const Model& model, const std::vector<EventSpec>& events, const Model& original,
+               const LoadFunction& loads, const ControlFunction& control);
 
   /// At the run's start t0: the events that fire there (a time of t0, a condition that holds
   /// in the direction it asks for), in order, up to the first that stops the run or changes
@@ -55,6 +63,7 @@ class EventMonitor {
   struct Armed {
     const EventSpec* spec = nullptr;
     int column = -1;     // a condition's column in the output table
+    int reel = -1;       // a reel end's tether: its length read from the state (theory.md 5.5)
     bool armed = false;  // a time, a condition, or an `after` whose event fired
     bool done = false;   // fired, and once
     double at = 0.0;     // [s] when a time or an `after` fires
@@ -67,6 +76,11 @@ class EventMonitor {
   /// which then holds (t, y)'s.
   void conditionsAt(double t, const double* y, OutputState& state, std::vector<double>& g);
 
+  /// A reel end's tether in `model` (its threshold and the link the length is read from), or
+  /// inert where the tether has no controlled reel any more (a cut one).
+  void placeReelEnd(Armed& a);
+
+  std::vector<EventSpec> reel_ends_;  // (owned: the Armed point into it)
   const Model* model_;
   OutputTable table_;
   Workspace ws_;

@@ -77,8 +77,8 @@ class Run {
     newStepper(from ? from->implicit : sim.method == IntegratorMethod::kImplicit);
     if (sim.method == IntegratorMethod::kAuto)
       monitor_ = std::make_unique<detail::StiffnessMonitor>(*model_);
-    if (!sim.events.empty())
-      events_ = std::make_unique<detail::EventMonitor>(*model_, sim.events, loads, control);
+    if (!sim.events.empty() || !detail::reelEndEvents(model).empty())  // (theory.md 5.5)
+      events_ = std::make_unique<detail::EventMonitor>(*model_, sim.events, model, loads, control);
     segmentsFrom(t_);
     check(enterSegment(), "SetStopTime");
     from_ = from;
@@ -484,6 +484,8 @@ class Run {
         f.energy_change += energy;
         f.angular_momentum_change += angular_momentum;
       } else {
+        if (a.hold_length > 0.0)  // (a reel's end stop: the length exactly at its end, T 75)
+          *m->links[m->linkIndex(a.link)].layout.reel_length.of(state.data()) = a.hold_length;
         f.energy_change += detail::applyModelChangeJump(*m, *next, t_, state.data());
       }
       changes_.push_back({t_, a});

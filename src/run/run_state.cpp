@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "compile/state_names.hpp"
+#include "integrate/events.hpp"
 #include "integrate/model_changes.hpp"
 #include "run/action_json.hpp"
 #include "scenario/regular_file.hpp"
@@ -321,9 +322,11 @@ SavedRun parseStateJson(const std::string& text, const std::string& path, const 
   const json& ev = r.at(j, "events", "");
   c.events.t = r.number(ev, "t_s", "events.");
   const json& list = r.list(ev, "events", "events.");
-  if (list.size() != sim.events.size())
+  // (the scenario's, then its reels' end stops: theory.md 5.5)
+  const size_t events = sim.events.size() + detail::reelEndEvents(model).size();
+  if (list.size() != events)
     r.fail("events.events", std::to_string(list.size()) + " events, the scenario has " +
-                                std::to_string(sim.events.size()));
+                                std::to_string(events) + " with its reels' end stops");
   for (size_t i = 0; i < list.size(); ++i) {
     const std::string where = "events.events[" + std::to_string(i) + "].";
     c.events.events.push_back({r.text(list[i], "name", where), r.flag(list[i], "armed", where),

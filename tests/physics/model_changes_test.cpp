@@ -8,9 +8,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "integrate/events.hpp"
 #include "integrate/model_changes.hpp"
 #include "run/run_recorder.hpp"
 #include "run/run_state.hpp"
+#include "tethys/errors.hpp"
 #include "tethys/invariants.hpp"
 #include "tethys/model.hpp"
 #include "tethys/outputs.hpp"
@@ -148,6 +150,50 @@ TEST(ModelChanges, ALockStopsTheReelWithTheMomentaKept) {
   EXPECT_LT((i1.angular_momentum - i0.angular_momentum).norm(), 1e-12 * i0.angular_momentum.norm());
   EXPECT_NEAR(de, i1.kinetic - i0.kinetic, 1e-9 * i0.kinetic);
   EXPECT_NEAR(de, -0.5 * kReducedMass, kLightTetherShare * 0.5 * kReducedMass);
+}
+
+// The end of the tether (theory.md 5.5, T 75): the rate reel paying out at 1 m/s from 100 m
+// (l = 100 + t exactly: the servo holds its rate) reaches its 400 m at t = 300 s and is tied off
+// there: the length stays 400 m to the bit, the stop takes mu v^2 / 2 as the lock's closed form
+// says, an `after` waiting 100 s for it ends the run at 400 s, and a run split after the tie-off
+// equals the unsplit run to the bit (the end stops are in the saved events' progress).
+TEST(ModelChanges, TheReelTiesItsTetherOffAtItsEnd) {
+  SystemSpec spec = dumbbell(Profile::constant(100.0), {});
+  spec.links[1].tether.reel = reeling().links[1].tether.reel;
+  spec.links[1].tether.reel.max_length = 400.0;
+  const Model model = compile(spec);
+  EventSpec done;
+  done.name = "done";
+  done.trigger = EventTrigger::kAfter;
+  done.after = "tether.tie_off";
+  done.delay = 100.0;
+  done.actions = {EventAction::stop()};
+  const Recorded r = record(model, settings(600.0, {done}));
+  ASSERT_TRUE(r.result.ok) << r.result.error;
+  ASSERT_EQ(r.result.events.size(), 2u);
+  const FiredEvent& tie = r.result.events[0];
+  EXPECT_EQ(tie.name, "tether.tie_off");
+  EXPECT_NEAR(tie.time, 300.0, 1e-9);
+  EXPECT_NEAR(tie.value, 400.0, 1e-8);     // (the length where the crossing was located)
+  const double stop = 0.5 * kReducedMass;  // [J] (1 m/s)
+  EXPECT_NEAR(tie.energy_change, -stop, kLightTetherShare * stop);
+  EXPECT_EQ(r.result.stopped_by_event, "done");
+  EXPECT_NEAR(r.result.events[1].time, 400.0, 1e-9);
+  for (double t : {310.0, 350.0, 400.0}) {
+    EXPECT_EQ(r.at(t, "tether.length_m"), 400.0) << t;
+    EXPECT_EQ(r.at(t, "tether.length_rate_m_s"), 0.0) << t;
+  }
+  // No event of the run may take a reel end's name (the scenario's names have no '.'; C++'s may).
+  EventSpec named = done;
+  named.name = "tether.tie_off";
+  EXPECT_THROW(detail::validateEvents(model, {named}), SpecError);
+  // Split at 350 s (without the stop): the continuation's end is the unsplit run's.
+  const SimulationResult whole = simulate(model, settings(600.0, {}), initialState(model), {});
+  const SimulationResult first = simulate(model, settings(350.0, {}), initialState(model), {});
+  ASSERT_TRUE(whole.ok && whole.checkpoint && first.ok && first.checkpoint) << first.error;
+  const SimulationResult rest = simulate(model, settings(600.0, {}), *first.checkpoint, {});
+  ASSERT_TRUE(rest.ok && rest.checkpoint) << rest.error;
+  EXPECT_EQ(rest.checkpoint->y, whole.checkpoint->y);
 }
 
 // In a run: locked at 300 s (400 m), unlocked at 500 s, the deployment goes on 200 s late:

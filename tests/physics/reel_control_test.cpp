@@ -144,18 +144,51 @@ TEST(ReelControl, ExponentialRetrievalConservesMassMomentumAndBalancesEnergy) {
   EXPECT_LT(worst, 1e-6 * scale);  // measured 1e-7
 }
 
-// The run stops where the reel reaches the end of its range with the reason.
-TEST(ReelControl, StopsAtTheEndOfTheReel) {
+// A retrieval that reaches the end of its range stops there and the run goes on (theory.md 5.5,
+// T 75): reeled in at 5 m/s from 1000 m (the command its rate: l = 1000 - 5 t exactly), the reel
+// stops at 900 m at t = 20 s and holds it, whatever the law commands, to the end of the run.
+// (The subsatellite comes on at 5 m/s: the elastic line goes slack, a tension-only one.)
+TEST(ReelControl, StopsAtTheEndOfTheReelAndGoesOn) {
   SystemSpec s = controlledStation(-5.0, FirstLinkMode::kPinned);
   s.links[1].tether.reel.min_length = 900.0;
+  s.links[1].tether.tension_only = true;
   const Model model = compile(s);
   SimulationSpec sim;
   sim.duration = 100.0;
   sim.output_interval = 10.0;
-  const SimulationResult r = simulate(model, sim, initialState(model), {}, {}, constantRate(-5.0));
-  EXPECT_FALSE(r.ok);
-  EXPECT_NE(r.error.find("outside its reel's range"), std::string::npos) << r.error;
-  EXPECT_NEAR(r.t_end, 20.0, 1.0);  // 100 m at 5 m/s
+  std::vector<double> lengths;
+  SimulationCallbacks cb;
+  cb.output = [&](double t, const double* y) {
+    if (t > 20.0) lengths.push_back(*model.links[1].layout.reel_length.of(y));
+    return true;
+  };
+  const SimulationResult r = simulate(model, sim, initialState(model), cb, {}, constantRate(-5.0));
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.t_end, 100.0);
+  ASSERT_EQ(r.events.size(), 1u);
+  EXPECT_EQ(r.events[0].name, "tether.reeled_in");
+  EXPECT_NEAR(r.events[0].time, 20.0, 1e-9);
+  EXPECT_LT(r.events[0].energy_change, 0.0);  // (the stop takes the reel's motion)
+  ASSERT_EQ(lengths.size(), 8u);              // (30, 40, ..., 100 s: the rows after the stop)
+  // (held: exactly with an explicit method, to an ulp or two of it with the implicit one, whose
+  // Newton iterations start from a predictor; this run goes implicit once the line is slack)
+  for (double l : lengths) EXPECT_NEAR(l, 900.0, 4.0 * 900.0 * 1.1102e-16) << l - 900.0;
+  // An end moved by a `set` (at 5 s, to 960 m) stops the reel there: at 8 s.
+  EventSpec move;
+  move.name = "move";
+  move.time = 5.0;
+  ParameterAssignment end;
+  end.link = "tether";
+  end.key = "tether.reel.min_length_m";
+  end.value.number = 960.0;
+  move.actions = {EventAction::assign({end})};
+  sim.events = {move};
+  const SimulationResult moved =
+      simulate(model, sim, initialState(model), {}, {}, constantRate(-5.0));
+  ASSERT_TRUE(moved.ok) << moved.error;
+  ASSERT_EQ(moved.events.size(), 2u);
+  EXPECT_EQ(moved.events[1].name, "tether.reeled_in");
+  EXPECT_NEAR(moved.events[1].time, 8.0, 1e-9);
 }
 
 // A law that returns a non-finite command stops the run, and the error names the law's reel.
