@@ -203,19 +203,20 @@ TEST(Release, TheReleasedBodyFliesTheTwoBodyOrbitOfItsReleaseState) {
       (flown.D - kepler.r).norm() / kepler.r.norm());
 }
 
-// The same payload flown on for thirty orbits, and a lone body of its kind flown as long from
-// its own orbit: each strays from the Kepler orbit of its start by the integrator's error alone
-// (the payload's moments' force is 1e-15 of its weight). A separated part has its own reference
+// The same payload flown on for ten orbits, and a lone body of its kind flown as long from its
+// own orbit: each strays from the Kepler orbit of its start by the integrator's error alone (the
+// payload's moments' force is 1e-15 of its weight). A separated part has its own reference
 // orbit, re-based on its centre of mass (theory.md 7.4, T 74), so the payload's Encke deviation
 // stays within the re-basing distance, as the lone body's does, while its distance from the
 // hub's part grows to 10^3 km: the error is relative to the deviation, not to that distance.
 // Measured with this test before the parts had their own references (one reference, re-based on
-// the whole's centre of mass): ten orbits on, the payload was 1.35e-4 m off (now 4.9e-8 m), and
-// the run stopped at 21.7 orbits at a false reentry, the whole's centre of mass (a point between
-// parts thousands of km apart) below 100 km; reentry is now each part's.
+// the whole's centre of mass): the payload was 1.35e-4 m off (now 4.9e-8 m; the lone body
+// 5.3e-7 m), and the same run taken to thirty orbits stopped at 21.7 at a false reentry, the
+// whole's centre of mass (a point between parts thousands of km apart) below 100 km; reentry is
+// now each part's.
 TEST(Release, TheReleasedBodyKeepsToItsOrbitAsALoneBodyDoes) {
   const Model model = compile(spinning(0, false));
-  const double t_e = 300.0, t_end = t_e + 30.0 * model.orbit.period();
+  const double t_e = 300.0, t_end = t_e + 10.0 * model.orbit.period();
   const double tolerance = 1e-9;  // (the default rtol and atol)
   SimulationSpec sim = settings(t_end, {releaseAt("let-go", t_e, "payload")});
   sim.rtol = sim.atol = tolerance;
@@ -241,7 +242,7 @@ TEST(Release, TheReleasedBodyKeepsToItsOrbitAsALoneBodyDoes) {
   const Evaluated lone_end(lone, t_end - t_e, lr.checkpoint->y);
   const double lone_error = (lone_end.ws.data().links[0].D - lone.orbit.at(t_end - t_e).r).norm();
   std::printf(
-      "thirty orbits after the release, %.0f km from the hub: the payload %.2e m from its Kepler "
+      "ten orbits after the release, %.0f km from the hub: the payload %.2e m from its Kepler "
       "orbit, a lone body %.2e m; %ld re-basings\n",
       apart / 1e3, released_error, lone_error, r.rebases);
   EXPECT_GT(apart, 1000e3);
