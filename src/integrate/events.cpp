@@ -135,11 +135,12 @@ double bisectCrossing(double lo, double hi,
 
 namespace {
 
-constexpr char kTieOff[] = ".tie_off", kReeledIn[] = ".reeled_in";
-
-bool endsWith(const std::string& s, const char* suffix) {
-  const std::string x(suffix);
-  return s.size() > x.size() && s.compare(s.size() - x.size(), x.size(), x) == 0;
+// A reel end's threshold and the length its lock holds: max_length for the tie-off (its
+// condition fires above), min_length for the reeled-in end (below).
+void placeAtReelEnd(EventSpec& e, const ReelSpec& reel) {
+  e.condition.threshold =
+      e.condition.crossing == Crossing::kAbove ? reel.max_length : reel.min_length;
+  e.actions[0].hold_length = e.condition.threshold;
 }
 
 }  // namespace
@@ -150,16 +151,14 @@ std::vector<EventSpec> reelEndEvents(const Model& model) {
     if (!lm.controlledReel()) continue;
     for (const bool paid_out : {true, false}) {
       EventSpec e;
-      e.name = lm.name + (paid_out ? kTieOff : kReeledIn);
+      e.name = lm.name + (paid_out ? ".tie_off" : ".reeled_in");
       e.trigger = EventTrigger::kCondition;
       e.condition.quantity = lm.name + ".length_m";
       // (past the end, not at it: a reel let go at its end moves off it without firing)
       e.condition.crossing = paid_out ? Crossing::kAbove : Crossing::kBelow;
-      e.condition.threshold = paid_out ? lm.tether.reel.max_length : lm.tether.reel.min_length;
       e.once = false;
-      EventAction lock = EventAction::lock(lm.name);
-      lock.hold_length = e.condition.threshold;
-      e.actions = {lock};
+      e.actions = {EventAction::lock(lm.name)};
+      placeAtReelEnd(e, lm.tether.reel);
       out.push_back(std::move(e));
     }
   }
@@ -255,27 +254,23 @@ EventMonitor::EventMonitor(const Model& model, const std::vector<EventSpec>& eve
     has_conditions_ = has_conditions_ || a.column >= 0;
     events_.push_back(a);
   }
-  for (EventSpec& e : reel_ends_) {
+  for (const EventSpec& e : reel_ends_) {
     Armed a;
     a.spec = &e;
-    placeReelEnd(a);
     events_.push_back(a);
   }
+  for (size_t i = 0; i < reel_ends_.size(); ++i) placeReelEnd(i);
 }
 
-void EventMonitor::placeReelEnd(Armed& a) {
-  const std::string& name = a.spec->actions[0].link;
-  const int k = model_->linkIndex(name);
+void EventMonitor::placeReelEnd(size_t i) {
+  EventSpec& e = reel_ends_[i];
+  Armed& a = events_[events_.size() - reel_ends_.size() + i];  // (they follow the run's own)
+  const int k = model_->linkIndex(e.actions[0].link);
   a.reel = k >= 0 && model_->links[k].controlledReel() ? k : -1;
   // Armed while the reel moves: not while it is locked (at its end, or by an event), nor once
   // its tether was cut (its reel is gone).
   a.armed = a.reel >= 0 && !model_->links[k].tether.reel_locked;
-  if (a.reel < 0) return;
-  // (a `set` may move the ends: the spec is the monitor's own)
-  EventSpec& e = reel_ends_[static_cast<size_t>(a.spec - reel_ends_.data())];
-  const ReelSpec& reel = model_->links[k].tether.reel;
-  e.condition.threshold = endsWith(e.name, kTieOff) ? reel.max_length : reel.min_length;
-  e.actions[0].hold_length = e.condition.threshold;
+  if (a.reel >= 0) placeAtReelEnd(e, model_->links[k].tether.reel);  // (a `set` may move it)
 }
 
 double EventMonitor::value(const Armed& a, double t, const double* y) {
@@ -421,9 +416,7 @@ std::vector<FiredEvent> EventMonitor::step(double t0, double t1, const double* y
 void EventMonitor::changeModel(const Model& model, double t, const double* y) {
   model_ = &model;  // (the columns stay the run's: a change keeps them, theory.md 7.3-7.4)
   ws_ = Workspace(model, ws_.loadFunction(), ws_.controlFunction());
-  for (Armed& a : events_)
-    if (a.spec >= reel_ends_.data() && a.spec < reel_ends_.data() + reel_ends_.size())
-      placeReelEnd(a);
+  for (size_t i = 0; i < reel_ends_.size(); ++i) placeReelEnd(i);
   evaluateAll(t, y);
 }
 

@@ -76,11 +76,11 @@ class EventMonitor {
   /// which then holds (t, y)'s.
   void conditionsAt(double t, const double* y, OutputState& state, std::vector<double>& g);
 
-  /// A reel end's tether in `model` (its threshold and the link the length is read from), or
+  /// Reel end i's tether in the model (its threshold and the link the length is read from), or
   /// inert where the tether has no controlled reel any more (a cut one).
-  void placeReelEnd(Armed& a);
+  void placeReelEnd(size_t i);
 
-  std::vector<EventSpec> reel_ends_;  // (owned: the Armed point into it)
+  std::vector<EventSpec> reel_ends_;  // (owned: the last of events_ point into it)
   const Model* model_;
   OutputTable table_;
   Workspace ws_;

@@ -346,10 +346,6 @@ double applyModelChangeJump(const Model& before, const Model& after, double t, d
   // (M and B of `before` only: the impulse's sweep replaces the loads' terms)
   Workspace ws(before);
   applyLengthRateJumps(before, ws, t, y, ProfileSide::kAfter, jumps);
-  // (a reel locked holds its length: its rate 0 exactly, not the sweep's rounding of it)
-  for (size_t k = 0; k < after.links.size(); ++k)
-    if (after.links[k].controlledReel() && after.links[k].tether.reel_locked)
-      *after.links[k].layout.reel_rate.of(y) = 0.0;
   return invariantsChange(before, y0.data(), after, y, t).energy;
 }
 

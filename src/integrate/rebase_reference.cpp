@@ -16,7 +16,8 @@ void rebaseReferenceOrbit(const Model& model, Workspace& ws, double t, double* y
   const bool pinned_root = root == 0 && pin.present();
   computePositions(model, ws, t, y);
   computeVelocities(model, ws, y);
-  const Invariants before = computeInvariants(model, ws);
+  const bool offsets = model.reference.present();  // (T 47: the model's block keeps them)
+  const Invariants before = offsets ? computeInvariants(model, ws) : Invariants{};
   const Invariants part = partInvariants(model, ws, root);
   const OrbitState old_ref =
       root > 0 ? ws.data().links[root].part_reference.state : ws.data().reference_state;
@@ -41,7 +42,7 @@ void rebaseReferenceOrbit(const Model& model, Workspace& ws, double t, double* y
   // What the deviations of E and H lose to the new reference, kept in the offsets (T 47): the
   // first part's re-basing moves the point every part's positions count from; a separated
   // part's changes them by rounding only.
-  if (!model.reference.present()) return;
+  if (!offsets) return;
   computePositions(model, ws, t, y);
   computeVelocities(model, ws, y);
   const Invariants after = computeInvariants(model, ws);

@@ -77,7 +77,9 @@ class Run {
     newStepper(from ? from->implicit : sim.method == IntegratorMethod::kImplicit);
     if (sim.method == IntegratorMethod::kAuto)
       monitor_ = std::make_unique<detail::StiffnessMonitor>(*model_);
-    if (!sim.events.empty() || !detail::reelEndEvents(model).empty())  // (theory.md 5.5)
+    const bool reels = std::any_of(model.links.begin(), model.links.end(),
+                                   [](const LinkModel& lm) { return lm.controlledReel(); });
+    if (!sim.events.empty() || reels)  // (a reel's ends are events: theory.md 5.5)
       events_ = std::make_unique<detail::EventMonitor>(*model_, sim.events, model, loads, control);
     segmentsFrom(t_);
     check(enterSegment(), "SetStopTime");

@@ -107,8 +107,6 @@ class Reader {
   std::string path_;
 };
 
-// The saved run's changes of the model (into c.changes, each before its last step at
-// c.t_step), and the model they make of `model`.
 // The changes of the model a saved run made (its `changes`, absent from the files of runs whose
 // events changed nothing), each within the run before t_last, made again on `model` in order:
 // all of them (a continuation, into `applied`), or only its releases and cuts (a new phase:
