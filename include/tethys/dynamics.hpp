@@ -39,6 +39,11 @@ struct LinkView {
   double reel_command = 0.0;        // [m/s] a reel under rate control: ldot_cmd after its limits
   double reel_force_command = 0.0;  // [N] a reel under tension control: its force, clipped
   Vec3 offset_command_B = Vec3::Zero();  // [m] a controlled attachment: d_cmd within its stroke
+  /// A tether with a current in a magnetic field (theory.md 11.5), from its positions and
+  /// velocities (known to a control law): the motional EMF root to tip (T 45) and the mean field
+  /// along it, (1/l) int B dx.
+  double emf = 0.0;                      // [V]
+  Vec3 magnetic_field_P = Vec3::Zero();  // [T] P axes
   /// Modal coordinates delta [m] and their rates [m/s], in ModalIntegrals::modeX/Y/Z order.
   Eigen::Map<const VecX> modal{nullptr, 0}, modal_rate{nullptr, 0};
   /// EA eps(xi) [N]: the axial force of the assumed modes at x = xi l (eq. 18), xi in [0, 1].

@@ -9,6 +9,9 @@ inline constexpr int kMaxLinks = 10001;  // links in a chain (the benchmarks go 
 /// Modes per direction: the shape families stay well-conditioned up to here
 /// (docs/validation.md, mode convergence); the quartic strain tensor has n^4 entries.
 inline constexpr int kMaxModes = 10;
+/// Gauss nodes along a tether for the distributed forces (environment.tether_nodes; the automatic
+/// count is 4 + 2 x kMaxModes at most).
+inline constexpr int kMaxEnvironmentNodes = 64;
 /// The largest dense analysis (tethys modes, tethys equilibria, initial: equilibrium): the
 /// linearization's size 2 nq + na (configuration, rates and actuator states relative to the
 /// orbital frame). Its matrices hold this squared and its eigen-solve costs this cubed; a longer

@@ -128,8 +128,11 @@ struct LinkModel {
   /// atmosphere) or the Lorentz force (a tether with a current, and a magnetic field).
   bool feelsDragOrLorentz(const EnvironmentModel& env) const {
     const bool drag = isTether() ? tether.drag_diameter_cd > 0.0 : rigid.drag_area_cd > 0.0;
-    return (drag && env.hasAtmosphere()) ||
-           (isTether() && tether.carriesCurrent() && env.hasMagneticField());
+    return (drag && env.hasAtmosphere()) || feelsLorentz(env);
+  }
+  /// A tether with a current in a magnetic field (theory.md 11.5): it has an EMF and a field.
+  bool feelsLorentz(const EnvironmentModel& env) const {
+    return isTether() && tether.carriesCurrent() && env.enabled && env.hasMagneticField();
   }
 };
 

@@ -61,6 +61,10 @@ py::list linkStates(const Model& model, const Workspace& ws) {
       d["pitch_rate_rad_s"] = lib.pitch_rate;
       d["roll_rad"] = lib.roll;
       d["roll_rate_rad_s"] = lib.roll_rate;
+      if (v.model->feelsLorentz(model.environment)) {  // (theory.md 11.5)
+        d["emf_v"] = v.emf;
+        d["magnetic_field_t"] = array(v.magnetic_field_P.data(), {3});
+      }
     }
     out.append(d);
   }

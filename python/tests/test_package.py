@@ -272,6 +272,28 @@ def test_a_python_control_law_sets_the_current_like_the_profile():
     assert law.timeseries.equals(profile.timeseries)
 
 
+def test_a_python_control_law_reads_the_emf_and_the_field():
+    """A law that closes edt-deorbit's tape through 2 kohm from the EMF it reads (emf_v, the
+    motional EMF of theory.md T 45, known before the forces): every row's current is that row's
+    EMF / 2000 to the bit, and the mean field it sees (magnetic_field_t, P axes) is of the
+    geomagnetic field's size at 700 km (20 to 50 uT)."""
+    path = str(SOURCE_DIR / "scenarios" / "edt-deorbit.yaml")
+    tape, fields = "tape", []
+
+    def law(t, links):
+        link = next(l for l in links if l["name"] == tape)
+        fields.append(float(np.linalg.norm(link["magnetic_field_t"])))
+        return {tape: {"current_a": link["emf_v"] / 2000.0}}
+
+    r = tethys.simulate(path, overrides={"simulation.duration_s": 600,
+                                         f"links.{tape}.tether.current": 0.0}, control=law)
+    assert r.ok, r.error
+    ts = r.timeseries
+    assert (ts[f"{tape}.current_a"] == ts[f"{tape}.emf_v"] / 2000.0).all()
+    assert ts[f"{tape}.emf_v"].abs().max() > 100.0
+    assert 2e-5 < min(fields) and max(fields) < 5e-5
+
+
 def test_a_python_control_law_sets_a_capstans_wraps_like_the_schedule():
     """stationary-spool-deployment's capstan with its wraps set to 1.5 from the start, and the
     same capstan whose wraps a Python law commands at 1.5 (theory.md 5.7): equal; a brake force

@@ -379,7 +379,10 @@ def simulate(scenario: Union[Scenario, Model, PathLike], *, overrides: Overrides
         fit (another model or structure, settings, events, a duration not after its end).
     ``links`` is a list with a dict per link: name, kind, mass_kg, attitude (body to P),
     origin_m, origin_rel_m, velocity_m_s, velocity_rel_m_s, angular_velocity_B_rad_s, and for a
-    tether length_m, length_rate_m_s, pitch_rad, roll_rad and their rates.
+    tether length_m, length_rate_m_s, pitch_rad, roll_rad and their rates; a tether with a
+    current in a magnetic field has also emf_v (its motional EMF, root to tip) and
+    magnetic_field_t (the mean field along it, P axes), known before the current acts
+    (docs/theory.md 11.5).
 
     Python callbacks run at every evaluation of the state derivative, with the interpreter's
     lock: some microseconds an evaluation (docs/performance/python.md); a law written in C++

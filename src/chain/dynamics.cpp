@@ -67,6 +67,10 @@ Workspace::Workspace(const Model& model, LoadFunction load_fn, ControlFunction c
     const Mat3 identity = Mat3::Identity();
     c.schur_factor.factor(identity.data());  // defined contents from the start
     detail::forKind<detail::ChainKind>(lm.kind, [&](auto kind) { kind.allocate(lm, c); });
+    if (lm.feelsLorentz(model.environment)) {
+      c.field_index = static_cast<int>(d.fields.size());
+      d.fields.emplace_back();
+    }
   }
 }
 
@@ -96,6 +100,10 @@ LinkView Workspace::link(int k) const {
   v.angular_velocity_B = c.omega_B;
   v.mass = c.m;
   v.offset_command_B = c.offset_command_B;
+  if (c.field_index >= 0) {
+    v.emf = data_->fields[c.field_index].emf;
+    v.magnetic_field_P = data_->fields[c.field_index].mean_B_P;
+  }
   detail::forKind<detail::ChainKind>(v.model->kind, [&](auto kind) { kind.view(c, v); });
   return v;
 }
@@ -195,6 +203,10 @@ void linkVelocities(const Model& model, WorkspaceData& ws, int k, const double* 
   const double* r = rates.of(y);
   for (int i = 0; i < rates.size; ++i) c.v[3 + i] = r[i];
   forKind<ChainKind>(lm.kind, [&](auto kind) { kind.velocities(lm, r, c); });
+  // A current's field and EMF, from the positions and velocities (what a current law reads).
+  if (c.field_index >= 0)
+    ws.fields[c.field_index] =
+        tetherField(model.environment, ws.environment, lm.tether, c, c.tether);
 }
 
 void applyLoadFunction(const Model& model, Workspace& ws) {

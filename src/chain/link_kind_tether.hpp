@@ -88,7 +88,8 @@ inline void TetherKind::terms(const Model& model, WorkspaceData& ws, int k) {
   if (lm.commandableCurrent() && !ws.has_actuators)
     c.tether.current_command = lm.tether.current.current(ws.t, ws.side).value;
   if (model.environment.enabled)  // the environment's forces (theory.md 11.3)
-    c.environment = tetherEnvironment(model.environment, ws.environment, lm.tether, c, c.tether, c);
+    c.environment = tetherEnvironment(model.environment, ws.environment, lm.tether, c, c.tether,
+                                      c.field_index >= 0 ? &ws.fields[c.field_index] : nullptr, c);
 }
 
 inline void TetherKind::coordinateRates(const LinkLayout& L, const double* y, double* ydot) {

@@ -86,6 +86,7 @@ struct LinkCache : LinkKinematics, LinkTerms, JointSolve {
   LinkEnvironment environment;           // what the environment's forces left (theory.md 11.3)
   BodyActuation actuation;               // a body's thrusters and attitude hold (theory.md 5.8)
   PartReference part_reference;          // the root of a separated part: its own reference
+  int field_index = -1;  // a tether with a current: its TetherField in WorkspaceData::fields
 };
 
 /// The pipeline's caches (Workspace::data()): what the stages write and read, for one Model.
@@ -94,6 +95,7 @@ struct WorkspaceData {
   std::vector<LinkCache> links;
   std::vector<LinkLoads> loads;
   std::vector<ActuatorCommand> commands;  // per link, as of the last evaluation
+  std::vector<TetherField> fields;        // the current-carrying tethers' fields (velocity pass)
   bool has_actuators = false;      // the model has a controlled reel, attachment or actuated body
   std::vector<int> tension_reels;  // the links whose reel is under tension control
   // The tension-mode solve (theory.md 5.2): the l equations' f_l at lddot = 0, and the linear

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "tethys/limits.hpp"
 
 namespace tethys {
 
@@ -101,6 +105,10 @@ ModalIntegrals computeModalIntegrals(int nx, int ny, int nz, int environment_nod
   mi.quad_ud = MatX::Zero(nq, nx);
   mi.quad_vd = MatX::Zero(nq, nt);
   const int ne = environment_nodes > 0 ? environment_nodes : 4 + 2 * std::max(nx, nt);
+  if (ne > limits::kMaxEnvironmentNodes)  // (a tether's field holds that many, TetherField)
+    throw std::invalid_argument("computeModalIntegrals: " + std::to_string(ne) +
+                                " environment nodes, more than " +
+                                std::to_string(limits::kMaxEnvironmentNodes));
   std::vector<double> env_x, env_w;
   gaussLegendre01(ne, env_x, env_w);
   mi.env_xi = Eigen::Map<const VecX>(env_x.data(), ne);

@@ -565,9 +565,11 @@ void validateEnvironment(const EnvironmentSpec& e) {
       throw SpecError("environment.epoch", msg.str());
     }
   }
-  if (!(e.tether_nodes == 0 || (e.tether_nodes >= 2 && e.tether_nodes <= 64)))
-    throw SpecError("environment.tether_nodes",
-                    "must be 0 (automatic) or 2 to 64, got " + std::to_string(e.tether_nodes));
+  if (!(e.tether_nodes == 0 ||
+        (e.tether_nodes >= 2 && e.tether_nodes <= limits::kMaxEnvironmentNodes)))
+    throw SpecError("environment.tether_nodes", "must be 0 (automatic) or 2 to " +
+                                                    std::to_string(limits::kMaxEnvironmentNodes) +
+                                                    ", got " + std::to_string(e.tether_nodes));
 }
 
 }  // namespace

@@ -67,20 +67,6 @@ ForceDensity drag(const Air& air, const Vec3& v, const Vec3* tangent, double cd_
   return d;
 }
 
-// The Lorentz force on a current along the tangent dR/dx in the field B (T 44), per ampere: its
-// force dR/dx x B [N/(A m)] and power; and the EMF density (Rdot - v_plasma) x B . dR/dx [V/m]
-// of the wind through the co-rotating plasma (T 45).
-struct LorentzDensity {
-  Vec3 force_per_ampere;
-  double power_per_ampere;
-  double emf;
-};
-LorentzDensity lorentzPerAmpere(const Vec3& B, const Vec3& tangent, const Vec3& Rdot,
-                                const Vec3& v_plasma) {
-  const Vec3 u = tangent.cross(B);
-  return {u, u.dot(Rdot), (Rdot - v_plasma).cross(B).dot(tangent)};
-}
-
 // The generalized forces of a force per unit length f (body axes) sampled at the environment
 // nodes (T 35): on Ddot int f dx (body axes here, turned to P once), the moment int g x f dx for
 // the angles, Q_l = int f . s dx on the length, and the modal forces int Phi^T f dx.
@@ -139,99 +125,140 @@ LinkEnvironment rigidEnvironment(const EnvironmentModel& env, const EnvironmentI
   return e;
 }
 
+namespace {
+
+// An environment node of a tether (T 4, eq. 8; body axes): g = l xi i + Phi delta, the slope
+// Phi' delta, dR/dl at the material point s, R from the Earth's centre, and with `moving` its
+// velocity Rdot and the tangent dR/dx (unnormalized).
+struct TetherNode {
+  Vec3 g, slope, s, R;
+  Vec3 Rdot = Vec3::Zero(), dRdx = Vec3::Zero();
+};
+TetherNode tetherNode(const ModalIntegrals& mi, int q, const TetherCache& tc, const Vec3& D_B,
+                      const Vec3& Ddot_B, const Vec3& omega_B, bool moving) {
+  const double xi = mi.env_xi[q], l = tc.l, inv_l = 1.0 / l;
+  const double* delta = tc.delta.data();
+  TetherNode node;
+  node.g = Vec3(l * xi, 0.0, 0.0);
+  node.slope = Vec3::Zero();
+  for (int j = 0; j < mi.nx; ++j) {
+    node.g.x() += mi.env_u(q, j) * delta[mi.modeX(j)];
+    node.slope.x() += mi.env_ud(q, j) * delta[mi.modeX(j)];
+  }
+  for (int j = 0; j < mi.ny; ++j) {
+    node.g.y() += mi.env_v(q, j) * delta[mi.modeY(j)];
+    node.slope.y() += mi.env_vd(q, j) * delta[mi.modeY(j)];
+  }
+  for (int j = 0; j < mi.nz; ++j) {
+    node.g.z() += mi.env_v(q, j) * delta[mi.modeZ(j)];
+    node.slope.z() += mi.env_vd(q, j) * delta[mi.modeZ(j)];
+  }
+  node.s = Vec3::UnitX() + ((1.0 - xi) * inv_l) * node.slope;
+  node.R = D_B + node.g;
+  if (moving) {
+    Vec3 gdot = Vec3::Zero();  // gdot = Cgd basis(x_q) (a loop: nb is a handful)
+    for (int b = 0; b < mi.nb; ++b) gdot += mi.env_basis(q, b) * tc.Cgd.col(b);
+    node.Rdot = Ddot_B + omega_B.cross(node.g) + gdot;
+    node.dRdx = Vec3::UnitX() + inv_l * node.slope;
+  }
+  return node;
+}
+
+}  // namespace
+
+TetherField tetherField(const EnvironmentModel& env, const EnvironmentInstant& now,
+                        const TetherModel& tm, const LinkKinematics& kin, const TetherCache& tc) {
+  TetherField out;
+  const ModalIntegrals& mi = tm.modal();
+  const Mat3& T = kin.T;
+  const Vec3 D_B = T.transpose() * kin.D, Ddot_B = T.transpose() * kin.Ddot;
+  const Vec3 pole_B = T.transpose() * env.pole_P;
+  const bool dipole = env.magnetic.degree == 1;
+  const Vec3 dipole_B = dipole ? Vec3(T.transpose() * now.dipole_P) : Vec3::Zero();
+  const Mat3 ecef_from_B = dipole ? Mat3::Identity() : Mat3(now.ecef_from_P * T);
+  Vec3 sum_B = Vec3::Zero();  // [T m] int B dx, body axes
+  for (int q = 0; q < mi.numEnvironmentNodes(); ++q) {
+    const double wl = mi.env_weight[q] * tc.l;
+    const TetherNode node = tetherNode(mi, q, tc, D_B, Ddot_B, kin.omega_B, true);
+    const double inv_r = 1.0 / node.R.norm();
+    // (the field of degree 1 in closed form)
+    const Vec3 B =
+        dipole
+            ? dipoleFieldAt(dipole_B, env.magnetic.radius, node.R, inv_r)
+            : Vec3(ecef_from_B.transpose() * magneticFieldAt(env.magnetic, ecef_from_B * node.R));
+    out.node_B[q] = B;
+    const Vec3 v_plasma = kEarthRotationRate * pole_B.cross(node.R);
+    out.emf += wl * (node.Rdot - v_plasma).cross(B).dot(node.dRdx);  // (T 45)
+    sum_B += wl * B;
+  }
+  out.mean_B_P = T * (sum_B / tc.l);
+  return out;
+}
+
 LinkEnvironment tetherEnvironment(const EnvironmentModel& env, const EnvironmentInstant& now,
                                   const TetherModel& tm, const LinkKinematics& kin,
-                                  const TetherCache& tc, LinkTerms& out) {
+                                  const TetherCache& tc, const TetherField* field, LinkTerms& out) {
   LinkEnvironment e;
   const ModalIntegrals& mi = tm.modal();
   const Mat3& T = kin.T;
-  const double l = tc.l, inv_l = 1.0 / l, rho = tm.density;
-  const double* delta = tc.delta.data();
+  const double l = tc.l, rho = tm.density;
   const bool has_drag = tm.drag_diameter_cd > 0.0 && env.hasAtmosphere();
-  const bool lorentz = tm.carriesCurrent() && env.hasMagneticField();
+  const bool lorentz = field != nullptr;
   // A current known before the EMF (a profile's, a law's) joins the node's force; the ohmic law's
   // comes from the EMF, so its force is projected per ampere and scaled after the nodes.
   const bool ohmic = lorentz && tm.current.law == CurrentLaw::kOhmic;
   // (either law's cut back by a libration limit, T 83: tc.current_scale)
   const double current = lorentz && !ohmic ? tc.current_scale * tc.current_command : 0.0;  // [A]
   // Every node in the link's body axes: the fields are functions of the position and of a few
-  // directions (the pole, the bulge's apex, the dipole), which turn once per link.
+  // directions (the pole, the bulge's apex), which turn once per link; the magnetic field at the
+  // nodes is the velocity pass's (tetherField).
   const Vec3 D_B = T.transpose() * kin.D, Ddot_B = T.transpose() * kin.Ddot;
   const Vec3 pole_B = T.transpose() * env.pole_P;
   const Vec3 apex_B = has_drag ? Vec3(T.transpose() * now.bulge_apex_P) : Vec3::Zero();
-  const bool dipole = env.magnetic.degree == 1;
-  const Vec3 dipole_B = lorentz && dipole ? Vec3(T.transpose() * now.dipole_P) : Vec3::Zero();
-  const Mat3 ecef_from_B = lorentz && !dipole ? Mat3(now.ecef_from_P * T) : Mat3::Identity();
-  Projection field, per_ampere;            // every force; the ohmic Lorentz force at I = 1 A
+  Projection projected, per_ampere;        // every force; the ohmic Lorentz force at I = 1 A
   Vec3 lorentz_per_ampere = Vec3::Zero();  // [N/A] int dR x B, body axes
   double lorentz_power_per_ampere = 0.0;   // [W/A]
   for (int q = 0; q < mi.numEnvironmentNodes(); ++q) {
-    const double xi = mi.env_xi[q], wl = mi.env_weight[q] * l;
-    // g = l xi i + Phi delta and the slope Phi' delta at the node (T 4, eq. 8).
-    Vec3 g(l * xi, 0.0, 0.0), slope = Vec3::Zero();
-    for (int j = 0; j < mi.nx; ++j) {
-      g.x() += mi.env_u(q, j) * delta[mi.modeX(j)];
-      slope.x() += mi.env_ud(q, j) * delta[mi.modeX(j)];
-    }
-    for (int j = 0; j < mi.ny; ++j) {
-      g.y() += mi.env_v(q, j) * delta[mi.modeY(j)];
-      slope.y() += mi.env_vd(q, j) * delta[mi.modeY(j)];
-    }
-    for (int j = 0; j < mi.nz; ++j) {
-      g.z() += mi.env_v(q, j) * delta[mi.modeZ(j)];
-      slope.z() += mi.env_vd(q, j) * delta[mi.modeZ(j)];
-    }
-    const Vec3 s = Vec3::UnitX() + ((1.0 - xi) * inv_l) * slope;  // dR/dl at the material point
-    const Vec3 R = D_B + g;                                       // (body axes, from the Earth)
-    const double inv_r = 1.0 / R.norm();                          // (the fields below share it)
+    const double wl = mi.env_weight[q] * l;
+    const TetherNode node = tetherNode(mi, q, tc, D_B, Ddot_B, kin.omega_B, has_drag || lorentz);
+    const double inv_r = 1.0 / node.R.norm();  // (the fields below share it)
     // The force per unit length there [N/m]: the zonal harmonics' gravity, and the drag.
-    const ForceDensity zonal = zonalGravity(env, pole_B, R, inv_r);  // per unit mass
+    const ForceDensity zonal = zonalGravity(env, pole_B, node.R, inv_r);  // per unit mass
     Vec3 f = rho * zonal.force;
     e.potential += wl * rho * zonal.potential;
-    Vec3 Rdot = Vec3::Zero(), dRdx = Vec3::Zero();  // dR/dx: the tangent (unnormalized)
-    if (has_drag || lorentz) {
-      Vec3 gdot = Vec3::Zero();  // gdot = Cgd basis(x_q) (a loop: nb is a handful)
-      for (int b = 0; b < mi.nb; ++b) gdot += mi.env_basis(q, b) * tc.Cgd.col(b);
-      Rdot = Ddot_B + kin.omega_B.cross(g) + gdot;
-      dRdx = Vec3::UnitX() + inv_l * slope;
-    }
     if (has_drag) {
-      const ForceDensity d =
-          drag(airAt(env, pole_B, apex_B, R, inv_r), Rdot, &dRdx, tm.drag_diameter_cd);
+      const ForceDensity d = drag(airAt(env, pole_B, apex_B, node.R, inv_r), node.Rdot, &node.dRdx,
+                                  tm.drag_diameter_cd);
       e.power += wl * d.power;
       f += d.force;
     }
-    if (lorentz) {  // I dR x B and the EMF (the field of degree 1 in closed form)
-      const Vec3 B =
-          dipole ? dipoleFieldAt(dipole_B, env.magnetic.radius, R, inv_r)
-                 : Vec3(ecef_from_B.transpose() * magneticFieldAt(env.magnetic, ecef_from_B * R));
-      const LorentzDensity u =
-          lorentzPerAmpere(B, dRdx, Rdot, kEarthRotationRate * pole_B.cross(R));
-      e.emf += wl * u.emf;
-      lorentz_per_ampere += wl * u.force_per_ampere;
-      lorentz_power_per_ampere += wl * u.power_per_ampere;
+    if (lorentz) {                                       // I dR x B (T 44)
+      const Vec3 u = node.dRdx.cross(field->node_B[q]);  // [N/(A m)]
+      lorentz_per_ampere += wl * u;
+      lorentz_power_per_ampere += wl * u.dot(node.Rdot);
       if (ohmic)
-        per_ampere.add(mi, q, wl, u.force_per_ampere, g, s);
+        per_ampere.add(mi, q, wl, u, node.g, node.s);
       else
-        f += current * u.force_per_ampere;
+        f += current * u;
     }
-    field.add(mi, q, wl, f, g, s);
+    projected.add(mi, q, wl, f, node.g, node.s);
   }
   if (lorentz) {
+    e.emf = field->emf;
     e.current = ohmic ? tc.current_scale * ohmicCurrent(tm.current, e.emf) : current;
     e.lorentz_power = e.current * lorentz_power_per_ampere;
     e.lorentz_force = e.current * (T * lorentz_per_ampere);
     e.power += e.lorentz_power;
-    if (ohmic) field.addScaled(per_ampere, e.current, mi.nf());
+    if (ohmic) projected.addScaled(per_ampere, e.current, mi.nf());
   }
-  e.force = T * field.force_B;
+  e.force = T * projected.force_B;
   out.h.head<3>() += e.force;
-  out.h.segment<2>(3) += tc.E.transpose() * field.moment_B;
+  out.h.segment<2>(3) += tc.E.transpose() * projected.moment_B;
   double* modal = out.h.data() + kTetherModalVelocity;
-  for (int i = 0; i < mi.nf(); ++i) modal[i] += field.modal[i];
+  for (int i = 0; i < mi.nf(); ++i) modal[i] += projected.modal[i];
   // f_l's share (T 36): dV_J/dl in the label form, rho phi_J at the root (where the material
   // enters) plus int rho grad phi_J . s dx, and -Q_l of every force.
-  e.length_force = rho * zonalField(env, kin.D).potential - field.length;
+  e.length_force = rho * zonalField(env, kin.D).potential - projected.length;
   return e;
 }
 

@@ -3,8 +3,11 @@
 // invariants and the outputs need of them. The one place an environment force enters a link.
 #pragma once
 
+#include <array>
+
 #include "mechanics/link_state.hpp"
 #include "tethys/environment.hpp"
+#include "tethys/limits.hpp"
 #include "tethys/model.hpp"
 
 namespace tethys::detail {
@@ -24,15 +27,26 @@ struct LinkEnvironment {
   double lorentz_power = 0.0;         // [W] its power (part of `power`)
 };
 
+/// A tether's magnetic field and motional EMF (T 44, T 45), functions of its positions and
+/// velocities alone: the velocity pass computes them, so that a current law sees the EMF before
+/// the forces are formed from them.
+struct TetherField {
+  std::array<Vec3, limits::kMaxEnvironmentNodes> node_B;  // [T] at each environment node, body axes
+  double emf = 0.0;                                       // [V] T 45, root to tip
+  Vec3 mean_B_P = Vec3::Zero();                           // [T] (1/l) int B dx, P axes
+};
+TetherField tetherField(const EnvironmentModel& env, const EnvironmentInstant& now,
+                        const TetherModel& tm, const LinkKinematics& kin, const TetherCache& tc);
+
 /// A rigid link: the zonal acceleration at its centre of mass (T 33), as a force on the origin
 /// (P) and its torque about it (body axes).
 LinkEnvironment rigidEnvironment(const EnvironmentModel& env, const EnvironmentInstant& now,
                                  const RigidModel& rm, const LinkKinematics& kin, LinkTerms& out);
 /// A tether: the force per unit length along it at the environment nodes (T 35), projected on
-/// (Ddot, alphadot, betadot, deltadot); with a current, the Lorentz force (T 44) under
-/// tc.current_command or the ohmic law.
+/// (Ddot, alphadot, betadot, deltadot); with a current (field: its tetherField, or null), the
+/// Lorentz force (T 44) under tc.current_command or the ohmic law.
 LinkEnvironment tetherEnvironment(const EnvironmentModel& env, const EnvironmentInstant& now,
                                   const TetherModel& tm, const LinkKinematics& kin,
-                                  const TetherCache& tc, LinkTerms& out);
+                                  const TetherCache& tc, const TetherField* field, LinkTerms& out);
 
 }  // namespace tethys::detail

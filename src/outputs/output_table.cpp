@@ -136,7 +136,7 @@ void OutputTable::addLinkColumns(const Model& model, const LinkModel& lm, int sl
           [](const Row& r, int k) { return r.ws.data().links[k].tether.lddot; });
       tether(".reel_power_w", "W", &TetherOutputs::reel_power);
     }
-    if (lm.tether.carriesCurrent() && model.environment.hasMagneticField()) {  // (theory.md 11.5)
+    if (lm.feelsLorentz(model.environment)) {  // (theory.md 11.5)
       add(n + ".current_a", "A",
           [](const Row& r, int k) { return r.ws.data().links[k].environment.current; });
       add(n + ".emf_v", "V",

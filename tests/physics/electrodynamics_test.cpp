@@ -275,8 +275,9 @@ TEST(Electrodynamics, GeneralizedForcesHaveThePowerOfTheForce) {
       if (!model.links[k].isTether()) continue;
       detail::LinkCache& c = ws.data().links[k];
       c.h.setZero();
-      const detail::LinkEnvironment e = detail::tetherEnvironment(
-          model.environment, ws.data().environment, model.links[k].tether, c, c.tether, c);
+      const detail::LinkEnvironment e =
+          detail::tetherEnvironment(model.environment, ws.data().environment, model.links[k].tether,
+                                    c, c.tether, &ws.data().fields[c.field_index], c);
       const double hv = c.h.dot(c.v);
       std::printf("degree %d, tether %d: h . v %.12g W, int f . Rdot %.12g W\n", degree, k, hv,
                   e.lorentz_power);
@@ -308,6 +309,50 @@ TEST(Electrodynamics, ControlLawSetsTheCurrent) {
   EXPECT_EQ(seen, 0.0);
   EXPECT_EQ(w0.data().links[1].environment.current, 2.0);
   for (int i = 0; i < m2.stateSize(); ++i) EXPECT_EQ(d0[i], d2[i]) << i;
+}
+
+// A control law sees the EMF and the field before the forces (LinkView::emf, magnetic_field_P):
+// commanding EMF / R_c on a profile tether gives the ohmic law's derivative (T 46) to rounding
+// (the two sum the nodes' forces in another order), and the EMF it saw is the output's; the
+// mean field is (1/l) int B dx at the velocity pass's nodes, here the dipole's B0 (a/r)^3 scale.
+TEST(Electrodynamics, ControlLawSeesTheEmfAndTheField) {
+  for (const int degree : {1, 13}) {
+    SystemSpec ohmic = electrodynamicStss(28.5, 1, FirstLinkMode::kFree);
+    ohmic.environment.magnetic_field.model = MagneticFieldModel::kIgrf;
+    ohmic.environment.magnetic_field.degree = degree;
+    SystemSpec commanded = ohmic;
+    ohmic.links[1].tether.current.law = CurrentLaw::kOhmic;
+    ohmic.links[1].tether.current.resistance = 1500.0;  // [ohm] (no clip: EMF 3.7 kV, 2.5 A)
+    const Model mo = compile(ohmic), mc = compile(commanded);
+    double seen_emf = 0.0;
+    Vec3 seen_field = Vec3::Zero();
+    const ControlFunction law = [&](double, const Model&, const Workspace& ws,
+                                    std::vector<ActuatorCommand>& commands) {
+      const LinkView v = ws.link(1);
+      seen_emf = v.emf;
+      seen_field = v.magnetic_field_P;
+      commands[1].current = v.emf / 1500.0;
+    };
+    Workspace wo(mo), wc(mc, {}, law);
+    const VecX y = initialState(mo);
+    VecX d_o(mo.stateSize()), d_c(mc.stateSize());
+    ASSERT_TRUE(evaluateDerivative(mo, wo, 10.0, y.data(), d_o.data()));
+    ASSERT_TRUE(evaluateDerivative(mc, wc, 10.0, y.data(), d_c.data()));
+    std::printf("degree %d: EMF %.10g V, |B| %.6g nT, I %.6g A\n", degree, seen_emf,
+                seen_field.norm() * 1e9, wc.data().links[1].environment.current);
+    EXPECT_EQ(seen_emf, wo.data().links[1].environment.emf);
+    EXPECT_GT(std::abs(seen_emf), 1e3);
+    EXPECT_EQ(wo.link(1).emf, seen_emf);  // (the view of a run without a law alike)
+    EXPECT_NEAR(wc.data().links[1].environment.current, wo.data().links[1].environment.current,
+                1e-15 * std::abs(seen_emf));
+    const double scale = (d_o - d_c).cwiseAbs().maxCoeff() / d_o.cwiseAbs().maxCoeff();
+    EXPECT_LT(scale, 1e-13);
+    // A dipole of B0 = 29733 nT (the IGRF-14 2025.0 dipole, the test above) at the orbit's r:
+    // B0 (a / r)^3 = 25.6 uT on the dipole's equator to twice that at its pole.
+    const double r = wc.link(1).origin.norm(), b_eq = 2.97e-5 * std::pow(6371.2e3 / r, 3);
+    EXPECT_GT(seen_field.norm(), 0.9 * b_eq);
+    EXPECT_LT(seen_field.norm(), 2.1 * b_eq);
+  }
 }
 
 // The energy balance of a free electrodynamic tether: STSS (20 km, one mode per direction) in a

@@ -205,7 +205,7 @@ TEST(Environment, TetherForcesAreTheGradientOfTheirPotential) {
       detail::LinkCache& c = ws.data().links[1];
       c.h.setZero();
       const detail::LinkEnvironment e = detail::tetherEnvironment(
-          model.environment, EnvironmentInstant(), lm.tether, c, c.tether, c);
+          model.environment, EnvironmentInstant(), lm.tether, c, c.tether, nullptr, c);
       if (h) *h = c.h;
       return e.potential;
     };
@@ -471,7 +471,7 @@ TEST(Environment, TetherDragMatchesItsClosedFormIntegrals) {
   detail::LinkCache& c = ws.data().links[1];
   c.h.setZero();
   detail::tetherEnvironment(model.environment, ws.data().environment, model.links[1].tether, c,
-                            c.tether, c);
+                            c.tether, nullptr, c);
   // Closed forms (P axes: x radial, y along-track at t = 0).
   const double r0 = ws.data().links[1].D.norm(), n = model.orbit.meanMotion(), l = 20000.0;
   const double H = a.scale_height, E = std::exp(-l / H);
