@@ -47,6 +47,8 @@ struct TetherModel {
   bool sampledLaw() const {
     return controlledReel() && reel.law.kind != ReelLawKind::kNone && reel.law.sample_period > 0.0;
   }
+  /// A reel whose actuator lags its command: the command it applies is a state (T 78c).
+  bool lagsCommand() const { return controlledReel() && reel.actuator_lag > 0.0; }
   /// A reel whose tracking law integrates its error: chi is a state (T 78a).
   bool integratesError() const {
     return controlledReel() && reel.law.kind == ReelLawKind::kTracking &&

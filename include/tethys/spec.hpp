@@ -224,6 +224,9 @@ struct ReelSpec {
   /// [N] The friction a stuck spool holds (the brake's own share aside).
   double breakaway() const { return static_friction >= 0.0 ? static_friction : coulomb; }
   ReelLawSpec law;
+  /// [s] tau_a of the actuator's first-order lag (T 78c): the reel applies a state that follows
+  /// its command (a rate, a force or a capstan's wraps) within its range. 0: none.
+  double actuator_lag = 0.0;
 };
 
 /// The current a tether carries (docs/theory.md 11.5): uniform along it, positive from its root

@@ -62,6 +62,9 @@ struct LinkLayout {
   /// A reel whose law is sampled (ReelLawSpec::sample_period, T 78b): the command held since the
   /// last sample (a rate [m/s], a force [N] or a capstan's wraps), constant between samples.
   StateSlice reel_held;
+  /// A reel whose actuator lags (ReelSpec::actuator_lag, T 78c): the command it applies (a rate
+  /// [m/s], a force [N] or a capstan's wraps), following the law's. Empty for every other link.
+  StateSlice reel_lagged;
   /// A link whose attachment on its parent is controlled: the offset d [m] and its rate [m/s]
   /// (3 each, the parent's body axes), in the actuator block. Empty for every other link.
   StateSlice offset, offset_rate;

@@ -224,10 +224,12 @@ VecX initialState(const Model& model) {
   if (!eq_index.empty()) detail::solveLongitudinalEquilibrium(model, eq_index, y);
   solveRelativeEquilibrium(model, y);
   requireValidInitialState(model, y.data());
-  if (std::any_of(model.links.begin(), model.links.end(),
-                  [](const LinkModel& lm) { return lm.tether.sampledLaw(); })) {
-    Workspace ws(model);  // (the sampled laws' first sample, at t = 0: T 78b)
+  if (std::any_of(model.links.begin(), model.links.end(), [](const LinkModel& lm) {
+        return lm.tether.sampledLaw() || lm.tether.lagsCommand();
+      })) {
+    Workspace ws(model);  // (the sampled laws' first sample, at t = 0: T 78b; the lags, T 78c)
     detail::sampleReelLaws(model, ws, 0.0, y.data());
+    detail::startActuatorLags(model, ws, 0.0, y.data());
   }
   return y;
 }

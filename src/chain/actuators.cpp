@@ -225,6 +225,23 @@ double& heldCommand(const TetherModel& tm, ActuatorCommand& command) {
   return command.reel_force;
 }
 
+// The range of a reel's command (T 22, T 77, T 82): a rate within +-ldot_max (none below 0 for
+// a one-way reel), a capstan's wraps within [0, max_wraps], a force within a motor's limits at
+// ldot or the reel's tension range.
+struct CommandRange {
+  double lo, hi;
+};
+CommandRange reelCommandRange(const TetherModel& tm, double ldot) {
+  const ReelSpec& reel = tm.reel;
+  if (tm.rateControlled()) return {reel.one_way ? 0.0 : -reel.max_rate, reel.max_rate};
+  if (reel.brake == ReelBrake::kCapstan) return {0.0, reel.capstan.max_wraps};
+  if (reel.motor.enabled) {
+    const double f = reel.motor.forceLimit(ldot);
+    return {-f, f};
+  }
+  return {reel.min_tension, reel.max_tension};
+}
+
 // A body's default commands: its thrusters' schedules and its hold's own target (T 80, T 81).
 void bodyDefaults(const RigidModel& rm, const Workspace& ws, ActuatorCommand& command) {
   for (size_t i = 0; i < rm.thrusters.size(); ++i)
@@ -273,40 +290,40 @@ void applyControl(const Model& model, Workspace& ws) {
     if (!lm.controlledReel()) continue;
     const ReelSpec& reel = lm.tether.reel;
     LinkCache& c = ws.data().links[k];
+    // The command the reel's actuator applies: the law's, or through its lag the lag's state,
+    // which follows the law's command within the range (T 78c: no wind-up). A command that is
+    // not finite makes the derivative so (the integrator then fails); the run names the law.
+    double command = heldCommand(lm.tether, ws.data().commands[k]);
+    if (!std::isfinite(command)) ws.data().bad_command_link = k;
+    const CommandRange range = reelCommandRange(lm.tether, c.tether.ldot);
+    if (lm.tether.lagsCommand()) {
+      c.tether.reel_lag_rate =
+          (std::clamp(command, range.lo, range.hi) - c.tether.reel_lagged) / reel.actuator_lag;
+      command = c.tether.reel_lagged;
+    }
     if (lm.tether.reel_locked) {  // it holds its length, whatever is commanded (theory.md 7.3)
       c.tether.reel_command = 0.0;
       c.tether.reel_force_command = 0.0;
       continue;
     }
     if (reel.brake == ReelBrake::kCapstan) {
-      // The capstan's brake force at the wraps commanded, none fewer than 0 (T 77).
-      const double wraps = ws.data().commands[k].reel_wraps;
-      if (!std::isfinite(wraps)) ws.data().bad_command_link = k;
-      c.tether.reel_wraps = std::max(wraps, 0.0);
+      // The capstan's brake force at the wraps commanded, within [0, max_wraps] (T 77).
+      c.tether.reel_wraps = clip(command, range.lo, range.hi, c.limits.reel_force);
       c.tether.reel_force_command = capstanBrakeForce(reel, lm.tether.density, c.tether.l,
                                                       c.tether.ldot, c.tether.reel_wraps);
       continue;
     }
     if (lm.tether.tensionControlled()) {
-      // The brake force, clipped to what the reel can apply; lddot follows from the solve (a
-      // stuck reel holds its length: its command sets what it can hold, theory.md 5.6).
-      const double f = ws.data().commands[k].reel_force;
-      if (!std::isfinite(f)) ws.data().bad_command_link = k;
-      // A motor's torque and power limits (T 82), or the reel's range.
-      const double motor = reel.motor.enabled ? reel.motor.forceLimit(c.tether.ldot) : 0.0;
-      c.tether.reel_force_command =
-          reel.motor.enabled ? clip(f, -motor, motor, c.limits.reel_force)
-                             : clip(f, reel.min_tension, reel.max_tension, c.limits.reel_force);
+      // The brake force, clipped to what the reel can apply (a motor's torque and power limits,
+      // T 82, or the reel's range); lddot follows from the solve (a stuck reel holds its
+      // length: its command sets what it can hold, theory.md 5.6).
+      c.tether.reel_force_command = clip(command, range.lo, range.hi, c.limits.reel_force);
       continue;
     }
-    // The reel's servo (theory.md 5.1): the command clipped to the largest rate, the
-    // acceleration (ldot_cmd - ldot) / tau clipped to the largest acceleration.
-    // A command that is not finite makes the derivative so (the integrator then fails); the
-    // run names the law as the cause.
-    if (!std::isfinite(ws.data().commands[k].reel_rate)) ws.data().bad_command_link = k;
-    // A one-way reel's command is clipped at 0: its rate then never falls below 0 (T 22).
-    const double cmd = clip(ws.data().commands[k].reel_rate, reel.one_way ? 0.0 : -reel.max_rate,
-                            reel.max_rate, c.limits.reel_rate);
+    // The reel's servo (theory.md 5.1): the command clipped to the largest rate (a one-way
+    // reel's at 0: its rate then never falls below 0, T 22), the acceleration
+    // (ldot_cmd - ldot) / tau clipped to the largest acceleration.
+    const double cmd = clip(command, range.lo, range.hi, c.limits.reel_rate);
     const double lddot = clip((cmd - c.tether.ldot) / reel.servo_time_constant, -reel.max_accel,
                               reel.max_accel, c.limits.reel_accel);
     c.tether.reel_command = cmd;
@@ -334,6 +351,26 @@ bool sampleReelLaws(const Model& model, Workspace& ws, double t, double* y) {
     *model.links[k].layout.reel_held.of(y) = heldCommand(tm, command);
   }
   return any;
+}
+
+void startActuatorLags(const Model& model, Workspace& ws, double t, double* y) {
+  bool kinematics = false;
+  for (int k = 0; k < model.numLinks(); ++k) {
+    const LinkModel& lm = model.links[k];
+    if (!lm.isTether() || !lm.tether.lagsCommand()) continue;
+    if (!kinematics) {  // (the kinematics at (t, y), once)
+      computePositions(model, ws, t, y);
+      computeVelocities(model, ws, y);
+      kinematics = true;
+    }
+    ActuatorCommand command;
+    if (lm.tether.sampledLaw())
+      heldCommand(lm.tether, command) = ws.data().links[k].tether.reel_held;
+    else
+      builtInCommand(model, ws, k, command);
+    const CommandRange range = reelCommandRange(lm.tether, ws.data().links[k].tether.ldot);
+    *lm.layout.reel_lagged.of(y) = std::clamp(heldCommand(lm.tether, command), range.lo, range.hi);
+  }
 }
 
 void solveTensionReels(const Model& model, Workspace& ws) {

@@ -279,6 +279,7 @@ void writeLinkDerivative(const Model& model, const detail::WorkspaceData& ws, in
     *L.reel_rate.of(ydot) = c.tether.lddot;
     if (!L.reel_integral.empty()) *L.reel_integral.of(ydot) = c.tether.reel_integral_rate;
     if (!L.reel_held.empty()) *L.reel_held.of(ydot) = 0.0;  // (held between samples, T 78b)
+    if (!L.reel_lagged.empty()) *L.reel_lagged.of(ydot) = c.tether.reel_lag_rate;  // (T 78c)
   }
   if (!L.offset.empty()) {  // a controlled attachment: its parent holds d, ddot and dddot
     const LinkCache& p = ws.links[lm.parent];

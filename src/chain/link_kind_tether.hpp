@@ -61,6 +61,7 @@ inline void TetherKind::positions(const Model& model, WorkspaceData& ws, int k, 
   c.tether.lddot = ls.accel;
   c.tether.reel_integral = lm.layout.reel_integral.empty() ? 0.0 : *lm.layout.reel_integral.of(y);
   c.tether.reel_held = lm.layout.reel_held.empty() ? 0.0 : *lm.layout.reel_held.of(y);
+  c.tether.reel_lagged = lm.layout.reel_lagged.empty() ? 0.0 : *lm.layout.reel_lagged.of(y);
   tetherPositionFields(lm.tether, lm.layout.coordinates().of(y), c, c.tether);
   // Its chart (T 64), made again only when the state's chart changes.
   TetherCache& tc = c.tether;

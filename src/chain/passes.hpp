@@ -51,6 +51,10 @@ void applyControl(const Model& model, Workspace& ws);
 /// The sampled reel laws whose sample time t is (t = k T, T 78b): each one's law run at (t, y),
 /// its command written into y's held slice. True if any was sampled.
 bool sampleReelLaws(const Model& model, Workspace& ws, double t, double* y);
+/// The lagging reel actuators' states at the start of a run (T 78c): each the command of its
+/// built-in law (or its held command, or without a law the default command) at (t, y), within
+/// its range, as an actuator at rest with its command.
+void startActuatorLags(const Model& model, Workspace& ws, double t, double* y);
 /// The chain's response to a unit lddot of the tension reel of tether j (its h changes by its
 /// extra right-hand side, the joint at its tip by T i), from the factors of the last solve:
 /// into column `column` of every link's vdot_response and lambda_response.

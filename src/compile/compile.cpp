@@ -198,6 +198,7 @@ void layOutState(Model& model) {
     lm.layout.reel_rate = take(reel ? 1 : 0);
     lm.layout.reel_integral = take(lm.tether.integratesError() ? 1 : 0);  // (T 78a)
     lm.layout.reel_held = take(lm.tether.sampledLaw() ? 1 : 0);           // (T 78b)
+    lm.layout.reel_lagged = take(lm.tether.lagsCommand() ? 1 : 0);        // (T 78c)
     const int offset = lm.controlledOffset() ? 3 : 0;
     lm.layout.offset = take(offset);
     lm.layout.offset_rate = take(offset);

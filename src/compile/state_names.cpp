@@ -38,6 +38,7 @@ std::string stateEntryName(const Model& model, int i) {
     if (in(L.reel_rate)) return named("reel_rate");
     if (in(L.reel_integral)) return named("reel_integral");
     if (in(L.reel_held)) return named("reel_held_command");
+    if (in(L.reel_lagged)) return named("reel_lagged_command");
     if (in(L.offset)) return axis(L.offset, "offset");
     if (in(L.offset_rate)) return axis(L.offset_rate, "offset_rate");
     if (in(L.chart)) return axis(L.chart, "chart");
@@ -60,7 +61,7 @@ int stateEntryLink(const Model& model, int i) {
     const LinkLayout& L = model.links[k].layout;
     for (const StateSlice& s : {L.root_position, L.root_velocity, L.attitude, L.angular_rate,
                                 L.modal, L.modal_rate, L.reel_length, L.reel_rate, L.reel_integral,
-                                L.reel_held, L.offset, L.offset_rate, L.chart})
+                                L.reel_held, L.reel_lagged, L.offset, L.offset_rate, L.chart})
       if (in(s)) return k;
   }
   return -1;

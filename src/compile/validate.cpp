@@ -317,6 +317,9 @@ void validateReel(const LinkSpec& l, SpecPhase phase) {
     throw SpecError(linkKey(l, "tether.length"),
                     "a controlled reel starts from a constant length_m (its l(0))");
   const double l0 = t.length(0.0).value;
+  if (!(r.actuator_lag >= 0.0 && r.actuator_lag <= limits::kMaxReelTime))
+    throw SpecError(linkKey(l, "tether.reel.actuator_lag_s"),
+                    "the actuator's lag must be in [0, 1e6] s (0: none)");
   if (r.mode == ReelMode::kRate) {
     requireRange(r.servo_time_constant, 0.0, limits::kMaxReelTime,
                  linkKey(l, "tether.reel.servo_time_constant_s"), "the servo time constant");

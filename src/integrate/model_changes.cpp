@@ -69,6 +69,8 @@ const std::vector<Settable>& settables() {
   static const std::vector<Settable> table = {
       {"tether.reel.min_length_m", Holder::kReel, K::kNumber,
        [](LinkSpec& l, V v) { reel(l).min_length = v.number; }},
+      {"tether.reel.actuator_lag_s", Holder::kReel, K::kNumber,
+       [](LinkSpec& l, V v) { reel(l).actuator_lag = v.number; }},
       {"tether.reel.servo_time_constant_s", Holder::kRateReel, K::kNumber,
        [](LinkSpec& l, V v) { reel(l).servo_time_constant = v.number; }},
       {"tether.reel.max_rate_m_s", Holder::kRateReel, K::kNumber,
@@ -396,11 +398,12 @@ Model changedModel(const Model& model, const EventAction& action, double t) {
       tm.length = model.links[k].tether.length;
       // A set keeps the state: a tracking law's integral (T 78a) cannot come or go.
       if (tm.integratesError() != model.links[k].tether.integratesError() ||
-          tm.sampledLaw() != model.links[k].tether.sampledLaw())
-        throw SpecError("links." + model.links[k].name + ".tether.reel.law",
-                        "a set cannot add or remove a law's state (a tracking law's integral "
-                        "state, integral_gain; a sampled law's held command, sample_period_s): "
-                        "give the law them from the start");
+          tm.sampledLaw() != model.links[k].tether.sampledLaw() ||
+          tm.lagsCommand() != model.links[k].tether.lagsCommand())
+        throw SpecError("links." + model.links[k].name + ".tether.reel",
+                        "a set cannot add or remove a reel's state (a tracking law's integral "
+                        "state, integral_gain; a sampled law's held command, sample_period_s; "
+                        "an actuator's lag, actuator_lag_s): give the reel them from the start");
     }
     return changed;
   }

@@ -50,6 +50,8 @@ struct TetherCache {
   double reel_integral = 0;           // [m s] a tracking law's chi = int e dt (T 78a)
   double reel_integral_rate = 0;      // [m] chi' (e, or 0 while the reel holds or is clipped)
   double reel_held = 0;               // a sampled law's held command (T 78b)
+  double reel_lagged = 0;             // the command a lagging actuator applies (T 78c)
+  double reel_lag_rate = 0;           // its rate, (clip(command) - applied) / tau_a
   double alpha = 0, beta = 0;         // [rad] pitch and roll of the tether frame in its chart
   Vec3 chart_key = Vec3::Zero();      // the chart's rotation vector that `chart` was made from
   Mat3 chart = Mat3::Identity();      // C (theory.md 3.6, T 64)

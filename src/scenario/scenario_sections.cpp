@@ -162,8 +162,8 @@ ReelMotor readMotor(Reader& r, const YAML::Node& n, const std::string& path) {
 ReelSpec readReel(Reader& r, const YAML::Node& n, const std::string& path) {
   ReelSpec reel;
   const std::string mode = r.text(r.required(n, path, "mode"), path + ".mode");
-  const std::vector<std::string> common{"mode", "max_length_m", "min_length_m", "initial_rate_m_s",
-                                        "law"};
+  const std::vector<std::string> common{"mode", "max_length_m",  "min_length_m", "initial_rate_m_s",
+                                        "law",  "actuator_lag_s"};
   std::vector<std::string> keys = common;
   if (mode == "rate") {
     reel.mode = ReelMode::kRate;
@@ -225,6 +225,7 @@ ReelSpec readReel(Reader& r, const YAML::Node& n, const std::string& path) {
   reel.max_length = r.requiredNumber(n, path, "max_length_m");
   reel.min_length = r.number(n, path, "min_length_m", reel.min_length);
   reel.initial_rate = r.number(n, path, "initial_rate_m_s", reel.initial_rate);
+  reel.actuator_lag = r.number(n, path, "actuator_lag_s", reel.actuator_lag);  // (T 78c)
   if (const YAML::Node o = r.optional(n, path, "one_way"))
     reel.one_way = r.boolean(o, path + ".one_way");
   if (reel.latches() && n["coulomb_speed_m_s"])

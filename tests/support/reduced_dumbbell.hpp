@@ -41,21 +41,22 @@ inline double planarFreeAcceleration(const Planar& s, double n, double r0) {
 inline double planarHoldingTension(const Planar& s, double n, double m, double r0 = 0.0) {
   return m * planarFreeAcceleration(s, n, r0);
 }
+/// The model's rates (l', l'', theta', theta'') at s under the tension T [N].
+inline Planar planarRates(const Planar& s, double n, double m, double T, double r0 = 0.0) {
+  const double sn = std::sin(s.theta), w = s.thetadot + n;
+  double thetaddot = -2.0 * s.ldot / s.l * w - 3 * n * n * sn * std::cos(s.theta);
+  if (r0 > 0.0) {
+    const double mu = n * n * r0 * r0 * r0;
+    const double R = std::sqrt(r0 * r0 + 2 * r0 * s.l * std::cos(s.theta) + s.l * s.l);
+    thetaddot = ((mu / (R * R * R) - n * n) * r0 * sn - 2.0 * s.ldot * w) / s.l;
+  }
+  return Planar{s.ldot, planarFreeAcceleration(s, n, r0) - T / m, s.thetadot, thetaddot};
+}
 /// One classical RK4 step of h from (x, t) under tension(state, t) [N].
 template <class Tension>
 Planar planarStep(const Planar& x, double n, double m, double t, double h, Tension tension,
                   double r0 = 0.0) {
-  auto f = [&](const Planar& s, double ts) {
-    const double T = tension(s, ts);
-    const double sn = std::sin(s.theta), w = s.thetadot + n;
-    double thetaddot = -2.0 * s.ldot / s.l * w - 3 * n * n * sn * std::cos(s.theta);
-    if (r0 > 0.0) {
-      const double mu = n * n * r0 * r0 * r0;
-      const double R = std::sqrt(r0 * r0 + 2 * r0 * s.l * std::cos(s.theta) + s.l * s.l);
-      thetaddot = ((mu / (R * R * R) - n * n) * r0 * sn - 2.0 * s.ldot * w) / s.l;
-    }
-    return Planar{s.ldot, planarFreeAcceleration(s, n, r0) - T / m, s.thetadot, thetaddot};
-  };
+  auto f = [&](const Planar& s, double ts) { return planarRates(s, n, m, tension(s, ts), r0); };
   auto axpy = [](const Planar& a, double k, const Planar& d) {
     return Planar{a.l + k * d.l, a.ldot + k * d.ldot, a.theta + k * d.theta,
                   a.thetadot + k * d.thetadot};
