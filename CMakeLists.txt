@@ -57,6 +57,7 @@ set(TETHYS_LIBRARY_SOURCES
   src/chain/chain_solve.cpp
   src/chain/newton_matrix.cpp
   src/chain/actuators.cpp
+  src/chain/sampled_actuators.cpp
   src/chain/length_equation.cpp
   src/chain/reference_orbit.cpp
   src/chain/rate_jumps.cpp

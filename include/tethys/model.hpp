@@ -2,6 +2,7 @@
 // can serve many workspaces (threads, sweeps). Built from a SystemSpec by compile().
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,6 +29,11 @@ struct RigidModel {
   std::vector<ThrusterSpec> thrusters;  // its thrusters (theory.md 5.8)
   AttitudeHoldSpec attitude_hold;       // its attitude hold (theory.md 5.8)
   bool actuated() const { return !thrusters.empty() || attitude_hold.enabled; }
+  /// How many of its thrusters are on/off (T 80a): each one's pulse end is a state.
+  int pulsedThrusters() const {
+    return static_cast<int>(std::count_if(thrusters.begin(), thrusters.end(),
+                                          [](const ThrusterSpec& t) { return t.pulsed(); }));
+  }
 };
 
 struct TetherModel {

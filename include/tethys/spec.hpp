@@ -25,6 +25,12 @@ struct ThrusterSpec {
   Profile thrust = Profile::constant(0.0);  // [N] its schedule F(t) (>= 0)
   double max_thrust =
       std::numeric_limits<double>::infinity();  // [N] F_max: a command is clipped to [0, F_max]
+  /// [s] An on/off thruster (T 80a): at every k T_c it fires at F_max for T_c F_cmd / F_max of
+  /// the period, none if that is shorter than min_on_time (its minimum impulse bit is
+  /// F_max min_on_time). 0: a throttled thruster (T 80).
+  double pulse_period = 0.0;
+  double min_on_time = 0.0;  // [s]
+  bool pulsed() const { return pulse_period > 0.0; }
 };
 
 /// The frame an attitude hold keeps a body in (docs/theory.md 5.8).

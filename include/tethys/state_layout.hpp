@@ -65,6 +65,9 @@ struct LinkLayout {
   /// A reel whose actuator lags (ReelSpec::actuator_lag, T 78c): the command it applies (a rate
   /// [m/s], a force [N] or a capstan's wraps), following the law's. Empty for every other link.
   StateSlice reel_lagged;
+  /// A body with on/off thrusters (ThrusterSpec::pulse_period, T 80a): each one's pulse end [s]
+  /// (the time its present pulse ends), in thruster order, constant between its samples.
+  StateSlice pulse_end;
   /// A link whose attachment on its parent is controlled: the offset d [m] and its rate [m/s]
   /// (3 each, the parent's body axes), in the actuator block. Empty for every other link.
   StateSlice offset, offset_rate;

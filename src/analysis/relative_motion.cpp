@@ -109,6 +109,7 @@ RelativeLayout relativeLayout(const Model& model, const VecX& y, double n) {
     act(L.reel_integral, "reel_integral", (lm.isTether() ? lm.tether.length0 : 1.0) / n);
     act(L.reel_held, "reel_held_command", 1.0);
     act(L.reel_lagged, "reel_lagged_command", 1.0);
+    act(L.pulse_end, "pulse_end", 1.0);
     act(L.offset, "offset", 1.0);
     act(L.offset_rate, "offset_rate", n);
   }

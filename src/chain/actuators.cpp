@@ -274,7 +274,13 @@ void applyControl(const Model& model, Workspace& ws) {
     if (lm.actuatedBody()) {  // (theory.md 5.8)
       LinkCache& c = ws.data().links[k];
       const ActuatorCommand& cmd = ws.data().commands[k];
-      c.actuation = bodyActuation(lm.rigid, cmd.thrust.data(), cmd.attitude, c.T, c.omega_B,
+      // An on/off thruster fires its pulse of the last sample, whatever is commanded now (T 80a).
+      std::array<double, limits::kMaxThrusters> thrust = cmd.thrust;
+      for (size_t i = 0, j = 0; i < lm.rigid.thrusters.size(); ++i)
+        if (lm.rigid.thrusters[i].pulsed())
+          thrust[i] =
+              pulseThrust(lm.rigid.thrusters[i], c.pulse_end[j++], ws.data().t, ws.data().side);
+      c.actuation = bodyActuation(lm.rigid, thrust.data(), cmd.attitude, c.T, c.omega_B,
                                   holdFrame(lm.rigid.attitude_hold.frame, ws.data().orbit_state));
       if (!c.actuation.finite) ws.data().bad_command_link = k;
     }
@@ -340,7 +346,7 @@ bool sampleReelLaws(const Model& model, Workspace& ws, double t, double* y) {
     const TetherModel& tm = model.links[k].tether;
     if (!model.links[k].isTether() || !tm.sampledLaw()) continue;
     const double T = tm.reel.law.sample_period;
-    if (std::abs(t - std::round(t / T) * T) > 1e-9 * std::max(T, std::abs(t))) continue;
+    if (!isSampleTime(t, T)) continue;
     if (!any) {  // (the kinematics at (t, y), once)
       computePositions(model, ws, t, y);
       computeVelocities(model, ws, y);

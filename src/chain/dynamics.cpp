@@ -281,6 +281,8 @@ void writeLinkDerivative(const Model& model, const detail::WorkspaceData& ws, in
     if (!L.reel_held.empty()) *L.reel_held.of(ydot) = 0.0;  // (held between samples, T 78b)
     if (!L.reel_lagged.empty()) *L.reel_lagged.of(ydot) = c.tether.reel_lag_rate;  // (T 78c)
   }
+  double* pulse_end_rate = L.pulse_end.of(ydot);  // (constant between samples, T 80a)
+  for (int j = 0; j < L.pulse_end.size; ++j) pulse_end_rate[j] = 0.0;
   if (!L.offset.empty()) {  // a controlled attachment: its parent holds d, ddot and dddot
     const LinkCache& p = ws.links[lm.parent];
     Vec3::Map(L.offset.of(ydot)) = p.pdot_B;

@@ -25,6 +25,7 @@ inline void RigidKind::positions(const Model& model, WorkspaceData& ws, int k, c
   c.deployed_length =
       deployed ? tetherLength(model.links[rm.deploys_tether], t, y, ws.side) : ProfileSample{};
   rigidMassProperties(rm, deployed, c.deployed_length, c);
+  for (int j = 0; j < L.pulse_end.size; ++j) c.pulse_end[j] = L.pulse_end.of(y)[j];  // (T 80a)
   if (model.hasChild(k)) {
     // Attachment of the next link on this body, eq. (26) d_{k+1}(t), body axes.
     attachmentAt(model.links[k + 1], t, y, ws.side, c.p_B, c.pdot_B, c.pddot_presc_B);

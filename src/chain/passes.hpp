@@ -6,6 +6,10 @@
 // (inward).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include "chain/workspace.hpp"
 #include "tethys/dynamics.hpp"
 
@@ -51,6 +55,19 @@ void applyControl(const Model& model, Workspace& ws);
 /// The sampled reel laws whose sample time t is (t = k T, T 78b): each one's law run at (t, y),
 /// its command written into y's held slice. True if any was sampled.
 bool sampleReelLaws(const Model& model, Workspace& ws, double t, double* y);
+/// Whether t is a sample time k T of a period T [s] (to rounding).
+inline bool isSampleTime(double t, double T) {
+  return std::abs(t - std::round(t / T) * T) <= 1e-9 * std::max(T, std::abs(t));
+}
+/// The periods [s] at which the model samples (its sampled reel laws', T 78b, and its on/off
+/// thrusters', T 80a): each k T is a stop of the run. sampled_actuators.cpp.
+std::vector<double> samplePeriods(const Model& model);
+/// The on/off thrusters whose sample time t is (T 80a): the control pass at (t, y) (the
+/// schedules, then the control law) gives each its command, whose pulse from t it writes into
+/// y's pulse_end slice. True if any was sampled.
+bool sampleThrusters(const Model& model, Workspace& ws, double t, double* y);
+/// The ends of the pulses in y after t [s], in no order (the run's stops until they pass).
+void pulseEndsAfter(const Model& model, double t, const double* y, std::vector<double>& out);
 /// The lagging reel actuators' states at the start of a run (T 78c): each the command of its
 /// built-in law (or its held command, or without a law the default command) at (t, y), within
 /// its range, as an actuator at rest with its command.

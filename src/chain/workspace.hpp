@@ -87,6 +87,7 @@ struct LinkCache : LinkKinematics, LinkTerms, JointSolve {
   BodyActuation actuation;               // a body's thrusters and attitude hold (theory.md 5.8)
   PartReference part_reference;          // the root of a separated part: its own reference
   int field_index = -1;  // a tether with a current: its TetherField in WorkspaceData::fields
+  std::array<double, limits::kMaxThrusters> pulse_end{};  // [s] its on/off thrusters' (T 80a)
 };
 
 /// The pipeline's caches (Workspace::data()): what the stages write and read, for one Model.

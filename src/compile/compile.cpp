@@ -196,9 +196,10 @@ void layOutState(Model& model) {
     const bool reel = lm.controlledReel();
     lm.layout.reel_length = take(reel ? 1 : 0);
     lm.layout.reel_rate = take(reel ? 1 : 0);
-    lm.layout.reel_integral = take(lm.tether.integratesError() ? 1 : 0);  // (T 78a)
-    lm.layout.reel_held = take(lm.tether.sampledLaw() ? 1 : 0);           // (T 78b)
-    lm.layout.reel_lagged = take(lm.tether.lagsCommand() ? 1 : 0);        // (T 78c)
+    lm.layout.reel_integral = take(lm.tether.integratesError() ? 1 : 0);         // (T 78a)
+    lm.layout.reel_held = take(lm.tether.sampledLaw() ? 1 : 0);                  // (T 78b)
+    lm.layout.reel_lagged = take(lm.tether.lagsCommand() ? 1 : 0);               // (T 78c)
+    lm.layout.pulse_end = take(lm.isTether() ? 0 : lm.rigid.pulsedThrusters());  // (T 80a)
     const int offset = lm.controlledOffset() ? 3 : 0;
     lm.layout.offset = take(offset);
     lm.layout.offset_rate = take(offset);

@@ -39,6 +39,11 @@ std::string stateEntryName(const Model& model, int i) {
     if (in(L.reel_integral)) return named("reel_integral");
     if (in(L.reel_held)) return named("reel_held_command");
     if (in(L.reel_lagged)) return named("reel_lagged_command");
+    if (in(L.pulse_end)) {  // (the pulsed thrusters in order, T 80a)
+      int j = i - L.pulse_end.start;
+      for (const ThrusterSpec& th : lm.rigid.thrusters)
+        if (th.pulsed() && j-- == 0) return named("pulse_end_" + th.name);
+    }
     if (in(L.offset)) return axis(L.offset, "offset");
     if (in(L.offset_rate)) return axis(L.offset_rate, "offset_rate");
     if (in(L.chart)) return axis(L.chart, "chart");
@@ -59,9 +64,10 @@ int stateEntryLink(const Model& model, int i) {
   const auto in = [i](const StateSlice& s) { return i >= s.start && i < s.end(); };
   for (int k = 0; k < model.numLinks(); ++k) {
     const LinkLayout& L = model.links[k].layout;
-    for (const StateSlice& s : {L.root_position, L.root_velocity, L.attitude, L.angular_rate,
-                                L.modal, L.modal_rate, L.reel_length, L.reel_rate, L.reel_integral,
-                                L.reel_held, L.reel_lagged, L.offset, L.offset_rate, L.chart})
+    for (const StateSlice& s :
+         {L.root_position, L.root_velocity, L.attitude, L.angular_rate, L.modal, L.modal_rate,
+          L.reel_length, L.reel_rate, L.reel_integral, L.reel_held, L.reel_lagged, L.pulse_end,
+          L.offset, L.offset_rate, L.chart})
       if (in(s)) return k;
   }
   return -1;

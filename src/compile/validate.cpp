@@ -118,6 +118,13 @@ void validateBodyActuators(const LinkSpec& l) {
     if (!(th.max_thrust > 0.0 &&
           (th.max_thrust <= limits::kMaxThrust || std::isinf(th.max_thrust))))
       throw SpecError(key + ".max_thrust_n", "must be in (0, 1e7] N (or left out: no limit)");
+    if (!(th.pulse_period >= 0.0 && th.pulse_period <= limits::kMaxReelTime))
+      throw SpecError(key + ".pulse_period_s", "must be in [0, 1e6] s (0: a throttled thruster)");
+    if (th.pulsed() && std::isinf(th.max_thrust))
+      throw SpecError(key + ".max_thrust_n", "an on/off thruster fires at its F_max: give it");
+    if (!(th.min_on_time >= 0.0 && th.min_on_time <= th.pulse_period))
+      throw SpecError(key + ".min_on_time_s",
+                      "must be in [0, pulse_period_s] (an on/off thruster's shortest pulse)");
   }
   const AttitudeHoldSpec& h = r.attitude_hold;
   if (!h.enabled) return;

@@ -58,6 +58,7 @@ VecX carriedState(const Model& before, const Model& after, double t, const doubl
     copySlice(from.reel_integral, to.reel_integral, y, out.data());
     copySlice(from.reel_held, to.reel_held, y, out.data());
     copySlice(from.reel_lagged, to.reel_lagged, y, out.data());
+    copySlice(from.pulse_end, to.pulse_end, y, out.data());
     copySlice(from.offset, to.offset, y, out.data());
     copySlice(from.offset_rate, to.offset_rate, y, out.data());
     copySlice(from.chart, to.chart, y, out.data());

@@ -74,6 +74,8 @@ class Run {
       k_out_ = static_cast<long>(std::floor(t_ / sim.output_interval)) + 1;
       next_rebase_check_ = next_reentry_check_ = t_;
     }
+    // A new run's on/off thrusters take their first sample under the run's control law (T 80a).
+    if (!from) detail::sampleThrusters(*model_, ws_, t_, N_VGetArrayPointer(y_));
     newStepper(from ? from->implicit : sim.method == IntegratorMethod::kImplicit);
     if (sim.method == IntegratorMethod::kAuto)
       monitor_ = std::make_unique<detail::StiffnessMonitor>(*model_);
@@ -230,22 +232,25 @@ class Run {
       if (b > t) stops_.push_back(b);
       if (b == sim_.duration) end_is_breakpoint_ = true;
     }
-    // The sampled laws' sample times k T after t, up to the first at or after the end (so that
-    // a shorter run's stops are a longer one's: T 78b; validated to at most
-    // limits::kMaxOutputRows of them).
-    bool sampled = false;
-    for (const LinkModel& lm : model_->links) {
-      if (!lm.isTether() || !lm.tether.sampledLaw()) continue;
-      const double T = lm.tether.reel.law.sample_period;
+    // The sampled laws' and on/off thrusters' sample times k T after t, up to the first at or
+    // after the end (so that a shorter run's stops are a longer one's: T 78b, T 80a; validated
+    // to at most limits::kMaxOutputRows of them), and the ends of the pulses under way.
+    for (const double T : detail::samplePeriods(*model_))
       for (double k = std::floor(t / T) + 1.0;; k += 1.0) {
         stops_.push_back(k * T);
-        sampled = true;
         if (k * T >= sim_.duration) break;
       }
-    }
-    if (sampled) {
-      std::sort(stops_.begin(), stops_.end());
-      stops_.erase(std::unique(stops_.begin(), stops_.end()), stops_.end());
+    detail::pulseEndsAfter(*model_, t, N_VGetArrayPointer(y_), stops_);
+    std::sort(stops_.begin(), stops_.end());
+    stops_.erase(std::unique(stops_.begin(), stops_.end()), stops_.end());
+  }
+  // The pulses a sample at t_ just fixed end before the next stops: theirs join them.
+  void addPulseStops() {
+    std::vector<double> ends;
+    detail::pulseEndsAfter(*model_, t_, N_VGetArrayPointer(y_), ends);
+    for (const double e : ends) {
+      const auto at = std::lower_bound(stops_.begin() + next_stop_, stops_.end(), e);
+      if (at == stops_.end() || *at != e) stops_.insert(at, e);
     }
   }
 
@@ -741,7 +746,9 @@ class Run {
   bool restart() {
     ++next_stop_;
     detail::applyRateJumps(*model_, ws_, t_, N_VGetArrayPointer(y_));
-    detail::sampleReelLaws(*model_, ws_, t_, N_VGetArrayPointer(y_));  // (T 78b)
+    detail::sampleReelLaws(*model_, ws_, t_, N_VGetArrayPointer(y_));       // (T 78b)
+    if (detail::sampleThrusters(*model_, ws_, t_, N_VGetArrayPointer(y_)))  // (T 80a)
+      addPulseStops();
     return restartStepper(false, "");
   }
 

@@ -27,6 +27,11 @@ Vec3 rotationVector(const Mat3& R) {
 
 }  // namespace
 
+double pulseOnTime(const ThrusterSpec& th, double command) {
+  const double on = th.pulse_period * std::clamp(command / th.max_thrust, 0.0, 1.0);
+  return on >= th.min_on_time && on > 0.0 ? on : 0.0;  // (NaN: 0, the command is flagged)
+}
+
 BodyActuation bodyActuation(const RigidModel& rm, const double* thrust, const Vec3& attitude,
                             const Mat3& T, const Vec3& omega_B, const HoldFrame& frame) {
   BodyActuation out;

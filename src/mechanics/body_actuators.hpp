@@ -32,6 +32,14 @@ HoldFrame holdFrame(AttitudeFrame frame, const OrbitState& reference_orbit);
 BodyActuation bodyActuation(const RigidModel& rm, const double* thrust, const Vec3& attitude,
                             const Mat3& T, const Vec3& omega_B, const HoldFrame& frame);
 
+/// An on/off thruster's pulse (T 80a): the on-time [s] of the pulse that a command F [N] at a
+/// sample asks for, T_c min(F / F_max, 1), or 0 if that is under the minimum on-time; and the
+/// thrust [N] at t of a pulse that ends at pulse_end [s] (F_max before it; at it, the side's).
+double pulseOnTime(const ThrusterSpec& th, double command);
+inline double pulseThrust(const ThrusterSpec& th, double pulse_end, double t, ProfileSide side) {
+  return t < pulse_end || (t == pulse_end && side == ProfileSide::kBefore) ? th.max_thrust : 0.0;
+}
+
 /// Its power on a body whose origin moves at Ddot (P) [W]: F . Ddot + tau_B . omega_B.
 inline double bodyActuationPower(const BodyActuation& a, const Vec3& Ddot, const Vec3& omega_B) {
   return a.force.dot(Ddot) + a.torque_B.dot(omega_B);

@@ -190,7 +190,7 @@ const char* describe(AngularMomentumCheck check) {
              "zonal harmonics' field is axisymmetric; its torque turns the rest of H)";
     case AngularMomentumCheck::kNone:
       return "none applies: the first link is pinned (its orbit exerts a torque about Earth's "
-             "centre), or drag or the Lorentz force exert one";
+             "centre), or drag, the Lorentz force, thrusters or an attitude hold exert one";
   }
   return "";
 }

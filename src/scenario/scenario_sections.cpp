@@ -373,7 +373,9 @@ std::vector<ThrusterSpec> readThrusters(Reader& r, const YAML::Node& n, const st
       r.fail(t["name"], path + "." + name, "thruster name used twice");
     const std::string p = path + "." + name;
     r.record(p, t);
-    r.allowKeys(t, p, {"name", "point_m", "direction", "thrust", "max_thrust_n"});
+    r.allowKeys(t, p,
+                {"name", "point_m", "direction", "thrust", "max_thrust_n", "pulse_period_s",
+                 "min_on_time_s"});
     ThrusterSpec th;
     th.name = name;
     th.point_B = r.vec3(r.required(t, p, "point_m"), p + ".point_m");
@@ -381,6 +383,18 @@ std::vector<ThrusterSpec> readThrusters(Reader& r, const YAML::Node& n, const st
     if (const YAML::Node f = r.optional(t, p, "thrust"))
       th.thrust = readProfile(r, f, p + ".thrust", kThrustKeys);
     th.max_thrust = r.number(t, p, "max_thrust_n", th.max_thrust);
+    if (const YAML::Node pulse = r.optional(t, p, "pulse_period_s")) {  // (an on/off one, T 80a)
+      th.pulse_period = r.number(pulse, p + ".pulse_period_s");
+      if (!t["max_thrust_n"])
+        r.fail(pulse, p + ".pulse_period_s",
+               "an on/off thruster fires at its max_thrust_n: give it");
+    }
+    if (const YAML::Node on = r.optional(t, p, "min_on_time_s")) {
+      if (!t["pulse_period_s"])
+        r.fail(on, p + ".min_on_time_s",
+               "min_on_time_s belongs to an on/off thruster (pulse_period_s)");
+      th.min_on_time = r.number(on, p + ".min_on_time_s");
+    }
     out.push_back(th);
   }
   return out;
@@ -605,15 +619,21 @@ SimulationSpec readSimulation(Reader& r, const YAML::Node& n, const SystemSpec& 
     r.fail(n["output_interval_s"] ? n["output_interval_s"] : dnode, "simulation.output_interval_s",
            msg.str());
   }
-  for (const LinkSpec& l : system.links) {  // (a sampled law's stops: T 78b)
-    const double T = l.tether.reel.law.sample_period;
-    if (l.kind == LinkKind::kTether && T > 0.0 &&
-        s.duration / T > static_cast<double>(limits::kMaxOutputRows)) {
-      std::ostringstream msg;
-      msg << "the reel law of '" << l.name << "' would be sampled " << s.duration / T
-          << " times; at most " << limits::kMaxOutputRows << " (raise its sample_period_s)";
-      r.fail(dnode, "simulation.duration", msg.str());
-    }
+  const auto samples = [&](const std::string& what, double T, const char* key) {
+    if (!(T > 0.0 && s.duration / T > static_cast<double>(limits::kMaxOutputRows))) return;
+    std::ostringstream msg;
+    msg << what << " would be sampled " << s.duration / T << " times; at most "
+        << limits::kMaxOutputRows << " (raise its " << key << ")";
+    r.fail(dnode, "simulation.duration", msg.str());
+  };
+  for (const LinkSpec& l : system.links) {  // (the samples are stops: T 78b, T 80a)
+    if (l.kind == LinkKind::kTether)
+      samples("the reel law of '" + l.name + "'", l.tether.reel.law.sample_period,
+              "sample_period_s");
+    else
+      for (const ThrusterSpec& th : l.rigid.thrusters)
+        samples("thruster '" + th.name + "' of '" + l.name + "'", th.pulse_period,
+                "pulse_period_s");
   }
   readGeometryOutput(r, n, system, s);
   // A free first link's reference orbit (theory.md 11.6): 0 never re-bases it.
