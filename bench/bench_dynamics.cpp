@@ -119,6 +119,30 @@ void BM_OneReel(benchmark::State& state) {
   state.counters["links"] = n;
 }
 
+// The deployers' cost (theory.md 5.3, 5.7, 5.9): the one-reel chain's first tether under tension
+// control with the linear tension law (range(1) = 2, BM_OneReel's), the tracking law (3), the
+// tracking law on a capstan brake (4), the tracking law with an integral and an actuator lag (5),
+// a motor under the linear tension law (6).
+void BM_Deployer(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const Model model = compile(testing::oneReelChain(n, static_cast<int>(state.range(1))));
+  Workspace ws(model);
+  timeEvaluations(state, model, ws);
+  state.counters["links"] = n;
+}
+
+// A body's actuators (theory.md 5.8) on every body of the benchmark chain (1 mode per
+// direction): none (range(0) = 0), a throttled thruster (1), and an attitude hold (2), and an
+// on/off thruster (3).
+void BM_BodyActuators(benchmark::State& state) {
+  SystemSpec spec = testing::benchmarkChain(static_cast<int>(state.range(1)), 1);
+  testing::withBodyActuators(spec, static_cast<int>(state.range(0)));
+  const Model model = compile(spec);
+  Workspace ws(model);
+  timeEvaluations(state, model, ws);
+  state.counters["links"] = static_cast<double>(state.range(1));
+}
+
 // The environment's cost (theory.md 11): the benchmark chain (1 mode per direction) bare
 // (range(0) = 0), with the zonal harmonics J2-J4 (1), with those and drag on every link in the
 // Harris-Priester atmosphere (2), with all that and a 1 A current in every tether in the IGRF's
@@ -183,7 +207,11 @@ BENCHMARK(BM_Derivative)->Apply([](auto* b) { sizes(b, 1001); }) -> Unit(benchma
 BENCHMARK(BM_DenseSolve)->Apply([](auto* b) { sizes(b, 301); }) -> Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Reel)->ArgsProduct({{11, 101}, {0, 1}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_OneReel)->ArgsProduct({{3, 11, 101}, {0, 1, 2}})->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Environment)->ArgsProduct({{0, 1, 2, 3, 4}, {3, 101}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Deployer)->ArgsProduct({{3, 101}, {2, 3, 4, 5, 6}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BodyActuators)->ArgsProduct({{0, 1, 2, 3}, {3, 101}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Environment)
+    ->ArgsProduct({{0, 1, 2, 3, 4, 5}, {3, 101}})
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step)->ArgsProduct({{11, 31, 101}, {1, 3}, {0, 1}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Linearize)->ArgsProduct({{11, 31, 101}, {1}})->Unit(benchmark::kMicrosecond);
 

@@ -2,9 +2,12 @@
 // state-derivative evaluation of the benchmark's chain, with nothing else in the run worth
 // counting. Usage:
 //   tethys_profile [links = 101] [modes = 1] [evaluations = 2000] [reel = -1] [environment = 0]
-// reel >= 0 profiles the one-reel chain of BM_OneReel instead (testing::oneReelChain; modes = 1):
-// 0 prescribed, 1 rate control, 2 tension control. environment > 0 puts the chain in
-// BM_Environment's environment of that level (testing::withBenchmarkEnvironment).
+//                  [actuators = 0]
+// reel >= 0 profiles the one-reel chain of BM_OneReel and BM_Deployer instead
+// (testing::oneReelChain; modes = 1): 0 prescribed, 1 rate control, 2 tension control, 3-6 the
+// deployers. environment > 0 puts the chain in BM_Environment's environment of that level
+// (testing::withBenchmarkEnvironment); actuators > 0 gives every body BM_BodyActuators' of that
+// level (testing::withBodyActuators).
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -19,9 +22,11 @@ int main(int argc, char** argv) {
   const int evaluations = argc > 3 ? std::atoi(argv[3]) : 2000;
   const int reel = argc > 4 ? std::atoi(argv[4]) : -1;
   const int environment = argc > 5 ? std::atoi(argv[5]) : 0;
+  const int actuators = argc > 6 ? std::atoi(argv[6]) : 0;
   SystemSpec spec =
       reel >= 0 ? testing::oneReelChain(links, reel) : testing::benchmarkChain(links, modes);
   if (environment > 0) testing::withBenchmarkEnvironment(spec, environment);
+  if (actuators > 0) testing::withBodyActuators(spec, actuators);
   const Model model = compile(spec);
   Workspace ws(model);
   std::mt19937 state_rng(7);

@@ -70,6 +70,9 @@ enum class ActionKind {
   // A latching reel's own (theory.md 5.6; the run's, not a scenario's):
   kStick,  // its rate passed zero: its static friction holds it (a lock that may slip)
   kSlip,   // the force that holds it exceeded what it can hold: it moves `direction`'s way
+  // A switched libration limit's own (theory.md 11.5, T 83a):
+  kCurrentOff,  // the tether's libration rose through A_off: its current goes off
+  kCurrentOn,   // it fell through A_on: its current comes back
 };
 
 struct EventAction {
@@ -102,6 +105,12 @@ struct EventAction {
   }
   static EventAction stick(std::string tether) {
     return {ActionKind::kStick, std::move(tether), {}};
+  }
+  static EventAction currentOff(std::string tether) {
+    return {ActionKind::kCurrentOff, std::move(tether), {}};
+  }
+  static EventAction currentOn(std::string tether) {
+    return {ActionKind::kCurrentOn, std::move(tether), {}};
   }
   static EventAction slip(std::string tether, int direction) {
     EventAction a{ActionKind::kSlip, std::move(tether), {}};

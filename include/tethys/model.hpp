@@ -66,6 +66,9 @@ struct TetherModel {
   /// A latching tension reel held by its static friction (theory.md 5.6): its length holds as a
   /// locked one's until the force that holds it exceeds what it can hold.
   bool reel_stuck = false;
+  /// A switched libration limit that has cut the current off (T 83a): on again when the
+  /// libration falls below its A_on.
+  bool current_off = false;
   /// A latching reel that slips: the way it moves (+1 paying out, -1 reeling in), against which
   /// its Coulomb friction (and a passive brake) acts (T 76).
   int slip_direction = 1;
@@ -124,6 +127,10 @@ struct LinkModel {
   /// A tether whose current its libration cuts back (theory.md 11.5, T 83).
   bool librationLimitedCurrent() const {
     return isTether() && tether.carriesCurrent() && tether.current.libration_limit.enabled;
+  }
+  /// One whose limit switches it off and on (T 83a: the run's events current_off, current_on).
+  bool switchedCurrent() const {
+    return librationLimitedCurrent() && tether.current.libration_limit.switched;
   }
   /// A body with thrusters or an attitude hold (theory.md 5.8).
   bool actuatedBody() const { return !isTether() && rigid.actuated(); }

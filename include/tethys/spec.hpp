@@ -250,6 +250,9 @@ struct LibrationLimit {
   bool enabled = false;
   double on_below = 0.0;   // [rad] A_on: the whole current below it
   double off_above = 0.0;  // [rad] A_off: none above it
+  /// A switch with hysteresis (T 83a) instead of the share between A_on and A_off: the current
+  /// goes off where the amplitude rises through A_off and on again where it falls through A_on.
+  bool switched = false;
 };
 
 struct TetherCurrentSpec {

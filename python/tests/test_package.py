@@ -294,6 +294,45 @@ def test_a_python_control_law_reads_the_emf_and_the_field():
     assert 2e-5 < min(fields) and max(fields) < 5e-5
 
 
+def test_a_switched_libration_limit_turns_the_current_off_and_on_at_its_thresholds():
+    """edt-libration-control's tape under a switched limit (theory.md T 83a) of 22 and 25 deg
+    over two days: the run's own events current_off and current_on alternate, each where the
+    libration's amplitude crosses its threshold (to 1e-6 deg, the events' bisection), the
+    current is zero between an off and the next on and whole outside, and the amplitude stays
+    within 2 deg of the off threshold (its measure swings by about 4 deg an orbit)."""
+    path = str(SOURCE_DIR / "scenarios" / "edt-libration-control.yaml")
+    tape = "tape"
+    r = tethys.simulate(path, overrides={
+        "simulation.duration_s": 172800,
+        f"links.{tape}.tether.current.libration_limit": {
+            "on_below_deg": 22, "off_above_deg": 25, "switch": True}})
+    assert r.ok, r.error
+    events = [e for e in r.summary["events"] if e["name"].startswith(tape + ".current_")]
+    assert len(events) >= 3
+    for i, e in enumerate(events):
+        assert e["name"] == (f"{tape}.current_off" if i % 2 == 0 else f"{tape}.current_on")
+        assert abs(e["value"] - (25.0 if i % 2 == 0 else 22.0)) < 1e-6
+    ts = r.timeseries
+    scale = ts[f"{tape}.current_scale"]
+    assert set(scale.unique()) == {0.0, 1.0}
+    times = [e["time_s"] for e in events] + [math.inf]
+    for off, on in zip(times[0::2], times[1::2]):
+        inside = (ts["time_s"] > off) & (ts["time_s"] < on)
+        assert (scale[inside] == 0.0).all() and (ts[f"{tape}.current_a"][inside] == 0.0).all()
+    assert (scale[ts["time_s"] < times[0]] == 1.0).all()
+    assert ts[f"{tape}.libration_amplitude_deg"].max() < 27.0
+    # Continued from the middle of the first off phase (39000 s): the rows after it are the
+    # unsplit run's, to the bit (the switch's state replayed from the saved run's events).
+    assert times[0] < 39000.0 < times[1]
+    limit = {f"links.{tape}.tether.current.libration_limit": {
+        "on_below_deg": 22, "off_above_deg": 25, "switch": True}}
+    first = tethys.simulate(path, overrides={**limit, "simulation.duration_s": 39000})
+    rest = tethys.simulate(path, overrides={**limit, "simulation.duration_s": 172800},
+                           initial_state=first.final_state)
+    joined = np.vstack([first.timeseries.to_numpy(), rest.timeseries.to_numpy()[1:]])
+    assert np.array_equal(joined, ts.to_numpy(), equal_nan=True)
+
+
 def test_a_python_control_law_sets_a_capstans_wraps_like_the_schedule():
     """stationary-spool-deployment's capstan with its wraps set to 1.5 from the start, and the
     same capstan whose wraps a Python law commands at 1.5 (theory.md 5.7): equal; a brake force

@@ -61,6 +61,13 @@ Libration libration(const Vec3& from, const Vec3& from_velocity, const Vec3& to,
 
 namespace detail {
 
+double librationAmplitude(const Libration& lib, double n) {
+  const double sp = std::sin(lib.pitch), sr = std::sin(lib.roll);
+  const double in_plane = sp * sp + lib.pitch_rate * lib.pitch_rate / (3.0 * n * n);
+  const double out_of_plane = sr * sr + lib.roll_rate * lib.roll_rate / (4.0 * n * n);
+  return std::asin(std::sqrt(std::min(1.0, std::max(in_plane, out_of_plane))));
+}
+
 namespace {
 
 // The tracking law's command for the reel of tether k (T 78): a rate through the servo, or a
@@ -206,14 +213,12 @@ void applyOffsetServo(const Model& model, Workspace& ws, int k) {
   }
 }
 
-// The factor s of a libration limit (T 83): the amplitude A of the tether's libration from its
-// energy, in and out of plane (the dumbbell's first integrals, T 27 and its roll), and the
-// current's share between A_on and A_off.
-double librationScale(const LibrationLimit& limit, const Libration& lib, double n) {
-  const double sp = std::sin(lib.pitch), sr = std::sin(lib.roll);
-  const double in_plane = sp * sp + lib.pitch_rate * lib.pitch_rate / (3.0 * n * n);
-  const double out_of_plane = sr * sr + lib.roll_rate * lib.roll_rate / (4.0 * n * n);
-  const double amplitude = std::asin(std::sqrt(std::min(1.0, std::max(in_plane, out_of_plane))));
+// The factor s of a libration limit (T 83): the current's share between A_on and A_off, or a
+// switch's state (T 83a).
+double librationScale(const TetherModel& tm, const Libration& lib, double n) {
+  const LibrationLimit& limit = tm.current.libration_limit;
+  if (limit.switched) return tm.current_off ? 0.0 : 1.0;
+  const double amplitude = librationAmplitude(lib, n);
   return std::clamp((limit.off_above - amplitude) / (limit.off_above - limit.on_below), 0.0, 1.0);
 }
 
@@ -285,9 +290,8 @@ void applyControl(const Model& model, Workspace& ws) {
       if (!c.actuation.finite) ws.data().bad_command_link = k;
     }
     if (lm.librationLimitedCurrent())  // (T 83)
-      ws.data().links[k].tether.current_scale =
-          librationScale(lm.tether.current.libration_limit,
-                         libration(ws.link(k), ws.data().orbit_state), model.orbit.meanMotion());
+      ws.data().links[k].tether.current_scale = librationScale(
+          lm.tether, libration(ws.link(k), ws.data().orbit_state), model.orbit.meanMotion());
     if (lm.commandableCurrent()) {
       if (!std::isfinite(ws.data().commands[k].current)) ws.data().bad_command_link = k;
       ws.data().links[k].tether.current_command =

@@ -55,6 +55,9 @@ void applyControl(const Model& model, Workspace& ws);
 /// The sampled reel laws whose sample time t is (t = k T, T 78b): each one's law run at (t, y),
 /// its command written into y's held slice. True if any was sampled.
 bool sampleReelLaws(const Model& model, Workspace& ws, double t, double* y);
+/// The amplitude A [rad] of a tether's libration from its energy (T 83), in and out of plane
+/// (the dumbbell's first integrals, T 27 and its roll), the larger; n the orbit's mean motion.
+double librationAmplitude(const Libration& lib, double n);
 /// Whether t is a sample time k T of a period T [s] (to rounding).
 inline bool isSampleTime(double t, double T) {
   return std::abs(t - std::round(t / T) * T) <= 1e-9 * std::max(T, std::abs(t));

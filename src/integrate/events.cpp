@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "chain/length_equation.hpp"
+#include "chain/passes.hpp"
 #include "integrate/model_changes.hpp"
 #include "mechanics/links.hpp"
 #include "tethys/errors.hpp"
@@ -42,6 +43,10 @@ const char* actionName(ActionKind a) {
       return "cut";
     case ActionKind::kStick:
       return "stick";
+    case ActionKind::kCurrentOff:
+      return "current_off";
+    case ActionKind::kCurrentOn:
+      return "current_on";
     case ActionKind::kSlip:
       return "slip";
   }
@@ -147,7 +152,11 @@ namespace {
 // paying out, rises through it reeling in). A slip's margin crosses 0 upward.
 void placeAtReel(EventSpec& e, const TetherModel& tm) {
   EventAction& action = e.actions[0];
-  if (action.kind == ActionKind::kLock) {
+  if (action.kind == ActionKind::kCurrentOff || action.kind == ActionKind::kCurrentOn) {
+    const LibrationLimit& limit = tm.current.libration_limit;  // (T 83a: in degrees)
+    e.condition.threshold =
+        (action.kind == ActionKind::kCurrentOff ? limit.off_above : limit.on_below) / kDegToRad;
+  } else if (action.kind == ActionKind::kLock) {
     e.condition.threshold =
         e.condition.crossing == Crossing::kAbove ? tm.reel.max_length : tm.reel.min_length;
     action.hold_length = e.condition.threshold;
@@ -157,8 +166,10 @@ void placeAtReel(EventSpec& e, const TetherModel& tm) {
 }
 
 // Armed as the reel's state lets it fire: the ends and the stick while it moves, a slip while it
-// is stuck; none while it is locked.
+// is stuck; none while it is locked. A switched current's off while it is on, and on while off.
 bool reelEventArmed(const EventSpec& e, const TetherModel& tm) {
+  if (e.actions[0].kind == ActionKind::kCurrentOff) return !tm.current_off;
+  if (e.actions[0].kind == ActionKind::kCurrentOn) return tm.current_off;
   if (tm.reel_locked) return false;
   return e.actions[0].kind == ActionKind::kSlip ? tm.reel_stuck : !tm.reel_stuck;
 }
@@ -180,6 +191,12 @@ std::vector<EventSpec> reelEvents(const Model& model) {
     out.push_back(std::move(e));
   };
   for (const LinkModel& lm : model.links) {
+    if (lm.switchedCurrent()) {  // (T 83a)
+      add(lm, ".current_off", ".libration_amplitude_deg", Crossing::kAbove,
+          EventAction::currentOff(lm.name));
+      add(lm, ".current_on", ".libration_amplitude_deg", Crossing::kBelow,
+          EventAction::currentOn(lm.name));
+    }
     if (!lm.controlledReel()) continue;
     // (past the end, not at it: a reel let go at its end moves off it without firing; an elastic
     // end stop holds it instead, T 79)
@@ -296,7 +313,12 @@ void EventMonitor::placeReelEvent(size_t i) {
   EventSpec& e = reel_events_[i];
   Armed& a = events_[events_.size() - reel_events_.size() + i];  // (they follow the run's own)
   const int k = model_->linkIndex(e.actions[0].link);
-  a.reel = k >= 0 && model_->links[k].controlledReel() ? k : -1;
+  const ActionKind kind = e.actions[0].kind;
+  const bool current = kind == ActionKind::kCurrentOff || kind == ActionKind::kCurrentOn;
+  a.reel =
+      k >= 0 && (current ? model_->links[k].switchedCurrent() : model_->links[k].controlledReel())
+          ? k
+          : -1;
   // Not once its tether was cut (its reel is gone).
   a.armed = a.reel >= 0 && reelEventArmed(e, model_->links[k].tether);
   if (a.reel >= 0) placeAtReel(e, model_->links[k].tether);  // (a `set` may move an end)
@@ -308,6 +330,13 @@ double EventMonitor::reelValue(const Armed& a, double t, const double* y) {
   if (action.kind == ActionKind::kLock)
     return *lm.layout.reel_length.of(y) - a.spec->condition.threshold;
   if (action.kind == ActionKind::kStick) return *lm.layout.reel_rate.of(y);
+  if (action.kind == ActionKind::kCurrentOff || action.kind == ActionKind::kCurrentOn) {
+    computePositions(*model_, ws_, t, y);  // (the libration's amplitude, T 83a)
+    computeVelocities(*model_, ws_, y);
+    const double amplitude = librationAmplitude(libration(ws_.link(a.reel), ws_.referenceOrbit()),
+                                                model_->orbit.meanMotion());
+    return amplitude / kDegToRad - a.spec->condition.threshold;
+  }
   // A slip: the stuck reel's f_l at lddot = 0 and its command, of an evaluation (T 76).
   ydot_.resize(model_->stateSize());
   evaluateDerivative(*model_, ws_, t, y, ydot_.data());
@@ -328,8 +357,12 @@ void EventMonitor::conditionsAt(double t, const double* y, OutputState& state,
   g.assign(events_.size(), 0.0);
   for (size_t i = 0; i < events_.size(); ++i) {
     const Armed& a = events_[i];
-    if (a.reel >= 0)  // (from the state, no row; a slip's evaluation only while it is armed)
-      g[i] = a.armed || a.spec->actions[0].kind != ActionKind::kSlip ? reelValue(a, t, y) : 0.0;
+    // (from the state, no row; a slip's evaluation or a libration's amplitude only while armed)
+    const ActionKind kind = a.reel >= 0 ? a.spec->actions[0].kind : ActionKind::kStop;
+    const bool evaluates = kind == ActionKind::kSlip || kind == ActionKind::kCurrentOff ||
+                           kind == ActionKind::kCurrentOn;
+    if (a.reel >= 0)
+      g[i] = a.armed || !evaluates ? reelValue(a, t, y) : 0.0;
     else if (a.column >= 0)
       g[i] = row_[a.column] - a.spec->condition.threshold;
   }

@@ -395,6 +395,9 @@ Model changedModel(const Model& model, const EventAction& action, double t) {
       tm.reel_locked = model.links[k].tether.reel_locked;
       tm.reel_stuck = model.links[k].tether.reel_stuck && tm.reel.latches();
       tm.slip_direction = model.links[k].tether.slip_direction;
+      tm.current_off =  // (a switched limit's state, T 83a)
+          model.links[k].tether.current_off && tm.carriesCurrent() &&
+          tm.current.libration_limit.enabled && tm.current.libration_limit.switched;
       tm.length = model.links[k].tether.length;
       // A set keeps the state: a tracking law's integral (T 78a) cannot come or go.
       if (tm.integratesError() != model.links[k].tether.integratesError() ||
@@ -416,6 +419,13 @@ Model changedModel(const Model& model, const EventAction& action, double t) {
     throw SpecError(actionName(action.kind),
                     "tether '" + action.link + "' was cut: its length stays");
   TetherModel& tm = changed.links[k].tether;
+  if (action.kind == ActionKind::kCurrentOff || action.kind == ActionKind::kCurrentOn) {
+    if (!changed.links[k].switchedCurrent())  // (T 83a)
+      throw SpecError(actionName(action.kind),
+                      "tether '" + action.link + "' has no switched libration limit");
+    tm.current_off = action.kind == ActionKind::kCurrentOff;
+    return changed;
+  }
   if (action.kind == ActionKind::kStick || action.kind == ActionKind::kSlip) {  // (5.6)
     if (!tm.reel.latches())
       throw SpecError(actionName(action.kind),

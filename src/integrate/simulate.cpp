@@ -79,9 +79,11 @@ class Run {
     newStepper(from ? from->implicit : sim.method == IntegratorMethod::kImplicit);
     if (sim.method == IntegratorMethod::kAuto)
       monitor_ = std::make_unique<detail::StiffnessMonitor>(*model_);
-    const bool reels = std::any_of(model.links.begin(), model.links.end(),
-                                   [](const LinkModel& lm) { return lm.controlledReel(); });
-    if (!sim.events.empty() || reels)  // (a reel's ends are events: theory.md 5.5)
+    // (a reel's ends are events, theory.md 5.5, and a switched current's off and on, T 83a)
+    const bool own = std::any_of(model.links.begin(), model.links.end(), [](const LinkModel& lm) {
+      return lm.controlledReel() || lm.switchedCurrent();
+    });
+    if (!sim.events.empty() || own)
       events_ = std::make_unique<detail::EventMonitor>(*model_, sim.events, model, loads, control);
     segmentsFrom(t_);
     check(enterSegment(), "SetStopTime");

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "chain/passes.hpp"
 #include "chain/workspace.hpp"
 #include "compile/compile.hpp"
 #include "outputs/place.hpp"
@@ -146,9 +147,15 @@ void OutputTable::addLinkColumns(const Model& model, const LinkModel& lm, int sl
       });
       add(n + ".lorentz_power_w", "W",
           [](const Row& r, int k) { return r.ws.data().links[k].environment.lorentz_power; });
-      if (lm.librationLimitedCurrent())  // (T 83)
+      if (lm.librationLimitedCurrent()) {  // (T 83, T 83a)
         add(n + ".current_scale", "-",
             [](const Row& r, int k) { return r.ws.data().links[k].tether.current_scale; });
+        add(n + ".libration_amplitude_deg", "deg", [](const Row& r, int k) {
+          return detail::librationAmplitude(libration(r.ws.link(k), r.ws.referenceOrbit()),
+                                            r.model.orbit.meanMotion()) /
+                 kDegToRad;
+        });
+      }
     }
   }
   if (lm.controlledOffset()) {  // the attachment's drive (theory.md 5.4), parent's body axes

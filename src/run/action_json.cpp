@@ -18,6 +18,8 @@ json actionJson(const EventAction& action) {
     case ActionKind::kUnlock:
     case ActionKind::kRelease:
     case ActionKind::kStick:
+    case ActionKind::kCurrentOff:
+    case ActionKind::kCurrentOn:
       return {{actionName(action.kind), action.link}};
     case ActionKind::kSlip:
       return {{"slip", {{"tether", action.link}, {"direction", action.direction}}}};
@@ -53,15 +55,18 @@ EventAction actionFromJson(const json& j) {
   if (!j.is_object() || j.size() != 1)
     throw std::invalid_argument(
         "an action is \"stop\" or an object with one of lock, unlock, set, release, cut, stick, "
-        "slip");
+        "slip, current_off, current_on");
   const std::string kind = j.begin().key();
   const json& value = j.begin().value();
-  if (kind == "lock" || kind == "unlock" || kind == "stick") {
+  if (kind == "lock" || kind == "unlock" || kind == "stick" || kind == "current_off" ||
+      kind == "current_on") {
     if (!value.is_string()) throw std::invalid_argument(kind + ": expected a tether's name");
     const std::string tether = value.get<std::string>();
-    return kind == "lock"     ? EventAction::lock(tether)
-           : kind == "unlock" ? EventAction::unlock(tether)
-                              : EventAction::stick(tether);
+    return kind == "lock"          ? EventAction::lock(tether)
+           : kind == "unlock"      ? EventAction::unlock(tether)
+           : kind == "current_off" ? EventAction::currentOff(tether)
+           : kind == "current_on"  ? EventAction::currentOn(tether)
+                                   : EventAction::stick(tether);
   }
   if (kind == "slip") {
     if (!value.is_object() || value.size() != 2 || !value.contains("tether") ||

@@ -102,8 +102,10 @@ TetherCurrentSpec readTetherCurrent(Reader& r, const YAML::Node& n, const std::s
   }
   if (const YAML::Node lim = r.optional(n, path, "libration_limit")) {  // (theory.md 11.5, T 83)
     const std::string p = path + ".libration_limit";
-    r.allowKeys(lim, p, {"on_below_deg", "off_above_deg"});
+    r.allowKeys(lim, p, {"on_below_deg", "off_above_deg", "switch"});
     c.libration_limit.enabled = true;
+    if (const YAML::Node sw = r.optional(lim, p, "switch"))  // (T 83a)
+      c.libration_limit.switched = r.boolean(sw, p + ".switch");
     c.libration_limit.on_below = r.requiredNumber(lim, p, "on_below_deg") * kDegToRad;
     c.libration_limit.off_above = r.requiredNumber(lim, p, "off_above_deg") * kDegToRad;
   }

@@ -76,6 +76,7 @@ void withBenchmarkEnvironment(SystemSpec& spec, int level) {
     for (LinkSpec& l : spec.links) {
       l.tether.current.law = CurrentLaw::kProfile;
       l.tether.current.current = Profile::constant(1.0);
+      if (level >= 5) l.tether.current.libration_limit = {true, 0.3, 0.5};  // [rad] (T 83)
     }
   }
 }
@@ -189,11 +190,63 @@ SystemSpec oneReelChain(int links, int reel_mode) {
   t.reel.initial_rate = 0.1;
   t.reel.max_length = l0 + 1.0;
   t.reel.min_length = 0.5 * l0;
-  if (reel_mode == 2) {
+  if (reel_mode == 2 || reel_mode == 6) {
     t.reel.law.kind = ReelLawKind::kLinearTension;
     t.reel.law.linear_tension = {Profile::constant(l0), 0.0, 4.0, 3.0, 1.0};
   }
+  if (reel_mode >= 3 && reel_mode <= 5) {
+    t.reel.law.kind = ReelLawKind::kTracking;
+    t.reel.law.tracking.reference = Profile::constant(l0);
+    t.reel.law.tracking.length_gain = 2.0;
+    t.reel.law.tracking.rate_gain = 1.0;
+  }
+  if (reel_mode == 4) {  // (a stationary spool, T 77)
+    t.reel.brake = ReelBrake::kCapstan;
+    t.reel.min_tension = t.reel.max_tension = 0.0;
+    t.reel.capstan.unwinding_tension = 0.05;
+    t.reel.capstan.inertia_coefficient = 1.0;
+    t.reel.capstan.friction_coefficient = 0.18;
+    t.reel.capstan.core_radius = 0.05;
+    t.reel.capstan.outer_radius = 0.2;
+  }
+  if (reel_mode == 5) {
+    t.reel.law.tracking.integral_gain = 0.5;
+    t.reel.actuator_lag = 5.0;
+  }
+  if (reel_mode == 6) {  // (T 82)
+    t.reel.motor.enabled = true;
+    t.reel.motor.spool_radius = 0.1;
+    t.reel.motor.max_torque = 2.0;
+    t.reel.motor.max_power = 50.0;
+    t.reel.motor.inertia = 0.01;
+  }
   return spec;
+}
+
+void withBodyActuators(SystemSpec& spec, int level) {
+  for (LinkSpec& l : spec.links) {
+    if (l.kind != LinkKind::kRigid || level < 1) continue;
+    ThrusterSpec th;
+    th.name = "throttled";
+    th.point_B = Vec3(0.3, 0.2, 0.1);
+    th.direction_B = Vec3(0.0, 1.0, 0.0);
+    th.thrust = Profile::constant(0.1);
+    th.max_thrust = 1.0;
+    l.rigid.thrusters = {th};
+    if (level >= 2) {
+      AttitudeHoldSpec& h = l.rigid.attitude_hold;
+      h.enabled = true;
+      h.stiffness = Vec3::Constant(1.0);
+      h.damping = Vec3::Constant(50.0);
+      h.max_torque = Vec3::Constant(0.1);
+    }
+    if (level >= 3) {
+      th.name = "pulsed";
+      th.pulse_period = 10.0;
+      th.min_on_time = 0.1;
+      l.rigid.thrusters.push_back(th);
+    }
+  }
 }
 
 VecX randomState(const Model& model, std::mt19937& rng) {

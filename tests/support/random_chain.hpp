@@ -51,8 +51,13 @@ SystemSpec benchmarkChain(int links, int modes);
 SystemSpec stiffChain(int links, int modes);
 /// The one-reel benchmark: benchmarkChain(links, 1) whose first tether pays out at 0.1 m/s,
 /// prescribed (reel_mode 0), under rate control (1) or under tension control with the linear
-/// tension law (2). The other tethers stay prescribed.
+/// tension law (2); the deployers of docs/performance.md 4a under tension control: the tracking
+/// law (3), the tracking law on a capstan brake (4), the tracking law with an integral and an
+/// actuator lag (5), a motor under the linear tension law (6). The other tethers stay prescribed.
 SystemSpec oneReelChain(int links, int reel_mode);
+/// A body's actuators on every body of a chain (docs/performance.md 4a): 1 a throttled 0.1 N
+/// thruster off the centre of mass; 2 and an orbital attitude hold; 3 and an on/off thruster.
+void withBodyActuators(SystemSpec& spec, int level);
 /// Turns every environment model on (theory.md 11): J2-J4, the Harris-Priester atmosphere with
 /// drag on every body and tether, IGRF-14 to degree 13 and a current in every tether (by a
 /// profile and by the ohmic law, alternately).
@@ -60,7 +65,8 @@ void withEveryEnvironmentModel(SystemSpec& spec);
 /// The environment levels of the benchmarks (docs/performance.md 4b) on an inclined (0.9 rad)
 /// orbit: 0 bare; 1 J2-J4; 2 and drag on every body (Cd 2.2, 2 m^2) and tether (Cd 2.2, 1 mm) in
 /// the Harris-Priester atmosphere; 3 and 1 A in every tether in IGRF-14's tilted dipole (every
-/// model on); 4 the same with the degree-13 field.
+/// model on); 4 the same with the degree-13 field; 5 level 3 with a libration limit on every
+/// current (T 83).
 void withBenchmarkEnvironment(SystemSpec& spec, int level);
 /// A random state near a circular orbit (positions from the orbit, random attitudes, modes, rates).
 VecX randomState(const Model& model, std::mt19937& rng);
