@@ -205,8 +205,8 @@ void linkVelocities(const Model& model, WorkspaceData& ws, int k, const double* 
   forKind<ChainKind>(lm.kind, [&](auto kind) { kind.velocities(lm, r, c); });
   // A current's field and EMF, from the positions and velocities (what a current law reads).
   if (c.field_index >= 0)
-    ws.fields[c.field_index] =
-        tetherField(model.environment, ws.environment, lm.tether, c, c.tether);
+    tetherField(model.environment, ws.environment, lm.tether, c, c.tether,
+                ws.fields[c.field_index]);
 }
 
 void applyLoadFunction(const Model& model, Workspace& ws) {

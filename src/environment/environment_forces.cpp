@@ -67,6 +67,21 @@ ForceDensity drag(const Air& air, const Vec3& v, const Vec3* tangent, double cd_
   return d;
 }
 
+// The Lorentz force on a current along the tangent dR/dx in the field B (T 44), per ampere: its
+// force dR/dx x B [N/(A m)] and its power at the velocity Rdot; and the EMF density
+// (Rdot - v_plasma) x B . dR/dx [V/m] of the wind through the co-rotating plasma (T 45).
+struct LorentzDensity {
+  Vec3 force_per_ampere;
+  double power_per_ampere;
+};
+LorentzDensity lorentzPerAmpere(const Vec3& B, const Vec3& tangent, const Vec3& Rdot) {
+  const Vec3 u = tangent.cross(B);
+  return {u, u.dot(Rdot)};
+}
+double emfDensity(const Vec3& B, const Vec3& tangent, const Vec3& Rdot, const Vec3& v_plasma) {
+  return (Rdot - v_plasma).cross(B).dot(tangent);
+}
+
 // The generalized forces of a force per unit length f (body axes) sampled at the environment
 // nodes (T 35): on Ddot int f dx (body axes here, turned to P once), the moment int g x f dx for
 // the angles, Q_l = int f . s dx on the length, and the modal forces int Phi^T f dx.
@@ -127,18 +142,12 @@ LinkEnvironment rigidEnvironment(const EnvironmentModel& env, const EnvironmentI
 
 namespace {
 
-// An environment node of a tether (T 4, eq. 8; body axes): g = l xi i + Phi delta, the slope
-// Phi' delta, dR/dl at the material point s, R from the Earth's centre, and with `moving` its
-// velocity Rdot and the tangent dR/dx (unnormalized).
-struct TetherNode {
-  Vec3 g, slope, s, R;
-  Vec3 Rdot = Vec3::Zero(), dRdx = Vec3::Zero();
-};
-TetherNode tetherNode(const ModalIntegrals& mi, int q, const TetherCache& tc, const Vec3& D_B,
-                      const Vec3& Ddot_B, const Vec3& omega_B, bool moving) {
-  const double xi = mi.env_xi[q], l = tc.l, inv_l = 1.0 / l;
+// Tether node q (TetherNode) into `node`, with its velocity if `moving`; inv_l = 1 / l.
+template <bool kMoving>
+void tetherNode(const ModalIntegrals& mi, int q, const TetherCache& tc, double inv_l,
+                const Vec3& D_B, const Vec3& Ddot_B, const Vec3& omega_B, TetherNode& node) {
+  const double xi = mi.env_xi[q], l = tc.l;
   const double* delta = tc.delta.data();
-  TetherNode node;
   node.g = Vec3(l * xi, 0.0, 0.0);
   node.slope = Vec3::Zero();
   for (int j = 0; j < mi.nx; ++j) {
@@ -155,21 +164,24 @@ TetherNode tetherNode(const ModalIntegrals& mi, int q, const TetherCache& tc, co
   }
   node.s = Vec3::UnitX() + ((1.0 - xi) * inv_l) * node.slope;
   node.R = D_B + node.g;
-  if (moving) {
+  if constexpr (kMoving) {
     Vec3 gdot = Vec3::Zero();  // gdot = Cgd basis(x_q) (a loop: nb is a handful)
     for (int b = 0; b < mi.nb; ++b) gdot += mi.env_basis(q, b) * tc.Cgd.col(b);
     node.Rdot = Ddot_B + omega_B.cross(node.g) + gdot;
     node.dRdx = Vec3::UnitX() + inv_l * node.slope;
+  } else {
+    node.Rdot.setZero();
+    node.dRdx.setZero();
   }
-  return node;
 }
 
 }  // namespace
 
-TetherField tetherField(const EnvironmentModel& env, const EnvironmentInstant& now,
-                        const TetherModel& tm, const LinkKinematics& kin, const TetherCache& tc) {
-  TetherField out;
+void tetherField(const EnvironmentModel& env, const EnvironmentInstant& now, const TetherModel& tm,
+                 const LinkKinematics& kin, const TetherCache& tc, TetherField& out) {
+  out.emf = 0.0;
   const ModalIntegrals& mi = tm.modal();
+  const double inv_l = 1.0 / tc.l;
   const Mat3& T = kin.T;
   const Vec3 D_B = T.transpose() * kin.D, Ddot_B = T.transpose() * kin.Ddot;
   const Vec3 pole_B = T.transpose() * env.pole_P;
@@ -179,7 +191,8 @@ TetherField tetherField(const EnvironmentModel& env, const EnvironmentInstant& n
   Vec3 sum_B = Vec3::Zero();  // [T m] int B dx, body axes
   for (int q = 0; q < mi.numEnvironmentNodes(); ++q) {
     const double wl = mi.env_weight[q] * tc.l;
-    const TetherNode node = tetherNode(mi, q, tc, D_B, Ddot_B, kin.omega_B, true);
+    TetherNode& node = out.nodes[q];
+    tetherNode<true>(mi, q, tc, inv_l, D_B, Ddot_B, kin.omega_B, node);
     const double inv_r = 1.0 / node.R.norm();
     // (the field of degree 1 in closed form)
     const Vec3 B =
@@ -188,11 +201,10 @@ TetherField tetherField(const EnvironmentModel& env, const EnvironmentInstant& n
             : Vec3(ecef_from_B.transpose() * magneticFieldAt(env.magnetic, ecef_from_B * node.R));
     out.node_B[q] = B;
     const Vec3 v_plasma = kEarthRotationRate * pole_B.cross(node.R);
-    out.emf += wl * (node.Rdot - v_plasma).cross(B).dot(node.dRdx);  // (T 45)
+    out.emf += wl * emfDensity(B, node.dRdx, node.Rdot, v_plasma);
     sum_B += wl * B;
   }
   out.mean_B_P = T * (sum_B / tc.l);
-  return out;
 }
 
 LinkEnvironment tetherEnvironment(const EnvironmentModel& env, const EnvironmentInstant& now,
@@ -201,7 +213,7 @@ LinkEnvironment tetherEnvironment(const EnvironmentModel& env, const Environment
   LinkEnvironment e;
   const ModalIntegrals& mi = tm.modal();
   const Mat3& T = kin.T;
-  const double l = tc.l, rho = tm.density;
+  const double l = tc.l, inv_l = 1.0 / l, rho = tm.density;
   const bool has_drag = tm.drag_diameter_cd > 0.0 && env.hasAtmosphere();
   const bool lorentz = field != nullptr;
   // A current known before the EMF (a profile's, a law's) joins the node's force; the ohmic law's
@@ -220,7 +232,13 @@ LinkEnvironment tetherEnvironment(const EnvironmentModel& env, const Environment
   double lorentz_power_per_ampere = 0.0;   // [W/A]
   for (int q = 0; q < mi.numEnvironmentNodes(); ++q) {
     const double wl = mi.env_weight[q] * l;
-    const TetherNode node = tetherNode(mi, q, tc, D_B, Ddot_B, kin.omega_B, has_drag || lorentz);
+    // (a current's field computed the node with its velocity already)
+    TetherNode computed;
+    if (!lorentz && has_drag)
+      tetherNode<true>(mi, q, tc, inv_l, D_B, Ddot_B, kin.omega_B, computed);
+    else if (!lorentz)
+      tetherNode<false>(mi, q, tc, inv_l, D_B, Ddot_B, kin.omega_B, computed);
+    const TetherNode& node = lorentz ? field->nodes[q] : computed;
     const double inv_r = 1.0 / node.R.norm();  // (the fields below share it)
     // The force per unit length there [N/m]: the zonal harmonics' gravity, and the drag.
     const ForceDensity zonal = zonalGravity(env, pole_B, node.R, inv_r);  // per unit mass
@@ -232,14 +250,14 @@ LinkEnvironment tetherEnvironment(const EnvironmentModel& env, const Environment
       e.power += wl * d.power;
       f += d.force;
     }
-    if (lorentz) {                                       // I dR x B (T 44)
-      const Vec3 u = node.dRdx.cross(field->node_B[q]);  // [N/(A m)]
-      lorentz_per_ampere += wl * u;
-      lorentz_power_per_ampere += wl * u.dot(node.Rdot);
+    if (lorentz) {  // I dR x B (T 44)
+      const LorentzDensity u = lorentzPerAmpere(field->node_B[q], node.dRdx, node.Rdot);
+      lorentz_per_ampere += wl * u.force_per_ampere;
+      lorentz_power_per_ampere += wl * u.power_per_ampere;
       if (ohmic)
-        per_ampere.add(mi, q, wl, u, node.g, node.s);
+        per_ampere.add(mi, q, wl, u.force_per_ampere, node.g, node.s);
       else
-        f += current * u;
+        f += current * u.force_per_ampere;
     }
     projected.add(mi, q, wl, f, node.g, node.s);
   }

@@ -27,16 +27,25 @@ struct LinkEnvironment {
   double lorentz_power = 0.0;         // [W] its power (part of `power`)
 };
 
+/// An environment node of a tether (T 4, eq. 8; body axes): g = l xi i + Phi delta, the slope
+/// Phi' delta, dR/dl at the material point s, R from the Earth's centre, and (if computed with
+/// its velocity) Rdot and the tangent dR/dx (unnormalized).
+struct TetherNode {
+  Vec3 g, slope, s, R, Rdot, dRdx;
+};
+
 /// A tether's magnetic field and motional EMF (T 44, T 45), functions of its positions and
 /// velocities alone: the velocity pass computes them, so that a current law sees the EMF before
-/// the forces are formed from them.
+/// the forces are formed from them (which take the nodes from here).
 struct TetherField {
+  std::array<TetherNode, limits::kMaxEnvironmentNodes> nodes;  // with their velocities
   std::array<Vec3, limits::kMaxEnvironmentNodes> node_B;  // [T] at each environment node, body axes
   double emf = 0.0;                                       // [V] T 45, root to tip
   Vec3 mean_B_P = Vec3::Zero();                           // [T] (1/l) int B dx, P axes
 };
-TetherField tetherField(const EnvironmentModel& env, const EnvironmentInstant& now,
-                        const TetherModel& tm, const LinkKinematics& kin, const TetherCache& tc);
+/// (Written into `out`, the first numEnvironmentNodes() nodes: a field holds room for the most.)
+void tetherField(const EnvironmentModel& env, const EnvironmentInstant& now, const TetherModel& tm,
+                 const LinkKinematics& kin, const TetherCache& tc, TetherField& out);
 
 /// A rigid link: the zonal acceleration at its centre of mass (T 33), as a force on the origin
 /// (P) and its torque about it (body axes).

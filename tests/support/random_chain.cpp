@@ -72,7 +72,7 @@ void withBenchmarkEnvironment(SystemSpec& spec, int level) {
   if (level >= 3) {
     e.epoch = "2026-06-21T06:00:00Z";
     e.magnetic_field.model = MagneticFieldModel::kIgrf;
-    e.magnetic_field.degree = level >= 4 ? kIgrfMaxDegree : 1;
+    e.magnetic_field.degree = level == 4 ? kIgrfMaxDegree : 1;
     for (LinkSpec& l : spec.links) {
       l.tether.current.law = CurrentLaw::kProfile;
       l.tether.current.current = Profile::constant(1.0);

@@ -231,6 +231,23 @@ TEST(NoMalloc, ThrustersAndAttitudeHolds) {
   }
 }
 
+// The benchmarks' deployers (a capstan under the tracking law; the tracking law with an
+// integral and an actuator lag), on/off thrusters and holds on every body, and the all-on
+// environment with a libration-limited current whose field the velocity pass computes (theory.md
+// 5.3, 5.7, 5.8, 11.5).
+TEST(NoMalloc, DeployersPulsesAndLimitedCurrents) {
+  for (const int reel : {4, 5}) {
+    SystemSpec s = testing::oneReelChain(11, reel);
+    testing::withBodyActuators(s, 3);
+    testing::withBenchmarkEnvironment(s, 5);
+    const Model model = compile(s);
+    std::mt19937 rng(3);
+    const VecX y = testing::randomState(model, rng);
+    Workspace ws(model);
+    EXPECT_EQ(allocationsOfEvaluations(model, ws, y), 0) << "reel " << reel;
+  }
+}
+
 // The implicit method's Newton matrix (theory.md 14): a set-up (capture and factor) and solves,
 // after the one that sized its scratch, allocate nothing either.
 TEST(NoMalloc, NewtonMatrix) {
