@@ -2,6 +2,7 @@
 // units and radians. compile() turns it into a validated Model (model.hpp).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -171,11 +172,24 @@ struct ReelMotor {
   double inertia = 0.0;       // [kg m^2] J of the motor, gears and spool, at the spool
   double gear_viscous = 0.0;  // [N m s/rad] c_g
   double gear_coulomb = 0.0;  // [N m] tau_c
-  /// [N] The largest force it applies at the rate ldot [m/s].
-  double forceLimit(double ldot) const {
-    const double torque = max_torque / spool_radius;
-    const double power = max_power / std::abs(ldot);
-    return torque < power ? torque : power;
+  /// [rad/s] omega_0, its no-load speed: driving the tether its own way, a DC motor's torque
+  /// falls as tau_max (1 - |omega| / omega_0) and is none from omega_0 on (T 82a); braking, it
+  /// has tau_max. Infinite: no speed limit.
+  double no_load_speed = std::numeric_limits<double>::infinity();
+  /// [N] The forces it can apply at the rate ldot [m/s] (positive holds the tether back, T 23):
+  /// [lo, hi], each within its torque and power limits, the driving one within its speed's.
+  struct Range {
+    double lo, hi;
+  };
+  Range forceRange(double ldot) const {
+    const double torque = max_torque / spool_radius, power = max_power / std::abs(ldot);
+    const double braking = std::min(torque, power);
+    const double speed = 1.0 - std::abs(ldot) / (no_load_speed * spool_radius);
+    const double driving = std::min(braking, std::max(torque * speed, 0.0));
+    // (paying out, the motor drives with a force below 0; reeling in, above)
+    if (ldot > 0.0) return {-driving, braking};
+    if (ldot < 0.0) return {-braking, driving};
+    return {-torque, torque};
   }
 };
 
@@ -225,7 +239,7 @@ struct ReelSpec {
   bool paysOutOnly() const { return one_way || brake == ReelBrake::kCapstan; }
   CapstanBrake capstan;  // brake: kCapstan
   /// A motor on the spool (tension mode, brake active): its limits replace [min_tension,
-  /// max_tension] by +-forceLimit(ldot), and its inertia and gear friction add to the spool's.
+  /// max_tension] by forceRange(ldot), and its inertia and gear friction add to the spool's.
   ReelMotor motor;
   /// [N] The friction a stuck spool holds (the brake's own share aside).
   double breakaway() const { return static_friction >= 0.0 ? static_friction : coulomb; }

@@ -241,8 +241,8 @@ CommandRange reelCommandRange(const TetherModel& tm, double ldot) {
   if (tm.rateControlled()) return {reel.one_way ? 0.0 : -reel.max_rate, reel.max_rate};
   if (reel.brake == ReelBrake::kCapstan) return {0.0, reel.capstan.max_wraps};
   if (reel.motor.enabled) {
-    const double f = reel.motor.forceLimit(ldot);
-    return {-f, f};
+    const ReelMotor::Range f = reel.motor.forceRange(ldot);
+    return {f.lo, f.hi};
   }
   return {reel.min_tension, reel.max_tension};
 }

@@ -296,6 +296,8 @@ void validateMotor(const LinkSpec& l) {
     throw SpecError(key("max_torque_n_m"), "must be in (0, 1e12] N m (or left out: no limit)");
   if (!(m.max_power > 0.0 && (m.max_power <= 1e12 || std::isinf(m.max_power))))
     throw SpecError(key("max_power_w"), "must be in (0, 1e12] W (or left out: no limit)");
+  if (!(m.no_load_speed > 0.0 && (m.no_load_speed <= 1e6 || std::isinf(m.no_load_speed))))
+    throw SpecError(key("no_load_speed_rpm"), "must be positive, at most 1e6 rad/s (or left out)");
   if (!(m.inertia >= 0.0 && m.inertia <= limits::kMaxInertia))
     throw SpecError(key("inertia_kgm2"), "must be in [0, 1e18] kg m^2");
   if (!(m.gear_viscous >= 0.0 && m.gear_viscous <= limits::kMaxTorque))

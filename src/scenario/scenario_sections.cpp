@@ -145,7 +145,7 @@ CapstanBrake readCapstan(Reader& r, const YAML::Node& n, const std::string& path
 ReelMotor readMotor(Reader& r, const YAML::Node& n, const std::string& path) {
   r.allowKeys(n, path,
               {"spool_radius_m", "max_torque_n_m", "max_power_w", "inertia_kgm2",
-               "gear_viscous_n_m_s_per_rad", "gear_coulomb_n_m"});
+               "gear_viscous_n_m_s_per_rad", "gear_coulomb_n_m", "no_load_speed_rpm"});
   ReelMotor m;
   m.enabled = true;
   m.spool_radius = r.requiredNumber(n, path, "spool_radius_m");
@@ -154,6 +154,8 @@ ReelMotor readMotor(Reader& r, const YAML::Node& n, const std::string& path) {
   m.inertia = r.number(n, path, "inertia_kgm2", m.inertia);
   m.gear_viscous = r.number(n, path, "gear_viscous_n_m_s_per_rad", m.gear_viscous);
   m.gear_coulomb = r.number(n, path, "gear_coulomb_n_m", m.gear_coulomb);
+  if (const YAML::Node w = r.optional(n, path, "no_load_speed_rpm"))  // (T 82a)
+    m.no_load_speed = r.number(w, path + ".no_load_speed_rpm") * 2.0 * kPi / 60.0;
   return m;
 }
 

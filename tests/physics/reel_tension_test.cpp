@@ -213,6 +213,52 @@ TEST(ReelTension, AMotorIsTheSpoolOfItsHardwareWithinItsLimits) {
   }
 }
 
+// The same motor with a no-load speed omega_0 = 5 rad/s (T 82a: 1 m/s at the spool's 0.2 m):
+// driving the tether its own way it has tau_max (1 - |ldot| / (omega_0 r)) / r at most (2.5 N at
+// +-0.5 m/s, where its 2 W would allow 4 N; none at 1.2 m/s), braking it has its power limit
+// (4 N at 0.5 m/s, 1.67 N at 1.2 m/s): the derivative is the plain reel's under the force so
+// clipped, commanded +-100 N, paying out (a driving force below 0) and reeling in (above 0).
+TEST(ReelTension, AMotorDrivesAlongItsTorqueSpeedLine) {
+  std::mt19937 rng(11);
+  for (const double ldot : {0.5, -0.5, 1.2}) {
+    SystemSpec plain = reeledStation(ReelMode::kTension, ldot, FirstLinkMode::kFree);
+    SystemSpec motor = plain;
+    ReelSpec& pr = plain.links[1].tether.reel;
+    pr.spool_mass = 20.0;
+    pr.viscous = 1.0;
+    pr.coulomb = 0.1;
+    pr.min_tension = -1e3;
+    pr.max_tension = 1e3;
+    ReelMotor& m = motor.links[1].tether.reel.motor;
+    m = {true, 0.2, 1.0, 2.0, 0.8, 0.04, 0.02};
+    m.no_load_speed = 5.0;
+    const Model plain_model = compile(plain), motor_model = compile(motor);
+    VecX y = swingingState(plain_model, 1000.0, ldot, rng);
+    *plain_model.links[1].layout.reel_rate.of(y.data()) = ldot;  // (exactly)
+    const double braking = std::min(5.0, 2.0 / std::abs(ldot));
+    const double driving = std::min(braking, std::max(5.0 * (1.0 - std::abs(ldot) / 1.0), 0.0));
+    for (const double command : {100.0, -100.0}) {
+      auto with = [](double f) {
+        return [f](double, const Model&, const Workspace&, std::vector<ActuatorCommand>& c) {
+          c[1].reel_force = f;
+        };
+      };
+      // (paying out a force below 0 drives it, reeling in one above 0)
+      const bool drives = (command < 0.0) == (ldot > 0.0);
+      const double applied = (command > 0.0 ? 1.0 : -1.0) * (drives ? driving : braking);
+      Workspace wm(motor_model, {}, with(command)), wp(plain_model, {}, with(applied));
+      VecX dm(y.size()), dp(y.size());
+      ASSERT_TRUE(evaluateDerivative(motor_model, wm, 0.0, y.data(), dm.data()));
+      ASSERT_TRUE(evaluateDerivative(plain_model, wp, 0.0, y.data(), dp.data()));
+      const double diff = (dm - dp).cwiseAbs().maxCoeff() / dp.cwiseAbs().maxCoeff();
+      std::printf("ldot %.2f m/s, command %g N: applied %.4g N (%s), derivative off by %.2e\n",
+                  ldot, command, applied, drives ? "driving" : "braking", diff);
+      EXPECT_EQ(wm.data().links[1].tether.reel_force_command, applied);
+      EXPECT_LT(diff, 1e-14);
+    }
+  }
+}
+
 // The linear tension law (T 24) keeps a 1 km dumbbell at l_c; started with 1 deg of pitch, its
 // libration follows the linearised closed loop, the quartic of T 28, whose roots in units of n
 // are for (k_l, k_r, k_p) = (4, 2, 1): -0.756 +- 2.500 i and -0.244 +- 0.616 i. The run's length
