@@ -116,14 +116,8 @@ TEST(ActuatorLag, TheLagFollowsTheCommandWithinTheRange) {
 // 200 m and more within two orbits, and follows the reduced model with the lag to 1e-4 of
 // e(0) = 50 m.
 TEST(ActuatorLag, TheTrackingLoopWithALagFollowsTheReducedModel) {
-  SystemSpec s = testing::reeledDumbbell(ReelMode::kTension, 1050.0);
-  s.links[1].tether.density = 1e-7;
+  SystemSpec s = testing::trackingDumbbell(1050.0, 1000.0);
   ReelSpec& reel = s.links[1].tether.reel;
-  reel.min_length = 100.0;
-  reel.law.kind = ReelLawKind::kTracking;
-  reel.law.tracking.reference = Profile::constant(1000.0);
-  reel.law.tracking.length_gain = 2.0;
-  reel.law.tracking.rate_gain = 1.0;
   const Model plain = compile(s);
   const double n = plain.orbit.meanMotion(), r0 = plain.orbit.semiMajorAxis();
   reel.actuator_lag = 0.2 / n;
@@ -224,14 +218,8 @@ TEST(ActuatorLag, TheLinearizedLoopsRootsAndItsStabilityLimit) {
 // balance E - n H_z of theory.md 8, its rate f_l ldot: T 23): the tracking loop of the test above
 // over 2000 s closes it to 1e-8 of the reel's work.
 TEST(ActuatorLag, TheEnergyBalanceClosesWithTheLag) {
-  SystemSpec s = testing::reeledDumbbell(ReelMode::kTension, 1050.0);
-  ReelSpec& reel = s.links[1].tether.reel;
-  reel.min_length = 100.0;
-  reel.law.kind = ReelLawKind::kTracking;
-  reel.law.tracking.reference = Profile::constant(1000.0);
-  reel.law.tracking.length_gain = 2.0;
-  reel.law.tracking.rate_gain = 1.0;
-  reel.actuator_lag = 150.0;
+  SystemSpec s = testing::trackingDumbbell(1050.0, 1000.0);
+  s.links[1].tether.reel.actuator_lag = 150.0;
   const Model model = compile(s);
   ASSERT_EQ(energyCheck(model), EnergyCheck::kJacobiBalance);  // (pinned: theory.md 8)
   testing::InvariantRecord rec;

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <random>
+#include <utility>
 
 #include "../support/invariant_record.hpp"
 #include "../support/paper_systems.hpp"
@@ -171,6 +172,24 @@ TEST(ReelTension, StaticTensionHoldsAndZeroTensionIsTheDumbbellsFreeFall) {
   }
 }
 
+// The station's reel at ldot driven by a motor (r = 0.2 m, tau_max = 1 N m, P_max = 2 W,
+// J = 0.8 kg m^2, c_g = 0.04 N m s/rad, tau_c = 0.02 N m, no-load speed omega_0 [rad/s]), and the
+// plain reel of its hardware (m_s = 20 kg, c = 1 N s/m, F_c = 0.1 N, a wide force range).
+std::pair<SystemSpec, SystemSpec> motorAndItsReel(double ldot, double no_load_speed) {
+  SystemSpec plain = reeledStation(ReelMode::kTension, ldot, FirstLinkMode::kFree);
+  SystemSpec motor = plain;
+  ReelSpec& pr = plain.links[1].tether.reel;
+  pr.spool_mass = 20.0;
+  pr.viscous = 1.0;
+  pr.coulomb = 0.1;
+  pr.min_tension = -1e3;
+  pr.max_tension = 1e3;
+  ReelMotor& m = motor.links[1].tether.reel.motor;
+  m = {true, 0.2, 1.0, 2.0, 0.8, 0.04, 0.02};
+  m.no_load_speed = no_load_speed;
+  return {plain, motor};
+}
+
 // A motor on the spool (T 82) is the tension reel of its hardware: radius r = 0.2 m, inertia
 // J = 0.8 kg m^2, gear friction c_g = 0.04 N m s/rad and tau_c = 0.02 N m give exactly the
 // derivative of a reel with m_s = J / r^2 = 20 kg, c = c_g / r^2 = 1 N s/m and F_c = tau_c / r =
@@ -180,16 +199,7 @@ TEST(ReelTension, StaticTensionHoldsAndZeroTensionIsTheDumbbellsFreeFall) {
 TEST(ReelTension, AMotorIsTheSpoolOfItsHardwareWithinItsLimits) {
   std::mt19937 rng(7);
   for (const double ldot : {0.1, 0.5, -0.5}) {
-    SystemSpec plain = reeledStation(ReelMode::kTension, ldot, FirstLinkMode::kFree);
-    SystemSpec motor = plain;
-    ReelSpec& pr = plain.links[1].tether.reel;
-    pr.spool_mass = 20.0;
-    pr.viscous = 1.0;
-    pr.coulomb = 0.1;
-    pr.min_tension = -1e3;
-    pr.max_tension = 1e3;
-    ReelMotor& m = motor.links[1].tether.reel.motor;
-    m = {true, 0.2, 1.0, 2.0, 0.8, 0.04, 0.02};
+    const auto [plain, motor] = motorAndItsReel(ldot, ReelMotor().no_load_speed);
     const Model plain_model = compile(plain), motor_model = compile(motor);
     const VecX y = swingingState(plain_model, 1000.0, ldot, rng);
     const double rate = *plain_model.links[1].layout.reel_rate.of(y.data());
@@ -221,17 +231,7 @@ TEST(ReelTension, AMotorIsTheSpoolOfItsHardwareWithinItsLimits) {
 TEST(ReelTension, AMotorDrivesAlongItsTorqueSpeedLine) {
   std::mt19937 rng(11);
   for (const double ldot : {0.5, -0.5, 1.2}) {
-    SystemSpec plain = reeledStation(ReelMode::kTension, ldot, FirstLinkMode::kFree);
-    SystemSpec motor = plain;
-    ReelSpec& pr = plain.links[1].tether.reel;
-    pr.spool_mass = 20.0;
-    pr.viscous = 1.0;
-    pr.coulomb = 0.1;
-    pr.min_tension = -1e3;
-    pr.max_tension = 1e3;
-    ReelMotor& m = motor.links[1].tether.reel.motor;
-    m = {true, 0.2, 1.0, 2.0, 0.8, 0.04, 0.02};
-    m.no_load_speed = 5.0;
+    const auto [plain, motor] = motorAndItsReel(ldot, 5.0);
     const Model plain_model = compile(plain), motor_model = compile(motor);
     VecX y = swingingState(plain_model, 1000.0, ldot, rng);
     *plain_model.links[1].layout.reel_rate.of(y.data()) = ldot;  // (exactly)

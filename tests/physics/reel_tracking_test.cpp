@@ -62,15 +62,7 @@ double fromClosedLoop(const Tracked& run, double n, double stiffness, double off
 // The dumbbell from l(0) at rest on a tension reel tracking l_ref = 1 km, k_l = 2, k_r = 1, its
 // tether of 1e-7 kg/m.
 SystemSpec trackingDumbbell(double l0) {
-  SystemSpec s = testing::reeledDumbbell(ReelMode::kTension, l0);
-  s.links[1].tether.density = 1e-7;
-  ReelSpec& reel = s.links[1].tether.reel;
-  reel.min_length = 100.0;
-  reel.law.kind = ReelLawKind::kTracking;
-  reel.law.tracking.reference = Profile::constant(kReference);
-  reel.law.tracking.length_gain = 2.0;
-  reel.law.tracking.rate_gain = 1.0;
-  return s;
+  return testing::trackingDumbbell(l0, kReference);
 }
 
 // The 1 km dumbbell (reduced_dumbbell.hpp: a point-like 500 kg tip on a light rigid line from a

@@ -21,6 +21,18 @@ SystemSpec reeledDumbbell(ReelMode mode, double l0) {
   return s;
 }
 
+SystemSpec trackingDumbbell(double l0, double reference) {
+  SystemSpec s = reeledDumbbell(ReelMode::kTension, l0);
+  s.links[1].tether.density = 1e-7;
+  ReelSpec& reel = s.links[1].tether.reel;
+  reel.min_length = 100.0;
+  reel.law.kind = ReelLawKind::kTracking;
+  reel.law.tracking.reference = Profile::constant(reference);
+  reel.law.tracking.length_gain = 2.0;
+  reel.law.tracking.rate_gain = 1.0;
+  return s;
+}
+
 TethysPlanar tethysRun(const SystemSpec& s, double duration, const ControlFunction& law) {
   const Model model = compile(s);
   SimulationSpec sim;

@@ -14,6 +14,9 @@ namespace tethys::testing {
 /// 500 kg point-like subsatellite, pinned to its circular orbit: the planar dumbbell of the
 /// reduced model (T 27) to within the tether's mass (rho l / m_sub = 2e-5).
 SystemSpec reeledDumbbell(ReelMode mode, double l0);
+/// reeledDumbbell on a tension reel from l(0) at rest tracking l_ref (T 78) with k_l = 2,
+/// k_r = 1, its tether of 1e-7 kg/m, the reel down to 100 m.
+SystemSpec trackingDumbbell(double l0, double reference);
 constexpr double kDumbbellTipMass = 500.0;  // [kg]
 
 /// The reduced planar model (T 27): point mass m on a massless tether of length l from a point
