@@ -74,9 +74,6 @@ tethys_long_runs(environment_test environment_energy
 tethys_long_runs(reference_orbit_test free_flight ReferenceOrbit.FreeFlightDriftGrowsLinearly)
 tethys_long_runs(electrodynamics_test electrodynamics_energy
   Electrodynamics.LorentzForceBalancesTheEnergy)
-# edt-deorbit's header, whose 28.6 days take 4 s (a third of the sanitizer pass's
-# scenario_headers_test, 38 s there): the other scenario headers run under the sanitizers;
-tethys_long_runs(scenario_headers_test edt_deorbit_header ScenarioHeaders.EdtDeorbitQuotesItsReentry)
 # the 32 taut equilibria of Fig. 5's system (48 s under the sanitizers) and the Jacobi integral
 # with 3 modes per direction (39 s): the sanitizer pass runs the other equilibrium searches and
 # the 1-mode Jacobi integral, and the 3-mode terms in the dense comparisons.
