@@ -121,6 +121,10 @@ struct EventAction {
   bool changesModel() const { return kind != ActionKind::kStop; }
   /// It splits the system into one more part (release, cut: theory.md 7.4).
   bool separates() const { return kind == ActionKind::kRelease || kind == ActionKind::kCut; }
+  /// A switched libration limit's own: its current goes off or on (T 83a).
+  bool switchesCurrent() const {
+    return kind == ActionKind::kCurrentOff || kind == ActionKind::kCurrentOn;
+  }
   /// A cut within a tether (0 < at_xi < 1), which makes a new link of its tip side (7.4).
   bool cutsWithin() const { return kind == ActionKind::kCut && at_xi > 0.0 && at_xi < 1.0; }
 };

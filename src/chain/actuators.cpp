@@ -213,12 +213,14 @@ void applyOffsetServo(const Model& model, Workspace& ws, int k) {
   }
 }
 
-// The factor s of a libration limit (T 83): the current's share between A_on and A_off, or a
-// switch's state (T 83a).
-double librationScale(const TetherModel& tm, const Libration& lib, double n) {
+// The factor s of tether k's libration limit (T 83): the current's share between A_on and A_off,
+// or a switch's state (T 83a, which its events change: no libration to measure here).
+double librationScale(const Model& model, const Workspace& ws, int k) {
+  const TetherModel& tm = model.links[k].tether;
   const LibrationLimit& limit = tm.current.libration_limit;
   if (limit.switched) return tm.current_off ? 0.0 : 1.0;
-  const double amplitude = librationAmplitude(lib, n);
+  const double amplitude =
+      librationAmplitude(libration(ws.link(k), ws.data().orbit_state), model.orbit.meanMotion());
   return std::clamp((limit.off_above - amplitude) / (limit.off_above - limit.on_below), 0.0, 1.0);
 }
 
@@ -247,6 +249,16 @@ CommandRange reelCommandRange(const TetherModel& tm, double ldot) {
   return {reel.min_tension, reel.max_tension};
 }
 
+// A reel's command before the control law: its sampled law's held one (T 78b), or its built-in
+// law's or the default.
+void reelLawCommand(const Model& model, const Workspace& ws, int k, ActuatorCommand& command) {
+  const TetherModel& tm = model.links[k].tether;
+  if (tm.sampledLaw())
+    heldCommand(tm, command) = ws.data().links[k].tether.reel_held;
+  else
+    builtInCommand(model, ws, k, command);
+}
+
 // A body's default commands: its thrusters' schedules and its hold's own target (T 80, T 81).
 void bodyDefaults(const RigidModel& rm, const Workspace& ws, ActuatorCommand& command) {
   for (size_t i = 0; i < rm.thrusters.size(); ++i)
@@ -262,10 +274,7 @@ void applyControl(const Model& model, Workspace& ws) {
   for (int k = 0; k < model.numLinks(); ++k) {
     ws.data().commands[k] = ActuatorCommand();
     const LinkModel& lm = model.links[k];
-    if (lm.tether.sampledLaw())  // (its law's command as of the last sample, T 78b)
-      heldCommand(lm.tether, ws.data().commands[k]) = ws.data().links[k].tether.reel_held;
-    else if (lm.controlledReel())
-      builtInCommand(model, ws, k, ws.data().commands[k]);
+    if (lm.controlledReel()) reelLawCommand(model, ws, k, ws.data().commands[k]);
     if (lm.controlledOffset()) ws.data().commands[k].offset_B = builtInOffset(model, ws, k);
     if (lm.commandableCurrent())
       ws.data().commands[k].current = lm.tether.current.current(ws.data().t, ws.data().side).value;
@@ -290,8 +299,7 @@ void applyControl(const Model& model, Workspace& ws) {
       if (!c.actuation.finite) ws.data().bad_command_link = k;
     }
     if (lm.librationLimitedCurrent())  // (T 83)
-      ws.data().links[k].tether.current_scale = librationScale(
-          lm.tether, libration(ws.link(k), ws.data().orbit_state), model.orbit.meanMotion());
+      ws.data().links[k].tether.current_scale = librationScale(model, ws, k);
     if (lm.commandableCurrent()) {
       if (!std::isfinite(ws.data().commands[k].current)) ws.data().bad_command_link = k;
       ws.data().links[k].tether.current_command =
@@ -374,10 +382,7 @@ void startActuatorLags(const Model& model, Workspace& ws, double t, double* y) {
       kinematics = true;
     }
     ActuatorCommand command;
-    if (lm.tether.sampledLaw())
-      heldCommand(lm.tether, command) = ws.data().links[k].tether.reel_held;
-    else
-      builtInCommand(model, ws, k, command);
+    reelLawCommand(model, ws, k, command);
     const CommandRange range = reelCommandRange(lm.tether, ws.data().links[k].tether.ldot);
     *lm.layout.reel_lagged.of(y) = std::clamp(heldCommand(lm.tether, command), range.lo, range.hi);
   }

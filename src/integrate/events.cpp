@@ -152,7 +152,7 @@ namespace {
 // paying out, rises through it reeling in). A slip's margin crosses 0 upward.
 void placeAtReel(EventSpec& e, const TetherModel& tm) {
   EventAction& action = e.actions[0];
-  if (action.kind == ActionKind::kCurrentOff || action.kind == ActionKind::kCurrentOn) {
+  if (action.switchesCurrent()) {
     const LibrationLimit& limit = tm.current.libration_limit;  // (T 83a: in degrees)
     e.condition.threshold =
         (action.kind == ActionKind::kCurrentOff ? limit.off_above : limit.on_below) / kDegToRad;
@@ -313,8 +313,7 @@ void EventMonitor::placeReelEvent(size_t i) {
   EventSpec& e = reel_events_[i];
   Armed& a = events_[events_.size() - reel_events_.size() + i];  // (they follow the run's own)
   const int k = model_->linkIndex(e.actions[0].link);
-  const ActionKind kind = e.actions[0].kind;
-  const bool current = kind == ActionKind::kCurrentOff || kind == ActionKind::kCurrentOn;
+  const bool current = e.actions[0].switchesCurrent();
   a.reel =
       k >= 0 && (current ? model_->links[k].switchedCurrent() : model_->links[k].controlledReel())
           ? k
@@ -330,7 +329,7 @@ double EventMonitor::reelValue(const Armed& a, double t, const double* y) {
   if (action.kind == ActionKind::kLock)
     return *lm.layout.reel_length.of(y) - a.spec->condition.threshold;
   if (action.kind == ActionKind::kStick) return *lm.layout.reel_rate.of(y);
-  if (action.kind == ActionKind::kCurrentOff || action.kind == ActionKind::kCurrentOn) {
+  if (action.switchesCurrent()) {
     computePositions(*model_, ws_, t, y);  // (the libration's amplitude, T 83a)
     computeVelocities(*model_, ws_, y);
     const double amplitude = librationAmplitude(libration(ws_.link(a.reel), ws_.referenceOrbit()),
@@ -358,12 +357,11 @@ void EventMonitor::conditionsAt(double t, const double* y, OutputState& state,
   for (size_t i = 0; i < events_.size(); ++i) {
     const Armed& a = events_[i];
     // (from the state, no row; a slip's evaluation or a libration's amplitude only while armed)
-    const ActionKind kind = a.reel >= 0 ? a.spec->actions[0].kind : ActionKind::kStop;
-    const bool evaluates = kind == ActionKind::kSlip || kind == ActionKind::kCurrentOff ||
-                           kind == ActionKind::kCurrentOn;
-    if (a.reel >= 0)
+    if (a.reel >= 0) {
+      const EventAction& action = a.spec->actions[0];
+      const bool evaluates = action.kind == ActionKind::kSlip || action.switchesCurrent();
       g[i] = a.armed || !evaluates ? reelValue(a, t, y) : 0.0;
-    else if (a.column >= 0)
+    } else if (a.column >= 0)
       g[i] = row_[a.column] - a.spec->condition.threshold;
   }
 }

@@ -19,8 +19,10 @@ namespace tethys::detail {
 /// the reel go again). For each latching reel (5.6), "NAME.stick" where its rate passes 0 against
 /// the way it slips, and "NAME.slip_out" ("NAME.slip_in", not for a one-way reel) where the
 /// force that holds it stuck exceeds what it can hold, paying out (reeling in; not for a reel
-/// that pays out only). A run's events
-/// are the scenario's and these, after them.
+/// that pays out only). For each switched libration limit (theory.md 11.5, T 83a),
+/// "NAME.current_off" where the libration's amplitude rises through its A_off and
+/// "NAME.current_on" where it falls through A_on. A run's events are the scenario's and these,
+/// after them.
 std::vector<EventSpec> reelEvents(const Model& model);
 
 /// Checks the events against the model (unique names, none a reel end's, an `after` that names

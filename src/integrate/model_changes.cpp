@@ -391,13 +391,13 @@ Model changedModel(const Model& model, const EventAction& action, double t) {
       changed = separatedModel(changed, s.action, s.t);
     for (int k = 0; k < model.numLinks(); ++k) {
       if (!model.links[k].isTether()) continue;
-      TetherModel& tm = changed.links[changed.linkIndex(model.links[k].name)].tether;
+      LinkModel& link = changed.links[changed.linkIndex(model.links[k].name)];
+      TetherModel& tm = link.tether;
       tm.reel_locked = model.links[k].tether.reel_locked;
       tm.reel_stuck = model.links[k].tether.reel_stuck && tm.reel.latches();
       tm.slip_direction = model.links[k].tether.slip_direction;
       tm.current_off =  // (a switched limit's state, T 83a)
-          model.links[k].tether.current_off && tm.carriesCurrent() &&
-          tm.current.libration_limit.enabled && tm.current.libration_limit.switched;
+          model.links[k].tether.current_off && link.switchedCurrent();
       tm.length = model.links[k].tether.length;
       // A set keeps the state: a tracking law's integral (T 78a) cannot come or go.
       if (tm.integratesError() != model.links[k].tether.integratesError() ||
@@ -419,7 +419,7 @@ Model changedModel(const Model& model, const EventAction& action, double t) {
     throw SpecError(actionName(action.kind),
                     "tether '" + action.link + "' was cut: its length stays");
   TetherModel& tm = changed.links[k].tether;
-  if (action.kind == ActionKind::kCurrentOff || action.kind == ActionKind::kCurrentOn) {
+  if (action.switchesCurrent()) {
     if (!changed.links[k].switchedCurrent())  // (T 83a)
       throw SpecError(actionName(action.kind),
                       "tether '" + action.link + "' has no switched libration limit");

@@ -80,10 +80,7 @@ class Run {
     if (sim.method == IntegratorMethod::kAuto)
       monitor_ = std::make_unique<detail::StiffnessMonitor>(*model_);
     // (a reel's ends are events, theory.md 5.5, and a switched current's off and on, T 83a)
-    const bool own = std::any_of(model.links.begin(), model.links.end(), [](const LinkModel& lm) {
-      return lm.controlledReel() || lm.switchedCurrent();
-    });
-    if (!sim.events.empty() || own)
+    if (!sim.events.empty() || !detail::reelEvents(model).empty())
       events_ = std::make_unique<detail::EventMonitor>(*model_, sim.events, model, loads, control);
     segmentsFrom(t_);
     check(enterSegment(), "SetStopTime");
