@@ -97,6 +97,17 @@ tethys_long_runs(deployment_test free_platform_slack
 tethys_long_runs(integrator_test auto_by_stiffness
   Integrator.AutoSwitchesWhereTheExplicitStepsAreHeldByStability)
 tethys_long_runs(scenario_headers_test edt_reentry ScenarioHeaders.EdtDeorbitQuotesItsReentry)
+# Three deployment scenarios' headers end to end (under 1 s together; 7 s to 18 s each under the
+# sanitizers, which run the other headers: they load, compile and integrate as these do), the
+# split runs across a cut within a tether and a release against the unsplit ones (9 s and 7 s;
+# the continuation test splits runs in both passes) and a free platform's retrieval by its
+# offset drive (9 s; the offset control's tests drive offsets in both passes).
+tethys_long_runs(scenario_headers_test deployment_headers
+  "ScenarioHeaders.DeployHoldRetrieveQuotesItsPhases:ScenarioHeaders.StationarySpoolDeploymentQuotesItsDeployment:ScenarioHeaders.ThrusterAssistedDeploymentQuotesItsPhases")
+tethys_long_runs(model_changes_test split_across_changes
+  "Cut.ARunSplitAfterACutWithinEqualsTheUnsplitRun:Release.ARunSplitAcrossAReleaseEqualsTheUnsplitRun")
+tethys_long_runs(deployment_test free_platform_retrieval
+  Deployment.FreePlatformRetrievalWithOffsetDrive)
 
 # The C++ evaluation the Python package's tests compare against (python/tests).
 add_executable(derivative_dump support/derivative_dump.cpp)
