@@ -53,6 +53,7 @@ set(TETHYS_LIBRARY_SOURCES
   src/environment/igrf14.cpp
   src/environment/igrf14_history.cpp
   src/environment/magnetic.cpp
+  src/environment/mean_elements.cpp
   src/chain/dynamics.cpp
   src/chain/chain_solve.cpp
   src/chain/newton_matrix.cpp

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Figures of one tethys run: attitude.png, vibration.png, tension.png, invariants.png,
-control.png when the run has controlled reels or attachments (docs/theory.md 5.1-5.4), and
-environment.png when it has an environment (docs/theory.md 11).
+control.png when the run has controlled reels or attachments (docs/theory.md 5.1-5.4),
+environment.png when it has an environment (docs/theory.md 11), and deorbit.png when its drag or
+Lorentz force does work (docs/theory.md 11.8).
 
 Usage: plot_run.py RUN_DIR   (RUN_DIR holds timeseries.csv and summary.json from `tethys run`)
 Laid out like the paper's figures: "a) Attitude response" (pitch, roll and a body's yaw of every
@@ -29,6 +30,8 @@ try:  # (in the tethys package, this file is tethys._plot_run)
 except ImportError:  # (scripts/, beside this file)
     import output_files
 
+#: [m] The equatorial radius (WGS-84) the mean altitude counts from.
+EARTH_RADIUS_M = 6378137.0
 #: The largest summary.json read [bytes]: tethys writes a few kB.
 SUMMARY_LIMIT = 1 << 20
 #: The columns of every time series `tethys run` writes that the figures read.
@@ -422,12 +425,9 @@ def environment(header, c, summary):
     fig, axes = figure(rows, 2, 2.6)
     ax = axes[0][0]
     ax.plot(x, c["cm_altitude_m"] / 1e3, lw=0.6, color="C0", label="height of the centre of mass")
-    a_km = (c["osc_semi_major_axis_m"] - 6378137.0) / 1e3
-    ax.plot(x, a_km, lw=0.5, color="C3", label="osculating a - R_E")
-    per_orbit = int(np.searchsorted(x, 1.0))  # rows per orbit
-    if 1 < per_orbit < len(x):  # its mean over the orbit before (J2's short-period terms out)
-        mean = np.convolve(a_km, np.ones(per_orbit) / per_orbit, mode="valid")
-        ax.plot(x[per_orbit - 1:], mean, lw=1.6, color="k", label="a - R_E, mean over an orbit")
+    ax.plot(x, (c["osc_semi_major_axis_m"] - EARTH_RADIUS_M) / 1e3, lw=0.5, color="C3",
+            label="osculating a - R_E")
+    ax.plot(x, c["mean_altitude_m"] / 1e3, lw=1.4, color="k", label="mean a - R_E (T 84)")
     ax.set_ylabel("[km]")
     ax.legend(fontsize=7)
     ax = axes[0][1]
@@ -462,9 +462,92 @@ def environment(header, c, summary):
     return fig
 
 
+def windows(t, v, width):
+    """(window centres, min, max, mean) of v over consecutive windows of `width` in t (the last
+    one shorter); the envelope of a series too dense to draw row by row."""
+    edges = np.arange(t[0], t[-1] + width, width)
+    k = np.searchsorted(t, edges[1:], side="left")
+    parts = [p for p in np.split(np.asarray(v), k) if len(p)]
+    starts = np.split(np.asarray(t), k)
+    centre = np.array([0.5 * (p[0] + p[-1]) for p in starts if len(p)])
+    return (centre, np.array([p.min() for p in parts]), np.array([p.max() for p in parts]),
+            np.array([p.mean() for p in parts]))
+
+
+def time_axis(summary, t):
+    """(scale, label) for the deorbit curve's time axis: days for runs of more than 2 days,
+    hours otherwise."""
+    return (86400.0, "time [days]") if t[-1] - t[0] > 2 * 86400.0 else (3600.0, "time [hours]")
+
+
+def deorbit(header, c, summary):
+    """The deorbit curve (docs/theory.md 11.8): the mean altitude against time with the mean
+    perigee and apogee (T 84), the lifetime or the mean decay rate in the title; each
+    current-carrying tether's current and the environment's power as envelopes per orbit (min,
+    max and mean); every tether's libration envelope (the largest |pitch| and |roll| of each
+    orbit). Only where the orbit decays: an environment whose drag or Lorentz force does work
+    (None otherwise)."""
+    if "mean_altitude_m" not in c or not np.any(c["power_environment_w"] != 0.0):
+        return None
+    t = c["time_s"]
+    if len(t) < 2:
+        return None
+    scale, xlabel = time_axis(summary, t)
+    period = float(summary.get("orbit_period_s") or (t[-1] - t[0]))
+    edt = [h[: -len(".current_a")] for h in header if h.endswith(".current_a")]
+    _, tethers = links(header)
+    rows = 2 + (1 if tethers else 0)
+    fig, axes = figure(rows, 1, 2.4)
+    ax = axes[0][0]
+    rp = c["mean_semi_major_axis_m"] * (1.0 - c["mean_eccentricity"]) - EARTH_RADIUS_M
+    ra = c["mean_semi_major_axis_m"] * (1.0 + c["mean_eccentricity"]) - EARTH_RADIUS_M
+    ax.fill_between(t / scale, rp / 1e3, ra / 1e3, color="C0", alpha=0.2, lw=0,
+                    label="mean perigee to apogee")
+    ax.plot(t / scale, c["mean_altitude_m"] / 1e3, lw=1.2, color="k", label="mean altitude a - R_E")
+    life = summary.get("lifetime_s")
+    if isinstance(life, (int, float)):
+        ax.axvline(life / scale, color="C3", lw=1.0, ls="--", label="reentry")
+    ax.set_ylabel("[km]")
+    ax.legend(fontsize=7, loc="upper right")
+    ax = axes[1][0]
+    centre, lo, hi, mean = windows(t, c["power_environment_w"], period)
+    ax.fill_between(centre / scale, lo, hi, color="C2", alpha=0.25, lw=0)
+    ax.plot(centre / scale, mean, lw=1.0, color="C2", label="environment's power (per orbit)")
+    ax.set_ylabel("power [W]", color="C2")
+    if edt:
+        cur = ax.twinx()
+        for i, n in enumerate(edt):
+            centre, lo, hi, mean = windows(t, c[f"{n}.current_a"], period)
+            cur.fill_between(centre / scale, lo, hi, color=f"C{i}", alpha=0.15, lw=0)
+            cur.plot(centre / scale, mean, lw=1.0, color=f"C{i}", label=f"{n}: current")
+        cur.set_ylabel("current [A]")
+        cur.legend(fontsize=7, loc="lower right")
+    ax.legend(fontsize=7, loc="lower left")
+    if tethers:
+        ax = axes[2][0]
+        for i, n in enumerate(tethers):
+            for what, ls in (("pitch", "-"), ("roll", ":")):
+                centre, lo, hi, _ = windows(t, np.abs(c[f"{n}.{what}_deg"]), period)
+                ax.plot(centre / scale, hi, lw=1.0, ls=ls, color=f"C{i}", label=f"{n}: |{what}|")
+        ax.set_ylabel("libration, largest\nof each orbit [deg]")
+        ax.legend(fontsize=7, ncol=2, loc="upper left")
+    for row in axes:
+        row[0].grid(alpha=0.3)
+    axes[-1][0].set_xlabel(xlabel)
+    if isinstance(life, (int, float)):
+        what = f"Deorbit: reentry after {life / 86400.0:.2f} days"
+    else:
+        rate = summary.get("mean_decay_rate_m_per_day")
+        what = "Deorbit: no reentry within the run" + (
+            f"; mean decay {rate / 1e3:.3g} km/day" if isinstance(rate, (int, float)) else "")
+    title(fig, summary, what)
+    return fig
+
+
 #: Every figure a run can have, and what draws it (None: it does not apply to this run).
 FIGURES = [("attitude.png", attitude), ("vibration.png", vibration), ("tension.png", tension),
-           ("invariants.png", invariants), ("control.png", control), ("environment.png", environment)]
+           ("invariants.png", invariants), ("control.png", control), ("environment.png", environment),
+           ("deorbit.png", deorbit)]
 DPI = 120
 
 

@@ -183,4 +183,13 @@ struct OrbitalElements {
 };
 OrbitalElements elementsFromCartesian(double mu, const Vec3& r, const Vec3& v);
 
+/// Mean elements (docs/theory.md 11.8, T 84): the osculating elements `osc` with the short-period
+/// terms of J_2 (`j2`, reference radius `radius` [m]) removed, by Brouwer's first-order theory in
+/// Lyddane's form (regular at e = 0 and i = 0; no long-period terms, so no singularity at the
+/// critical inclination); the mean orbit is the one whose map (`osculatingFromMean`) is `osc` to
+/// rounding. The true anomaly is the mean orbit's. NaN on an open orbit. j2 = 0: osc itself.
+OrbitalElements meanFromOsculating(const OrbitalElements& osc, double j2, double radius);
+/// T 84: the osculating orbit of a mean orbit.
+OrbitalElements osculatingFromMean(const OrbitalElements& mean, double j2, double radius);
+
 }  // namespace tethys

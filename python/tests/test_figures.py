@@ -19,6 +19,8 @@ from chain_scenario import chain_yaml  # noqa: E402
 from tethys import _plot_run  # noqa: E402
 
 SCENARIOS = SOURCE_DIR / "scenarios"
+#: The time axes a figure may have: orbits, or hours and days on a deorbit's.
+TIME_AXES = ("time [orbits]", "time [hours]", "time [days]")
 
 
 def figures_of(result):
@@ -53,7 +55,7 @@ def check_layout(name, fig):
     for x0, axes in columns.items():
         low = min(round(a.get_position().y0, 3) for a in axes)
         bottom = [a for a in axes if round(a.get_position().y0, 3) == low]  # (with its twins)
-        assert any(a.get_xlabel() == "time [orbits]" for a in bottom), \
+        assert any(a.get_xlabel() in TIME_AXES for a in bottom), \
             f"{name}: no time axis under a column"
 
 
@@ -146,6 +148,37 @@ def test_invariants_say_when_nothing_is_conserved():
     energy, momentum = [ax for ax in figures_of(free)["invariants.png"].axes if ax.axison]
     assert any("change" in line.get_label() for line in energy.lines)
     assert momentum.get_ylabel().startswith("|H - H(0)|")
+
+
+def test_a_deorbit_draws_its_mean_altitude_current_and_libration_envelope():
+    """deorbit.png (docs/theory.md 11.8) of three days of edt-deorbit: in days, the mean altitude
+    as the time series has it, the current's envelope per orbit on its own axis, the tether's
+    libration envelope, and the mean decay rate in the title (no reentry yet); none for a run
+    whose orbit nothing drags (no environment)."""
+    result = tethys.simulate(str(SCENARIOS / "edt-deorbit.yaml"), duration_s=3 * 86400)
+    s = result.summary
+    assert s["lifetime_s"] is None
+    ts = result.timeseries
+    days = (ts["time_s"].iloc[-1] - ts["time_s"].iloc[0]) / 86400
+    rate = (ts["mean_altitude_m"].iloc[0] - ts["mean_altitude_m"].iloc[-1]) / days
+    assert s["mean_decay_rate_m_per_day"] == pytest.approx(rate, rel=1e-12)
+    assert s["mean_altitude_start_m"] == ts["mean_altitude_m"].iloc[0]
+    assert 5e3 < rate < 2e4  # (several km a day: docs/validation.md's edt-deorbit)
+    fig = figures_of(result)["deorbit.png"]
+    check_layout("edt-deorbit, deorbit.png", fig)
+    assert "no reentry within the run; mean decay" in fig._suptitle.get_text()
+    shown = [ax for ax in fig.axes if ax.axison]
+    altitude = [ax for ax in shown if ax.get_ylabel() == "[km]"][0]
+    mean = [ln for ln in altitude.lines if ln.get_label().startswith("mean altitude")][0]
+    assert mean.get_ydata() == pytest.approx(ts["mean_altitude_m"].to_numpy() / 1e3)
+    assert any(ax.get_xlabel() == "time [days]" for ax in shown)
+    assert any(ax.get_ylabel() == "current [A]" for ax in shown)
+    libration = [ax for ax in shown if ax.get_ylabel().startswith("libration")][0]
+    assert {ln.get_label() for ln in libration.lines} == {"tape: |pitch|", "tape: |roll|"}
+    assert len(libration.lines[0].get_xdata()) == pytest.approx(3 * 86400 / s["orbit_period_s"],
+                                                               abs=1)
+    plain = tethys.simulate(str(SCENARIOS / "stss-3body-stationkeeping.yaml"), duration_s=100)
+    assert "deorbit.png" not in figures_of(plain)
 
 
 def test_a_rerun_leaves_no_figure_of_the_earlier_run(tmp_path, tethys_cli):

@@ -27,6 +27,7 @@ struct OutputTable::Row {
   Vec3 H_eci, Hdev_eci;             // angular momentum and its deviation, ECI axes
   Geodetic cm_geodetic;             // the centre of mass over the ellipsoid (environment on)
   OrbitalElements cm_elements;      // its osculating orbit in ECI (environment on)
+  OrbitalElements cm_mean;          // its mean orbit (T 84; environment on)
   /// Per planned part (part_roots_): its invariants (null while its root hangs from a tether),
   /// its centre of mass's osculating orbit (ECI) and place (environment on).
   struct Part {
@@ -248,12 +249,23 @@ void OutputTable::addEnvironmentColumns() {
   add("cm_altitude_m", "m", [](const Row& r) { return r.cm_geodetic.altitude; });
   add("osc_semi_major_axis_m", "m", [](const Row& r) { return r.cm_elements.semi_major_axis; });
   add("osc_eccentricity", "-", [](const Row& r) { return r.cm_elements.eccentricity; });
-  auto angle = [&](const char* name, double OrbitalElements::*field) {
-    add(name, "deg", [field](const Row& r) { return r.cm_elements.*field * kRadToDeg; });
+  // An angle of the osculating or the mean orbit.
+  using E = OrbitalElements;
+  auto angle = [&](const char* name, E Row::*orbit, double E::*field) {
+    add(name, "deg", [orbit, field](const Row& r) { return (r.*orbit).*field * kRadToDeg; });
   };
-  angle("osc_inclination_deg", &OrbitalElements::inclination);
-  angle("osc_raan_deg", &OrbitalElements::raan);
-  angle("osc_arg_perigee_deg", &OrbitalElements::arg_perigee);
+  angle("osc_inclination_deg", &Row::cm_elements, &E::inclination);
+  angle("osc_raan_deg", &Row::cm_elements, &E::raan);
+  angle("osc_arg_perigee_deg", &Row::cm_elements, &E::arg_perigee);
+  // Its mean orbit: the short-period terms of J_2 removed (theory.md 11.8, T 84); the mean
+  // altitude is the mean semi-major axis over the equatorial radius.
+  add("mean_semi_major_axis_m", "m", [](const Row& r) { return r.cm_mean.semi_major_axis; });
+  add("mean_altitude_m", "m",
+      [](const Row& r) { return r.cm_mean.semi_major_axis - kEarthRadius; });
+  add("mean_eccentricity", "-", [](const Row& r) { return r.cm_mean.eccentricity; });
+  angle("mean_inclination_deg", &Row::cm_mean, &E::inclination);
+  angle("mean_raan_deg", &Row::cm_mean, &E::raan);
+  angle("mean_arg_perigee_deg", &Row::cm_mean, &E::arg_perigee);
 }
 
 OutputTable::OutputTable(const Model& model, const std::vector<EventSpec>& events) {
@@ -283,7 +295,7 @@ void OutputTable::row(const Model& model, Workspace& ws, double t, const double*
   std::vector<double> ydot(model.stateSize());
   evaluateDerivative(model, ws, t, y, ydot.data());
   OutputState shared = outputState(model, ws, t, state);
-  Row r{model, ws, t, shared, linkIndices(model, planned_), {}, {}, {}, {}, {}, {}, {}};
+  Row r{model, ws, t, shared, linkIndices(model, planned_), {}, {}, {}, {}, {}, {}, {}, {}};
   const int n = model.numLinks();
   r.yaw_deg.assign(n, 0.0);
   r.joint_force_L.resize(n);
@@ -311,6 +323,9 @@ void OutputTable::row(const Model& model, Workspace& ws, double t, const double*
     r.cm_geodetic = detail::placeOf(model, t, shared.inv.r_cm);
     r.cm_elements = elementsFromCartesian(model.orbit.mu(), model.eci_from_P * shared.inv.r_cm,
                                           model.eci_from_P * shared.inv.v_cm);
+    const EnvironmentModel& env = model.environment;
+    r.cm_mean =
+        meanFromOsculating(r.cm_elements, env.hasZonal() ? kEgm96J[2] : 0.0, env.zonal_radius);
   }
   out.clear();
   for (const Column& c : columns_) out.push_back(c.get(r));

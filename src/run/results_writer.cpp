@@ -33,6 +33,9 @@ RunStatistics::RunStatistics(const Model& model, const std::vector<std::string>&
   const auto env = std::find(cols.begin(), cols.end(), "power_environment_w");
   i_env_power_ = env == cols.end() ? -1 : static_cast<int>(env - cols.begin());
   i_dissipation_ = idx("dissipation_w");
+  const auto mean_altitude = std::find(cols.begin(), cols.end(), "mean_altitude_m");
+  i_mean_altitude_ =
+      mean_altitude == cols.end() ? -1 : static_cast<int>(mean_altitude - cols.begin());
   i_mass_ = idx("mass_kg");
   for (const LinkModel& l : model.links) {
     if (!l.isTether()) continue;
@@ -98,12 +101,16 @@ void RunStatistics::add(const std::vector<double>& row) {
     scale0_ = energyScale(row[i_krel_], row[i_erel_]);
     orbital_energy_j = std::abs(row[i_mass_] * orbit_specific_energy_);
     for (int i = 0; i < 3; ++i) h0_[i] = row[i_hx_ + i];
+    t_first = t;
+    if (i_mean_altitude_ >= 0) mean_altitude_first = row[i_mean_altitude_];
     first_ = false;
   } else if (balance) {
     integrateTo(t, p);
   }
   t_prev_ = t;
   p_prev_ = p;
+  t_last = t;
+  if (i_mean_altitude_ >= 0) mean_altitude_last = row[i_mean_altitude_];
   energy_scale_j = scale0_ + work_abs_;
   if (energy_check != EnergyCheck::kNone) {
     energy_drift_j = std::max(energy_drift_j, std::abs(e - e0_ - work_));

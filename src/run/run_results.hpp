@@ -4,6 +4,7 @@
 // run that could not finish its files never leaves files that look complete.
 #pragma once
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
@@ -48,6 +49,10 @@ struct RunStatistics {
   /// [N] The largest push a tension-only tether's end forces carried (T 20a); -1: none is.
   double max_end_push = -1.0;
   int slack_events = 0;
+  /// [m] The mean altitude (T 84) at the first and the last row, and their times [s]; NaN
+  /// without an environment (the lifetime's figures: theory.md T 85).
+  double mean_altitude_first = std::nan(""), mean_altitude_last = std::nan("");
+  double t_first = 0.0, t_last = 0.0;
   /// Each part an event made (theory.md 7.4), by its root: the drift of its own angular
   /// momentum and energy deviations (NAME.part_*), from the first row after each change of the
   /// model, where the whole's statement is of them alone (a free system's angular momentum, its
@@ -73,7 +78,7 @@ struct RunStatistics {
   /// becomes.
   void integrateTo(double t, double p);
   int i_time_, i_energy_, i_jacobi_, i_hx_, i_erel_, i_krel_, i_hrel_, i_power_, i_env_power_,
-      i_dissipation_, i_mass_;
+      i_dissipation_, i_mass_, i_mean_altitude_;
   double orbit_specific_energy_;  // [J/kg] -mu / (2 a)
   std::vector<int> i_slack_, i_tension_, i_push_;
   std::vector<double> slack_prev_;
@@ -106,9 +111,9 @@ std::string equilibriaJson(const Model& model, double t, const EquilibriumSearch
 
 /// The figures `tethys plot` writes into a run directory (scripts/plot_run.py); a new run
 /// removes them so that no figure of an earlier run sits beside new data.
-inline const std::vector<std::string> kFigureFiles = {"attitude.png", "vibration.png",
-                                                      "tension.png",  "invariants.png",
-                                                      "control.png",  "environment.png"};
+inline const std::vector<std::string> kFigureFiles = {
+    "attitude.png", "vibration.png",   "tension.png", "invariants.png",
+    "control.png",  "environment.png", "deorbit.png"};
 
 /// The files a run writes, and the `tethys view` page made from them: a new run removes them all
 /// first, so that nothing of an earlier run sits beside its results (the .partial files it writes

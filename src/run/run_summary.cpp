@@ -97,6 +97,14 @@ std::string runSummaryJson(const Model& model, const SimulationResult& r, const 
                            {"part", r.reentry_part.empty() ? nlohmann::json(nullptr)
                                                            : nlohmann::json(r.reentry_part)}}
           : nlohmann::json(nullptr);
+  // The lifetime (theory.md T 85): the time from the mission's t = 0 the reentry altitude was
+  // reached, null if not within the run; the mean altitude's average descent over the rows.
+  j["lifetime_s"] = r.reentered ? nlohmann::json(r.reentry_time) : nlohmann::json(nullptr);
+  j["mean_altitude_start_m"] = number(st.mean_altitude_first);
+  j["mean_altitude_end_m"] = number(st.mean_altitude_last);
+  const double days = (st.t_last - st.t_first) / 86400.0;
+  j["mean_decay_rate_m_per_day"] =
+      number(days > 0.0 ? (st.mean_altitude_first - st.mean_altitude_last) / days : std::nan(""));
   // Drifts only where a statement applies (null otherwise, and the measure says why).
   const bool energy = st.energy_check != EnergyCheck::kNone;
   j["energy_drift_rel"] = energy ? nlohmann::json(st.energy_drift_rel) : nlohmann::json(nullptr);

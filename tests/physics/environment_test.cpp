@@ -230,14 +230,7 @@ TEST(Environment, TetherForcesAreTheGradientOfTheirPotential) {
 // 1e-3 rad, would otherwise dominate), within 1 % for two inclinations.
 TEST(Environment, J2TurnsTheNodeAndThePerigeeAtTheSecularRates) {
   for (const double inc_deg : {28.5, 97.0}) {
-    SystemSpec spec = testing::loneBody(700e3);
-    spec.orbit.eccentricity = 0.02;
-    spec.orbit.inclination = inc_deg * kDegToRad;
-    spec.orbit.raan = 0.5;
-    spec.orbit.arg_perigee = 1.0;
-    spec.environment.enabled = true;
-    spec.environment.gravity = GravityModel::kZonal;
-    spec.environment.zonal_degree = 2;
+    const SystemSpec spec = testing::loneBodyUnderJ2(0.02, inc_deg * kDegToRad);
     const Model model = compile(spec);
     SimulationSpec sim;
     sim.duration = 86400.0;
@@ -264,17 +257,7 @@ TEST(Environment, J2TurnsTheNodeAndThePerigeeAtTheSecularRates) {
     };
     const SimulationResult r = simulate(model, sim, initialState(model), cb);
     ASSERT_TRUE(r.ok) << r.error;
-    auto slope = [&](const std::vector<double>& v) {
-      const double n = static_cast<double>(t.size());
-      double st = 0, sv = 0, stt = 0, stv = 0;
-      for (size_t i = 0; i < t.size(); ++i) {
-        st += t[i];
-        sv += v[i];
-        stt += t[i] * t[i];
-        stv += t[i] * v[i];
-      }
-      return (n * stv - st * sv) / (n * stt - st * st);
-    };
+    auto slope = [&](const std::vector<double>& v) { return testing::lineFit(t, v).slope; };
     const double a = spec.orbit.semi_major_axis, e = spec.orbit.eccentricity;
     const double n = std::sqrt(kEarthMu / (a * a * a)), p = a * (1 - e * e);
     const double k = kEgm96J[2] * std::pow(kEgm96Radius / p, 2) * n;

@@ -60,6 +60,18 @@ SystemSpec loneBody(double altitude_m) {
   return s;
 }
 
+SystemSpec loneBodyUnderJ2(double e, double inc) {
+  SystemSpec s = loneBody(700e3);
+  s.orbit.eccentricity = e;
+  s.orbit.inclination = inc;
+  s.orbit.raan = 0.5;
+  s.orbit.arg_perigee = 1.0;
+  s.environment.enabled = true;
+  s.environment.gravity = GravityModel::kZonal;
+  s.environment.zonal_degree = 2;
+  return s;
+}
+
 SystemSpec lightTetherPendulum(double length_m) {
   SystemSpec s = stss3(length_m, 0, FirstLinkMode::kPinned);
   s.links[0].rigid.center_of_mass.setZero();

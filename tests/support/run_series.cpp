@@ -1,5 +1,7 @@
 #include "run_series.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <numeric>
 
 namespace tethys::testing {
@@ -31,6 +33,23 @@ double meanPeriod(const std::vector<double>& t, const std::vector<double>& x, do
   }
   if (crossings.size() < 2) return 0.0;
   return (crossings.back() - crossings.front()) / (crossings.size() - 1);
+}
+
+LineFit lineFit(const std::vector<double>& t, const std::vector<double>& v) {
+  const double n = static_cast<double>(t.size());
+  double st = 0, sv = 0, stt = 0, stv = 0;
+  for (size_t i = 0; i < t.size(); ++i) {
+    st += t[i];
+    sv += v[i];
+    stt += t[i] * t[i];
+    stv += t[i] * v[i];
+  }
+  LineFit f;
+  f.slope = (n * stv - st * sv) / (n * stt - st * st);
+  f.offset = (sv - f.slope * st) / n;
+  for (size_t i = 0; i < t.size(); ++i)
+    f.worst_residual = std::max(f.worst_residual, std::abs(v[i] - f.offset - f.slope * t[i]));
+  return f;
 }
 
 }  // namespace tethys::testing

@@ -19,5 +19,10 @@ struct Series {
 Series runSeries(const Model& model, const VecX& y0, const SimulationSpec& sim);
 /// Mean period of a signal from its upward crossings of its mean (linear interpolation) [s].
 double meanPeriod(const std::vector<double>& t, const std::vector<double>& x, double t_from = 0.0);
+/// The least-squares line v = offset + slope t, and the largest |residual| about it.
+struct LineFit {
+  double slope = 0.0, offset = 0.0, worst_residual = 0.0;
+};
+LineFit lineFit(const std::vector<double>& t, const std::vector<double>& v);
 
 }  // namespace tethys::testing
