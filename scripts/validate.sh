@@ -41,7 +41,7 @@ for s in stss-3body-controlled-retrieval stss-3body-tension-deployment offset-co
   run "$s" "scenarios/$s.yaml"
 done
 # The environment's scenarios (docs/theory.md 11), and the drag case without its atmosphere.
-for s in stss-3body-drag edt-deorbit edt-libration-control; do
+for s in stss-3body-drag edt-deorbit edt-libration-control cubesat-drag-lifetime; do
   run "$s" "scenarios/$s.yaml"
 done
 # The libration limit's circuit without the limit, and with lower thresholds (T 83).

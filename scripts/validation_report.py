@@ -102,9 +102,24 @@ def free_flight(runs, figdir, w):
 
 
 def mean_a_km(c):
-    """The osculating semi-major axis averaged over an orbit (J2's short period out) [km]."""
-    per = int(np.searchsorted(c["orbits"], 1.0))
-    return np.convolve(c["osc_semi_major_axis_m"], np.ones(per) / per, mode="valid") / 1e3, per
+    """The mean semi-major axis (J2's short-period terms out: docs/theory.md T 84) [km]."""
+    return c["mean_semi_major_axis_m"] / 1e3
+
+
+def king_hele_lifetime(s, rho0, h0, scale, h_end, ballistic, rotating=True):
+    """The time [s] a circular equatorial orbit takes from its mean altitude at t = 0 down to
+    h_end under King-Hele's decay in an exponential atmosphere, da/dt = -B rho(a) sqrt(mu a)
+    (1 - omega_E sqrt(a^3/mu))^2 (the co-rotating air's wind on a prograde equatorial orbit),
+    integrated by the trapezoid over 2e6 intervals of a (converged to 1e-10); and its classic
+    closed form with sqrt(a) and the wind factor held at their start values, H (1 - exp(-(a0 -
+    a1)/H)) / (B rho(a0) sqrt(mu a0) F0)."""
+    a0 = RE + s["mean_altitude_start_m"]
+    a = np.linspace(RE + h_end, a0, 2000001)
+    wind = (1.0 - 7.292115e-5 * np.sqrt(a**3 / MU))**2 if rotating else np.ones_like(a)
+    rate = ballistic * rho0 * np.exp(-(a - RE - h0) / scale) * np.sqrt(MU * a) * wind
+    exact = float(np.sum(0.5 * (1.0 / rate[1:] + 1.0 / rate[:-1]) * np.diff(a)))
+    closed = scale * (1.0 - math.exp(-(a0 - a[0]) / scale)) / (rate[-1])
+    return exact, closed
 
 
 def environment_scenarios(runs, figdir, w):
@@ -121,11 +136,9 @@ def environment_scenarios(runs, figdir, w):
 
     c, s = load(os.path.join(runs, "stss-3body-drag"))
     off, s_off = load(os.path.join(runs, "stss-3body-drag-off"))
-    a, per = mean_a_km(c)
-    days = (c["time_s"][-1] - c["time_s"][per - 1]) / 86400
     w("`scenarios/stss-3body-drag.yaml`: Fig. 5's system at 289 km, 51.6 deg, J2, Harris-Priester")
-    w(f"and drag on every link, free, one day: the orbit-mean semi-major axis falls by "
-      f"{(a[0] - a[-1]) / days:.2f} km a day; the tether's pitch, fitted over the day with a "
+    w(f"and drag on every link, free, one day: the mean semi-major axis (T 84) falls by "
+      f"{s['mean_decay_rate_m_per_day'] / 1e3:.2f} km a day; the tether's pitch, fitted over the day with a "
       f"constant, the orbit rate's harmonics to the third (J2's forcing) and its libration at "
       f"sqrt(3) n, which leak into a plain mean), has the mean {fitted_mean(c, s['orbit_period_s']):+.4f} deg against "
       f"{fitted_mean(off, s_off['orbit_period_s']):+.5f} deg with the "
@@ -138,12 +151,12 @@ def environment_scenarios(runs, figdir, w):
             shutil.copy(src, os.path.join(figdir, f"{name}-environment.png"))
     w("![stss-3body-drag environment](validation/stss-3body-drag-environment.png)\n")
     c, s = load(os.path.join(runs, "edt-deorbit"))
-    a, per = mean_a_km(c)
+    a = mean_a_km(c)
     d = c["time_s"] / 86400
     first, last = d <= 1.0, d > d[-1] - 1.0
     w("`scenarios/edt-deorbit.yaml`: a 5 km bare tape on a 150 kg satellite from 700 km at 45 deg,")
-    w(f"the ohmic current (5 kohm), IGRF-14 to degree 13, {d[-1]:.0f} days: the orbit-mean "
-      f"a - R_E from {a[0] - RE / 1e3:.1f} to {a[-1] - RE / 1e3:.1f} km; EMF up to "
+    w(f"the ohmic current (5 kohm), IGRF-14 to degree 13, {d[-1]:.0f} days: the mean "
+      f"a - R_E (T 84) from {a[0] - RE / 1e3:.1f} to {a[-1] - RE / 1e3:.1f} km; EMF up to "
       f"{c['tape.emf_v'].max():.0f} V, current up to {c['tape.current_a'].max():.3f} A, Lorentz "
       f"force up to {c['tape.lorentz_force_n'].max():.4f} N; the libration grows (largest pitch "
       f"and roll on the first day {np.abs(c['tape.pitch_deg'][first]).max():.1f} and "
@@ -152,6 +165,29 @@ def environment_scenarios(runs, figdir, w):
       f"deg); energy balance {s['energy_drift_rel']:.1e} (trapezoid over the 120 s rows).\n")
     w("![edt-deorbit environment](validation/edt-deorbit-environment.png)\n")
     edt_libration_control(runs, figdir, w)
+    cubesat_lifetime(runs, figdir, w)
+
+
+def cubesat_lifetime(runs, figdir, w):
+    """A CubeSat's drag-only lifetime against King-Hele's closed form (theory.md 11.4, 11.8)."""
+    c, s = load(os.path.join(runs, "cubesat-drag-lifetime"))
+    exact, closed = king_hele_lifetime(s, 6.967e-13, 500e3, 63.822e3, 120e3, 2.2 * 2.0 / 4.0)
+    life = s["lifetime_s"]
+    w("`scenarios/cubesat-drag-lifetime.yaml`: a 4 kg CubeSat with a 2 m^2 drag sail (Cd 2.2)")
+    w("from 500 km, circular and equatorial, in an exponential atmosphere turning with the Earth")
+    w(f"(rho = 6.967e-13 kg/m^3 at 500 km, H = 63.822 km): status {s['status']}, lifetime "
+      f"{life:.0f} s = {life / 86400:.4f} days at 120 km (summary.json's `lifetime_s`), against "
+      f"{exact:.0f} s = {exact / 86400:.4f} days from King-Hele's da/dt = -(Cd A/m) rho sqrt(mu "
+      f"a) (1 - omega_E sqrt(a^3/mu))^2 integrated from the run's mean altitude at t = 0 "
+      f"(relative difference {life / exact - 1:+.2e}); the closed form with sqrt(a) and the wind held at 500 km gives "
+      f"{closed / 86400:.3f} days ({closed / exact - 1:+.1e}). Mean decay "
+      f"{s['mean_decay_rate_m_per_day'] / 1e3:.2f} km/day over the run; energy balance "
+      f"{s['energy_drift_rel']:.1e}; {s['steps']} steps, {s['wall_time_s']:.1f} s of wall time.\n")
+    for name in ("cubesat-drag-lifetime", "edt-deorbit"):
+        src = os.path.join(runs, name, "deorbit.png")
+        if os.path.exists(src):
+            shutil.copy(src, os.path.join(figdir, f"{name}-deorbit.png"))
+    w("![cubesat-drag-lifetime deorbit](validation/cubesat-drag-lifetime-deorbit.png)\n")
 
 
 def edt_libration_control(runs, figdir, w):
@@ -159,7 +195,7 @@ def edt_libration_control(runs, figdir, w):
     def angles(c):
         dev = np.abs(np.remainder(c["tape.pitch_deg"] + 180.0, 360.0) - 180.0)
         return dev, np.abs(c["tape.roll_deg"])
-    def last_day(a, c):  # [km] the fall of a (one value per row, from the first orbit) in a day
+    def last_day(a, c):  # [km] the fall of a (one value per row) in the last day
         rows = int(round(86400.0 / (c["time_s"][1] - c["time_s"][0])))
         return a[-1 - rows] - a[-1]
 
@@ -170,21 +206,19 @@ def edt_libration_control(runs, figdir, w):
     udev, _ = angles(u)
     tumble = u["time_s"][np.argmax(np.abs(u["tape.pitch_deg"]) > 90.0)] / 86400
     slack = u["time_s"][np.argmax(u["tape.slack"] > 0)] / 86400
-    a, _ = mean_a_km(c)
-    au, _ = mean_a_km(u)
-    aq, _ = mean_a_km(q)
+    a, au, aq = mean_a_km(c), mean_a_km(u), mean_a_km(q)
     d = q["time_s"] / 86400
     w("`scenarios/edt-libration-control.yaml`: the same tape on a 1 kohm, 3 A circuit whose current a "
       "libration limit cuts back (T 83: all of it below an amplitude of 15 deg, none above 25 deg). "
       f"Without the limit the tape would go slack on day {slack:.2f} and tumbles on day {tumble:.2f} (its "
-      f"pitch past 90 deg from the vertical), the orbit-mean a - R_E falling by {au[0] - au[-1]:.1f} km in "
+      f"pitch past 90 deg from the vertical), the mean a - R_E falling by {au[0] - au[-1]:.1f} km in "
       f"the week as it turns; with it the libration stays within {dev.max():.2f} deg in plane and "
       f"{roll.max():.2f} deg out of plane, the tape taut (at least {s['min_tension_n']:.3f} N), and the "
-      f"orbit-mean a - R_E falls by {a[0] - a[-1]:.1f} km, at a mean current of "
+      f"mean a - R_E falls by {a[0] - a[-1]:.1f} km, at a mean current of "
       f"{np.abs(c['tape.current_a']).mean():.3f} A (the limit's factor averaging "
       f"{c['tape.current_scale'].mean():.2f}). With thresholds of 10 and 20 deg the amplitude settles at "
       f"its off threshold: the factor averages {q['tape.current_scale'][d > d[-1] - 1.0].mean():.3f} on "
-      f"the last day, when the orbit-mean a - R_E falls by {last_day(aq, q):.2f} km against "
+      f"the last day, when the mean a - R_E falls by {last_day(aq, q):.2f} km against "
       f"{last_day(a, c):.2f} km with 15 and 25 deg: the limit bounds the libration, it does not damp "
       f"it. Energy balance {s['energy_drift_rel']:.1e} (trapezoid over the 120 s rows).\n")
     figure(runs, figdir, w, "edt-libration-control", "attitude")

@@ -17,7 +17,7 @@ CLOCK_FIELDS = {"wall_time_s", "real_time_factor"}
 
 
 def test_every_shipped_scenario_is_tested():
-    assert len(SCENARIOS) == 18  # (scenario_test's count: a new scenario joins both)
+    assert len(SCENARIOS) == 19  # (scenario_test's count: a new scenario joins both)
 
 
 @pytest.mark.parametrize("path", SCENARIOS, ids=[p.stem for p in SCENARIOS])

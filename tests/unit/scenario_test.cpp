@@ -29,7 +29,7 @@ TEST(Scenario, ShippedScenariosCompile) {
     EXPECT_EQ(m.name, f.path().stem().string()) << "a scenario's name matches its file name";
     ++n;
   }
-  EXPECT_EQ(n, 18);
+  EXPECT_EQ(n, 19);
 }
 
 // The stiff benchmark's files (bench/scenarios, docs/performance.md 3) are the chain the C++
