@@ -183,11 +183,7 @@ def cubesat_lifetime(runs, figdir, w):
       f"{closed / 86400:.3f} days ({closed / exact - 1:+.1e}). Mean decay "
       f"{s['mean_decay_rate_m_per_day'] / 1e3:.2f} km/day over the run; energy balance "
       f"{s['energy_drift_rel']:.1e}; {s['steps']} steps, {s['wall_time_s']:.1f} s of wall time.\n")
-    for name in ("cubesat-drag-lifetime", "edt-deorbit"):
-        src = os.path.join(runs, name, "deorbit.png")
-        if os.path.exists(src):
-            shutil.copy(src, os.path.join(figdir, f"{name}-deorbit.png"))
-    w("![cubesat-drag-lifetime deorbit](validation/cubesat-drag-lifetime-deorbit.png)\n")
+    figure(runs, figdir, w, "cubesat-drag-lifetime", "deorbit")
 
 
 def edt_libration_control(runs, figdir, w):
