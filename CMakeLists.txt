@@ -54,6 +54,8 @@ set(TETHYS_LIBRARY_SOURCES
   src/environment/igrf14_history.cpp
   src/environment/magnetic.cpp
   src/environment/mean_elements.cpp
+  src/environment/nrlmsise00.cpp
+  src/environment/nrlmsise00_coefficients.cpp
   src/chain/dynamics.cpp
   src/chain/chain_solve.cpp
   src/chain/newton_matrix.cpp
