@@ -21,6 +21,7 @@ enum class AtmosphereModel {
   kExponential,     // rho0 exp(-(h - h0) / H), the user's rho0, h0, H
   kTable,           // piecewise exponential (Vallado, table 8-4: CIRA-72 and US 1976), 0-1000 km
   kHarrisPriester,  // Harris-Priester with the diurnal bulge, mean solar activity, 100-1000 km
+  kNrlmsise00,      // NRLMSISE-00 at the given solar and geomagnetic activity, 0 km and up (T 86)
 };
 
 /// The atmosphere (theory.md 11.4). It co-rotates with the Earth.
@@ -31,6 +32,10 @@ struct AtmosphereSpec {
   double scale_height = 0.0;        // [m] H (exponential)
   double bulge_exponent = 2.0;      // n of cos^n(psi/2) (Harris-Priester: 2 low, 6 polar orbits)
   bool corotating = true;           // the air turns with the Earth (false: at rest in ECI)
+  // NRLMSISE-00's solar and geomagnetic activity (T 86), held over the run:
+  double f107 = 150.0;   // [sfu] F10.7 of the day before
+  double f107a = 150.0;  // [sfu] its 81-day mean centred on the day
+  double ap = 4.0;       // daily Ap
 };
 
 /// The geomagnetic field (theory.md 11.5): the IGRF-14 internal field to a chosen degree (1: the
@@ -135,8 +140,10 @@ struct EnvironmentModel {
 /// What the environment is at one evaluation's time (the per-link forces read it).
 struct EnvironmentInstant {
   Vec3 bulge_apex_P = Vec3::UnitX();    // Harris-Priester's diurnal bulge (theory.md 11.4)
-  Mat3 ecef_from_P = Mat3::Identity();  // the Earth-fixed frame (the magnetic field's)
+  Mat3 ecef_from_P = Mat3::Identity();  // the Earth-fixed frame (the magnetic field's, MSIS's)
   Vec3 dipole_P = Vec3::Zero();         // [T] a degree-1 field's dipole vector G in P
+  int day_of_year = 1;                  // (UTC) NRLMSISE-00's season
+  double ut_s = 0.0;                    // [s] of the day (UTC as UT1), its universal time
 };
 /// The instant at t (the Sun from the epoch, for Harris-Priester).
 EnvironmentInstant environmentAt(const EnvironmentModel& env, const Mat3& eci_from_P, double t);
@@ -155,6 +162,12 @@ Vec3 sunDirectionEci(double julian_date);
 /// The atmosphere's density [kg/m^3] at height h [m] above the ellipsoid; for Harris-Priester
 /// also cos^2(psi/2) of the angle psi from the diurnal bulge's apex (T 37, T 38).
 double atmosphereDensity(const AtmosphereSpec& atmosphere, double height, double cos2_half_psi);
+/// [kg/m^3] NRLMSISE-00's density for drag (with the anomalous oxygen: its GTD7D) at the
+/// Earth-fixed point r_ecef [m] at the instant `now` (T 86).
+double nrlmsiseDensity(const AtmosphereSpec& atmosphere, const EnvironmentInstant& now,
+                       const Vec3& r_ecef);
+/// The day of the year (1 = January 1) and the seconds of the day of a Julian date (UTC).
+void dayOfYear(double julian_date, int& day_of_year, double& seconds_of_day);
 
 /// Geodetic latitude, longitude [rad] and height [m] above the WGS-84 ellipsoid of an
 /// Earth-fixed position [m].

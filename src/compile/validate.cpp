@@ -563,6 +563,15 @@ void validateEnvironment(const EnvironmentSpec& e) {
       !(a.bulge_exponent >= 2.0 && a.bulge_exponent <= 6.0))
     throw SpecError("environment.atmosphere.bulge_exponent",
                     "must be in [2, 6] (2 for low inclinations, 6 for polar orbits)");
+  if (a.model == AtmosphereModel::kNrlmsise00) {
+    // (F10.7 has run from about 63 to 460 sfu since 1947; Ap is at most 400 by its definition)
+    requireRange(a.f107, 0.0, 1000.0, "environment.atmosphere.f107",
+                 "F10.7 [sfu, 1e-22 W m^-2 Hz^-1]");
+    requireRange(a.f107a, 0.0, 1000.0, "environment.atmosphere.f107a",
+                 "the 81-day mean of F10.7 [sfu]");
+    if (!(a.ap >= 0.0 && a.ap <= 400.0))
+      throw SpecError("environment.atmosphere.ap", "the daily Ap is between 0 and 400");
+  }
   const MagneticFieldSpec& m = e.magnetic_field;
   if (m.model == MagneticFieldModel::kIgrf && !(m.degree >= 1 && m.degree <= kIgrfMaxDegree))
     throw SpecError(

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <iterator>
 
+#include "environment/nrlmsise00.hpp"
 #include "tethys/environment.hpp"
 
 namespace tethys {
@@ -86,6 +87,7 @@ double atmosphereDensity(const AtmosphereSpec& a, double height, double cos2_hal
   const double h_km = height * 1e-3;
   switch (a.model) {
     case AtmosphereModel::kNone:
+    case AtmosphereModel::kNrlmsise00:  // (a function of the place and the time: nrlmsiseDensity)
       return 0.0;
     case AtmosphereModel::kExponential:
       return a.reference_density * std::exp(-(height - a.reference_altitude) / a.scale_height);
@@ -107,12 +109,32 @@ double atmosphereDensity(const AtmosphereSpec& a, double height, double cos2_hal
   return 0.0;
 }
 
+double nrlmsiseDensity(const AtmosphereSpec& a, const EnvironmentInstant& now, const Vec3& r_ecef) {
+  const Geodetic g = geodeticFromEcef(r_ecef);
+  MsisInput in;
+  // (the day continuous through midnight, T 86: the model's integer day would step its
+  // seasonal terms there)
+  in.day_of_year = now.day_of_year + now.ut_s / 86400.0;
+  in.ut_s = now.ut_s;
+  in.altitude_km = g.altitude * 1e-3;
+  in.latitude_deg = g.latitude * kRadToDeg;
+  in.longitude_deg = g.longitude * kRadToDeg;
+  // (the model's own convention for a consistent input: STL = SEC/3600 + GLONG/15)
+  const double lst = in.ut_s / 3600.0 + in.longitude_deg / 15.0;
+  in.local_solar_time_h = lst - 24.0 * std::floor(lst / 24.0);
+  in.f107 = a.f107;
+  in.f107a = a.f107a;
+  in.ap = a.ap;
+  return nrlmsise00(in).effective_mass_density;
+}
+
 EnvironmentInstant environmentAt(const EnvironmentModel& env, const Mat3& eci_from_P, double t) {
   EnvironmentInstant now;
-  if (env.hasMagneticField()) {
-    now.ecef_from_P = env.ecefFromP(eci_from_P, t);
+  const bool msis = env.atmosphere.model == AtmosphereModel::kNrlmsise00;
+  if (env.hasMagneticField() || msis) now.ecef_from_P = env.ecefFromP(eci_from_P, t);
+  if (env.hasMagneticField())
     now.dipole_P = now.ecef_from_P.transpose() * dipoleVector(env.magnetic);
-  }
+  if (msis) dayOfYear(env.epoch_jd + t / 86400.0, now.day_of_year, now.ut_s);
   if (env.atmosphere.model == AtmosphereModel::kHarrisPriester) {
     // The bulge's apex lags the Sun by 30 deg in right ascension (Montenbruck and Gill 3.5.2).
     const double lag = 30.0 * kPi / 180.0;

@@ -66,6 +66,15 @@ double julianDate(int year, int month, int day) {
          std::floor(275.0 * month / 9.0) + day + 1721013.5;
 }
 
+void dayOfYear(double julian_date, int& day_of_year, double& seconds_of_day) {
+  const double midnight = std::floor(julian_date - 0.5) + 0.5;  // [d] 0 h of the day
+  int year = static_cast<int>(std::floor(2000.0 + (julian_date - 2451545.0) / 365.25));
+  while (julianDate(year + 1, 1, 1) <= midnight) ++year;
+  while (julianDate(year, 1, 1) > midnight) --year;
+  day_of_year = static_cast<int>(std::lround(midnight - julianDate(year, 1, 1))) + 1;
+  seconds_of_day = (julian_date - midnight) * 86400.0;
+}
+
 double greenwichMeanSiderealAngle(double julian_date) {
   // IAU 1982 (Aoki et al. 1982; Vallado eq. 3-47), T in Julian centuries of UT1 from J2000.
   const double T = (julian_date - 2451545.0) / 36525.0;

@@ -17,14 +17,20 @@ namespace tethys::detail {
 namespace {
 
 // The co-rotating atmosphere at r: its density [kg/m^3] and its velocity [m/s], in the axes of r,
-// of the Earth's pole and of the bulge's apex (P axes, or a body's).
+// of the Earth's pole and of the bulge's apex (P axes, or a body's), which ecef_from_axes turns
+// into the Earth-fixed frame (NRLMSISE-00's place).
 struct Air {
   double density = 0.0;
   Vec3 velocity = Vec3::Zero();
 };
-Air airAt(const EnvironmentModel& env, const Vec3& pole, const Vec3& bulge_apex, const Vec3& r,
-          double inv_r) {
+Air airAt(const EnvironmentModel& env, const EnvironmentInstant& now, const Vec3& pole,
+          const Vec3& bulge_apex, const Mat3& ecef_from_axes, const Vec3& r, double inv_r) {
   Air air;
+  if (env.atmosphere.corotating) air.velocity = kEarthRotationRate * pole.cross(r);
+  if (env.atmosphere.model == AtmosphereModel::kNrlmsise00) {
+    air.density = nrlmsiseDensity(env.atmosphere, now, ecef_from_axes * r);
+    return air;
+  }
   const double rn = r.squaredNorm() * inv_r;
   const double s = r.dot(pole) * inv_r;  // sine of the geocentric latitude
   // Height over the ellipsoid along the radius, r - b / sqrt(1 - e^2 cos^2(lat)) (T 37: within
@@ -33,7 +39,6 @@ Air airAt(const EnvironmentModel& env, const Vec3& pole, const Vec3& bulge_apex,
   const double height = rn - b / std::sqrt(1.0 - e2 * (1.0 - s * s));
   const double cos2_half_psi = 0.5 + 0.5 * r.dot(bulge_apex) * inv_r;
   air.density = atmosphereDensity(env.atmosphere, height, cos2_half_psi);
-  if (env.atmosphere.corotating) air.velocity = kEarthRotationRate * pole.cross(r);
   return air;
 }
 
@@ -124,7 +129,7 @@ LinkEnvironment rigidEnvironment(const EnvironmentModel& env, const EnvironmentI
   Vec3 force = kin.m * zonal.force;
   e.potential = kin.m * zonal.potential;
   if (rm.drag_area_cd > 0.0 && env.hasAtmosphere()) {
-    const Air air = airAt(env, env.pole_P, now.bulge_apex_P, c_P, inv_r);
+    const Air air = airAt(env, now, env.pole_P, now.bulge_apex_P, now.ecef_from_P, c_P, inv_r);
     const Vec3 v = kin.Ddot + kin.T * kin.omega_B.cross(c_B);
     const ForceDensity d = drag(air, v, nullptr, rm.drag_area_cd);
     e.power += d.power;
@@ -227,6 +232,8 @@ LinkEnvironment tetherEnvironment(const EnvironmentModel& env, const Environment
   const Vec3 D_B = T.transpose() * kin.D, Ddot_B = T.transpose() * kin.Ddot;
   const Vec3 pole_B = T.transpose() * env.pole_P;
   const Vec3 apex_B = has_drag ? Vec3(T.transpose() * now.bulge_apex_P) : Vec3::Zero();
+  const bool msis = has_drag && env.atmosphere.model == AtmosphereModel::kNrlmsise00;
+  const Mat3 ecef_from_B = msis ? Mat3(now.ecef_from_P * T) : Mat3::Identity();
   Projection projected, per_ampere;        // every force; the ohmic Lorentz force at I = 1 A
   Vec3 lorentz_per_ampere = Vec3::Zero();  // [N/A] int dR x B, body axes
   double lorentz_power_per_ampere = 0.0;   // [W/A]
@@ -245,8 +252,8 @@ LinkEnvironment tetherEnvironment(const EnvironmentModel& env, const Environment
     Vec3 f = rho * zonal.force;
     e.potential += wl * rho * zonal.potential;
     if (has_drag) {
-      const ForceDensity d = drag(airAt(env, pole_B, apex_B, node.R, inv_r), node.Rdot, &node.dRdx,
-                                  tm.drag_diameter_cd);
+      const ForceDensity d = drag(airAt(env, now, pole_B, apex_B, ecef_from_B, node.R, inv_r),
+                                  node.Rdot, &node.dRdx, tm.drag_diameter_cd);
       e.power += wl * d.power;
       f += d.force;
     }

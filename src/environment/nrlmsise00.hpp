@@ -10,7 +10,7 @@ namespace tethys {
 
 /// The inputs of one evaluation, in the model's own units.
 struct MsisInput {
-  int day_of_year = 1;            // 1 .. 366
+  double day_of_year = 1.0;       // 1 .. 366 (the model's day number; fractional: see T 86)
   double ut_s = 0.0;              // [s] seconds of the day (UT)
   double altitude_km = 400.0;     // [km] geodetic height
   double latitude_deg = 0.0;      // [deg] geodetic

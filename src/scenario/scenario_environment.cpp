@@ -26,12 +26,13 @@ EnvironmentSpec readEnvironment(Reader& r, const YAML::Node& n) {
     const std::string p = "environment.atmosphere";
     r.allowKeys(a, p,
                 {"model", "density_kg_m3", "altitude_km", "scale_height_km", "bulge_exponent",
-                 "corotating"});
+                 "corotating", "f107", "f107a", "ap"});
     AtmosphereSpec& at = e.atmosphere;
     at.model = r.choice<AtmosphereModel>(r.required(a, p, "model"), p + ".model",
                                          {{"exponential", AtmosphereModel::kExponential},
                                           {"table", AtmosphereModel::kTable},
                                           {"harris_priester", AtmosphereModel::kHarrisPriester},
+                                          {"nrlmsise00", AtmosphereModel::kNrlmsise00},
                                           {"none", AtmosphereModel::kNone}});
     const bool exponential = at.model == AtmosphereModel::kExponential;
     if (exponential) {
@@ -46,6 +47,16 @@ EnvironmentSpec readEnvironment(Reader& r, const YAML::Node& n) {
     for (const char* key : {"density_kg_m3", "altitude_km", "scale_height_km"})
       if (!exponential && a[key])
         r.fail(a[key], p + "." + key, "only the exponential model takes " + std::string(key));
+    const bool msis = at.model == AtmosphereModel::kNrlmsise00;
+    if (msis) {
+      at.f107 = r.number(a, p, "f107", at.f107);
+      at.f107a = r.number(a, p, "f107a", at.f107a);
+      at.ap = r.number(a, p, "ap", at.ap);
+    }
+    for (const char* key : {"f107", "f107a", "ap"})
+      if (!msis && a[key])
+        r.fail(a[key], p + "." + key,
+               "only the nrlmsise00 model takes the solar and geomagnetic activity");
     if (at.model != AtmosphereModel::kHarrisPriester && a["bulge_exponent"])
       r.fail(a["bulge_exponent"], p + ".bulge_exponent",
              "only the harris_priester model has a diurnal bulge");

@@ -496,16 +496,24 @@ TEST(Environment, DragBalancesTheEnergy) {
   s.environment.epoch = "2026-06-21T06:00:00Z";
   s.environment.gravity = GravityModel::kZonal;
   s.environment.zonal_degree = 2;
-  s.environment.atmosphere.model = AtmosphereModel::kHarrisPriester;
-  const Model model = compile(s);
-  EXPECT_EQ(energyCheck(model), EnergyCheck::kEnergyBalance);
-  // (5400 s: a whole number of output intervals, which Simpson pairs)
-  testing::InvariantRecord rec;
-  const testing::InvariantRecord::Balance b =
-      testing::energyBalanceOfRun(model, 5400.0, 0.5, 1e-11, "drag", rec);
-  EXPECT_LT(b.work, -100.0);  // drag takes energy out
-  EXPECT_LT(b.residual, 1e-8 * std::abs(b.work));
-  EXPECT_LT(rec.mass_change, 1e-14);
+  // Harris-Priester, and NRLMSISE-00 at F10.7 = 150 and Ap = 27 (its density a function of the
+  // place and the time along the tether's nodes, T 86; at F10.7 = 200 the 2 mm tether's
+  // middle goes slack within 310 s, measured, which this taut model stops at).
+  for (const AtmosphereModel atmosphere :
+       {AtmosphereModel::kHarrisPriester, AtmosphereModel::kNrlmsise00}) {
+    s.environment.atmosphere.model = atmosphere;
+    s.environment.atmosphere.f107 = s.environment.atmosphere.f107a = 150.0;
+    s.environment.atmosphere.ap = 27.0;
+    const Model model = compile(s);
+    EXPECT_EQ(energyCheck(model), EnergyCheck::kEnergyBalance);
+    // (5400 s: a whole number of output intervals, which Simpson pairs)
+    testing::InvariantRecord rec;
+    const testing::InvariantRecord::Balance b =
+        testing::energyBalanceOfRun(model, 5400.0, 0.5, 1e-11, "drag", rec);
+    EXPECT_LT(b.work, -100.0);  // drag takes energy out
+    EXPECT_LT(b.residual, 1e-8 * std::abs(b.work));
+    EXPECT_LT(rec.mass_change, 1e-14);
+  }
 }
 
 }  // namespace

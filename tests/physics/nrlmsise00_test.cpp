@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "environment/nrlmsise00.hpp"
+#include "tethys/environment.hpp"
 
 namespace tethys {
 namespace {
@@ -148,6 +149,109 @@ TEST(Nrlmsise00, ReproducesThePublishedTestCasesToTheirPrintedDigits) {
     EXPECT_NEAR(out.effective_mass_density, out.mass_density + 16.0 * 1.66E-27 * out.anomalous_o,
                 1e-15 * out.effective_mass_density);
   }
+}
+
+// The day of the year and the seconds of the day of an epoch (the model's season and time).
+TEST(Nrlmsise00, EpochsGiveTheDayOfTheYearAndTheTimeOfDay) {
+  struct Case {
+    const char* epoch;
+    int day;
+    double seconds;
+  };
+  for (const Case& c :
+       {Case{"2027-01-01T00:00:00Z", 1, 0.0}, Case{"2024-12-31T12:00:00Z", 366, 43200.0},
+        Case{"2026-06-21T08:03:20Z", 172, 29000.0}, Case{"2000-03-01T23:59:59Z", 61, 86399.0}}) {
+    double jd = 0.0;
+    ASSERT_TRUE(parseEpoch(c.epoch, jd)) << c.epoch;
+    int day = 0;
+    double seconds = 0.0;
+    dayOfYear(jd, day, seconds);
+    EXPECT_EQ(day, c.day) << c.epoch;
+    EXPECT_NEAR(seconds, c.seconds, 1e-4) << c.epoch;  // (a Julian date's rounding: 20 us)
+  }
+}
+
+// Through the environment: the density at an Earth-fixed point and an instant is the model's at
+// that point's geodetic place, its local solar time SEC/3600 + GLONG/15 and the day taken
+// continuous (the day number plus the fraction of the day).
+TEST(Nrlmsise00, TheEnvironmentsDensityIsTheModelsAtThePlaceAndTime) {
+  EnvironmentModel env;
+  env.enabled = true;
+  env.atmosphere.model = AtmosphereModel::kNrlmsise00;
+  env.atmosphere.f107 = 180.0;
+  env.atmosphere.f107a = 160.0;
+  env.atmosphere.ap = 15.0;
+  ASSERT_TRUE(parseEpoch("2026-06-21T08:03:20Z", env.epoch_jd));
+  env.gmst0 = greenwichMeanSiderealAngle(env.epoch_jd);
+  const double t = 5000.0;
+  const EnvironmentInstant now = environmentAt(env, Mat3::Identity(), t);
+  EXPECT_EQ(now.day_of_year, 172);
+  EXPECT_NEAR(now.ut_s, 34000.0, 1e-4);
+  // (60 deg N, 70 deg W, 400 km over the WGS-84 ellipsoid, its closed form)
+  const double f = kWgs84Flattening, e2 = f * (2.0 - f);
+  const double lat = 60.0 * kDegToRad, lon = -70.0 * kDegToRad, h = 400e3;
+  const double N = kEarthRadius / std::sqrt(1.0 - e2 * std::sin(lat) * std::sin(lat));
+  const Vec3 r((N + h) * std::cos(lat) * std::cos(lon), (N + h) * std::cos(lat) * std::sin(lon),
+               (N * (1.0 - e2) + h) * std::sin(lat));
+  MsisInput in;
+  in.day_of_year = 172.0 + now.ut_s / 86400.0;
+  in.ut_s = now.ut_s;
+  in.altitude_km = 400.0;
+  in.latitude_deg = 60.0;
+  in.longitude_deg = -70.0;
+  in.local_solar_time_h = now.ut_s / 3600.0 - 70.0 / 15.0;
+  in.f107 = 180.0;
+  in.f107a = 160.0;
+  in.ap = 15.0;
+  EXPECT_NEAR(nrlmsiseDensity(env.atmosphere, now, r) / nrlmsise00(in).effective_mass_density, 1.0,
+              1e-9);
+}
+
+// Against Harris-Priester's mean solar activity (Montenbruck and Gill's table 3.8), the day's
+// mean over the local time on the equator at an equinox, at F10.7 = F10.7A = 150 and Ap = 4: the
+// two empirical models of a moderately active Sun (measured ratios printed). And the solar
+// cycle: at 400 km the density at F10.7 = 250 is several times that at 70 (the factor that
+// lifetimes carry; 16.8 measured).
+TEST(Nrlmsise00, AgreesWithHarrisPriesterAtModerateActivity) {
+  AtmosphereSpec hp;
+  hp.model = AtmosphereModel::kHarrisPriester;
+  hp.bulge_exponent = 2.0;
+  for (const double h_km : {200.0, 300.0, 400.0, 500.0, 600.0, 800.0}) {
+    double msis = 0.0, harris = 0.0;
+    constexpr int kHours = 48;
+    for (int k = 0; k < kHours; ++k) {
+      const double lst = 24.0 * k / kHours;
+      MsisInput in;
+      in.day_of_year = 80.0;
+      in.altitude_km = h_km;
+      in.local_solar_time_h = lst;
+      in.longitude_deg = 0.0;
+      in.ut_s = lst * 3600.0;
+      msis += nrlmsise00(in).effective_mass_density / kHours;
+      // the bulge's apex at 14 h local time (the Sun's hour angle lagged by 30 deg)
+      const double psi = (lst - 14.0) * 15.0 * kDegToRad;
+      harris += atmosphereDensity(hp, h_km * 1e3, 0.5 + 0.5 * std::cos(psi)) / kHours;
+    }
+    std::printf("%4.0f km: NRLMSISE-00 %.3e, Harris-Priester %.3e kg/m^3, ratio %.3f\n", h_km, msis,
+                harris, msis / harris);
+    // (within 10 % to 400 km, where both rest on the most data; above it Harris-Priester's
+    // table thins out more slowly, 0.74 of it at 500 km, 0.44 at 800: its scale heights are
+    // fixed, MSIS's exospheric temperature at F10.7 = 150 and Ap = 4 lower)
+    EXPECT_LT(std::abs(std::log(msis / harris)), std::log(h_km <= 400.0 ? 1.2 : 2.5)) << h_km;
+  }
+  MsisInput quiet, active;
+  quiet.f107 = quiet.f107a = 70.0;
+  active.f107 = active.f107a = 250.0;
+  const double ratio =
+      nrlmsise00(active).effective_mass_density / nrlmsise00(quiet).effective_mass_density;
+  std::printf("400 km: F10.7 = 250 against 70: %.2f times the density\n", ratio);
+  EXPECT_GT(ratio, 5.0);
+  // (the model's integer day, which the environment makes continuous: the step at midnight)
+  MsisInput day, next;
+  day.day_of_year = 80.0;
+  next.day_of_year = 81.0;
+  std::printf("400 km, day 80 to 81: %.2e of the density\n",
+              nrlmsise00(next).effective_mass_density / nrlmsise00(day).effective_mass_density - 1);
 }
 
 }  // namespace
