@@ -56,6 +56,7 @@ set(TETHYS_LIBRARY_SOURCES
   src/environment/mean_elements.cpp
   src/environment/nrlmsise00.cpp
   src/environment/nrlmsise00_coefficients.cpp
+  src/environment/space_weather.cpp
   src/chain/dynamics.cpp
   src/chain/chain_solve.cpp
   src/chain/newton_matrix.cpp

@@ -1,7 +1,8 @@
 # A bare electrodynamic tether deorbiting a small satellite (docs/theory.md 11.5): a 150 kg
 # satellite at 700 km with a 5 km aluminium tape and a 10 kg end mass, closed as a passive circuit
 # (the ohmic law I = EMF / R: the current follows the motional EMF and always drags). Under the
-# IGRF-14 field (to degree 13), J2 and the Harris-Priester atmosphere, with a free first link.
+# IGRF-14 field (to degree 13), J2 and NRLMSISE-00 at moderate solar activity (F10.7 = 150,
+# Ap = 15; docs/theory.md T 86), with a free first link.
 # What it shows (environment.png): the EMF along the tether swinging with the field over each
 # orbit, the current and the Lorentz force it gives, the orbit sinking day by day; and
 # (attitude.png) the libration the Lorentz force drives: the uncontrolled tether's libration
@@ -9,23 +10,25 @@
 # (EMF, current and force, the decay, the libration on the first and the last day) are in
 # docs/validation.md. Left longer (--set simulation.duration_s=3456000, 40 days), the orbit
 # decays ever faster and the centre of mass falls below the reentry altitude (100 km,
-# simulation.reentry_altitude_km) at day 28.6: the run ends there with status reentered
-# (exit 0), the tether having changed the chart of its angles on the way (theory.md 3.6). The
-# day depends on the integration's details in its decimal: the libration the current drives
-# amplifies step-sized differences (a tighter rtol moves it later, by less than a day).
+# simulation.reentry_altitude_km) at day 29.0: the run ends there with status reentered
+# (exit 0, summary.json's lifetime_s), the tether having changed the chart of its angles on the
+# way (theory.md 3.6). The day depends on the integration's details in its decimal: the
+# libration the current drives amplifies step-sized differences (a tighter rtol moves it later,
+# by less than a day). docs/validation.md gives the lifetime at low, moderate and high solar
+# activity, and deorbit.png draws the mean altitude's fall (theory.md 11.8).
 #
 # Chosen here (no paper): the satellite (150 kg, diag(20, 25, 25) kg m^2, Cd 2.2 over 1.5 m^2),
 # the tape (20 mm x 50 um of aluminium: EA = 70 kN, 2.7 kg/km; drag Cd 2.2 over its 20 mm width,
 # taken as the diameter of the cylinder model), a 10 kg end mass (Cd 2.2, 0.1 m^2), the circuit's
 # 5 kohm (tether, load and contactors) and a 1 A limit, 700 km circular at 45 deg, the epoch
-# (2027-01-01), a rigid tape (modes 0/0/0: the orbit and the libration; its vibration would set a
-# step of a tenth of a second), two weeks.
+# (2027-01-01), moderate solar activity, a rigid tape (modes 0/0/0: the orbit and the
+# libration; its vibration would set a step of a tenth of a second), two weeks.
 name: edt-deorbit
 orbit: {altitude_km: 700, inclination_deg: 45, first_link: free}
 environment:
   epoch: 2027-01-01T00:00:00Z
   gravity: {model: zonal, degree: 2}
-  atmosphere: {model: harris_priester, bulge_exponent: 4}
+  atmosphere: {model: nrlmsise00, f107: 150, f107a: 150, ap: 15}
   magnetic_field: {model: igrf, degree: 13}
 links:
   - name: satellite

@@ -44,6 +44,15 @@ done
 for s in stss-3body-drag edt-deorbit edt-libration-control cubesat-drag-lifetime; do
   run "$s" "scenarios/$s.yaml"
 done
+# Lifetimes across the solar cycle (NRLMSISE-00, T 86): the EDT and the CubeSat at low, moderate
+# and high activity (F10.7 and its mean, Ap), 40 days at most.
+for level in low:70:4 moderate:150:15 high:250:40; do
+  IFS=: read -r name f107 ap <<< "$level"
+  for s in edt-deorbit cubesat-drag-lifetime; do
+    run "$s-$name" "scenarios/$s.yaml" --set simulation.duration_s=3456000 \
+      --set "environment.atmosphere={model: nrlmsise00, f107: $f107, f107a: $f107, ap: $ap}"
+  done
+done
 # The libration limit's circuit without the limit, and with lower thresholds (T 83).
 run edt-libration-control-unlimited scenarios/edt-libration-control.yaml \
   --set 'links.tape.tether.current={law: ohmic, resistance_ohm: 1000, max_current_a: 3}'

@@ -184,6 +184,29 @@ def cubesat_lifetime(runs, figdir, w):
       f"{s['mean_decay_rate_m_per_day'] / 1e3:.2f} km/day over the run; energy balance "
       f"{s['energy_drift_rel']:.1e}; {s['steps']} steps, {s['wall_time_s']:.1f} s of wall time.\n")
     figure(runs, figdir, w, "cubesat-drag-lifetime", "deorbit")
+    lifetimes_by_activity(runs, w)
+
+
+#: The solar cycle's levels of validate.sh's lifetime runs: F10.7 (and its 81-day mean), Ap.
+ACTIVITY = (("low", 70, 4), ("moderate", 150, 15), ("high", 250, 40))
+
+
+def lifetimes_by_activity(runs, w):
+    """Lifetimes under NRLMSISE-00 at three levels of the solar cycle (theory.md T 86)."""
+    w("Lifetimes across the solar cycle: `edt-deorbit` and `cubesat-drag-lifetime` with "
+      "NRLMSISE-00 (T 86) held at three levels of activity (chosen here: round values across the "
+      "cycle's range), 40 days at most (`simulation.duration_s=3456000`):\n")
+    w("| activity | F10.7 = F10.7A [sfu] | Ap | edt-deorbit | cubesat-drag-lifetime |")
+    w("| --- | --- | --- | --- | --- |")
+    for name, f107, ap in ACTIVITY:
+        cells = []
+        for scenario in ("edt-deorbit", "cubesat-drag-lifetime"):
+            c, s = load(os.path.join(runs, f"{scenario}-{name}"))
+            life = s.get("lifetime_s")
+            cells.append(f"{life / 86400:.2f} days" if isinstance(life, (int, float)) else
+                         f"> 40 days (mean altitude {s['mean_altitude_end_m'] / 1e3:.0f} km)")
+        w(f"| {name} | {f107} | {ap} | {cells[0]} | {cells[1]} |")
+    w("")
 
 
 def edt_libration_control(runs, figdir, w):

@@ -50,7 +50,8 @@ target_sources(reel_control_test PRIVATE physics/reel_tracking_test.cpp physics/
 target_sources(body_actuators_test PRIVATE physics/thruster_pulse_test.cpp)
 # Mean elements remove J_2's short-period terms: their tests run with the environment's.
 # NRLMSISE-00 against its published test cases: with the environment's tests (one program).
-target_sources(environment_test PRIVATE physics/mean_elements_test.cpp physics/nrlmsise00_test.cpp)
+target_sources(environment_test PRIVATE physics/mean_elements_test.cpp physics/nrlmsise00_test.cpp
+  physics/space_weather_test.cpp)
 target_sources(fuzz_replay_test PRIVATE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_input.cpp)
 # The longest physics runs, label long: a test's cases FILTER run as their own ctest NAME, which
 # the Release pass of make test runs and the sanitizer pass (-LE long) does not; the sanitizer

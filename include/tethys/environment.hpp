@@ -3,7 +3,9 @@
 // without an `environment:` section sees the point-mass Earth of the paper and nothing else.
 #pragma once
 
+#include <array>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -24,6 +26,27 @@ enum class AtmosphereModel {
   kNrlmsise00,      // NRLMSISE-00 at the given solar and geomagnetic activity, 0 km and up (T 86)
 };
 
+/// Daily solar and geomagnetic indices read from a space-weather file in CelesTrak's format
+/// (T 86a): per UTC day from first_jd, the observed F10.7 [sfu], its 81-day mean centred on the
+/// day, the daily Ap and the eight 3-hour ap (NaN where the file leaves a field empty).
+struct SpaceWeather {
+  struct Day {
+    double f107 = 0.0, f107_center81 = 0.0, ap_daily = 0.0;
+    std::array<double, 8> ap3{};
+  };
+  std::string source;     // the file, as the scenario named it
+  double first_jd = 0.0;  // [d] 0 h UTC of the first day
+  std::vector<Day> days;
+  /// NRLMSISE-00's inputs at the Julian date (UTC): F10.7 of the day before, the centred mean
+  /// of the day, its daily Ap and the 3-hour history (T 86a); days beyond the file's take its
+  /// first or last (a run is refused unless the file covers it: coveredFrom).
+  void at(double julian_date, double& f107, double& f107a, double& ap,
+          std::array<double, 7>& ap_history) const;
+  /// The first Julian date from which [jd0, jd1] is not covered with every index the inputs
+  /// need, or NaN if it is.
+  double uncoveredIn(double jd0, double jd1) const;
+};
+
 /// The atmosphere (theory.md 11.4). It co-rotates with the Earth.
 struct AtmosphereSpec {
   AtmosphereModel model = AtmosphereModel::kNone;
@@ -36,6 +59,9 @@ struct AtmosphereSpec {
   double f107 = 150.0;   // [sfu] F10.7 of the day before
   double f107a = 150.0;  // [sfu] its 81-day mean centred on the day
   double ap = 4.0;       // daily Ap
+  /// ... or read by day from a space-weather file (T 86a; then f107, f107a, ap are unused).
+  std::string space_weather_file;
+  std::shared_ptr<const SpaceWeather> space_weather;
 };
 
 /// The geomagnetic field (theory.md 11.5): the IGRF-14 internal field to a chosen degree (1: the
@@ -144,6 +170,10 @@ struct EnvironmentInstant {
   Vec3 dipole_P = Vec3::Zero();         // [T] a degree-1 field's dipole vector G in P
   int day_of_year = 1;                  // (UTC) NRLMSISE-00's season
   double ut_s = 0.0;                    // [s] of the day (UTC as UT1), its universal time
+  // NRLMSISE-00's activity now: the atmosphere's constants, or its space-weather file's day
+  double f107 = 150.0, f107a = 150.0, ap = 4.0;
+  bool use_ap_history = false;  // (from a file: the 3-hour history)
+  std::array<double, 7> ap_history{};
 };
 /// The instant at t (the Sun from the epoch, for Harris-Priester).
 EnvironmentInstant environmentAt(const EnvironmentModel& env, const Mat3& eci_from_P, double t);
@@ -163,11 +193,12 @@ Vec3 sunDirectionEci(double julian_date);
 /// also cos^2(psi/2) of the angle psi from the diurnal bulge's apex (T 37, T 38).
 double atmosphereDensity(const AtmosphereSpec& atmosphere, double height, double cos2_half_psi);
 /// [kg/m^3] NRLMSISE-00's density for drag (with the anomalous oxygen: its GTD7D) at the
-/// Earth-fixed point r_ecef [m] at the instant `now` (T 86).
-double nrlmsiseDensity(const AtmosphereSpec& atmosphere, const EnvironmentInstant& now,
-                       const Vec3& r_ecef);
+/// Earth-fixed point r_ecef [m] at the instant `now`, whose activity it takes (T 86).
+double nrlmsiseDensity(const EnvironmentInstant& now, const Vec3& r_ecef);
 /// The day of the year (1 = January 1) and the seconds of the day of a Julian date (UTC).
 void dayOfYear(double julian_date, int& day_of_year, double& seconds_of_day);
+/// The UTC calendar date of a Julian date (1900-2100).
+void calendarDate(double julian_date, int& year, int& month, int& day);
 
 /// Geodetic latitude, longitude [rad] and height [m] above the WGS-84 ellipsoid of an
 /// Earth-fixed position [m].

@@ -25,6 +25,8 @@ class ScenarioError : public std::runtime_error {
 
 /// Largest scenario file read [bytes] (the shipped ones are under 3 kB).
 inline constexpr long kMaxScenarioBytes = 1 << 20;
+/// [bytes] The largest space-weather file read (CelesTrak's SW-All.csv from 1957 has 3.6 MB).
+inline constexpr long kMaxSpaceWeatherBytes = 64L << 20;
 
 struct LoadedScenario {
   ScenarioSpec spec;

@@ -109,7 +109,7 @@ double atmosphereDensity(const AtmosphereSpec& a, double height, double cos2_hal
   return 0.0;
 }
 
-double nrlmsiseDensity(const AtmosphereSpec& a, const EnvironmentInstant& now, const Vec3& r_ecef) {
+double nrlmsiseDensity(const EnvironmentInstant& now, const Vec3& r_ecef) {
   const Geodetic g = geodeticFromEcef(r_ecef);
   MsisInput in;
   // (the day continuous through midnight, T 86: the model's integer day would step its
@@ -122,9 +122,11 @@ double nrlmsiseDensity(const AtmosphereSpec& a, const EnvironmentInstant& now, c
   // (the model's own convention for a consistent input: STL = SEC/3600 + GLONG/15)
   const double lst = in.ut_s / 3600.0 + in.longitude_deg / 15.0;
   in.local_solar_time_h = lst - 24.0 * std::floor(lst / 24.0);
-  in.f107 = a.f107;
-  in.f107a = a.f107a;
-  in.ap = a.ap;
+  in.f107 = now.f107;
+  in.f107a = now.f107a;
+  in.ap = now.ap;
+  in.use_ap_history = now.use_ap_history;
+  in.ap_history = now.ap_history;
   return nrlmsise00(in).effective_mass_density;
 }
 
@@ -134,7 +136,19 @@ EnvironmentInstant environmentAt(const EnvironmentModel& env, const Mat3& eci_fr
   if (env.hasMagneticField() || msis) now.ecef_from_P = env.ecefFromP(eci_from_P, t);
   if (env.hasMagneticField())
     now.dipole_P = now.ecef_from_P.transpose() * dipoleVector(env.magnetic);
-  if (msis) dayOfYear(env.epoch_jd + t / 86400.0, now.day_of_year, now.ut_s);
+  if (msis) {
+    const double jd = env.epoch_jd + t / 86400.0;
+    dayOfYear(jd, now.day_of_year, now.ut_s);
+    const AtmosphereSpec& a = env.atmosphere;
+    if (a.space_weather) {
+      a.space_weather->at(jd, now.f107, now.f107a, now.ap, now.ap_history);
+      now.use_ap_history = true;
+    } else {
+      now.f107 = a.f107;
+      now.f107a = a.f107a;
+      now.ap = a.ap;
+    }
+  }
   if (env.atmosphere.model == AtmosphereModel::kHarrisPriester) {
     // The bulge's apex lags the Sun by 30 deg in right ascension (Montenbruck and Gill 3.5.2).
     const double lag = 30.0 * kPi / 180.0;

@@ -66,13 +66,33 @@ double julianDate(int year, int month, int day) {
          std::floor(275.0 * month / 9.0) + day + 1721013.5;
 }
 
-void dayOfYear(double julian_date, int& day_of_year, double& seconds_of_day) {
-  const double midnight = std::floor(julian_date - 0.5) + 0.5;  // [d] 0 h of the day
-  int year = static_cast<int>(std::floor(2000.0 + (julian_date - 2451545.0) / 365.25));
+namespace {
+
+// 0 h UTC of a Julian date's day, and that day's year (1900-2100).
+double midnightOf(double julian_date) {
+  return std::floor(julian_date - 0.5) + 0.5;
+}
+int yearOf(double midnight) {
+  int year = static_cast<int>(std::floor(2000.0 + (midnight - 2451545.0) / 365.25));
   while (julianDate(year + 1, 1, 1) <= midnight) ++year;
   while (julianDate(year, 1, 1) > midnight) --year;
-  day_of_year = static_cast<int>(std::lround(midnight - julianDate(year, 1, 1))) + 1;
+  return year;
+}
+
+}  // namespace
+
+void dayOfYear(double julian_date, int& day_of_year, double& seconds_of_day) {
+  const double midnight = midnightOf(julian_date);
+  day_of_year = static_cast<int>(std::lround(midnight - julianDate(yearOf(midnight), 1, 1))) + 1;
   seconds_of_day = (julian_date - midnight) * 86400.0;
+}
+
+void calendarDate(double julian_date, int& year, int& month, int& day) {
+  const double midnight = midnightOf(julian_date);
+  year = yearOf(midnight);
+  month = 1;
+  while (month < 12 && julianDate(year, month + 1, 1) <= midnight) ++month;
+  day = static_cast<int>(std::lround(midnight - julianDate(year, month, 1))) + 1;
 }
 
 double greenwichMeanSiderealAngle(double julian_date) {

@@ -28,7 +28,7 @@ Air airAt(const EnvironmentModel& env, const EnvironmentInstant& now, const Vec3
   Air air;
   if (env.atmosphere.corotating) air.velocity = kEarthRotationRate * pole.cross(r);
   if (env.atmosphere.model == AtmosphereModel::kNrlmsise00) {
-    air.density = nrlmsiseDensity(env.atmosphere, now, ecef_from_axes * r);
+    air.density = nrlmsiseDensity(now, ecef_from_axes * r);
     return air;
   }
   const double rn = r.squaredNorm() * inv_r;

@@ -26,7 +26,7 @@ EnvironmentSpec readEnvironment(Reader& r, const YAML::Node& n) {
     const std::string p = "environment.atmosphere";
     r.allowKeys(a, p,
                 {"model", "density_kg_m3", "altitude_km", "scale_height_km", "bulge_exponent",
-                 "corotating", "f107", "f107a", "ap"});
+                 "corotating", "f107", "f107a", "ap", "space_weather"});
     AtmosphereSpec& at = e.atmosphere;
     at.model = r.choice<AtmosphereModel>(r.required(a, p, "model"), p + ".model",
                                          {{"exponential", AtmosphereModel::kExponential},
@@ -52,8 +52,17 @@ EnvironmentSpec readEnvironment(Reader& r, const YAML::Node& n) {
       at.f107 = r.number(a, p, "f107", at.f107);
       at.f107a = r.number(a, p, "f107a", at.f107a);
       at.ap = r.number(a, p, "ap", at.ap);
+      if (const YAML::Node f = r.optional(a, p, "space_weather")) {
+        at.space_weather_file = r.text(f, p + ".space_weather");
+        if (at.space_weather_file.empty())
+          r.fail(f, p + ".space_weather", "expected a space-weather file (CelesTrak's CSV)");
+        for (const char* key : {"f107", "f107a", "ap"})
+          if (a[key])
+            r.fail(a[key], p + "." + key,
+                   "give the activity either as constants or by a space_weather file, not both");
+      }
     }
-    for (const char* key : {"f107", "f107a", "ap"})
+    for (const char* key : {"f107", "f107a", "ap", "space_weather"})
       if (!msis && a[key])
         r.fail(a[key], p + "." + key,
                "only the nrlmsise00 model takes the solar and geomagnetic activity");

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "environment/space_weather.hpp"
 #include "integrate/events.hpp"
 #include "scenario/regular_file.hpp"
 #include "scenario/yaml_reader.hpp"
@@ -46,8 +47,10 @@ std::string LoadedScenario::locate(const std::string& key) const {
   }
 }
 
-LoadedScenario parseScenario(const std::string& text, const std::string& source,
-                             const std::vector<std::string>& overrides) {
+namespace {
+
+LoadedScenario parseScenarioText(const std::string& text, const std::string& source,
+                                 const std::vector<std::string>& overrides) {
   if (text.size() > static_cast<size_t>(kMaxScenarioBytes))
     throw ScenarioError(source, "",
                         "a scenario has at most " + std::to_string(kMaxScenarioBytes) + " bytes");
@@ -132,6 +135,65 @@ LoadedScenario parseScenario(const std::string& text, const std::string& source,
   return out;
 }
 
+// The atmosphere's space-weather file (theory.md T 86a), relative to base (the scenario's
+// folder; the working directory for a scenario given as text): read, parsed, and refused with
+// its location unless it covers the run, from the epoch's 3-hour ap history (60 h before) to
+// its end, with every index.
+void loadSpaceWeather(LoadedScenario& scenario, const std::filesystem::path& base) {
+  AtmosphereSpec& a = scenario.spec.system.environment.atmosphere;
+  if (a.space_weather_file.empty()) return;
+  const std::string key = "environment.atmosphere.space_weather";
+  const std::string where = scenario.locate(key);
+  std::filesystem::path file(a.space_weather_file);
+  if (file.is_relative() && !base.empty()) file = base / file;
+  const detail::RegularFileRead read =
+      detail::readRegularFile(file.string(), kMaxSpaceWeatherBytes);
+  if (read.open_errno)
+    throw ScenarioError(where, key,
+                        "cannot open " + file.string() + ": " + std::strerror(read.open_errno));
+  if (!read.regular) throw ScenarioError(where, key, file.string() + " is not a regular file");
+  if (!read.read)
+    throw ScenarioError(where, key,
+                        file.string() + " has " + std::to_string(read.bytes) +
+                            " bytes; a space-weather file here has at most " +
+                            std::to_string(kMaxSpaceWeatherBytes));
+  SpaceWeather sw;
+  try {
+    sw = parseSpaceWeather(read.text, file.string());
+  } catch (const SpaceWeatherError& e) {
+    throw ScenarioError(e.where, key, e.what());
+  }
+  double jd0 = 0.0;
+  if (parseEpoch(scenario.spec.system.environment.epoch, jd0)) {  // (a bad epoch: refused later)
+    const double jd1 = jd0 + scenario.spec.simulation.duration / 86400.0;
+    const double gap = sw.uncoveredIn(jd0, jd1);
+    if (!std::isnan(gap)) {
+      auto date = [](double jd) {
+        int year = 0, month = 0, day = 0;
+        calendarDate(jd, year, month, day);
+        char text[16];
+        std::snprintf(text, sizeof text, "%04d-%02d-%02d", year, month, day);
+        return std::string(text);
+      };
+      throw ScenarioError(where, key,
+                          file.string() + " has no complete indices for " + date(gap) +
+                              " (UTC), which the run needs: its days from 60 h before the "
+                              "epoch (the 3-hour ap history) to its end, " +
+                              date(jd0 - 2.5) + " to " + date(jd1));
+    }
+  }
+  a.space_weather = std::make_shared<const SpaceWeather>(std::move(sw));
+}
+
+}  // namespace
+
+LoadedScenario parseScenario(const std::string& text, const std::string& source,
+                             const std::vector<std::string>& overrides) {
+  LoadedScenario scenario = parseScenarioText(text, source, overrides);
+  loadSpaceWeather(scenario, {});
+  return scenario;
+}
+
 LoadedScenario loadScenario(const std::string& path, const std::vector<std::string>& overrides) {
   // Refused unless a regular file of at most kMaxScenarioBytes, before anything is read.
   const detail::RegularFileRead file = detail::readRegularFile(path, kMaxScenarioBytes);
@@ -143,11 +205,13 @@ LoadedScenario loadScenario(const std::string& path, const std::vector<std::stri
                         "the file has " + std::to_string(file.bytes) +
                             " bytes; a scenario has at most " + std::to_string(kMaxScenarioBytes));
   const std::string& text = file.text;
-  LoadedScenario scenario = parseScenario(text, path, overrides);
-  // (a relative state file is the scenario folder's)
+  LoadedScenario scenario = parseScenarioText(text, path, overrides);
+  // (a relative state file or space-weather file is the scenario folder's)
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
   const std::filesystem::path state(scenario.initial_state_file);
   if (!scenario.initial_state_file.empty() && state.is_relative())
-    scenario.initial_state_file = (std::filesystem::path(path).parent_path() / state).string();
+    scenario.initial_state_file = (folder / state).string();
+  loadSpaceWeather(scenario, folder);
   return scenario;
 }
 

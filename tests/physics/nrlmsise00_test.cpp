@@ -203,8 +203,7 @@ TEST(Nrlmsise00, TheEnvironmentsDensityIsTheModelsAtThePlaceAndTime) {
   in.f107 = 180.0;
   in.f107a = 160.0;
   in.ap = 15.0;
-  EXPECT_NEAR(nrlmsiseDensity(env.atmosphere, now, r) / nrlmsise00(in).effective_mass_density, 1.0,
-              1e-9);
+  EXPECT_NEAR(nrlmsiseDensity(now, r) / nrlmsise00(in).effective_mass_density, 1.0, 1e-9);
 }
 
 // Against Harris-Priester's mean solar activity (Montenbruck and Gill's table 3.8), the day's
