@@ -155,7 +155,8 @@ def environment_scenarios(runs, figdir, w):
     d = c["time_s"] / 86400
     first, last = d <= 1.0, d > d[-1] - 1.0
     w("`scenarios/edt-deorbit.yaml`: a 5 km bare tape on a 150 kg satellite from 700 km at 45 deg,")
-    w(f"the ohmic current (5 kohm), IGRF-14 to degree 13, {d[-1]:.0f} days: the mean "
+    w(f"the ohmic current (5 kohm), IGRF-14 to degree 13, NRLMSISE-00 at F10.7 = 150 and Ap = 15, "
+      f"{d[-1]:.0f} days: the mean "
       f"a - R_E (T 84) from {a[0] - RE / 1e3:.1f} to {a[-1] - RE / 1e3:.1f} km; EMF up to "
       f"{c['tape.emf_v'].max():.0f} V, current up to {c['tape.current_a'].max():.3f} A, Lorentz "
       f"force up to {c['tape.lorentz_force_n'].max():.4f} N; the libration grows (largest pitch "

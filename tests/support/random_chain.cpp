@@ -61,15 +61,16 @@ void withBenchmarkEnvironment(SystemSpec& spec, int level) {
     e.gravity = GravityModel::kZonal;
     e.zonal_degree = 4;
   }
+  const bool msis = level == 6;  // (level 2 in NRLMSISE-00, no field)
   if (level >= 2) {
-    e.atmosphere.model = AtmosphereModel::kHarrisPriester;
+    e.atmosphere.model = msis ? AtmosphereModel::kNrlmsise00 : AtmosphereModel::kHarrisPriester;
     for (LinkSpec& l : spec.links) {
       l.rigid.drag_cd = l.tether.drag_cd = 2.2;
       l.rigid.drag_area = 2.0;
       l.tether.drag_diameter = 1e-3;
     }
   }
-  if (level >= 3) {
+  if (level >= 3 && !msis) {
     e.epoch = "2026-06-21T06:00:00Z";
     e.magnetic_field.model = MagneticFieldModel::kIgrf;
     e.magnetic_field.degree = level == 4 ? kIgrfMaxDegree : 1;
