@@ -139,6 +139,7 @@ class Evaluation {
     const double g = gsurf_ / std::pow(1.0 + alt / re_, 2.0);
     return kGasConstant * temp / (g * xm);
   }
+  void harmonics();
   double globe(const double* p);
   double globeLower(const double* p) const;
   double densityUpper(double alt, double dlb, double tinf, double tlb, double xm, double alpha,
@@ -153,6 +154,7 @@ class Evaluation {
   double gsurf_ = 0.0, re_ = 0.0;  // gravity at the surface [cm/s^2], effective radius [km]
   double plg_[4][9] = {};          // associated Legendre functions of the latitude
   double ctloc_ = 0, stloc_ = 0, c2tloc_ = 0, s2tloc_ = 0, c3tloc_ = 0, s3tloc_ = 0;
+  double clon_ = 0, slon_ = 0;     // the longitude's cosine and sine
   double dfa_ = 0.0;               // F10.7A - 150
   double apdf_ = 0.0, apt_ = 0.0;  // the magnetic activity of the last G(L) (daily, 3-hour)
   // The temperature nodes: the lower thermosphere (zn1), the middle atmosphere (zn2), the
@@ -168,8 +170,10 @@ class Evaluation {
   double dm28_ = 0.0;  // N2's fully mixed density at the altitude
 };
 
-// G(L), the upper atmosphere's expansion of a parameter's variations (the model's GLOBE7).
-double Evaluation::globe(const double* p) {
+// The Legendre functions of the latitude and the harmonics of the local time, which every G(L)
+// of one evaluation shares (the model's GLOBE7 recomputes them at each call, to the same
+// values), and F10.7A - 150.
+void Evaluation::harmonics() {
   const double tloc = in_.local_solar_time_h;
   const double c = std::sin(in_.latitude_deg * kDegToRadMsis);
   const double s = std::cos(in_.latitude_deg * kDegToRadMsis);
@@ -203,6 +207,15 @@ double Evaluation::globe(const double* p) {
   c2tloc_ = std::cos(2.0 * kHourRate * tloc);
   s3tloc_ = std::sin(3.0 * kHourRate * tloc);
   c3tloc_ = std::cos(3.0 * kHourRate * tloc);
+  dfa_ = in_.f107a - 150.0;
+  clon_ = std::cos(kDegToRadMsis * in_.longitude_deg);
+  slon_ = std::sin(kDegToRadMsis * in_.longitude_deg);
+}
+
+// G(L), the upper atmosphere's expansion of a parameter's variations (the model's GLOBE7).
+double Evaluation::globe(const double* p) {
+  const double tloc = in_.local_solar_time_h;
+  const double(&plg)[4][9] = plg_;
   const double doy = in_.day_of_year;
   const double cd32 = std::cos(kDayRate * (doy - p[31]));
   const double cd18 = std::cos(2.0 * kDayRate * (doy - p[17]));
@@ -211,7 +224,6 @@ double Evaluation::globe(const double* p) {
   double t[14] = {};
   // F10.7
   const double df = in_.f107 - in_.f107a;
-  dfa_ = in_.f107a - 150.0;
   t[0] = p[19] * df * (1.0 + p[59] * dfa_) + p[20] * df * df + p[21] * dfa_ + p[29] * dfa_ * dfa_;
   const double f1 = 1.0 + (p[47] * dfa_ + p[19] * df + p[20] * df * df);
   const double f2 = 1.0 + (p[49] * dfa_ + p[19] * df + p[20] * df * df);
@@ -257,7 +269,7 @@ double Evaluation::globe(const double* p) {
                         std::cos(kHourRate * (tloc - p[124])));
   }
   // longitudinal
-  const double clon = std::cos(kDegToRadMsis * lon), slon = std::sin(kDegToRadMsis * lon);
+  const double clon = clon_, slon = slon_;
   t[10] = (1.0 + p[80] * dfa_) *
           ((p[64] * plg[1][2] + p[65] * plg[1][4] + p[66] * plg[1][6] + p[103] * plg[1][1] +
             p[104] * plg[1][3] + p[105] * plg[1][5] +
@@ -326,7 +338,6 @@ double Evaluation::globeLower(const double* p) const {
   t[13] = p[39] * plg[3][3] * s3tloc_ + p[40] * plg[3][3] * c3tloc_;
   t[8] = in_.use_ap_history ? p[50] * apt_ + p[96] * plg[0][2] * apt_
                             : apdf_ * (p[32] + p[45] * plg[0][2]);
-  const double lon = in_.longitude_deg;
   t[10] = (1.0 +
            plg[0][1] * (p[80] * std::cos(kDayRate * (doy - p[81])) +
                         p[85] * std::cos(2.0 * kDayRate * (doy - p[86]))) +
@@ -334,10 +345,10 @@ double Evaluation::globeLower(const double* p) const {
            p[87] * std::cos(2.0 * kDayRate * (doy - p[88]))) *
           ((p[64] * plg[1][2] + p[65] * plg[1][4] + p[66] * plg[1][6] + p[74] * plg[1][1] +
             p[75] * plg[1][3] + p[76] * plg[1][5]) *
-               std::cos(kDegToRadMsis * lon) +
+               clon_ +
            (p[90] * plg[1][2] + p[91] * plg[1][4] + p[92] * plg[1][6] + p[77] * plg[1][1] +
             p[78] * plg[1][3] + p[79] * plg[1][5]) *
-               std::sin(kDegToRadMsis * lon));
+               slon_);
   double g = 0.0;
   for (const double term : t) g += term;
   return g;
@@ -562,6 +573,7 @@ MsisOutput Evaluation::run() {
     gsurf_ = 980.616 * (1.0 - 0.0026373 * c2);
     re_ = 2.0 * gsurf_ / (3.085462E-6 + 2.27E-9 * c2) * 1.0E-5;
   }
+  harmonics();
   const double alt = in_.altitude_km;
   thermosphere(std::max(alt, kZn2[0]));
   double d[9];
