@@ -112,6 +112,14 @@ tethys_long_runs(model_changes_test split_across_changes
   "Cut.ARunSplitAfterACutWithinEqualsTheUnsplitRun:Release.ARunSplitAcrossAReleaseEqualsTheUnsplitRun")
 tethys_long_runs(deployment_test free_platform_retrieval
   Deployment.FreePlatformRetrievalWithOffsetDrive)
+# An elastic end stop's convergence to the tie-off over its stiffnesses and a passive brake's
+# energy balance (7 s and 5.5 s under the sanitizers, which run the reel ends' and latches'
+# other cases), and a linear deployment's angular momentum across its stop (6.4 s; the
+# deployment's other cases run in both).
+tethys_long_runs(reel_latch_test reel_end_and_brake_balance
+  "ReelEnd.AnElasticEndStopConvergesToTheTieOff:ReelLatch.ThePassiveBrakesWorkBalancesTheEnergy")
+tethys_long_runs(deployment_test linear_deployment_stop
+  Deployment.LinearDeploymentConservesAngularMomentumAcrossTheStop)
 
 # The C++ evaluation the Python package's tests compare against (python/tests).
 add_executable(derivative_dump support/derivative_dump.cpp)
