@@ -474,7 +474,7 @@ def windows(t, v, width):
             np.array([p.mean() for p in parts]))
 
 
-def time_axis(summary, t):
+def time_axis(t):
     """(scale, label) for the deorbit curve's time axis: days for runs of more than 2 days,
     hours otherwise."""
     return (86400.0, "time [days]") if t[-1] - t[0] > 2 * 86400.0 else (3600.0, "time [hours]")
@@ -492,7 +492,7 @@ def deorbit(header, c, summary):
     t = c["time_s"]
     if len(t) < 2:
         return None
-    scale, xlabel = time_axis(summary, t)
+    scale, xlabel = time_axis(t)
     period = float(summary.get("orbit_period_s") or (t[-1] - t[0]))
     edt = [h[: -len(".current_a")] for h in header if h.endswith(".current_a")]
     _, tethers = links(header)
@@ -509,17 +509,18 @@ def deorbit(header, c, summary):
         ax.axvline(life / scale, color="C3", lw=1.0, ls="--", label="reentry")
     ax.set_ylabel("[km]")
     ax.legend(fontsize=7, loc="upper right")
+    def envelope(ax, v, color, alpha, label):  # min to max of each orbit, and its mean
+        centre, lo, hi, mean = windows(t, v, period)
+        ax.fill_between(centre / scale, lo, hi, color=color, alpha=alpha, lw=0)
+        ax.plot(centre / scale, mean, lw=1.0, color=color, label=label)
+
     ax = axes[1][0]
-    centre, lo, hi, mean = windows(t, c["power_environment_w"], period)
-    ax.fill_between(centre / scale, lo, hi, color="C2", alpha=0.25, lw=0)
-    ax.plot(centre / scale, mean, lw=1.0, color="C2", label="environment's power (per orbit)")
+    envelope(ax, c["power_environment_w"], "C2", 0.25, "environment's power (per orbit)")
     ax.set_ylabel("power [W]", color="C2")
     if edt:
         cur = ax.twinx()
         for i, n in enumerate(edt):
-            centre, lo, hi, mean = windows(t, c[f"{n}.current_a"], period)
-            cur.fill_between(centre / scale, lo, hi, color=f"C{i}", alpha=0.15, lw=0)
-            cur.plot(centre / scale, mean, lw=1.0, color=f"C{i}", label=f"{n}: current")
+            envelope(cur, c[f"{n}.current_a"], f"C{i}", 0.15, f"{n}: current")
         cur.set_ylabel("current [A]")
         cur.legend(fontsize=7, loc="lower right")
     ax.legend(fontsize=7, loc="lower left")

@@ -190,7 +190,8 @@ double greenwichMeanSiderealAngle(double julian_date);
 Vec3 sunDirectionEci(double julian_date);
 
 /// The atmosphere's density [kg/m^3] at height h [m] above the ellipsoid; for Harris-Priester
-/// also cos^2(psi/2) of the angle psi from the diurnal bulge's apex (T 37, T 38).
+/// also cos^2(psi/2) of the angle psi from the diurnal bulge's apex (T 37, T 38). The models of
+/// the height alone: NRLMSISE-00's depends on the place and the time (nrlmsiseDensity; 0 here).
 double atmosphereDensity(const AtmosphereSpec& atmosphere, double height, double cos2_half_psi);
 /// [kg/m^3] NRLMSISE-00's density for drag (with the anomalous oxygen: its GTD7D) at the
 /// Earth-fixed point r_ecef [m] at the instant `now`, whose activity it takes (T 86).

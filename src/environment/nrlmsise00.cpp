@@ -125,6 +125,16 @@ double apHistory(double ex, const double* p, const std::array<double, 7>& ap) {
          sum;
 }
 
+// One node profile at z: the inverse temperature a cubic spline in the geopotential height over
+// the nodes zn (descending from zn[0]; its end slopes from tgn), its temperature there and, for
+// a density, the spline's integral up to z with what the hydrostatic exponent multiplies it by.
+struct NodeFit {
+  double tz;        // [K] at z
+  double t1;        // [K] at zn[0]
+  double zgdif;     // the geopotential span of the nodes
+  double glb;       // gravity at zn[0] (0 unless the integral is asked for)
+  double integral;  // of the spline from zn[0] to z (0 unless asked for)
+};
 // One evaluation: what the model's Fortran keeps in its common blocks between its routines
 // (the Legendre functions and local-time harmonics, the magnetic activity of the last G(L),
 // the temperature nodes), here the members of one object that lives for one call.
@@ -145,8 +155,12 @@ class Evaluation {
   double densityUpper(double alt, double dlb, double tinf, double tlb, double xm, double alpha,
                       double& tz, double zlb, double s2);
   double densityLower(double alt, double d0, double xm, double& tz) const;
-  double nodeProfile(double alt, const double* zn, const double* tn, const double* tgn, int mn,
-                     double xm, double d0, double& tz) const;
+  template <int mn>
+  NodeFit nodeFit(double z, const double* zn, const double* tn, const double* tgn,
+                  bool integral) const;
+  template <int mn>
+  double nodeProfile(double alt, const double* zn, const double* tn, const double* tgn, double xm,
+                     double d0, double& tz) const;
   void thermosphere(double alt);
 
   const MsisInput& in_;
@@ -354,37 +368,50 @@ double Evaluation::globeLower(const double* p) const {
   return g;
 }
 
-// The temperature (xm = 0) or density of one node profile: the inverse temperature a cubic
-// spline in the geopotential height over the nodes zn (descending from zn[0]), the density by
-// hydrostatic integration from d0 at zn[0] (the model's DENSM, for either of its two ranges).
-double Evaluation::nodeProfile(double z, const double* zn, const double* tn, const double* tgn,
-                               int mn, double xm, double d0, double& tz) const {
+template <int mn>
+inline NodeFit Evaluation::nodeFit(double z, const double* zn, const double* tn, const double* tgn,
+                                   bool integral) const {
+  NodeFit fit{};
   const double z1 = zn[0], z2 = zn[mn - 1];
-  const double t1 = tn[0], t2 = tn[mn - 1];
-  const double zg = zeta(z, z1), zgdif = zeta(z2, z1);
-  double xs[10], ys[10], y2[10];
+  const double t2 = tn[mn - 1];
+  fit.t1 = tn[0];
+  const double zg = zeta(z, z1);
+  fit.zgdif = zeta(z2, z1);
+  double xs[mn], ys[mn], y2[mn];
   for (int k = 0; k < mn; ++k) {
-    xs[k] = zeta(zn[k], z1) / zgdif;
+    xs[k] = zeta(zn[k], z1) / fit.zgdif;
     ys[k] = 1.0 / tn[k];
   }
-  const double yd1 = -tgn[0] / (t1 * t1) * zgdif;
-  const double yd2 = -tgn[1] / (t2 * t2) * zgdif * std::pow((re_ + z2) / (re_ + z1), 2.0);
+  const double yd1 = -tgn[0] / (fit.t1 * fit.t1) * fit.zgdif;
+  const double yd2 = -tgn[1] / (t2 * t2) * fit.zgdif * std::pow((re_ + z2) / (re_ + z1), 2.0);
   splineSecondDerivatives(xs, ys, mn, yd1, yd2, y2);
-  const double x = zg / zgdif;
-  tz = 1.0 / splineValue(xs, ys, y2, mn, x);
+  const double x = zg / fit.zgdif;
+  fit.tz = 1.0 / splineValue(xs, ys, y2, mn, x);
+  if (!integral) return fit;
+  fit.glb = gsurf_ / std::pow(1.0 + z1 / re_, 2.0);
+  fit.integral = splineIntegral(xs, ys, y2, mn, x);
+  return fit;
+}
+
+// The temperature (xm = 0) or density of one node profile from d0 at zn[0] by hydrostatic
+// integration (the model's DENSM, for either of its two ranges).
+template <int mn>
+double Evaluation::nodeProfile(double z, const double* zn, const double* tn, const double* tgn,
+                               double xm, double d0, double& tz) const {
+  const NodeFit fit = nodeFit<mn>(z, zn, tn, tgn, xm != 0.0);
+  tz = fit.tz;
   if (xm == 0.0) return d0;
-  const double glb = gsurf_ / std::pow(1.0 + z1 / re_, 2.0);
-  const double gamm = xm * glb * zgdif / kGasConstant;
-  const double expl = std::min(gamm * splineIntegral(xs, ys, y2, mn, x), 50.0);
-  return d0 * (t1 / tz) * std::exp(-expl);
+  const double gamm = xm * fit.glb * fit.zgdif / kGasConstant;
+  const double expl = std::min(gamm * fit.integral, 50.0);
+  return d0 * (fit.t1 / tz) * std::exp(-expl);
 }
 
 // Below 72.5 km (the model's DENSM): the middle atmosphere's nodes, then the lower one's.
 double Evaluation::densityLower(double alt, double d0, double xm, double& tz) const {
   if (alt > kZn2[0]) return xm == 0.0 ? tz : d0;
-  double d = nodeProfile(std::max(alt, kZn2[3]), kZn2, tn2_, tgn2_, 4, xm, d0, tz);
+  double d = nodeProfile<4>(std::max(alt, kZn2[3]), kZn2, tn2_, tgn2_, xm, d0, tz);
   if (alt > kZn3[0]) return xm == 0.0 ? tz : d;
-  d = nodeProfile(alt, kZn3, tn3_, tgn3_, 5, xm, d, tz);
+  d = nodeProfile<5>(alt, kZn3, tn3_, tgn3_, xm, d, tz);
   return xm == 0.0 ? tz : d;
 }
 
@@ -397,42 +424,26 @@ double Evaluation::densityUpper(double alt, double dlb, double tinf, double tlb,
   const double zg2 = zeta(z, zlb);
   const double tt = tinf - (tinf - tlb) * std::exp(-s2 * zg2);  // Bates
   tz = tt;
-  double result = tz;
-  double zgdif = 0.0, x = 0.0, t1 = 0.0, xs[5], ys[5], y2[5];
+  NodeFit below{};
   if (alt < za) {
     tgn1_[0] = (tinf - tt) * s2 * std::pow((re_ + zlb) / (re_ + za), 2.0);
     tn1_[0] = tt;
-    const double zz = std::max(alt, zn1_[4]);
-    const double z1 = zn1_[0], z2 = zn1_[4];
-    t1 = tn1_[0];
-    const double t2 = tn1_[4];
-    const double zg = zeta(zz, z1);
-    zgdif = zeta(z2, z1);
-    for (int k = 0; k < 5; ++k) {
-      xs[k] = zeta(zn1_[k], z1) / zgdif;
-      ys[k] = 1.0 / tn1_[k];
-    }
-    const double yd1 = -tgn1_[0] / (t1 * t1) * zgdif;
-    const double yd2 = -tgn1_[1] / (t2 * t2) * zgdif * std::pow((re_ + z2) / (re_ + z1), 2.0);
-    splineSecondDerivatives(xs, ys, 5, yd1, yd2, y2);
-    x = zg / zgdif;
-    tz = 1.0 / splineValue(xs, ys, y2, 5, x);
-    result = tz;
+    below = nodeFit<5>(std::max(alt, zn1_[4]), zn1_, tn1_, tgn1_, xm != 0.0);
+    tz = below.tz;
   }
-  if (xm == 0.0) return result;
+  if (xm == 0.0) return tz;
   // the density above za
-  double glb = gsurf_ / std::pow(1.0 + zlb / re_, 2.0);
+  const double glb = gsurf_ / std::pow(1.0 + zlb / re_, 2.0);
   const double gamma = xm * glb / (s2 * kGasConstant * tinf);
   double expl = std::exp(-s2 * gamma * zg2);
   if (expl > 50.0 || tt <= 0.0) expl = 50.0;
-  result = dlb * std::pow(tlb / tt, 1.0 + alpha + gamma) * expl;
-  if (alt >= za) return result;
+  const double above = dlb * std::pow(tlb / tt, 1.0 + alpha + gamma) * expl;
+  if (alt >= za) return above;
   // and below it
-  glb = gsurf_ / std::pow(1.0 + zn1_[0] / re_, 2.0);
-  const double gamm = xm * glb * zgdif / kGasConstant;
-  expl = gamm * splineIntegral(xs, ys, y2, 5, x);
+  const double gamm = xm * below.glb * below.zgdif / kGasConstant;
+  expl = gamm * below.integral;
   if (expl > 50.0 || tz <= 0.0) expl = 50.0;
-  return result * std::pow(t1 / tz, 1.0 + alpha) * std::exp(-expl);
+  return above * std::pow(below.t1 / tz, 1.0 + alpha) * std::exp(-expl);
 }
 
 // The thermosphere, alt >= 72.5 km (the model's GTS7): d_, tinf_, tz_ and dm28_.
@@ -481,76 +492,64 @@ void Evaluation::thermosphere(double z) {
     dm28_ = densityUpper(z, b28, tinf_, tlb, xmm, kAlpha[2], tz, zlb, s);
     d_[2] = joined(d_[2], dm28_, zhm28, xmm, 28.0);
   }
-  // A species joined to its mixed profile below its altitude altl: its diffusive density at
-  // the lower boundary db, its turbopause height zh, and the mixed density it returns through
-  // b (at zh) and dm (at the altitude).
-  auto mixed = [&](double dd, double db, double xm, double alpha, double zh, double& b) {
-    b = densityUpper(zh, db, tinf_, tlb, xm - xmm, alpha - 1.0, tz, zlb, s);
-    const double dm = densityUpper(z, b, tinf_, tlb, xmm, 0.0, tz, zlb, s);
-    return joined(dd, dm, zhm28, xmm, xm);
+  // A species (its G(L) p, its row m of PDM: the lower boundary and the mixing; its weight xm):
+  // diffusive at the altitude, and below its altitude altl (`mixes`) joined to its fully mixed
+  // profile; b its mixed density at its turbopause height (0 where it does not mix).
+  struct Species {
+    double d = 0.0, b = 0.0;
   };
-  // He
-  const double db04 = pdm[0][0] * std::exp(globe(pd[0])) * pd[0][0];
-  d_[0] = diffusive(db04, 4.0, kAlpha[0]);
-  if (z < kAltl[0]) {
-    double b04 = 0.0;
-    d_[0] = mixed(d_[0], db04, 4.0, kAlpha[0], pdm[0][2], b04);
-    const double rl = std::log(b28 * pdm[0][1] / b04);
-    d_[0] *= correction(z, rl, pdm[0][5] * pdl[1][1], pdm[0][4] * pdl[1][0]);
-  }
-  // O
-  const double db16 = pdm[1][0] * std::exp(globe(pd[1])) * pd[1][0];
-  d_[1] = diffusive(db16, 16.0, kAlpha[1]);
+  auto species = [&](const double* p, int m, double xm, double alpha, bool mixes) {
+    Species sp;
+    const double db = pdm[m][0] * std::exp(globe(p)) * p[0];
+    sp.d = diffusive(db, xm, alpha);
+    if (!mixes) return sp;
+    sp.b = densityUpper(pdm[m][2], db, tinf_, tlb, xm - xmm, alpha - 1.0, tz, zlb, s);
+    const double dm = densityUpper(z, sp.b, tinf_, tlb, xmm, 0.0, tz, zlb, s);
+    sp.d = joined(sp.d, dm, zhm28, xmm, xm);
+    return sp;
+  };
+  // Its correction to its mixing ratio at the ground (PDM's times `ratio`; the transition's
+  // height and scale from PDL's hl and zl), and its chemistry's (PDL's r, hl, zl).
+  auto groundRatio = [&](const Species& sp, int m, double ratio, double hl, double zl) {
+    return correction(z, std::log(b28 * pdm[m][1] * ratio / sp.b), pdm[m][5] * hl, pdm[m][4] * zl);
+  };
+  auto chemistry = [&](int m, double r, double hl, double zl) {
+    return correction(z, pdm[m][3] * r, pdm[m][7] * hl, pdm[m][6] * zl);
+  };
+  // He, O, O2, Ar, H, N (in the model's order: each G(L) sets the magnetic activity the lower
+  // thermosphere's nodes read)
+  const Species he = species(pd[0], 0, 4.0, kAlpha[0], z < kAltl[0]);
+  d_[0] = he.d;
+  if (z < kAltl[0]) d_[0] *= groundRatio(he, 0, 1.0, pdl[1][1], pdl[1][0]);
+  d_[1] = species(pd[1], 1, 16.0, kAlpha[1], z <= kAltl[1]).d;
   if (z <= kAltl[1]) {
-    double b16 = 0.0;
-    d_[1] = mixed(d_[1], db16, 16.0, kAlpha[1], pdm[1][2], b16);
     const double rl = pdm[1][1] * pdl[1][16] * (1.0 + pdl[0][23] * (in_.f107a - 150.0));
     d_[1] *=
         correction2(z, rl, pdm[1][5] * pdl[1][3], pdm[1][4] * pdl[1][2], pdm[1][5] * pdl[1][4]);
-    d_[1] *= correction(z, pdm[1][3] * pdl[1][14], pdm[1][7] * pdl[1][13], pdm[1][6] * pdl[1][12]);
+    d_[1] *= chemistry(1, pdl[1][14], pdl[1][13], pdl[1][12]);
   }
-  // O2
-  const double db32 = pdm[3][0] * std::exp(globe(pd[4])) * pd[4][0];
-  d_[3] = diffusive(db32, 32.0, kAlpha[3]);
-  if (z <= kAltl[3]) {
-    double b32 = 0.0;
-    d_[3] = mixed(d_[3], db32, 32.0, kAlpha[3], pdm[3][2], b32);
-    const double rl = std::log(b28 * pdm[3][1] / b32);
-    d_[3] *= correction(z, rl, pdm[3][5] * pdl[1][7], pdm[3][4] * pdl[1][6]);
-  }
+  const Species o2 = species(pd[4], 3, 32.0, kAlpha[3], z <= kAltl[3]);
+  d_[3] = o2.d;
+  if (z <= kAltl[3]) d_[3] *= groundRatio(o2, 3, 1.0, pdl[1][7], pdl[1][6]);
   {  // its departure from diffusive equilibrium above the lower boundary
     const double rc32 = pdm[3][3] * pdl[1][23] * (1.0 + pdl[0][23] * (in_.f107a - 150.0));
     d_[3] *= correction2(z, rc32, pdm[3][7] * pdl[1][22], pdm[3][6] * pdl[1][21],
                          pdm[3][7] * pdl[0][22]);
   }
-  // Ar
-  const double db40 = pdm[4][0] * std::exp(globe(pd[5])) * pd[5][0];
-  d_[4] = diffusive(db40, 40.0, kAlpha[4]);
-  if (z <= kAltl[4]) {
-    double b40 = 0.0;
-    d_[4] = mixed(d_[4], db40, 40.0, kAlpha[4], pdm[4][2], b40);
-    const double rl = std::log(b28 * pdm[4][1] / b40);
-    d_[4] *= correction(z, rl, pdm[4][5] * pdl[1][9], pdm[4][4] * pdl[1][8]);
-  }
-  // H
-  const double db01 = pdm[5][0] * std::exp(globe(pd[6])) * pd[6][0];
-  d_[6] = diffusive(db01, 1.0, kAlpha[6]);
+  const Species ar = species(pd[5], 4, 40.0, kAlpha[4], z <= kAltl[4]);
+  d_[4] = ar.d;
+  if (z <= kAltl[4]) d_[4] *= groundRatio(ar, 4, 1.0, pdl[1][9], pdl[1][8]);
+  const Species h = species(pd[6], 5, 1.0, kAlpha[6], z <= kAltl[6]);
+  d_[6] = h.d;
   if (z <= kAltl[6]) {
-    double b01 = 0.0;
-    d_[6] = mixed(d_[6], db01, 1.0, kAlpha[6], pdm[5][2], b01);
-    const double rl = std::log(b28 * pdm[5][1] * std::abs(pdl[1][17]) / b01);
-    d_[6] *= correction(z, rl, pdm[5][5] * pdl[1][11], pdm[5][4] * pdl[1][10]);
-    d_[6] *= correction(z, pdm[5][3] * pdl[1][20], pdm[5][7] * pdl[1][19], pdm[5][6] * pdl[1][18]);
+    d_[6] *= groundRatio(h, 5, std::abs(pdl[1][17]), pdl[1][11], pdl[1][10]);
+    d_[6] *= chemistry(5, pdl[1][20], pdl[1][19], pdl[1][18]);
   }
-  // N
-  const double db14 = pdm[6][0] * std::exp(globe(pd[7])) * pd[7][0];
-  d_[7] = diffusive(db14, 14.0, kAlpha[7]);
+  const Species n = species(pd[7], 6, 14.0, kAlpha[7], z <= kAltl[7]);
+  d_[7] = n.d;
   if (z <= kAltl[7]) {
-    double b14 = 0.0;
-    d_[7] = mixed(d_[7], db14, 14.0, kAlpha[7], pdm[6][2], b14);
-    const double rl = std::log(b28 * pdm[6][1] * std::abs(pdl[0][2]) / b14);
-    d_[7] *= correction(z, rl, pdm[6][5] * pdl[0][1], pdm[6][4] * pdl[0][0]);
-    d_[7] *= correction(z, pdm[6][3] * pdl[0][5], pdm[6][7] * pdl[0][4], pdm[6][6] * pdl[0][3]);
+    d_[7] *= groundRatio(n, 6, std::abs(pdl[0][2]), pdl[0][1], pdl[0][0]);
+    d_[7] *= chemistry(6, pdl[0][5], pdl[0][4], pdl[0][3]);
   }
   // anomalous (hot) O
   const double db16h = pdm[7][0] * std::exp(globe(pd[8])) * pd[8][0];

@@ -5,6 +5,8 @@
 // release of D. Brodowski, 2004-2015, carries unchanged). Zero entries are written 0. Each
 // array's length is checked against the model's at compile time (a number dropped or added in
 // a row would shift the rest).
+#include <iterator>
+
 #include "environment/nrlmsise00.hpp"
 
 namespace tethys::msis {
@@ -699,22 +701,43 @@ constexpr double kPavgm[] = {2.61000E+02, 2.64000E+02, 2.29000E+02, 2.17000E+02,
 
 // clang-format on
 
-template <size_t N, size_t M>
-constexpr bool sized(const double (&)[M]) {
-  return N == M;
-}
-static_assert(sized<150>(kPt) && sized<150>(kPs));
-static_assert(sized<150>(kPdHe) && sized<150>(kPdO) && sized<150>(kPdN2) && sized<150>(kPdTlb) &&
-              sized<150>(kPdO2) && sized<150>(kPdAr) && sized<150>(kPdH) && sized<150>(kPdN) &&
-              sized<150>(kPdHotO));
-static_assert(sized<25>(kPdl0) && sized<25>(kPdl1));
-static_assert(sized<10>(kPtm) && sized<10>(kPavgm));
-static_assert(sized<10>(kPdm0) && sized<10>(kPdm1) && sized<10>(kPdm2) && sized<10>(kPdm3) &&
-              sized<10>(kPdm4) && sized<10>(kPdm5) && sized<10>(kPdm6) && sized<10>(kPdm7));
-static_assert(sized<100>(kPtl0) && sized<100>(kPtl1) && sized<100>(kPtl2) && sized<100>(kPtl3));
-static_assert(sized<100>(kPma0) && sized<100>(kPma1) && sized<100>(kPma2) && sized<100>(kPma3) &&
-              sized<100>(kPma4) && sized<100>(kPma5) && sized<100>(kPma6) && sized<100>(kPma7) &&
-              sized<100>(kPma8) && sized<100>(kPma9));
+static_assert(std::size(kPt) == 150);
+static_assert(std::size(kPs) == 150);
+static_assert(std::size(kPdHe) == 150);
+static_assert(std::size(kPdO) == 150);
+static_assert(std::size(kPdN2) == 150);
+static_assert(std::size(kPdTlb) == 150);
+static_assert(std::size(kPdO2) == 150);
+static_assert(std::size(kPdAr) == 150);
+static_assert(std::size(kPdH) == 150);
+static_assert(std::size(kPdN) == 150);
+static_assert(std::size(kPdHotO) == 150);
+static_assert(std::size(kPdl0) == 25);
+static_assert(std::size(kPdl1) == 25);
+static_assert(std::size(kPtm) == 10);
+static_assert(std::size(kPavgm) == 10);
+static_assert(std::size(kPdm0) == 10);
+static_assert(std::size(kPdm1) == 10);
+static_assert(std::size(kPdm2) == 10);
+static_assert(std::size(kPdm3) == 10);
+static_assert(std::size(kPdm4) == 10);
+static_assert(std::size(kPdm5) == 10);
+static_assert(std::size(kPdm6) == 10);
+static_assert(std::size(kPdm7) == 10);
+static_assert(std::size(kPtl0) == 100);
+static_assert(std::size(kPtl1) == 100);
+static_assert(std::size(kPtl2) == 100);
+static_assert(std::size(kPtl3) == 100);
+static_assert(std::size(kPma0) == 100);
+static_assert(std::size(kPma1) == 100);
+static_assert(std::size(kPma2) == 100);
+static_assert(std::size(kPma3) == 100);
+static_assert(std::size(kPma4) == 100);
+static_assert(std::size(kPma5) == 100);
+static_assert(std::size(kPma6) == 100);
+static_assert(std::size(kPma7) == 100);
+static_assert(std::size(kPma8) == 100);
+static_assert(std::size(kPma9) == 100);
 
 }  // namespace
 

@@ -17,10 +17,15 @@ RunStatistics::RunStatistics(const Model& model, const std::vector<std::string>&
     : energy_check(energyCheck(model)),
       angmom_check(angularMomentumCheck(model)),
       orbit_specific_energy_(-0.5 * model.orbit.mu() / model.orbit.semiMajorAxis()) {
-  auto idx = [&](const std::string& n) {
+  // A column's index: -1 if it is not there (an environment's), or required.
+  auto optional_idx = [&](const std::string& n) {
     const auto it = std::find(cols.begin(), cols.end(), n);
-    if (it == cols.end()) throw std::logic_error("no output column " + n);
-    return static_cast<int>(it - cols.begin());
+    return it == cols.end() ? -1 : static_cast<int>(it - cols.begin());
+  };
+  auto idx = [&](const std::string& n) {
+    const int i = optional_idx(n);
+    if (i < 0) throw std::logic_error("no output column " + n);
+    return i;
   };
   i_time_ = idx("time_s");
   i_energy_ = idx("energy_dev_j");
@@ -30,12 +35,9 @@ RunStatistics::RunStatistics(const Model& model, const std::vector<std::string>&
   i_krel_ = idx("kinetic_rel_j");
   i_hrel_ = idx("angmom_rel");
   i_power_ = idx("power_prescribed_w");
-  const auto env = std::find(cols.begin(), cols.end(), "power_environment_w");
-  i_env_power_ = env == cols.end() ? -1 : static_cast<int>(env - cols.begin());
+  i_env_power_ = optional_idx("power_environment_w");
   i_dissipation_ = idx("dissipation_w");
-  const auto mean_altitude = std::find(cols.begin(), cols.end(), "mean_altitude_m");
-  i_mean_altitude_ =
-      mean_altitude == cols.end() ? -1 : static_cast<int>(mean_altitude - cols.begin());
+  i_mean_altitude_ = optional_idx("mean_altitude_m");
   i_mass_ = idx("mass_kg");
   for (const LinkModel& l : model.links) {
     if (!l.isTether()) continue;
