@@ -44,6 +44,7 @@ set(TETHYS_LIBRARY_SOURCES
   src/mechanics/gravity.cpp
   src/mechanics/link_rigid.cpp
   src/mechanics/body_actuators.cpp
+  src/mechanics/link_beads.cpp
   src/mechanics/link_tether.cpp
   src/mechanics/tether_strain.cpp
   src/mechanics/tether_chart.cpp

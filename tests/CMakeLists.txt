@@ -22,7 +22,8 @@ set(TETHYS_TESTS_unit chain_solve_test fuzz_replay_test geometry_test gravity_te
     profile_orbit_test run_statistics_test scenario_test section_shape_test small_cholesky_test
     tether_chart_test tether_forces_test)
 set(TETHYS_TESTS_physics attitude_test body_actuators_test conservation_test cross_check_test deployment_test
-    continuation_test electrodynamics_test environment_test equilibrium_test events_test
+    bead_tether_test continuation_test electrodynamics_test environment_test equilibrium_test
+    events_test
     frequencies_test
     implicit_damping_test
     integrator_test loads_test model_changes_test modes_test offset_control_test pinned_orbit_test
@@ -96,6 +97,10 @@ tethys_long_runs(cross_check_test rigid_against_lumped CrossCheck.RigidTetherAga
 # 22 s with g++'s sanitizers, twice that with clang's: the pinned platform's run in both
 # passes), a free platform deploying through slack (0.4 s, 11 s) and `auto` switching by
 # stiffness (0.4 s, 11 s; its fallback on a failed step runs in both).
+# a bead tether's energy balance through slack, undamped and damped (3.4 s), and its axial
+# frequency at four bead counts (0.9 s);
+tethys_long_runs(bead_tether_test bead_tether_runs
+  "BeadTether.ConservesEnergyAndMomentum:BeadTether.AxialFrequencyIsTheChainsAndConvergesToTheString")
 tethys_long_runs(conservation_test free_platform_conservation
   "Conservation.FreePlatformCircularOrbit:Conservation.FreePlatformEllipticOrbit")
 tethys_long_runs(deployment_test free_platform_slack

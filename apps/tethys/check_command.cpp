@@ -95,7 +95,12 @@ int checkCommand(const std::string& scenario_path, const std::vector<std::string
     total += m;
     std::string coords;
     if (l.layout.hasRootState()) coords += "position (3), ";
-    if (l.isTether()) {
+    if (l.isBeads()) {  // (theory.md 15)
+      coords += std::to_string(l.tether.beads) +
+                " beads (3 positions, 3 velocities each); "
+                "length " +
+                lengthKind(l.tether);
+    } else if (l.isTether()) {
       const auto& mi = l.tether.modal();
       coords += "pitch, roll, " + std::to_string(mi.nx) + " longitudinal + " +
                 std::to_string(mi.ny) + " in-plane + " + std::to_string(mi.nz) +

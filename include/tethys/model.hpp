@@ -86,6 +86,7 @@ struct TetherModel {
   double tip_mass = 0.0;  // [kg] mass of the body at the tip (0 for a free end); sets omega_i
   double drag_diameter_cd = 0.0;  // [m] Cd d (theory.md 11.4)
   TetherCurrentSpec current;      // its current (theory.md 11.5)
+  int beads = 0;                  // a bead tether's number of point masses (theory.md 15)
   bool carriesCurrent() const { return current.law != CurrentLaw::kNone; }
   /// Modal integrals, shared by every tether of the model with the same mode counts (they depend
   /// on nothing else), so that a long chain reads one copy.
@@ -112,7 +113,9 @@ struct LinkModel {
   /// The link's role: a tether (a length, a reel, end tensions) or a rigid body. What depends
   /// on how a kind is modelled (its coordinates, its terms) goes through the library's kind
   /// parts instead (docs/architecture.md).
-  bool isTether() const { return kind == LinkKind::kTether; }
+  bool isTether() const { return kind != LinkKind::kRigid; }
+  /// A tether of point masses (docs/theory.md 15) rather than of assumed modes.
+  bool isBeads() const { return kind == LinkKind::kBeads; }
   /// "tether" or "rigid": the kind's name in files, the command line and Python.
   const char* kindName() const { return isTether() ? "tether" : "rigid"; }
   /// [kg] Its own mass at t = 0: a body's (a deployer's with its stowed tether), a tether's

@@ -15,7 +15,9 @@
 
 namespace tethys {
 
-enum class LinkKind { kRigid, kTether };
+/// What a link is. A scenario's link is rigid or a tether (LinkSpec::kind, its role); a tether
+/// of lumped masses (TetherSpec::beads > 0, docs/theory.md 15) compiles to the kind kBeads.
+enum class LinkKind { kRigid, kTether, kBeads };
 
 /// A thruster on a body (docs/theory.md 5.8): a force of magnitude F along a fixed direction in
 /// body axes, at a point, F from its schedule or a ControlFunction's command, within [0, F_max].
@@ -308,7 +310,10 @@ struct TetherSpec {
   double density = 0.0;  // [kg/m] linear density rho
   double damping = 0.0;  // [-] structural damping coefficient eta_d of eq. (20)
   int n_longitudinal = 1, n_in_plane = 1, n_out_of_plane = 1;  // modes per direction (>= 0)
-  Profile length = Profile::constant(1.0);                     // [m] l(t) (a reel: l(0))
+  /// The bead model (docs/theory.md 15): the tether as this many point masses joined by
+  /// tension-only axial springs, the last at its tip; 0 for the assumed modes (the default).
+  int beads = 0;
+  Profile length = Profile::constant(1.0);    // [m] l(t) (a reel: l(0))
   bool tension_only = false;                  // no compressive strain energy (slack tether model)
   ReelSpec reel;                              // prescribed length (default) or a controlled reel
   double drag_cd = 0.0, drag_diameter = 0.0;  // [-], [m] drag of the normal wind (theory.md 11.4)

@@ -51,6 +51,10 @@ struct LinkLayout {
   /// Tether: the modal coordinates delta [m] (longitudinal, then in-plane, then out-of-plane;
   /// ModalIntegrals::modeX/Y/Z index them) and their rates [m/s]. Empty for a rigid link.
   StateSlice modal, modal_rate;
+  /// A bead tether (theory.md 15): its beads' positions relative to its origin D, r_j - D [m],
+  /// and their velocities relative to Ddot, u_j - Ddot [m/s], bead by bead from the root (3
+  /// each, P axes). Empty for every other link.
+  StateSlice bead_offset, bead_velocity;
   /// The link's whole runs (the slices above, in this order).
   StateSlice positions, velocities;
   /// A tether whose reel is controlled (rate or tension mode): its length l [m] and rate ldot
@@ -80,7 +84,8 @@ struct LinkLayout {
   /// reference block. Empty for link 0 (the model's reference is the first part's) and for every
   /// link that hangs from another.
   ReferenceLayout part_reference;
-  /// Size of the link velocity v = (Ddot, rates): 6 (rigid) or 5 + nf (tether).
+  /// Size of the link velocity v = (Ddot, rates): 6 (rigid), 5 + nf (tether) or 3 + 3 N (a
+  /// tether of N beads).
   int nv = 0;
   /// The structure the passes read, from the links' parents (layOutState): the next link
   /// hangs from this one; this link's joint is coupled with its parent's in the joints' sweep
@@ -92,9 +97,13 @@ struct LinkLayout {
   /// The link velocity's entries held in the state are v[firstStateVelocity() .. nv): Ddot is a
   /// state only for a free first link.
   int firstStateVelocity() const { return hasRootState() ? 0 : 3; }
-  /// The link's own coordinates (attitude, then modal) and their rates, contiguous.
-  StateSlice coordinates() const { return {attitude.start, attitude.size + modal.size}; }
-  StateSlice rates() const { return {angular_rate.start, angular_rate.size + modal_rate.size}; }
+  /// The link's own coordinates (attitude, then modal, then beads) and their rates, contiguous.
+  StateSlice coordinates() const {
+    return {attitude.start, attitude.size + modal.size + bead_offset.size};
+  }
+  StateSlice rates() const {
+    return {angular_rate.start, angular_rate.size + modal_rate.size + bead_velocity.size};
+  }
 };
 
 /// The orbit a pinned first link follows when the environment perturbs it (docs/theory.md 11.7):

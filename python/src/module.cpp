@@ -72,7 +72,10 @@ py::dict checkReport(const CompiledModel& m) {
     const double mass = l.initialMass();
     e["mass_kg"] = mass;
     total += mass;
-    if (l.isTether()) {
+    if (l.isBeads()) {  // (theory.md 15)
+      e["beads"] = l.tether.beads;
+      e["length"] = "constant";
+    } else if (l.isTether()) {
       const auto& mi = l.tether.modal();
       e["modes"] = py::dict(py::arg("longitudinal") = mi.nx, py::arg("in_plane") = mi.ny,
                             py::arg("out_of_plane") = mi.nz);

@@ -66,6 +66,27 @@ void initialTether(const LinkModel& lm, double orbit_rate, double* y) {
   }
 }
 
+// A bead tether (theory.md 15): straight and unstretched along the line of its pitch and roll
+// (T 1, relative to P), turning as a rigid line with their rates (the pitch's about P's z with
+// the orbital frame's): bead j at x_j = j l / N, s_j = x_j e, w_j = x_j edot.
+void initialBeads(const LinkModel& lm, double orbit_rate, double* y) {
+  const LinkInitial& ic = lm.initial;
+  const LinkLayout& L = lm.layout;
+  const double a = ic.pitch, b = ic.roll;
+  const double ad = ic.pitch_rate + orbit_rate, bd = ic.roll_rate;
+  const Vec3 e(std::cos(a) * std::cos(b), std::sin(a) * std::cos(b), -std::sin(b));
+  const Vec3 edot(-std::sin(a) * std::cos(b) * ad - std::cos(a) * std::sin(b) * bd,
+                  std::cos(a) * std::cos(b) * ad - std::sin(a) * std::sin(b) * bd,
+                  -std::cos(b) * bd);
+  const int n = lm.tether.beads;
+  const double segment = lm.tether.length0 / n;
+  for (int j = 0; j < n; ++j) {
+    const double x = (j + 1) * segment;
+    Vec3::Map(L.bead_offset.of(y) + 3 * j) = x * e;
+    Vec3::Map(L.bead_velocity.of(y) + 3 * j) = x * edot;
+  }
+}
+
 // A rigid body's attitude (3-2-1 angles relative to P) and body rates.
 void initialRigid(const LinkModel& lm, double orbit_rate, double* y) {
   const LinkInitial& ic = lm.initial;
@@ -162,7 +183,7 @@ std::string initialKey(const LinkModel& lm, const char* what) {
 void requireValidInitialState(const Model& model, const double* y) {
   for (int k = 0; k < model.numLinks(); ++k) {
     const LinkModel& lm = model.links[k];
-    if (!lm.isTether() || lm.tether.modal().nx == 0) continue;
+    if (lm.kind != LinkKind::kTether || lm.tether.modal().nx == 0) continue;  // (beads: 0)
     const TetherModel& tm = lm.tether;
     const ModalIntegrals& mi = tm.modal();
     const double l = tetherLength(lm, 0.0, y).value;
@@ -213,6 +234,10 @@ VecX initialState(const Model& model) {
     }
     if (!lm.isTether()) {
       initialRigid(lm, orbit_rate, y.data());
+      continue;
+    }
+    if (lm.isBeads()) {
+      initialBeads(lm, orbit_rate, y.data());
       continue;
     }
     initialTether(lm, orbit_rate, y.data());

@@ -19,11 +19,19 @@ void tetherScales(const Model& model, int k, const TetherOutputs& eq,
   const auto [above, below] = massesAround(model, k);
   const double l0 = l.tether.length0, rho = l.tether.density;
   const double mred = (below > 0 ? above * below / (above + below) : 0.0) + rho * l0 / 3;
+  const double T = std::max(eq.tension_base, 1e-12);
+  if (l.isBeads()) {  // (theory.md 15) the first axial mode, the fastest bead's, the string's
+    const double L = l0 / l.tether.beads;
+    scales.push_back(
+        {2 * kPi / std::sqrt(l.tether.ea / (l0 * mred)), l.name + " first longitudinal mode"});
+    scales.push_back({kPi * L / std::sqrt(l.tether.ea / rho), l.name + " fastest bead (axial)"});
+    scales.push_back({2 * l0 / std::sqrt(T / rho), l.name + " first transverse (string) mode"});
+    return;
+  }
   const ModalIntegrals& mi = l.tether.modal();
   if (mi.nx > 0)
     scales.push_back(
         {2 * kPi / std::sqrt(l.tether.ea / (l0 * mred)), l.name + " first longitudinal mode"});
-  const double T = std::max(eq.tension_base, 1e-12);
   if (mi.ny + mi.nz > 0)
     scales.push_back({2 * l0 / std::sqrt(T / rho), l.name + " first transverse (string) mode"});
 }

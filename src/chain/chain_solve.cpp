@@ -1,6 +1,7 @@
 // The joint forces of the chain (eqs. 49-52): per-link solves with the link's mass matrix, then
 // a block-tridiagonal (Thomas) sweep in the 3 x 3 joint forces.
 #include <cassert>
+#include <cmath>
 #include <limits>
 #include <type_traits>
 
@@ -121,7 +122,23 @@ bool factorLinkSized(LinkCache& c, LinkBlocks& blocks) {
   return true;
 }
 
+// A link whose M is diagonal in 3 x 3 blocks m_j I (a bead tether, T 95): A picks the first
+// block, B the last, so A M^-1 A^T = I / m_0, A M^-1 B^T = 0, B M^-1 B^T = I / m_N, and M^-1 h
+// block by block. (M's diagonal and 1 / m_j come from the link's terms.)
+bool factorDiagonalLink(LinkCache& c, LinkBlocks& blocks) {
+  const int last = static_cast<int>(c.inv_point_mass.size()) - 1;
+  for (int j = 0; j <= last; ++j)
+    if (!(c.inv_point_mass[j] > 0.0 && std::isfinite(c.inv_point_mass[j]))) return false;
+  blocks.AY = c.inv_point_mass[0] * Mat3::Identity();
+  blocks.AZ.setZero();
+  c.BZ = c.inv_point_mass[last] * Mat3::Identity();
+  c.Au = c.inv_point_mass[0] * c.h.head<3>();
+  c.Bu = c.inv_point_mass[last] * c.h.tail<3>();
+  return true;
+}
+
 bool factorLink(LinkCache& c, LinkBlocks& blocks) {
+  if (c.diagonal_mass) return factorDiagonalLink(c, blocks);
   return withLinkSize(static_cast<int>(c.forward.rows()),
                       [&](auto nq) { return factorLinkSized<decltype(nq)::value>(c, blocks); });
 }
@@ -129,6 +146,16 @@ bool factorLink(LinkCache& c, LinkBlocks& blocks) {
 // vdot = M^-1 R coef from the link's solve (T 14b): coef = [lambda_k; -lambda_{k+1}; s_h; s_e]
 // gives M^-1 (A^T lambda_k - B^T lambda_{k+1} + s_h h + s_e e). vdot has nv entries.
 void linkAccelerations(const LinkCache& c, const Eigen::Matrix<double, 8, 1>& coef, double* vdot) {
+  if (c.diagonal_mass) {  // (T 95; no tension reel drives such a link: e = 0)
+    const int last = static_cast<int>(c.inv_point_mass.size()) - 1;
+    for (int j = 0; j <= last; ++j) {
+      Vec3 r = coef[6] * c.h.segment<3>(3 * j) + coef[7] * c.extra_rhs.segment<3>(3 * j);
+      if (j == 0) r += coef.head<3>();
+      if (j == last) r += coef.segment<3>(3);
+      Vec3::Map(vdot + 3 * j) = c.inv_point_mass[j] * r;
+    }
+    return;
+  }
   withLinkSize(static_cast<int>(c.forward.rows()), [&](auto size) {
     constexpr int NQ = decltype(size)::value, Q = eigenSize(NQ, 0);
     const int nq = static_cast<int>(c.forward.rows());
@@ -174,6 +201,12 @@ bool eliminateJoint(const Model& model, WorkspaceData& ws, int k) {
 }
 
 void solveLinkForce(LinkCache& c) {
+  if (c.diagonal_mass) {
+    const int last = static_cast<int>(c.inv_point_mass.size()) - 1;
+    c.Au = c.inv_point_mass[0] * c.h.head<3>();
+    c.Bu = c.inv_point_mass[last] * c.h.tail<3>();
+    return;
+  }
   withLinkSize(static_cast<int>(c.forward.rows()), [&](auto size) {
     constexpr int NQ = decltype(size)::value, Q = eigenSize(NQ, 0);
     const int nq = static_cast<int>(c.forward.rows());

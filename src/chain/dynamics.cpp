@@ -52,9 +52,9 @@ Workspace::Workspace(const Model& model, LoadFunction load_fn, ControlFunction c
     c.M = MatX::Zero(nv, nv);
     c.h = VecX::Zero(nv);
     c.B = Mat3X::Zero(3, nv);
-    const int nq = nv - 3;  // the link solve's sizes (chain_solve.cpp)
-    c.link_factor = VecX::Zero(nq * nq);
-    if (!detail::hasFixedSizeSolver(nv)) c.schur_scratch = MatX::Zero(nq, nq);
+    const int nq = lm.isBeads() ? 0 : nv - 3;  // the link solve's sizes (chain_solve.cpp; a
+    c.link_factor = VecX::Zero(nq * nq);       // bead tether's M is diagonal: none, T 95)
+    if (!detail::hasFixedSizeSolver(nv) && nq > 0) c.schur_scratch = MatX::Zero(nq, nq);
     c.C_over_m = Mat3X::Zero(3, nq);
     c.forward.setZero(nq, 8);
     c.BZ.setZero();
@@ -291,7 +291,8 @@ void writeLinkDerivative(const Model& model, const detail::WorkspaceData& ws, in
   const StateSlice rates = L.rates();
   double* rd = rates.of(ydot);
   for (int i = 0; i < rates.size; ++i) rd[i] = c.vdot[3 + i];
-  detail::forKind<detail::ChainKind>(lm.kind, [&](auto kind) { kind.coordinateRates(L, y, ydot); });
+  detail::forKind<detail::ChainKind>(lm.kind,
+                                     [&](auto kind) { kind.coordinateRates(L, c, y, ydot); });
 }
 
 }  // namespace

@@ -52,7 +52,8 @@ inline void RigidKind::terms(const Model& model, WorkspaceData& ws, int k) {
     c.environment = rigidEnvironment(model.environment, ws.environment, lm.rigid, c, c);
 }
 
-inline void RigidKind::coordinateRates(const LinkLayout& L, const double* y, double* ydot) {
+inline void RigidKind::coordinateRates(const LinkLayout& L, const LinkCache&, const double* y,
+                                       double* ydot) {
   Eigen::Vector4d::Map(L.coordinates().of(ydot)) =
       quaternionRate(L.attitude.of(y), L.angular_rate.of(y));
 }

@@ -93,7 +93,8 @@ inline void TetherKind::terms(const Model& model, WorkspaceData& ws, int k) {
                                       c.field_index >= 0 ? &ws.fields[c.field_index] : nullptr, c);
 }
 
-inline void TetherKind::coordinateRates(const LinkLayout& L, const double* y, double* ydot) {
+inline void TetherKind::coordinateRates(const LinkLayout& L, const LinkCache&, const double* y,
+                                        double* ydot) {
   const StateSlice rates = L.rates();
   const double* r = rates.of(y);
   double* pd = L.coordinates().of(ydot);

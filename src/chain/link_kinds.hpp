@@ -31,7 +31,8 @@ struct ChainKind<LinkKind::kRigid> {
   /// a state).
   static Vec3 omegadotBias(const LinkCache&) { return Vec3::Zero(); }
   /// The derivative of its coordinates: the quaternion's from omega.
-  static void coordinateRates(const LinkLayout& L, const double* y, double* ydot);
+  static void coordinateRates(const LinkLayout& L, const LinkCache& c, const double* y,
+                              double* ydot);
   /// What a LinkView shows of it beyond the common fields (nothing).
   static void view(const LinkCache&, LinkView&) {}
 };
@@ -52,16 +53,39 @@ struct ChainKind<LinkKind::kTether> {
   /// Edot thetadot: the angles' rates turn the frame's axes.
   static Vec3 omegadotBias(const LinkCache& c) { return c.tether.omegadot_bias_B; }
   /// The derivative of its coordinates: their rates.
-  static void coordinateRates(const LinkLayout& L, const double* y, double* ydot);
+  static void coordinateRates(const LinkLayout& L, const LinkCache& c, const double* y,
+                              double* ydot);
   /// Length, rates, reel commands and modal coordinates.
+  static void view(const LinkCache& c, LinkView& v);
+};
+
+/// A tether of beads (docs/theory.md 15): the beads' positions and velocities relative to the
+/// exit at its origin D; its frame is P (T = I, omega = 0), its tip the last bead.
+template <>
+struct ChainKind<LinkKind::kBeads> {
+  /// Its caches and its constant B = [0, ..., 0, I] (the tip is the last bead).
+  static void allocate(const LinkModel& lm, LinkCache& c);
+  /// After the origin D: the beads' offsets, the mass properties and the tip.
+  static void positions(const Model& model, WorkspaceData& ws, int k, const double* y);
+  /// The beads' velocities (v holds them absolute: Ddot + w_j).
+  static void velocities(const LinkModel& lm, const double* rates, LinkCache& c);
+  /// M (diagonal, T 92), the segments' tensions and h (T 94).
+  static void terms(const Model& model, WorkspaceData& ws, int k);
+  static Vec3 omegadotBias(const LinkCache&) { return Vec3::Zero(); }
+  /// The offsets' rates w_j and the relative velocities' udot_j - Dddot (T 96).
+  static void coordinateRates(const LinkLayout& L, const LinkCache& c, const double* y,
+                              double* ydot);
+  /// Its length.
   static void view(const LinkCache& c, LinkView& v);
 };
 
 using RigidKind = ChainKind<LinkKind::kRigid>;
 using TetherKind = ChainKind<LinkKind::kTether>;
+using BeadsKind = ChainKind<LinkKind::kBeads>;
 
 }  // namespace tethys::detail
 
 // The kinds' functions (after the declarations, which they include too).
+#include "chain/link_kind_beads.hpp"
 #include "chain/link_kind_rigid.hpp"
 #include "chain/link_kind_tether.hpp"

@@ -18,7 +18,7 @@ NewtonMatrix::NewtonMatrix(const Model& model)
     link.mass = MatX::Zero(nv, nv);
     link.velocity = VecX::Zero(nv);
     link.force = VecX::Zero(nv);
-    if (lm.isTether()) link.elastic = ElasticJacobian(lm.tether.modal());
+    if (lm.kind == LinkKind::kTether) link.elastic = ElasticJacobian(lm.tether.modal());
     LinkCache& f = factors_.data().links[k];
     f.h.setZero();
     f.extra_rhs.setZero();
@@ -32,7 +32,7 @@ void NewtonMatrix::capture(const Workspace& ws) {
     Link& link = links_[k];
     link.mass = c.M;
     factors_.data().links[k].B = c.B;
-    if (lm.isTether() && lm.tether.modal().nf() > 0)
+    if (lm.kind == LinkKind::kTether && lm.tether.modal().nf() > 0)
       tetherElasticJacobian(lm.tether, c.tether.delta, c.tether.l, link.elastic);
   }
 }

@@ -13,7 +13,7 @@ std::string stateProblem(const Model& model, double t, const double* y) {
   for (int i = 0; i < model.stateSize(); ++i)
     if (!std::isfinite(y[i])) return "the state is not finite (index " + std::to_string(i) + ")";
   for (const LinkModel& lm : model.links) {
-    if (!lm.isTether()) continue;
+    if (lm.kind != LinkKind::kTether) continue;  // (a bead tether is tension-only)
     const ModalIntegrals& mi = lm.tether.modal();
     if (!lm.tether.tension_only && mi.nf() > 0) {
       // Eq. (18) assumes a taut tether: stop where the strain is not positive somewhere.

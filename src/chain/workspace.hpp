@@ -24,6 +24,10 @@ struct JointSolve {
   MatX schur_scratch;   // S, for the sizes without a fixed-size solve (empty otherwise)
   Mat3X C_over_m;       // C / m (3 x nq)
   double inv_mass = 0;  // 1 / m
+  /// A link whose M is diagonal in 3 x 3 blocks (a bead tether, T 95): the blocks' 1 / m_j, and
+  /// none of the factors above.
+  bool diagonal_mass = false;
+  VecX inv_point_mass;
   /// nq x 8, row-major: L^-1 (R_2 - C^T R_1 / m) for the eight right-hand sides
   /// R = [A^T, B^T, h, e] (T 14b; 8 fill the rows to whole vector registers).
   Eigen::Matrix<double, Eigen::Dynamic, 8, Eigen::RowMajor> forward;
@@ -80,6 +84,7 @@ struct PartReference {
 
 struct LinkCache : LinkKinematics, LinkTerms, JointSolve {
   TetherCache tether;
+  BeadCache beads;
   ActuatorLimits limits;
   Vec3 offset_command_B = Vec3::Zero();  // [m] a controlled attachment's d_cmd (parent's axes)
   ProfileSample deployed_length;         // a deployer: its tether's length sample (positions)

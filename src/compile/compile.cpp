@@ -59,6 +59,11 @@ TetherModel buildTether(const TetherSpec& t, double tip_mass, int environment_no
                               ? t.reel.law.tracking.mass
                               : t.reel.law.linear_tension.mass;
   tm.law_mass = law_mass > 0.0 ? law_mass : tip_mass;  // T 24, T 78: the tip body by default
+  if (t.beads > 0) {  // point masses, not modes: no modal integrals (theory.md 15)
+    tm.beads = t.beads;
+    tm.tension_only = true;
+    return tm;
+  }
   const std::array<int, 3> modes{t.n_longitudinal, t.n_in_plane, t.n_out_of_plane};
   auto& shared = modal_by_modes[modes];
   if (!shared)
@@ -139,6 +144,7 @@ struct LayoutKind<LinkKind::kRigid> {  // a quaternion and the body rates omega_
   static int attitude(const LinkModel&) { return 4; }
   static int angularRates(const LinkModel&) { return 3; }
   static int modal(const LinkModel&) { return 0; }
+  static int beads(const LinkModel&) { return 0; }
   static int chart(const LinkModel&) { return 0; }
 };
 template <>
@@ -146,7 +152,16 @@ struct LayoutKind<LinkKind::kTether> {  // pitch and roll, their rates, the assu
   static int attitude(const LinkModel&) { return 2; }
   static int angularRates(const LinkModel&) { return 2; }
   static int modal(const LinkModel& lm) { return lm.tether.modal().nf(); }
+  static int beads(const LinkModel&) { return 0; }
   static int chart(const LinkModel&) { return 3; }  // its chart's rotation vector (3.6)
+};
+template <>
+struct LayoutKind<LinkKind::kBeads> {  // the beads' positions and velocities (theory.md 15)
+  static int attitude(const LinkModel&) { return 0; }
+  static int angularRates(const LinkModel&) { return 0; }
+  static int modal(const LinkModel&) { return 0; }
+  static int beads(const LinkModel& lm) { return 3 * lm.tether.beads; }
+  static int chart(const LinkModel&) { return 0; }  // (no angles: no chart)
 };
 
 }  // namespace
@@ -159,7 +174,7 @@ void layOutState(Model& model) {
     next += size;
     return s;
   };
-  std::vector<int> rate_sizes(model.links.size());
+  std::vector<int> rate_sizes(model.links.size()), bead_sizes(model.links.size());
   for (int k = 0; k < model.numLinks(); ++k) {
     LinkModel& lm = model.links[k];
     LinkLayout& L = lm.layout;
@@ -169,10 +184,11 @@ void layOutState(Model& model) {
     detail::forKind<LayoutKind>(lm.kind, [&](auto kind) {
       L.attitude = take(kind.attitude(lm));
       L.modal = take(kind.modal(lm));
+      L.bead_offset = take(kind.beads(lm));
       rate_sizes[k] = kind.angularRates(lm);
     });
     L.positions = {start, next - start};
-    L.nv = 3 + rate_sizes[k] + L.modal.size;  // Ddot, the rates, the modal rates
+    L.nv = 3 + rate_sizes[k] + L.modal.size + L.bead_offset.size;  // Ddot, then the rates
   }
   model.npos = next;
   for (int k = 0; k < model.numLinks(); ++k) {  // (the structure: theory.md 4.2, 7.4)
@@ -188,6 +204,7 @@ void layOutState(Model& model) {
     L.root_velocity = take(L.root_position.size);
     L.angular_rate = take(rate_sizes[k]);
     L.modal_rate = take(L.modal.size);
+    L.bead_velocity = take(L.bead_offset.size);
     L.velocities = {start, next - start};
   }
   model.nvel = next - model.npos;
@@ -306,6 +323,7 @@ Model compileAfter(const SystemSpec& spec, SpecPhase phase) {
     } else {
       const double tip_mass = k + 1 < n ? spec.links[k + 1].rigid.mass : 0.0;
       lm.tether = buildTether(ls.tether, tip_mass, spec.environment.tether_nodes, modal_by_modes);
+      if (ls.tether.beads > 0) lm.kind = LinkKind::kBeads;
     }
     model.links.push_back(std::move(lm));
   }

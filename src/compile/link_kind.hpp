@@ -19,6 +19,8 @@ inline decltype(auto) forKind(LinkKind kind, Step&& step) {
       return step(Part<LinkKind::kRigid>{});
     case LinkKind::kTether:
       return step(Part<LinkKind::kTether>{});
+    case LinkKind::kBeads:
+      return step(Part<LinkKind::kBeads>{});
   }
   __builtin_unreachable();
 }

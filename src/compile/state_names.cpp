@@ -34,6 +34,11 @@ std::string stateEntryName(const Model& model, int i) {
     if (in(L.modal)) return named(modalName(lm.tether.modal(), i - L.modal.start));
     if (in(L.modal_rate))
       return named(modalName(lm.tether.modal(), i - L.modal_rate.start) + "_rate");
+    for (const auto& [slice, what] : {std::pair{&L.bead_offset, "bead"},  // (theory.md 15)
+                                      std::pair{&L.bead_velocity, "bead_velocity"}})
+      if (in(*slice))
+        return named(std::string(what) + std::to_string((i - slice->start) / 3 + 1) + "_" +
+                     "xyz"[(i - slice->start) % 3]);
     if (in(L.reel_length)) return named("reel_length");
     if (in(L.reel_rate)) return named("reel_rate");
     if (in(L.reel_integral)) return named("reel_integral");

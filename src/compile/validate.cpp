@@ -419,8 +419,47 @@ void validateReel(const LinkSpec& l, SpecPhase phase) {
   validateReelLaw(l);
 }
 
+// A bead tether (theory.md 15): how many beads, and what its model does not hold yet (a
+// deploying length, the environment's distributed forces, the modes' initial values), refused
+// at the key that asks for it.
+void validateBeads(const LinkSpec& l) {
+  const TetherSpec& t = l.tether;
+  if (t.beads > limits::kMaxBeads)
+    throw SpecError(linkKey(l, "tether.beads"),
+                    "a bead tether has at most " + std::to_string(limits::kMaxBeads) + " beads");
+  if (!t.length.isConstant() || t.reel.mode != ReelMode::kPrescribed)
+    throw SpecError(
+        linkKey(l, t.reel.mode != ReelMode::kPrescribed ? "tether.reel" : "tether.length"),
+        "a bead tether's length is constant: its deployment (beads made and taken "
+        "in at the exit) is not modelled; use the assumed modes to deploy");
+  if (t.drag_cd > 0.0 || t.drag_diameter > 0.0)
+    throw SpecError(linkKey(l, "tether.drag"),
+                    "drag along a bead tether is not modelled (its beads feel gravity only)");
+  if (t.current.law != CurrentLaw::kNone)
+    throw SpecError(linkKey(l, "tether.current"),
+                    "a current along a bead tether is not modelled (its beads feel gravity only)");
+  const LinkInitial& ic = l.initial;
+  for (const auto& [values, key] :
+       {std::pair{&ic.longitudinal, "longitudinal_m"}, std::pair{&ic.in_plane, "in_plane_m"},
+        std::pair{&ic.out_of_plane, "out_of_plane_m"},
+        std::pair{&ic.longitudinal_rate, "longitudinal_rate_m_s"},
+        std::pair{&ic.in_plane_rate, "in_plane_rate_m_s"},
+        std::pair{&ic.out_of_plane_rate, "out_of_plane_rate_m_s"}})
+    if (!values->empty())
+      throw SpecError(linkKey(l, std::string("initial.") + key),
+                      "a bead tether has no modal coordinates: it starts straight, at its pitch "
+                      "and roll");
+  if (ic.longitudinal_equilibrium || ic.equilibrium)
+    throw SpecError(linkKey(l, "initial"),
+                    "a bead tether starts unstretched: its static stretch is not solved for");
+  if (ic.yaw_rate != 0.0)
+    throw SpecError(linkKey(l, "initial.yaw_rate_deg_s"),
+                    "a bead tether starts straight: it has no whirl to start with");
+}
+
 void validateTether(const LinkSpec& l, SpecPhase phase) {
   const TetherSpec& t = l.tether;
+  if (t.beads > 0) validateBeads(l);
   requireDrag(t.drag_cd, t.drag_diameter, 10.0, "diameter_m", l, "tether");
   validateCurrent(l);
   requireRange(t.ea, 0.0, limits::kMaxStiffness, linkKey(l, "tether.ea_n"), "axial stiffness EA");

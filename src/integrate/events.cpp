@@ -212,6 +212,23 @@ std::vector<EventSpec> reelEvents(const Model& model) {
   return out;
 }
 
+void validateBeadTethers(const Model& model, const SimulationSpec& sim) {
+  const auto bead = std::find_if(model.links.begin(), model.links.end(),
+                                 [](const LinkModel& lm) { return lm.isBeads(); });
+  if (bead == model.links.end()) return;
+  if (sim.method == IntegratorMethod::kImplicit)
+    throw SpecError("simulation.integrator.method",
+                    "the implicit method's Newton matrix holds no bead tether's springs (tether '" +
+                        bead->name + "'): use explicit or auto");
+  for (size_t i = 0; i < sim.events.size(); ++i)
+    for (size_t j = 0; j < sim.events[i].actions.size(); ++j)
+      if (sim.events[i].actions[j].changesModel())
+        throw SpecError(eventKey(i, ("actions[" + std::to_string(j) + "]").c_str()),
+                        "a model with a bead tether ('" + bead->name +
+                            "') takes no changes of the model (lock, unlock, set, release, cut) "
+                            "yet: only stops");
+}
+
 void validateEvents(const Model& model, const std::vector<EventSpec>& events) {
   if (events.empty()) return;
   const OutputTable table(model, events);

@@ -34,6 +34,11 @@ namespace {
 
 using detail::check;
 
+bool hasBeadTether(const Model& model) {
+  return std::any_of(model.links.begin(), model.links.end(),
+                     [](const LinkModel& lm) { return lm.isBeads(); });
+}
+
 struct VectorDeleter {
   void operator()(N_Vector v) const { N_VDestroy(v); }
 };
@@ -77,7 +82,8 @@ class Run {
     // A new run's on/off thrusters take their first sample under the run's control law (T 80a).
     if (!from) detail::sampleThrusters(*model_, ws_, t_, N_VGetArrayPointer(y_));
     newStepper(from ? from->implicit : sim.method == IntegratorMethod::kImplicit);
-    if (sim.method == IntegratorMethod::kAuto)
+    // (`auto` stays explicit with a bead tether, whose springs the Newton matrix lacks)
+    if (sim.method == IntegratorMethod::kAuto && !hasBeadTether(model))
       monitor_ = std::make_unique<detail::StiffnessMonitor>(*model_);
     // (a reel's ends are events, theory.md 5.5, and a switched current's off and on, T 83a)
     if (!sim.events.empty() || !detail::reelEvents(model).empty())
@@ -387,7 +393,9 @@ class Run {
   // "; tether 'X' is slack, over N % of its L m" when link k is a tether with strain that is not
   // positive somewhere at the present state (a slack boundary holds explicit steps); else "".
   std::string slackNote(int k) const {
-    if (k < 0 || !model_->links[k].isTether() || model_->links[k].tether.modal().nx == 0) return {};
+    if (k < 0 || model_->links[k].kind != LinkKind::kTether ||
+        model_->links[k].tether.modal().nx == 0)
+      return {};
     const LinkModel& lm = model_->links[k];
     const double* y = N_VGetArrayPointer(y_);
     const double l = tetherLength(lm, t_, y).value;
@@ -649,7 +657,7 @@ class Run {
     double* y = N_VGetArrayPointer(y_);
     bool any = false;
     for (const LinkModel& lm : model_->links) {
-      if (!lm.isTether() || !detail::chartNearSingularity(lm, y)) continue;
+      if (lm.kind != LinkKind::kTether || !detail::chartNearSingularity(lm, y)) continue;
       detail::switchTetherChart(lm, y);
       ++result_.chart_switches;
       any = true;
@@ -674,7 +682,7 @@ class Run {
   // it then failed to evaluate), unless the failure is one it cannot mend: tolerances beyond
   // double precision, or a control law's command that is not finite.
   bool fallBackToImplicit(int flag) const {
-    return flag != ARK_TOO_MUCH_ACC && ws_.data().bad_command_link < 0;
+    return flag != ARK_TOO_MUCH_ACC && ws_.data().bad_command_link < 0 && monitor_ != nullptr;
   }
 
   // The implicit method from the present state, keeping the run's statistics so far.
@@ -838,6 +846,7 @@ SimulationResult runFrom(const Model& model, const SimulationSpec& sim, const Ve
   try {
     check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
     detail::validateEvents(model, sim.events);
+    detail::validateBeadTethers(model, sim);
     Run run(model, sim, cb, loads, control, ctx, y0, from);
     result = run.run();
   } catch (const detail::SundialsError& e) {

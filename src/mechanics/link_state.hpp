@@ -3,6 +3,7 @@
 // decoupled form that the chain solve consumes (docs/theory.md 2, 4.2).
 #pragma once
 
+#include "mechanics/link_beads.hpp"
 #include "tethys/types.hpp"
 
 namespace tethys::detail {
@@ -71,6 +72,15 @@ struct TetherCache {
   MatX work_tt1, work_tt2;               // nt x nt scratch
   VecX q_a, q_b, q_c, q_ad, q_bd, q_cd;  // nq scratch (tension-only model)
   mutable LengthScratch length_scratch;  // (read-only evaluations of the l equation use it)
+};
+
+/// A bead tether's state at an evaluation (theory.md 15): its length, masses, the beads relative
+/// to the exit and its segments.
+struct BeadCache {
+  double l = 0;  // [m]
+  BeadMasses masses;
+  Mat3X offset, rel_velocity;  // 3 x N: s_j = r_j - D [m], w_j = u_j - Ddot [m/s], P axes
+  BeadSegments segments;
 };
 
 /// The decoupled link's equations M vdot = h (+ joint forces through A and B), eq. (13).

@@ -181,11 +181,20 @@ void GeometryLayout::record(const Model& model, const Workspace& ws, double t, d
       continue;
     }
     const TetherModel& tm = model.links[k].tether;
-    const ModalIntegrals& mi = tm.modal();
     const LinkCache& c = ws.data().links[k];
     const TetherCache& tc = c.tether;
     const TetherOutputs& o = s.tethers[k];
-    for (int i = 0; i < np; ++i) {
+    if (model.links[k].isBeads()) {  // the polyline of its points (theory.md 15)
+      for (int i = 0; i < np; ++i) {
+        putVec(fromCm(c, detail::beadPointAt(c.beads.offset, xi_[i])),
+               out + points_ + 3 * (j * np + i));
+        out[tension_ + j * np + i] =
+            c.beads.segments.tension[detail::beadSegmentAt(tm.beads, xi_[i])];
+      }
+    }
+    const ModalIntegrals* mi_or_none = model.links[k].isBeads() ? nullptr : &tm.modal();
+    for (int i = 0; mi_or_none && i < np; ++i) {
+      const ModalIntegrals& mi = *mi_or_none;
       mi.basisAt(xi_[i], basis);
       putVec(fromCm(c, tc.Cg * basis), out + points_ + 3 * (j * np + i));  // g = l xi i + Phi delta
       double tension;

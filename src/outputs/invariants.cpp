@@ -26,8 +26,23 @@ struct RelativeMotion {
   double kinetic = 0.0;
 };
 
+// A link's potential in the point mass's field [J]: in all, V; split as V = -mu m / |r_ref| +
+// point_deviation + moments, the point part relative to the reference point's exactly.
+struct GravityTerms {
+  double potential = 0.0, point_deviation = 0.0, moments = 0.0;
+};
+
+// The field's expansion about the origin D in the link's moments (T 9), as its forces take it.
+GravityTerms momentGravity(double mu, const LinkCache& c, const Vec3& r_ref) {
+  GravityTerms g;
+  g.potential = detail::bodyGravity(mu, c.m, c.S_B, c.Pi_B, c.T, c.D).potential;
+  g.moments = detail::gravityMomentPotential(mu, c.S_B, c.Pi_B, c.T.transpose() * c.D);
+  g.point_deviation = -mu * c.m * inverseDistanceChange(r_ref, c.D_rel);
+  return g;
+}
+
 // The link kinds' parts of the invariants (compile/link_kind.hpp): a link's motion relative to
-// the reference orbit, and its internal energies.
+// the reference orbit, its potential in the point mass's field, and its internal energies.
 template <LinkKind>
 struct InvariantKind;
 
@@ -43,6 +58,9 @@ struct InvariantKind<LinkKind::kRigid> {
     r.momentum = c.m * c.Ddot_rel + T * w.cross(c.S_B);
     r.angular_momentum = c.D_rel.cross(r.momentum) + T * (c.S_B.cross(v_B) + c.J_B * w);
     return r;
+  }
+  static GravityTerms gravity(double mu, const LinkModel&, const LinkCache& c, const Vec3& r_ref) {
+    return momentGravity(mu, c, r_ref);
   }
   // (a rigid body stores no strain energy and dissipates nothing)
   static void addInternalEnergies(const LinkModel&, const LinkCache&, Invariants&) {}
@@ -66,10 +84,53 @@ struct InvariantKind<LinkKind::kTether> {
     r.angular_momentum = c.D_rel.cross(r.momentum) + T * (c.m * gxv);
     return r;
   }
+  static GravityTerms gravity(double mu, const LinkModel&, const LinkCache& c, const Vec3& r_ref) {
+    return momentGravity(mu, c, r_ref);
+  }
   // The strain energy (eq. 19) and the Rayleigh function W (eq. 20).
   static void addInternalEnergies(const LinkModel& lm, const LinkCache& c, Invariants& inv) {
     inv.strain += detail::tetherStrainEnergy(lm.tether, c.tether);
     inv.dissipation += detail::tetherDissipation(lm.tether, c.tether);
+  }
+};
+
+// A bead tether (theory.md 15): sums over its points, the exit (j = 0, at D with Ddot) and the
+// beads (D + s_j, Ddot + w_j).
+template <>
+struct InvariantKind<LinkKind::kBeads> {
+  template <class Visit>
+  static void forPoints(const LinkModel& lm, const LinkCache& c, Visit&& visit) {
+    const detail::BeadCache& bc = c.beads;
+    const int n = lm.tether.beads;
+    visit(bc.masses.of(0, n), c.D_rel, c.Ddot_rel);
+    for (int j = 0; j < n; ++j)
+      visit(bc.masses.of(j + 1, n), Vec3(c.D_rel + bc.offset.col(j)),
+            Vec3(c.Ddot_rel + bc.rel_velocity.col(j)));
+  }
+  static RelativeMotion relativeMotion(const LinkModel& lm, const LinkCache& c) {
+    RelativeMotion r;
+    r.momentum.setZero();
+    r.angular_momentum.setZero();
+    forPoints(lm, c, [&](double m, const Vec3& x, const Vec3& v) {
+      r.kinetic += 0.5 * m * v.squaredNorm();
+      r.momentum += m * v;
+      r.angular_momentum += m * x.cross(v);
+    });
+    return r;
+  }
+  // Each point in the field itself (its force is the field at the point: T 94).
+  static GravityTerms gravity(double mu, const LinkModel& lm, const LinkCache& c,
+                              const Vec3& r_ref) {
+    GravityTerms g;
+    forPoints(lm, c, [&](double m, const Vec3& x, const Vec3&) {
+      g.potential -= mu * m / (r_ref + x).norm();
+      g.point_deviation -= mu * m * inverseDistanceChange(r_ref, x);
+    });
+    return g;
+  }
+  static void addInternalEnergies(const LinkModel& lm, const LinkCache& c, Invariants& inv) {
+    inv.strain += detail::beadStrainEnergy(lm.tether, c.beads.l, c.beads.segments);
+    inv.dissipation += detail::beadDissipation(lm.tether, c.beads.l, c.beads.segments);
   }
 };
 
@@ -96,11 +157,9 @@ Invariants linkRangeInvariants(const Model& model, const Workspace& ws, int firs
     detail::forKind<InvariantKind>(lm.kind,
                                    [&](auto kind) { kind.addInternalEnergies(lm, c, inv); });
     const Vec3 Sp = c.m * c.D_rel + T * c.S_B;  // first moment about the reference point
-    const Vec3 d_B = T.transpose() * c.D;
-    const double V = detail::bodyGravity(mu, c.m, c.S_B, c.Pi_B, T, c.D).potential;
-    // V = -mu m / |D| + (moment terms); the point part relative to -mu m / |r_ref| exactly.
-    const double V_moments = detail::gravityMomentPotential(mu, c.S_B, c.Pi_B, d_B);
-    const double V_point_dev = -mu * c.m * inverseDistanceChange(r_ref, c.D_rel);
+    const GravityTerms g = detail::forKind<InvariantKind>(
+        lm.kind, [&](auto kind) { return kind.gravity(mu, lm, c, r_ref); });
+    const double V = g.potential, V_moments = g.moments, V_point_dev = g.point_deviation;
     inv.gravity += V + c.environment.potential;  // (the zonal harmonics, T 33)
     inv.kinetic += 0.5 * c.m * v_ref.squaredNorm() + v_ref.dot(Pp) + Kp;
     inv.energy_deviation += v_ref.dot(Pp) + Kp + V_point_dev + V_moments + c.environment.potential;

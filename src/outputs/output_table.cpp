@@ -86,18 +86,22 @@ void OutputTable::addLinkColumns(const Model& model, const LinkModel& lm, int sl
     }
   } else {
     angle(".vertical_angle_deg", &LinkAngles::from_vertical);
-    const ModalIntegrals& mi = lm.tether.modal();
     add(n + ".length_m", "m", [](const Row& r, int k) { return r.ws.data().links[k].tether.l; });
+    // (a bead tether has no modal coordinates, and always a strain: theory.md 15)
+    const bool modes = !lm.isBeads();
+    const ModalIntegrals* mi = modes ? &lm.tether.modal() : nullptr;
     auto modal = [&](const char* what, int count, int (ModalIntegrals::*index)(int) const) {
       for (int j = 0; j < count; ++j) {
-        const int i = (mi.*index)(j);
+        const int i = (mi->*index)(j);
         add(n + "." + what + std::to_string(j + 1) + "_m", "m",
             [i](const Row& r, int k) { return r.ws.data().links[k].tether.delta[i]; });
       }
     };
-    modal("long", mi.nx, &ModalIntegrals::modeX);
-    modal("inplane", mi.ny, &ModalIntegrals::modeY);
-    modal("outplane", mi.nz, &ModalIntegrals::modeZ);
+    if (modes) {
+      modal("long", mi->nx, &ModalIntegrals::modeX);
+      modal("inplane", mi->ny, &ModalIntegrals::modeY);
+      modal("outplane", mi->nz, &ModalIntegrals::modeZ);
+    }
     auto tether = [&](const char* suffix, const char* unit, double TetherOutputs::*field) {
       add(n + suffix, unit, [field](const Row& r, int k) { return r.shared.tethers[k].*field; });
     };
@@ -112,7 +116,7 @@ void OutputTable::addLinkColumns(const Model& model, const LinkModel& lm, int sl
     tether(".tension_tip_n", "N", &TetherOutputs::tension_tip);
     tether(".reel_force_n", "N", &TetherOutputs::reel_force);
     if (lm.tether.tension_only) tether(".end_push_n", "N", &TetherOutputs::end_push);  // (T 20a)
-    if (mi.nx > 0) {  // (an inextensible tether has no strain)
+    if (!modes || mi->nx > 0) {  // (an inextensible tether has no strain)
       tether(".min_strain", "-", &TetherOutputs::min_strain);
       tether(".slack_fraction", "-", &TetherOutputs::slack_fraction);
     }

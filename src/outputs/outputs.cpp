@@ -40,9 +40,44 @@ Vec3 jointForce(const Model& model, const Workspace& ws, int k) {
   return c.lambda - model.links[k].tether.density * c.tether.ldot * stowedVelocity(model, ws, k);
 }
 
+namespace {
+
+// A bead tether's outputs (theory.md 15): its deflections from the chord (the line from the
+// exit to the tip, in the frame of T 1 with x along it), the segments' strains and the end
+// segments' tensions (no modes: no push at the ends, T 93).
+TetherOutputs beadOutputs(const TetherModel& tm, const detail::BeadCache& bc) {
+  TetherOutputs o;
+  const detail::BeadSegments& sg = bc.segments;
+  const int n = tm.beads;
+  const Vec3 tip = bc.offset.col(n - 1);
+  o.stretch_tip = (sg.strain.array() + 1.0).sum() * bc.l / n - bc.l;
+  const Vec3 x = tip.normalized();
+  Vec3 y = Vec3::UnitZ().cross(x);
+  y = y.norm() > 1e-12 ? Vec3(y.normalized()) : Vec3::UnitY();
+  const Vec3 z = x.cross(y);
+  auto transverse = [&](double xi, double& v, double& w) {
+    const Vec3 p = detail::beadPointAt(bc.offset, xi);
+    v = p.dot(y);
+    w = p.dot(z);
+  };
+  transverse(0.5, o.inplane_mid, o.outplane_mid);
+  transverse(0.25, o.inplane_quarter, o.outplane_quarter);
+  transverse(0.75, o.inplane_3quarter, o.outplane_3quarter);
+  o.end_force_base = o.tension_base = o.reel_force = sg.tension[0];
+  o.end_force_tip = o.tension_tip = sg.tension[n - 1];
+  o.strain_tension_base = tm.ea * sg.strain[0];
+  o.strain_tension_tip = tm.ea * sg.strain[n - 1];
+  o.min_strain = sg.strain.minCoeff();
+  o.slack_fraction = static_cast<double>((sg.strain.array() <= 0.0).count()) / n;
+  return o;  // (a constant length: no reel power)
+}
+
+}  // namespace
+
 TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k) {
   const LinkModel& lm = model.links[k];
   const TetherModel& tm = lm.tether;
+  if (lm.isBeads()) return beadOutputs(tm, ws.data().links[k].beads);
   const ModalIntegrals& mi = tm.modal();
   const LinkCache& c = ws.data().links[k];
   const TetherCache& tc = c.tether;
@@ -87,7 +122,8 @@ TetherOutputs tetherOutputs(const Model& model, const Workspace& ws, int k) {
 bool isSlack(const TetherModel& tm, const TetherOutputs& o) {
   // An inextensible tether (no longitudinal mode) has no strain: its tension is the constraint
   // force, slack when it would push.
-  if (tm.modal().nx == 0) return !(o.end_force_base > 0.0 && o.end_force_tip > 0.0);
+  if (tm.beads == 0 && tm.modal().nx == 0)
+    return !(o.end_force_base > 0.0 && o.end_force_tip > 0.0);
   return o.min_strain <= 0.0;
 }
 
@@ -136,11 +172,16 @@ Vec3 frameRate(const OrbitState& o) {
 
 // The line e = L^T T i of link c relative to L, which turns at w = h / r^2 (P axes), and its
 // in-plane angle continued from `previous` at dt before (docs/theory.md T 67, T 68).
-LinkAngles linkAngles(const Mat3& L, const Vec3& w, const LinkCache& c, const LinkAngles* previous,
-                      double dt) {
-  const Vec3 x = c.T.col(0);
+LinkAngles linkAngles(const Mat3& L, const Vec3& w, const LinkModel& lm, const LinkCache& c,
+                      const LinkAngles* previous, double dt) {
+  Vec3 x = c.T.col(0), xdot = (c.T * c.omega_B).cross(x);
+  if (lm.isBeads()) {  // the chord from the exit to the tip (theory.md 15)
+    const double chord = c.p_B.norm();
+    x = c.p_B / chord;
+    xdot = (c.pdot_B - x * x.dot(c.pdot_B)) / chord;
+  }
   const Vec3 e = L.transpose() * x;
-  const Vec3 edot = L.transpose() * ((c.T * c.omega_B).cross(x) - w.cross(x));
+  const Vec3 edot = L.transpose() * (xdot - w.cross(x));
   LinkAngles a;
   const double in_plane_sq = e.x() * e.x() + e.y() * e.y();
   a.pitch = std::atan2(e.y(), e.x());
@@ -181,8 +222,9 @@ OutputState outputState(const Model& model, const Workspace& ws, double t,
   s.tethers.resize(n);
   for (int k = 0; k < n; ++k) {
     s.angles[k] =
-        linkAngles(s.frameOf(k), s.parts.empty() ? w : part_rates[s.part_of[k]], ws.data().links[k],
-                   continues ? &previous->angles[k] : nullptr, continues ? t - previous->t : 0.0);
+        linkAngles(s.frameOf(k), s.parts.empty() ? w : part_rates[s.part_of[k]], model.links[k],
+                   ws.data().links[k], continues ? &previous->angles[k] : nullptr,
+                   continues ? t - previous->t : 0.0);
     if (model.links[k].isTether()) s.tethers[k] = tetherOutputs(model, ws, k);
   }
   return s;

@@ -1,5 +1,6 @@
 // geometry.bin's preamble and its reader (geometry_file.hpp, docs/scenario.md "Geometry").
 #include "run/geometry_file.hpp"
+#include <array>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -73,13 +74,18 @@ std::string geometryPreamble(const Model& model, const GeometryLayout& layout,
   h["tethers"] = nlohmann::json::array();
   for (int k : layout.tethers()) {
     const TetherModel& tm = layout.links()[k].tether;
-    const ModalIntegrals& mi = tm.modal();
+    const bool beads = layout.links()[k].isBeads();  // (a bead tether: no modes, theory.md 15)
+    const std::array<int, 3> modes =
+        beads ? std::array<int, 3>{0, 0, 0}
+              : std::array<int, 3>{tm.modal().nx, tm.modal().ny, tm.modal().nz};
     h["tethers"].push_back({{"name", layout.links()[k].name},
                             {"link", k},
                             {"ea_n", tm.ea},
                             {"density_kg_per_m", tm.density},
                             {"tension_only", tm.tension_only},
-                            {"modes", {mi.nx, mi.ny, mi.nz}}});
+                            {"model", beads ? "beads" : "modes"},
+                            {"beads", tm.beads},
+                            {"modes", modes}});
   }
   h["orbit"] = {{"mu_m3_s2", model.orbit.mu()},
                 {"period_s", model.orbit.period()},

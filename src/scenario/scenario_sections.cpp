@@ -467,11 +467,24 @@ LinkSpec readLink(Reader& r, const YAML::Node& n, size_t index, std::set<std::st
     l.kind = LinkKind::kTether;
     const std::string p = path + ".tether";
     r.allowKeys(tt, p,
-                {"ea_n", "density_kg_per_m", "damping", "modes", "length", "tension_only", "reel",
-                 "drag", "current"});
+                {"ea_n", "density_kg_per_m", "damping", "model", "beads", "modes", "length",
+                 "tension_only", "reel", "drag", "current"});
     l.tether.ea = r.requiredNumber(tt, p, "ea_n");
     l.tether.density = r.requiredNumber(tt, p, "density_kg_per_m");
     l.tether.damping = r.number(tt, p, "damping", 0.0);
+    // The tether's model (theory.md 15): its assumed modes (the default) or beads.
+    const std::string model = tt["model"] ? r.text(tt["model"], p + ".model") : "modes";
+    if (model != "modes" && model != "beads")
+      r.fail(tt["model"], p + ".model", "unknown tether model '" + model + "' (modes, beads)");
+    if (model == "beads") {
+      l.tether.beads = r.integer(r.required(tt, p, "beads"), p + ".beads");
+      if (l.tether.beads < 1)
+        r.fail(tt["beads"], p + ".beads", "a bead tether has at least one bead");
+      if (tt["modes"]) r.fail(tt["modes"], p + ".modes", "a bead tether has no assumed modes");
+      l.tether.n_longitudinal = l.tether.n_in_plane = l.tether.n_out_of_plane = 0;
+    } else if (tt["beads"]) {
+      r.fail(tt["beads"], p + ".beads", "'beads' goes with 'model: beads'");
+    }
     if (const YAML::Node m = r.optional(tt, p, "modes")) {
       r.allowKeys(m, p + ".modes", {"longitudinal", "in_plane", "out_of_plane"});
       auto count = [&](const char* key, int& dst) {

@@ -259,6 +259,7 @@ Model compileScenario(const LoadedScenario& scenario) {
     checkSimulationWork(scenario.spec.system, scenario.spec.simulation);
     Model model = compile(scenario.spec.system);
     detail::validateEvents(model, scenario.spec.simulation.events);
+    detail::validateBeadTethers(model, scenario.spec.simulation);
     return model;
   });
 }

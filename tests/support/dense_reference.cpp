@@ -54,10 +54,24 @@ DenseSystem assembleDense(const Model& model, const Workspace& ws) {
         d.c.segment<3>(r) = p.B * d.c.segment(rp, np) + lc.gamma;
       }
     }
+    // A bead tether's v holds its beads' velocities Ddot + w_j, the state w_j (theory.md 15).
+    if (lm.isBeads())
+      for (int j = 0; j < lm.tether.beads; ++j) {
+        d.J.block(r + 3 + 3 * j, 0, 3, nq) += d.J.block(r, 0, 3, nq);
+        d.c.segment<3>(r + 3 + 3 * j) += d.c.segment<3>(r);
+      }
   }
   d.M = d.J.transpose() * d.Mt * d.J;
   d.F = d.J.transpose() * (d.ht - d.Mt * d.c);
   return d;
+}
+
+VecX stackedLinkAccelerations(const Model& model, const Workspace& ws) {
+  const std::vector<int> row = linkRows(model);
+  VecX a(row.back());
+  for (int k = 0; k < model.numLinks(); ++k)
+    a.segment(row[k], model.links[k].nv()) = ws.data().links[k].vdot;
+  return a;
 }
 
 VecX denseLinkAccelerations(const Model& model, const Workspace& ws) {

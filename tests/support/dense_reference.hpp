@@ -18,6 +18,9 @@ struct DenseSystem {
 
 /// Requires computeLinkTerms to have run on ws.
 DenseSystem assembleDense(const Model& model, const Workspace& ws);
+/// The order-N solve's link accelerations (each link's vdot of the last evaluation), stacked as
+/// denseLinkAccelerations stacks them.
+VecX stackedLinkAccelerations(const Model& model, const Workspace& ws);
 /// Stacked link accelerations v_t' from the dense solve.
 VecX denseLinkAccelerations(const Model& model, const Workspace& ws);
 

@@ -55,6 +55,7 @@ void withEveryEnvironmentModel(SystemSpec& spec) {
       l.rigid.drag_area = 3.0;
       continue;
     }
+    if (l.tether.beads > 0) continue;  // (a bead tether feels gravity only: theory.md 15)
     l.tether.drag_cd = 2.2;
     l.tether.drag_diameter = 2e-3;
     TetherCurrentSpec& c = l.tether.current;
@@ -153,6 +154,18 @@ SystemSpec randomChain(std::mt19937& rng, const RandomChainOptions& opt) {
     s.links.push_back(l);
   }
   return s;
+}
+
+void withBeadTethers(SystemSpec& spec, std::mt19937& rng) {
+  int tethers = 0;
+  for (LinkSpec& l : spec.links) {
+    if (l.kind != LinkKind::kTether || tethers++ % 2 != 0) continue;
+    TetherSpec& t = l.tether;
+    t.beads = std::uniform_int_distribution<int>(1, 8)(rng);
+    t.n_longitudinal = t.n_in_plane = t.n_out_of_plane = 0;
+    t.length = Profile::constant(t.length(0.0).value);
+    t.tension_only = true;
+  }
 }
 
 SystemSpec constantChain(std::mt19937& rng, int links, int modes) {
@@ -296,7 +309,15 @@ VecX randomState(const Model& model, std::mt19937& rng) {
     }
     double* p = L.coordinates().of(y.data());
     double* v = L.rates().of(y.data());
-    if (lm.isTether()) {
+    if (lm.isBeads()) {  // along a random line, within 5 % of unstretched, some taut, some not
+      const Vec3 e = drawVec3([&] { return uniform(rng, -1, 1); }).normalized();
+      const double segment = lm.tether.length0 / lm.tether.beads;
+      for (int j = 0; j < lm.tether.beads; ++j) {
+        const Vec3 jitter = drawVec3([&] { return uniform(rng, -0.05, 0.05); });
+        Vec3::Map(p + 3 * j) = ((j + 1) * e + jitter) * segment;
+        Vec3::Map(v + 3 * j) = drawVec3([&] { return uniform(rng, -0.1, 0.1); });
+      }
+    } else if (lm.isTether()) {
       p[0] = uniform(rng, -kPi, kPi);
       p[1] = uniform(rng, -1.0, 1.0);
       v[0] = uniform(rng, -0.01, 0.01);

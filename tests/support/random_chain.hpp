@@ -38,6 +38,9 @@ Quat drawQuat(Draw&& draw) {
 }
 
 SystemSpec randomChain(std::mt19937& rng, const RandomChainOptions& opt);
+/// Every other tether of the spec (the first, the third, ...) made a bead tether of 1 to 8 beads
+/// at its length at t = 0 (theory.md 15).
+void withBeadTethers(SystemSpec& spec, std::mt19937& rng);
 /// A random chain of `links` links with constant lengths and offsets and exactly `modes` modes
 /// per direction in every tether.
 SystemSpec constantChain(std::mt19937& rng, int links, int modes);

@@ -13,18 +13,6 @@
 namespace tethys {
 namespace {
 
-VecX stackedAccelerations(const Model& model, const Workspace& ws) {
-  int n = 0;
-  for (const auto& l : model.links) n += l.nv();
-  VecX a(n);
-  int r = 0;
-  for (int k = 0; k < model.numLinks(); ++k) {
-    a.segment(r, model.links[k].nv()) = ws.data().links[k].vdot;
-    r += model.links[k].nv();
-  }
-  return a;
-}
-
 // Frees each body that hangs from a tether with probability 1/2 (a release, theory.md 7.4):
 // the chain becomes parts, each solved on its own. Returns how many it freed.
 int releaseSome(Model& model, std::mt19937& picks) {
@@ -57,7 +45,7 @@ void checkAgainstDense(bool pinned, bool time_varying, unsigned seed, int modes_
     VecX ydot(model.stateSize());
     const double t = 123.4;
     ASSERT_TRUE(evaluateDerivative(model, ws, t, y.data(), ydot.data()));
-    const VecX order_n = stackedAccelerations(model, ws);
+    const VecX order_n = testing::stackedLinkAccelerations(model, ws);
     const VecX dense = testing::denseLinkAccelerations(model, ws);
     // Up to 3 modes per direction the link mass matrices have condition numbers up to about
     // 2e8 and the bound is 1e-9. Beyond, the bound is cond(M) eps, a Cholesky solve's forward
@@ -159,7 +147,7 @@ void checkFreeLengthsAgainstDense(unsigned seed, bool release) {
     Workspace ws(model);
     VecX ydot(model.stateSize());
     ASSERT_TRUE(evaluateDerivative(model, ws, t, y.data(), ydot.data()));
-    const VecX order_n = stackedAccelerations(model, ws);
+    const VecX order_n = testing::stackedLinkAccelerations(model, ws);
     const VecX order_n_reels = ws.data().reel_solution;
     // The dense reference from the link terms with every tension reel at lddot = 0.
     Workspace wd(model);

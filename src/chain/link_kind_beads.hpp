@@ -1,0 +1,123 @@
+// A bead tether's parts of the chain's per-link steps (link_kinds.hpp; docs/theory.md 15),
+// inline: the steps of the hot path call them once per link and evaluation.
+#pragma once
+
+#include "chain/link_kinds.hpp"
+#include "compile/compile.hpp"
+#include "mechanics/gravity.hpp"
+#include "mechanics/link_beads.hpp"
+
+namespace tethys::detail {
+
+inline void BeadsKind::allocate(const LinkModel& lm, LinkCache& c) {
+  const int n = lm.tether.beads;
+  BeadCache& bc = c.beads;
+  bc.offset = Mat3X::Zero(3, n);
+  bc.rel_velocity = Mat3X::Zero(3, n);
+  bc.segments.strain = VecX::Zero(n);
+  bc.segments.strain_rate = VecX::Zero(n);
+  bc.segments.tension = VecX::Zero(n);
+  bc.segments.direction = Mat3X::Zero(3, n);
+  c.diagonal_mass = true;
+  c.inv_point_mass = VecX::Zero(n + 1);
+  c.B.setZero();
+  c.B.rightCols<3>().setIdentity();  // the tip joint moves with the last bead (T 95)
+}
+
+inline void BeadsKind::positions(const Model& model, WorkspaceData& ws, int k, const double* y) {
+  const LinkModel& lm = model.links[k];
+  LinkCache& c = ws.links[k];
+  BeadCache& bc = c.beads;
+  const int n = lm.tether.beads;
+  bc.l = tetherLength(lm, ws.t, y, ws.side).value;
+  c.tether.l = bc.l;  // (the role's length, which outputs read: constant, T 91)
+  c.tether.ldot = c.tether.lddot = 0.0;
+  bc.masses = beadMasses(lm.tether, bc.l);
+  bc.offset = Eigen::Map<const Mat3X>(lm.layout.bead_offset.of(y), 3, n);
+  c.T.setIdentity();  // (the link's frame is P)
+  // Mass properties about D (the exit's mass sits at D itself).
+  c.m = lm.tether.density * bc.l;
+  c.S_B.setZero();
+  c.Pi_B.setZero();
+  for (int j = 0; j < n; ++j) {
+    const double m = bc.masses.of(j + 1, n);
+    const Vec3 s = bc.offset.col(j);
+    c.S_B += m * s;
+    c.Pi_B += m * s * s.transpose();
+  }
+  c.J_B = c.Pi_B.trace() * Mat3::Identity() - c.Pi_B;
+  c.p_B = bc.offset.col(n - 1);  // the tip: the last bead
+  c.pddot_presc_B.setZero();
+}
+
+inline void BeadsKind::velocities(const LinkModel& lm, const double* rates, LinkCache& c) {
+  const int n = lm.tether.beads;
+  BeadCache& bc = c.beads;
+  bc.rel_velocity = Eigen::Map<const Mat3X>(rates, 3, n);
+  c.omega_B.setZero();
+  c.pdot_B = bc.rel_velocity.col(n - 1);
+  for (int j = 0; j < n; ++j) c.v.segment<3>(3 + 3 * j) = c.Ddot + bc.rel_velocity.col(j);
+  beadSegments(lm.tether, bc.l, bc.offset, bc.rel_velocity, bc.segments);
+}
+
+inline void BeadsKind::terms(const Model& model, WorkspaceData& ws, int k) {
+  const LinkModel& lm = model.links[k];
+  LinkCache& c = ws.links[k];
+  const BeadCache& bc = c.beads;
+  const BeadSegments& sg = bc.segments;
+  const int n = lm.tether.beads;
+  const double mu = model.orbit.mu();
+  const EnvironmentModel& env = model.environment;
+  const Vec3 r_exit = ws.orbit_state.r + c.D_rel;
+  double zonal_potential = 0.0;
+  // Point j's gravity (T 94): the point mass's, and the zonal harmonics' with an environment.
+  auto gravity = [&](int j) -> Vec3 {
+    const Vec3 r = j == 0 ? r_exit : Vec3(r_exit + bc.offset.col(j - 1));
+    Vec3 g = -mu / (r.squaredNorm() * r.norm()) * r;
+    if (env.hasZonal()) {
+      const ZonalField z = zonalField(env, r);
+      g += z.acceleration;
+      zonal_potential += bc.masses.of(j, n) * z.potential;
+    }
+    return g;
+  };
+  for (int j = 0; j <= n; ++j) {
+    const double m = bc.masses.of(j, n);
+    c.M.diagonal().segment<3>(3 * j).setConstant(m);
+    c.inv_point_mass[j] = 1.0 / m;
+    Vec3 f = m * gravity(j);
+    if (j < n) f += sg.tension[j] * sg.direction.col(j);  // the segment beyond pulls outward
+    if (j > 0) f -= sg.tension[j - 1] * sg.direction.col(j - 1);
+    c.h.segment<3>(3 * j) = f;
+  }
+  c.environment = LinkEnvironment{};
+  c.environment.potential = zonal_potential;
+}
+
+inline void BeadsKind::coordinateRates(const LinkLayout& L, const LinkCache& c, const double* y,
+                                       double* ydot) {
+  const int n3 = L.bead_offset.size;
+  const double* w = L.bead_velocity.of(y);
+  double* sdot = L.bead_offset.of(ydot);
+  double* wdot = L.bead_velocity.of(ydot);
+  for (int i = 0; i < n3; ++i) {
+    sdot[i] = w[i];
+    wdot[i] -= c.vdot[i % 3];  // udot_j - Dddot (wdot held udot_j: writeLinkDerivative)
+  }
+}
+
+inline void BeadsKind::view(const LinkCache& c, LinkView& v) {
+  v.length = c.beads.l;
+  // Its line is the chord from the exit to the tip: a frame with x along it (y = z_P x x, as
+  // T 1's at zero roll) turning with it, so that its pitch and roll read as a tether's.
+  const double chord = c.p_B.norm();
+  const Vec3 x = c.p_B / chord, xdot = (c.pdot_B - x * x.dot(c.pdot_B)) / chord;
+  Vec3 y = Vec3::UnitZ().cross(x);
+  y = y.norm() > 1e-12 ? Vec3(y.normalized()) : Vec3::UnitY();
+  v.attitude.col(0) = x;
+  v.attitude.col(1) = y;
+  v.attitude.col(2) = x.cross(y);
+  v.angular_velocity_B = v.attitude.transpose() * x.cross(xdot);
+}
+
+}  // namespace tethys::detail

@@ -1,0 +1,292 @@
+// The bead tether (docs/theory.md 15): its order-N solve against the dense coupled system, its
+// kinetic energy against the mass matrix, its invariants over a run, and its axial vibration
+// against the closed forms of the spring-mass chain and of the continuous string it converges to.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "../support/dense_reference.hpp"
+#include "../support/random_chain.hpp"
+#include "chain/workspace.hpp"
+#include "tethys/dynamics.hpp"
+#include "tethys/invariants.hpp"
+#include "tethys/simulate.hpp"
+
+namespace tethys {
+namespace {
+
+// Random chains (free and pinned, every second tether of beads), each link's accelerations
+// from the order-N sweep against the dense solve of M = J^T M_t J (tests/support/
+// dense_reference.cpp, which maps a bead tether's state w_j to its v's Ddot + w_j). The bead
+// link's M is diagonal (T 92, T 95), so the bound is the chains' usual 1e-9.
+double worstAgainstDense(unsigned seed, bool pinned, bool environment) {
+  std::mt19937 rng(seed);
+  double worst = 0.0;
+  int beads_seen = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    testing::RandomChainOptions opt;
+    opt.links = 2 + static_cast<int>(rng() % 8);
+    opt.pinned = pinned;
+    opt.time_varying = false;
+    SystemSpec spec = testing::randomChain(rng, opt);
+    testing::withBeadTethers(spec, rng);
+    if (environment) testing::withEveryEnvironmentModel(spec);  // (J2-J4 at the beads)
+    const Model model = compile(spec);
+    for (const LinkModel& lm : model.links) beads_seen += lm.isBeads();
+    const VecX y = testing::randomState(model, rng);
+    Workspace ws(model);
+    VecX ydot(model.stateSize());
+    EXPECT_TRUE(evaluateDerivative(model, ws, 42.0, y.data(), ydot.data()));
+    const VecX order_n = testing::stackedLinkAccelerations(model, ws);
+    const VecX dense = testing::denseLinkAccelerations(model, ws);
+    int r = 0;
+    for (int k = 0; k < model.numLinks(); ++k) {
+      const int nv = model.links[k].nv();
+      const double rel = (order_n.segment(r, nv) - dense.segment(r, nv)).norm() /
+                         (dense.segment(r, nv).norm() + 1e-300);
+      worst = std::max(worst, rel);
+      r += nv;
+    }
+  }
+  EXPECT_GT(beads_seen, 20);
+  return worst;
+}
+
+TEST(BeadTether, OrderNMatchesTheDenseSolve) {
+  const double free = worstAgainstDense(1, false, false);
+  const double pinned = worstAgainstDense(2, true, false);
+  const double environment = worstAgainstDense(3, false, true);
+  std::printf("order-N vs dense with bead tethers: free %.2e, pinned %.2e, J2-J4 %.2e\n", free,
+              pinned, environment);
+  EXPECT_LE(free, 1e-9);
+  EXPECT_LE(pinned, 1e-9);
+  EXPECT_LE(environment, 1e-9);
+}
+
+// The invariants' kinetic energy (sums over the beads, outputs/invariants.cpp) is the mass
+// matrices' 1/2 v^T M v over the links (T 92 for the beads, T 2 and T 8 for the others).
+TEST(BeadTether, KineticEnergyIsTheMassMatrixs) {
+  std::mt19937 rng(7);
+  double worst = 0.0;
+  for (int trial = 0; trial < 20; ++trial) {
+    testing::RandomChainOptions opt;
+    opt.links = 3 + static_cast<int>(rng() % 7);
+    opt.time_varying = false;
+    SystemSpec spec = testing::randomChain(rng, opt);
+    testing::withBeadTethers(spec, rng);
+    const Model model = compile(spec);
+    const VecX y = testing::randomState(model, rng);
+    Workspace ws(model);
+    VecX ydot(model.stateSize());
+    ASSERT_TRUE(evaluateDerivative(model, ws, 0.0, y.data(), ydot.data()));
+    double quadratic = 0.0;
+    for (const LinkCache& c : ws.data().links) quadratic += 0.5 * c.v.dot(c.M * c.v);
+    const double kinetic = computeInvariants(model, ws).kinetic;
+    worst = std::max(worst, std::abs(kinetic - quadratic) / quadratic);
+  }
+  std::printf("kinetic energy vs 1/2 v^T M v: %.2e\n", worst);
+  EXPECT_LE(worst, 1e-12);
+}
+
+// A base, a bead tether and a tip body.
+SystemSpec beadSystem(int beads, double length, double ea, double density, double base_mass,
+                      double tip_mass, FirstLinkMode first_link) {
+  SystemSpec s;
+  s.name = "beads";
+  s.orbit.semi_major_axis = kEarthRadius + 400e3;
+  s.orbit.first_link = first_link;
+  LinkSpec base;
+  base.name = "base";
+  base.kind = LinkKind::kRigid;
+  base.rigid.mass = base_mass;
+  base.rigid.inertia_cm = Mat3::Identity() * (0.1 * base_mass);
+  LinkSpec line;
+  line.name = "line";
+  line.kind = LinkKind::kTether;
+  line.tether.beads = beads;
+  line.tether.n_longitudinal = line.tether.n_in_plane = line.tether.n_out_of_plane = 0;
+  line.tether.ea = ea;
+  line.tether.density = density;
+  line.tether.length = Profile::constant(length);
+  line.tether.tension_only = true;
+  LinkSpec tip;
+  tip.name = "tip";
+  tip.kind = LinkKind::kRigid;
+  tip.rigid.mass = tip_mass;
+  tip.rigid.inertia_cm = Mat3::Identity() * (0.1 * tip_mass);
+  s.links = {base, line, tip};
+  return s;
+}
+
+// Energy and angular momentum of a free system over 1500 s (a quarter orbit), by their deviations
+// from the reference orbit's, relative to the motion about the centre of mass. The tether
+// starts straight and unstretched, so its segments go slack and taut again as it vibrates
+// about the tidal stretch (the tension-only springs' C^1 strain energy, T 93); with damping the
+// balance E(t) - E(0) + int 2 W dt closes (Simpson's rule over 0.5 s rows).
+TEST(BeadTether, ConservesEnergyAndMomentum) {
+  for (const double damping : {0.0, 0.05}) {
+    SystemSpec spec = beadSystem(6, 500.0, 1e4, 0.01, 200.0, 50.0, FirstLinkMode::kFree);
+    spec.links[1].tether.damping = damping;
+    spec.links[1].initial.pitch = 20.0 * kDegToRad;
+    spec.links[1].initial.roll = 5.0 * kDegToRad;
+    const Model model = compile(spec);
+    const VecX y0 = initialState(model);
+    SimulationSpec sim;
+    sim.duration = 1500.0;
+    sim.output_interval = 0.5;
+    sim.rtol = sim.atol = 1e-11;
+    sim.method = IntegratorMethod::kExplicit;
+    Workspace ws(model);
+    std::vector<double> energy, dissipation;
+    Vec3 H0 = Vec3::Zero();
+    double scale = 0.0, angmom = 0.0, slack_rows = 0.0;
+    SimulationCallbacks cb;
+    cb.output = [&](double t, const double* y) {
+      VecX ydot(model.stateSize());
+      evaluateDerivative(model, ws, t, y, ydot.data());
+      const Invariants inv = computeInvariants(model, ws);
+      if (energy.empty()) {
+        H0 = inv.angular_momentum_deviation;
+        scale = std::abs(inv.energy_relative);
+      }
+      energy.push_back(inv.energy_deviation);
+      dissipation.push_back(2.0 * inv.dissipation);
+      angmom = std::max(angmom, (inv.angular_momentum_deviation - H0).norm() /
+                                    inv.angular_momentum_relative.norm());
+      slack_rows += ws.data().links[1].beads.segments.strain.minCoeff() <= 0.0;
+      return true;
+    };
+    const SimulationResult r = simulate(model, sim, y0, cb);
+    ASSERT_TRUE(r.ok) << r.error;
+    double worst = 0.0, lost = 0.0;
+    for (size_t i = 2; i < energy.size(); i += 2) {  // (Simpson over pairs of rows)
+      lost += sim.output_interval / 3.0 *
+              (dissipation[i - 2] + 4.0 * dissipation[i - 1] + dissipation[i]);
+      worst = std::max(worst, std::abs(energy[i] - energy[0] + lost) / scale);
+    }
+    std::printf(
+        "damping %.2f: energy balance %.2e of %.4g J (%.4g J dissipated), angular "
+        "momentum %.2e, rows with a slack segment %.0f of %zu\n",
+        damping, worst, scale, lost, angmom, slack_rows, energy.size());
+    EXPECT_GT(slack_rows, 0.0);  // (the springs' kink is crossed)
+    EXPECT_LE(worst, 1e-8);
+    if (damping > 0.0) {  // (what the balance closes to, against what the damping took)
+      EXPECT_GT(lost, 0.0);
+      EXPECT_LE(worst * scale, 1e-3 * lost);
+    }
+    EXPECT_LE(angmom, 1e-8);
+  }
+}
+
+// The first axial mode of a chain of N springs k = EA / L with masses rho L inside and
+// rho L / 2 + M at the tip (T 91), fixed at the root (derived here): the inner beads' equations
+// rho L w^2 phi_j = k (2 phi_j - phi_{j-1} - phi_{j+1}) hold for phi_j = sin(j theta) with
+// w^2 = 4 k / (rho L) sin^2(theta / 2), and the tip's (rho L / 2 + M) w^2 phi_N = k (phi_N -
+// phi_{N-1}) sets theta in (0, pi / N): the root of tipResidual, by bisection.
+struct ChainMode {
+  double theta = 0.0, omega = 0.0;  // [-], [rad/s]
+};
+ChainMode firstAxialMode(int n, double length, double ea, double rho, double tip_mass) {
+  const double L = length / n, k = ea / L;
+  auto omega_sq = [&](double th) { return 4.0 * k / (rho * L) * std::pow(std::sin(th / 2), 2); };
+  auto tipResidual = [&](double th) {
+    return (rho * L / 2 + tip_mass) * omega_sq(th) * std::sin(n * th) -
+           k * (std::sin(n * th) - std::sin((n - 1) * th));
+  };
+  double lo = 1e-9, hi = 0.5 * kPi / n;  // (the first mode's theta: below pi / (2 N))
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (tipResidual(lo) * tipResidual(mid) <= 0.0 ? hi : lo) = mid;
+  }
+  return {0.5 * (lo + hi), std::sqrt(omega_sq(0.5 * (lo + hi)))};
+}
+
+// The continuous string's first axial mode with a tip mass M: beta tan(beta) = rho l / M,
+// w = beta c / l, c = sqrt(EA / rho) (a fixed root; e.g. Meirovitch, Fundamentals of Vibrations,
+// 2001, sec. 8.6 for a rod with a tip mass).
+double stringAxialFrequency(double length, double ea, double rho, double tip_mass) {
+  const double ratio = rho * length / tip_mass;
+  double lo = 1e-9, hi = 0.5 * kPi - 1e-12;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (mid * std::tan(mid) > ratio ? hi : lo) = mid;
+  }
+  return 0.5 * (lo + hi) * std::sqrt(ea / rho) / length;
+}
+
+// [rad/s] The axial frequency of a run: a pinned 1e5 kg base, a tether of N beads pulled taut by
+// a 1 N thruster on its 1 kg tip (along the local vertical, the tether's line), started at the
+// uniform stretch F / EA with the chain's first mode on top (a third of that stretch in strain),
+// measured by the upward crossings of the tip's distance through its mean over 40 periods
+// (0.005 s rows, linear interpolation).
+double runAxialFrequency(int n, double length, double ea, double rho, double tip_mass) {
+  SystemSpec spec = beadSystem(n, length, ea, rho, 1e5, tip_mass, FirstLinkMode::kPinned);
+  ThrusterSpec pull;
+  pull.name = "pull";
+  pull.thrust = Profile::constant(1.0);
+  spec.links[2].rigid.thrusters = {pull};
+  const Model model = compile(spec);
+  VecX y = initialState(model);
+  const LinkLayout& L = model.links[1].layout;
+  const ChainMode mode = firstAxialMode(n, length, ea, rho, tip_mass);
+  const double stretch = 1.0 / ea, segment = length / n;
+  const double amplitude = stretch / 3.0 * segment / mode.theta;  // (strain: at most stretch / 3)
+  for (int j = 0; j < n; ++j) {
+    const double x0 = (j + 1) * segment;
+    const double x = x0 * (1.0 + stretch) + amplitude * std::sin((j + 1) * mode.theta);
+    Vec3::Map(L.bead_offset.of(y.data()) + 3 * j) *= x / x0;
+    Vec3::Map(L.bead_velocity.of(y.data()) + 3 * j) *= x / x0;  // (turning with the orbit frame)
+  }
+  SimulationSpec sim;
+  sim.duration = 40.0 * 2.0 * kPi / mode.omega;
+  sim.output_interval = 0.005;
+  sim.rtol = sim.atol = 1e-11;
+  sim.method = IntegratorMethod::kExplicit;
+  std::vector<double> t_rows, tip;
+  SimulationCallbacks cb;
+  cb.output = [&](double t, const double* yy) {
+    t_rows.push_back(t);
+    tip.push_back(Vec3(Vec3::Map(L.bead_offset.of(yy) + 3 * (n - 1))).norm());
+    return true;
+  };
+  const SimulationResult r = simulate(model, sim, y, cb);
+  EXPECT_TRUE(r.ok) << r.error;
+  double mean = 0.0;
+  for (double x : tip) mean += x / static_cast<double>(tip.size());
+  std::vector<double> up;
+  for (size_t i = 1; i < tip.size(); ++i)
+    if (tip[i - 1] < mean && tip[i] >= mean)
+      up.push_back(t_rows[i - 1] +
+                   (mean - tip[i - 1]) / (tip[i] - tip[i - 1]) * (t_rows[i] - t_rows[i - 1]));
+  EXPECT_GE(up.size(), 30u);
+  return 2.0 * kPi * static_cast<double>(up.size() - 1) / (up.back() - up.front());
+}
+
+// The run's axial frequency is the spring-mass chain's (the derivative's springs and masses are
+// T 91-T 94's), and the chain's converges to the continuous string's at second order in 1/N
+// (the error falls by 4 per doubling): a 100 m tether, EA 1000 N, 10 g/m, a 1 kg tip (rho l /
+// M = 1: beta = 0.8603, w = 2.7206 rad/s).
+TEST(BeadTether, AxialFrequencyIsTheChainsAndConvergesToTheString) {
+  const double l = 100.0, ea = 1000.0, rho = 0.01, tip = 1.0;
+  const double string = stringAxialFrequency(l, ea, rho, tip);
+  double previous_error = 0.0;
+  for (const int n : {4, 8, 16, 32}) {
+    const double chain = firstAxialMode(n, l, ea, rho, tip).omega;
+    const double run = runAxialFrequency(n, l, ea, rho, tip);
+    const double error = (chain - string) / string;
+    std::printf(
+        "N = %2d: run %.7f, chain %.7f, string %.7f rad/s: run vs chain %.1e, chain vs "
+        "string %.3e%s\n",
+        n, run, chain, string, std::abs(run - chain) / chain, error,
+        previous_error != 0.0 ? (" (ratio " + std::to_string(previous_error / error) + ")").c_str()
+                              : "");
+    EXPECT_LE(std::abs(run - chain) / chain, 1e-6);  // (measured 9e-8: the orbit frame's turn)
+    if (previous_error != 0.0) EXPECT_NEAR(previous_error / error, 4.0, 0.1);
+    previous_error = error;
+  }
+}
+
+}  // namespace
+}  // namespace tethys
