@@ -288,5 +288,77 @@ TEST(BeadTether, AxialFrequencyIsTheChainsAndConvergesToTheString) {
   }
 }
 
+// A snap: a taut, unstretched line and its 1 kg tip moving outward at v0 = 4 m/s from a pinned
+// base whose exit holds it still from t = 0 (a deployment stopped hard). The continuous string's
+// closed form (derived here from the Riemann invariants u -+ T / (rho c) of rho u_t = T_x, T_t =
+// EA u_x, c = sqrt(EA / rho), which keep their values along dx/dt = +-c): the root reads
+// T = rho c v0 from t = 0; the front reaches the tip at l / c, which the mass holds at first, so
+// the tip's tension jumps to 2 rho c v0 and decays as exp(-rho c (t - l/c) / M); what it reflects
+// returns to the root at 2 l / c, where the tension becomes rho c v0 (4 exp(-rho c (t - 2l/c) / M)
+// - 1). A 1 km line of 0.19 g/m, EA 20 kN (c = 10.26 km/s, rho c v0 = 7.80 N) in 200 beads.
+TEST(BeadTether, SnapLoadsAreTheStringsClosedForm) {
+  const double l = 1000.0, ea = 2e4, rho = 1.9e-4, tip = 1.0, v0 = 4.0;
+  const int n = 200;
+  const Model model = compile(beadSystem(n, l, ea, rho, 1e5, tip, FirstLinkMode::kPinned));
+  VecX y = initialState(model);
+  const LinkLayout& L = model.links[1].layout;
+  for (int j = 0; j < n; ++j) {  // (the line lies along P's x at t = 0: pitch 0)
+    Vec3::Map(L.bead_velocity.of(y.data()) + 3 * j) += v0 * Vec3::UnitX();
+  }
+  const double c = std::sqrt(ea / rho), T1 = rho * c * v0, transit = l / c, decay = tip / (rho * c);
+  SimulationSpec sim;
+  sim.duration = 2.8 * transit;
+  sim.output_interval = transit / 500.0;
+  sim.rtol = sim.atol = 1e-10;
+  sim.method = IntegratorMethod::kExplicit;
+  Workspace ws(model);
+  std::vector<double> t_rows, root, end;
+  SimulationCallbacks cb;
+  cb.output = [&](double t, const double* yy) {
+    VecX ydot(model.stateSize());
+    evaluateDerivative(model, ws, t, yy, ydot.data());
+    t_rows.push_back(t);
+    root.push_back(ws.data().links[1].beads.segments.tension[0]);
+    end.push_back(ws.data().links[1].beads.segments.tension[n - 1]);
+    return true;
+  };
+  const SimulationResult r = simulate(model, sim, y, cb);
+  ASSERT_TRUE(r.ok) << r.error;
+  // The run's mean over [a, b] transits of a series against the closed form's.
+  auto window = [&](const std::vector<double>& series, double a, double b, auto closed) {
+    double run = 0.0, form = 0.0;
+    int count = 0;
+    for (size_t i = 0; i < t_rows.size(); ++i)
+      if (t_rows[i] >= a * transit && t_rows[i] <= b * transit) {
+        run += series[i];
+        form += closed(t_rows[i]);
+        ++count;
+      }
+    return std::pair{run / count, form / count};
+  };
+  const auto [root_first, root_first_form] = window(root, 0.2, 1.8, [&](double) { return T1; });
+  const auto [tip_held, tip_held_form] =
+      window(end, 1.2, 1.8, [&](double t) { return 2.0 * T1 * std::exp(-(t - transit) / decay); });
+  const auto [root_back, root_back_form] = window(root, 2.2, 2.7, [&](double t) {
+    return T1 * (4.0 * std::exp(-(t - 2.0 * transit) / decay) - 1.0);
+  });
+  double arrival = 0.0;  // the front's half height at the tip
+  for (size_t i = 1; i < t_rows.size() && arrival == 0.0; ++i)
+    if (end[i] >= T1)
+      arrival =
+          t_rows[i - 1] + (T1 - end[i - 1]) / (end[i] - end[i - 1]) * (t_rows[i] - t_rows[i - 1]);
+  std::printf(
+      "snap: front at the tip after %.5f s (l / c %.5f s); root %.4f N (string %.4f), "
+      "tip %.4f N (%.4f), root after the reflection %.4f N (%.4f)\n",
+      arrival, transit, root_first, root_first_form, tip_held, tip_held_form, root_back,
+      root_back_form);
+  // (measured: the front 0.6 % late, the lattice's dispersion; the plateaus within 6e-5, 6e-4
+  // and 5e-4)
+  EXPECT_NEAR(arrival / transit, 1.0, 0.01);
+  EXPECT_NEAR(root_first / root_first_form, 1.0, 1e-3);
+  EXPECT_NEAR(tip_held / tip_held_form, 1.0, 2e-3);
+  EXPECT_NEAR(root_back / root_back_form, 1.0, 2e-3);
+}
+
 }  // namespace
 }  // namespace tethys
