@@ -70,7 +70,9 @@ bool warnOfLightTether(const TetherSpec& t, const TetherEquilibrium& eq, double 
       "warning: tether %s: its static tension at t = 0, %.3g N, is unloaded by a longitudinal "
       "wave of particle speed T / sqrt(EA rho) = %.3g m/s, less than its pay-out speed (%.3g "
       "m/s): expect slack episodes, whose extent (slack_fraction) depends on the number of "
-      "longitudinal modes (docs/validation.md, \"Slack of a light tether\")\n",
+      "longitudinal modes (docs/validation.md, \"Slack of a light tether\"); a bead tether "
+      "(model: beads) resolves them segment by segment, at a constant length (docs/scenario.md, "
+      "\"Choosing a tether model\")\n",
       eq.name.c_str(), eq.tension_base, v_unload, v_payout);
   return true;
 }
@@ -122,9 +124,13 @@ int checkCommand(const std::string& scenario_path, const std::vector<std::string
     return kExitOk;  // the model itself is valid (its own initial state was built)
   }
   for (const TetherEquilibrium& t : est.tethers)
-    std::printf(
-        "tether %s: l = %.1f m, static equilibrium stretch %.6g m (tension %.4g N at the root)\n",
-        t.name.c_str(), t.length, t.stretch_tip, t.tension_base);
+    std::printf(t.estimated
+                    ? "tether %s: l = %.1f m, beads starting unstretched; hanging vertically it "
+                      "would stretch about %.6g m (tension %.4g N at the root, 3 n^2 l (m_r + rho "
+                      "l / 2))\n"
+                    : "tether %s: l = %.1f m, static equilibrium stretch %.6g m (tension %.4g N "
+                      "at the root)\n",
+                t.name.c_str(), t.length, t.stretch_tip, t.tension_base);
   for (const TetherEquilibrium& t : est.tethers)
     for (const LinkSpec& l : sc.spec.system.links)
       if (l.name == t.name && l.tether.tension_only && l.tether.n_longitudinal > 0)

@@ -20,6 +20,9 @@ struct TetherEquilibrium {
   double length = 0.0;        // [m] l(0)
   double stretch_tip = 0.0;   // [m] u(l) at the static equilibrium
   double tension_base = 0.0;  // [N] at the root there (T 20)
+  /// A bead tether (theory.md 15), which starts unstretched: stretch_tip and tension_base are
+  /// then the vertical gravity gradient's estimate, T = 3 n^2 l (m_r + rho l / 2), T l / EA.
+  bool estimated = false;
 };
 
 struct StaticEstimates {

@@ -68,8 +68,15 @@ StaticEstimates staticEstimates(const SystemSpec& spec) {
         out.scales.push_back({2 * kPi / (n * std::sqrt(r)), l.name + " pitch (free body)"});
       continue;
     }
-    const TetherOutputs to = tetherOutputs(model, ws, k);
-    out.tethers.push_back({l.name, l.tether.length0, to.stretch_tip, to.tension_base});
+    TetherOutputs to = tetherOutputs(model, ws, k);
+    if (l.isBeads()) {  // (unstretched at t = 0: the vertical gravity gradient's tension)
+      const auto [above, below] = massesAround(model, k);
+      const double m_r = model.pinned() ? below : above * below / (above + below);
+      const double l0 = l.tether.length0;
+      to.tension_base = 3.0 * n * n * l0 * (m_r + 0.5 * l.tether.density * l0);
+      to.stretch_tip = to.tension_base * l0 / l.tether.ea;
+    }
+    out.tethers.push_back({l.name, l.tether.length0, to.stretch_tip, to.tension_base, l.isBeads()});
     tetherScales(model, k, to, out.scales);
   }
   std::sort(out.scales.begin(), out.scales.end(),

@@ -125,7 +125,65 @@ bool factorLinkSized(LinkCache& c, LinkBlocks& blocks) {
 // A link whose M is diagonal in 3 x 3 blocks m_j I (a bead tether, T 95): A picks the first
 // block, B the last, so A M^-1 A^T = I / m_0, A M^-1 B^T = 0, B M^-1 B^T = I / m_N, and M^-1 h
 // block by block. (M's diagonal and 1 / m_j come from the link's terms.)
+// The block Thomas factors of a link's M + gamma^2 K + gamma C that is block-tridiagonal in its
+// points (T 99): S_0 = D_0, S_j = D_j - O_{j-1}^T S_{j-1}^-1 O_{j-1}. False if a pivot is not
+// positive definite.
+bool factorPointBlocks(LinkCache& c) {
+  const int last = static_cast<int>(c.point_diag.size()) - 1;
+  Mat3 S = c.point_diag[0];
+  for (int j = 0;; ++j) {
+    if (!c.point_pivot[j].factor(S.data())) return false;
+    if (j == last) return true;
+    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> gain = c.point_off[j];
+    c.point_pivot[j].solveInPlace<3>(gain.data());
+    c.point_gain[j + 1] = gain;
+    S = c.point_diag[j + 1] - c.point_off[j].transpose() * gain;
+  }
+}
+
+// x = M^-1 b in place (3 (N + 1) entries) from those factors.
+void solvePointBlocks(const LinkCache& c, double* x) {
+  const int last = static_cast<int>(c.point_diag.size()) - 1;
+  for (int j = 1; j <= last; ++j)
+    Vec3::Map(x + 3 * j) -= c.point_gain[j].transpose() * Vec3::Map(x + 3 * (j - 1));
+  c.point_pivot[last].solveInPlace<1>(x + 3 * last);
+  for (int j = last - 1; j >= 0; --j) {
+    Vec3::Map(x + 3 * j) -= c.point_off[j] * Vec3::Map(x + 3 * (j + 1));
+    c.point_pivot[j].solveInPlace<1>(x + 3 * j);
+  }
+}
+
+// A point-coupled link's A u and B u: M^-1 h's first and last blocks (c.vdot as scratch).
+void storePointForceProducts(LinkCache& c) {
+  const int last = static_cast<int>(c.point_diag.size()) - 1;
+  c.vdot = c.h;
+  solvePointBlocks(c, c.vdot.data());
+  c.Au = c.vdot.head<3>();
+  c.Bu = c.vdot.segment<3>(3 * last);
+}
+
+// Its blocks A M^-1 A^T, A M^-1 B^T and B M^-1 B^T: M^-1's corner blocks, by solves for the unit
+// columns at its first and last points.
+bool factorPointCoupledLink(LinkCache& c, LinkBlocks& blocks) {
+  if (!factorPointBlocks(c)) return false;
+  const int last = static_cast<int>(c.point_diag.size()) - 1;
+  for (int a = 0; a < 3; ++a) {
+    c.vdot.setZero();
+    c.vdot[a] = 1.0;
+    solvePointBlocks(c, c.vdot.data());
+    blocks.AY.col(a) = c.vdot.head<3>();
+    c.vdot.setZero();
+    c.vdot[3 * last + a] = 1.0;
+    solvePointBlocks(c, c.vdot.data());
+    blocks.AZ.col(a) = c.vdot.head<3>();
+    c.BZ.col(a) = c.vdot.segment<3>(3 * last);
+  }
+  storePointForceProducts(c);
+  return true;
+}
+
 bool factorDiagonalLink(LinkCache& c, LinkBlocks& blocks) {
+  if (c.point_coupled) return factorPointCoupledLink(c, blocks);
   const int last = static_cast<int>(c.inv_point_mass.size()) - 1;
   for (int j = 0; j <= last; ++j)
     if (!(c.inv_point_mass[j] > 0.0 && std::isfinite(c.inv_point_mass[j]))) return false;
@@ -146,14 +204,15 @@ bool factorLink(LinkCache& c, LinkBlocks& blocks) {
 // vdot = M^-1 R coef from the link's solve (T 14b): coef = [lambda_k; -lambda_{k+1}; s_h; s_e]
 // gives M^-1 (A^T lambda_k - B^T lambda_{k+1} + s_h h + s_e e). vdot has nv entries.
 void linkAccelerations(const LinkCache& c, const Eigen::Matrix<double, 8, 1>& coef, double* vdot) {
-  if (c.diagonal_mass) {  // (T 95; no tension reel drives such a link: e = 0)
+  if (c.diagonal_mass) {  // (T 95, T 99; no tension reel drives such a link: e = 0)
     const int last = static_cast<int>(c.inv_point_mass.size()) - 1;
     for (int j = 0; j <= last; ++j) {
       Vec3 r = coef[6] * c.h.segment<3>(3 * j) + coef[7] * c.extra_rhs.segment<3>(3 * j);
       if (j == 0) r += coef.head<3>();
       if (j == last) r += coef.segment<3>(3);
-      Vec3::Map(vdot + 3 * j) = c.inv_point_mass[j] * r;
+      Vec3::Map(vdot + 3 * j) = c.point_coupled ? r : Vec3(c.inv_point_mass[j] * r);
     }
+    if (c.point_coupled) solvePointBlocks(c, vdot);
     return;
   }
   withLinkSize(static_cast<int>(c.forward.rows()), [&](auto size) {
@@ -202,6 +261,7 @@ bool eliminateJoint(const Model& model, WorkspaceData& ws, int k) {
 
 void solveLinkForce(LinkCache& c) {
   if (c.diagonal_mass) {
+    if (c.point_coupled) return storePointForceProducts(c);
     const int last = static_cast<int>(c.inv_point_mass.size()) - 1;
     c.Au = c.inv_point_mass[0] * c.h.head<3>();
     c.Bu = c.inv_point_mass[last] * c.h.tail<3>();

@@ -20,6 +20,10 @@ inline void BeadsKind::allocate(const LinkModel& lm, LinkCache& c) {
   bc.segments.direction = Mat3X::Zero(3, n);
   c.diagonal_mass = true;
   c.inv_point_mass = VecX::Zero(n + 1);
+  c.point_diag.assign(n + 1, Mat3::Zero());
+  c.point_off.assign(n, Mat3::Zero());
+  c.point_pivot.resize(n + 1);
+  c.point_gain.assign(n + 1, Mat3::Zero());
   c.B.setZero();
   c.B.rightCols<3>().setIdentity();  // the tip joint moves with the last bead (T 95)
 }

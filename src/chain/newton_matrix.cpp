@@ -22,6 +22,12 @@ NewtonMatrix::NewtonMatrix(const Model& model)
     LinkCache& f = factors_.data().links[k];
     f.h.setZero();
     f.extra_rhs.setZero();
+    if (lm.isBeads()) {  // (its M + gamma^2 K + gamma C by blocks, T 99)
+      link.bead_stiffness.assign(lm.tether.beads, Mat3::Zero());
+      link.bead_damping.assign(lm.tether.beads, Mat3::Zero());
+      link.displacement = VecX::Zero(nv);
+      f.point_coupled = true;
+    }
   }
 }
 
@@ -34,6 +40,22 @@ void NewtonMatrix::capture(const Workspace& ws) {
     factors_.data().links[k].B = c.B;
     if (lm.kind == LinkKind::kTether && lm.tether.modal().nf() > 0)
       tetherElasticJacobian(lm.tether, c.tether.delta, c.tether.l, link.elastic);
+    if (lm.isBeads())
+      beadSegmentJacobians(lm.tether, c.beads.l, c.beads.offset, c.beads.segments,
+                           link.bead_stiffness, link.bead_damping);
+  }
+}
+
+void NewtonMatrix::addBeadStiffness(int k, const double* point_displacement, double scale,
+                                    VecX& force) const {
+  const Link& link = links_[k];
+  for (int j = 0; j < static_cast<int>(link.bead_stiffness.size()); ++j) {
+    // Segment j + 1 joins points j and j + 1 (force rows 3 j and 3 (j + 1)).
+    const Vec3 stretch =
+        Vec3::Map(point_displacement + 3 * (j + 1)) - Vec3::Map(point_displacement + 3 * j);
+    const Vec3 pull = scale * (link.bead_stiffness[j] * stretch);
+    force.segment<3>(3 * j) += pull;
+    force.segment<3>(3 * (j + 1)) -= pull;
   }
 }
 
@@ -48,6 +70,16 @@ bool NewtonMatrix::factor(double gamma) {
     if (nf > 0)  // T 60: the elastic forces' derivatives join the modal block of M
       f.M.bottomRightCorner(nf, nf) +=
           gamma * gamma * link.elastic.stiffness + gamma * link.elastic.damping;
+    if (!link.bead_stiffness.empty()) {  // T 99: each segment's blocks join its two points'
+      const int n = static_cast<int>(link.bead_stiffness.size());
+      for (int j = 0; j <= n; ++j) f.point_diag[j] = link.mass(3 * j, 3 * j) * Mat3::Identity();
+      for (int j = 0; j < n; ++j) {
+        const Mat3 block = gamma * gamma * link.bead_stiffness[j] + gamma * link.bead_damping[j];
+        f.point_diag[j] += block;
+        f.point_diag[j + 1] += block;
+        f.point_off[j] = -block;
+      }
+    }
     f.gamma.setZero();  // the sweep solves for velocities: no acceleration bias
     definite = eliminateJoint(model_, factors_.data(), k) && definite;
   }
@@ -82,11 +114,18 @@ void NewtonMatrix::solve(const double* y, const double* r, double* z) {
       link.velocity.head<3>().noalias() = factors_.data().links[parent].B * links_[parent].velocity;
     const StateSlice rates = L.rates();
     link.velocity.tail(rates.size) = Eigen::Map<const VecX>(rates.of(r), rates.size);
+    if (model_.links[k].isBeads())  // (v holds the beads' Ddot + w_j: T 92)
+      for (int i = 3; i < link.velocity.size(); ++i) link.velocity[i] += link.velocity[i % 3];
     link.force.noalias() = link.mass * link.velocity;
     const int nf = static_cast<int>(link.elastic.stiffness.rows());
     if (nf > 0)
       link.force.tail(nf).noalias() -=
           g * link.elastic.stiffness * Eigen::Map<const VecX>(L.modal.of(r), nf);
+    if (!link.bead_stiffness.empty()) {  // the springs see the beads' offsets from the exit
+      link.displacement.tail(L.bead_offset.size) =  // (the exit's: 0, T 99)
+          Eigen::Map<const VecX>(L.bead_offset.of(r), L.bead_offset.size);
+      addBeadStiffness(k, link.displacement.data(), g, link.force);  // (-g K r_q)
+    }
   }
   sweep();
   // The velocities' solution, then the positions' (z_q = r_q + g E z_v).
@@ -96,6 +135,8 @@ void NewtonMatrix::solve(const double* y, const double* r, double* z) {
     const VecX& dv = factors_.data().links[k].vdot;
     const StateSlice rates = L.rates();
     for (int i = 0; i < rates.size; ++i) rates.of(z)[i] = dv[3 + i];
+    if (lm.isBeads())  // (the state's w_j = u_j - Ddot)
+      for (int i = 0; i < rates.size; ++i) rates.of(z)[i] -= dv[i % 3];
     if (L.hasRootState())
       for (int i = 0; i < 3; ++i) {
         L.root_velocity.of(z)[i] = dv[i];
@@ -119,32 +160,41 @@ void NewtonMatrix::solve(const double* y, const double* r, double* z) {
 
 double NewtonMatrix::fastestElasticFrequency(int iterations) {
   factor(0.0);
-  // Power iteration on the modal block of M^-1 K (its other rows do not feed back: K acts on
-  // the modal coordinates only), from every modal coordinate at 1.
+  // Power iteration on M^-1 K restricted to the rows K acts on (a tether's modal coordinates, a
+  // bead tether's points: the other rows do not feed back), from every one of them at 1.
+  auto elasticRows = [&](int k) {
+    return model_.links[k].isBeads() ? static_cast<int>(links_[k].velocity.size())
+                                     : static_cast<int>(links_[k].elastic.stiffness.rows());
+  };
   double norm = 0.0, lambda = 0.0;
-  for (Link& link : links_)
-    if (link.elastic.stiffness.rows() > 0) {
-      link.velocity.setZero();
-      link.velocity.tail(link.elastic.stiffness.rows()).setOnes();
-      norm += link.elastic.stiffness.rows();
-    }
+  for (int k = 0; k < model_.numLinks(); ++k) {
+    const int rows = elasticRows(k);
+    links_[k].velocity.setZero();
+    links_[k].velocity.tail(rows).setOnes();
+    if (model_.links[k].isBeads())  // (a common translation stretches nothing)
+      for (int i = 0; i < rows; ++i) links_[k].velocity[i] = (i / 3) % 2 == 0 ? 1.0 : -1.0;
+    norm += rows;
+  }
   if (norm == 0.0) return 0.0;
   norm = std::sqrt(norm);
   for (int it = 0; it < iterations; ++it) {
-    for (Link& link : links_) {
+    for (int k = 0; k < model_.numLinks(); ++k) {
+      Link& link = links_[k];
       link.force.setZero();
       const int nf = static_cast<int>(link.elastic.stiffness.rows());
       if (nf > 0)
         link.force.tail(nf).noalias() = link.elastic.stiffness * link.velocity.tail(nf) / norm;
+      if (!link.bead_stiffness.empty())  // K w, the springs' elastic force's opposite (T 98)
+        addBeadStiffness(k, link.velocity.data(), -1.0 / norm, link.force);
     }
     sweep();
     double next = 0.0;
     for (int k = 0; k < model_.numLinks(); ++k) {
       Link& link = links_[k];
-      const int nf = static_cast<int>(link.elastic.stiffness.rows());
-      if (nf == 0) continue;
-      link.velocity.tail(nf) = factors_.data().links[k].vdot.tail(nf);
-      next += link.velocity.tail(nf).squaredNorm();
+      const int rows = elasticRows(k);
+      if (rows == 0) continue;
+      link.velocity.tail(rows) = factors_.data().links[k].vdot.tail(rows);
+      next += link.velocity.tail(rows).squaredNorm();
     }
     lambda = std::sqrt(next);  // |M^-1 K w| for |w| = 1
     norm = lambda;

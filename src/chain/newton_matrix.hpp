@@ -37,10 +37,15 @@ class NewtonMatrix {
   /// The chain's sweep for the link forces links_[k].force: the solution of (M + gamma^2 K +
   /// gamma C) x = P^T f in factors_.data().links[k].vdot (link velocities).
   void sweep();
+  /// A bead tether's part of the force M P r_v - gamma K r_q, and of K w in the power
+  /// iteration: each segment's K (T 98) on the relative displacement of its two points.
+  void addBeadStiffness(int k, const double* point_displacement, double scale, VecX& force) const;
   struct Link {
     MatX mass;                // the captured M (nv x nv)
     ElasticJacobian elastic;  // a tether's K and C (nf x nf), empty for a rigid link
-    VecX velocity, force;     // nv scratch: P r_v, and M P r_v - gamma K r_q
+    std::vector<Mat3> bead_stiffness, bead_damping;  // a bead tether's, per segment (T 98)
+    VecX displacement;     // its points' displacements in r (the exit's 0): nv scratch
+    VecX velocity, force;  // nv scratch: P r_v, and M P r_v - gamma K r_q
   };
   const Model& model_;
   Workspace factors_;  // the chain sweep's factors of M + gamma^2 K + gamma C

@@ -28,6 +28,13 @@ struct JointSolve {
   /// none of the factors above.
   bool diagonal_mass = false;
   VecX inv_point_mass;
+  /// Such a link in the Newton matrix (T 99): M + gamma^2 K + gamma C, block-tridiagonal in its
+  /// points, by its diagonal and upper blocks (N + 1 and N), and their block Thomas factors: each
+  /// eliminated pivot's Cholesky factor and S_{j-1}^-1 O_{j-1}.
+  bool point_coupled = false;
+  std::vector<Mat3> point_diag, point_off;
+  std::vector<SmallCholesky<3>> point_pivot;
+  std::vector<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> point_gain;
   /// nq x 8, row-major: L^-1 (R_2 - C^T R_1 / m) for the eight right-hand sides
   /// R = [A^T, B^T, h, e] (T 14b; 8 fill the rows to whole vector registers).
   Eigen::Matrix<double, Eigen::Dynamic, 8, Eigen::RowMajor> forward;

@@ -212,14 +212,10 @@ std::vector<EventSpec> reelEvents(const Model& model) {
   return out;
 }
 
-void validateBeadTethers(const Model& model, const SimulationSpec& sim) {
+void validateBeadTethers(const Model& model, const SimulationSpec& sim) {  // (theory.md 15.6)
   const auto bead = std::find_if(model.links.begin(), model.links.end(),
                                  [](const LinkModel& lm) { return lm.isBeads(); });
   if (bead == model.links.end()) return;
-  if (sim.method == IntegratorMethod::kImplicit)
-    throw SpecError("simulation.integrator.method",
-                    "the implicit method's Newton matrix holds no bead tether's springs (tether '" +
-                        bead->name + "'): use explicit or auto");
   for (size_t i = 0; i < sim.events.size(); ++i)
     for (size_t j = 0; j < sim.events[i].actions.size(); ++j)
       if (sim.events[i].actions[j].changesModel())

@@ -29,8 +29,8 @@ std::vector<EventSpec> reelEvents(const Model& model);
 /// another event or a reel end, conditions on columns of its time series); throws SpecError
 /// keyed "events[i]..." otherwise.
 void validateEvents(const Model& model, const std::vector<EventSpec>& events);
-/// What a run cannot do yet with a bead tether (theory.md 15): the implicit method, and events
-/// that change the model. SpecError at the key otherwise.
+/// What a run cannot do yet with a bead tether (theory.md 15.6): events that change the model.
+/// SpecError at the key otherwise.
 void validateBeadTethers(const Model& model, const SimulationSpec& sim);
 
 /// The state at t within the step just taken (false if the dense output cannot give it).

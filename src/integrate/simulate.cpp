@@ -34,11 +34,6 @@ namespace {
 
 using detail::check;
 
-bool hasBeadTether(const Model& model) {
-  return std::any_of(model.links.begin(), model.links.end(),
-                     [](const LinkModel& lm) { return lm.isBeads(); });
-}
-
 struct VectorDeleter {
   void operator()(N_Vector v) const { N_VDestroy(v); }
 };
@@ -82,8 +77,7 @@ class Run {
     // A new run's on/off thrusters take their first sample under the run's control law (T 80a).
     if (!from) detail::sampleThrusters(*model_, ws_, t_, N_VGetArrayPointer(y_));
     newStepper(from ? from->implicit : sim.method == IntegratorMethod::kImplicit);
-    // (`auto` stays explicit with a bead tether, whose springs the Newton matrix lacks)
-    if (sim.method == IntegratorMethod::kAuto && !hasBeadTether(model))
+    if (sim.method == IntegratorMethod::kAuto)
       monitor_ = std::make_unique<detail::StiffnessMonitor>(*model_);
     // (a reel's ends are events, theory.md 5.5, and a switched current's off and on, T 83a)
     if (!sim.events.empty() || !detail::reelEvents(model).empty())
@@ -682,7 +676,7 @@ class Run {
   // it then failed to evaluate), unless the failure is one it cannot mend: tolerances beyond
   // double precision, or a control law's command that is not finite.
   bool fallBackToImplicit(int flag) const {
-    return flag != ARK_TOO_MUCH_ACC && ws_.data().bad_command_link < 0 && monitor_ != nullptr;
+    return flag != ARK_TOO_MUCH_ACC && ws_.data().bad_command_link < 0;
   }
 
   // The implicit method from the present state, keeping the run's statistics so far.

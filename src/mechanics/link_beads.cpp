@@ -46,6 +46,23 @@ void beadSegments(const TetherModel& tm, double l, const Mat3X& offset, const Ma
   }
 }
 
+void beadSegmentJacobians(const TetherModel& tm, double l, const Mat3X& offset,
+                          const BeadSegments& s, std::vector<Mat3>& stiffness,
+                          std::vector<Mat3>& damping) {
+  const int n = tm.beads;
+  const double L = l / n, c_d = dampingCoefficient(tm, l);
+  for (int j = 0; j < n; ++j) {
+    stiffness[j].setZero();
+    damping[j].setZero();
+    if (!(s.strain[j] > 0.0)) continue;
+    const Vec3 d = j == 0 ? Vec3(offset.col(0)) : Vec3(offset.col(j) - offset.col(j - 1));
+    const Vec3 e = s.direction.col(j);
+    const Mat3 axial = e * e.transpose();
+    stiffness[j] = tm.ea / L * axial + tm.ea * s.strain[j] / d.norm() * (Mat3::Identity() - axial);
+    damping[j] = c_d / L * axial;
+  }
+}
+
 int beadSegmentAt(int beads, double xi) {
   return std::min(static_cast<int>(std::clamp(xi, 0.0, 1.0) * beads), beads - 1);
 }

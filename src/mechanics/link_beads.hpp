@@ -3,6 +3,8 @@
 // from the exit at the link's origin D, the last bead at the tip.
 #pragma once
 
+#include <vector>
+
 #include "tethys/model.hpp"
 #include "tethys/types.hpp"
 
@@ -27,6 +29,14 @@ struct BeadSegments {
 };
 void beadSegments(const TetherModel& tm, double l, const Mat3X& offset, const Mat3X& rel_velocity,
                   BeadSegments& out);
+
+/// The segments' elastic Jacobians (T 98): each taut segment's stiffness d(tau e)/d d =
+/// EA / L e e^T + EA eps / |d| (I - e e^T) and damping d(tau e)/d ddot = c_d / L e e^T, both
+/// 0 where it is slack (eps <= 0), as the assumed modes' T 58 keeps the curvature term only
+/// where eps > 0. 3 x 3 per segment, into stiffness[j] and damping[j] (sized N).
+void beadSegmentJacobians(const TetherModel& tm, double l, const Mat3X& offset,
+                          const BeadSegments& s, std::vector<Mat3>& stiffness,
+                          std::vector<Mat3>& damping);
 
 /// [J] Strain energy sum EA L / 2 max(eps_j, 0)^2 and [W] the Rayleigh function W = sum c_d L / 2
 /// epsdot_j^2 over taut segments (T 93) of a tether of length l.

@@ -360,5 +360,45 @@ TEST(BeadTether, SnapLoadsAreTheStringsClosedForm) {
   EXPECT_NEAR(root_back / root_back_form, 1.0, 2e-3);
 }
 
+// A light line with implicit steps (T 99): a 1 km, 0.19 g/m line (EA 20 kN, damping 0.1) of 10
+// beads between a 4 kg base, pinned, and a 1 kg tip, pitched 10 deg, over 500 s at rtol = atol
+// = 1e-7. The implicit method steps over the axial vibration (2c / L = 205 rad/s) where the
+// explicit one resolves it; both follow the same libration: the tip's offset from the exit at
+// the end agrees to 1e-5 of the length.
+TEST(BeadTether, ImplicitRunFollowsTheExplicitOne) {
+  SystemSpec spec = beadSystem(10, 1000.0, 2e4, 1.9e-4, 4.0, 1.0, FirstLinkMode::kPinned);
+  spec.links[1].tether.damping = 0.1;
+  spec.links[1].initial.pitch = 10.0 * kDegToRad;
+  const Model model = compile(spec);
+  const VecX y0 = initialState(model);
+  const StateSlice& beads = model.links[1].layout.bead_offset;
+  auto tipOffset = [&](IntegratorMethod method, long& steps) {
+    SimulationSpec sim;
+    sim.duration = 500.0;
+    sim.output_interval = 50.0;
+    sim.rtol = sim.atol = 1e-7;
+    sim.method = method;
+    Vec3 tip = Vec3::Zero();
+    SimulationCallbacks cb;
+    cb.output = [&](double, const double* y) {
+      tip = Vec3::Map(y + beads.end() - 3);
+      return true;
+    };
+    const SimulationResult r = simulate(model, sim, y0, cb);
+    EXPECT_TRUE(r.ok) << r.error;
+    steps = r.steps;
+    return tip;
+  };
+  long explicit_steps = 0, implicit_steps = 0;
+  const Vec3 by_explicit = tipOffset(IntegratorMethod::kExplicit, explicit_steps);
+  const Vec3 by_implicit = tipOffset(IntegratorMethod::kImplicit, implicit_steps);
+  const double difference = (by_implicit - by_explicit).norm() / 1000.0;
+  std::printf(
+      "light line over 500 s: tip offsets differ by %.2e of the length; %ld explicit "
+      "steps, %ld implicit\n",
+      difference, explicit_steps, implicit_steps);
+  EXPECT_LE(difference, 1e-5);
+}
+
 }  // namespace
 }  // namespace tethys

@@ -184,6 +184,59 @@ TEST(InputRefusal, StatesOutsideTheModelAreRefused) {
 }
 
 // Events (docs/scenario.md "Events"), each refused at its place.
+// A bead tether (theory.md 15): its keys, and what its model does not hold yet (15.6).
+TEST(InputRefusal, BeadTethersAreRefusedWithTheirLocation) {
+  const std::string modes = "      modes: {longitudinal: 1, in_plane: 1, out_of_plane: 1}\n";
+  const std::string beads = edit(modes, "      model: beads\n      beads: 10\n");
+  auto bead = [&](const std::string& from, const std::string& to) {
+    return replaceOnce(beads, from, to);
+  };
+  expectRefused({
+      {"an unknown model",
+       edit(modes, "      model: rods\n"),
+       {},
+       "unknown tether model 'rods'",
+       "case.yaml:12:14"},
+      {"modes as well",
+       edit(modes, "      model: beads\n      beads: 4\n" + modes),
+       {},
+       "a bead tether has no assumed modes",
+       "case.yaml:14:14"},
+      {"beads without the model",
+       edit(modes, "      beads: 4\n"),
+       {},
+       "'beads' goes with 'model: beads'",
+       "case.yaml:12:14"},
+      {"no bead", bead("beads: 10", "beads: 0"), {}, "at least one bead", "case.yaml:13:14"},
+      {"too many beads",
+       bead("beads: 10", "beads: 20000"),
+       {},
+       "at most 10000 beads",
+       "case.yaml:13:14"},
+      {"a deploying length",
+       bead("{profile: constant, length_m: 20000}",
+            "{profile: linear, from_m: 1000, to_m: 2000, duration_s: 100}"),
+       {},
+       "a bead tether's length is constant",
+       "case.yaml:14:15"},
+      {"drag",
+       bead("      length:", "      drag: {cd: 2.2, diameter_m: 0.001}\n      length:"),
+       {},
+       "drag along a bead tether",
+       "case.yaml:14:13"},
+      {"modal initial values",
+       bead("    attachment:", "    initial: {longitudinal_m: [1]}\n    attachment:"),
+       {},
+       "no modal coordinates",
+       "case.yaml:15:31"},
+      {"a cut",
+       beads + "events:\n  - {name: c, time_s: 1, actions: [{cut: {tether: tether, at_xi: 0}}]}\n",
+       {},
+       "takes no changes of the model",
+       "case.yaml:22:36"},
+  });
+}
+
 TEST(InputRefusal, EventsAreRefusedWithTheirLocation) {
   auto with = [](const std::string& event) { return kGood + "events:\n  - " + event + "\n"; };
   expectRefused({
