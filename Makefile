@@ -76,6 +76,7 @@ bench: deps
 	/usr/bin/python3 scripts/bench_report.py build-bench/bench.json
 	/usr/bin/python3 scripts/bench_scenarios.py build-bench/tethys 5
 	/usr/bin/python3 scripts/bench_stiff.py build-bench/tethys 5
+	/usr/bin/python3 scripts/bench_beads.py build-bench/tethys 5
 	/usr/bin/python3 scripts/paired_ratio.py build-bench/bench/tethys_profile
 	PYTHONPATH=build-bench/python /usr/bin/python3 bench/python_bench.py
 

@@ -25,8 +25,8 @@ FENCE = re.compile(r"^```(\w+)\n(.*?)^```", re.M | re.S)
 NOT_RUN = ("make ",)
 SCENARIO_KEYS = {"name", "description", "orbit", "environment", "links", "simulation", "initial",
                  "events"}
-TETHER_KEYS = {"ea_n", "density_kg_per_m", "damping", "tension_only", "modes", "length", "reel",
-               "drag", "current"}
+TETHER_KEYS = {"ea_n", "density_kg_per_m", "damping", "tension_only", "model", "beads", "modes",
+               "length", "reel", "drag", "current"}
 
 
 def snippets():
@@ -96,6 +96,9 @@ def test_snippet_runs_as_written(doc, language, block, workdir):
             spec = dict(base_scenario(), **data)
         elif set(data) <= TETHER_KEYS:
             spec = base_scenario()
+            if data.get("model") == "beads":  # (no modes, and no modal initial values)
+                spec["links"][1]["tether"].pop("modes", None)
+                spec["links"][1].pop("initial", None)
             spec["links"][1]["tether"].update(copy.deepcopy(data))
         elif set(data) == {"rigid"}:  # a body: the scenario's tip body
             spec = base_scenario()

@@ -76,7 +76,17 @@ class Run {
     }
     // A new run's on/off thrusters take their first sample under the run's control law (T 80a).
     if (!from) detail::sampleThrusters(*model_, ws_, t_, N_VGetArrayPointer(y_));
-    newStepper(from ? from->implicit : sim.method == IntegratorMethod::kImplicit);
+    // `auto` with a bead tether starts implicit: its springs' axial modes (2 c / L) are far
+    // above the motion, and the explicit method would resolve their vibration (theory.md 15.5).
+    const bool beads_from_start = !from && sim.method == IntegratorMethod::kAuto &&
+                                  std::any_of(model.links.begin(), model.links.end(),
+                                              [](const LinkModel& lm) { return lm.isBeads(); });
+    newStepper(from ? from->implicit
+                    : sim.method == IntegratorMethod::kImplicit || beads_from_start);
+    if (beads_from_start) {
+      result_.implicit_from = t_;
+      result_.implicit_reason = "a bead tether (theory.md 15.5)";
+    }
     if (sim.method == IntegratorMethod::kAuto)
       monitor_ = std::make_unique<detail::StiffnessMonitor>(*model_);
     // (a reel's ends are events, theory.md 5.5, and a switched current's off and on, T 83a)

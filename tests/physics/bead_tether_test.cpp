@@ -180,22 +180,24 @@ TEST(BeadTether, ConservesEnergyAndMomentum) {
   }
 }
 
-// The first axial mode of a chain of N springs k = EA / L with masses rho L inside and
-// rho L / 2 + M at the tip (T 91), fixed at the root (derived here): the inner beads' equations
+// The first mode of a chain of N springs of stiffness k with masses rho L inside and rho L / 2 +
+// M at the tip (T 91), fixed at the root (derived here): the inner beads' equations
 // rho L w^2 phi_j = k (2 phi_j - phi_{j-1} - phi_{j+1}) hold for phi_j = sin(j theta) with
 // w^2 = 4 k / (rho L) sin^2(theta / 2), and the tip's (rho L / 2 + M) w^2 phi_N = k (phi_N -
-// phi_{N-1}) sets theta in (0, pi / N): the root of tipResidual, by bisection.
+// phi_{N-1}) sets theta in (0, pi / (2 N)): the root of tipResidual, by bisection. Axially k =
+// EA / L; across a segment stretched to L (1 + eps) by a tension T, k = T / (L (1 + eps)) (the
+// geometric stiffness of T 98).
 struct ChainMode {
   double theta = 0.0, omega = 0.0;  // [-], [rad/s]
 };
-ChainMode firstAxialMode(int n, double length, double ea, double rho, double tip_mass) {
-  const double L = length / n, k = ea / L;
+ChainMode firstChainMode(int n, double length, double k, double rho, double tip_mass) {
+  const double L = length / n;
   auto omega_sq = [&](double th) { return 4.0 * k / (rho * L) * std::pow(std::sin(th / 2), 2); };
   auto tipResidual = [&](double th) {
     return (rho * L / 2 + tip_mass) * omega_sq(th) * std::sin(n * th) -
            k * (std::sin(n * th) - std::sin((n - 1) * th));
   };
-  double lo = 1e-9, hi = 0.5 * kPi / n;  // (the first mode's theta: below pi / (2 N))
+  double lo = 1e-9, hi = 0.5 * kPi / n;
   for (int i = 0; i < 200; ++i) {
     const double mid = 0.5 * (lo + hi);
     (tipResidual(lo) * tipResidual(mid) <= 0.0 ? hi : lo) = mid;
@@ -203,52 +205,62 @@ ChainMode firstAxialMode(int n, double length, double ea, double rho, double tip
   return {0.5 * (lo + hi), std::sqrt(omega_sq(0.5 * (lo + hi)))};
 }
 
-// The continuous string's first axial mode with a tip mass M: beta tan(beta) = rho l / M,
-// w = beta c / l, c = sqrt(EA / rho) (a fixed root; e.g. Meirovitch, Fundamentals of Vibrations,
-// 2001, sec. 8.6 for a rod with a tip mass).
-double stringAxialFrequency(double length, double ea, double rho, double tip_mass) {
-  const double ratio = rho * length / tip_mass;
+// The continuous string's first mode with a tip mass M, fixed at the root: beta tan(beta) =
+// rho l / M (the line's mass over the tip's), w = beta / t_c for a wave that crosses the line in
+// t_c (a rod's axial modes, e.g. Meirovitch, Fundamentals of Vibrations, 2001, sec. 8.6; a taut
+// string's transverse ones alike).
+double stringFrequency(double mass_ratio, double crossing_time) {
   double lo = 1e-9, hi = 0.5 * kPi - 1e-12;
   for (int i = 0; i < 200; ++i) {
     const double mid = 0.5 * (lo + hi);
-    (mid * std::tan(mid) > ratio ? hi : lo) = mid;
+    (mid * std::tan(mid) > mass_ratio ? hi : lo) = mid;
   }
-  return 0.5 * (lo + hi) * std::sqrt(ea / rho) / length;
+  return 0.5 * (lo + hi) / crossing_time;
 }
 
-// [rad/s] The axial frequency of a run: a pinned 1e5 kg base, a tether of N beads pulled taut by
-// a 1 N thruster on its 1 kg tip (along the local vertical, the tether's line), started at the
-// uniform stretch F / EA with the chain's first mode on top (a third of that stretch in strain),
-// measured by the upward crossings of the tip's distance through its mean over 40 periods
-// (0.005 s rows, linear interpolation).
-double runAxialFrequency(int n, double length, double ea, double rho, double tip_mass) {
+// [rad/s] A chain's first mode in a run: a pinned 1e5 kg base, a tether of N beads pulled taut
+// by a thruster of `pull` N on its 1 kg tip (along the local vertical, the tether's line),
+// started at the uniform stretch F / EA with the chain's first mode on top, along the line
+// (axial: a third of that stretch in strain) or across it in the orbit plane (transverse: 1e-3
+// of the length at the tip), measured by the upward crossings of the tip's motion (its distance,
+// or its offset across the line in the orbital frame) through its mean over 40 periods (10
+// across; 0.4 % of a period between rows, linear interpolation).
+double runChainFrequency(int n, double length, double ea, double rho, double tip_mass, double pull,
+                         bool transverse) {
   SystemSpec spec = beadSystem(n, length, ea, rho, 1e5, tip_mass, FirstLinkMode::kPinned);
-  ThrusterSpec pull;
-  pull.name = "pull";
-  pull.thrust = Profile::constant(1.0);
-  spec.links[2].rigid.thrusters = {pull};
+  ThrusterSpec thruster;
+  thruster.name = "pull";
+  thruster.thrust = Profile::constant(pull);
+  spec.links[2].rigid.thrusters = {thruster};
   const Model model = compile(spec);
   VecX y = initialState(model);
   const LinkLayout& L = model.links[1].layout;
-  const ChainMode mode = firstAxialMode(n, length, ea, rho, tip_mass);
-  const double stretch = 1.0 / ea, segment = length / n;
-  const double amplitude = stretch / 3.0 * segment / mode.theta;  // (strain: at most stretch / 3)
-  for (int j = 0; j < n; ++j) {
-    const double x0 = (j + 1) * segment;
-    const double x = x0 * (1.0 + stretch) + amplitude * std::sin((j + 1) * mode.theta);
+  const double stretch = pull / ea, segment = length / n;
+  const double k = transverse ? pull / (segment * (1.0 + stretch)) : ea / segment;
+  const ChainMode mode = firstChainMode(n, length, k, rho, tip_mass);
+  const double amplitude =
+      transverse ? 1e-3 * length / std::sin(n * mode.theta) : stretch / 3.0 * segment / mode.theta;
+  for (int j = 0; j < n; ++j) {  // (the line lies along P's x at t = 0: pitch 0)
+    const double x0 = (j + 1) * segment, along = x0 * (1.0 + stretch);
+    const double shape = amplitude * std::sin((j + 1) * mode.theta);
+    const double x = transverse ? along : along + shape;
     Vec3::Map(L.bead_offset.of(y.data()) + 3 * j) *= x / x0;
     Vec3::Map(L.bead_velocity.of(y.data()) + 3 * j) *= x / x0;  // (turning with the orbit frame)
+    if (transverse) L.bead_offset.of(y.data())[3 * j + 1] += shape;
   }
+  const double n_orbit = model.orbit.meanMotion(), period = 2.0 * kPi / mode.omega;
   SimulationSpec sim;
-  sim.duration = 40.0 * 2.0 * kPi / mode.omega;
-  sim.output_interval = 0.005;
+  sim.duration = (transverse ? 10.0 : 40.0) * period;
+  sim.output_interval = period / 250.0;
   sim.rtol = sim.atol = 1e-11;
   sim.method = IntegratorMethod::kExplicit;
   std::vector<double> t_rows, tip;
   SimulationCallbacks cb;
   cb.output = [&](double t, const double* yy) {
-    t_rows.push_back(t);
-    tip.push_back(Vec3(Vec3::Map(L.bead_offset.of(yy) + 3 * (n - 1))).norm());
+    const Vec3 s = Vec3::Map(L.bead_offset.of(yy) + 3 * (n - 1));
+    t_rows.push_back(t);  // (the orbital frame's y turns at n about z)
+    tip.push_back(transverse ? s.dot(Vec3(-std::sin(n_orbit * t), std::cos(n_orbit * t), 0.0))
+                             : s.norm());
     return true;
   };
   const SimulationResult r = simulate(model, sim, y, cb);
@@ -260,32 +272,50 @@ double runAxialFrequency(int n, double length, double ea, double rho, double tip
     if (tip[i - 1] < mean && tip[i] >= mean)
       up.push_back(t_rows[i - 1] +
                    (mean - tip[i - 1]) / (tip[i] - tip[i - 1]) * (t_rows[i] - t_rows[i - 1]));
-  EXPECT_GE(up.size(), 30u);
+  EXPECT_GE(up.size(), transverse ? 8u : 30u);
   return 2.0 * kPi * static_cast<double>(up.size() - 1) / (up.back() - up.front());
 }
 
-// The run's axial frequency is the spring-mass chain's (the derivative's springs and masses are
+// The run's first mode is the spring-mass chain's (the derivative's springs and masses are
 // T 91-T 94's), and the chain's converges to the continuous string's at second order in 1/N
-// (the error falls by 4 per doubling): a 100 m tether, EA 1000 N, 10 g/m, a 1 kg tip (rho l /
-// M = 1: beta = 0.8603, w = 2.7206 rad/s).
-TEST(BeadTether, AxialFrequencyIsTheChainsAndConvergesToTheString) {
-  const double l = 100.0, ea = 1000.0, rho = 0.01, tip = 1.0;
-  const double string = stringAxialFrequency(l, ea, rho, tip);
+// (the error falls by 4 per doubling). Axial: a 100 m tether, EA 1000 N, 10 g/m, a 1 kg tip
+// pulled by 1 N (rho l / M = 1: beta = 0.8603, w = 2.7206 rad/s). Transverse: EA 1e5 N and a
+// 100 N pull (c = sqrt(T / (rho (1 + eps))) = 99.95 m/s across the stretched line, w = 0.8599
+// rad/s, far above the orbit's n = 1.1e-3 rad/s).
+void checkChainModes(bool transverse, std::initializer_list<int> bead_counts) {
+  const double l = 100.0, rho = 0.01, tip = 1.0;
+  const double ea = transverse ? 1e5 : 1e3, pull = transverse ? 100.0 : 1.0;
+  const double eps = pull / ea;
+  // (across: the wave runs sqrt(T (1 + eps) / rho) along the stretched l (1 + eps))
+  const double crossing =
+      transverse ? l * (1.0 + eps) / std::sqrt(pull * (1.0 + eps) / rho) : l / std::sqrt(ea / rho);
+  const double string = stringFrequency(rho * l / tip, crossing);
   double previous_error = 0.0;
-  for (const int n : {4, 8, 16, 32}) {
-    const double chain = firstAxialMode(n, l, ea, rho, tip).omega;
-    const double run = runAxialFrequency(n, l, ea, rho, tip);
+  for (const int n : bead_counts) {
+    const double k = transverse ? pull / (l / n * (1.0 + eps)) : ea / (l / n);
+    const double chain = firstChainMode(n, l, k, rho, tip).omega;
+    const double run = runChainFrequency(n, l, ea, rho, tip, pull, transverse);
     const double error = (chain - string) / string;
     std::printf(
-        "N = %2d: run %.7f, chain %.7f, string %.7f rad/s: run vs chain %.1e, chain vs "
+        "%s, N = %2d: run %.7f, chain %.7f, string %.7f rad/s: run vs chain %.1e, chain vs "
         "string %.3e%s\n",
-        n, run, chain, string, std::abs(run - chain) / chain, error,
+        transverse ? "transverse" : "axial", n, run, chain, string, std::abs(run - chain) / chain,
+        error,
         previous_error != 0.0 ? (" (ratio " + std::to_string(previous_error / error) + ")").c_str()
                               : "");
-    EXPECT_LE(std::abs(run - chain) / chain, 1e-6);  // (measured 9e-8: the orbit frame's turn)
+    // (measured: 9e-8 axially, 2.6e-6 across: the orbit's terms of order (n / w)^2, 1.7e-6)
+    EXPECT_LE(std::abs(run - chain) / chain, transverse ? 1e-5 : 1e-6);
     if (previous_error != 0.0) EXPECT_NEAR(previous_error / error, 4.0, 0.1);
     previous_error = error;
   }
+}
+
+TEST(BeadTether, AxialFrequencyIsTheChainsAndConvergesToTheString) {
+  checkChainModes(false, {4, 8, 16, 32});
+}
+
+TEST(BeadTether, TransverseFrequencyIsTheChainsAndConvergesToTheString) {
+  checkChainModes(true, {4, 8, 16});
 }
 
 // A snap: a taut, unstretched line and its 1 kg tip moving outward at v0 = 4 m/s from a pinned
