@@ -97,9 +97,9 @@ tethys_long_runs(cross_check_test rigid_against_lumped CrossCheck.RigidTetherAga
 # 22 s with g++'s sanitizers, twice that with clang's: the pinned platform's run in both
 # passes), a free platform deploying through slack (0.4 s, 11 s) and `auto` switching by
 # stiffness (0.4 s, 11 s; its fallback on a failed step runs in both).
-# a bead tether's energy balance through slack, undamped and damped (3.4 s), its axial and
-# transverse frequencies at three and four bead counts (0.8 s, 4.4 s), a snap along 200 beads
-# (1.5 s) and a light line's explicit and implicit runs (1.7 s);
+# a bead tether's energy balance through slack, undamped, damped and in drag, its axial and
+# transverse frequencies at four and two bead counts, a snap along 200 beads and a light line's
+# explicit and implicit runs (7 s in all);
 tethys_long_runs(bead_tether_test bead_tether_runs
   "BeadTether.ConservesEnergyAndMomentum:BeadTether.*FrequencyIsTheChainsAndConvergesToTheString:BeadTether.SnapLoadsAreTheStringsClosedForm:BeadTether.ImplicitRunFollowsTheExplicitOne")
 tethys_long_runs(conservation_test free_platform_conservation

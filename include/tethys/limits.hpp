@@ -9,8 +9,9 @@ inline constexpr int kMaxLinks = 10001;  // links in a chain (the benchmarks go 
 /// Modes per direction: the shape families stay well-conditioned up to here
 /// (docs/validation.md, mode convergence); the quartic strain tensor has n^4 entries.
 inline constexpr int kMaxModes = 10;
-/// Beads of a bead tether (theory.md 15): its points are the chain's 3 x 3 blocks.
-inline constexpr int kMaxBeads = 10000;
+/// Beads of a bead tether (theory.md 15). Its link's mass matrix is held as the other links'
+/// are, dense (nv = 3 + 3 N square, and a copy in the Newton matrix): 18 MB at this count.
+inline constexpr int kMaxBeads = 500;
 /// Gauss nodes along a tether for the distributed forces (environment.tether_nodes; the automatic
 /// count is 4 + 2 x kMaxModes at most).
 inline constexpr int kMaxEnvironmentNodes = 64;

@@ -4,7 +4,7 @@
 
 #include "chain/link_kinds.hpp"
 #include "compile/compile.hpp"
-#include "mechanics/gravity.hpp"
+#include "environment/environment_forces.hpp"
 #include "mechanics/link_beads.hpp"
 
 namespace tethys::detail {
@@ -71,31 +71,22 @@ inline void BeadsKind::terms(const Model& model, WorkspaceData& ws, int k) {
   const BeadSegments& sg = bc.segments;
   const int n = lm.tether.beads;
   const double mu = model.orbit.mu();
-  const EnvironmentModel& env = model.environment;
   const Vec3 r_exit = ws.orbit_state.r + c.D_rel;
-  double zonal_potential = 0.0;
-  // Point j's gravity (T 94): the point mass's, and the zonal harmonics' with an environment.
-  auto gravity = [&](int j) -> Vec3 {
-    const Vec3 r = j == 0 ? r_exit : Vec3(r_exit + bc.offset.col(j - 1));
-    Vec3 g = -mu / (r.squaredNorm() * r.norm()) * r;
-    if (env.hasZonal()) {
-      const ZonalField z = zonalField(env, r);
-      g += z.acceleration;
-      zonal_potential += bc.masses.of(j, n) * z.potential;
-    }
-    return g;
-  };
   for (int j = 0; j <= n; ++j) {
     const double m = bc.masses.of(j, n);
     c.M.diagonal().segment<3>(3 * j).setConstant(m);
     c.inv_point_mass[j] = 1.0 / m;
-    Vec3 f = m * gravity(j);
+    // Point j's gravity (the point mass's) and the segments on either side of it (T 94).
+    const Vec3 r = j == 0 ? r_exit : Vec3(r_exit + bc.offset.col(j - 1));
+    Vec3 f = -mu * m / (r.squaredNorm() * r.norm()) * r;
     if (j < n) f += sg.tension[j] * sg.direction.col(j);  // the segment beyond pulls outward
     if (j > 0) f -= sg.tension[j - 1] * sg.direction.col(j - 1);
     c.h.segment<3>(3 * j) = f;
   }
-  c.environment = LinkEnvironment{};
-  c.environment.potential = zonal_potential;
+  // The environment's forces at its points (theory.md 11.3, T 94a).
+  c.environment = model.environment.enabled
+                      ? beadEnvironment(model.environment, ws.environment, lm.tether, c, bc, c)
+                      : LinkEnvironment{};
 }
 
 inline void BeadsKind::coordinateRates(const LinkLayout& L, const LinkCache& c, const double* y,

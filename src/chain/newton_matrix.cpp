@@ -15,7 +15,7 @@ NewtonMatrix::NewtonMatrix(const Model& model)
     const LinkModel& lm = model.links[k];
     Link& link = links_[k];
     const int nv = lm.nv();
-    link.mass = MatX::Zero(nv, nv);
+    link.mass = MatX::Zero(lm.isBeads() ? 0 : nv, lm.isBeads() ? 0 : nv);  // (beads: diagonal)
     link.velocity = VecX::Zero(nv);
     link.force = VecX::Zero(nv);
     if (lm.kind == LinkKind::kTether) link.elastic = ElasticJacobian(lm.tether.modal());
@@ -26,6 +26,7 @@ NewtonMatrix::NewtonMatrix(const Model& model)
       link.bead_stiffness.assign(lm.tether.beads, Mat3::Zero());
       link.bead_damping.assign(lm.tether.beads, Mat3::Zero());
       link.displacement = VecX::Zero(nv);
+      link.point_mass = VecX::Zero(nv);
       f.point_coupled = true;
     }
   }
@@ -36,7 +37,10 @@ void NewtonMatrix::capture(const Workspace& ws) {
     const LinkModel& lm = model_.links[k];
     const LinkCache& c = ws.data().links[k];
     Link& link = links_[k];
-    link.mass = c.M;
+    if (lm.isBeads())  // (its M is diagonal, T 92: O(N) to keep and to apply)
+      link.point_mass = c.M.diagonal();
+    else
+      link.mass = c.M;
     factors_.data().links[k].B = c.B;
     if (lm.kind == LinkKind::kTether && lm.tether.modal().nf() > 0)
       tetherElasticJacobian(lm.tether, c.tether.delta, c.tether.l, link.elastic);
@@ -65,14 +69,14 @@ bool NewtonMatrix::factor(double gamma) {
   for (int k = 0; k < model_.numLinks(); ++k) {
     Link& link = links_[k];
     LinkCache& f = factors_.data().links[k];
-    f.M = link.mass;
+    if (link.bead_stiffness.empty()) f.M = link.mass;  // (a bead link's: point_diag below)
     const int nf = static_cast<int>(link.elastic.stiffness.rows());
     if (nf > 0)  // T 60: the elastic forces' derivatives join the modal block of M
       f.M.bottomRightCorner(nf, nf) +=
           gamma * gamma * link.elastic.stiffness + gamma * link.elastic.damping;
     if (!link.bead_stiffness.empty()) {  // T 99: each segment's blocks join its two points'
       const int n = static_cast<int>(link.bead_stiffness.size());
-      for (int j = 0; j <= n; ++j) f.point_diag[j] = link.mass(3 * j, 3 * j) * Mat3::Identity();
+      for (int j = 0; j <= n; ++j) f.point_diag[j] = link.point_mass[3 * j] * Mat3::Identity();
       for (int j = 0; j < n; ++j) {
         const Mat3 block = gamma * gamma * link.bead_stiffness[j] + gamma * link.bead_damping[j];
         f.point_diag[j] += block;
@@ -116,7 +120,10 @@ void NewtonMatrix::solve(const double* y, const double* r, double* z) {
     link.velocity.tail(rates.size) = Eigen::Map<const VecX>(rates.of(r), rates.size);
     if (model_.links[k].isBeads())  // (v holds the beads' Ddot + w_j: T 92)
       for (int i = 3; i < link.velocity.size(); ++i) link.velocity[i] += link.velocity[i % 3];
-    link.force.noalias() = link.mass * link.velocity;
+    if (model_.links[k].isBeads())
+      link.force = link.point_mass.cwiseProduct(link.velocity);
+    else
+      link.force.noalias() = link.mass * link.velocity;
     const int nf = static_cast<int>(link.elastic.stiffness.rows());
     if (nf > 0)
       link.force.tail(nf).noalias() -=

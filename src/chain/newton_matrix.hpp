@@ -41,7 +41,8 @@ class NewtonMatrix {
   /// iteration: each segment's K (T 98) on the relative displacement of its two points.
   void addBeadStiffness(int k, const double* point_displacement, double scale, VecX& force) const;
   struct Link {
-    MatX mass;                // the captured M (nv x nv)
+    MatX mass;                // the captured M (nv x nv; empty for a bead tether)
+    VecX point_mass;          // a bead tether's M, its diagonal (T 92)
     ElasticJacobian elastic;  // a tether's K and C (nf x nf), empty for a rigid link
     std::vector<Mat3> bead_stiffness, bead_damping;  // a bead tether's, per segment (T 98)
     VecX displacement;     // its points' displacements in r (the exit's 0): nv scratch

@@ -420,7 +420,7 @@ void validateReel(const LinkSpec& l, SpecPhase phase) {
 }
 
 // A bead tether (theory.md 15): how many beads, and what its model does not hold yet (a
-// deploying length, the environment's distributed forces, the modes' initial values), refused
+// deploying length, a current, the modes' initial values), refused
 // at the key that asks for it.
 void validateBeads(const LinkSpec& l) {
   const TetherSpec& t = l.tether;
@@ -432,12 +432,10 @@ void validateBeads(const LinkSpec& l) {
         linkKey(l, t.reel.mode != ReelMode::kPrescribed ? "tether.reel" : "tether.length"),
         "a bead tether's length is constant: its deployment (beads made and taken "
         "in at the exit) is not modelled; use the assumed modes to deploy");
-  if (t.drag_cd > 0.0 || t.drag_diameter > 0.0)
-    throw SpecError(linkKey(l, "tether.drag"),
-                    "drag along a bead tether is not modelled (its beads feel gravity only)");
   if (t.current.law != CurrentLaw::kNone)
     throw SpecError(linkKey(l, "tether.current"),
-                    "a current along a bead tether is not modelled (its beads feel gravity only)");
+                    "a current along a bead tether is not modelled (its beads feel gravity and "
+                    "drag)");
   const LinkInitial& ic = l.initial;
   for (const auto& [values, key] :
        {std::pair{&ic.longitudinal, "longitudinal_m"}, std::pair{&ic.in_plane, "in_plane_m"},

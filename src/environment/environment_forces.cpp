@@ -148,6 +148,43 @@ LinkEnvironment rigidEnvironment(const EnvironmentModel& env, const EnvironmentI
   return e;
 }
 
+LinkEnvironment beadEnvironment(const EnvironmentModel& env, const EnvironmentInstant& now,
+                                const TetherModel& tm, const LinkKinematics& kin,
+                                const BeadCache& bc, LinkTerms& out) {
+  LinkEnvironment e;
+  const int n = tm.beads;
+  // Point j (0 the exit), from the Earth's centre, and its velocity (P axes).
+  auto point = [&](int j) { return j == 0 ? kin.D : Vec3(kin.D + bc.offset.col(j - 1)); };
+  auto velocity = [&](int j) {
+    return j == 0 ? kin.Ddot : Vec3(kin.Ddot + bc.rel_velocity.col(j - 1));
+  };
+  if (env.hasZonal())
+    for (int j = 0; j <= n; ++j) {
+      const Vec3 r = point(j);
+      const ForceDensity zonal = zonalGravity(env, env.pole_P, r, 1.0 / r.norm());
+      const double m = bc.masses.of(j, n);
+      out.h.segment<3>(3 * j) += m * zonal.force;
+      e.potential += m * zonal.potential;
+      e.force += m * zonal.force;
+    }
+  if (tm.drag_diameter_cd > 0.0 && env.hasAtmosphere())
+    for (int j = 0; j < n; ++j) {  // segment j + 1: points j and j + 1
+      const Vec3 r = 0.5 * (point(j) + point(j + 1)), v = 0.5 * (velocity(j) + velocity(j + 1));
+      const Vec3 tangent = point(j + 1) - point(j);
+      const Air air =
+          airAt(env, now, env.pole_P, now.bulge_apex_P, now.ecef_from_P, r, 1.0 / r.norm());
+      const ForceDensity d = tangent.squaredNorm() > 0.0
+                                 ? drag(air, v, &tangent, tm.drag_diameter_cd)
+                                 : ForceDensity{};
+      const Vec3 force = bc.masses.segment_length * d.force;  // [N] on the segment
+      out.h.segment<3>(3 * j) += 0.5 * force;
+      out.h.segment<3>(3 * j + 3) += 0.5 * force;
+      e.power += force.dot(v);  // (= the halves' power at the two points' velocities)
+      e.force += force;
+    }
+  return e;
+}
+
 namespace {
 
 // Tether node q (TetherNode) into `node`, with its velocity if `moving`; inv_l = 1 / l.

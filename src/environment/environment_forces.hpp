@@ -61,4 +61,11 @@ LinkEnvironment tetherEnvironment(const EnvironmentModel& env, const Environment
                                   const TetherModel& tm, const LinkKinematics& kin,
                                   const TetherCache& tc, const TetherField* field, LinkTerms& out);
 
+/// A bead tether (theory.md 15, T 94a): the zonal gravity at each of its points (the exit and the
+/// beads, P axes) and the drag of the normal wind on each segment at its midpoint, half to each
+/// of its points, into out.h.
+LinkEnvironment beadEnvironment(const EnvironmentModel& env, const EnvironmentInstant& now,
+                                const TetherModel& tm, const LinkKinematics& kin,
+                                const BeadCache& bc, LinkTerms& out);
+
 }  // namespace tethys::detail

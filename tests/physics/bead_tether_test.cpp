@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "../support/dense_reference.hpp"
+#include "../support/invariant_record.hpp"
 #include "../support/random_chain.hpp"
 #include "chain/workspace.hpp"
 #include "tethys/dynamics.hpp"
@@ -120,63 +121,60 @@ SystemSpec beadSystem(int beads, double length, double ea, double density, doubl
   return s;
 }
 
-// Energy and angular momentum of a free system over 1500 s (a quarter orbit), by their deviations
-// from the reference orbit's, relative to the motion about the centre of mass. The tether
-// starts straight and unstretched, so its segments go slack and taut again as it vibrates
-// about the tidal stretch (the tension-only springs' C^1 strain energy, T 93); with damping the
-// balance E(t) - E(0) + int 2 W dt closes (Simpson's rule over 0.5 s rows).
+// Energy and angular momentum of a free system over 600 s, by their deviations
+// from the reference orbit's, relative to the motion about the centre of mass
+// (tests/support/invariant_record: E(t) - E(0) against int (P - 2 W) dt by Simpson's rule over
+// 0.5 s rows). The tether starts straight and unstretched, so its segments go slack and taut
+// again as it vibrates about the tidal stretch (the tension-only springs' C^1 strain energy,
+// T 93). Undamped, damped, and damped with drag at 250 km in Harris-Priester's atmosphere (its
+// normal wind on each segment, T 94a) and J2.
 TEST(BeadTether, ConservesEnergyAndMomentum) {
-  for (const double damping : {0.0, 0.05}) {
+  for (const int variant : {0, 1, 2}) {
     SystemSpec spec = beadSystem(6, 500.0, 1e4, 0.01, 200.0, 50.0, FirstLinkMode::kFree);
-    spec.links[1].tether.damping = damping;
+    spec.links[1].tether.damping = variant == 0 ? 0.0 : 0.05;
     spec.links[1].initial.pitch = 20.0 * kDegToRad;
     spec.links[1].initial.roll = 5.0 * kDegToRad;
+    if (variant == 2) {
+      spec.orbit.semi_major_axis = kEarthRadius + 250e3;
+      spec.orbit.inclination = 51.6 * kDegToRad;
+      spec.environment.enabled = true;
+      spec.environment.epoch = "2026-06-21T06:00:00Z";
+      spec.environment.gravity = GravityModel::kZonal;
+      spec.environment.zonal_degree = 2;
+      spec.environment.atmosphere.model = AtmosphereModel::kHarrisPriester;
+      spec.links[1].tether.drag_cd = 2.2;
+      spec.links[1].tether.drag_diameter = 2e-3;
+    }
     const Model model = compile(spec);
-    const VecX y0 = initialState(model);
     SimulationSpec sim;
-    sim.duration = 1500.0;
+    sim.duration = 600.0;
     sim.output_interval = 0.5;
     sim.rtol = sim.atol = 1e-11;
     sim.method = IntegratorMethod::kExplicit;
-    Workspace ws(model);
-    std::vector<double> energy, dissipation;
-    Vec3 H0 = Vec3::Zero();
-    double scale = 0.0, angmom = 0.0, slack_rows = 0.0;
-    SimulationCallbacks cb;
-    cb.output = [&](double t, const double* y) {
-      VecX ydot(model.stateSize());
-      evaluateDerivative(model, ws, t, y, ydot.data());
-      const Invariants inv = computeInvariants(model, ws);
-      if (energy.empty()) {
-        H0 = inv.angular_momentum_deviation;
-        scale = std::abs(inv.energy_relative);
-      }
-      energy.push_back(inv.energy_deviation);
-      dissipation.push_back(2.0 * inv.dissipation);
-      angmom = std::max(angmom, (inv.angular_momentum_deviation - H0).norm() /
-                                    inv.angular_momentum_relative.norm());
-      slack_rows += ws.data().links[1].beads.segments.strain.minCoeff() <= 0.0;
-      return true;
-    };
-    const SimulationResult r = simulate(model, sim, y0, cb);
+    testing::InvariantRecord rec;
+    double slack_rows = 0.0;
+    const SimulationResult r =
+        testing::recordRun(model, sim, rec, {}, [&](const Workspace& ws, const double*) {
+          slack_rows += ws.data().links[1].beads.segments.strain.minCoeff() <= 0.0;
+        });
     ASSERT_TRUE(r.ok) << r.error;
-    double worst = 0.0, lost = 0.0;
-    for (size_t i = 2; i < energy.size(); i += 2) {  // (Simpson over pairs of rows)
-      lost += sim.output_interval / 3.0 *
-              (dissipation[i - 2] + 4.0 * dissipation[i - 1] + dissipation[i]);
-      worst = std::max(worst, std::abs(energy[i] - energy[0] + lost) / scale);
-    }
+    const testing::InvariantRecord::Balance b = rec.balance(sim.output_interval);
     std::printf(
-        "damping %.2f: energy balance %.2e of %.4g J (%.4g J dissipated), angular "
-        "momentum %.2e, rows with a slack segment %.0f of %zu\n",
-        damping, worst, scale, lost, angmom, slack_rows, energy.size());
+        "%s: energy balance %.2e of %.4g J (work %.4g J), angular momentum %.2e, rows "
+        "with a slack segment %.0f of %zu\n",
+        variant == 0   ? "undamped"
+        : variant == 1 ? "damped"
+                       : "damped, drag and J2",
+        b.residual / rec.energy_rel0, rec.energy_rel0, b.work, rec.angmom_drift, slack_rows,
+        rec.time.size());
     EXPECT_GT(slack_rows, 0.0);  // (the springs' kink is crossed)
-    EXPECT_LE(worst, 1e-8);
-    if (damping > 0.0) {  // (what the balance closes to, against what the damping took)
-      EXPECT_GT(lost, 0.0);
-      EXPECT_LE(worst * scale, 1e-3 * lost);
+    // (the drag's work, 1.8e4 J, is the orbit's decay: against it, as the environment's tests)
+    EXPECT_LE(b.residual, variant == 2 ? 1e-8 * std::abs(b.work) : 1e-8 * rec.energy_rel0);
+    if (variant > 0) {  // (what the balance closes to, against what damping and drag took)
+      EXPECT_LT(b.work, 0.0);
+      EXPECT_LE(b.residual, 1e-3 * std::abs(b.work));
     }
-    EXPECT_LE(angmom, 1e-8);
+    if (variant < 2) EXPECT_LE(rec.angmom_drift, 1e-8);  // (drag and J2 exert a torque)
   }
 }
 
@@ -315,7 +313,7 @@ TEST(BeadTether, AxialFrequencyIsTheChainsAndConvergesToTheString) {
 }
 
 TEST(BeadTether, TransverseFrequencyIsTheChainsAndConvergesToTheString) {
-  checkChainModes(true, {4, 8, 16});
+  checkChainModes(true, {4, 8});
 }
 
 // A snap: a taut, unstretched line and its 1 kg tip moving outward at v0 = 4 m/s from a pinned

@@ -55,9 +55,9 @@ void withEveryEnvironmentModel(SystemSpec& spec) {
       l.rigid.drag_area = 3.0;
       continue;
     }
-    if (l.tether.beads > 0) continue;  // (a bead tether feels gravity only: theory.md 15)
     l.tether.drag_cd = 2.2;
     l.tether.drag_diameter = 2e-3;
+    if (l.tether.beads > 0) continue;  // (no current along a bead tether: theory.md 15.6)
     TetherCurrentSpec& c = l.tether.current;
     if (tethers % 3 == 0) {
       c.law = CurrentLaw::kProfile;
