@@ -185,6 +185,36 @@ def test_from_dict_is_the_file_as_data():
     assert e.value.file == "<dict>" and e.value.key == "links.tether.tether.ea_n"
 
 
+def test_a_bead_tether_runs_from_python():
+    """A light line of beads (docs/theory.md 15) from a dict: check() says what it is, the run
+    (auto: the implicit method from the start) has the tether's columns, its pitch starts at the
+    given 10 deg and the line ends taut."""
+    spec = {
+        "name": "light-line",
+        "orbit": {"altitude_km": 400.0, "first_link": "pinned"},
+        "links": [
+            {"name": "cubesat", "rigid": {"mass_kg": 4.0, "inertia_kgm2": [0.02, 0.02, 0.02]}},
+            {"name": "line", "tether": {"model": "beads", "beads": 8, "ea_n": 2.0e4,
+                                        "density_kg_per_m": 1.9e-4, "damping": 0.1,
+                                        "length": 1000.0},
+             "initial": {"pitch_deg": 10.0}},
+            {"name": "tip", "rigid": {"mass_kg": 1.0, "inertia_kgm2": [1e-3, 1e-3, 1e-3]}},
+        ],
+        "simulation": {"duration_s": 600.0, "output_interval_s": 60.0},
+    }
+    scenario = tethys.from_dict(spec)
+    assert scenario.compile().check()["links"][1]["beads"] == 8
+    result = tethys.simulate(scenario)
+    assert result.ok
+    ts = result.timeseries
+    assert abs(ts["line.pitch_deg"].iloc[0] - 10.0) < 1e-9
+    assert ts["line.tension_base_n"].iloc[-1] > 0.0 and ts["line.slack"].iloc[-1] == 0.0
+    spec["links"][1]["tether"]["beads"] = 0
+    with pytest.raises(tethys.ScenarioError) as e:
+        tethys.from_dict(spec)
+    assert e.value.key == "links.line.tether.beads"
+
+
 def test_from_dict_takes_yaml_s_unquoted_epoch():
     """PyYAML reads an unquoted epoch as a datetime (a date alone as a date): from_dict takes both
     as the UTC epoch they name, the same scenario as the quoted text; other values that are not
