@@ -85,7 +85,8 @@ struct EquilibriumOptions {
   std::function<bool()> keep_going;
 };
 
-/// A dense analysis larger than limits::kMaxDenseDimension, refused before any work.
+/// A dense analysis larger than limits::kMaxDenseDimension, or of a system the relative
+/// coordinates do not cover (a bead tether: theory.md 15.6), refused before any work.
 class AnalysisLimitError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;

@@ -60,10 +60,10 @@ RelativeLayout relativeLayout(const Model& model, const VecX& y, double n) {
   for (int k = 0; k < model.numLinks(); ++k) {
     const LinkModel& lm = model.links[k];
     const LinkLayout& L = lm.layout;
-    if (lm.isBeads())  // (theory.md 15)
-      throw std::invalid_argument("tether '" + lm.name +
-                                  "' is a bead tether: its relative coordinates (T 49) are not "
-                                  "written, so it has no linearization, modes or equilibria yet");
+    if (lm.isBeads())  // (theory.md 15.6)
+      throw AnalysisLimitError("tether '" + lm.name +
+                               "' is a bead tether: its relative coordinates (T 49) are not "
+                               "written, so it has no linearization, modes or equilibria yet");
     // (T 49 counts a tether's pitch from P's x, about P's z: its chart must be P)
     if (L.chart.size == 3 && !Vec3(L.chart.of(y.data())).isZero(0.0))
       throw std::invalid_argument("tether '" + lm.name +

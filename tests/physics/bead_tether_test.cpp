@@ -13,6 +13,7 @@
 #include "chain/workspace.hpp"
 #include "tethys/dynamics.hpp"
 #include "tethys/invariants.hpp"
+#include "tethys/modes.hpp"
 #include "tethys/simulate.hpp"
 
 namespace tethys {
@@ -89,6 +90,19 @@ TEST(BeadTether, KineticEnergyIsTheMassMatrixs) {
   }
   std::printf("kinetic energy vs 1/2 v^T M v: %.2e\n", worst);
   EXPECT_LE(worst, 1e-12);
+}
+
+// A bead tether has no relative coordinates yet (theory.md 15.6): the linearization, and with it
+// `tethys modes` and `tethys equilibria`, refuses it before any work, as a limit of the
+// analysis (the command line's exit for bad input), not as an internal error.
+TEST(BeadTether, TheLinearizationRefusesIt) {
+  std::mt19937 rng(9);
+  testing::RandomChainOptions opt;
+  opt.time_varying = false;
+  SystemSpec spec = testing::randomChain(rng, opt);
+  testing::withBeadTethers(spec, rng);
+  const Model model = compile(spec);
+  EXPECT_THROW(linearize(model, 0.0, initialState(model)), AnalysisLimitError);
 }
 
 // A base, a bead tether and a tip body.
