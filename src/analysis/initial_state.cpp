@@ -198,8 +198,7 @@ void requireValidInitialState(const Model& model, const double* y) {
                         msg.str());
       }
     }
-    const auto [above, below] = massesAround(model, k);
-    const double m_r = model.pinned() ? below : above * below / (above + below);
+    const double m_r = massesAround(model, k).reduced(model.pinned());
     const double omega_sq =
         lm.initial.pitch_rate * lm.initial.pitch_rate + lm.initial.roll_rate * lm.initial.roll_rate;
     const double spin_strain = omega_sq * l * (m_r + 0.5 * tm.density * l) / tm.ea;

@@ -20,19 +20,17 @@ void tetherScales(const Model& model, int k, const TetherOutputs& eq,
   const double l0 = l.tether.length0, rho = l.tether.density;
   const double mred = (below > 0 ? above * below / (above + below) : 0.0) + rho * l0 / 3;
   const double T = std::max(eq.tension_base, 1e-12);
-  if (l.isBeads()) {  // (theory.md 15) the first axial mode, the fastest bead's, the string's
-    const double L = l0 / l.tether.beads;
+  // (a bead tether has both, and its fastest bead's axial mode at 2 c / L: theory.md 15.5)
+  const bool beads = l.isBeads();
+  const bool axial = beads || l.tether.modal().nx > 0;
+  const bool transverse = beads || l.tether.modal().ny + l.tether.modal().nz > 0;
+  if (axial)
     scales.push_back(
         {2 * kPi / std::sqrt(l.tether.ea / (l0 * mred)), l.name + " first longitudinal mode"});
-    scales.push_back({kPi * L / std::sqrt(l.tether.ea / rho), l.name + " fastest bead (axial)"});
-    scales.push_back({2 * l0 / std::sqrt(T / rho), l.name + " first transverse (string) mode"});
-    return;
-  }
-  const ModalIntegrals& mi = l.tether.modal();
-  if (mi.nx > 0)
-    scales.push_back(
-        {2 * kPi / std::sqrt(l.tether.ea / (l0 * mred)), l.name + " first longitudinal mode"});
-  if (mi.ny + mi.nz > 0)
+  if (beads)
+    scales.push_back({kPi * l0 / l.tether.beads / std::sqrt(l.tether.ea / rho),
+                      l.name + " fastest bead (axial)"});
+  if (transverse)
     scales.push_back({2 * l0 / std::sqrt(T / rho), l.name + " first transverse (string) mode"});
 }
 
@@ -70,8 +68,7 @@ StaticEstimates staticEstimates(const SystemSpec& spec) {
     }
     TetherOutputs to = tetherOutputs(model, ws, k);
     if (l.isBeads()) {  // (unstretched at t = 0: the vertical gravity gradient's tension)
-      const auto [above, below] = massesAround(model, k);
-      const double m_r = model.pinned() ? below : above * below / (above + below);
+      const double m_r = massesAround(model, k).reduced(model.pinned());
       const double l0 = l.tether.length0;
       to.tension_base = 3.0 * n * n * l0 * (m_r + 0.5 * l.tether.density * l0);
       to.stretch_tip = to.tension_base * l0 / l.tether.ea;

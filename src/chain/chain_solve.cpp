@@ -122,9 +122,6 @@ bool factorLinkSized(LinkCache& c, LinkBlocks& blocks) {
   return true;
 }
 
-// A link whose M is diagonal in 3 x 3 blocks m_j I (a bead tether, T 95): A picks the first
-// block, B the last, so A M^-1 A^T = I / m_0, A M^-1 B^T = 0, B M^-1 B^T = I / m_N, and M^-1 h
-// block by block. (M's diagonal and 1 / m_j come from the link's terms.)
 // The block Thomas factors of a link's M + gamma^2 K + gamma C that is block-tridiagonal in its
 // points (T 99): S_0 = D_0, S_j = D_j - O_{j-1}^T S_{j-1}^-1 O_{j-1}. False if a pivot is not
 // positive definite.
@@ -182,16 +179,24 @@ bool factorPointCoupledLink(LinkCache& c, LinkBlocks& blocks) {
   return true;
 }
 
+// A u and B u of a bead link's diagonal M (T 95): its first and last blocks of M^-1 h.
+void storeDiagonalForceProducts(LinkCache& c) {
+  c.Au = c.h.head<3>() / c.beads.masses.exit;
+  c.Bu = c.h.tail<3>() / c.beads.masses.last;
+}
+
+// A link whose M is diagonal in 3 x 3 blocks m_j I (a bead tether's masses, T 91, T 95): A picks
+// the first block, B the last, so A M^-1 A^T = I / m_0, A M^-1 B^T = 0, B M^-1 B^T = I / m_N,
+// and M^-1 h block by block. In the Newton matrix its M + gamma^2 K + gamma C couples the
+// points (T 99).
 bool factorDiagonalLink(LinkCache& c, LinkBlocks& blocks) {
   if (c.point_coupled) return factorPointCoupledLink(c, blocks);
-  const int last = static_cast<int>(c.inv_point_mass.size()) - 1;
-  for (int j = 0; j <= last; ++j)
-    if (!(c.inv_point_mass[j] > 0.0 && std::isfinite(c.inv_point_mass[j]))) return false;
-  blocks.AY = c.inv_point_mass[0] * Mat3::Identity();
+  const detail::BeadMasses& m = c.beads.masses;
+  if (!(m.inner > 0.0 && std::isfinite(m.inner))) return false;
+  blocks.AY = Mat3::Identity() / m.exit;
   blocks.AZ.setZero();
-  c.BZ = c.inv_point_mass[last] * Mat3::Identity();
-  c.Au = c.inv_point_mass[0] * c.h.head<3>();
-  c.Bu = c.inv_point_mass[last] * c.h.tail<3>();
+  c.BZ = Mat3::Identity() / m.last;
+  storeDiagonalForceProducts(c);
   return true;
 }
 
@@ -205,12 +210,12 @@ bool factorLink(LinkCache& c, LinkBlocks& blocks) {
 // gives M^-1 (A^T lambda_k - B^T lambda_{k+1} + s_h h + s_e e). vdot has nv entries.
 void linkAccelerations(const LinkCache& c, const Eigen::Matrix<double, 8, 1>& coef, double* vdot) {
   if (c.diagonal_mass) {  // (T 95, T 99; no tension reel drives such a link: e = 0)
-    const int last = static_cast<int>(c.inv_point_mass.size()) - 1;
+    const int last = static_cast<int>(c.beads.offset.cols());
     for (int j = 0; j <= last; ++j) {
       Vec3 r = coef[6] * c.h.segment<3>(3 * j) + coef[7] * c.extra_rhs.segment<3>(3 * j);
       if (j == 0) r += coef.head<3>();
       if (j == last) r += coef.segment<3>(3);
-      Vec3::Map(vdot + 3 * j) = c.point_coupled ? r : Vec3(c.inv_point_mass[j] * r);
+      Vec3::Map(vdot + 3 * j) = c.point_coupled ? r : Vec3(r / c.beads.masses.of(j, last));
     }
     if (c.point_coupled) solvePointBlocks(c, vdot);
     return;
@@ -260,13 +265,8 @@ bool eliminateJoint(const Model& model, WorkspaceData& ws, int k) {
 }
 
 void solveLinkForce(LinkCache& c) {
-  if (c.diagonal_mass) {
-    if (c.point_coupled) return storePointForceProducts(c);
-    const int last = static_cast<int>(c.inv_point_mass.size()) - 1;
-    c.Au = c.inv_point_mass[0] * c.h.head<3>();
-    c.Bu = c.inv_point_mass[last] * c.h.tail<3>();
-    return;
-  }
+  if (c.diagonal_mass)
+    return c.point_coupled ? storePointForceProducts(c) : storeDiagonalForceProducts(c);
   withLinkSize(static_cast<int>(c.forward.rows()), [&](auto size) {
     constexpr int NQ = decltype(size)::value, Q = eigenSize(NQ, 0);
     const int nq = static_cast<int>(c.forward.rows());

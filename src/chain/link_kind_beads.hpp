@@ -19,7 +19,6 @@ inline void BeadsKind::allocate(const LinkModel& lm, LinkCache& c) {
   bc.segments.tension = VecX::Zero(n);
   bc.segments.direction = Mat3X::Zero(3, n);
   c.diagonal_mass = true;
-  c.inv_point_mass = VecX::Zero(n + 1);
   c.point_diag.assign(n + 1, Mat3::Zero());
   c.point_off.assign(n, Mat3::Zero());
   c.point_pivot.resize(n + 1);
@@ -39,17 +38,11 @@ inline void BeadsKind::positions(const Model& model, WorkspaceData& ws, int k, c
   bc.masses = beadMasses(lm.tether, bc.l);
   bc.offset = Eigen::Map<const Mat3X>(lm.layout.bead_offset.of(y), 3, n);
   c.T.setIdentity();  // (the link's frame is P)
-  // Mass properties about D (the exit's mass sits at D itself).
+  // Mass and first moment about D (the exit's mass sits at D itself): the centre of mass the
+  // invariants and the geometry take. (Its second moments: no step reads them, T 94.)
   c.m = lm.tether.density * bc.l;
   c.S_B.setZero();
-  c.Pi_B.setZero();
-  for (int j = 0; j < n; ++j) {
-    const double m = bc.masses.of(j + 1, n);
-    const Vec3 s = bc.offset.col(j);
-    c.S_B += m * s;
-    c.Pi_B += m * s * s.transpose();
-  }
-  c.J_B = c.Pi_B.trace() * Mat3::Identity() - c.Pi_B;
+  for (int j = 0; j < n; ++j) c.S_B += bc.masses.of(j + 1, n) * bc.offset.col(j);
   c.p_B = bc.offset.col(n - 1);  // the tip: the last bead
   c.pddot_presc_B.setZero();
 }
@@ -74,8 +67,7 @@ inline void BeadsKind::terms(const Model& model, WorkspaceData& ws, int k) {
   const Vec3 r_exit = ws.orbit_state.r + c.D_rel;
   for (int j = 0; j <= n; ++j) {
     const double m = bc.masses.of(j, n);
-    c.M.diagonal().segment<3>(3 * j).setConstant(m);
-    c.inv_point_mass[j] = 1.0 / m;
+    c.M.diagonal().segment<3>(3 * j).setConstant(m);  // (T 92; the solve reads bc.masses)
     // Point j's gravity (the point mass's) and the segments on either side of it (T 94).
     const Vec3 r = j == 0 ? r_exit : Vec3(r_exit + bc.offset.col(j - 1));
     Vec3 f = -mu * m / (r.squaredNorm() * r.norm()) * r;
@@ -103,16 +95,11 @@ inline void BeadsKind::coordinateRates(const LinkLayout& L, const LinkCache& c, 
 
 inline void BeadsKind::view(const LinkCache& c, LinkView& v) {
   v.length = c.beads.l;
-  // Its line is the chord from the exit to the tip: a frame with x along it (y = z_P x x, as
-  // T 1's at zero roll) turning with it, so that its pitch and roll read as a tether's.
-  const double chord = c.p_B.norm();
-  const Vec3 x = c.p_B / chord, xdot = (c.pdot_B - x * x.dot(c.pdot_B)) / chord;
-  Vec3 y = Vec3::UnitZ().cross(x);
-  y = y.norm() > 1e-12 ? Vec3(y.normalized()) : Vec3::UnitY();
-  v.attitude.col(0) = x;
-  v.attitude.col(1) = y;
-  v.attitude.col(2) = x.cross(y);
-  v.angular_velocity_B = v.attitude.transpose() * x.cross(xdot);
+  // Its line is the chord from the exit to the tip, turning with it, so that its pitch and roll
+  // read as a tether's.
+  v.attitude = beadChordFrame(c.p_B);
+  v.angular_velocity_B =
+      v.attitude.transpose() * v.attitude.col(0).cross(beadChordRate(c.p_B, c.pdot_B));
 }
 
 }  // namespace tethys::detail

@@ -45,8 +45,8 @@ void NewtonMatrix::capture(const Workspace& ws) {
     if (lm.kind == LinkKind::kTether && lm.tether.modal().nf() > 0)
       tetherElasticJacobian(lm.tether, c.tether.delta, c.tether.l, link.elastic);
     if (lm.isBeads())
-      beadSegmentJacobians(lm.tether, c.beads.l, c.beads.offset, c.beads.segments,
-                           link.bead_stiffness, link.bead_damping);
+      beadSegmentJacobians(lm.tether, c.beads.l, c.beads.segments, link.bead_stiffness,
+                           link.bead_damping);
   }
 }
 

@@ -24,10 +24,9 @@ struct JointSolve {
   MatX schur_scratch;   // S, for the sizes without a fixed-size solve (empty otherwise)
   Mat3X C_over_m;       // C / m (3 x nq)
   double inv_mass = 0;  // 1 / m
-  /// A link whose M is diagonal in 3 x 3 blocks (a bead tether, T 95): the blocks' 1 / m_j, and
-  /// none of the factors above.
+  /// A link whose M is diagonal in 3 x 3 blocks (a bead tether, T 95: its BeadCache's masses),
+  /// with none of the factors above.
   bool diagonal_mass = false;
-  VecX inv_point_mass;
   /// Such a link in the Newton matrix (T 99): M + gamma^2 K + gamma C, block-tridiagonal in its
   /// points, by its diagonal and upper blocks (N + 1 and N), and their block Thomas factors: each
   /// eliminated pivot's Cholesky factor and S_{j-1}^-1 O_{j-1}.

@@ -174,7 +174,7 @@ void layOutState(Model& model) {
     next += size;
     return s;
   };
-  std::vector<int> rate_sizes(model.links.size()), bead_sizes(model.links.size());
+  std::vector<int> rate_sizes(model.links.size());
   for (int k = 0; k < model.numLinks(); ++k) {
     LinkModel& lm = model.links[k];
     LinkLayout& L = lm.layout;

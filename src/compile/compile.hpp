@@ -85,6 +85,9 @@ double tetherDampingFrequency(const TetherModel& tether, double length);
 /// those after it.
 struct MassesAround {
   double above = 0.0, below = 0.0;
+  /// [kg] What link k's tether pulls against: the reduced mass above * below / (above +
+  /// below), or with a pinned first link the chain below it alone (T 69).
+  double reduced(bool pinned) const { return pinned ? below : above * below / (above + below); }
 };
 MassesAround massesAround(const Model& model, int k);
 

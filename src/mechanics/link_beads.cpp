@@ -46,21 +46,35 @@ void beadSegments(const TetherModel& tm, double l, const Mat3X& offset, const Ma
   }
 }
 
-void beadSegmentJacobians(const TetherModel& tm, double l, const Mat3X& offset,
-                          const BeadSegments& s, std::vector<Mat3>& stiffness,
-                          std::vector<Mat3>& damping) {
+void beadSegmentJacobians(const TetherModel& tm, double l, const BeadSegments& s,
+                          std::vector<Mat3>& stiffness, std::vector<Mat3>& damping) {
   const int n = tm.beads;
   const double L = l / n, c_d = dampingCoefficient(tm, l);
   for (int j = 0; j < n; ++j) {
     stiffness[j].setZero();
     damping[j].setZero();
     if (!(s.strain[j] > 0.0)) continue;
-    const Vec3 d = j == 0 ? Vec3(offset.col(0)) : Vec3(offset.col(j) - offset.col(j - 1));
     const Vec3 e = s.direction.col(j);
     const Mat3 axial = e * e.transpose();
-    stiffness[j] = tm.ea / L * axial + tm.ea * s.strain[j] / d.norm() * (Mat3::Identity() - axial);
+    const double stretched = L * (1.0 + s.strain[j]);  // |d_j|
+    stiffness[j] = tm.ea / L * axial + tm.ea * s.strain[j] / stretched * (Mat3::Identity() - axial);
     damping[j] = c_d / L * axial;
   }
+}
+
+Mat3 beadChordFrame(const Vec3& tip) {
+  const Vec3 x = tip.normalized();
+  Vec3 y = Vec3::UnitZ().cross(x);
+  y = y.norm() > 1e-12 ? Vec3(y.normalized()) : Vec3::UnitY();
+  Mat3 frame;
+  frame << x, y, x.cross(y);
+  return frame;
+}
+
+Vec3 beadChordRate(const Vec3& tip, const Vec3& tip_velocity) {
+  const double chord = tip.norm();
+  const Vec3 x = tip / chord;
+  return (tip_velocity - x * x.dot(tip_velocity)) / chord;
 }
 
 int beadSegmentAt(int beads, double xi) {

@@ -34,9 +34,8 @@ void beadSegments(const TetherModel& tm, double l, const Mat3X& offset, const Ma
 /// EA / L e e^T + EA eps / |d| (I - e e^T) and damping d(tau e)/d ddot = c_d / L e e^T, both
 /// 0 where it is slack (eps <= 0), as the assumed modes' T 58 keeps the curvature term only
 /// where eps > 0. 3 x 3 per segment, into stiffness[j] and damping[j] (sized N).
-void beadSegmentJacobians(const TetherModel& tm, double l, const Mat3X& offset,
-                          const BeadSegments& s, std::vector<Mat3>& stiffness,
-                          std::vector<Mat3>& damping);
+void beadSegmentJacobians(const TetherModel& tm, double l, const BeadSegments& s,
+                          std::vector<Mat3>& stiffness, std::vector<Mat3>& damping);
 
 /// [J] Strain energy sum EA L / 2 max(eps_j, 0)^2 and [W] the Rayleigh function W = sum c_d L / 2
 /// epsdot_j^2 over taut segments (T 93) of a tether of length l.
@@ -46,6 +45,11 @@ double beadDissipation(const TetherModel& tm, double l, const BeadSegments& s);
 /// The point of a bead tether at the unstretched fraction xi of its length, linear between its
 /// points (the exit, then the beads at s_j, 3 x N): relative to the exit [m], P axes.
 Vec3 beadPointAt(const Mat3X& offset, double xi);
+/// A bead tether's line, the chord from the exit to its tip (at `tip` from the exit, P axes):
+/// the frame with x along it and y = z_P x x (T 1's at zero roll; P's y on the pole), and the
+/// rate of its unit direction for the tip's velocity relative to the exit [1/s].
+Mat3 beadChordFrame(const Vec3& tip);
+Vec3 beadChordRate(const Vec3& tip, const Vec3& tip_velocity);
 /// The index j of the segment (0-based, from the exit) that holds the fraction xi.
 int beadSegmentAt(int beads, double xi);
 

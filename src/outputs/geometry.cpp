@@ -184,28 +184,28 @@ void GeometryLayout::record(const Model& model, const Workspace& ws, double t, d
     const LinkCache& c = ws.data().links[k];
     const TetherCache& tc = c.tether;
     const TetherOutputs& o = s.tethers[k];
-    if (model.links[k].isBeads()) {  // the polyline of its points (theory.md 15)
+    if (model.links[k].isBeads()) {  // its polyline and its segments' tensions (theory.md 15)
       for (int i = 0; i < np; ++i) {
         putVec(fromCm(c, detail::beadPointAt(c.beads.offset, xi_[i])),
                out + points_ + 3 * (j * np + i));
         out[tension_ + j * np + i] =
             c.beads.segments.tension[detail::beadSegmentAt(tm.beads, xi_[i])];
       }
-    }
-    const ModalIntegrals* mi_or_none = model.links[k].isBeads() ? nullptr : &tm.modal();
-    for (int i = 0; mi_or_none && i < np; ++i) {
-      const ModalIntegrals& mi = *mi_or_none;
-      mi.basisAt(xi_[i], basis);
-      putVec(fromCm(c, tc.Cg * basis), out + points_ + 3 * (j * np + i));  // g = l xi i + Phi delta
-      double tension;
-      if (mi.nx > 0) {
-        const Vec3 s = mi.slopeAt(xi_[i], tc.delta.data());
-        const double eps = detail::axialStrain(s.x(), s.y(), s.z(), tc.l);
-        tension = tm.ea * (tm.tension_only ? std::max(eps, 0.0) : eps);
-      } else {
-        tension = (1.0 - xi_[i]) * o.tension_base + xi_[i] * o.tension_tip;
+    } else {
+      const ModalIntegrals& mi = tm.modal();
+      for (int i = 0; i < np; ++i) {
+        mi.basisAt(xi_[i], basis);
+        putVec(fromCm(c, tc.Cg * basis), out + points_ + 3 * (j * np + i));  // g = l xi i + Phi d
+        double tension;
+        if (mi.nx > 0) {
+          const Vec3 slope = mi.slopeAt(xi_[i], tc.delta.data());
+          const double eps = detail::axialStrain(slope.x(), slope.y(), slope.z(), tc.l);
+          tension = tm.ea * (tm.tension_only ? std::max(eps, 0.0) : eps);
+        } else {
+          tension = (1.0 - xi_[i]) * o.tension_base + xi_[i] * o.tension_tip;
+        }
+        out[tension_ + j * np + i] = tension;
       }
-      out[tension_ + j * np + i] = tension;
     }
     out[slack_ + j] = isSlack(tm, o) ? 1.0 : 0.0;
     out[length_ + j] = tc.l;

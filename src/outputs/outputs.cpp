@@ -51,14 +51,11 @@ TetherOutputs beadOutputs(const TetherModel& tm, const detail::BeadCache& bc) {
   const int n = tm.beads;
   const Vec3 tip = bc.offset.col(n - 1);
   o.stretch_tip = (sg.strain.array() + 1.0).sum() * bc.l / n - bc.l;
-  const Vec3 x = tip.normalized();
-  Vec3 y = Vec3::UnitZ().cross(x);
-  y = y.norm() > 1e-12 ? Vec3(y.normalized()) : Vec3::UnitY();
-  const Vec3 z = x.cross(y);
+  const Mat3 chord = detail::beadChordFrame(tip);
   auto transverse = [&](double xi, double& v, double& w) {
     const Vec3 p = detail::beadPointAt(bc.offset, xi);
-    v = p.dot(y);
-    w = p.dot(z);
+    v = p.dot(chord.col(1));
+    w = p.dot(chord.col(2));
   };
   transverse(0.5, o.inplane_mid, o.outplane_mid);
   transverse(0.25, o.inplane_quarter, o.outplane_quarter);
@@ -176,9 +173,8 @@ LinkAngles linkAngles(const Mat3& L, const Vec3& w, const LinkModel& lm, const L
                       const LinkAngles* previous, double dt) {
   Vec3 x = c.T.col(0), xdot = (c.T * c.omega_B).cross(x);
   if (lm.isBeads()) {  // the chord from the exit to the tip (theory.md 15)
-    const double chord = c.p_B.norm();
-    x = c.p_B / chord;
-    xdot = (c.pdot_B - x * x.dot(c.pdot_B)) / chord;
+    x = c.p_B.normalized();
+    xdot = detail::beadChordRate(c.p_B, c.pdot_B);
   }
   const Vec3 e = L.transpose() * x;
   const Vec3 edot = L.transpose() * (xdot - w.cross(x));

@@ -98,8 +98,7 @@ MatX denseNewtonMatrix(const Model& model, const Workspace& ws, const VecX& y, d
       const detail::LinkCache& c = ws.data().links[k];
       const int n = lm.tether.beads;
       std::vector<Mat3> stiffness(n), damping(n);
-      detail::beadSegmentJacobians(lm.tether, c.beads.l, c.beads.offset, c.beads.segments,
-                                   stiffness, damping);
+      detail::beadSegmentJacobians(lm.tether, c.beads.l, c.beads.segments, stiffness, damping);
       MatX K = MatX::Zero(nv, nv), C = MatX::Zero(nv, nv);
       auto join = [](MatX& points, int j, const Mat3& segment) {  // points j and j + 1
         points.block<3, 3>(3 * j, 3 * j) += segment;
@@ -205,8 +204,7 @@ TEST(NewtonMatrix, BeadSpringJacobiansAreTheForcesDerivatives) {
     if (taut_here == 0) continue;  // (all slack: nothing but the gravity gradient to compare)
     taut += taut_here;
     std::vector<Mat3> stiffness(n), damping(n);
-    detail::beadSegmentJacobians(lm.tether, c.beads.l, c.beads.offset, c.beads.segments, stiffness,
-                                 damping);
+    detail::beadSegmentJacobians(lm.tether, c.beads.l, c.beads.segments, stiffness, damping);
     MatX numeric(nv, 3 * n);
     const StateSlice slice = velocities ? lm.layout.bead_velocity : lm.layout.bead_offset;
     for (int i = 0; i < 3 * n; ++i) {
